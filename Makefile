@@ -1,0 +1,78 @@
+# tfgen: frequency-domain analysis of lumped mass-spring-damper models.
+
+# ---- settings -------------------------------------------------------------
+CC       ?= cc
+PREFIX   ?= /usr/local
+DESTDIR  ?=
+OPT      ?= -O2
+WARN      = -Wall -Wextra -Wshadow -Wconversion -Wstrict-prototypes \
+            -Wmissing-prototypes -Wno-sign-conversion
+CFLAGS   ?= $(OPT) -g
+STD       = -std=c11 -D_DEFAULT_SOURCE
+LAPACK_CFLAGS := $(shell pkg-config --cflags lapacke openblas 2>/dev/null)
+LAPACK_LIBS   := $(shell pkg-config --libs lapacke openblas 2>/dev/null || echo -llapacke -lopenblas)
+CMOCKA_LIBS   := $(shell pkg-config --libs cmocka 2>/dev/null || echo -lcmocka)
+# make SANITIZE=1: AddressSanitizer + UndefinedBehaviorSanitizer, in build-san/.
+ifeq ($(SANITIZE),1)
+BUILD    ?= build-san
+SANFLAGS  = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+else
+BUILD    ?= build
+SANFLAGS  =
+endif
+# ---------------------------------------------------------------------------
+
+ALL_CFLAGS = $(STD) $(WARN) $(CFLAGS) $(SANFLAGS) -Iinclude -Isrc -I$(BUILD) $(LAPACK_CFLAGS)
+LDLIBS     = $(LAPACK_LIBS) -lm
+
+LIB_SRC = src/status.c src/model.c src/ss.c src/freqresp.c src/zpk.c src/report.c \
+          src/outfile.c
+LIB_OBJ = $(LIB_SRC:src/%.c=$(BUILD)/%.o) $(BUILD)/embedded.o
+HEADERS = $(wildcard include/tfgen/*.h) src/embedded.h
+TESTS   = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
+
+.PHONY: all test unit-test cli-test clean install
+all: tfgen
+
+$(BUILD)/%.o: src/%.c $(HEADERS) | $(BUILD)
+	$(CC) $(ALL_CFLAGS) -c $< -o $@
+
+$(BUILD):
+	mkdir -p $(BUILD)
+
+# The paper's model and printed coefficients are compiled in, so an
+# installed tfgen needs no data directory.
+$(BUILD)/embed: tools/embed.c | $(BUILD)
+	$(CC) $(STD) $(WARN) -O1 $< -o $@
+
+$(BUILD)/embedded.c: $(BUILD)/embed data/seated12.model data/paper-coefficients.tsv
+	$(BUILD)/embed $@ tf_embedded_seated12_model data/seated12.model \
+	    tf_embedded_paper_coefficients data/paper-coefficients.tsv
+
+$(BUILD)/embedded.o: $(BUILD)/embedded.c
+	$(CC) $(STD) $(CFLAGS) $(SANFLAGS) -c $< -o $@
+
+$(BUILD)/libtfgen.a: $(LIB_OBJ)
+	rm -f $@
+	ar rcs $@ $^
+
+tfgen: $(BUILD)/main.o $(BUILD)/libtfgen.a
+	$(CC) $(ALL_CFLAGS) $^ $(LDLIBS) -o $@
+
+$(BUILD)/tfgen: $(BUILD)/main.o $(BUILD)/libtfgen.a
+	$(CC) $(ALL_CFLAGS) $^ $(LDLIBS) -o $@
+
+$(BUILD)/test_%: tests/test_%.c tests/testutil.h $(BUILD)/libtfgen.a
+	$(CC) $(ALL_CFLAGS) -Itests $< $(BUILD)/libtfgen.a $(CMOCKA_LIBS) $(LDLIBS) -o $@
+
+# Unit tests (cmocka), then the end-to-end tests of the built binary; the
+# last line is the summary "N passed, N failed".
+test: $(TESTS:%=$(BUILD)/%) $(BUILD)/tfgen
+	@OPENBLAS_NUM_THREADS=1 TFGEN=$(BUILD)/tfgen BUILD=$(BUILD) sh tests/run.sh $(TESTS)
+
+clean:
+	rm -rf build build-san tfgen
+
+install: tfgen
+	mkdir -p $(DESTDIR)$(PREFIX)/bin
+	cp tfgen $(DESTDIR)$(PREFIX)/bin/tfgen

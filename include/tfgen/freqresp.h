@@ -1,0 +1,70 @@
+/* freqresp.h: frequency response of a state space on a grid, and its Bode form. */
+#ifndef TFGEN_FREQRESP_H
+#define TFGEN_FREQRESP_H
+
+#include <complex.h>
+#include <stddef.h>
+
+#include "tfgen/ss.h"
+
+/* How a response is evaluated at one frequency. */
+typedef enum {
+    TF_FREQ_HESS, /* Hessenberg form once, one O(n^2) solve per frequency (Laub 1981) */
+    TF_FREQ_LU    /* dense complex LU per frequency (LAPACKE_zgesv): the test oracle */
+} tf_freq_method;
+
+/* Which derivative of the displacement an output reports: jw and -w^2 times it. */
+typedef enum { TF_DISP, TF_VEL, TF_ACC } tf_quantity;
+
+/* The grid's largest size: --points beyond it is refused, not allocated. */
+#define TF_MAX_POINTS 100000000u
+
+/* A workspace for one state space and one method, sized once; it holds no
+ * pointer into ss, so ss may be freed first.  Free with tf_freqresp_free. */
+typedef struct tf_freqresp tf_freqresp;
+
+/* Allocates a workspace; for TF_FREQ_HESS this balances A (dgebal, scaling
+ * only) and reduces it to upper Hessenberg form H = Q' A Q (dgehrd, dorghr). */
+int tf_freqresp_alloc(const tf_ss *ss, tf_freq_method method, tf_freqresp **out, char *err);
+
+/* Frees a workspace; NULL is a no-op. */
+void tf_freqresp_free(tf_freqresp *w);
+
+/* Evaluates the displacement responses H_k(jw) = c_k (jwI - A)^-1 b of all p
+ * outputs at w rad/s (w > 0) into h[0..p).  TF_ENUMERIC when jw is at a pole
+ * (the solve's smallest pivot below TF_POLE_TOL of its scale, where the
+ * result would carry a relative error above about 1e-3). */
+int tf_freqresp_eval(tf_freqresp *w, double omega, double complex *h, char *err);
+
+/* Evaluates at nf frequencies omega[0..nf) into h (nf x p, h[i * p + k]). */
+int tf_freqresp_sweep(tf_freqresp *w, const double *omega, size_t nf, double complex *h,
+                      char *err);
+
+/* Number of outputs p and states n of the workspace's state space. */
+size_t tf_freqresp_outputs(const tf_freqresp *w);
+size_t tf_freqresp_states(const tf_freqresp *w);
+
+/* Fills f[0..npts) with npts frequencies from fmin to fmax, equally spaced
+ * in log frequency with both ends exact (MATLAB's logspace); npts = 1 gives
+ * fmax alone, as logspace does.  TF_EINPUT for fmin <= 0, fmax < fmin,
+ * non-finite ends, or npts = 0 or above TF_MAX_POINTS. */
+int tf_freqresp_grid(double fmin, double fmax, size_t npts, double *f, char *err);
+
+/* Multiplies a displacement response at w rad/s by jw (TF_VEL) or -w^2 (TF_ACC). */
+double complex tf_freqresp_quantity(double complex h, double omega, tf_quantity q);
+
+/* Gain in dB of a response (20 log10 |h|). */
+double tf_freqresp_db(double complex h);
+
+/*
+ * Unwraps the phases raw[0..n) (degrees, any branch) in place into a curve
+ * without 360-degree jumps.  When ref is not NULL it is a continuous
+ * reference phase (degrees) at the same points, accurate to well under
+ * 180 degrees, and each phase is put on the branch nearest to it: this is
+ * how the low-frequency asymptote anchors the curve and how coarse grids
+ * across sharp resonances stay continuous.  Without ref, consecutive points
+ * are joined on the nearest branch and the first stays in (-180, 180].
+ */
+void tf_freqresp_unwrap(double *phase, const double *ref, size_t n);
+
+#endif

@@ -1,0 +1,116 @@
+/* model.h: the lumped mass-spring-damper netlist: reading, validation, topology. */
+#ifndef TFGEN_MODEL_H
+#define TFGEN_MODEL_H
+
+#include <stddef.h>
+
+/*
+ * A model is a set of point masses moving along one (vertical) axis, joined
+ * by links, each a linear spring k and a viscous damper c in parallel,
+ * between two masses or between a mass and the inertial frame ("ground").
+ * One mass carries the input force; some masses are the default outputs.
+ *
+ * The netlist format, one directive a line, '#' to the end of a line is a
+ * comment:
+ *
+ *   units  kgf 9.81          k and c below are in kgf units (x 9.81); or: units si
+ *   mass   NAME KG
+ *   link   NAME MASS1 MASS2|ground K C
+ *   force  MASS
+ *   output MASS [MASS ...]
+ *
+ * Values of k and c are kept as written; tf_model_link_k/_c return them in
+ * SI units (N/m, N s/m).  Masses are in kg.
+ */
+
+#define TF_NAMELEN 64            /* longest name + 1 */
+#define TF_GROUND ((size_t)-1)   /* the index that stands for the inertial frame */
+
+/* Limits: beyond them a model is rejected with a message, not by exhaustion. */
+#define TF_MAX_MASSES 1000       /* 2000 states: the largest benchmark chain */
+#define TF_MAX_LINKS 20000
+#define TF_MAX_LINE 4096         /* bytes in one line, newline excluded */
+#define TF_MAX_FILE (4u << 20)   /* bytes in one model file */
+
+typedef struct {
+    char name[TF_NAMELEN];
+    double m;      /* kg, > 0 */
+    unsigned line; /* where it was defined (0: not from a file) */
+} tf_mass;
+
+typedef struct {
+    char name[TF_NAMELEN];
+    size_t a, b;   /* mass indices; b may be TF_GROUND, a never is */
+    double k, c;   /* as written, in the model's units (>= 0, not both 0) */
+    unsigned line;
+} tf_link;
+
+typedef struct tf_model {
+    char source[256];   /* file name used in messages */
+    char units[16];     /* "si" or "kgf" */
+    double scale;       /* multiplies k and c to give SI values */
+    tf_mass *mass;
+    size_t n_mass;
+    tf_link *link;
+    size_t n_link;
+    size_t force;       /* index of the mass carrying the input force */
+    size_t *output;     /* default outputs (the model's output line) */
+    size_t n_output;
+    unsigned force_line, output_line;
+} tf_model;
+
+/* Parses a netlist held in text[0..len) (need not be NUL-terminated); source
+ * names it in messages ("seated12.model:14: ...").  On success *out is a new
+ * model the caller frees with tf_model_free.  On failure *out is NULL and err
+ * holds "SOURCE:LINE: what was wrong" (TF_EPARSE for syntax, TF_EINPUT for
+ * content that parses but is not a valid model). */
+int tf_model_parse(const char *text, size_t len, const char *source, tf_model **out, char *err);
+
+/* Reads and parses the file at path (see tf_model_parse).  TF_EIO with
+ * "cannot open 'path': reason" when it cannot be read. */
+int tf_model_read(const char *path, tf_model **out, char *err);
+
+/* Parses the paper's model that is built into the binary (data/seated12.model). */
+int tf_model_builtin(tf_model **out, char *err);
+
+/* Returns a deep copy of m, or NULL when out of memory.  Free with tf_model_free. */
+tf_model *tf_model_copy(const tf_model *m);
+
+/* Frees a model; NULL is a no-op. */
+void tf_model_free(tf_model *m);
+
+/* Sets *index to the mass named name and returns TF_OK, or returns TF_EINPUT. */
+int tf_model_find_mass(const tf_model *m, const char *name, size_t *index);
+
+/* Writes "a, b, c" (the mass names, in order) into buf of size len, truncated
+ * with "..." if needed; used in messages that list the valid names. */
+void tf_model_mass_list(const tf_model *m, char *buf, size_t len);
+
+/* The link's stiffness (N/m) and damping (N s/m) in SI units. */
+double tf_model_link_k(const tf_model *m, size_t link);
+double tf_model_link_c(const tf_model *m, size_t link);
+
+/*
+ * Overrides one parameter from an assignment "mass.NAME=KG", "link.NAME.k=K"
+ * or "link.NAME.c=C" (k and c in the model's units, as in the file).  The
+ * result is validated like a file: a mass must stay > 0, k and c >= 0 and
+ * not both 0.  err names the assignment on failure (TF_EINPUT).
+ */
+int tf_model_set(tf_model *m, const char *assignment, char *err);
+
+/*
+ * Topology.  Floating parts are the connected components of the link graph
+ * (every link) that no link joins to ground: each gives a rigid-body mode, an
+ * exact double eigenvalue 0 of the state matrix.  Spring-free parts are the
+ * components of the graph of springs alone (links with k > 0) with no spring
+ * to ground: each gives one eigenvalue 0, so the state matrix has exactly
+ * spring_free + floating eigenvalues at 0 (proof in ss.c).
+ */
+size_t tf_model_floating_parts(const tf_model *m);
+size_t tf_model_spring_free_parts(const tf_model *m);
+
+/* Marks in reach[0..n_mass) (1 or 0) the masses joined to mass `from` by a
+ * path of links.  A mass not joined to the force mass does not move. */
+void tf_model_reach(const tf_model *m, size_t from, unsigned char *reach);
+
+#endif

@@ -1,0 +1,27 @@
+/* outfile.h: output files written under a temporary name and renamed when complete. */
+#ifndef TFGEN_OUTFILE_H
+#define TFGEN_OUTFILE_H
+
+#include <stdio.h>
+
+/*
+ * An output file is created as PATH.tmpXXXXXX in the same directory and
+ * renamed to PATH only by tf_outfile_commit, after every byte reached the
+ * file: a failed or interrupted run leaves no file at PATH (or the old one).
+ */
+typedef struct tf_outfile tf_outfile;
+
+/* Opens a temporary file beside path; (*out)->fp is where to write. */
+int tf_outfile_open(const char *path, tf_outfile **out, char *err);
+
+/* The stream to write to. */
+FILE *tf_outfile_stream(tf_outfile *f);
+
+/* Flushes, closes and renames to the final path; on any write error the
+ * temporary file is removed and TF_EIO returned.  Frees f. */
+int tf_outfile_commit(tf_outfile *f, char *err);
+
+/* Closes and removes the temporary file; frees f.  NULL is a no-op. */
+void tf_outfile_abort(tf_outfile *f);
+
+#endif

@@ -1,0 +1,64 @@
+/* report.h: tables in the text, tsv, csv and json formats, streamed row by row. */
+#ifndef TFGEN_REPORT_H
+#define TFGEN_REPORT_H
+
+#include <stdio.h>
+
+typedef enum { TF_FMT_TEXT, TF_FMT_TSV, TF_FMT_CSV, TF_FMT_JSON } tf_format;
+
+/* The type of a column; a numeric cell may also be missing (null). */
+typedef enum { TF_COL_NUM, TF_COL_STR, TF_COL_INT } tf_coltype;
+
+typedef struct {
+    const char *name;
+    tf_coltype type;
+} tf_column;
+
+/* One cell of a row: num for TF_COL_NUM (isnan(num) or null set: printed as
+ * missing), str for TF_COL_STR, i for TF_COL_INT. */
+typedef struct {
+    double num;
+    const char *str;
+    long i;
+    int null;
+} tf_cell;
+
+/*
+ * The formats:
+ *   text  '#' comment lines (title, notes, column names), then aligned columns
+ *         with 12 significant digits: gnuplot reads it as it is;
+ *   tsv   the column names on the first line, tab-separated, then the rows,
+ *         numbers with 17 significant digits, missing cells empty;
+ *   csv   the same with commas (RFC 4180 quoting of strings);
+ *   json  {"report": title, "columns": [...], "rows": [[...], ...],
+ *          "notes": [...]}, missing cells null.
+ * Notes go to the text header and to json's "notes"; tsv and csv carry data only.
+ */
+typedef struct tf_table tf_table;
+
+/* Starts a table on fp (not owned); *out is freed by tf_table_end. */
+int tf_table_begin(FILE *fp, tf_format fmt, const char *title, const tf_column *cols, size_t ncol,
+                   tf_table **out, char *err);
+
+/* Adds a note (one line of text), before the first row for text output. */
+int tf_table_note(tf_table *t, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* Writes one row of ncol cells. */
+int tf_table_row(tf_table *t, const tf_cell *cells);
+
+/* Finishes the table, frees t, and reports a write error (TF_EIO) if any
+ * write to fp failed.  t may be NULL. */
+int tf_table_end(tf_table *t, char *err);
+
+/* Parses "text", "tsv", "csv" or "json". */
+int tf_format_parse(const char *name, tf_format *fmt);
+
+/* Formats v with 17 significant digits ("%.17g" exactly) into buf (>= 32
+ * bytes); returns the length.  Missing values are the caller's business. */
+int tf_report_num17(char *buf, double v);
+
+#endif

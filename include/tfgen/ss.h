@@ -1,0 +1,49 @@
+/* ss.h: M, B, K and the first-order state space (A, b, C) of a model. */
+#ifndef TFGEN_SS_H
+#define TFGEN_SS_H
+
+#include <stddef.h>
+
+#include "tfgen/model.h"
+
+/*
+ * Storage convention for the whole project: matrices are column-major (as
+ * LAPACK expects), element (i, j) of an r x c matrix X at X[i + j * r].
+ * The output matrix C is the exception: it is kept as p contiguous rows of
+ * length n (row-major), since it is only ever used in dot products.
+ *
+ * States are in the paper's order (section 4.4): for mass i (0-based),
+ * x[2i] = velocity of mass i and x[2i + 1] = its displacement, so
+ *
+ *   M z'' + B z' + K z = e_force u,
+ *   A = [ -M^-1 B  -M^-1 K ; I 0 ] interleaved,  b = e_(2 force) / m_force,
+ *
+ * and an output row of C picks a displacement x[2j + 1].
+ */
+typedef struct tf_ss {
+    size_t n_dof;        /* masses */
+    size_t n;            /* states, 2 n_dof */
+    size_t p;            /* outputs */
+    double *mvec;        /* n_dof masses (M is diagonal) */
+    double *bmat, *kmat; /* n_dof x n_dof damping (N s/m) and stiffness (N/m) */
+    double *a;           /* n x n state matrix */
+    double *b;           /* n input vector */
+    double *c;           /* p rows of n: displacement outputs */
+    size_t *output;      /* p mass indices the rows of C pick */
+    size_t force;        /* mass index of the input force */
+    size_t n_floating;   /* floating parts: double eigenvalues at 0 */
+    size_t n_zero_poles; /* all eigenvalues of A at exactly 0 */
+} tf_ss;
+
+/* Assembles M, B, K from the links (symmetric by construction) and A, b, C
+ * for the p outputs (mass indices).  Values are SI.  On success *out is
+ * a new state space the caller frees with tf_ss_free. */
+int tf_ss_build(const tf_model *m, const size_t *output, size_t p, tf_ss **out, char *err);
+
+/* Frees a state space; NULL is a no-op. */
+void tf_ss_free(tf_ss *ss);
+
+/* The 1-norm of A (largest column sum of |a_ij|), used to scale tolerances. */
+double tf_ss_norm1(const tf_ss *ss);
+
+#endif

@@ -1,0 +1,67 @@
+/* zpk.h: poles, transmission zeros and gain of each output's transfer function. */
+#ifndef TFGEN_ZPK_H
+#define TFGEN_ZPK_H
+
+#include <complex.h>
+#include <stddef.h>
+
+#include "tfgen/freqresp.h"
+#include "tfgen/ss.h"
+
+/*
+ * H_k(s) = gain_k * prod_i (s - zero_k,i) / prod_j (s - pole_j), for the
+ * quantity asked for (velocity and acceleration add exact zeros at 0).
+ * All outputs share the n poles.  Complex roots come in conjugate pairs,
+ * the one with positive imaginary part first.
+ */
+typedef struct tf_zpk {
+    size_t n;             /* poles: the number of states */
+    double complex *pole; /* n, sorted by |p| then by imaginary part, decreasing */
+    size_t n_zero_poles;  /* leading poles set to exactly 0 (rigid-body modes, ...) */
+    size_t n_floating;    /* floating parts: n_floating double poles among them */
+    size_t p;             /* outputs */
+    tf_quantity quantity;
+    size_t *n_zero;       /* per output: n - reldeg zeros */
+    double complex *zero; /* zeros of output k at zero + k * n, sorted as the poles */
+    double *gain;         /* per output: the first nonzero Markov parameter */
+    size_t *reldeg;       /* per output: relative degree (n - n_zero) */
+} tf_zpk;
+
+/* Largest |eigenvalue| (relative to the 1-norm of A, times sqrt(eps) below)
+ * that the topology may declare an exact zero; a defective double eigenvalue
+ * at 0 is perturbed by about sqrt(eps |A|) in floating point. */
+#define TF_ZERO_POLE_TOL 1e-8
+
+/*
+ * Computes the poles (LAPACKE_dgeevx with balancing), sets the
+ * ss->n_zero_poles eigenvalues nearest 0 to exactly 0 (their count comes
+ * from the link graph; TF_ENUMERIC if eig finds them far from 0), and for
+ * every output the relative degree r and gain from the Markov parameters
+ * c A^(k-1) b (structurally exact zeros before the first nonzero one), and
+ * the n - r finite zeros: the finite generalized eigenvalues of the system
+ * pencil ([A b; c 0], [I 0; 0 0]) (LAPACKE_dggevx with balancing), told
+ * apart from the r + 1 infinite ones by that count.  *out is new; free it
+ * with tf_zpk_free.
+ */
+int tf_zpk_build(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err);
+
+/* Frees a zpk; NULL is a no-op. */
+void tf_zpk_free(tf_zpk *z);
+
+/* The poles alone, into pole[0..ss->n), as in tf_zpk_build. */
+int tf_zpk_poles(const tf_ss *ss, double complex *pole, char *err);
+
+/* H_k(jw) evaluated from the factored form (zeros and poles interleaved, so
+ * the partial products stay in range). */
+double complex tf_zpk_eval(const tf_zpk *z, size_t k, double omega);
+
+/* The continuous phase of H_k(jw) in degrees: arg(gain) plus the sum of the
+ * factors' phases, each on the branch continuous over w > 0.  Its limit as
+ * w -> 0 is the low-frequency asymptote (-180 for a floating body's
+ * displacement), which anchors the unwrapped Bode phase. */
+double tf_zpk_phase(const tf_zpk *z, size_t k, double omega);
+
+/* Damping ratio -Re p / |p| of a pole; the caller treats p = 0 as undefined. */
+double tf_zpk_zeta(double complex p);
+
+#endif

@@ -1,0 +1,404 @@
+/* freqresp.c: Hessenberg (Laub 1981) and dense-LU frequency responses; grids; Bode helpers. */
+#include "tfgen/freqresp.h"
+#include "tfgen/status.h"
+
+#include <float.h>
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/*
+ * A solve whose smallest pivot is below TF_POLE_TOL times the scale of
+ * (jwI - H) has a condition number above about 1 / (1e3 eps): the response
+ * would carry a relative error above about 1e-3, so jw is reported as at a
+ * pole instead of printed as noise.
+ */
+#define TF_POLE_TOL (1e3 * DBL_EPSILON)
+
+struct tf_freqresp {
+    tf_freq_method method;
+    size_t n, p;
+    double norm;     /* 1-norm of the (balanced) A, scale of the pivot test */
+    double *negh;    /* HESS: -H, row-major n x n (row i at negh + i n) */
+    double *g;       /* HESS: Q' D^-1 b;  LU: b */
+    double *cq;      /* HESS: C D Q, p rows of n;  LU: C */
+    double *ur, *ui; /* HESS: U of the LU of (jwI - H), row-major */
+    double *xr, *xi; /* HESS: right-hand side, then solution */
+    double *cr, *ci; /* HESS: the carried row during elimination */
+    double *a;       /* LU: A, column-major */
+    lapack_complex_double *t, *rhs; /* LU: jwI - A and b */
+    lapack_int *ipiv;
+};
+
+static double norm1(const double *a, size_t n)
+{
+    double best = 0.0;
+    size_t i, j;
+
+    for (j = 0; j < n; j++) {
+        double s = 0.0;
+
+        for (i = 0; i < n; i++)
+            s += fabs(a[i + j * n]);
+        if (s > best)
+            best = s;
+    }
+    return best;
+}
+
+static int alloc_hess(tf_freqresp *w, const tf_ss *ss, char *err)
+{
+    size_t n = ss->n, p = ss->p, i, j, k;
+    double *h = malloc(n * n * sizeof *h), *q = malloc(n * n * sizeof *q);
+    double *tau = malloc((n > 1 ? n - 1 : 1) * sizeof *tau), *scale = malloc(n * sizeof *scale);
+    lapack_int ilo, ihi, info, ln = (lapack_int)n;
+    int rc = TF_OK;
+
+    w->negh = malloc(n * n * sizeof *w->negh);
+    w->g = malloc(n * sizeof *w->g);
+    w->cq = malloc(p * n * sizeof *w->cq);
+    w->ur = malloc(n * n * sizeof *w->ur);
+    w->ui = malloc(n * n * sizeof *w->ui);
+    w->xr = malloc(n * sizeof *w->xr);
+    w->xi = malloc(n * sizeof *w->xi);
+    w->cr = malloc(n * sizeof *w->cr);
+    w->ci = malloc(n * sizeof *w->ci);
+    if (!h || !q || !tau || !scale || !w->negh || !w->g || !w->cq || !w->ur || !w->ui || !w->xr ||
+        !w->xi || !w->cr || !w->ci) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state workspace", n);
+        goto done;
+    }
+    memcpy(h, ss->a, n * n * sizeof *h);
+    /* Scaling only (job 'S'): a diagonal similarity D^-1 A D that evens the
+     * row and column norms without permuting, so ilo = 1 and ihi = n. */
+    info = LAPACKE_dgebal(LAPACK_COL_MAJOR, 'S', ln, h, ln, &ilo, &ihi, scale);
+    if (info != 0) {
+        rc = tf_status_set(err, TF_ELAPACK, "dgebal failed (info = %d)", (int)info);
+        goto done;
+    }
+    w->norm = norm1(h, n);
+    info = LAPACKE_dgehrd(LAPACK_COL_MAJOR, ln, 1, ln, h, ln, tau);
+    if (info != 0) {
+        rc = tf_status_set(err, TF_ELAPACK, "dgehrd failed (info = %d)", (int)info);
+        goto done;
+    }
+    memcpy(q, h, n * n * sizeof *q);
+    info = LAPACKE_dorghr(LAPACK_COL_MAJOR, ln, 1, ln, q, ln, tau);
+    if (info != 0) {
+        rc = tf_status_set(err, TF_ELAPACK, "dorghr failed (info = %d)", (int)info);
+        goto done;
+    }
+    /* -H row-major, zero below the subdiagonal (dgehrd leaves reflectors there). */
+    for (i = 0; i < n; i++)
+        for (j = 0; j < n; j++)
+            w->negh[i * n + j] = (j + 1 >= i) ? -h[i + j * n] : 0.0;
+    /* g = Q' D^-1 b and the rows of C D Q. */
+    for (j = 0; j < n; j++) {
+        double s = 0.0;
+
+        for (i = 0; i < n; i++)
+            s += q[i + j * n] * ss->b[i] / scale[i];
+        w->g[j] = s;
+    }
+    for (k = 0; k < p; k++) {
+        for (j = 0; j < n; j++) {
+            double s = 0.0;
+
+            for (i = 0; i < n; i++)
+                s += ss->c[k * n + i] * scale[i] * q[i + j * n];
+            w->cq[k * n + j] = s;
+        }
+    }
+done:
+    free(h);
+    free(q);
+    free(tau);
+    free(scale);
+    return rc;
+}
+
+static int alloc_lu(tf_freqresp *w, const tf_ss *ss, char *err)
+{
+    size_t n = ss->n;
+
+    w->a = malloc(n * n * sizeof *w->a);
+    w->g = malloc(n * sizeof *w->g);
+    w->cq = malloc(ss->p * n * sizeof *w->cq);
+    w->t = malloc(n * n * sizeof *w->t);
+    w->rhs = malloc(n * sizeof *w->rhs);
+    w->ipiv = malloc(n * sizeof *w->ipiv);
+    if (!w->a || !w->g || !w->cq || !w->t || !w->rhs || !w->ipiv)
+        return tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state workspace", n);
+    memcpy(w->a, ss->a, n * n * sizeof *w->a);
+    memcpy(w->g, ss->b, n * sizeof *w->g);
+    memcpy(w->cq, ss->c, ss->p * n * sizeof *w->cq);
+    w->norm = norm1(ss->a, n);
+    return TF_OK;
+}
+
+int tf_freqresp_alloc(const tf_ss *ss, tf_freq_method method, tf_freqresp **out, char *err)
+{
+    tf_freqresp *w = calloc(1, sizeof *w);
+    int rc;
+
+    *out = NULL;
+    if (w == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    w->method = method;
+    w->n = ss->n;
+    w->p = ss->p;
+    rc = method == TF_FREQ_HESS ? alloc_hess(w, ss, err) : alloc_lu(w, ss, err);
+    if (rc != TF_OK) {
+        tf_freqresp_free(w);
+        return rc;
+    }
+    *out = w;
+    return TF_OK;
+}
+
+void tf_freqresp_free(tf_freqresp *w)
+{
+    if (w == NULL)
+        return;
+    free(w->negh);
+    free(w->g);
+    free(w->cq);
+    free(w->ur);
+    free(w->ui);
+    free(w->xr);
+    free(w->xi);
+    free(w->cr);
+    free(w->ci);
+    free(w->a);
+    free(w->t);
+    free(w->rhs);
+    free(w->ipiv);
+    free(w);
+}
+
+static int at_pole(double omega, char *err)
+{
+    return tf_status_set(err, TF_ENUMERIC,
+                         "frequency %.17g rad/s (%.17g Hz) is at a pole of the model: the "
+                         "response is unbounded there",
+                         omega, omega / (2.0 * M_PI));
+}
+
+/*
+ * Solves (jwI - H) x = g for upper Hessenberg H by Gaussian elimination
+ * with partial pivoting between adjacent rows, in O(n^2).  Row k+1 of
+ * (jwI - H) is untouched until step k, so it is read from -H directly; the
+ * row that loses the pivot contest is carried (cr, ci) to the next step.
+ * Complex arithmetic is spelt out in real and imaginary parts, which keeps
+ * the inner loops free of the library's NaN-safe complex multiply.
+ */
+static int solve_hess(tf_freqresp *w, double omega, double complex *h, char *err)
+{
+    const size_t n = w->n;
+    const double *negh = w->negh;
+    double *ur = w->ur, *ui = w->ui, *cr = w->cr, *ci = w->ci, *xr = w->xr, *xi = w->xi;
+    double cxr, cxi, minpiv = HUGE_VAL;
+    size_t k, j;
+
+    /* The carried row starts as row 0 of jwI - H. */
+    for (j = 0; j < n; j++) {
+        cr[j] = negh[j];
+        ci[j] = 0.0;
+    }
+    ci[0] = omega;
+    cxr = w->g[0];
+    cxi = 0.0;
+    for (k = 0; k + 1 < n; k++) {
+        const double *nr = negh + (k + 1) * n; /* row k+1: real, plus jw on its diagonal */
+        double *uk_r = ur + k * n, *uk_i = ui + k * n;
+        double ar = cr[k], ai = ci[k], br = nr[k];
+        double gx = w->g[k + 1];
+
+        if (fabs(br) > hypot(ar, ai)) {
+            /* Row k+1 is the pivot row: U row k = row k+1; carried -= (a/b) row k+1. */
+            double lr = ar / br, li = ai / br;
+
+            for (j = k; j < n; j++) {
+                double vr = nr[j], vi = (j == k + 1) ? omega : 0.0;
+
+                uk_r[j] = vr;
+                uk_i[j] = vi;
+                cr[j] -= lr * vr - li * vi;
+                ci[j] -= lr * vi + li * vr;
+            }
+            xr[k] = gx;
+            xi[k] = 0.0;
+            cxr -= lr * gx;
+            cxi -= li * gx;
+        } else {
+            /* The carried row is the pivot row: U row k = carried; new carried =
+             * row k+1 - (b/a) carried. */
+            double d = ar * ar + ai * ai, lr, li;
+
+            if (d == 0.0)
+                return at_pole(omega, err);
+            lr = br * ar / d;
+            li = -br * ai / d;
+            for (j = k; j < n; j++) {
+                double vr = cr[j], vi = ci[j];
+                double nrj = nr[j], nij = (j == k + 1) ? omega : 0.0;
+
+                uk_r[j] = vr;
+                uk_i[j] = vi;
+                cr[j] = nrj - (lr * vr - li * vi);
+                ci[j] = nij - (lr * vi + li * vr);
+            }
+            xr[k] = cxr;
+            xi[k] = cxi;
+            cxr = gx - (lr * cxr - li * cxi);
+            cxi = -(lr * xi[k] + li * xr[k]);
+        }
+    }
+    memcpy(ur + (n - 1) * n, cr, n * sizeof *cr);
+    memcpy(ui + (n - 1) * n, ci, n * sizeof *ci);
+    xr[n - 1] = cxr;
+    xi[n - 1] = cxi;
+    /* Back substitution with U. */
+    for (k = n; k-- > 0;) {
+        const double *uk_r = ur + k * n, *uk_i = ui + k * n;
+        double sr = xr[k], si = xi[k], pr = uk_r[k], pi = uk_i[k], d;
+
+        for (j = k + 1; j < n; j++) {
+            sr -= uk_r[j] * xr[j] - uk_i[j] * xi[j];
+            si -= uk_r[j] * xi[j] + uk_i[j] * xr[j];
+        }
+        d = pr * pr + pi * pi;
+        if (sqrt(d) < minpiv)
+            minpiv = sqrt(d);
+        if (d == 0.0)
+            return at_pole(omega, err);
+        xr[k] = (sr * pr + si * pi) / d;
+        xi[k] = (si * pr - sr * pi) / d;
+    }
+    if (minpiv < TF_POLE_TOL * (w->norm + omega))
+        return at_pole(omega, err);
+    for (k = 0; k < w->p; k++) {
+        const double *c = w->cq + k * n;
+        double yr = 0.0, yi = 0.0;
+
+        for (j = 0; j < n; j++) {
+            yr += c[j] * xr[j];
+            yi += c[j] * xi[j];
+        }
+        h[k] = CMPLX(yr, yi);
+    }
+    return TF_OK;
+}
+
+static int solve_lu(tf_freqresp *w, double omega, double complex *h, char *err)
+{
+    const size_t n = w->n;
+    lapack_int info;
+    size_t i, j, k;
+
+    for (j = 0; j < n; j++)
+        for (i = 0; i < n; i++)
+            w->t[i + j * n] = lapack_make_complex_double(-w->a[i + j * n], i == j ? omega : 0.0);
+    for (i = 0; i < n; i++)
+        w->rhs[i] = lapack_make_complex_double(w->g[i], 0.0);
+    info = LAPACKE_zgesv(LAPACK_COL_MAJOR, (lapack_int)n, 1, w->t, (lapack_int)n, w->ipiv, w->rhs,
+                         (lapack_int)n);
+    if (info > 0)
+        return at_pole(omega, err);
+    if (info < 0)
+        return tf_status_set(err, TF_ELAPACK, "zgesv failed (info = %d)", (int)info);
+    for (k = 0; k < w->p; k++) {
+        double complex y = 0.0;
+
+        for (j = 0; j < n; j++)
+            y += w->cq[k * n + j] * w->rhs[j];
+        if (!isfinite(creal(y)) || !isfinite(cimag(y)))
+            return at_pole(omega, err);
+        h[k] = y;
+    }
+    return TF_OK;
+}
+
+int tf_freqresp_eval(tf_freqresp *w, double omega, double complex *h, char *err)
+{
+    if (!(omega > 0.0) || !isfinite(omega))
+        return tf_status_set(err, TF_EINPUT, "frequency %g rad/s: frequencies must be > 0", omega);
+    return w->method == TF_FREQ_HESS ? solve_hess(w, omega, h, err) : solve_lu(w, omega, h, err);
+}
+
+int tf_freqresp_sweep(tf_freqresp *w, const double *omega, size_t nf, double complex *h,
+                      char *err)
+{
+    size_t i;
+    int rc;
+
+    for (i = 0; i < nf; i++)
+        if ((rc = tf_freqresp_eval(w, omega[i], h + i * w->p, err)) != TF_OK)
+            return rc;
+    return TF_OK;
+}
+
+size_t tf_freqresp_outputs(const tf_freqresp *w)
+{
+    return w->p;
+}
+
+size_t tf_freqresp_states(const tf_freqresp *w)
+{
+    return w->n;
+}
+
+int tf_freqresp_grid(double fmin, double fmax, size_t npts, double *f, char *err)
+{
+    double l0, l1;
+    size_t i;
+
+    if (!isfinite(fmin) || !isfinite(fmax) || !(fmin > 0.0))
+        return tf_status_set(err, TF_EINPUT, "frequencies must be finite and > 0 (got %g to %g)",
+                             fmin, fmax);
+    if (fmax < fmin)
+        return tf_status_set(err, TF_EINPUT, "--fmax %g is below --fmin %g", fmax, fmin);
+    if (npts == 0 || npts > TF_MAX_POINTS)
+        return tf_status_set(err, TF_EINPUT, "--points must be 1 to %u, got %zu",
+                             (unsigned)TF_MAX_POINTS, npts);
+    if (npts == 1) {
+        f[0] = fmax;
+        return TF_OK;
+    }
+    l0 = log10(fmin);
+    l1 = log10(fmax);
+    for (i = 0; i < npts; i++)
+        f[i] = pow(10.0, l0 + (l1 - l0) * (double)i / (double)(npts - 1));
+    f[0] = fmin;
+    f[npts - 1] = fmax;
+    return TF_OK;
+}
+
+double complex tf_freqresp_quantity(double complex h, double omega, tf_quantity q)
+{
+    switch (q) {
+    case TF_VEL:
+        return CMPLX(-omega * cimag(h), omega * creal(h));
+    case TF_ACC:
+        return -omega * omega * h;
+    default:
+        return h;
+    }
+}
+
+double tf_freqresp_db(double complex h)
+{
+    return 20.0 * log10(cabs(h));
+}
+
+void tf_freqresp_unwrap(double *phase, const double *ref, size_t n)
+{
+    size_t i;
+
+    for (i = 0; i < n; i++) {
+        double target = ref ? ref[i] : (i ? phase[i - 1] : 0.0);
+
+        phase[i] += 360.0 * round((target - phase[i]) / 360.0);
+    }
+}

@@ -1,0 +1,526 @@
+/* main.c: the tfgen command line: options, the analysis pipeline, output policy. */
+#define _POSIX_C_SOURCE 200809L
+#include "tfgen/freqresp.h"
+#include "tfgen/model.h"
+#include "tfgen/outfile.h"
+#include "tfgen/report.h"
+#include "tfgen/ss.h"
+#include "tfgen/status.h"
+#include "tfgen/zpk.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifndef TFGEN_VERSION
+#define TFGEN_VERSION "0.1.0"
+#endif
+
+#define EXIT_CHECK 1 /* a check (--check-paper) found a difference */
+#define EXIT_INPUT 2 /* usage, input or numerical error */
+
+enum action { ACT_BODE };
+
+struct opts {
+    const char *model_path;  /* NULL: the built-in paper model */
+    const char *outputs;     /* comma-separated names; NULL: the model's output line */
+    const char *out_path;    /* -o FILE; NULL: standard output */
+    const char **sets;       /* --set NAME=VALUE, in order */
+    size_t n_sets;
+    tf_quantity quantity;
+    tf_format format;
+    double fmin, fmax;       /* Hz */
+    size_t points;
+    int rad;                 /* frequency column in rad/s */
+    enum action action;
+};
+
+/* What every report works from, built once from the options. */
+struct job {
+    tf_model *model;
+    size_t *out;     /* selected output masses */
+    size_t p;
+    tf_ss *ss;
+};
+
+static const char *const quantity_names[] = {"disp", "vel", "acc"};
+
+static void usage(FILE *fp)
+{
+    fprintf(fp,
+            "usage: tfgen [--model FILE] [--set NAME=VALUE ...] [--output LIST]\n"
+            "             [--quantity disp|vel|acc] [--fmin HZ] [--fmax HZ] [--points N] [--rad]\n"
+            "             [--format text|tsv|csv|json] [-o FILE] [REPORT]\n"
+            "\n"
+            "Frequency-domain analysis of lumped mass-spring-damper models; without\n"
+            "--model, the seated human body of the paper (data/seated12.model).\n"
+            "\n"
+            "Reports (one at a time; --bode when none is given):\n"
+            "  --bode                 gain (dB) and phase (degrees) on the frequency grid\n"
+            "\n"
+            "Model and outputs:\n"
+            "  --model FILE           read the model netlist from FILE\n"
+            "  --set NAME=VALUE       override a parameter: mass.NAME=KG, link.NAME.k=K,\n"
+            "                         link.NAME.c=C (k, c in the model's units); repeatable\n"
+            "  --output LIST          comma-separated output masses (default: the model's\n"
+            "                         output line)\n"
+            "  --quantity Q           disp (default), vel or acc of the outputs\n"
+            "\n"
+            "Frequency grid (log-spaced, both ends included):\n"
+            "  --fmin HZ              lowest frequency, > 0 (default 0.1)\n"
+            "  --fmax HZ              highest frequency (default 100)\n"
+            "  --points N             number of frequencies (default 500)\n"
+            "  --rad                  print frequencies in rad/s instead of Hz\n"
+            "\n"
+            "Output:\n"
+            "  --format F             text (default, gnuplot-ready), tsv, csv or json\n"
+            "  -o, --out FILE         write to FILE (atomically) instead of standard output\n"
+            "  -h, --help             print this help and exit\n"
+            "  -V, --version          print the version and exit\n"
+            "\n"
+            "Exit status: 0 success, 1 a check found a difference, 2 usage, input or\n"
+            "numerical error.\n");
+}
+
+/* Parses a number option with an end-pointer check that quotes the bad text. */
+static int parse_double(const char *opt, const char *text, double *v, char *err)
+{
+    char *end;
+
+    errno = 0;
+    *v = strtod(text, &end);
+    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(*v))
+        return tf_status_set(err, TF_EINPUT, "%s: expected a finite number, got '%s'", opt, text);
+    return TF_OK;
+}
+
+static int parse_size(const char *opt, const char *text, size_t *v, char *err)
+{
+    char *end;
+    unsigned long long u;
+
+    errno = 0;
+    if (text[0] == '-' || text[0] == '+')
+        return tf_status_set(err, TF_EINPUT, "%s: expected a positive integer, got '%s'", opt, text);
+    u = strtoull(text, &end, 10);
+    if (end == text || *end != '\0' || errno == ERANGE)
+        return tf_status_set(err, TF_EINPUT, "%s: expected a positive integer, got '%s'", opt, text);
+    *v = (size_t)u;
+    return TF_OK;
+}
+
+static int parse_quantity(const char *text, tf_quantity *q, char *err)
+{
+    size_t i;
+
+    for (i = 0; i < 3; i++)
+        if (strcmp(text, quantity_names[i]) == 0) {
+            *q = (tf_quantity)i;
+            return TF_OK;
+        }
+    return tf_status_set(err, TF_EINPUT, "--quantity: expected disp, vel or acc, got '%s'", text);
+}
+
+enum {
+    OPT_MODEL = 256,
+    OPT_SET,
+    OPT_OUTPUT,
+    OPT_QUANTITY,
+    OPT_FMIN,
+    OPT_FMAX,
+    OPT_POINTS,
+    OPT_RAD,
+    OPT_FORMAT,
+    OPT_BODE
+};
+
+static const struct option long_options[] = {
+    {"model", required_argument, NULL, OPT_MODEL},
+    {"set", required_argument, NULL, OPT_SET},
+    {"output", required_argument, NULL, OPT_OUTPUT},
+    {"quantity", required_argument, NULL, OPT_QUANTITY},
+    {"fmin", required_argument, NULL, OPT_FMIN},
+    {"fmax", required_argument, NULL, OPT_FMAX},
+    {"points", required_argument, NULL, OPT_POINTS},
+    {"rad", no_argument, NULL, OPT_RAD},
+    {"format", required_argument, NULL, OPT_FORMAT},
+    {"out", required_argument, NULL, 'o'},
+    {"bode", no_argument, NULL, OPT_BODE},
+    {"help", no_argument, NULL, 'h'},
+    {"version", no_argument, NULL, 'V'},
+    {NULL, 0, NULL, 0}};
+
+/* Records a report option; two different reports in one run are refused. */
+static int set_action(struct opts *o, int *have, enum action a, const char *name, char *err)
+{
+    if (*have && o->action != a)
+        return tf_status_set(err, TF_EINPUT, "%s: only one report per run", name);
+    o->action = a;
+    *have = 1;
+    return TF_OK;
+}
+
+/* Returns TF_OK and fills o, or an error; *exit_now is set for --help/--version. */
+static int parse_options(int argc, char **argv, struct opts *o, int *exit_now, char *err)
+{
+    int ch, have_action = 0, rc = TF_OK;
+
+    memset(o, 0, sizeof *o);
+    o->fmin = 0.1;
+    o->fmax = 100.0;
+    o->points = 500;
+    o->sets = calloc((size_t)argc, sizeof *o->sets);
+    if (o->sets == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    opterr = 0;
+    optind = 1;
+    while (rc == TF_OK && (ch = getopt_long(argc, argv, ":o:hV", long_options, NULL)) != -1) {
+        switch (ch) {
+        case OPT_MODEL:
+            o->model_path = optarg;
+            break;
+        case OPT_SET:
+            o->sets[o->n_sets++] = optarg;
+            break;
+        case OPT_OUTPUT:
+            o->outputs = optarg;
+            break;
+        case OPT_QUANTITY:
+            rc = parse_quantity(optarg, &o->quantity, err);
+            break;
+        case OPT_FMIN:
+            rc = parse_double("--fmin", optarg, &o->fmin, err);
+            break;
+        case OPT_FMAX:
+            rc = parse_double("--fmax", optarg, &o->fmax, err);
+            break;
+        case OPT_POINTS:
+            rc = parse_size("--points", optarg, &o->points, err);
+            break;
+        case OPT_RAD:
+            o->rad = 1;
+            break;
+        case OPT_FORMAT:
+            if (tf_format_parse(optarg, &o->format) != TF_OK)
+                rc = tf_status_set(err, TF_EINPUT,
+                                   "--format: expected text, tsv, csv or json, got '%s'", optarg);
+            break;
+        case 'o':
+            o->out_path = optarg;
+            break;
+        case OPT_BODE:
+            rc = set_action(o, &have_action, ACT_BODE, "--bode", err);
+            break;
+        case 'h':
+            usage(stdout);
+            *exit_now = 1;
+            return TF_OK;
+        case 'V':
+            printf("tfgen %s\n", TFGEN_VERSION);
+            *exit_now = 1;
+            return TF_OK;
+        case ':':
+            rc = tf_status_set(err, TF_EINPUT, "option '%s' needs a value", argv[optind - 1]);
+            break;
+        default:
+            rc = tf_status_set(err, TF_EINPUT, "unknown option '%s'", argv[optind - 1]);
+            break;
+        }
+    }
+    if (rc == TF_OK && optind < argc)
+        rc = tf_status_set(err, TF_EINPUT, "unexpected argument '%s'", argv[optind]);
+    return rc;
+}
+
+/* Resolves the --output list (or the model's output line) to mass indices
+ * and refuses masses that no link path joins to the force mass. */
+static int select_outputs(const struct opts *o, struct job *j, char *err)
+{
+    const tf_model *m = j->model;
+    unsigned char *reach = malloc(m->n_mass);
+    char names[400];
+    int rc = TF_OK;
+    size_t i, k;
+
+    j->out = malloc(m->n_mass * sizeof *j->out);
+    if (reach == NULL || j->out == NULL) {
+        free(reach);
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    }
+    j->p = 0;
+    if (o->outputs == NULL) {
+        memcpy(j->out, m->output, m->n_output * sizeof *j->out);
+        j->p = m->n_output;
+    } else {
+        const char *s = o->outputs;
+
+        while (rc == TF_OK) {
+            const char *e = strchr(s, ',');
+            size_t len = e ? (size_t)(e - s) : strlen(s);
+            char name[TF_NAMELEN];
+            size_t idx;
+
+            if (len == 0 || len >= TF_NAMELEN) {
+                rc = tf_status_set(err, TF_EINPUT, "--output: bad list '%s'", o->outputs);
+                break;
+            }
+            memcpy(name, s, len);
+            name[len] = '\0';
+            if (tf_model_find_mass(m, name, &idx) != TF_OK) {
+                tf_model_mass_list(m, names, sizeof names);
+                rc = tf_status_set(err, TF_EINPUT, "--output: unknown mass '%s' (valid: %s)", name,
+                                   names);
+                break;
+            }
+            for (k = 0; k < j->p; k++)
+                if (j->out[k] == idx)
+                    break;
+            if (k < j->p) {
+                rc = tf_status_set(err, TF_EINPUT, "--output: '%s' listed twice", name);
+                break;
+            }
+            if (j->p == m->n_mass)
+                break;
+            j->out[j->p++] = idx;
+            if (e == NULL)
+                break;
+            s = e + 1;
+        }
+    }
+    if (rc == TF_OK) {
+        tf_model_reach(m, m->force, reach);
+        for (i = 0; i < j->p; i++) {
+            if (!reach[j->out[i]]) {
+                rc = tf_status_set(err, TF_EINPUT,
+                                   "%s:%u: output '%s' is not joined to the force mass '%s' by "
+                                   "any link: its response is identically zero",
+                                   m->source, o->outputs ? 0u : m->output_line,
+                                   m->mass[j->out[i]].name, m->mass[m->force].name);
+                break;
+            }
+        }
+    }
+    free(reach);
+    return rc;
+}
+
+/* Warns (stderr) about masses that the force cannot move. */
+static void warn_unreached(const tf_model *m)
+{
+    unsigned char *reach = malloc(m->n_mass);
+    size_t i, count = 0;
+
+    if (reach == NULL)
+        return;
+    tf_model_reach(m, m->force, reach);
+    for (i = 0; i < m->n_mass; i++)
+        if (!reach[i]) {
+            if (count++ == 0)
+                fprintf(stderr, "tfgen: note: %s: not joined to the force mass '%s', so not moved "
+                        "by it:", m->source, m->mass[m->force].name);
+            fprintf(stderr, " %s", m->mass[i].name);
+        }
+    if (count)
+        fputc('\n', stderr);
+    free(reach);
+}
+
+static int load_job(const struct opts *o, struct job *j, char *err)
+{
+    size_t i;
+    int rc;
+
+    memset(j, 0, sizeof *j);
+    rc = o->model_path ? tf_model_read(o->model_path, &j->model, err)
+                       : tf_model_builtin(&j->model, err);
+    if (rc != TF_OK)
+        return rc;
+    for (i = 0; i < o->n_sets; i++)
+        if ((rc = tf_model_set(j->model, o->sets[i], err)) != TF_OK)
+            return rc;
+    if ((rc = select_outputs(o, j, err)) != TF_OK)
+        return rc;
+    warn_unreached(j->model);
+    return tf_ss_build(j->model, j->out, j->p, &j->ss, err);
+}
+
+static void free_job(struct job *j)
+{
+    tf_ss_free(j->ss);
+    free(j->out);
+    tf_model_free(j->model);
+}
+
+static const char *out_name(const struct job *j, size_t k)
+{
+    return j->model->mass[j->out[k]].name;
+}
+
+/* The Bode table: frequency, then gain (dB) and unwrapped phase per output. */
+static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    size_t nf = o->points, p = j->p, ncol = 1 + 2 * p, i, k;
+    double *f = malloc(nf * sizeof *f), *w = malloc(nf * sizeof *w);
+    double *mag = malloc(nf * p * sizeof *mag), *ph = malloc(nf * p * sizeof *ph);
+    double *ref = malloc(nf * sizeof *ref), *col = malloc(nf * sizeof *col);
+    double complex *h = malloc(nf * p * sizeof *h);
+    tf_column *cols = malloc(ncol * sizeof *cols);
+    tf_cell *cells = calloc(ncol, sizeof *cells);
+    char (*names)[TF_NAMELEN + 16] = malloc(ncol * sizeof *names);
+    tf_freqresp *fr = NULL;
+    tf_zpk *zpk = NULL;
+    tf_table *t = NULL;
+    int rc;
+
+    if (!f || !w || !mag || !ph || !ref || !col || !h || !cols || !cells || !names) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nf);
+        goto done;
+    }
+    if ((rc = tf_freqresp_grid(o->fmin, o->fmax, nf, f, err)) != TF_OK)
+        goto done;
+    for (i = 0; i < nf; i++)
+        w[i] = 2.0 * M_PI * f[i];
+    if ((rc = tf_freqresp_alloc(j->ss, TF_FREQ_HESS, &fr, err)) != TF_OK ||
+        (rc = tf_freqresp_sweep(fr, w, nf, h, err)) != TF_OK)
+        goto done;
+    /* The factored form supplies the continuous reference phase; without it
+     * the phase is still unwrapped point to point. */
+    if (tf_zpk_build(j->ss, o->quantity, &zpk, err) != TF_OK) {
+        fprintf(stderr, "tfgen: note: %s; phase unwrapped from the lowest frequency\n", err);
+        zpk = NULL;
+    }
+    for (k = 0; k < p; k++) {
+        for (i = 0; i < nf; i++) {
+            double complex v = tf_freqresp_quantity(h[i * p + k], w[i], o->quantity);
+
+            if (v == 0.0) {
+                rc = tf_status_set(err, TF_ENUMERIC,
+                                   "output '%s' is exactly 0 at %.17g Hz (a transmission zero "
+                                   "on the frequency axis): its gain in dB is -infinity",
+                                   out_name(j, k), f[i]);
+                goto done;
+            }
+            mag[i * p + k] = tf_freqresp_db(v);
+            col[i] = carg(v) * (180.0 / M_PI);
+            if (zpk)
+                ref[i] = tf_zpk_phase(zpk, k, w[i]);
+        }
+        tf_freqresp_unwrap(col, zpk ? ref : NULL, nf);
+        for (i = 0; i < nf; i++)
+            ph[i * p + k] = col[i];
+    }
+    cols[0].name = o->rad ? "freq_rad_s" : "freq_hz";
+    cols[0].type = TF_COL_NUM;
+    for (k = 0; k < p; k++) {
+        snprintf(names[1 + 2 * k], sizeof names[0], "%s_mag_db", out_name(j, k));
+        snprintf(names[2 + 2 * k], sizeof names[0], "%s_phase_deg", out_name(j, k));
+        cols[1 + 2 * k].name = names[1 + 2 * k];
+        cols[2 + 2 * k].name = names[2 + 2 * k];
+        cols[1 + 2 * k].type = cols[2 + 2 * k].type = TF_COL_NUM;
+    }
+    if ((rc = tf_table_begin(fp, o->format, "bode", cols, ncol, &t, err)) != TF_OK)
+        goto done;
+    tf_table_note(t, "model %s; force at '%s'; %s response to the force, in %s", j->model->source,
+                  j->model->mass[j->model->force].name, quantity_names[o->quantity],
+                  o->quantity == TF_DISP ? "m/N" : o->quantity == TF_VEL ? "m/s/N" : "m/s^2/N");
+    tf_table_note(t, "%zu frequencies from %g Hz to %g Hz, log-spaced; gain in dB, phase in "
+                  "degrees (unwrapped, anchored at the low-frequency asymptote)",
+                  nf, o->fmin, o->fmax);
+    for (i = 0; i < nf && rc == TF_OK; i++) {
+        cells[0].num = o->rad ? w[i] : f[i];
+        for (k = 0; k < p; k++) {
+            cells[1 + 2 * k].num = mag[i * p + k];
+            cells[2 + 2 * k].num = ph[i * p + k];
+        }
+        rc = tf_table_row(t, cells);
+    }
+    if (rc != TF_OK) {
+        tf_table_end(t, NULL);
+        rc = tf_status_set(err, TF_EIO, "write error");
+    } else {
+        rc = tf_table_end(t, err);
+    }
+done:
+    tf_zpk_free(zpk);
+    tf_freqresp_free(fr);
+    free(f);
+    free(w);
+    free(mag);
+    free(ph);
+    free(ref);
+    free(col);
+    free(h);
+    free(cols);
+    free(cells);
+    free(names);
+    return rc;
+}
+
+/* Runs the chosen report into fp; returns a status, or -1 for a failed check. */
+static int run(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    switch (o->action) {
+    case ACT_BODE:
+        return run_bode(o, j, fp, err);
+    }
+    return tf_status_set(err, TF_EINPUT, "no report");
+}
+
+int main(int argc, char **argv)
+{
+    struct opts o;
+    struct job j;
+    char err[TF_ERRLEN] = "";
+    tf_outfile *of = NULL;
+    FILE *fp = stdout;
+    int exit_now = 0, rc;
+
+    rc = parse_options(argc, argv, &o, &exit_now, err);
+    if (rc != TF_OK) {
+        fprintf(stderr, "tfgen: %s\n", err);
+        usage(stderr);
+        free(o.sets);
+        return EXIT_INPUT;
+    }
+    if (exit_now) {
+        free(o.sets);
+        return fflush(stdout) == 0 ? EXIT_SUCCESS : EXIT_INPUT;
+    }
+    rc = load_job(&o, &j, err);
+    if (rc == TF_OK && o.out_path != NULL && (rc = tf_outfile_open(o.out_path, &of, err)) == TF_OK)
+        fp = tf_outfile_stream(of);
+    if (rc == TF_OK)
+        rc = run(&o, &j, fp, err);
+    if (of != NULL) {
+        if (rc == TF_OK || rc == -1) {
+            int crc = tf_outfile_commit(of, err);
+
+            if (crc != TF_OK)
+                rc = crc;
+        } else {
+            tf_outfile_abort(of);
+        }
+    } else if (rc == TF_OK || rc == -1) {
+        if (fflush(stdout) != 0 || ferror(stdout)) {
+            /* A reader that went away (tfgen ... | head) is not an error to shout about. */
+            if (errno == EPIPE)
+                rc = TF_EIO, err[0] = '\0';
+            else
+                rc = tf_status_set(err, TF_EIO, "cannot write standard output: %s",
+                                   strerror(errno));
+        }
+    }
+    free_job(&j);
+    free(o.sets);
+    if (rc == -1)
+        return EXIT_CHECK;
+    if (rc != TF_OK) {
+        if (err[0] != '\0')
+            fprintf(stderr, "tfgen: %s\n", err);
+        return EXIT_INPUT;
+    }
+    return EXIT_SUCCESS;
+}

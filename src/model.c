@@ -1,0 +1,723 @@
+/* model.c: netlist parser and validator, parameter overrides and link-graph topology. */
+#include "tfgen/model.h"
+#include "tfgen/status.h"
+#include "embedded.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_FIELDS (TF_MAX_LINE / 2 + 1)
+
+/* A link's end points as written, resolved to indices once every mass is known. */
+typedef struct {
+    char a[TF_NAMELEN], b[TF_NAMELEN];
+} link_ends;
+
+typedef struct {
+    const char *source;
+    tf_model *m;
+    size_t cap_mass, cap_link;
+    link_ends *ends;          /* parallel to m->link */
+    char force[TF_NAMELEN];
+    char (*outname)[TF_NAMELEN];
+    size_t n_outname;
+    char **field;             /* MAX_FIELDS pointers into the current line */
+    unsigned units_line, last_line;
+} parser;
+
+static int is_space(int ch)
+{
+    return ch == ' ' || ch == '\t' || ch == '\r' || ch == '\v' || ch == '\f';
+}
+
+/* A byte a text file does not contain: NUL and the control characters other
+ * than the white space above.  Bytes >= 0x80 are allowed (UTF-8 comments). */
+static int is_binary(unsigned char ch)
+{
+    return (ch < 0x20 && !is_space(ch) && ch != '\n') || ch == 0x7f;
+}
+
+static int valid_name(const char *s)
+{
+    size_t i;
+
+    for (i = 0; s[i] != '\0'; i++)
+        if (!isalnum((unsigned char)s[i]) && s[i] != '_' && s[i] != '-')
+            return 0;
+    return i > 0 && i < TF_NAMELEN;
+}
+
+/* Parses a finite decimal number (no hex, no inf/nan); what names the value
+ * in the message ("mass 'seat'", "link 'L' k"). */
+static int parse_number(const parser *p, unsigned line, const char *what, const char *text,
+                        double *value, char *err)
+{
+    const char *t = text;
+    char *end;
+    double v;
+
+    if (*t == '+' || *t == '-')
+        t++;
+    if (strncasecmp(t, "nan", 3) == 0 || strncasecmp(t, "inf", 3) == 0)
+        return tf_status_set(err, TF_EPARSE, "%s:%u: %s: '%s' is not a finite number", p->source,
+                             line, what, text);
+    if (strspn(text, "0123456789+-.eE") != strlen(text))
+        return tf_status_set(err, TF_EPARSE, "%s:%u: %s: expected a number, got '%s'", p->source,
+                             line, what, text);
+    errno = 0;
+    v = strtod(text, &end);
+    if (end == text || *end != '\0')
+        return tf_status_set(err, TF_EPARSE, "%s:%u: %s: expected a number, got '%s'", p->source,
+                             line, what, text);
+    if (errno == ERANGE || !isfinite(v))
+        return tf_status_set(err, TF_EPARSE, "%s:%u: %s: '%s' is out of the range of a double",
+                             p->source, line, what, text);
+    *value = v;
+    return TF_OK;
+}
+
+static int check_name(const parser *p, unsigned line, const char *kind, const char *name, char *err)
+{
+    if (!valid_name(name))
+        return tf_status_set(err, TF_EPARSE,
+                             "%s:%u: bad %s name '%.80s' (letters, digits, '_' and '-', at most "
+                             "%d of them)",
+                             p->source, line, kind, name, TF_NAMELEN - 1);
+    return TF_OK;
+}
+
+static int find_mass(const tf_model *m, const char *name, size_t *index)
+{
+    size_t i;
+
+    for (i = 0; i < m->n_mass; i++)
+        if (strcmp(m->mass[i].name, name) == 0) {
+            *index = i;
+            return 1;
+        }
+    return 0;
+}
+
+static int grow(void **buf, size_t *cap, size_t need, size_t size)
+{
+    size_t ncap;
+    void *nbuf;
+
+    if (need <= *cap)
+        return TF_OK;
+    ncap = *cap ? 2 * *cap : 16;
+    while (ncap < need)
+        ncap *= 2;
+    nbuf = realloc(*buf, ncap * size);
+    if (nbuf == NULL)
+        return TF_ENOMEM;
+    *buf = nbuf;
+    *cap = ncap;
+    return TF_OK;
+}
+
+static int do_units(parser *p, unsigned line, char **f, size_t nf, char *err)
+{
+    tf_model *m = p->m;
+    double g;
+    int rc;
+
+    if (p->units_line != 0)
+        return tf_status_set(err, TF_EPARSE, "%s:%u: second 'units' directive (first at line %u)",
+                             p->source, line, p->units_line);
+    if (nf == 2 && strcasecmp(f[1], "si") == 0) {
+        strcpy(m->units, "si");
+        m->scale = 1.0;
+    } else if (nf == 3 && strcasecmp(f[1], "kgf") == 0) {
+        rc = parse_number(p, line, "units kgf", f[2], &g, err);
+        if (rc != TF_OK)
+            return rc;
+        if (g <= 0.0)
+            return tf_status_set(err, TF_EINPUT, "%s:%u: units kgf: factor must be > 0, got '%s'",
+                                 p->source, line, f[2]);
+        strcpy(m->units, "kgf");
+        m->scale = g;
+    } else {
+        return tf_status_set(err, TF_EPARSE,
+                             "%s:%u: expected 'units si' or 'units kgf G' (G = 9.81 for the paper)",
+                             p->source, line);
+    }
+    p->units_line = line;
+    return TF_OK;
+}
+
+static int do_mass(parser *p, unsigned line, char **f, size_t nf, char *err)
+{
+    tf_model *m = p->m;
+    size_t i;
+    double v;
+    int rc;
+
+    if (nf != 3)
+        return tf_status_set(err, TF_EPARSE, "%s:%u: expected 'mass NAME KG', got %zu fields",
+                             p->source, line, nf);
+    rc = check_name(p, line, "mass", f[1], err);
+    if (rc != TF_OK)
+        return rc;
+    if (strcmp(f[1], "ground") == 0)
+        return tf_status_set(err, TF_EINPUT, "%s:%u: 'ground' is the inertial frame, not a mass",
+                             p->source, line);
+    if (find_mass(m, f[1], &i))
+        return tf_status_set(err, TF_EINPUT, "%s:%u: duplicate mass '%s' (first at line %u)",
+                             p->source, line, f[1], m->mass[i].line);
+    if (m->n_mass == TF_MAX_MASSES)
+        return tf_status_set(err, TF_EINPUT, "%s:%u: more than %d masses", p->source, line,
+                             TF_MAX_MASSES);
+    rc = parse_number(p, line, "mass", f[2], &v, err);
+    if (rc != TF_OK)
+        return rc;
+    if (!(v > 0.0))
+        return tf_status_set(err, TF_EINPUT, "%s:%u: mass '%s' must be > 0 kg, got '%s'",
+                             p->source, line, f[1], f[2]);
+    if (grow((void **)&m->mass, &p->cap_mass, m->n_mass + 1, sizeof *m->mass) != TF_OK)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    snprintf(m->mass[m->n_mass].name, TF_NAMELEN, "%s", f[1]);
+    m->mass[m->n_mass].m = v;
+    m->mass[m->n_mass].line = line;
+    m->n_mass++;
+    return TF_OK;
+}
+
+static int do_link(parser *p, unsigned line, char **f, size_t nf, char *err)
+{
+    tf_model *m = p->m;
+    tf_link *l;
+    size_t i, cap;
+    double k, c;
+    int rc;
+    char what[TF_NAMELEN + 16];
+
+    if (nf != 6)
+        return tf_status_set(err, TF_EPARSE,
+                             "%s:%u: expected 'link NAME MASS1 MASS2 K C', got %zu fields",
+                             p->source, line, nf);
+    if ((rc = check_name(p, line, "link", f[1], err)) != TF_OK ||
+        (rc = check_name(p, line, "mass", f[2], err)) != TF_OK ||
+        (rc = check_name(p, line, "mass", f[3], err)) != TF_OK)
+        return rc;
+    for (i = 0; i < m->n_link; i++)
+        if (strcmp(m->link[i].name, f[1]) == 0)
+            return tf_status_set(err, TF_EINPUT, "%s:%u: duplicate link '%s' (first at line %u)",
+                                 p->source, line, f[1], m->link[i].line);
+    if (m->n_link == TF_MAX_LINKS)
+        return tf_status_set(err, TF_EINPUT, "%s:%u: more than %d links", p->source, line,
+                             TF_MAX_LINKS);
+    snprintf(what, sizeof what, "link '%s' k", f[1]);
+    if ((rc = parse_number(p, line, what, f[4], &k, err)) != TF_OK)
+        return rc;
+    snprintf(what, sizeof what, "link '%s' c", f[1]);
+    if ((rc = parse_number(p, line, what, f[5], &c, err)) != TF_OK)
+        return rc;
+    if (k < 0.0 || c < 0.0)
+        return tf_status_set(err, TF_EINPUT, "%s:%u: link '%s': k and c must be >= 0, got %s and %s",
+                             p->source, line, f[1], f[4], f[5]);
+    if (k == 0.0 && c == 0.0)
+        return tf_status_set(err, TF_EINPUT,
+                             "%s:%u: link '%s': k and c are both 0 (a link needs a spring or a "
+                             "damper)",
+                             p->source, line, f[1]);
+    if (strcmp(f[2], f[3]) == 0)
+        return tf_status_set(err, TF_EINPUT, "%s:%u: link '%s' joins '%s' to itself", p->source,
+                             line, f[1], f[2]);
+    cap = p->cap_link;
+    if (grow((void **)&m->link, &p->cap_link, m->n_link + 1, sizeof *m->link) != TF_OK)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    if (grow((void **)&p->ends, &cap, m->n_link + 1, sizeof *p->ends) != TF_OK)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    l = &m->link[m->n_link];
+    snprintf(l->name, TF_NAMELEN, "%s", f[1]);
+    l->k = k;
+    l->c = c;
+    l->line = line;
+    /* Keep ground, if named, as the second end. */
+    if (strcmp(f[2], "ground") == 0) {
+        snprintf(p->ends[m->n_link].a, TF_NAMELEN, "%s", f[3]);
+        snprintf(p->ends[m->n_link].b, TF_NAMELEN, "%s", f[2]);
+    } else {
+        snprintf(p->ends[m->n_link].a, TF_NAMELEN, "%s", f[2]);
+        snprintf(p->ends[m->n_link].b, TF_NAMELEN, "%s", f[3]);
+    }
+    m->n_link++;
+    return TF_OK;
+}
+
+static int do_force(parser *p, unsigned line, char **f, size_t nf, char *err)
+{
+    int rc;
+
+    if (nf != 2)
+        return tf_status_set(err, TF_EPARSE, "%s:%u: expected 'force MASS', got %zu fields",
+                             p->source, line, nf);
+    if (p->m->force_line != 0)
+        return tf_status_set(err, TF_EINPUT,
+                             "%s:%u: second 'force' directive (first at line %u); tfgen models "
+                             "one input force",
+                             p->source, line, p->m->force_line);
+    if ((rc = check_name(p, line, "mass", f[1], err)) != TF_OK)
+        return rc;
+    snprintf(p->force, TF_NAMELEN, "%s", f[1]);
+    p->m->force_line = line;
+    return TF_OK;
+}
+
+static int do_output(parser *p, unsigned line, char **f, size_t nf, char *err)
+{
+    size_t i, j;
+    int rc;
+
+    if (nf < 2)
+        return tf_status_set(err, TF_EPARSE, "%s:%u: expected 'output MASS [MASS ...]'", p->source,
+                             line);
+    if (p->m->output_line != 0)
+        return tf_status_set(err, TF_EINPUT, "%s:%u: second 'output' directive (first at line %u)",
+                             p->source, line, p->m->output_line);
+    p->outname = malloc((nf - 1) * sizeof *p->outname);
+    if (p->outname == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    for (i = 1; i < nf; i++) {
+        if ((rc = check_name(p, line, "mass", f[i], err)) != TF_OK)
+            return rc;
+        for (j = 1; j < i; j++)
+            if (strcmp(f[i], f[j]) == 0)
+                return tf_status_set(err, TF_EINPUT, "%s:%u: output '%s' listed twice", p->source,
+                                     line, f[i]);
+        snprintf(p->outname[i - 1], TF_NAMELEN, "%s", f[i]);
+    }
+    p->n_outname = nf - 1;
+    p->m->output_line = line;
+    return TF_OK;
+}
+
+/* Splits a NUL-terminated line at white space, in place, up to '#'. */
+static size_t split_fields(char *s, char **f)
+{
+    size_t nf = 0;
+
+    for (;;) {
+        while (is_space((unsigned char)*s))
+            s++;
+        if (*s == '\0' || *s == '#')
+            return nf;
+        f[nf++] = s;
+        while (*s != '\0' && *s != '#' && !is_space((unsigned char)*s))
+            s++;
+        if (*s == '#') {
+            *s = '\0';
+            return nf;
+        }
+        if (*s != '\0')
+            *s++ = '\0';
+    }
+}
+
+static int parse_line(parser *p, unsigned line, char *text, char *err)
+{
+    char **f = p->field;
+    size_t nf = split_fields(text, f);
+
+    if (nf == 0)
+        return TF_OK;
+    if (strcmp(f[0], "units") == 0)
+        return do_units(p, line, f, nf, err);
+    if (strcmp(f[0], "mass") == 0)
+        return do_mass(p, line, f, nf, err);
+    if (strcmp(f[0], "link") == 0)
+        return do_link(p, line, f, nf, err);
+    if (strcmp(f[0], "force") == 0)
+        return do_force(p, line, f, nf, err);
+    if (strcmp(f[0], "output") == 0)
+        return do_output(p, line, f, nf, err);
+    return tf_status_set(err, TF_EPARSE,
+                         "%s:%u: unknown directive '%.80s' (expected units, mass, link, force or "
+                         "output)",
+                         p->source, line, f[0]);
+}
+
+/* Resolves names to indices once every mass is known. */
+static int resolve(parser *p, char *err)
+{
+    tf_model *m = p->m;
+    char names[200];
+    size_t i;
+
+    if (m->n_mass == 0)
+        return tf_status_set(err, TF_EINPUT, "%s:%u: no 'mass' directive: a model needs a mass",
+                             p->source, p->last_line);
+    for (i = 0; i < m->n_link; i++) {
+        tf_link *l = &m->link[i];
+        const link_ends *e = &p->ends[i];
+
+        if (!find_mass(m, e->a, &l->a)) {
+            tf_model_mass_list(m, names, sizeof names);
+            return tf_status_set(err, TF_EINPUT, "%s:%u: link '%s': unknown mass '%s' (masses: %s)",
+                                 p->source, l->line, l->name,
+                                 strcmp(e->a, "ground") == 0 ? e->b : e->a, names);
+        }
+        if (strcmp(e->b, "ground") == 0) {
+            l->b = TF_GROUND;
+        } else if (!find_mass(m, e->b, &l->b)) {
+            tf_model_mass_list(m, names, sizeof names);
+            return tf_status_set(err, TF_EINPUT, "%s:%u: link '%s': unknown mass '%s' (masses: %s)",
+                                 p->source, l->line, l->name, e->b, names);
+        }
+    }
+    if (m->force_line == 0)
+        return tf_status_set(err, TF_EINPUT,
+                             "%s:%u: no 'force' directive: say where the input force acts, e.g. "
+                             "'force %s'",
+                             p->source, p->last_line, m->mass[0].name);
+    if (!find_mass(m, p->force, &m->force)) {
+        tf_model_mass_list(m, names, sizeof names);
+        return tf_status_set(err, TF_EINPUT, "%s:%u: force: unknown mass '%s' (masses: %s)",
+                             p->source, m->force_line, p->force, names);
+    }
+    if (p->n_outname == 0) {
+        /* No output line: the force mass is the output. */
+        m->output = malloc(sizeof *m->output);
+        if (m->output == NULL)
+            return tf_status_set(err, TF_ENOMEM, "out of memory");
+        m->output[0] = m->force;
+        m->n_output = 1;
+        return TF_OK;
+    }
+    m->output = malloc(p->n_outname * sizeof *m->output);
+    if (m->output == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    for (i = 0; i < p->n_outname; i++) {
+        if (!find_mass(m, p->outname[i], &m->output[i])) {
+            tf_model_mass_list(m, names, sizeof names);
+            return tf_status_set(err, TF_EINPUT, "%s:%u: output: unknown mass '%s' (masses: %s)",
+                                 p->source, m->output_line, p->outname[i], names);
+        }
+    }
+    m->n_output = p->n_outname;
+    return TF_OK;
+}
+
+int tf_model_parse(const char *text, size_t len, const char *source, tf_model **out, char *err)
+{
+    parser p;
+    char *buf = NULL;
+    size_t pos = 0, i;
+    unsigned line = 0;
+    int rc = TF_OK;
+
+    *out = NULL;
+    memset(&p, 0, sizeof p);
+    p.source = source;
+    if (len > TF_MAX_FILE)
+        return tf_status_set(err, TF_EINPUT, "%s:1: file is %zu bytes, more than the limit of %u",
+                             source, len, (unsigned)TF_MAX_FILE);
+    if (len == 0)
+        return tf_status_set(err, TF_EINPUT, "%s:1: empty file: expected a model", source);
+    p.m = calloc(1, sizeof *p.m);
+    buf = malloc(TF_MAX_LINE + 1);
+    p.field = malloc(MAX_FIELDS * sizeof *p.field);
+    if (p.m == NULL || buf == NULL || p.field == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    snprintf(p.m->source, sizeof p.m->source, "%s", source);
+    strcpy(p.m->units, "si");
+    p.m->scale = 1.0;
+    while (pos < len) {
+        const char *nl = memchr(text + pos, '\n', len - pos);
+        size_t n = nl ? (size_t)(nl - (text + pos)) : len - pos;
+
+        line++;
+        if (n > TF_MAX_LINE) {
+            rc = tf_status_set(err, TF_EPARSE, "%s:%u: line longer than %d bytes", source, line,
+                               TF_MAX_LINE);
+            goto done;
+        }
+        for (i = 0; i < n; i++) {
+            if (is_binary((unsigned char)text[pos + i])) {
+                rc = tf_status_set(err, TF_EPARSE,
+                                   "%s:%u: not a text file (byte 0x%02x at column %zu)", source,
+                                   line, (unsigned char)text[pos + i], i + 1);
+                goto done;
+            }
+        }
+        memcpy(buf, text + pos, n);
+        buf[n] = '\0';
+        rc = parse_line(&p, line, buf, err);
+        if (rc != TF_OK)
+            goto done;
+        pos += n + 1;
+    }
+    p.last_line = line;
+    rc = resolve(&p, err);
+done:
+    free(buf);
+    free(p.field);
+    free(p.ends);
+    free(p.outname);
+    if (rc != TF_OK) {
+        tf_model_free(p.m);
+        return rc;
+    }
+    *out = p.m;
+    return TF_OK;
+}
+
+int tf_model_read(const char *path, tf_model **out, char *err)
+{
+    FILE *fp;
+    char *text = NULL;
+    size_t len = 0, cap = 0, got;
+    int rc;
+
+    *out = NULL;
+    fp = fopen(path, "rb");
+    if (fp == NULL)
+        return tf_status_set(err, TF_EIO, "cannot open '%s': %s", path, strerror(errno));
+    /* Read at most one byte past the limit, so that an oversized (or endless)
+     * input is refused without reading all of it. */
+    for (;;) {
+        if (len == cap) {
+            char *nt;
+
+            cap = cap ? 2 * cap : 65536;
+            if (cap > (size_t)TF_MAX_FILE + 1)
+                cap = (size_t)TF_MAX_FILE + 1;
+            nt = realloc(text, cap);
+            if (nt == NULL) {
+                rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+                goto done;
+            }
+            text = nt;
+        }
+        got = fread(text + len, 1, cap - len, fp);
+        len += got;
+        if (got == 0 || len > TF_MAX_FILE)
+            break;
+    }
+    if (ferror(fp)) {
+        rc = tf_status_set(err, TF_EIO, "cannot read '%s': %s", path, strerror(errno));
+        goto done;
+    }
+    if (len > TF_MAX_FILE) {
+        rc = tf_status_set(err, TF_EINPUT, "%s:1: file is larger than the limit of %u bytes", path,
+                           (unsigned)TF_MAX_FILE);
+        goto done;
+    }
+    rc = tf_model_parse(text, len, path, out, err);
+done:
+    free(text);
+    fclose(fp);
+    return rc;
+}
+
+int tf_model_builtin(tf_model **out, char *err)
+{
+    return tf_model_parse(tf_embedded_seated12_model, tf_embedded_seated12_model_len,
+                          "seated12.model (built in)", out, err);
+}
+
+tf_model *tf_model_copy(const tf_model *m)
+{
+    tf_model *c = malloc(sizeof *c);
+
+    if (c == NULL)
+        return NULL;
+    *c = *m;
+    c->mass = malloc(m->n_mass * sizeof *c->mass);
+    c->link = malloc((m->n_link ? m->n_link : 1) * sizeof *c->link);
+    c->output = malloc(m->n_output * sizeof *c->output);
+    if (c->mass == NULL || c->link == NULL || c->output == NULL) {
+        tf_model_free(c);
+        return NULL;
+    }
+    memcpy(c->mass, m->mass, m->n_mass * sizeof *c->mass);
+    memcpy(c->link, m->link, m->n_link * sizeof *c->link);
+    memcpy(c->output, m->output, m->n_output * sizeof *c->output);
+    return c;
+}
+
+void tf_model_free(tf_model *m)
+{
+    if (m == NULL)
+        return;
+    free(m->mass);
+    free(m->link);
+    free(m->output);
+    free(m);
+}
+
+int tf_model_find_mass(const tf_model *m, const char *name, size_t *index)
+{
+    return find_mass(m, name, index) ? TF_OK : TF_EINPUT;
+}
+
+void tf_model_mass_list(const tf_model *m, char *buf, size_t len)
+{
+    size_t i, used = 0;
+
+    if (len == 0)
+        return;
+    buf[0] = '\0';
+    for (i = 0; i < m->n_mass; i++) {
+        size_t need = strlen(m->mass[i].name) + (i ? 2 : 0);
+
+        if (used + need + 4 >= len) {
+            snprintf(buf + used, len - used, "%s...", i ? ", " : "");
+            return;
+        }
+        used += (size_t)snprintf(buf + used, len - used, "%s%s", i ? ", " : "", m->mass[i].name);
+    }
+}
+
+double tf_model_link_k(const tf_model *m, size_t link)
+{
+    return m->link[link].k * m->scale;
+}
+
+double tf_model_link_c(const tf_model *m, size_t link)
+{
+    return m->link[link].c * m->scale;
+}
+
+int tf_model_set(tf_model *m, const char *assignment, char *err)
+{
+    char key[2 * TF_NAMELEN + 16], names[200];
+    const char *eq = strchr(assignment, '=');
+    const char *vtext, *name;
+    char *end, *dot;
+    size_t klen, i;
+    double v;
+
+    if (eq == NULL || (klen = (size_t)(eq - assignment)) >= sizeof key)
+        goto syntax;
+    memcpy(key, assignment, klen);
+    key[klen] = '\0';
+    vtext = eq + 1;
+    errno = 0;
+    v = strtod(vtext, &end);
+    if (*vtext == '\0' || *end != '\0' || strspn(vtext, "0123456789+-.eE") != strlen(vtext))
+        return tf_status_set(err, TF_EINPUT, "--set %s: expected a number after '=', got '%s'",
+                             assignment, vtext);
+    if (errno == ERANGE || !isfinite(v))
+        return tf_status_set(err, TF_EINPUT, "--set %s: '%s' is out of range", assignment, vtext);
+    if (strncmp(key, "mass.", 5) == 0) {
+        name = key + 5;
+        if (!find_mass(m, name, &i)) {
+            tf_model_mass_list(m, names, sizeof names);
+            return tf_status_set(err, TF_EINPUT, "--set %s: unknown mass '%s' (masses: %s)",
+                                 assignment, name, names);
+        }
+        if (!(v > 0.0))
+            return tf_status_set(err, TF_EINPUT, "--set %s: a mass must be > 0 kg", assignment);
+        m->mass[i].m = v;
+        m->mass[i].line = 0;
+        return TF_OK;
+    }
+    if (strncmp(key, "link.", 5) == 0) {
+        name = key + 5;
+        dot = strrchr(key, '.');
+        if (dot == NULL || dot < name || (strcmp(dot, ".k") != 0 && strcmp(dot, ".c") != 0))
+            goto syntax;
+        *dot = '\0';
+        for (i = 0; i < m->n_link; i++)
+            if (strcmp(m->link[i].name, name) == 0)
+                break;
+        if (i == m->n_link)
+            return tf_status_set(err, TF_EINPUT, "--set %s: unknown link '%s'", assignment, name);
+        if (v < 0.0)
+            return tf_status_set(err, TF_EINPUT, "--set %s: k and c must be >= 0", assignment);
+        if (dot[1] == 'k' ? (v == 0.0 && m->link[i].c == 0.0) : (v == 0.0 && m->link[i].k == 0.0))
+            return tf_status_set(err, TF_EINPUT,
+                                 "--set %s: link '%s' would have neither spring nor damper",
+                                 assignment, name);
+        if (dot[1] == 'k')
+            m->link[i].k = v;
+        else
+            m->link[i].c = v;
+        return TF_OK;
+    }
+syntax:
+    return tf_status_set(err, TF_EINPUT,
+                         "--set %s: expected mass.NAME=KG, link.NAME.k=VALUE or link.NAME.c=VALUE",
+                         assignment);
+}
+
+/* Union-find over the masses, with one extra node standing for ground. */
+static size_t uf_find(size_t *parent, size_t x)
+{
+    while (parent[x] != x) {
+        parent[x] = parent[parent[x]];
+        x = parent[x];
+    }
+    return x;
+}
+
+/* Counts the components without a link to ground, over all links or over
+ * springs only. */
+static size_t count_free_parts(const tf_model *m, int springs_only)
+{
+    size_t n = m->n_mass, i, count = 0;
+    size_t *parent = malloc((n + 1) * sizeof *parent);
+
+    if (parent == NULL)
+        return 0;
+    for (i = 0; i <= n; i++)
+        parent[i] = i;
+    for (i = 0; i < m->n_link; i++) {
+        const tf_link *l = &m->link[i];
+        size_t a, b;
+
+        if (springs_only && l->k == 0.0)
+            continue;
+        a = uf_find(parent, l->a);
+        b = uf_find(parent, l->b == TF_GROUND ? n : l->b);
+        if (a != b)
+            parent[a] = b;
+    }
+    for (i = 0; i < n; i++)
+        if (uf_find(parent, i) == i && uf_find(parent, n) != i)
+            count++;
+    free(parent);
+    return count;
+}
+
+size_t tf_model_floating_parts(const tf_model *m)
+{
+    return count_free_parts(m, 0);
+}
+
+size_t tf_model_spring_free_parts(const tf_model *m)
+{
+    return count_free_parts(m, 1);
+}
+
+void tf_model_reach(const tf_model *m, size_t from, unsigned char *reach)
+{
+    size_t i;
+    int changed = 1;
+
+    memset(reach, 0, m->n_mass);
+    reach[from] = 1;
+    /* Relax over the link list until nothing changes: at most n_mass sweeps,
+     * fine for the model sizes tfgen accepts. */
+    while (changed) {
+        changed = 0;
+        for (i = 0; i < m->n_link; i++) {
+            const tf_link *l = &m->link[i];
+
+            if (l->b == TF_GROUND)
+                continue;
+            if (reach[l->a] != reach[l->b]) {
+                reach[l->a] = reach[l->b] = 1;
+                changed = 1;
+            }
+        }
+    }
+}

@@ -1,0 +1,104 @@
+/* outfile.c: atomic output files (temporary name, then rename). */
+#define _POSIX_C_SOURCE 200809L
+#include "tfgen/outfile.h"
+#include "tfgen/status.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+struct tf_outfile {
+    FILE *fp;
+    char *path, *tmp;
+};
+
+int tf_outfile_open(const char *path, tf_outfile **out, char *err)
+{
+    tf_outfile *f = calloc(1, sizeof *f);
+    size_t len = strlen(path);
+    int fd;
+
+    *out = NULL;
+    if (f == NULL || (f->path = malloc(len + 1)) == NULL || (f->tmp = malloc(len + 12)) == NULL) {
+        tf_outfile_abort(f);
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    }
+    memcpy(f->path, path, len + 1);
+    snprintf(f->tmp, len + 12, "%s.tmpXXXXXX", path);
+    fd = mkstemp(f->tmp);
+    if (fd < 0) {
+        int e = errno;
+
+        free(f->tmp);
+        f->tmp = NULL;
+        tf_outfile_abort(f);
+        return tf_status_set(err, TF_EIO, "cannot create '%s': %s", path, strerror(e));
+    }
+    /* mkstemp creates the file 0600; give it the mode a plain fopen would. */
+    {
+        mode_t mask = umask(0);
+
+        umask(mask);
+        (void)fchmod(fd, 0666 & ~mask);
+    }
+    f->fp = fdopen(fd, "w");
+    if (f->fp == NULL) {
+        int e = errno;
+
+        close(fd);
+        tf_outfile_abort(f);
+        return tf_status_set(err, TF_EIO, "cannot create '%s': %s", path, strerror(e));
+    }
+    *out = f;
+    return TF_OK;
+}
+
+FILE *tf_outfile_stream(tf_outfile *f)
+{
+    return f->fp;
+}
+
+int tf_outfile_commit(tf_outfile *f, char *err)
+{
+    int bad = ferror(f->fp), e = 0;
+
+    if (fflush(f->fp) != 0 && !bad) {
+        bad = 1;
+        e = errno;
+    }
+    if (fclose(f->fp) != 0 && !bad) {
+        bad = 1;
+        e = errno;
+    }
+    f->fp = NULL;
+    if (!bad && rename(f->tmp, f->path) != 0) {
+        bad = 1;
+        e = errno;
+    }
+    if (bad) {
+        int rc = tf_status_set(err, TF_EIO, "cannot write '%s': %s", f->path,
+                               e ? strerror(e) : "write error");
+
+        tf_outfile_abort(f);
+        return rc;
+    }
+    free(f->tmp);
+    f->tmp = NULL;
+    tf_outfile_abort(f);
+    return TF_OK;
+}
+
+void tf_outfile_abort(tf_outfile *f)
+{
+    if (f == NULL)
+        return;
+    if (f->fp != NULL)
+        fclose(f->fp);
+    if (f->tmp != NULL)
+        remove(f->tmp);
+    free(f->tmp);
+    free(f->path);
+    free(f);
+}

@@ -1,0 +1,110 @@
+/* ss.c: assembly of M, B, K from the links and of the state-space form. */
+#include "tfgen/ss.h"
+#include "tfgen/status.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/*
+ * Why the count of eigenvalues at 0 is topological.  det(M s^2 + B s + K)
+ * has a root at 0 of multiplicity dim null(K) + dim(null K ∩ null B): a null
+ * vector of K alone starts a Jordan chain of length 1 (x'Bx > 0 forbids a
+ * longer one), a common null vector of K and B one of length exactly 2
+ * (x'Mx > 0 forbids length 3).  null(K) is spanned by the indicators of the
+ * spring-graph components without a spring to ground, null K ∩ null B by
+ * those of the full link graph without a link to ground (B, K are weighted
+ * graph Laplacians plus ground terms).  tf_model_*_parts count them.
+ */
+
+/* Adds a link of value v between masses i and j (j may be ground) to the
+ * n x n symmetric matrix x. */
+static void stamp(double *x, size_t n, size_t i, size_t j, double v)
+{
+    x[i + i * n] += v;
+    if (j == TF_GROUND)
+        return;
+    x[j + j * n] += v;
+    x[i + j * n] -= v;
+    x[j + i * n] -= v;
+}
+
+int tf_ss_build(const tf_model *m, const size_t *output, size_t p, tf_ss **out, char *err)
+{
+    tf_ss *ss;
+    size_t nd = m->n_mass, n = 2 * nd, i, j;
+
+    *out = NULL;
+    if (p == 0)
+        return tf_status_set(err, TF_EINPUT, "no output selected");
+    ss = calloc(1, sizeof *ss);
+    if (ss == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    ss->n_dof = nd;
+    ss->n = n;
+    ss->p = p;
+    ss->force = m->force;
+    ss->mvec = malloc(nd * sizeof *ss->mvec);
+    ss->bmat = calloc(nd * nd, sizeof *ss->bmat);
+    ss->kmat = calloc(nd * nd, sizeof *ss->kmat);
+    ss->a = calloc(n * n, sizeof *ss->a);
+    ss->b = calloc(n, sizeof *ss->b);
+    ss->c = calloc(p * n, sizeof *ss->c);
+    ss->output = malloc(p * sizeof *ss->output);
+    if (!ss->mvec || !ss->bmat || !ss->kmat || !ss->a || !ss->b || !ss->c || !ss->output) {
+        tf_ss_free(ss);
+        return tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state model", n);
+    }
+    for (i = 0; i < nd; i++)
+        ss->mvec[i] = m->mass[i].m;
+    for (i = 0; i < m->n_link; i++) {
+        stamp(ss->kmat, nd, m->link[i].a, m->link[i].b, tf_model_link_k(m, i));
+        stamp(ss->bmat, nd, m->link[i].a, m->link[i].b, tf_model_link_c(m, i));
+    }
+    for (i = 0; i < nd; i++) {
+        for (j = 0; j < nd; j++) {
+            ss->a[2 * i + 2 * j * n] = -ss->bmat[i + j * nd] / ss->mvec[i];
+            ss->a[2 * i + (2 * j + 1) * n] = -ss->kmat[i + j * nd] / ss->mvec[i];
+        }
+        ss->a[(2 * i + 1) + 2 * i * n] = 1.0;
+    }
+    ss->b[2 * m->force] = 1.0 / ss->mvec[m->force];
+    for (i = 0; i < p; i++) {
+        ss->output[i] = output[i];
+        ss->c[i * n + 2 * output[i] + 1] = 1.0;
+    }
+    ss->n_floating = tf_model_floating_parts(m);
+    ss->n_zero_poles = ss->n_floating + tf_model_spring_free_parts(m);
+    *out = ss;
+    return TF_OK;
+}
+
+void tf_ss_free(tf_ss *ss)
+{
+    if (ss == NULL)
+        return;
+    free(ss->mvec);
+    free(ss->bmat);
+    free(ss->kmat);
+    free(ss->a);
+    free(ss->b);
+    free(ss->c);
+    free(ss->output);
+    free(ss);
+}
+
+double tf_ss_norm1(const tf_ss *ss)
+{
+    double best = 0.0;
+    size_t i, j;
+
+    for (j = 0; j < ss->n; j++) {
+        double s = 0.0;
+
+        for (i = 0; i < ss->n; i++)
+            s += fabs(ss->a[i + j * ss->n]);
+        if (s > best)
+            best = s;
+    }
+    return best;
+}

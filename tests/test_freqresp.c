@@ -1,0 +1,265 @@
+/* test_freqresp.c: state-space assembly and frequency responses against closed forms and zgesv. */
+#include "testutil.h"
+
+#include "tfgen/freqresp.h"
+#include "tfgen/ss.h"
+#include "tfgen/zpk.h"
+
+#include <stdlib.h>
+
+static tf_ss *build(const tf_model *m)
+{
+    tf_ss *ss = NULL;
+    char err[TF_ERRLEN];
+
+    assert_int_equal(tf_ss_build(m, m->output, m->n_output, &ss, err), TF_OK);
+    return ss;
+}
+
+static tf_model *paper_model(void)
+{
+    tf_model *m = NULL;
+    char err[TF_ERRLEN];
+
+    assert_int_equal(tf_model_builtin(&m, err), TF_OK);
+    return m;
+}
+
+/* One mass on a spring and damper to ground: H = 1 / (k - m w^2 + j c w). */
+static void test_one_mass_closed_form(void **state)
+{
+    const double mass = 2.3456, k = 1234.5, c = 5.678;
+    tf_model *m = parse_model("mass m 2.3456\nlink s m ground 1234.5 5.678\nforce m\n");
+    tf_ss *ss = build(m);
+    tf_freqresp *hess = NULL, *lu = NULL;
+    double f[57];
+    char err[TF_ERRLEN];
+    size_t i;
+
+    (void)state;
+    assert_int_equal(tf_freqresp_alloc(ss, TF_FREQ_HESS, &hess, err), TF_OK);
+    assert_int_equal(tf_freqresp_alloc(ss, TF_FREQ_LU, &lu, err), TF_OK);
+    assert_int_equal(tf_freqresp_grid(0.0137, 731.0, 57, f, err), TF_OK);
+    for (i = 0; i < 57; i++) {
+        double w = 2 * M_PI * f[i];
+        double complex want = 1.0 / (k - mass * w * w + I * c * w), h1, h2;
+
+        assert_int_equal(tf_freqresp_eval(hess, w, &h1, err), TF_OK);
+        assert_int_equal(tf_freqresp_eval(lu, w, &h2, err), TF_OK);
+        assert_crel(h1, want, 1e-13);
+        assert_crel(h2, want, 1e-13);
+        assert_crel(tf_freqresp_quantity(h1, w, TF_VEL), I * w * want, 1e-13);
+        assert_crel(tf_freqresp_quantity(h1, w, TF_ACC), -w * w * want, 1e-13);
+    }
+    tf_freqresp_free(hess);
+    tf_freqresp_free(lu);
+    tf_ss_free(ss);
+    tf_model_free(m);
+}
+
+/* ground -k1,c1- m1 -k2,c2- m2, force at m1, outputs m1 and m2: the 2 x 2
+ * dynamic stiffness Z inverted by hand. */
+static void test_two_mass_closed_form(void **state)
+{
+    const double m1 = 3.217, m2 = 0.8123, k1 = 4567.0, c1 = 12.34, k2 = 987.6, c2 = 3.21;
+    tf_model *m = parse_model("units si\nmass a 3.217\nmass b 0.8123\n"
+                              "link g a ground 4567 12.34\nlink ab a b 987.6 3.21\n"
+                              "force a\noutput a b\n");
+    tf_ss *ss = build(m);
+    tf_freqresp *hess = NULL;
+    char err[TF_ERRLEN];
+    double w;
+
+    (void)state;
+    assert_int_equal(tf_freqresp_alloc(ss, TF_FREQ_HESS, &hess, err), TF_OK);
+    for (w = 0.731; w < 3000.0; w *= 1.37) {
+        double complex z2 = k2 + I * c2 * w;
+        double complex z11 = k1 + k2 - m1 * w * w + I * (c1 + c2) * w;
+        double complex z22 = k2 - m2 * w * w + I * c2 * w;
+        double complex det = z11 * z22 - z2 * z2, h[2];
+
+        assert_int_equal(tf_freqresp_eval(hess, w, h, err), TF_OK);
+        assert_crel(h[0], z22 / det, 1e-12);
+        assert_crel(h[1], z2 / det, 1e-12);
+    }
+    tf_freqresp_free(hess);
+    tf_ss_free(ss);
+    tf_model_free(m);
+}
+
+/* The paper model: M, B, K symmetric; trace A = -17250 to 4 printed digits;
+ * the velocity/displacement state order of section 4.4. */
+static void test_paper_state_space(void **state)
+{
+    tf_model *m = paper_model();
+    tf_ss *ss = build(m);
+    size_t i, j, nd = ss->n_dof, n = ss->n;
+    double tr = 0.0;
+
+    (void)state;
+    assert_int_equal(nd, 12);
+    assert_int_equal(n, 24);
+    for (i = 0; i < nd; i++)
+        for (j = 0; j < nd; j++) {
+            assert_true(ss->bmat[i + j * nd] == ss->bmat[j + i * nd]);
+            assert_true(ss->kmat[i + j * nd] == ss->kmat[j + i * nd]);
+        }
+    for (i = 0; i < n; i++)
+        tr += ss->a[i + i * n];
+    /* 17250 printed with 4 significant digits: within half a unit of 10. */
+    assert_true(fabs(-tr - 17250.0) <= 5.0);
+    /* x1 = z1', x2 = z1: row 2 of A is (1, 0, ...), b = e1 / m_seat. */
+    assert_true(ss->a[1 + 0 * n] == 1.0);
+    assert_rel(ss->b[0], 1.0 / 15.0, 1e-15);
+    /* Link L: k = 2550 kgf/m = 25015.5 N/m couples seat and pelvis. */
+    assert_rel(ss->kmat[0 + 1 * nd], -2550.0 * 9.81, 1e-15);
+    assert_int_equal(ss->n_floating, 1);
+    assert_int_equal(ss->n_zero_poles, 2);
+    tf_ss_free(ss);
+    tf_model_free(m);
+}
+
+/* Hessenberg against the zgesv oracle, 1e-10 relative, default grid. */
+static void test_paper_hessenberg_vs_lu(void **state)
+{
+    tf_model *m = paper_model();
+    tf_ss *ss = build(m);
+    tf_freqresp *hess = NULL, *lu = NULL;
+    double f[500];
+    char err[TF_ERRLEN];
+    size_t i, k;
+
+    (void)state;
+    assert_int_equal(tf_freqresp_alloc(ss, TF_FREQ_HESS, &hess, err), TF_OK);
+    assert_int_equal(tf_freqresp_alloc(ss, TF_FREQ_LU, &lu, err), TF_OK);
+    assert_int_equal(tf_freqresp_grid(0.1, 100.0, 500, f, err), TF_OK);
+    for (i = 0; i < 500; i++) {
+        double complex h1[3], h2[3];
+        double w = 2 * M_PI * f[i];
+
+        assert_int_equal(tf_freqresp_eval(hess, w, h1, err), TF_OK);
+        assert_int_equal(tf_freqresp_eval(lu, w, h2, err), TF_OK);
+        for (k = 0; k < 3; k++)
+            assert_crel(h1[k], h2[k], 1e-10);
+    }
+    tf_freqresp_free(hess);
+    tf_freqresp_free(lu);
+    tf_ss_free(ss);
+    tf_model_free(m);
+}
+
+/* The unwrapped phase has no jump above 90 degrees between neighbours on
+ * the default grid and starts at the floating body's -180 degrees. */
+static void test_paper_phase_continuity(void **state)
+{
+    tf_model *m = paper_model();
+    tf_ss *ss = build(m);
+    tf_freqresp *hess = NULL;
+    tf_zpk *z = NULL;
+    double f[500], ph[500], ref[500];
+    char err[TF_ERRLEN];
+    size_t i, k;
+
+    (void)state;
+    assert_int_equal(tf_freqresp_alloc(ss, TF_FREQ_HESS, &hess, err), TF_OK);
+    assert_int_equal(tf_zpk_build(ss, TF_DISP, &z, err), TF_OK);
+    assert_int_equal(tf_freqresp_grid(0.1, 100.0, 500, f, err), TF_OK);
+    for (k = 0; k < 3; k++) {
+        for (i = 0; i < 500; i++) {
+            double complex h[3];
+            double w = 2 * M_PI * f[i];
+
+            assert_int_equal(tf_freqresp_eval(hess, w, h, err), TF_OK);
+            ph[i] = carg(h[k]) * 180.0 / M_PI;
+            ref[i] = tf_zpk_phase(z, k, w);
+        }
+        tf_freqresp_unwrap(ph, ref, 500);
+        assert_true(fabs(ph[0] + 180.0) < 1.0);
+        for (i = 1; i < 500; i++)
+            assert_true(fabs(ph[i] - ph[i - 1]) < 90.0);
+        /* The reference and the unwrapped phase agree, not just modulo 360. */
+        for (i = 0; i < 500; i++)
+            assert_true(fabs(ph[i] - ref[i]) < 1e-6);
+    }
+    tf_zpk_free(z);
+    tf_freqresp_free(hess);
+    tf_ss_free(ss);
+    tf_model_free(m);
+}
+
+/* Without a reference, unwrapping joins neighbours on the nearest branch. */
+static void test_unwrap_plain(void **state)
+{
+    double ph[6] = {170.0, -175.0, -160.0, 179.0, 10.0, -165.0};
+    const double want[6] = {170.0, 185.0, 200.0, 179.0, 10.0, -165.0};
+    size_t i;
+
+    (void)state;
+    tf_freqresp_unwrap(ph, NULL, 6);
+    for (i = 0; i < 6; i++)
+        assert_rel(ph[i], want[i], 1e-15);
+}
+
+static void test_grid(void **state)
+{
+    double f[301];
+    char err[TF_ERRLEN];
+    size_t i;
+
+    (void)state;
+    assert_int_equal(tf_freqresp_grid(0.1, 100.0, 301, f, err), TF_OK);
+    assert_true(f[0] == 0.1 && f[300] == 100.0);
+    assert_rel(f[100], 1.0, 1e-14);
+    for (i = 1; i < 301; i++)
+        assert_rel(f[i] / f[i - 1], pow(10.0, 0.01), 1e-13);
+    assert_int_equal(tf_freqresp_grid(5.0, 5.0, 1, f, err), TF_OK);
+    assert_true(f[0] == 5.0);
+    assert_int_equal(tf_freqresp_grid(0.0, 100.0, 10, f, err), TF_EINPUT);
+    assert_non_null(strstr(err, "> 0"));
+    assert_int_equal(tf_freqresp_grid(-1.0, 100.0, 10, f, err), TF_EINPUT);
+    assert_int_equal(tf_freqresp_grid(10.0, 1.0, 10, f, err), TF_EINPUT);
+    assert_non_null(strstr(err, "below"));
+    assert_int_equal(tf_freqresp_grid(1.0, 10.0, 0, f, err), TF_EINPUT);
+    assert_int_equal(tf_freqresp_grid(1.0, INFINITY, 10, f, err), TF_EINPUT);
+}
+
+/* An undamped mass evaluated at its natural frequency is reported, not printed. */
+static void test_frequency_at_pole(void **state)
+{
+    tf_model *m = parse_model("mass m 2\nlink s m ground 800 0\nforce m\n");
+    tf_ss *ss = build(m);
+    tf_freqresp *hess = NULL, *lu = NULL;
+    double complex h;
+    char err[TF_ERRLEN];
+
+    (void)state;
+    assert_int_equal(tf_freqresp_alloc(ss, TF_FREQ_HESS, &hess, err), TF_OK);
+    assert_int_equal(tf_freqresp_alloc(ss, TF_FREQ_LU, &lu, err), TF_OK);
+    assert_int_equal(tf_freqresp_eval(hess, 20.0, &h, err), TF_ENUMERIC);
+    assert_non_null(strstr(err, "at a pole"));
+    assert_int_equal(tf_freqresp_eval(lu, 20.0, &h, err), TF_ENUMERIC);
+    assert_int_equal(tf_freqresp_eval(hess, 19.0, &h, err), TF_OK);
+    assert_crel(h, 1.0 / (800.0 - 2.0 * 361.0), 1e-13);
+    assert_int_equal(tf_freqresp_eval(hess, 0.0, &h, err), TF_EINPUT);
+    assert_int_equal(tf_freqresp_eval(hess, -3.0, &h, err), TF_EINPUT);
+    tf_freqresp_free(hess);
+    tf_freqresp_free(lu);
+    tf_ss_free(ss);
+    tf_model_free(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_one_mass_closed_form),
+        cmocka_unit_test(test_two_mass_closed_form),
+        cmocka_unit_test(test_paper_state_space),
+        cmocka_unit_test(test_paper_hessenberg_vs_lu),
+        cmocka_unit_test(test_paper_phase_continuity),
+        cmocka_unit_test(test_unwrap_plain),
+        cmocka_unit_test(test_grid),
+        cmocka_unit_test(test_frequency_at_pole),
+    };
+
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
