@@ -293,14 +293,19 @@ static int select_outputs(const struct opts *o, struct job *j, char *err)
     if (rc == TF_OK) {
         tf_model_reach(m, m->force, reach);
         for (i = 0; i < j->p; i++) {
-            if (!reach[j->out[i]]) {
-                rc = tf_status_set(err, TF_EINPUT,
-                                   "%s:%u: output '%s' is not joined to the force mass '%s' by "
-                                   "any link: its response is identically zero",
-                                   m->source, o->outputs ? 0u : m->output_line,
-                                   m->mass[j->out[i]].name, m->mass[m->force].name);
-                break;
-            }
+            char where[300];
+
+            if (reach[j->out[i]])
+                continue;
+            if (o->outputs)
+                snprintf(where, sizeof where, "--output");
+            else
+                snprintf(where, sizeof where, "%s:%u", m->source, m->output_line);
+            rc = tf_status_set(err, TF_EINPUT,
+                               "%s: output '%s' is not joined to the force mass '%s' by any "
+                               "link: its response is identically zero",
+                               where, m->mass[j->out[i]].name, m->mass[m->force].name);
+            break;
         }
     }
     free(reach);
@@ -506,11 +511,13 @@ int main(int argc, char **argv)
     } else if (rc == TF_OK || rc == -1) {
         if (fflush(stdout) != 0 || ferror(stdout)) {
             /* A reader that went away (tfgen ... | head) is not an error to shout about. */
-            if (errno == EPIPE)
-                rc = TF_EIO, err[0] = '\0';
-            else
+            if (errno == EPIPE) {
+                rc = TF_EIO;
+                err[0] = '\0';
+            } else {
                 rc = tf_status_set(err, TF_EIO, "cannot write standard output: %s",
                                    strerror(errno));
+            }
         }
     }
     free_job(&j);
