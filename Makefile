@@ -63,7 +63,8 @@ $(BUILD)/tfgen: $(BUILD)/main.o $(BUILD)/libtfgen.a
 	$(CC) $(ALL_CFLAGS) $^ $(LDLIBS) -o $@
 
 $(BUILD)/test_%: tests/test_%.c tests/testutil.h $(BUILD)/libtfgen.a
-	$(CC) $(ALL_CFLAGS) -Itests $< $(BUILD)/libtfgen.a $(CMOCKA_LIBS) $(LDLIBS) -o $@
+	$(CC) $(ALL_CFLAGS) -Itests -DTFGEN_SRCDIR='"$(CURDIR)"' $< $(BUILD)/libtfgen.a \
+	    $(CMOCKA_LIBS) $(LDLIBS) -o $@
 
 # Unit tests (cmocka), then the end-to-end tests of the built binary; the
 # last line is the summary "N passed, N failed".

@@ -1,0 +1,255 @@
+/* test_model.c: the netlist parser: valid models, topology, overrides, and every error path. */
+#include "testutil.h"
+
+#include <stdlib.h>
+
+/* A model with one mistake, the status it must give and the text its
+ * message must contain (file and line first). */
+typedef struct {
+    const char *text;
+    int code;
+    const char *msg;
+} bad_case;
+
+#define OK2 "mass a 1.5\nmass b 2.5\n"
+
+static const bad_case bad_cases[] = {
+    {"mass a 1\nforce a\nspring s a ground 1 1\n", TF_EPARSE, "test.model:3: unknown directive 'spring'"},
+    {"mass a\nforce a\n", TF_EPARSE, "test.model:1: expected 'mass NAME KG', got 2 fields"},
+    {"mass a 1 2\nforce a\n", TF_EPARSE, "test.model:1: expected 'mass NAME KG', got 4 fields"},
+    {OK2 "link l a b 1\nforce a\n", TF_EPARSE, "test.model:3: expected 'link NAME MASS1 MASS2 K C'"},
+    {OK2 "force\n", TF_EPARSE, "test.model:3: expected 'force MASS'"},
+    {OK2 "force a b\n", TF_EPARSE, "test.model:3: expected 'force MASS'"},
+    {OK2 "force a\noutput\n", TF_EPARSE, "test.model:4: expected 'output MASS"},
+    {"units kgf\nmass a 1\nforce a\n", TF_EPARSE, "test.model:1: expected 'units si' or 'units kgf G'"},
+    {"units furlong 3\nmass a 1\nforce a\n", TF_EPARSE, "test.model:1: expected 'units si'"},
+    {"units si\nunits si\nmass a 1\nforce a\n", TF_EPARSE, "test.model:2: second 'units'"},
+    {"units kgf -9.81\nmass a 1\nforce a\n", TF_EINPUT, "test.model:1: units kgf: factor must be > 0"},
+    {"mass a 1.2.3\nforce a\n", TF_EPARSE, "test.model:1: mass: expected a number, got '1.2.3'"},
+    {"mass a 12kg\nforce a\n", TF_EPARSE, "test.model:1: mass: expected a number, got '12kg'"},
+    {"mass a 0x10\nforce a\n", TF_EPARSE, "expected a number, got '0x10'"},
+    {"mass a nan\nforce a\n", TF_EPARSE, "test.model:1: mass: 'nan' is not a finite number"},
+    {"mass a -NaN\nforce a\n", TF_EPARSE, "'-NaN' is not a finite number"},
+    {"mass a inf\nforce a\n", TF_EPARSE, "test.model:1: mass: 'inf' is not a finite number"},
+    {"mass a Infinity\nforce a\n", TF_EPARSE, "'Infinity' is not a finite number"},
+    {"mass a 1e999\nforce a\n", TF_EPARSE, "test.model:1: mass: '1e999' is out of the range"},
+    {OK2 "link l a b 1e400 1\nforce a\n", TF_EPARSE, "test.model:3: link 'l' k: '1e400' is out"},
+    {OK2 "link l a b 1 inf\nforce a\n", TF_EPARSE, "test.model:3: link 'l' c: 'inf' is not a finite"},
+    {OK2 "link l a b abc 1\nforce a\n", TF_EPARSE, "test.model:3: link 'l' k: expected a number"},
+    {"mass a 0\nforce a\n", TF_EINPUT, "test.model:1: mass 'a' must be > 0 kg, got '0'"},
+    {"mass a -2.5\nforce a\n", TF_EINPUT, "test.model:1: mass 'a' must be > 0 kg, got '-2.5'"},
+    {OK2 "link l a b -1 1\nforce a\n", TF_EINPUT, "test.model:3: link 'l': k and c must be >= 0"},
+    {OK2 "link l a b 1 -0.5\nforce a\n", TF_EINPUT, "test.model:3: link 'l': k and c must be >= 0"},
+    {OK2 "link l a b 0 0\nforce a\n", TF_EINPUT, "test.model:3: link 'l': k and c are both 0"},
+    {OK2 "mass a 3\nforce a\n", TF_EINPUT, "test.model:3: duplicate mass 'a' (first at line 1)"},
+    {OK2 "link l a b 1 1\nlink l b a 2 2\nforce a\n", TF_EINPUT,
+     "test.model:4: duplicate link 'l' (first at line 3)"},
+    {OK2 "link l a c 1 1\nforce a\n", TF_EINPUT, "test.model:3: link 'l': unknown mass 'c' (masses: a, b)"},
+    {OK2 "link l pelvs b 1 1\nforce a\n", TF_EINPUT, "test.model:3: link 'l': unknown mass 'pelvs'"},
+    {OK2 "link l ground zz 1 1\nforce a\n", TF_EINPUT, "test.model:3: link 'l': unknown mass 'zz'"},
+    {OK2 "link l a a 1 1\nforce a\n", TF_EINPUT, "test.model:3: link 'l' joins 'a' to itself"},
+    {OK2 "link l ground ground 1 1\nforce a\n", TF_EINPUT, "test.model:3: link 'l' joins 'ground' to itself"},
+    {OK2 "link l a b 1 1\n", TF_EINPUT, "test.model:3: no 'force' directive"},
+    {OK2 "force a\nforce b\n", TF_EINPUT, "test.model:4: second 'force' directive (first at line 3)"},
+    {OK2 "force c\n", TF_EINPUT, "test.model:3: force: unknown mass 'c' (masses: a, b)"},
+    {OK2 "force a\noutput a x\n", TF_EINPUT, "test.model:4: output: unknown mass 'x'"},
+    {OK2 "force a\noutput a a\n", TF_EINPUT, "test.model:4: output 'a' listed twice"},
+    {OK2 "force a\noutput a\noutput b\n", TF_EINPUT, "test.model:5: second 'output' directive"},
+    {"# only a comment\n\n", TF_EINPUT, "test.model:2: no 'mass' directive"},
+    {"force a\n", TF_EINPUT, "test.model:1: no 'mass' directive"},
+    {"mass ground 1\nforce ground\n", TF_EINPUT, "test.model:1: 'ground' is the inertial frame"},
+    {"mass a.b 1\nforce a\n", TF_EPARSE, "test.model:1: bad mass name 'a.b'"},
+    {"mass a 1\nlink x=y a ground 1 1\nforce a\n", TF_EPARSE, "test.model:2: bad link name 'x=y'"},
+    {"mass a 1\nforce a\x01\n", TF_EPARSE, "test.model:2: not a text file (byte 0x01 at column 8)"},
+    {"mass a 1\n\x7f" "ELF\n", TF_EPARSE, "test.model:2: not a text file (byte 0x7f"},
+};
+
+static void test_bad_inputs(void **state)
+{
+    size_t i;
+
+    (void)state;
+    for (i = 0; i < sizeof bad_cases / sizeof bad_cases[0]; i++) {
+        const bad_case *c = &bad_cases[i];
+        tf_model *m = (tf_model *)1;
+        char err[TF_ERRLEN] = "";
+        int rc = tf_model_parse(c->text, strlen(c->text), "test.model", &m, err);
+
+        if (rc != c->code || strstr(err, c->msg) == NULL || strchr(err, '\n') != NULL) {
+            print_error("case %zu: got %d '%s', want %d containing '%s'\n", i, rc, err, c->code,
+                        c->msg);
+            fail();
+        }
+        assert_null(m);
+    }
+}
+
+static void test_empty_and_binary(void **state)
+{
+    static const char nul_text[] = "mass a 1\nforce a\0\n";
+    tf_model *m;
+    char err[TF_ERRLEN];
+
+    (void)state;
+    assert_int_equal(tf_model_parse("", 0, "e.model", &m, err), TF_EINPUT);
+    assert_string_equal(err, "e.model:1: empty file: expected a model");
+    assert_int_equal(tf_model_parse(nul_text, sizeof nul_text - 1, "n.model", &m, err),
+                     TF_EPARSE);
+    assert_string_equal(err, "n.model:2: not a text file (byte 0x00 at column 8)");
+}
+
+static void test_limits(void **state)
+{
+    size_t len = TF_MAX_LINE + 20, i;
+    char *text = malloc(len + 1);
+    tf_model *m;
+    char err[TF_ERRLEN];
+
+    (void)state;
+    assert_non_null(text);
+    memcpy(text, "mass a 1\n#", 10);
+    for (i = 10; i < len; i++)
+        text[i] = 'x';
+    text[len] = '\0';
+    assert_int_equal(tf_model_parse(text, len, "long.model", &m, err), TF_EPARSE);
+    assert_string_equal(err, "long.model:2: line longer than 4096 bytes");
+    assert_int_equal(tf_model_parse(text, (size_t)TF_MAX_FILE + 1, "big.model", &m, err),
+                     TF_EINPUT);
+    assert_non_null(strstr(err, "big.model:1: file is"));
+    free(text);
+    assert_int_equal(tf_model_read("/nonexistent/x.model", &m, err), TF_EIO);
+    assert_string_equal(err, "cannot open '/nonexistent/x.model': No such file or directory");
+}
+
+static void test_too_many_masses(void **state)
+{
+    size_t cap = 32 * (TF_MAX_MASSES + 2), len = 0, i;
+    char *text = malloc(cap);
+    tf_model *m;
+    char err[TF_ERRLEN];
+
+    (void)state;
+    assert_non_null(text);
+    for (i = 0; i <= TF_MAX_MASSES; i++)
+        len += (size_t)snprintf(text + len, cap - len, "mass m%zu 1\n", i);
+    assert_int_equal(tf_model_parse(text, len, "many.model", &m, err), TF_EINPUT);
+    assert_string_equal(err, "many.model:1001: more than 1000 masses");
+    free(text);
+}
+
+/* Comments, blank lines, CR LF, tabs, ground on either side, default output. */
+static void test_valid_model(void **state)
+{
+    tf_model *m = parse_model("# a comment\r\n"
+                              "units kgf 9.81   # x 9.81\r\n"
+                              "\tmass  top 2.5\n"
+                              "mass bottom 4.25 # kg\n"
+                              "\n"
+                              "link  s1 ground bottom 1000 10\n"
+                              "link  s2 bottom top 500 0\n"
+                              "force bottom");
+
+    (void)state;
+    assert_int_equal(m->n_mass, 2);
+    assert_int_equal(m->n_link, 2);
+    assert_string_equal(m->mass[0].name, "top");
+    assert_rel(m->mass[1].m, 4.25, 0.0);
+    assert_int_equal(m->link[0].a, 1);
+    assert_true(m->link[0].b == TF_GROUND);
+    assert_rel(tf_model_link_k(m, 0), 9810.0, 1e-15);
+    assert_rel(tf_model_link_c(m, 1), 0.0, 0.0);
+    assert_int_equal(m->force, 1);
+    assert_int_equal(m->n_output, 1);
+    assert_int_equal(m->output[0], 1);
+    assert_int_equal(tf_model_floating_parts(m), 0);
+    assert_int_equal(tf_model_spring_free_parts(m), 0);
+    tf_model_free(m);
+}
+
+static void test_builtin_paper_model(void **state)
+{
+    static const char *names[] = {"seat",     "pelvis", "abdomen",  "lumbar", "diaphragm", "thoracic",
+                                  "thorax",   "cervical", "torso",  "head",   "upperarm",  "lowerarm"};
+    tf_model *m = NULL, *t = NULL;
+    char err[TF_ERRLEN];
+    size_t i;
+
+    (void)state;
+    assert_int_equal(tf_model_builtin(&m, err), TF_OK);
+    assert_int_equal(m->n_mass, 12);
+    assert_int_equal(m->n_link, 12);
+    for (i = 0; i < 12; i++)
+        assert_string_equal(m->mass[i].name, names[i]);
+    for (i = 0; i < 12; i++)
+        assert_true(m->link[i].name[0] == "LABCDEFGHIJK"[i] && m->link[i].name[1] == '\0');
+    assert_rel(m->mass[0].m, 15.0, 0.0);
+    assert_rel(m->scale, 9.81, 0.0);
+    assert_int_equal(m->n_output, 3);
+    assert_int_equal(m->output[1], 9);
+    assert_int_equal(tf_model_floating_parts(m), 1);
+    assert_int_equal(tf_model_read(TFGEN_SRCDIR "/data/seated12-table1.model", &t, err), TF_OK);
+    assert_rel(t->mass[0].m, 12.0, 0.0);
+    for (i = 1; i < 12; i++)
+        assert_rel(t->mass[i].m, m->mass[i].m, 0.0);
+    tf_model_free(m);
+    tf_model_free(t);
+}
+
+/* Floating and spring-free parts, and reach from the force mass. */
+static void test_topology(void **state)
+{
+    tf_model *m = parse_model("mass a 1\nmass b 2\nmass c 3\nmass d 4\nmass e 5\n"
+                              "link ab a b 10 1\n"     /* a-b floats */
+                              "link cg c ground 0 2\n" /* c: damper to ground only */
+                              "link cd c d 5 0\n"      /* d joined to c by a spring */
+                              "force a\n");
+    unsigned char reach[5];
+
+    (void)state;
+    /* Floating: {a, b} and {e}.  Spring-free: {a, b}, {c, d} and {e}. */
+    assert_int_equal(tf_model_floating_parts(m), 2);
+    assert_int_equal(tf_model_spring_free_parts(m), 3);
+    tf_model_reach(m, 0, reach);
+    assert_memory_equal(reach, ((unsigned char[]){1, 1, 0, 0, 0}), 5);
+    tf_model_free(m);
+}
+
+static void test_set(void **state)
+{
+    tf_model *m = NULL;
+    char err[TF_ERRLEN];
+
+    (void)state;
+    assert_int_equal(tf_model_builtin(&m, err), TF_OK);
+    assert_int_equal(tf_model_set(m, "mass.seat=12", err), TF_OK);
+    assert_rel(m->mass[0].m, 12.0, 0.0);
+    assert_int_equal(tf_model_set(m, "link.L.k=3000", err), TF_OK);
+    assert_rel(m->link[0].k, 3000.0, 0.0);
+    assert_int_equal(tf_model_set(m, "link.L.c=40.5", err), TF_OK);
+    assert_rel(m->link[0].c, 40.5, 0.0);
+    assert_int_equal(tf_model_set(m, "mass.sat=12", err), TF_EINPUT);
+    assert_non_null(strstr(err, "--set mass.sat=12: unknown mass 'sat' (masses: seat, pelvis"));
+    assert_int_equal(tf_model_set(m, "link.Q.k=1", err), TF_EINPUT);
+    assert_string_equal(err, "--set link.Q.k=1: unknown link 'Q'");
+    assert_int_equal(tf_model_set(m, "link.L.m=1", err), TF_EINPUT);
+    assert_int_equal(tf_model_set(m, "mass.seat", err), TF_EINPUT);
+    assert_int_equal(tf_model_set(m, "mass.seat=abc", err), TF_EINPUT);
+    assert_int_equal(tf_model_set(m, "mass.seat=0", err), TF_EINPUT);
+    assert_int_equal(tf_model_set(m, "mass.seat=nan", err), TF_EINPUT);
+    assert_int_equal(tf_model_set(m, "link.L.k=-1", err), TF_EINPUT);
+    assert_int_equal(tf_model_set(m, "volume.seat=1", err), TF_EINPUT);
+    assert_rel(m->mass[0].m, 12.0, 0.0);
+    tf_model_free(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_bad_inputs),      cmocka_unit_test(test_empty_and_binary),
+        cmocka_unit_test(test_limits),          cmocka_unit_test(test_too_many_masses),
+        cmocka_unit_test(test_valid_model),     cmocka_unit_test(test_builtin_paper_model),
+        cmocka_unit_test(test_topology),        cmocka_unit_test(test_set),
+    };
+
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
