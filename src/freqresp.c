@@ -22,10 +22,19 @@ struct tf_freqresp {
     double norm;     /* 1-norm of the (balanced) A, scale of the pivot test */
     double *negh;    /* HESS: -H, row-major n x n (row i at negh + i n) */
     double *g;       /* HESS: Q' D^-1 b;  LU: b */
-    double *cq;      /* HESS: C D Q, p rows of n;  LU: C */
+    double *cq;      /* C, p rows of n (original coordinates) */
     double *ur, *ui; /* HESS: U of the LU of (jwI - H), row-major */
     double *xr, *xi; /* HESS: right-hand side, then solution */
     double *cr, *ci; /* HESS: the carried row during elimination */
+    double *q;       /* HESS: Q, column-major n x n */
+    double *scale;   /* HESS: D, the balancing scale factors */
+    double *b;       /* HESS: b, for the residual */
+    double *sr, *si; /* HESS: full state x in original coordinates */
+    double *rr, *ri; /* HESS: residual, then Q' D^-1 residual */
+    size_t *arow;    /* HESS: A's nonzeros by row (CSR): row i at aval[arow[i]..arow[i+1]) */
+    size_t *acol;
+    double *aval;
+    double complex *last; /* HESS: outputs before the latest correction */
     double *a;       /* LU: A, column-major */
     lapack_complex_double *t, *rhs; /* LU: jwI - A and b */
     lapack_int *ipiv;
@@ -64,11 +73,33 @@ static int alloc_hess(tf_freqresp *w, const tf_ss *ss, char *err)
     w->xi = malloc(n * sizeof *w->xi);
     w->cr = malloc(n * sizeof *w->cr);
     w->ci = malloc(n * sizeof *w->ci);
+    w->b = malloc(n * sizeof *w->b);
+    w->sr = malloc(n * sizeof *w->sr);
+    w->si = malloc(n * sizeof *w->si);
+    w->rr = malloc(n * sizeof *w->rr);
+    w->ri = malloc(n * sizeof *w->ri);
+    w->arow = malloc((n + 1) * sizeof *w->arow);
+    w->last = malloc(p * sizeof *w->last);
+    for (i = 0, k = 0; i < n * n; i++)
+        k += ss->a[i] != 0.0;
+    w->acol = malloc((k ? k : 1) * sizeof *w->acol);
+    w->aval = malloc((k ? k : 1) * sizeof *w->aval);
     if (!h || !q || !tau || !scale || !w->negh || !w->g || !w->cq || !w->ur || !w->ui || !w->xr ||
-        !w->xi || !w->cr || !w->ci) {
+        !w->xi || !w->cr || !w->ci || !w->b || !w->sr || !w->si || !w->rr || !w->ri || !w->arow ||
+        !w->acol || !w->aval || !w->last) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state workspace", n);
         goto done;
     }
+    memcpy(w->b, ss->b, n * sizeof *w->b);
+    for (i = 0, k = 0; i < n; i++) {
+        w->arow[i] = k;
+        for (j = 0; j < n; j++)
+            if (ss->a[i + j * n] != 0.0) {
+                w->acol[k] = j;
+                w->aval[k++] = ss->a[i + j * n];
+            }
+    }
+    w->arow[n] = k;
     memcpy(h, ss->a, n * n * sizeof *h);
     /* Scaling only (job 'S'): a diagonal similarity D^-1 A D that evens the
      * row and column norms without permuting, so ilo = 1 and ihi = n. */
@@ -93,23 +124,18 @@ static int alloc_hess(tf_freqresp *w, const tf_ss *ss, char *err)
     for (i = 0; i < n; i++)
         for (j = 0; j < n; j++)
             w->negh[i * n + j] = (j + 1 >= i) ? -h[i + j * n] : 0.0;
-    /* g = Q' D^-1 b and the rows of C D Q. */
+    /* g = Q' D^-1 b; outputs are taken from the state in original coordinates. */
     for (j = 0; j < n; j++) {
-        double s = 0.0;
+        double acc = 0.0;
 
         for (i = 0; i < n; i++)
-            s += q[i + j * n] * ss->b[i] / scale[i];
-        w->g[j] = s;
+            acc += q[i + j * n] * ss->b[i] / scale[i];
+        w->g[j] = acc;
     }
-    for (k = 0; k < p; k++) {
-        for (j = 0; j < n; j++) {
-            double s = 0.0;
-
-            for (i = 0; i < n; i++)
-                s += ss->c[k * n + i] * scale[i] * q[i + j * n];
-            w->cq[k * n + j] = s;
-        }
-    }
+    memcpy(w->cq, ss->c, p * n * sizeof *w->cq);
+    w->q = q;
+    w->scale = scale;
+    q = scale = NULL;
 done:
     free(h);
     free(q);
@@ -170,6 +196,17 @@ void tf_freqresp_free(tf_freqresp *w)
     free(w->xi);
     free(w->cr);
     free(w->ci);
+    free(w->q);
+    free(w->scale);
+    free(w->b);
+    free(w->sr);
+    free(w->si);
+    free(w->rr);
+    free(w->ri);
+    free(w->arow);
+    free(w->acol);
+    free(w->aval);
+    free(w->last);
     free(w->a);
     free(w->t);
     free(w->rhs);
@@ -186,14 +223,16 @@ static int at_pole(double omega, char *err)
 }
 
 /*
- * Solves (jwI - H) x = g for upper Hessenberg H by Gaussian elimination
- * with partial pivoting between adjacent rows, in O(n^2).  Row k+1 of
- * (jwI - H) is untouched until step k, so it is read from -H directly; the
- * row that loses the pivot contest is carried (cr, ci) to the next step.
+ * Solves (jwI - H) y = r for upper Hessenberg H, in place: r comes in and
+ * y goes out in (xr, xi).  Gaussian elimination with partial pivoting
+ * between adjacent rows, in O(n^2).  Row k+1 of (jwI - H) is untouched
+ * until step k, so it is read from -H directly; the row that loses the
+ * pivot contest is carried (cr, ci) to the next step.  Step k writes the
+ * right-hand side's entry k and reads entry k+1, so in place is safe.
  * Complex arithmetic is spelt out in real and imaginary parts, which keeps
  * the inner loops free of the library's NaN-safe complex multiply.
  */
-static int solve_hess(tf_freqresp *w, double omega, double complex *h, char *err)
+static int hess_solve(tf_freqresp *w, double omega, char *err)
 {
     const size_t n = w->n;
     const double *negh = w->negh;
@@ -207,13 +246,13 @@ static int solve_hess(tf_freqresp *w, double omega, double complex *h, char *err
         ci[j] = 0.0;
     }
     ci[0] = omega;
-    cxr = w->g[0];
-    cxi = 0.0;
+    cxr = xr[0];
+    cxi = xi[0];
     for (k = 0; k + 1 < n; k++) {
         const double *nr = negh + (k + 1) * n; /* row k+1: real, plus jw on its diagonal */
         double *uk_r = ur + k * n, *uk_i = ui + k * n;
         double ar = cr[k], ai = ci[k], br = nr[k];
-        double gx = w->g[k + 1];
+        double gr = xr[k + 1], gi = xi[k + 1];
 
         if (fabs(br) > hypot(ar, ai)) {
             /* Row k+1 is the pivot row: U row k = row k+1; carried -= (a/b) row k+1. */
@@ -227,10 +266,10 @@ static int solve_hess(tf_freqresp *w, double omega, double complex *h, char *err
                 cr[j] -= lr * vr - li * vi;
                 ci[j] -= lr * vi + li * vr;
             }
-            xr[k] = gx;
-            xi[k] = 0.0;
-            cxr -= lr * gx;
-            cxi -= li * gx;
+            xr[k] = gr;
+            xi[k] = gi;
+            cxr -= lr * gr - li * gi;
+            cxi -= lr * gi + li * gr;
         } else {
             /* The carried row is the pivot row: U row k = carried; new carried =
              * row k+1 - (b/a) carried. */
@@ -251,8 +290,8 @@ static int solve_hess(tf_freqresp *w, double omega, double complex *h, char *err
             }
             xr[k] = cxr;
             xi[k] = cxi;
-            cxr = gx - (lr * cxr - li * cxi);
-            cxi = -(lr * xi[k] + li * xr[k]);
+            cxr = gr - (lr * xr[k] - li * xi[k]);
+            cxi = gi - (lr * xi[k] + li * xr[k]);
         }
     }
     memcpy(ur + (n - 1) * n, cr, n * sizeof *cr);
@@ -278,16 +317,121 @@ static int solve_hess(tf_freqresp *w, double omega, double complex *h, char *err
     }
     if (minpiv < TF_POLE_TOL * (w->norm + omega))
         return at_pole(omega, err);
+    return TF_OK;
+}
+
+/* Adds D Q (xr + j xi) to the state (sr, si): back to original
+ * coordinates.  Uses (rr, ri) as scratch. */
+static void add_state(tf_freqresp *w)
+{
+    const size_t n = w->n;
+    size_t i, j;
+
+    for (i = 0; i < n; i++)
+        w->rr[i] = w->ri[i] = 0.0;
+    for (j = 0; j < n; j++) {
+        const double *qj = w->q + j * n;
+        double yr = w->xr[j], yi = w->xi[j];
+
+        for (i = 0; i < n; i++) {
+            w->rr[i] += qj[i] * yr;
+            w->ri[i] += qj[i] * yi;
+        }
+    }
+    for (i = 0; i < n; i++) {
+        w->sr[i] += w->scale[i] * w->rr[i];
+        w->si[i] += w->scale[i] * w->ri[i];
+    }
+}
+
+/*
+ * H(jw) by the Hessenberg solve, then iterative refinement in the original
+ * coordinates: the residual b - (jwI - A) x is formed with A's nonzeros
+ * alone and the correction solved with the same Hessenberg form.  The
+ * orthogonal Q mixes all states, so the first solve is accurate relative to
+ * the largest state; an output many orders smaller (a distant mass at high
+ * frequency, -300 dB and below) would keep only a few digits.  Refinement in
+ * working precision makes the solution componentwise accurate (Skeel 1980),
+ * and it stops as soon as a correction changes no output by more than
+ * TF_REFINE_TOL relative.
+ */
+#define TF_REFINE_TOL (4.0 * DBL_EPSILON)
+#define TF_REFINE_MAX 4
+
+/* h[k] = c_k x for the state x in original coordinates. */
+static void outputs(const tf_freqresp *w, double complex *h)
+{
+    size_t k, i;
+
     for (k = 0; k < w->p; k++) {
-        const double *c = w->cq + k * n;
+        const double *c = w->cq + k * w->n;
         double yr = 0.0, yi = 0.0;
 
-        for (j = 0; j < n; j++) {
-            yr += c[j] * xr[j];
-            yi += c[j] * xi[j];
+        for (i = 0; i < w->n; i++) {
+            yr += c[i] * w->sr[i];
+            yi += c[i] * w->si[i];
         }
         h[k] = CMPLX(yr, yi);
     }
+}
+
+static int solve_hess(tf_freqresp *w, double omega, double complex *h, char *err)
+{
+    const size_t n = w->n;
+    double complex *last = w->last;
+    size_t i, j, k, it;
+    int rc;
+
+    for (i = 0; i < n; i++) {
+        w->xr[i] = w->g[i];
+        w->xi[i] = 0.0;
+        w->sr[i] = w->si[i] = 0.0;
+    }
+    if ((rc = hess_solve(w, omega, err)) != TF_OK)
+        return rc;
+    add_state(w);
+    outputs(w, h);
+    for (it = 0; it < TF_REFINE_MAX; it++) {
+        int done = 1;
+
+        /* r = b - (jw x - A x), then D^-1 r. */
+        for (i = 0; i < n; i++) {
+            double axr = 0.0, axi = 0.0;
+
+            for (j = w->arow[i]; j < w->arow[i + 1]; j++) {
+                axr += w->aval[j] * w->sr[w->acol[j]];
+                axi += w->aval[j] * w->si[w->acol[j]];
+            }
+            w->rr[i] = (w->b[i] - (-omega * w->si[i] - axr)) / w->scale[i];
+            w->ri[i] = (0.0 - (omega * w->sr[i] - axi)) / w->scale[i];
+        }
+        /* Q' D^-1 r into the solver's right-hand side. */
+        for (j = 0; j < n; j++) {
+            const double *qj = w->q + j * n;
+            double yr = 0.0, yi = 0.0;
+
+            for (i = 0; i < n; i++) {
+                yr += qj[i] * w->rr[i];
+                yi += qj[i] * w->ri[i];
+            }
+            w->xr[j] = yr;
+            w->xi[j] = yi;
+        }
+        if ((rc = hess_solve(w, omega, err)) != TF_OK)
+            return rc;
+        add_state(w);
+        for (k = 0; k < w->p; k++)
+            last[k] = h[k];
+        outputs(w, h);
+        for (k = 0; k < w->p; k++)
+            if (cabs(h[k] - last[k]) > TF_REFINE_TOL * cabs(h[k]))
+                done = 0;
+        if (done)
+            break;
+    }
+    for (k = 0; k < w->p; k++)
+        if (!isfinite(creal(h[k])) || !isfinite(cimag(h[k])))
+            return at_pole(omega, err);
     return TF_OK;
 }
 

@@ -9,7 +9,8 @@
 
 /* How a response is evaluated at one frequency. */
 typedef enum {
-    TF_FREQ_HESS, /* Hessenberg form once, one O(n^2) solve per frequency (Laub 1981) */
+    TF_FREQ_HESS, /* Hessenberg form once, O(n^2) solves per frequency (Laub 1981),
+                     refined in original coordinates to componentwise accuracy */
     TF_FREQ_LU    /* dense complex LU per frequency (LAPACKE_zgesv): the test oracle */
 } tf_freq_method;
 
