@@ -3,6 +3,7 @@
 #include "tfgen/freqresp.h"
 #include "tfgen/model.h"
 #include "tfgen/outfile.h"
+#include "tfgen/peaks.h"
 #include "tfgen/report.h"
 #include "tfgen/ss.h"
 #include "tfgen/status.h"
@@ -22,7 +23,7 @@
 #define EXIT_CHECK 1 /* a check (--check-paper) found a difference */
 #define EXIT_INPUT 2 /* usage, input or numerical error */
 
-enum action { ACT_BODE };
+enum action { ACT_BODE, ACT_PEAKS };
 
 struct opts {
     const char *model_path;  /* NULL: the built-in paper model */
@@ -33,6 +34,7 @@ struct opts {
     tf_quantity quantity;
     tf_format format;
     double fmin, fmax;       /* Hz */
+    int fmin_set, fmax_set;  /* given on the command line (figures and peaks: else automatic) */
     size_t points;
     int rad;                 /* frequency column in rad/s */
     enum action action;
@@ -60,6 +62,9 @@ static void usage(FILE *fp)
             "\n"
             "Reports (one at a time; --bode when none is given):\n"
             "  --bode                 gain (dB) and phase (degrees) on the frequency grid\n"
+            "  --peaks                resonance peaks of each output's gain, refined between\n"
+            "                         grid points, with the nearest pole (range: --fmin/--fmax,\n"
+            "                         else a decade beyond the poles and zeros)\n"
             "\n"
             "Model and outputs:\n"
             "  --model FILE           read the model netlist from FILE\n"
@@ -134,7 +139,8 @@ enum {
     OPT_POINTS,
     OPT_RAD,
     OPT_FORMAT,
-    OPT_BODE
+    OPT_BODE,
+    OPT_PEAKS
 };
 
 static const struct option long_options[] = {
@@ -149,6 +155,7 @@ static const struct option long_options[] = {
     {"format", required_argument, NULL, OPT_FORMAT},
     {"out", required_argument, NULL, 'o'},
     {"bode", no_argument, NULL, OPT_BODE},
+    {"peaks", no_argument, NULL, OPT_PEAKS},
     {"help", no_argument, NULL, 'h'},
     {"version", no_argument, NULL, 'V'},
     {NULL, 0, NULL, 0}};
@@ -193,9 +200,11 @@ static int parse_options(int argc, char **argv, struct opts *o, int *exit_now, c
             break;
         case OPT_FMIN:
             rc = parse_double("--fmin", optarg, &o->fmin, err);
+            o->fmin_set = 1;
             break;
         case OPT_FMAX:
             rc = parse_double("--fmax", optarg, &o->fmax, err);
+            o->fmax_set = 1;
             break;
         case OPT_POINTS:
             rc = parse_size("--points", optarg, &o->points, err);
@@ -213,6 +222,9 @@ static int parse_options(int argc, char **argv, struct opts *o, int *exit_now, c
             break;
         case OPT_BODE:
             rc = set_action(o, &have_action, ACT_BODE, "--bode", err);
+            break;
+        case OPT_PEAKS:
+            rc = set_action(o, &have_action, ACT_PEAKS, "--peaks", err);
             break;
         case 'h':
             usage(stdout);
@@ -464,12 +476,27 @@ done:
     return rc;
 }
 
+/* Resonance peaks (peaks.h); --fmin/--fmax only when given, else automatic. */
+static int run_peaks(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    tf_peaks_opts po;
+
+    po.quantity = o->quantity;
+    po.fmin_hz = o->fmin_set ? o->fmin : 0.0;
+    po.fmax_hz = o->fmax_set ? o->fmax : 0.0;
+    po.points = o->points;
+    po.format = o->format;
+    return tf_peaks_report(fp, j->model, j->ss, &po, err);
+}
+
 /* Runs the chosen report into fp; returns a status, or -1 for a failed check. */
 static int run(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
     switch (o->action) {
     case ACT_BODE:
         return run_bode(o, j, fp, err);
+    case ACT_PEAKS:
+        return run_peaks(o, j, fp, err);
     }
     return tf_status_set(err, TF_EINPUT, "no report");
 }

@@ -1,0 +1,135 @@
+/* peaks.h: resonance peaks (local maxima of a gain curve) refined between grid points. */
+#ifndef TFGEN_PEAKS_H
+#define TFGEN_PEAKS_H
+
+#include <complex.h>
+#include <stddef.h>
+
+#include <stdio.h>
+
+#include "tfgen/freqresp.h"
+#include "tfgen/model.h"
+#include "tfgen/report.h"
+#include "tfgen/ss.h"
+#include "tfgen/zpk.h"
+
+/*
+ * A peak is an interior local maximum of an output's gain |H_k(jw)| over
+ * w > 0 inside a frequency range.  The search works in u = ln w on the
+ * slope s(u) = d ln|H| / d ln w: a grid interval where the slope turns from
+ * positive to negative holds a maximum, and Brent's root finder (Brent
+ * 1973, "zeroin") puts it to a few ulps of u.  The range's ends are never
+ * peaks (a curve still rising at fmax has no maximum in range), and so
+ * w = 0 never is.
+ */
+
+/* Slopes of magnitude at most this are flat: a curve whose slope stays
+ * inside +-TF_PEAK_SLOPE_TOL (a free mass's acceleration, 1/m at every
+ * frequency) has no peak; its slope is only rounding.  In ln|H| per ln w,
+ * 1e-9 is a change of 1e-9 dB per dB-decade, far below any resonance yet
+ * far above the rounding of a well-conditioned evaluation (1e-13). */
+#define TF_PEAK_SLOPE_TOL 1e-9
+
+/* Grid detail: a pole's neighbourhood gets TF_DETAIL_PER_HW points per
+ * half-power half-width delta = -Re p / Im p (in ln w) over
+ * +-TF_DETAIL_HALFWIDTHS half-widths, i.e. two half-power bandwidths either
+ * side: a peak of any damping ratio is sampled to 1e-3 dB of its height. */
+#define TF_DETAIL_PER_HW 8
+#define TF_DETAIL_HALFWIDTHS 8
+
+/*
+ * A gain function: for output k at w rad/s (w > 0), *db = 20 log10 |H_k(jw)|
+ * and *slope = d ln|H_k| / d ln w (dimensionless: 1 for a response
+ * proportional to w).  Returns a status; err as usual.
+ */
+typedef int (*tf_gain_fn)(void *ctx, size_t k, double omega, double *db, double *slope,
+                          char *err);
+
+typedef struct {
+    double omega;  /* rad/s */
+    double mag_db; /* gain at omega */
+} tf_peak;
+
+/*
+ * Finds the peaks of output k of fn on the grid w[0..nw) (rad/s, strictly
+ * increasing, nw >= 2) and refines each to a root of the slope.  *out is a
+ * new array of *npeak peaks in increasing frequency (NULL when there are
+ * none); the caller frees it with free().
+ */
+int tf_peaks_find(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw, tf_peak **out,
+                  size_t *npeak, char *err);
+
+/*
+ * The exact gain of a state space for a quantity, by the Hessenberg path of
+ * freqresp.h: the gain from H(jw) = c (jwI - A)^-1 b, the slope from
+ * dH/dw = -j c (jwI - A)^-2 b, which is the response of the 2n-state system
+ * ([A I; 0 A], [0; b], [c 0]), so the same O(n^2) solve gives it.  A
+ * gain_ss workspace holds no pointer into ss.  Free with tf_peaks_ss_free.
+ */
+typedef struct tf_peaks_ss tf_peaks_ss;
+
+int tf_peaks_ss_alloc(const tf_ss *ss, tf_quantity q, tf_peaks_ss **out, char *err);
+void tf_peaks_ss_free(tf_peaks_ss *g);
+
+/* A tf_gain_fn for ctx = a tf_peaks_ss. */
+int tf_peaks_ss_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err);
+
+/*
+ * Adds detail to a grid w[0..nw) (rad/s, increasing) around the damped
+ * frequency Im p of every pole with Im p > 0 and Re p < 0 that lies inside
+ * [w[0], w[nw-1]] and is narrower than the grid's spacing (see
+ * TF_DETAIL_PER_HW).  *out is a new increasing array of *nout frequencies
+ * that holds every point of w; the caller frees it with free().
+ */
+int tf_peaks_grid_detail(const double complex *pole, size_t npole, const double *w, size_t nw,
+                         double **out, size_t *nout, char *err);
+
+/* The index of the pole nearest to jw among those with Im p > 0 (among all
+ * nonzero poles when none has), or npole when there is no candidate. */
+size_t tf_peaks_nearest_pole(const double complex *pole, size_t npole, double omega);
+
+/*
+ * The frequency range MATLAB's bode chooses by itself: from a decade below
+ * the smallest to a decade above the largest nonzero |root| of the poles
+ * and zeros given, rounded out to whole decades, in rad/s.  TF_EINPUT when
+ * no root is nonzero.
+ */
+int tf_peaks_auto_range(const double complex *root, size_t nroot, double *wmin, double *wmax,
+                        char *err);
+
+/*
+ * The range of the figures and the peak search, in rad/s: 2 pi fmin_hz and
+ * 2 pi fmax_hz where given (> 0), and MATLAB's automatic choice
+ * (tf_peaks_auto_range over the poles and every output's zeros) for an end
+ * given as 0.
+ */
+int tf_peaks_range(const tf_zpk *z, double fmin_hz, double fmax_hz, double *wmin, double *wmax,
+                   char *err);
+
+/*
+ * The grid of the figures and the peak search: npts log-spaced frequencies
+ * from wmin to wmax (rad/s, both ends exact) with detail around the poles of
+ * z (tf_peaks_grid_detail).  *w is new, *nw long; the caller frees it.
+ */
+int tf_peaks_grid(const tf_zpk *z, double wmin, double wmax, size_t npts, double **w, size_t *nw,
+                  char *err);
+
+/* What the --peaks report works from. */
+typedef struct {
+    tf_quantity quantity;
+    double fmin_hz, fmax_hz; /* range ends; 0: automatic (tf_peaks_range) */
+    size_t points;           /* core grid size before detail */
+    tf_format format;
+} tf_peaks_opts;
+
+/*
+ * Writes the --peaks table of the state space ss of model m to fp (not
+ * owned): one row per peak of every output, columns output, f_hz, mag_db,
+ * w_rad_s, pole_re, pole_im (rad/s), pole_fd_hz (the nearest pole's damped
+ * frequency Im p / 2 pi) and pole_zeta; an output without a peak in range
+ * gets a note.
+ */
+int tf_peaks_report(FILE *fp, const tf_model *m, const tf_ss *ss, const tf_peaks_opts *o,
+                    char *err);
+
+#endif

@@ -1,0 +1,512 @@
+/* peaks.c: peak search on the slope of the gain, Brent refinement, grid detail near poles. */
+#include "tfgen/peaks.h"
+#include "tfgen/status.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Detail points closer than this (relative) to a kept point are dropped:
+ * well below any detail spacing a damping ratio of 1e-9 needs. */
+#define DEDUP_REL 1e-13
+
+/* At most this many Brent steps; zeroin needs about 10 to 40 here. */
+#define BRENT_MAXIT 200
+
+struct tf_peaks_ss {
+    tf_freqresp *plain; /* (A, b, C): the gain, exactly as the Bode table */
+    tf_freqresp *aug;   /* ([A I; 0 A], [0; b], [C 0]): c (jwI - A)^-2 b */
+    size_t p;
+    tf_quantity q;
+    double last_w;           /* the frequency h and d hold, or 0 */
+    double complex *h, *d;   /* p responses and p second-resolvent products */
+};
+
+int tf_peaks_ss_alloc(const tf_ss *ss, tf_quantity q, tf_peaks_ss **out, char *err)
+{
+    size_t n = ss->n, n2 = 2 * n, p = ss->p, i, j, k;
+    tf_peaks_ss *g = calloc(1, sizeof *g);
+    tf_ss aug;
+    int rc;
+
+    *out = NULL;
+    memset(&aug, 0, sizeof aug);
+    if (g == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    g->p = p;
+    g->q = q;
+    g->h = malloc(p * sizeof *g->h);
+    g->d = malloc(p * sizeof *g->d);
+    aug.n = n2;
+    aug.p = p;
+    aug.a = calloc(n2 * n2, sizeof *aug.a);
+    aug.b = calloc(n2, sizeof *aug.b);
+    aug.c = calloc(p * n2, sizeof *aug.c);
+    if (!g->h || !g->d || !aug.a || !aug.b || !aug.c) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state model", n);
+        goto done;
+    }
+    /* Column-major 2n x 2n: A in both diagonal blocks, I in the upper right. */
+    for (j = 0; j < n; j++) {
+        for (i = 0; i < n; i++) {
+            aug.a[i + j * n2] = ss->a[i + j * n];
+            aug.a[(n + i) + (n + j) * n2] = ss->a[i + j * n];
+        }
+        aug.a[j + (n + j) * n2] = 1.0;
+        aug.b[n + j] = ss->b[j];
+    }
+    for (k = 0; k < p; k++)
+        memcpy(aug.c + k * n2, ss->c + k * n, n * sizeof *aug.c);
+    if ((rc = tf_freqresp_alloc(ss, TF_FREQ_HESS, &g->plain, err)) != TF_OK ||
+        (rc = tf_freqresp_alloc(&aug, TF_FREQ_HESS, &g->aug, err)) != TF_OK)
+        goto done;
+done:
+    free(aug.a);
+    free(aug.b);
+    free(aug.c);
+    if (rc != TF_OK) {
+        tf_peaks_ss_free(g);
+        return rc;
+    }
+    *out = g;
+    return TF_OK;
+}
+
+void tf_peaks_ss_free(tf_peaks_ss *g)
+{
+    if (g == NULL)
+        return;
+    tf_freqresp_free(g->plain);
+    tf_freqresp_free(g->aug);
+    free(g->h);
+    free(g->d);
+    free(g);
+}
+
+int tf_peaks_ss_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err)
+{
+    tf_peaks_ss *g = ctx;
+    double complex h, hq;
+    double m = g->q == TF_ACC ? 2.0 : g->q == TF_VEL ? 1.0 : 0.0, a2;
+    int rc;
+
+    if (omega != g->last_w) {
+        g->last_w = 0.0;
+        if ((rc = tf_freqresp_eval(g->plain, omega, g->h, err)) != TF_OK ||
+            (rc = tf_freqresp_eval(g->aug, omega, g->d, err)) != TF_OK)
+            return rc;
+        g->last_w = omega;
+    }
+    h = g->h[k];
+    hq = tf_freqresp_quantity(h, omega, g->q);
+    a2 = creal(h) * creal(h) + cimag(h) * cimag(h);
+    if (hq == 0.0 || !(a2 > 0.0) || !isfinite(a2))
+        return tf_status_set(err, TF_ENUMERIC,
+                             "the response is exactly 0 at %.17g rad/s (a transmission zero on "
+                             "the frequency axis): its gain in dB is -infinity", omega);
+    *db = tf_freqresp_db(hq);
+    /* d ln|H| / d ln w = w Re(conj(H) dH/dw) / |H|^2 with dH/dw = -j D,
+     * D = c (jwI - A)^-2 b; the quantity adds m = 0, 1 or 2. */
+    *slope = m + omega * cimag(conj(h) * g->d[k]) / a2;
+    return TF_OK;
+}
+
+typedef struct {
+    tf_gain_fn fn;
+    void *ctx;
+    size_t k;
+} gain_call;
+
+static int slope_at(const gain_call *c, double u, double *s, char *err)
+{
+    double db;
+
+    return c->fn(c->ctx, c->k, exp(u), &db, s, err);
+}
+
+/*
+ * Brent's zeroin on the slope over [a, b] with fa > 0 > fb: bisection,
+ * secant and inverse quadratic interpolation, keeping the root bracketed,
+ * to a tolerance of a few ulps of u.
+ */
+static int brent_root(const gain_call *c, double a, double b, double fa, double fb, double *root,
+                      char *err)
+{
+    double cc = a, fc = fa, d = b - a, e = d;
+    int it, rc;
+
+    for (it = 0; it < BRENT_MAXIT; it++) {
+        double tol, m, p, q, r, s;
+
+        if ((fb > 0.0) == (fc > 0.0)) {
+            cc = a;
+            fc = fa;
+            d = e = b - a;
+        }
+        if (fabs(fc) < fabs(fb)) {
+            a = b;
+            b = cc;
+            cc = a;
+            fa = fb;
+            fb = fc;
+            fc = fa;
+        }
+        tol = 2.0 * DBL_EPSILON * fabs(b) + 0.5 * DBL_MIN;
+        m = 0.5 * (cc - b);
+        if (fabs(m) <= tol || fb == 0.0)
+            break;
+        if (fabs(e) >= tol && fabs(fa) > fabs(fb)) {
+            s = fb / fa;
+            if (a == cc) {
+                p = 2.0 * m * s;
+                q = 1.0 - s;
+            } else {
+                q = fa / fc;
+                r = fb / fc;
+                p = s * (2.0 * m * q * (q - r) - (b - a) * (r - 1.0));
+                q = (q - 1.0) * (r - 1.0) * (s - 1.0);
+            }
+            if (p > 0.0)
+                q = -q;
+            else
+                p = -p;
+            if (2.0 * p < 3.0 * m * q - fabs(tol * q) && p < fabs(0.5 * e * q)) {
+                e = d;
+                d = p / q;
+            } else {
+                d = e = m;
+            }
+        } else {
+            d = e = m;
+        }
+        a = b;
+        fa = fb;
+        b += fabs(d) > tol ? d : (m > 0.0 ? tol : -tol);
+        if ((rc = slope_at(c, b, &fb, err)) != TF_OK)
+            return rc;
+    }
+    *root = b;
+    return TF_OK;
+}
+
+int tf_peaks_find(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw, tf_peak **out,
+                  size_t *npeak, char *err)
+{
+    gain_call c = {fn, ctx, k};
+    double *s = malloc(nw * sizeof *s), *db = malloc(nw * sizeof *db);
+    tf_peak *pk = NULL;
+    size_t i, np = 0, last_up = nw;
+    int rc = TF_OK;
+
+    *out = NULL;
+    *npeak = 0;
+    if (nw < 2) {
+        rc = tf_status_set(err, TF_EINPUT, "a peak search needs at least 2 frequencies");
+        goto done;
+    }
+    if (!s || !db || (pk = malloc(nw / 2 * sizeof *pk + sizeof *pk)) == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nw);
+        goto done;
+    }
+    for (i = 0; i < nw; i++)
+        if ((rc = fn(ctx, k, w[i], &db[i], &s[i], err)) != TF_OK)
+            goto done;
+    /* A maximum lies between the last point rising (slope > tol) and the
+     * next point falling (slope < -tol); flat points between are skipped. */
+    for (i = 0; i < nw; i++) {
+        if (s[i] > TF_PEAK_SLOPE_TOL) {
+            last_up = i;
+        } else if (s[i] < -TF_PEAK_SLOPE_TOL && last_up < nw) {
+            double u;
+            double ua = log(w[last_up]), ub = log(w[i]), dbu, su;
+
+            if ((rc = brent_root(&c, ua, ub, s[last_up], s[i], &u, err)) != TF_OK)
+                goto done;
+            if ((rc = fn(ctx, k, exp(u), &dbu, &su, err)) != TF_OK)
+                goto done;
+            pk[np].omega = exp(u);
+            pk[np].mag_db = dbu;
+            /* The slope's root is the maximum: the gain there is at least
+             * that of the bracket's ends, up to rounding.  A grid end point
+             * higher still would mean an evaluation in trouble. */
+            if (dbu < fmax(db[last_up], db[i]) - 1e-9) {
+                rc = tf_status_set(err, TF_ENUMERIC,
+                                   "peak refinement near %.6g rad/s lost accuracy (%.17g dB "
+                                   "below the grid's %.17g dB)",
+                                   pk[np].omega, dbu, fmax(db[last_up], db[i]));
+                goto done;
+            }
+            np++;
+            last_up = nw;
+        }
+    }
+    if (np == 0) {
+        free(pk);
+        pk = NULL;
+    }
+    *out = pk;
+    *npeak = np;
+    pk = NULL;
+done:
+    free(pk);
+    free(s);
+    free(db);
+    return rc;
+}
+
+static int cmp_double(const void *pa, const void *pb)
+{
+    double a = *(const double *)pa, b = *(const double *)pb;
+
+    return a < b ? -1 : a > b ? 1 : 0;
+}
+
+int tf_peaks_grid_detail(const double complex *pole, size_t npole, const double *w, size_t nw,
+                         double **out, size_t *nout, char *err)
+{
+    const size_t per = 2 * TF_DETAIL_PER_HW * TF_DETAIL_HALFWIDTHS + 1;
+    double lo, hi, h, *all = NULL;
+    size_t i, j, n = 0, kept = 0, cap;
+
+    *out = NULL;
+    *nout = 0;
+    if (nw == 0)
+        return tf_status_set(err, TF_EINPUT, "empty grid");
+    lo = w[0];
+    hi = w[nw - 1];
+    /* The grid's coarsest log spacing decides whether detail is needed. */
+    h = 0.0;
+    for (i = 1; i < nw; i++)
+        h = fmax(h, log(w[i] / w[i - 1]));
+    cap = nw + npole * per;
+    if ((all = malloc(cap * sizeof *all)) == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-point grid", cap);
+    memcpy(all, w, nw * sizeof *all);
+    n = nw;
+    for (i = 0; i < npole; i++) {
+        double wd = cimag(pole[i]), delta = -creal(pole[i]) / cimag(pole[i]), step, u0;
+
+        if (!(wd > 0.0) || !(creal(pole[i]) < 0.0) || wd < lo || wd > hi)
+            continue;
+        step = delta / TF_DETAIL_PER_HW;
+        if (!(step < h))
+            continue;
+        u0 = log(wd);
+        for (j = 0; j < per; j++) {
+            double t = (double)j - (double)(per / 2), v = exp(u0 + step * t);
+
+            if (v > lo && v < hi)
+                all[n++] = v;
+        }
+    }
+    qsort(all, n, sizeof *all, cmp_double);
+    /* Drop near-duplicates; the core grid's own points are never dropped
+     * (the ends are exact, and a core point beats a detail point). */
+    for (i = 0; i < n; i++) {
+        if (kept > 0 && all[i] - all[kept - 1] <= DEDUP_REL * all[i]) {
+            if (bsearch(&all[i], w, nw, sizeof *w, cmp_double) != NULL)
+                all[kept - 1] = all[i];
+            continue;
+        }
+        all[kept++] = all[i];
+    }
+    *out = all;
+    *nout = kept;
+    return TF_OK;
+}
+
+size_t tf_peaks_nearest_pole(const double complex *pole, size_t npole, double omega)
+{
+    size_t i, best = npole, pass;
+    double bd = HUGE_VAL;
+
+    /* First among the poles with Im p > 0; failing those, any nonzero pole. */
+    for (pass = 0; pass < 2 && best == npole; pass++)
+        for (i = 0; i < npole; i++) {
+            double dist = cabs(CMPLX(0.0, omega) - pole[i]);
+
+            if (pole[i] == 0.0 || (pass == 0 && !(cimag(pole[i]) > 0.0)))
+                continue;
+            if (dist < bd) {
+                bd = dist;
+                best = i;
+            }
+        }
+    return best;
+}
+
+int tf_peaks_auto_range(const double complex *root, size_t nroot, double *wmin, double *wmax,
+                        char *err)
+{
+    double lo = HUGE_VAL, hi = 0.0;
+    size_t i;
+
+    for (i = 0; i < nroot; i++) {
+        double r = cabs(root[i]);
+
+        if (r > 0.0 && isfinite(r)) {
+            lo = fmin(lo, r);
+            hi = fmax(hi, r);
+        }
+    }
+    if (!(hi > 0.0))
+        return tf_status_set(err, TF_EINPUT, "no nonzero pole or zero to choose a frequency range "
+                             "from: give --fmin and --fmax");
+    *wmin = pow(10.0, floor(log10(lo)) - 1.0);
+    *wmax = pow(10.0, ceil(log10(hi)) + 1.0);
+    return TF_OK;
+}
+
+int tf_peaks_range(const tf_zpk *z, double fmin_hz, double fmax_hz, double *wmin, double *wmax,
+                   char *err)
+{
+    double complex *roots = NULL;
+    double alo = 0.0, ahi = 0.0;
+    size_t n = 0, k, i;
+    int rc = TF_OK;
+
+    if (!(fmin_hz > 0.0) || !(fmax_hz > 0.0)) {
+        size_t cap = z->n;
+
+        for (k = 0; k < z->p; k++)
+            cap += z->n_zero[k];
+        if ((roots = malloc((cap ? cap : 1) * sizeof *roots)) == NULL)
+            return tf_status_set(err, TF_ENOMEM, "out of memory");
+        for (i = 0; i < z->n; i++)
+            roots[n++] = z->pole[i];
+        for (k = 0; k < z->p; k++)
+            for (i = 0; i < z->n_zero[k]; i++)
+                roots[n++] = z->zero[k * z->n + i];
+        rc = tf_peaks_auto_range(roots, n, &alo, &ahi, err);
+        free(roots);
+        if (rc != TF_OK)
+            return rc;
+    }
+    *wmin = fmin_hz > 0.0 ? 2.0 * M_PI * fmin_hz : alo;
+    *wmax = fmax_hz > 0.0 ? 2.0 * M_PI * fmax_hz : ahi;
+    if (!(*wmax > *wmin))
+        return tf_status_set(err, TF_EINPUT, "the frequency range %.6g to %.6g Hz is empty",
+                             *wmin / (2.0 * M_PI), *wmax / (2.0 * M_PI));
+    return TF_OK;
+}
+
+int tf_peaks_grid(const tf_zpk *z, double wmin, double wmax, size_t npts, double **w, size_t *nw,
+                  char *err)
+{
+    double *core;
+    int rc;
+
+    *w = NULL;
+    *nw = 0;
+    if (npts < 2)
+        return tf_status_set(err, TF_EINPUT, "--points must be at least 2 for a peak search or a "
+                             "figure, got %zu", npts);
+    if (npts > TF_MAX_POINTS)
+        return tf_status_set(err, TF_EINPUT, "--points must be at most %u", (unsigned)TF_MAX_POINTS);
+    if ((core = malloc(npts * sizeof *core)) == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", npts);
+    rc = tf_freqresp_grid(wmin, wmax, npts, core, err);
+    if (rc == TF_OK)
+        rc = tf_peaks_grid_detail(z->pole, z->n, core, npts, w, nw, err);
+    free(core);
+    return rc;
+}
+
+static const char *quantity_unit(tf_quantity q)
+{
+    return q == TF_DISP ? "m/N" : q == TF_VEL ? "m/s/N" : "m/s^2/N";
+}
+
+static const char *quantity_name(tf_quantity q)
+{
+    return q == TF_DISP ? "displacement" : q == TF_VEL ? "velocity" : "acceleration";
+}
+
+int tf_peaks_report(FILE *fp, const tf_model *m, const tf_ss *ss, const tf_peaks_opts *o,
+                    char *err)
+{
+    static const tf_column cols[] = {
+        {"output", TF_COL_STR},  {"f_hz", TF_COL_NUM},       {"mag_db", TF_COL_NUM},
+        {"w_rad_s", TF_COL_NUM}, {"pole_re", TF_COL_NUM},    {"pole_im", TF_COL_NUM},
+        {"pole_fd_hz", TF_COL_NUM}, {"pole_zeta", TF_COL_NUM}};
+    const size_t ncol = sizeof cols / sizeof cols[0];
+    tf_zpk *z = NULL;
+    tf_peaks_ss *g = NULL;
+    tf_table *t = NULL;
+    tf_peak **pk = calloc(ss->p, sizeof *pk);
+    size_t *np = calloc(ss->p, sizeof *np);
+    double *w = NULL, wmin, wmax;
+    size_t nw = 0, k, i;
+    tf_cell cells[8];
+    int rc;
+
+    memset(cells, 0, sizeof cells);
+    if (pk == NULL || np == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    if ((rc = tf_zpk_build(ss, TF_DISP, &z, err)) != TF_OK ||
+        (rc = tf_peaks_range(z, o->fmin_hz, o->fmax_hz, &wmin, &wmax, err)) != TF_OK ||
+        (rc = tf_peaks_grid(z, wmin, wmax, o->points, &w, &nw, err)) != TF_OK ||
+        (rc = tf_peaks_ss_alloc(ss, o->quantity, &g, err)) != TF_OK)
+        goto done;
+    /* Every peak is found before the table starts: an error leaves no half table. */
+    for (k = 0; k < ss->p; k++) {
+        if ((rc = tf_peaks_find(tf_peaks_ss_gain, g, k, w, nw, &pk[k], &np[k], err)) != TF_OK) {
+            char inner[TF_ERRLEN];
+
+            memcpy(inner, err, sizeof inner);
+            tf_status_set(err, rc, "output '%s': %s", m->mass[ss->output[k]].name, inner);
+            goto done;
+        }
+    }
+    if ((rc = tf_table_begin(fp, o->format, "peaks", cols, ncol, &t, err)) != TF_OK)
+        goto done;
+    tf_table_note(t, "model %s; force at '%s'; peaks of the %s gain in dB re 1 %s", m->source,
+                  m->mass[m->force].name, quantity_name(o->quantity), quantity_unit(o->quantity));
+    tf_table_note(t, "searched %.6g to %.6g Hz (%s) on %zu frequencies (%zu log-spaced plus "
+                  "detail around the poles), refined to a root of d|H|/dw",
+                  wmin / (2.0 * M_PI), wmax / (2.0 * M_PI),
+                  o->fmin_hz > 0.0 && o->fmax_hz > 0.0 ? "--fmin/--fmax" :
+                  o->fmin_hz > 0.0 || o->fmax_hz > 0.0 ? "partly automatic" :
+                  "automatic: a decade beyond the poles and zeros", nw, o->points);
+    for (k = 0; k < ss->p; k++)
+        if (np[k] == 0)
+            tf_table_note(t, "output '%s': no local maximum of the gain in range",
+                          m->mass[ss->output[k]].name);
+    for (k = 0; k < ss->p && rc == TF_OK; k++) {
+        for (i = 0; i < np[k] && rc == TF_OK; i++) {
+            size_t j = tf_peaks_nearest_pole(z->pole, z->n, pk[k][i].omega);
+
+            cells[0].str = m->mass[ss->output[k]].name;
+            cells[1].num = pk[k][i].omega / (2.0 * M_PI);
+            cells[2].num = pk[k][i].mag_db;
+            cells[3].num = pk[k][i].omega;
+            cells[4].null = cells[5].null = cells[6].null = cells[7].null = j >= z->n;
+            if (j < z->n) {
+                cells[4].num = creal(z->pole[j]);
+                cells[5].num = cimag(z->pole[j]);
+                cells[6].num = cimag(z->pole[j]) / (2.0 * M_PI);
+                cells[7].num = tf_zpk_zeta(z->pole[j]);
+            }
+            rc = tf_table_row(t, cells);
+        }
+    }
+    if (rc != TF_OK) {
+        tf_table_end(t, NULL);
+        rc = tf_status_set(err, TF_EIO, "write error");
+    } else {
+        rc = tf_table_end(t, err);
+    }
+done:
+    if (pk != NULL)
+        for (k = 0; k < ss->p; k++)
+            free(pk[k]);
+    free(pk);
+    free(np);
+    tf_peaks_ss_free(g);
+    tf_zpk_free(z);
+    free(w);
+    return rc;
+}
