@@ -1,0 +1,121 @@
+/* response.h: biodynamic response functions (ISO 5982): apparent mass, impedance, transmissibility. */
+#ifndef TFGEN_RESPONSE_H
+#define TFGEN_RESPONSE_H
+
+#include <complex.h>
+#include <stddef.h>
+
+#include "tfgen/model.h"
+
+/*
+ * With F the force on the force mass f and H_j(jw) = Z_j / F the
+ * displacement of mass j per unit force (the frequency response of the
+ * state space, tf_freqresp), the acceleration of mass j is a_j = -w^2 H_j F
+ * and its velocity v_j = jw H_j F, so (all complex, w in rad/s > 0):
+ *
+ *   apparent mass            M(jw)  = F / a_f = -1 / (w^2 H_f)          kg
+ *   body apparent mass       Mb(jw) = F_body / a_f                       kg
+ *   driving-point impedance  Z(jw)  = F / v_f = 1 / (jw H_f)             N s/m
+ *   transmissibility         T_j(jw) = a_j / a_f = H_j / H_f             1
+ *
+ * F_body is the force the force mass passes into the rest of the body
+ * through its links to other masses (links from the force mass to ground
+ * excluded).  Newton's law for the force mass gives F_body = F - m_f a_f -
+ * (force of the force mass's ground links), so Mb = M - m_f when the force
+ * mass has no ground link.  That difference cancels badly where the body
+ * decouples (at high frequency Mb << m_f), so Mb is computed instead from the
+ * other side of the links: summing Newton's law over the body (every mass
+ * the force reaches, except f), internal link forces cancel in pairs and
+ *
+ *   F_body = sum_{i in body} (m_i a_i + g_i(jw) Z_i),  g_i = k_ig + jw c_ig,
+ *
+ * with k_ig, c_ig the mass's links to ground, hence
+ *
+ *   Mb(jw) = sum_{i in body} (m_i - g_i(jw) / w^2) T_i(jw),
+ *
+ * a sum of terms that do not cancel at either end of the band.  For a
+ * free-floating model Mb = sum m_i T_i, which tends to the body's total mass
+ * at low frequency, as M tends to the whole model's mass.
+ *
+ * M and Z are then computed as M = m_f - g_f(jw) / w^2 + Mb and Z = jw M,
+ * not as -1 / (w^2 H_f): near the rigid-body double pole at s = 0 the
+ * solve's error in H_f grows like eps |A| / w^2 (the seated model's M has a
+ * relative error of 4e-7 at 1e-4 Hz that way, against 50-digit arithmetic),
+ * but that error lies along the rigid-body motion, common to every H_i, and
+ * cancels in the ratios T_i (2e-15 at 1e-4 Hz).
+ */
+typedef enum {
+    TF_RESP_APPARENT_MASS,
+    TF_RESP_BODY_APPARENT_MASS,
+    TF_RESP_IMPEDANCE,
+    TF_RESP_TRANSMISSIBILITY
+} tf_response_kind;
+
+#define TF_RESP_KINDS 4
+
+/* A workspace for one model (copied in, so the model may be freed first) and
+ * a list of transmissibility targets.  Free with tf_response_free. */
+typedef struct tf_response tf_response;
+
+/*
+ * Builds the state space of m with every mass the force reaches as an
+ * output and reduces it to Hessenberg form once (tf_freqresp, TF_FREQ_HESS).
+ * target[0..nt) are the masses whose transmissibility is wanted (nt may be
+ * 0); TF_EINPUT if one is out of range or not joined to the force mass.
+ * With slopes nonzero it also reduces the doubled system ([A I; 0 A],
+ * [0; b], [c 0; 0 c]), whose outputs are c (jwI - A)^-2 b and H, so that
+ * tf_response_eval_deriv and tf_response_gain can give dR/dw exactly by the
+ * same O(n^2) solve (dH/dw = -j c (jwI - A)^-2 b).
+ */
+int tf_response_alloc(const tf_model *m, const size_t *target, size_t nt, int slopes,
+                      tf_response **out, char *err);
+
+/* Frees a workspace; NULL is a no-op. */
+void tf_response_free(tf_response *r);
+
+/* The number of complex values tf_response_eval writes for kind: nt for
+ * transmissibility, 1 for the others. */
+size_t tf_response_count(const tf_response *r, tf_response_kind kind);
+
+/*
+ * Evaluates the response function kind at w rad/s (w > 0) into v[0..count).
+ * TF_ENUMERIC when jw is at a pole or at a zero of H_f (the functions are
+ * unbounded there); TF_EINPUT for the body's apparent mass of a force mass
+ * with no link to another mass (it is identically 0).
+ */
+int tf_response_eval(tf_response *r, double omega, tf_response_kind kind, double complex *v,
+                     char *err);
+
+/* As tf_response_eval, and also the derivatives dR/dw (unit per rad/s) into
+ * dv[0..count); the workspace must have been allocated with slopes. */
+int tf_response_eval_deriv(tf_response *r, double omega, tf_response_kind kind,
+                           double complex *v, double complex *dv, char *err);
+
+/*
+ * A gain function for the peak search of peaks.h (a tf_gain_fn): with ctx a
+ * tf_response_gain_ctx, the value k of the context's kind at w rad/s as
+ * *db = 20 log10 |R_k(jw)| (dB re 1 of the kind's unit) and *slope =
+ * d ln|R_k| / d ln w = w Re(R_k' / R_k).  Needs a workspace with slopes.
+ */
+typedef struct {
+    tf_response *r;
+    tf_response_kind kind;
+} tf_response_gain_ctx;
+
+int tf_response_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err);
+
+/* The kind's name as the command line spells it ("apparent-mass",
+ * "body-apparent-mass", "impedance", "transmissibility"), its column stem
+ * ("apparent_mass", ...) and its unit ("kg", "N s/m", "1"). */
+const char *tf_response_name(tf_response_kind kind);
+const char *tf_response_stem(tf_response_kind kind);
+const char *tf_response_unit(tf_response_kind kind);
+
+/* Sets *kind from a name as tf_response_name spells it; TF_EINPUT otherwise. */
+int tf_response_parse(const char *name, tf_response_kind *kind);
+
+/* The sum of the masses the force reaches (kg): the low-frequency limit of
+ * the apparent mass of a free-floating model. */
+double tf_response_total_mass(const tf_response *r);
+
+#endif

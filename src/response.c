@@ -1,0 +1,366 @@
+/* response.c: apparent mass, driving-point impedance and transmissibility from the Hessenberg response. */
+#include "tfgen/response.h"
+#include "tfgen/freqresp.h"
+#include "tfgen/ss.h"
+#include "tfgen/status.h"
+#include "tfgen/zpk.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct tf_response {
+    tf_freqresp *fr;      /* outputs: the force mass first, then every other reached mass */
+    size_t p;             /* outputs of fr: the masses the force reaches */
+    size_t *mass;         /* p mass indices, mass[0] = the force mass */
+    double *m;            /* p masses (kg) */
+    double *gk, *gc;      /* p sums of the stiffness (N/m) and damping (N s/m) to ground */
+    size_t nt;            /* transmissibility targets */
+    size_t *slot;         /* nt output slots of the targets */
+    tf_freqresp *fr2;     /* slopes: the doubled system, outputs G = c (jwI - A)^-2 b, then H */
+    double complex *h;    /* p displacement responses at the last frequency */
+    double complex *h2;   /* slopes: 2p outputs of fr2 */
+    double complex *dz;   /* zeros of the driving-point response H_f (NULL: unknown) */
+    size_t n_dz;
+    double complex *gv, *gdv; /* slopes: values and derivatives for tf_response_gain */
+    double total;         /* sum of m[0..p) */
+    char force_name[TF_NAMELEN];
+};
+
+static const char *const kind_names[TF_RESP_KINDS] = {"apparent-mass", "body-apparent-mass",
+                                                      "impedance", "transmissibility"};
+static const char *const kind_stems[TF_RESP_KINDS] = {"apparent_mass", "body_apparent_mass",
+                                                      "impedance", "transmissibility"};
+static const char *const kind_units[TF_RESP_KINDS] = {"kg", "kg", "N s/m", "1"};
+
+/* The doubled system ([A I; 0 A], [0; b], [c 0; 0 c]) of ss: its state
+ * (x1, x2) solves x2 = (sI - A)^-1 b and x1 = (sI - A)^-1 x2, so its first p
+ * outputs are c (sI - A)^-2 b and the next p are H.  Only the fields that
+ * tf_freqresp reads (n, p, a, b, c) are set. */
+static int doubled(const tf_ss *ss, tf_freqresp **out, char *err)
+{
+    size_t n = ss->n, n2 = 2 * n, p = ss->p, i, j;
+    tf_ss d;
+    int rc;
+
+    memset(&d, 0, sizeof d);
+    d.n = n2;
+    d.p = 2 * p;
+    d.a = calloc(n2 * n2, sizeof *d.a);
+    d.b = calloc(n2, sizeof *d.b);
+    d.c = calloc(2 * p * n2, sizeof *d.c);
+    if (d.a == NULL || d.b == NULL || d.c == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state workspace", n2);
+        goto done;
+    }
+    for (j = 0; j < n; j++) {
+        for (i = 0; i < n; i++) {
+            d.a[i + j * n2] = ss->a[i + j * n];
+            d.a[(n + i) + (n + j) * n2] = ss->a[i + j * n];
+        }
+        d.a[j + (n + j) * n2] = 1.0;
+        d.b[n + j] = ss->b[j];
+    }
+    for (i = 0; i < p; i++)
+        for (j = 0; j < n; j++) {
+            d.c[i * n2 + j] = ss->c[i * n + j];
+            d.c[(p + i) * n2 + n + j] = ss->c[i * n + j];
+        }
+    rc = tf_freqresp_alloc(&d, TF_FREQ_HESS, out, err);
+done:
+    free(d.a);
+    free(d.b);
+    free(d.c);
+    return rc;
+}
+
+/* The zeros of H_f, where the response functions have their poles (the
+ * resonances of the body on a clamped force mass); NULL when they cannot be
+ * computed, which only costs the peak search its grid detail. */
+static void driving_point_zeros(const tf_model *m, tf_response *r)
+{
+    tf_ss *ss = NULL;
+    tf_zpk *z = NULL;
+    char err[TF_ERRLEN];
+
+    if (tf_ss_build(m, &m->force, 1, &ss, err) == TF_OK &&
+        tf_zpk_build(ss, TF_DISP, &z, err) == TF_OK && z->n_zero[0] > 0 &&
+        (r->dz = malloc(z->n_zero[0] * sizeof *r->dz)) != NULL) {
+        memcpy(r->dz, z->zero, z->n_zero[0] * sizeof *r->dz);
+        r->n_dz = z->n_zero[0];
+    }
+    tf_zpk_free(z);
+    tf_ss_free(ss);
+}
+
+int tf_response_alloc(const tf_model *m, const size_t *target, size_t nt, int slopes,
+                      tf_response **out, char *err)
+{
+    tf_response *r = calloc(1, sizeof *r);
+    unsigned char *reach = malloc(m->n_mass);
+    size_t *slot_of = malloc(m->n_mass * sizeof *slot_of);
+    tf_ss *ss = NULL;
+    size_t i, k;
+    int rc = TF_OK;
+
+    *out = NULL;
+    if (r == NULL || reach == NULL || slot_of == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    snprintf(r->force_name, sizeof r->force_name, "%s", m->mass[m->force].name);
+    tf_model_reach(m, m->force, reach);
+    r->mass = malloc(m->n_mass * sizeof *r->mass);
+    r->slot = malloc((nt ? nt : 1) * sizeof *r->slot);
+    if (r->mass == NULL || r->slot == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    r->mass[r->p++] = m->force;
+    for (i = 0; i < m->n_mass; i++)
+        if (reach[i] && i != m->force)
+            r->mass[r->p++] = i;
+    for (i = 0; i < m->n_mass; i++)
+        slot_of[i] = (size_t)-1;
+    for (k = 0; k < r->p; k++)
+        slot_of[r->mass[k]] = k;
+    for (k = 0; k < nt; k++) {
+        if (target[k] >= m->n_mass) {
+            rc = tf_status_set(err, TF_EINPUT, "transmissibility target %zu out of range", target[k]);
+            goto done;
+        }
+        if (slot_of[target[k]] == (size_t)-1) {
+            rc = tf_status_set(err, TF_EINPUT,
+                               "transmissibility to '%s': not joined to the force mass '%s' by "
+                               "any link",
+                               m->mass[target[k]].name, r->force_name);
+            goto done;
+        }
+        r->slot[k] = slot_of[target[k]];
+    }
+    r->nt = nt;
+    r->m = malloc(r->p * sizeof *r->m);
+    r->gk = calloc(r->p, sizeof *r->gk);
+    r->gc = calloc(r->p, sizeof *r->gc);
+    r->h = malloc(r->p * sizeof *r->h);
+    if (r->m == NULL || r->gk == NULL || r->gc == NULL || r->h == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    for (k = 0; k < r->p; k++) {
+        r->m[k] = m->mass[r->mass[k]].m;
+        r->total += r->m[k];
+    }
+    for (i = 0; i < m->n_link; i++) {
+        size_t s = slot_of[m->link[i].a];
+
+        if (m->link[i].b != TF_GROUND || s == (size_t)-1)
+            continue;
+        r->gk[s] += tf_model_link_k(m, i);
+        r->gc[s] += tf_model_link_c(m, i);
+    }
+    if ((rc = tf_ss_build(m, r->mass, r->p, &ss, err)) != TF_OK ||
+        (rc = tf_freqresp_alloc(ss, TF_FREQ_HESS, &r->fr, err)) != TF_OK)
+        goto done;
+    if (slopes) {
+        r->h2 = malloc(2 * r->p * sizeof *r->h2);
+        r->gv = malloc((nt > 1 ? nt : 1) * sizeof *r->gv);
+        r->gdv = malloc((nt > 1 ? nt : 1) * sizeof *r->gdv);
+        if (r->h2 == NULL || r->gv == NULL || r->gdv == NULL) {
+            rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+            goto done;
+        }
+        if ((rc = doubled(ss, &r->fr2, err)) != TF_OK)
+            goto done;
+        driving_point_zeros(m, r);
+    }
+done:
+    tf_ss_free(ss);
+    free(reach);
+    free(slot_of);
+    if (rc != TF_OK) {
+        tf_response_free(r);
+        return rc;
+    }
+    *out = r;
+    return TF_OK;
+}
+
+void tf_response_free(tf_response *r)
+{
+    if (r == NULL)
+        return;
+    tf_freqresp_free(r->fr);
+    tf_freqresp_free(r->fr2);
+    free(r->h2);
+    free(r->gv);
+    free(r->gdv);
+    free(r->dz);
+    free(r->mass);
+    free(r->m);
+    free(r->gk);
+    free(r->gc);
+    free(r->slot);
+    free(r->h);
+    free(r);
+}
+
+size_t tf_response_count(const tf_response *r, tf_response_kind kind)
+{
+    return kind == TF_RESP_TRANSMISSIBILITY ? r->nt : 1;
+}
+
+double tf_response_total_mass(const tf_response *r)
+{
+    return r->total;
+}
+
+/* Evaluates kind at w into v and, when dv is not NULL, dR/dw into dv: the
+ * responses H_i (and H_i' = -j G_i) of every reached mass come from one
+ * Hessenberg solve, the functions from the formulas of response.h. */
+static int compute(tf_response *r, double omega, tf_response_kind kind, double complex *v,
+                   double complex *dv, char *err)
+{
+    const double w2 = omega * omega;
+    const double complex *h;
+    double complex hf, dhf = 0.0, s, ds, mb, dmb, am, dam;
+    size_t k, p = r->p;
+    int rc;
+
+    if (kind == TF_RESP_BODY_APPARENT_MASS && p == 1)
+        return tf_status_set(err, TF_EINPUT,
+                             "the force mass '%s' has no link to another mass: the body's "
+                             "apparent mass is identically 0",
+                             r->force_name);
+    if (dv != NULL) {
+        if (r->fr2 == NULL)
+            return tf_status_set(err, TF_EINPUT, "response workspace allocated without slopes");
+        if ((rc = tf_freqresp_eval(r->fr2, omega, r->h2, err)) != TF_OK)
+            return rc;
+        h = r->h2 + p;
+        dhf = CMPLX(cimag(r->h2[0]), -creal(r->h2[0])); /* -j G_f */
+    } else {
+        if ((rc = tf_freqresp_eval(r->fr, omega, r->h, err)) != TF_OK)
+            return rc;
+        h = r->h;
+    }
+    hf = h[0];
+    if (hf == 0.0)
+        return tf_status_set(err, TF_ENUMERIC,
+                             "%.17g Hz is a zero of the driving-point response of '%s': the "
+                             "response functions are unbounded there",
+                             omega / (2.0 * M_PI), r->force_name);
+    if (kind == TF_RESP_TRANSMISSIBILITY) {
+        for (k = 0; k < r->nt; k++) {
+            size_t q = r->slot[k];
+
+            v[k] = h[q] / hf;
+            if (dv)
+                dv[k] = (CMPLX(cimag(r->h2[q]), -creal(r->h2[q])) - v[k] * dhf) / hf;
+        }
+    } else {
+        /* Mb = S / H_f with S = sum over the body of c_i H_i, c_i = m_i -
+         * g_i / w^2; then M = m_f - g_f / w^2 + Mb (Newton for the force
+         * mass) and Z = jw M.  Not M = -1 / (w^2 H_f): see response.h. */
+        s = ds = 0.0;
+        for (k = 1; k < p; k++) {
+            double complex c = CMPLX(r->m[k] - r->gk[k] / w2, -r->gc[k] / omega);
+
+            s += c * h[k];
+            if (dv) {
+                double complex dc = CMPLX(2.0 * r->gk[k] / (w2 * omega), r->gc[k] / w2);
+                double complex dh = CMPLX(cimag(r->h2[k]), -creal(r->h2[k]));
+
+                ds += dc * h[k] + c * dh;
+            }
+        }
+        mb = s / hf;
+        dmb = dv ? (ds - mb * dhf) / hf : 0.0;
+        am = CMPLX(r->m[0] - r->gk[0] / w2, -r->gc[0] / omega) + mb;
+        dam = CMPLX(2.0 * r->gk[0] / (w2 * omega), r->gc[0] / w2) + dmb;
+        switch (kind) {
+        case TF_RESP_BODY_APPARENT_MASS:
+            v[0] = mb;
+            if (dv)
+                dv[0] = dmb;
+            break;
+        case TF_RESP_IMPEDANCE:
+            v[0] = CMPLX(0.0, omega) * am;
+            if (dv)
+                dv[0] = CMPLX(0.0, 1.0) * am + CMPLX(0.0, omega) * dam;
+            break;
+        default:
+            v[0] = am;
+            if (dv)
+                dv[0] = dam;
+            break;
+        }
+    }
+    for (k = 0; k < tf_response_count(r, kind); k++)
+        if (!isfinite(creal(v[k])) || !isfinite(cimag(v[k])) ||
+            (dv && (!isfinite(creal(dv[k])) || !isfinite(cimag(dv[k])))))
+            return tf_status_set(err, TF_ENUMERIC,
+                                 "the %s is not finite at %.17g Hz (a zero of the "
+                                 "driving-point response of '%s')",
+                                 kind_names[kind], omega / (2.0 * M_PI), r->force_name);
+    return TF_OK;
+}
+
+int tf_response_eval(tf_response *r, double omega, tf_response_kind kind, double complex *v,
+                     char *err)
+{
+    return compute(r, omega, kind, v, NULL, err);
+}
+
+int tf_response_eval_deriv(tf_response *r, double omega, tf_response_kind kind,
+                           double complex *v, double complex *dv, char *err)
+{
+    return compute(r, omega, kind, v, dv, err);
+}
+
+int tf_response_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err)
+{
+    tf_response_gain_ctx *g = ctx;
+    tf_response *r = g->r;
+    double complex *v = r->gv, *dv = r->gdv;
+    int rc;
+
+    if (k >= tf_response_count(r, g->kind))
+        return tf_status_set(err, TF_EINPUT, "response function %zu out of range", k);
+    if ((rc = compute(r, omega, g->kind, v, dv, err)) != TF_OK)
+        return rc;
+    if (v[k] == 0.0)
+        return tf_status_set(err, TF_ENUMERIC, "the %s is exactly 0 at %.17g Hz",
+                             kind_names[g->kind], omega / (2.0 * M_PI));
+    *db = 20.0 * log10(cabs(v[k]));
+    *slope = omega * creal(dv[k] / v[k]);
+    return TF_OK;
+}
+
+const char *tf_response_name(tf_response_kind kind)
+{
+    return kind_names[kind];
+}
+
+const char *tf_response_stem(tf_response_kind kind)
+{
+    return kind_stems[kind];
+}
+
+const char *tf_response_unit(tf_response_kind kind)
+{
+    return kind_units[kind];
+}
+
+int tf_response_parse(const char *name, tf_response_kind *kind)
+{
+    size_t i;
+
+    for (i = 0; i < TF_RESP_KINDS; i++)
+        if (strcmp(name, kind_names[i]) == 0) {
+            *kind = (tf_response_kind)i;
+            return TF_OK;
+        }
+    return TF_EINPUT;
+}
