@@ -7,6 +7,7 @@
 #include "tfgen/report.h"
 #include "tfgen/ss.h"
 #include "tfgen/status.h"
+#include "tfgen/tfreport.h"
 #include "tfgen/zpk.h"
 
 #include <errno.h>
@@ -23,7 +24,7 @@
 #define EXIT_CHECK 1 /* a check (--check-paper) found a difference */
 #define EXIT_INPUT 2 /* usage, input or numerical error */
 
-enum action { ACT_BODE, ACT_PEAKS };
+enum action { ACT_BODE, ACT_POLES, ACT_ZEROS, ACT_ZPK, ACT_TF, ACT_CHECK_PAPER, ACT_PEAKS };
 
 struct opts {
     const char *model_path;  /* NULL: the built-in paper model */
@@ -38,6 +39,8 @@ struct opts {
     size_t points;
     int rad;                 /* frequency column in rad/s */
     enum action action;
+    int digits;              /* --digits N for --tf text; 0: the style's default */
+    tf_tf_style tf_style;    /* --tf-style paper|matlab|latex */
 };
 
 /* What every report works from, built once from the options. */
@@ -62,6 +65,13 @@ static void usage(FILE *fp)
             "\n"
             "Reports (one at a time; --bode when none is given):\n"
             "  --bode                 gain (dB) and phase (degrees) on the frequency grid\n"
+            "  --poles                poles with wn, f, zeta, tau, like MATLAB's damp\n"
+            "  --zeros                transmission zeros of each output\n"
+            "  --zpk                  gain, zeros and poles of each output\n"
+            "  --tf                   numerator and denominator coefficients (Figures 21-23),\n"
+            "                         with a self-check against the state-space response\n"
+            "  --check-paper          every coefficient printed in Figures 21-23 against the\n"
+            "                         model's (exit status 1 when one differs)\n"
             "  --peaks                resonance peaks of each output's gain, refined between\n"
             "                         grid points, with the nearest pole (range: --fmin/--fmax,\n"
             "                         else a decade beyond the poles and zeros)\n"
@@ -79,6 +89,11 @@ static void usage(FILE *fp)
             "  --fmax HZ              highest frequency (default 100)\n"
             "  --points N             number of frequencies (default 500)\n"
             "  --rad                  print frequencies in rad/s instead of Hz\n"
+            "\n"
+            "Transfer-function forms (--tf):\n"
+            "  --tf-style S           paper (default: 0.067 s^22 + 1148 s^21 + ...), matlab\n"
+            "                         (num = [...]; den = [...];) or latex, in --format text\n"
+            "  --digits N             significant digits, 1-17 (default 4; matlab 17)\n"
             "\n"
             "Output:\n"
             "  --format F             text (default, gnuplot-ready), tsv, csv or json\n"
@@ -131,6 +146,13 @@ static int parse_quantity(const char *text, tf_quantity *q, char *err)
 
 enum {
     OPT_MODEL = 256,
+    OPT_POLES,
+    OPT_ZEROS,
+    OPT_ZPK,
+    OPT_TF,
+    OPT_TF_STYLE,
+    OPT_DIGITS,
+    OPT_CHECK_PAPER,
     OPT_SET,
     OPT_OUTPUT,
     OPT_QUANTITY,
@@ -155,6 +177,13 @@ static const struct option long_options[] = {
     {"format", required_argument, NULL, OPT_FORMAT},
     {"out", required_argument, NULL, 'o'},
     {"bode", no_argument, NULL, OPT_BODE},
+    {"poles", no_argument, NULL, OPT_POLES},
+    {"zeros", no_argument, NULL, OPT_ZEROS},
+    {"zpk", no_argument, NULL, OPT_ZPK},
+    {"tf", no_argument, NULL, OPT_TF},
+    {"tf-style", required_argument, NULL, OPT_TF_STYLE},
+    {"digits", required_argument, NULL, OPT_DIGITS},
+    {"check-paper", no_argument, NULL, OPT_CHECK_PAPER},
     {"peaks", no_argument, NULL, OPT_PEAKS},
     {"help", no_argument, NULL, 'h'},
     {"version", no_argument, NULL, 'V'},
@@ -223,6 +252,35 @@ static int parse_options(int argc, char **argv, struct opts *o, int *exit_now, c
         case OPT_BODE:
             rc = set_action(o, &have_action, ACT_BODE, "--bode", err);
             break;
+        case OPT_POLES:
+            rc = set_action(o, &have_action, ACT_POLES, "--poles", err);
+            break;
+        case OPT_ZEROS:
+            rc = set_action(o, &have_action, ACT_ZEROS, "--zeros", err);
+            break;
+        case OPT_ZPK:
+            rc = set_action(o, &have_action, ACT_ZPK, "--zpk", err);
+            break;
+        case OPT_TF:
+            rc = set_action(o, &have_action, ACT_TF, "--tf", err);
+            break;
+        case OPT_CHECK_PAPER:
+            rc = set_action(o, &have_action, ACT_CHECK_PAPER, "--check-paper", err);
+            break;
+        case OPT_TF_STYLE:
+            if (tf_tfreport_style_parse(optarg, &o->tf_style) != TF_OK)
+                rc = tf_status_set(err, TF_EINPUT,
+                                   "--tf-style: expected paper, matlab or latex, got '%s'", optarg);
+            break;
+        case OPT_DIGITS: {
+            size_t d = 0;
+
+            rc = parse_size("--digits", optarg, &d, err);
+            if (rc == TF_OK && (d < 1 || d > 17))
+                rc = tf_status_set(err, TF_EINPUT, "--digits: expected 1 to 17, got '%s'", optarg);
+            o->digits = (int)d;
+            break;
+        }
         case OPT_PEAKS:
             rc = set_action(o, &have_action, ACT_PEAKS, "--peaks", err);
             break;
@@ -489,12 +547,92 @@ static int run_peaks(const struct opts *o, struct job *j, FILE *fp, char *err)
     return tf_peaks_report(fp, j->model, j->ss, &po, err);
 }
 
+/* --poles, --zeros, --zpk and --tf: the factored and the coefficient forms. */
+static int run_tf(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    const char **names = malloc(j->p * sizeof *names);
+    const char *src = j->model->source;
+    double *f = NULL, *w = NULL, worst = 0.0;
+    tf_zpk *z = NULL;
+    size_t i, nf = o->points;
+    int rc, digits = o->digits ? o->digits : o->tf_style == TF_STYLE_MATLAB ? 17 : 4;
+
+    if (names == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    for (i = 0; i < j->p; i++)
+        names[i] = out_name(j, i);
+    if ((rc = tf_zpk_build(j->ss, o->quantity, &z, err)) != TF_OK)
+        goto done;
+    if (o->action == ACT_POLES) {
+        rc = tf_tfreport_poles(fp, o->format, z, src, err);
+    } else if (o->action == ACT_ZEROS) {
+        rc = tf_tfreport_zeros(fp, o->format, z, names, src, err);
+    } else if (o->action == ACT_ZPK) {
+        rc = tf_tfreport_zpk(fp, o->format, z, names, src, err);
+    } else {
+        /* The self-check runs on the Bode grid (--fmin, --fmax, --points). */
+        f = malloc(nf * sizeof *f);
+        w = malloc(nf * sizeof *w);
+        if (f == NULL || w == NULL) {
+            rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nf);
+            goto done;
+        }
+        if ((rc = tf_freqresp_grid(o->fmin, o->fmax, nf, f, err)) != TF_OK)
+            goto done;
+        for (i = 0; i < nf; i++)
+            w[i] = 2.0 * M_PI * f[i];
+        rc = tf_tfreport_tf(fp, o->format, o->tf_style, digits, j->ss, z, names, src, w, nf,
+                            &worst, err);
+        if (rc == TF_OK && worst > TF_COEFF_WARN)
+            fprintf(stderr, "tfgen: warning: the coefficient form is ill-conditioned for this "
+                    "model (self-check error %.2g > %.0g); use --zpk\n", worst, TF_COEFF_WARN);
+        else if (rc == TF_OK && (o->format == TF_FMT_TSV || o->format == TF_FMT_CSV))
+            fprintf(stderr, "tfgen: note: self-check: the coefficient form reproduces the "
+                    "state-space response to %.2g\n", worst);
+    }
+done:
+    tf_zpk_free(z);
+    free(names);
+    free(f);
+    free(w);
+    return rc;
+}
+
+/* --check-paper: -1 (exit status 1) when a printed coefficient differs. */
+static int run_check_paper(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    char summary[200];
+    size_t differ = 0;
+    int rc;
+
+    if (o->quantity != TF_DISP)
+        return tf_status_set(err, TF_EINPUT, "--check-paper: the paper prints displacement "
+                             "transfer functions; drop --quantity");
+    rc = tf_tfreport_check_paper(fp, o->format, j->model, summary, sizeof summary, &differ, err);
+    if (rc != TF_OK)
+        return rc;
+    if (differ > 0) {
+        fprintf(stderr, "tfgen: check-paper failed: %s (rows with status 'differ')\n", summary);
+        return -1;
+    }
+    if (o->format == TF_FMT_TSV || o->format == TF_FMT_CSV)
+        fprintf(stderr, "tfgen: %s\n", summary);
+    return TF_OK;
+}
+
 /* Runs the chosen report into fp; returns a status, or -1 for a failed check. */
 static int run(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
     switch (o->action) {
     case ACT_BODE:
         return run_bode(o, j, fp, err);
+    case ACT_POLES:
+    case ACT_ZEROS:
+    case ACT_ZPK:
+    case ACT_TF:
+        return run_tf(o, j, fp, err);
+    case ACT_CHECK_PAPER:
+        return run_check_paper(o, j, fp, err);
     case ACT_PEAKS:
         return run_peaks(o, j, fp, err);
     }

@@ -1,5 +1,6 @@
 /* zpk.c: poles by dgeevx, zeros by the system pencil (dggevx), gain by Markov parameters. */
 #include "tfgen/zpk.h"
+#include "tfgen/poly.h"
 #include "tfgen/status.h"
 
 #include <float.h>
@@ -26,6 +27,86 @@ static int cmp_root(const void *pa, const void *pb)
 static void sort_roots(double complex *r, size_t n)
 {
     qsort(r, n, sizeof *r, cmp_root);
+}
+
+/*
+ * A root of multiplicity m is perturbed by rounding to a ring of radius
+ * about |z| (kappa eps)^(1/m) (1.2e-4 |z| for m = 4), while the mean of the
+ * ring stays accurate to about kappa eps.  Multiple zeros are common in
+ * mechanical models: every link with the same k/c on every path from the
+ * force to the output gives a factor (c s + k), so the paper's head has a
+ * fourfold zero at -5364/365.1.  A group of m roots whose spread about
+ * their mean is below TF_CLUSTER_FACTOR |mean| eps^(1/m) is not resolved by
+ * double precision at all; it is reported as its mean, m times, which is
+ * exact for a multiple root and within the (smaller) true spread otherwise.
+ * The factor 10 allows for a modest condition number kappa; a genuine pair
+ * of zeros is merged only when closer than 1.5e-7 of its modulus, where
+ * rounding alone would move each of them by more than that distance.
+ */
+#define TF_CLUSTER_FACTOR 10.0
+
+/* The widest group that is looked for: beyond 8 coincident roots the ring
+ * radius eps^(1/8) = 1e-2 no longer separates clusters from neighbours. */
+#define TF_CLUSTER_MAX 8
+
+static void merge_clusters(double complex *r, size_t n)
+{
+    size_t i, j, idx[TF_CLUSTER_MAX];
+    unsigned char *done = calloc(n ? n : 1, 1);
+
+    if (done == NULL)
+        return; /* the roots stay as computed: correct, only less accurate */
+    for (i = 0; i < n; i++) {
+        double complex mean;
+        double spread = 0.0, radius = cabs(r[i]) * TF_CLUSTER_FACTOR * pow(DBL_EPSILON, 1.0 / TF_CLUSTER_MAX);
+        size_t m = 0, up = 0, down = 0, g;
+
+        if (done[i] || r[i] == 0.0)
+            continue;
+        for (j = i; j < n && m < TF_CLUSTER_MAX; j++)
+            if (!done[j] && cabs(r[j] - r[i]) <= radius)
+                idx[m++] = j;
+        /* Shrink the candidate group until its spread fits its size. */
+        while (m >= 2) {
+            double sre = 0.0, sim = 0.0;
+
+            for (g = 0; g < m; g++) {
+                sre += creal(r[idx[g]]);
+                sim += cimag(r[idx[g]]);
+            }
+            mean = CMPLX(sre / (double)m, sim / (double)m);
+            spread = 0.0;
+            for (g = 0; g < m; g++)
+                spread = fmax(spread, cabs(r[idx[g]] - mean));
+            if (spread <= TF_CLUSTER_FACTOR * cabs(mean) * pow(DBL_EPSILON, 1.0 / (double)m))
+                break;
+            /* Drop the member farthest from r[i]. */
+            {
+                size_t far = 1;
+
+                for (g = 2; g < m; g++)
+                    if (cabs(r[idx[g]] - r[i]) > cabs(r[idx[far]] - r[i]))
+                        far = g;
+                idx[far] = idx[--m];
+            }
+        }
+        if (m < 2) {
+            done[i] = 1;
+            continue;
+        }
+        for (g = 0; g < m; g++) {
+            up += cimag(r[idx[g]]) > 0.0;
+            down += cimag(r[idx[g]]) < 0.0;
+        }
+        /* A group closed under conjugation has a real mean. */
+        if (up == down)
+            mean = creal(mean);
+        for (g = 0; g < m; g++) {
+            r[idx[g]] = mean;
+            done[idx[g]] = 1;
+        }
+    }
+    free(done);
 }
 
 int tf_zpk_poles(const tf_ss *ss, double complex *pole, char *err)
@@ -117,80 +198,220 @@ done:
     return rc;
 }
 
-typedef struct {
-    double complex z;
-    double finite; /* |beta| / |(alpha, beta)|: 1 for 0, -> 0 for infinite */
-} gen_eig;
-
-static int cmp_finite(const void *pa, const void *pb)
+/*
+ * A Householder reflector H = I - tau u u' that maps x[0..m) onto
+ * beta e_(m-1), the whole vector into its last coordinate: u is written
+ * into u[0..m), tau is returned, and tau = 0 when x is 0.
+ */
+static double house_last(const double *x, size_t m, double *u, double *beta)
 {
-    const gen_eig *a = pa, *b = pb;
+    double scale = 0.0, s = 0.0, alpha, norm;
+    size_t i;
 
-    return a->finite > b->finite ? -1 : a->finite < b->finite ? 1 : 0;
+    for (i = 0; i < m; i++)
+        scale = fmax(scale, fabs(x[i]));
+    if (scale == 0.0) {
+        *beta = 0.0;
+        return 0.0;
+    }
+    for (i = 0; i < m; i++)
+        s += (x[i] / scale) * (x[i] / scale);
+    norm = scale * sqrt(s);
+    alpha = x[m - 1];
+    *beta = alpha >= 0.0 ? -norm : norm;
+    for (i = 0; i < m; i++)
+        u[i] = x[i];
+    u[m - 1] = alpha - *beta;
+    /* H = I - 2 u u' / (u'u), u'u = 2 norm (norm + |alpha|). */
+    return 1.0 / (norm * (norm + fabs(alpha)));
 }
 
-/* The nz finite zeros of output k into zero[0..nz). */
-static int pencil_zeros(const tf_ss *ss, size_t k, size_t nz, double complex *zero, char *err)
+/* a (m x m, leading dimension lda) := H a H with H = I - tau u u'. */
+static void house_sim(double *a, size_t lda, size_t m, const double *u, double tau, double *w)
 {
-    size_t n = ss->n, m = n + 1, i, j;
-    lapack_int lm = (lapack_int)m, ilo, ihi, info;
-    double *a = calloc(m * m, sizeof *a), *b = calloc(m * m, sizeof *b);
-    double *ar = malloc(m * sizeof *ar), *ai = malloc(m * sizeof *ai), *be = malloc(m * sizeof *be);
-    double *ls = malloc(m * sizeof *ls), *rs = malloc(m * sizeof *rs);
-    double *rce = malloc(m * sizeof *rce), *rcv = malloc(m * sizeof *rcv);
-    gen_eig *ev = malloc(m * sizeof *ev);
-    double abnrm, bbnrm;
+    size_t i, j;
+
+    if (tau == 0.0)
+        return;
+    /* Left: a -= tau u (u' a). */
+    for (j = 0; j < m; j++) {
+        double s = 0.0;
+
+        for (i = 0; i < m; i++)
+            s += u[i] * a[i + j * lda];
+        s *= tau;
+        for (i = 0; i < m; i++)
+            a[i + j * lda] -= s * u[i];
+    }
+    /* Right: a -= tau (a u) u'. */
+    for (i = 0; i < m; i++)
+        w[i] = 0.0;
+    for (j = 0; j < m; j++)
+        for (i = 0; i < m; i++)
+            w[i] += a[i + j * lda] * u[j];
+    for (j = 0; j < m; j++) {
+        double s = tau * u[j];
+
+        for (i = 0; i < m; i++)
+            a[i + j * lda] -= s * w[i];
+    }
+}
+
+/* Row vector c (m) := c H. */
+static void house_row(double *c, size_t m, const double *u, double tau)
+{
+    double s = 0.0;
+    size_t i;
+
+    for (i = 0; i < m; i++)
+        s += c[i] * u[i];
+    s *= tau;
+    for (i = 0; i < m; i++)
+        c[i] -= s * u[i];
+}
+
+/*
+ * The nz = n - r finite zeros of output k into zero[0..nz), r its relative
+ * degree (from the exact Markov parameters).
+ *
+ * The system pencil [sI - A, -b; c, 0] has the zeros as its finite
+ * eigenvalues and an infinite eigenvalue of multiplicity r + 1 (one Jordan
+ * block of size r).  Handed to QZ whole, that block is perturbed to about
+ * |A| eps^(-1/r) and, for large r, mixes with the large finite zeros.  It
+ * is therefore deflated structurally, by orthogonal transformations alone
+ * (the SISO case of Emami-Naeini and Van Dooren 1982):
+ *
+ * 1. Balance A by a diagonal similarity (dgebal, scaling only); b and c
+ *    follow, so the zeros are unchanged and the states of a mechanical
+ *    model (velocities ~ w times displacements) are of one size.
+ * 2. While the relative degree exceeds 1 (known exactly, so no rank
+ *    decision is made): a reflector H with H b = beta e_m; in the new
+ *    coordinates c b = 0 makes the last entry of c H zero, and expanding
+ *    the pencil's determinant along its b column leaves the system pencil
+ *    of (A11, a12, c1) of order m - 1, with the same zeros and relative
+ *    degree one less.
+ * 3. With relative degree 1, the same reflector leaves the m x m pencil
+ *    [A11 - sI, a12; c1, gamma] (gamma = c b / beta != 0); a reflector Z on
+ *    the columns maps its last row onto (0, ..., 0, delta), and the finite
+ *    zeros are the m - 1 = n - r eigenvalues of the pencil formed by the
+ *    leading (m-1) x (m-1) blocks of [A; c] Z and of [I 0] Z (LAPACKE_dggev),
+ *    all finite.
+ */
+static int pencil_zeros(const tf_ss *ss, size_t k, size_t r, double complex *zero, char *err)
+{
+    size_t n = ss->n, m = n, nz = n - r, i, j, step;
+    lapack_int ln = (lapack_int)n, ilo, ihi, info;
+    double *a = malloc(n * n * sizeof *a), *b = malloc(n * sizeof *b), *c = malloc(n * sizeof *c);
+    double *u = malloc(n * sizeof *u), *w = malloc(n * sizeof *w), *sc = malloc(n * sizeof *sc);
+    double *f = NULL, *g = NULL, *ar = NULL, *ai = NULL, *be = NULL;
+    double beta, tau;
     int rc = TF_OK;
 
-    if (!a || !b || !ar || !ai || !be || !ls || !rs || !rce || !rcv || !ev) {
+    if (!a || !b || !c || !u || !w || !sc) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
     }
-    for (j = 0; j < n; j++) {
-        for (i = 0; i < n; i++)
-            a[i + j * m] = ss->a[i + j * n];
-        a[n + j * m] = ss->c[k * n + j];
-        a[j + n * m] = ss->b[j];
-        b[j + j * m] = 1.0;
-    }
-    info = LAPACKE_dggevx(LAPACK_COL_MAJOR, 'B', 'N', 'N', 'N', lm, a, lm, b, lm, ar, ai, be, NULL,
-                          1, NULL, 1, &ilo, &ihi, ls, rs, &abnrm, &bbnrm, rce, rcv);
+    memcpy(a, ss->a, n * n * sizeof *a);
+    memcpy(b, ss->b, n * sizeof *b);
+    memcpy(c, ss->c + k * n, n * sizeof *c);
+    info = LAPACKE_dgebal(LAPACK_COL_MAJOR, 'S', ln, a, ln, &ilo, &ihi, sc);
     if (info != 0) {
-        rc = tf_status_set(err, TF_ELAPACK, "dggevx failed (info = %d)", (int)info);
+        rc = tf_status_set(err, TF_ELAPACK, "dgebal failed (info = %d)", (int)info);
         goto done;
     }
-    for (i = 0; i < m; i++) {
-        double h = hypot(hypot(ar[i], ai[i]), be[i]);
-
-        ev[i].finite = h > 0.0 ? fabs(be[i]) / h : 0.0;
-        ev[i].z = ev[i].finite > 0.0 ? CMPLX(ar[i] / be[i], ai[i] / be[i]) : 0.0;
+    /* A := D^-1 A D, so b := D^-1 b and c := c D. */
+    for (i = 0; i < n; i++) {
+        b[i] /= sc[i];
+        c[i] *= sc[i];
     }
-    /* A conjugate pair shares beta, so it is kept or dropped whole. */
-    qsort(ev, m, sizeof *ev, cmp_finite);
+    for (step = 1; step < r; step++) {
+        tau = house_last(b, m, u, &beta);
+        house_sim(a, n, m, u, tau, w);
+        /* The new input is the last column of H A H above its last row;
+         * the new output drops c's last entry (exactly 0 by c b = 0). */
+        for (i = 0; i + 1 < m; i++)
+            b[i] = a[i + (m - 1) * n];
+        house_row(c, m, u, tau);
+        m--;
+    }
+    if (nz == 0)
+        goto done;
+    tau = house_last(b, m, u, &beta);
+    house_sim(a, n, m, u, tau, w);
+    house_row(c, m, u, tau);
+    /* F = [A; c] (m x m, c as the last row, over A's first m - 1 rows) and
+     * G = [I 0; 0 0]; then F := F Z, G := G Z with Z c' -> delta e_m. */
+    f = malloc(m * m * sizeof *f);
+    g = calloc(m * m, sizeof *g);
+    ar = malloc(m * sizeof *ar);
+    ai = malloc(m * sizeof *ai);
+    be = malloc(m * sizeof *be);
+    if (!f || !g || !ar || !ai || !be) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    for (j = 0; j < m; j++) {
+        for (i = 0; i + 1 < m; i++)
+            f[i + j * m] = a[i + j * n];
+        f[m - 1 + j * m] = c[j];
+    }
+    for (i = 0; i + 1 < m; i++)
+        g[i + i * m] = 1.0;
+    tau = house_last(c, m, u, &beta);
+    /* Rows of F and G times Z (Z symmetric): row i := row i - tau (row i . u) u'. */
+    for (i = 0; i < m; i++) {
+        double sf = 0.0, sg = 0.0;
+
+        for (j = 0; j < m; j++) {
+            sf += f[i + j * m] * u[j];
+            sg += g[i + j * m] * u[j];
+        }
+        sf *= tau;
+        sg *= tau;
+        for (j = 0; j < m; j++) {
+            f[i + j * m] -= sf * u[j];
+            g[i + j * m] -= sg * u[j];
+        }
+    }
+    /* The leading (m-1) x (m-1) blocks, in place with leading dimension m. */
+    info = LAPACKE_dggev(LAPACK_COL_MAJOR, 'N', 'N', (lapack_int)(m - 1), f, (lapack_int)m, g,
+                         (lapack_int)m, ar, ai, be, NULL, 1, NULL, 1);
+    if (info != 0) {
+        rc = tf_status_set(err, TF_ELAPACK, "dggev failed (info = %d)", (int)info);
+        goto done;
+    }
     for (i = 0; i < nz; i++) {
-        if (ev[i].finite == 0.0) {
-            rc = tf_status_set(err, TF_ENUMERIC, "output %zu: the pencil has fewer than %zu finite "
-                               "zeros", k + 1, nz);
+        if (!(fabs(be[i]) > 0.0) || !isfinite(ar[i] / be[i]) || !isfinite(ai[i] / be[i])) {
+            rc = tf_status_set(err, TF_ENUMERIC,
+                               "output %zu: a transmission zero is numerically infinite (the "
+                               "first nonzero Markov parameter is too small)",
+                               k + 1);
             goto done;
         }
-        zero[i] = ev[i].z;
+        zero[i] = CMPLX(ar[i] / be[i], ai[i] / be[i]);
     }
-    /* Make conjugates exact (dggevx returns them to rounding). */
-    for (i = 0; i < nz; i++)
-        if (fabs(cimag(zero[i])) <= 16.0 * DBL_EPSILON * cabs(zero[i]))
-            zero[i] = creal(zero[i]);
+    /* dggev returns a pair as (alphar +- i alphai) / beta with alphar to
+     * rounding only; make the conjugates exact. */
+    for (i = 0; i + 1 < nz; i++)
+        if (ai[i] > 0.0 && ai[i + 1] < 0.0) {
+            zero[i + 1] = conj(zero[i]);
+            i++;
+        }
+    sort_roots(zero, nz);
+    merge_clusters(zero, nz);
     sort_roots(zero, nz);
 done:
     free(a);
     free(b);
+    free(c);
+    free(u);
+    free(w);
+    free(sc);
+    free(f);
+    free(g);
     free(ar);
     free(ai);
     free(be);
-    free(ls);
-    free(rs);
-    free(rce);
-    free(rcv);
-    free(ev);
     return rc;
 }
 
@@ -228,7 +449,7 @@ int tf_zpk_build(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err)
         /* Velocity and acceleration: s and s^2 times the displacement. */
         for (i = 0; i < extra; i++)
             zk[i] = 0.0;
-        if ((rc = pencil_zeros(ss, k, n - r, zk + extra, err)) != TF_OK)
+        if ((rc = pencil_zeros(ss, k, r, zk + extra, err)) != TF_OK)
             goto fail;
         z->n_zero[k] = n - r + extra;
         z->reldeg[k] = r - extra;
@@ -294,4 +515,50 @@ double tf_zpk_phase(const tf_zpk *z, size_t k, double omega)
 double tf_zpk_zeta(double complex p)
 {
     return -creal(p) / cabs(p);
+}
+
+int tf_zpk_coeffs(const tf_zpk *z, size_t k, double *num, double *den, char *err)
+{
+    int rc = tf_poly_from_roots(z->zero + k * z->n, z->n_zero[k], z->gain[k], num, err);
+
+    if (rc == TF_OK)
+        rc = tf_poly_from_roots(z->pole, z->n, 1.0, den, err);
+    return rc;
+}
+
+int tf_zpk_coeff_error(const tf_ss *ss, const tf_zpk *z, const double *const *num,
+                       const double *den, const double *omega, size_t nf, double *maxrel,
+                       char *err)
+{
+    size_t p = z->p, i, k;
+    double complex *h = malloc((p ? p : 1) * sizeof *h);
+    tf_freqresp *fr = NULL;
+    int rc;
+
+    if (h == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    for (k = 0; k < p; k++)
+        maxrel[k] = 0.0;
+    if ((rc = tf_freqresp_alloc(ss, TF_FREQ_HESS, &fr, err)) != TF_OK)
+        goto done;
+    for (i = 0; i < nf; i++) {
+        double complex s = CMPLX(0.0, omega[i]);
+        double complex d = tf_poly_eval(den, z->n, s);
+
+        if ((rc = tf_freqresp_eval(fr, omega[i], h, err)) != TF_OK)
+            goto done;
+        for (k = 0; k < p; k++) {
+            double complex want = tf_freqresp_quantity(h[k], omega[i], z->quantity);
+            double complex got = tf_poly_eval(num[k], z->n_zero[k], s) / d;
+            double e = cabs(got - want) / cabs(want);
+
+            if (!isfinite(e))
+                e = INFINITY;
+            maxrel[k] = fmax(maxrel[k], e);
+        }
+    }
+done:
+    tf_freqresp_free(fr);
+    free(h);
+    return rc;
 }

@@ -64,4 +64,29 @@ double tf_zpk_phase(const tf_zpk *z, size_t k, double omega);
 /* Damping ratio -Re p / |p| of a pole; the caller treats p = 0 as undefined. */
 double tf_zpk_zeta(double complex p);
 
+/*
+ * The coefficient form of output k, expanded from the factored form in real
+ * arithmetic (tf_poly_from_roots): num[0..n_zero[k]] = gain * prod (s - z_i)
+ * and den[0..n] = prod (s - p_j), descending powers, den monic.  The exact
+ * zero poles make den's lowest n_zero_poles coefficients exactly 0.  num
+ * and den are caller-owned.
+ */
+int tf_zpk_coeffs(const tf_zpk *z, size_t k, double *num, double *den, char *err);
+
+/*
+ * The self-check of a coefficient form: the largest relative difference
+ * |num(jw)/den(jw) - H(jw)| / |H(jw)| over the nf frequencies omega[]
+ * (rad/s) between the coefficient form of each output (num[k], den as from
+ * tf_zpk_coeffs; the quantity is already in num) and the Hessenberg
+ * state-space response, into maxrel[0..p).  A coefficient form that
+ * overflows or is not finite somewhere gives +infinity.
+ */
+int tf_zpk_coeff_error(const tf_ss *ss, const tf_zpk *z, const double *const *num,
+                       const double *den, const double *omega, size_t nf, double *maxrel,
+                       char *err);
+
+/* Above this self-check error a coefficient form is reported as
+ * ill-conditioned: its printed digits no longer reproduce the model. */
+#define TF_COEFF_WARN 1e-6
+
 #endif
