@@ -26,7 +26,7 @@ ALL_CFLAGS = $(STD) $(WARN) $(CFLAGS) $(SANFLAGS) -Iinclude -Isrc -I$(BUILD) $(L
 LDLIBS     = $(LAPACK_LIBS) -lm
 
 LIB_SRC = src/status.c src/model.c src/ss.c src/freqresp.c src/zpk.c src/report.c \
-          src/outfile.c src/response.c src/peaks.c \
+          src/outfile.c src/response.c src/equations.c src/peaks.c \
           src/poly.c src/paper.c src/tfreport.c
 LIB_OBJ = $(LIB_SRC:src/%.c=$(BUILD)/%.o) $(BUILD)/embedded.o
 HEADERS = $(wildcard include/tfgen/*.h) src/embedded.h

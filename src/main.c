@@ -1,10 +1,12 @@
 /* main.c: the tfgen command line: options, the analysis pipeline, output policy. */
 #define _POSIX_C_SOURCE 200809L
+#include "tfgen/equations.h"
 #include "tfgen/freqresp.h"
 #include "tfgen/model.h"
 #include "tfgen/outfile.h"
 #include "tfgen/peaks.h"
 #include "tfgen/report.h"
+#include "tfgen/response.h"
 #include "tfgen/ss.h"
 #include "tfgen/status.h"
 #include "tfgen/tfreport.h"
@@ -24,7 +26,7 @@
 #define EXIT_CHECK 1 /* a check (--check-paper) found a difference */
 #define EXIT_INPUT 2 /* usage, input or numerical error */
 
-enum action { ACT_BODE, ACT_POLES, ACT_ZEROS, ACT_ZPK, ACT_TF, ACT_CHECK_PAPER, ACT_PEAKS };
+enum action { ACT_BODE, ACT_POLES, ACT_ZEROS, ACT_ZPK, ACT_TF, ACT_CHECK_PAPER, ACT_PEAKS, ACT_RESPONSE, ACT_RESPONSE_PEAKS, ACT_EQUATIONS };
 
 struct opts {
     const char *model_path;  /* NULL: the built-in paper model */
@@ -41,6 +43,8 @@ struct opts {
     enum action action;
     int digits;              /* --digits N for --tf text; 0: the style's default */
     tf_tf_style tf_style;    /* --tf-style paper|matlab|latex */
+    const char *response;    /* --response / --response-peaks LIST */
+    tf_eq_style eq_style;    /* --equations[=text|latex] */
 };
 
 /* What every report works from, built once from the options. */
@@ -75,6 +79,12 @@ static void usage(FILE *fp)
             "  --peaks                resonance peaks of each output's gain, refined between\n"
             "                         grid points, with the nearest pole (range: --fmin/--fmax,\n"
             "                         else a decade beyond the poles and zeros)\n"
+            "  --response LIST        biodynamic response functions on the frequency grid:\n"
+            "                         apparent-mass, body-apparent-mass, impedance,\n"
+            "                         transmissibility (to each --output mass), comma-separated\n"
+            "  --response-peaks LIST  the peaks of those functions\n"
+            "  --equations[=STYLE]    the equations of motion and M, B, K from the model, as\n"
+            "                         text (default) or latex (a LaTeX document)\n"
             "\n"
             "Model and outputs:\n"
             "  --model FILE           read the model netlist from FILE\n"
@@ -162,7 +172,10 @@ enum {
     OPT_RAD,
     OPT_FORMAT,
     OPT_BODE,
-    OPT_PEAKS
+    OPT_PEAKS,
+    OPT_RESPONSE,
+    OPT_RESPONSE_PEAKS,
+    OPT_EQUATIONS
 };
 
 static const struct option long_options[] = {
@@ -185,6 +198,9 @@ static const struct option long_options[] = {
     {"digits", required_argument, NULL, OPT_DIGITS},
     {"check-paper", no_argument, NULL, OPT_CHECK_PAPER},
     {"peaks", no_argument, NULL, OPT_PEAKS},
+    {"response", required_argument, NULL, OPT_RESPONSE},
+    {"response-peaks", required_argument, NULL, OPT_RESPONSE_PEAKS},
+    {"equations", optional_argument, NULL, OPT_EQUATIONS},
     {"help", no_argument, NULL, 'h'},
     {"version", no_argument, NULL, 'V'},
     {NULL, 0, NULL, 0}};
@@ -283,6 +299,18 @@ static int parse_options(int argc, char **argv, struct opts *o, int *exit_now, c
         }
         case OPT_PEAKS:
             rc = set_action(o, &have_action, ACT_PEAKS, "--peaks", err);
+            break;
+        case OPT_RESPONSE:
+        case OPT_RESPONSE_PEAKS:
+            rc = set_action(o, &have_action, ch == OPT_RESPONSE ? ACT_RESPONSE : ACT_RESPONSE_PEAKS,
+                            ch == OPT_RESPONSE ? "--response" : "--response-peaks", err);
+            o->response = optarg;
+            break;
+        case OPT_EQUATIONS:
+            rc = set_action(o, &have_action, ACT_EQUATIONS, "--equations", err);
+            if (rc == TF_OK && optarg && tf_equations_style_parse(optarg, &o->eq_style) != TF_OK)
+                rc = tf_status_set(err, TF_EINPUT, "--equations: expected text or latex, got '%s'",
+                                   optarg);
             break;
         case 'h':
             usage(stdout);
@@ -620,6 +648,26 @@ static int run_check_paper(const struct opts *o, struct job *j, FILE *fp, char *
     return TF_OK;
 }
 
+/* Biodynamic response functions (response.h) of the model on the --fmin/--fmax
+ * grid; the transmissibility goes to each selected output. */
+static int run_response(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    tf_response_opts ro;
+    int rc;
+
+    memset(&ro, 0, sizeof ro);
+    if ((rc = tf_response_parse_list(o->response, ro.kind, &ro.nkind, err)) != TF_OK)
+        return rc;
+    ro.fmin_hz = o->fmin;
+    ro.fmax_hz = o->fmax;
+    ro.points = o->points;
+    ro.rad = o->rad;
+    ro.format = o->format;
+    if (o->action == ACT_RESPONSE_PEAKS)
+        return tf_response_peaks_report(fp, j->model, j->out, j->p, &ro, err);
+    return tf_response_report(fp, j->model, j->out, j->p, &ro, err);
+}
+
 /* Runs the chosen report into fp; returns a status, or -1 for a failed check. */
 static int run(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
@@ -635,6 +683,11 @@ static int run(const struct opts *o, struct job *j, FILE *fp, char *err)
         return run_check_paper(o, j, fp, err);
     case ACT_PEAKS:
         return run_peaks(o, j, fp, err);
+    case ACT_RESPONSE:
+    case ACT_RESPONSE_PEAKS:
+        return run_response(o, j, fp, err);
+    case ACT_EQUATIONS:
+        return tf_equations_write(fp, j->model, o->eq_style, err);
     }
     return tf_status_set(err, TF_EINPUT, "no report");
 }

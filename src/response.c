@@ -364,3 +364,354 @@ int tf_response_parse(const char *name, tf_response_kind *kind)
         }
     return TF_EINPUT;
 }
+
+int tf_response_parse_list(const char *list, tf_response_kind *kind, size_t *n, char *err)
+{
+    const char *s = list;
+    size_t i;
+
+    *n = 0;
+    for (;;) {
+        const char *e = strchr(s, ',');
+        size_t len = e ? (size_t)(e - s) : strlen(s);
+        char name[32];
+        tf_response_kind k;
+
+        if (len == 0 || len >= sizeof name)
+            goto bad;
+        memcpy(name, s, len);
+        name[len] = '\0';
+        if (tf_response_parse(name, &k) != TF_OK)
+            goto bad;
+        for (i = 0; i < *n; i++)
+            if (kind[i] == k)
+                return tf_status_set(err, TF_EINPUT, "--response: '%s' listed twice", name);
+        kind[(*n)++] = k;
+        if (e == NULL)
+            return TF_OK;
+        s = e + 1;
+    }
+bad:
+    return tf_status_set(err, TF_EINPUT,
+                         "--response: expected a comma-separated list of apparent-mass, "
+                         "body-apparent-mass, impedance, transmissibility; got '%s'",
+                         list);
+}
+
+int tf_response_peaks(tf_response *r, tf_response_kind kind, size_t k, const double *w, size_t nw,
+                      tf_peak **out, size_t *npeak, char *err)
+{
+    tf_response_gain_ctx g;
+    double *wd = NULL;
+    size_t nwd = 0;
+    int rc;
+
+    *out = NULL;
+    *npeak = 0;
+    g.r = r;
+    g.kind = kind;
+    if (r->n_dz > 0) {
+        if ((rc = tf_peaks_grid_detail(r->dz, r->n_dz, w, nw, &wd, &nwd, err)) != TF_OK)
+            return rc;
+        rc = tf_peaks_find(tf_response_gain, &g, k, wd, nwd, out, npeak, err);
+        free(wd);
+        return rc;
+    }
+    return tf_peaks_find(tf_response_gain, &g, k, w, nw, out, npeak, err);
+}
+
+/* The values a report tabulates: every (kind, index) pair of o, with the
+ * stem of its columns ("apparent_mass", "transmissibility_head"). */
+typedef struct {
+    tf_response_kind kind;
+    size_t k;
+    char stem[TF_NAMELEN + 32];
+    const char *target; /* the transmissibility's mass, else the force mass */
+} value_col;
+
+static value_col *value_cols(const tf_model *m, const size_t *target, size_t nt,
+                             const tf_response_opts *o, size_t *nval)
+{
+    size_t i, k, n = 0, total = 0;
+    value_col *v;
+
+    for (i = 0; i < o->nkind; i++)
+        total += o->kind[i] == TF_RESP_TRANSMISSIBILITY ? nt : 1;
+    v = calloc(total ? total : 1, sizeof *v);
+    if (v == NULL)
+        return NULL;
+    for (i = 0; i < o->nkind; i++) {
+        size_t count = o->kind[i] == TF_RESP_TRANSMISSIBILITY ? nt : 1;
+
+        for (k = 0; k < count; k++, n++) {
+            v[n].kind = o->kind[i];
+            v[n].k = k;
+            if (o->kind[i] == TF_RESP_TRANSMISSIBILITY) {
+                v[n].target = m->mass[target[k]].name;
+                snprintf(v[n].stem, sizeof v[n].stem, "transmissibility_%s", v[n].target);
+            } else {
+                v[n].target = m->mass[m->force].name;
+                snprintf(v[n].stem, sizeof v[n].stem, "%s", kind_stems[o->kind[i]]);
+            }
+        }
+    }
+    *nval = n;
+    return v;
+}
+
+/* The log-spaced grid of a report in Hz and rad/s (new arrays). */
+static int report_grid(const tf_response_opts *o, double **f, double **w, char *err)
+{
+    size_t i;
+    int rc;
+
+    *f = malloc(o->points * sizeof **f);
+    *w = malloc(o->points * sizeof **w);
+    if (*f == NULL || *w == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", o->points);
+    if ((rc = tf_freqresp_grid(o->fmin_hz, o->fmax_hz, o->points, *f, err)) != TF_OK)
+        return rc;
+    for (i = 0; i < o->points; i++)
+        (*w)[i] = 2.0 * M_PI * (*f)[i];
+    return TF_OK;
+}
+
+static void note_definitions(tf_table *t, const tf_model *m, const tf_response_opts *o)
+{
+    size_t i;
+    const char *fm = m->mass[m->force].name;
+
+    tf_table_note(t, "model %s; force F at '%s'; a_j, v_j: acceleration and velocity of mass j",
+                  m->source, fm);
+    for (i = 0; i < o->nkind; i++)
+        switch (o->kind[i]) {
+        case TF_RESP_APPARENT_MASS:
+            tf_table_note(t, "apparent_mass = F / a_%s (kg)", fm);
+            break;
+        case TF_RESP_BODY_APPARENT_MASS:
+            tf_table_note(t, "body_apparent_mass = (force through the links of '%s' into the "
+                          "body) / a_%s (kg)", fm, fm);
+            break;
+        case TF_RESP_IMPEDANCE:
+            tf_table_note(t, "impedance = F / v_%s (N s/m)", fm);
+            break;
+        case TF_RESP_TRANSMISSIBILITY:
+            tf_table_note(t, "transmissibility_<mass> = a_<mass> / a_%s (dimensionless)", fm);
+            break;
+        }
+}
+
+/* The peaks of every value column, found before a table is begun so that
+ * a failure writes nothing.  pk[c] are new (free()), np[c] long. */
+static int all_peaks(tf_response *r, const value_col *vc, size_t nval, const double *w, size_t nw,
+                     tf_peak **pk, size_t *np, char *err)
+{
+    size_t c;
+    int rc;
+
+    for (c = 0; c < nval; c++)
+        if ((rc = tf_response_peaks(r, vc[c].kind, vc[c].k, w, nw, &pk[c], &np[c], err)) != TF_OK)
+            return rc;
+    return TF_OK;
+}
+
+static void free_peaks(tf_peak **pk, size_t nval)
+{
+    size_t c;
+
+    if (pk == NULL)
+        return;
+    for (c = 0; c < nval; c++)
+        free(pk[c]);
+    free(pk);
+}
+
+int tf_response_report(FILE *fp, const tf_model *m, const size_t *target, size_t nt,
+                       const tf_response_opts *o, char *err)
+{
+    size_t nf = o->points, nval = 0, ncol, i, c, kk;
+    double *f = NULL, *w = NULL, *ph = NULL, *col = NULL;
+    double complex *val = NULL, *tmp = NULL;
+    value_col *vc = NULL;
+    tf_peak **pk = NULL;
+    size_t *np = NULL;
+    tf_column *cols = NULL;
+    tf_cell *cells = NULL;
+    char (*names)[TF_NAMELEN + 48] = NULL;
+    tf_response *r = NULL;
+    tf_table *t = NULL;
+    int rc;
+
+    if ((rc = report_grid(o, &f, &w, err)) != TF_OK)
+        goto done;
+    if ((rc = tf_response_alloc(m, target, nt, 1, &r, err)) != TF_OK)
+        goto done;
+    vc = value_cols(m, target, nt, o, &nval);
+    ncol = 1 + 4 * nval;
+    val = malloc(nf * (nval ? nval : 1) * sizeof *val);
+    ph = malloc(nf * (nval ? nval : 1) * sizeof *ph);
+    col = malloc(nf * sizeof *col);
+    tmp = malloc((nt > 1 ? nt : 1) * sizeof *tmp);
+    pk = calloc(nval ? nval : 1, sizeof *pk);
+    np = calloc(nval ? nval : 1, sizeof *np);
+    cols = malloc(ncol * sizeof *cols);
+    cells = calloc(ncol, sizeof *cells);
+    names = malloc(ncol * sizeof *names);
+    if (!vc || !val || !ph || !col || !tmp || !pk || !np || !cols || !cells || !names) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nf);
+        goto done;
+    }
+    /* Every value at every frequency and every peak first, so that a
+     * failure writes nothing; the phases are unwrapped per column. */
+    for (i = 0; i < nf; i++)
+        for (c = 0; c < nval; c += tf_response_count(r, vc[c].kind)) {
+            if ((rc = tf_response_eval(r, w[i], vc[c].kind, tmp, err)) != TF_OK)
+                goto done;
+            for (kk = 0; kk < tf_response_count(r, vc[c].kind); kk++)
+                val[i * nval + c + kk] = tmp[kk];
+        }
+    for (c = 0; c < nval; c++) {
+        for (i = 0; i < nf; i++)
+            col[i] = carg(val[i * nval + c]) * (180.0 / M_PI);
+        tf_freqresp_unwrap(col, NULL, nf);
+        for (i = 0; i < nf; i++)
+            ph[i * nval + c] = col[i];
+    }
+    if ((rc = all_peaks(r, vc, nval, w, nf, pk, np, err)) != TF_OK)
+        goto done;
+    cols[0].name = o->rad ? "freq_rad_s" : "freq_hz";
+    cols[0].type = TF_COL_NUM;
+    for (c = 0; c < nval; c++) {
+        static const char *const suffix[4] = {"mag", "phase_deg", "re", "im"};
+        size_t s;
+
+        for (s = 0; s < 4; s++) {
+            snprintf(names[1 + 4 * c + s], sizeof names[0], "%s_%s", vc[c].stem, suffix[s]);
+            cols[1 + 4 * c + s].name = names[1 + 4 * c + s];
+            cols[1 + 4 * c + s].type = TF_COL_NUM;
+        }
+    }
+    if ((rc = tf_table_begin(fp, o->format, "response", cols, ncol, &t, err)) != TF_OK)
+        goto done;
+    note_definitions(t, m, o);
+    tf_table_note(t, "%zu frequencies from %g Hz to %g Hz, log-spaced; mag = |value| in the "
+                  "unit above, phase in degrees (unwrapped from the lowest frequency)",
+                  nf, o->fmin_hz, o->fmax_hz);
+    for (c = 0; c < nval; c++) {
+        size_t q;
+
+        if (np[c] == 0)
+            tf_table_note(t, "%s: no peak in range", vc[c].stem);
+        for (q = 0; q < np[c]; q++)
+            tf_table_note(t, "%s: peak at %.6g Hz, |value| %.6g%s%s", vc[c].stem,
+                          pk[c][q].omega / (2.0 * M_PI), pow(10.0, pk[c][q].mag_db / 20.0),
+                          vc[c].kind == TF_RESP_TRANSMISSIBILITY ? "" : " ",
+                          vc[c].kind == TF_RESP_TRANSMISSIBILITY ? "" : kind_units[vc[c].kind]);
+    }
+    for (i = 0; i < nf && rc == TF_OK; i++) {
+        cells[0].num = o->rad ? w[i] : f[i];
+        for (c = 0; c < nval; c++) {
+            double complex v = val[i * nval + c];
+
+            cells[1 + 4 * c].num = cabs(v);
+            cells[2 + 4 * c].num = ph[i * nval + c];
+            cells[3 + 4 * c].num = creal(v);
+            cells[4 + 4 * c].num = cimag(v);
+        }
+        rc = tf_table_row(t, cells);
+    }
+    if (rc != TF_OK) {
+        tf_table_end(t, NULL);
+        rc = tf_status_set(err, TF_EIO, "write error");
+    } else {
+        rc = tf_table_end(t, err);
+    }
+done:
+    free_peaks(pk, nval);
+    tf_response_free(r);
+    free(f);
+    free(w);
+    free(ph);
+    free(col);
+    free(val);
+    free(tmp);
+    free(np);
+    free(vc);
+    free(cols);
+    free(cells);
+    free(names);
+    return rc;
+}
+
+int tf_response_peaks_report(FILE *fp, const tf_model *m, const size_t *target, size_t nt,
+                             const tf_response_opts *o, char *err)
+{
+    static const tf_column cols[] = {
+        {"function", TF_COL_STR}, {"target", TF_COL_STR},  {"f_hz", TF_COL_NUM},
+        {"mag", TF_COL_NUM},      {"mag_db", TF_COL_NUM},  {"phase_deg", TF_COL_NUM},
+        {"w_rad_s", TF_COL_NUM}};
+    const size_t ncol = sizeof cols / sizeof cols[0];
+    size_t nval = 0, c, q;
+    double *f = NULL, *w = NULL;
+    double complex *tmp = NULL;
+    value_col *vc = NULL;
+    tf_peak **pk = NULL;
+    size_t *np = NULL;
+    tf_cell cells[7];
+    tf_response *r = NULL;
+    tf_table *t = NULL;
+    int rc;
+
+    memset(cells, 0, sizeof cells);
+    if ((rc = report_grid(o, &f, &w, err)) != TF_OK)
+        goto done;
+    if ((rc = tf_response_alloc(m, target, nt, 1, &r, err)) != TF_OK)
+        goto done;
+    vc = value_cols(m, target, nt, o, &nval);
+    tmp = malloc((nt > 1 ? nt : 1) * sizeof *tmp);
+    pk = calloc(nval ? nval : 1, sizeof *pk);
+    np = calloc(nval ? nval : 1, sizeof *np);
+    if (!vc || !tmp || !pk || !np) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    if ((rc = all_peaks(r, vc, nval, w, o->points, pk, np, err)) != TF_OK)
+        goto done;
+    if ((rc = tf_table_begin(fp, o->format, "response-peaks", cols, ncol, &t, err)) != TF_OK)
+        goto done;
+    note_definitions(t, m, o);
+    tf_table_note(t, "searched %g Hz to %g Hz on %zu log-spaced frequencies plus detail around "
+                  "the zeros of the driving-point response, refined to a root of d|value|/dw",
+                  o->fmin_hz, o->fmax_hz, o->points);
+    for (c = 0; c < nval; c++)
+        if (np[c] == 0)
+            tf_table_note(t, "%s: no peak in range", vc[c].stem);
+    for (c = 0; c < nval && rc == TF_OK; c++)
+        for (q = 0; q < np[c] && rc == TF_OK; q++) {
+            if ((rc = tf_response_eval(r, pk[c][q].omega, vc[c].kind, tmp, err)) != TF_OK)
+                break;
+            cells[0].str = kind_names[vc[c].kind];
+            cells[1].str = vc[c].target;
+            cells[2].num = pk[c][q].omega / (2.0 * M_PI);
+            cells[3].num = cabs(tmp[vc[c].k]);
+            cells[4].num = pk[c][q].mag_db;
+            cells[5].num = carg(tmp[vc[c].k]) * (180.0 / M_PI);
+            cells[6].num = pk[c][q].omega;
+            rc = tf_table_row(t, cells);
+            if (rc != TF_OK)
+                rc = tf_status_set(err, TF_EIO, "write error");
+        }
+    if (rc != TF_OK)
+        tf_table_end(t, NULL);
+    else
+        rc = tf_table_end(t, err);
+done:
+    free_peaks(pk, nval);
+    tf_response_free(r);
+    free(f);
+    free(w);
+    free(tmp);
+    free(np);
+    free(vc);
+    return rc;
+}

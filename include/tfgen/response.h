@@ -4,8 +4,11 @@
 
 #include <complex.h>
 #include <stddef.h>
+#include <stdio.h>
 
 #include "tfgen/model.h"
+#include "tfgen/peaks.h"
+#include "tfgen/report.h"
 
 /*
  * With F the force on the force mass f and H_j(jw) = Z_j / F the
@@ -113,6 +116,49 @@ const char *tf_response_unit(tf_response_kind kind);
 
 /* Sets *kind from a name as tf_response_name spells it; TF_EINPUT otherwise. */
 int tf_response_parse(const char *name, tf_response_kind *kind);
+
+/* Parses a comma-separated list of kind names into kind[0..*n) (at most
+ * TF_RESP_KINDS, no repeats); TF_EINPUT with a message quoting the list. */
+int tf_response_parse_list(const char *list, tf_response_kind *kind, size_t *n, char *err);
+
+/* What the --response and --response-peaks reports work from. */
+typedef struct {
+    tf_response_kind kind[TF_RESP_KINDS]; /* the functions, in the order given */
+    size_t nkind;
+    double fmin_hz, fmax_hz; /* the grid: points log-spaced frequencies, both ends exact */
+    size_t points;
+    int rad;                 /* frequency column in rad/s instead of Hz */
+    tf_format format;
+} tf_response_opts;
+
+/*
+ * Writes the --response table of model m to fp (not owned): column freq_hz
+ * (or freq_rad_s), then for each function (transmissibility: each target)
+ * <stem>_mag (in the kind's unit), <stem>_phase_deg (unwrapped from the
+ * lowest frequency), <stem>_re, <stem>_im, where the stem of a
+ * transmissibility is transmissibility_<target>.  The peaks of each
+ * function (tf_response_peaks) are listed as notes.
+ */
+int tf_response_report(FILE *fp, const tf_model *m, const size_t *target, size_t nt,
+                       const tf_response_opts *o, char *err);
+
+/*
+ * Writes the --response-peaks table: one row per peak of every function,
+ * columns function, target (the transmissibility's mass, else the force
+ * mass), f_hz, mag (kind's unit), mag_db (re 1 unit), phase_deg (in
+ * (-180, 180]), w_rad_s.
+ */
+int tf_response_peaks_report(FILE *fp, const tf_model *m, const size_t *target, size_t nt,
+                             const tf_response_opts *o, char *err);
+
+/*
+ * The peaks of value k of kind on the grid w[0..nw) (rad/s, increasing),
+ * with detail added around the driving point's zeros (where the functions
+ * have their poles) and refined by the search of peaks.h on the exact
+ * slope.  *out is new (free()), *npeak long; NULL when there is none.
+ */
+int tf_response_peaks(tf_response *r, tf_response_kind kind, size_t k, const double *w, size_t nw,
+                      tf_peak **out, size_t *npeak, char *err);
 
 /* The sum of the masses the force reaches (kg): the low-frequency limit of
  * the apparent mass of a free-floating model. */
