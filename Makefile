@@ -27,12 +27,12 @@ LDLIBS     = $(LAPACK_LIBS) -lm
 
 LIB_SRC = src/status.c src/model.c src/ss.c src/freqresp.c src/zpk.c src/report.c \
           src/outfile.c src/response.c src/equations.c src/peaks.c \
-          src/poly.c src/paper.c src/tfreport.c
+          src/poly.c src/paper.c src/tfreport.c src/figures.c src/printed.c
 LIB_OBJ = $(LIB_SRC:src/%.c=$(BUILD)/%.o) $(BUILD)/embedded.o
 HEADERS = $(wildcard include/tfgen/*.h) src/embedded.h
 TESTS   = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
 
-.PHONY: all test unit-test cli-test clean install
+.PHONY: all test unit-test cli-test clean install figures
 all: tfgen
 
 $(BUILD)/%.o: src/%.c $(HEADERS) | $(BUILD)
@@ -74,6 +74,20 @@ test: $(TESTS:%=$(BUILD)/%) $(BUILD)/tfgen
 
 clean:
 	rm -rf build build-san tfgen
+
+# make figures: the paper's Figures 20-23 from the built-in model into plots/
+# (gnuplot scripts and data, by tfgen --figures), rendered to PNG and PDF
+# where gnuplot is installed.
+figures: tfgen
+	./tfgen --figures plots
+	@if command -v gnuplot >/dev/null 2>&1; then \
+	    cd plots && for s in *.gp; do \
+	        gnuplot -e 'term="pngcairo"' "$$s" && gnuplot -e 'term="pdfcairo"' "$$s" || exit 1; \
+	    done && echo "figures: plots/*.png and plots/*.pdf rendered by gnuplot"; \
+	else \
+	    echo "figures: gnuplot not found; scripts and data are in plots/ but not rendered" \
+	         "(install it: apt-get install gnuplot-nox)"; \
+	fi
 
 install: tfgen
 	mkdir -p $(DESTDIR)$(PREFIX)/bin

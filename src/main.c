@@ -4,7 +4,10 @@
 #include "tfgen/freqresp.h"
 #include "tfgen/model.h"
 #include "tfgen/outfile.h"
+#include "tfgen/paper.h"
 #include "tfgen/peaks.h"
+#include "tfgen/printed.h"
+#include "tfgen/figures.h"
 #include "tfgen/report.h"
 #include "tfgen/response.h"
 #include "tfgen/ss.h"
@@ -26,7 +29,7 @@
 #define EXIT_CHECK 1 /* a check (--check-paper) found a difference */
 #define EXIT_INPUT 2 /* usage, input or numerical error */
 
-enum action { ACT_BODE, ACT_POLES, ACT_ZEROS, ACT_ZPK, ACT_TF, ACT_CHECK_PAPER, ACT_PEAKS, ACT_RESPONSE, ACT_RESPONSE_PEAKS, ACT_EQUATIONS };
+enum action { ACT_BODE, ACT_POLES, ACT_ZEROS, ACT_ZPK, ACT_TF, ACT_CHECK_PAPER, ACT_PEAKS, ACT_PAPER_PEAKS, ACT_FIGURES, ACT_RESPONSE, ACT_RESPONSE_PEAKS, ACT_EQUATIONS };
 
 struct opts {
     const char *model_path;  /* NULL: the built-in paper model */
@@ -38,6 +41,7 @@ struct opts {
     tf_format format;
     double fmin, fmax;       /* Hz */
     int fmin_set, fmax_set;  /* given on the command line (figures and peaks: else automatic) */
+    const char *figures_dir; /* --figures[=DIR] or --figures DIR; NULL: plots */
     size_t points;
     int rad;                 /* frequency column in rad/s */
     enum action action;
@@ -79,6 +83,11 @@ static void usage(FILE *fp)
             "  --peaks                resonance peaks of each output's gain, refined between\n"
             "                         grid points, with the nearest pole (range: --fmin/--fmax,\n"
             "                         else a decade beyond the poles and zeros)\n"
+            "  --paper-peaks          peaks of the model beside those of the coefficients the\n"
+            "                         paper prints, the largest gain deviation, and whether\n"
+            "                         the printed denominator is stable\n"
+            "  --figures[=DIR]        gnuplot scripts and data of Figures 20-23 into DIR\n"
+            "                         (default plots; also --figures DIR)\n"
             "  --response LIST        biodynamic response functions on the frequency grid:\n"
             "                         apparent-mass, body-apparent-mass, impedance,\n"
             "                         transmissibility (to each --output mass), comma-separated\n"
@@ -173,6 +182,8 @@ enum {
     OPT_FORMAT,
     OPT_BODE,
     OPT_PEAKS,
+    OPT_PAPER_PEAKS,
+    OPT_FIGURES,
     OPT_RESPONSE,
     OPT_RESPONSE_PEAKS,
     OPT_EQUATIONS
@@ -198,6 +209,8 @@ static const struct option long_options[] = {
     {"digits", required_argument, NULL, OPT_DIGITS},
     {"check-paper", no_argument, NULL, OPT_CHECK_PAPER},
     {"peaks", no_argument, NULL, OPT_PEAKS},
+    {"paper-peaks", no_argument, NULL, OPT_PAPER_PEAKS},
+    {"figures", optional_argument, NULL, OPT_FIGURES},
     {"response", required_argument, NULL, OPT_RESPONSE},
     {"response-peaks", required_argument, NULL, OPT_RESPONSE_PEAKS},
     {"equations", optional_argument, NULL, OPT_EQUATIONS},
@@ -300,6 +313,13 @@ static int parse_options(int argc, char **argv, struct opts *o, int *exit_now, c
         case OPT_PEAKS:
             rc = set_action(o, &have_action, ACT_PEAKS, "--peaks", err);
             break;
+        case OPT_PAPER_PEAKS:
+            rc = set_action(o, &have_action, ACT_PAPER_PEAKS, "--paper-peaks", err);
+            break;
+        case OPT_FIGURES:
+            rc = set_action(o, &have_action, ACT_FIGURES, "--figures", err);
+            o->figures_dir = optarg;
+            break;
         case OPT_RESPONSE:
         case OPT_RESPONSE_PEAKS:
             rc = set_action(o, &have_action, ch == OPT_RESPONSE ? ACT_RESPONSE : ACT_RESPONSE_PEAKS,
@@ -328,8 +348,15 @@ static int parse_options(int argc, char **argv, struct opts *o, int *exit_now, c
             break;
         }
     }
+    /* --figures DIR: getopt's optional arguments only take --figures=DIR,
+     * so a single non-option argument is the directory too. */
+    if (rc == TF_OK && o->action == ACT_FIGURES && o->figures_dir == NULL && optind + 1 == argc)
+        o->figures_dir = argv[optind++];
     if (rc == TF_OK && optind < argc)
         rc = tf_status_set(err, TF_EINPUT, "unexpected argument '%s'", argv[optind]);
+    if (rc == TF_OK && o->action == ACT_FIGURES && o->out_path != NULL)
+        rc = tf_status_set(err, TF_EINPUT, "--figures writes files into its directory; -o does "
+                           "not apply");
     return rc;
 }
 
@@ -668,6 +695,48 @@ static int run_response(const struct opts *o, struct job *j, FILE *fp, char *err
     return tf_response_report(fp, j->model, j->out, j->p, &ro, err);
 }
 
+/* Peaks of the model beside those of the printed coefficients (printed.h). */
+static int run_paper_peaks(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    tf_peaks_opts po;
+    tf_paper *pp = NULL;
+    int rc;
+
+    po.quantity = o->quantity;
+    po.fmin_hz = o->fmin_set ? o->fmin : 0.0;
+    po.fmax_hz = o->fmax_set ? o->fmax : 0.0;
+    po.points = o->points;
+    po.format = o->format;
+    if ((rc = tf_paper_builtin(&pp, err)) == TF_OK)
+        rc = tf_printed_report(fp, j->model, j->ss, pp, &po, err);
+    tf_paper_free(pp);
+    return rc;
+}
+
+/* Figures 20-23 as gnuplot scripts and data (figures.h); says how to render. */
+static int run_figures(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    const char *dir = o->figures_dir ? o->figures_dir : "plots";
+    tf_figures_opts fo;
+    tf_paper *pp = NULL;
+    size_t n = 0;
+    int rc;
+
+    fo.quantity = o->quantity;
+    fo.fmin_hz = o->fmin_set ? o->fmin : 0.0;
+    fo.fmax_hz = o->fmax_set ? o->fmax : 0.0;
+    fo.points = o->points;
+    if ((rc = tf_paper_builtin(&pp, err)) != TF_OK)
+        return rc;
+    fo.paper = pp;
+    rc = tf_figures_write(dir, j->model, j->ss, &fo, &n, err);
+    tf_paper_free(pp);
+    if (rc == TF_OK)
+        fprintf(fp, "tfgen: %zu files written to %s/; render with: cd %s && gnuplot "
+                "fig20_bode.gp (term=\"pdfcairo\" or \"svg\" via gnuplot -e)\n", n, dir, dir);
+    return rc;
+}
+
 /* Runs the chosen report into fp; returns a status, or -1 for a failed check. */
 static int run(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
@@ -683,6 +752,10 @@ static int run(const struct opts *o, struct job *j, FILE *fp, char *err)
         return run_check_paper(o, j, fp, err);
     case ACT_PEAKS:
         return run_peaks(o, j, fp, err);
+    case ACT_PAPER_PEAKS:
+        return run_paper_peaks(o, j, fp, err);
+    case ACT_FIGURES:
+        return run_figures(o, j, fp, err);
     case ACT_RESPONSE:
     case ACT_RESPONSE_PEAKS:
         return run_response(o, j, fp, err);

@@ -1,0 +1,43 @@
+/* figures.h: gnuplot scripts and data that reproduce the paper's Figures 20-23. */
+#ifndef TFGEN_FIGURES_H
+#define TFGEN_FIGURES_H
+
+#include "tfgen/freqresp.h"
+#include "tfgen/model.h"
+#include "tfgen/paper.h"
+#include "tfgen/ss.h"
+
+/*
+ * tf_figures_write writes into a directory (created if missing, one level):
+ *
+ *   fig20_bode.gp, fig20_bode.dat, fig20_peaks.dat [, fig20_printed.dat]
+ *       the Bode plot of every output: gain (dB) above phase (degrees) on a
+ *       shared log axis in rad/s, as MATLAB's bode, peaks marked; the
+ *       printed transfer functions as dashed curves when the script's
+ *       variable `printed` is 1 (only written when paper coefficients for
+ *       an output exist);
+ *   figNN_<output>_tf.gp (NN = 21, 22, ... in output order)
+ *       the output's transfer function typeset as a fraction, coefficients
+ *       rounded to the digits the paper prints for them (4 where it prints
+ *       none, MATLAB's short format), exact zeros left out.
+ *
+ * Every script starts with `term` (pngcairo, pdfcairo or svg) and writes
+ * <script name>.png/.pdf/.svg beside itself; data are read by relative path,
+ * so `cd DIR && gnuplot fig20_bode.gp` works anywhere.  Data files hold
+ * numbers with 17 significant digits and nothing that changes between
+ * runs, so a rerun is byte-identical.  Every file is written atomically
+ * (outfile.h); on an error the files not yet renamed are removed.
+ */
+typedef struct {
+    tf_quantity quantity;
+    double fmin_hz, fmax_hz; /* range ends; 0: automatic (tf_peaks_range) */
+    size_t points;           /* core grid size before detail */
+    const tf_paper *paper;   /* printed coefficients, or NULL */
+} tf_figures_opts;
+
+/* Writes the figures of state space ss of model m into dir (see above).
+ * *nwritten (may be NULL) receives the number of files written. */
+int tf_figures_write(const char *dir, const tf_model *m, const tf_ss *ss,
+                     const tf_figures_opts *o, size_t *nwritten, char *err);
+
+#endif

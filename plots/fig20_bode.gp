@@ -1,0 +1,86 @@
+# fig20_bode.gp: Bode plot of the outputs (the paper's Figure 20)
+# Written by tfgen --figures from the model seated12.model (built in).
+# Render it in this directory: gnuplot fig20_bode.gp          (PNG)
+#                              gnuplot -e 'term="pdfcairo"' fig20_bode.gp   (or "svg")
+# The output is fig20_bode.png, .pdf or .svg beside this script.
+
+if (!exists("term")) term = "pngcairo"   # pngcairo, pdfcairo or svg
+base = "fig20_bode"
+
+set encoding utf8
+if (term eq "pngcairo") {
+    set terminal pngcairo enhanced size 1400,1100 font "DejaVu Sans,14" linewidth 1.5
+    ext = "png"; fs = 14
+} else { if (term eq "pdfcairo") {
+    set terminal pdfcairo enhanced size 7.50in,6.00in font "DejaVu Sans,11" linewidth 1
+    ext = "pdf"; fs = 11
+} else { if (term eq "svg") {
+    set terminal svg enhanced size 1400,1100 font "DejaVu Sans,14" linewidth 1.5 background "white"
+    ext = "svg"; fs = 14
+} else {
+    print base.".gp: term must be pngcairo, pdfcairo or svg, not ".term
+    exit status 2
+} } }
+# fs: the font size in points; titles and notes are sized relative to it.
+set output base.".".ext
+
+if (!exists("printed")) printed = 0   # 1: overlay the printed transfer functions, dashed
+
+set multiplot title "Bode Diagram: displacement of seat, head and lumbar per unit force at the seat" font sprintf(",%d", fs + 2)
+set logscale x 10
+set xrange [1:100000]
+set mxtics 10
+set xtics format "10^{%L}"
+set grid xtics mxtics ytics lt 1 lc rgb "#c0c0c0" lw 0.7, lt 1 lc rgb "#e4e4e4" lw 0.5
+set border lw 1
+set lmargin at screen 0.11
+set rmargin at screen 0.96
+
+# Magnitude, above.
+set tmargin at screen 0.91
+set bmargin at screen 0.54
+set format x ""
+unset xlabel
+set ylabel "Magnitude (dB re 1 m/N)"
+set yrange [-500:0]
+set ytics 100
+set key bottom left box opaque samplen 3 spacing 1.2
+if (printed) {
+    plot "fig20_bode.dat" using 1:2 with lines lw 2 lc rgb "#0072BD" title "seat (z_{1})", \
+         "fig20_bode.dat" using 1:4 with lines lw 2 lc rgb "#D95319" title "head (z_{10})", \
+         "fig20_bode.dat" using 1:6 with lines lw 2 lc rgb "#77AC30" title "lumbar (z_{4})", \
+         "fig20_printed.dat" using 1:2 with lines lw 1.5 dt 2 lc rgb "#0072BD" title "seat, printed (Fig. 21)", \
+         "fig20_printed.dat" using 1:4 with lines lw 1.5 dt 2 lc rgb "#D95319" title "head, printed (Fig. 22)", \
+         "fig20_printed.dat" using 1:6 with lines lw 1.5 dt 2 lc rgb "#77AC30" title "lumbar, printed (Fig. 23)", \
+         "fig20_peaks.dat" using 1:2 with points pt 6 ps 1.6 lw 1.5 lc rgb "black" title "resonance peak", \
+         "fig20_peaks.dat" using 1:2:(sprintf("%.4g rad/s", $1)) with labels left offset 1.2,0.9 font sprintf(",%d", fs - 2) notitle
+} else {
+    plot "fig20_bode.dat" using 1:2 with lines lw 2 lc rgb "#0072BD" title "seat (z_{1})", \
+         "fig20_bode.dat" using 1:4 with lines lw 2 lc rgb "#D95319" title "head (z_{10})", \
+         "fig20_bode.dat" using 1:6 with lines lw 2 lc rgb "#77AC30" title "lumbar (z_{4})", \
+         "fig20_peaks.dat" using 1:2 with points pt 6 ps 1.6 lw 1.5 lc rgb "black" title "resonance peak", \
+         "fig20_peaks.dat" using 1:2:(sprintf("%.4g rad/s", $1)) with labels left offset 1.2,0.9 font sprintf(",%d", fs - 2) notitle
+}
+
+# Phase, below, on the same frequency axis.
+set tmargin at screen 0.50
+set bmargin at screen 0.09
+set format x "10^{%L}"
+set xlabel "Frequency (rad/s)"
+set ylabel "Phase (deg)"
+set yrange [-720:0]
+set ytics 90
+unset key
+if (printed) {
+    plot "fig20_bode.dat" using 1:3 with lines lw 2 lc rgb "#0072BD" title "seat (z_{1})", \
+         "fig20_bode.dat" using 1:5 with lines lw 2 lc rgb "#D95319" title "head (z_{10})", \
+         "fig20_bode.dat" using 1:7 with lines lw 2 lc rgb "#77AC30" title "lumbar (z_{4})", \
+         "fig20_printed.dat" using 1:3 with lines lw 1.5 dt 2 lc rgb "#0072BD" title "seat, printed (Fig. 21)", \
+         "fig20_printed.dat" using 1:5 with lines lw 1.5 dt 2 lc rgb "#D95319" title "head, printed (Fig. 22)", \
+         "fig20_printed.dat" using 1:7 with lines lw 1.5 dt 2 lc rgb "#77AC30" title "lumbar, printed (Fig. 23)"
+} else {
+    plot "fig20_bode.dat" using 1:3 with lines lw 2 lc rgb "#0072BD" title "seat (z_{1})", \
+         "fig20_bode.dat" using 1:5 with lines lw 2 lc rgb "#D95319" title "head (z_{10})", \
+         "fig20_bode.dat" using 1:7 with lines lw 2 lc rgb "#77AC30" title "lumbar (z_{4})"
+}
+unset multiplot

@@ -1,0 +1,628 @@
+/* figures.c: gnuplot scripts and data for the Bode plot (Figure 20) and the typeset transfer functions (21-23). */
+#define _POSIX_C_SOURCE 200809L
+#include "tfgen/figures.h"
+#include "tfgen/outfile.h"
+#include "tfgen/peaks.h"
+#include "tfgen/poly.h"
+#include "tfgen/printed.h"
+#include "tfgen/report.h"
+#include "tfgen/status.h"
+#include "tfgen/zpk.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+/* The most files one call writes: 4 for Figure 20, one per output after. */
+#define MAX_OUTFILES (4 + 64)
+
+/* Terms of a polynomial per typeset line: about 100 characters, which
+ * fits the width of the figure at its font size. */
+#define TERMS_PER_LINE 6
+
+/* Coefficient digits where the paper prints none: MATLAB's short format. */
+#define DEFAULT_DIGITS 4
+
+/* Curve colours: MATLAB's default line colour order, yellow left out
+ * (too pale on white), cycled beyond seven outputs. */
+static const char *const colours[] = {"#0072BD", "#D95319", "#77AC30", "#7E2F8E",
+                                      "#4DBEEE", "#A2142F", "#000000"};
+#define NCOLOURS (sizeof colours / sizeof colours[0])
+
+/* The files of one call, renamed together at the end. */
+typedef struct {
+    const char *dir;
+    tf_outfile *f[MAX_OUTFILES];
+    size_t n;
+} fileset;
+
+static int open_file(fileset *fs, const char *name, FILE **fp, char *err)
+{
+    char path[4096];
+    int rc;
+
+    if (fs->n == MAX_OUTFILES)
+        return tf_status_set(err, TF_EINPUT, "too many outputs for the figures (at most %d)",
+                             MAX_OUTFILES - 4);
+    if ((size_t)snprintf(path, sizeof path, "%s/%s", fs->dir, name) >= sizeof path)
+        return tf_status_set(err, TF_EINPUT, "figure directory name too long");
+    if ((rc = tf_outfile_open(path, &fs->f[fs->n], err)) != TF_OK)
+        return rc;
+    *fp = tf_outfile_stream(fs->f[fs->n++]);
+    return TF_OK;
+}
+
+/* Writes s for gnuplot's enhanced text inside a double-quoted string: the
+ * markup characters are escaped (\\_ in the string is \_ to the text). */
+static void gp_text(FILE *fp, const char *s)
+{
+    for (; *s; s++) {
+        if (strchr("^_@&~{}", *s))
+            fputs("\\\\", fp);
+        if (*s == '"' || *s == '\\')
+            fputc('\\', fp);
+        fputc(*s, fp);
+    }
+}
+
+static void num17(FILE *fp, double v)
+{
+    char buf[32];
+
+    tf_report_num17(buf, v);
+    fputs(buf, fp);
+}
+
+/* A step from {1, 2, 5} x 10^k (dB) or multiples of 90 (degrees) that
+ * divides [lo, hi] into at most max_tics intervals. */
+static double nice_step(double lo, double hi, int degrees, int max_tics)
+{
+    static const double base[] = {1.0, 2.0, 5.0};
+    double span = hi - lo, s;
+    int e, i;
+
+    if (degrees) {
+        for (s = 90.0; span / s > max_tics; s *= 2.0)
+            ;
+        return s;
+    }
+    for (e = -3; e < 10; e++)
+        for (i = 0; i < 3; i++) {
+            s = base[i] * pow(10.0, e);
+            if (span / s <= max_tics)
+                return s;
+        }
+    return pow(10.0, 10);
+}
+
+static void axis_range(double lo, double hi, int degrees, double *a, double *b, double *step)
+{
+    if (!(hi > lo)) {
+        lo -= degrees ? 90.0 : 10.0;
+        hi += degrees ? 90.0 : 10.0;
+    }
+    *step = nice_step(lo, hi, degrees, 8);
+    *a = floor(lo / *step) * *step;
+    *b = ceil(hi / *step) * *step;
+    /* Curves that touch the frame are hard to read: a step of air. */
+    if (*b - hi < 0.02 * (*b - *a))
+        *b += *step;
+    if (lo - *a < 0.02 * (*b - *a))
+        *a -= *step;
+}
+
+/* The mass number (1-based index) and the name of output k. */
+static const char *out_name(const tf_model *m, const tf_ss *ss, size_t k)
+{
+    return m->mass[ss->output[k]].name;
+}
+
+static const char *quantity_word(tf_quantity q)
+{
+    return q == TF_DISP ? "displacement" : q == TF_VEL ? "velocity" : "acceleration";
+}
+
+static const char *quantity_unit(tf_quantity q)
+{
+    return q == TF_DISP ? "m/N" : q == TF_VEL ? "m s^{-1}/N" : "m s^{-2}/N";
+}
+
+/* The top of every script: what it is, how to render it, the terminal. */
+static void script_head(FILE *fp, const char *base, const char *what, const tf_model *m,
+                        int width, int height, double pdf_w, double pdf_h, int font)
+{
+    fprintf(fp, "# %s.gp: %s\n", base, what);
+    fprintf(fp, "# Written by tfgen --figures from the model %s.\n", m->source);
+    fprintf(fp, "# Render it in this directory: gnuplot %s.gp          (PNG)\n", base);
+    fprintf(fp, "#                              gnuplot -e 'term=\"pdfcairo\"' %s.gp   "
+                "(or \"svg\")\n", base);
+    fprintf(fp, "# The output is %s.png, .pdf or .svg beside this script.\n\n", base);
+    fprintf(fp, "if (!exists(\"term\")) term = \"pngcairo\"   # pngcairo, pdfcairo or svg\n");
+    fprintf(fp, "base = \"%s\"\n\n", base);
+    fprintf(fp, "set encoding utf8\n");
+    fprintf(fp, "if (term eq \"pngcairo\") {\n"
+                "    set terminal pngcairo enhanced size %d,%d font \"DejaVu Sans,%d\" "
+                "linewidth 1.5\n"
+                "    ext = \"png\"; fs = %d\n"
+                "} else { if (term eq \"pdfcairo\") {\n"
+                "    set terminal pdfcairo enhanced size %.2fin,%.2fin font \"DejaVu Sans,%d\" "
+                "linewidth 1\n"
+                "    ext = \"pdf\"; fs = %d\n"
+                "} else { if (term eq \"svg\") {\n"
+                "    set terminal svg enhanced size %d,%d font \"DejaVu Sans,%d\" linewidth 1.5 "
+                "background \"white\"\n"
+                "    ext = \"svg\"; fs = %d\n"
+                "} else {\n"
+                "    print base.\".gp: term must be pngcairo, pdfcairo or svg, not \".term\n"
+                "    exit status 2\n"
+                "} } }\n",
+            width, height, font, font, pdf_w, pdf_h, (font * 3 + 2) / 4, (font * 3 + 2) / 4, width,
+            height, font, font);
+    fprintf(fp, "# fs: the font size in points; titles and notes are sized relative to it.\n");
+    fprintf(fp, "set output base.\".\".ext\n\n");
+}
+
+/* The response of every output on the grid, as gain (dB) and phase
+ * (degrees, unwrapped against the factored form's continuous phase). */
+static int bode_data(const tf_ss *ss, const tf_zpk *z, tf_quantity q, const double *w, size_t nw,
+                     double *mag, double *ph, char *err)
+{
+    size_t p = ss->p, i, k;
+    double complex *h = malloc(nw * p * sizeof *h);
+    double *col = malloc(nw * sizeof *col), *ref = malloc(nw * sizeof *ref);
+    tf_freqresp *fr = NULL;
+    int rc;
+
+    if (!h || !col || !ref) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nw);
+        goto done;
+    }
+    if ((rc = tf_freqresp_alloc(ss, TF_FREQ_HESS, &fr, err)) != TF_OK ||
+        (rc = tf_freqresp_sweep(fr, w, nw, h, err)) != TF_OK)
+        goto done;
+    for (k = 0; k < p; k++) {
+        for (i = 0; i < nw; i++) {
+            double complex v = tf_freqresp_quantity(h[i * p + k], w[i], q);
+
+            if (v == 0.0) {
+                rc = tf_status_set(err, TF_ENUMERIC, "output %zu is exactly 0 at %.17g rad/s: its "
+                                   "gain in dB is -infinity", k + 1, w[i]);
+                goto done;
+            }
+            mag[i * p + k] = tf_freqresp_db(v);
+            col[i] = carg(v) * (180.0 / M_PI);
+            ref[i] = tf_zpk_phase(z, k, w[i]);
+        }
+        tf_freqresp_unwrap(col, ref, nw);
+        for (i = 0; i < nw; i++)
+            ph[i * p + k] = col[i];
+    }
+done:
+    tf_freqresp_free(fr);
+    free(h);
+    free(col);
+    free(ref);
+    return rc;
+}
+
+/* The printed forms' gain and phase on the grid for the outputs that have
+ * one (have[k]); phase unwrapped point to point and put on the branch of
+ * the model's phase at the first frequency. */
+static int printed_data(const tf_printed *const *pt, size_t p, tf_quantity q, const double *w,
+                        size_t nw, const double *mph, double *mag, double *ph, char *err)
+{
+    double *col = malloc(nw * sizeof *col);
+    size_t i, k;
+
+    if (col == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    for (k = 0; k < p; k++) {
+        double shift;
+
+        if (pt[k] == NULL)
+            continue;
+        for (i = 0; i < nw; i++) {
+            double complex v = tf_freqresp_quantity(tf_printed_eval(pt[k], w[i], NULL), w[i], q);
+
+            mag[i * p + k] = v == 0.0 || !isfinite(cabs(v)) ? NAN : tf_freqresp_db(v);
+            col[i] = carg(v) * (180.0 / M_PI);
+        }
+        tf_freqresp_unwrap(col, NULL, nw);
+        shift = 360.0 * round((mph[k] - col[0]) / 360.0);
+        for (i = 0; i < nw; i++)
+            ph[i * p + k] = col[i] + shift;
+    }
+    free(col);
+    return TF_OK;
+}
+
+static void bode_plot_cmd(FILE *fp, const tf_model *m, const tf_ss *ss, int phase,
+                          int with_printed, const tf_printed *const *pt)
+{
+    size_t k, p = ss->p;
+
+    fprintf(fp, "    plot ");
+    for (k = 0; k < p; k++) {
+        fprintf(fp, "%s\"fig20_bode.dat\" using 1:%zu with lines lw 2 lc rgb \"%s\" title \"",
+                k ? ", \\\n         " : "", 2 + 2 * k + (size_t)phase, colours[k % NCOLOURS]);
+        gp_text(fp, out_name(m, ss, k));
+        fprintf(fp, " (z_{%zu})\"", ss->output[k] + 1);
+    }
+    if (with_printed)
+        for (k = 0; k < p; k++) {
+            if (pt[k] == NULL)
+                continue;
+            fprintf(fp, ", \\\n         \"fig20_printed.dat\" using 1:%zu with lines lw 1.5 dt 2 "
+                        "lc rgb \"%s\" title \"", 2 + 2 * k + (size_t)phase, colours[k % NCOLOURS]);
+            gp_text(fp, out_name(m, ss, k));
+            fprintf(fp, ", printed (Fig. %d)\"", tf_printed_figure(pt[k]));
+        }
+    if (!phase) {
+        fprintf(fp, ", \\\n         \"fig20_peaks.dat\" using 1:2 with points pt 6 ps 1.6 lw 1.5 "
+                    "lc rgb \"black\" title \"resonance peak\"");
+        fprintf(fp, ", \\\n         \"fig20_peaks.dat\" using 1:2:(sprintf(\"%%.4g rad/s\", $1)) "
+                    "with labels left offset 1.2,0.9 font sprintf(\",%%d\", fs - 2) notitle");
+    }
+    fprintf(fp, "\n");
+}
+
+static int write_bode(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
+                      const tf_zpk *z, const tf_printed *const *pt, char *err)
+{
+    size_t p = ss->p, nw = 0, i, k, np, npr = 0;
+    double *w = NULL, *mag = NULL, *ph = NULL, *pmag = NULL, *pph = NULL;
+    double wmin, wmax, mlo = HUGE_VAL, mhi = -HUGE_VAL, plo = HUGE_VAL, phi = -HUGE_VAL;
+    double a, b, step;
+    tf_peaks_ss *g = NULL;
+    tf_peak *pk = NULL;
+    FILE *fp;
+    int rc;
+
+    for (k = 0; k < p; k++)
+        npr += pt[k] != NULL;
+    if ((rc = tf_peaks_range(z, o->fmin_hz, o->fmax_hz, &wmin, &wmax, err)) != TF_OK ||
+        (rc = tf_peaks_grid(z, wmin, wmax, o->points, &w, &nw, err)) != TF_OK)
+        goto done;
+    mag = malloc(nw * p * sizeof *mag);
+    ph = malloc(nw * p * sizeof *ph);
+    pmag = malloc(nw * p * sizeof *pmag);
+    pph = malloc(nw * p * sizeof *pph);
+    if (!mag || !ph || !pmag || !pph) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nw);
+        goto done;
+    }
+    if ((rc = bode_data(ss, z, o->quantity, w, nw, mag, ph, err)) != TF_OK)
+        goto done;
+    if (npr && (rc = printed_data(pt, p, o->quantity, w, nw, ph, pmag, pph, err)) != TF_OK)
+        goto done;
+    for (i = 0; i < nw * p; i++) {
+        mlo = fmin(mlo, mag[i]);
+        mhi = fmax(mhi, mag[i]);
+        plo = fmin(plo, ph[i]);
+        phi = fmax(phi, ph[i]);
+    }
+
+    /* The data: frequency, then gain and phase per output. */
+    if ((rc = open_file(fs, "fig20_bode.dat", &fp, err)) != TF_OK)
+        goto done;
+    fprintf(fp, "# fig20_bode.dat: tfgen --figures; model %s; %s response to the force at '%s'\n",
+            m->source, quantity_word(o->quantity), m->mass[m->force].name);
+    fprintf(fp, "# %zu frequencies (%zu log-spaced plus detail around the poles); gain in dB re "
+                "1 %s, phase in degrees\n# w_rad_s", nw, o->points,
+            o->quantity == TF_DISP ? "m/N" : o->quantity == TF_VEL ? "m/s/N" : "m/s^2/N");
+    for (k = 0; k < p; k++)
+        fprintf(fp, " %s_mag_db %s_phase_deg", out_name(m, ss, k), out_name(m, ss, k));
+    fputc('\n', fp);
+    for (i = 0; i < nw; i++) {
+        num17(fp, w[i]);
+        for (k = 0; k < p; k++) {
+            fputc(' ', fp);
+            num17(fp, mag[i * p + k]);
+            fputc(' ', fp);
+            num17(fp, ph[i * p + k]);
+        }
+        fputc('\n', fp);
+    }
+
+    /* The peaks, refined as --peaks does. */
+    if ((rc = tf_peaks_ss_alloc(ss, o->quantity, &g, err)) != TF_OK ||
+        (rc = open_file(fs, "fig20_peaks.dat", &fp, err)) != TF_OK)
+        goto done;
+    fprintf(fp, "# fig20_peaks.dat: tfgen --figures; the resonance peaks of fig20_bode.dat "
+                "(tfgen --peaks)\n# w_rad_s mag_db output f_hz\n");
+    for (k = 0; k < p; k++) {
+        if ((rc = tf_peaks_find(tf_peaks_ss_gain, g, k, w, nw, &pk, &np, err)) != TF_OK)
+            goto done;
+        for (i = 0; i < np; i++) {
+            num17(fp, pk[i].omega);
+            fputc(' ', fp);
+            num17(fp, pk[i].mag_db);
+            fprintf(fp, " %s ", out_name(m, ss, k));
+            num17(fp, pk[i].omega / (2.0 * M_PI));
+            fputc('\n', fp);
+        }
+        free(pk);
+        pk = NULL;
+    }
+
+    if (npr) {
+        if ((rc = open_file(fs, "fig20_printed.dat", &fp, err)) != TF_OK)
+            goto done;
+        fprintf(fp, "# fig20_printed.dat: tfgen --figures; the transfer functions as the paper "
+                    "prints their coefficients (data/paper-coefficients.tsv), evaluated on the "
+                    "grid of fig20_bode.dat\n# w_rad_s");
+        for (k = 0; k < p; k++)
+            fprintf(fp, " %s_mag_db %s_phase_deg", out_name(m, ss, k), out_name(m, ss, k));
+        fprintf(fp, "\n# (NaN: no printed form for that output)\n");
+        for (i = 0; i < nw; i++) {
+            num17(fp, w[i]);
+            for (k = 0; k < p; k++) {
+                fputc(' ', fp);
+                if (pt[k] == NULL || isnan(pmag[i * p + k])) {
+                    fputs("NaN NaN", fp);
+                    continue;
+                }
+                num17(fp, pmag[i * p + k]);
+                fputc(' ', fp);
+                num17(fp, pph[i * p + k]);
+            }
+            fputc('\n', fp);
+        }
+    }
+
+    /* The script. */
+    if ((rc = open_file(fs, "fig20_bode.gp", &fp, err)) != TF_OK)
+        goto done;
+    script_head(fp, "fig20_bode", "Bode plot of the outputs (the paper's Figure 20)", m, 1400, 1100,
+                7.5, 6.0, 14);
+    fprintf(fp, "if (!exists(\"printed\")) printed = 0   # 1: overlay the printed transfer "
+                "functions, dashed%s\n\n", npr ? "" : " (none for this model's outputs)");
+    fprintf(fp, "set multiplot title \"Bode Diagram: %s of ", quantity_word(o->quantity));
+    for (k = 0; k < p; k++) {
+        fprintf(fp, "%s", k == 0 ? "" : k + 1 == p ? " and " : ", ");
+        gp_text(fp, out_name(m, ss, k));
+    }
+    fprintf(fp, " per unit force at the ");
+    gp_text(fp, m->mass[m->force].name);
+    fprintf(fp, "\" font sprintf(\",%%d\", fs + 2)\n");
+    fprintf(fp, "set logscale x 10\nset xrange [");
+    num17(fp, wmin);
+    fputc(':', fp);
+    num17(fp, wmax);
+    fprintf(fp, "]\nset mxtics 10\nset xtics format \"10^{%%L}\"\n"
+                "set grid xtics mxtics ytics lt 1 lc rgb \"#c0c0c0\" lw 0.7, "
+                "lt 1 lc rgb \"#e4e4e4\" lw 0.5\n"
+                "set border lw 1\nset lmargin at screen 0.11\nset rmargin at screen 0.96\n\n");
+    axis_range(mlo, mhi, 0, &a, &b, &step);
+    fprintf(fp, "# Magnitude, above.\nset tmargin at screen 0.91\nset bmargin at screen 0.54\n"
+                "set format x \"\"\nunset xlabel\nset ylabel \"Magnitude (dB re 1 %s)\"\n"
+                "set yrange [%.17g:%.17g]\nset ytics %.17g\n"
+                "set key bottom left box opaque samplen 3 spacing 1.2\n",
+            quantity_unit(o->quantity), a + 0.0, b + 0.0, step);
+    fprintf(fp, "if (printed) {\n");
+    bode_plot_cmd(fp, m, ss, 0, 1, pt);
+    fprintf(fp, "} else {\n");
+    bode_plot_cmd(fp, m, ss, 0, 0, pt);
+    fprintf(fp, "}\n\n");
+    axis_range(plo, phi, 1, &a, &b, &step);
+    fprintf(fp, "# Phase, below, on the same frequency axis.\nset tmargin at screen 0.50\n"
+                "set bmargin at screen 0.09\nset format x \"10^{%%L}\"\n"
+                "set xlabel \"Frequency (rad/s)\"\nset ylabel \"Phase (deg)\"\n"
+                "set yrange [%.17g:%.17g]\nset ytics %.17g\nunset key\n", a + 0.0, b + 0.0, step);
+    fprintf(fp, "if (printed) {\n");
+    bode_plot_cmd(fp, m, ss, 1, 1, pt);
+    fprintf(fp, "} else {\n");
+    bode_plot_cmd(fp, m, ss, 1, 0, pt);
+    fprintf(fp, "}\nunset multiplot\n");
+done:
+    tf_peaks_ss_free(g);
+    free(pk);
+    free(w);
+    free(mag);
+    free(ph);
+    free(pmag);
+    free(pph);
+    return rc;
+}
+
+/* The significant digits of a printed number: value / unit has that many. */
+static int printed_digits(const tf_paper_coef *c)
+{
+    double r = fabs(c->printed) / c->unit;
+
+    return r >= 1.0 ? (int)floor(log10(r) + 1e-9) + 1 : 1;
+}
+
+/* The paper's digits for output name's coefficient (den, power), or 0. */
+static int paper_digits(const tf_paper *pp, const char *name, int den, size_t power)
+{
+    size_t i;
+
+    if (pp == NULL)
+        return 0;
+    for (i = 0; i < pp->n; i++) {
+        const tf_paper_coef *c = &pp->row[i];
+
+        if (c->den == den && c->power == power && strcmp(c->output, name) == 0)
+            return printed_digits(c);
+    }
+    return 0;
+}
+
+/* Formats coefficient |v| for enhanced text with `digits` significant
+ * digits, trailing zeros kept (5.96e14 at the paper's two digits is
+ * "6.0×10^{14}"): plain decimals for 1e-3 <= |v| < 1e5 as the paper and
+ * MATLAB print them (0.067, 1148, 17250), a×10^{n} outside. */
+static void gp_coef(double v, int digits, char *buf, size_t len)
+{
+    char t[64], *e;
+    int ex;
+    double r;
+
+    snprintf(t, sizeof t, "%.*e", digits - 1, fabs(v));
+    r = strtod(t, NULL);
+    e = strchr(t, 'e');
+    ex = atoi(e + 1);
+    if (ex >= -3 && ex < 5) {
+        snprintf(buf, len, "%.*f", digits - 1 - ex > 0 ? digits - 1 - ex : 0, r);
+        return;
+    }
+    *e = '\0';
+    snprintf(buf, len, "%s×10^{%d}", t, ex);
+}
+
+/* Writes the nonzero terms of coef[0..deg] (output name, part den) as
+ * labels of TERMS_PER_LINE terms, centred at x, the first at height y0 and
+ * each next one dy lower (screen coordinates); returns the line count. */
+static size_t typeset_poly(FILE *fp, const double *coef, size_t deg, const tf_paper *pp,
+                           const char *name, int den, double x, double y0, double dy)
+{
+    size_t i, terms = 0, line = 0;
+
+    for (i = 0; i <= deg; i++) {
+        size_t power = deg - i, col = terms % TERMS_PER_LINE;
+        int digits = paper_digits(pp, name, den, power), neg = coef[i] < 0.0;
+        char c[128];
+
+        if (coef[i] == 0.0)
+            continue;
+        if (col == 0)
+            fprintf(fp, "set label \"%s", terms == 0 ? (neg ? "−" : "") : (neg ? "− " : "+ "));
+        else
+            fprintf(fp, "%s", neg ? " − " : " + ");
+        gp_coef(coef[i], digits ? digits : DEFAULT_DIGITS, c, sizeof c);
+        /* A coefficient of exactly 1 before a power of s is not written. */
+        if (!(strcmp(c, "1") == 0 && power > 0 && fabs(coef[i]) == 1.0))
+            fprintf(fp, "%s%s", c, power > 0 ? " " : "");
+        if (power == 1)
+            fprintf(fp, "s");
+        else if (power > 1)
+            fprintf(fp, "s^{%zu}", power);
+        if (++terms % TERMS_PER_LINE == 0)
+            fprintf(fp, "\" at screen %.4f,%.4f center\n", x, y0 - (double)line++ * dy);
+    }
+    if (terms % TERMS_PER_LINE != 0)
+        fprintf(fp, "\" at screen %.4f,%.4f center\n", x, y0 - (double)line++ * dy);
+    if (terms == 0)
+        fprintf(fp, "set label \"0\" at screen %.4f,%.4f center\n", x, y0 - (double)line++ * dy);
+    return line;
+}
+
+static size_t count_lines(const double *coef, size_t deg)
+{
+    size_t i, terms = 0;
+
+    for (i = 0; i <= deg; i++)
+        terms += coef[i] != 0.0;
+    return terms ? (terms + TERMS_PER_LINE - 1) / TERMS_PER_LINE : 1;
+}
+
+static int write_tf(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
+                    const tf_zpk *z, size_t k, char *err)
+{
+    const char *name = out_name(m, ss, k);
+    size_t nz = z->n_zero[k], n = z->n, nl_num, nl_den, lowest;
+    double *num = malloc((nz + 1) * sizeof *num), *den = malloc((n + 1) * sizeof *den);
+    double dy, ybar, xc = 0.56;
+    char base[TF_NAMELEN + 16], fname[TF_NAMELEN + 20];
+    FILE *fp;
+    int rc;
+
+    if (!num || !den) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    if ((rc = tf_poly_from_roots(z->zero + k * n, nz, z->gain[k], num, err)) != TF_OK ||
+        (rc = tf_poly_from_roots(z->pole, n, 1.0, den, err)) != TF_OK)
+        goto done;
+    snprintf(base, sizeof base, "fig%zu_%s_tf", 21 + k, name);
+    snprintf(fname, sizeof fname, "%s.gp", base);
+    if ((rc = open_file(fs, fname, &fp, err)) != TF_OK)
+        goto done;
+    nl_num = count_lines(num, nz);
+    nl_den = count_lines(den, n);
+    for (lowest = 0; lowest < n && den[n - lowest] == 0.0; lowest++)
+        ;
+    script_head(fp, base, "the transfer function of one output, typeset as the paper prints it "
+                "(Figures 21-23)", m, 1500, (int)(62.0 * ((double)(nl_num + nl_den) + 3.4)),
+                10.0, 0.41 * ((double)(nl_num + nl_den) + 3.4), 15);
+    /* Screen layout: title, numerator lines, bar, denominator lines, notes. */
+    dy = 1.0 / ((double)(nl_num + nl_den) + 3.4);
+    ybar = 1.0 - dy * (1.6 + (double)nl_num + 0.15);
+    fprintf(fp, "unset border\nunset tics\nunset key\nset margins 0,0,0,0\n"
+                "set xrange [0:1]\nset yrange [0:1]\n");
+    fprintf(fp, "set label \"Transfer function of the ");
+    gp_text(fp, name);
+    fprintf(fp, " (%s z_{%zu}) per unit force F at the ", quantity_word(o->quantity),
+            ss->output[k] + 1);
+    gp_text(fp, m->mass[m->force].name);
+    fprintf(fp, "\" at screen 0.5,%.4f center font sprintf(\",%%d\", fs + 3)\n", 1.0 - 0.8 * dy);
+    fprintf(fp, "set label \"G(s) = \" at screen 0.07,%.4f left font sprintf(\",%%d\", fs + 2)\n", ybar);
+    typeset_poly(fp, num, nz, o->paper, name, 0, xc, ybar + dy * ((double)nl_num - 0.45), dy);
+    fprintf(fp, "set arrow from screen 0.18,%.4f to screen 0.94,%.4f nohead lw 1.2\n", ybar, ybar);
+    typeset_poly(fp, den, n, o->paper, name, 1, xc, ybar - dy * 0.6, dy);
+    fprintf(fp, "set label \"Coefficients computed by tfgen from the model's poles and zeros, "
+                "rounded to the digits the paper prints%s.", o->paper ? "" : " (4 significant)");
+    if (lowest >= 2)
+        fprintf(fp, " The denominator ends in exactly s^{%zu}: %zu pole%s at s = 0 (the body "
+                    "floats freely).", lowest, lowest, lowest == 1 ? "" : "s");
+    fprintf(fp, "\" at screen 0.5,%.4f center font sprintf(\",%%d\", fs - 3)\n", 0.6 * dy);
+    fprintf(fp, "plot NaN notitle\n");
+done:
+    free(num);
+    free(den);
+    return rc;
+}
+
+int tf_figures_write(const char *dir, const tf_model *m, const tf_ss *ss,
+                     const tf_figures_opts *o, size_t *nwritten, char *err)
+{
+    fileset fs;
+    tf_zpk *z = NULL;
+    tf_printed **pt = calloc(ss->p, sizeof *pt);
+    size_t k, i;
+    int rc = TF_OK;
+
+    memset(&fs, 0, sizeof fs);
+    fs.dir = dir;
+    if (nwritten)
+        *nwritten = 0;
+    if (pt == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
+        rc = tf_status_set(err, TF_EIO, "cannot create directory '%s': %s", dir, strerror(errno));
+        goto done;
+    }
+    if ((rc = tf_zpk_build(ss, o->quantity, &z, err)) != TF_OK)
+        goto done;
+    if (o->paper)
+        for (k = 0; k < ss->p; k++)
+            if ((rc = tf_printed_from_paper(o->paper, out_name(m, ss, k), &pt[k], err)) != TF_OK)
+                goto done;
+    if ((rc = write_bode(&fs, m, ss, o, z, (const tf_printed *const *)pt, err)) != TF_OK)
+        goto done;
+    for (k = 0; k < ss->p; k++)
+        if ((rc = write_tf(&fs, m, ss, o, z, k, err)) != TF_OK)
+            goto done;
+    /* Everything reached its temporary file: rename them all. */
+    for (i = 0; i < fs.n; i++) {
+        tf_outfile *f = fs.f[i];
+
+        fs.f[i] = NULL;
+        if ((rc = tf_outfile_commit(f, err)) != TF_OK)
+            goto done;
+    }
+    if (nwritten)
+        *nwritten = fs.n;
+done:
+    for (i = 0; i < fs.n; i++)
+        tf_outfile_abort(fs.f[i]);
+    for (k = 0; k < ss->p; k++)
+        tf_printed_free(pt[k]);
+    free(pt);
+    tf_zpk_free(z);
+    return rc;
+}
