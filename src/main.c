@@ -3,6 +3,7 @@
 #include "tfgen/equations.h"
 #include "tfgen/freqresp.h"
 #include "tfgen/model.h"
+#include "tfgen/modes.h"
 #include "tfgen/outfile.h"
 #include "tfgen/paper.h"
 #include "tfgen/peaks.h"
@@ -12,6 +13,7 @@
 #include "tfgen/response.h"
 #include "tfgen/ss.h"
 #include "tfgen/status.h"
+#include "tfgen/timeresp.h"
 #include "tfgen/tfreport.h"
 #include "tfgen/zpk.h"
 
@@ -29,7 +31,7 @@
 #define EXIT_CHECK 1 /* a check (--check-paper) found a difference */
 #define EXIT_INPUT 2 /* usage, input or numerical error */
 
-enum action { ACT_BODE, ACT_POLES, ACT_ZEROS, ACT_ZPK, ACT_TF, ACT_CHECK_PAPER, ACT_PEAKS, ACT_PAPER_PEAKS, ACT_FIGURES, ACT_RESPONSE, ACT_RESPONSE_PEAKS, ACT_EQUATIONS };
+enum action { ACT_BODE, ACT_MODES, ACT_IMPULSE, ACT_SINE, ACT_POLES, ACT_ZEROS, ACT_ZPK, ACT_TF, ACT_CHECK_PAPER, ACT_PEAKS, ACT_PAPER_PEAKS, ACT_FIGURES, ACT_RESPONSE, ACT_RESPONSE_PEAKS, ACT_EQUATIONS };
 
 struct opts {
     const char *model_path;  /* NULL: the built-in paper model */
@@ -44,6 +46,10 @@ struct opts {
     const char *figures_dir; /* --figures[=DIR] or --figures DIR; NULL: plots */
     size_t points;
     int rad;                 /* frequency column in rad/s */
+    int damped;              /* --modes --damped: the damped modes from the poles */
+    int quantity_all;        /* --quantity all (time responses): disp, vel and acc */
+    tf_input sine;           /* --sine AMP[,HZ] */
+    double tmax, dt;         /* time responses: last sample and step, s */
     enum action action;
     int digits;              /* --digits N for --tf text; 0: the style's default */
     tf_tf_style tf_style;    /* --tf-style paper|matlab|latex */
@@ -95,13 +101,26 @@ static void usage(FILE *fp)
             "  --equations[=STYLE]    the equations of motion and M, B, K from the model, as\n"
             "                         text (default) or latex (a LaTeX document)\n"
             "\n"
+            "  --modes                undamped natural frequencies (Hz, rad/s) and mode shapes\n"
+            "                         (max |component| = 1); with --damped, the damped modes\n"
+            "                         (natural frequency, damping ratio) from the poles\n"
+            "  --impulse              time response to a unit force impulse (1 N s) at the\n"
+            "                         force mass\n"
+            "  --sine AMP[,HZ]        time response from rest to AMP sin(2 pi HZ t) N at the\n"
+            "                         force mass (HZ default 5)\n"
+            "\n"
+            "Time responses (samples t = 0, dt, ..., tmax, exact by the matrix exponential):\n"
+            "  --tmax S               last sample, a multiple of --dt (default 2)\n"
+            "  --dt S                 time step (default 0.001)\n"
+            "\n"
             "Model and outputs:\n"
             "  --model FILE           read the model netlist from FILE\n"
             "  --set NAME=VALUE       override a parameter: mass.NAME=KG, link.NAME.k=K,\n"
             "                         link.NAME.c=C (k, c in the model's units); repeatable\n"
             "  --output LIST          comma-separated output masses (default: the model's\n"
             "                         output line)\n"
-            "  --quantity Q           disp (default), vel or acc of the outputs\n"
+            "  --quantity Q           disp (default), vel or acc of the outputs; all (the three)\n"
+            "                         for --impulse and --sine\n"
             "\n"
             "Frequency grid (log-spaced, both ends included):\n"
             "  --fmin HZ              lowest frequency, > 0 (default 0.1)\n"
@@ -151,6 +170,29 @@ static int parse_size(const char *opt, const char *text, size_t *v, char *err)
     return TF_OK;
 }
 
+/* Parses --sine AMP[,HZ]; HZ defaults to TF_SINE_FREQ_DEFAULT. */
+static int parse_sine(const char *text, tf_input *in, char *err)
+{
+    char *end;
+
+    errno = 0;
+    in->kind = TF_INPUT_SINE;
+    in->amp = strtod(text, &end);
+    in->freq_hz = TF_SINE_FREQ_DEFAULT;
+    if (end == text || errno == ERANGE || !isfinite(in->amp) || (*end != '\0' && *end != ','))
+        return tf_status_set(err, TF_EINPUT, "--sine: expected AMP[,HZ], got '%s'", text);
+    if (*end == ',') {
+        const char *f = end + 1;
+
+        in->freq_hz = strtod(f, &end);
+        if (end == f || *end != '\0' || errno == ERANGE || !(isfinite(in->freq_hz) &&
+                                                             in->freq_hz > 0.0))
+            return tf_status_set(err, TF_EINPUT,
+                                 "--sine: expected AMP,HZ with HZ > 0, got '%s'", text);
+    }
+    return TF_OK;
+}
+
 static int parse_quantity(const char *text, tf_quantity *q, char *err)
 {
     size_t i;
@@ -165,6 +207,12 @@ static int parse_quantity(const char *text, tf_quantity *q, char *err)
 
 enum {
     OPT_MODEL = 256,
+    OPT_MODES,
+    OPT_DAMPED,
+    OPT_IMPULSE,
+    OPT_SINE,
+    OPT_TMAX,
+    OPT_DT,
     OPT_POLES,
     OPT_ZEROS,
     OPT_ZPK,
@@ -209,6 +257,12 @@ static const struct option long_options[] = {
     {"digits", required_argument, NULL, OPT_DIGITS},
     {"check-paper", no_argument, NULL, OPT_CHECK_PAPER},
     {"peaks", no_argument, NULL, OPT_PEAKS},
+    {"modes", no_argument, NULL, OPT_MODES},
+    {"damped", no_argument, NULL, OPT_DAMPED},
+    {"impulse", no_argument, NULL, OPT_IMPULSE},
+    {"sine", required_argument, NULL, OPT_SINE},
+    {"tmax", required_argument, NULL, OPT_TMAX},
+    {"dt", required_argument, NULL, OPT_DT},
     {"paper-peaks", no_argument, NULL, OPT_PAPER_PEAKS},
     {"figures", optional_argument, NULL, OPT_FIGURES},
     {"response", required_argument, NULL, OPT_RESPONSE},
@@ -237,6 +291,11 @@ static int parse_options(int argc, char **argv, struct opts *o, int *exit_now, c
     o->fmin = 0.1;
     o->fmax = 100.0;
     o->points = 500;
+    o->tmax = TF_TMAX_DEFAULT;
+    o->dt = TF_DT_DEFAULT;
+    o->sine.kind = TF_INPUT_SINE;
+    o->sine.amp = TF_SINE_AMP_DEFAULT;
+    o->sine.freq_hz = TF_SINE_FREQ_DEFAULT;
     o->sets = calloc((size_t)argc, sizeof *o->sets);
     if (o->sets == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
@@ -254,7 +313,10 @@ static int parse_options(int argc, char **argv, struct opts *o, int *exit_now, c
             o->outputs = optarg;
             break;
         case OPT_QUANTITY:
-            rc = parse_quantity(optarg, &o->quantity, err);
+            if (strcmp(optarg, "all") == 0)
+                o->quantity_all = 1;
+            else
+                rc = parse_quantity(optarg, &o->quantity, err);
             break;
         case OPT_FMIN:
             rc = parse_double("--fmin", optarg, &o->fmin, err);
@@ -332,6 +394,25 @@ static int parse_options(int argc, char **argv, struct opts *o, int *exit_now, c
                 rc = tf_status_set(err, TF_EINPUT, "--equations: expected text or latex, got '%s'",
                                    optarg);
             break;
+        case OPT_MODES:
+            rc = set_action(o, &have_action, ACT_MODES, "--modes", err);
+            break;
+        case OPT_DAMPED:
+            o->damped = 1;
+            break;
+        case OPT_IMPULSE:
+            rc = set_action(o, &have_action, ACT_IMPULSE, "--impulse", err);
+            break;
+        case OPT_SINE:
+            if ((rc = parse_sine(optarg, &o->sine, err)) == TF_OK)
+                rc = set_action(o, &have_action, ACT_SINE, "--sine", err);
+            break;
+        case OPT_TMAX:
+            rc = parse_double("--tmax", optarg, &o->tmax, err);
+            break;
+        case OPT_DT:
+            rc = parse_double("--dt", optarg, &o->dt, err);
+            break;
         case 'h':
             usage(stdout);
             *exit_now = 1;
@@ -354,6 +435,10 @@ static int parse_options(int argc, char **argv, struct opts *o, int *exit_now, c
         o->figures_dir = argv[optind++];
     if (rc == TF_OK && optind < argc)
         rc = tf_status_set(err, TF_EINPUT, "unexpected argument '%s'", argv[optind]);
+    if (rc == TF_OK && o->damped && o->action != ACT_MODES)
+        rc = tf_status_set(err, TF_EINPUT, "--damped: only with --modes");
+    if (rc == TF_OK && o->quantity_all && o->action != ACT_IMPULSE && o->action != ACT_SINE)
+        rc = tf_status_set(err, TF_EINPUT, "--quantity all: only with --impulse or --sine");
     if (rc == TF_OK && o->action == ACT_FIGURES && o->out_path != NULL)
         rc = tf_status_set(err, TF_EINPUT, "--figures writes files into its directory; -o does "
                            "not apply");
@@ -737,12 +822,45 @@ static int run_figures(const struct opts *o, struct job *j, FILE *fp, char *err)
     return rc;
 }
 
+/* --modes: the undamped modes, or with --damped the damped modes (modes.h). */
+static int run_modes(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    tf_modes *md = NULL;
+    int rc;
+
+    if (o->damped)
+        return tf_modes_write_damped(fp, o->format, j->model, j->ss, err);
+    if ((rc = tf_modes_build(j->model, j->ss, &md, err)) == TF_OK)
+        rc = tf_modes_write(fp, o->format, j->model, md, err);
+    tf_modes_free(md);
+    return rc;
+}
+
+/* --impulse, --sine: the outputs at t = 0, dt, ..., tmax (timeresp.h). */
+static int run_time(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    tf_input in = o->sine;
+    size_t ns;
+    int rc;
+
+    in.kind = o->action == ACT_SINE ? TF_INPUT_SINE : TF_INPUT_IMPULSE;
+    if ((rc = tf_timeresp_samples(o->tmax, o->dt, &ns, err)) != TF_OK)
+        return rc;
+    return tf_timeresp_write(fp, o->format, j->model, j->ss, &in, o->tmax, ns,
+                             o->quantity_all ? TF_TIME_ALL_QUANTITIES : 1u << o->quantity, err);
+}
+
 /* Runs the chosen report into fp; returns a status, or -1 for a failed check. */
 static int run(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
     switch (o->action) {
     case ACT_BODE:
         return run_bode(o, j, fp, err);
+    case ACT_MODES:
+        return run_modes(o, j, fp, err);
+    case ACT_IMPULSE:
+    case ACT_SINE:
+        return run_time(o, j, fp, err);
     case ACT_POLES:
     case ACT_ZEROS:
     case ACT_ZPK:

@@ -1,0 +1,320 @@
+/* modes.c: undamped modes by LAPACKE_dsygv with exact rigid-body modes; damped modes from poles. */
+#include "tfgen/modes.h"
+#include "tfgen/status.h"
+#include "tfgen/zpk.h"
+
+#include <float.h>
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void tf_modes_free(tf_modes *md)
+{
+    if (md == NULL)
+        return;
+    free(md->wn);
+    free(md->shape);
+    free(md->modal_mass);
+    free(md);
+}
+
+static size_t uf_find(size_t *parent, size_t x)
+{
+    while (parent[x] != x) {
+        parent[x] = parent[parent[x]];
+        x = parent[x];
+    }
+    return x;
+}
+
+/*
+ * Labels every mass with its spring-free part: part[i] = 0..nr-1 for a mass
+ * in a component of the spring graph with no spring to ground (numbered in
+ * order of each part's first mass), or (size_t)-1.  Returns nr.  parent is
+ * scratch of n + 1 entries (node n is ground).
+ */
+static size_t spring_free_parts(const tf_model *m, size_t *parent, size_t *part)
+{
+    size_t n = m->n_mass, i, j, nr = 0, g;
+
+    for (i = 0; i <= n; i++)
+        parent[i] = i;
+    for (i = 0; i < m->n_link; i++) {
+        const tf_link *l = &m->link[i];
+        size_t a, b;
+
+        if (l->k == 0.0)
+            continue;
+        a = uf_find(parent, l->a);
+        b = uf_find(parent, l->b == TF_GROUND ? n : l->b);
+        if (a != b)
+            parent[a] = b;
+    }
+    g = uf_find(parent, n);
+    for (i = 0; i < n; i++) {
+        size_t r = uf_find(parent, i);
+
+        part[i] = (size_t)-1;
+        if (r == g)
+            continue;
+        for (j = 0; j < i; j++)
+            if (part[j] != (size_t)-1 && uf_find(parent, j) == r)
+                break;
+        part[i] = j < i ? part[j] : nr++;
+    }
+    return nr;
+}
+
+/* Scales column phi[0..n) to max |phi_i| = 1, the largest component positive
+ * (the first of near-equal ones, TF_MODES_TIE_TOL). */
+static void normalise(double *phi, size_t n)
+{
+    double big = 0.0, scale;
+    size_t i, lead = 0;
+
+    for (i = 0; i < n; i++)
+        if (fabs(phi[i]) > big)
+            big = fabs(phi[i]);
+    for (i = 0; i < n; i++)
+        if (fabs(phi[i]) >= (1.0 - TF_MODES_TIE_TOL) * big) {
+            lead = i;
+            break;
+        }
+    scale = (phi[lead] < 0.0 ? -1.0 : 1.0) / big;
+    for (i = 0; i < n; i++)
+        phi[i] *= scale;
+}
+
+int tf_modes_build(const tf_model *m, const tf_ss *ss, tf_modes **out, char *err)
+{
+    size_t n = ss->n_dof, i, j, nr;
+    lapack_int ln = (lapack_int)n, info;
+    double *k = malloc(n * n * sizeof *k), *mm = calloc(n * n, sizeof *mm);
+    double *w2 = malloc(n * sizeof *w2);
+    size_t *parent = malloc((n + 1) * sizeof *parent), *part = malloc(n * sizeof *part);
+    tf_modes *md = calloc(1, sizeof *md);
+    double top, tol;
+    int rc = TF_OK;
+
+    *out = NULL;
+    if (md != NULL) {
+        md->n = n;
+        md->wn = malloc(n * sizeof *md->wn);
+        md->shape = malloc(n * n * sizeof *md->shape);
+        md->modal_mass = malloc(n * sizeof *md->modal_mass);
+    }
+    if (!k || !mm || !w2 || !parent || !part || !md || !md->wn || !md->shape || !md->modal_mass) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu modes", n);
+        goto done;
+    }
+    memcpy(k, ss->kmat, n * n * sizeof *k);
+    for (i = 0; i < n; i++)
+        mm[i + i * n] = ss->mvec[i];
+    /* itype 1: K phi = lambda M phi; vectors come back M-orthonormal. */
+    info = LAPACKE_dsygv(LAPACK_COL_MAJOR, 1, 'V', 'U', ln, k, ln, mm, ln, w2);
+    if (info != 0) {
+        rc = tf_status_set(err, TF_ELAPACK, "dsygv failed (info = %d)", (int)info);
+        goto done;
+    }
+    nr = spring_free_parts(m, parent, part);
+    md->n_rigid = nr;
+    top = fabs(w2[n - 1]) > fabs(w2[0]) ? fabs(w2[n - 1]) : fabs(w2[0]);
+    tol = TF_MODES_ZERO_TOL * (top > 0.0 ? top : 1.0);
+    for (j = 0; j < n; j++) {
+        double *phi = md->shape + j * n;
+
+        if (j < nr) {
+            /* An exact rigid-body mode: the indicator of spring-free part j. */
+            if (fabs(w2[j]) > tol) {
+                rc = tf_status_set(err, TF_ENUMERIC,
+                                   "the link graph gives %zu rigid-body modes, but dsygv finds "
+                                   "w^2 = %.3g (above %.3g) for mode %zu",
+                                   nr, w2[j], tol, j + 1);
+                goto done;
+            }
+            md->wn[j] = 0.0;
+            for (i = 0; i < n; i++)
+                phi[i] = part[i] == j ? 1.0 : 0.0;
+        } else {
+            if (!(w2[j] > 0.0)) {
+                rc = tf_status_set(err, TF_ENUMERIC,
+                                   "elastic mode %zu has w^2 = %.3g <= 0: the stiffnesses span "
+                                   "too many orders of magnitude for double precision",
+                                   j + 1, w2[j]);
+                goto done;
+            }
+            md->wn[j] = sqrt(w2[j]);
+            memcpy(phi, k + j * n, n * sizeof *phi);
+            normalise(phi, n);
+        }
+        md->modal_mass[j] = 0.0;
+        for (i = 0; i < n; i++)
+            md->modal_mass[j] += ss->mvec[i] * phi[i] * phi[i];
+    }
+    *out = md;
+    md = NULL;
+done:
+    tf_modes_free(md);
+    free(k);
+    free(mm);
+    free(w2);
+    free(parent);
+    free(part);
+    return rc;
+}
+
+int tf_modes_damped(const tf_ss *ss, tf_damped_mode **out, size_t *count, char *err)
+{
+    size_t n = ss->n, nz = ss->n_zero_poles, nrigid = ss->n_zero_poles - ss->n_floating, i, c = 0;
+    double complex *pole = malloc(n * sizeof *pole);
+    tf_damped_mode *dm = malloc(n * sizeof *dm);
+    int rc;
+
+    *out = NULL;
+    *count = 0;
+    if (pole == NULL || dm == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    if ((rc = tf_zpk_poles(ss, pole, err)) != TF_OK)
+        goto done;
+    for (i = 0; i < nrigid; i++) {
+        dm[c].pole = 0.0;
+        dm[c].wn = 0.0;
+        dm[c].zeta = NAN;
+        dm[c].wd = 0.0;
+        c++;
+    }
+    /* Poles are sorted by |p|, each pair with Im > 0 first; dgeev returns
+     * pairs as exact conjugates, so Im < 0 marks the second of a pair. */
+    for (i = nz; i < n; i++) {
+        double complex p = pole[i];
+
+        if (cimag(p) < 0.0)
+            continue;
+        dm[c].pole = p;
+        dm[c].wn = cabs(p);
+        dm[c].zeta = tf_zpk_zeta(p);
+        dm[c].wd = cimag(p);
+        c++;
+    }
+    *out = dm;
+    *count = c;
+    dm = NULL;
+done:
+    free(pole);
+    free(dm);
+    return rc;
+}
+
+int tf_modes_write(FILE *fp, tf_format fmt, const tf_model *m, const tf_modes *md, char *err)
+{
+    size_t n = md->n, ncol = 3 + n, i, j;
+    tf_column *cols = malloc(ncol * sizeof *cols);
+    tf_cell *cells = calloc(ncol, sizeof *cells);
+    tf_table *t = NULL;
+    char line[400];
+    int rc;
+
+    if (cols == NULL || cells == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    cols[0].name = "mode";
+    cols[0].type = TF_COL_INT;
+    cols[1].name = "f_hz";
+    cols[2].name = "wn_rad_s";
+    cols[1].type = cols[2].type = TF_COL_NUM;
+    for (i = 0; i < n; i++) {
+        cols[3 + i].name = m->mass[i].name;
+        cols[3 + i].type = TF_COL_NUM;
+    }
+    if ((rc = tf_table_begin(fp, fmt, "modes", cols, ncol, &t, err)) != TF_OK)
+        goto done;
+    tf_table_note(t, "model %s: undamped modes of K phi = w^2 M phi (dsygv), ascending", m->source);
+    tf_table_note(t, "shapes scaled to max |phi_i| = 1, largest component positive; divide by "
+                     "sqrt(modal mass) for mass-normalised shapes");
+    if (md->n_rigid > 0)
+        tf_table_note(t, "modes 1-%zu: rigid-body modes (exactly 0 Hz), one per part with no "
+                         "spring to ground; shape 1 on the part's masses",
+                      md->n_rigid);
+    line[0] = '\0';
+    for (j = 0; j < n; j++) {
+        size_t len = strlen(line);
+
+        if (len + 32 >= sizeof line) {
+            tf_table_note(t, "modal masses phi' M phi (kg): %s", line);
+            line[0] = '\0';
+            len = 0;
+        }
+        snprintf(line + len, sizeof line - len, "%s%zu: %.6g", len ? ", " : "", j + 1,
+                 md->modal_mass[j]);
+    }
+    if (line[0] != '\0')
+        tf_table_note(t, "modal masses phi' M phi (kg): %s", line);
+    for (j = 0; j < n && rc == TF_OK; j++) {
+        cells[0].i = (long)(j + 1);
+        cells[1].num = md->wn[j] / (2.0 * M_PI);
+        cells[2].num = md->wn[j];
+        for (i = 0; i < n; i++)
+            cells[3 + i].num = md->shape[i + j * n];
+        rc = tf_table_row(t, cells);
+    }
+    if (rc != TF_OK) {
+        tf_table_end(t, NULL);
+        rc = tf_status_set(err, TF_EIO, "write error");
+    } else {
+        rc = tf_table_end(t, err);
+    }
+done:
+    free(cols);
+    free(cells);
+    return rc;
+}
+
+int tf_modes_write_damped(FILE *fp, tf_format fmt, const tf_model *m, const tf_ss *ss,
+                          char *err)
+{
+    static const tf_column cols[] = {{"mode", TF_COL_INT},  {"f_hz", TF_COL_NUM},
+                                     {"wn_rad_s", TF_COL_NUM}, {"zeta", TF_COL_NUM},
+                                     {"fd_hz", TF_COL_NUM}, {"wd_rad_s", TF_COL_NUM}};
+    tf_damped_mode *dm = NULL;
+    tf_cell cells[6];
+    tf_table *t = NULL;
+    size_t count = 0, j;
+    int rc;
+
+    memset(cells, 0, sizeof cells);
+    if ((rc = tf_modes_damped(ss, &dm, &count, err)) != TF_OK)
+        return rc;
+    if ((rc = tf_table_begin(fp, fmt, "damped modes", cols, 6, &t, err)) != TF_OK)
+        goto done;
+    tf_table_note(t, "model %s: damped modes from the poles of the state matrix: one row per "
+                     "conjugate pair or real pole",
+                  m->source);
+    tf_table_note(t, "f_hz = |p| / 2 pi, zeta = -Re p / |p|, fd_hz = Im p / 2 pi; a real pole "
+                     "(overdamped motion) has zeta 1 and fd 0");
+    if (ss->n_zero_poles > ss->n_floating)
+        tf_table_note(t, "modes 1-%zu: rigid-body modes (poles exactly 0 by the link graph), "
+                         "zeta undefined",
+                      ss->n_zero_poles - ss->n_floating);
+    for (j = 0; j < count && rc == TF_OK; j++) {
+        cells[0].i = (long)(j + 1);
+        cells[1].num = dm[j].wn / (2.0 * M_PI);
+        cells[2].num = dm[j].wn;
+        cells[3].num = dm[j].zeta;
+        cells[4].num = dm[j].wd / (2.0 * M_PI);
+        cells[5].num = dm[j].wd;
+        rc = tf_table_row(t, cells);
+    }
+    if (rc != TF_OK) {
+        tf_table_end(t, NULL);
+        rc = tf_status_set(err, TF_EIO, "write error");
+    } else {
+        rc = tf_table_end(t, err);
+    }
+done:
+    free(dm);
+    return rc;
+}

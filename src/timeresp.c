@@ -1,0 +1,359 @@
+/* timeresp.c: impulse and sine responses by x(k+1) = e^(F dt) x(k), rigid-body motion in closed form. */
+#include "tfgen/timeresp.h"
+#include "tfgen/expm.h"
+#include "tfgen/freqresp.h"
+#include "tfgen/status.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct tf_timeresp {
+    tf_input in;
+    size_t n, na, p, force; /* states, augmented states, outputs, force mass */
+    double tmax, dt, mforce;
+    double *mvec; /* n_dof masses */
+    size_t last;  /* ns - 1 */
+    double *f;    /* na x na augmented state matrix */
+    double *phi;  /* e^(F dt) */
+    double *z0;   /* initial augmented state */
+    double *z, *znew;
+    double *arow; /* p rows of n: the velocity rows of A of the outputs */
+    size_t *out;  /* p output masses */
+    unsigned char *rigid; /* n_dof: mass in the floating part that the force moves */
+    double mrigid;        /* that part's mass, kg (0: the force's part is grounded) */
+    size_t k;     /* index of the next sample */
+    tf_expm *ex;
+};
+
+int tf_timeresp_samples(double tmax, double dt, size_t *n, char *err)
+{
+    double r, k;
+
+    *n = 0;
+    if (!(isfinite(dt) && dt > 0.0))
+        return tf_status_set(err, TF_EINPUT, "--dt: expected a time step > 0, got %g", dt);
+    if (!(isfinite(tmax) && tmax > 0.0))
+        return tf_status_set(err, TF_EINPUT, "--tmax: expected a time > 0, got %g", tmax);
+    r = tmax / dt;
+    if (!(r < (double)TF_MAX_SAMPLES))
+        return tf_status_set(err, TF_EINPUT,
+                             "--tmax %g / --dt %g gives more than %u samples", tmax, dt,
+                             TF_MAX_SAMPLES);
+    k = floor(r + 0.5);
+    if (k < 1.0 || fabs(r - k) > TF_TIME_MULTIPLE_TOL * r)
+        return tf_status_set(err, TF_EINPUT,
+                             "--tmax %.17g is not a whole multiple of --dt %.17g (ratio %.17g)",
+                             tmax, dt, r);
+    *n = (size_t)k + 1;
+    return TF_OK;
+}
+
+void tf_timeresp_free(tf_timeresp *w)
+{
+    if (w == NULL)
+        return;
+    free(w->f);
+    free(w->phi);
+    free(w->z0);
+    free(w->z);
+    free(w->znew);
+    free(w->arow);
+    free(w->out);
+    free(w->rigid);
+    free(w->mvec);
+    tf_expm_free(w->ex);
+    free(w);
+}
+
+/*
+ * Why the rigid-body motion is split off.  A floating part P (no link to
+ * ground) moves as a whole: its momentum and centre of mass obey
+ * p' = u (when the force is on P) and M_P c' = p exactly, while the rest of
+ * the state (M-weighted mean velocity and displacement 0 over P) is an
+ * invariant subspace of A (B 1_P = K 1_P = 0) in which every mode decays.
+ * Propagating the whole state by Phi lets rounding leak into the undamped
+ * rigid direction, where it accumulates: 1e-9 relative after 60000 steps
+ * (measured against a 40-digit e^(At) b).  So the rigid part is the closed
+ * form, the elastic part e is propagated and projected back onto its
+ * subspace after each step, and the oscillator states are reset to the
+ * exact sin and cos, whose phase would otherwise drift the same way.  Then
+ * every error that a step makes decays with the elastic modes: 8e-13
+ * relative after 60000 steps.  (Restarting from e^(F t_k) x(0) every so
+ * often, the other cure, is worse: at t = 60 s the exponential of a matrix
+ * of norm 2e7 is itself in error by 1e-9.)
+ */
+static void project_elastic(const tf_timeresp *w, const double *mvec, double *e)
+{
+    size_t nd = w->n / 2, i;
+    double pv = 0.0, pd = 0.0;
+
+    if (w->mrigid == 0.0)
+        return;
+    for (i = 0; i < nd; i++)
+        if (w->rigid[i]) {
+            pv += mvec[i] * e[2 * i];
+            pd += mvec[i] * e[2 * i + 1];
+        }
+    pv /= w->mrigid;
+    pd /= w->mrigid;
+    for (i = 0; i < nd; i++)
+        if (w->rigid[i]) {
+            e[2 * i] -= pv;
+            e[2 * i + 1] -= pd;
+        }
+}
+
+int tf_timeresp_alloc(const tf_model *m, const tf_ss *ss, const tf_input *in, double tmax,
+                      size_t ns, tf_timeresp **out, char *err)
+{
+    size_t n = ss->n, na, p = ss->p, i, j;
+    double dt = tmax / (double)(ns - 1);
+    tf_timeresp *w;
+    int rc;
+
+    *out = NULL;
+    if (ns < 2 || !(isfinite(tmax) && tmax > 0.0) || !(dt > 0.0))
+        return tf_status_set(err, TF_EINPUT,
+                             "time response: expected tmax > 0 and 2 or more samples, got %g "
+                             "and %zu",
+                             tmax, ns);
+    if (in->kind == TF_INPUT_SINE &&
+        (!isfinite(in->amp) || !(isfinite(in->freq_hz) && in->freq_hz > 0.0)))
+        return tf_status_set(err, TF_EINPUT,
+                             "--sine: expected a finite amplitude and a frequency > 0 Hz, got "
+                             "%g, %g",
+                             in->amp, in->freq_hz);
+    na = in->kind == TF_INPUT_SINE ? n + 2 : n;
+    w = calloc(1, sizeof *w);
+    if (w == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    w->in = *in;
+    w->n = n;
+    w->na = na;
+    w->p = p;
+    w->force = ss->force;
+    w->mforce = ss->mvec[ss->force];
+    w->tmax = tmax;
+    w->dt = dt;
+    w->last = ns - 1;
+    w->f = calloc(na * na, sizeof *w->f);
+    w->phi = malloc(na * na * sizeof *w->phi);
+    w->z0 = calloc(na, sizeof *w->z0);
+    w->z = malloc(na * sizeof *w->z);
+    w->znew = malloc(na * sizeof *w->znew);
+    w->arow = malloc(p * n * sizeof *w->arow);
+    w->out = malloc(p * sizeof *w->out);
+    w->rigid = malloc(ss->n_dof);
+    w->mvec = malloc(ss->n_dof * sizeof *w->mvec);
+    if (!w->f || !w->phi || !w->z0 || !w->z || !w->znew || !w->arow || !w->out ||
+        !w->rigid || !w->mvec) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state response", na);
+        goto fail;
+    }
+    if ((rc = tf_expm_alloc(na, &w->ex, err)) != TF_OK)
+        goto fail;
+    for (j = 0; j < n; j++)
+        for (i = 0; i < n; i++)
+            w->f[i + j * na] = ss->a[i + j * n];
+    /* The force's part of the link graph, and whether it floats. */
+    tf_model_reach(m, ss->force, w->rigid);
+    for (i = 0; i < m->n_link; i++)
+        if (m->link[i].b == TF_GROUND && w->rigid[m->link[i].a])
+            break;
+    if (i < m->n_link)
+        memset(w->rigid, 0, ss->n_dof);
+    memcpy(w->mvec, ss->mvec, ss->n_dof * sizeof *w->mvec);
+    w->mrigid = 0.0;
+    for (i = 0; i < ss->n_dof; i++)
+        if (w->rigid[i])
+            w->mrigid += ss->mvec[i];
+    for (i = 0; i < p; i++) {
+        w->out[i] = ss->output[i];
+        for (j = 0; j < n; j++)
+            w->arow[i * n + j] = ss->a[2 * ss->output[i] + j * n];
+    }
+    if (in->kind == TF_INPUT_SINE) {
+        double om = 2.0 * M_PI * in->freq_hz;
+
+        /* x' = A x + b amp s,  s' = w c,  c' = -w s;  s(0) = 0, c(0) = 1. */
+        for (i = 0; i < n; i++)
+            w->f[i + n * na] = ss->b[i] * in->amp;
+        w->f[n + (n + 1) * na] = om;
+        w->f[(n + 1) + n * na] = -om;
+        w->z0[n + 1] = 1.0;
+    } else {
+        memcpy(w->z0, ss->b, n * sizeof *w->z0);
+    }
+    /* The elastic part of the input: b less its rigid share 1/M_P on P. */
+    if (w->mrigid > 0.0) {
+        double share = 1.0 / w->mrigid, g = in->kind == TF_INPUT_SINE ? in->amp : 1.0;
+        double *col = in->kind == TF_INPUT_SINE ? w->f + n * na : w->z0;
+
+        for (i = 0; i < ss->n_dof; i++)
+            if (w->rigid[i])
+                col[2 * i] -= share * g;
+    }
+    if ((rc = tf_expm_eval(w->ex, w->f, dt, w->phi, NULL, err)) != TF_OK)
+        goto fail;
+    *out = w;
+    return TF_OK;
+fail:
+    tf_timeresp_free(w);
+    return rc;
+}
+
+/* y = m x for an na x na matrix m. */
+static void matvec(size_t na, const double *m, const double *x, double *y)
+{
+    size_t i, j;
+
+    for (i = 0; i < na; i++)
+        y[i] = 0.0;
+    for (j = 0; j < na; j++) {
+        double xj = x[j];
+
+        if (xj == 0.0)
+            continue;
+        for (i = 0; i < na; i++)
+            y[i] += m[i + j * na] * xj;
+    }
+}
+
+int tf_timeresp_next(tf_timeresp *w, double *t, double *force, double *y, char *err)
+{
+    size_t n = w->n, na = w->na, k = w->k, i, j;
+    double tk = (double)k * w->tmax / (double)w->last, u = 0.0, vr = 0.0, dr = 0.0;
+
+    if (k == 0) {
+        memcpy(w->z, w->z0, na * sizeof *w->z);
+    } else {
+        matvec(na, w->phi, w->z, w->znew);
+        memcpy(w->z, w->znew, na * sizeof *w->z);
+    }
+    project_elastic(w, w->mvec, w->z);
+    if (w->in.kind == TF_INPUT_SINE) {
+        double om = 2.0 * M_PI * w->in.freq_hz;
+
+        w->z[n] = sin(om * tk);
+        w->z[n + 1] = cos(om * tk);
+        u = w->in.amp * w->z[n];
+        /* p' = u from rest: p = amp (1 - cos wt) / w, M c = amp (t - sin(wt) / w) / w. */
+        if (w->mrigid > 0.0) {
+            vr = w->in.amp * (1.0 - w->z[n + 1]) / (om * w->mrigid);
+            dr = w->in.amp * (tk - w->z[n] / om) / (om * w->mrigid);
+        }
+    } else if (w->mrigid > 0.0) {
+        vr = 1.0 / w->mrigid;
+        dr = tk / w->mrigid;
+    }
+    for (i = 0; i < na; i++)
+        if (!isfinite(w->z[i]))
+            return tf_status_set(err, TF_ENUMERIC, "the response overflows at t = %g s", tk);
+    for (i = 0; i < w->p; i++) {
+        size_t o = w->out[i];
+        double acc = 0.0;
+
+        for (j = 0; j < n; j++)
+            acc += w->arow[i * n + j] * w->z[j];
+        if (o == w->force)
+            acc += u / w->mforce;
+        y[3 * i + TF_DISP] = w->z[2 * o + 1] + (w->rigid[o] ? dr : 0.0);
+        y[3 * i + TF_VEL] = w->z[2 * o] + (w->rigid[o] ? vr : 0.0);
+        y[3 * i + TF_ACC] = acc;
+    }
+    *t = tk;
+    *force = u;
+    w->k = k + 1;
+    return TF_OK;
+}
+
+static const char *const qname[3] = {"disp", "vel", "acc"};
+
+int tf_timeresp_write(FILE *fp, tf_format fmt, const tf_model *m, const tf_ss *ss,
+                      const tf_input *in, double tmax, size_t ns, unsigned qmask, char *err)
+{
+    size_t p = ss->p, nq = 0, ncol, i, k, c;
+    unsigned q;
+    tf_column *cols = NULL;
+    tf_cell *cells = NULL;
+    char (*names)[TF_NAMELEN + 8] = NULL;
+    double *y = malloc(3 * p * sizeof *y), t, u;
+    tf_timeresp *w = NULL;
+    tf_table *tab = NULL;
+    int rc;
+
+    for (q = 0; q < 3; q++)
+        if (qmask & (1u << q))
+            nq++;
+    ncol = 1 + p * nq;
+    cols = malloc(ncol * sizeof *cols);
+    cells = calloc(ncol, sizeof *cells);
+    names = malloc(ncol * sizeof *names);
+    if (y == NULL || cols == NULL || cells == NULL || names == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    if (nq == 0) {
+        rc = tf_status_set(err, TF_EINPUT, "no quantity selected");
+        goto done;
+    }
+    if ((rc = tf_timeresp_alloc(m, ss, in, tmax, ns, &w, err)) != TF_OK)
+        goto done;
+    cols[0].name = "t_s";
+    cols[0].type = TF_COL_NUM;
+    for (i = 0, c = 1; i < p; i++)
+        for (q = 0; q < 3; q++)
+            if (qmask & (1u << q)) {
+                snprintf(names[c], sizeof names[c], "%s_%s", m->mass[ss->output[i]].name,
+                         qname[q]);
+                cols[c].name = names[c];
+                cols[c].type = TF_COL_NUM;
+                c++;
+            }
+    rc = tf_table_begin(fp, fmt, in->kind == TF_INPUT_SINE ? "sine" : "impulse", cols, ncol,
+                        &tab, err);
+    if (rc != TF_OK)
+        goto done;
+    if (in->kind == TF_INPUT_SINE)
+        tf_table_note(tab, "model %s: response from rest to the force %.17g sin(2 pi %.17g t) N "
+                           "at '%s'; m, m/s, m/s^2",
+                      m->source, in->amp, in->freq_hz, m->mass[ss->force].name);
+    else
+        tf_table_note(tab, "model %s: response to a unit impulse (1 N s) at '%s' at t = 0; "
+                           "m, m/s, m/s^2 per N s; t = 0 holds the limits t -> 0+",
+                      m->source, m->mass[ss->force].name);
+    tf_table_note(tab, "%zu samples t = 0 to %.17g s in steps of %.17g s, exact at the samples "
+                       "(matrix exponential, no integrator)",
+                  ns, tmax, tmax / (double)(ns - 1));
+    if (ss->n_floating > 0 && in->kind == TF_INPUT_IMPULSE)
+        tf_table_note(tab, "the body floats (no link to ground): its displacement drifts "
+                           "linearly, t / M_total, after the impulse");
+    else if (ss->n_floating > 0)
+        tf_table_note(tab, "the body floats (no link to ground): its displacement carries a "
+                           "steady drift from the start of the sine");
+    for (k = 0; k < ns; k++) {
+        if ((rc = tf_timeresp_next(w, &t, &u, y, err)) != TF_OK)
+            break;
+        cells[0].num = t;
+        for (i = 0, c = 1; i < p; i++)
+            for (q = 0; q < 3; q++)
+                if (qmask & (1u << q))
+                    cells[c++].num = y[3 * i + q];
+        if ((rc = tf_table_row(tab, cells)) != TF_OK) {
+            rc = tf_status_set(err, TF_EIO, "write error");
+            break;
+        }
+    }
+    if (rc != TF_OK)
+        tf_table_end(tab, NULL);
+    else
+        rc = tf_table_end(tab, err);
+done:
+    tf_timeresp_free(w);
+    free(y);
+    free(cols);
+    free(cells);
+    free(names);
+    return rc;
+}
