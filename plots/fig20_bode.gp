@@ -5,7 +5,9 @@
 # The output is fig20_bode.png, .pdf or .svg beside this script.
 
 if (!exists("term")) term = "pngcairo"   # pngcairo, pdfcairo or svg
+if (!exists("printed")) printed = 0   # 1: overlay the printed transfer functions, dashed (output fig20_bode_printed.*)
 base = "fig20_bode"
+if (printed) base = base."_printed"
 
 set encoding utf8
 if (term eq "pngcairo") {
@@ -23,8 +25,6 @@ if (term eq "pngcairo") {
 } } }
 # fs: the font size in points; titles and notes are sized relative to it.
 set output base.".".ext
-
-if (!exists("printed")) printed = 0   # 1: overlay the printed transfer functions, dashed
 
 set multiplot title "Bode Diagram: displacement of seat, head and lumbar per unit force at the seat" font sprintf(",%d", fs + 2)
 set logscale x 10

@@ -132,7 +132,8 @@ static const char *quantity_unit(tf_quantity q)
 
 /* The top of every script: what it is, how to render it, the terminal. */
 static void script_head(FILE *fp, const char *base, const char *what, const tf_model *m,
-                        int width, int height, double pdf_w, double pdf_h, int font)
+                        int width, int height, double pdf_w, double pdf_h, int font,
+                        const char *vars)
 {
     fprintf(fp, "# %s.gp: %s\n", base, what);
     fprintf(fp, "# Written by tfgen --figures from the model %s.\n", m->source);
@@ -141,7 +142,10 @@ static void script_head(FILE *fp, const char *base, const char *what, const tf_m
                 "(or \"svg\")\n", base);
     fprintf(fp, "# The output is %s.png, .pdf or .svg beside this script.\n\n", base);
     fprintf(fp, "if (!exists(\"term\")) term = \"pngcairo\"   # pngcairo, pdfcairo or svg\n");
-    fprintf(fp, "base = \"%s\"\n\n", base);
+    fprintf(fp, "%sbase = \"%s\"\n", vars, base);
+    if (*vars)
+        fprintf(fp, "if (printed) base = base.\"_printed\"\n");
+    fputc('\n', fp);
     fprintf(fp, "set encoding utf8\n");
     fprintf(fp, "if (term eq \"pngcairo\") {\n"
                 "    set terminal pngcairo enhanced size %d,%d font \"DejaVu Sans,%d\" "
@@ -377,9 +381,11 @@ static int write_bode(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_
     if ((rc = open_file(fs, "fig20_bode.gp", &fp, err)) != TF_OK)
         goto done;
     script_head(fp, "fig20_bode", "Bode plot of the outputs (the paper's Figure 20)", m, 1400, 1100,
-                7.5, 6.0, 14);
-    fprintf(fp, "if (!exists(\"printed\")) printed = 0   # 1: overlay the printed transfer "
-                "functions, dashed%s\n\n", npr ? "" : " (none for this model's outputs)");
+                7.5, 6.0, 14,
+                npr ? "if (!exists(\"printed\")) printed = 0   # 1: overlay the printed transfer "
+                      "functions, dashed (output fig20_bode_printed.*)\n"
+                    : "if (!exists(\"printed\")) printed = 0   # (no printed forms for this "
+                      "model's outputs)\n");
     fprintf(fp, "set multiplot title \"Bode Diagram: %s of ", quantity_word(o->quantity));
     for (k = 0; k < p; k++) {
         fprintf(fp, "%s", k == 0 ? "" : k + 1 == p ? " and " : ", ");
@@ -548,7 +554,7 @@ static int write_tf(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_fi
         ;
     script_head(fp, base, "the transfer function of one output, typeset as the paper prints it "
                 "(Figures 21-23)", m, 1500, (int)(62.0 * ((double)(nl_num + nl_den) + 3.4)),
-                10.0, 0.41 * ((double)(nl_num + nl_den) + 3.4), 15);
+                10.0, 0.41 * ((double)(nl_num + nl_den) + 3.4), 15, "");
     /* Screen layout: title, numerator lines, bar, denominator lines, notes. */
     dy = 1.0 / ((double)(nl_num + nl_den) + 3.4);
     ybar = 1.0 - dy * (1.6 + (double)nl_num + 0.15);

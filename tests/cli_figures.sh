@@ -35,7 +35,7 @@ if [ "$committed" -ge 7 ] && [ "$written" -eq "$committed" ]; then
 else
     notok "written $written scripts and data files, committed $committed"
 fi
-for s in fig20_bode fig21_seat_tf fig22_head_tf fig23_lumbar_tf; do
+for s in fig20_bode fig20_bode_printed fig21_seat_tf fig22_head_tf fig23_lumbar_tf; do
     if [ -f "plots/$s.png" ]; then ok "plots/$s.png is committed"; else notok "plots/$s.png missing"; fi
 done
 
@@ -126,8 +126,8 @@ if command -v gnuplot >/dev/null 2>&1; then
         done
     done
     (cd "$tmp/plots" && gnuplot -e 'printed=1' fig20_bode.gp) >"$tmp/gp.out" 2>&1
-    if [ $? -eq 0 ] && [ ! -s "$tmp/gp.out" ]; then
-        ok "fig20_bode.gp renders with the printed forms overlaid"
+    if [ $? -eq 0 ] && [ ! -s "$tmp/gp.out" ] && [ -s "$tmp/plots/fig20_bode_printed.png" ]; then
+        ok "fig20_bode.gp printed=1 overlays the printed forms (fig20_bode_printed.png)"
     else
         notok "fig20_bode.gp printed=1: $(head -c 300 "$tmp/gp.out")"
     fi
