@@ -26,7 +26,7 @@ ALL_CFLAGS = $(STD) $(WARN) $(CFLAGS) $(SANFLAGS) -Iinclude -Isrc -I$(BUILD) $(L
 LDLIBS     = $(LAPACK_LIBS) -lm
 
 LIB_SRC = src/status.c src/model.c src/ss.c src/freqresp.c src/zpk.c src/report.c \
-          src/outfile.c src/response.c src/equations.c src/peaks.c \
+          src/outfile.c src/response.c src/equations.c src/sweep.c src/studyplot.c src/peaks.c \
           src/expm.c src/modes.c src/timeresp.c \
           src/poly.c src/paper.c src/tfreport.c src/figures.c src/printed.c
 LIB_OBJ = $(LIB_SRC:src/%.c=$(BUILD)/%.o) $(BUILD)/embedded.o
@@ -84,8 +84,7 @@ figures: tfgen
 	@if command -v gnuplot >/dev/null 2>&1; then \
 	    cd plots && for s in *.gp; do \
 	        gnuplot -e 'term="pngcairo"' "$$s" && gnuplot -e 'term="pdfcairo"' "$$s" || exit 1; \
-	    done && gnuplot -e 'printed=1' fig20_bode.gp && \
-	    echo "figures: plots/*.png and plots/*.pdf rendered by gnuplot"; \
+	    done && echo "figures: plots/*.png and plots/*.pdf rendered by gnuplot"; \
 	else \
 	    echo "figures: gnuplot not found; scripts and data are in plots/ but not rendered" \
 	         "(install it: apt-get install gnuplot-nox)"; \

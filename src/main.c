@@ -13,6 +13,7 @@
 #include "tfgen/response.h"
 #include "tfgen/ss.h"
 #include "tfgen/status.h"
+#include "tfgen/sweep.h"
 #include "tfgen/timeresp.h"
 #include "tfgen/tfreport.h"
 #include "tfgen/zpk.h"
@@ -31,7 +32,7 @@
 #define EXIT_CHECK 1 /* a check (--check-paper) found a difference */
 #define EXIT_INPUT 2 /* usage, input or numerical error */
 
-enum action { ACT_BODE, ACT_MODES, ACT_IMPULSE, ACT_SINE, ACT_POLES, ACT_ZEROS, ACT_ZPK, ACT_TF, ACT_CHECK_PAPER, ACT_PEAKS, ACT_PAPER_PEAKS, ACT_FIGURES, ACT_RESPONSE, ACT_RESPONSE_PEAKS, ACT_EQUATIONS };
+enum action { ACT_BODE, ACT_MODES, ACT_IMPULSE, ACT_SINE, ACT_POLES, ACT_ZEROS, ACT_ZPK, ACT_TF, ACT_CHECK_PAPER, ACT_PEAKS, ACT_PAPER_PEAKS, ACT_FIGURES, ACT_RESPONSE, ACT_RESPONSE_PEAKS, ACT_EQUATIONS, ACT_SWEEP };
 
 struct opts {
     const char *model_path;  /* NULL: the built-in paper model */
@@ -55,6 +56,8 @@ struct opts {
     tf_tf_style tf_style;    /* --tf-style paper|matlab|latex */
     const char *response;    /* --response / --response-peaks LIST */
     tf_eq_style eq_style;    /* --equations[=text|latex] */
+    const char *sweep;       /* --sweep NAME=FROM:TO:N[:log] */
+    const char *plot_dir;    /* --plot DIR (--response, --sweep) */
 };
 
 /* What every report works from, built once from the options. */
@@ -100,6 +103,11 @@ static void usage(FILE *fp)
             "  --response-peaks LIST  the peaks of those functions\n"
             "  --equations[=STYLE]    the equations of motion and M, B, K from the model, as\n"
             "                         text (default) or latex (a LaTeX document)\n"
+            "  --sweep NAME=FROM:TO:N[:log]\n"
+            "                         each output's resonance peaks at N values of a parameter\n"
+            "                         (NAME as for --set), linear or log spacing\n"
+            "  --plot DIR             with --response or --sweep: also write gnuplot scripts\n"
+            "                         and data of the report into DIR\n"
             "\n"
             "  --modes                undamped natural frequencies (Hz, rad/s) and mode shapes\n"
             "                         (max |component| = 1); with --damped, the damped modes\n"
@@ -234,7 +242,9 @@ enum {
     OPT_FIGURES,
     OPT_RESPONSE,
     OPT_RESPONSE_PEAKS,
-    OPT_EQUATIONS
+    OPT_EQUATIONS,
+    OPT_SWEEP,
+    OPT_PLOT
 };
 
 static const struct option long_options[] = {
@@ -268,6 +278,8 @@ static const struct option long_options[] = {
     {"response", required_argument, NULL, OPT_RESPONSE},
     {"response-peaks", required_argument, NULL, OPT_RESPONSE_PEAKS},
     {"equations", optional_argument, NULL, OPT_EQUATIONS},
+    {"sweep", required_argument, NULL, OPT_SWEEP},
+    {"plot", required_argument, NULL, OPT_PLOT},
     {"help", no_argument, NULL, 'h'},
     {"version", no_argument, NULL, 'V'},
     {NULL, 0, NULL, 0}};
@@ -388,6 +400,13 @@ static int parse_options(int argc, char **argv, struct opts *o, int *exit_now, c
                             ch == OPT_RESPONSE ? "--response" : "--response-peaks", err);
             o->response = optarg;
             break;
+        case OPT_SWEEP:
+            rc = set_action(o, &have_action, ACT_SWEEP, "--sweep", err);
+            o->sweep = optarg;
+            break;
+        case OPT_PLOT:
+            o->plot_dir = optarg;
+            break;
         case OPT_EQUATIONS:
             rc = set_action(o, &have_action, ACT_EQUATIONS, "--equations", err);
             if (rc == TF_OK && optarg && tf_equations_style_parse(optarg, &o->eq_style) != TF_OK)
@@ -435,6 +454,8 @@ static int parse_options(int argc, char **argv, struct opts *o, int *exit_now, c
         o->figures_dir = argv[optind++];
     if (rc == TF_OK && optind < argc)
         rc = tf_status_set(err, TF_EINPUT, "unexpected argument '%s'", argv[optind]);
+    if (rc == TF_OK && o->plot_dir != NULL && o->action != ACT_RESPONSE && o->action != ACT_SWEEP)
+        rc = tf_status_set(err, TF_EINPUT, "--plot: only with --response or --sweep");
     if (rc == TF_OK && o->damped && o->action != ACT_MODES)
         rc = tf_status_set(err, TF_EINPUT, "--damped: only with --modes");
     if (rc == TF_OK && o->quantity_all && o->action != ACT_IMPULSE && o->action != ACT_SINE)
@@ -775,6 +796,7 @@ static int run_response(const struct opts *o, struct job *j, FILE *fp, char *err
     ro.points = o->points;
     ro.rad = o->rad;
     ro.format = o->format;
+    ro.plot_dir = o->plot_dir;
     if (o->action == ACT_RESPONSE_PEAKS)
         return tf_response_peaks_report(fp, j->model, j->out, j->p, &ro, err);
     return tf_response_report(fp, j->model, j->out, j->p, &ro, err);
@@ -850,6 +872,25 @@ static int run_time(const struct opts *o, struct job *j, FILE *fp, char *err)
                              o->quantity_all ? TF_TIME_ALL_QUANTITIES : 1u << o->quantity, err);
 }
 
+/* --sweep: the peaks of each output at every value of one parameter (sweep.h),
+ * searched on the --fmin/--fmax grid. */
+static int run_sweep(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    tf_sweep_opts so;
+    int rc;
+
+    memset(&so, 0, sizeof so);
+    if ((rc = tf_sweep_parse(o->sweep, &so.spec, err)) != TF_OK)
+        return rc;
+    so.quantity = o->quantity;
+    so.fmin_hz = o->fmin;
+    so.fmax_hz = o->fmax;
+    so.points = o->points;
+    so.format = o->format;
+    so.plot_dir = o->plot_dir;
+    return tf_sweep_report(fp, j->model, j->out, j->p, &so, err);
+}
+
 /* Runs the chosen report into fp; returns a status, or -1 for a failed check. */
 static int run(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
@@ -879,6 +920,8 @@ static int run(const struct opts *o, struct job *j, FILE *fp, char *err)
         return run_response(o, j, fp, err);
     case ACT_EQUATIONS:
         return tf_equations_write(fp, j->model, o->eq_style, err);
+    case ACT_SWEEP:
+        return run_sweep(o, j, fp, err);
     }
     return tf_status_set(err, TF_EINPUT, "no report");
 }

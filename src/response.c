@@ -3,6 +3,7 @@
 #include "tfgen/freqresp.h"
 #include "tfgen/ss.h"
 #include "tfgen/status.h"
+#include "tfgen/studyplot.h"
 #include "tfgen/zpk.h"
 
 #include <math.h>
@@ -526,6 +527,70 @@ static void free_peaks(tf_peak **pk, size_t nval)
     free(pk);
 }
 
+/* One figure per function of o (transmissibility: every target in one
+ * figure), from the values val and unwrapped phases ph (nf x nval). */
+static int write_figures(const tf_response_opts *o, const tf_model *m, const value_col *vc,
+                         size_t nval, const double *f, size_t nf, const double complex *val,
+                         const double *ph, tf_peak *const *pk, const size_t *np, char *err)
+{
+    static const char *const titles[TF_RESP_KINDS] = {
+        "Apparent mass F/a", "Apparent mass of the body (force mass excluded)",
+        "Driving-point mechanical impedance F/v", "Transmissibility a_j/a"};
+    static const char *const ylabels[TF_RESP_KINDS] = {"|M| (kg)", "|M_{body}| (kg)",
+                                                       "|Z| (N s/m)", "|T|"};
+    size_t c0 = 0, i, kk;
+    int rc = TF_OK;
+
+    while (c0 < nval && rc == TF_OK) {
+        size_t cnt = 1, c;
+        double *mag, *phase;
+        const char **names;
+        char base[64], title[256];
+        tf_studyplot_curves sc;
+
+        while (c0 + cnt < nval && vc[c0 + cnt].kind == vc[c0].kind)
+            cnt++;
+        mag = malloc(nf * cnt * sizeof *mag);
+        phase = malloc(nf * cnt * sizeof *phase);
+        names = malloc(cnt * sizeof *names);
+        if (!mag || !phase || !names) {
+            free(mag);
+            free(phase);
+            free(names);
+            return tf_status_set(err, TF_ENOMEM, "out of memory");
+        }
+        for (i = 0; i < nf; i++)
+            for (kk = 0; kk < cnt; kk++) {
+                mag[i * cnt + kk] = cabs(val[i * nval + c0 + kk]);
+                phase[i * cnt + kk] = ph[i * nval + c0 + kk];
+            }
+        for (c = 0; c < cnt; c++)
+            names[c] = vc[c0 + c].kind == TF_RESP_TRANSMISSIBILITY ? vc[c0 + c].target
+                                                                 : vc[c0 + c].stem;
+        snprintf(base, sizeof base, "response_%s", kind_stems[vc[c0].kind]);
+        snprintf(title, sizeof title, "%s, force at %s", titles[vc[c0].kind],
+                 m->mass[m->force].name);
+        sc.base = base;
+        sc.title = title;
+        sc.ylabel = ylabels[vc[c0].kind];
+        sc.log_mag = vc[c0].kind == TF_RESP_IMPEDANCE;
+        sc.nval = cnt;
+        sc.name = names;
+        sc.f = f;
+        sc.nf = nf;
+        sc.mag = mag;
+        sc.phase = phase;
+        sc.peak = (const tf_peak *const *)(pk + c0);
+        sc.npeak = np + c0;
+        rc = tf_studyplot_response(o->plot_dir, m->source, &sc, err);
+        free(mag);
+        free(phase);
+        free(names);
+        c0 += cnt;
+    }
+    return rc;
+}
+
 int tf_response_report(FILE *fp, const tf_model *m, const size_t *target, size_t nt,
                        const tf_response_opts *o, char *err)
 {
@@ -578,6 +643,9 @@ int tf_response_report(FILE *fp, const tf_model *m, const size_t *target, size_t
             ph[i * nval + c] = col[i];
     }
     if ((rc = all_peaks(r, vc, nval, w, nf, pk, np, err)) != TF_OK)
+        goto done;
+    if (o->plot_dir != NULL && (rc = write_figures(o, m, vc, nval, f, nf, val, ph, pk, np,
+                                                   err)) != TF_OK)
         goto done;
     cols[0].name = o->rad ? "freq_rad_s" : "freq_hz";
     cols[0].type = TF_COL_NUM;

@@ -129,6 +129,8 @@ typedef struct {
     size_t points;
     int rad;                 /* frequency column in rad/s instead of Hz */
     tf_format format;
+    const char *plot_dir;    /* --response also writes response_<stem>.gp/.dat there
+                                (studyplot.h), one figure per function; NULL: none */
 } tf_response_opts;
 
 /*

@@ -1,0 +1,74 @@
+/* sweep.h: parameter studies: how each output's resonance peaks move as one model parameter varies. */
+#ifndef TFGEN_SWEEP_H
+#define TFGEN_SWEEP_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "tfgen/freqresp.h"
+#include "tfgen/model.h"
+#include "tfgen/report.h"
+
+/* The most values one sweep takes: each is a full model analysis. */
+#define TF_SWEEP_MAX_VALUES 100000u
+
+/*
+ * A sweep "NAME=FROM:TO:N" or "NAME=FROM:TO:N:log": the parameter NAME as
+ * tf_model_set spells it (mass.NAME, link.NAME.k, link.NAME.c; k and c in
+ * the model's units), N values from FROM to TO, both ends exact, equally
+ * spaced (linear, the default) or equally spaced in log (":log", FROM and TO
+ * > 0).  N = 1 takes FROM alone and needs TO = FROM.
+ */
+typedef struct {
+    char name[2 * TF_NAMELEN + 16];
+    double from, to;
+    size_t n;
+    int log;
+} tf_sweep_spec;
+
+/* Parses text into *s; TF_EINPUT with a message quoting it.  Whether NAME
+ * names a parameter of a model is checked by tf_sweep_model. */
+int tf_sweep_parse(const char *text, tf_sweep_spec *s, char *err);
+
+/* The i-th value of the sweep (i < s->n). */
+double tf_sweep_value(const tf_sweep_spec *s, size_t i);
+
+/*
+ * A copy of m with the parameter set to value i (through tf_model_set, so
+ * exactly that parameter changes and is validated like --set); *out is new,
+ * freed with tf_model_free.  TF_EINPUT for an unknown parameter or a value
+ * the parameter cannot take (a mass <= 0, ...).
+ */
+int tf_sweep_model(const tf_model *m, const tf_sweep_spec *s, size_t i, tf_model **out,
+                   char *err);
+
+/* One peak found by a sweep. */
+typedef struct {
+    double value;  /* the parameter's value */
+    size_t output; /* index into the report's outputs */
+    size_t peak;   /* 1, 2, ... in increasing frequency at this value */
+    double omega;  /* rad/s */
+    double mag_db; /* gain at omega */
+} tf_sweep_row;
+
+/* What the --sweep report works from. */
+typedef struct {
+    tf_sweep_spec spec;
+    tf_quantity quantity;
+    double fmin_hz, fmax_hz; /* the search range, the same for every value */
+    size_t points;           /* log-spaced grid before detail around the poles */
+    tf_format format;
+    const char *plot_dir;    /* also write sweep.gp and sweep.dat there; NULL: no figure */
+} tf_sweep_opts;
+
+/*
+ * Writes the --sweep table to fp (not owned): for every value, every output
+ * out[0..p) and every peak of its gain (peaks.h: on the log grid with detail
+ * around the poles, refined on the exact slope), a row with columns value,
+ * output, peak (1, 2, ... in increasing frequency at that value), f_hz,
+ * mag_db, w_rad_s.  Everything is computed before anything is written.
+ */
+int tf_sweep_report(FILE *fp, const tf_model *m, const size_t *out, size_t p,
+                    const tf_sweep_opts *o, char *err);
+
+#endif

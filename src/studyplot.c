@@ -1,0 +1,242 @@
+/* studyplot.c: gnuplot scripts and data for the response functions (--response) and sweeps (--sweep). */
+#include "tfgen/studyplot.h"
+#include "tfgen/outfile.h"
+#include "tfgen/status.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+
+/* A script and its data, renamed together when both are complete. */
+typedef struct {
+    tf_outfile *gp, *dat;
+} pair;
+
+static int open_pair(const char *dir, const char *base, pair *fs, FILE **gp, FILE **dat, char *err)
+{
+    char path[4096];
+    int rc;
+
+    fs->gp = fs->dat = NULL;
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+        return tf_status_set(err, TF_EIO, "cannot create directory '%s': %s", dir,
+                             strerror(errno));
+    if ((size_t)snprintf(path, sizeof path, "%s/%s.dat", dir, base) >= sizeof path)
+        return tf_status_set(err, TF_EINPUT, "figure directory name too long");
+    if ((rc = tf_outfile_open(path, &fs->dat, err)) != TF_OK)
+        return rc;
+    snprintf(path, sizeof path, "%s/%s.gp", dir, base);
+    if ((rc = tf_outfile_open(path, &fs->gp, err)) != TF_OK) {
+        tf_outfile_abort(fs->dat);
+        fs->dat = NULL;
+        return rc;
+    }
+    *gp = tf_outfile_stream(fs->gp);
+    *dat = tf_outfile_stream(fs->dat);
+    return TF_OK;
+}
+
+/* Commits both files (rc == TF_OK) or removes both. */
+static int close_pair(pair *fs, int rc, char *err)
+{
+    if (rc != TF_OK) {
+        tf_outfile_abort(fs->gp);
+        tf_outfile_abort(fs->dat);
+        return rc;
+    }
+    if ((rc = tf_outfile_commit(fs->dat, err)) != TF_OK) {
+        tf_outfile_abort(fs->gp);
+        return rc;
+    }
+    return tf_outfile_commit(fs->gp, err);
+}
+
+/* Writes s for gnuplot's enhanced text inside a double-quoted string. */
+static void gp_text(FILE *fp, const char *s)
+{
+    for (; *s; s++) {
+        if (strchr("^_@&~{}", *s))
+            fputs("\\\\", fp);
+        if (*s == '"' || *s == '\\')
+            fputc('\\', fp);
+        fputc(*s, fp);
+    }
+}
+
+/* 17 significant digits; NaN for a missing value (gnuplot skips it). */
+static void num17(FILE *fp, double v)
+{
+    if (isfinite(v))
+        fprintf(fp, "%.17g", v);
+    else
+        fputs("NaN", fp);
+}
+
+/* The top of a script: how to render it, then the terminal from `term`. */
+static void script_head(FILE *fp, const char *base, const char *what, const char *source,
+                        const char *option)
+{
+    fprintf(fp, "# %s.gp: %s\n", base, what);
+    fprintf(fp, "# Written by tfgen %s from the model %s.\n", option, source);
+    fprintf(fp, "# Render it in this directory: gnuplot %s.gp          (PNG)\n", base);
+    fprintf(fp, "#                              gnuplot -e 'term=\"pdfcairo\"' %s.gp   "
+                "(or \"svg\")\n\n", base);
+    fprintf(fp, "if (!exists(\"term\")) term = \"pngcairo\"   # pngcairo, pdfcairo or svg\n");
+    fprintf(fp, "base = \"%s\"\n\n", base);
+    fprintf(fp, "set encoding utf8\n"
+                "if (term eq \"pngcairo\") {\n"
+                "    set terminal pngcairo enhanced size 900,800 font \"DejaVu Sans,11\" "
+                "linewidth 1.5\n"
+                "    ext = \"png\"\n"
+                "} else { if (term eq \"pdfcairo\") {\n"
+                "    set terminal pdfcairo enhanced size 7in,6.2in font \"DejaVu Sans,9\"\n"
+                "    ext = \"pdf\"\n"
+                "} else { if (term eq \"svg\") {\n"
+                "    set terminal svg enhanced size 900,800 font \"DejaVu Sans,11\" "
+                "background \"white\"\n"
+                "    ext = \"svg\"\n"
+                "} else {\n"
+                "    print base.\".gp: term must be pngcairo, pdfcairo or svg, not \".term\n"
+                "    exit status 2\n"
+                "} } }\n"
+                "set output base.\".\".ext\n"
+                "set grid\nset key outside right top\n\n");
+}
+
+int tf_studyplot_response(const char *dir, const char *source, const tf_studyplot_curves *c,
+                          char *err)
+{
+    pair fs;
+    FILE *gp, *dat;
+    size_t i, k, q;
+    int rc;
+
+    if ((rc = open_pair(dir, c->base, &fs, &gp, &dat, err)) != TF_OK)
+        return rc;
+    /* Data: index 0 the curves (freq_hz, then mag and phase per curve),
+     * index 1 the peaks (f_hz, mag, curve number). */
+    fprintf(dat, "# %s: freq_hz", c->base);
+    for (k = 0; k < c->nval; k++)
+        fprintf(dat, " %s_mag %s_phase_deg", c->name[k], c->name[k]);
+    fputc('\n', dat);
+    for (i = 0; i < c->nf; i++) {
+        num17(dat, c->f[i]);
+        for (k = 0; k < c->nval; k++) {
+            fputc(' ', dat);
+            num17(dat, c->mag[i * c->nval + k]);
+            fputc(' ', dat);
+            num17(dat, c->phase[i * c->nval + k]);
+        }
+        fputc('\n', dat);
+    }
+    fprintf(dat, "\n\n# peaks: f_hz mag curve\n");
+    for (k = 0; k < c->nval; k++)
+        for (q = 0; q < c->npeak[k]; q++) {
+            num17(dat, c->peak[k][q].omega / (2.0 * M_PI));
+            fputc(' ', dat);
+            num17(dat, pow(10.0, c->peak[k][q].mag_db / 20.0));
+            fprintf(dat, " %zu\n", k + 1);
+        }
+    fprintf(dat, "NaN NaN 0\n"); /* keeps index 1 non-empty when there is no peak */
+
+    script_head(gp, c->base, c->title, source, "--response --plot");
+    fprintf(gp, "names = \"");
+    for (k = 0; k < c->nval; k++)
+        fprintf(gp, "%s%s", k ? " " : "", c->name[k]);
+    fprintf(gp, "\"\nn = %zu\n\n", c->nval);
+    fprintf(gp, "set multiplot layout 2,1 title \"");
+    gp_text(gp, c->title);
+    fprintf(gp, "\"\nset logscale x\nset format x \"10^{%%T}\"\nset xlabel \"frequency (Hz)\"\n");
+    fprintf(gp, "set ylabel \"");
+    gp_text(gp, c->ylabel);
+    fprintf(gp, "\"\n%s", c->log_mag ? "set logscale y\n" : "");
+    fprintf(gp, "plot for [k=1:n] base.\".dat\" index 0 using 1:(column(2*k)) with lines "
+                "title word(names, k) noenhanced, \\\n"
+                "     base.\".dat\" index 1 using 1:2 with points pt 7 ps 1 lc \"black\" "
+                "title \"peaks\"\n");
+    fprintf(gp, "unset logscale y\nset ylabel \"phase (degrees)\"\n");
+    fprintf(gp, "plot for [k=1:n] base.\".dat\" index 0 using 1:(column(2*k+1)) with lines "
+                "title word(names, k) noenhanced\n");
+    fprintf(gp, "unset multiplot\n");
+    return close_pair(&fs, ferror(gp) || ferror(dat) ? tf_status_set(err, TF_EIO, "write error")
+                                                       : TF_OK,
+                      err);
+}
+
+int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, size_t p,
+                       const tf_sweep_opts *o, const tf_sweep_row *row, size_t nrow, char *err)
+{
+    pair fs;
+    FILE *gp, *dat;
+    size_t k, j, i, maxpeak = 0;
+    char what[512], unit[64];
+    int rc;
+
+    if ((rc = open_pair(dir, "sweep", &fs, &gp, &dat, err)) != TF_OK)
+        return rc;
+    for (i = 0; i < nrow; i++)
+        if (row[i].peak > maxpeak)
+            maxpeak = row[i].peak;
+    if (strncmp(o->spec.name, "mass.", 5) == 0)
+        snprintf(unit, sizeof unit, "kg");
+    else if (strcmp(m->units, "si") == 0)
+        snprintf(unit, sizeof unit, "%s",
+                 o->spec.name[strlen(o->spec.name) - 1] == 'k' ? "N/m" : "N s/m");
+    else
+        snprintf(unit, sizeof unit, "%s", o->spec.name[strlen(o->spec.name) - 1] == 'k'
+                                              ? "kgf/m" : "kgf s/m");
+    /* Data: one index per output; within it one block per peak number
+     * (value, f_hz, mag_db), so that gnuplot joins a peak across values. */
+    for (k = 0; k < p; k++) {
+        size_t rows = 0;
+
+        fprintf(dat, "%s# output %s: value f_hz mag_db, one block per peak number\n",
+                k ? "\n\n" : "", m->mass[out[k]].name);
+        for (j = 1; j <= maxpeak; j++) {
+            size_t inblock = 0;
+
+            for (i = 0; i < nrow; i++) {
+                if (row[i].output != k || row[i].peak != j)
+                    continue;
+                num17(dat, row[i].value);
+                fputc(' ', dat);
+                num17(dat, row[i].omega / (2.0 * M_PI));
+                fputc(' ', dat);
+                num17(dat, row[i].mag_db);
+                fputc('\n', dat);
+                inblock++;
+            }
+            if (inblock)
+                fputc('\n', dat);
+            rows += inblock;
+        }
+        if (rows == 0)
+            fprintf(dat, "NaN NaN NaN\n"); /* an output without peaks keeps its index */
+    }
+    snprintf(what, sizeof what, "resonance peaks against %s (%s spacing)", o->spec.name,
+             o->spec.log ? "log" : "linear");
+    script_head(gp, "sweep", what, m->source, "--sweep --plot");
+    fprintf(gp, "names = \"");
+    for (k = 0; k < p; k++)
+        fprintf(gp, "%s%s", k ? " " : "", m->mass[out[k]].name);
+    fprintf(gp, "\"\nn = %zu\n\n", p);
+    fprintf(gp, "set multiplot layout 2,1 title \"Resonance peaks of the %s gain against ",
+            o->quantity == TF_DISP ? "displacement" : o->quantity == TF_VEL ? "velocity"
+                                                                            : "acceleration");
+    gp_text(gp, o->spec.name);
+    fprintf(gp, "\"\n%sset xlabel \"", o->spec.log ? "set logscale x\n" : "");
+    gp_text(gp, o->spec.name);
+    fprintf(gp, " (%s)\"\n", unit);
+    fprintf(gp, "set ylabel \"peak frequency (Hz)\"\n"
+                "plot for [k=1:n] base.\".dat\" index (k-1) using 1:2 with linespoints pt 7 "
+                "ps 0.6 lc k title word(names, k) noenhanced\n"
+                "set ylabel \"peak gain (dB)\"\n"
+                "plot for [k=1:n] base.\".dat\" index (k-1) using 1:3 with linespoints pt 7 "
+                "ps 0.6 lc k title word(names, k) noenhanced\n"
+                "unset multiplot\n");
+    return close_pair(&fs, ferror(gp) || ferror(dat) ? tf_status_set(err, TF_EIO, "write error")
+                                                       : TF_OK,
+                      err);
+}

@@ -1,0 +1,231 @@
+/* sweep.c: parameter sweeps: the model re-analysed at each value, its peaks tabulated. */
+#include "tfgen/sweep.h"
+#include "tfgen/peaks.h"
+#include "tfgen/ss.h"
+#include "tfgen/status.h"
+#include "tfgen/studyplot.h"
+#include "tfgen/zpk.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Parses a finite number that fills text[0..len) exactly. */
+static int number(const char *text, size_t len, double *v)
+{
+    char buf[64], *end;
+
+    if (len == 0 || len >= sizeof buf)
+        return 0;
+    memcpy(buf, text, len);
+    buf[len] = '\0';
+    errno = 0;
+    *v = strtod(buf, &end);
+    return *end == '\0' && errno != ERANGE && isfinite(*v);
+}
+
+int tf_sweep_parse(const char *text, tf_sweep_spec *s, char *err)
+{
+    const char *eq = strchr(text, '='), *c1, *c2, *c3, *e;
+    char nbuf[32], *end;
+    size_t len;
+    unsigned long long n;
+
+    memset(s, 0, sizeof *s);
+    if (eq == NULL || eq == text || (size_t)(eq - text) >= sizeof s->name)
+        goto syntax;
+    memcpy(s->name, text, (size_t)(eq - text));
+    c1 = strchr(eq + 1, ':');
+    c2 = c1 ? strchr(c1 + 1, ':') : NULL;
+    if (c2 == NULL)
+        goto syntax;
+    c3 = strchr(c2 + 1, ':');
+    if (!number(eq + 1, (size_t)(c1 - eq - 1), &s->from) ||
+        !number(c1 + 1, (size_t)(c2 - c1 - 1), &s->to))
+        return tf_status_set(err, TF_EINPUT, "--sweep %s: FROM and TO must be finite numbers",
+                             text);
+    e = c3 ? c3 : c2 + 1 + strlen(c2 + 1);
+    len = (size_t)(e - c2 - 1);
+    if (len == 0 || len >= sizeof nbuf || strspn(c2 + 1, "0123456789") < len)
+        return tf_status_set(err, TF_EINPUT, "--sweep %s: N must be a positive integer", text);
+    memcpy(nbuf, c2 + 1, len);
+    nbuf[len] = '\0';
+    errno = 0;
+    n = strtoull(nbuf, &end, 10);
+    if (errno == ERANGE || n == 0 || n > TF_SWEEP_MAX_VALUES)
+        return tf_status_set(err, TF_EINPUT, "--sweep %s: N must be 1 to %u", text,
+                             (unsigned)TF_SWEEP_MAX_VALUES);
+    s->n = (size_t)n;
+    if (c3 != NULL) {
+        if (strcmp(c3 + 1, "log") != 0)
+            return tf_status_set(err, TF_EINPUT,
+                                 "--sweep %s: expected ':log' or nothing after N, got ':%s'", text,
+                                 c3 + 1);
+        s->log = 1;
+        if (!(s->from > 0.0 && s->to > 0.0))
+            return tf_status_set(err, TF_EINPUT, "--sweep %s: a log sweep needs FROM, TO > 0",
+                                 text);
+    }
+    if (s->n == 1 && s->to != s->from)
+        return tf_status_set(err, TF_EINPUT, "--sweep %s: one value needs TO = FROM", text);
+    return TF_OK;
+syntax:
+    return tf_status_set(err, TF_EINPUT, "--sweep %s: expected NAME=FROM:TO:N or "
+                         "NAME=FROM:TO:N:log (NAME as for --set)", text);
+}
+
+double tf_sweep_value(const tf_sweep_spec *s, size_t i)
+{
+    double t;
+
+    if (s->n == 1 || i == 0)
+        return s->from;
+    if (i + 1 == s->n)
+        return s->to;
+    t = (double)i / (double)(s->n - 1);
+    if (s->log)
+        return exp(log(s->from) + t * (log(s->to) - log(s->from)));
+    return s->from + t * (s->to - s->from);
+}
+
+int tf_sweep_model(const tf_model *m, const tf_sweep_spec *s, size_t i, tf_model **out,
+                   char *err)
+{
+    char assignment[sizeof s->name + 40];
+    tf_model *c = tf_model_copy(m);
+    int rc;
+
+    *out = NULL;
+    if (c == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    /* %.17g round-trips the double exactly through tf_model_set's strtod. */
+    snprintf(assignment, sizeof assignment, "%s=%.17g", s->name, tf_sweep_value(s, i));
+    if ((rc = tf_model_set(c, assignment, err)) != TF_OK) {
+        tf_model_free(c);
+        return rc;
+    }
+    *out = c;
+    return TF_OK;
+}
+
+/* The peaks of every output at one value: appended to *row (grown). */
+static int value_peaks(const tf_model *m, const size_t *out, size_t p, const tf_sweep_opts *o,
+                       size_t vi, tf_sweep_row **row, size_t *nrow, size_t *cap, char *err)
+{
+    tf_model *mv = NULL;
+    tf_ss *ss = NULL;
+    tf_zpk *z = NULL;
+    tf_peaks_ss *g = NULL;
+    double *w = NULL;
+    size_t nw = 0, k, i;
+    int rc;
+
+    if ((rc = tf_sweep_model(m, &o->spec, vi, &mv, err)) != TF_OK ||
+        (rc = tf_ss_build(mv, out, p, &ss, err)) != TF_OK ||
+        (rc = tf_zpk_build(ss, o->quantity, &z, err)) != TF_OK ||
+        (rc = tf_peaks_ss_alloc(ss, o->quantity, &g, err)) != TF_OK ||
+        (rc = tf_peaks_grid(z, 2.0 * M_PI * o->fmin_hz, 2.0 * M_PI * o->fmax_hz, o->points, &w,
+                            &nw, err)) != TF_OK)
+        goto done;
+    for (k = 0; k < p; k++) {
+        tf_peak *pk = NULL;
+        size_t np = 0;
+
+        if ((rc = tf_peaks_find(tf_peaks_ss_gain, g, k, w, nw, &pk, &np, err)) != TF_OK)
+            goto done;
+        if (*nrow + np > *cap) {
+            size_t ncap = 2 * (*nrow + np) + 16;
+            tf_sweep_row *r = realloc(*row, ncap * sizeof *r);
+
+            if (r == NULL) {
+                free(pk);
+                rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+                goto done;
+            }
+            *row = r;
+            *cap = ncap;
+        }
+        for (i = 0; i < np; i++) {
+            tf_sweep_row *r = &(*row)[(*nrow)++];
+
+            r->value = tf_sweep_value(&o->spec, vi);
+            r->output = k;
+            r->peak = i + 1;
+            r->omega = pk[i].omega;
+            r->mag_db = pk[i].mag_db;
+        }
+        free(pk);
+    }
+done:
+    free(w);
+    tf_peaks_ss_free(g);
+    tf_zpk_free(z);
+    tf_ss_free(ss);
+    tf_model_free(mv);
+    return rc;
+}
+
+int tf_sweep_report(FILE *fp, const tf_model *m, const size_t *out, size_t p,
+                    const tf_sweep_opts *o, char *err)
+{
+    static const tf_column cols[] = {{"value", TF_COL_NUM}, {"output", TF_COL_STR},
+                                     {"peak", TF_COL_INT},  {"f_hz", TF_COL_NUM},
+                                     {"mag_db", TF_COL_NUM}, {"w_rad_s", TF_COL_NUM}};
+    tf_sweep_row *row = NULL;
+    size_t nrow = 0, cap = 0, vi, i, k;
+    tf_cell cells[6];
+    tf_table *t = NULL;
+    char inner[TF_ERRLEN];
+    int rc = TF_OK;
+
+    memset(cells, 0, sizeof cells);
+    for (vi = 0; vi < o->spec.n; vi++)
+        if ((rc = value_peaks(m, out, p, o, vi, &row, &nrow, &cap, err)) != TF_OK) {
+            memcpy(inner, err, sizeof inner);
+            tf_status_set(err, rc, "--sweep %s at %.17g: %s", o->spec.name,
+                          tf_sweep_value(&o->spec, vi), inner);
+            goto done;
+        }
+    if (o->plot_dir != NULL &&
+        (rc = tf_studyplot_sweep(o->plot_dir, m, out, p, o, row, nrow, err)) != TF_OK)
+        goto done;
+    if ((rc = tf_table_begin(fp, o->format, "sweep", cols, 6, &t, err)) != TF_OK)
+        goto done;
+    tf_table_note(t, "model %s; force at '%s'; %s = %.17g to %.17g, %zu values, %s spacing",
+                  m->source, m->mass[m->force].name, o->spec.name, o->spec.from, o->spec.to,
+                  o->spec.n, o->spec.log ? "log" : "linear");
+    tf_table_note(t, "peaks of the %s gain (dB) searched from %g to %g Hz on %zu log-spaced "
+                  "frequencies plus detail around the poles, refined to a root of d|H|/dw; "
+                  "peak numbers count in increasing frequency at each value",
+                  o->quantity == TF_DISP ? "displacement" : o->quantity == TF_VEL ? "velocity"
+                                                                                  : "acceleration",
+                  o->fmin_hz, o->fmax_hz, o->points);
+    for (k = 0; k < p; k++) {
+        size_t count = 0;
+
+        for (i = 0; i < nrow; i++)
+            count += row[i].output == k;
+        if (count == 0)
+            tf_table_note(t, "output '%s': no local maximum of the gain in range at any value",
+                          m->mass[out[k]].name);
+    }
+    for (i = 0; i < nrow && rc == TF_OK; i++) {
+        cells[0].num = row[i].value;
+        cells[1].str = m->mass[out[row[i].output]].name;
+        cells[2].i = (long)row[i].peak;
+        cells[3].num = row[i].omega / (2.0 * M_PI);
+        cells[4].num = row[i].mag_db;
+        cells[5].num = row[i].omega;
+        rc = tf_table_row(t, cells);
+    }
+    if (rc != TF_OK) {
+        tf_table_end(t, NULL);
+        rc = tf_status_set(err, TF_EIO, "write error");
+    } else {
+        rc = tf_table_end(t, err);
+    }
+done:
+    free(row);
+    return rc;
+}
