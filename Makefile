@@ -84,7 +84,8 @@ figures: tfgen
 	@if command -v gnuplot >/dev/null 2>&1; then \
 	    cd plots && for s in *.gp; do \
 	        gnuplot -e 'term="pngcairo"' "$$s" && gnuplot -e 'term="pdfcairo"' "$$s" || exit 1; \
-	    done && echo "figures: plots/*.png and plots/*.pdf rendered by gnuplot"; \
+	    done && gnuplot -e 'printed=1' fig20_bode.gp && \
+	    echo "figures: plots/*.png and plots/*.pdf rendered by gnuplot"; \
 	else \
 	    echo "figures: gnuplot not found; scripts and data are in plots/ but not rendered" \
 	         "(install it: apt-get install gnuplot-nox)"; \
