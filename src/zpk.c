@@ -159,10 +159,10 @@ done:
 /* The first nonzero Markov parameter c A^(r-1) b.  Entries that are zero
  * by the model's structure stay exactly 0.0 in floating point (sums of
  * products with exact zeros), so the test against 0 is exact, not a guess. */
-static int markov(const tf_ss *ss, size_t k, size_t *reldeg, double *gain, char *err)
+static int markov(size_t n, const double *a, const double *b, const double *c, size_t *reldeg,
+                  double *gain, char *err)
 {
-    size_t n = ss->n, i, j, r;
-    const double *c = ss->c + k * n;
+    size_t i, j, r;
     double *v = malloc(n * sizeof *v), *t = malloc(n * sizeof *t);
     int rc = TF_OK;
 
@@ -170,7 +170,7 @@ static int markov(const tf_ss *ss, size_t k, size_t *reldeg, double *gain, char 
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
     }
-    memcpy(v, ss->b, n * sizeof *v);
+    memcpy(v, b, n * sizeof *v);
     for (r = 1; r <= n; r++) {
         double s = 0.0;
 
@@ -185,13 +185,13 @@ static int markov(const tf_ss *ss, size_t k, size_t *reldeg, double *gain, char 
             double acc = 0.0;
 
             for (j = 0; j < n; j++)
-                acc += ss->a[i + j * n] * v[j];
+                acc += a[i + j * n] * v[j];
             t[i] = acc;
         }
         memcpy(v, t, n * sizeof *v);
     }
-    rc = tf_status_set(err, TF_EINPUT, "output %zu does not respond to the force (all Markov "
-                       "parameters are 0)", k + 1);
+    rc = tf_status_set(err, TF_EINPUT, "an output does not respond to the force (all Markov "
+                       "parameters are 0)");
 done:
     free(v);
     free(t);
@@ -270,6 +270,85 @@ static void house_row(double *c, size_t m, const double *u, double tau)
         c[i] -= s * u[i];
 }
 
+typedef struct {
+    double complex z;
+    double finite; /* |beta| / |(alpha, beta)|: 1 for 0, -> 0 for infinite */
+} gen_eig;
+
+static int cmp_finite(const void *pa, const void *pb)
+{
+    const gen_eig *a = pa, *b = pb;
+
+    return a->finite > b->finite ? -1 : a->finite < b->finite ? 1 : 0;
+}
+
+/*
+ * The fallback: the nz most finite generalized eigenvalues of the whole
+ * system pencil ([A b; c 0], [I 0; 0 0]) (LAPACKE_dggevx, balanced), the
+ * r + 1 infinite ones told apart by the count nz = n - r.
+ */
+static int whole_pencil_zeros(size_t n, const double *a0, const double *b0, const double *c0,
+                              size_t nz, double complex *zero, char *err)
+{
+    size_t m = n + 1, i, j;
+    lapack_int lm = (lapack_int)m, ilo, ihi, info;
+    double *a = calloc(m * m, sizeof *a), *b = calloc(m * m, sizeof *b);
+    double *ar = malloc(m * sizeof *ar), *ai = malloc(m * sizeof *ai), *be = malloc(m * sizeof *be);
+    double *ls = malloc(m * sizeof *ls), *rs = malloc(m * sizeof *rs);
+    double *rce = malloc(m * sizeof *rce), *rcv = malloc(m * sizeof *rcv);
+    gen_eig *ev = malloc(m * sizeof *ev);
+    double abnrm, bbnrm;
+    int rc = TF_OK;
+
+    if (!a || !b || !ar || !ai || !be || !ls || !rs || !rce || !rcv || !ev) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    for (j = 0; j < n; j++) {
+        for (i = 0; i < n; i++)
+            a[i + j * m] = a0[i + j * n];
+        a[n + j * m] = c0[j];
+        a[j + n * m] = b0[j];
+        b[j + j * m] = 1.0;
+    }
+    info = LAPACKE_dggevx(LAPACK_COL_MAJOR, 'B', 'N', 'N', 'N', lm, a, lm, b, lm, ar, ai, be, NULL,
+                          1, NULL, 1, &ilo, &ihi, ls, rs, &abnrm, &bbnrm, rce, rcv);
+    if (info != 0) {
+        rc = tf_status_set(err, TF_ELAPACK, "dggevx failed (info = %d)", (int)info);
+        goto done;
+    }
+    for (i = 0; i < m; i++) {
+        double h = hypot(hypot(ar[i], ai[i]), be[i]);
+
+        ev[i].finite = h > 0.0 ? fabs(be[i]) / h : 0.0;
+        ev[i].z = ev[i].finite > 0.0 ? CMPLX(ar[i] / be[i], ai[i] / be[i]) : 0.0;
+    }
+    /* A conjugate pair shares beta, so it is kept or dropped whole. */
+    qsort(ev, m, sizeof *ev, cmp_finite);
+    for (i = 0; i < nz; i++) {
+        if (ev[i].finite == 0.0 || !isfinite(creal(ev[i].z)) || !isfinite(cimag(ev[i].z))) {
+            rc = tf_status_set(err, TF_ENUMERIC, "the system pencil has fewer than %zu finite "
+                               "zeros in floating point (the first nonzero Markov parameter is "
+                               "too small next to |A|)", nz);
+            goto done;
+        }
+        zero[i] = ev[i].z;
+    }
+    sort_roots(zero, nz);
+done:
+    free(a);
+    free(b);
+    free(ar);
+    free(ai);
+    free(be);
+    free(ls);
+    free(rs);
+    free(rce);
+    free(rcv);
+    free(ev);
+    return rc;
+}
+
 /*
  * The nz = n - r finite zeros of output k into zero[0..nz), r its relative
  * degree (from the exact Markov parameters).
@@ -297,9 +376,10 @@ static void house_row(double *c, size_t m, const double *u, double tau)
  *    leading (m-1) x (m-1) blocks of [A; c] Z and of [I 0] Z (LAPACKE_dggev),
  *    all finite.
  */
-static int pencil_zeros(const tf_ss *ss, size_t k, size_t r, double complex *zero, char *err)
+static int pencil_zeros(size_t n, const double *a0, const double *b0, const double *c0, size_t r,
+                        double complex *zero, char *err)
 {
-    size_t n = ss->n, m = n, nz = n - r, i, j, step;
+    size_t m = n, nz = n - r, i, j, step;
     lapack_int ln = (lapack_int)n, ilo, ihi, info;
     double *a = malloc(n * n * sizeof *a), *b = malloc(n * sizeof *b), *c = malloc(n * sizeof *c);
     double *u = malloc(n * sizeof *u), *w = malloc(n * sizeof *w), *sc = malloc(n * sizeof *sc);
@@ -311,9 +391,9 @@ static int pencil_zeros(const tf_ss *ss, size_t k, size_t r, double complex *zer
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
     }
-    memcpy(a, ss->a, n * n * sizeof *a);
-    memcpy(b, ss->b, n * sizeof *b);
-    memcpy(c, ss->c + k * n, n * sizeof *c);
+    memcpy(a, a0, n * n * sizeof *a);
+    memcpy(b, b0, n * sizeof *b);
+    memcpy(c, c0, n * sizeof *c);
     info = LAPACKE_dgebal(LAPACK_COL_MAJOR, 'S', ln, a, ln, &ilo, &ihi, sc);
     if (info != 0) {
         rc = tf_status_set(err, TF_ELAPACK, "dgebal failed (info = %d)", (int)info);
@@ -382,10 +462,10 @@ static int pencil_zeros(const tf_ss *ss, size_t k, size_t r, double complex *zer
     }
     for (i = 0; i < nz; i++) {
         if (!(fabs(be[i]) > 0.0) || !isfinite(ar[i] / be[i]) || !isfinite(ai[i] / be[i])) {
-            rc = tf_status_set(err, TF_ENUMERIC,
-                               "output %zu: a transmission zero is numerically infinite (the "
-                               "first nonzero Markov parameter is too small)",
-                               k + 1);
+            /* gamma = c b / beta was lost to rounding (a first Markov
+             * parameter far below |c| |A|^(r-1) |b|): the whole pencil,
+             * balanced, is the better-scaled problem then. */
+            rc = whole_pencil_zeros(n, a0, b0, c0, nz, zero, err);
             goto done;
         }
         zero[i] = CMPLX(ar[i] / be[i], ai[i] / be[i]);
@@ -415,10 +495,351 @@ done:
     return rc;
 }
 
+/*
+ * Zeros by the structure of the model.  The displacement of mass j per unit
+ * force at mass f is [D(s)^-1]_jf with D(s) = M s^2 + B s + K, whose graph
+ * is the link graph: its numerator is the (f, j) cofactor of D.  When a
+ * link e = (u, v) with impedance z_e = c s + k is a bridge that separates
+ * f (on u's side, Gf) from j (on v's side, Gj), the rank-one coupling
+ * gives, by the Sherman-Morrison formula, the exact factorisation
+ *
+ *   N_jf(D) = z_e  N_uf(D[Gf])  N_jv(D[Gj]),
+ *
+ * where D[G] is the principal submatrix (the masses of G with every link
+ * leaving G acting as a link to ground).  So every bridge on the way from
+ * force to output contributes its zero -k/c exactly (0 for a damper alone,
+ * none for a spring alone), and the rest splits into smaller problems,
+ * solved by the pencil (pencil_zeros) once no bridge is left.  A chain or
+ * tree of masses is thereby reduced to links and clamped subsystems: the
+ * zeros -k/c of lightly damped links, far beyond |A|, and the multiple
+ * zeros of equal links, which no normwise-stable method on the whole
+ * pencil can deliver, come out exact.
+ */
+/* Masses i != j are joined by a link (exact: the off-diagonals of B and K
+ * are sums of link values, zero only where there is none). */
+static int joined(const tf_ss *ss, size_t i, size_t j)
+{
+    size_t nd = ss->n_dof;
+
+    return ss->bmat[i + j * nd] != 0.0 || ss->kmat[i + j * nd] != 0.0;
+}
+
+/* The link graph as adjacency lists, and what the split needs. */
+typedef struct {
+    size_t nd;
+    size_t *start, *adj;   /* neighbours of v: adj[start[v] .. start[v + 1]) */
+    size_t *disc, *low;    /* DFS discovery times (0: unvisited) and low links */
+    size_t *parent, *iter; /* DFS tree parent (nd for a root), next neighbour */
+    unsigned char *bridge; /* bridge[v]: the tree edge (parent[v], v) is a bridge */
+    unsigned char *cut;    /* cut[v]: the tree edge (parent[v], v) is removed */
+    size_t *comp, *queue, *member;
+} graph_ws;
+
+static void graph_free(graph_ws *g)
+{
+    free(g->start);
+    free(g->adj);
+    free(g->disc);
+    free(g->low);
+    free(g->parent);
+    free(g->iter);
+    free(g->bridge);
+    free(g->cut);
+    free(g->comp);
+    free(g->queue);
+    free(g->member);
+}
+
+static int graph_alloc(const tf_ss *ss, graph_ws *g)
+{
+    size_t nd = ss->n_dof, i, q, e = 0;
+
+    memset(g, 0, sizeof *g);
+    g->nd = nd;
+    g->start = malloc((nd + 1) * sizeof *g->start);
+    g->disc = calloc(nd, sizeof *g->disc);
+    g->low = malloc(nd * sizeof *g->low);
+    g->parent = malloc(nd * sizeof *g->parent);
+    g->iter = malloc(nd * sizeof *g->iter);
+    g->bridge = calloc(nd, 1);
+    g->cut = calloc(nd, 1);
+    g->comp = malloc(nd * sizeof *g->comp);
+    g->queue = malloc(nd * sizeof *g->queue);
+    g->member = malloc(nd * sizeof *g->member);
+    if (!g->start || !g->disc || !g->low || !g->parent || !g->iter || !g->bridge || !g->cut ||
+        !g->comp || !g->queue || !g->member)
+        return TF_ENOMEM;
+    for (i = 0; i < nd; i++)
+        for (q = 0; q < nd; q++)
+            e += q != i && joined(ss, i, q);
+    g->adj = malloc((e ? e : 1) * sizeof *g->adj);
+    if (g->adj == NULL)
+        return TF_ENOMEM;
+    e = 0;
+    for (i = 0; i < nd; i++) {
+        g->start[i] = e;
+        for (q = 0; q < nd; q++)
+            if (q != i && joined(ss, i, q))
+                g->adj[e++] = q;
+    }
+    g->start[nd] = e;
+    return TF_OK;
+}
+
+/* Tarjan's bridges of the component of root, by an iterative DFS (the
+ * graph is simple: parallel links are one entry of B and K). */
+static void find_bridges(graph_ws *g, size_t root)
+{
+    size_t nd = g->nd, top = 0, timer = 1, v, q;
+
+    g->disc[root] = g->low[root] = timer++;
+    g->parent[root] = nd;
+    g->iter[root] = g->start[root];
+    g->queue[top++] = root; /* the DFS stack */
+    while (top > 0) {
+        v = g->queue[top - 1];
+        if (g->iter[v] < g->start[v + 1]) {
+            q = g->adj[g->iter[v]++];
+            if (q == g->parent[v])
+                continue;
+            if (g->disc[q]) {
+                if (g->disc[q] < g->low[v])
+                    g->low[v] = g->disc[q];
+            } else {
+                g->parent[q] = v;
+                g->disc[q] = g->low[q] = timer++;
+                g->iter[q] = g->start[q];
+                g->queue[top++] = q;
+            }
+        } else {
+            top--;
+            if (g->parent[v] != nd) {
+                size_t pv = g->parent[v];
+
+                if (g->low[v] < g->low[pv])
+                    g->low[pv] = g->low[v];
+                g->bridge[v] = g->low[v] > g->disc[pv];
+            }
+        }
+    }
+}
+
+/* The DFS child of tree edge (a, b), or nd when (a, b) is no tree edge. */
+static size_t tree_child(const graph_ws *g, size_t a, size_t b)
+{
+    if (g->parent[b] == a)
+        return b;
+    if (g->parent[a] == b)
+        return a;
+    return g->nd;
+}
+
+/* Labels in g->comp (from label) the masses reachable from s without
+ * crossing a cut edge; returns how many. */
+static size_t label(graph_ws *g, size_t s, size_t lab)
+{
+    size_t head = 0, tail = 0, v, e, q, c;
+
+    g->comp[s] = lab;
+    g->queue[tail++] = s;
+    while (head < tail) {
+        v = g->queue[head++];
+        for (e = g->start[v]; e < g->start[v + 1]; e++) {
+            q = g->adj[e];
+            c = tree_child(g, v, q);
+            if (g->comp[q] != g->nd || (c != g->nd && g->cut[c]))
+                continue;
+            g->comp[q] = lab;
+            g->queue[tail++] = q;
+        }
+    }
+    return tail;
+}
+
+/* The state space (paper's interleaved order) of the masses member[0..m)
+ * with every other link to ground, force at mass f, output at mass j. */
+static void sub_ss(const tf_ss *ss, const size_t *member, size_t m, size_t f, size_t j, double *a,
+                   double *b, double *c)
+{
+    size_t nd = ss->n_dof, n = 2 * m, p, q;
+
+    memset(a, 0, n * n * sizeof *a);
+    memset(b, 0, n * sizeof *b);
+    memset(c, 0, n * sizeof *c);
+    for (p = 0; p < m; p++) {
+        size_t mp = member[p];
+
+        for (q = 0; q < m; q++) {
+            size_t mq = member[q];
+
+            a[2 * p + 2 * q * n] = -ss->bmat[mp + mq * nd] / ss->mvec[mp];
+            a[2 * p + (2 * q + 1) * n] = -ss->kmat[mp + mq * nd] / ss->mvec[mp];
+        }
+        a[2 * p + 1 + 2 * p * n] = 1.0;
+        if (mp == f)
+            b[2 * p] = 1.0 / ss->mvec[mp];
+        if (mp == j)
+            c[2 * p + 1] = 1.0;
+    }
+}
+
+/* The zeros of the block of masses labelled lab, from mass f to mass j,
+ * appended at zero[*nz..] (at most cap in all). */
+static int block_zeros(const tf_ss *ss, graph_ws *g, size_t lab, size_t f, size_t j,
+                       double complex *zero, size_t *nz, size_t cap, char *err)
+{
+    size_t nd = g->nd, m = 0, n, r = 0, v;
+    double *a, *b, *c, gain;
+    int rc;
+
+    for (v = 0; v < nd; v++)
+        if (g->comp[v] == lab)
+            g->member[m++] = v;
+    n = 2 * m;
+    a = malloc(n * n * sizeof *a);
+    b = malloc(n * sizeof *b);
+    c = malloc(n * sizeof *c);
+    if (!a || !b || !c) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    sub_ss(ss, g->member, m, f, j, a, b, c);
+    if ((rc = markov(n, a, b, c, &r, &gain, err)) != TF_OK)
+        goto done;
+    if (*nz + (n - r) > cap) {
+        rc = tf_status_set(err, TF_ENUMERIC, "the structured zero count exceeds n - r");
+        goto done;
+    }
+    if ((rc = pencil_zeros(n, a, b, c, r, zero + *nz, err)) == TF_OK)
+        *nz += n - r;
+done:
+    free(a);
+    free(b);
+    free(c);
+    return rc;
+}
+
+/*
+ * Zeros by the structure of the model.  The displacement of mass j per unit
+ * force at mass f is [D(s)^-1]_jf with D(s) = M s^2 + B s + K, whose graph
+ * is the link graph, so its numerator is the (f, j) cofactor of D.  When a
+ * link e = (u, v) with impedance z_e = c s + k is a bridge that separates f
+ * (on u's side, Gf) from j (on v's side, Gj), the rank-one coupling gives,
+ * by the Sherman-Morrison formula, the exact factorisation
+ *
+ *   N_jf(D) = z_e  N_uf(D[Gf])  N_jv(D[Gj]),
+ *
+ * D[G] the principal submatrix (the masses of G, every link leaving G
+ * acting as a link to ground).  The bridges that separate f from j are the
+ * bridges (Tarjan) on any path from f to j; cutting them all leaves blocks
+ * with no such bridge inside, whose zeros come from the system pencil
+ * (pencil_zeros).  Every such bridge contributes its zero -k/c exactly (0
+ * for a damper alone, none for a spring alone): the zeros of lightly damped
+ * links far beyond |A|, and the multiple zeros of equal links, which no
+ * normwise-stable method on the whole pencil delivers, come out exact, and
+ * a chain or tree reduces to links and small clamped subsystems.
+ */
+static int split_zeros(const tf_ss *ss, graph_ws *g, size_t f, size_t j, double complex *zero,
+                       size_t *nz, size_t cap, char *err)
+{
+    size_t nd = g->nd, v, src, lab = 0, head = 0, tail = 0, e, q;
+    int rc;
+
+    find_bridges(g, f);
+    /* A BFS path from f to j: g->iter holds the BFS parents here. */
+    for (v = 0; v < nd; v++)
+        g->comp[v] = nd;
+    g->comp[f] = 0;
+    g->iter[f] = nd;
+    g->queue[tail++] = f;
+    while (head < tail) {
+        v = g->queue[head++];
+        for (e = g->start[v]; e < g->start[v + 1]; e++)
+            if (g->comp[(q = g->adj[e])] == nd) {
+                g->comp[q] = 0;
+                g->iter[q] = v;
+                g->queue[tail++] = q;
+            }
+    }
+    /* Cut the bridges on that path; each gives its exact zero. */
+    for (v = j; v != f; v = g->iter[v]) {
+        size_t pv = g->iter[v], ch = tree_child(g, pv, v);
+
+        if (ch != nd && g->bridge[ch]) {
+            double cc = -ss->bmat[pv + v * nd], kk = -ss->kmat[pv + v * nd];
+
+            g->cut[ch] = 1;
+            if (cc != 0.0) {
+                if (*nz >= cap)
+                    return tf_status_set(err, TF_ENUMERIC, "structured zero count exceeds n - r");
+                zero[(*nz)++] = kk == 0.0 ? 0.0 : -kk / cc;
+            }
+        }
+    }
+    for (v = 0; v < nd; v++)
+        g->comp[v] = nd;
+    /* The blocks along the path, from f: each from where the path enters
+     * it to where it leaves (BFS parents lead from j back to f). */
+    for (v = j, src = j; ; v = g->iter[v]) {
+        size_t pv = v == f ? nd : g->iter[v], ch = pv == nd ? nd : tree_child(g, pv, v);
+
+        if (v == f || (ch != nd && g->cut[ch])) {
+            /* The block entered at v (from pv, or v = f) and left at src. */
+            label(g, v, lab);
+            if ((rc = block_zeros(ss, g, lab, v, src, zero, nz, cap, err)) != TF_OK)
+                return rc;
+            lab++;
+            src = pv;
+            if (v == f)
+                break;
+        }
+    }
+    return TF_OK;
+}
+
+/*
+ * The n - r finite zeros of output k into zero[0..n-r).  The structured
+ * split (split_zeros) needs every mass joined to the force mass (masses out
+ * of its reach add their own poles as cancelling zeros, which only the
+ * whole pencil counts) and must find exactly n - r zeros; otherwise the
+ * whole system pencil is used.
+ */
+static int output_zeros(const tf_ss *ss, size_t k, size_t r, double complex *zero, char *err)
+{
+    size_t nd = ss->n_dof, n = ss->n, nz = 0, v, cnt;
+    graph_ws g;
+    char msg[TF_ERRLEN];
+    int rc;
+
+    if (graph_alloc(ss, &g) != TF_OK) {
+        graph_free(&g);
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    }
+    for (v = 0; v < nd; v++)
+        g.comp[v] = nd;
+    cnt = label(&g, ss->force, 0);
+    rc = cnt == nd ? split_zeros(ss, &g, ss->force, ss->output[k], zero, &nz, n - r, msg)
+                   : TF_EINPUT;
+    if (rc == TF_ENOMEM) {
+        tf_status_set(err, rc, "out of memory");
+        goto done;
+    }
+    if (rc != TF_OK || nz != n - r)
+        rc = pencil_zeros(n, ss->a, ss->b, ss->c + k * n, r, zero, msg);
+    if (rc == TF_OK)
+        sort_roots(zero, n - r);
+    else
+        tf_status_set(err, rc, "output %zu: %s", k + 1, msg);
+done:
+    graph_free(&g);
+    return rc;
+}
+
 int tf_zpk_build(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err)
 {
     tf_zpk *z = calloc(1, sizeof *z);
     size_t n = ss->n, k, i, extra = q == TF_ACC ? 2 : q == TF_VEL ? 1 : 0;
+    char msg[TF_ERRLEN];
     int rc;
 
     *out = NULL;
@@ -444,12 +865,14 @@ int tf_zpk_build(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err)
         double complex *zk = z->zero + k * n;
         size_t r = 0;
 
-        if ((rc = markov(ss, k, &r, &z->gain[k], err)) != TF_OK)
+        if ((rc = markov(n, ss->a, ss->b, ss->c + k * n, &r, &z->gain[k], msg)) != TF_OK) {
+            tf_status_set(err, rc, "output %zu: %s", k + 1, msg);
             goto fail;
+        }
         /* Velocity and acceleration: s and s^2 times the displacement. */
         for (i = 0; i < extra; i++)
             zk[i] = 0.0;
-        if ((rc = pencil_zeros(ss, k, r, zk + extra, err)) != TF_OK)
+        if ((rc = output_zeros(ss, k, r, zk + extra, err)) != TF_OK)
             goto fail;
         z->n_zero[k] = n - r + extra;
         z->reldeg[k] = r - extra;
