@@ -14,6 +14,7 @@
 #include "tfgen/ss.h"
 #include "tfgen/status.h"
 #include "tfgen/sweep.h"
+#include "tfgen/timefig.h"
 #include "tfgen/timeresp.h"
 #include "tfgen/tfreport.h"
 #include "tfgen/zpk.h"
@@ -838,6 +839,17 @@ static int run_figures(const struct opts *o, struct job *j, FILE *fp, char *err)
     fo.paper = pp;
     rc = tf_figures_write(dir, j->model, j->ss, &fo, &n, err);
     tf_paper_free(pp);
+    if (rc == TF_OK) {
+        /* Figures 24-51 (time responses) and the mode shapes (timefig.h). */
+        tf_timefig_opts to;
+        size_t n2 = 0;
+
+        to.tmax = o->tmax;
+        to.dt = o->dt;
+        to.sine = o->sine;
+        rc = tf_timefig_write(dir, j->model, j->out, j->p, &to, &n2, err);
+        n += n2;
+    }
     if (rc == TF_OK)
         fprintf(fp, "tfgen: %zu files written to %s/; render with: cd %s && gnuplot "
                 "fig20_bode.gp (term=\"pdfcairo\" or \"svg\" via gnuplot -e)\n", n, dir, dir);

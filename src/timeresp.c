@@ -203,6 +203,11 @@ fail:
     return rc;
 }
 
+double tf_timeresp_rigid_mass(const tf_timeresp *w)
+{
+    return w->mrigid;
+}
+
 /* y = m x for an na x na matrix m. */
 static void matvec(size_t na, const double *m, const double *x, double *y)
 {

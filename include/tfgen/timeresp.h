@@ -74,6 +74,10 @@ int tf_timeresp_alloc(const tf_model *m, const tf_ss *ss, const tf_input *in, do
 /* Frees a response; NULL is a no-op. */
 void tf_timeresp_free(tf_timeresp *w);
 
+/* The mass (kg) of the floating part that the force moves as a whole, or 0
+ * when the force's part is linked to ground (no rigid-body motion). */
+double tf_timeresp_rigid_mass(const tf_timeresp *w);
+
 /*
  * Computes the next sample (the first call gives t = 0): *t in s, *force
  * the input force u(t) in N (0 for the impulse; its delta at t = 0 is not a

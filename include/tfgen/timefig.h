@@ -1,0 +1,46 @@
+/* timefig.h: gnuplot scripts and data for the time responses (Figures 24-51) and the mode shapes. */
+#ifndef TFGEN_TIMEFIG_H
+#define TFGEN_TIMEFIG_H
+
+#include <stddef.h>
+
+#include "tfgen/model.h"
+#include "tfgen/timeresp.h"
+
+/*
+ * tf_timefig_write writes into a directory (created if missing, one level):
+ *
+ *   time_sine.dat, time_impulse.dat
+ *       columns t_s, force_n, cm_disp_m (the rigid-body drift of a floating
+ *       body: its centre of mass; 0 when the body is grounded), then per
+ *       output <out>_disp (m), <out>_vel (m/s), <out>_acc (m/s^2);
+ *   figNN_<sine|impulse>_<output>_<acc|vel|pos>.gp
+ *       one script per input, output and quantity: the input force above,
+ *       the response below, titled with the paper's caption.  The outputs
+ *       are the masses named head and lumbar when the model has both, with
+ *       the paper's second-simulation-model numbers NN = 32-43 (32 sine
+ *       head acceleration ... 43 impulse lumbar position); otherwise the
+ *       given outputs, named time_<input>_<output>_<quantity>.gp;
+ *   modes.dat, modes.gp
+ *       the undamped mode shapes, one panel per mode (at most
+ *       TF_TIMEFIG_MAX_MODES, the lowest), masses down the side.
+ *
+ * Every script starts with `term` (pngcairo by default, pdfcairo or svg),
+ * reads its data by relative path (cd DIR && gnuplot figNN_....gp) and
+ * writes <script name>.<png|pdf|svg> beside itself.  Files are written
+ * atomically (outfile.h); on an error none of them is left behind.
+ */
+#define TF_TIMEFIG_MAX_MODES 16
+
+typedef struct {
+    double tmax, dt;  /* s: samples 0, dt, ..., tmax (tf_timeresp_samples) */
+    tf_input sine;    /* amplitude and frequency of the sine input */
+} tf_timefig_opts;
+
+/* Writes the time-response and mode-shape figures of model m.  outputs
+ * (p mass indices) are used when the model has no masses named head and
+ * lumbar.  *nwritten (may be NULL) receives the number of files written. */
+int tf_timefig_write(const char *dir, const tf_model *m, const size_t *outputs, size_t p,
+                     const tf_timefig_opts *o, size_t *nwritten, char *err);
+
+#endif

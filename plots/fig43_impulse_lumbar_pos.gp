@@ -1,0 +1,59 @@
+# fig43_impulse_lumbar_pos.gp: the paper's Figure 43, and its Figures 31 and 51 (the three models are one linear system)
+# Written by tfgen --figures from the model seated12.model (built in).
+# Render it in this directory: gnuplot fig43_impulse_lumbar_pos.gp          (PNG)
+#                              gnuplot -e 'term="pdfcairo"' fig43_impulse_lumbar_pos.gp   (or "svg")
+# The output is fig43_impulse_lumbar_pos.png, .pdf or .svg beside this script.
+
+if (!exists("term")) term = "pngcairo"   # pngcairo, pdfcairo or svg
+base = "fig43_impulse_lumbar_pos"
+
+set encoding utf8
+if (term eq "pngcairo") {
+    set terminal pngcairo enhanced size 1400,1000 font "DejaVu Sans,14" linewidth 1.5
+    ext = "png"; fs = 14
+} else { if (term eq "pdfcairo") {
+    set terminal pdfcairo enhanced size 7.50in,5.36in font "DejaVu Sans,11" linewidth 1
+    ext = "pdf"; fs = 11
+} else { if (term eq "svg") {
+    set terminal svg enhanced size 1400,1000 font "DejaVu Sans,14" linewidth 1.5 background "white"
+    ext = "svg"; fs = 14
+} else {
+    print base.".gp: term must be pngcairo, pdfcairo or svg, not ".term
+    exit status 2
+} } }
+set output base.".".ext
+
+set multiplot title "Figure 43. Impulse-function input signal and the corresponding lumbar spine's position" font sprintf(",%d", fs + 3)
+set xrange [-0.050000000000000003:2]
+set grid lt 1 lc rgb "#d0d0d0" lw 0.7
+set border lw 1
+set lmargin at screen 0.13
+set rmargin at screen 0.96
+set key top right box opaque samplen 3
+
+# The input force, above.
+set tmargin at screen 0.90
+set bmargin at screen 0.66
+set format x ""
+unset xlabel
+set ylabel "Input force (N)"
+set yrange [-0.1:1.3]
+set ytics 0.5
+set arrow 1 from 0,0 to 0,1 head filled size screen 0.012,25 lw 3 lc rgb "#0072BD"
+set label 1 "unit impulse, 1 N s, at t = 0 (F(t) = δ(t))" at graph 0.06, 0.72 left
+plot "time_impulse.dat" using 1:2 with lines lw 2 lc rgb "#0072BD" title "F(t) at the seat"
+unset arrow 1
+unset label 1
+set ytics autofreq
+
+# The response, below.
+set tmargin at screen 0.60
+set bmargin at screen 0.10
+set format x "%g"
+set xlabel "Time (s)"
+set yrange [*:*]
+set offsets 0, 0, graph 0.05, graph 0.05
+set ylabel "Lumbar spine position (m per N s)"
+plot "time_impulse.dat" using 1:7 with lines lw 2 lc rgb "#77AC30" title "lumbar (z_{4})", \
+     "time_impulse.dat" using 1:3 with lines lw 1.5 dt 2 lc rgb "black" title "centre of mass: the free body's rigid-body drift"
+unset multiplot

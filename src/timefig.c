@@ -1,0 +1,424 @@
+/* timefig.c: gnuplot scripts and data for the impulse and sine responses and the mode shapes. */
+#define _POSIX_C_SOURCE 200809L
+#include "tfgen/timefig.h"
+#include "tfgen/freqresp.h"
+#include "tfgen/modes.h"
+#include "tfgen/outfile.h"
+#include "tfgen/report.h"
+#include "tfgen/ss.h"
+#include "tfgen/status.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+/* The files being written, renamed only when all are complete. */
+typedef struct {
+    const char *dir;
+    tf_outfile **f;
+    size_t n, cap;
+} fileset;
+
+static int open_file(fileset *fs, const char *name, FILE **fp, char *err)
+{
+    char path[4096];
+    int rc;
+
+    if ((size_t)snprintf(path, sizeof path, "%s/%s", fs->dir, name) >= sizeof path)
+        return tf_status_set(err, TF_EINPUT, "figure path too long: '%s/%s'", fs->dir, name);
+    if (fs->n == fs->cap)
+        return tf_status_set(err, TF_EINPUT, "too many figure files");
+    if ((rc = tf_outfile_open(path, &fs->f[fs->n], err)) != TF_OK)
+        return rc;
+    *fp = tf_outfile_stream(fs->f[fs->n++]);
+    return TF_OK;
+}
+
+/* Writes s as the inside of a double-quoted gnuplot string in enhanced
+ * text: the specials ^ _ @ & ~ { } are escaped, as are " and \. */
+static void gp_text(FILE *fp, const char *s)
+{
+    for (; *s; s++) {
+        if (strchr("^_@&~{}", *s))
+            fputs("\\\\", fp);
+        if (*s == '"' || *s == '\\')
+            fputc('\\', fp);
+        fputc(*s, fp);
+    }
+}
+
+static void num17(FILE *fp, double v)
+{
+    char buf[32];
+
+    tf_report_num17(buf, v);
+    fputs(buf, fp);
+}
+
+/* The top of every script: what it is, how to render it, the terminal. */
+static void script_head(FILE *fp, const char *base, const char *what, const tf_model *m,
+                        int width, int height)
+{
+    fprintf(fp, "# %s.gp: %s\n", base, what);
+    fprintf(fp, "# Written by tfgen --figures from the model %s.\n", m->source);
+    fprintf(fp, "# Render it in this directory: gnuplot %s.gp          (PNG)\n", base);
+    fprintf(fp, "#                              gnuplot -e 'term=\"pdfcairo\"' %s.gp   (or "
+                "\"svg\")\n",
+            base);
+    fprintf(fp, "# The output is %s.png, .pdf or .svg beside this script.\n\n", base);
+    fprintf(fp, "if (!exists(\"term\")) term = \"pngcairo\"   # pngcairo, pdfcairo or svg\n");
+    fprintf(fp, "base = \"%s\"\n\n", base);
+    fprintf(fp, "set encoding utf8\n");
+    fprintf(fp,
+            "if (term eq \"pngcairo\") {\n"
+            "    set terminal pngcairo enhanced size %d,%d font \"DejaVu Sans,14\" linewidth 1.5\n"
+            "    ext = \"png\"; fs = 14\n"
+            "} else { if (term eq \"pdfcairo\") {\n"
+            "    set terminal pdfcairo enhanced size %.2fin,%.2fin font \"DejaVu Sans,11\" "
+            "linewidth 1\n"
+            "    ext = \"pdf\"; fs = 11\n"
+            "} else { if (term eq \"svg\") {\n"
+            "    set terminal svg enhanced size %d,%d font \"DejaVu Sans,14\" linewidth 1.5 "
+            "background \"white\"\n"
+            "    ext = \"svg\"; fs = 14\n"
+            "} else {\n"
+            "    print base.\".gp: term must be pngcairo, pdfcairo or svg, not \".term\n"
+            "    exit status 2\n"
+            "} } }\n",
+            width, height, width / 186.7, height / 186.7, width, height);
+    fprintf(fp, "set output base.\".\".ext\n\n");
+}
+
+static const char *const qfile[3] = {"pos", "vel", "acc"};   /* TF_DISP, TF_VEL, TF_ACC */
+static const char *const qword[3] = {"position", "velocity", "acceleration"};
+static const char *const qunit[3] = {"m", "m s^{-1}", "m s^{-2}"};
+static const char *const qcolor[3] = {"#77AC30", "#D95319", "#A2142F"};
+
+/* The paper's figures that show input `sine` (1) or impulse (0), output k
+ * (0 head, 1 lumbar) and quantity q: the second simulation model's number
+ * (32-43), and for velocity and position also the first model's (24-31)
+ * and the state-space method's (44-51); 0 where the paper has none. */
+static void paper_numbers(int sine, size_t k, tf_quantity q, int *second, int *first, int *ss)
+{
+    int qi = q == TF_ACC ? 0 : q == TF_VEL ? 1 : 2;
+
+    *second = (sine ? 32 : 38) + 3 * (int)k + qi;
+    if (q == TF_ACC) {
+        *first = *ss = 0;
+        return;
+    }
+    *first = 24 + (sine ? 0 : 4) + 2 * (int)k + (q == TF_DISP);
+    *ss = *first + 20;
+}
+
+/* The data of one input: t, force, centre-of-mass drift, then per output
+ * disp, vel, acc. */
+static int write_data(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_input *in,
+                      const tf_timefig_opts *o, size_t ns, char *err)
+{
+    const char *name = in->kind == TF_INPUT_SINE ? "time_sine.dat" : "time_impulse.dat";
+    tf_timeresp *w = NULL;
+    double *y = malloc(3 * ss->p * sizeof *y), t, u, mr, om = 2.0 * M_PI * in->freq_hz;
+    FILE *fp;
+    size_t i, k;
+    int rc;
+
+    if (y == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    if ((rc = tf_timeresp_alloc(m, ss, in, o->tmax, ns, &w, err)) != TF_OK ||
+        (rc = open_file(fs, name, &fp, err)) != TF_OK)
+        goto done;
+    mr = tf_timeresp_rigid_mass(w);
+    fprintf(fp, "# %s: tfgen --figures; model %s; ", name, m->source);
+    if (in->kind == TF_INPUT_SINE) {
+        fprintf(fp, "response from rest to the force %.17g sin(2 pi %.17g t) N at '%s'\n",
+                in->amp, in->freq_hz, m->mass[ss->force].name);
+    } else {
+        fprintf(fp, "response to a unit impulse (1 N s) at t = 0 at '%s' (t = 0 holds the "
+                    "limits t -> 0+; force_n omits the impulse itself)\n",
+                m->mass[ss->force].name);
+    }
+    fprintf(fp, "# %zu samples from 0 to %.17g s, exact at the samples (matrix exponential)\n",
+            ns, o->tmax);
+    fprintf(fp, "# cm_disp_m: the centre of mass of the floating body (rigid-body drift; 0: "
+                "the body is grounded)\n");
+    fprintf(fp, "# t_s force_n cm_disp_m");
+    for (k = 0; k < ss->p; k++)
+        fprintf(fp, " %s_disp %s_vel %s_acc", m->mass[ss->output[k]].name,
+                m->mass[ss->output[k]].name, m->mass[ss->output[k]].name);
+    fputc('\n', fp);
+    for (i = 0; i < ns; i++) {
+        double cm = 0.0;
+
+        if ((rc = tf_timeresp_next(w, &t, &u, y, err)) != TF_OK)
+            goto done;
+        if (mr > 0.0)
+            cm = in->kind == TF_INPUT_SINE ? in->amp * (t - sin(om * t) / om) / (om * mr)
+                                           : t / mr;
+        num17(fp, t);
+        fputc(' ', fp);
+        num17(fp, u);
+        fputc(' ', fp);
+        num17(fp, cm);
+        for (k = 0; k < 3 * ss->p; k++) {
+            fputc(' ', fp);
+            num17(fp, y[k]);
+        }
+        fputc('\n', fp);
+    }
+done:
+    tf_timeresp_free(w);
+    free(y);
+    return rc;
+}
+
+/* One figure: the input above, output k's quantity q below. */
+static int write_time_script(fileset *fs, const tf_model *m, const tf_ss *ss,
+                             const tf_input *in, const tf_timefig_opts *o, size_t k,
+                             tf_quantity q, int paper, int floating, char *err)
+{
+    int sine = in->kind == TF_INPUT_SINE, second = 0, first = 0, third = 0, rc;
+    const char *oname = m->mass[ss->output[k]].name;
+    const char *data = sine ? "time_sine.dat" : "time_impulse.dat";
+    char base[TF_NAMELEN + 64], file[TF_NAMELEN + 72], what[300];
+    double x0 = sine ? 0.0 : -0.025 * o->tmax;
+    size_t col = 4 + 3 * k + (size_t)q;
+    FILE *fp;
+
+    if (paper) {
+        paper_numbers(sine, k, q, &second, &first, &third);
+        snprintf(base, sizeof base, "fig%d_%s_%s_%s", second, sine ? "sine" : "impulse", oname,
+                 qfile[q]);
+    } else {
+        snprintf(base, sizeof base, "time_%s_%s_%s", sine ? "sine" : "impulse", oname, qfile[q]);
+    }
+    if (first)
+        snprintf(what, sizeof what, "the paper's Figure %d, and its Figures %d and %d (the "
+                 "three models are one linear system)", second, first, third);
+    else if (paper)
+        snprintf(what, sizeof what, "the paper's Figure %d", second);
+    else
+        snprintf(what, sizeof what, "%s input and the %s of %s", sine ? "sine" : "impulse",
+                 qword[q], oname);
+    snprintf(file, sizeof file, "%s.gp", base);
+    if ((rc = open_file(fs, file, &fp, err)) != TF_OK)
+        return rc;
+    script_head(fp, base, what, m, 1400, 1000);
+    /* The caption as the paper prints it, then what tfgen adds. */
+    fprintf(fp, "set multiplot title \"");
+    if (paper)
+        fprintf(fp, "Figure %d. %s input signal and the corresponding %s's %s", second,
+                sine ? "Sinusoidal wave" : "Impulse-function", k == 0 ? "head" : "lumbar spine",
+                qword[q]);
+    else {
+        fprintf(fp, "%s input signal and the corresponding ", sine ? "Sinusoidal wave" :
+                "Impulse-function");
+        gp_text(fp, oname);
+        fprintf(fp, " %s", qword[q]);
+    }
+    fprintf(fp, "\" font sprintf(\",%%d\", fs + 3)\n");
+    fprintf(fp, "set xrange [");
+    num17(fp, x0);
+    fprintf(fp, ":");
+    num17(fp, o->tmax);
+    fprintf(fp, "]\nset grid lt 1 lc rgb \"#d0d0d0\" lw 0.7\nset border lw 1\n"
+                "set lmargin at screen 0.13\nset rmargin at screen 0.96\n"
+                "set key top right box opaque samplen 3\n\n");
+    fprintf(fp, "# The input force, above.\nset tmargin at screen 0.90\nset bmargin at screen 0.66\n"
+                "set format x \"\"\nunset xlabel\nset ylabel \"Input force (N)\"\n");
+    if (sine) {
+        fprintf(fp, "set yrange [*:*]\nset offsets 0, 0, graph 0.08, graph 0.08\n");
+        fprintf(fp, "plot \"%s\" using 1:2 with lines lw 2 lc rgb \"#0072BD\" title \"", data);
+        fprintf(fp, "F(t) = %.4g sin(2π·%.4g t) N at the ", in->amp, in->freq_hz);
+        gp_text(fp, m->mass[ss->force].name);
+        fprintf(fp, "\"\n");
+    } else {
+        /* A delta cannot be sampled: an arrow of unit area at t = 0. */
+        fprintf(fp, "set yrange [-0.1:1.3]\nset ytics 0.5\n");
+        fprintf(fp, "set arrow 1 from 0,0 to 0,1 head filled size screen 0.012,25 lw 3 lc rgb "
+                    "\"#0072BD\"\n");
+        fprintf(fp, "set label 1 \"unit impulse, 1 N s, at t = 0 (F(t) = δ(t))\" at graph "
+                    "0.06, 0.72 left\n");
+        fprintf(fp, "plot \"%s\" using 1:2 with lines lw 2 lc rgb \"#0072BD\" title \"F(t) at "
+                    "the ",
+                data);
+        gp_text(fp, m->mass[ss->force].name);
+        fprintf(fp, "\"\nunset arrow 1\nunset label 1\nset ytics autofreq\n");
+    }
+    fprintf(fp, "\n# The response, below.\nset tmargin at screen 0.60\nset bmargin at screen 0.10\n"
+                "set format x \"%%g\"\nset xlabel \"Time (s)\"\nset yrange [*:*]\n"
+                "set offsets 0, 0, graph 0.05, graph 0.05\nset ylabel \"");
+    if (paper)
+        fprintf(fp, "%s %s", k == 0 ? "Head" : "Lumbar spine", qword[q]);
+    else {
+        gp_text(fp, oname);
+        fprintf(fp, " %s", qword[q]);
+    }
+    fprintf(fp, " (%s%s)\"\n", qunit[q], sine ? "" : " per N s");
+    fprintf(fp, "plot \"%s\" using 1:%zu with lines lw 2 lc rgb \"%s\" title \"", data, col,
+            qcolor[q]);
+    gp_text(fp, oname);
+    fprintf(fp, " (z_{%zu})", ss->output[k] + 1);
+    if (q != TF_DISP)
+        fprintf(fp, q == TF_VEL ? ", dz/dt" : ", d^2z/dt^2");
+    fprintf(fp, "\"");
+    if (q == TF_DISP && floating)
+        fprintf(fp, ", \\\n     \"%s\" using 1:3 with lines lw 1.5 dt 2 lc rgb \"black\" "
+                    "title \"centre of mass: the free body's rigid-body drift\"",
+                data);
+    fprintf(fp, "\nunset multiplot\n");
+    return TF_OK;
+}
+
+/* modes.dat and modes.gp: one horizontal bar chart per mode. */
+static int write_modes(fileset *fs, const tf_model *m, char *err)
+{
+    tf_ss *ss = NULL;
+    tf_modes *md = NULL;
+    size_t out = m->force, n = m->n_mass, nm, i, j, cols, rows;
+    FILE *fp;
+    int rc;
+
+    if ((rc = tf_ss_build(m, &out, 1, &ss, err)) != TF_OK ||
+        (rc = tf_modes_build(m, ss, &md, err)) != TF_OK ||
+        (rc = open_file(fs, "modes.dat", &fp, err)) != TF_OK)
+        goto done;
+    nm = n < TF_TIMEFIG_MAX_MODES ? n : TF_TIMEFIG_MAX_MODES;
+    fprintf(fp, "# modes.dat: tfgen --figures; model %s; undamped mode shapes (K phi = w^2 M "
+                "phi), max |phi| = 1, largest component positive\n",
+            m->source);
+    fprintf(fp, "# one row per mass: mass number, then mode 1, 2, ... (f_hz:");
+    for (j = 0; j < n; j++)
+        fprintf(fp, " %.6g", md->wn[j] / (2.0 * M_PI));
+    fprintf(fp, ")\n");
+    for (i = 0; i < n; i++) {
+        fprintf(fp, "%zu", i + 1);
+        for (j = 0; j < n; j++) {
+            fputc(' ', fp);
+            num17(fp, md->shape[i + j * n]);
+        }
+        fprintf(fp, " # %s\n", m->mass[i].name);
+    }
+    if ((rc = open_file(fs, "modes.gp", &fp, err)) != TF_OK)
+        goto done;
+    cols = nm <= 3 ? nm : nm <= 9 ? 3 : 4;
+    rows = (nm + cols - 1) / cols;
+    script_head(fp, "modes", "the undamped mode shapes (modal analysis, the paper's section 4.3)",
+                m, 420 * (int)cols + 200, 90 + (int)rows * (int)(60 + 26 * (n < 30 ? n : 30)));
+    fprintf(fp, "set multiplot layout %zu,%zu title \"Undamped mode shapes (K φ = ω^2 M φ), "
+                "largest component = 1%s\" font sprintf(\",%%d\", fs + 3)\n",
+            rows, cols, n > nm ? ", lowest modes" : "");
+    fprintf(fp, "set xrange [-1.15:1.15]\nset yrange [0.4:%zu.6]\nset xtics 0.5\n"
+                "set grid xtics lt 1 lc rgb \"#d0d0d0\"\nset xzeroaxis lt 1 lc rgb \"black\"\n"
+                "unset key\nset style fill solid 0.7 noborder\n"
+                "set ytics noenhanced\nset ytics font \",\".(fs - 3)\nset ytics (",
+            n);
+    for (i = 0; i < n; i++) {
+        fprintf(fp, "%s\"", i ? ", " : "");
+        for (const char *c = m->mass[i].name; *c; c++) {
+            if (*c == '"' || *c == '\\')
+                fputc('\\', fp);
+            fputc(*c, fp);
+        }
+        fprintf(fp, "\" %zu", i + 1);
+    }
+    fprintf(fp, ")\n");
+    for (j = 0; j < nm; j++) {
+        double f = md->wn[j] / (2.0 * M_PI);
+
+        if (j < md->n_rigid)
+            fprintf(fp, "set title \"Mode %zu: 0 Hz (rigid body)\"\n", j + 1);
+        else
+            fprintf(fp, "set title \"Mode %zu: %.4g Hz\"\n", j + 1, f);
+        fprintf(fp, "plot \"modes.dat\" using ($%zu/2):1:(0):%zu:($1-0.36):($1+0.36) with "
+                    "boxxyerror lc rgb \"%s\"\n",
+                j + 2, j + 2, j < md->n_rigid ? "#7f7f7f" : "#0072BD");
+    }
+    fprintf(fp, "unset multiplot\n");
+done:
+    tf_modes_free(md);
+    tf_ss_free(ss);
+    return rc;
+}
+
+int tf_timefig_write(const char *dir, const tf_model *m, const size_t *outputs, size_t p,
+                     const tf_timefig_opts *o, size_t *nwritten, char *err)
+{
+    fileset fs;
+    size_t sel[2], ns, i, k;
+    const size_t *out = outputs;
+    tf_ss *ss = NULL;
+    tf_input in[2];
+    int paper, rc, floating = 0, q;
+
+    memset(&fs, 0, sizeof fs);
+    fs.dir = dir;
+    if (nwritten)
+        *nwritten = 0;
+    if ((rc = tf_timeresp_samples(o->tmax, o->dt, &ns, err)) != TF_OK)
+        return rc;
+    paper = tf_model_find_mass(m, "head", &sel[0]) == TF_OK &&
+            tf_model_find_mass(m, "lumbar", &sel[1]) == TF_OK;
+    if (paper) {
+        out = sel;
+        p = 2;
+    }
+    fs.cap = 2 + 6 * p + 2;
+    fs.f = calloc(fs.cap, sizeof *fs.f);
+    if (fs.f == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
+        rc = tf_status_set(err, TF_EIO, "cannot create directory '%s': %s", dir, strerror(errno));
+        goto done;
+    }
+    if ((rc = tf_ss_build(m, out, p, &ss, err)) != TF_OK)
+        goto done;
+    in[0] = o->sine;
+    in[0].kind = TF_INPUT_SINE;
+    in[1].kind = TF_INPUT_IMPULSE;
+    in[1].amp = in[1].freq_hz = 0.0;
+    for (i = 0; i < 2; i++)
+        if ((rc = write_data(&fs, m, ss, &in[i], o, ns, err)) != TF_OK)
+            goto done;
+    {
+        /* Floating: the force's part has no link to ground. */
+        unsigned char *reach = malloc(m->n_mass);
+
+        if (reach == NULL) {
+            rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+            goto done;
+        }
+        tf_model_reach(m, m->force, reach);
+        floating = 1;
+        for (i = 0; i < m->n_link; i++)
+            if (m->link[i].b == TF_GROUND && reach[m->link[i].a])
+                floating = 0;
+        free(reach);
+    }
+    for (i = 0; i < 2; i++)
+        for (k = 0; k < p; k++)
+            for (q = 2; q >= 0; q--) /* acceleration, velocity, position: the paper's order */
+                if ((rc = write_time_script(&fs, m, ss, &in[i], o, k, (tf_quantity)q, paper,
+                                            floating, err)) != TF_OK)
+                    goto done;
+    if ((rc = write_modes(&fs, m, err)) != TF_OK)
+        goto done;
+    for (i = 0; i < fs.n; i++) {
+        tf_outfile *f = fs.f[i];
+
+        fs.f[i] = NULL;
+        if ((rc = tf_outfile_commit(f, err)) != TF_OK)
+            goto done;
+    }
+    if (nwritten)
+        *nwritten = fs.n;
+done:
+    for (i = 0; i < fs.n; i++)
+        tf_outfile_abort(fs.f[i]);
+    free(fs.f);
+    tf_ss_free(ss);
+    return rc;
+}
