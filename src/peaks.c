@@ -11,6 +11,12 @@
  * well below any detail spacing a damping ratio of 1e-9 needs. */
 #define DEDUP_REL 1e-13
 
+/* Poles with a half-width delta below this get no detail: a damping ratio
+ * of 1e-10 is at the level of eig's rounding for |A| / |p| up to 1e6, so
+ * such a pole is undamped to working precision (its peak is unbounded),
+ * and detail points would crowd onto the pole itself. */
+#define DETAIL_MIN_DELTA 1e-10
+
 /* At most this many Brent steps; zeroin needs about 10 to 40 here. */
 #define BRENT_MAXIT 200
 
@@ -221,10 +227,18 @@ int tf_peaks_find(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw
             double u;
             double ua = log(w[last_up]), ub = log(w[i]), dbu, su;
 
-            if ((rc = brent_root(&c, ua, ub, s[last_up], s[i], &u, err)) != TF_OK)
+            rc = brent_root(&c, ua, ub, s[last_up], s[i], &u, err);
+            if (rc == TF_OK)
+                rc = fn(ctx, k, exp(u), &dbu, &su, err);
+            if (rc != TF_OK) {
+                /* The slope runs to +inf and back from -inf only across a
+                 * pole on the axis: an undamped mode, whose peak is infinite. */
+                if (rc == TF_ENUMERIC)
+                    tf_status_set(err, rc, "the gain is unbounded between %.9g and %.9g Hz: a "
+                                  "pole on the frequency axis (an undamped mode) has no finite "
+                                  "peak", w[last_up] / (2.0 * M_PI), w[i] / (2.0 * M_PI));
                 goto done;
-            if ((rc = fn(ctx, k, exp(u), &dbu, &su, err)) != TF_OK)
-                goto done;
+            }
             pk[np].omega = exp(u);
             pk[np].mag_db = dbu;
             /* The slope's root is the maximum: the gain there is at least
@@ -287,7 +301,7 @@ int tf_peaks_grid_detail(const double complex *pole, size_t npole, const double 
     for (i = 0; i < npole; i++) {
         double wd = cimag(pole[i]), delta = -creal(pole[i]) / cimag(pole[i]), step, u0;
 
-        if (!(wd > 0.0) || !(creal(pole[i]) < 0.0) || wd < lo || wd > hi)
+        if (!(wd > 0.0) || !(delta >= DETAIL_MIN_DELTA) || wd < lo || wd > hi)
             continue;
         step = delta / TF_DETAIL_PER_HW;
         if (!(step < h))

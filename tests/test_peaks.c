@@ -244,6 +244,35 @@ static void test_very_light_one_mass(void **state)
     tf_model_free(m);
 }
 
+/* An undamped mode (c = 0: poles on the axis, up to eig's rounding) has no
+ * finite peak: the search says so instead of printing the rounding. */
+static void test_undamped_is_reported(void **state)
+{
+    tf_model *m = parse_model("units si\nmass m 1\nmass n 2\nlink s m ground 100 0\n"
+                              "link t m n 50 0\nforce m\noutput m n\n");
+    tf_ss *ss = build(m);
+    tf_zpk *z = NULL;
+    tf_peaks_ss *g = NULL;
+    tf_peak *pk = NULL;
+    double *w = NULL;
+    size_t nw = 0, np = 0;
+    char err[TF_ERRLEN] = "";
+
+    (void)state;
+    assert_int_equal(tf_zpk_build(ss, TF_DISP, &z, err), TF_OK);
+    assert_int_equal(tf_peaks_grid(z, 0.1, 100.0, 500, &w, &nw, err), TF_OK);
+    assert_int_equal(nw, 500);
+    assert_int_equal(tf_peaks_ss_alloc(ss, TF_DISP, &g, err), TF_OK);
+    assert_int_equal(tf_peaks_find(tf_peaks_ss_gain, g, 0, w, nw, &pk, &np, err), TF_ENUMERIC);
+    assert_non_null(strstr(err, "undamped mode"));
+    assert_null(pk);
+    tf_peaks_ss_free(g);
+    tf_zpk_free(z);
+    free(w);
+    tf_ss_free(ss);
+    tf_model_free(m);
+}
+
 /* The detailed grid keeps every core point, increases strictly, and puts
  * points within a half-width of a light pole; a heavily damped pole wider
  * than the grid spacing adds nothing. */
@@ -251,14 +280,14 @@ static void test_grid_detail(void **state)
 {
     const double complex pole[] = {CMPLX(-0.0123, 45.6), CMPLX(-0.0123, -45.6),
                                    CMPLX(-300.0, 400.0), CMPLX(-300.0, -400.0), 0.0,
-                                   CMPLX(-1e-3, 5e6)};
+                                   CMPLX(-1e-3, 5e6), CMPLX(-1e-15, 77.7)};
     double core[200], *w = NULL;
     size_t nw = 0, i, j, near = 0;
     char err[TF_ERRLEN];
 
     (void)state;
     assert_int_equal(tf_freqresp_grid(1.0, 1e4, 200, core, err), TF_OK);
-    assert_int_equal(tf_peaks_grid_detail(pole, 6, core, 200, &w, &nw, err), TF_OK);
+    assert_int_equal(tf_peaks_grid_detail(pole, 7, core, 200, &w, &nw, err), TF_OK);
     assert_int_equal(nw, 200 + 2 * TF_DETAIL_PER_HW * TF_DETAIL_HALFWIDTHS + 1);
     for (i = 1; i < nw; i++)
         assert_true(w[i] > w[i - 1]);
@@ -309,6 +338,7 @@ int main(void)
         cmocka_unit_test(test_free_mass_has_no_peak),
         cmocka_unit_test(test_light_chain_against_dense_lu),
         cmocka_unit_test(test_very_light_one_mass),
+        cmocka_unit_test(test_undamped_is_reported),
         cmocka_unit_test(test_grid_detail),
         cmocka_unit_test(test_auto_range),
         cmocka_unit_test(test_nearest_pole),

@@ -78,7 +78,8 @@ int tf_peaks_ss_gain(void *ctx, size_t k, double omega, double *db, double *slop
  * Adds detail to a grid w[0..nw) (rad/s, increasing) around the damped
  * frequency Im p of every pole with Im p > 0 and Re p < 0 that lies inside
  * [w[0], w[nw-1]] and is narrower than the grid's spacing (see
- * TF_DETAIL_PER_HW).  *out is a new increasing array of *nout frequencies
+ * TF_DETAIL_PER_HW); a pole undamped to working precision (delta below
+ * 1e-10) gets none, its peak being unbounded.  *out is a new increasing array of *nout frequencies
  * that holds every point of w; the caller frees it with free().
  */
 int tf_peaks_grid_detail(const double complex *pole, size_t npole, const double *w, size_t nw,
