@@ -457,6 +457,9 @@ static int parse_options(int argc, char **argv, struct opts *o, int *exit_now, c
         rc = tf_status_set(err, TF_EINPUT, "unexpected argument '%s'", argv[optind]);
     if (rc == TF_OK && o->plot_dir != NULL && o->action != ACT_RESPONSE && o->action != ACT_SWEEP)
         rc = tf_status_set(err, TF_EINPUT, "--plot: only with --response or --sweep");
+    if (rc == TF_OK && o->action == ACT_EQUATIONS && o->format != TF_FMT_TEXT)
+        rc = tf_status_set(err, TF_EINPUT, "--equations: --format does not apply (text, or "
+                           "--equations=latex)");
     if (rc == TF_OK && o->damped && o->action != ACT_MODES)
         rc = tf_status_set(err, TF_EINPUT, "--damped: only with --modes");
     if (rc == TF_OK && o->quantity_all && o->action != ACT_IMPULSE && o->action != ACT_SINE)

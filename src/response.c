@@ -642,7 +642,8 @@ int tf_response_report(FILE *fp, const tf_model *m, const size_t *target, size_t
         for (i = 0; i < nf; i++)
             ph[i * nval + c] = col[i];
     }
-    if ((rc = all_peaks(r, vc, nval, w, nf, pk, np, err)) != TF_OK)
+    /* A single frequency is a table, but no peak search. */
+    if (nf >= 2 && (rc = all_peaks(r, vc, nval, w, nf, pk, np, err)) != TF_OK)
         goto done;
     if (o->plot_dir != NULL && (rc = write_figures(o, m, vc, nval, f, nf, val, ph, pk, np,
                                                    err)) != TF_OK)
@@ -669,7 +670,8 @@ int tf_response_report(FILE *fp, const tf_model *m, const size_t *target, size_t
         size_t q;
 
         if (np[c] == 0)
-            tf_table_note(t, "%s: no peak in range", vc[c].stem);
+            tf_table_note(t, "%s: %s", vc[c].stem,
+                          nf >= 2 ? "no peak in range" : "no peak search on one frequency");
         for (q = 0; q < np[c]; q++)
             tf_table_note(t, "%s: peak at %.6g Hz, |value| %.6g%s%s", vc[c].stem,
                           pk[c][q].omega / (2.0 * M_PI), pow(10.0, pk[c][q].mag_db / 20.0),

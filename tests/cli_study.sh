@@ -79,6 +79,10 @@ bad "--response body of a lone mass" "has no link to another mass" --model "$tmp
     --response body-apparent-mass
 bad "--response-peaks and --bode" "only one report per run" --response-peaks impedance --bode
 bad "--plot without a study" "--plot: only with --response or --sweep" --bode --plot "$tmp/p"
+bad "--plot into a missing parent" "cannot create directory" --response impedance --plot "$tmp/no/such"
+bad "--response-peaks on one frequency" "at least 2 frequencies" --response-peaks impedance --points 1
+"$TFGEN" --response impedance --points 1 --fmax 2 --format tsv >"$tmp/one.tsv"
+check "--response on one frequency: a table without a peak search" sh -c "[ \$(wc -l <'$tmp/one.tsv') -eq 2 ]"
 
 # --- --set and --sweep --------------------------------------------------------
 # The acceptance test of issue 4: --set mass.seat=12 fails --check-paper
@@ -140,3 +144,4 @@ check "--equations: numbers" grep -qxF "  z2'' = 1/1.25 (2 z1' + 100 z1 - 2 z2' 
 check "--equations=latex: a document" sh -c "head -n 2 '$tmp/eq.tex' | grep -q documentclass && tail -n 1 '$tmp/eq.tex' | grep -qx '.end{document}'"
 check "--equations=latex: corrected pelvis term" grep -qF 'B_{A} \dot{z}_{3} + K_{A} z_{3}' "$tmp/eq.tex"
 bad "--equations style" "--equations: expected text or latex, got 'pdf'" --equations=pdf
+bad "--equations with --format" "--equations: --format does not apply" --equations --format json
