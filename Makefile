@@ -12,9 +12,11 @@ STD       = -std=c11 -D_DEFAULT_SOURCE
 LAPACK_CFLAGS := $(shell pkg-config --cflags lapacke openblas 2>/dev/null)
 LAPACK_LIBS   := $(shell pkg-config --libs lapacke openblas 2>/dev/null || echo -llapacke -lopenblas)
 CMOCKA_LIBS   := $(shell pkg-config --libs cmocka 2>/dev/null || echo -lcmocka)
-# make SANITIZE=1: AddressSanitizer + UndefinedBehaviorSanitizer, in build-san/.
+# make SANITIZE=1: AddressSanitizer + UndefinedBehaviorSanitizer, in build-san/
+# (or BUILD-san/ with BUILD=...), never mixed with unsanitized objects.
 ifeq ($(SANITIZE),1)
-BUILD    ?= build-san
+BUILD    ?= build
+override BUILD := $(BUILD)-san
 SANFLAGS  = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 else
 BUILD    ?= build
@@ -23,17 +25,18 @@ endif
 # ---------------------------------------------------------------------------
 
 ALL_CFLAGS = $(STD) $(WARN) $(CFLAGS) $(SANFLAGS) -Iinclude -Isrc -I$(BUILD) $(LAPACK_CFLAGS)
-LDLIBS     = $(LAPACK_LIBS) -lm
+LDLIBS     = $(LAPACK_LIBS) -lm -pthread
 
 LIB_SRC = src/status.c src/model.c src/ss.c src/freqresp.c src/zpk.c src/report.c \
           src/outfile.c src/response.c src/equations.c src/sweep.c src/studyplot.c src/peaks.c \
           src/expm.c src/modes.c src/timeresp.c src/timefig.c \
+          src/fastresp.c \
           src/poly.c src/paper.c src/tfreport.c src/figures.c src/printed.c
 LIB_OBJ = $(LIB_SRC:src/%.c=$(BUILD)/%.o) $(BUILD)/embedded.o
 HEADERS = $(wildcard include/tfgen/*.h) src/embedded.h
 TESTS   = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
 
-.PHONY: all test unit-test cli-test clean install figures
+.PHONY: all test unit-test cli-test clean install fuzz bench figures
 all: tfgen
 
 $(BUILD)/%.o: src/%.c $(HEADERS) | $(BUILD)
@@ -94,3 +97,50 @@ figures: tfgen
 install: tfgen
 	mkdir -p $(DESTDIR)$(PREFIX)/bin
 	cp tfgen $(DESTDIR)$(PREFIX)/bin/tfgen
+
+# ---- benchmark -------------------------------------------------------------
+# make bench: setup and per-frequency cost, accuracy against zgesv, growth
+# with n, and the speed targets of issue 5 as ratios measured in one run.
+$(BUILD)/bench: bench/bench.c $(BUILD)/libtfgen.a
+	$(CC) $(ALL_CFLAGS) $< $(BUILD)/libtfgen.a $(LDLIBS) -o $@
+
+bench: $(BUILD)/bench
+	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench
+
+# ---- fuzzing (libFuzzer: Debian's clang) ----------------------------------
+# make fuzz [FUZZ_SECONDS=60]: each target runs for FUZZ_SECONDS on a working
+# corpus in $(BUILD)/fuzz/ seeded from fuzz/corpus/; a crash or leak stops
+# make with the reproducer in $(BUILD)/fuzz/ (keep it in tests/fuzz-regress/).
+FUZZ_CC      ?= clang
+FUZZ_SECONDS ?= 60
+FUZZ_DIR      = $(BUILD)/fuzz
+# Absolute paths: fuzz_options runs in a scratch directory.
+FUZZ_ABS      = $(abspath $(FUZZ_DIR))
+FUZZ_FLAGS    = -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
+                $(FUZZ_CMPLX)
+# glibc defines C11's CMPLX only for GCC; clang has the same builtin.
+FUZZ_CMPLX    = '-DCMPLX(x,y)=__builtin_complex((double)(x),(double)(y))' \
+                '-DCMPLXL(x,y)=__builtin_complex((long double)(x),(long double)(y))'
+FUZZ_TARGETS  = fuzz_model fuzz_options
+
+$(FUZZ_DIR):
+	mkdir -p $(FUZZ_DIR)
+
+$(FUZZ_DIR)/fuzz_model: fuzz/fuzz_model.c $(LIB_SRC) $(BUILD)/embedded.c $(HEADERS) | $(FUZZ_DIR)
+	$(FUZZ_CC) $(STD) $(FUZZ_FLAGS) -Iinclude -Isrc $(LAPACK_CFLAGS) fuzz/fuzz_model.c \
+	    $(LIB_SRC) $(BUILD)/embedded.c $(LDLIBS) -o $@
+
+$(FUZZ_DIR)/fuzz_options: fuzz/fuzz_options.c src/main.c $(LIB_SRC) $(BUILD)/embedded.c \
+	    $(HEADERS) | $(FUZZ_DIR)
+	$(FUZZ_CC) $(STD) $(FUZZ_FLAGS) -Iinclude -Isrc $(LAPACK_CFLAGS) -Dmain=tfgen_main \
+	    fuzz/fuzz_options.c src/main.c $(LIB_SRC) $(BUILD)/embedded.c $(LDLIBS) -o $@
+
+fuzz: $(FUZZ_TARGETS:%=$(FUZZ_DIR)/%)
+	@for t in $(FUZZ_TARGETS); do \
+	    c=$${t#fuzz_}; mkdir -p $(FUZZ_DIR)/corpus-$$c || exit 1; \
+	    echo "fuzz: $$t for $(FUZZ_SECONDS) s"; \
+	    OPENBLAS_NUM_THREADS=1 $(FUZZ_DIR)/$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
+	        -rss_limit_mb=2048 -close_fd_mask=2 -print_final_stats=1 \
+	        -artifact_prefix=$(FUZZ_ABS)/$$t- $(FUZZ_ABS)/corpus-$$c $(CURDIR)/fuzz/corpus/$$c \
+	        $(CURDIR)/tests/fuzz-regress/$$c || exit 1; \
+	done

@@ -1,5 +1,6 @@
 /* main.c: the tfgen command line: options, the analysis pipeline, output policy. */
 #define _POSIX_C_SOURCE 200809L
+#include "tfgen/fastresp.h"
 #include "tfgen/equations.h"
 #include "tfgen/freqresp.h"
 #include "tfgen/model.h"
@@ -29,6 +30,13 @@
 #ifndef TFGEN_VERSION
 #define TFGEN_VERSION "0.1.0"
 #endif
+
+/* OpenBLAS (cblas.h declares it; the prototype is repeated here so that
+ * main.c needs no BLAS header): tfgen's matrices are at most 2000 x 2000
+ * and mostly tiny, where BLAS threads only add overhead and, on a shared
+ * machine, oversubscribe the cores.  Large sweeps use their own threads
+ * (fastresp.c). */
+void openblas_set_num_threads(int num_threads);
 
 #define EXIT_CHECK 1 /* a check (--check-paper) found a difference */
 #define EXIT_INPUT 2 /* usage, input or numerical error */
@@ -605,17 +613,18 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
     size_t nf = o->points, p = j->p, ncol = 1 + 2 * p, i, k;
     double *f = malloc(nf * sizeof *f), *w = malloc(nf * sizeof *w);
     double *mag = malloc(nf * p * sizeof *mag), *ph = malloc(nf * p * sizeof *ph);
-    double *ref = malloc(nf * sizeof *ref), *col = malloc(nf * sizeof *col);
+    double *col = malloc(nf * sizeof *col), *rcol = malloc(nf * sizeof *rcol);
     double complex *h = malloc(nf * p * sizeof *h);
     tf_column *cols = malloc(ncol * sizeof *cols);
     tf_cell *cells = calloc(ncol, sizeof *cells);
     char (*names)[TF_NAMELEN + 16] = malloc(ncol * sizeof *names);
-    tf_freqresp *fr = NULL;
-    tf_zpk *zpk = NULL;
+    /* jw and -w^2 add 90 and 180 degrees to the displacement's phase. */
+    double qphase = o->quantity == TF_VEL ? 90.0 : o->quantity == TF_ACC ? 180.0 : 0.0;
+    tf_fastresp *fr = NULL;
     tf_table *t = NULL;
-    int rc;
+    int rc, have_ref;
 
-    if (!f || !w || !mag || !ph || !ref || !col || !h || !cols || !cells || !names) {
+    if (!f || !w || !mag || !ph || !col || !rcol || !h || !cols || !cells || !names) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nf);
         goto done;
     }
@@ -623,15 +632,19 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
         goto done;
     for (i = 0; i < nf; i++)
         w[i] = 2.0 * M_PI * f[i];
-    if ((rc = tf_freqresp_alloc(j->ss, TF_FREQ_HESS, &fr, err)) != TF_OK ||
-        (rc = tf_freqresp_sweep(fr, w, nf, h, err)) != TF_OK)
+    /* The factored form, checked against the Hessenberg solve on the grid's
+     * range (fastresp.h), gives the response and the continuous reference
+     * phase; without it the phase is unwrapped point to point. */
+    if ((rc = tf_fastresp_alloc(j->ss, w[0], w[nf - 1], &fr, err)) != TF_OK)
         goto done;
-    /* The factored form supplies the continuous reference phase; without it
-     * the phase is still unwrapped point to point. */
-    if (tf_zpk_build(j->ss, o->quantity, &zpk, err) != TF_OK) {
-        fprintf(stderr, "tfgen: note: %s; phase unwrapped from the lowest frequency\n", err);
-        zpk = NULL;
-    }
+    have_ref = tf_fastresp_has_phase(fr);
+    if (!have_ref)
+        fprintf(stderr, "tfgen: note: %s; phase unwrapped from the lowest frequency\n",
+                tf_fastresp_note(fr));
+    /* ph first holds the reference phases, each replaced by the unwrapped
+     * phase once read. */
+    if ((rc = tf_fastresp_sweep(fr, w, nf, h, have_ref ? ph : NULL, err)) != TF_OK)
+        goto done;
     for (k = 0; k < p; k++) {
         for (i = 0; i < nf; i++) {
             double complex v = tf_freqresp_quantity(h[i * p + k], w[i], o->quantity);
@@ -645,10 +658,10 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
             }
             mag[i * p + k] = tf_freqresp_db(v);
             col[i] = carg(v) * (180.0 / M_PI);
-            if (zpk)
-                ref[i] = tf_zpk_phase(zpk, k, w[i]);
+            if (have_ref)
+                rcol[i] = ph[i * p + k] + qphase;
         }
-        tf_freqresp_unwrap(col, zpk ? ref : NULL, nf);
+        tf_freqresp_unwrap(col, have_ref ? rcol : NULL, nf);
         for (i = 0; i < nf; i++)
             ph[i * p + k] = col[i];
     }
@@ -669,6 +682,7 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
     tf_table_note(t, "%zu frequencies from %g Hz to %g Hz, log-spaced; gain in dB, phase in "
                   "degrees (unwrapped, anchored at the low-frequency asymptote)",
                   nf, o->fmin, o->fmax);
+    tf_table_note(t, "%s", tf_fastresp_note(fr));
     for (i = 0; i < nf && rc == TF_OK; i++) {
         cells[0].num = o->rad ? w[i] : f[i];
         for (k = 0; k < p; k++) {
@@ -684,14 +698,13 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
         rc = tf_table_end(t, err);
     }
 done:
-    tf_zpk_free(zpk);
-    tf_freqresp_free(fr);
+    tf_fastresp_free(fr);
     free(f);
     free(w);
     free(mag);
     free(ph);
-    free(ref);
     free(col);
+    free(rcol);
     free(h);
     free(cols);
     free(cells);
@@ -950,6 +963,7 @@ int main(int argc, char **argv)
     FILE *fp = stdout;
     int exit_now = 0, rc;
 
+    openblas_set_num_threads(1);
     rc = parse_options(argc, argv, &o, &exit_now, err);
     if (rc != TF_OK) {
         fprintf(stderr, "tfgen: %s\n", err);

@@ -537,8 +537,11 @@ tf_model *tf_model_copy(const tf_model *m)
         tf_model_free(c);
         return NULL;
     }
+    /* A model without links has m->link == NULL, which memcpy may not be
+     * given even for 0 bytes. */
     memcpy(c->mass, m->mass, m->n_mass * sizeof *c->mass);
-    memcpy(c->link, m->link, m->n_link * sizeof *c->link);
+    if (m->n_link > 0)
+        memcpy(c->link, m->link, m->n_link * sizeof *c->link);
     memcpy(c->output, m->output, m->n_output * sizeof *c->output);
     return c;
 }

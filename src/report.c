@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -37,9 +38,206 @@ int tf_format_parse(const char *name, tf_format *fmt)
     return TF_EINPUT;
 }
 
+/*
+ * tf_report_num17 prints exactly what printf("%.17g") prints, several times
+ * faster, because a 10^6-point sweep prints 7 10^6 numbers.  The 17 digits
+ * are D = round(|v| 10^(16-X)) with X = floor(log10 |v|), rounded half to
+ * even on the exact binary value (as glibc does), computed exactly in
+ * 128-bit integers: with v = m 2^e (m < 2^53),
+ *   X <= 16:  D = round(m 5^s 2^(e+s)), s = 16 - X <= 32, m 5^s < 2^128;
+ *   X > 16:   D = round(m 2^(e-u) / 5^u), u = X - 16 <= 27, m 2^(e-u) < 2^127.
+ * Outside that range (|v| below about 1e-16 or above about 1e40), and for
+ * inf and nan, snprintf is called.  X comes from log10 and is corrected by
+ * one when D falls outside [10^16, 10^17).
+ */
+#define NUM17_TEN16 10000000000000000ull
+#define NUM17_TEN17 100000000000000000ull
+
+/* 5^i for i = 0..27, the powers below 2^64. */
+static const uint64_t pow5[28] = {
+    1u,
+    5u,
+    25u,
+    125u,
+    625u,
+    3125u,
+    15625u,
+    78125u,
+    390625u,
+    1953125u,
+    9765625u,
+    48828125u,
+    244140625u,
+    1220703125u,
+    6103515625ull,
+    30517578125ull,
+    152587890625ull,
+    762939453125ull,
+    3814697265625ull,
+    19073486328125ull,
+    95367431640625ull,
+    476837158203125ull,
+    2384185791015625ull,
+    11920928955078125ull,
+    59604644775390625ull,
+    298023223876953125ull,
+    1490116119384765625ull,
+    7450580596923828125ull
+};
+
+/* D for the decimal exponent x, into *d, and whether rounding went up
+ * into *up; returns 0 when out of the exact range. */
+static int num17_digits(uint64_t m, int e, int x, uint64_t *d, int *up)
+{
+    unsigned __int128 big, q, r;
+    int s = 16 - x;
+
+    if (s >= 0) {
+        int t;
+
+        if (s > 32)
+            return 0;
+        big = (unsigned __int128)m * (s > 27 ? pow5[27] : pow5[s]);
+        if (s > 27)
+            big *= pow5[s - 27]; /* m 5^s < 2^53 5^32 < 2^128 */
+        t = e + s;
+        if (t >= 0) {
+            if (t > 10)
+                return 0; /* D would be far above 10^17: x is wrong */
+            *d = (uint64_t)(big << t);
+            *up = 0;
+            return 1;
+        }
+        t = -t;
+        if (t >= 127)
+            return 0;
+        q = big >> t;
+        r = big & ((((unsigned __int128)1) << t) - 1);
+        {
+            unsigned __int128 half = ((unsigned __int128)1) << (t - 1);
+
+            *up = r > half || (r == half && (q & 1u));
+            q += (unsigned)*up;
+        }
+    } else {
+        uint64_t p5;
+        int u = -s;
+
+        if (u > 27 || e - u < 0 || e - u > 74)
+            return 0;
+        p5 = pow5[u];
+        big = ((unsigned __int128)m) << (e - u);
+        q = big / p5;
+        r = big % p5;
+        /* 5^u is odd, so 2r = 5^u (a tie) cannot happen. */
+        *up = 2 * r > p5;
+        q += (unsigned)*up;
+    }
+    if (q >> 64)
+        return 0;
+    *d = (uint64_t)q;
+    return 1;
+}
+
 int tf_report_num17(char *buf, double v)
 {
-    return snprintf(buf, 32, "%.17g", v);
+    char dig[17], *p = buf;
+    uint64_t bits, m, d = 0;
+    int bexp, e, x, i, last, tries, up;
+
+    memcpy(&bits, &v, sizeof bits);
+    bexp = (int)((bits >> 52) & 0x7ff);
+    m = bits & ((1ull << 52) - 1);
+    if (bexp == 0x7ff)
+        return snprintf(buf, 32, "%.17g", v);
+    if (bits >> 63)
+        *p++ = '-';
+    if (bexp == 0 && m == 0) {
+        *p++ = '0';
+        *p = '\0';
+        return (int)(p - buf);
+    }
+    if (bexp == 0) {
+        e = -1074;
+    } else {
+        m |= 1ull << 52;
+        e = bexp - 1075;
+    }
+    x = (int)floor(log10(fabs(v)));
+    for (tries = 0;; tries++) {
+        if (tries == 4 || !num17_digits(m, e, x, &d, &up))
+            return snprintf(buf, 32, "%.17g", v);
+        if (d >= NUM17_TEN17) {
+            x++;
+        } else if (d < NUM17_TEN16) {
+            x--;
+        } else if (d == NUM17_TEN16 && up) {
+            /* |v| just below 10^x, rounded up to it: the exponent is x - 1
+             * unless 17 digits there round up to 10^17 as well, in which
+             * case printf's rounded exponent is x after all. */
+            uint64_t d1;
+            int up1;
+
+            if (!num17_digits(m, e, x - 1, &d1, &up1))
+                return snprintf(buf, 32, "%.17g", v);
+            if (d1 < NUM17_TEN17) {
+                d = d1;
+                x--;
+            }
+            break;
+        } else {
+            break;
+        }
+    }
+    {
+        /* Two halves of 9 and 8 digits, in 32-bit arithmetic. */
+        uint32_t hi = (uint32_t)(d / 100000000u), lo = (uint32_t)(d % 100000000u);
+
+        for (i = 16; i >= 9; i--) {
+            dig[i] = (char)('0' + lo % 10u);
+            lo /= 10u;
+        }
+        for (; i >= 0; i--) {
+            dig[i] = (char)('0' + hi % 10u);
+            hi /= 10u;
+        }
+    }
+    for (last = 16; last > 0 && dig[last] == '0'; last--)
+        ;
+    if (x < -4 || x >= 17) {
+        /* d.ddd...e+XX, trailing zeros dropped, at least two exponent digits */
+        *p++ = dig[0];
+        if (last > 0) {
+            *p++ = '.';
+            for (i = 1; i <= last; i++)
+                *p++ = dig[i];
+        }
+        *p++ = 'e';
+        *p++ = x < 0 ? '-' : '+';
+        if (x < 0)
+            x = -x;
+        if (x >= 100)
+            *p++ = (char)('0' + x / 100);
+        *p++ = (char)('0' + x / 10 % 10);
+        *p++ = (char)('0' + x % 10);
+    } else if (x >= 0) {
+        for (i = 0; i <= x; i++)
+            *p++ = dig[i];
+        if (last > x) {
+            *p++ = '.';
+            for (i = x + 1; i <= last; i++)
+                *p++ = dig[i];
+        }
+    } else {
+        *p++ = '0';
+        *p++ = '.';
+        for (i = 0; i < -x - 1; i++)
+            *p++ = '0';
+        for (i = 0; i <= last; i++)
+            *p++ = dig[i];
+    }
+    *p = '\0';
+    return (int)(p - buf);
 }
 
 static void json_string(FILE *fp, const char *s)
@@ -158,14 +356,58 @@ static int missing(const tf_cell *c)
     return c->null || isnan(c->num);
 }
 
+/* Bytes of a tsv or csv row gathered before one fwrite: a sweep's rows are
+ * numbers only, and one write per row instead of one per character is
+ * most of the speed of a 10^6-row table. */
+#define ROWBUF 2048
+
+/* A tsv or csv row: numbers (17 digits) and integers go through a row
+ * buffer; a string cell flushes it and is written directly. */
+static void delimited_row(tf_table *t, const tf_cell *cells)
+{
+    char row[ROWBUF];
+    size_t i, len = 0;
+    char sep = t->fmt == TF_FMT_CSV ? ',' : '\t';
+
+    for (i = 0; i < t->ncol; i++) {
+        const tf_cell *c = &cells[i];
+        tf_coltype type = t->cols[i].type;
+
+        if (len + 64 > ROWBUF) {
+            fwrite(row, 1, len, t->fp);
+            len = 0;
+        }
+        if (i)
+            row[len++] = sep;
+        if (type == TF_COL_STR) {
+            fwrite(row, 1, len, t->fp);
+            len = 0;
+            if (t->fmt == TF_FMT_CSV)
+                csv_string(t->fp, c->str);
+            else
+                fputs(c->str, t->fp);
+        } else if (type == TF_COL_INT) {
+            len += (size_t)snprintf(row + len, 32, "%ld", c->i);
+        } else if (!missing(c)) {
+            len += (size_t)tf_report_num17(row + len, c->num);
+        }
+    }
+    row[len++] = '\n';
+    fwrite(row, 1, len, t->fp);
+}
+
 int tf_table_row(tf_table *t, const tf_cell *cells)
 {
     char buf[64];
     size_t i;
-    char sep = t->fmt == TF_FMT_CSV ? ',' : '\t';
 
     if (!t->header_done)
         write_header(t);
+    if (t->fmt == TF_FMT_TSV || t->fmt == TF_FMT_CSV) {
+        delimited_row(t, cells);
+        t->nrow++;
+        return ferror(t->fp) ? TF_EIO : TF_OK;
+    }
     if (t->fmt == TF_FMT_JSON)
         fputs(t->nrow ? ",\n  [" : "\n  [", t->fp);
     for (i = 0; i < t->ncol; i++) {
@@ -186,20 +428,7 @@ int tf_table_row(tf_table *t, const tf_cell *cells)
             break;
         case TF_FMT_TSV:
         case TF_FMT_CSV:
-            if (i)
-                putc(sep, t->fp);
-            if (type == TF_COL_STR) {
-                if (t->fmt == TF_FMT_CSV)
-                    csv_string(t->fp, c->str);
-                else
-                    fputs(c->str, t->fp);
-            } else if (type == TF_COL_INT) {
-                fprintf(t->fp, "%ld", c->i);
-            } else if (!missing(c)) {
-                tf_report_num17(buf, c->num);
-                fputs(buf, t->fp);
-            }
-            break;
+            break; /* delimited_row */
         case TF_FMT_JSON:
             if (i)
                 fputs(", ", t->fp);

@@ -69,6 +69,30 @@ int tf_ss_build(const tf_model *m, const size_t *output, size_t p, tf_ss **out, 
         ss->a[(2 * i + 1) + 2 * i * n] = 1.0;
     }
     ss->b[2 * m->force] = 1.0 / ss->mvec[m->force];
+    /* k/m, c/m and 1/m of finite, positive values can still overflow (a
+     * link of 1e300 on a mass of 1e-300): refuse the model rather than let
+     * LAPACK meet inf. */
+    for (i = 0; i < nd; i++) {
+        for (j = 0; j < nd; j++) {
+            if (!isfinite(ss->a[2 * i + 2 * j * n]) || !isfinite(ss->a[2 * i + (2 * j + 1) * n]) ||
+                !isfinite(ss->bmat[i + j * nd]) || !isfinite(ss->kmat[i + j * nd])) {
+                int rc = tf_status_set(err, TF_EINPUT,
+                                       "%s:%u: mass '%s': its links' k/m or c/m overflows a "
+                                       "double; rescale the model's units",
+                                       m->source, m->mass[i].line, m->mass[i].name);
+
+                tf_ss_free(ss);
+                return rc;
+            }
+        }
+    }
+    if (!isfinite(ss->b[2 * m->force])) {
+        int rc = tf_status_set(err, TF_EINPUT, "%s:%u: mass '%s': 1/m overflows a double",
+                               m->source, m->mass[m->force].line, m->mass[m->force].name);
+
+        tf_ss_free(ss);
+        return rc;
+    }
     for (i = 0; i < p; i++) {
         ss->output[i] = output[i];
         ss->c[i * n + 2 * output[i] + 1] = 1.0;

@@ -43,7 +43,7 @@ int tf_timeresp_samples(double tmax, double dt, size_t *n, char *err)
     k = floor(r + 0.5);
     if (k < 1.0 || fabs(r - k) > TF_TIME_MULTIPLE_TOL * r)
         return tf_status_set(err, TF_EINPUT,
-                             "--tmax %.17g is not a whole multiple of --dt %.17g (ratio %.17g)",
+                             "--tmax %.15g is not a whole multiple of --dt %.15g (ratio %.15g)",
                              tmax, dt, r);
     *n = (size_t)k + 1;
     return TF_OK;

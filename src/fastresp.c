@@ -1,0 +1,647 @@
+/* fastresp.c: factored-form frequency response with turn-counted phase, checked against Hessenberg. */
+#define _POSIX_C_SOURCE 200809L
+#include "tfgen/fastresp.h"
+#include "tfgen/freqresp.h"
+#include "tfgen/status.h"
+#include "tfgen/zpk.h"
+
+#include <float.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* The factored form is used only when at least this many check
+ * frequencies were compared (the Hessenberg solve answered and the point was
+ * not next to a pole): half of the log-spaced ones. */
+#define TF_FAST_CHECK_MIN (TF_FAST_CHECK_POINTS / 2)
+
+/* Models above this many states use the Hessenberg solve without trying
+ * the factored form: the check would cost O(n^3) (n check frequencies of
+ * O(n^2) each), and the roots of large models are rarely accurate enough. */
+#define TF_FAST_MAX_STATES 120
+
+/* Conjugate partners must agree to this relative distance (zpk.h promises
+ * exact conjugates; this only guards against a root list that breaks it). */
+#define PAIR_TOL (64.0 * DBL_EPSILON)
+
+/* Running products are renormalised by a power of two when they leave
+ * [2^-RANGE_EXP, 2^RANGE_EXP]; a factor outside [2^-FACTOR_EXP, 2^FACTOR_EXP]
+ * hands the frequency to the Hessenberg solve.  Together they keep every
+ * partial product far from overflow and underflow. */
+#define RANGE_EXP 400
+#define FACTOR_EXP 200
+
+/*
+ * The roots of one polynomial, grouped for evaluation at s = jw:
+ *   up quadratics    s^2 + q1 s + q0 with q1 >= 0 (left half plane or axis):
+ *                    at jw, (q0 - w^2) + j q1 w, in the closed upper half plane;
+ *   down quadratics  the same with q1 < 0 (right half plane), stored as -q1, so
+ *                    that the stored factor is the conjugate of the true one;
+ *   linear           a single real root r: -r + j w, in the upper half plane.
+ * Products of upper-half-plane factors turn counterclockwise by at most 180
+ * degrees a step, so their continuous phase is atan2 of the product plus
+ * 360 times the number of steps that crossed the negative real axis.
+ */
+typedef struct {
+    size_t nup, ndown, nlin;
+    double *uq0, *uq1, *dq0, *dq1, *lin;
+} flist;
+
+/* A running complex product re + j im, times 2^exp, with its turn count. */
+typedef struct {
+    double re, im;
+    int exp;
+    long turns;
+} prod;
+
+struct tf_fastresp {
+    size_t n, p;
+    tf_freqresp *hess;     /* always present: fallback, near poles, the check */
+    pthread_mutex_t lock;  /* serialises hess between sweep threads */
+    int fast, have_phase;
+    flist den;             /* the poles */
+    flist *num;            /* p lists: the zeros of each output */
+    double *gain;          /* p gains */
+    double *gmant;         /* p gains as gmant 2^gexp, gmant in [0.5, 1) */
+    int *gexp;
+    double check_err;
+    size_t check_count;
+    char note[TF_ERRLEN];
+};
+
+static void flist_free(flist *l)
+{
+    free(l->uq0);
+    free(l->uq1);
+    free(l->dq0);
+    free(l->dq1);
+    free(l->lin);
+}
+
+static int cmp_double(const void *pa, const void *pb)
+{
+    double a = *(const double *)pa, b = *(const double *)pb;
+
+    return a < b ? -1 : a > b ? 1 : 0;
+}
+
+/*
+ * Groups roots r[0..nr) into l.  Complex roots must come in conjugate pairs
+ * (TF_EINPUT otherwise); real roots are paired with a neighbour of the same
+ * sign (zero counts as negative), so that the pair's q1 = -(a + b) has no
+ * cancellation.  The caller frees l with flist_free, also on failure.
+ */
+static int flist_build(flist *l, const double complex *r, size_t nr)
+{
+    unsigned char *used = calloc(nr ? nr : 1, 1);
+    double *real = malloc((nr ? nr : 1) * sizeof *real);
+    size_t i, j, nreal = 0;
+    int rc = TF_OK;
+
+    memset(l, 0, sizeof *l);
+    l->uq0 = malloc((nr / 2 + 1) * sizeof *l->uq0);
+    l->uq1 = malloc((nr / 2 + 1) * sizeof *l->uq1);
+    l->dq0 = malloc((nr / 2 + 1) * sizeof *l->dq0);
+    l->dq1 = malloc((nr / 2 + 1) * sizeof *l->dq1);
+    l->lin = malloc((nr + 1) * sizeof *l->lin);
+    if (!used || !real || !l->uq0 || !l->uq1 || !l->dq0 || !l->dq1 || !l->lin) {
+        rc = TF_ENOMEM;
+        goto done;
+    }
+    for (i = 0; i < nr; i++) {
+        double q0, q1;
+
+        if (used[i])
+            continue;
+        if (cimag(r[i]) == 0.0) {
+            real[nreal++] = creal(r[i]);
+            used[i] = 1;
+            continue;
+        }
+        if (cimag(r[i]) < 0.0) {
+            rc = TF_EINPUT; /* a lower root before its upper partner */
+            goto done;
+        }
+        for (j = i + 1; j < nr; j++)
+            if (!used[j] && cabs(r[j] - conj(r[i])) <= PAIR_TOL * cabs(r[i]))
+                break;
+        if (j == nr) {
+            rc = TF_EINPUT;
+            goto done;
+        }
+        used[i] = used[j] = 1;
+        q0 = creal(r[i]) * creal(r[i]) + cimag(r[i]) * cimag(r[i]);
+        q1 = -2.0 * creal(r[i]);
+        if (q1 >= 0.0) {
+            l->uq0[l->nup] = q0;
+            l->uq1[l->nup++] = q1;
+        } else {
+            l->dq0[l->ndown] = q0;
+            l->dq1[l->ndown++] = -q1;
+        }
+    }
+    qsort(real, nreal, sizeof *real, cmp_double);
+    for (i = 0; i < nreal;) {
+        double a = real[i];
+
+        if (i + 1 < nreal && ((a <= 0.0) == (real[i + 1] <= 0.0))) {
+            double b = real[i + 1], q1 = -(a + b);
+
+            if (q1 >= 0.0) {
+                l->uq0[l->nup] = a * b;
+                l->uq1[l->nup++] = q1;
+            } else {
+                l->dq0[l->ndown] = a * b;
+                l->dq1[l->ndown++] = -q1;
+            }
+            i += 2;
+        } else {
+            l->lin[l->nlin++] = a;
+            i++;
+        }
+    }
+done:
+    free(used);
+    free(real);
+    return rc;
+}
+
+static void prod_init(prod *p)
+{
+    p->re = 1.0;
+    p->im = 0.0;
+    p->exp = 0;
+    p->turns = 0;
+}
+
+/* p *= fr + j fi, where fi >= 0.  A factor outside [2^-FACTOR_EXP,
+ * 2^FACTOR_EXP] is scaled by a power of two first, so that no product
+ * overflows or underflows; an exactly zero factor makes p zero. */
+static inline void prod_mul(prod *p, double fr, double fi)
+{
+    double r, i, s = fabs(fr) + fi;
+
+    if (!(s >= 0x1p-200 && s <= 0x1p200) && s > 0.0) {
+        int e;
+
+        (void)frexp(s, &e);
+        fr = ldexp(fr, -e);
+        fi = ldexp(fi, -e);
+        p->exp += e;
+    }
+    r = p->re * fr - p->im * fi;
+    i = p->re * fi + p->im * fr;
+    if (p->im >= 0.0 && i < 0.0)
+        p->turns++;
+    p->re = r;
+    p->im = i;
+    s = fabs(r) + fabs(i);
+    if ((s > 0x1p400 || s < 0x1p-400) && s > 0.0) {
+        int e;
+
+        (void)frexp(s, &e);
+        p->re = ldexp(r, -e);
+        p->im = ldexp(i, -e);
+        p->exp += e;
+    }
+}
+
+/* 2^e for a normal result (-1022 <= e <= 1023), without ldexp's checks. */
+static double pow2(int e)
+{
+    uint64_t bits = (uint64_t)(e + 1023) << 52;
+    double v;
+
+    memcpy(&v, &bits, sizeof v);
+    return v;
+}
+
+/* Scales p (nonzero, |re| + |im| a normal number, as prod_mul keeps it) to
+ * |re| + |im| in [1, 2), moving the scale into exp. */
+static void prod_norm(prod *p)
+{
+    double s = fabs(p->re) + fabs(p->im), k;
+    uint64_t bits;
+    int e;
+
+    memcpy(&bits, &s, sizeof bits);
+    e = (int)((bits >> 52) & 0x7ff) - 1023;
+    k = pow2(-e);
+    p->re *= k;
+    p->im *= k;
+    p->exp += e;
+}
+
+/* Continuous phase (radians) of a product of upper-half-plane factors. */
+static double prod_phase(const prod *p)
+{
+    return atan2(p->im, p->re) + 2.0 * M_PI * (double)p->turns;
+}
+
+/*
+ * Multiplies out list l at w (w2 = w^2) into up (the up quadratics and the
+ * linear factors) and down (the conjugates of the down quadratics).  Returns
+ * 0 when, with near_tol > 0, w is within near_tol (|r| + w) of a root (a
+ * quadratic factor below near_tol (q0 + w^2)); the products are complete
+ * either way.
+ */
+static int flist_eval(const flist *l, double w, double w2, double near_tol, prod *up, prod *down)
+{
+    size_t i;
+    int far = 1;
+
+    prod_init(up);
+    prod_init(down);
+    for (i = 0; i < l->nup; i++) {
+        double a = l->uq0[i] - w2, b = l->uq1[i] * w;
+
+        if (fabs(a) + b < near_tol * (l->uq0[i] + w2))
+            far = 0;
+        prod_mul(up, a, b);
+    }
+    for (i = 0; i < l->nlin; i++)
+        prod_mul(up, -l->lin[i], w);
+    for (i = 0; i < l->ndown; i++) {
+        double a = l->dq0[i] - w2, b = l->dq1[i] * w;
+
+        if (fabs(a) + b < near_tol * (l->dq0[i] + w2))
+            far = 0;
+        prod_mul(down, a, b);
+    }
+    return far;
+}
+
+/* The value up * conj(down) as a normalised complex and a binary exponent,
+ * and its continuous phase in radians (the down quadratics' branch as in
+ * tf_zpk_phase: 360 degrees minus the phase of their conjugate). */
+static double complex flist_value(const flist *l, prod *up, prod *down, int *exp, double *phase)
+{
+    double complex v;
+
+    if (phase) {
+        *phase = prod_phase(up);
+        if (l->ndown > 0)
+            *phase += 2.0 * M_PI * (double)l->ndown - prod_phase(down);
+    }
+    if (up->re != 0.0 || up->im != 0.0)
+        prod_norm(up);
+    if (down->re != 0.0 || down->im != 0.0)
+        prod_norm(down);
+    v = CMPLX(up->re * down->re + up->im * down->im, up->im * down->re - up->re * down->im);
+    *exp = up->exp + down->exp;
+    return v;
+}
+
+/*
+ * The factored form at one frequency: h[0..p) and, when phase is not NULL,
+ * the continuous phases in degrees.  Returns 1 on success, 0 when the
+ * frequency must go to the Hessenberg solve (near a pole, out of range);
+ * phase is filled in either case when the factored form exists.
+ */
+static int fast_point(const tf_fastresp *f, double w, double complex *h, double *phase)
+{
+    double w2 = w * w, dph = 0.0, nph = 0.0;
+    prod up, down;
+    double complex dv;
+    int ok, dexp, nexp;
+    size_t k;
+
+    ok = flist_eval(&f->den, w, w2, TF_FAST_NEAR_POLE, &up, &down);
+    dv = flist_value(&f->den, &up, &down, &dexp, phase ? &dph : NULL);
+    for (k = 0; k < f->p; k++) {
+        double complex nv, q;
+        double d2, mag;
+        int e;
+
+        (void)flist_eval(&f->num[k], w, w2, 0.0, &up, &down);
+        nv = flist_value(&f->num[k], &up, &down, &nexp, phase ? &nph : NULL);
+        if (phase)
+            phase[k] = ((f->gain[k] < 0.0 ? -M_PI : 0.0) + nph - dph) * (180.0 / M_PI);
+        if (!ok)
+            continue;
+        /* nv / dv, both of modulus about 1, then the gain and the scale. */
+        d2 = creal(dv) * creal(dv) + cimag(dv) * cimag(dv);
+        if (d2 == 0.0) {
+            ok = 0; /* exactly at a pole */
+            continue;
+        }
+        q = CMPLX((creal(nv) * creal(dv) + cimag(nv) * cimag(dv)) / d2,
+                  (cimag(nv) * creal(dv) - creal(nv) * cimag(dv)) / d2);
+        mag = f->gmant[k];
+        e = f->gexp[k] + nexp - dexp;
+        /* Results that would be subnormal or overflow go to the Hessenberg
+         * solve, which reports them as it reports any other. */
+        if (e < DBL_MIN_EXP + 4 || e > DBL_MAX_EXP - 4) {
+            ok = 0;
+        } else {
+            double sc = pow2(e), hr = creal(q) * mag * sc, hi = cimag(q) * mag * sc;
+
+            /* A root list with nan or inf in it (degenerate models) must
+             * not be reported as a response. */
+            if (!isfinite(hr) || !isfinite(hi))
+                ok = 0;
+            h[k] = CMPLX(hr, hi);
+        }
+    }
+    return ok;
+}
+
+static int hess_point(tf_fastresp *f, double w, double complex *h, char *err)
+{
+    int rc;
+
+    pthread_mutex_lock(&f->lock);
+    rc = tf_freqresp_eval(f->hess, w, h, err);
+    pthread_mutex_unlock(&f->lock);
+    return rc;
+}
+
+static int eval_point(tf_fastresp *f, double w, double complex *h, double *phase, char *err)
+{
+    if (!(w > 0.0) || !isfinite(w))
+        return tf_status_set(err, TF_EINPUT, "frequency %g rad/s: frequencies must be > 0", w);
+    if (f->fast || (phase && f->have_phase)) {
+        if (fast_point(f, w, h, phase) && f->fast)
+            return TF_OK;
+    }
+    return hess_point(f, w, h, err);
+}
+
+/* Adds w to the check list when it lies in [wmin, wmax]. */
+static void add_check(double *list, size_t *n, double w, double wmin, double wmax)
+{
+    if (w >= wmin && w <= wmax)
+        list[(*n)++] = w;
+}
+
+/* Compares the factored form with the Hessenberg solve at the check
+ * frequencies; sets f->fast and the note. */
+static int check(tf_fastresp *f, const tf_zpk *z, double wmin, double wmax, char *err)
+{
+    size_t cap = TF_FAST_CHECK_POINTS + 2 * z->n * (1 + z->p), nc = 0, i, k;
+    double *wc = malloc(cap * sizeof *wc), worst_w = 0.0;
+    double complex *hf = malloc(2 * f->p * sizeof *hf), *hh = hf + f->p;
+    char herr[TF_ERRLEN];
+    int rc = TF_OK;
+
+    if (wc == NULL || hf == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    for (i = 0; i < TF_FAST_CHECK_POINTS; i++) {
+        double t = (double)i / (double)(TF_FAST_CHECK_POINTS - 1);
+
+        add_check(wc, &nc, i + 1 == TF_FAST_CHECK_POINTS ? wmax : wmin * pow(wmax / wmin, t), wmin,
+                  wmax);
+    }
+    for (i = 0; i < z->n; i++) {
+        add_check(wc, &nc, fabs(cimag(z->pole[i])), wmin, wmax);
+        add_check(wc, &nc, cabs(z->pole[i]), wmin, wmax);
+    }
+    for (k = 0; k < z->p; k++)
+        for (i = 0; i < z->n_zero[k]; i++) {
+            add_check(wc, &nc, fabs(cimag(z->zero[k * z->n + i])), wmin, wmax);
+            add_check(wc, &nc, cabs(z->zero[k * z->n + i]), wmin, wmax);
+        }
+    f->fast = 1;
+    for (i = 0; i < nc; i++) {
+        if (tf_freqresp_eval(f->hess, wc[i], hh, herr) != TF_OK)
+            continue; /* at a pole: no value to compare */
+        if (!fast_point(f, wc[i], hf, NULL))
+            continue; /* near a pole: the Hessenberg solve answers there anyway */
+        f->check_count++;
+        for (k = 0; k < f->p; k++) {
+            double e = cabs(hf[k] - hh[k]) / cabs(hh[k]);
+
+            if (!(e <= f->check_err) && hh[k] != 0.0) {
+                f->check_err = isnan(e) ? HUGE_VAL : e;
+                worst_w = wc[i];
+            }
+        }
+    }
+    if (f->check_count < TF_FAST_CHECK_MIN) {
+        f->fast = 0;
+        snprintf(f->note, sizeof f->note,
+                 "response by the Hessenberg solve: only %zu check frequencies could be compared "
+                 "with it (%d needed)",
+                 f->check_count, TF_FAST_CHECK_MIN);
+    } else if (f->check_err > TF_FAST_CHECK_TOL) {
+        f->fast = 0;
+        snprintf(f->note, sizeof f->note,
+                 "response by the Hessenberg solve: the factored form differs from it by %.2g "
+                 "at %.6g Hz (limit %.0e)",
+                 f->check_err, worst_w / (2.0 * M_PI), TF_FAST_CHECK_TOL);
+    } else {
+        snprintf(f->note, sizeof f->note,
+                 "response by the factored (zpk) form, checked against the Hessenberg solve at "
+                 "%zu frequencies (largest relative difference %.2g)",
+                 f->check_count, f->check_err);
+    }
+done:
+    free(wc);
+    free(hf);
+    return rc;
+}
+
+/* Builds the factored form from z; returns 0 when a root list cannot be
+ * grouped (then the workspace stays on the Hessenberg solve). */
+static int build_lists(tf_fastresp *f, const tf_zpk *z, int *nomem)
+{
+    size_t k;
+    int rc;
+
+    *nomem = 0;
+    f->num = calloc(f->p, sizeof *f->num);
+    f->gain = malloc(f->p * sizeof *f->gain);
+    f->gmant = malloc(f->p * sizeof *f->gmant);
+    f->gexp = malloc(f->p * sizeof *f->gexp);
+    if (f->num == NULL || f->gain == NULL || f->gmant == NULL || f->gexp == NULL) {
+        *nomem = 1;
+        return 0;
+    }
+    if ((rc = flist_build(&f->den, z->pole, z->n)) != TF_OK) {
+        *nomem = rc == TF_ENOMEM;
+        return 0;
+    }
+    for (k = 0; k < f->p; k++) {
+        f->gain[k] = z->gain[k];
+        f->gmant[k] = frexp(z->gain[k], &f->gexp[k]);
+        if ((rc = flist_build(&f->num[k], z->zero + k * z->n, z->n_zero[k])) != TF_OK) {
+            *nomem = rc == TF_ENOMEM;
+            return 0;
+        }
+    }
+    return 1;
+}
+
+int tf_fastresp_alloc(const tf_ss *ss, double wmin, double wmax, tf_fastresp **out, char *err)
+{
+    tf_fastresp *f;
+    tf_zpk *z = NULL;
+    char zerr[TF_ERRLEN];
+    int rc, nomem;
+
+    *out = NULL;
+    if (!(wmin > 0.0) || !(wmax >= wmin) || !isfinite(wmax))
+        return tf_status_set(err, TF_EINPUT, "bad frequency range %g to %g rad/s", wmin, wmax);
+    f = calloc(1, sizeof *f);
+    if (f == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    f->n = ss->n;
+    f->p = ss->p;
+    pthread_mutex_init(&f->lock, NULL);
+    if ((rc = tf_freqresp_alloc(ss, TF_FREQ_HESS, &f->hess, err)) != TF_OK)
+        goto fail;
+    if (tf_zpk_build(ss, TF_DISP, &z, zerr) != TF_OK) {
+        snprintf(f->note, sizeof f->note, "response by the Hessenberg solve (no factored form: %.400s)",
+                 zerr);
+        *out = f;
+        return TF_OK;
+    }
+    if (!build_lists(f, z, &nomem)) {
+        if (nomem) {
+            rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+            goto fail;
+        }
+        snprintf(f->note, sizeof f->note,
+                 "response by the Hessenberg solve (the roots are not in conjugate pairs)");
+        tf_zpk_free(z);
+        *out = f;
+        return TF_OK;
+    }
+    f->have_phase = 1;
+    if (ss->n > TF_FAST_MAX_STATES) {
+        snprintf(f->note, sizeof f->note,
+                 "response by the Hessenberg solve (%zu states: the factored form is tried up to "
+                 "%d)",
+                 ss->n, TF_FAST_MAX_STATES);
+    } else if ((rc = check(f, z, wmin, wmax, err)) != TF_OK) {
+        goto fail;
+    }
+    tf_zpk_free(z);
+    *out = f;
+    return TF_OK;
+fail:
+    tf_zpk_free(z);
+    tf_fastresp_free(f);
+    return rc;
+}
+
+void tf_fastresp_free(tf_fastresp *f)
+{
+    size_t k;
+
+    if (f == NULL)
+        return;
+    tf_freqresp_free(f->hess);
+    pthread_mutex_destroy(&f->lock);
+    flist_free(&f->den);
+    if (f->num)
+        for (k = 0; k < f->p; k++)
+            flist_free(&f->num[k]);
+    free(f->num);
+    free(f->gain);
+    free(f->gmant);
+    free(f->gexp);
+    free(f);
+}
+
+int tf_fastresp_is_fast(const tf_fastresp *f)
+{
+    return f->fast;
+}
+
+int tf_fastresp_has_phase(const tf_fastresp *f)
+{
+    return f->have_phase;
+}
+
+double tf_fastresp_check_error(const tf_fastresp *f)
+{
+    return f->check_err;
+}
+
+size_t tf_fastresp_check_count(const tf_fastresp *f)
+{
+    return f->check_count;
+}
+
+const char *tf_fastresp_note(const tf_fastresp *f)
+{
+    return f->note;
+}
+
+int tf_fastresp_eval(tf_fastresp *f, double omega, double complex *h, char *err)
+{
+    return eval_point(f, omega, h, NULL, err);
+}
+
+/* One thread's share of a sweep. */
+typedef struct {
+    tf_fastresp *f;
+    const double *omega;
+    size_t nf;
+    double complex *h;
+    double *phase;
+    int rc;
+    char err[TF_ERRLEN];
+} share;
+
+static void *sweep_share(void *arg)
+{
+    share *s = arg;
+    size_t i, p = s->f->p;
+
+    s->rc = TF_OK;
+    for (i = 0; i < s->nf; i++) {
+        s->rc = eval_point(s->f, s->omega[i], s->h + i * p, s->phase ? s->phase + i * p : NULL,
+                           s->err);
+        if (s->rc != TF_OK)
+            break;
+    }
+    return NULL;
+}
+
+int tf_fastresp_sweep(tf_fastresp *f, const double *omega, size_t nf, double complex *h,
+                      double *phase, char *err)
+{
+    share s[2];
+    pthread_t tid;
+    size_t half = nf / 2, p = f->p;
+
+    if (phase && !f->have_phase)
+        return tf_status_set(err, TF_EINPUT, "no factored form: no continuous phase");
+    s[0].f = s[1].f = f;
+    s[0].omega = omega;
+    s[0].nf = nf;
+    s[0].h = h;
+    s[0].phase = phase;
+    if (nf < TF_FAST_THREAD_MIN) {
+        sweep_share(&s[0]);
+        if (s[0].rc != TF_OK)
+            tf_status_set(err, s[0].rc, "%s", s[0].err);
+        return s[0].rc;
+    }
+    /* The second half on a new thread, the first on this one; the first
+     * half's error, if any, is the one at the lowest frequency index. */
+    s[0].nf = half;
+    s[1].omega = omega + half;
+    s[1].nf = nf - half;
+    s[1].h = h + half * p;
+    s[1].phase = phase ? phase + half * p : NULL;
+    if (pthread_create(&tid, NULL, sweep_share, &s[1]) != 0) {
+        s[0].nf = nf;
+        sweep_share(&s[0]);
+    } else {
+        sweep_share(&s[0]);
+        pthread_join(tid, NULL);
+        if (s[0].rc == TF_OK && s[1].rc != TF_OK)
+            s[0] = s[1];
+    }
+    if (s[0].rc != TF_OK)
+        tf_status_set(err, s[0].rc, "%s", s[0].err);
+    return s[0].rc;
+}
