@@ -399,18 +399,37 @@ bad:
                          list);
 }
 
+/* A zero of H_f with damping -Re z / Im z below this is undamped to
+ * working precision (eig's rounding for |A| / |z| up to 1e6, as peaks.c's
+ * DETAIL_MIN_DELTA): every response function has a pole on the axis
+ * there, so its peak is unbounded, not the huge finite number the search
+ * would converge to. */
+#define UNDAMPED_ZERO_TOL 1e-10
+
 int tf_response_peaks(tf_response *r, tf_response_kind kind, size_t k, const double *w, size_t nw,
                       tf_peak **out, size_t *npeak, char *err)
 {
     tf_response_gain_ctx g;
     double *wd = NULL;
-    size_t nwd = 0;
+    size_t nwd = 0, i;
     int rc;
 
     *out = NULL;
     *npeak = 0;
     g.r = r;
     g.kind = kind;
+    for (i = 0; i < r->n_dz && nw > 0; i++) {
+        double complex z = r->dz[i];
+
+        if (cimag(z) > 0.0 && -creal(z) <= UNDAMPED_ZERO_TOL * cimag(z) && cimag(z) >= w[0] &&
+            cimag(z) <= w[nw - 1])
+            return tf_status_set(err, TF_ENUMERIC,
+                                 "the %s is unbounded at %.9g Hz: the driving-point response of "
+                                 "'%s' has an undamped zero there (a mode of the rest of the "
+                                 "model, with '%s' held fixed, without damping)",
+                                 kind_names[kind], cimag(z) / (2.0 * M_PI), r->force_name,
+                                 r->force_name);
+    }
     if (r->n_dz > 0) {
         if ((rc = tf_peaks_grid_detail(r->dz, r->n_dz, w, nw, &wd, &nwd, err)) != TF_OK)
             return rc;
@@ -505,14 +524,22 @@ static void note_definitions(tf_table *t, const tf_model *m, const tf_response_o
 /* The peaks of every value column, found before a table is begun so that
  * a failure writes nothing.  pk[c] are new (free()), np[c] long. */
 static int all_peaks(tf_response *r, const value_col *vc, size_t nval, const double *w, size_t nw,
-                     tf_peak **pk, size_t *np, char *err)
+                     tf_peak **pk, size_t *np, char (*why)[TF_ERRLEN], char *err)
 {
     size_t c;
     int rc;
 
-    for (c = 0; c < nval; c++)
-        if ((rc = tf_response_peaks(r, vc[c].kind, vc[c].k, w, nw, &pk[c], &np[c], err)) != TF_OK)
+    for (c = 0; c < nval; c++) {
+        rc = tf_response_peaks(r, vc[c].kind, vc[c].k, w, nw, &pk[c], &np[c], err);
+        /* With why, a function without finite peaks (an undamped zero of
+         * the driving point) is a note on the table, not a failure. */
+        if (rc == TF_ENUMERIC && why != NULL) {
+            memcpy(why[c], err, TF_ERRLEN);
+            continue;
+        }
+        if (rc != TF_OK)
             return rc;
+    }
     return TF_OK;
 }
 
@@ -603,6 +630,7 @@ int tf_response_report(FILE *fp, const tf_model *m, const size_t *target, size_t
     tf_column *cols = NULL;
     tf_cell *cells = NULL;
     char (*names)[TF_NAMELEN + 48] = NULL;
+    char (*why)[TF_ERRLEN] = NULL;
     tf_response *r = NULL;
     tf_table *t = NULL;
     int rc;
@@ -612,6 +640,7 @@ int tf_response_report(FILE *fp, const tf_model *m, const size_t *target, size_t
     if ((rc = tf_response_alloc(m, target, nt, 1, &r, err)) != TF_OK)
         goto done;
     vc = value_cols(m, target, nt, o, &nval);
+    why = calloc(nval ? nval : 1, sizeof *why);
     ncol = 1 + 4 * nval;
     val = malloc(nf * (nval ? nval : 1) * sizeof *val);
     ph = malloc(nf * (nval ? nval : 1) * sizeof *ph);
@@ -622,7 +651,7 @@ int tf_response_report(FILE *fp, const tf_model *m, const size_t *target, size_t
     cols = malloc(ncol * sizeof *cols);
     cells = calloc(ncol, sizeof *cells);
     names = malloc(ncol * sizeof *names);
-    if (!vc || !val || !ph || !col || !tmp || !pk || !np || !cols || !cells || !names) {
+    if (!vc || !why || !val || !ph || !col || !tmp || !pk || !np || !cols || !cells || !names) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nf);
         goto done;
     }
@@ -643,7 +672,7 @@ int tf_response_report(FILE *fp, const tf_model *m, const size_t *target, size_t
             ph[i * nval + c] = col[i];
     }
     /* A single frequency is a table, but no peak search. */
-    if (nf >= 2 && (rc = all_peaks(r, vc, nval, w, nf, pk, np, err)) != TF_OK)
+    if (nf >= 2 && (rc = all_peaks(r, vc, nval, w, nf, pk, np, why, err)) != TF_OK)
         goto done;
     if (o->plot_dir != NULL && (rc = write_figures(o, m, vc, nval, f, nf, val, ph, pk, np,
                                                    err)) != TF_OK)
@@ -669,7 +698,9 @@ int tf_response_report(FILE *fp, const tf_model *m, const size_t *target, size_t
     for (c = 0; c < nval; c++) {
         size_t q;
 
-        if (np[c] == 0)
+        if (why[c][0] != '\0')
+            tf_table_note(t, "%s: %s", vc[c].stem, why[c]);
+        else if (np[c] == 0)
             tf_table_note(t, "%s: %s", vc[c].stem,
                           nf >= 2 ? "no peak in range" : "no peak search on one frequency");
         for (q = 0; q < np[c]; q++)
@@ -710,6 +741,7 @@ done:
     free(cols);
     free(cells);
     free(names);
+    free(why);
     return rc;
 }
 
@@ -745,7 +777,7 @@ int tf_response_peaks_report(FILE *fp, const tf_model *m, const size_t *target, 
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
     }
-    if ((rc = all_peaks(r, vc, nval, w, o->points, pk, np, err)) != TF_OK)
+    if ((rc = all_peaks(r, vc, nval, w, o->points, pk, np, NULL, err)) != TF_OK)
         goto done;
     if ((rc = tf_table_begin(fp, o->format, "response-peaks", cols, ncol, &t, err)) != TF_OK)
         goto done;

@@ -80,6 +80,12 @@ bad "--response body of a lone mass" "has no link to another mass" --model "$tmp
 bad "--response-peaks and --bode" "only one report per run" --response-peaks impedance --bode
 bad "--plot without a study" "--plot: only with --response or --sweep" --bode --plot "$tmp/p"
 bad "--plot into a missing parent" "cannot create directory" --response impedance --plot "$tmp/no/such"
+printf 'mass a 1.5\nmass b 2.5\nlink l a b 100 0\nforce a\n' >"$tmp/undamped.model"
+bad "--response-peaks: unbounded peak of an undamped body" \
+    "the apparent-mass is unbounded at 1.00658424 Hz" --model "$tmp/undamped.model" \
+    --response-peaks apparent-mass --fmax 10
+"$TFGEN" --model "$tmp/undamped.model" --response apparent-mass --fmax 10 >"$tmp/und.txt"
+check "--response: an unbounded peak is a note" grep -q "^# apparent_mass: the apparent-mass is unbounded at 1.00658424 Hz" "$tmp/und.txt"
 bad "--response-peaks on one frequency" "at least 2 frequencies" --response-peaks impedance --points 1
 "$TFGEN" --response impedance --points 1 --fmax 2 --format tsv >"$tmp/one.tsv"
 check "--response on one frequency: a table without a peak search" sh -c "[ \$(wc -l <'$tmp/one.tsv') -eq 2 ]"

@@ -405,6 +405,32 @@ static void test_errors(void **state)
                      TF_EINPUT);
     tf_response_free(r0);
     tf_response_free(NULL);
+    tf_model_free(m);
+    /* Undamped: H_f has a zero at sqrt(k / m2) on the axis, where every
+     * function has an unbounded peak; the search says so. */
+    m = parse_model("mass a 1.5\nmass b 2.5\nlink l a b 100 0\nforce a\n");
+    t = 1;
+    assert_int_equal(tf_response_alloc(m, &t, 1, 1, &r0, err), TF_OK);
+    {
+        double w[200];
+        size_t i, np = 7;
+        tf_peak *pk = NULL;
+
+        for (i = 0; i < 200; i++)
+            w[i] = 2 * M_PI * 0.1 * pow(100.0, (double)i / 199);
+        assert_int_equal(tf_response_peaks(r0, TF_RESP_TRANSMISSIBILITY, 0, w, 200, &pk, &np, err),
+                         TF_ENUMERIC);
+        assert_null(pk);
+        assert_int_equal(np, 0);
+        assert_non_null(strstr(err, "the transmissibility is unbounded at 1.0065842"));
+        /* Below the zero's frequency the curve rises to the edge: no peak. */
+        for (i = 0; i < 200; i++)
+            w[i] = 2 * M_PI * 0.1 * pow(9.0, (double)i / 199);
+        assert_int_equal(tf_response_peaks(r0, TF_RESP_APPARENT_MASS, 0, w, 200, &pk, &np, err),
+                         TF_OK);
+        assert_int_equal(np, 0);
+    }
+    tf_response_free(r0);
     assert_int_equal(tf_response_parse("impedance", &kind), TF_OK);
     assert_int_equal(kind, TF_RESP_IMPEDANCE);
     assert_int_equal(tf_response_parse("body-apparent-mass", &kind), TF_OK);
