@@ -850,6 +850,10 @@ static int run_figures(const struct opts *o, struct job *j, FILE *fp, char *err)
     fo.fmin_hz = o->fmin_set ? o->fmin : 0.0;
     fo.fmax_hz = o->fmax_set ? o->fmax : 0.0;
     fo.points = o->points;
+    /* The time span is checked before any figure file is written. */
+    if ((rc = tf_timeresp_samples(o->tmax, o->dt, &n, err)) != TF_OK)
+        return rc;
+    n = 0;
     if ((rc = tf_paper_builtin(&pp, err)) != TF_OK)
         return rc;
     fo.paper = pp;
