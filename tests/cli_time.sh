@@ -120,6 +120,41 @@ else
     notok "--sine json: $(head -c 300 "$tmp/sine.json")"
 fi
 
+# --- figures ------------------------------------------------------------
+"$TFGEN" --figures "$tmp/fig" --tmax 0.5 >/dev/null 2>"$tmp/err"
+if [ $? -eq 0 ] && [ ! -s "$tmp/err" ] && [ "$(ls "$tmp/fig" | grep -c '^fig[34][0-9]_.*\.gp$')" -eq 12 ] &&
+    grep -q "Figure 37. Sinusoidal wave input signal and the corresponding lumbar spine's position" "$tmp/fig/fig37_sine_lumbar_pos.gp" &&
+    grep -q '"time_impulse.dat" using 1:3 ' "$tmp/fig/fig43_impulse_lumbar_pos.gp" &&
+    grep -q "Figures 29 and 49" "$tmp/fig/fig40_impulse_head_pos.gp" &&
+    [ "$(grep -vc '^#' "$tmp/fig/time_sine.dat")" -eq 501 ] &&
+    [ "$(grep -c '^plot "modes.dat"' "$tmp/fig/modes.gp")" -eq 12 ]; then
+    ok "--figures: Figures 32-43 named and captioned as in the paper, data at --tmax/--dt, 12 mode panels"
+else
+    notok "--figures time scripts: $(ls "$tmp/fig" | tr '\n' ' ')"
+fi
+"$TFGEN" --model "$tmp/one.model" --figures "$tmp/fig1" >/dev/null 2>&1
+if [ -f "$tmp/fig1/time_sine_m_acc.gp" ] && [ -f "$tmp/fig1/time_impulse_m_pos.gp" ] &&
+    ! ls "$tmp/fig1" | grep -q '^fig3' && ! grep -q "centre of mass" "$tmp/fig1/time_impulse_m_pos.gp"; then
+    ok "--figures, a model without head and lumbar: time_<input>_<output>_<quantity>.gp, no drift line"
+else
+    notok "--figures one mass: $(ls "$tmp/fig1" | tr '\n' ' ')"
+fi
+if command -v gnuplot >/dev/null 2>&1; then
+    if (cd "$tmp/fig1" && for s in time_*.gp modes.gp; do gnuplot "$s" || exit 1; done) >"$tmp/gp" 2>&1 &&
+        [ ! -s "$tmp/gp" ] && [ -s "$tmp/fig1/modes.png" ] && [ -s "$tmp/fig1/time_sine_m_vel.png" ]; then
+        ok "the one-mass time and mode scripts render silently"
+    else
+        notok "one-mass scripts render: $(head -c 300 "$tmp/gp")"
+    fi
+fi
+rm -rf "$tmp/fig2"
+"$TFGEN" --figures "$tmp/fig2" --tmax 0.0015 >/dev/null 2>"$tmp/err"
+if [ $? -eq 2 ] && [ ! -e "$tmp/fig2" ] && grep -q "not a whole multiple" "$tmp/err"; then
+    ok "--figures with a bad --tmax writes nothing"
+else
+    notok "--figures bad --tmax: $(cat "$tmp/err")"
+fi
+
 # --- bad input: exit 2, one message, no -o file --------------------------
 bad() {
     name=$1 msg=$2
