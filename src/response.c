@@ -1,4 +1,4 @@
-/* response.c: apparent mass, driving-point impedance and transmissibility from the Hessenberg response. */
+/* response.c: apparent mass, impedance and transmissibility from the Hessenberg response. */
 #include "tfgen/response.h"
 #include "tfgen/freqresp.h"
 #include "tfgen/ss.h"
@@ -12,20 +12,20 @@
 #include <string.h>
 
 struct tf_response {
-    tf_freqresp *fr;      /* outputs: the force mass first, then every other reached mass */
-    size_t p;             /* outputs of fr: the masses the force reaches */
-    size_t *mass;         /* p mass indices, mass[0] = the force mass */
-    double *m;            /* p masses (kg) */
-    double *gk, *gc;      /* p sums of the stiffness (N/m) and damping (N s/m) to ground */
-    size_t nt;            /* transmissibility targets */
-    size_t *slot;         /* nt output slots of the targets */
-    tf_freqresp *fr2;     /* slopes: the doubled system, outputs G = c (jwI - A)^-2 b, then H */
-    double complex *h;    /* p displacement responses at the last frequency */
-    double complex *h2;   /* slopes: 2p outputs of fr2 */
-    double complex *dz;   /* zeros of the driving-point response H_f (NULL: unknown) */
+    tf_freqresp *fr;    /* outputs: the force mass first, then every other reached mass */
+    size_t p;           /* outputs of fr: the masses the force reaches */
+    size_t *mass;       /* p mass indices, mass[0] = the force mass */
+    double *m;          /* p masses (kg) */
+    double *gk, *gc;    /* p sums of the stiffness (N/m) and damping (N s/m) to ground */
+    size_t nt;          /* transmissibility targets */
+    size_t *slot;       /* nt output slots of the targets */
+    tf_freqresp *fr2;   /* slopes: the doubled system, outputs G = c (jwI - A)^-2 b, then H */
+    double complex *h;  /* p displacement responses at the last frequency */
+    double complex *h2; /* slopes: 2p outputs of fr2 */
+    double complex *dz; /* zeros of the driving-point response H_f (NULL: unknown) */
     size_t n_dz;
     double complex *gv, *gdv; /* slopes: values and derivatives for tf_response_gain */
-    double total;         /* sum of m[0..p) */
+    double total;             /* sum of m[0..p) */
     char force_name[TF_NAMELEN];
 };
 
@@ -128,7 +128,8 @@ int tf_response_alloc(const tf_model *m, const size_t *target, size_t nt, int sl
         slot_of[r->mass[k]] = k;
     for (k = 0; k < nt; k++) {
         if (target[k] >= m->n_mass) {
-            rc = tf_status_set(err, TF_EINPUT, "transmissibility target %zu out of range", target[k]);
+            rc = tf_status_set(err, TF_EINPUT, "transmissibility target %zu out of range",
+                               target[k]);
             goto done;
         }
         if (slot_of[target[k]] == (size_t)-1) {
@@ -314,8 +315,8 @@ int tf_response_eval(tf_response *r, double omega, tf_response_kind kind, double
     return compute(r, omega, kind, v, NULL, err);
 }
 
-int tf_response_eval_deriv(tf_response *r, double omega, tf_response_kind kind,
-                           double complex *v, double complex *dv, char *err)
+int tf_response_eval_deriv(tf_response *r, double omega, tf_response_kind kind, double complex *v,
+                           double complex *dv, char *err)
 {
     return compute(r, omega, kind, v, dv, err);
 }
@@ -329,13 +330,15 @@ int tf_response_gain(void *ctx, size_t k, double omega, double *db, double *slop
 
     if (k >= tf_response_count(r, g->kind))
         return tf_status_set(err, TF_EINPUT, "response function %zu out of range", k);
-    if ((rc = compute(r, omega, g->kind, v, dv, err)) != TF_OK)
+    /* slope NULL: the gain alone, by the plain solve (half the work). */
+    if ((rc = compute(r, omega, g->kind, v, slope ? dv : NULL, err)) != TF_OK)
         return rc;
     if (v[k] == 0.0)
         return tf_status_set(err, TF_ENUMERIC, "the %s is exactly 0 at %.17g Hz",
                              kind_names[g->kind], omega / (2.0 * M_PI));
     *db = 20.0 * log10(cabs(v[k]));
-    *slope = omega * creal(dv[k] / v[k]);
+    if (slope)
+        *slope = omega * creal(dv[k] / v[k]);
     return TF_OK;
 }
 
@@ -509,8 +512,10 @@ static void note_definitions(tf_table *t, const tf_model *m, const tf_response_o
             tf_table_note(t, "apparent_mass = F / a_%s (kg)", fm);
             break;
         case TF_RESP_BODY_APPARENT_MASS:
-            tf_table_note(t, "body_apparent_mass = (force through the links of '%s' into the "
-                          "body) / a_%s (kg)", fm, fm);
+            tf_table_note(t,
+                          "body_apparent_mass = (force through the links of '%s' into the "
+                          "body) / a_%s (kg)",
+                          fm, fm);
             break;
         case TF_RESP_IMPEDANCE:
             tf_table_note(t, "impedance = F / v_%s (N s/m)", fm);
@@ -563,8 +568,8 @@ static int write_figures(const tf_response_opts *o, const tf_model *m, const val
     static const char *const titles[TF_RESP_KINDS] = {
         "Apparent mass F/a", "Apparent mass of the body (force mass excluded)",
         "Driving-point mechanical impedance F/v", "Transmissibility a_j/a"};
-    static const char *const ylabels[TF_RESP_KINDS] = {"|M| (kg)", "|M_{body}| (kg)",
-                                                       "|Z| (N s/m)", "|T|"};
+    static const char *const ylabels[TF_RESP_KINDS] = {"|M| (kg)", "|M_{body}| (kg)", "|Z| (N s/m)",
+                                                       "|T|"};
     size_t c0 = 0, i, kk;
     int rc = TF_OK;
 
@@ -592,8 +597,8 @@ static int write_figures(const tf_response_opts *o, const tf_model *m, const val
                 phase[i * cnt + kk] = ph[i * nval + c0 + kk];
             }
         for (c = 0; c < cnt; c++)
-            names[c] = vc[c0 + c].kind == TF_RESP_TRANSMISSIBILITY ? vc[c0 + c].target
-                                                                 : vc[c0 + c].stem;
+            names[c] =
+                vc[c0 + c].kind == TF_RESP_TRANSMISSIBILITY ? vc[c0 + c].target : vc[c0 + c].stem;
         snprintf(base, sizeof base, "response_%s", kind_stems[vc[c0].kind]);
         snprintf(title, sizeof title, "%s, force at %s", titles[vc[c0].kind],
                  m->mass[m->force].name);
@@ -629,8 +634,8 @@ int tf_response_report(FILE *fp, const tf_model *m, const size_t *target, size_t
     size_t *np = NULL;
     tf_column *cols = NULL;
     tf_cell *cells = NULL;
-    char (*names)[TF_NAMELEN + 48] = NULL;
-    char (*why)[TF_ERRLEN] = NULL;
+    char(*names)[TF_NAMELEN + 48] = NULL;
+    char(*why)[TF_ERRLEN] = NULL;
     tf_response *r = NULL;
     tf_table *t = NULL;
     int rc;
@@ -674,8 +679,8 @@ int tf_response_report(FILE *fp, const tf_model *m, const size_t *target, size_t
     /* A single frequency is a table, but no peak search. */
     if (nf >= 2 && (rc = all_peaks(r, vc, nval, w, nf, pk, np, why, err)) != TF_OK)
         goto done;
-    if (o->plot_dir != NULL && (rc = write_figures(o, m, vc, nval, f, nf, val, ph, pk, np,
-                                                   err)) != TF_OK)
+    if (o->plot_dir != NULL &&
+        (rc = write_figures(o, m, vc, nval, f, nf, val, ph, pk, np, err)) != TF_OK)
         goto done;
     cols[0].name = o->rad ? "freq_rad_s" : "freq_hz";
     cols[0].type = TF_COL_NUM;
@@ -692,7 +697,8 @@ int tf_response_report(FILE *fp, const tf_model *m, const size_t *target, size_t
     if ((rc = tf_table_begin(fp, o->format, "response", cols, ncol, &t, err)) != TF_OK)
         goto done;
     note_definitions(t, m, o);
-    tf_table_note(t, "%zu frequencies from %g Hz to %g Hz, log-spaced; mag = |value| in the "
+    tf_table_note(t,
+                  "%zu frequencies from %g Hz to %g Hz, log-spaced; mag = |value| in the "
                   "unit above, phase in degrees (unwrapped from the lowest frequency)",
                   nf, o->fmin_hz, o->fmax_hz);
     for (c = 0; c < nval; c++) {
@@ -748,10 +754,10 @@ done:
 int tf_response_peaks_report(FILE *fp, const tf_model *m, const size_t *target, size_t nt,
                              const tf_response_opts *o, char *err)
 {
-    static const tf_column cols[] = {
-        {"function", TF_COL_STR}, {"target", TF_COL_STR},  {"f_hz", TF_COL_NUM},
-        {"mag", TF_COL_NUM},      {"mag_db", TF_COL_NUM},  {"phase_deg", TF_COL_NUM},
-        {"w_rad_s", TF_COL_NUM}};
+    static const tf_column cols[] = {{"function", TF_COL_STR}, {"target", TF_COL_STR},
+                                     {"f_hz", TF_COL_NUM},     {"mag", TF_COL_NUM},
+                                     {"mag_db", TF_COL_NUM},   {"phase_deg", TF_COL_NUM},
+                                     {"w_rad_s", TF_COL_NUM}};
     const size_t ncol = sizeof cols / sizeof cols[0];
     size_t nval = 0, c, q;
     double *f = NULL, *w = NULL;
@@ -782,7 +788,8 @@ int tf_response_peaks_report(FILE *fp, const tf_model *m, const size_t *target, 
     if ((rc = tf_table_begin(fp, o->format, "response-peaks", cols, ncol, &t, err)) != TF_OK)
         goto done;
     note_definitions(t, m, o);
-    tf_table_note(t, "searched %g Hz to %g Hz on %zu log-spaced frequencies plus detail around "
+    tf_table_note(t,
+                  "searched %g Hz to %g Hz on %zu log-spaced frequencies plus detail around "
                   "the zeros of the driving-point response, refined to a root of d|value|/dw",
                   o->fmin_hz, o->fmax_hz, o->points);
     for (c = 0; c < nval; c++)

@@ -1,4 +1,4 @@
-/* studyplot.c: gnuplot scripts and data for the response functions (--response) and sweeps (--sweep). */
+/* studyplot.c: gnuplot scripts and data of the response functions and of the sweeps. */
 #include "tfgen/studyplot.h"
 #include "tfgen/outfile.h"
 #include "tfgen/status.h"
@@ -21,8 +21,7 @@ static int open_pair(const char *dir, const char *base, pair *fs, FILE **gp, FIL
 
     fs->gp = fs->dat = NULL;
     if (mkdir(dir, 0777) != 0 && errno != EEXIST)
-        return tf_status_set(err, TF_EIO, "cannot create directory '%s': %s", dir,
-                             strerror(errno));
+        return tf_status_set(err, TF_EIO, "cannot create directory '%s': %s", dir, strerror(errno));
     if ((size_t)snprintf(path, sizeof path, "%s/%s.dat", dir, base) >= sizeof path)
         return tf_status_set(err, TF_EINPUT, "figure directory name too long");
     if ((rc = tf_outfile_open(path, &fs->dat, err)) != TF_OK)
@@ -81,8 +80,10 @@ static void script_head(FILE *fp, const char *base, const char *what, const char
     fprintf(fp, "# %s.gp: %s\n", base, what);
     fprintf(fp, "# Written by tfgen %s from the model %s.\n", option, source);
     fprintf(fp, "# Render it in this directory: gnuplot %s.gp          (PNG)\n", base);
-    fprintf(fp, "#                              gnuplot -e 'term=\"pdfcairo\"' %s.gp   "
-                "(or \"svg\")\n\n", base);
+    fprintf(fp,
+            "#                              gnuplot -e 'term=\"pdfcairo\"' %s.gp   "
+            "(or \"svg\")\n\n",
+            base);
     fprintf(fp, "if (!exists(\"term\")) term = \"pngcairo\"   # pngcairo, pdfcairo or svg\n");
     fprintf(fp, "base = \"%s\"\n\n", base);
     fprintf(fp, "set encoding utf8\n"
@@ -160,9 +161,8 @@ int tf_studyplot_response(const char *dir, const char *source, const tf_studyplo
     fprintf(gp, "plot for [k=1:n] base.\".dat\" index 0 using 1:(column(2*k+1)) with lines "
                 "title word(names, k) noenhanced\n");
     fprintf(gp, "unset multiplot\n");
-    return close_pair(&fs, ferror(gp) || ferror(dat) ? tf_status_set(err, TF_EIO, "write error")
-                                                       : TF_OK,
-                      err);
+    return close_pair(
+        &fs, ferror(gp) || ferror(dat) ? tf_status_set(err, TF_EIO, "write error") : TF_OK, err);
 }
 
 int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, size_t p,
@@ -185,8 +185,8 @@ int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, si
         snprintf(unit, sizeof unit, "%s",
                  o->spec.name[strlen(o->spec.name) - 1] == 'k' ? "N/m" : "N s/m");
     else
-        snprintf(unit, sizeof unit, "%s", o->spec.name[strlen(o->spec.name) - 1] == 'k'
-                                              ? "kgf/m" : "kgf s/m");
+        snprintf(unit, sizeof unit, "%s",
+                 o->spec.name[strlen(o->spec.name) - 1] == 'k' ? "kgf/m" : "kgf s/m");
     /* Data: one index per output; within it one block per peak number
      * (value, f_hz, mag_db), so that gnuplot joins a peak across values. */
     for (k = 0; k < p; k++) {
@@ -223,8 +223,9 @@ int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, si
         fprintf(gp, "%s%s", k ? " " : "", m->mass[out[k]].name);
     fprintf(gp, "\"\nn = %zu\n\n", p);
     fprintf(gp, "set multiplot layout 2,1 title \"Resonance peaks of the %s gain against ",
-            o->quantity == TF_DISP ? "displacement" : o->quantity == TF_VEL ? "velocity"
-                                                                            : "acceleration");
+            o->quantity == TF_DISP  ? "displacement"
+            : o->quantity == TF_VEL ? "velocity"
+                                    : "acceleration");
     gp_text(gp, o->spec.name);
     fprintf(gp, "\"\n%sset xlabel \"", o->spec.log ? "set logscale x\n" : "");
     gp_text(gp, o->spec.name);
@@ -236,7 +237,6 @@ int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, si
                 "plot for [k=1:n] base.\".dat\" index (k-1) using 1:3 with linespoints pt 7 "
                 "ps 0.6 lc k title word(names, k) noenhanced\n"
                 "unset multiplot\n");
-    return close_pair(&fs, ferror(gp) || ferror(dat) ? tf_status_set(err, TF_EIO, "write error")
-                                                       : TF_OK,
-                      err);
+    return close_pair(
+        &fs, ferror(gp) || ferror(dat) ? tf_status_set(err, TF_EIO, "write error") : TF_OK, err);
 }

@@ -71,8 +71,10 @@ int tf_sweep_parse(const char *text, tf_sweep_spec *s, char *err)
         return tf_status_set(err, TF_EINPUT, "--sweep %s: one value needs TO = FROM", text);
     return TF_OK;
 syntax:
-    return tf_status_set(err, TF_EINPUT, "--sweep %s: expected NAME=FROM:TO:N or "
-                         "NAME=FROM:TO:N:log (NAME as for --set)", text);
+    return tf_status_set(err, TF_EINPUT,
+                         "--sweep %s: expected NAME=FROM:TO:N or "
+                         "NAME=FROM:TO:N:log (NAME as for --set)",
+                         text);
 }
 
 double tf_sweep_value(const tf_sweep_spec *s, size_t i)
@@ -89,8 +91,7 @@ double tf_sweep_value(const tf_sweep_spec *s, size_t i)
     return s->from + t * (s->to - s->from);
 }
 
-int tf_sweep_model(const tf_model *m, const tf_sweep_spec *s, size_t i, tf_model **out,
-                   char *err)
+int tf_sweep_model(const tf_model *m, const tf_sweep_spec *s, size_t i, tf_model **out, char *err)
 {
     char assignment[sizeof s->name + 40];
     tf_model *c = tf_model_copy(m);
@@ -125,8 +126,8 @@ static int value_peaks(const tf_model *m, const size_t *out, size_t p, const tf_
         (rc = tf_ss_build(mv, out, p, &ss, err)) != TF_OK ||
         (rc = tf_zpk_build(ss, o->quantity, &z, err)) != TF_OK ||
         (rc = tf_peaks_ss_alloc(ss, o->quantity, &g, err)) != TF_OK ||
-        (rc = tf_peaks_grid(z, 2.0 * M_PI * o->fmin_hz, 2.0 * M_PI * o->fmax_hz, o->points, &w,
-                            &nw, err)) != TF_OK)
+        (rc = tf_peaks_grid(z, 2.0 * M_PI * o->fmin_hz, 2.0 * M_PI * o->fmax_hz, o->points, &w, &nw,
+                            err)) != TF_OK)
         goto done;
     for (k = 0; k < p; k++) {
         tf_peak *pk = NULL;
@@ -169,8 +170,8 @@ done:
 int tf_sweep_report(FILE *fp, const tf_model *m, const size_t *out, size_t p,
                     const tf_sweep_opts *o, char *err)
 {
-    static const tf_column cols[] = {{"value", TF_COL_NUM}, {"output", TF_COL_STR},
-                                     {"peak", TF_COL_INT},  {"f_hz", TF_COL_NUM},
+    static const tf_column cols[] = {{"value", TF_COL_NUM},  {"output", TF_COL_STR},
+                                     {"peak", TF_COL_INT},   {"f_hz", TF_COL_NUM},
                                      {"mag_db", TF_COL_NUM}, {"w_rad_s", TF_COL_NUM}};
     tf_sweep_row *row = NULL;
     size_t nrow = 0, cap = 0, vi, i, k;
@@ -195,11 +196,13 @@ int tf_sweep_report(FILE *fp, const tf_model *m, const size_t *out, size_t p,
     tf_table_note(t, "model %s; force at '%s'; %s = %.17g to %.17g, %zu values, %s spacing",
                   m->source, m->mass[m->force].name, o->spec.name, o->spec.from, o->spec.to,
                   o->spec.n, o->spec.log ? "log" : "linear");
-    tf_table_note(t, "peaks of the %s gain (dB) searched from %g to %g Hz on %zu log-spaced "
+    tf_table_note(t,
+                  "peaks of the %s gain (dB) searched from %g to %g Hz on %zu log-spaced "
                   "frequencies plus detail around the poles, refined to a root of d|H|/dw; "
                   "peak numbers count in increasing frequency at each value",
-                  o->quantity == TF_DISP ? "displacement" : o->quantity == TF_VEL ? "velocity"
-                                                                                  : "acceleration",
+                  o->quantity == TF_DISP  ? "displacement"
+                  : o->quantity == TF_VEL ? "velocity"
+                                          : "acceleration",
                   o->fmin_hz, o->fmax_hz, o->points);
     for (k = 0; k < p; k++) {
         size_t count = 0;

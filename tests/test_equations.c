@@ -1,4 +1,4 @@
-/* test_equations.c: generated equations of motion against hand-written text and the assembled M, B, K. */
+/* test_equations.c: generated equations against hand-written text and the assembled M, B, K. */
 #include "testutil.h"
 
 #include "tfgen/equations.h"

@@ -1,4 +1,4 @@
-/* test_response.c: biodynamic response functions against closed forms, identities and a second solver. */
+/* test_response.c: response functions against closed forms, identities and a second solver. */
 #include "testutil.h"
 
 #include "tfgen/freqresp.h"
@@ -240,10 +240,8 @@ static void test_paper_reference(void **state)
         assert_crel(eval1(r, w, TF_RESP_APPARENT_MASS), CMPLX(ref[i].m_re, ref[i].m_im), 1e-13);
         assert_crel(eval1(r, w, TF_RESP_BODY_APPARENT_MASS), CMPLX(ref[i].mb_re, ref[i].mb_im),
                     1e-13);
-        assert_crel(eval1(r, w, TF_RESP_TRANSMISSIBILITY), CMPLX(ref[i].t_re, ref[i].t_im),
-                    1e-13);
-        assert_crel(eval1(r, w, TF_RESP_IMPEDANCE), I * w * CMPLX(ref[i].m_re, ref[i].m_im),
-                    1e-13);
+        assert_crel(eval1(r, w, TF_RESP_TRANSMISSIBILITY), CMPLX(ref[i].t_re, ref[i].t_im), 1e-13);
+        assert_crel(eval1(r, w, TF_RESP_IMPEDANCE), I * w * CMPLX(ref[i].m_re, ref[i].m_im), 1e-13);
     }
     tf_response_free(r);
     tf_model_free(m);
@@ -282,8 +280,8 @@ static void test_paper_body_mass_oracle(void **state)
                                 (i == j ? w * w * ss->mvec[i + 1] : 0.0);
             rhs[j] = -ss->mvec[j + 1];
         }
-        assert_int_equal(LAPACKE_zgesv(LAPACK_COL_MAJOR, (lapack_int)nb, 1, d, (lapack_int)nb,
-                                       ipiv, rhs, (lapack_int)nb),
+        assert_int_equal(LAPACKE_zgesv(LAPACK_COL_MAJOR, (lapack_int)nb, 1, d, (lapack_int)nb, ipiv,
+                                       rhs, (lapack_int)nb),
                          0);
         for (l = 0; l < m->n_link; l++)
             if (m->link[l].a == 0 || m->link[l].b == 0) {
@@ -401,8 +399,7 @@ static void test_errors(void **state)
     assert_int_equal(tf_response_eval(r0, 0.0, TF_RESP_APPARENT_MASS, v, err), TF_EINPUT);
     assert_int_equal(tf_response_eval(r0, -1.0, TF_RESP_APPARENT_MASS, v, err), TF_EINPUT);
     /* A workspace without slopes refuses derivatives. */
-    assert_int_equal(tf_response_eval_deriv(r0, 1.0, TF_RESP_APPARENT_MASS, v, dv, err),
-                     TF_EINPUT);
+    assert_int_equal(tf_response_eval_deriv(r0, 1.0, TF_RESP_APPARENT_MASS, v, dv, err), TF_EINPUT);
     tf_response_free(r0);
     tf_response_free(NULL);
     tf_model_free(m);
@@ -444,11 +441,17 @@ static void test_errors(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_free_mass),          cmocka_unit_test(test_grounded_mass),
-        cmocka_unit_test(test_two_masses_floating), cmocka_unit_test(test_two_masses_grounded),
-        cmocka_unit_test(test_rigid_link),         cmocka_unit_test(test_paper_identities),
-        cmocka_unit_test(test_paper_reference),    cmocka_unit_test(test_paper_body_mass_oracle), cmocka_unit_test(test_against_lu),
-        cmocka_unit_test(test_derivatives),        cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_free_mass),
+        cmocka_unit_test(test_grounded_mass),
+        cmocka_unit_test(test_two_masses_floating),
+        cmocka_unit_test(test_two_masses_grounded),
+        cmocka_unit_test(test_rigid_link),
+        cmocka_unit_test(test_paper_identities),
+        cmocka_unit_test(test_paper_reference),
+        cmocka_unit_test(test_paper_body_mass_oracle),
+        cmocka_unit_test(test_against_lu),
+        cmocka_unit_test(test_derivatives),
+        cmocka_unit_test(test_errors),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);

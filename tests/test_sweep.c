@@ -1,4 +1,4 @@
-/* test_sweep.c: --set and --sweep change exactly the named parameter; sweep peaks against closed forms. */
+/* test_sweep.c: --set and --sweep change exactly the named parameter; sweep peaks, closed forms. */
 #include "testutil.h"
 
 #include "tfgen/ss.h"
@@ -66,8 +66,9 @@ static void assert_only(const tf_ss *x, const tf_ss *y, const tf_model *m, long 
     }
     for (i = 0; i < n; i++) {
         size_t row_mass = i / 2;
-        int row_touched = which == 'm' ? row_mass == mass
-                                       : (row_mass == m->link[link].a || row_mass == m->link[link].b);
+        int row_touched = which == 'm'
+                              ? row_mass == mass
+                              : (row_mass == m->link[link].a || row_mass == m->link[link].b);
 
         for (j = 0; j < n; j++)
             if (!(row_touched && i % 2 == 0))
@@ -184,9 +185,10 @@ static void test_set_errors(void **state)
     tf_model *m = NULL, *c;
     char err[TF_ERRLEN];
     static const char *const bad[] = {
-        "mass.seat=",      "mass.seat=12kg",  "mass.seat=-1",   "mass.seat=0x10", "mass.seat=inf",
-        "mass.seat=1e999", "link.L.k=-5",     "link.L=3",       "link.L.x=3",     "link..k=3",
-        "mass.=3",         "=3",              "link.L.k",       "Mass.seat=12",   "link.L.k= 3",
+        "mass.seat=",    "mass.seat=12kg",  "mass.seat=-1", "mass.seat=0x10",
+        "mass.seat=inf", "mass.seat=1e999", "link.L.k=-5",  "link.L=3",
+        "link.L.x=3",    "link..k=3",       "mass.=3",      "=3",
+        "link.L.k",      "Mass.seat=12",    "link.L.k= 3",
     };
     size_t i;
 
@@ -220,10 +222,21 @@ static void test_sweep_parse(void **state)
     tf_sweep_spec s;
     char err[TF_ERRLEN];
     static const char *const bad[] = {
-        "link.L.k",         "link.L.k=1:2",       "link.L.k=1:2:0",   "link.L.k=1:2:-3",
-        "link.L.k=1:2:x",   "link.L.k=a:2:3",     "link.L.k=1:nan:3", "link.L.k=1:2:3:lin",
-        "link.L.k=0:2:3:log", "link.L.k=1:-2:3:log", "link.L.k=1:2:1",  "=1:2:3",
-        "link.L.k=1:2:100001", "link.L.k=1:2:3:",  "link.L.k=1::3",
+        "link.L.k",
+        "link.L.k=1:2",
+        "link.L.k=1:2:0",
+        "link.L.k=1:2:-3",
+        "link.L.k=1:2:x",
+        "link.L.k=a:2:3",
+        "link.L.k=1:nan:3",
+        "link.L.k=1:2:3:lin",
+        "link.L.k=0:2:3:log",
+        "link.L.k=1:-2:3:log",
+        "link.L.k=1:2:1",
+        "=1:2:3",
+        "link.L.k=1:2:100001",
+        "link.L.k=1:2:3:",
+        "link.L.k=1::3",
     };
     size_t i;
 
@@ -364,9 +377,9 @@ static void test_sweep_failure(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_set_exact),      cmocka_unit_test(test_set_table1),
-        cmocka_unit_test(test_set_errors),     cmocka_unit_test(test_sweep_parse),
-        cmocka_unit_test(test_sweep_models),   cmocka_unit_test(test_sweep_closed_form),
+        cmocka_unit_test(test_set_exact),     cmocka_unit_test(test_set_table1),
+        cmocka_unit_test(test_set_errors),    cmocka_unit_test(test_sweep_parse),
+        cmocka_unit_test(test_sweep_models),  cmocka_unit_test(test_sweep_closed_form),
         cmocka_unit_test(test_sweep_failure),
     };
 

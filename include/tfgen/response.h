@@ -1,4 +1,4 @@
-/* response.h: biodynamic response functions (ISO 5982): apparent mass, impedance, transmissibility. */
+/* response.h: the biodynamic response functions of ISO 5982 (apparent mass, impedance, ...). */
 #ifndef TFGEN_RESPONSE_H
 #define TFGEN_RESPONSE_H
 
@@ -91,14 +91,15 @@ int tf_response_eval(tf_response *r, double omega, tf_response_kind kind, double
 
 /* As tf_response_eval, and also the derivatives dR/dw (unit per rad/s) into
  * dv[0..count); the workspace must have been allocated with slopes. */
-int tf_response_eval_deriv(tf_response *r, double omega, tf_response_kind kind,
-                           double complex *v, double complex *dv, char *err);
+int tf_response_eval_deriv(tf_response *r, double omega, tf_response_kind kind, double complex *v,
+                           double complex *dv, char *err);
 
 /*
  * A gain function for the peak search of peaks.h (a tf_gain_fn): with ctx a
  * tf_response_gain_ctx, the value k of the context's kind at w rad/s as
  * *db = 20 log10 |R_k(jw)| (dB re 1 of the kind's unit) and *slope =
- * d ln|R_k| / d ln w = w Re(R_k' / R_k).  Needs a workspace with slopes.
+ * d ln|R_k| / d ln w = w Re(R_k' / R_k) (unless slope is NULL: the gain
+ * alone).  Needs a workspace with slopes.
  */
 typedef struct {
     tf_response *r;
@@ -127,10 +128,10 @@ typedef struct {
     size_t nkind;
     double fmin_hz, fmax_hz; /* the grid: points log-spaced frequencies, both ends exact */
     size_t points;
-    int rad;                 /* frequency column in rad/s instead of Hz */
+    int rad; /* frequency column in rad/s instead of Hz */
     tf_format format;
-    const char *plot_dir;    /* --response also writes response_<stem>.gp/.dat there
-                                (studyplot.h), one figure per function; NULL: none */
+    const char *plot_dir; /* --response also writes response_<stem>.gp/.dat there
+                             (studyplot.h), one figure per function; NULL: none */
 } tf_response_opts;
 
 /*

@@ -22,16 +22,16 @@
 /* One response-function figure: magnitude above phase on a log frequency
  * axis, one curve per value, peaks marked. */
 typedef struct {
-    const char *base;       /* file name without extension: "response_apparent_mass" */
-    const char *title;      /* figure title */
-    const char *ylabel;     /* magnitude axis label, with the unit */
-    int log_mag;            /* magnitude on a log axis */
-    size_t nval;            /* curves */
+    const char *base;        /* file name without extension: "response_apparent_mass" */
+    const char *title;       /* figure title */
+    const char *ylabel;      /* magnitude axis label, with the unit */
+    int log_mag;             /* magnitude on a log axis */
+    size_t nval;             /* curves */
     const char *const *name; /* nval curve names */
-    const double *f;        /* nf frequencies, Hz */
+    const double *f;         /* nf frequencies, Hz */
     size_t nf;
-    const double *mag;      /* nf x nval magnitudes (mag[i * nval + c]) */
-    const double *phase;    /* nf x nval phases, degrees */
+    const double *mag;          /* nf x nval magnitudes (mag[i * nval + c]) */
+    const double *phase;        /* nf x nval phases, degrees */
     const tf_peak *const *peak; /* nval arrays of npeak[c] peaks (omega rad/s, mag_db) */
     const size_t *npeak;
 } tf_studyplot_curves;

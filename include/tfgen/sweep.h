@@ -1,4 +1,4 @@
-/* sweep.h: parameter studies: how each output's resonance peaks move as one model parameter varies. */
+/* sweep.h: parameter studies: how the resonance peaks move as one model parameter varies. */
 #ifndef TFGEN_SWEEP_H
 #define TFGEN_SWEEP_H
 
@@ -39,8 +39,7 @@ double tf_sweep_value(const tf_sweep_spec *s, size_t i);
  * freed with tf_model_free.  TF_EINPUT for an unknown parameter or a value
  * the parameter cannot take (a mass <= 0, ...).
  */
-int tf_sweep_model(const tf_model *m, const tf_sweep_spec *s, size_t i, tf_model **out,
-                   char *err);
+int tf_sweep_model(const tf_model *m, const tf_sweep_spec *s, size_t i, tf_model **out, char *err);
 
 /* One peak found by a sweep. */
 typedef struct {
@@ -58,7 +57,7 @@ typedef struct {
     double fmin_hz, fmax_hz; /* the search range, the same for every value */
     size_t points;           /* log-spaced grid before detail around the poles */
     tf_format format;
-    const char *plot_dir;    /* also write sweep.gp and sweep.dat there; NULL: no figure */
+    const char *plot_dir; /* also write sweep.gp and sweep.dat there; NULL: no figure */
 } tf_sweep_opts;
 
 /*
