@@ -314,7 +314,7 @@ static int write_bode(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_
         goto done;
     fprintf(fp, "# fig20_bode.dat: tfgen --figures; model %s; %s response to the force at '%s'\n",
             m->source, quantity_word(o->quantity), m->mass[m->force].name);
-    fprintf(fp, "# %zu frequencies (%zu log-spaced plus detail around the poles); gain in dB re "
+    fprintf(fp, "# %zu frequencies (%zu log-spaced plus detail around the poles and zeros); gain in dB re "
                 "1 %s, phase in degrees\n# w_rad_s", nw, o->points,
             o->quantity == TF_DISP ? "m/N" : o->quantity == TF_VEL ? "m/s/N" : "m/s^2/N");
     for (k = 0; k < p; k++)

@@ -177,8 +177,8 @@ int tf_paper_parse(const char *text, size_t len, const char *source, tf_paper **
                 p->row = r;
                 cap = ncap;
             }
-            if ((rc = parse_row(s, e > s && e[-1] == '\r' ? e - 1 : e, ln, source,
-                                &p->row[p->n], err)) != TF_OK)
+            if ((rc = parse_row(s, e > s && e[-1] == '\r' ? e - 1 : e, ln, source, &p->row[p->n],
+                                err)) != TF_OK)
                 goto fail;
             p->n++;
         }

@@ -25,7 +25,7 @@ struct tf_peaks_ss {
     tf_freqresp *aug;   /* ([A I; 0 A], [0; b], [C 0]): c (jwI - A)^-2 b */
     size_t p;
     tf_quantity q;
-    double last_w;           /* the frequency h and d hold, or 0 */
+    double last_w, last_wd;  /* the frequencies h and d hold, or 0 */
     double complex *h, *d;   /* p responses and p second-resolvent products */
 };
 
@@ -99,10 +99,15 @@ int tf_peaks_ss_gain(void *ctx, size_t k, double omega, double *db, double *slop
 
     if (omega != g->last_w) {
         g->last_w = 0.0;
-        if ((rc = tf_freqresp_eval(g->plain, omega, g->h, err)) != TF_OK ||
-            (rc = tf_freqresp_eval(g->aug, omega, g->d, err)) != TF_OK)
+        g->last_wd = 0.0;
+        if ((rc = tf_freqresp_eval(g->plain, omega, g->h, err)) != TF_OK)
             return rc;
         g->last_w = omega;
+    }
+    if (slope != NULL && omega != g->last_wd) {
+        if ((rc = tf_freqresp_eval(g->aug, omega, g->d, err)) != TF_OK)
+            return rc;
+        g->last_wd = omega;
     }
     h = g->h[k];
     hq = tf_freqresp_quantity(h, omega, g->q);
@@ -114,7 +119,8 @@ int tf_peaks_ss_gain(void *ctx, size_t k, double omega, double *db, double *slop
     *db = tf_freqresp_db(hq);
     /* d ln|H| / d ln w = w Re(conj(H) dH/dw) / |H|^2 with dH/dw = -j D,
      * D = c (jwI - A)^-2 b; the quantity adds m = 0, 1 or 2. */
-    *slope = m + omega * cimag(conj(h) * g->d[k]) / a2;
+    if (slope != NULL)
+        *slope = m + omega * cimag(conj(h) * g->d[k]) / a2;
     return TF_OK;
 }
 
@@ -196,13 +202,55 @@ static int brent_root(const gain_call *c, double a, double b, double fa, double 
     return TF_OK;
 }
 
+/* The slope at grid point i, evaluated once (s[i] is NAN until then). */
+static int slope_at_point(const gain_call *c, const double *w, double *s, size_t i, char *err)
+{
+    double db;
+
+    if (!isnan(s[i]))
+        return TF_OK;
+    return c->fn(c->ctx, c->k, w[i], &db, &s[i], err);
+}
+
+/*
+ * Picks the bracket of a maximum near grid point i (a local maximum of the
+ * sampled gain, or an end interval): [a, b] with slope > tol at a and
+ * < -tol at b, trying [i-1, i+1], then its halves.  *a = *b when the
+ * neighbourhood is flat to TF_PEAK_SLOPE_TOL (rounding, not a peak).
+ */
+static int bracket(const gain_call *c, const double *w, double *s, size_t lo, size_t mid,
+                   size_t hi, size_t *a, size_t *b, char *err)
+{
+    int rc;
+
+    *a = *b = mid;
+    if ((rc = slope_at_point(c, w, s, lo, err)) != TF_OK ||
+        (rc = slope_at_point(c, w, s, hi, err)) != TF_OK)
+        return rc;
+    if (s[lo] > TF_PEAK_SLOPE_TOL && s[hi] < -TF_PEAK_SLOPE_TOL) {
+        *a = lo;
+        *b = hi;
+        return TF_OK;
+    }
+    if (mid == lo || mid == hi || (rc = slope_at_point(c, w, s, mid, err)) != TF_OK)
+        return rc;
+    if (s[lo] > TF_PEAK_SLOPE_TOL && s[mid] < -TF_PEAK_SLOPE_TOL) {
+        *a = lo;
+        *b = mid;
+    } else if (s[mid] > TF_PEAK_SLOPE_TOL && s[hi] < -TF_PEAK_SLOPE_TOL) {
+        *a = mid;
+        *b = hi;
+    }
+    return TF_OK;
+}
+
 int tf_peaks_find(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw, tf_peak **out,
                   size_t *npeak, char *err)
 {
     gain_call c = {fn, ctx, k};
     double *s = malloc(nw * sizeof *s), *db = malloc(nw * sizeof *db);
     tf_peak *pk = NULL;
-    size_t i, np = 0, last_up = nw;
+    size_t i, np = 0;
     int rc = TF_OK;
 
     *out = NULL;
@@ -211,49 +259,66 @@ int tf_peaks_find(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw
         rc = tf_status_set(err, TF_EINPUT, "a peak search needs at least 2 frequencies");
         goto done;
     }
-    if (!s || !db || (pk = malloc(nw / 2 * sizeof *pk + sizeof *pk)) == NULL) {
+    if (!s || !db || (pk = malloc(nw / 2 * sizeof *pk + 2 * sizeof *pk)) == NULL) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nw);
         goto done;
     }
-    for (i = 0; i < nw; i++)
-        if ((rc = fn(ctx, k, w[i], &db[i], &s[i], err)) != TF_OK)
-            goto done;
-    /* A maximum lies between the last point rising (slope > tol) and the
-     * next point falling (slope < -tol); flat points between are skipped. */
+    /* The gain on the grid; slopes only where a maximum may be, since they
+     * cost a solve of twice the size. */
     for (i = 0; i < nw; i++) {
-        if (s[i] > TF_PEAK_SLOPE_TOL) {
-            last_up = i;
-        } else if (s[i] < -TF_PEAK_SLOPE_TOL && last_up < nw) {
-            double u;
-            double ua = log(w[last_up]), ub = log(w[i]), dbu, su;
+        s[i] = NAN;
+        if ((rc = fn(ctx, k, w[i], &db[i], NULL, err)) != TF_OK)
+            goto done;
+    }
+    /* Candidates in increasing frequency: the first interval (a maximum
+     * between w[0] and w[1] need not show in the samples), every sampled
+     * local maximum, the last interval. */
+    for (i = 0; i < nw; i++) {
+        size_t a, b;
+        int local = i > 0 && i + 1 < nw && db[i] > db[i - 1] && db[i] >= db[i + 1];
+        double u, ua, ub, dbu, su;
 
-            rc = brent_root(&c, ua, ub, s[last_up], s[i], &u, err);
-            if (rc == TF_OK)
-                rc = fn(ctx, k, exp(u), &dbu, &su, err);
-            if (rc != TF_OK) {
-                /* The slope runs to +inf and back from -inf only across a
-                 * pole on the axis: an undamped mode, whose peak is infinite. */
-                if (rc == TF_ENUMERIC)
-                    tf_status_set(err, rc, "the gain is unbounded between %.9g and %.9g Hz: a "
-                                  "pole on the frequency axis (an undamped mode) has no finite "
-                                  "peak", w[last_up] / (2.0 * M_PI), w[i] / (2.0 * M_PI));
-                goto done;
-            }
-            pk[np].omega = exp(u);
-            pk[np].mag_db = dbu;
-            /* The slope's root is the maximum: the gain there is at least
-             * that of the bracket's ends, up to rounding.  A grid end point
-             * higher still would mean an evaluation in trouble. */
-            if (dbu < fmax(db[last_up], db[i]) - 1e-9) {
-                rc = tf_status_set(err, TF_ENUMERIC,
-                                   "peak refinement near %.6g rad/s lost accuracy (%.17g dB "
-                                   "below the grid's %.17g dB)",
-                                   pk[np].omega, dbu, fmax(db[last_up], db[i]));
-                goto done;
-            }
-            np++;
-            last_up = nw;
+        if (i == 0 && !(nw > 2 && db[1] > db[0] && db[1] >= db[2]))
+            rc = bracket(&c, w, s, 0, 0, 1, &a, &b, err);
+        else if (local)
+            rc = bracket(&c, w, s, i - 1, i, i + 1, &a, &b, err);
+        else if (i == nw - 1 && !(nw > 2 && db[nw - 2] > db[nw - 3] && db[nw - 2] >= db[nw - 1]))
+            rc = bracket(&c, w, s, nw - 2, nw - 1, nw - 1, &a, &b, err);
+        else
+            continue;
+        if (rc != TF_OK)
+            goto done;
+        if (a == b)
+            continue;
+        ua = log(w[a]);
+        ub = log(w[b]);
+        rc = brent_root(&c, ua, ub, s[a], s[b], &u, err);
+        if (rc == TF_OK)
+            rc = fn(ctx, k, exp(u), &dbu, &su, err);
+        if (rc != TF_OK) {
+            /* The slope runs to +inf and back from -inf only across a
+             * pole on the axis: an undamped mode, whose peak is infinite. */
+            if (rc == TF_ENUMERIC)
+                tf_status_set(err, rc, "the gain is unbounded between %.9g and %.9g Hz: a "
+                              "pole on the frequency axis (an undamped mode) has no finite "
+                              "peak", w[a] / (2.0 * M_PI), w[b] / (2.0 * M_PI));
+            goto done;
         }
+        /* The slope's root is the maximum: the gain there is at least that
+         * of the bracket's ends, up to rounding.  A grid point higher still
+         * would mean an evaluation in trouble. */
+        if (dbu < fmax(db[a], db[b]) - 1e-9) {
+            rc = tf_status_set(err, TF_ENUMERIC,
+                               "peak refinement near %.6g rad/s lost accuracy (%.17g dB below "
+                               "the grid's %.17g dB)", exp(u), dbu, fmax(db[a], db[b]));
+            goto done;
+        }
+        /* Neighbouring brackets share an end; a root found twice counts once. */
+        if (np > 0 && fabs(u - log(pk[np - 1].omega)) <= 8.0 * DBL_EPSILON * fabs(u))
+            continue;
+        pk[np].omega = exp(u);
+        pk[np].mag_db = dbu;
+        np++;
     }
     if (np == 0) {
         free(pk);
@@ -408,7 +473,9 @@ int tf_peaks_range(const tf_zpk *z, double fmin_hz, double fmax_hz, double *wmin
 int tf_peaks_grid(const tf_zpk *z, double wmin, double wmax, size_t npts, double **w, size_t *nw,
                   char *err)
 {
-    double *core;
+    double *core = NULL;
+    double complex *roots = NULL;
+    size_t nr = z->n, k, i;
     int rc;
 
     *w = NULL;
@@ -418,12 +485,26 @@ int tf_peaks_grid(const tf_zpk *z, double wmin, double wmax, size_t npts, double
                              "figure, got %zu", npts);
     if (npts > TF_MAX_POINTS)
         return tf_status_set(err, TF_EINPUT, "--points must be at most %u", (unsigned)TF_MAX_POINTS);
-    if ((core = malloc(npts * sizeof *core)) == NULL)
-        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", npts);
-    rc = tf_freqresp_grid(wmin, wmax, npts, core, err);
-    if (rc == TF_OK)
-        rc = tf_peaks_grid_detail(z->pole, z->n, core, npts, w, nw, err);
+    for (k = 0; k < z->p; k++)
+        nr += z->n_zero[k];
+    core = malloc(npts * sizeof *core);
+    roots = malloc((nr ? nr : 1) * sizeof *roots);
+    if (core == NULL || roots == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", npts);
+        goto done;
+    }
+    /* Lightly damped zeros matter as much as poles: a maximum between two
+     * sharp antiresonances is a peak too, and the notches' depth is drawn. */
+    memcpy(roots, z->pole, z->n * sizeof *roots);
+    nr = z->n;
+    for (k = 0; k < z->p; k++)
+        for (i = 0; i < z->n_zero[k]; i++)
+            roots[nr++] = z->zero[k * z->n + i];
+    if ((rc = tf_freqresp_grid(wmin, wmax, npts, core, err)) == TF_OK)
+        rc = tf_peaks_grid_detail(roots, nr, core, npts, w, nw, err);
+done:
     free(core);
+    free(roots);
     return rc;
 }
 
@@ -480,7 +561,7 @@ int tf_peaks_report(FILE *fp, const tf_model *m, const tf_ss *ss, const tf_peaks
     tf_table_note(t, "model %s; force at '%s'; peaks of the %s gain in dB re 1 %s", m->source,
                   m->mass[m->force].name, quantity_name(o->quantity), quantity_unit(o->quantity));
     tf_table_note(t, "searched %.6g to %.6g Hz (%s) on %zu frequencies (%zu log-spaced plus "
-                  "detail around the poles), refined to a root of d|H|/dw",
+                  "detail around the poles and zeros), refined to a root of d|H|/dw",
                   wmin / (2.0 * M_PI), wmax / (2.0 * M_PI),
                   o->fmin_hz > 0.0 && o->fmax_hz > 0.0 ? "--fmin/--fmax" :
                   o->fmin_hz > 0.0 || o->fmax_hz > 0.0 ? "partly automatic" :

@@ -29,8 +29,7 @@ static void mul_lin(double *coef, size_t d, double r)
         coef[i] -= r * coef[i - 1];
 }
 
-int tf_poly_from_roots(const double complex *roots, size_t n, double lead, double *coef,
-                       char *err)
+int tf_poly_from_roots(const double complex *roots, size_t n, double lead, double *coef, char *err)
 {
     unsigned char *used = calloc(n ? n : 1, 1);
     size_t i, j, d = 0, nzero = 0;

@@ -199,7 +199,8 @@ int tf_printed_gain(void *ctx, size_t k, double omega, double *db, double *slope
         return tf_status_set(err, TF_ENUMERIC, "the printed form of Figure %d is %s at %.17g rad/s",
                              tf_printed_figure(c->pt[k]), a > 0.0 ? "unbounded" : "0", omega);
     *db = tf_freqresp_db(hq);
-    *slope = m + creal(dl);
+    if (slope != NULL)
+        *slope = m + creal(dl);
     return TF_OK;
 }
 
@@ -291,10 +292,10 @@ int tf_printed_report(FILE *fp, const tf_model *m, const tf_ss *ss, const tf_pap
             goto done;
         /* The largest gain difference over the grid. */
         for (i = 0; i < nw; i++) {
-            double gm, gp, s;
+            double gm, gp;
 
-            if ((rc = tf_peaks_ss_gain(g, k, w[i], &gm, &s, err)) != TF_OK ||
-                (rc = tf_printed_gain(&pc, k, w[i], &gp, &s, err)) != TF_OK)
+            if ((rc = tf_peaks_ss_gain(g, k, w[i], &gm, NULL, err)) != TF_OK ||
+                (rc = tf_printed_gain(&pc, k, w[i], &gp, NULL, err)) != TF_OK)
                 goto done;
             if (fabs(gp - gm) > dev[k] || i == 0) {
                 dev[k] = fabs(gp - gm);

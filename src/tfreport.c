@@ -44,18 +44,24 @@ static void zero_pole_note(tf_table *t, const tf_zpk *z)
     if (fl == 1 && sf == 0) {
         tf_table_note(t, "2 poles at s = 0: free-floating body (no link to ground)");
     } else if (sf == 0) {
-        tf_table_note(t, "%zu poles at s = 0: %zu free-floating parts (no link to ground), a "
-                      "double pole each", nz, fl);
+        tf_table_note(t,
+                      "%zu poles at s = 0: %zu free-floating parts (no link to ground), a "
+                      "double pole each",
+                      nz, fl);
     } else if (fl == 0) {
-        tf_table_note(t, "%zu pole%s at s = 0: %zu part%s held by dampers alone (no spring path "
-                      "to ground), one pole each", nz, nz == 1 ? "" : "s", sf, sf == 1 ? "" : "s");
+        tf_table_note(t,
+                      "%zu pole%s at s = 0: %zu part%s held by dampers alone (no spring path "
+                      "to ground), one pole each",
+                      nz, nz == 1 ? "" : "s", sf, sf == 1 ? "" : "s");
     } else {
-        tf_table_note(t, "%zu poles at s = 0: %zu free-floating part%s (no link to ground, a "
+        tf_table_note(t,
+                      "%zu poles at s = 0: %zu free-floating part%s (no link to ground, a "
                       "double pole each) and %zu more spring-free part%s (no spring path to "
-                      "ground, one pole each)", nz, fl, fl == 1 ? "" : "s", sf, sf == 1 ? "" : "s");
+                      "ground, one pole each)",
+                      nz, fl, fl == 1 ? "" : "s", sf, sf == 1 ? "" : "s");
     }
     tf_table_note(t, "poles at s = 0 are exact (counted from the link graph), not eig's "
-                  "round-off; their damping ratio and time constant are undefined");
+                     "round-off; their damping ratio and time constant are undefined");
 }
 
 int tf_tfreport_poles(FILE *fp, tf_format fmt, const tf_zpk *z, const char *source, char *err)
@@ -71,8 +77,10 @@ int tf_tfreport_poles(FILE *fp, tf_format fmt, const tf_zpk *z, const char *sour
     memset(c, 0, sizeof c);
     if ((rc = tf_table_begin(fp, fmt, "poles", cols, 6, &t, err)) != TF_OK)
         return rc;
-    tf_table_note(t, "model %s: %zu poles, eigenvalues of A (dgeevx, balanced), sorted by "
-                  "frequency", source, z->n);
+    tf_table_note(t,
+                  "model %s: %zu poles, eigenvalues of A (dgeevx, balanced), sorted by "
+                  "frequency",
+                  source, z->n);
     tf_table_note(t, "wn = |p| rad/s, f = wn / 2 pi Hz, zeta = -Re p / |p|, tau = -1 / Re p s");
     zero_pole_note(t, z);
     for (i = 0; i < z->n && rc == TF_OK; i++) {
@@ -101,7 +109,7 @@ static void zero_notes(tf_table *t, const tf_zpk *z, const char *const *names)
         tf_table_note(t, "%s: %s / force, gain %.6g %s, relative degree %zu, %zu zeros%s", names[k],
                       quantity_word[z->quantity], z->gain[k], quantity_unit[z->quantity],
                       z->reldeg[k], z->n_zero[k],
-                      extra == 0  ? ""
+                      extra == 0   ? ""
                       : extra == 1 ? " (one exact zero at s = 0 from the velocity)"
                                    : " (two exact zeros at s = 0 from the acceleration)");
 }
@@ -119,8 +127,10 @@ int tf_tfreport_zeros(FILE *fp, tf_format fmt, const tf_zpk *z, const char *cons
     memset(c, 0, sizeof c);
     if ((rc = tf_table_begin(fp, fmt, "zeros", cols, 3, &t, err)) != TF_OK)
         return rc;
-    tf_table_note(t, "model %s: transmission zeros, finite eigenvalues of the system pencil "
-                  "(infinite ones deflated by the relative degree)", source);
+    tf_table_note(t,
+                  "model %s: transmission zeros, finite eigenvalues of the system pencil "
+                  "(infinite ones deflated by the relative degree)",
+                  source);
     zero_notes(t, z, names);
     for (k = 0; k < z->p && rc == TF_OK; k++)
         for (i = 0; i < z->n_zero[k] && rc == TF_OK; i++) {
@@ -174,12 +184,16 @@ int tf_tfreport_zpk(FILE *fp, tf_format fmt, const tf_zpk *z, const char *const 
 static void check_sentence(char *buf, size_t len, double e, size_t nf)
 {
     if (e <= TF_COEFF_WARN)
-        snprintf(buf, len, "self-check: the coefficient form reproduces the state-space "
-                 "(Hessenberg) response to %.2g (max relative error over %zu frequencies)", e, nf);
+        snprintf(buf, len,
+                 "self-check: the coefficient form reproduces the state-space "
+                 "(Hessenberg) response to %.2g (max relative error over %zu frequencies)",
+                 e, nf);
     else
-        snprintf(buf, len, "warning: self-check error %.2g (max relative error over %zu "
+        snprintf(buf, len,
+                 "warning: self-check error %.2g (max relative error over %zu "
                  "frequencies) above %.0g: the coefficient form is ill-conditioned for this "
-                 "model; use --zpk", e, nf, TF_COEFF_WARN);
+                 "model; use --zpk",
+                 e, nf, TF_COEFF_WARN);
 }
 
 /* Prints one polynomial in style into fp, through a buffer sized for it. */
@@ -211,7 +225,8 @@ static int tf_text(FILE *fp, tf_tf_style style, int digits, const tf_zpk *z,
     size_t k;
     int rc = TF_OK;
 
-    fprintf(fp, "%s tf: %s / force transfer functions, model %s, in %s; coefficients expanded "
+    fprintf(fp,
+            "%s tf: %s / force transfer functions, model %s, in %s; coefficients expanded "
             "from zeros and poles, descending powers of s\n",
             cm, quantity_word[z->quantity], source, quantity_unit[z->quantity]);
     for (k = 0; k < z->p; k++) {
@@ -219,8 +234,10 @@ static int tf_text(FILE *fp, tf_tf_style style, int digits, const tf_zpk *z,
         fprintf(fp, "%s %s: %s\n", cm, names[k], sentence);
     }
     if (z->n_zero_poles > 0)
-        fprintf(fp, "%s the denominator ends in exactly s^%zu: %zu exact poles at s = 0 (rigid-body "
-                "modes, from the link graph)\n", cm, z->n_zero_poles, z->n_zero_poles);
+        fprintf(fp,
+                "%s the denominator ends in exactly s^%zu: %zu exact poles at s = 0 (rigid-body "
+                "modes, from the link graph)\n",
+                cm, z->n_zero_poles, z->n_zero_poles);
     for (k = 0; k < z->p && rc == TF_OK; k++) {
         size_t nz = z->n_zero[k];
 
@@ -258,10 +275,8 @@ int tf_tfreport_tf(FILE *fp, tf_format fmt, tf_tf_style style, int digits, const
                    const tf_zpk *z, const char *const *names, const char *source,
                    const double *omega, size_t nf, double *worst, char *err)
 {
-    static const tf_column cols[] = {{"output", TF_COL_STR},
-                                     {"part", TF_COL_STR},
-                                     {"power", TF_COL_INT},
-                                     {"coeff", TF_COL_NUM}};
+    static const tf_column cols[] = {
+        {"output", TF_COL_STR}, {"part", TF_COL_STR}, {"power", TF_COL_INT}, {"coeff", TF_COL_NUM}};
     size_t p = z->p, n = z->n, k, i;
     double **num = calloc(p, sizeof *num), *den = malloc((n + 1) * sizeof *den);
     double *maxrel = malloc(p * sizeof *maxrel);
@@ -286,8 +301,8 @@ int tf_tfreport_tf(FILE *fp, tf_format fmt, tf_tf_style style, int digits, const
     for (k = 0; k < p; k++)
         if ((rc = tf_zpk_coeffs(z, k, num[k], den, err)) != TF_OK)
             goto done;
-    if ((rc = tf_zpk_coeff_error(ss, z, (const double *const *)num, den, omega, nf, maxrel,
-                                 err)) != TF_OK)
+    if ((rc = tf_zpk_coeff_error(ss, z, (const double *const *)num, den, omega, nf, maxrel, err)) !=
+        TF_OK)
         goto done;
     for (k = 0; k < p; k++)
         *worst = fmax(*worst, maxrel[k]);
@@ -297,8 +312,8 @@ int tf_tfreport_tf(FILE *fp, tf_format fmt, tf_tf_style style, int digits, const
     }
     if ((rc = tf_table_begin(fp, fmt, "tf", cols, 4, &t, err)) != TF_OK)
         goto done;
-    tf_table_note(t, "model %s: %s / force in %s, coefficients of descending powers of s",
-                  source, quantity_word[z->quantity], quantity_unit[z->quantity]);
+    tf_table_note(t, "model %s: %s / force in %s, coefficients of descending powers of s", source,
+                  quantity_word[z->quantity], quantity_unit[z->quantity]);
     for (k = 0; k < p; k++) {
         check_sentence(sentence, sizeof sentence, maxrel[k], nf);
         tf_table_note(t, "%s: %s", names[k], sentence);
@@ -342,12 +357,12 @@ static void fold_word(char *buf, size_t len, size_t m)
         snprintf(buf, len, "%zu-fold", m);
 }
 
-int tf_tfreport_check_paper(FILE *fp, tf_format fmt, const tf_model *m, char *summary,
-                            size_t len, size_t *n_differ, char *err)
+int tf_tfreport_check_paper(FILE *fp, tf_format fmt, const tf_model *m, char *summary, size_t len,
+                            size_t *n_differ, char *err)
 {
-    static const tf_column cols[] = {{"figure", TF_COL_INT},   {"output", TF_COL_STR},
-                                     {"part", TF_COL_STR},     {"power", TF_COL_INT},
-                                     {"printed", TF_COL_STR},  {"computed", TF_COL_NUM},
+    static const tf_column cols[] = {{"figure", TF_COL_INT},  {"output", TF_COL_STR},
+                                     {"part", TF_COL_STR},    {"power", TF_COL_INT},
+                                     {"printed", TF_COL_STR}, {"computed", TF_COL_NUM},
                                      {"status", TF_COL_STR}};
     tf_paper *pc = NULL;
     tf_ss *ss = NULL;
@@ -425,22 +440,27 @@ int tf_tfreport_check_paper(FILE *fp, tf_format fmt, const tf_model *m, char *su
              pc->n, counts[TF_PAPER_MATCH], counts[TF_PAPER_ROUNDOFF], counts[TF_PAPER_DIFFER]);
     if ((rc = tf_table_begin(fp, fmt, "check-paper", cols, 7, &t, err)) != TF_OK)
         goto done;
-    tf_table_note(t, "model %s against the coefficients printed in Figures 21-23 "
+    tf_table_note(t,
+                  "model %s against the coefficients printed in Figures 21-23 "
                   "(data/paper-coefficients.tsv); a printed value matches when the computed one "
-                  "is within one unit of its last significant digit", m->source);
+                  "is within one unit of its last significant digit",
+                  m->source);
     tf_table_note(t, "%s", summary);
     fold_word(fold, sizeof fold, z->n_zero_poles);
     for (i = 0; i < pc->n; i++) {
         const tf_paper_coef *r = &pc->row[i];
 
         if (st[i] == TF_PAPER_ROUNDOFF)
-            tf_table_note(t, "round-off: Figure %d %s s^%u: paper prints %s; exact value 0: %s "
-                          "pole at s = 0", r->figure, r->den ? "den" : "num", r->power, r->text,
-                          fold);
+            tf_table_note(t,
+                          "round-off: Figure %d %s s^%u: paper prints %s; exact value 0: %s "
+                          "pole at s = 0",
+                          r->figure, r->den ? "den" : "num", r->power, r->text, fold);
         else if (st[i] == TF_PAPER_DIFFER)
-            tf_table_note(t, "differs: Figure %d (%s) %s s^%u: paper prints %s, computed %.6g "
-                          "(more than one unit, %g, apart)", r->figure, r->output,
-                          r->den ? "den" : "num", r->power, r->text, computed[i], r->unit);
+            tf_table_note(t,
+                          "differs: Figure %d (%s) %s s^%u: paper prints %s, computed %.6g "
+                          "(more than one unit, %g, apart)",
+                          r->figure, r->output, r->den ? "den" : "num", r->power, r->text,
+                          computed[i], r->unit);
     }
     for (i = 0; i < pc->n && rc == TF_OK; i++) {
         const tf_paper_coef *r = &pc->row[i];

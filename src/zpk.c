@@ -58,7 +58,8 @@ static void merge_clusters(double complex *r, size_t n)
         return; /* the roots stay as computed: correct, only less accurate */
     for (i = 0; i < n; i++) {
         double complex mean;
-        double spread = 0.0, radius = cabs(r[i]) * TF_CLUSTER_FACTOR * pow(DBL_EPSILON, 1.0 / TF_CLUSTER_MAX);
+        double spread = 0.0,
+               radius = cabs(r[i]) * TF_CLUSTER_FACTOR * pow(DBL_EPSILON, 1.0 / TF_CLUSTER_MAX);
         size_t m = 0, up = 0, down = 0, g;
 
         if (done[i] || r[i] == 0.0)
@@ -190,7 +191,8 @@ static int markov(size_t n, const double *a, const double *b, const double *c, s
         }
         memcpy(v, t, n * sizeof *v);
     }
-    rc = tf_status_set(err, TF_EINPUT, "an output does not respond to the force (all Markov "
+    rc = tf_status_set(err, TF_EINPUT,
+                       "an output does not respond to the force (all Markov "
                        "parameters are 0)");
 done:
     free(v);
@@ -275,6 +277,28 @@ typedef struct {
     double finite; /* |beta| / |(alpha, beta)|: 1 for 0, -> 0 for infinite */
 } gen_eig;
 
+/* Makes each root with a positive imaginary part and its partner (the
+ * nearest root to its conjugate) exact conjugates. */
+static void exact_conjugates(double complex *r, size_t n)
+{
+    size_t i, j, best;
+
+    for (i = 0; i < n; i++) {
+        double bd = INFINITY;
+
+        if (cimag(r[i]) <= 0.0)
+            continue;
+        best = n;
+        for (j = 0; j < n; j++)
+            if (cimag(r[j]) < 0.0 && cabs(r[j] - conj(r[i])) < bd) {
+                bd = cabs(r[j] - conj(r[i]));
+                best = j;
+            }
+        if (best < n)
+            r[best] = conj(r[i]);
+    }
+}
+
 static int cmp_finite(const void *pa, const void *pb)
 {
     const gen_eig *a = pa, *b = pb;
@@ -327,13 +351,18 @@ static int whole_pencil_zeros(size_t n, const double *a0, const double *b0, cons
     qsort(ev, m, sizeof *ev, cmp_finite);
     for (i = 0; i < nz; i++) {
         if (ev[i].finite == 0.0 || !isfinite(creal(ev[i].z)) || !isfinite(cimag(ev[i].z))) {
-            rc = tf_status_set(err, TF_ENUMERIC, "the system pencil has fewer than %zu finite "
+            rc = tf_status_set(err, TF_ENUMERIC,
+                               "the system pencil has fewer than %zu finite "
                                "zeros in floating point (the first nonzero Markov parameter is "
-                               "too small next to |A|)", nz);
+                               "too small next to |A|)",
+                               nz);
             goto done;
         }
         zero[i] = ev[i].z;
     }
+    exact_conjugates(zero, nz);
+    sort_roots(zero, nz);
+    merge_clusters(zero, nz);
     sort_roots(zero, nz);
 done:
     free(a);
@@ -515,6 +544,150 @@ done:
  * zeros of equal links, which no normwise-stable method on the whole
  * pencil can deliver, come out exact.
  */
+/* Two zero sets that differ by more than this (relative) are judged by the
+ * Rosenbrock matrix: both methods are backward stable, so on a
+ * well-conditioned zero they agree to a few hundred eps; a disagreement
+ * means one of them lost the zero. */
+#define TF_ZERO_AGREE 1e-9
+
+/* sigma_min / sigma_max of the Rosenbrock matrix [zI - A, -b; c, 0],
+ * scaled as diag(ls) P diag(rs) (the whole pencil's balancing, so that a
+ * badly scaled state does not hide the residual), (n + 1) x (n + 1) with
+ * workspace p and sv, sup of n + 1: near 0 at a transmission zero.
+ * +infinity when zgesvd fails. */
+static double rosenbrock(size_t n, const double *a, const double *b, const double *c,
+                         const double *ls, const double *rs, double complex z, double complex *p,
+                         double *sv, double *sup)
+{
+    size_t m = n + 1, i, j;
+
+    for (j = 0; j < m; j++)
+        for (i = 0; i < m; i++) {
+            double complex v = 0.0;
+
+            if (i < n && j < n)
+                v = (i == j ? z : 0.0) - a[i + j * n];
+            else if (i < n)
+                v = -b[i];
+            else if (j < n)
+                v = c[j];
+            p[i + j * m] = v * ls[i] * rs[j];
+        }
+    if (LAPACKE_zgesvd(LAPACK_COL_MAJOR, 'N', 'N', (lapack_int)m, (lapack_int)m, p, (lapack_int)m,
+                       sv, NULL, 1, NULL, 1, sup) != 0 ||
+        !(sv[0] > 0.0))
+        return INFINITY;
+    return sv[m - 1] / sv[0];
+}
+
+/* The row and column scales ls, rs (n + 1 each) that balance the system
+ * pencil ([A b; c 0], [I 0; 0 0]) (LAPACKE_dggbal, scaling only). */
+static int pencil_scales(size_t n, const double *a0, const double *b0, const double *c0, double *ls,
+                         double *rs)
+{
+    size_t m = n + 1, i, j;
+    double *a = calloc(m * m, sizeof *a), *b = calloc(m * m, sizeof *b);
+    lapack_int ilo, ihi;
+    int rc = TF_OK;
+
+    if (!a || !b) {
+        rc = TF_ENOMEM;
+        goto done;
+    }
+    for (j = 0; j < n; j++) {
+        for (i = 0; i < n; i++)
+            a[i + j * m] = a0[i + j * n];
+        a[n + j * m] = c0[j];
+        a[j + n * m] = b0[j];
+        b[j + j * m] = 1.0;
+    }
+    if (LAPACKE_dggbal(LAPACK_COL_MAJOR, 'S', (lapack_int)m, a, (lapack_int)m, b, (lapack_int)m,
+                       &ilo, &ihi, ls, rs) != 0) {
+        for (i = 0; i < m; i++)
+            ls[i] = rs[i] = 1.0;
+    }
+done:
+    free(a);
+    free(b);
+    return rc;
+}
+
+/*
+ * The n - r zeros of (a, b, c) by two methods: the deflated pencil
+ * (pencil_zeros: no infinite eigenvalue left to mix with large finite
+ * zeros) and the whole balanced pencil (whole_pencil_zeros: dggevx's
+ * two-sided scaling keeps zeros far beyond |A| that orthogonal deflation of
+ * a badly scaled A loses).  Where they agree the deflated set is used;
+ * where a zero differs by more than TF_ZERO_AGREE, the set whose worst
+ * differing zero leaves the balanced Rosenbrock matrix nearer to singular
+ * is used (on a random lightly damped model with zeros near 3.6e6 and |A|
+ * near 1e5 the deflation was off by 6e-7, the whole pencil by 1e-15, and
+ * the balanced residuals were 2e-24 and 3e-26; unbalanced, they ranked
+ * the two the other way).
+ */
+static int best_zeros(size_t n, const double *a, const double *b, const double *c, size_t r,
+                      double complex *zero, char *err)
+{
+    size_t nz = n - r, m = n + 1, i, j;
+    double complex *zw = malloc((nz ? nz : 1) * sizeof *zw), *p = NULL;
+    double *sv = NULL, *sup = NULL, resd = 0.0, resw = 0.0;
+    double *ls = malloc(m * sizeof *ls), *rs = malloc(m * sizeof *rs);
+    unsigned char *used = calloc(nz ? nz : 1, 1);
+    char msg[TF_ERRLEN];
+    int rd, rw, rc = TF_OK, differ = 0;
+
+    if (zw == NULL || used == NULL || ls == NULL || rs == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    rd = pencil_zeros(n, a, b, c, r, zero, err);
+    rw = rd == TF_ENOMEM ? rd : whole_pencil_zeros(n, a, b, c, nz, zw, msg);
+    if (rd == TF_ENOMEM || rw == TF_ENOMEM) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    if (rd != TF_OK || rw != TF_OK) {
+        if (rd != TF_OK && rw == TF_OK)
+            memcpy(zero, zw, nz * sizeof *zero);
+        rc = rd != TF_OK && rw != TF_OK ? rd : TF_OK;
+        goto done;
+    }
+    p = malloc(m * m * sizeof *p);
+    sv = malloc(m * sizeof *sv);
+    sup = malloc(m * sizeof *sup);
+    if (!p || !sv || !sup || pencil_scales(n, a, b, c, ls, rs) != TF_OK) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    for (i = 0; i < nz; i++) {
+        size_t best = nz;
+        double bd = INFINITY;
+
+        for (j = 0; j < nz; j++)
+            if (!used[j] && cabs(zw[j] - zero[i]) < bd) {
+                bd = cabs(zw[j] - zero[i]);
+                best = j;
+            }
+        used[best] = 1;
+        if (bd > TF_ZERO_AGREE * cabs(zero[i])) {
+            differ = 1;
+            resd = fmax(resd, rosenbrock(n, a, b, c, ls, rs, zero[i], p, sv, sup));
+            resw = fmax(resw, rosenbrock(n, a, b, c, ls, rs, zw[best], p, sv, sup));
+        }
+    }
+    if (differ && resw < resd)
+        memcpy(zero, zw, nz * sizeof *zero);
+done:
+    free(zw);
+    free(used);
+    free(ls);
+    free(rs);
+    free(p);
+    free(sv);
+    free(sup);
+    return rc;
+}
+
 /* Masses i != j are joined by a link (exact: the off-diagonals of B and K
  * are sums of link values, zero only where there is none). */
 static int joined(const tf_ss *ss, size_t i, size_t j)
@@ -710,7 +883,7 @@ static int block_zeros(const tf_ss *ss, graph_ws *g, size_t lab, size_t f, size_
         rc = tf_status_set(err, TF_ENUMERIC, "the structured zero count exceeds n - r");
         goto done;
     }
-    if ((rc = pencil_zeros(n, a, b, c, r, zero + *nz, err)) == TF_OK)
+    if ((rc = best_zeros(n, a, b, c, r, zero + *nz, err)) == TF_OK)
         *nz += n - r;
 done:
     free(a);
@@ -780,7 +953,7 @@ static int split_zeros(const tf_ss *ss, graph_ws *g, size_t f, size_t j, double 
         g->comp[v] = nd;
     /* The blocks along the path, from f: each from where the path enters
      * it to where it leaves (BFS parents lead from j back to f). */
-    for (v = j, src = j; ; v = g->iter[v]) {
+    for (v = j, src = j;; v = g->iter[v]) {
         size_t pv = v == f ? nd : g->iter[v], ch = pv == nd ? nd : tree_child(g, pv, v);
 
         if (v == f || (ch != nd && g->cut[ch])) {
@@ -825,7 +998,7 @@ static int output_zeros(const tf_ss *ss, size_t k, size_t r, double complex *zer
         goto done;
     }
     if (rc != TF_OK || nz != n - r)
-        rc = pencil_zeros(n, ss->a, ss->b, ss->c + k * n, r, zero, msg);
+        rc = best_zeros(n, ss->a, ss->b, ss->c + k * n, r, zero, msg);
     if (rc == TF_OK)
         sort_roots(zero, n - r);
     else
@@ -950,8 +1123,7 @@ int tf_zpk_coeffs(const tf_zpk *z, size_t k, double *num, double *den, char *err
 }
 
 int tf_zpk_coeff_error(const tf_ss *ss, const tf_zpk *z, const double *const *num,
-                       const double *den, const double *omega, size_t nf, double *maxrel,
-                       char *err)
+                       const double *den, const double *omega, size_t nf, double *maxrel, char *err)
 {
     size_t p = z->p, i, k;
     double complex *h = malloc((p ? p : 1) * sizeof *h);

@@ -302,6 +302,45 @@ static void test_grid_detail(void **state)
     free(w);
 }
 
+/* tf_peaks_grid puts detail around every output's light zeros as well as
+ * the poles: a maximum between two sharp antiresonances is a peak too. */
+static void test_grid_detail_at_zeros(void **state)
+{
+    tf_model *m = parse_model("units si\nmass m1 1.234\nmass m2 0.8765\nmass m3 0.4321\n"
+                              "link a m1 ground 1500 0.0731\nlink b m1 m2 987.6 0.0412\n"
+                              "link c m2 m3 654.3 0.0237\nforce m1\noutput m1 m2\n");
+    tf_ss *ss = build(m);
+    tf_zpk *z = NULL;
+    double *w = NULL;
+    size_t nw = 0, k, i, j, checked = 0;
+    char err[TF_ERRLEN];
+
+    (void)state;
+    assert_int_equal(tf_zpk_build(ss, TF_DISP, &z, err), TF_OK);
+    assert_int_equal(tf_peaks_grid(z, 1.0, 1e4, 300, &w, &nw, err), TF_OK);
+    for (k = 0; k < z->p; k++)
+        for (i = 0; i < z->n_zero[k]; i++) {
+            double complex r = z->zero[k * z->n + i];
+            double delta = -creal(r) / cimag(r);
+            size_t near = 0;
+
+            if (!(cimag(r) > 0.0))
+                continue;
+            for (j = 0; j < nw; j++)
+                if (fabs(log(w[j] / cimag(r))) < delta)
+                    near++;
+            /* Points t delta / 8 for |t| < 8: 15 of them within delta. */
+            assert_true(near >= 2 * TF_DETAIL_PER_HW - 1);
+            checked++;
+        }
+    /* m1 has two antiresonances (zeros of its driving-point response). */
+    assert_true(checked >= 2);
+    free(w);
+    tf_zpk_free(z);
+    tf_ss_free(ss);
+    tf_model_free(m);
+}
+
 /* MATLAB's automatic range: a decade beyond the decades of the extreme roots
  * rounded out to decades; exact zeros are ignored. */
 static void test_auto_range(void **state)
@@ -340,6 +379,7 @@ int main(void)
         cmocka_unit_test(test_very_light_one_mass),
         cmocka_unit_test(test_undamped_is_reported),
         cmocka_unit_test(test_grid_detail),
+        cmocka_unit_test(test_grid_detail_at_zeros),
         cmocka_unit_test(test_auto_range),
         cmocka_unit_test(test_nearest_pole),
     };

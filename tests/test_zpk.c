@@ -191,9 +191,8 @@ static void test_paper_model(void **state)
     assert_int_equal(tf_freqresp_grid(0.1, 100.0, 200, f, err), TF_OK);
     for (i = 0; i < 200; i++)
         w[i] = 2 * M_PI * f[i];
-    assert_int_equal(tf_zpk_coeff_error(ss, z, (const double *const *)num, den, w, 200, maxrel,
-                                        err),
-                     TF_OK);
+    assert_int_equal(
+        tf_zpk_coeff_error(ss, z, (const double *const *)num, den, w, 200, maxrel, err), TF_OK);
     for (k = 0; k < 3; k++) {
         print_message("    self-check %zu: %.3g\n", k, maxrel[k]);
         assert_true(maxrel[k] < 1e-9);
@@ -381,7 +380,7 @@ static void test_paper_rosenbrock(void **state)
 /* Expansion from roots: pairs in any order, exact zero roots last. */
 static void test_poly(void **state)
 {
-    const double complex r[] = {CMPLX(-1.5, 2.25), -0.75, 0.0, CMPLX(-0.5, -4.0),
+    const double complex r[] = {CMPLX(-1.5, 2.25),  -0.75,           0.0, CMPLX(-0.5, -4.0),
                                 CMPLX(-1.5, -2.25), CMPLX(-0.5, 4.0)};
     const double complex odd[] = {CMPLX(-1.0, 1.0), CMPLX(-1.0, 1.5)};
     double c[7], want[7] = {1.0, 4.75, 29.5625, 75.984375, 160.875, 89.12109375, 0.0};

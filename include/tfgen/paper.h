@@ -12,15 +12,15 @@
  * then one tab-separated row per printed coefficient, exactly as printed.
  */
 typedef struct {
-    int figure;                /* 21, 22 or 23 */
-    char output[TF_NAMELEN];   /* the mass the figure shows: seat, head, lumbar */
-    int den;                   /* 0 numerator, 1 denominator */
-    unsigned power;            /* of s */
-    char text[32];             /* the printed value as written ("7.3e6", "17250") */
-    double printed;            /* its value */
-    double unit;               /* one unit of its last significant digit */
-    char note[256];            /* the transcription note, or "" */
-    unsigned line;             /* in the TSV */
+    int figure;              /* 21, 22 or 23 */
+    char output[TF_NAMELEN]; /* the mass the figure shows: seat, head, lumbar */
+    int den;                 /* 0 numerator, 1 denominator */
+    unsigned power;          /* of s */
+    char text[32];           /* the printed value as written ("7.3e6", "17250") */
+    double printed;          /* its value */
+    double unit;             /* one unit of its last significant digit */
+    char note[256];          /* the transcription note, or "" */
+    unsigned line;           /* in the TSV */
 } tf_paper_coef;
 
 typedef struct {

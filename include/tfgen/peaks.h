@@ -15,10 +15,11 @@
 
 /*
  * A peak is an interior local maximum of an output's gain |H_k(jw)| over
- * w > 0 inside a frequency range.  The search works in u = ln w on the
- * slope s(u) = d ln|H| / d ln w: a grid interval where the slope turns from
- * positive to negative holds a maximum, and Brent's root finder (Brent
- * 1973, "zeroin") puts it to a few ulps of u.  The range's ends are never
+ * w > 0 inside a frequency range.  The search samples the gain on a grid;
+ * around every sampled local maximum (and in the two end intervals) it
+ * looks for an interval where the slope s(u) = d ln|H| / d ln w, u = ln w,
+ * turns from positive to negative, and Brent's root finder (Brent 1973,
+ * "zeroin") puts the root to a few ulps of u.  The range's ends are never
  * peaks (a curve still rising at fmax has no maximum in range), and so
  * w = 0 never is.
  */
@@ -39,7 +40,8 @@
 
 /*
  * A gain function: for output k at w rad/s (w > 0), *db = 20 log10 |H_k(jw)|
- * and *slope = d ln|H_k| / d ln w (dimensionless: 1 for a response
+ * and, unless slope is NULL (the gain alone is wanted, often cheaper),
+ * *slope = d ln|H_k| / d ln w (dimensionless: 1 for a response
  * proportional to w).  Returns a status; err as usual.
  */
 typedef int (*tf_gain_fn)(void *ctx, size_t k, double omega, double *db, double *slope,
@@ -76,7 +78,7 @@ int tf_peaks_ss_gain(void *ctx, size_t k, double omega, double *db, double *slop
 
 /*
  * Adds detail to a grid w[0..nw) (rad/s, increasing) around the damped
- * frequency Im p of every pole with Im p > 0 and Re p < 0 that lies inside
+ * frequency Im p of every root (pole or zero) with Im p > 0 and Re p < 0 that lies inside
  * [w[0], w[nw-1]] and is narrower than the grid's spacing (see
  * TF_DETAIL_PER_HW); a pole undamped to working precision (delta below
  * 1e-10) gets none, its peak being unbounded.  *out is a new increasing array of *nout frequencies
@@ -109,8 +111,8 @@ int tf_peaks_range(const tf_zpk *z, double fmin_hz, double fmax_hz, double *wmin
 
 /*
  * The grid of the figures and the peak search: npts log-spaced frequencies
- * from wmin to wmax (rad/s, both ends exact) with detail around the poles of
- * z (tf_peaks_grid_detail).  *w is new, *nw long; the caller frees it.
+ * from wmin to wmax (rad/s, both ends exact) with detail around the poles
+ * and every output's zeros of z (tf_peaks_grid_detail).  *w is new, *nw long; the caller frees it.
  */
 int tf_peaks_grid(const tf_zpk *z, double wmin, double wmax, size_t npts, double **w, size_t *nw,
                   char *err);

@@ -24,8 +24,7 @@
  * missing or farther than TF_POLY_CONJ_TOL relative to |r|.  coef is
  * caller-owned, n + 1 doubles.
  */
-int tf_poly_from_roots(const double complex *roots, size_t n, double lead, double *coef,
-                       char *err);
+int tf_poly_from_roots(const double complex *roots, size_t n, double lead, double *coef, char *err);
 
 /* How far (relative to |r|) the partner of a complex root may be from its
  * conjugate: eigenvalue routines return exact conjugates, and anything

@@ -64,7 +64,7 @@ int tf_tfreport_tf(FILE *fp, tf_format fmt, tf_tf_style style, int digits, const
  * *n_differ the count that differ.  TF_EINPUT when m has no mass of a
  * figure's output name.
  */
-int tf_tfreport_check_paper(FILE *fp, tf_format fmt, const tf_model *m, char *summary,
-                            size_t len, size_t *n_differ, char *err);
+int tf_tfreport_check_paper(FILE *fp, tf_format fmt, const tf_model *m, char *summary, size_t len,
+                            size_t *n_differ, char *err);
 
 #endif
