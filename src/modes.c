@@ -83,7 +83,7 @@ static void normalise(double *phi, size_t n)
         }
     scale = (phi[lead] < 0.0 ? -1.0 : 1.0) / big;
     for (i = 0; i < n; i++)
-        phi[i] *= scale;
+        phi[i] = phi[i] * scale + 0.0; /* + 0.0: no -0 in the output */
 }
 
 int tf_modes_build(const tf_model *m, const tf_ss *ss, tf_modes **out, char *err)

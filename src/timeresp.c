@@ -13,6 +13,7 @@ struct tf_timeresp {
     size_t n, na, p, force; /* states, augmented states, outputs, force mass */
     double tmax, dt, mforce;
     double *mvec; /* n_dof masses */
+    double *b;    /* n: the input vector (the impulse's initial state) */
     size_t last;  /* ns - 1 */
     double *f;    /* na x na augmented state matrix */
     double *phi;  /* e^(F dt) */
@@ -62,6 +63,7 @@ void tf_timeresp_free(tf_timeresp *w)
     free(w->out);
     free(w->rigid);
     free(w->mvec);
+    free(w->b);
     tf_expm_free(w->ex);
     free(w);
 }
@@ -146,8 +148,9 @@ int tf_timeresp_alloc(const tf_model *m, const tf_ss *ss, const tf_input *in, do
     w->out = malloc(p * sizeof *w->out);
     w->rigid = malloc(ss->n_dof);
     w->mvec = malloc(ss->n_dof * sizeof *w->mvec);
+    w->b = malloc(n * sizeof *w->b);
     if (!w->f || !w->phi || !w->z0 || !w->z || !w->znew || !w->arow || !w->out ||
-        !w->rigid || !w->mvec) {
+        !w->rigid || !w->mvec || !w->b) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state response", na);
         goto fail;
     }
@@ -164,6 +167,7 @@ int tf_timeresp_alloc(const tf_model *m, const tf_ss *ss, const tf_input *in, do
     if (i < m->n_link)
         memset(w->rigid, 0, ss->n_dof);
     memcpy(w->mvec, ss->mvec, ss->n_dof * sizeof *w->mvec);
+    memcpy(w->b, ss->b, n * sizeof *w->b);
     w->mrigid = 0.0;
     for (i = 0; i < ss->n_dof; i++)
         if (w->rigid[i])
@@ -259,13 +263,26 @@ int tf_timeresp_next(tf_timeresp *w, double *t, double *force, double *y, char *
         size_t o = w->out[i];
         double acc = 0.0;
 
+        if (k == 0) {
+            /* From rest (or, after the impulse, x = b exactly): no rounding
+             * from the split into rigid and elastic parts. */
+            const double *x0 = w->in.kind == TF_INPUT_SINE ? NULL : w->b;
+
+            for (j = 0; x0 != NULL && j < n; j++)
+                acc += w->arow[i * n + j] * x0[j];
+            y[3 * i + TF_DISP] = 0.0;
+            y[3 * i + TF_VEL] = x0 != NULL ? x0[2 * o] : 0.0;
+            y[3 * i + TF_ACC] = acc;
+            continue;
+        }
         for (j = 0; j < n; j++)
             acc += w->arow[i * n + j] * w->z[j];
         if (o == w->force)
             acc += u / w->mforce;
-        y[3 * i + TF_DISP] = w->z[2 * o + 1] + (w->rigid[o] ? dr : 0.0);
-        y[3 * i + TF_VEL] = w->z[2 * o] + (w->rigid[o] ? vr : 0.0);
-        y[3 * i + TF_ACC] = acc;
+        /* + 0.0: a -0 is printed as 0. */
+        y[3 * i + TF_DISP] = w->z[2 * o + 1] + (w->rigid[o] ? dr : 0.0) + 0.0;
+        y[3 * i + TF_VEL] = w->z[2 * o] + (w->rigid[o] ? vr : 0.0) + 0.0;
+        y[3 * i + TF_ACC] = acc + 0.0;
     }
     *t = tk;
     *force = u;
