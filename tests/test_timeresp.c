@@ -3,6 +3,7 @@
 
 #include "tfgen/expm.h"
 #include "tfgen/freqresp.h"
+#include "tfgen/modes.h"
 #include "tfgen/ss.h"
 #include "tfgen/timeresp.h"
 
@@ -241,7 +242,8 @@ static void partial_fractions(const tf_ss *ss, double mtotal, struct pfrac *pf)
     double complex *v = malloc(n * sizeof *v), *u = malloc(n * sizeof *u);
 
     assert_true(a && wr && wi && vl && vr && v && u);
-    assert_int_equal(nz, 2);
+    /* Either grounded (no pole at 0) or one floating body (a double pole). */
+    assert_true(nz == 0 || (nz == 2 && ss->n_floating == 1));
     memcpy(a, ss->a, n * n * sizeof *a);
     assert_int_equal(LAPACKE_dgeev(LAPACK_COL_MAJOR, 'V', 'V', ln, a, ln, wr, wi, vl, ln, vr, ln),
                      0);
@@ -261,7 +263,7 @@ static void partial_fractions(const tf_ss *ss, double mtotal, struct pfrac *pf)
     pf->pole = malloc(pf->np * sizeof *pf->pole);
     pf->res = malloc(pf->np * p * sizeof *pf->res);
     pf->r1 = malloc(p * sizeof *pf->r1);
-    pf->r2 = 1.0 / mtotal;
+    pf->r2 = nz ? 1.0 / mtotal : 0.0;
     for (i = 0; i < p; i++)
         pf->r1[i] = 0.0;
     for (k = nz; k < n; k++) {
@@ -292,7 +294,8 @@ static void partial_fractions(const tf_ss *ss, double mtotal, struct pfrac *pf)
             double complex r = cv * ub / uv;
 
             pf->res[(k - nz) * p + q] = r;
-            pf->r1[q] -= creal(r);
+            if (nz)
+                pf->r1[q] -= creal(r);
         }
     }
     free(idx);
@@ -340,12 +343,12 @@ static double pf_eval(const struct pfrac *pf, size_t p, size_t q, int d, double 
     return rigid + creal(sum) + amp * cimag(cpow(I * w, d) * hjw * cexp(I * w * t));
 }
 
-/* Runs input in on the paper model (outputs head, lumbar, seat) and checks
+/* Runs input in on model m (freed here) with outputs names[0..3) and checks
  * every output and quantity against partial fractions and against e^(At)
  * evaluated directly at each sample (no propagation). */
-static void paper_two_methods(const tf_input *in, double dt, size_t ns, int direct_check)
+static void two_methods(tf_model *m, const char *const names[3], const tf_input *in, double dt,
+                        size_t ns, int direct_check)
 {
-    tf_model *m = NULL;
     char err[TF_ERRLEN] = "";
     size_t out[3], i, k, n;
     tf_ss *ss;
@@ -357,10 +360,8 @@ static void paper_two_methods(const tf_input *in, double dt, size_t ns, int dire
     size_t na;
     tf_expm *ex = NULL;
 
-    assert_int_equal(tf_model_builtin(&m, err), TF_OK);
-    assert_int_equal(tf_model_find_mass(m, "head", &out[0]), TF_OK);
-    assert_int_equal(tf_model_find_mass(m, "lumbar", &out[1]), TF_OK);
-    assert_int_equal(tf_model_find_mass(m, "seat", &out[2]), TF_OK);
+    for (i = 0; i < 3; i++)
+        assert_int_equal(tf_model_find_mass(m, names[i], &out[i]), TF_OK);
     ss = build(m, out, 3);
     n = ss->n;
     for (i = 0; i < m->n_mass; i++)
@@ -448,6 +449,99 @@ static void paper_two_methods(const tf_input *in, double dt, size_t ns, int dire
     free(direct);
     free_pfrac(&pf);
     free_run(&r);
+    tf_ss_free(ss);
+    tf_model_free(m);
+}
+
+/* The paper model, outputs head, lumbar and seat. */
+static void paper_two_methods(const tf_input *in, double dt, size_t ns, int direct_check)
+{
+    static const char *const names[3] = {"head", "lumbar", "seat"};
+    tf_model *m = NULL;
+    char err[TF_ERRLEN] = "";
+
+    assert_int_equal(tf_model_builtin(&m, err), TF_OK);
+    two_methods(m, names, in, dt, ns, direct_check);
+}
+
+/* A fixed pseudo-random sequence in [0, 1) (an LCG: the test must not
+ * depend on the C library's rand). */
+static double lcg(unsigned long *x)
+{
+    *x = (*x * 1103515245ul + 12345ul) % 2147483648ul;
+    return (double)*x / 2147483648.0;
+}
+
+/* A grounded, lightly damped branched model of 20 masses (40 states):
+ * masses, stiffnesses and dampers from a fixed pseudo-random sequence. */
+static void test_branched_light(void **state)
+{
+    static const char *const names[3] = {"m19", "m11", "m0"};
+    char text[4096];
+    size_t len = 0, i;
+    unsigned long x = 12345;
+    tf_input imp = {TF_INPUT_IMPULSE, 0.0, 0.0}, sine = {TF_INPUT_SINE, 2.3, 7.1};
+
+    (void)state;
+    len += (size_t)snprintf(text + len, sizeof text - len, "units si\n");
+    for (i = 0; i < 20; i++)
+        len += (size_t)snprintf(text + len, sizeof text - len, "mass m%zu %.6g\n", i,
+                                0.3 + 12.0 * lcg(&x));
+    len += (size_t)snprintf(text + len, sizeof text - len, "link g m0 ground 4321 0.7\n");
+    for (i = 1; i < 20; i++) {
+        size_t parent = (size_t)(lcg(&x) * (double)i);
+        double k = 500.0 + 3e4 * lcg(&x), c = 0.02 + 0.4 * lcg(&x);
+
+        len += (size_t)snprintf(text + len, sizeof text - len, "link l%zu m%zu m%zu %.6g %.6g\n",
+                                i, i, parent, k, c);
+    }
+    snprintf(text + len, sizeof text - len, "force m0\noutput m19\n");
+    two_methods(parse_model(text), names, &imp, 1e-3, 3001, 1);
+    two_methods(parse_model(text), names, &sine, 1e-3, 3001, 1);
+}
+
+/* An undamped free chain: nothing decays, so the rounding of every step
+ * stays; against the modal closed form x = t/M + sum phi phi_f
+ * sin(w t) / (w mu) (modes.h shapes, modal masses mu) over 60 s. */
+static void test_undamped_long(void **state)
+{
+    tf_model *m = parse_model("units si\nmass a 2.7\nmass b 1.3\nmass c 4.1\nmass d 0.9\n"
+                              "link p a b 3300 0\nlink q b c 870 0\nlink r c d 5100 0\n"
+                              "force a\noutput d b\n");
+    size_t out[2] = {3, 1}, ns = 60001, k, i, j;
+    tf_ss *ss = build(m, out, 2);
+    tf_modes *md = NULL;
+    char err[TF_ERRLEN] = "";
+    tf_input in = {TF_INPUT_IMPULSE, 0.0, 0.0};
+    double *want = malloc(ns * sizeof *want), mt = 2.7 + 1.3 + 4.1 + 0.9, worst = 0.0;
+    struct run r;
+
+    (void)state;
+    assert_int_equal(tf_modes_build(m, ss, &md, err), TF_OK);
+    run_response(m, ss, &in, 1e-3, ns, &r);
+    for (i = 0; i < 2; i++)
+        for (int d = 0; d < 2; d++) {
+            double e;
+
+            for (k = 0; k < ns; k++) {
+                double t = r.t[k], v = d == 0 ? t / mt : 1.0 / mt;
+
+                for (j = 1; j < 4; j++) {
+                    double wj = md->wn[j], c = md->shape[out[i] + j * 4] * md->shape[0 + j * 4] /
+                                               md->modal_mass[j];
+
+                    v += d == 0 ? c * sin(wj * t) / wj : c * cos(wj * t);
+                }
+                want[k] = v;
+            }
+            e = normwise(&r, i, d, want);
+            worst = fmax(worst, e);
+        }
+    print_message("    undamped chain, 60 s: worst difference from the modal form %.2e\n", worst);
+    assert_true(worst < 1e-9);
+    free(want);
+    free_run(&r);
+    tf_modes_free(md);
     tf_ss_free(ss);
     tf_model_free(m);
 }
@@ -542,6 +636,7 @@ int main(void)
         cmocka_unit_test(test_one_mass_impulse), cmocka_unit_test(test_one_mass_sine),
         cmocka_unit_test(test_floating_impulse), cmocka_unit_test(test_paper_impulse),
         cmocka_unit_test(test_paper_sine),       cmocka_unit_test(test_paper_long_run),
+        cmocka_unit_test(test_branched_light),   cmocka_unit_test(test_undamped_long),
         cmocka_unit_test(test_samples),
         cmocka_unit_test(test_errors),
     };
