@@ -1,4 +1,4 @@
-/* figures.c: gnuplot scripts and data for the Bode plot (Figure 20) and the typeset transfer functions (21-23). */
+/* figures.c: gnuplot scripts and data: the Bode plot (Figure 20), the typeset TFs (21-23). */
 #define _POSIX_C_SOURCE 200809L
 #include "tfgen/figures.h"
 #include "tfgen/outfile.h"
@@ -131,15 +131,16 @@ static const char *quantity_unit(tf_quantity q)
 }
 
 /* The top of every script: what it is, how to render it, the terminal. */
-static void script_head(FILE *fp, const char *base, const char *what, const tf_model *m,
-                        int width, int height, double pdf_w, double pdf_h, int font,
-                        const char *vars)
+static void script_head(FILE *fp, const char *base, const char *what, const tf_model *m, int width,
+                        int height, double pdf_w, double pdf_h, int font, const char *vars)
 {
     fprintf(fp, "# %s.gp: %s\n", base, what);
     fprintf(fp, "# Written by tfgen --figures from the model %s.\n", m->source);
     fprintf(fp, "# Render it in this directory: gnuplot %s.gp          (PNG)\n", base);
-    fprintf(fp, "#                              gnuplot -e 'term=\"pdfcairo\"' %s.gp   "
-                "(or \"svg\")\n", base);
+    fprintf(fp,
+            "#                              gnuplot -e 'term=\"pdfcairo\"' %s.gp   "
+            "(or \"svg\")\n",
+            base);
     fprintf(fp, "# The output is %s.png, .pdf or .svg beside this script.\n\n", base);
     fprintf(fp, "if (!exists(\"term\")) term = \"pngcairo\"   # pngcairo, pdfcairo or svg\n");
     fprintf(fp, "%sbase = \"%s\"\n", vars, base);
@@ -147,22 +148,23 @@ static void script_head(FILE *fp, const char *base, const char *what, const tf_m
         fprintf(fp, "if (printed) base = base.\"_printed\"\n");
     fputc('\n', fp);
     fprintf(fp, "set encoding utf8\n");
-    fprintf(fp, "if (term eq \"pngcairo\") {\n"
-                "    set terminal pngcairo enhanced size %d,%d font \"DejaVu Sans,%d\" "
-                "linewidth 1.5\n"
-                "    ext = \"png\"; fs = %d\n"
-                "} else { if (term eq \"pdfcairo\") {\n"
-                "    set terminal pdfcairo enhanced size %.2fin,%.2fin font \"DejaVu Sans,%d\" "
-                "linewidth 1\n"
-                "    ext = \"pdf\"; fs = %d\n"
-                "} else { if (term eq \"svg\") {\n"
-                "    set terminal svg enhanced size %d,%d font \"DejaVu Sans,%d\" linewidth 1.5 "
-                "background \"white\"\n"
-                "    ext = \"svg\"; fs = %d\n"
-                "} else {\n"
-                "    print base.\".gp: term must be pngcairo, pdfcairo or svg, not \".term\n"
-                "    exit status 2\n"
-                "} } }\n",
+    fprintf(fp,
+            "if (term eq \"pngcairo\") {\n"
+            "    set terminal pngcairo enhanced size %d,%d font \"DejaVu Sans,%d\" "
+            "linewidth 1.5\n"
+            "    ext = \"png\"; fs = %d\n"
+            "} else { if (term eq \"pdfcairo\") {\n"
+            "    set terminal pdfcairo enhanced size %.2fin,%.2fin font \"DejaVu Sans,%d\" "
+            "linewidth 1\n"
+            "    ext = \"pdf\"; fs = %d\n"
+            "} else { if (term eq \"svg\") {\n"
+            "    set terminal svg enhanced size %d,%d font \"DejaVu Sans,%d\" linewidth 1.5 "
+            "background \"white\"\n"
+            "    ext = \"svg\"; fs = %d\n"
+            "} else {\n"
+            "    print base.\".gp: term must be pngcairo, pdfcairo or svg, not \".term\n"
+            "    exit status 2\n"
+            "} } }\n",
             width, height, font, font, pdf_w, pdf_h, (font * 3 + 2) / 4, (font * 3 + 2) / 4, width,
             height, font, font);
     fprintf(fp, "# fs: the font size in points; titles and notes are sized relative to it.\n");
@@ -192,8 +194,10 @@ static int bode_data(const tf_ss *ss, const tf_zpk *z, tf_quantity q, const doub
             double complex v = tf_freqresp_quantity(h[i * p + k], w[i], q);
 
             if (v == 0.0) {
-                rc = tf_status_set(err, TF_ENUMERIC, "output %zu is exactly 0 at %.17g rad/s: its "
-                                   "gain in dB is -infinity", k + 1, w[i]);
+                rc = tf_status_set(err, TF_ENUMERIC,
+                                   "output %zu is exactly 0 at %.17g rad/s: its "
+                                   "gain in dB is -infinity",
+                                   k + 1, w[i]);
                 goto done;
             }
             mag[i * p + k] = tf_freqresp_db(v);
@@ -243,8 +247,8 @@ static int printed_data(const tf_printed *const *pt, size_t p, tf_quantity q, co
     return TF_OK;
 }
 
-static void bode_plot_cmd(FILE *fp, const tf_model *m, const tf_ss *ss, int phase,
-                          int with_printed, const tf_printed *const *pt)
+static void bode_plot_cmd(FILE *fp, const tf_model *m, const tf_ss *ss, int phase, int with_printed,
+                          const tf_printed *const *pt)
 {
     size_t k, p = ss->p;
 
@@ -259,8 +263,10 @@ static void bode_plot_cmd(FILE *fp, const tf_model *m, const tf_ss *ss, int phas
         for (k = 0; k < p; k++) {
             if (pt[k] == NULL)
                 continue;
-            fprintf(fp, ", \\\n         \"fig20_printed.dat\" using 1:%zu with lines lw 1.5 dt 2 "
-                        "lc rgb \"%s\" title \"", 2 + 2 * k + (size_t)phase, colours[k % NCOLOURS]);
+            fprintf(fp,
+                    ", \\\n         \"fig20_printed.dat\" using 1:%zu with lines lw 1.5 dt 2 "
+                    "lc rgb \"%s\" title \"",
+                    2 + 2 * k + (size_t)phase, colours[k % NCOLOURS]);
             gp_text(fp, out_name(m, ss, k));
             fprintf(fp, ", printed (Fig. %d)\"", tf_printed_figure(pt[k]));
         }
@@ -314,9 +320,14 @@ static int write_bode(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_
         goto done;
     fprintf(fp, "# fig20_bode.dat: tfgen --figures; model %s; %s response to the force at '%s'\n",
             m->source, quantity_word(o->quantity), m->mass[m->force].name);
-    fprintf(fp, "# %zu frequencies (%zu log-spaced plus detail around the poles and zeros); gain in dB re "
-                "1 %s, phase in degrees\n# w_rad_s", nw, o->points,
-            o->quantity == TF_DISP ? "m/N" : o->quantity == TF_VEL ? "m/s/N" : "m/s^2/N");
+    fprintf(
+        fp,
+        "# %zu frequencies (%zu log-spaced plus detail around the poles and zeros); gain in dB re "
+        "1 %s, phase in degrees\n# w_rad_s",
+        nw, o->points,
+        o->quantity == TF_DISP  ? "m/N"
+        : o->quantity == TF_VEL ? "m/s/N"
+                                : "m/s^2/N");
     for (k = 0; k < p; k++)
         fprintf(fp, " %s_mag_db %s_phase_deg", out_name(m, ss, k), out_name(m, ss, k));
     fputc('\n', fp);
@@ -403,10 +414,11 @@ static int write_bode(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_
                 "lt 1 lc rgb \"#e4e4e4\" lw 0.5\n"
                 "set border lw 1\nset lmargin at screen 0.11\nset rmargin at screen 0.96\n\n");
     axis_range(mlo, mhi, 0, &a, &b, &step);
-    fprintf(fp, "# Magnitude, above.\nset tmargin at screen 0.91\nset bmargin at screen 0.54\n"
-                "set format x \"\"\nunset xlabel\nset ylabel \"Magnitude (dB re 1 %s)\"\n"
-                "set yrange [%.17g:%.17g]\nset ytics %.17g\n"
-                "set key bottom left box opaque samplen 3 spacing 1.2\n",
+    fprintf(fp,
+            "# Magnitude, above.\nset tmargin at screen 0.91\nset bmargin at screen 0.54\n"
+            "set format x \"\"\nunset xlabel\nset ylabel \"Magnitude (dB re 1 %s)\"\n"
+            "set yrange [%.17g:%.17g]\nset ytics %.17g\n"
+            "set key bottom left box opaque samplen 3 spacing 1.2\n",
             quantity_unit(o->quantity), a + 0.0, b + 0.0, step);
     fprintf(fp, "if (printed) {\n");
     bode_plot_cmd(fp, m, ss, 0, 1, pt);
@@ -414,10 +426,12 @@ static int write_bode(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_
     bode_plot_cmd(fp, m, ss, 0, 0, pt);
     fprintf(fp, "}\n\n");
     axis_range(plo, phi, 1, &a, &b, &step);
-    fprintf(fp, "# Phase, below, on the same frequency axis.\nset tmargin at screen 0.50\n"
-                "set bmargin at screen 0.09\nset format x \"10^{%%L}\"\n"
-                "set xlabel \"Frequency (rad/s)\"\nset ylabel \"Phase (deg)\"\n"
-                "set yrange [%.17g:%.17g]\nset ytics %.17g\nunset key\n", a + 0.0, b + 0.0, step);
+    fprintf(fp,
+            "# Phase, below, on the same frequency axis.\nset tmargin at screen 0.50\n"
+            "set bmargin at screen 0.09\nset format x \"10^{%%L}\"\n"
+            "set xlabel \"Frequency (rad/s)\"\nset ylabel \"Phase (deg)\"\n"
+            "set yrange [%.17g:%.17g]\nset ytics %.17g\nunset key\n",
+            a + 0.0, b + 0.0, step);
     fprintf(fp, "if (printed) {\n");
     bode_plot_cmd(fp, m, ss, 1, 1, pt);
     fprintf(fp, "} else {\n");
@@ -552,9 +566,11 @@ static int write_tf(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_fi
     nl_den = count_lines(den, n);
     for (lowest = 0; lowest < n && den[n - lowest] == 0.0; lowest++)
         ;
-    script_head(fp, base, "the transfer function of one output, typeset as the paper prints it "
-                "(Figures 21-23)", m, 1500, (int)(62.0 * ((double)(nl_num + nl_den) + 3.4)),
-                10.0, 0.41 * ((double)(nl_num + nl_den) + 3.4), 15, "");
+    script_head(fp, base,
+                "the transfer function of one output, typeset as the paper prints it "
+                "(Figures 21-23)",
+                m, 1500, (int)(62.0 * ((double)(nl_num + nl_den) + 3.4)), 10.0,
+                0.41 * ((double)(nl_num + nl_den) + 3.4), 15, "");
     /* Screen layout: title, numerator lines, bar, denominator lines, notes. */
     dy = 1.0 / ((double)(nl_num + nl_den) + 3.4);
     ybar = 1.0 - dy * (1.6 + (double)nl_num + 0.15);
@@ -566,15 +582,20 @@ static int write_tf(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_fi
             ss->output[k] + 1);
     gp_text(fp, m->mass[m->force].name);
     fprintf(fp, "\" at screen 0.5,%.4f center font sprintf(\",%%d\", fs + 3)\n", 1.0 - 0.8 * dy);
-    fprintf(fp, "set label \"G(s) = \" at screen 0.07,%.4f left font sprintf(\",%%d\", fs + 2)\n", ybar);
+    fprintf(fp, "set label \"G(s) = \" at screen 0.07,%.4f left font sprintf(\",%%d\", fs + 2)\n",
+            ybar);
     typeset_poly(fp, num, nz, o->paper, name, 0, xc, ybar + dy * ((double)nl_num - 0.45), dy);
     fprintf(fp, "set arrow from screen 0.18,%.4f to screen 0.94,%.4f nohead lw 1.2\n", ybar, ybar);
     typeset_poly(fp, den, n, o->paper, name, 1, xc, ybar - dy * 0.6, dy);
-    fprintf(fp, "set label \"Coefficients computed by tfgen from the model's poles and zeros, "
-                "rounded to the digits the paper prints%s.", o->paper ? "" : " (4 significant)");
+    fprintf(fp,
+            "set label \"Coefficients computed by tfgen from the model's poles and zeros, "
+            "rounded to the digits the paper prints%s.",
+            o->paper ? "" : " (4 significant)");
     if (lowest >= 2)
-        fprintf(fp, " The denominator ends in exactly s^{%zu}: %zu pole%s at s = 0 (the body "
-                    "floats freely).", lowest, lowest, lowest == 1 ? "" : "s");
+        fprintf(fp,
+                " The denominator ends in exactly s^{%zu}: %zu pole%s at s = 0 (the body "
+                "floats freely).",
+                lowest, lowest, lowest == 1 ? "" : "s");
     fprintf(fp, "\" at screen 0.5,%.4f center font sprintf(\",%%d\", fs - 3)\n", 0.6 * dy);
     fprintf(fp, "plot NaN notitle\n");
 done:
@@ -583,8 +604,8 @@ done:
     return rc;
 }
 
-int tf_figures_write(const char *dir, const tf_model *m, const tf_ss *ss,
-                     const tf_figures_opts *o, size_t *nwritten, char *err)
+int tf_figures_write(const char *dir, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
+                     size_t *nwritten, char *err)
 {
     fileset fs;
     tf_zpk *z = NULL;

@@ -1,4 +1,4 @@
-/* peaks.c: peak search on the slope of the gain, Brent refinement, grid detail near poles. */
+/* peaks.c: peak search on the slope of the gain, Brent refinement, grid detail near roots. */
 #include "tfgen/peaks.h"
 #include "tfgen/status.h"
 
@@ -25,8 +25,8 @@ struct tf_peaks_ss {
     tf_freqresp *aug;   /* ([A I; 0 A], [0; b], [C 0]): c (jwI - A)^-2 b */
     size_t p;
     tf_quantity q;
-    double last_w, last_wd;  /* the frequencies h and d hold, or 0 */
-    double complex *h, *d;   /* p responses and p second-resolvent products */
+    double last_w, last_wd; /* the frequencies h and d hold, or 0 */
+    double complex *h, *d;  /* p responses and p second-resolvent products */
 };
 
 int tf_peaks_ss_alloc(const tf_ss *ss, tf_quantity q, tf_peaks_ss **out, char *err)
@@ -115,7 +115,8 @@ int tf_peaks_ss_gain(void *ctx, size_t k, double omega, double *db, double *slop
     if (hq == 0.0 || !(a2 > 0.0) || !isfinite(a2))
         return tf_status_set(err, TF_ENUMERIC,
                              "the response is exactly 0 at %.17g rad/s (a transmission zero on "
-                             "the frequency axis): its gain in dB is -infinity", omega);
+                             "the frequency axis): its gain in dB is -infinity",
+                             omega);
     *db = tf_freqresp_db(hq);
     /* d ln|H| / d ln w = w Re(conj(H) dH/dw) / |H|^2 with dH/dw = -j D,
      * D = c (jwI - A)^-2 b; the quantity adds m = 0, 1 or 2. */
@@ -218,8 +219,8 @@ static int slope_at_point(const gain_call *c, const double *w, double *s, size_t
  * < -tol at b, trying [i-1, i+1], then its halves.  *a = *b when the
  * neighbourhood is flat to TF_PEAK_SLOPE_TOL (rounding, not a peak).
  */
-static int bracket(const gain_call *c, const double *w, double *s, size_t lo, size_t mid,
-                   size_t hi, size_t *a, size_t *b, char *err)
+static int bracket(const gain_call *c, const double *w, double *s, size_t lo, size_t mid, size_t hi,
+                   size_t *a, size_t *b, char *err)
 {
     int rc;
 
@@ -299,9 +300,11 @@ int tf_peaks_find(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw
             /* The slope runs to +inf and back from -inf only across a
              * pole on the axis: an undamped mode, whose peak is infinite. */
             if (rc == TF_ENUMERIC)
-                tf_status_set(err, rc, "the gain is unbounded between %.9g and %.9g Hz: a "
+                tf_status_set(err, rc,
+                              "the gain is unbounded between %.9g and %.9g Hz: a "
                               "pole on the frequency axis (an undamped mode) has no finite "
-                              "peak", w[a] / (2.0 * M_PI), w[b] / (2.0 * M_PI));
+                              "peak",
+                              w[a] / (2.0 * M_PI), w[b] / (2.0 * M_PI));
             goto done;
         }
         /* The slope's root is the maximum: the gain there is at least that
@@ -310,7 +313,8 @@ int tf_peaks_find(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw
         if (dbu < fmax(db[a], db[b]) - 1e-9) {
             rc = tf_status_set(err, TF_ENUMERIC,
                                "peak refinement near %.6g rad/s lost accuracy (%.17g dB below "
-                               "the grid's %.17g dB)", exp(u), dbu, fmax(db[a], db[b]));
+                               "the grid's %.17g dB)",
+                               exp(u), dbu, fmax(db[a], db[b]));
             goto done;
         }
         /* Neighbouring brackets share an end; a root found twice counts once. */
@@ -430,7 +434,8 @@ int tf_peaks_auto_range(const double complex *root, size_t nroot, double *wmin, 
         }
     }
     if (!(hi > 0.0))
-        return tf_status_set(err, TF_EINPUT, "no nonzero pole or zero to choose a frequency range "
+        return tf_status_set(err, TF_EINPUT,
+                             "no nonzero pole or zero to choose a frequency range "
                              "from: give --fmin and --fmax");
     *wmin = pow(10.0, floor(log10(lo)) - 1.0);
     *wmax = pow(10.0, ceil(log10(hi)) + 1.0);
@@ -481,10 +486,13 @@ int tf_peaks_grid(const tf_zpk *z, double wmin, double wmax, size_t npts, double
     *w = NULL;
     *nw = 0;
     if (npts < 2)
-        return tf_status_set(err, TF_EINPUT, "--points must be at least 2 for a peak search or a "
-                             "figure, got %zu", npts);
+        return tf_status_set(err, TF_EINPUT,
+                             "--points must be at least 2 for a peak search or a "
+                             "figure, got %zu",
+                             npts);
     if (npts > TF_MAX_POINTS)
-        return tf_status_set(err, TF_EINPUT, "--points must be at most %u", (unsigned)TF_MAX_POINTS);
+        return tf_status_set(err, TF_EINPUT, "--points must be at most %u",
+                             (unsigned)TF_MAX_POINTS);
     for (k = 0; k < z->p; k++)
         nr += z->n_zero[k];
     core = malloc(npts * sizeof *core);
@@ -518,13 +526,12 @@ static const char *quantity_name(tf_quantity q)
     return q == TF_DISP ? "displacement" : q == TF_VEL ? "velocity" : "acceleration";
 }
 
-int tf_peaks_report(FILE *fp, const tf_model *m, const tf_ss *ss, const tf_peaks_opts *o,
-                    char *err)
+int tf_peaks_report(FILE *fp, const tf_model *m, const tf_ss *ss, const tf_peaks_opts *o, char *err)
 {
-    static const tf_column cols[] = {
-        {"output", TF_COL_STR},  {"f_hz", TF_COL_NUM},       {"mag_db", TF_COL_NUM},
-        {"w_rad_s", TF_COL_NUM}, {"pole_re", TF_COL_NUM},    {"pole_im", TF_COL_NUM},
-        {"pole_fd_hz", TF_COL_NUM}, {"pole_zeta", TF_COL_NUM}};
+    static const tf_column cols[] = {{"output", TF_COL_STR},     {"f_hz", TF_COL_NUM},
+                                     {"mag_db", TF_COL_NUM},     {"w_rad_s", TF_COL_NUM},
+                                     {"pole_re", TF_COL_NUM},    {"pole_im", TF_COL_NUM},
+                                     {"pole_fd_hz", TF_COL_NUM}, {"pole_zeta", TF_COL_NUM}};
     const size_t ncol = sizeof cols / sizeof cols[0];
     tf_zpk *z = NULL;
     tf_peaks_ss *g = NULL;
@@ -560,12 +567,15 @@ int tf_peaks_report(FILE *fp, const tf_model *m, const tf_ss *ss, const tf_peaks
         goto done;
     tf_table_note(t, "model %s; force at '%s'; peaks of the %s gain in dB re 1 %s", m->source,
                   m->mass[m->force].name, quantity_name(o->quantity), quantity_unit(o->quantity));
-    tf_table_note(t, "searched %.6g to %.6g Hz (%s) on %zu frequencies (%zu log-spaced plus "
+    tf_table_note(t,
+                  "searched %.6g to %.6g Hz (%s) on %zu frequencies (%zu log-spaced plus "
                   "detail around the poles and zeros), refined to a root of d|H|/dw",
                   wmin / (2.0 * M_PI), wmax / (2.0 * M_PI),
-                  o->fmin_hz > 0.0 && o->fmax_hz > 0.0 ? "--fmin/--fmax" :
-                  o->fmin_hz > 0.0 || o->fmax_hz > 0.0 ? "partly automatic" :
-                  "automatic: a decade beyond the poles and zeros", nw, o->points);
+                  o->fmin_hz > 0.0 && o->fmax_hz > 0.0 ? "--fmin/--fmax"
+                  : o->fmin_hz > 0.0 || o->fmax_hz > 0.0
+                      ? "partly automatic"
+                      : "automatic: a decade beyond the poles and zeros",
+                  nw, o->points);
     for (k = 0; k < ss->p; k++)
         if (np[k] == 0)
             tf_table_note(t, "output '%s': no local maximum of the gain in range",

@@ -1,4 +1,4 @@
-/* printed.c: the paper's printed transfer functions: careful evaluation, roots, peaks beside the model's. */
+/* printed.c: the printed transfer functions: evaluation, roots, peaks beside the model's. */
 #include "tfgen/printed.h"
 #include "tfgen/report.h"
 #include "tfgen/status.h"
@@ -241,8 +241,8 @@ int tf_printed_report(FILE *fp, const tf_model *m, const tf_ss *ss, const tf_pap
                       const tf_peaks_opts *o, char *err)
 {
     static const tf_column cols[] = {
-        {"output", TF_COL_STR},       {"source", TF_COL_STR},      {"f_hz", TF_COL_NUM},
-        {"mag_db", TF_COL_NUM},       {"w_rad_s", TF_COL_NUM},     {"max_dev_db", TF_COL_NUM},
+        {"output", TF_COL_STR},       {"source", TF_COL_STR},        {"f_hz", TF_COL_NUM},
+        {"mag_db", TF_COL_NUM},       {"w_rad_s", TF_COL_NUM},       {"max_dev_db", TF_COL_NUM},
         {"max_dev_f_hz", TF_COL_NUM}, {"den_rhp_roots", TF_COL_NUM}, {"den_max_re", TF_COL_NUM}};
     const size_t ncol = sizeof cols / sizeof cols[0], p = ss->p;
     tf_printed **pt = calloc(p, sizeof *pt);
@@ -272,7 +272,8 @@ int tf_printed_report(FILE *fp, const tf_model *m, const tf_ss *ss, const tf_pap
         have += pt[k] != NULL;
     }
     if (have == 0) {
-        rc = tf_status_set(err, TF_EINPUT, "--paper-peaks: the paper prints no transfer function "
+        rc = tf_status_set(err, TF_EINPUT,
+                           "--paper-peaks: the paper prints no transfer function "
                            "for the outputs chosen (it prints seat, head and lumbar)");
         goto done;
     }
@@ -287,8 +288,10 @@ int tf_printed_report(FILE *fp, const tf_model *m, const tf_ss *ss, const tf_pap
 
         if (pt[k] == NULL)
             continue;
-        if ((rc = tf_peaks_find(tf_peaks_ss_gain, g, k, w, nw, &pk[0][k], &np[0][k], err)) != TF_OK ||
-            (rc = tf_peaks_find(tf_printed_gain, &pc, k, w, nw, &pk[1][k], &np[1][k], err)) != TF_OK)
+        if ((rc = tf_peaks_find(tf_peaks_ss_gain, g, k, w, nw, &pk[0][k], &np[0][k], err)) !=
+                TF_OK ||
+            (rc = tf_peaks_find(tf_printed_gain, &pc, k, w, nw, &pk[1][k], &np[1][k], err)) !=
+                TF_OK)
             goto done;
         /* The largest gain difference over the grid. */
         for (i = 0; i < nw; i++) {
@@ -318,11 +321,15 @@ int tf_printed_report(FILE *fp, const tf_model *m, const tf_ss *ss, const tf_pap
     }
     if ((rc = tf_table_begin(fp, o->format, "paper-peaks", cols, ncol, &t, err)) != TF_OK)
         goto done;
-    tf_table_note(t, "model %s against the transfer functions as the paper prints them "
+    tf_table_note(t,
+                  "model %s against the transfer functions as the paper prints them "
                   "(data/paper-coefficients.tsv, 2.8e34 s + 5e34 included); %s gain",
-                  m->source, o->quantity == TF_DISP ? "displacement" :
-                  o->quantity == TF_VEL ? "velocity" : "acceleration");
-    tf_table_note(t, "%zu frequencies from %.6g to %.6g Hz; peaks refined to a root of d|H|/dw "
+                  m->source,
+                  o->quantity == TF_DISP  ? "displacement"
+                  : o->quantity == TF_VEL ? "velocity"
+                                          : "acceleration");
+    tf_table_note(t,
+                  "%zu frequencies from %.6g to %.6g Hz; peaks refined to a root of d|H|/dw "
                   "for both forms; max_dev_db = max |printed - model| over the grid",
                   nw, wmin / (2.0 * M_PI), wmax / (2.0 * M_PI));
     for (k = 0; k < p; k++) {
@@ -331,13 +338,14 @@ int tf_printed_report(FILE *fp, const tf_model *m, const tf_ss *ss, const tf_pap
                           m->mass[ss->output[k]].name);
             continue;
         }
-        tf_table_note(t, "output '%s' (Figure %d): printed denominator has %ld of %zu roots in "
+        tf_table_note(t,
+                      "output '%s' (Figure %d): printed denominator has %ld of %zu roots in "
                       "the closed right half plane (largest real part %.3g): %s",
                       m->mass[ss->output[k]].name, tf_printed_figure(pt[k]), rhp[k],
                       tf_printed_degree(pt[k], 1), maxre[k], rhp[k] ? "UNSTABLE" : "stable");
     }
     tf_table_note(t, "the model's own double pole at s = 0 (the free-floating body) is exact and "
-                  "not counted; the printed 2.8e34 s + 5e34 move it to a pair near 0");
+                     "not counted; the printed 2.8e34 s + 5e34 move it to a pair near 0");
     for (k = 0; k < p && rc == TF_OK; k++) {
         if (pt[k] == NULL)
             continue;

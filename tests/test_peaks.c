@@ -57,7 +57,8 @@ static void test_one_mass_closed_form(void **state)
     const struct {
         tf_quantity q;
         double w, gain;
-    } want[] = {{TF_DISP, wn * r, 1.0 / (g0 * k)}, {TF_VEL, wn, 1.0 / c},
+    } want[] = {{TF_DISP, wn * r, 1.0 / (g0 * k)},
+                {TF_VEL, wn, 1.0 / c},
                 {TF_ACC, wn / r, 1.0 / (g0 * mass)}};
     size_t i, np;
 
@@ -237,8 +238,8 @@ static void test_very_light_one_mass(void **state)
     pk = find(ss, TF_DISP, 0, 0.1, 1e4, 100, &np);
     assert_int_equal(np, 1);
     assert_rel(pk[0].omega, wn * sqrt(1.0 - 2.0 * zeta * zeta), 1e-12);
-    assert_true(fabs(pk[0].mag_db -
-                     20.0 * log10(1.0 / (2.0 * zeta * sqrt(1.0 - zeta * zeta) * k))) < 1e-6);
+    assert_true(
+        fabs(pk[0].mag_db - 20.0 * log10(1.0 / (2.0 * zeta * sqrt(1.0 - zeta * zeta) * k))) < 1e-6);
     free(pk);
     tf_ss_free(ss);
     tf_model_free(m);
@@ -278,9 +279,13 @@ static void test_undamped_is_reported(void **state)
  * than the grid spacing adds nothing. */
 static void test_grid_detail(void **state)
 {
-    const double complex pole[] = {CMPLX(-0.0123, 45.6), CMPLX(-0.0123, -45.6),
-                                   CMPLX(-300.0, 400.0), CMPLX(-300.0, -400.0), 0.0,
-                                   CMPLX(-1e-3, 5e6), CMPLX(-1e-15, 77.7)};
+    const double complex pole[] = {CMPLX(-0.0123, 45.6),
+                                   CMPLX(-0.0123, -45.6),
+                                   CMPLX(-300.0, 400.0),
+                                   CMPLX(-300.0, -400.0),
+                                   0.0,
+                                   CMPLX(-1e-3, 5e6),
+                                   CMPLX(-1e-15, 77.7)};
     double core[200], *w = NULL;
     size_t nw = 0, i, j, near = 0;
     char err[TF_ERRLEN];
@@ -359,8 +364,13 @@ static void test_auto_range(void **state)
 /* The nearest pole to a peak is the resonant one, not the rigid-body 0. */
 static void test_nearest_pole(void **state)
 {
-    const double complex pole[] = {0.0, 0.0, CMPLX(-2.0, 30.0), CMPLX(-2.0, -30.0), -5.0,
-                                   CMPLX(-20.0, 90.0), CMPLX(-20.0, -90.0)};
+    const double complex pole[] = {0.0,
+                                   0.0,
+                                   CMPLX(-2.0, 30.0),
+                                   CMPLX(-2.0, -30.0),
+                                   -5.0,
+                                   CMPLX(-20.0, 90.0),
+                                   CMPLX(-20.0, -90.0)};
 
     (void)state;
     assert_int_equal(tf_peaks_nearest_pole(pole, 7, 29.0), 2);

@@ -1,4 +1,4 @@
-/* test_printed.c: the printed transfer functions against 50-digit evaluations, closed forms and their roots. */
+/* test_printed.c: the printed transfer functions against 50-digit values and closed forms. */
 #include "testutil.h"
 
 #include "tfgen/paper.h"
@@ -130,9 +130,14 @@ static void test_peaks_against_50_digits(void **state)
         size_t n;
         double f[5], db[5];
     } want[] = {
-        {"seat", TF_DISP, 2, {5.53068622438515, 21.1756847514741},
+        {"seat",
+         TF_DISP,
+         2,
+         {5.53068622438515, 21.1756847514741},
          {-84.8804700903825, -105.695448366164}},
-        {"lumbar", TF_ACC, 5,
+        {"lumbar",
+         TF_ACC,
+         5,
          {0.684502103038581, 2.1358417882558, 3.53303768886826, 8.27212352033519, 23.7449230939256},
          {-41.6670177264931, -38.1743381623798, -39.8999505539347, -32.0550052010766,
           -46.0089625003533}},
@@ -191,7 +196,8 @@ static void test_one_mass_printed(void **state)
         snprintf(text, sizeof text,
                  "figure\toutput\tpart\tpower\tprinted\tnote\n"
                  "99\tm\tnum\t0\t1\t\n99\tm\tden\t2\t%.17g\t\n99\tm\tden\t1\t%.17g\t\n"
-                 "99\tm\tden\t0\t%.17g\t\n", m, c, k);
+                 "99\tm\tden\t0\t%.17g\t\n",
+                 m, c, k);
         assert_int_equal(tf_paper_parse(text, strlen(text), "one.tsv", &pp, err), TF_OK);
         assert_int_equal(tf_printed_from_paper(pp, "m", &t, err), TF_OK);
         arr[0] = t;

@@ -37,7 +37,7 @@ typedef struct {
 
 /* Writes the figures of state space ss of model m into dir (see above).
  * *nwritten (may be NULL) receives the number of files written. */
-int tf_figures_write(const char *dir, const tf_model *m, const tf_ss *ss,
-                     const tf_figures_opts *o, size_t *nwritten, char *err);
+int tf_figures_write(const char *dir, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
+                     size_t *nwritten, char *err);
 
 #endif

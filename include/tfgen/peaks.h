@@ -35,7 +35,7 @@
  * half-power half-width delta = -Re p / Im p (in ln w) over
  * +-TF_DETAIL_HALFWIDTHS half-widths, i.e. two half-power bandwidths either
  * side: a peak of any damping ratio is sampled to 1e-3 dB of its height. */
-#define TF_DETAIL_PER_HW 8
+#define TF_DETAIL_PER_HW     8
 #define TF_DETAIL_HALFWIDTHS 8
 
 /*
@@ -44,8 +44,7 @@
  * *slope = d ln|H_k| / d ln w (dimensionless: 1 for a response
  * proportional to w).  Returns a status; err as usual.
  */
-typedef int (*tf_gain_fn)(void *ctx, size_t k, double omega, double *db, double *slope,
-                          char *err);
+typedef int (*tf_gain_fn)(void *ctx, size_t k, double omega, double *db, double *slope, char *err);
 
 typedef struct {
     double omega;  /* rad/s */
