@@ -174,8 +174,7 @@ static void pade_parts(tf_expm *w, unsigned m)
     }
 }
 
-int tf_expm_eval(tf_expm *w, const double *a, double t, double *e, unsigned *squarings,
-                 char *err)
+int tf_expm_eval(tf_expm *w, const double *a, double t, double *e, unsigned *squarings, char *err)
 {
     size_t n = w->n, nn = n * n, i, j;
     lapack_int ln = (lapack_int)n, info;

@@ -236,8 +236,9 @@ int tf_modes_write(FILE *fp, tf_format fmt, const tf_model *m, const tf_modes *m
     tf_table_note(t, "shapes scaled to max |phi_i| = 1, largest component positive; divide by "
                      "sqrt(modal mass) for mass-normalised shapes");
     if (md->n_rigid > 0)
-        tf_table_note(t, "modes 1-%zu: rigid-body modes (exactly 0 Hz), one per part with no "
-                         "spring to ground; shape 1 on the part's masses",
+        tf_table_note(t,
+                      "modes 1-%zu: rigid-body modes (exactly 0 Hz), one per part with no "
+                      "spring to ground; shape 1 on the part's masses",
                       md->n_rigid);
     line[0] = '\0';
     for (j = 0; j < n; j++) {
@@ -273,12 +274,11 @@ done:
     return rc;
 }
 
-int tf_modes_write_damped(FILE *fp, tf_format fmt, const tf_model *m, const tf_ss *ss,
-                          char *err)
+int tf_modes_write_damped(FILE *fp, tf_format fmt, const tf_model *m, const tf_ss *ss, char *err)
 {
-    static const tf_column cols[] = {{"mode", TF_COL_INT},  {"f_hz", TF_COL_NUM},
+    static const tf_column cols[] = {{"mode", TF_COL_INT},     {"f_hz", TF_COL_NUM},
                                      {"wn_rad_s", TF_COL_NUM}, {"zeta", TF_COL_NUM},
-                                     {"fd_hz", TF_COL_NUM}, {"wd_rad_s", TF_COL_NUM}};
+                                     {"fd_hz", TF_COL_NUM},    {"wd_rad_s", TF_COL_NUM}};
     tf_damped_mode *dm = NULL;
     tf_cell cells[6];
     tf_table *t = NULL;
@@ -290,14 +290,16 @@ int tf_modes_write_damped(FILE *fp, tf_format fmt, const tf_model *m, const tf_s
         return rc;
     if ((rc = tf_table_begin(fp, fmt, "damped modes", cols, 6, &t, err)) != TF_OK)
         goto done;
-    tf_table_note(t, "model %s: damped modes from the poles of the state matrix: one row per "
-                     "conjugate pair or real pole",
+    tf_table_note(t,
+                  "model %s: damped modes from the poles of the state matrix: one row per "
+                  "conjugate pair or real pole",
                   m->source);
     tf_table_note(t, "f_hz = |p| / 2 pi, zeta = -Re p / |p|, fd_hz = Im p / 2 pi; a real pole "
                      "(overdamped motion) has zeta 1 and fd 0");
     if (ss->n_zero_poles > ss->n_floating)
-        tf_table_note(t, "modes 1-%zu: rigid-body modes (poles exactly 0 by the link graph), "
-                         "zeta undefined",
+        tf_table_note(t,
+                      "modes 1-%zu: rigid-body modes (poles exactly 0 by the link graph), "
+                      "zeta undefined",
                       ss->n_zero_poles - ss->n_floating);
     for (j = 0; j < count && rc == TF_OK; j++) {
         cells[0].i = (long)(j + 1);

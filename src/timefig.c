@@ -59,14 +59,15 @@ static void num17(FILE *fp, double v)
 }
 
 /* The top of every script: what it is, how to render it, the terminal. */
-static void script_head(FILE *fp, const char *base, const char *what, const tf_model *m,
-                        int width, int height)
+static void script_head(FILE *fp, const char *base, const char *what, const tf_model *m, int width,
+                        int height)
 {
     fprintf(fp, "# %s.gp: %s\n", base, what);
     fprintf(fp, "# Written by tfgen --figures from the model %s.\n", m->source);
     fprintf(fp, "# Render it in this directory: gnuplot %s.gp          (PNG)\n", base);
-    fprintf(fp, "#                              gnuplot -e 'term=\"pdfcairo\"' %s.gp   (or "
-                "\"svg\")\n",
+    fprintf(fp,
+            "#                              gnuplot -e 'term=\"pdfcairo\"' %s.gp   (or "
+            "\"svg\")\n",
             base);
     fprintf(fp, "# The output is %s.png, .pdf or .svg beside this script.\n\n", base);
     fprintf(fp, "if (!exists(\"term\")) term = \"pngcairo\"   # pngcairo, pdfcairo or svg\n");
@@ -92,7 +93,7 @@ static void script_head(FILE *fp, const char *base, const char *what, const tf_m
     fprintf(fp, "set output base.\".\".ext\n\n");
 }
 
-static const char *const qfile[3] = {"pos", "vel", "acc"};   /* TF_DISP, TF_VEL, TF_ACC */
+static const char *const qfile[3] = {"pos", "vel", "acc"}; /* TF_DISP, TF_VEL, TF_ACC */
 static const char *const qword[3] = {"position", "velocity", "acceleration"};
 static const char *const qunit[3] = {"m", "m s^{-1}", "m s^{-2}"};
 static const char *const qcolor[3] = {"#77AC30", "#D95319", "#A2142F"};
@@ -134,15 +135,16 @@ static int write_data(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_
     mr = tf_timeresp_rigid_mass(w);
     fprintf(fp, "# %s: tfgen --figures; model %s; ", name, m->source);
     if (in->kind == TF_INPUT_SINE) {
-        fprintf(fp, "response from rest to the force %.17g sin(2 pi %.17g t) N at '%s'\n",
-                in->amp, in->freq_hz, m->mass[ss->force].name);
+        fprintf(fp, "response from rest to the force %.17g sin(2 pi %.17g t) N at '%s'\n", in->amp,
+                in->freq_hz, m->mass[ss->force].name);
     } else {
-        fprintf(fp, "response to a unit impulse (1 N s) at t = 0 at '%s' (t = 0 holds the "
-                    "limits t -> 0+; force_n omits the impulse itself)\n",
+        fprintf(fp,
+                "response to a unit impulse (1 N s) at t = 0 at '%s' (t = 0 holds the "
+                "limits t -> 0+; force_n omits the impulse itself)\n",
                 m->mass[ss->force].name);
     }
-    fprintf(fp, "# %zu samples from 0 to %.17g s, exact at the samples (matrix exponential)\n",
-            ns, o->tmax);
+    fprintf(fp, "# %zu samples from 0 to %.17g s, exact at the samples (matrix exponential)\n", ns,
+            o->tmax);
     fprintf(fp, "# cm_disp_m: the centre of mass of the floating body (rigid-body drift; 0: "
                 "the body is grounded)\n");
     fprintf(fp, "# t_s force_n cm_disp_m");
@@ -156,8 +158,7 @@ static int write_data(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_
         if ((rc = tf_timeresp_next(w, &t, &u, y, err)) != TF_OK)
             goto done;
         if (mr > 0.0)
-            cm = in->kind == TF_INPUT_SINE ? in->amp * (t - sin(om * t) / om) / (om * mr)
-                                           : t / mr;
+            cm = in->kind == TF_INPUT_SINE ? in->amp * (t - sin(om * t) / om) / (om * mr) : t / mr;
         num17(fp, t);
         fputc(' ', fp);
         num17(fp, u);
@@ -176,9 +177,9 @@ done:
 }
 
 /* One figure: the input above, output k's quantity q below. */
-static int write_time_script(fileset *fs, const tf_model *m, const tf_ss *ss,
-                             const tf_input *in, const tf_timefig_opts *o, size_t k,
-                             tf_quantity q, int paper, int floating, char *err)
+static int write_time_script(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_input *in,
+                             const tf_timefig_opts *o, size_t k, tf_quantity q, int paper,
+                             int floating, char *err)
 {
     int sine = in->kind == TF_INPUT_SINE, second = 0, first = 0, third = 0, rc;
     const char *oname = m->mass[ss->output[k]].name;
@@ -196,8 +197,10 @@ static int write_time_script(fileset *fs, const tf_model *m, const tf_ss *ss,
         snprintf(base, sizeof base, "time_%s_%s_%s", sine ? "sine" : "impulse", oname, qfile[q]);
     }
     if (first)
-        snprintf(what, sizeof what, "the paper's Figure %d, and its Figures %d and %d (the "
-                 "three models are one linear system)", second, first, third);
+        snprintf(what, sizeof what,
+                 "the paper's Figure %d, and its Figures %d and %d (the "
+                 "three models are one linear system)",
+                 second, first, third);
     else if (paper)
         snprintf(what, sizeof what, "the paper's Figure %d", second);
     else
@@ -214,8 +217,8 @@ static int write_time_script(fileset *fs, const tf_model *m, const tf_ss *ss,
                 sine ? "Sinusoidal wave" : "Impulse-function", k == 0 ? "head" : "lumbar spine",
                 qword[q]);
     else {
-        fprintf(fp, "%s input signal and the corresponding ", sine ? "Sinusoidal wave" :
-                "Impulse-function");
+        fprintf(fp, "%s input signal and the corresponding ",
+                sine ? "Sinusoidal wave" : "Impulse-function");
         gp_text(fp, oname);
         fprintf(fp, " %s", qword[q]);
     }
@@ -227,8 +230,9 @@ static int write_time_script(fileset *fs, const tf_model *m, const tf_ss *ss,
     fprintf(fp, "]\nset grid lt 1 lc rgb \"#d0d0d0\" lw 0.7\nset border lw 1\n"
                 "set lmargin at screen 0.13\nset rmargin at screen 0.96\n"
                 "set key top right box opaque samplen 3\n\n");
-    fprintf(fp, "# The input force, above.\nset tmargin at screen 0.90\nset bmargin at screen 0.66\n"
-                "set format x \"\"\nunset xlabel\nset ylabel \"Input force (N)\"\n");
+    fprintf(fp,
+            "# The input force, above.\nset tmargin at screen 0.90\nset bmargin at screen 0.66\n"
+            "set format x \"\"\nunset xlabel\nset ylabel \"Input force (N)\"\n");
     if (sine) {
         fprintf(fp, "set yrange [*:*]\nset offsets 0, 0, graph 0.08, graph 0.08\n");
         fprintf(fp, "plot \"%s\" using 1:2 with lines lw 2 lc rgb \"#0072BD\" title \"", data);
@@ -242,8 +246,9 @@ static int write_time_script(fileset *fs, const tf_model *m, const tf_ss *ss,
                     "\"#0072BD\"\n");
         fprintf(fp, "set label 1 \"unit impulse, 1 N s, at t = 0 (F(t) = δ(t))\" at graph "
                     "0.06, 0.72 left\n");
-        fprintf(fp, "plot \"%s\" using 1:2 with lines lw 2 lc rgb \"#0072BD\" title \"F(t) at "
-                    "the ",
+        fprintf(fp,
+                "plot \"%s\" using 1:2 with lines lw 2 lc rgb \"#0072BD\" title \"F(t) at "
+                "the ",
                 data);
         gp_text(fp, m->mass[ss->force].name);
         fprintf(fp, "\"\nunset arrow 1\nunset label 1\nset ytics autofreq\n");
@@ -266,8 +271,9 @@ static int write_time_script(fileset *fs, const tf_model *m, const tf_ss *ss,
         fprintf(fp, q == TF_VEL ? ", dz/dt" : ", d^2z/dt^2");
     fprintf(fp, "\"");
     if (q == TF_DISP && floating)
-        fprintf(fp, ", \\\n     \"%s\" using 1:3 with lines lw 1.5 dt 2 lc rgb \"black\" "
-                    "title \"centre of mass: the free body's rigid-body drift\"",
+        fprintf(fp,
+                ", \\\n     \"%s\" using 1:3 with lines lw 1.5 dt 2 lc rgb \"black\" "
+                "title \"centre of mass: the free body's rigid-body drift\"",
                 data);
     fprintf(fp, "\nunset multiplot\n");
     return TF_OK;
@@ -287,8 +293,9 @@ static int write_modes(fileset *fs, const tf_model *m, char *err)
         (rc = open_file(fs, "modes.dat", &fp, err)) != TF_OK)
         goto done;
     nm = n < TF_TIMEFIG_MAX_MODES ? n : TF_TIMEFIG_MAX_MODES;
-    fprintf(fp, "# modes.dat: tfgen --figures; model %s; undamped mode shapes (K phi = w^2 M "
-                "phi), max |phi| = 1, largest component positive\n",
+    fprintf(fp,
+            "# modes.dat: tfgen --figures; model %s; undamped mode shapes (K phi = w^2 M "
+            "phi), max |phi| = 1, largest component positive\n",
             m->source);
     fprintf(fp, "# one row per mass: mass number, then mode 1, 2, ... (f_hz:");
     for (j = 0; j < n; j++)
@@ -308,13 +315,15 @@ static int write_modes(fileset *fs, const tf_model *m, char *err)
     rows = (nm + cols - 1) / cols;
     script_head(fp, "modes", "the undamped mode shapes (modal analysis, the paper's section 4.3)",
                 m, 420 * (int)cols + 200, 90 + (int)rows * (int)(60 + 26 * (n < 30 ? n : 30)));
-    fprintf(fp, "set multiplot layout %zu,%zu title \"Undamped mode shapes (K φ = ω^2 M φ), "
-                "largest component = 1%s\" font sprintf(\",%%d\", fs + 3)\n",
+    fprintf(fp,
+            "set multiplot layout %zu,%zu title \"Undamped mode shapes (K φ = ω^2 M φ), "
+            "largest component = 1%s\" font sprintf(\",%%d\", fs + 3)\n",
             rows, cols, n > nm ? ", lowest modes" : "");
-    fprintf(fp, "set xrange [-1.15:1.15]\nset yrange [0.4:%zu.6]\nset xtics 0.5\n"
-                "set grid xtics lt 1 lc rgb \"#d0d0d0\"\nset xzeroaxis lt 1 lc rgb \"black\"\n"
-                "unset key\nset style fill solid 0.7 noborder\n"
-                "set ytics noenhanced\nset ytics font \",\".(fs - 3)\nset ytics (",
+    fprintf(fp,
+            "set xrange [-1.15:1.15]\nset yrange [0.4:%zu.6]\nset xtics 0.5\n"
+            "set grid xtics lt 1 lc rgb \"#d0d0d0\"\nset xzeroaxis lt 1 lc rgb \"black\"\n"
+            "unset key\nset style fill solid 0.7 noborder\n"
+            "set ytics noenhanced\nset ytics font \",\".(fs - 3)\nset ytics (",
             n);
     for (i = 0; i < n; i++) {
         fprintf(fp, "%s\"", i ? ", " : "");
@@ -333,8 +342,9 @@ static int write_modes(fileset *fs, const tf_model *m, char *err)
             fprintf(fp, "set title \"Mode %zu: 0 Hz (rigid body)\"\n", j + 1);
         else
             fprintf(fp, "set title \"Mode %zu: %.4g Hz\"\n", j + 1, f);
-        fprintf(fp, "plot \"modes.dat\" using ($%zu/2):1:(0):%zu:($1-0.36):($1+0.36) with "
-                    "boxxyerror lc rgb \"%s\"\n",
+        fprintf(fp,
+                "plot \"modes.dat\" using ($%zu/2):1:(0):%zu:($1-0.36):($1+0.36) with "
+                "boxxyerror lc rgb \"%s\"\n",
                 j + 2, j + 2, j < md->n_rigid ? "#7f7f7f" : "#0072BD");
     }
     fprintf(fp, "unset multiplot\n");

@@ -1,4 +1,5 @@
-/* timeresp.c: impulse and sine responses by x(k+1) = e^(F dt) x(k), rigid-body motion in closed form. */
+/* timeresp.c: impulse and sine responses by x(k+1) = e^(F dt) x(k), rigid-body motion in closed
+ * form. */
 #include "tfgen/timeresp.h"
 #include "tfgen/expm.h"
 #include "tfgen/freqresp.h"
@@ -19,11 +20,11 @@ struct tf_timeresp {
     double *phi;  /* e^(F dt) */
     double *z0;   /* initial augmented state */
     double *z, *znew;
-    double *arow; /* p rows of n: the velocity rows of A of the outputs */
-    size_t *out;  /* p output masses */
+    double *arow;         /* p rows of n: the velocity rows of A of the outputs */
+    size_t *out;          /* p output masses */
     unsigned char *rigid; /* n_dof: mass in the floating part that the force moves */
     double mrigid;        /* that part's mass, kg (0: the force's part is grounded) */
-    size_t k;     /* index of the next sample */
+    size_t k;             /* index of the next sample */
     tf_expm *ex;
 };
 
@@ -38,9 +39,8 @@ int tf_timeresp_samples(double tmax, double dt, size_t *n, char *err)
         return tf_status_set(err, TF_EINPUT, "--tmax: expected a time > 0, got %g", tmax);
     r = tmax / dt;
     if (!(r < (double)TF_MAX_SAMPLES))
-        return tf_status_set(err, TF_EINPUT,
-                             "--tmax %g / --dt %g gives more than %u samples", tmax, dt,
-                             TF_MAX_SAMPLES);
+        return tf_status_set(err, TF_EINPUT, "--tmax %g / --dt %g gives more than %u samples", tmax,
+                             dt, TF_MAX_SAMPLES);
     k = floor(r + 0.5);
     if (k < 1.0 || fabs(r - k) > TF_TIME_MULTIPLE_TOL * r)
         return tf_status_set(err, TF_EINPUT,
@@ -149,8 +149,8 @@ int tf_timeresp_alloc(const tf_model *m, const tf_ss *ss, const tf_input *in, do
     w->rigid = malloc(ss->n_dof);
     w->mvec = malloc(ss->n_dof * sizeof *w->mvec);
     w->b = malloc(n * sizeof *w->b);
-    if (!w->f || !w->phi || !w->z0 || !w->z || !w->znew || !w->arow || !w->out ||
-        !w->rigid || !w->mvec || !w->b) {
+    if (!w->f || !w->phi || !w->z0 || !w->z || !w->znew || !w->arow || !w->out || !w->rigid ||
+        !w->mvec || !w->b) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state response", na);
         goto fail;
     }
@@ -299,7 +299,7 @@ int tf_timeresp_write(FILE *fp, tf_format fmt, const tf_model *m, const tf_ss *s
     unsigned q;
     tf_column *cols = NULL;
     tf_cell *cells = NULL;
-    char (*names)[TF_NAMELEN + 8] = NULL;
+    char(*names)[TF_NAMELEN + 8] = NULL;
     double *y = malloc(3 * p * sizeof *y), t, u;
     tf_timeresp *w = NULL;
     tf_table *tab = NULL;
@@ -327,26 +327,28 @@ int tf_timeresp_write(FILE *fp, tf_format fmt, const tf_model *m, const tf_ss *s
     for (i = 0, c = 1; i < p; i++)
         for (q = 0; q < 3; q++)
             if (qmask & (1u << q)) {
-                snprintf(names[c], sizeof names[c], "%s_%s", m->mass[ss->output[i]].name,
-                         qname[q]);
+                snprintf(names[c], sizeof names[c], "%s_%s", m->mass[ss->output[i]].name, qname[q]);
                 cols[c].name = names[c];
                 cols[c].type = TF_COL_NUM;
                 c++;
             }
-    rc = tf_table_begin(fp, fmt, in->kind == TF_INPUT_SINE ? "sine" : "impulse", cols, ncol,
-                        &tab, err);
+    rc = tf_table_begin(fp, fmt, in->kind == TF_INPUT_SINE ? "sine" : "impulse", cols, ncol, &tab,
+                        err);
     if (rc != TF_OK)
         goto done;
     if (in->kind == TF_INPUT_SINE)
-        tf_table_note(tab, "model %s: response from rest to the force %.17g sin(2 pi %.17g t) N "
-                           "at '%s'; m, m/s, m/s^2",
+        tf_table_note(tab,
+                      "model %s: response from rest to the force %.17g sin(2 pi %.17g t) N "
+                      "at '%s'; m, m/s, m/s^2",
                       m->source, in->amp, in->freq_hz, m->mass[ss->force].name);
     else
-        tf_table_note(tab, "model %s: response to a unit impulse (1 N s) at '%s' at t = 0; "
-                           "m, m/s, m/s^2 per N s; t = 0 holds the limits t -> 0+",
+        tf_table_note(tab,
+                      "model %s: response to a unit impulse (1 N s) at '%s' at t = 0; "
+                      "m, m/s, m/s^2 per N s; t = 0 holds the limits t -> 0+",
                       m->source, m->mass[ss->force].name);
-    tf_table_note(tab, "%zu samples t = 0 to %.17g s in steps of %.17g s, exact at the samples "
-                       "(matrix exponential, no integrator)",
+    tf_table_note(tab,
+                  "%zu samples t = 0 to %.17g s in steps of %.17g s, exact at the samples "
+                  "(matrix exponential, no integrator)",
                   ns, tmax, tmax / (double)(ns - 1));
     if (ss->n_floating > 0 && in->kind == TF_INPUT_IMPULSE)
         tf_table_note(tab, "the body floats (no link to ground): its displacement drifts "

@@ -184,8 +184,8 @@ static void test_errors(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_scalar),         cmocka_unit_test(test_rotation),
-        cmocka_unit_test(test_nilpotent),      cmocka_unit_test(test_diagonalisable),
+        cmocka_unit_test(test_scalar),          cmocka_unit_test(test_rotation),
+        cmocka_unit_test(test_nilpotent),       cmocka_unit_test(test_diagonalisable),
         cmocka_unit_test(test_large_nonnormal), cmocka_unit_test(test_complex_pair),
         cmocka_unit_test(test_errors),
     };

@@ -206,9 +206,9 @@ static void test_paper_vs_qz(void **state)
     memcpy(k, ss->kmat, n * n * sizeof *k);
     for (i = 0; i < n; i++)
         mm[i + i * n] = ss->mvec[i];
-    assert_int_equal(LAPACKE_dggev(LAPACK_COL_MAJOR, 'N', 'V', ln, k, ln, mm, ln, ar, ai, be,
-                                   NULL, ln, vr, ln),
-                     0);
+    assert_int_equal(
+        LAPACKE_dggev(LAPACK_COL_MAJOR, 'N', 'V', ln, k, ln, mm, ln, ar, ai, be, NULL, ln, vr, ln),
+        0);
     for (i = 0; i < n; i++) {
         assert_true(ai[i] == 0.0);
         lam[i] = ar[i] / be[i];

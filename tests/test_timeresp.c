@@ -237,7 +237,8 @@ static void partial_fractions(const tf_ss *ss, double mtotal, struct pfrac *pf)
 {
     size_t n = ss->n, p = ss->p, i, j, k, nz = ss->n_zero_poles, *idx;
     lapack_int ln = (lapack_int)n;
-    double *a = malloc(n * n * sizeof *a), *wr = malloc(n * sizeof *wr), *wi = malloc(n * sizeof *wi);
+    double *a = malloc(n * n * sizeof *a), *wr = malloc(n * sizeof *wr),
+           *wi = malloc(n * sizeof *wi);
     double *vl = malloc(n * n * sizeof *vl), *vr = malloc(n * n * sizeof *vr);
     double complex *v = malloc(n * sizeof *v), *u = malloc(n * sizeof *u);
 
@@ -492,8 +493,8 @@ static void test_branched_light(void **state)
         size_t parent = (size_t)(lcg(&x) * (double)i);
         double k = 500.0 + 3e4 * lcg(&x), c = 0.02 + 0.4 * lcg(&x);
 
-        len += (size_t)snprintf(text + len, sizeof text - len, "link l%zu m%zu m%zu %.6g %.6g\n",
-                                i, i, parent, k, c);
+        len += (size_t)snprintf(text + len, sizeof text - len, "link l%zu m%zu m%zu %.6g %.6g\n", i,
+                                i, parent, k, c);
     }
     snprintf(text + len, sizeof text - len, "force m0\noutput m19\n");
     two_methods(parse_model(text), names, &imp, 1e-3, 3001, 1);
@@ -527,8 +528,8 @@ static void test_undamped_long(void **state)
                 double t = r.t[k], v = d == 0 ? t / mt : 1.0 / mt;
 
                 for (j = 1; j < 4; j++) {
-                    double wj = md->wn[j], c = md->shape[out[i] + j * 4] * md->shape[0 + j * 4] /
-                                               md->modal_mass[j];
+                    double wj = md->wn[j],
+                           c = md->shape[out[i] + j * 4] * md->shape[0 + j * 4] / md->modal_mass[j];
 
                     v += d == 0 ? c * sin(wj * t) / wj : c * cos(wj * t);
                 }
@@ -637,8 +638,7 @@ int main(void)
         cmocka_unit_test(test_floating_impulse), cmocka_unit_test(test_paper_impulse),
         cmocka_unit_test(test_paper_sine),       cmocka_unit_test(test_paper_long_run),
         cmocka_unit_test(test_branched_light),   cmocka_unit_test(test_undamped_long),
-        cmocka_unit_test(test_samples),
-        cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_samples),          cmocka_unit_test(test_errors),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);

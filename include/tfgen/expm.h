@@ -29,7 +29,6 @@ void tf_expm_free(tf_expm *w);
  * denominator is singular or the result overflows (e then holds garbage).
  * When squarings is not NULL it receives s, the number of squarings used.
  */
-int tf_expm_eval(tf_expm *w, const double *a, double t, double *e, unsigned *squarings,
-                 char *err);
+int tf_expm_eval(tf_expm *w, const double *a, double t, double *e, unsigned *squarings, char *err);
 
 #endif

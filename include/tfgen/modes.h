@@ -31,11 +31,11 @@
  * as valid, so only the span is meaningful there.
  */
 typedef struct tf_modes {
-    size_t n;            /* modes = masses */
-    size_t n_rigid;      /* leading modes at exactly 0 Hz */
-    double *wn;          /* n natural frequencies, rad/s, ascending */
-    double *shape;       /* n x n column-major: column j is mode j, row i mass i */
-    double *modal_mass;  /* n, kg */
+    size_t n;           /* modes = masses */
+    size_t n_rigid;     /* leading modes at exactly 0 Hz */
+    double *wn;         /* n natural frequencies, rad/s, ascending */
+    double *shape;      /* n x n column-major: column j is mode j, row i mass i */
+    double *modal_mass; /* n, kg */
 } tf_modes;
 
 /* Components within this relative size of the largest count as equally
@@ -71,7 +71,8 @@ typedef struct {
 /*
  * The damped modes of ss from its poles (tf_zpk_poles), in ascending wn:
  * first one rigid-body row per spring-free part (ss->n_zero_poles -
- * ss->n_floating of them), then the pairs and real poles.  *out (count entries) is new; the caller frees it with free().
+ * ss->n_floating of them), then the pairs and real poles.  *out (count
+ * entries) is new; the caller frees it with free().
  */
 int tf_modes_damped(const tf_ss *ss, tf_damped_mode **out, size_t *count, char *err);
 
@@ -85,7 +86,6 @@ int tf_modes_write(FILE *fp, tf_format fmt, const tf_model *m, const tf_modes *m
 /* The --modes --damped report on fp: columns mode, f_hz (wn / 2 pi),
  * wn_rad_s, zeta (missing for a rigid-body mode), fd_hz (wd / 2 pi),
  * wd_rad_s, one row per entry of tf_modes_damped. */
-int tf_modes_write_damped(FILE *fp, tf_format fmt, const tf_model *m, const tf_ss *ss,
-                          char *err);
+int tf_modes_write_damped(FILE *fp, tf_format fmt, const tf_model *m, const tf_ss *ss, char *err);
 
 #endif

@@ -1,4 +1,5 @@
-/* timefig.h: gnuplot scripts and data for the time responses (Figures 24-51) and the mode shapes. */
+/* timefig.h: gnuplot scripts and data for the time responses (Figures 24-51) and the mode shapes.
+ */
 #ifndef TFGEN_TIMEFIG_H
 #define TFGEN_TIMEFIG_H
 
@@ -33,8 +34,8 @@
 #define TF_TIMEFIG_MAX_MODES 16
 
 typedef struct {
-    double tmax, dt;  /* s: samples 0, dt, ..., tmax (tf_timeresp_samples) */
-    tf_input sine;    /* amplitude and frequency of the sine input */
+    double tmax, dt; /* s: samples 0, dt, ..., tmax (tf_timeresp_samples) */
+    tf_input sine;   /* amplitude and frequency of the sine input */
 } tf_timefig_opts;
 
 /* Writes the time-response and mode-shape figures of model m.  outputs

@@ -24,9 +24,9 @@
  *            generates sin(wt) exactly, so one exponential covers both.
  *
  * With the (augmented) state matrix F, Phi = e^(F dt) is computed once
- * (tf_expm) and the samples follow by x(k+1) = Phi x(k).  The rigid-body motion of a floating body (momentum and centre of mass) is
- * added in closed form and only the elastic rest is propagated (timeresp.c
- * says why).  Nothing is integrated: each sample is exact up to rounding.
+ * (tf_expm) and the samples follow by x(k+1) = Phi x(k).  The rigid-body motion of a floating body
+ * (momentum and centre of mass) is added in closed form and only the elastic rest is propagated
+ * (timeresp.c says why).  Nothing is integrated: each sample is exact up to rounding.
  *
  * Velocity is the state's velocity entry, acceleration the velocity row of
  * A x + b u (for the force mass it includes u/m).  A floating body drifts:
@@ -44,10 +44,10 @@ typedef struct {
 
 /* The defaults of the command line (the paper is silent on the frequency
  * and the time span; README "Time responses" says why these values). */
-#define TF_SINE_AMP_DEFAULT 15.0 /* N: the paper's amplitude */
-#define TF_SINE_FREQ_DEFAULT 5.0 /* Hz: in the body's 4-8 Hz resonance band */
-#define TF_TMAX_DEFAULT 2.0      /* s */
-#define TF_DT_DEFAULT 1e-3       /* s */
+#define TF_SINE_AMP_DEFAULT  15.0 /* N: the paper's amplitude */
+#define TF_SINE_FREQ_DEFAULT 5.0  /* Hz: in the body's 4-8 Hz resonance band */
+#define TF_TMAX_DEFAULT      2.0  /* s */
+#define TF_DT_DEFAULT        1e-3 /* s */
 
 /* More samples than this are refused, not allocated or printed. */
 #define TF_MAX_SAMPLES 10000000u
