@@ -36,7 +36,7 @@ LIB_OBJ = $(LIB_SRC:src/%.c=$(BUILD)/%.o) $(BUILD)/embedded.o
 HEADERS = $(wildcard include/tfgen/*.h) src/embedded.h
 TESTS   = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
 
-.PHONY: all test unit-test cli-test clean install fuzz bench figures
+.PHONY: all test unit-test cli-test clean install fuzz bench memcheck figures
 all: tfgen
 
 $(BUILD)/%.o: src/%.c $(HEADERS) | $(BUILD)
@@ -97,6 +97,11 @@ figures: tfgen
 install: tfgen
 	mkdir -p $(DESTDIR)$(PREFIX)/bin
 	cp tfgen $(DESTDIR)$(PREFIX)/bin/tfgen
+
+# make memcheck: the CLI tests with every tfgen run under valgrind memcheck
+# (no errors, no leaks; tests/memcheck.sh, suppressions in tests/valgrind.supp).
+memcheck: $(BUILD)/tfgen
+	sh tests/memcheck.sh $(BUILD)/tfgen
 
 # ---- benchmark -------------------------------------------------------------
 # make bench: setup and per-frequency cost, accuracy against zgesv, growth

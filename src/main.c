@@ -965,7 +965,7 @@ int main(int argc, char **argv)
     char err[TF_ERRLEN] = "";
     tf_outfile *of = NULL;
     FILE *fp = stdout;
-    int exit_now = 0, rc;
+    int exit_now = 0, rc, werr;
 
     openblas_set_num_threads(1);
     rc = parse_options(argc, argv, &o, &exit_now, err);
@@ -984,6 +984,7 @@ int main(int argc, char **argv)
         fp = tf_outfile_stream(of);
     if (rc == TF_OK)
         rc = run(&o, &j, fp, err);
+    werr = errno; /* why the last write failed, if one did */
     if (of != NULL) {
         if (rc == TF_OK || rc == -1) {
             int crc = tf_outfile_commit(of, err);
@@ -993,15 +994,19 @@ int main(int argc, char **argv)
         } else {
             tf_outfile_abort(of);
         }
-    } else if (rc == TF_OK || rc == -1) {
-        if (fflush(stdout) != 0 || ferror(stdout)) {
+    } else if (rc == TF_OK || rc == -1 || (rc == TF_EIO && ferror(stdout))) {
+        /* A report stops at its first failed write (TF_EIO, "write error"):
+         * say why, from the errno of that write or of the final flush. */
+        if (fflush(stdout) != 0)
+            werr = errno;
+        if (ferror(stdout)) {
             /* A reader that went away (tfgen ... | head) is not an error to shout about. */
-            if (errno == EPIPE) {
+            if (werr == EPIPE) {
                 rc = TF_EIO;
                 err[0] = '\0';
             } else {
                 rc = tf_status_set(err, TF_EIO, "cannot write standard output: %s",
-                                   strerror(errno));
+                                   strerror(werr));
             }
         }
     }

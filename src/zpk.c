@@ -742,6 +742,10 @@ static int graph_alloc(const tf_ss *ss, graph_ws *g)
     if (!g->start || !g->disc || !g->low || !g->parent || !g->iter || !g->bridge || !g->cut ||
         !g->comp || !g->queue || !g->member)
         return TF_ENOMEM;
+    /* Masses the DFS never visits keep "no parent", so that tree_child
+     * reads no uninitialised entry (valgrind, make memcheck). */
+    for (i = 0; i < nd; i++)
+        g->parent[i] = nd;
     for (i = 0; i < nd; i++)
         for (q = 0; q < nd; q++)
             e += q != i && joined(ss, i, q);
