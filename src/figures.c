@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 /* The most files one call writes: 4 for Figure 20, one per output after. */
 #define MAX_OUTFILES (4 + 64)
@@ -611,7 +612,7 @@ int tf_figures_write(const char *dir, const tf_model *m, const tf_ss *ss, const 
     tf_zpk *z = NULL;
     tf_printed **pt = calloc(ss->p, sizeof *pt);
     size_t k, i;
-    int rc = TF_OK;
+    int rc = TF_OK, made = 0;
 
     memset(&fs, 0, sizeof fs);
     fs.dir = dir;
@@ -619,7 +620,9 @@ int tf_figures_write(const char *dir, const tf_model *m, const tf_ss *ss, const 
         *nwritten = 0;
     if (pt == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
-    if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
+    if (mkdir(dir, 0777) == 0) {
+        made = 1;
+    } else if (errno != EEXIST) {
         rc = tf_status_set(err, TF_EIO, "cannot create directory '%s': %s", dir, strerror(errno));
         goto done;
     }
@@ -647,6 +650,9 @@ int tf_figures_write(const char *dir, const tf_model *m, const tf_ss *ss, const 
 done:
     for (i = 0; i < fs.n; i++)
         tf_outfile_abort(fs.f[i]);
+    /* A directory made for a run that failed is removed again (if still empty). */
+    if (rc != TF_OK && made)
+        (void)rmdir(dir);
     for (k = 0; k < ss->p; k++)
         tf_printed_free(pt[k]);
     free(pt);

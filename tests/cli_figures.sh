@@ -65,6 +65,14 @@ if [ "$status" -eq 2 ] && [ "$(wc -l <"$tmp/stderr")" -eq 1 ] &&
 else
     notok "bad directory (status $status, stderr: $(cat "$tmp/stderr"))"
 fi
+printf 'units si\nmass m 1\nlink s m ground 100 0\nforce m\n' >"$tmp/undamped.model"
+"$TFGEN" --model "$tmp/undamped.model" --figures "$tmp/u" >/dev/null 2>"$tmp/stderr"
+status=$?
+if [ "$status" -eq 2 ] && grep -q "undamped mode" "$tmp/stderr" && [ ! -e "$tmp/u" ]; then
+    ok "a model that cannot be drawn (undamped): message, exit 2, no directory left"
+else
+    notok "undamped model figures (status $status, stderr: $(cat "$tmp/stderr"))"
+fi
 "$TFGEN" --figures "$tmp/c" -o "$tmp/x" >/dev/null 2>"$tmp/stderr"
 status=$?
 if [ "$status" -eq 2 ] && grep -q -- "-o does not apply" "$tmp/stderr" && [ ! -e "$tmp/c" ]; then
