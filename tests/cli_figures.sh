@@ -97,6 +97,17 @@ if grep -q '^if (!exists("term")) term = "pngcairo"' "$tmp/plots/fig20_bode.gp" 
 else
     notok "fig20_bode.gp header or data paths"
 fi
+# The automatic range is 1 to 1e5 rad/s for the paper model (a decade beyond
+# its poles, 14.2 to 7423 rad/s, and zeros); --fmin/--fmax (Hz) override it.
+"$TFGEN" --figures "$tmp/r" --fmin 0.5 --fmax 50 >/dev/null 2>&1
+if grep -qx 'set xrange \[1:100000\]' "$tmp/plots/fig20_bode.gp" &&
+    grep -qx 'set xrange \[3.1415926535897931:314.15926535897933\]' "$tmp/r/fig20_bode.gp" &&
+    awk '!/^#/ { n++; if ($1 < 3.14159265 || $1 > 314.159266) bad = 1 } END { exit bad || n < 500 }' \
+        "$tmp/r/fig20_bode.dat"; then
+    ok "fig20 range: automatic 1-1e5 rad/s, or --fmin/--fmax"
+else
+    notok "fig20 range: $(grep xrange "$tmp/plots/fig20_bode.gp" "$tmp/r/fig20_bode.gp")"
+fi
 # The peak in the data file is --peaks' peak.
 want=$("$TFGEN" --peaks --format tsv | awk -F'\t' 'NR == 2 { print $4 }')
 got=$(awk '!/^#/ { print $1; exit }' "$tmp/plots/fig20_peaks.dat")
