@@ -116,6 +116,8 @@ bench: $(BUILD)/bench
 # make fuzz [FUZZ_SECONDS=60]: each target runs for FUZZ_SECONDS on a working
 # corpus in $(BUILD)/fuzz/ seeded from fuzz/corpus/; a crash or leak stops
 # make with the reproducer in $(BUILD)/fuzz/ (keep it in tests/fuzz-regress/).
+# A unit slower than 60 s is a hang: --figures, 0.04 s normally, takes
+# seconds under the sanitizers on a busy machine.
 FUZZ_CC      ?= clang
 FUZZ_SECONDS ?= 60
 FUZZ_DIR      = $(BUILD)/fuzz
@@ -144,7 +146,7 @@ fuzz: $(FUZZ_TARGETS:%=$(FUZZ_DIR)/%)
 	@for t in $(FUZZ_TARGETS); do \
 	    c=$${t#fuzz_}; mkdir -p $(FUZZ_DIR)/corpus-$$c || exit 1; \
 	    echo "fuzz: $$t for $(FUZZ_SECONDS) s"; \
-	    OPENBLAS_NUM_THREADS=1 $(FUZZ_DIR)/$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
+	    OPENBLAS_NUM_THREADS=1 $(FUZZ_DIR)/$$t -max_total_time=$(FUZZ_SECONDS) -timeout=60 \
 	        -rss_limit_mb=2048 -close_fd_mask=2 -print_final_stats=1 \
 	        -artifact_prefix=$(FUZZ_ABS)/$$t- $(FUZZ_ABS)/corpus-$$c $(CURDIR)/fuzz/corpus/$$c \
 	        $(CURDIR)/tests/fuzz-regress/$$c || exit 1; \

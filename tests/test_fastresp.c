@@ -287,6 +287,7 @@ static void test_large_model_hessenberg(void **state)
     assert_int_equal(tf_fastresp_eval(f, 3.3, h, err), TF_OK);
     assert_int_equal(tf_freqresp_eval(hess, 3.3, g, err), TF_OK);
     assert_true(h[0] == g[0]);
+    tf_fastresp_free(f);
     assert_int_equal(tf_fastresp_alloc(ss, 0.0, 1.0, &f, err), TF_EINPUT);
     assert_null(f);
     tf_freqresp_free(hess);
