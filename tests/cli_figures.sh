@@ -1,7 +1,8 @@
 #!/bin/sh
-# cli_figures.sh: tfgen --figures regenerates the committed plots/ scripts and
-# data byte for byte, and (where gnuplot is installed) every script renders to
-# PNG, PDF and SVG without one line of warning or error.
+# cli_figures.sh: tfgen --figures regenerates the committed plots/ scripts byte
+# for byte and their data byte for byte on the machine that wrote them (to 1e-9
+# elsewhere), and (where gnuplot is installed) every script renders to PNG, PDF
+# and SVG without one line of warning or error.
 : "${TFGEN:=build/tfgen}"
 case $TFGEN in /*) ;; *) TFGEN=$PWD/$TFGEN ;; esac
 tmp=$(mktemp -d)
@@ -18,6 +19,26 @@ if "$TFGEN" --figures "$tmp/plots" >"$tmp/stdout" 2>"$tmp/stderr" && [ ! -s "$tm
 else
     notok "--figures DIR (stderr: $(cat "$tmp/stderr"))"
 fi
+# same_numbers A B: the files have the same lines and words, numbers equal
+# to 1e-9 (relative above 1, absolute below).  Another libm or BLAS kernel
+# (or valgrind's CPU) changes the 16th-17th digits of the data, nothing else.
+same_numbers() {
+    awk -v other="$2" '
+        function num(s) { return s ~ /^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$/ }
+        {
+            if ((getline line < other) <= 0) exit 1
+            nb = split(line, b, " ")
+            if (nb != NF) exit 1
+            for (i = 1; i <= NF; i++) {
+                if ($i == b[i]) continue
+                if (!num($i) || !num(b[i])) exit 1
+                d = $i - b[i]; if (d < 0) d = -d
+                s = $i < 0 ? -$i : $i
+                if (d > 1e-9 * (s > 1 ? s : 1)) exit 1
+            }
+        }
+        END { if ((getline line < other) > 0) exit 1 }' "$1"
+}
 committed=0
 for f in plots/*.gp plots/*.dat; do
     [ -f "$f" ] || continue
@@ -25,6 +46,8 @@ for f in plots/*.gp plots/*.dat; do
     b=$(basename "$f")
     if cmp -s "$f" "$tmp/plots/$b"; then
         ok "plots/$b reproduced byte for byte"
+    elif [ "${f%.dat}" != "$f" ] && same_numbers "$f" "$tmp/plots/$b"; then
+        ok "plots/$b reproduced to 1e-9 (last digits differ: another libm/BLAS, or valgrind)"
     else
         notok "plots/$b differs from what tfgen --figures writes now (rerun make figures)"
     fi
