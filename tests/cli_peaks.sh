@@ -24,7 +24,7 @@ output m1 m2 m3
 EOF
 
 # dense_check LABEL MODEL-OPTION...: every --peaks row must be the maximum of
-# the Bode gain on 4001 points within +-0.2 % of it: frequency to 1e-6
+# the Bode gain on 2001 points within +-1e-4 of it (1e-7 apart): frequency to 1e-6
 # relative, gain to 1e-6 dB.
 dense_check() {
     label=$1
@@ -37,9 +37,9 @@ dense_check() {
     bad=0
     awk -F'\t' 'NR > 1 { print $1, $2, $3 }' "$tmp/peaks.tsv" >"$tmp/rows"
     while read -r out f db; do
-        lo=$(awk -v f="$f" 'BEGIN { printf "%.17g", f * 0.998 }')
-        hi=$(awk -v f="$f" 'BEGIN { printf "%.17g", f * 1.002 }')
-        "$TFGEN" "$@" --output "$out" --bode --fmin "$lo" --fmax "$hi" --points 4001 \
+        lo=$(awk -v f="$f" 'BEGIN { printf "%.17g", f * 0.9999 }')
+        hi=$(awk -v f="$f" 'BEGIN { printf "%.17g", f * 1.0001 }')
+        "$TFGEN" "$@" --output "$out" --bode --fmin "$lo" --fmax "$hi" --points 2001 \
             --format tsv >"$tmp/bode.tsv" 2>/dev/null || { bad=1; continue; }
         awk -F'\t' -v f="$f" -v db="$db" '
             NR > 1 && (best == "" || $2 > best) { best = $2; fb = $1 }
