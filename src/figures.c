@@ -542,7 +542,7 @@ static size_t count_lines(const double *coef, size_t deg)
 }
 
 static int write_tf(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
-                    const tf_zpk *z, size_t k, char *err)
+                    const tf_zpk *z, size_t k, int fig, char *err)
 {
     const char *name = out_name(m, ss, k);
     size_t nz = z->n_zero[k], n = z->n, nl_num, nl_den, lowest;
@@ -559,7 +559,7 @@ static int write_tf(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_fi
     if ((rc = tf_poly_from_roots(z->zero + k * n, nz, z->gain[k], num, err)) != TF_OK ||
         (rc = tf_poly_from_roots(z->pole, n, 1.0, den, err)) != TF_OK)
         goto done;
-    snprintf(base, sizeof base, "fig%zu_%s_tf", 21 + k, name);
+    snprintf(base, sizeof base, "fig%d_%s_tf", fig, name);
     snprintf(fname, sizeof fname, "%s.gp", base);
     if ((rc = open_file(fs, fname, &fp, err)) != TF_OK)
         goto done;
@@ -605,6 +605,30 @@ done:
     return rc;
 }
 
+/* The figure number of output k's transfer function: the paper's (21, 22,
+ * 23) for an output it prints, else the next number from 21 up that
+ * neither the paper's outputs nor earlier outputs use. */
+static int figure_number(const tf_printed *const *pt, size_t p, size_t k)
+{
+    int fig = 20;
+    size_t i, j, rank = 0;
+
+    if (pt[k] != NULL)
+        return tf_printed_figure(pt[k]);
+    for (i = 0; i < k; i++)
+        rank += pt[i] == NULL;
+    /* The rank-th unused number from 21 up. */
+    for (;;) {
+        int used = 0;
+
+        fig++;
+        for (j = 0; j < p; j++)
+            used |= pt[j] != NULL && tf_printed_figure(pt[j]) == fig;
+        if (!used && rank-- == 0)
+            return fig;
+    }
+}
+
 int tf_figures_write(const char *dir, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
                      size_t *nwritten, char *err)
 {
@@ -635,7 +659,8 @@ int tf_figures_write(const char *dir, const tf_model *m, const tf_ss *ss, const 
     if ((rc = write_bode(&fs, m, ss, o, z, (const tf_printed *const *)pt, err)) != TF_OK)
         goto done;
     for (k = 0; k < ss->p; k++)
-        if ((rc = write_tf(&fs, m, ss, o, z, k, err)) != TF_OK)
+        if ((rc = write_tf(&fs, m, ss, o, z, k,
+                           figure_number((const tf_printed *const *)pt, ss->p, k), err)) != TF_OK)
             goto done;
     /* Everything reached its temporary file: rename them all. */
     for (i = 0; i < fs.n; i++) {

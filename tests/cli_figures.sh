@@ -131,6 +131,15 @@ if grep -qx 'set xrange \[1:100000\]' "$tmp/plots/fig20_bode.gp" &&
 else
     notok "fig20 range: $(grep xrange "$tmp/plots/fig20_bode.gp" "$tmp/r/fig20_bode.gp")"
 fi
+# Figure numbers: the paper's for the outputs it prints, the next free ones
+# for the others.
+"$TFGEN" --figures "$tmp/nums" --output head,pelvis,thorax >/dev/null 2>&1
+if [ "$(cd "$tmp/nums" && ls *_tf.gp | tr '\n' ' ')" = \
+    "fig21_pelvis_tf.gp fig22_head_tf.gp fig23_thorax_tf.gp " ]; then
+    ok "transfer-function figures keep the paper's numbers (head is 22)"
+else
+    notok "figure numbers: $(ls "$tmp/nums")"
+fi
 # The peak in the data file is --peaks' peak.
 want=$("$TFGEN" --peaks --format tsv | awk -F'\t' 'NR == 2 { print $4 }')
 got=$(awk '!/^#/ { print $1; exit }' "$tmp/plots/fig20_peaks.dat")

@@ -16,7 +16,9 @@
  *       printed transfer functions as dashed curves when the script's
  *       variable `printed` is 1 (only written when paper coefficients for
  *       an output exist);
- *   figNN_<output>_tf.gp (NN = 21, 22, ... in output order)
+ *   figNN_<output>_tf.gp (NN: the paper's figure, 21 seat, 22 head, 23
+ *       lumbar, for an output it prints; the next free number from 21 up
+ *       for any other output, in output order)
  *       the output's transfer function typeset as a fraction, coefficients
  *       rounded to the digits the paper prints for them (4 where it prints
  *       none, MATLAB's short format), exact zeros left out.
