@@ -157,46 +157,110 @@ done:
     return rc;
 }
 
-/* The first nonzero Markov parameter c A^(r-1) b.  Entries that are zero
- * by the model's structure stay exactly 0.0 in floating point (sums of
- * products with exact zeros), so the test against 0 is exact, not a guess. */
-static int markov(size_t n, const double *a, const double *b, const double *c, size_t *reldeg,
-                  double *gain, char *err)
+/* Breadth-first distances in the graph of A's nonzeros (an edge j -> i
+ * where a_ij != 0) from the states marked in start[] (forward) or, with
+ * back set, to them (backward), into d[0..n) (n: unreachable). */
+static void state_bfs(size_t n, const double *a, const double *start, int back, size_t *d,
+                      size_t *queue)
 {
-    size_t i, j, r;
-    double *v = malloc(n * sizeof *v), *t = malloc(n * sizeof *t);
-    int rc = TF_OK;
+    size_t head = 0, tail = 0, i, x;
 
-    if (!v || !t) {
+    for (i = 0; i < n; i++) {
+        d[i] = start[i] != 0.0 ? 0 : n;
+        if (d[i] == 0)
+            queue[tail++] = i;
+    }
+    while (head < tail) {
+        x = queue[head++];
+        for (i = 0; i < n; i++) {
+            double e = back ? a[x + i * n] : a[i + x * n];
+
+            if (e != 0.0 && d[i] == n) {
+                d[i] = d[x] + 1;
+                queue[tail++] = i;
+            }
+        }
+    }
+}
+
+/*
+ * The relative degree r and the first nonzero Markov parameter
+ * c A^(r-1) b = gain 2^gexp, from the structure rather than by testing
+ * powers against 0.  r - 1 is the length of the shortest walk from b's
+ * states to c's in the graph of A's nonzeros (exact: 2 plus the shortest
+ * path of links from force to output, a damper costing 1 and a spring
+ * alone 2).  Every walk of that length is a shortest one, so it visits only
+ * states at forward distance d and backward distance r - 1 - d at its
+ * step d, and it has no diagonal step: its product is positive (the
+ * off-diagonal entries of A are k/m, c/m and 1), the sum does not cancel,
+ * and the powers are formed on those states alone, scaled by powers of 2
+ * (exactly) so that a long chain neither overflows nor underflows.
+ */
+static int markov(size_t n, const double *a, const double *b, const double *c, size_t *reldeg,
+                  double *gain, int *gexp, char *err)
+{
+    size_t i, j, r, step, best = n, *fwd = malloc(n * sizeof *fwd);
+    size_t *bwd = malloc(n * sizeof *bwd), *queue = malloc(n * sizeof *queue);
+    double *v = malloc(n * sizeof *v), *t = malloc(n * sizeof *t), s = 0.0;
+    int rc = TF_OK, e, total = 0;
+
+    if (!v || !t || !fwd || !bwd || !queue) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
     }
-    memcpy(v, b, n * sizeof *v);
-    for (r = 1; r <= n; r++) {
-        double s = 0.0;
+    state_bfs(n, a, b, 0, fwd, queue);
+    state_bfs(n, a, c, 1, bwd, queue);
+    for (i = 0; i < n; i++)
+        if (c[i] != 0.0 && fwd[i] < best)
+            best = fwd[i];
+    if (best == n) {
+        rc = tf_status_set(err, TF_EINPUT,
+                           "an output does not respond to the force (all Markov "
+                           "parameters are 0)");
+        goto done;
+    }
+    r = best + 1;
+    for (i = 0; i < n; i++)
+        v[i] = fwd[i] == 0 && bwd[i] == best ? b[i] : 0.0;
+    for (step = 1; step <= best; step++) {
+        double big = 0.0;
 
-        for (i = 0; i < n; i++)
-            s += c[i] * v[i];
-        if (s != 0.0) {
-            *reldeg = r;
-            *gain = s;
-            goto done;
-        }
+        memset(t, 0, n * sizeof *t);
+        for (j = 0; j < n; j++)
+            if (v[j] != 0.0)
+                for (i = 0; i < n; i++)
+                    t[i] += a[i + j * n] * v[j];
         for (i = 0; i < n; i++) {
-            double acc = 0.0;
-
-            for (j = 0; j < n; j++)
-                acc += a[i + j * n] * v[j];
-            t[i] = acc;
+            if (fwd[i] != step || bwd[i] != best - step)
+                t[i] = 0.0;
+            big = fmax(big, fabs(t[i]));
+        }
+        if (big > 0.0) {
+            frexp(big, &e);
+            for (i = 0; i < n; i++)
+                t[i] = ldexp(t[i], -e);
+            total += e;
         }
         memcpy(v, t, n * sizeof *v);
     }
-    rc = tf_status_set(err, TF_EINPUT,
-                       "an output does not respond to the force (all Markov "
-                       "parameters are 0)");
+    for (i = 0; i < n; i++)
+        s += c[i] * v[i];
+    if (s == 0.0) {
+        rc = tf_status_set(err, TF_ENUMERIC,
+                           "the first nonzero Markov parameter (r = %zu) "
+                           "underflows",
+                           r);
+        goto done;
+    }
+    *reldeg = r;
+    *gain = s;
+    *gexp = total;
 done:
     free(v);
     free(t);
+    free(fwd);
+    free(bwd);
+    free(queue);
     return rc;
 }
 
@@ -550,18 +614,23 @@ done:
  * means one of them lost the zero. */
 #define TF_ZERO_AGREE 1e-9
 
-/* sigma_min / sigma_max of the Rosenbrock matrix [zI - A, -b; c, 0],
- * scaled as diag(ls) P diag(rs) (the whole pencil's balancing, so that a
- * badly scaled state does not hide the residual), (n + 1) x (n + 1) with
- * workspace p and sv, sup of n + 1: near 0 at a transmission zero.
- * +infinity when zgesvd fails. */
+/* The reciprocal condition number (1-norm, LAPACKE_zgetrf and zgecon) of
+ * the Rosenbrock matrix [zI - A, -b; c, 0], scaled as diag(ls) P diag(rs)
+ * (the whole pencil's balancing, so that a badly scaled state does not
+ * hide the residual): near 0 at a transmission zero, 0 when the LU finds
+ * it exactly singular, +infinity when LAPACK fails.  p holds (n + 1)^2,
+ * ipiv n + 1. */
 static double rosenbrock(size_t n, const double *a, const double *b, const double *c,
                          const double *ls, const double *rs, double complex z, double complex *p,
-                         double *sv, double *sup)
+                         lapack_int *ipiv)
 {
     size_t m = n + 1, i, j;
+    lapack_int lm = (lapack_int)m, info;
+    double anorm = 0.0, rcond = 0.0;
 
-    for (j = 0; j < m; j++)
+    for (j = 0; j < m; j++) {
+        double col = 0.0;
+
         for (i = 0; i < m; i++) {
             double complex v = 0.0;
 
@@ -572,13 +641,22 @@ static double rosenbrock(size_t n, const double *a, const double *b, const doubl
             else if (j < n)
                 v = c[j];
             p[i + j * m] = v * ls[i] * rs[j];
+            col += cabs(p[i + j * m]);
         }
-    if (LAPACKE_zgesvd(LAPACK_COL_MAJOR, 'N', 'N', (lapack_int)m, (lapack_int)m, p, (lapack_int)m,
-                       sv, NULL, 1, NULL, 1, sup) != 0 ||
-        !(sv[0] > 0.0))
+        anorm = fmax(anorm, col);
+    }
+    info = LAPACKE_zgetrf(LAPACK_COL_MAJOR, lm, lm, p, lm, ipiv);
+    if (info > 0)
+        return 0.0;
+    if (info < 0 || LAPACKE_zgecon(LAPACK_COL_MAJOR, '1', lm, p, lm, anorm, &rcond) != 0)
         return INFINITY;
-    return sv[m - 1] / sv[0];
+    return rcond;
 }
+
+/* At most this many of the zeros on which the two methods differ most are
+ * judged: each costs an O(n^3) factorisation, and the zeros a method
+ * loses are lost together (one badly scaled direction). */
+#define TF_ZERO_JUDGES 4
 
 /* The row and column scales ls, rs (n + 1 each) that balance the system
  * pencil ([A b; c 0], [I 0; 0 0]) (LAPACKE_dggbal, scaling only). */
@@ -630,13 +708,15 @@ static int best_zeros(size_t n, const double *a, const double *b, const double *
 {
     size_t nz = n - r, m = n + 1, i, j;
     double complex *zw = malloc((nz ? nz : 1) * sizeof *zw), *p = NULL;
-    double *sv = NULL, *sup = NULL, resd = 0.0, resw = 0.0;
+    double *diff = malloc((nz ? nz : 1) * sizeof *diff), resd = 0.0, resw = 0.0;
+    size_t *partner = malloc((nz ? nz : 1) * sizeof *partner), judged;
+    lapack_int *ipiv = NULL;
     double *ls = malloc(m * sizeof *ls), *rs = malloc(m * sizeof *rs);
     unsigned char *used = calloc(nz ? nz : 1, 1);
     char msg[TF_ERRLEN];
     int rd, rw, rc = TF_OK, differ = 0;
 
-    if (zw == NULL || used == NULL || ls == NULL || rs == NULL) {
+    if (zw == NULL || used == NULL || ls == NULL || rs == NULL || diff == NULL || partner == NULL) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
     }
@@ -653,9 +733,8 @@ static int best_zeros(size_t n, const double *a, const double *b, const double *
         goto done;
     }
     p = malloc(m * m * sizeof *p);
-    sv = malloc(m * sizeof *sv);
-    sup = malloc(m * sizeof *sup);
-    if (!p || !sv || !sup || pencil_scales(n, a, b, c, ls, rs) != TF_OK) {
+    ipiv = malloc(m * sizeof *ipiv);
+    if (!p || !ipiv || pencil_scales(n, a, b, c, ls, rs) != TF_OK) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
     }
@@ -669,11 +748,22 @@ static int best_zeros(size_t n, const double *a, const double *b, const double *
                 best = j;
             }
         used[best] = 1;
-        if (bd > TF_ZERO_AGREE * cabs(zero[i])) {
-            differ = 1;
-            resd = fmax(resd, rosenbrock(n, a, b, c, ls, rs, zero[i], p, sv, sup));
-            resw = fmax(resw, rosenbrock(n, a, b, c, ls, rs, zw[best], p, sv, sup));
-        }
+        partner[i] = best;
+        diff[i] = bd / cabs(zero[i]);
+    }
+    /* Judge the most differing zeros, largest difference first. */
+    for (judged = 0; judged < TF_ZERO_JUDGES; judged++) {
+        size_t worst = nz;
+
+        for (i = 0; i < nz; i++)
+            if (diff[i] > TF_ZERO_AGREE && (worst == nz || diff[i] > diff[worst]))
+                worst = i;
+        if (worst == nz)
+            break;
+        differ = 1;
+        diff[worst] = 0.0;
+        resd = fmax(resd, rosenbrock(n, a, b, c, ls, rs, zero[worst], p, ipiv));
+        resw = fmax(resw, rosenbrock(n, a, b, c, ls, rs, zw[partner[worst]], p, ipiv));
     }
     if (differ && resw < resd)
         memcpy(zero, zw, nz * sizeof *zero);
@@ -683,8 +773,9 @@ done:
     free(ls);
     free(rs);
     free(p);
-    free(sv);
-    free(sup);
+    free(ipiv);
+    free(diff);
+    free(partner);
     return rc;
 }
 
@@ -867,6 +958,7 @@ static int block_zeros(const tf_ss *ss, graph_ws *g, size_t lab, size_t f, size_
 {
     size_t nd = g->nd, m = 0, n, r = 0, v;
     double *a, *b, *c, gain;
+    int gexp;
     int rc;
 
     for (v = 0; v < nd; v++)
@@ -881,7 +973,7 @@ static int block_zeros(const tf_ss *ss, graph_ws *g, size_t lab, size_t f, size_
         goto done;
     }
     sub_ss(ss, g->member, m, f, j, a, b, c);
-    if ((rc = markov(n, a, b, c, &r, &gain, err)) != TF_OK)
+    if ((rc = markov(n, a, b, c, &r, &gain, &gexp, err)) != TF_OK)
         goto done;
     if (*nz + (n - r) > cap) {
         rc = tf_status_set(err, TF_ENUMERIC, "the structured zero count exceeds n - r");
@@ -1042,8 +1134,18 @@ int tf_zpk_build(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err)
         double complex *zk = z->zero + k * n;
         size_t r = 0;
 
-        if ((rc = markov(n, ss->a, ss->b, ss->c + k * n, &r, &z->gain[k], msg)) != TF_OK) {
+        int gexp = 0;
+
+        if ((rc = markov(n, ss->a, ss->b, ss->c + k * n, &r, &z->gain[k], &gexp, msg)) != TF_OK) {
             tf_status_set(err, rc, "output %zu: %s", k + 1, msg);
+            goto fail;
+        }
+        z->gain[k] = ldexp(z->gain[k], gexp);
+        if (!isfinite(z->gain[k]) || z->gain[k] == 0.0) {
+            rc = tf_status_set(err, TF_ENUMERIC,
+                               "output %zu: the gain c A^(r-1) b (r = %zu) is beyond the range of "
+                               "double precision",
+                               k + 1, r);
             goto fail;
         }
         /* Velocity and acceleration: s and s^2 times the displacement. */
