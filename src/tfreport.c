@@ -106,9 +106,9 @@ static void zero_notes(tf_table *t, const tf_zpk *z, const char *const *names)
     size_t k, extra = z->quantity == TF_ACC ? 2 : z->quantity == TF_VEL ? 1 : 0;
 
     for (k = 0; k < z->p; k++)
-        tf_table_note(t, "%s: %s / force, gain %.6g %s, relative degree %zu, %zu zeros%s", names[k],
-                      quantity_word[z->quantity], z->gain[k], quantity_unit[z->quantity],
-                      z->reldeg[k], z->n_zero[k],
+        tf_table_note(t, "%s: %s / force, gain %.6g %s, relative degree %zu, %zu zero%s%s",
+                      names[k], quantity_word[z->quantity], z->gain[k], quantity_unit[z->quantity],
+                      z->reldeg[k], z->n_zero[k], z->n_zero[k] == 1 ? "" : "s",
                       extra == 0   ? ""
                       : extra == 1 ? " (one exact zero at s = 0 from the velocity)"
                                    : " (two exact zeros at s = 0 from the acceleration)");

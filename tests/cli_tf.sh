@@ -115,6 +115,13 @@ check "--poles --format json: null damping at s = 0" grep -q '\[0, 0, 0, 0, null
 cond "--poles --format tsv: columns re im wn_rad_s f_hz zeta tau_s, sorted by frequency" \
     '[ "$(head -n 1 "$tmp/poles.tsv")" = "$(printf "re\tim\twn_rad_s\tf_hz\tzeta\ttau_s")" ] &&
     awk -F "\t" "NR > 1 { if (\$3 + 0 < last) exit 1; last = \$3 + 0 } NR == 2 && \$5 != \"\" { exit 1 }" "$tmp/poles.tsv"'
+printf 'mass a 1.3\nmass b 0.7\nlink g a ground 100 1\nlink d a b 0 2.5\nforce a\noutput b\n' >"$tmp/damper.model"
+"$TFGEN" --model "$tmp/damper.model" --poles >"$tmp/out"
+check "--poles: a part held by a damper alone has one exact pole at 0, and says so" \
+    grep -qx "# 1 pole at s = 0: 1 part held by dampers alone (no spring path to ground), one pole each" "$tmp/out"
+"$TFGEN" --model "$tmp/damper.model" --zeros --format tsv >"$tmp/out"
+cond "--zeros: a damper alone between force and output gives an exact zero at 0" \
+    '[ "$(tail -n +2 "$tmp/out" | tr "\t" " ")" = "b 0 0" ]'
 printf 'mass m 2.5\nlink s m ground 1000 3\nforce m\n' >"$tmp/one.model"
 "$TFGEN" --model "$tmp/one.model" --zeros --quantity acc --format tsv >"$tmp/z.tsv"
 check "--zeros --quantity acc: two exact zeros at 0" \

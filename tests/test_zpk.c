@@ -152,6 +152,30 @@ static void test_floating_pair(void **state)
     tf_model_free(mod);
 }
 
+/* A mass held by a damper alone (link d, k = 0): one exact pole at 0 (no
+ * spring path to ground) and, across the damper, an exact zero at 0. */
+static void test_damper_only(void **state)
+{
+    tf_model *mod = parse_model("mass a 1.3\nmass b 0.7\nlink g a ground 100 1\n"
+                                "link d a b 0 2.5\nforce a\noutput b a\n");
+    tf_ss *ss = build(mod);
+    tf_zpk *z = zpk_of(ss, TF_DISP);
+
+    (void)state;
+    assert_int_equal(z->n_zero_poles, 1);
+    assert_int_equal(z->n_floating, 0);
+    assert_true(z->pole[0] == 0.0 && z->pole[1] != 0.0);
+    assert_int_equal(z->n_zero[0], 1);
+    assert_true(z->zero[0] == 0.0);
+    assert_rel(z->gain[0], 2.5 / (1.3 * 0.7), 1e-15);
+    /* Collocated: the zeros of 0.7 s^2 + 2.5 s, one of them 0 in rounding. */
+    assert_int_equal(z->n_zero[1], 2);
+    assert_rel(creal(z->zero[z->n + 1]), -2.5 / 0.7, 1e-14);
+    tf_zpk_free(z);
+    tf_ss_free(ss);
+    tf_model_free(mod);
+}
+
 static tf_model *paper_model(void)
 {
     tf_model *m = NULL;
@@ -460,10 +484,11 @@ static void test_paper_rule(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_one_mass),      cmocka_unit_test(test_two_mass_chain),
-        cmocka_unit_test(test_floating_pair), cmocka_unit_test(test_paper_model),
-        cmocka_unit_test(test_big_models),    cmocka_unit_test(test_paper_rosenbrock),
-        cmocka_unit_test(test_poly),          cmocka_unit_test(test_paper_rule),
+        cmocka_unit_test(test_one_mass),         cmocka_unit_test(test_two_mass_chain),
+        cmocka_unit_test(test_floating_pair),    cmocka_unit_test(test_damper_only),
+        cmocka_unit_test(test_paper_model),      cmocka_unit_test(test_big_models),
+        cmocka_unit_test(test_paper_rosenbrock), cmocka_unit_test(test_poly),
+        cmocka_unit_test(test_paper_rule),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);
