@@ -1,8 +1,9 @@
 #!/bin/sh
-# cli_figures.sh: tfgen --figures regenerates the committed plots/ scripts byte
-# for byte and their data byte for byte on the machine that wrote them (to 1e-9
-# elsewhere), and (where gnuplot is installed) every script renders to PNG, PDF
-# and SVG without one line of warning or error.
+# cli_figures.sh: tfgen --figures regenerates the committed plots/ scripts and
+# data byte for byte, and (where gnuplot is installed) every script renders to
+# PNG, PDF and SVG without one line of warning or error.  Only under valgrind
+# (TFGEN_MEMCHECK=1, set by tests/memcheck.sh), whose emulated CPU makes libm
+# and OpenBLAS round differently, may the data differ, in the 16th-17th digit.
 : "${TFGEN:=build/tfgen}"
 case $TFGEN in /*) ;; *) TFGEN=$PWD/$TFGEN ;; esac
 tmp=$(mktemp -d)
@@ -46,8 +47,9 @@ for f in plots/*.gp plots/*.dat; do
     b=$(basename "$f")
     if cmp -s "$f" "$tmp/plots/$b"; then
         ok "plots/$b reproduced byte for byte"
-    elif [ "${f%.dat}" != "$f" ] && same_numbers "$f" "$tmp/plots/$b"; then
-        ok "plots/$b reproduced to 1e-9 (last digits differ: another libm/BLAS, or valgrind)"
+    elif [ "${TFGEN_MEMCHECK:-0}" = 1 ] && [ "${f%.dat}" != "$f" ] &&
+        same_numbers "$f" "$tmp/plots/$b"; then
+        ok "plots/$b reproduced to 1e-9 under valgrind"
     else
         notok "plots/$b differs from what tfgen --figures writes now (rerun make figures)"
     fi

@@ -18,7 +18,7 @@ supp=$PWD/tests/valgrind.supp
     echo "    --suppressions='$supp' --log-file='$logs/vg.%p.log' '$bin' \"\$@\""
 } >"$logs/tfgen"
 chmod +x "$logs/tfgen"
-OPENBLAS_NUM_THREADS=1 TFGEN=$logs/tfgen sh tests/run.sh
+OPENBLAS_NUM_THREADS=1 TFGEN_MEMCHECK=1 TFGEN=$logs/tfgen sh tests/run.sh
 status=$?
 runs=$(ls "$logs" | grep -c '^vg\.')
 bad=0
