@@ -135,7 +135,7 @@ int tf_zpk_poles(const tf_ss *ss, double complex *pole, char *err)
         pole[i] = CMPLX(wr[i], wi[i]);
     sort_roots(pole, n);
     /* The nz eigenvalues nearest 0 are exact zeros by topology (ss.c); eig
-     * returns a defective double zero as a pair near +-sqrt(eps |A|). */
+     * returns a defective double zero as a pair near +-sqrt(eps) |A|. */
     tol = TF_ZERO_POLE_TOL * fmax(1.0, tf_ss_norm1(ss));
     for (i = 0; i < nz; i++) {
         if (cabs(pole[i]) > tol) {

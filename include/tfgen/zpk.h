@@ -27,10 +27,12 @@ typedef struct tf_zpk {
     size_t *reldeg;       /* per output: relative degree (n - n_zero) */
 } tf_zpk;
 
-/* Largest |eigenvalue| (relative to the 1-norm of A, times sqrt(eps) below)
- * that the topology may declare an exact zero; a defective double eigenvalue
- * at 0 is perturbed by about sqrt(eps |A|) in floating point. */
-#define TF_ZERO_POLE_TOL 1e-8
+/* Largest |eigenvalue|, relative to the 1-norm of A, that the topology may
+ * declare an exact zero.  A defective double eigenvalue at 0 is perturbed
+ * to about sqrt(eps) |A| = 1.5e-8 |A| in floating point (up to 3.5e-9 |A|
+ * measured on 600 random models); 1e-6 leaves a wide margin, and the count
+ * itself comes from the link graph, so this only catches nonsense. */
+#define TF_ZERO_POLE_TOL 1e-6
 
 /*
  * Computes the poles (LAPACKE_dgeevx with balancing), sets the
