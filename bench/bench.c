@@ -29,8 +29,8 @@ void openblas_set_num_threads(int num_threads); /* OpenBLAS, see main.c */
  * of BATCHES batches is kept: the machine is shared, and short batches, of
  * which the fastest ran without being preempted, measure the cost of the
  * code rather than of the neighbours. */
-#define BATCH_SECONDS 0.004
-#define BATCHES 40
+#define BATCH_SECONDS 0.001
+#define BATCHES 200
 #define LONG_TRIES 1.0
 
 /* Frequencies (rad/s) of the paper model's accuracy check and chains' range. */
@@ -370,7 +370,7 @@ int main(void)
 
     openblas_set_num_threads(1);
     printf("# tfgen benchmark: BLAS on one thread; times are the fastest of %d batches of at "
-           "least %.2f s\n",
+           "least %.3f s\n",
            BATCHES, BATCH_SECONDS);
     printf("# per freq = one frequency, all outputs (3); error = max |h - h_zgesv| / |h_zgesv|\n");
     if (tf_model_builtin(&m, err) != TF_OK)

@@ -28,11 +28,17 @@
 #define PAIR_TOL (64.0 * DBL_EPSILON)
 
 /* Running products are renormalised by a power of two when they leave
- * [2^-RANGE_EXP, 2^RANGE_EXP]; a factor outside [2^-FACTOR_EXP, 2^FACTOR_EXP]
- * hands the frequency to the Hessenberg solve.  Together they keep every
- * partial product far from overflow and underflow. */
-#define RANGE_EXP 400
-#define FACTOR_EXP 200
+ * [2^-400, 2^400].  With roots whose q0 is at most 2^300 and q1 at most
+ * 2^150 (checked at setup) and 2^-150 <= w <= 2^150 (checked per
+ * frequency), a factor is below 2^302, so one multiply cannot overflow; a
+ * numerator factor below 2^-300 (w at an undamped zero) sends the frequency
+ * to the Hessenberg solve before a product could underflow.  Outside that
+ * band of w a slower multiply scales every factor (for the phase). */
+#define Q0_MAX 0x1p300
+#define Q1_MAX 0x1p150
+#define W_MIN 0x1p-150
+#define W_MAX 0x1p150
+#define TINY_FACTOR 0x1p-300
 
 /*
  * The roots of one polynomial, grouped for evaluation at s = jw:
@@ -62,6 +68,7 @@ struct tf_fastresp {
     tf_freqresp *hess;     /* always present: fallback, near poles, the check */
     pthread_mutex_t lock;  /* serialises hess between sweep threads */
     int fast, have_phase;
+    int wide;              /* roots beyond Q0_MAX, Q1_MAX: safe multiplies, no fast path */
     flist den;             /* the poles */
     flist *num;            /* p lists: the zeros of each output */
     double *gain;          /* p gains */
@@ -177,25 +184,19 @@ static void prod_init(prod *p)
     p->turns = 0;
 }
 
-/* p *= fr + j fi, where fi >= 0.  A factor outside [2^-FACTOR_EXP,
- * 2^FACTOR_EXP] is scaled by a power of two first, so that no product
- * overflows or underflows; an exactly zero factor makes p zero. */
+/*
+ * p *= fr + j fi, where fi >= 0 (a factor in the closed upper half plane).
+ * Factors are bounded by TF_FAST_FACTOR_MAX (checked at setup and for w),
+ * so one step cannot overflow a product kept in [2^-400, 2^400]; a product
+ * that leaves that interval is renormalised by a power of two.  The turn
+ * count is kept without a branch: its condition changes from one factor
+ * to the next in no predictable way.
+ */
 static inline void prod_mul(prod *p, double fr, double fi)
 {
-    double r, i, s = fabs(fr) + fi;
+    double r = p->re * fr - p->im * fi, i = p->re * fi + p->im * fr, s;
 
-    if (!(s >= 0x1p-200 && s <= 0x1p200) && s > 0.0) {
-        int e;
-
-        (void)frexp(s, &e);
-        fr = ldexp(fr, -e);
-        fi = ldexp(fi, -e);
-        p->exp += e;
-    }
-    r = p->re * fr - p->im * fi;
-    i = p->re * fi + p->im * fr;
-    if (p->im >= 0.0 && i < 0.0)
-        p->turns++;
+    p->turns += (p->im >= 0.0) & (i < 0.0);
     p->re = r;
     p->im = i;
     s = fabs(r) + fabs(i);
@@ -207,6 +208,22 @@ static inline void prod_mul(prod *p, double fr, double fi)
         p->im = ldexp(i, -e);
         p->exp += e;
     }
+}
+
+/* prod_mul for any factor: scales it by a power of two first. */
+static void prod_mul_safe(prod *p, double fr, double fi)
+{
+    double s = fabs(fr) + fi;
+
+    if (!(s >= 0x1p-200 && s <= 0x1p200) && s > 0.0) {
+        int e;
+
+        (void)frexp(s, &e);
+        fr = ldexp(fr, -e);
+        fi = ldexp(fi, -e);
+        p->exp += e;
+    }
+    prod_mul(p, fr, fi);
 }
 
 /* 2^e for a normal result (-1022 <= e <= 1023), without ldexp's checks. */
@@ -238,61 +255,98 @@ static void prod_norm(prod *p)
 /* Continuous phase (radians) of a product of upper-half-plane factors. */
 static double prod_phase(const prod *p)
 {
-    return atan2(p->im, p->re) + 2.0 * M_PI * (double)p->turns;
+    /* On the negative real axis the angle is +pi, as the turn count assumes
+     * ((-pi, pi]); atan2 would give -pi for an imaginary part of -0.0. */
+    double im = p->im == 0.0 ? 0.0 : p->im;
+
+    return atan2(im, p->re) + 2.0 * M_PI * (double)p->turns;
 }
 
 /*
- * Multiplies out list l at w (w2 = w^2) into up (the up quadratics and the
- * linear factors) and down (the conjugates of the down quadratics).  Returns
- * 0 when, with near_tol > 0, w is within near_tol (|r| + w) of a root (a
- * quadratic factor below near_tol (q0 + w^2)); the products are complete
- * either way.
+ * Multiplies out list l at w (w2 = w^2) into up[0] and up[1] (the up
+ * quadratics and the linear factors, alternately: two independent chains of
+ * multiplies run in parallel in the processor) and down (the conjugates of
+ * the down quadratics).  Returns 0 when, with near_tol > 0, w is within
+ * near_tol (|r| + w) of a root (a quadratic factor below near_tol (q0 + w^2)),
+ * or when a factor is below TINY_FACTOR; the products are complete either
+ * way.  safe selects prod_mul_safe, for w outside [W_MIN, W_MAX].
  */
-static int flist_eval(const flist *l, double w, double w2, double near_tol, prod *up, prod *down)
+static int flist_eval(const flist *l, double w, double w2, double near_tol, prod *up, prod *down,
+                      int safe)
 {
     size_t i;
-    int far = 1;
+    int far = 1, tiny = 0;
 
-    prod_init(up);
+    prod_init(&up[0]);
+    prod_init(&up[1]);
     prod_init(down);
     for (i = 0; i < l->nup; i++) {
-        double a = l->uq0[i] - w2, b = l->uq1[i] * w;
+        double a = l->uq0[i] - w2, b = l->uq1[i] * w, s = fabs(a) + b;
 
-        if (fabs(a) + b < near_tol * (l->uq0[i] + w2))
-            far = 0;
-        prod_mul(up, a, b);
+        far &= !(s < near_tol * (l->uq0[i] + w2));
+        tiny |= s < TINY_FACTOR;
+        if (safe)
+            prod_mul_safe(&up[i & 1], a, b);
+        else
+            prod_mul(&up[i & 1], a, b);
     }
-    for (i = 0; i < l->nlin; i++)
-        prod_mul(up, -l->lin[i], w);
+    for (i = 0; i < l->nlin; i++) {
+        if (safe)
+            prod_mul_safe(&up[(l->nup + i) & 1], -l->lin[i], w);
+        else
+            prod_mul(&up[(l->nup + i) & 1], -l->lin[i], w);
+    }
     for (i = 0; i < l->ndown; i++) {
-        double a = l->dq0[i] - w2, b = l->dq1[i] * w;
+        double a = l->dq0[i] - w2, b = l->dq1[i] * w, s = fabs(a) + b;
 
-        if (fabs(a) + b < near_tol * (l->dq0[i] + w2))
-            far = 0;
-        prod_mul(down, a, b);
+        far &= !(s < near_tol * (l->dq0[i] + w2));
+        tiny |= s < TINY_FACTOR;
+        if (safe)
+            prod_mul_safe(down, a, b);
+        else
+            prod_mul(down, a, b);
     }
-    return far;
+    return far && !tiny;
 }
 
-/* The value up * conj(down) as a normalised complex and a binary exponent,
- * and its continuous phase in radians (the down quadratics' branch as in
- * tf_zpk_phase: 360 degrees minus the phase of their conjugate). */
+/* p times q (both normalised), normalised again. */
+static void prod_times(prod *p, const prod *q, int conj_q)
+{
+    double qi = conj_q ? -q->im : q->im;
+    double r = p->re * q->re - p->im * qi, i = p->re * qi + p->im * q->re;
+
+    /* Both factors have |re| + |im| in [1, 2): no renormalisation needed. */
+    p->re = r;
+    p->im = i;
+    p->exp += q->exp;
+}
+
+/* The value up[0] up[1] conj(down) as a normalised complex and a binary
+ * exponent, and its continuous phase in radians (the down quadratics'
+ * branch as in tf_zpk_phase: 360 degrees minus the phase of their
+ * conjugate). */
 static double complex flist_value(const flist *l, prod *up, prod *down, int *exp, double *phase)
 {
-    double complex v;
+    size_t i;
 
     if (phase) {
-        *phase = prod_phase(up);
+        *phase = prod_phase(&up[0]);
+        if (l->nup + l->nlin > 1)
+            *phase += prod_phase(&up[1]);
         if (l->ndown > 0)
             *phase += 2.0 * M_PI * (double)l->ndown - prod_phase(down);
     }
-    if (up->re != 0.0 || up->im != 0.0)
-        prod_norm(up);
-    if (down->re != 0.0 || down->im != 0.0)
-        prod_norm(down);
-    v = CMPLX(up->re * down->re + up->im * down->im, up->im * down->re - up->re * down->im);
-    *exp = up->exp + down->exp;
-    return v;
+    for (i = 0; i < 2; i++)
+        if (up[i].re != 0.0 || up[i].im != 0.0)
+            prod_norm(&up[i]);
+    prod_times(&up[0], &up[1], 0);
+    if (l->ndown > 0) {
+        if (down->re != 0.0 || down->im != 0.0)
+            prod_norm(down);
+        prod_times(&up[0], down, 1);
+    }
+    *exp = up[0].exp;
+    return CMPLX(up[0].re, up[0].im);
 }
 
 /*
@@ -304,20 +358,21 @@ static double complex flist_value(const flist *l, prod *up, prod *down, int *exp
 static int fast_point(const tf_fastresp *f, double w, double complex *h, double *phase)
 {
     double w2 = w * w, dph = 0.0, nph = 0.0;
-    prod up, down;
+    prod up[2], down;
     double complex dv;
-    int ok, dexp, nexp;
+    int ok, dexp, nexp, safe = f->wide || !(w >= W_MIN && w <= W_MAX);
     size_t k;
 
-    ok = flist_eval(&f->den, w, w2, TF_FAST_NEAR_POLE, &up, &down);
-    dv = flist_value(&f->den, &up, &down, &dexp, phase ? &dph : NULL);
+    ok = flist_eval(&f->den, w, w2, TF_FAST_NEAR_POLE, up, &down, safe) && !safe;
+    dv = flist_value(&f->den, up, &down, &dexp, phase ? &dph : NULL);
     for (k = 0; k < f->p; k++) {
         double complex nv, q;
         double d2, mag;
         int e;
 
-        (void)flist_eval(&f->num[k], w, w2, 0.0, &up, &down);
-        nv = flist_value(&f->num[k], &up, &down, &nexp, phase ? &nph : NULL);
+        if (!flist_eval(&f->num[k], w, w2, 0.0, up, &down, safe))
+            ok = 0;
+        nv = flist_value(&f->num[k], up, &down, &nexp, phase ? &nph : NULL);
         if (phase)
             phase[k] = ((f->gain[k] < 0.0 ? -M_PI : 0.0) + nph - dph) * (180.0 / M_PI);
         if (!ok)
@@ -446,8 +501,26 @@ done:
     return rc;
 }
 
+/* 1 when every root of l is finite and within Q0_MAX, Q1_MAX. */
+static int flist_in_range(const flist *l)
+{
+    size_t i;
+
+    for (i = 0; i < l->nup; i++)
+        if (!(l->uq0[i] <= Q0_MAX && l->uq1[i] <= Q1_MAX))
+            return 0;
+    for (i = 0; i < l->ndown; i++)
+        if (!(l->dq0[i] <= Q0_MAX && l->dq1[i] <= Q1_MAX))
+            return 0;
+    for (i = 0; i < l->nlin; i++)
+        if (!(fabs(l->lin[i]) <= Q0_MAX))
+            return 0;
+    return 1;
+}
+
 /* Builds the factored form from z; returns 0 when a root list cannot be
- * grouped (then the workspace stays on the Hessenberg solve). */
+ * grouped or has roots beyond the range above (then the workspace stays on
+ * the Hessenberg solve). */
 static int build_lists(tf_fastresp *f, const tf_zpk *z, int *nomem)
 {
     size_t k;
@@ -473,7 +546,9 @@ static int build_lists(tf_fastresp *f, const tf_zpk *z, int *nomem)
             *nomem = rc == TF_ENOMEM;
             return 0;
         }
+        f->wide |= !flist_in_range(&f->num[k]);
     }
+    f->wide |= !flist_in_range(&f->den);
     return 1;
 }
 
@@ -513,7 +588,11 @@ int tf_fastresp_alloc(const tf_ss *ss, double wmin, double wmax, tf_fastresp **o
         return TF_OK;
     }
     f->have_phase = 1;
-    if (ss->n > TF_FAST_MAX_STATES) {
+    if (f->wide) {
+        snprintf(f->note, sizeof f->note,
+                 "response by the Hessenberg solve (roots beyond 1e45 rad/s: the factored form "
+                 "gives the phase reference only)");
+    } else if (ss->n > TF_FAST_MAX_STATES) {
         snprintf(f->note, sizeof f->note,
                  "response by the Hessenberg solve (%zu states: the factored form is tried up to "
                  "%d)",

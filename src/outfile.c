@@ -9,8 +9,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+/* Bytes of stdio buffer for an output file. */
+#define TF_OUTFILE_BUFSIZE (1u << 18)
+
 struct tf_outfile {
     FILE *fp;
+    char *buf; /* fp's buffer: freed only after fp is closed */
     char *path, *tmp;
 };
 
@@ -51,6 +55,12 @@ int tf_outfile_open(const char *path, tf_outfile **out, char *err)
         tf_outfile_abort(f);
         return tf_status_set(err, TF_EIO, "cannot create '%s': %s", path, strerror(e));
     }
+    /* A 10^6-row table is 140 MB: stdio's default 4 KiB buffer would make
+     * 34,000 write calls of it.  glibc ignores the size unless it is given
+     * the buffer; without one, the default stays. */
+    f->buf = malloc(TF_OUTFILE_BUFSIZE);
+    if (f->buf != NULL)
+        (void)setvbuf(f->fp, f->buf, _IOFBF, TF_OUTFILE_BUFSIZE);
     *out = f;
     return TF_OK;
 }
@@ -98,6 +108,7 @@ void tf_outfile_abort(tf_outfile *f)
         fclose(f->fp);
     if (f->tmp != NULL)
         remove(f->tmp);
+    free(f->buf);
     free(f->tmp);
     free(f->path);
     free(f);
