@@ -327,19 +327,30 @@ static void prod_times(prod *p, const prod *q, int conj_q)
  * conjugate). */
 static double complex flist_value(const flist *l, prod *up, prod *down, int *exp, double *phase)
 {
+    /* The two chains' angles lie in (-pi, pi]; "upper" is the closed upper
+     * half plane of that convention (+pi included, -0.0 counted as 0). */
+    int upper0 = up[0].im >= 0.0, upper1 = up[1].im >= 0.0;
+    long turns = up[0].turns + up[1].turns;
     size_t i;
 
-    if (phase) {
-        *phase = prod_phase(&up[0]);
-        if (l->nup + l->nlin > 1)
-            *phase += prod_phase(&up[1]);
-        if (l->ndown > 0)
-            *phase += 2.0 * M_PI * (double)l->ndown - prod_phase(down);
-    }
     for (i = 0; i < 2; i++)
         if (up[i].re != 0.0 || up[i].im != 0.0)
             prod_norm(&up[i]);
     prod_times(&up[0], &up[1], 0);
+    if (phase) {
+        /* arg(up0) + arg(up1) is arg(up0 up1) plus one turn when both
+         * angles are in the upper half and their sum passed pi, minus one
+         * when both are in the lower half and it passed -pi: one atan2
+         * for the two chains. */
+        if (upper0 && upper1 && up[0].im < 0.0)
+            turns++;
+        else if (!upper0 && !upper1 && up[0].im >= 0.0)
+            turns--;
+        up[0].turns = turns;
+        *phase = prod_phase(&up[0]);
+        if (l->ndown > 0)
+            *phase += 2.0 * M_PI * (double)l->ndown - prod_phase(down);
+    }
     if (l->ndown > 0) {
         if (down->re != 0.0 || down->im != 0.0)
             prod_norm(down);
