@@ -22,6 +22,9 @@ struct tf_response {
     tf_freqresp *fr2;   /* slopes: the doubled system, outputs G = c (jwI - A)^-2 b, then H */
     double complex *h;  /* p displacement responses at the last frequency */
     double complex *h2; /* slopes: 2p outputs of fr2 */
+    double h_omega;     /* the frequency h holds (0: none), so that every function at one
+                           frequency costs one solve */
+    double h2_omega;    /* the same for h2 */
     double complex *dz; /* zeros of the driving-point response H_f (NULL: unknown) */
     size_t n_dz;
     double complex *gv, *gdv; /* slopes: values and derivatives for tf_response_gain */
@@ -230,6 +233,9 @@ static int compute(tf_response *r, double omega, tf_response_kind kind, double c
     size_t k, p = r->p;
     int rc;
 
+    /* Before the cache test: 0 also marks an empty cache. */
+    if (!(omega > 0.0) || !isfinite(omega))
+        return tf_status_set(err, TF_EINPUT, "frequency %g rad/s: frequencies must be > 0", omega);
     if (kind == TF_RESP_BODY_APPARENT_MASS && p == 1)
         return tf_status_set(err, TF_EINPUT,
                              "the force mass '%s' has no link to another mass: the body's "
@@ -238,13 +244,21 @@ static int compute(tf_response *r, double omega, tf_response_kind kind, double c
     if (dv != NULL) {
         if (r->fr2 == NULL)
             return tf_status_set(err, TF_EINPUT, "response workspace allocated without slopes");
-        if ((rc = tf_freqresp_eval(r->fr2, omega, r->h2, err)) != TF_OK)
-            return rc;
+        if (omega != r->h2_omega) {
+            r->h2_omega = 0.0;
+            if ((rc = tf_freqresp_eval(r->fr2, omega, r->h2, err)) != TF_OK)
+                return rc;
+            r->h2_omega = omega;
+        }
         h = r->h2 + p;
         dhf = CMPLX(cimag(r->h2[0]), -creal(r->h2[0])); /* -j G_f */
     } else {
-        if ((rc = tf_freqresp_eval(r->fr, omega, r->h, err)) != TF_OK)
-            return rc;
+        if (omega != r->h_omega) {
+            r->h_omega = 0.0;
+            if ((rc = tf_freqresp_eval(r->fr, omega, r->h, err)) != TF_OK)
+                return rc;
+            r->h_omega = omega;
+        }
         h = r->h;
     }
     hf = h[0];
@@ -409,23 +423,18 @@ bad:
  * would converge to. */
 #define UNDAMPED_ZERO_TOL 1e-10
 
-int tf_response_peaks(tf_response *r, tf_response_kind kind, size_t k, const double *w, size_t nw,
-                      tf_peak **out, size_t *npeak, char *err)
+/* TF_ENUMERIC when an undamped zero of H_f lies in [w0, w1]: kind is
+ * unbounded there. */
+static int undamped_zero(const tf_response *r, tf_response_kind kind, double w0, double w1,
+                         char *err)
 {
-    tf_response_gain_ctx g;
-    double *wd = NULL;
-    size_t nwd = 0, i;
-    int rc;
+    size_t i;
 
-    *out = NULL;
-    *npeak = 0;
-    g.r = r;
-    g.kind = kind;
-    for (i = 0; i < r->n_dz && nw > 0; i++) {
+    for (i = 0; i < r->n_dz; i++) {
         double complex z = r->dz[i];
 
-        if (cimag(z) > 0.0 && -creal(z) <= UNDAMPED_ZERO_TOL * cimag(z) && cimag(z) >= w[0] &&
-            cimag(z) <= w[nw - 1])
+        if (cimag(z) > 0.0 && -creal(z) <= UNDAMPED_ZERO_TOL * cimag(z) && cimag(z) >= w0 &&
+            cimag(z) <= w1)
             return tf_status_set(err, TF_ENUMERIC,
                                  "the %s is unbounded at %.9g Hz: the driving-point response of "
                                  "'%s' has an undamped zero there (a mode of the rest of the "
@@ -433,14 +442,41 @@ int tf_response_peaks(tf_response *r, tf_response_kind kind, size_t k, const dou
                                  kind_names[kind], cimag(z) / (2.0 * M_PI), r->force_name,
                                  r->force_name);
     }
-    if (r->n_dz > 0) {
-        if ((rc = tf_peaks_grid_detail(r->dz, r->n_dz, w, nw, &wd, &nwd, err)) != TF_OK)
-            return rc;
-        rc = tf_peaks_find(tf_response_gain, &g, k, wd, nwd, out, npeak, err);
-        free(wd);
+    return TF_OK;
+}
+
+/* The search grid: w with detail around the zeros of H_f (a new array). */
+static int search_grid(const tf_response *r, const double *w, size_t nw, double **wd, size_t *nwd,
+                       char *err)
+{
+    if (r->n_dz > 0)
+        return tf_peaks_grid_detail(r->dz, r->n_dz, w, nw, wd, nwd, err);
+    if ((*wd = malloc((nw ? nw : 1) * sizeof **wd)) == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    memcpy(*wd, w, nw * sizeof *w);
+    *nwd = nw;
+    return TF_OK;
+}
+
+int tf_response_peaks(tf_response *r, tf_response_kind kind, size_t k, const double *w, size_t nw,
+                      tf_peak **out, size_t *npeak, char *err)
+{
+    tf_response_gain_ctx g;
+    double *wd = NULL;
+    size_t nwd = 0;
+    int rc;
+
+    *out = NULL;
+    *npeak = 0;
+    g.r = r;
+    g.kind = kind;
+    if (nw > 0 && (rc = undamped_zero(r, kind, w[0], w[nw - 1], err)) != TF_OK)
         return rc;
-    }
-    return tf_peaks_find(tf_response_gain, &g, k, w, nw, out, npeak, err);
+    if ((rc = search_grid(r, w, nw, &wd, &nwd, err)) != TF_OK)
+        return rc;
+    rc = tf_peaks_find(tf_response_gain, &g, k, wd, nwd, out, npeak, err);
+    free(wd);
+    return rc;
 }
 
 /* The values a report tabulates: every (kind, index) pair of o, with the
@@ -526,26 +562,97 @@ static void note_definitions(tf_table *t, const tf_model *m, const tf_response_o
         }
 }
 
-/* The peaks of every value column, found before a table is begun so that
- * a failure writes nothing.  pk[c] are new (free()), np[c] long. */
+/* A tf_gain_fn that serves the gain at the search grid's own points from a
+ * table filled by one solve per point for every column at once (the peak
+ * search of each column samples the same grid), and computes anything
+ * else (slopes, points between) as tf_response_gain does. */
+typedef struct {
+    tf_response_gain_ctx g;
+    const double *w; /* nw grid points, increasing */
+    size_t nw;
+    const double *db; /* nw gains of this column */
+} cached_gain;
+
+static int cached_gain_fn(void *ctx, size_t k, double omega, double *db, double *slope, char *err)
+{
+    const cached_gain *c = ctx;
+    size_t lo = 0, hi = c->nw;
+
+    if (slope == NULL) {
+        while (lo < hi) {
+            size_t mid = lo + (hi - lo) / 2;
+
+            if (c->w[mid] < omega)
+                lo = mid + 1;
+            else
+                hi = mid;
+        }
+        if (lo < c->nw && c->w[lo] == omega) {
+            *db = c->db[lo];
+            return TF_OK;
+        }
+    }
+    return tf_response_gain((void *)&c->g, k, omega, db, slope, err);
+}
+
+/* The peaks of every value column (see tf_response_peaks), found before a
+ * table is begun so that a failure writes nothing.  pk[c] are new
+ * (free()), np[c] long.  With why, a column without finite peaks (an
+ * undamped zero of the driving point) gets its message there instead of
+ * failing the call. */
 static int all_peaks(tf_response *r, const value_col *vc, size_t nval, const double *w, size_t nw,
                      tf_peak **pk, size_t *np, char (*why)[TF_ERRLEN], char *err)
 {
-    size_t c;
+    double *wd = NULL, *db = NULL;
+    double complex *tmp = NULL;
+    size_t nwd = 0, c, i, kk;
     int rc;
 
+    if ((rc = search_grid(r, w, nw, &wd, &nwd, err)) != TF_OK)
+        return rc;
+    db = malloc((nwd ? nwd : 1) * (nval ? nval : 1) * sizeof *db);
+    tmp = malloc((r->nt > 1 ? r->nt : 1) * sizeof *tmp);
+    if (db == NULL || tmp == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nwd);
+        goto done;
+    }
+    for (i = 0; i < nwd; i++)
+        for (c = 0; c < nval; c += tf_response_count(r, vc[c].kind)) {
+            if ((rc = compute(r, wd[i], vc[c].kind, tmp, NULL, err)) != TF_OK)
+                goto done;
+            for (kk = 0; kk < tf_response_count(r, vc[c].kind); kk++) {
+                if (tmp[kk] == 0.0) {
+                    rc = tf_status_set(err, TF_ENUMERIC, "the %s is exactly 0 at %.17g Hz",
+                                       kind_names[vc[c].kind], wd[i] / (2.0 * M_PI));
+                    goto done;
+                }
+                db[(c + kk) * nwd + i] = 20.0 * log10(cabs(tmp[kk]));
+            }
+        }
     for (c = 0; c < nval; c++) {
-        rc = tf_response_peaks(r, vc[c].kind, vc[c].k, w, nw, &pk[c], &np[c], err);
-        /* With why, a function without finite peaks (an undamped zero of
-         * the driving point) is a note on the table, not a failure. */
+        cached_gain cg;
+
+        cg.g.r = r;
+        cg.g.kind = vc[c].kind;
+        cg.w = wd;
+        cg.nw = nwd;
+        cg.db = db + c * nwd;
+        rc = nw > 0 ? undamped_zero(r, vc[c].kind, w[0], w[nw - 1], err) : TF_OK;
+        if (rc == TF_OK)
+            rc = tf_peaks_find(cached_gain_fn, &cg, vc[c].k, wd, nwd, &pk[c], &np[c], err);
         if (rc == TF_ENUMERIC && why != NULL) {
             memcpy(why[c], err, TF_ERRLEN);
+            rc = TF_OK;
             continue;
         }
         if (rc != TF_OK)
-            return rc;
+            goto done;
     }
-    return TF_OK;
+done:
+    free(wd);
+    free(db);
+    free(tmp);
+    return rc;
 }
 
 static void free_peaks(tf_peak **pk, size_t nval)
