@@ -1,6 +1,7 @@
 /* figures.c: gnuplot scripts and data: the Bode plot (Figure 20), the typeset TFs (21-23). */
 #define _POSIX_C_SOURCE 200809L
 #include "tfgen/figures.h"
+#include "tfgen/gpscript.h"
 #include "tfgen/outfile.h"
 #include "tfgen/peaks.h"
 #include "tfgen/poly.h"
@@ -9,16 +10,10 @@
 #include "tfgen/status.h"
 #include "tfgen/zpk.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-/* The most files one call writes: 4 for Figure 20, one per output after. */
-#define MAX_OUTFILES (4 + 64)
 
 /* Terms of a polynomial per typeset line: about 100 characters, which
  * fits the width of the figure at its font size. */
@@ -32,50 +27,6 @@
 static const char *const colours[] = {"#0072BD", "#D95319", "#77AC30", "#7E2F8E",
                                       "#4DBEEE", "#A2142F", "#000000"};
 #define NCOLOURS (sizeof colours / sizeof colours[0])
-
-/* The files of one call, renamed together at the end. */
-typedef struct {
-    const char *dir;
-    tf_outfile *f[MAX_OUTFILES];
-    size_t n;
-} fileset;
-
-static int open_file(fileset *fs, const char *name, FILE **fp, char *err)
-{
-    char path[4096];
-    int rc;
-
-    if (fs->n == MAX_OUTFILES)
-        return tf_status_set(err, TF_EINPUT, "too many outputs for the figures (at most %d)",
-                             MAX_OUTFILES - 4);
-    if ((size_t)snprintf(path, sizeof path, "%s/%s", fs->dir, name) >= sizeof path)
-        return tf_status_set(err, TF_EINPUT, "figure directory name too long");
-    if ((rc = tf_outfile_open(path, &fs->f[fs->n], err)) != TF_OK)
-        return rc;
-    *fp = tf_outfile_stream(fs->f[fs->n++]);
-    return TF_OK;
-}
-
-/* Writes s for gnuplot's enhanced text inside a double-quoted string: the
- * markup characters are escaped (\\_ in the string is \_ to the text). */
-static void gp_text(FILE *fp, const char *s)
-{
-    for (; *s; s++) {
-        if (strchr("^_@&~{}", *s))
-            fputs("\\\\", fp);
-        if (*s == '"' || *s == '\\')
-            fputc('\\', fp);
-        fputc(*s, fp);
-    }
-}
-
-static void num17(FILE *fp, double v)
-{
-    char buf[32];
-
-    tf_report_num17(buf, v);
-    fputs(buf, fp);
-}
 
 /* A step from {1, 2, 5} x 10^k (dB) or multiples of 90 (degrees) that
  * divides [lo, hi] into at most max_tics intervals. */
@@ -257,7 +208,7 @@ static void bode_plot_cmd(FILE *fp, const tf_model *m, const tf_ss *ss, int phas
     for (k = 0; k < p; k++) {
         fprintf(fp, "%s\"fig20_bode.dat\" using 1:%zu with lines lw 2 lc rgb \"%s\" title \"",
                 k ? ", \\\n         " : "", 2 + 2 * k + (size_t)phase, colours[k % NCOLOURS]);
-        gp_text(fp, out_name(m, ss, k));
+        tf_gp_text(fp, out_name(m, ss, k));
         fprintf(fp, " (z_{%zu})\"", ss->output[k] + 1);
     }
     if (with_printed)
@@ -268,7 +219,7 @@ static void bode_plot_cmd(FILE *fp, const tf_model *m, const tf_ss *ss, int phas
                     ", \\\n         \"fig20_printed.dat\" using 1:%zu with lines lw 1.5 dt 2 "
                     "lc rgb \"%s\" title \"",
                     2 + 2 * k + (size_t)phase, colours[k % NCOLOURS]);
-            gp_text(fp, out_name(m, ss, k));
+            tf_gp_text(fp, out_name(m, ss, k));
             fprintf(fp, ", printed (Fig. %d)\"", tf_printed_figure(pt[k]));
         }
     if (!phase) {
@@ -280,7 +231,7 @@ static void bode_plot_cmd(FILE *fp, const tf_model *m, const tf_ss *ss, int phas
     fprintf(fp, "\n");
 }
 
-static int write_bode(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
+static int write_bode(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
                       const tf_zpk *z, const tf_printed *const *pt, char *err)
 {
     size_t p = ss->p, nw = 0, i, k, np, npr = 0;
@@ -317,7 +268,7 @@ static int write_bode(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_
     }
 
     /* The data: frequency, then gain and phase per output. */
-    if ((rc = open_file(fs, "fig20_bode.dat", &fp, err)) != TF_OK)
+    if ((rc = tf_gpfiles_open(fs, "fig20_bode.dat", &fp, err)) != TF_OK)
         goto done;
     fprintf(fp, "# fig20_bode.dat: tfgen --figures; model %s; %s response to the force at '%s'\n",
             m->source, quantity_word(o->quantity), m->mass[m->force].name);
@@ -333,19 +284,19 @@ static int write_bode(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_
         fprintf(fp, " %s_mag_db %s_phase_deg", out_name(m, ss, k), out_name(m, ss, k));
     fputc('\n', fp);
     for (i = 0; i < nw; i++) {
-        num17(fp, w[i]);
+        tf_gp_num(fp, w[i]);
         for (k = 0; k < p; k++) {
             fputc(' ', fp);
-            num17(fp, mag[i * p + k]);
+            tf_gp_num(fp, mag[i * p + k]);
             fputc(' ', fp);
-            num17(fp, ph[i * p + k]);
+            tf_gp_num(fp, ph[i * p + k]);
         }
         fputc('\n', fp);
     }
 
     /* The peaks, refined as --peaks does. */
     if ((rc = tf_peaks_ss_alloc(ss, o->quantity, &g, err)) != TF_OK ||
-        (rc = open_file(fs, "fig20_peaks.dat", &fp, err)) != TF_OK)
+        (rc = tf_gpfiles_open(fs, "fig20_peaks.dat", &fp, err)) != TF_OK)
         goto done;
     fprintf(fp, "# fig20_peaks.dat: tfgen --figures; the resonance peaks of fig20_bode.dat "
                 "(tfgen --peaks)\n# w_rad_s mag_db output f_hz\n");
@@ -353,11 +304,11 @@ static int write_bode(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_
         if ((rc = tf_peaks_find(tf_peaks_ss_gain, g, k, w, nw, &pk, &np, err)) != TF_OK)
             goto done;
         for (i = 0; i < np; i++) {
-            num17(fp, pk[i].omega);
+            tf_gp_num(fp, pk[i].omega);
             fputc(' ', fp);
-            num17(fp, pk[i].mag_db);
+            tf_gp_num(fp, pk[i].mag_db);
             fprintf(fp, " %s ", out_name(m, ss, k));
-            num17(fp, pk[i].omega / (2.0 * M_PI));
+            tf_gp_num(fp, pk[i].omega / (2.0 * M_PI));
             fputc('\n', fp);
         }
         free(pk);
@@ -365,7 +316,7 @@ static int write_bode(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_
     }
 
     if (npr) {
-        if ((rc = open_file(fs, "fig20_printed.dat", &fp, err)) != TF_OK)
+        if ((rc = tf_gpfiles_open(fs, "fig20_printed.dat", &fp, err)) != TF_OK)
             goto done;
         fprintf(fp, "# fig20_printed.dat: tfgen --figures; the transfer functions as the paper "
                     "prints their coefficients (data/paper-coefficients.tsv), evaluated on the "
@@ -374,23 +325,23 @@ static int write_bode(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_
             fprintf(fp, " %s_mag_db %s_phase_deg", out_name(m, ss, k), out_name(m, ss, k));
         fprintf(fp, "\n# (NaN: no printed form for that output)\n");
         for (i = 0; i < nw; i++) {
-            num17(fp, w[i]);
+            tf_gp_num(fp, w[i]);
             for (k = 0; k < p; k++) {
                 fputc(' ', fp);
                 if (pt[k] == NULL || isnan(pmag[i * p + k])) {
                     fputs("NaN NaN", fp);
                     continue;
                 }
-                num17(fp, pmag[i * p + k]);
+                tf_gp_num(fp, pmag[i * p + k]);
                 fputc(' ', fp);
-                num17(fp, pph[i * p + k]);
+                tf_gp_num(fp, pph[i * p + k]);
             }
             fputc('\n', fp);
         }
     }
 
     /* The script. */
-    if ((rc = open_file(fs, "fig20_bode.gp", &fp, err)) != TF_OK)
+    if ((rc = tf_gpfiles_open(fs, "fig20_bode.gp", &fp, err)) != TF_OK)
         goto done;
     script_head(fp, "fig20_bode", "Bode plot of the outputs (the paper's Figure 20)", m, 1400, 1100,
                 7.5, 6.0, 14,
@@ -401,15 +352,15 @@ static int write_bode(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_
     fprintf(fp, "set multiplot title \"Bode Diagram: %s of ", quantity_word(o->quantity));
     for (k = 0; k < p; k++) {
         fprintf(fp, "%s", k == 0 ? "" : k + 1 == p ? " and " : ", ");
-        gp_text(fp, out_name(m, ss, k));
+        tf_gp_text(fp, out_name(m, ss, k));
     }
     fprintf(fp, " per unit force at the ");
-    gp_text(fp, m->mass[m->force].name);
+    tf_gp_text(fp, m->mass[m->force].name);
     fprintf(fp, "\" font sprintf(\",%%d\", fs + 2)\n");
     fprintf(fp, "set logscale x 10\nset xrange [");
-    num17(fp, wmin);
+    tf_gp_num(fp, wmin);
     fputc(':', fp);
-    num17(fp, wmax);
+    tf_gp_num(fp, wmax);
     fprintf(fp, "]\nset mxtics 10\nset xtics format \"10^{%%L}\"\n"
                 "set grid xtics mxtics ytics lt 1 lc rgb \"#c0c0c0\" lw 0.7, "
                 "lt 1 lc rgb \"#e4e4e4\" lw 0.5\n"
@@ -541,7 +492,7 @@ static size_t count_lines(const double *coef, size_t deg)
     return terms ? (terms + TERMS_PER_LINE - 1) / TERMS_PER_LINE : 1;
 }
 
-static int write_tf(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
+static int write_tf(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
                     const tf_zpk *z, size_t k, int fig, char *err)
 {
     const char *name = out_name(m, ss, k);
@@ -561,7 +512,7 @@ static int write_tf(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_fi
         goto done;
     snprintf(base, sizeof base, "fig%d_%s_tf", fig, name);
     snprintf(fname, sizeof fname, "%s.gp", base);
-    if ((rc = open_file(fs, fname, &fp, err)) != TF_OK)
+    if ((rc = tf_gpfiles_open(fs, fname, &fp, err)) != TF_OK)
         goto done;
     nl_num = count_lines(num, nz);
     nl_den = count_lines(den, n);
@@ -578,10 +529,10 @@ static int write_tf(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_fi
     fprintf(fp, "unset border\nunset tics\nunset key\nset margins 0,0,0,0\n"
                 "set xrange [0:1]\nset yrange [0:1]\n");
     fprintf(fp, "set label \"Transfer function of the ");
-    gp_text(fp, name);
+    tf_gp_text(fp, name);
     fprintf(fp, " (%s z_{%zu}) per unit force F at the ", quantity_word(o->quantity),
             ss->output[k] + 1);
-    gp_text(fp, m->mass[m->force].name);
+    tf_gp_text(fp, m->mass[m->force].name);
     fprintf(fp, "\" at screen 0.5,%.4f center font sprintf(\",%%d\", fs + 3)\n", 1.0 - 0.8 * dy);
     fprintf(fp, "set label \"G(s) = \" at screen 0.07,%.4f left font sprintf(\",%%d\", fs + 2)\n",
             ybar);
@@ -632,52 +583,38 @@ static int figure_number(const tf_printed *const *pt, size_t p, size_t k)
 int tf_figures_write(const char *dir, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
                      size_t *nwritten, char *err)
 {
-    fileset fs;
+    tf_gpfiles *fs = NULL;
     tf_zpk *z = NULL;
     tf_printed **pt = calloc(ss->p, sizeof *pt);
-    size_t k, i;
-    int rc = TF_OK, made = 0;
+    size_t k, n;
+    int rc = TF_OK;
 
-    memset(&fs, 0, sizeof fs);
-    fs.dir = dir;
     if (nwritten)
         *nwritten = 0;
     if (pt == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
-    if (mkdir(dir, 0777) == 0) {
-        made = 1;
-    } else if (errno != EEXIST) {
-        rc = tf_status_set(err, TF_EIO, "cannot create directory '%s': %s", dir, strerror(errno));
+    if ((rc = tf_gpfiles_alloc(dir, &fs, err)) != TF_OK)
         goto done;
-    }
     if ((rc = tf_zpk_build(ss, o->quantity, &z, err)) != TF_OK)
         goto done;
     if (o->paper)
         for (k = 0; k < ss->p; k++)
             if ((rc = tf_printed_from_paper(o->paper, out_name(m, ss, k), &pt[k], err)) != TF_OK)
                 goto done;
-    if ((rc = write_bode(&fs, m, ss, o, z, (const tf_printed *const *)pt, err)) != TF_OK)
+    if ((rc = write_bode(fs, m, ss, o, z, (const tf_printed *const *)pt, err)) != TF_OK)
         goto done;
     for (k = 0; k < ss->p; k++)
-        if ((rc = write_tf(&fs, m, ss, o, z, k,
+        if ((rc = write_tf(fs, m, ss, o, z, k,
                            figure_number((const tf_printed *const *)pt, ss->p, k), err)) != TF_OK)
             goto done;
     /* Everything reached its temporary file: rename them all. */
-    for (i = 0; i < fs.n; i++) {
-        tf_outfile *f = fs.f[i];
-
-        fs.f[i] = NULL;
-        if ((rc = tf_outfile_commit(f, err)) != TF_OK)
-            goto done;
-    }
-    if (nwritten)
-        *nwritten = fs.n;
+    n = tf_gpfiles_count(fs);
+    rc = tf_gpfiles_commit(fs, err);
+    fs = NULL;
+    if (rc == TF_OK && nwritten)
+        *nwritten = n;
 done:
-    for (i = 0; i < fs.n; i++)
-        tf_outfile_abort(fs.f[i]);
-    /* A directory made for a run that failed is removed again (if still empty). */
-    if (rc != TF_OK && made)
-        (void)rmdir(dir);
+    tf_gpfiles_abort(fs);
     for (k = 0; k < ss->p; k++)
         tf_printed_free(pt[k]);
     free(pt);

@@ -1,76 +1,42 @@
 /* studyplot.c: gnuplot scripts and data of the response functions and of the sweeps. */
 #include "tfgen/studyplot.h"
-#include "tfgen/outfile.h"
+#include "tfgen/gpscript.h"
 #include "tfgen/status.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include <sys/stat.h>
 
-/* A script and its data, renamed together when both are complete. */
-typedef struct {
-    tf_outfile *gp, *dat;
-} pair;
-
-static int open_pair(const char *dir, const char *base, pair *fs, FILE **gp, FILE **dat, char *err)
+/* A script and its data in dir, renamed together when both are complete. */
+static int open_pair(const char *dir, const char *base, tf_gpfiles **fs, FILE **gp, FILE **dat,
+                     char *err)
 {
-    char path[4096];
+    char name[256];
     int rc;
 
-    fs->gp = fs->dat = NULL;
-    if (mkdir(dir, 0777) != 0 && errno != EEXIST)
-        return tf_status_set(err, TF_EIO, "cannot create directory '%s': %s", dir, strerror(errno));
-    if ((size_t)snprintf(path, sizeof path, "%s/%s.dat", dir, base) >= sizeof path)
-        return tf_status_set(err, TF_EINPUT, "figure directory name too long");
-    if ((rc = tf_outfile_open(path, &fs->dat, err)) != TF_OK)
+    if ((size_t)snprintf(name, sizeof name, "%s.dat", base) >= sizeof name)
+        return tf_status_set(err, TF_EINPUT, "figure name too long: '%s'", base);
+    if ((rc = tf_gpfiles_alloc(dir, fs, err)) != TF_OK)
         return rc;
-    snprintf(path, sizeof path, "%s/%s.gp", dir, base);
-    if ((rc = tf_outfile_open(path, &fs->gp, err)) != TF_OK) {
-        tf_outfile_abort(fs->dat);
-        fs->dat = NULL;
-        return rc;
+    if ((rc = tf_gpfiles_open(*fs, name, dat, err)) == TF_OK) {
+        snprintf(name, sizeof name, "%s.gp", base);
+        rc = tf_gpfiles_open(*fs, name, gp, err);
     }
-    *gp = tf_outfile_stream(fs->gp);
-    *dat = tf_outfile_stream(fs->dat);
-    return TF_OK;
+    if (rc != TF_OK) {
+        tf_gpfiles_abort(*fs);
+        *fs = NULL;
+    }
+    return rc;
 }
 
 /* Commits both files (rc == TF_OK) or removes both. */
-static int close_pair(pair *fs, int rc, char *err)
+static int close_pair(tf_gpfiles *fs, int rc, char *err)
 {
     if (rc != TF_OK) {
-        tf_outfile_abort(fs->gp);
-        tf_outfile_abort(fs->dat);
+        tf_gpfiles_abort(fs);
         return rc;
     }
-    if ((rc = tf_outfile_commit(fs->dat, err)) != TF_OK) {
-        tf_outfile_abort(fs->gp);
-        return rc;
-    }
-    return tf_outfile_commit(fs->gp, err);
-}
-
-/* Writes s for gnuplot's enhanced text inside a double-quoted string. */
-static void gp_text(FILE *fp, const char *s)
-{
-    for (; *s; s++) {
-        if (strchr("^_@&~{}", *s))
-            fputs("\\\\", fp);
-        if (*s == '"' || *s == '\\')
-            fputc('\\', fp);
-        fputc(*s, fp);
-    }
-}
-
-/* 17 significant digits; NaN for a missing value (gnuplot skips it). */
-static void num17(FILE *fp, double v)
-{
-    if (isfinite(v))
-        fprintf(fp, "%.17g", v);
-    else
-        fputs("NaN", fp);
+    return tf_gpfiles_commit(fs, err);
 }
 
 /* The top of a script: how to render it, then the terminal from `term`. */
@@ -109,7 +75,7 @@ static void script_head(FILE *fp, const char *base, const char *what, const char
 int tf_studyplot_response(const char *dir, const char *source, const tf_studyplot_curves *c,
                           char *err)
 {
-    pair fs;
+    tf_gpfiles *fs = NULL;
     FILE *gp, *dat;
     size_t i, k, q;
     int rc;
@@ -123,21 +89,21 @@ int tf_studyplot_response(const char *dir, const char *source, const tf_studyplo
         fprintf(dat, " %s_mag %s_phase_deg", c->name[k], c->name[k]);
     fputc('\n', dat);
     for (i = 0; i < c->nf; i++) {
-        num17(dat, c->f[i]);
+        tf_gp_num(dat, c->f[i]);
         for (k = 0; k < c->nval; k++) {
             fputc(' ', dat);
-            num17(dat, c->mag[i * c->nval + k]);
+            tf_gp_num(dat, c->mag[i * c->nval + k]);
             fputc(' ', dat);
-            num17(dat, c->phase[i * c->nval + k]);
+            tf_gp_num(dat, c->phase[i * c->nval + k]);
         }
         fputc('\n', dat);
     }
     fprintf(dat, "\n\n# peaks: f_hz mag curve\n");
     for (k = 0; k < c->nval; k++)
         for (q = 0; q < c->npeak[k]; q++) {
-            num17(dat, c->peak[k][q].omega / (2.0 * M_PI));
+            tf_gp_num(dat, c->peak[k][q].omega / (2.0 * M_PI));
             fputc(' ', dat);
-            num17(dat, pow(10.0, c->peak[k][q].mag_db / 20.0));
+            tf_gp_num(dat, pow(10.0, c->peak[k][q].mag_db / 20.0));
             fprintf(dat, " %zu\n", k + 1);
         }
     fprintf(dat, "NaN NaN 0\n"); /* keeps index 1 non-empty when there is no peak */
@@ -148,10 +114,10 @@ int tf_studyplot_response(const char *dir, const char *source, const tf_studyplo
         fprintf(gp, "%s%s", k ? " " : "", c->name[k]);
     fprintf(gp, "\"\nn = %zu\n\n", c->nval);
     fprintf(gp, "set multiplot layout 2,1 title \"");
-    gp_text(gp, c->title);
+    tf_gp_text(gp, c->title);
     fprintf(gp, "\"\nset logscale x\nset format x \"10^{%%T}\"\nset xlabel \"frequency (Hz)\"\n");
     fprintf(gp, "set ylabel \"");
-    gp_text(gp, c->ylabel);
+    tf_gp_text(gp, c->ylabel);
     fprintf(gp, "\"\n%s", c->log_mag ? "set logscale y\n" : "");
     fprintf(gp, "plot for [k=1:n] base.\".dat\" index 0 using 1:(column(2*k)) with lines "
                 "title word(names, k) noenhanced, \\\n"
@@ -162,13 +128,13 @@ int tf_studyplot_response(const char *dir, const char *source, const tf_studyplo
                 "title word(names, k) noenhanced\n");
     fprintf(gp, "unset multiplot\n");
     return close_pair(
-        &fs, ferror(gp) || ferror(dat) ? tf_status_set(err, TF_EIO, "write error") : TF_OK, err);
+        fs, ferror(gp) || ferror(dat) ? tf_status_set(err, TF_EIO, "write error") : TF_OK, err);
 }
 
 int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, size_t p,
                        const tf_sweep_opts *o, const tf_sweep_row *row, size_t nrow, char *err)
 {
-    pair fs;
+    tf_gpfiles *fs = NULL;
     FILE *gp, *dat;
     size_t k, j, i, maxpeak = 0;
     char what[512], unit[64];
@@ -200,11 +166,11 @@ int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, si
             for (i = 0; i < nrow; i++) {
                 if (row[i].output != k || row[i].peak != j)
                     continue;
-                num17(dat, row[i].value);
+                tf_gp_num(dat, row[i].value);
                 fputc(' ', dat);
-                num17(dat, row[i].omega / (2.0 * M_PI));
+                tf_gp_num(dat, row[i].omega / (2.0 * M_PI));
                 fputc(' ', dat);
-                num17(dat, row[i].mag_db);
+                tf_gp_num(dat, row[i].mag_db);
                 fputc('\n', dat);
                 inblock++;
             }
@@ -226,9 +192,9 @@ int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, si
             o->quantity == TF_DISP  ? "displacement"
             : o->quantity == TF_VEL ? "velocity"
                                     : "acceleration");
-    gp_text(gp, o->spec.name);
+    tf_gp_text(gp, o->spec.name);
     fprintf(gp, "\"\n%sset xlabel \"", o->spec.log ? "set logscale x\n" : "");
-    gp_text(gp, o->spec.name);
+    tf_gp_text(gp, o->spec.name);
     fprintf(gp, " (%s)\"\n", unit);
     fprintf(gp, "set ylabel \"peak frequency (Hz)\"\n"
                 "plot for [k=1:n] base.\".dat\" index (k-1) using 1:2 with linespoints pt 7 "
@@ -238,5 +204,5 @@ int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, si
                 "ps 0.6 lc k title word(names, k) noenhanced\n"
                 "unset multiplot\n");
     return close_pair(
-        &fs, ferror(gp) || ferror(dat) ? tf_status_set(err, TF_EIO, "write error") : TF_OK, err);
+        fs, ferror(gp) || ferror(dat) ? tf_status_set(err, TF_EIO, "write error") : TF_OK, err);
 }

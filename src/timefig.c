@@ -1,62 +1,17 @@
 /* timefig.c: gnuplot scripts and data for the impulse and sine responses and the mode shapes. */
 #define _POSIX_C_SOURCE 200809L
 #include "tfgen/timefig.h"
+#include "tfgen/gpscript.h"
 #include "tfgen/freqresp.h"
 #include "tfgen/modes.h"
-#include "tfgen/outfile.h"
 #include "tfgen/report.h"
 #include "tfgen/ss.h"
 #include "tfgen/status.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-
-/* The files being written, renamed only when all are complete. */
-typedef struct {
-    const char *dir;
-    tf_outfile **f;
-    size_t n, cap;
-} fileset;
-
-static int open_file(fileset *fs, const char *name, FILE **fp, char *err)
-{
-    char path[4096];
-    int rc;
-
-    if ((size_t)snprintf(path, sizeof path, "%s/%s", fs->dir, name) >= sizeof path)
-        return tf_status_set(err, TF_EINPUT, "figure path too long: '%s/%s'", fs->dir, name);
-    if (fs->n == fs->cap)
-        return tf_status_set(err, TF_EINPUT, "too many figure files");
-    if ((rc = tf_outfile_open(path, &fs->f[fs->n], err)) != TF_OK)
-        return rc;
-    *fp = tf_outfile_stream(fs->f[fs->n++]);
-    return TF_OK;
-}
-
-/* Writes s as the inside of a double-quoted gnuplot string in enhanced
- * text: the specials ^ _ @ & ~ { } are escaped, as are " and \. */
-static void gp_text(FILE *fp, const char *s)
-{
-    for (; *s; s++) {
-        if (strchr("^_@&~{}", *s))
-            fputs("\\\\", fp);
-        if (*s == '"' || *s == '\\')
-            fputc('\\', fp);
-        fputc(*s, fp);
-    }
-}
-
-static void num17(FILE *fp, double v)
-{
-    char buf[32];
-
-    tf_report_num17(buf, v);
-    fputs(buf, fp);
-}
 
 /* The top of every script: what it is, how to render it, the terminal. */
 static void script_head(FILE *fp, const char *base, const char *what, const tf_model *m, int width,
@@ -117,7 +72,7 @@ static void paper_numbers(int sine, size_t k, tf_quantity q, int *second, int *f
 
 /* The data of one input: t, force, centre-of-mass drift, then per output
  * disp, vel, acc. */
-static int write_data(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_input *in,
+static int write_data(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf_input *in,
                       const tf_timefig_opts *o, size_t ns, char *err)
 {
     const char *name = in->kind == TF_INPUT_SINE ? "time_sine.dat" : "time_impulse.dat";
@@ -130,7 +85,7 @@ static int write_data(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_
     if (y == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
     if ((rc = tf_timeresp_alloc(m, ss, in, o->tmax, ns, &w, err)) != TF_OK ||
-        (rc = open_file(fs, name, &fp, err)) != TF_OK)
+        (rc = tf_gpfiles_open(fs, name, &fp, err)) != TF_OK)
         goto done;
     mr = tf_timeresp_rigid_mass(w);
     fprintf(fp, "# %s: tfgen --figures; model %s; ", name, m->source);
@@ -159,14 +114,14 @@ static int write_data(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_
             goto done;
         if (mr > 0.0)
             cm = in->kind == TF_INPUT_SINE ? in->amp * (t - sin(om * t) / om) / (om * mr) : t / mr;
-        num17(fp, t);
+        tf_gp_num(fp, t);
         fputc(' ', fp);
-        num17(fp, u);
+        tf_gp_num(fp, u);
         fputc(' ', fp);
-        num17(fp, cm);
+        tf_gp_num(fp, cm);
         for (k = 0; k < 3 * ss->p; k++) {
             fputc(' ', fp);
-            num17(fp, y[k]);
+            tf_gp_num(fp, y[k]);
         }
         fputc('\n', fp);
     }
@@ -177,7 +132,7 @@ done:
 }
 
 /* One figure: the input above, output k's quantity q below. */
-static int write_time_script(fileset *fs, const tf_model *m, const tf_ss *ss, const tf_input *in,
+static int write_time_script(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf_input *in,
                              const tf_timefig_opts *o, size_t k, tf_quantity q, int paper,
                              int floating, char *err)
 {
@@ -207,7 +162,7 @@ static int write_time_script(fileset *fs, const tf_model *m, const tf_ss *ss, co
         snprintf(what, sizeof what, "%s input and the %s of %s", sine ? "sine" : "impulse",
                  qword[q], oname);
     snprintf(file, sizeof file, "%s.gp", base);
-    if ((rc = open_file(fs, file, &fp, err)) != TF_OK)
+    if ((rc = tf_gpfiles_open(fs, file, &fp, err)) != TF_OK)
         return rc;
     script_head(fp, base, what, m, 1400, 1000);
     /* The caption as the paper prints it, then what tfgen adds. */
@@ -219,14 +174,14 @@ static int write_time_script(fileset *fs, const tf_model *m, const tf_ss *ss, co
     else {
         fprintf(fp, "%s input signal and the corresponding ",
                 sine ? "Sinusoidal wave" : "Impulse-function");
-        gp_text(fp, oname);
+        tf_gp_text(fp, oname);
         fprintf(fp, " %s", qword[q]);
     }
     fprintf(fp, "\" font sprintf(\",%%d\", fs + 3)\n");
     fprintf(fp, "set xrange [");
-    num17(fp, x0);
+    tf_gp_num(fp, x0);
     fprintf(fp, ":");
-    num17(fp, o->tmax);
+    tf_gp_num(fp, o->tmax);
     fprintf(fp, "]\nset grid lt 1 lc rgb \"#d0d0d0\" lw 0.7\nset border lw 1\n"
                 "set lmargin at screen 0.13\nset rmargin at screen 0.96\n"
                 "set key top right box opaque samplen 3\n\n");
@@ -237,7 +192,7 @@ static int write_time_script(fileset *fs, const tf_model *m, const tf_ss *ss, co
         fprintf(fp, "set yrange [*:*]\nset offsets 0, 0, graph 0.08, graph 0.08\n");
         fprintf(fp, "plot \"%s\" using 1:2 with lines lw 2 lc rgb \"#0072BD\" title \"", data);
         fprintf(fp, "F(t) = %.4g sin(2π·%.4g t) N at the ", in->amp, in->freq_hz);
-        gp_text(fp, m->mass[ss->force].name);
+        tf_gp_text(fp, m->mass[ss->force].name);
         fprintf(fp, "\"\n");
     } else {
         /* A delta cannot be sampled: an arrow of unit area at t = 0. */
@@ -250,7 +205,7 @@ static int write_time_script(fileset *fs, const tf_model *m, const tf_ss *ss, co
                 "plot \"%s\" using 1:2 with lines lw 2 lc rgb \"#0072BD\" title \"F(t) at "
                 "the ",
                 data);
-        gp_text(fp, m->mass[ss->force].name);
+        tf_gp_text(fp, m->mass[ss->force].name);
         fprintf(fp, "\"\nunset arrow 1\nunset label 1\nset ytics autofreq\n");
     }
     fprintf(fp, "\n# The response, below.\nset tmargin at screen 0.60\nset bmargin at screen 0.10\n"
@@ -259,13 +214,13 @@ static int write_time_script(fileset *fs, const tf_model *m, const tf_ss *ss, co
     if (paper)
         fprintf(fp, "%s %s", k == 0 ? "Head" : "Lumbar spine", qword[q]);
     else {
-        gp_text(fp, oname);
+        tf_gp_text(fp, oname);
         fprintf(fp, " %s", qword[q]);
     }
     fprintf(fp, " (%s%s)\"\n", qunit[q], sine ? "" : " per N s");
     fprintf(fp, "plot \"%s\" using 1:%zu with lines lw 2 lc rgb \"%s\" title \"", data, col,
             qcolor[q]);
-    gp_text(fp, oname);
+    tf_gp_text(fp, oname);
     fprintf(fp, " (z_{%zu})", ss->output[k] + 1);
     if (q != TF_DISP)
         fprintf(fp, q == TF_VEL ? ", dz/dt" : ", d^2z/dt^2");
@@ -280,7 +235,7 @@ static int write_time_script(fileset *fs, const tf_model *m, const tf_ss *ss, co
 }
 
 /* modes.dat and modes.gp: one horizontal bar chart per mode. */
-static int write_modes(fileset *fs, const tf_model *m, char *err)
+static int write_modes(tf_gpfiles *fs, const tf_model *m, char *err)
 {
     tf_ss *ss = NULL;
     tf_modes *md = NULL;
@@ -290,7 +245,7 @@ static int write_modes(fileset *fs, const tf_model *m, char *err)
 
     if ((rc = tf_ss_build(m, &out, 1, &ss, err)) != TF_OK ||
         (rc = tf_modes_build(m, ss, &md, err)) != TF_OK ||
-        (rc = open_file(fs, "modes.dat", &fp, err)) != TF_OK)
+        (rc = tf_gpfiles_open(fs, "modes.dat", &fp, err)) != TF_OK)
         goto done;
     nm = n < TF_TIMEFIG_MAX_MODES ? n : TF_TIMEFIG_MAX_MODES;
     fprintf(fp,
@@ -305,11 +260,11 @@ static int write_modes(fileset *fs, const tf_model *m, char *err)
         fprintf(fp, "%zu", i + 1);
         for (j = 0; j < n; j++) {
             fputc(' ', fp);
-            num17(fp, md->shape[i + j * n]);
+            tf_gp_num(fp, md->shape[i + j * n]);
         }
         fprintf(fp, " # %s\n", m->mass[i].name);
     }
-    if ((rc = open_file(fs, "modes.gp", &fp, err)) != TF_OK)
+    if ((rc = tf_gpfiles_open(fs, "modes.gp", &fp, err)) != TF_OK)
         goto done;
     cols = nm <= 3 ? nm : nm <= 9 ? 3 : 4;
     rows = (nm + cols - 1) / cols;
@@ -357,15 +312,13 @@ done:
 int tf_timefig_write(const char *dir, const tf_model *m, const size_t *outputs, size_t p,
                      const tf_timefig_opts *o, size_t *nwritten, char *err)
 {
-    fileset fs;
-    size_t sel[2], ns, i, k;
+    tf_gpfiles *fs = NULL;
+    size_t sel[2], ns, i, k, n;
     const size_t *out = outputs;
     tf_ss *ss = NULL;
     tf_input in[2];
     int paper, rc, floating = 0, q;
 
-    memset(&fs, 0, sizeof fs);
-    fs.dir = dir;
     if (nwritten)
         *nwritten = 0;
     if ((rc = tf_timeresp_samples(o->tmax, o->dt, &ns, err)) != TF_OK)
@@ -376,14 +329,8 @@ int tf_timefig_write(const char *dir, const tf_model *m, const size_t *outputs, 
         out = sel;
         p = 2;
     }
-    fs.cap = 2 + 6 * p + 2;
-    fs.f = calloc(fs.cap, sizeof *fs.f);
-    if (fs.f == NULL)
-        return tf_status_set(err, TF_ENOMEM, "out of memory");
-    if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
-        rc = tf_status_set(err, TF_EIO, "cannot create directory '%s': %s", dir, strerror(errno));
-        goto done;
-    }
+    if ((rc = tf_gpfiles_alloc(dir, &fs, err)) != TF_OK)
+        return rc;
     if ((rc = tf_ss_build(m, out, p, &ss, err)) != TF_OK)
         goto done;
     in[0] = o->sine;
@@ -391,7 +338,7 @@ int tf_timefig_write(const char *dir, const tf_model *m, const size_t *outputs, 
     in[1].kind = TF_INPUT_IMPULSE;
     in[1].amp = in[1].freq_hz = 0.0;
     for (i = 0; i < 2; i++)
-        if ((rc = write_data(&fs, m, ss, &in[i], o, ns, err)) != TF_OK)
+        if ((rc = write_data(fs, m, ss, &in[i], o, ns, err)) != TF_OK)
             goto done;
     {
         /* Floating: the force's part has no link to ground. */
@@ -411,24 +358,18 @@ int tf_timefig_write(const char *dir, const tf_model *m, const size_t *outputs, 
     for (i = 0; i < 2; i++)
         for (k = 0; k < p; k++)
             for (q = 2; q >= 0; q--) /* acceleration, velocity, position: the paper's order */
-                if ((rc = write_time_script(&fs, m, ss, &in[i], o, k, (tf_quantity)q, paper,
+                if ((rc = write_time_script(fs, m, ss, &in[i], o, k, (tf_quantity)q, paper,
                                             floating, err)) != TF_OK)
                     goto done;
-    if ((rc = write_modes(&fs, m, err)) != TF_OK)
+    if ((rc = write_modes(fs, m, err)) != TF_OK)
         goto done;
-    for (i = 0; i < fs.n; i++) {
-        tf_outfile *f = fs.f[i];
-
-        fs.f[i] = NULL;
-        if ((rc = tf_outfile_commit(f, err)) != TF_OK)
-            goto done;
-    }
-    if (nwritten)
-        *nwritten = fs.n;
+    n = tf_gpfiles_count(fs);
+    rc = tf_gpfiles_commit(fs, err);
+    fs = NULL;
+    if (rc == TF_OK && nwritten)
+        *nwritten = n;
 done:
-    for (i = 0; i < fs.n; i++)
-        tf_outfile_abort(fs.f[i]);
-    free(fs.f);
+    tf_gpfiles_abort(fs);
     tf_ss_free(ss);
     return rc;
 }

@@ -1,0 +1,132 @@
+/* gpscript.c: gnuplot text escaping, exact numbers, and atomic file sets. */
+#define _POSIX_C_SOURCE 200809L
+#include "tfgen/gpscript.h"
+#include "tfgen/outfile.h"
+#include "tfgen/report.h"
+#include "tfgen/status.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+struct tf_gpfiles {
+    char *dir;
+    tf_outfile **f;
+    size_t n, cap;
+    int made; /* the directory did not exist before */
+};
+
+void tf_gp_text(FILE *fp, const char *s)
+{
+    for (; *s; s++) {
+        if (strchr("^_@&~{}", *s))
+            fputs("\\\\", fp);
+        if (*s == '"' || *s == '\\')
+            fputc('\\', fp);
+        fputc(*s, fp);
+    }
+}
+
+void tf_gp_num(FILE *fp, double v)
+{
+    char buf[32];
+
+    if (!isfinite(v)) {
+        fputs("NaN", fp);
+        return;
+    }
+    tf_report_num17(buf, v);
+    fputs(buf, fp);
+}
+
+int tf_gpfiles_alloc(const char *dir, tf_gpfiles **out, char *err)
+{
+    tf_gpfiles *fs = calloc(1, sizeof *fs);
+    size_t len = strlen(dir);
+
+    *out = NULL;
+    if (fs == NULL || (fs->dir = malloc(len + 1)) == NULL) {
+        free(fs);
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    }
+    memcpy(fs->dir, dir, len + 1);
+    if (mkdir(dir, 0777) == 0) {
+        fs->made = 1;
+    } else if (errno != EEXIST) {
+        int rc =
+            tf_status_set(err, TF_EIO, "cannot create directory '%s': %s", dir, strerror(errno));
+
+        tf_gpfiles_abort(fs);
+        return rc;
+    }
+    *out = fs;
+    return TF_OK;
+}
+
+int tf_gpfiles_open(tf_gpfiles *fs, const char *name, FILE **fp, char *err)
+{
+    char path[4096];
+    int rc;
+
+    if ((size_t)snprintf(path, sizeof path, "%s/%s", fs->dir, name) >= sizeof path)
+        return tf_status_set(err, TF_EINPUT, "figure path too long: '%s/%s'", fs->dir, name);
+    if (fs->n == fs->cap) {
+        size_t ncap = fs->cap ? 2 * fs->cap : 16;
+        tf_outfile **nf = realloc(fs->f, ncap * sizeof *nf);
+
+        if (nf == NULL)
+            return tf_status_set(err, TF_ENOMEM, "out of memory");
+        fs->f = nf;
+        fs->cap = ncap;
+    }
+    if ((rc = tf_outfile_open(path, &fs->f[fs->n], err)) != TF_OK)
+        return rc;
+    *fp = tf_outfile_stream(fs->f[fs->n++]);
+    return TF_OK;
+}
+
+size_t tf_gpfiles_count(const tf_gpfiles *fs)
+{
+    return fs->n;
+}
+
+int tf_gpfiles_commit(tf_gpfiles *fs, char *err)
+{
+    size_t i;
+    int rc = TF_OK;
+
+    for (i = 0; i < fs->n && rc == TF_OK; i++) {
+        tf_outfile *f = fs->f[i];
+
+        fs->f[i] = NULL;
+        rc = tf_outfile_commit(f, err);
+    }
+    if (rc != TF_OK) {
+        /* What was renamed stays; the rest is removed. */
+        fs->made = 0;
+        tf_gpfiles_abort(fs);
+        return rc;
+    }
+    free(fs->f);
+    free(fs->dir);
+    free(fs);
+    return TF_OK;
+}
+
+void tf_gpfiles_abort(tf_gpfiles *fs)
+{
+    size_t i;
+
+    if (fs == NULL)
+        return;
+    for (i = 0; i < fs->n; i++)
+        tf_outfile_abort(fs->f[i]);
+    if (fs->made)
+        (void)rmdir(fs->dir);
+    free(fs->f);
+    free(fs->dir);
+    free(fs);
+}
