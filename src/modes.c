@@ -262,12 +262,7 @@ int tf_modes_write(FILE *fp, tf_format fmt, const tf_model *m, const tf_modes *m
             cells[3 + i].num = md->shape[i + j * n];
         rc = tf_table_row(t, cells);
     }
-    if (rc != TF_OK) {
-        tf_table_end(t, NULL);
-        rc = tf_status_set(err, TF_EIO, "write error");
-    } else {
-        rc = tf_table_end(t, err);
-    }
+    rc = tf_table_close(t, rc, err);
 done:
     free(cols);
     free(cells);
@@ -310,12 +305,7 @@ int tf_modes_write_damped(FILE *fp, tf_format fmt, const tf_model *m, const tf_s
         cells[5].num = dm[j].wd;
         rc = tf_table_row(t, cells);
     }
-    if (rc != TF_OK) {
-        tf_table_end(t, NULL);
-        rc = tf_status_set(err, TF_EIO, "write error");
-    } else {
-        rc = tf_table_end(t, err);
-    }
+    rc = tf_table_close(t, rc, err);
 done:
     free(dm);
     return rc;

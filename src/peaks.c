@@ -598,12 +598,7 @@ int tf_peaks_report(FILE *fp, const tf_model *m, const tf_ss *ss, const tf_peaks
             rc = tf_table_row(t, cells);
         }
     }
-    if (rc != TF_OK) {
-        tf_table_end(t, NULL);
-        rc = tf_status_set(err, TF_EIO, "write error");
-    } else {
-        rc = tf_table_end(t, err);
-    }
+    rc = tf_table_close(t, rc, err);
 done:
     if (pk != NULL)
         for (k = 0; k < ss->p; k++)

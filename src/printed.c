@@ -372,12 +372,7 @@ int tf_printed_report(FILE *fp, const tf_model *m, const tf_ss *ss, const tf_pap
             }
         }
     }
-    if (rc != TF_OK) {
-        tf_table_end(t, NULL);
-        rc = tf_status_set(err, TF_EIO, "write error");
-    } else {
-        rc = tf_table_end(t, err);
-    }
+    rc = tf_table_close(t, rc, err);
 done:
     for (k = 0; pt != NULL && k < p; k++) {
         tf_printed_free(pt[k]);

@@ -85,6 +85,83 @@ static const uint64_t pow5[28] = {
     7450580596923828125ull
 };
 
+/* 10^k for k = NUM17_P10_MIN..NUM17_P10_MIN+70 (nearest doubles), to
+ * raise the exponent estimate where |v| reaches the next power of ten. */
+#define NUM17_P10_MIN (-20)
+static const double pow10_tab[71] = {
+    1e-20,
+    1e-19,
+    1e-18,
+    1e-17,
+    1e-16,
+    1e-15,
+    1e-14,
+    1e-13,
+    1e-12,
+    1e-11,
+    1e-10,
+    1e-9,
+    1e-8,
+    1e-7,
+    1e-6,
+    1e-5,
+    1e-4,
+    1e-3,
+    1e-2,
+    1e-1,
+    1e0,
+    1e1,
+    1e2,
+    1e3,
+    1e4,
+    1e5,
+    1e6,
+    1e7,
+    1e8,
+    1e9,
+    1e10,
+    1e11,
+    1e12,
+    1e13,
+    1e14,
+    1e15,
+    1e16,
+    1e17,
+    1e18,
+    1e19,
+    1e20,
+    1e21,
+    1e22,
+    1e23,
+    1e24,
+    1e25,
+    1e26,
+    1e27,
+    1e28,
+    1e29,
+    1e30,
+    1e31,
+    1e32,
+    1e33,
+    1e34,
+    1e35,
+    1e36,
+    1e37,
+    1e38,
+    1e39,
+    1e40,
+    1e41,
+    1e42,
+    1e43,
+    1e44,
+    1e45,
+    1e46,
+    1e47,
+    1e48,
+    1e49,
+    1e50
+};
+
 /* D for the decimal exponent x, into *d, and whether rounding went up
  * into *up; returns 0 when out of the exact range. */
 static int num17_digits(uint64_t m, int e, int x, uint64_t *d, int *up)
@@ -163,7 +240,13 @@ int tf_report_num17(char *buf, double v)
         m |= 1ull << 52;
         e = bexp - 1075;
     }
-    x = (int)floor(log10(fabs(v)));
+    /* floor(log10 |v|): from the binary exponent (e2 log10(2), low by at
+     * most one) and one comparison with the table; the loop below corrects
+     * what rounding in the table may leave.  Subnormals use log10. */
+    x = bexp == 0 ? (int)floor(log10(fabs(v))) : (int)floor((bexp - 1023) * 0.30102999566398120);
+    if (bexp != 0 && x + 1 >= NUM17_P10_MIN && x + 1 < NUM17_P10_MIN + 71 &&
+        fabs(v) >= pow10_tab[x + 1 - NUM17_P10_MIN])
+        x++;
     for (tries = 0;; tries++) {
         if (tries == 4 || !num17_digits(m, e, x, &d, &up))
             return snprintf(buf, 32, "%.17g", v);
@@ -473,4 +556,14 @@ int tf_table_end(tf_table *t, char *err)
     if (bad)
         return tf_status_set(err, TF_EIO, "write error");
     return TF_OK;
+}
+
+int tf_table_close(tf_table *t, int rc, char *err)
+{
+    if (rc == TF_OK)
+        return tf_table_end(t, err);
+    tf_table_end(t, NULL);
+    if (rc == TF_EIO)
+        return tf_status_set(err, TF_EIO, "write error");
+    return rc;
 }

@@ -834,12 +834,7 @@ int tf_response_report(FILE *fp, const tf_model *m, const size_t *target, size_t
         }
         rc = tf_table_row(t, cells);
     }
-    if (rc != TF_OK) {
-        tf_table_end(t, NULL);
-        rc = tf_status_set(err, TF_EIO, "write error");
-    } else {
-        rc = tf_table_end(t, err);
-    }
+    rc = tf_table_close(t, rc, err);
 done:
     free_peaks(pk, nval);
     tf_response_free(r);
@@ -917,10 +912,7 @@ int tf_response_peaks_report(FILE *fp, const tf_model *m, const size_t *target, 
             if (rc != TF_OK)
                 rc = tf_status_set(err, TF_EIO, "write error");
         }
-    if (rc != TF_OK)
-        tf_table_end(t, NULL);
-    else
-        rc = tf_table_end(t, err);
+    rc = tf_table_close(t, rc, err);
 done:
     free_peaks(pk, nval);
     tf_response_free(r);

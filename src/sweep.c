@@ -222,12 +222,7 @@ int tf_sweep_report(FILE *fp, const tf_model *m, const size_t *out, size_t p,
         cells[5].num = row[i].omega;
         rc = tf_table_row(t, cells);
     }
-    if (rc != TF_OK) {
-        tf_table_end(t, NULL);
-        rc = tf_status_set(err, TF_EIO, "write error");
-    } else {
-        rc = tf_table_end(t, err);
-    }
+    rc = tf_table_close(t, rc, err);
 done:
     free(row);
     return rc;

@@ -24,16 +24,6 @@ int tf_tfreport_style_parse(const char *name, tf_tf_style *style)
     return TF_OK;
 }
 
-/* Ends a table, turning a failed row write into TF_EIO. */
-static int finish(tf_table *t, int rc, char *err)
-{
-    if (rc != TF_OK) {
-        tf_table_end(t, NULL);
-        return tf_status_set(err, TF_EIO, "write error");
-    }
-    return tf_table_end(t, err);
-}
-
 /* The sentence that explains the poles at exactly 0, from the topology. */
 static void zero_pole_note(tf_table *t, const tf_zpk *z)
 {
@@ -97,7 +87,7 @@ int tf_tfreport_poles(FILE *fp, tf_format fmt, const tf_zpk *z, const char *sour
         c[5].num = creal(p) == 0.0 ? 0.0 : -1.0 / creal(p);
         rc = tf_table_row(t, c);
     }
-    return finish(t, rc, err);
+    return tf_table_close(t, rc, err);
 }
 
 /* Notes shared by --zeros and --zpk: what each output's zeros are. */
@@ -139,7 +129,7 @@ int tf_tfreport_zeros(FILE *fp, tf_format fmt, const tf_zpk *z, const char *cons
             c[2].num = cimag(z->zero[k * z->n + i]);
             rc = tf_table_row(t, c);
         }
-    return finish(t, rc, err);
+    return tf_table_close(t, rc, err);
 }
 
 int tf_tfreport_zpk(FILE *fp, tf_format fmt, const tf_zpk *z, const char *const *names,
@@ -177,7 +167,7 @@ int tf_tfreport_zpk(FILE *fp, tf_format fmt, const tf_zpk *z, const char *const 
             rc = tf_table_row(t, c);
         }
     }
-    return finish(t, rc, err);
+    return tf_table_close(t, rc, err);
 }
 
 /* The self-check sentence for output k (or all outputs) into buf. */
@@ -333,7 +323,7 @@ int tf_tfreport_tf(FILE *fp, tf_format fmt, tf_tf_style style, int digits, const
             rc = tf_table_row(t, c);
         }
     }
-    rc = finish(t, rc, err);
+    rc = tf_table_close(t, rc, err);
 done:
     if (num)
         for (k = 0; k < p; k++)
@@ -474,7 +464,7 @@ int tf_tfreport_check_paper(FILE *fp, tf_format fmt, const tf_model *m, char *su
         c[6].str = tf_paper_status_name(st[i]);
         rc = tf_table_row(t, c);
     }
-    rc = finish(t, rc, err);
+    rc = tf_table_close(t, rc, err);
     /* The summary closes the text table too, where a reader looks last. */
     if (rc == TF_OK && fmt == TF_FMT_TEXT && fprintf(fp, "# %s\n", summary) < 0)
         rc = tf_status_set(err, TF_EIO, "write error");

@@ -54,6 +54,12 @@ int tf_table_row(tf_table *t, const tf_cell *cells);
  * write to fp failed.  t may be NULL. */
 int tf_table_end(tf_table *t, char *err);
 
+/* Ends t after its rows were written with status rc: TF_OK finishes it as
+ * tf_table_end does; a failed row (TF_EIO, which tf_table_row returns
+ * without a message) becomes "write error"; any other error keeps its code
+ * and message.  Frees t either way. */
+int tf_table_close(tf_table *t, int rc, char *err);
+
 /* Parses "text", "tsv", "csv" or "json". */
 int tf_format_parse(const char *name, tf_format *fmt);
 
