@@ -5,7 +5,6 @@
 #include "tfgen/zpk.h"
 
 #include <float.h>
-#include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -142,9 +141,8 @@ int tf_printed_den_roots(const tf_printed *t, double complex *root, char *err)
 {
     const double *c = t->coef[1];
     size_t d = t->deg[1], nz = 0, m, i;
-    double *a = NULL, *wr = NULL, *wi = NULL, *scale = NULL, *rce = NULL, *rcv = NULL, abnrm;
-    lapack_int ilo, ihi, info;
-    int rc = TF_OK;
+    double *a;
+    int rc;
 
     /* Trailing zero coefficients are exact roots at 0. */
     while (nz < d && c[d - nz] == 0.0)
@@ -152,16 +150,8 @@ int tf_printed_den_roots(const tf_printed *t, double complex *root, char *err)
     m = d - nz;
     if (m == 0)
         return TF_OK;
-    a = calloc(m * m, sizeof *a);
-    wr = malloc(m * sizeof *wr);
-    wi = malloc(m * sizeof *wi);
-    scale = malloc(m * sizeof *scale);
-    rce = malloc(m * sizeof *rce);
-    rcv = malloc(m * sizeof *rcv);
-    if (!a || !wr || !wi || !scale || !rce || !rcv) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-        goto done;
-    }
+    if ((a = calloc(m * m, sizeof *a)) == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
     /* Companion matrix (column-major): first row -c[1..m] / c[0], ones below
      * the diagonal.  Balancing evens out coefficients over 45 decades. */
     for (i = 0; i < m; i++) {
@@ -169,22 +159,8 @@ int tf_printed_den_roots(const tf_printed *t, double complex *root, char *err)
         if (i + 1 < m)
             a[(i + 1) + i * m] = 1.0;
     }
-    info = LAPACKE_dgeevx(LAPACK_COL_MAJOR, 'B', 'N', 'N', 'N', (lapack_int)m, a, (lapack_int)m, wr,
-                          wi, NULL, 1, NULL, 1, &ilo, &ihi, scale, &abnrm, rce, rcv);
-    if (info != 0) {
-        rc = tf_status_set(err, TF_ELAPACK, "dgeevx failed on the printed denominator (info = %d)",
-                           (int)info);
-        goto done;
-    }
-    for (i = 0; i < m; i++)
-        root[nz + i] = CMPLX(wr[i], wi[i]);
-done:
+    rc = tf_zpk_eig(a, m, root + nz, err);
     free(a);
-    free(wr);
-    free(wi);
-    free(scale);
-    free(rce);
-    free(rcv);
     return rc;
 }
 

@@ -110,21 +110,19 @@ static void merge_clusters(double complex *r, size_t n)
     free(done);
 }
 
-int tf_zpk_poles(const tf_ss *ss, double complex *pole, char *err)
+int tf_zpk_eig(double *a, size_t n, double complex *w, char *err)
 {
-    size_t n = ss->n, i, nz = ss->n_zero_poles;
     lapack_int ln = (lapack_int)n, ilo, ihi, info;
-    double *a = malloc(n * n * sizeof *a), *wr = malloc(n * sizeof *wr);
-    double *wi = malloc(n * sizeof *wi), *scale = malloc(n * sizeof *scale);
-    double *rce = malloc(n * sizeof *rce), *rcv = malloc(n * sizeof *rcv);
-    double abnrm, tol;
+    double *wr = malloc(n * sizeof *wr), *wi = malloc(n * sizeof *wi);
+    double *scale = malloc(n * sizeof *scale), *rce = malloc(n * sizeof *rce);
+    double *rcv = malloc(n * sizeof *rcv), abnrm;
+    size_t i;
     int rc = TF_OK;
 
-    if (!a || !wr || !wi || !scale || !rce || !rcv) {
+    if (!wr || !wi || !scale || !rce || !rcv) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
     }
-    memcpy(a, ss->a, n * n * sizeof *a);
     info = LAPACKE_dgeevx(LAPACK_COL_MAJOR, 'B', 'N', 'N', 'N', ln, a, ln, wr, wi, NULL, 1, NULL, 1,
                           &ilo, &ihi, scale, &abnrm, rce, rcv);
     if (info != 0) {
@@ -132,7 +130,28 @@ int tf_zpk_poles(const tf_ss *ss, double complex *pole, char *err)
         goto done;
     }
     for (i = 0; i < n; i++)
-        pole[i] = CMPLX(wr[i], wi[i]);
+        w[i] = CMPLX(wr[i], wi[i]);
+done:
+    free(wr);
+    free(wi);
+    free(scale);
+    free(rce);
+    free(rcv);
+    return rc;
+}
+
+int tf_zpk_poles(const tf_ss *ss, double complex *pole, char *err)
+{
+    size_t n = ss->n, i, nz = ss->n_zero_poles;
+    double *a = malloc(n * n * sizeof *a);
+    double tol;
+    int rc;
+
+    if (a == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    memcpy(a, ss->a, n * n * sizeof *a);
+    if ((rc = tf_zpk_eig(a, n, pole, err)) != TF_OK)
+        goto done;
     sort_roots(pole, n);
     /* The nz eigenvalues nearest 0 are exact zeros by topology (ss.c); eig
      * returns a defective double zero as a pair near +-sqrt(eps) |A|. */
@@ -149,11 +168,6 @@ int tf_zpk_poles(const tf_ss *ss, double complex *pole, char *err)
     }
 done:
     free(a);
-    free(wr);
-    free(wi);
-    free(scale);
-    free(rce);
-    free(rcv);
     return rc;
 }
 

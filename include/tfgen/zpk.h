@@ -50,6 +50,11 @@ int tf_zpk_build(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err);
 /* Frees a zpk; NULL is a no-op. */
 void tf_zpk_free(tf_zpk *z);
 
+/* The eigenvalues of the general real n x n matrix a (column-major,
+ * overwritten) into w[0..n), by LAPACKE_dgeevx with balancing (permutation
+ * and scaling), unsorted; TF_ELAPACK names the failed routine. */
+int tf_zpk_eig(double *a, size_t n, double complex *w, char *err);
+
 /* The poles alone, into pole[0..ss->n), as in tf_zpk_build. */
 int tf_zpk_poles(const tf_ss *ss, double complex *pole, char *err);
 
