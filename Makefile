@@ -95,8 +95,9 @@ figures: tfgen
 	fi
 
 install: tfgen
-	mkdir -p $(DESTDIR)$(PREFIX)/bin
+	mkdir -p $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1
 	cp tfgen $(DESTDIR)$(PREFIX)/bin/tfgen
+	cp doc/tfgen.1 $(DESTDIR)$(PREFIX)/share/man/man1/tfgen.1
 
 # make memcheck: the CLI tests with every tfgen run under valgrind memcheck
 # (no errors, no leaks; tests/memcheck.sh, suppressions in tests/valgrind.supp).

@@ -98,6 +98,12 @@ done
 [ $status -eq 0 ] && [ -z "$missing" ] && grep -q '^usage: tfgen' "$tmp/o" &&
     ok "--help lists every option" || notok "--help lists every option (missing:$missing)"
 "$TFGEN" --version | grep -Eq '^tfgen [0-9]+\.[0-9]+' && ok "--version" || notok "--version"
+missing=""
+for opt in $(sed -n 's/.*{"\([a-z-]*\)", [a-z_]*_argument.*/\1/p' src/main.c 2>/dev/null); do
+    esc=$(printf '%s' "$opt" | sed 's/-/\\-/g')
+    grep -qF -- "\\-\\-$esc" doc/tfgen.1 || missing="$missing --$opt"
+done
+[ -z "$missing" ] && ok "the man page names every option" || notok "the man page misses:$missing"
 
 # --- the Bode report -----------------------------------------------------------
 "$TFGEN" --output head --bode >"$tmp/head.txt" 2>"$tmp/e"
