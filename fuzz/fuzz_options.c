@@ -19,6 +19,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 static char scratch[64];
 
+static void clean_scratch(void);
+
+/* Empties and removes the scratch directory when the fuzzer exits. */
+static void remove_scratch(void)
+{
+    clean_scratch();
+    if (chdir("/") == 0)
+        (void)rmdir(scratch);
+}
+
 /* Runs every input in a private empty directory with standard output on
  * /dev/null, so that -o, --figures and the like write nowhere that matters. */
 int LLVMFuzzerInitialize(int *argc, char ***argv)
@@ -30,6 +40,7 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
     snprintf(scratch, sizeof scratch, "/tmp/tfgen-fuzz-XXXXXX");
     if (mkdtemp(scratch) == NULL || chdir(scratch) != 0)
         abort();
+    atexit(remove_scratch);
     fd = open("/dev/null", O_WRONLY);
     if (fd < 0 || dup2(fd, STDOUT_FILENO) < 0)
         abort();
