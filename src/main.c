@@ -41,13 +41,30 @@ void openblas_set_num_threads(int num_threads);
 #define EXIT_CHECK 1 /* a check (--check-paper) found a difference */
 #define EXIT_INPUT 2 /* usage, input or numerical error */
 
-enum action { ACT_BODE, ACT_MODES, ACT_IMPULSE, ACT_SINE, ACT_POLES, ACT_ZEROS, ACT_ZPK, ACT_TF, ACT_CHECK_PAPER, ACT_PEAKS, ACT_PAPER_PEAKS, ACT_FIGURES, ACT_RESPONSE, ACT_RESPONSE_PEAKS, ACT_EQUATIONS, ACT_SWEEP };
+enum action {
+    ACT_BODE,
+    ACT_MODES,
+    ACT_IMPULSE,
+    ACT_SINE,
+    ACT_POLES,
+    ACT_ZEROS,
+    ACT_ZPK,
+    ACT_TF,
+    ACT_CHECK_PAPER,
+    ACT_PEAKS,
+    ACT_PAPER_PEAKS,
+    ACT_FIGURES,
+    ACT_RESPONSE,
+    ACT_RESPONSE_PEAKS,
+    ACT_EQUATIONS,
+    ACT_SWEEP
+};
 
 struct opts {
-    const char *model_path;  /* NULL: the built-in paper model */
-    const char *outputs;     /* comma-separated names; NULL: the model's output line */
-    const char *out_path;    /* -o FILE; NULL: standard output */
-    const char **sets;       /* --set NAME=VALUE, in order */
+    const char *model_path; /* NULL: the built-in paper model */
+    const char *outputs;    /* comma-separated names; NULL: the model's output line */
+    const char *out_path;   /* -o FILE; NULL: standard output */
+    const char **sets;      /* --set NAME=VALUE, in order */
     size_t n_sets;
     tf_quantity quantity;
     tf_format format;
@@ -55,24 +72,24 @@ struct opts {
     int fmin_set, fmax_set;  /* given on the command line (figures and peaks: else automatic) */
     const char *figures_dir; /* --figures[=DIR] or --figures DIR; NULL: plots */
     size_t points;
-    int rad;                 /* frequency column in rad/s */
-    int damped;              /* --modes --damped: the damped modes from the poles */
-    int quantity_all;        /* --quantity all (time responses): disp, vel and acc */
-    tf_input sine;           /* --sine AMP[,HZ] */
-    double tmax, dt;         /* time responses: last sample and step, s */
+    int rad;          /* frequency column in rad/s */
+    int damped;       /* --modes --damped: the damped modes from the poles */
+    int quantity_all; /* --quantity all (time responses): disp, vel and acc */
+    tf_input sine;    /* --sine AMP[,HZ] */
+    double tmax, dt;  /* time responses: last sample and step, s */
     enum action action;
-    int digits;              /* --digits N for --tf text; 0: the style's default */
-    tf_tf_style tf_style;    /* --tf-style paper|matlab|latex */
-    const char *response;    /* --response / --response-peaks LIST */
-    tf_eq_style eq_style;    /* --equations[=text|latex] */
-    const char *sweep;       /* --sweep NAME=FROM:TO:N[:log] */
-    const char *plot_dir;    /* --plot DIR (--response, --sweep) */
+    int digits;           /* --digits N for --tf text; 0: the style's default */
+    tf_tf_style tf_style; /* --tf-style paper|matlab|latex */
+    const char *response; /* --response / --response-peaks LIST */
+    tf_eq_style eq_style; /* --equations[=text|latex] */
+    const char *sweep;    /* --sweep NAME=FROM:TO:N[:log] */
+    const char *plot_dir; /* --plot DIR (--response, --sweep) */
 };
 
 /* What every report works from, built once from the options. */
 struct job {
     tf_model *model;
-    size_t *out;     /* selected output masses */
+    size_t *out; /* selected output masses */
     size_t p;
     tf_ss *ss;
 };
@@ -179,10 +196,12 @@ static int parse_size(const char *opt, const char *text, size_t *v, char *err)
 
     errno = 0;
     if (text[0] == '-' || text[0] == '+')
-        return tf_status_set(err, TF_EINPUT, "%s: expected a positive integer, got '%s'", opt, text);
+        return tf_status_set(err, TF_EINPUT, "%s: expected a positive integer, got '%s'", opt,
+                             text);
     u = strtoull(text, &end, 10);
     if (end == text || *end != '\0' || errno == ERANGE)
-        return tf_status_set(err, TF_EINPUT, "%s: expected a positive integer, got '%s'", opt, text);
+        return tf_status_set(err, TF_EINPUT, "%s: expected a positive integer, got '%s'", opt,
+                             text);
     *v = (size_t)u;
     return TF_OK;
 }
@@ -202,10 +221,10 @@ static int parse_sine(const char *text, tf_input *in, char *err)
         const char *f = end + 1;
 
         in->freq_hz = strtod(f, &end);
-        if (end == f || *end != '\0' || errno == ERANGE || !(isfinite(in->freq_hz) &&
-                                                             in->freq_hz > 0.0))
-            return tf_status_set(err, TF_EINPUT,
-                                 "--sine: expected AMP,HZ with HZ > 0, got '%s'", text);
+        if (end == f || *end != '\0' || errno == ERANGE ||
+            !(isfinite(in->freq_hz) && in->freq_hz > 0.0))
+            return tf_status_set(err, TF_EINPUT, "--sine: expected AMP,HZ with HZ > 0, got '%s'",
+                                 text);
     }
     return TF_OK;
 }
@@ -466,14 +485,16 @@ static int parse_options(int argc, char **argv, struct opts *o, int *exit_now, c
     if (rc == TF_OK && o->plot_dir != NULL && o->action != ACT_RESPONSE && o->action != ACT_SWEEP)
         rc = tf_status_set(err, TF_EINPUT, "--plot: only with --response or --sweep");
     if (rc == TF_OK && o->action == ACT_EQUATIONS && o->format != TF_FMT_TEXT)
-        rc = tf_status_set(err, TF_EINPUT, "--equations: --format does not apply (text, or "
+        rc = tf_status_set(err, TF_EINPUT,
+                           "--equations: --format does not apply (text, or "
                            "--equations=latex)");
     if (rc == TF_OK && o->damped && o->action != ACT_MODES)
         rc = tf_status_set(err, TF_EINPUT, "--damped: only with --modes");
     if (rc == TF_OK && o->quantity_all && o->action != ACT_IMPULSE && o->action != ACT_SINE)
         rc = tf_status_set(err, TF_EINPUT, "--quantity all: only with --impulse or --sine");
     if (rc == TF_OK && o->action == ACT_FIGURES && o->out_path != NULL)
-        rc = tf_status_set(err, TF_EINPUT, "--figures writes files into its directory; -o does "
+        rc = tf_status_set(err, TF_EINPUT,
+                           "--figures writes files into its directory; -o does "
                            "not apply");
     return rc;
 }
@@ -567,8 +588,10 @@ static void warn_unreached(const tf_model *m)
     for (i = 0; i < m->n_mass; i++)
         if (!reach[i]) {
             if (count++ == 0)
-                fprintf(stderr, "tfgen: note: %s: not joined to the force mass '%s', so not moved "
-                        "by it:", m->source, m->mass[m->force].name);
+                fprintf(stderr,
+                        "tfgen: note: %s: not joined to the force mass '%s', so not moved "
+                        "by it:",
+                        m->source, m->mass[m->force].name);
             fprintf(stderr, " %s", m->mass[i].name);
         }
     if (count)
@@ -592,6 +615,16 @@ static int load_job(const struct opts *o, struct job *j, char *err)
     if ((rc = select_outputs(o, j, err)) != TF_OK)
         return rc;
     warn_unreached(j->model);
+    /* Reports name their model by its source: say what --set changed, now
+     * that no message needs the bare file name for FILE:LINE any more. */
+    for (i = 0; i < o->n_sets; i++) {
+        char *src = j->model->source;
+        size_t used = strlen(src), room = sizeof j->model->source - used;
+
+        if ((size_t)snprintf(src + used, room, "%s--set %s", i ? ", " : " with ", o->sets[i]) >=
+            room)
+            strcpy(src + sizeof j->model->source - 4, "...");
+    }
     return tf_ss_build(j->model, j->out, j->p, &j->ss, err);
 }
 
@@ -617,7 +650,7 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
     double complex *h = malloc(nf * p * sizeof *h);
     tf_column *cols = malloc(ncol * sizeof *cols);
     tf_cell *cells = calloc(ncol, sizeof *cells);
-    char (*names)[TF_NAMELEN + 16] = malloc(ncol * sizeof *names);
+    char(*names)[TF_NAMELEN + 16] = malloc(ncol * sizeof *names);
     /* jw and -w^2 add 90 and 180 degrees to the displacement's phase. */
     double qphase = o->quantity == TF_VEL ? 90.0 : o->quantity == TF_ACC ? 180.0 : 0.0;
     tf_fastresp *fr = NULL;
@@ -678,8 +711,11 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
         goto done;
     tf_table_note(t, "model %s; force at '%s'; %s response to the force, in %s", j->model->source,
                   j->model->mass[j->model->force].name, quantity_names[o->quantity],
-                  o->quantity == TF_DISP ? "m/N" : o->quantity == TF_VEL ? "m/s/N" : "m/s^2/N");
-    tf_table_note(t, "%zu frequencies from %g Hz to %g Hz, log-spaced; gain in dB, phase in "
+                  o->quantity == TF_DISP  ? "m/N"
+                  : o->quantity == TF_VEL ? "m/s/N"
+                                          : "m/s^2/N");
+    tf_table_note(t,
+                  "%zu frequencies from %g Hz to %g Hz, log-spaced; gain in dB, phase in "
                   "degrees (unwrapped, anchored at the low-frequency asymptote)",
                   nf, o->fmin, o->fmax);
     tf_table_note(t, "%s", tf_fastresp_note(fr));
@@ -691,12 +727,7 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
         }
         rc = tf_table_row(t, cells);
     }
-    if (rc != TF_OK) {
-        tf_table_end(t, NULL);
-        rc = tf_status_set(err, TF_EIO, "write error");
-    } else {
-        rc = tf_table_end(t, err);
-    }
+    rc = tf_table_close(t, rc, err);
 done:
     tf_fastresp_free(fr);
     free(f);
@@ -759,14 +790,18 @@ static int run_tf(const struct opts *o, struct job *j, FILE *fp, char *err)
             goto done;
         for (i = 0; i < nf; i++)
             w[i] = 2.0 * M_PI * f[i];
-        rc = tf_tfreport_tf(fp, o->format, o->tf_style, digits, j->ss, z, names, src, w, nf,
-                            &worst, err);
+        rc = tf_tfreport_tf(fp, o->format, o->tf_style, digits, j->ss, z, names, src, w, nf, &worst,
+                            err);
         if (rc == TF_OK && worst > TF_COEFF_WARN)
-            fprintf(stderr, "tfgen: warning: the coefficient form is ill-conditioned for this "
-                    "model (self-check error %.2g > %.0g); use --zpk\n", worst, TF_COEFF_WARN);
+            fprintf(stderr,
+                    "tfgen: warning: the coefficient form is ill-conditioned for this "
+                    "model (self-check error %.2g > %.0g); use --zpk\n",
+                    worst, TF_COEFF_WARN);
         else if (rc == TF_OK && (o->format == TF_FMT_TSV || o->format == TF_FMT_CSV))
-            fprintf(stderr, "tfgen: note: self-check: the coefficient form reproduces the "
-                    "state-space response to %.2g\n", worst);
+            fprintf(stderr,
+                    "tfgen: note: self-check: the coefficient form reproduces the "
+                    "state-space response to %.2g\n",
+                    worst);
     }
 done:
     tf_zpk_free(z);
@@ -784,7 +819,8 @@ static int run_check_paper(const struct opts *o, struct job *j, FILE *fp, char *
     int rc;
 
     if (o->quantity != TF_DISP)
-        return tf_status_set(err, TF_EINPUT, "--check-paper: the paper prints displacement "
+        return tf_status_set(err, TF_EINPUT,
+                             "--check-paper: the paper prints displacement "
                              "transfer functions; drop --quantity");
     rc = tf_tfreport_check_paper(fp, o->format, j->model, summary, sizeof summary, &differ, err);
     if (rc != TF_OK)
@@ -871,8 +907,10 @@ static int run_figures(const struct opts *o, struct job *j, FILE *fp, char *err)
         n += n2;
     }
     if (rc == TF_OK)
-        fprintf(fp, "tfgen: %zu files written to %s/; render with: cd %s && gnuplot "
-                "fig20_bode.gp (term=\"pdfcairo\" or \"svg\" via gnuplot -e)\n", n, dir, dir);
+        fprintf(fp,
+                "tfgen: %zu files written to %s/; render with: cd %s && gnuplot "
+                "fig20_bode.gp (term=\"pdfcairo\" or \"svg\" via gnuplot -e)\n",
+                n, dir, dir);
     return rc;
 }
 
@@ -1005,8 +1043,7 @@ int main(int argc, char **argv)
                 rc = TF_EIO;
                 err[0] = '\0';
             } else {
-                rc = tf_status_set(err, TF_EIO, "cannot write standard output: %s",
-                                   strerror(werr));
+                rc = tf_status_set(err, TF_EIO, "cannot write standard output: %s", strerror(werr));
             }
         }
     }
