@@ -30,8 +30,8 @@ void openblas_set_num_threads(int num_threads); /* OpenBLAS, see main.c */
  * which the fastest ran without being preempted, measure the cost of the
  * code rather than of the neighbours. */
 #define BATCH_SECONDS 0.001
-#define BATCHES 200
-#define LONG_TRIES 1.0
+#define BATCHES       200
+#define LONG_TRIES    1.0
 
 /* Frequencies (rad/s) of the paper model's accuracy check and chains' range. */
 #define PAPER_WMIN (2 * M_PI * 0.01)
@@ -157,8 +157,8 @@ static char *chain_text(size_t nm)
             pos += (size_t)snprintf(t + pos, cap - pos, "link g m0 ground %.6g %.6g\n",
                                     1000.0 * (1.0 + 9.0 * u), 1.0 + 9.0 * v);
         else
-            pos += (size_t)snprintf(t + pos, cap - pos, "link l%zu m%zu m%zu %.6g %.6g\n", i,
-                                    i - 1, i, 1000.0 * (1.0 + 9.0 * u), 1.0 + 9.0 * v);
+            pos += (size_t)snprintf(t + pos, cap - pos, "link l%zu m%zu m%zu %.6g %.6g\n", i, i - 1,
+                                    i, 1000.0 * (1.0 + 9.0 * u), 1.0 + 9.0 * v);
     }
     snprintf(t + pos, cap - pos, "force m%zu\noutput m%zu m%zu m%zu\n", nm - 1, nm - 1, nm - 2,
              nm - 3);
@@ -247,8 +247,7 @@ static void measure(const char *name, const tf_ss *ss, double wmin, double wmax,
         free(j.h);
         res->have[m] = 1;
         if (m == M_FAST)
-            printf("%-10s %5zu %-10s  %s\n", name, ss->n, method_name[m],
-                   tf_fastresp_note(j.fast));
+            printf("%-10s %5zu %-10s  %s\n", name, ss->n, method_name[m], tf_fastresp_note(j.fast));
         tf_fastresp_free(j.fast);
         tf_freqresp_free(j.fr);
         j.fast = NULL;
@@ -386,7 +385,10 @@ int main(void)
             die("chain", err);
         css = build(cm);
         snprintf(name, sizeof name, "chain%zu", chain[i]);
-        measure(name, css, CHAIN_WMIN, CHAIN_WMAX, chain[i] >= 1000 ? 2 : chain[i] >= 200 ? 10 : 200,
+        measure(name, css, CHAIN_WMIN, CHAIN_WMAX,
+                chain[i] >= 1000  ? 2
+                : chain[i] >= 200 ? 10
+                                  : 200,
                 &rc[i]);
         xs[i] = (double)css->n;
         ys[i] = rc[i].setup[M_HESS];
@@ -403,8 +405,8 @@ int main(void)
         double tfp = paper_sweep(ss, M_FAST, sweeps[s], 1);
         double th = paper_sweep(ss, M_HESS, sweeps[s], 0);
 
-        printf("sweep %8zu  fast %.3e s (with phase %.3e s)  hessenberg %.3e s", sweeps[s], tf,
-               tfp, th);
+        printf("sweep %8zu  fast %.3e s (with phase %.3e s)  hessenberg %.3e s", sweeps[s], tf, tfp,
+               th);
         if (sweeps[s] <= 100000)
             printf("  zgesv %.3e s", paper_sweep(ss, M_LU, sweeps[s], 0));
         printf("\n");
@@ -431,8 +433,8 @@ int main(void)
         double sp = slope(xs, yp, NCHAIN), ss3 = slope(xs, ys, NCHAIN);
 
         /* 0.1 of slack: the fit is over four sizes of a timing on a shared machine. */
-        printf("%s hessenberg per freq grows as n^%.2f (target <= 2)\n", sp <= 2.1 ? "PASS" : "FAIL",
-               sp);
+        printf("%s hessenberg per freq grows as n^%.2f (target <= 2)\n",
+               sp <= 2.1 ? "PASS" : "FAIL", sp);
         printf("%s hessenberg setup grows as n^%.2f (target <= 3)\n", ss3 <= 3.1 ? "PASS" : "FAIL",
                ss3);
         ok &= sp <= 2.1 && ss3 <= 3.1;

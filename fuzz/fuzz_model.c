@@ -1,4 +1,5 @@
-/* fuzz_model.c: libFuzzer target for the netlist parser and everything built from a parsed model. */
+/* fuzz_model.c: libFuzzer target for the netlist parser and everything built from a parsed model.
+ */
 #include "tfgen/fastresp.h"
 #include "tfgen/freqresp.h"
 #include "tfgen/model.h"

@@ -10,7 +10,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#define FUZZ_MAX_ARGS 64   /* arguments taken from one input */
+#define FUZZ_MAX_ARGS   64 /* arguments taken from one input */
 #define FUZZ_MAX_DIGITS 4  /* longest run of digits allowed: bounds --points and sizes */
 
 int tfgen_main(int argc, char **argv); /* src/main.c, built with -Dmain=tfgen_main */

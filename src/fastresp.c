@@ -1,4 +1,5 @@
-/* fastresp.c: factored-form frequency response with turn-counted phase, checked against Hessenberg. */
+/* fastresp.c: factored-form frequency response with turn-counted phase, checked against Hessenberg.
+ */
 #define _POSIX_C_SOURCE 200809L
 #include "tfgen/fastresp.h"
 #include "tfgen/freqresp.h"
@@ -34,10 +35,10 @@
  * numerator factor below 2^-300 (w at an undamped zero) sends the frequency
  * to the Hessenberg solve before a product could underflow.  Outside that
  * band of w a slower multiply scales every factor (for the phase). */
-#define Q0_MAX 0x1p300
-#define Q1_MAX 0x1p150
-#define W_MIN 0x1p-150
-#define W_MAX 0x1p150
+#define Q0_MAX      0x1p300
+#define Q1_MAX      0x1p150
+#define W_MIN       0x1p-150
+#define W_MAX       0x1p150
 #define TINY_FACTOR 0x1p-300
 
 /*
@@ -65,14 +66,14 @@ typedef struct {
 
 struct tf_fastresp {
     size_t n, p;
-    tf_freqresp *hess;     /* always present: fallback, near poles, the check */
-    pthread_mutex_t lock;  /* serialises hess between sweep threads */
+    tf_freqresp *hess;    /* always present: fallback, near poles, the check */
+    pthread_mutex_t lock; /* serialises hess between sweep threads */
     int fast, have_phase;
-    int wide;              /* roots beyond Q0_MAX, Q1_MAX: safe multiplies, no fast path */
-    flist den;             /* the poles */
-    flist *num;            /* p lists: the zeros of each output */
-    double *gain;          /* p gains */
-    double *gmant;         /* p gains as gmant 2^gexp, gmant in [0.5, 1) */
+    int wide;      /* roots beyond Q0_MAX, Q1_MAX: safe multiplies, no fast path */
+    flist den;     /* the poles */
+    flist *num;    /* p lists: the zeros of each output */
+    double *gain;  /* p gains */
+    double *gmant; /* p gains as gmant 2^gexp, gmant in [0.5, 1) */
     int *gexp;
     double check_err;
     size_t check_count;
@@ -582,8 +583,8 @@ int tf_fastresp_alloc(const tf_ss *ss, double wmin, double wmax, tf_fastresp **o
     if ((rc = tf_freqresp_alloc(ss, TF_FREQ_HESS, &f->hess, err)) != TF_OK)
         goto fail;
     if (tf_zpk_build(ss, TF_DISP, &z, zerr) != TF_OK) {
-        snprintf(f->note, sizeof f->note, "response by the Hessenberg solve (no factored form: %.400s)",
-                 zerr);
+        snprintf(f->note, sizeof f->note,
+                 "response by the Hessenberg solve (no factored form: %.400s)", zerr);
         *out = f;
         return TF_OK;
     }
@@ -687,8 +688,8 @@ static void *sweep_share(void *arg)
 
     s->rc = TF_OK;
     for (i = 0; i < s->nf; i++) {
-        s->rc = eval_point(s->f, s->omega[i], s->h + i * p, s->phase ? s->phase + i * p : NULL,
-                           s->err);
+        s->rc =
+            eval_point(s->f, s->omega[i], s->h + i * p, s->phase ? s->phase + i * p : NULL, s->err);
         if (s->rc != TF_OK)
             break;
     }

@@ -34,8 +34,8 @@ struct tf_freqresp {
     size_t *arow;    /* HESS: A's nonzeros by row (CSR): row i at aval[arow[i]..arow[i+1]) */
     size_t *acol;
     double *aval;
-    double complex *last; /* HESS: outputs before the latest correction */
-    double *a;       /* LU: A, column-major */
+    double complex *last;           /* HESS: outputs before the latest correction */
+    double *a;                      /* LU: A, column-major */
     lapack_complex_double *t, *rhs; /* LU: jwI - A and b */
     lapack_int *ipiv;
 };
@@ -471,8 +471,7 @@ int tf_freqresp_eval(tf_freqresp *w, double omega, double complex *h, char *err)
     return w->method == TF_FREQ_HESS ? solve_hess(w, omega, h, err) : solve_lu(w, omega, h, err);
 }
 
-int tf_freqresp_sweep(tf_freqresp *w, const double *omega, size_t nf, double complex *h,
-                      char *err)
+int tf_freqresp_sweep(tf_freqresp *w, const double *omega, size_t nf, double complex *h, char *err)
 {
     size_t i;
     int rc;

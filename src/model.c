@@ -21,11 +21,11 @@ typedef struct {
     const char *source;
     tf_model *m;
     size_t cap_mass, cap_link;
-    link_ends *ends;          /* parallel to m->link */
+    link_ends *ends; /* parallel to m->link */
     char force[TF_NAMELEN];
     char (*outname)[TF_NAMELEN];
     size_t n_outname;
-    char **field;             /* MAX_FIELDS pointers into the current line */
+    char **field; /* MAX_FIELDS pointers into the current line */
     unsigned units_line, last_line;
 } parser;
 
@@ -176,8 +176,8 @@ static int do_mass(parser *p, unsigned line, char **f, size_t nf, char *err)
     if (rc != TF_OK)
         return rc;
     if (!(v > 0.0))
-        return tf_status_set(err, TF_EINPUT, "%s:%u: mass '%s' must be > 0 kg, got '%s'",
-                             p->source, line, f[1], f[2]);
+        return tf_status_set(err, TF_EINPUT, "%s:%u: mass '%s' must be > 0 kg, got '%s'", p->source,
+                             line, f[1], f[2]);
     if (grow((void **)&m->mass, &p->cap_mass, m->n_mass + 1, sizeof *m->mass) != TF_OK)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
     snprintf(m->mass[m->n_mass].name, TF_NAMELEN, "%s", f[1]);
@@ -218,8 +218,9 @@ static int do_link(parser *p, unsigned line, char **f, size_t nf, char *err)
     if ((rc = parse_number(p, line, what, f[5], &c, err)) != TF_OK)
         return rc;
     if (k < 0.0 || c < 0.0)
-        return tf_status_set(err, TF_EINPUT, "%s:%u: link '%s': k and c must be >= 0, got %s and %s",
-                             p->source, line, f[1], f[4], f[5]);
+        return tf_status_set(err, TF_EINPUT,
+                             "%s:%u: link '%s': k and c must be >= 0, got %s and %s", p->source,
+                             line, f[1], f[4], f[5]);
     if (k == 0.0 && c == 0.0)
         return tf_status_set(err, TF_EINPUT,
                              "%s:%u: link '%s': k and c are both 0 (a link needs a spring or a "

@@ -9,9 +9,9 @@
 #include <string.h>
 
 #define TEXT_DIGITS 12
-#define TEXT_WIDTH 19 /* "-1.23456789012e+300" */
-#define MAX_NOTES 64
-#define NOTE_LEN 400
+#define TEXT_WIDTH  19 /* "-1.23456789012e+300" */
+#define MAX_NOTES   64
+#define NOTE_LEN    400
 
 struct tf_table {
     FILE *fp;
@@ -54,113 +54,45 @@ int tf_format_parse(const char *name, tf_format *fmt)
 #define NUM17_TEN17 100000000000000000ull
 
 /* 5^i for i = 0..27, the powers below 2^64. */
-static const uint64_t pow5[28] = {
-    1u,
-    5u,
-    25u,
-    125u,
-    625u,
-    3125u,
-    15625u,
-    78125u,
-    390625u,
-    1953125u,
-    9765625u,
-    48828125u,
-    244140625u,
-    1220703125u,
-    6103515625ull,
-    30517578125ull,
-    152587890625ull,
-    762939453125ull,
-    3814697265625ull,
-    19073486328125ull,
-    95367431640625ull,
-    476837158203125ull,
-    2384185791015625ull,
-    11920928955078125ull,
-    59604644775390625ull,
-    298023223876953125ull,
-    1490116119384765625ull,
-    7450580596923828125ull
-};
+static const uint64_t pow5[28] = {1u,
+                                  5u,
+                                  25u,
+                                  125u,
+                                  625u,
+                                  3125u,
+                                  15625u,
+                                  78125u,
+                                  390625u,
+                                  1953125u,
+                                  9765625u,
+                                  48828125u,
+                                  244140625u,
+                                  1220703125u,
+                                  6103515625ull,
+                                  30517578125ull,
+                                  152587890625ull,
+                                  762939453125ull,
+                                  3814697265625ull,
+                                  19073486328125ull,
+                                  95367431640625ull,
+                                  476837158203125ull,
+                                  2384185791015625ull,
+                                  11920928955078125ull,
+                                  59604644775390625ull,
+                                  298023223876953125ull,
+                                  1490116119384765625ull,
+                                  7450580596923828125ull};
 
 /* 10^k for k = NUM17_P10_MIN..NUM17_P10_MIN+70 (nearest doubles), to
  * raise the exponent estimate where |v| reaches the next power of ten. */
 #define NUM17_P10_MIN (-20)
 static const double pow10_tab[71] = {
-    1e-20,
-    1e-19,
-    1e-18,
-    1e-17,
-    1e-16,
-    1e-15,
-    1e-14,
-    1e-13,
-    1e-12,
-    1e-11,
-    1e-10,
-    1e-9,
-    1e-8,
-    1e-7,
-    1e-6,
-    1e-5,
-    1e-4,
-    1e-3,
-    1e-2,
-    1e-1,
-    1e0,
-    1e1,
-    1e2,
-    1e3,
-    1e4,
-    1e5,
-    1e6,
-    1e7,
-    1e8,
-    1e9,
-    1e10,
-    1e11,
-    1e12,
-    1e13,
-    1e14,
-    1e15,
-    1e16,
-    1e17,
-    1e18,
-    1e19,
-    1e20,
-    1e21,
-    1e22,
-    1e23,
-    1e24,
-    1e25,
-    1e26,
-    1e27,
-    1e28,
-    1e29,
-    1e30,
-    1e31,
-    1e32,
-    1e33,
-    1e34,
-    1e35,
-    1e36,
-    1e37,
-    1e38,
-    1e39,
-    1e40,
-    1e41,
-    1e42,
-    1e43,
-    1e44,
-    1e45,
-    1e46,
-    1e47,
-    1e48,
-    1e49,
-    1e50
-};
+    1e-20, 1e-19, 1e-18, 1e-17, 1e-16, 1e-15, 1e-14, 1e-13, 1e-12, 1e-11, 1e-10, 1e-9,
+    1e-8,  1e-7,  1e-6,  1e-5,  1e-4,  1e-3,  1e-2,  1e-1,  1e0,   1e1,   1e2,   1e3,
+    1e4,   1e5,   1e6,   1e7,   1e8,   1e9,   1e10,  1e11,  1e12,  1e13,  1e14,  1e15,
+    1e16,  1e17,  1e18,  1e19,  1e20,  1e21,  1e22,  1e23,  1e24,  1e25,  1e26,  1e27,
+    1e28,  1e29,  1e30,  1e31,  1e32,  1e33,  1e34,  1e35,  1e36,  1e37,  1e38,  1e39,
+    1e40,  1e41,  1e42,  1e43,  1e44,  1e45,  1e46,  1e47,  1e48,  1e49,  1e50};
 
 /* D for the decimal exponent x, into *d, and whether rounding went up
  * into *up; returns 0 when out of the exact range. */
@@ -373,8 +305,8 @@ static void write_header(tf_table *t)
         for (i = 0; i < t->nnote; i++)
             fprintf(t->fp, "# %s\n", t->notes[i]);
         for (i = 0; i < t->ncol; i++)
-            fprintf(t->fp, "%s%*s", i ? " " : "# ",
-                    (int)(text_width(&t->cols[i]) - (i ? 0 : 2)), t->cols[i].name);
+            fprintf(t->fp, "%s%*s", i ? " " : "# ", (int)(text_width(&t->cols[i]) - (i ? 0 : 2)),
+                    t->cols[i].name);
         putc('\n', t->fp);
         break;
     case TF_FMT_TSV:

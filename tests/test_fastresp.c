@@ -1,4 +1,5 @@
-/* test_fastresp.c: the factored-form response against closed forms, zgesv and the Hessenberg path. */
+/* test_fastresp.c: the factored-form response against closed forms, zgesv and the Hessenberg path.
+ */
 #include "testutil.h"
 
 #include "tfgen/fastresp.h"
@@ -216,9 +217,9 @@ static void test_random_models(void **state)
 
             seed = seed * 1103515245u + 12345u;
             parent = (seed >> 8) % i; /* a random tree */
-            pos += (size_t)snprintf(text + pos, sizeof text - pos, "link l%zu m%zu m%zu %.6g %.6g\n",
-                                    i, parent, i, 50.0 + (double)(seed % 5000),
-                                    0.5 + (double)((seed >> 4) % 300) / 7.0);
+            pos += (size_t)snprintf(
+                text + pos, sizeof text - pos, "link l%zu m%zu m%zu %.6g %.6g\n", i, parent, i,
+                50.0 + (double)(seed % 5000), 0.5 + (double)((seed >> 4) % 300) / 7.0);
         }
         if (trial % 3 != 0) /* every third model floats */
             pos += (size_t)snprintf(text + pos, sizeof text - pos, "link g m0 ground 777 1.5\n");
@@ -274,9 +275,11 @@ static void test_large_model_hessenberg(void **state)
 
     (void)state;
     for (i = 0; i < nm; i++)
-        pos += (size_t)snprintf(text + pos, 20000 - pos, "mass m%zu %g\n", i, 1.0 + 0.01 * (double)i);
+        pos +=
+            (size_t)snprintf(text + pos, 20000 - pos, "mass m%zu %g\n", i, 1.0 + 0.01 * (double)i);
     for (i = 1; i < nm; i++)
-        pos += (size_t)snprintf(text + pos, 20000 - pos, "link l%zu m%zu m%zu 1000 2\n", i, i - 1, i);
+        pos +=
+            (size_t)snprintf(text + pos, 20000 - pos, "link l%zu m%zu m%zu 1000 2\n", i, i - 1, i);
     snprintf(text + pos, 20000 - pos, "link g m0 ground 100 1\nforce m0\noutput m%zu\n", nm - 1);
     m = parse_model(text);
     ss = build(m);
@@ -300,12 +303,9 @@ static void test_large_model_hessenberg(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_one_mass_closed_form),
-        cmocka_unit_test(test_paper_vs_zgesv),
-        cmocka_unit_test(test_threaded_sweep),
-        cmocka_unit_test(test_undamped_pole),
-        cmocka_unit_test(test_random_models),
-        cmocka_unit_test(test_large_model_hessenberg),
+        cmocka_unit_test(test_one_mass_closed_form), cmocka_unit_test(test_paper_vs_zgesv),
+        cmocka_unit_test(test_threaded_sweep),       cmocka_unit_test(test_undamped_pole),
+        cmocka_unit_test(test_random_models),        cmocka_unit_test(test_large_model_hessenberg),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -218,8 +218,8 @@ static void test_chain_deep_attenuation(void **state)
     for (i = 0; i + 1 < N; i++)
         len += (size_t)snprintf(text + len, sizeof text - len, "link l%zu m%zu m%zu %.17g %.17g\n",
                                 i, i, i + 1, k[i], c[i]);
-    snprintf(text + len, sizeof text - len, "link g m0 ground %.17g %.17g\nforce m0\noutput m0 m%d\n",
-             k[N - 1], c[N - 1], N - 1);
+    snprintf(text + len, sizeof text - len,
+             "link g m0 ground %.17g %.17g\nforce m0\noutput m0 m%d\n", k[N - 1], c[N - 1], N - 1);
     m = parse_model(text);
     ss = build(m);
     assert_int_equal(tf_freqresp_alloc(ss, TF_FREQ_HESS, &hess, err), TF_OK);

@@ -14,17 +14,21 @@ typedef struct {
 #define OK2 "mass a 1.5\nmass b 2.5\n"
 
 static const bad_case bad_cases[] = {
-    {"mass a 1\nforce a\nspring s a ground 1 1\n", TF_EPARSE, "test.model:3: unknown directive 'spring'"},
+    {"mass a 1\nforce a\nspring s a ground 1 1\n", TF_EPARSE,
+     "test.model:3: unknown directive 'spring'"},
     {"mass a\nforce a\n", TF_EPARSE, "test.model:1: expected 'mass NAME KG', got 2 fields"},
     {"mass a 1 2\nforce a\n", TF_EPARSE, "test.model:1: expected 'mass NAME KG', got 4 fields"},
-    {OK2 "link l a b 1\nforce a\n", TF_EPARSE, "test.model:3: expected 'link NAME MASS1 MASS2 K C'"},
+    {OK2 "link l a b 1\nforce a\n", TF_EPARSE,
+     "test.model:3: expected 'link NAME MASS1 MASS2 K C'"},
     {OK2 "force\n", TF_EPARSE, "test.model:3: expected 'force MASS'"},
     {OK2 "force a b\n", TF_EPARSE, "test.model:3: expected 'force MASS'"},
     {OK2 "force a\noutput\n", TF_EPARSE, "test.model:4: expected 'output MASS"},
-    {"units kgf\nmass a 1\nforce a\n", TF_EPARSE, "test.model:1: expected 'units si' or 'units kgf G'"},
+    {"units kgf\nmass a 1\nforce a\n", TF_EPARSE,
+     "test.model:1: expected 'units si' or 'units kgf G'"},
     {"units furlong 3\nmass a 1\nforce a\n", TF_EPARSE, "test.model:1: expected 'units si'"},
     {"units si\nunits si\nmass a 1\nforce a\n", TF_EPARSE, "test.model:2: second 'units'"},
-    {"units kgf -9.81\nmass a 1\nforce a\n", TF_EINPUT, "test.model:1: units kgf: factor must be > 0"},
+    {"units kgf -9.81\nmass a 1\nforce a\n", TF_EINPUT,
+     "test.model:1: units kgf: factor must be > 0"},
     {"mass a 1.2.3\nforce a\n", TF_EPARSE, "test.model:1: mass: expected a number, got '1.2.3'"},
     {"mass a 12kg\nforce a\n", TF_EPARSE, "test.model:1: mass: expected a number, got '12kg'"},
     {"mass a 0x10\nforce a\n", TF_EPARSE, "expected a number, got '0x10'"},
@@ -34,7 +38,8 @@ static const bad_case bad_cases[] = {
     {"mass a Infinity\nforce a\n", TF_EPARSE, "'Infinity' is not a finite number"},
     {"mass a 1e999\nforce a\n", TF_EPARSE, "test.model:1: mass: '1e999' is out of the range"},
     {OK2 "link l a b 1e400 1\nforce a\n", TF_EPARSE, "test.model:3: link 'l' k: '1e400' is out"},
-    {OK2 "link l a b 1 inf\nforce a\n", TF_EPARSE, "test.model:3: link 'l' c: 'inf' is not a finite"},
+    {OK2 "link l a b 1 inf\nforce a\n", TF_EPARSE,
+     "test.model:3: link 'l' c: 'inf' is not a finite"},
     {OK2 "link l a b abc 1\nforce a\n", TF_EPARSE, "test.model:3: link 'l' k: expected a number"},
     {"mass a 0\nforce a\n", TF_EINPUT, "test.model:1: mass 'a' must be > 0 kg, got '0'"},
     {"mass a -2.5\nforce a\n", TF_EINPUT, "test.model:1: mass 'a' must be > 0 kg, got '-2.5'"},
@@ -44,13 +49,17 @@ static const bad_case bad_cases[] = {
     {OK2 "mass a 3\nforce a\n", TF_EINPUT, "test.model:3: duplicate mass 'a' (first at line 1)"},
     {OK2 "link l a b 1 1\nlink l b a 2 2\nforce a\n", TF_EINPUT,
      "test.model:4: duplicate link 'l' (first at line 3)"},
-    {OK2 "link l a c 1 1\nforce a\n", TF_EINPUT, "test.model:3: link 'l': unknown mass 'c' (masses: a, b)"},
-    {OK2 "link l pelvs b 1 1\nforce a\n", TF_EINPUT, "test.model:3: link 'l': unknown mass 'pelvs'"},
+    {OK2 "link l a c 1 1\nforce a\n", TF_EINPUT,
+     "test.model:3: link 'l': unknown mass 'c' (masses: a, b)"},
+    {OK2 "link l pelvs b 1 1\nforce a\n", TF_EINPUT,
+     "test.model:3: link 'l': unknown mass 'pelvs'"},
     {OK2 "link l ground zz 1 1\nforce a\n", TF_EINPUT, "test.model:3: link 'l': unknown mass 'zz'"},
     {OK2 "link l a a 1 1\nforce a\n", TF_EINPUT, "test.model:3: link 'l' joins 'a' to itself"},
-    {OK2 "link l ground ground 1 1\nforce a\n", TF_EINPUT, "test.model:3: link 'l' joins 'ground' to itself"},
+    {OK2 "link l ground ground 1 1\nforce a\n", TF_EINPUT,
+     "test.model:3: link 'l' joins 'ground' to itself"},
     {OK2 "link l a b 1 1\n", TF_EINPUT, "test.model:3: no 'force' directive"},
-    {OK2 "force a\nforce b\n", TF_EINPUT, "test.model:4: second 'force' directive (first at line 3)"},
+    {OK2 "force a\nforce b\n", TF_EINPUT,
+     "test.model:4: second 'force' directive (first at line 3)"},
     {OK2 "force c\n", TF_EINPUT, "test.model:3: force: unknown mass 'c' (masses: a, b)"},
     {OK2 "force a\noutput a x\n", TF_EINPUT, "test.model:4: output: unknown mass 'x'"},
     {OK2 "force a\noutput a a\n", TF_EINPUT, "test.model:4: output 'a' listed twice"},
@@ -61,7 +70,9 @@ static const bad_case bad_cases[] = {
     {"mass a.b 1\nforce a\n", TF_EPARSE, "test.model:1: bad mass name 'a.b'"},
     {"mass a 1\nlink x=y a ground 1 1\nforce a\n", TF_EPARSE, "test.model:2: bad link name 'x=y'"},
     {"mass a 1\nforce a\x01\n", TF_EPARSE, "test.model:2: not a text file (byte 0x01 at column 8)"},
-    {"mass a 1\n\x7f" "ELF\n", TF_EPARSE, "test.model:2: not a text file (byte 0x7f"},
+    {"mass a 1\n\x7f"
+     "ELF\n",
+     TF_EPARSE, "test.model:2: not a text file (byte 0x7f"},
 };
 
 static void test_bad_inputs(void **state)
@@ -93,8 +104,7 @@ static void test_empty_and_binary(void **state)
     (void)state;
     assert_int_equal(tf_model_parse("", 0, "e.model", &m, err), TF_EINPUT);
     assert_string_equal(err, "e.model:1: empty file: expected a model");
-    assert_int_equal(tf_model_parse(nul_text, sizeof nul_text - 1, "n.model", &m, err),
-                     TF_EPARSE);
+    assert_int_equal(tf_model_parse(nul_text, sizeof nul_text - 1, "n.model", &m, err), TF_EPARSE);
     assert_string_equal(err, "n.model:2: not a text file (byte 0x00 at column 8)");
 }
 
@@ -168,8 +178,9 @@ static void test_valid_model(void **state)
 
 static void test_builtin_paper_model(void **state)
 {
-    static const char *names[] = {"seat",     "pelvis", "abdomen",  "lumbar", "diaphragm", "thoracic",
-                                  "thorax",   "cervical", "torso",  "head",   "upperarm",  "lowerarm"};
+    static const char *names[] = {"seat",      "pelvis",   "abdomen",  "lumbar",
+                                  "diaphragm", "thoracic", "thorax",   "cervical",
+                                  "torso",     "head",     "upperarm", "lowerarm"};
     tf_model *m = NULL, *t = NULL;
     char err[TF_ERRLEN];
     size_t i;
@@ -245,10 +256,10 @@ static void test_set(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_bad_inputs),      cmocka_unit_test(test_empty_and_binary),
-        cmocka_unit_test(test_limits),          cmocka_unit_test(test_too_many_masses),
-        cmocka_unit_test(test_valid_model),     cmocka_unit_test(test_builtin_paper_model),
-        cmocka_unit_test(test_topology),        cmocka_unit_test(test_set),
+        cmocka_unit_test(test_bad_inputs),  cmocka_unit_test(test_empty_and_binary),
+        cmocka_unit_test(test_limits),      cmocka_unit_test(test_too_many_masses),
+        cmocka_unit_test(test_valid_model), cmocka_unit_test(test_builtin_paper_model),
+        cmocka_unit_test(test_topology),    cmocka_unit_test(test_set),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -22,8 +22,8 @@
 static inline void assert_rel_(double got, double want, double rtol, const char *file, int line)
 {
     if (!(fabs(got - want) <= rtol * fabs(want))) {
-        print_error("%s:%d: got %.17g, want %.17g (relative error %.3g > %.3g)\n", file, line,
-                    got, want, fabs(got - want) / fabs(want), rtol);
+        print_error("%s:%d: got %.17g, want %.17g (relative error %.3g > %.3g)\n", file, line, got,
+                    want, fabs(got - want) / fabs(want), rtol);
         _fail(file, line);
     }
 }

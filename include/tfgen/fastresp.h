@@ -1,4 +1,5 @@
-/* fastresp.h: fast frequency response from the factored (zpk) form, validated against Hessenberg. */
+/* fastresp.h: fast frequency response from the factored (zpk) form, validated against Hessenberg.
+ */
 #ifndef TFGEN_FASTRESP_H
 #define TFGEN_FASTRESP_H
 

@@ -38,8 +38,7 @@ void tf_freqresp_free(tf_freqresp *w);
 int tf_freqresp_eval(tf_freqresp *w, double omega, double complex *h, char *err);
 
 /* Evaluates at nf frequencies omega[0..nf) into h (nf x p, h[i * p + k]). */
-int tf_freqresp_sweep(tf_freqresp *w, const double *omega, size_t nf, double complex *h,
-                      char *err);
+int tf_freqresp_sweep(tf_freqresp *w, const double *omega, size_t nf, double complex *h, char *err);
 
 /* Number of outputs p and states n of the workspace's state space. */
 size_t tf_freqresp_outputs(const tf_freqresp *w);

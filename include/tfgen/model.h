@@ -23,14 +23,14 @@
  * SI units (N/m, N s/m).  Masses are in kg.
  */
 
-#define TF_NAMELEN 64            /* longest name + 1 */
-#define TF_GROUND ((size_t)-1)   /* the index that stands for the inertial frame */
+#define TF_NAMELEN 64           /* longest name + 1 */
+#define TF_GROUND  ((size_t)-1) /* the index that stands for the inertial frame */
 
 /* Limits: beyond them a model is rejected with a message, not by exhaustion. */
-#define TF_MAX_MASSES 1000       /* 2000 states: the largest benchmark chain */
-#define TF_MAX_LINKS 20000
-#define TF_MAX_LINE 4096         /* bytes in one line, newline excluded */
-#define TF_MAX_FILE (4u << 20)   /* bytes in one model file */
+#define TF_MAX_MASSES 1000 /* 2000 states: the largest benchmark chain */
+#define TF_MAX_LINKS  20000
+#define TF_MAX_LINE   4096       /* bytes in one line, newline excluded */
+#define TF_MAX_FILE   (4u << 20) /* bytes in one model file */
 
 typedef struct {
     char name[TF_NAMELEN];
@@ -40,21 +40,21 @@ typedef struct {
 
 typedef struct {
     char name[TF_NAMELEN];
-    size_t a, b;   /* mass indices; b may be TF_GROUND, a never is */
-    double k, c;   /* as written, in the model's units (>= 0, not both 0) */
+    size_t a, b; /* mass indices; b may be TF_GROUND, a never is */
+    double k, c; /* as written, in the model's units (>= 0, not both 0) */
     unsigned line;
 } tf_link;
 
 typedef struct tf_model {
-    char source[256];   /* file name used in messages */
-    char units[16];     /* "si" or "kgf" */
-    double scale;       /* multiplies k and c to give SI values */
+    char source[256]; /* file name used in messages */
+    char units[16];   /* "si" or "kgf" */
+    double scale;     /* multiplies k and c to give SI values */
     tf_mass *mass;
     size_t n_mass;
     tf_link *link;
     size_t n_link;
-    size_t force;       /* index of the mass carrying the input force */
-    size_t *output;     /* default outputs (the model's output line) */
+    size_t force;   /* index of the mass carrying the input force */
+    size_t *output; /* default outputs (the model's output line) */
     size_t n_output;
     unsigned force_line, output_line;
 } tf_model;
