@@ -580,21 +580,16 @@ static int figure_number(const tf_printed *const *pt, size_t p, size_t k)
     }
 }
 
-int tf_figures_write(const char *dir, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
-                     size_t *nwritten, char *err)
+int tf_figures_write(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
+                     char *err)
 {
-    tf_gpfiles *fs = NULL;
     tf_zpk *z = NULL;
     tf_printed **pt = calloc(ss->p, sizeof *pt);
-    size_t k, n;
+    size_t k;
     int rc = TF_OK;
 
-    if (nwritten)
-        *nwritten = 0;
     if (pt == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
-    if ((rc = tf_gpfiles_alloc(dir, &fs, err)) != TF_OK)
-        goto done;
     if ((rc = tf_zpk_build(ss, o->quantity, &z, err)) != TF_OK)
         goto done;
     if (o->paper)
@@ -607,14 +602,7 @@ int tf_figures_write(const char *dir, const tf_model *m, const tf_ss *ss, const 
         if ((rc = write_tf(fs, m, ss, o, z, k,
                            figure_number((const tf_printed *const *)pt, ss->p, k), err)) != TF_OK)
             goto done;
-    /* Everything reached its temporary file: rename them all. */
-    n = tf_gpfiles_count(fs);
-    rc = tf_gpfiles_commit(fs, err);
-    fs = NULL;
-    if (rc == TF_OK && nwritten)
-        *nwritten = n;
 done:
-    tf_gpfiles_abort(fs);
     for (k = 0; k < ss->p; k++)
         tf_printed_free(pt[k]);
     free(pt);

@@ -878,6 +878,8 @@ static int run_figures(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
     const char *dir = o->figures_dir ? o->figures_dir : "plots";
     tf_figures_opts fo;
+    tf_timefig_opts to;
+    tf_gpfiles *fs = NULL;
     tf_paper *pp = NULL;
     size_t n = 0;
     int rc;
@@ -886,26 +888,26 @@ static int run_figures(const struct opts *o, struct job *j, FILE *fp, char *err)
     fo.fmin_hz = o->fmin_set ? o->fmin : 0.0;
     fo.fmax_hz = o->fmax_set ? o->fmax : 0.0;
     fo.points = o->points;
+    to.tmax = o->tmax;
+    to.dt = o->dt;
+    to.sine = o->sine;
     /* The time span is checked before any figure file is written. */
     if ((rc = tf_timeresp_samples(o->tmax, o->dt, &n, err)) != TF_OK)
         return rc;
-    n = 0;
     if ((rc = tf_paper_builtin(&pp, err)) != TF_OK)
         return rc;
     fo.paper = pp;
-    rc = tf_figures_write(dir, j->model, j->ss, &fo, &n, err);
-    tf_paper_free(pp);
-    if (rc == TF_OK) {
-        /* Figures 24-51 (time responses) and the mode shapes (timefig.h). */
-        tf_timefig_opts to;
-        size_t n2 = 0;
-
-        to.tmax = o->tmax;
-        to.dt = o->dt;
-        to.sine = o->sine;
-        rc = tf_timefig_write(dir, j->model, j->out, j->p, &to, &n2, err);
-        n += n2;
+    /* Figures 20-23, then 32-43 and the mode shapes (timefig.h), all renamed
+     * into place together: a run that fails leaves none of them. */
+    if ((rc = tf_gpfiles_alloc(dir, &fs, err)) == TF_OK &&
+        (rc = tf_figures_write(fs, j->model, j->ss, &fo, err)) == TF_OK &&
+        (rc = tf_timefig_write(fs, j->model, j->out, j->p, &to, err)) == TF_OK) {
+        n = tf_gpfiles_count(fs);
+        rc = tf_gpfiles_commit(fs, err);
+        fs = NULL;
     }
+    tf_gpfiles_abort(fs);
+    tf_paper_free(pp);
     if (rc == TF_OK)
         fprintf(fp,
                 "tfgen: %zu files written to %s/; render with: cd %s && gnuplot "

@@ -309,18 +309,15 @@ done:
     return rc;
 }
 
-int tf_timefig_write(const char *dir, const tf_model *m, const size_t *outputs, size_t p,
-                     const tf_timefig_opts *o, size_t *nwritten, char *err)
+int tf_timefig_write(tf_gpfiles *fs, const tf_model *m, const size_t *outputs, size_t p,
+                     const tf_timefig_opts *o, char *err)
 {
-    tf_gpfiles *fs = NULL;
-    size_t sel[2], ns, i, k, n;
+    size_t sel[2], ns, i, k;
     const size_t *out = outputs;
     tf_ss *ss = NULL;
     tf_input in[2];
     int paper, rc, floating = 0, q;
 
-    if (nwritten)
-        *nwritten = 0;
     if ((rc = tf_timeresp_samples(o->tmax, o->dt, &ns, err)) != TF_OK)
         return rc;
     paper = tf_model_find_mass(m, "head", &sel[0]) == TF_OK &&
@@ -329,8 +326,6 @@ int tf_timefig_write(const char *dir, const tf_model *m, const size_t *outputs, 
         out = sel;
         p = 2;
     }
-    if ((rc = tf_gpfiles_alloc(dir, &fs, err)) != TF_OK)
-        return rc;
     if ((rc = tf_ss_build(m, out, p, &ss, err)) != TF_OK)
         goto done;
     in[0] = o->sine;
@@ -363,13 +358,7 @@ int tf_timefig_write(const char *dir, const tf_model *m, const size_t *outputs, 
                     goto done;
     if ((rc = write_modes(fs, m, err)) != TF_OK)
         goto done;
-    n = tf_gpfiles_count(fs);
-    rc = tf_gpfiles_commit(fs, err);
-    fs = NULL;
-    if (rc == TF_OK && nwritten)
-        *nwritten = n;
 done:
-    tf_gpfiles_abort(fs);
     tf_ss_free(ss);
     return rc;
 }

@@ -3,12 +3,13 @@
 #define TFGEN_FIGURES_H
 
 #include "tfgen/freqresp.h"
+#include "tfgen/gpscript.h"
 #include "tfgen/model.h"
 #include "tfgen/paper.h"
 #include "tfgen/ss.h"
 
 /*
- * tf_figures_write writes into a directory (created if missing, one level):
+ * tf_figures_write writes into a file set's directory (gpscript.h):
  *
  *   fig20_bode.gp, fig20_bode.dat, fig20_peaks.dat [, fig20_printed.dat]
  *       the Bode plot of every output: gain (dB) above phase (degrees) on a
@@ -27,8 +28,7 @@
  * <script name>.png/.pdf/.svg beside itself; data are read by relative path,
  * so `cd DIR && gnuplot fig20_bode.gp` works anywhere.  Data files hold
  * numbers with 17 significant digits and nothing that changes between
- * runs, so a rerun is byte-identical.  Every file is written atomically
- * (outfile.h); on an error the files not yet renamed are removed.
+ * runs, so a rerun is byte-identical.
  */
 typedef struct {
     tf_quantity quantity;
@@ -37,9 +37,10 @@ typedef struct {
     const tf_paper *paper;   /* printed coefficients, or NULL */
 } tf_figures_opts;
 
-/* Writes the figures of state space ss of model m into dir (see above).
- * *nwritten (may be NULL) receives the number of files written. */
-int tf_figures_write(const char *dir, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
-                     size_t *nwritten, char *err);
+/* Writes the figures of state space ss of model m into the file set fs
+ * (see above), whose directory and final renaming are the caller's
+ * (gpscript.h): nothing appears unless every figure of a run is complete. */
+int tf_figures_write(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
+                     char *err);
 
 #endif

@@ -5,11 +5,12 @@
 
 #include <stddef.h>
 
+#include "tfgen/gpscript.h"
 #include "tfgen/model.h"
 #include "tfgen/timeresp.h"
 
 /*
- * tf_timefig_write writes into a directory (created if missing, one level):
+ * tf_timefig_write writes into a file set's directory (gpscript.h):
  *
  *   time_sine.dat, time_impulse.dat
  *       columns t_s, force_n, cm_disp_m (the rigid-body drift of a floating
@@ -28,8 +29,7 @@
  *
  * Every script starts with `term` (pngcairo by default, pdfcairo or svg),
  * reads its data by relative path (cd DIR && gnuplot figNN_....gp) and
- * writes <script name>.<png|pdf|svg> beside itself.  Files are written
- * atomically (outfile.h); on an error none of them is left behind.
+ * writes <script name>.<png|pdf|svg> beside itself.
  */
 #define TF_TIMEFIG_MAX_MODES 16
 
@@ -38,10 +38,10 @@ typedef struct {
     tf_input sine;   /* amplitude and frequency of the sine input */
 } tf_timefig_opts;
 
-/* Writes the time-response and mode-shape figures of model m.  outputs
- * (p mass indices) are used when the model has no masses named head and
- * lumbar.  *nwritten (may be NULL) receives the number of files written. */
-int tf_timefig_write(const char *dir, const tf_model *m, const size_t *outputs, size_t p,
-                     const tf_timefig_opts *o, size_t *nwritten, char *err);
+/* Writes the time-response and mode-shape figures of model m into the file
+ * set fs, whose renaming is the caller's (gpscript.h).  outputs (p mass
+ * indices) are used when the model has no masses named head and lumbar. */
+int tf_timefig_write(tf_gpfiles *fs, const tf_model *m, const size_t *outputs, size_t p,
+                     const tf_timefig_opts *o, char *err);
 
 #endif
