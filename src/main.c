@@ -640,63 +640,104 @@ static const char *out_name(const struct job *j, size_t k)
     return j->model->mass[j->out[k]].name;
 }
 
-/* The Bode table: frequency, then gain (dB) and unwrapped phase per output. */
-static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
+/* Frequencies evaluated, and rows handed to the writer, at a time: the
+ * per-frequency work stays in cache-sized buffers however long the grid. */
+#define BODE_BLOCK 65536
+
+/* Evaluates the frequencies f[0..n) into mag and ph (n x p, row i at i p),
+ * the phase unwrapped and, with a reference, anchored at the low-frequency
+ * asymptote; without one, each block continues from prev[0..p), the last
+ * phases of the block before (first: first block). */
+static int bode_block(const struct opts *o, struct job *j, tf_fastresp *fr, const double *f,
+                      size_t n, int first, double *mag, double *ph, double *prev, double *wb,
+                      double complex *hb, double *refb, double *colb, double *rcolb, char *err)
 {
-    size_t nf = o->points, p = j->p, ncol = 1 + 2 * p, i, k;
-    double *f = malloc(nf * sizeof *f), *w = malloc(nf * sizeof *w);
-    double *mag = malloc(nf * p * sizeof *mag), *ph = malloc(nf * p * sizeof *ph);
-    double *col = malloc(nf * sizeof *col), *rcol = malloc(nf * sizeof *rcol);
-    double complex *h = malloc(nf * p * sizeof *h);
-    tf_column *cols = malloc(ncol * sizeof *cols);
-    tf_cell *cells = calloc(ncol, sizeof *cells);
-    char(*names)[TF_NAMELEN + 16] = malloc(ncol * sizeof *names);
     /* jw and -w^2 add 90 and 180 degrees to the displacement's phase. */
     double qphase = o->quantity == TF_VEL ? 90.0 : o->quantity == TF_ACC ? 180.0 : 0.0;
+    int have_ref = tf_fastresp_has_phase(fr), rc;
+    /* The factored form's continuous phase is the phase of the very value
+     * it returns: then it is the unwrapped phase itself. */
+    int exact_ref = have_ref && tf_fastresp_is_fast(fr);
+    size_t p = j->p, r, k;
+
+    for (r = 0; r < n; r++)
+        wb[r] = 2.0 * M_PI * f[r];
+    if ((rc = tf_fastresp_sweep(fr, wb, n, hb, have_ref ? refb : NULL, err)) != TF_OK)
+        return rc;
+    for (k = 0; k < p; k++) {
+        for (r = 0; r < n; r++) {
+            double complex v = tf_freqresp_quantity(hb[r * p + k], wb[r], o->quantity);
+
+            if (v == 0.0)
+                return tf_status_set(err, TF_ENUMERIC,
+                                     "output '%s' is exactly 0 at %.17g Hz (a transmission zero "
+                                     "on the frequency axis): its gain in dB is -infinity",
+                                     out_name(j, k), f[r]);
+            mag[r * p + k] = tf_freqresp_db(v);
+            if (exact_ref) {
+                colb[r] = refb[r * p + k] + qphase;
+                continue;
+            }
+            colb[r] = carg(v) * (180.0 / M_PI);
+            if (have_ref)
+                rcolb[r] = refb[r * p + k] + qphase;
+        }
+        if (!exact_ref)
+            tf_freqresp_unwrap(colb, have_ref ? rcolb : NULL, n);
+        if (!have_ref && !first) {
+            double shift = 360.0 * round((prev[k] - colb[0]) / 360.0);
+
+            for (r = 0; r < n; r++)
+                colb[r] += shift;
+        }
+        for (r = 0; r < n; r++)
+            ph[r * p + k] = colb[r];
+        prev[k] = colb[n - 1];
+    }
+    return TF_OK;
+}
+
+/* The Bode table: frequency, then gain (dB) and unwrapped phase per output.
+ * Every frequency is evaluated before the first row is written, so a
+ * numerical error leaves no partial table behind. */
+static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    size_t nf = o->points, p = j->p, ncol = 1 + 2 * p, nb = nf < BODE_BLOCK ? nf : BODE_BLOCK;
+    size_t i, k, r;
+    double *f = malloc(nf * sizeof *f);
+    double *mag = malloc(nf * p * sizeof *mag), *ph = malloc(nf * p * sizeof *ph);
+    double *wb = malloc(nb * sizeof *wb), *refb = malloc(nb * p * sizeof *refb);
+    double *colb = malloc(nb * sizeof *colb), *rcolb = malloc(nb * sizeof *rcolb);
+    double *prev = malloc(p * sizeof *prev), *block = malloc(nb * ncol * sizeof *block);
+    double complex *hb = malloc(nb * p * sizeof *hb);
+    tf_column *cols = malloc(ncol * sizeof *cols);
+    char(*names)[TF_NAMELEN + 16] = malloc(ncol * sizeof *names);
     tf_fastresp *fr = NULL;
     tf_table *t = NULL;
-    int rc, have_ref;
+    int rc;
 
-    if (!f || !w || !mag || !ph || !col || !rcol || !h || !cols || !cells || !names) {
+    if (!f || !mag || !ph || !wb || !refb || !colb || !rcolb || !prev || !block || !hb || !cols ||
+        !names) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nf);
         goto done;
     }
     if ((rc = tf_freqresp_grid(o->fmin, o->fmax, nf, f, err)) != TF_OK)
         goto done;
-    for (i = 0; i < nf; i++)
-        w[i] = 2.0 * M_PI * f[i];
     /* The factored form, checked against the Hessenberg solve on the grid's
      * range (fastresp.h), gives the response and the continuous reference
      * phase; without it the phase is unwrapped point to point. */
-    if ((rc = tf_fastresp_alloc(j->ss, w[0], w[nf - 1], &fr, err)) != TF_OK)
+    if ((rc = tf_fastresp_alloc(j->ss, 2.0 * M_PI * f[0], 2.0 * M_PI * f[nf - 1], &fr, err)) !=
+        TF_OK)
         goto done;
-    have_ref = tf_fastresp_has_phase(fr);
-    if (!have_ref)
+    if (!tf_fastresp_has_phase(fr))
         fprintf(stderr, "tfgen: note: %s; phase unwrapped from the lowest frequency\n",
                 tf_fastresp_note(fr));
-    /* ph first holds the reference phases, each replaced by the unwrapped
-     * phase once read. */
-    if ((rc = tf_fastresp_sweep(fr, w, nf, h, have_ref ? ph : NULL, err)) != TF_OK)
-        goto done;
-    for (k = 0; k < p; k++) {
-        for (i = 0; i < nf; i++) {
-            double complex v = tf_freqresp_quantity(h[i * p + k], w[i], o->quantity);
+    for (i = 0; i < nf; i += nb) {
+        size_t n = nf - i < nb ? nf - i : nb;
 
-            if (v == 0.0) {
-                rc = tf_status_set(err, TF_ENUMERIC,
-                                   "output '%s' is exactly 0 at %.17g Hz (a transmission zero "
-                                   "on the frequency axis): its gain in dB is -infinity",
-                                   out_name(j, k), f[i]);
-                goto done;
-            }
-            mag[i * p + k] = tf_freqresp_db(v);
-            col[i] = carg(v) * (180.0 / M_PI);
-            if (have_ref)
-                rcol[i] = ph[i * p + k] + qphase;
-        }
-        tf_freqresp_unwrap(col, have_ref ? rcol : NULL, nf);
-        for (i = 0; i < nf; i++)
-            ph[i * p + k] = col[i];
+        if ((rc = bode_block(o, j, fr, f + i, n, i == 0, mag + i * p, ph + i * p, prev, wb, hb,
+                             refb, colb, rcolb, err)) != TF_OK)
+            goto done;
     }
     cols[0].name = o->rad ? "freq_rad_s" : "freq_hz";
     cols[0].type = TF_COL_NUM;
@@ -719,26 +760,35 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
                   "degrees (unwrapped, anchored at the low-frequency asymptote)",
                   nf, o->fmin, o->fmax);
     tf_table_note(t, "%s", tf_fastresp_note(fr));
-    for (i = 0; i < nf && rc == TF_OK; i++) {
-        cells[0].num = o->rad ? w[i] : f[i];
-        for (k = 0; k < p; k++) {
-            cells[1 + 2 * k].num = mag[i * p + k];
-            cells[2 + 2 * k].num = ph[i * p + k];
+    /* Rows go out a block at a time, formatted on two threads when long. */
+    for (i = 0; i < nf && rc == TF_OK; i += nb) {
+        size_t n = nf - i < nb ? nf - i : nb;
+
+        for (r = 0; r < n; r++) {
+            double *row = block + r * ncol;
+
+            row[0] = o->rad ? 2.0 * M_PI * f[i + r] : f[i + r];
+            for (k = 0; k < p; k++) {
+                row[1 + 2 * k] = mag[(i + r) * p + k];
+                row[2 + 2 * k] = ph[(i + r) * p + k];
+            }
         }
-        rc = tf_table_row(t, cells);
+        rc = tf_table_numeric_rows(t, block, n, err);
     }
     rc = tf_table_close(t, rc, err);
 done:
     tf_fastresp_free(fr);
     free(f);
-    free(w);
     free(mag);
     free(ph);
-    free(col);
-    free(rcol);
-    free(h);
+    free(wb);
+    free(refb);
+    free(colb);
+    free(rcolb);
+    free(prev);
+    free(block);
+    free(hb);
     free(cols);
-    free(cells);
     free(names);
     return rc;
 }

@@ -3,6 +3,7 @@
 #include "tfgen/status.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -497,5 +498,95 @@ int tf_table_close(tf_table *t, int rc, char *err)
     tf_table_end(t, NULL);
     if (rc == TF_EIO)
         return tf_status_set(err, TF_EIO, "write error");
+    return rc;
+}
+
+/* Rows per block of tf_table_numeric_rows, and the longest formatted number
+ * ("-2.2250738585072014e-308", 24 bytes) with its separator. */
+#define BLOCK_ROWS 8192
+#define CELL_MAX   25
+
+typedef struct {
+    const tf_table *t;
+    const double *v;
+    size_t nrow;
+    char *buf;
+    size_t len;
+} block_job;
+
+/* Formats job->nrow delimited rows into job->buf (a thread's body). */
+static void *format_block(void *arg)
+{
+    block_job *job = arg;
+    const size_t ncol = job->t->ncol;
+    char sep = job->t->fmt == TF_FMT_CSV ? ',' : '\t', *p = job->buf;
+    size_t i, k;
+
+    for (i = 0; i < job->nrow; i++) {
+        const double *row = job->v + i * ncol;
+
+        for (k = 0; k < ncol; k++) {
+            if (k)
+                *p++ = sep;
+            if (!isnan(row[k]))
+                p += tf_report_num17(p, row[k]);
+        }
+        *p++ = '\n';
+    }
+    job->len = (size_t)(p - job->buf);
+    return NULL;
+}
+
+int tf_table_numeric_rows(tf_table *t, const double *v, size_t nrow, char *err)
+{
+    size_t half = BLOCK_ROWS / 2, i, k;
+    block_job job[2];
+    char *buf = NULL;
+    int rc = TF_OK;
+
+    if (!t->header_done)
+        write_header(t);
+    if ((t->fmt != TF_FMT_TSV && t->fmt != TF_FMT_CSV) || nrow < TF_TABLE_PARALLEL_ROWS) {
+        tf_cell *cells = calloc(t->ncol, sizeof *cells);
+
+        if (cells == NULL)
+            return tf_status_set(err, TF_ENOMEM, "out of memory");
+        for (i = 0; i < nrow && rc == TF_OK; i++) {
+            for (k = 0; k < t->ncol; k++)
+                cells[k].num = v[i * t->ncol + k];
+            rc = tf_table_row(t, cells);
+        }
+        free(cells);
+        return rc == TF_OK ? TF_OK : tf_status_set(err, rc, "write error");
+    }
+    buf = malloc(2 * half * t->ncol * CELL_MAX);
+    if (buf == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    for (i = 0; i < nrow && rc == TF_OK; i += 2 * half) {
+        size_t n = nrow - i < 2 * half ? nrow - i : 2 * half;
+        pthread_t th;
+        int threaded;
+
+        job[0].t = job[1].t = t;
+        job[0].v = v + i * t->ncol;
+        job[0].nrow = n / 2;
+        job[0].buf = buf;
+        job[1].v = job[0].v + job[0].nrow * t->ncol;
+        job[1].nrow = n - job[0].nrow;
+        job[1].buf = buf + half * t->ncol * CELL_MAX;
+        /* Without a second thread, the same work on this one. */
+        threaded = pthread_create(&th, NULL, format_block, &job[1]) == 0;
+        format_block(&job[0]);
+        if (threaded)
+            pthread_join(th, NULL);
+        else
+            format_block(&job[1]);
+        fwrite(job[0].buf, 1, job[0].len, t->fp);
+        fwrite(job[1].buf, 1, job[1].len, t->fp);
+        t->nrow += n;
+        if (ferror(t->fp))
+            rc = tf_status_set(err, TF_EIO, "write error");
+    }
+    free(buf);
     return rc;
 }

@@ -50,6 +50,18 @@ int tf_table_note(tf_table *t, const char *fmt, ...)
 /* Writes one row of ncol cells. */
 int tf_table_row(tf_table *t, const tf_cell *cells);
 
+/* Tables this long or longer are formatted on two threads by
+ * tf_table_numeric_rows (tsv and csv): below it a thread costs more than
+ * it saves. */
+#define TF_TABLE_PARALLEL_ROWS 20000
+
+/* Writes nrow rows of a table whose columns are all TF_COL_NUM, from v
+ * (row-major: row i at v + i * ncol; NaN is a missing cell).  The output is
+ * exactly what tf_table_row would write; in tsv and csv, long tables are
+ * formatted on two threads, half a block each, and written in order.
+ * TF_EIO ("write error") or TF_ENOMEM with a message in err. */
+int tf_table_numeric_rows(tf_table *t, const double *v, size_t nrow, char *err);
+
 /* Finishes the table, frees t, and reports a write error (TF_EIO) if any
  * write to fp failed.  t may be NULL. */
 int tf_table_end(tf_table *t, char *err);

@@ -1,0 +1,85 @@
+/* test_report.c: the table writer: the two-thread numeric path writes what the row path writes. */
+#define _POSIX_C_SOURCE 200809L
+#include "testutil.h"
+
+#include "tfgen/report.h"
+
+#include <stdlib.h>
+
+static const tf_column cols[3] = {
+    {"freq_hz", TF_COL_NUM}, {"a_mag_db", TF_COL_NUM}, {"a_phase_deg", TF_COL_NUM}};
+
+/* Writes nrow rows of v through tf_table_row (numeric = 0) or
+ * tf_table_numeric_rows (numeric = 1) into a new string. */
+static char *write_table(tf_format fmt, const double *v, size_t nrow, int numeric, size_t *len)
+{
+    char *buf = NULL, err[TF_ERRLEN];
+    FILE *fp = open_memstream(&buf, len);
+    tf_table *t = NULL;
+    tf_cell cells[3];
+    size_t i, k;
+    int rc = TF_OK;
+
+    assert_non_null(fp);
+    memset(cells, 0, sizeof cells);
+    assert_int_equal(tf_table_begin(fp, fmt, "test", cols, 3, &t, err), TF_OK);
+    if (numeric) {
+        rc = tf_table_numeric_rows(t, v, nrow, err);
+    } else {
+        for (i = 0; i < nrow && rc == TF_OK; i++) {
+            for (k = 0; k < 3; k++)
+                cells[k].num = v[i * 3 + k];
+            rc = tf_table_row(t, cells);
+        }
+    }
+    assert_int_equal(tf_table_close(t, rc, err), TF_OK);
+    assert_int_equal(fclose(fp), 0);
+    return buf;
+}
+
+static void test_numeric_rows_match_row_path(void **state)
+{
+    static const tf_format fmts[] = {TF_FMT_TSV, TF_FMT_CSV, TF_FMT_TEXT, TF_FMT_JSON};
+    size_t sizes[] = {7, 3 * 8192 + 5, TF_TABLE_PARALLEL_ROWS + 8191};
+    size_t nmax = sizes[2], i, f, s;
+    double *v = malloc(nmax * 3 * sizeof *v);
+
+    (void)state;
+    assert_non_null(v);
+    for (i = 0; i < nmax * 3; i++) {
+        /* Signs, magnitudes from 1e-300 to 1e300, integers, and missing cells. */
+        double x = sin((double)i * 0.7) * pow(10.0, (double)((long)(i * 37 % 601) - 300));
+
+        v[i] = i % 97 == 0 ? NAN : i % 89 == 0 ? (double)(long)(i - 5000) : x;
+    }
+    for (f = 0; f < 4; f++)
+        for (s = 0; s < 3; s++) {
+            size_t la = 0, lb = 0;
+            char *a = write_table(fmts[f], v, sizes[s], 0, &la);
+            char *b = write_table(fmts[f], v, sizes[s], 1, &lb);
+
+            if (la != lb || memcmp(a, b, la) != 0) {
+                size_t d = 0;
+
+                while (d < la && d < lb && a[d] == b[d])
+                    d++;
+                print_error(
+                    "format %zu, %zu rows: first difference at byte %zu:\n[%.80s]\n[%.80s]\n", f,
+                    sizes[s], d, a + (d > 20 ? d - 20 : 0), b + (d > 20 ? d - 20 : 0));
+            }
+            assert_int_equal(la, lb);
+            assert_memory_equal(a, b, la);
+            free(a);
+            free(b);
+        }
+    free(v);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_numeric_rows_match_row_path),
+    };
+
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
