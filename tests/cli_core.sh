@@ -1,20 +1,7 @@
 #!/bin/sh
 # cli_core.sh: end-to-end tests of the tfgen binary: the Bode report, options,
 # formats, and every bad input (one-line message, exit status 2, no output file).
-: "${TFGEN:=build/tfgen}"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-n=0
-
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-notok() { n=$((n + 1)); echo "not ok $n - $1"; }
-
-# check NAME COMMAND...: passes when the command exits 0.
-check() {
-    name=$1
-    shift
-    if "$@"; then ok "$name"; else notok "$name"; fi
-}
+. "$(dirname "$0")/clilib.sh"
 
 # bad NAME MESSAGE MODEL-TEXT [OPTIONS...]: tfgen on the model must exit 2
 # with exactly one stderr line containing MESSAGE, and leave no -o file.

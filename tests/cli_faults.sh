@@ -2,15 +2,8 @@
 # cli_faults.sh: limits, write errors, closed pipes, frequencies at a pole,
 # overflowing models, atomic -o files, and the fuzzers' regression inputs,
 # all through the built binary.
-: "${TFGEN:=build/tfgen}"
-case $TFGEN in /*) ;; *) TFGEN=$PWD/$TFGEN ;; esac
+. "$(dirname "$0")/clilib.sh"
 top=$PWD
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-n=0
-
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-notok() { n=$((n + 1)); echo "not ok $n - $1"; }
 
 # refused NAME MESSAGE ARGS...: tfgen must exit 2 with one stderr line
 # holding MESSAGE, print nothing, and leave no -o file nor temporary.

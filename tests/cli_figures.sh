@@ -4,14 +4,7 @@
 # PNG, PDF and SVG without one line of warning or error.  Only under valgrind
 # (TFGEN_MEMCHECK=1, set by tests/memcheck.sh), whose emulated CPU makes libm
 # and OpenBLAS round differently, may the data differ, in the 16th-17th digit.
-: "${TFGEN:=build/tfgen}"
-case $TFGEN in /*) ;; *) TFGEN=$PWD/$TFGEN ;; esac
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-n=0
-
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-notok() { n=$((n + 1)); echo "not ok $n - $1"; }
+. "$(dirname "$0")/clilib.sh"
 
 # --- reproducibility: the committed plots/ are what tfgen writes -----------
 if "$TFGEN" --figures "$tmp/plots" >"$tmp/stdout" 2>"$tmp/stderr" && [ ! -s "$tmp/stderr" ] &&

@@ -2,13 +2,7 @@
 # cli_peaks.sh: --peaks and --paper-peaks through the binary: columns, and every
 # peak against an independent search (the Bode table's gain on a dense grid
 # around it), for the paper model and a user model, disp, vel and acc.
-: "${TFGEN:=build/tfgen}"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-n=0
-
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-notok() { n=$((n + 1)); echo "not ok $n - $1"; }
+. "$(dirname "$0")/clilib.sh"
 
 # A lightly damped chain (zeta about 1e-3) and a branched grounded model.
 cat >"$tmp/chain.model" <<'EOF'

@@ -2,19 +2,7 @@
 # cli_study.sh: end-to-end tests of the response functions (--response,
 # --response-peaks), parameter studies (--set, --sweep), --plot and
 # --equations: known answers, agreement between reports, and bad input.
-: "${TFGEN:=build/tfgen}"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-n=0
-
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-notok() { n=$((n + 1)); echo "not ok $n - $1"; }
-
-check() {
-    name=$1
-    shift
-    if "$@"; then ok "$name"; else notok "$name"; fi
-}
+. "$(dirname "$0")/clilib.sh"
 
 # bad NAME MESSAGE OPTIONS...: exit 2, one stderr line containing MESSAGE,
 # nothing on stdout and no -o file.

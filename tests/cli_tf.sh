@@ -1,20 +1,6 @@
 #!/bin/sh
 # cli_tf.sh: end-to-end tests of --poles, --zeros, --zpk, --tf and --check-paper.
-: "${TFGEN:=build/tfgen}"
-case $TFGEN in /*) ;; *) TFGEN=$PWD/$TFGEN ;; esac
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-n=0
-
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-notok() { n=$((n + 1)); echo "not ok $n - $1"; }
-
-# check NAME COMMAND...: passes when the command exits 0.
-check() {
-    name=$1
-    shift
-    if "$@"; then ok "$name"; else notok "$name"; fi
-}
+. "$(dirname "$0")/clilib.sh"
 
 # cond NAME 'SHELL CONDITION': passes when the condition (evaluated) holds.
 cond() {

@@ -1,13 +1,7 @@
 #!/bin/sh
 # cli_time.sh: end-to-end tests of --modes, --modes --damped, --impulse and
 # --sine: columns, sample counts, closed forms of one mass, and bad input.
-: "${TFGEN:=build/tfgen}"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-n=0
-
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-notok() { n=$((n + 1)); echo "not ok $n - $1"; }
+. "$(dirname "$0")/clilib.sh"
 
 # One mass on a spring and damper to ground, non-round values.
 cat >"$tmp/one.model" <<'EOF'
