@@ -22,6 +22,7 @@ int tf_outfile_open(const char *path, tf_outfile **out, char *err)
 {
     tf_outfile *f = calloc(1, sizeof *f);
     size_t len = strlen(path);
+    struct stat st;
     int fd;
 
     *out = NULL;
@@ -30,6 +31,20 @@ int tf_outfile_open(const char *path, tf_outfile **out, char *err)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
     }
     memcpy(f->path, path, len + 1);
+    /* A device or FIFO (-o /dev/null, -o /dev/stdout, a pipe) is written in
+     * place: renaming a temporary file over it would replace the device. */
+    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+        free(f->tmp);
+        f->tmp = NULL;
+        if ((f->fp = fopen(path, "w")) == NULL) {
+            int e = errno;
+
+            tf_outfile_abort(f);
+            return tf_status_set(err, TF_EIO, "cannot open '%s': %s", path, strerror(e));
+        }
+        *out = f;
+        return TF_OK;
+    }
     snprintf(f->tmp, len + 12, "%s.tmpXXXXXX", path);
     fd = mkstemp(f->tmp);
     if (fd < 0) {
@@ -83,7 +98,7 @@ int tf_outfile_commit(tf_outfile *f, char *err)
         e = errno;
     }
     f->fp = NULL;
-    if (!bad && rename(f->tmp, f->path) != 0) {
+    if (!bad && f->tmp != NULL && rename(f->tmp, f->path) != 0) {
         bad = 1;
         e = errno;
     }

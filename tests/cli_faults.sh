@@ -108,6 +108,22 @@ else
     notok "a successful run did not replace the -o file"
 fi
 refused "-o into a missing directory" "cannot create '$tmp/no/such/dir.tsv'" -o "$tmp/no/such/dir.tsv"
+# A FIFO (like /dev/null or /dev/stdout, which a test must not touch) is
+# written in place: renaming a temporary over it would replace the node.
+if mkfifo "$tmp/fifo" 2>/dev/null; then
+    cat "$tmp/fifo" >"$tmp/fifo.got" &
+    reader=$!
+    "$TFGEN" --points 4 --format tsv -o "$tmp/fifo" 2>"$tmp/stderr"
+    status=$?
+    # Had tfgen renamed a file over the FIFO, the reader would wait forever.
+    if [ -p "$tmp/fifo" ]; then wait "$reader"; else kill "$reader" 2>/dev/null; fi
+    if [ "$status" -eq 0 ] && [ -p "$tmp/fifo" ] && [ "$(wc -l <"$tmp/fifo.got")" -eq 5 ] &&
+        [ -z "$(ls "$tmp" | grep '^fifo\.tmp')" ]; then
+        ok "-o onto a FIFO writes through it and leaves it a FIFO"
+    else
+        notok "-o onto a FIFO (status $status, $(cat "$tmp/stderr"))"
+    fi
+fi
 
 # --- the fuzzers' inputs: regressions and seeds, through the real binary ----------
 # A model input must give exit 0 or 2 (never a signal, never 1), and no nan or
