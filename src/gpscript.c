@@ -42,6 +42,20 @@ void tf_gp_num(FILE *fp, double v)
     fputs(buf, fp);
 }
 
+void tf_gp_preamble(FILE *fp, const char *base, const char *what, const char *option,
+                    const char *source)
+{
+    fprintf(fp, "# %s.gp: %s\n", base, what);
+    fprintf(fp, "# Written by tfgen %s from the model %s.\n", option, source);
+    fprintf(fp, "# Render it in this directory: gnuplot %s.gp          (PNG)\n", base);
+    fprintf(fp,
+            "#                              gnuplot -e 'term=\"pdfcairo\"' %s.gp   "
+            "(or \"svg\")\n",
+            base);
+    fprintf(fp, "# The output is %s.png, .pdf or .svg beside this script.\n\n", base);
+    fprintf(fp, "if (!exists(\"term\")) term = \"pngcairo\"   # pngcairo, pdfcairo or svg\n");
+}
+
 int tf_gpfiles_alloc(const char *dir, tf_gpfiles **out, char *err)
 {
     tf_gpfiles *fs = calloc(1, sizeof *fs);

@@ -43,14 +43,7 @@ static int close_pair(tf_gpfiles *fs, int rc, char *err)
 static void script_head(FILE *fp, const char *base, const char *what, const char *source,
                         const char *option)
 {
-    fprintf(fp, "# %s.gp: %s\n", base, what);
-    fprintf(fp, "# Written by tfgen %s from the model %s.\n", option, source);
-    fprintf(fp, "# Render it in this directory: gnuplot %s.gp          (PNG)\n", base);
-    fprintf(fp,
-            "#                              gnuplot -e 'term=\"pdfcairo\"' %s.gp   "
-            "(or \"svg\")\n\n",
-            base);
-    fprintf(fp, "if (!exists(\"term\")) term = \"pngcairo\"   # pngcairo, pdfcairo or svg\n");
+    tf_gp_preamble(fp, base, what, option, source);
     fprintf(fp, "base = \"%s\"\n\n", base);
     fprintf(fp, "set encoding utf8\n"
                 "if (term eq \"pngcairo\") {\n"

@@ -17,15 +17,7 @@
 static void script_head(FILE *fp, const char *base, const char *what, const tf_model *m, int width,
                         int height)
 {
-    fprintf(fp, "# %s.gp: %s\n", base, what);
-    fprintf(fp, "# Written by tfgen --figures from the model %s.\n", m->source);
-    fprintf(fp, "# Render it in this directory: gnuplot %s.gp          (PNG)\n", base);
-    fprintf(fp,
-            "#                              gnuplot -e 'term=\"pdfcairo\"' %s.gp   (or "
-            "\"svg\")\n",
-            base);
-    fprintf(fp, "# The output is %s.png, .pdf or .svg beside this script.\n\n", base);
-    fprintf(fp, "if (!exists(\"term\")) term = \"pngcairo\"   # pngcairo, pdfcairo or svg\n");
+    tf_gp_preamble(fp, base, what, "--figures", m->source);
     fprintf(fp, "base = \"%s\"\n\n", base);
     fprintf(fp, "set encoding utf8\n");
     fprintf(fp,

@@ -14,6 +14,12 @@ void tf_gp_text(FILE *fp, const char *s);
  * gnuplot reads as a missing point, when v is not finite. */
 void tf_gp_num(FILE *fp, double v);
 
+/* Writes a script's opening: a comment saying what it is, which tfgen
+ * option wrote it from which model, how to render it and where the output
+ * goes, then the default of the `term` variable (pngcairo). */
+void tf_gp_preamble(FILE *fp, const char *base, const char *what, const char *option,
+                    const char *source);
+
 /*
  * The files of one figure run, in one directory: each is written to a
  * temporary name and all are renamed together by tf_gpfiles_commit, so a
