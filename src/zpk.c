@@ -389,10 +389,26 @@ static int cmp_finite(const void *pa, const void *pb)
  * system pencil ([A b; c 0], [I 0; 0 0]) (LAPACKE_dggevx, balanced), the
  * r + 1 infinite ones told apart by the count nz = n - r.
  */
+/* Fills the (n+1) x (n+1) system pencil ([A b; c 0], [I 0; 0 0]) into a
+ * and b (column-major, zeroed by the caller). */
+static void system_pencil(size_t n, const double *a0, const double *b0, const double *c0, double *a,
+                          double *b)
+{
+    size_t m = n + 1, i, j;
+
+    for (j = 0; j < n; j++) {
+        for (i = 0; i < n; i++)
+            a[i + j * m] = a0[i + j * n];
+        a[n + j * m] = c0[j];
+        a[j + n * m] = b0[j];
+        b[j + j * m] = 1.0;
+    }
+}
+
 static int whole_pencil_zeros(size_t n, const double *a0, const double *b0, const double *c0,
                               size_t nz, double complex *zero, char *err)
 {
-    size_t m = n + 1, i, j;
+    size_t m = n + 1, i;
     lapack_int lm = (lapack_int)m, ilo, ihi, info;
     double *a = calloc(m * m, sizeof *a), *b = calloc(m * m, sizeof *b);
     double *ar = malloc(m * sizeof *ar), *ai = malloc(m * sizeof *ai), *be = malloc(m * sizeof *be);
@@ -406,13 +422,7 @@ static int whole_pencil_zeros(size_t n, const double *a0, const double *b0, cons
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
     }
-    for (j = 0; j < n; j++) {
-        for (i = 0; i < n; i++)
-            a[i + j * m] = a0[i + j * n];
-        a[n + j * m] = c0[j];
-        a[j + n * m] = b0[j];
-        b[j + j * m] = 1.0;
-    }
+    system_pencil(n, a0, b0, c0, a, b);
     info = LAPACKE_dggevx(LAPACK_COL_MAJOR, 'B', 'N', 'N', 'N', lm, a, lm, b, lm, ar, ai, be, NULL,
                           1, NULL, 1, &ilo, &ihi, ls, rs, &abnrm, &bbnrm, rce, rcv);
     if (info != 0) {
@@ -677,7 +687,7 @@ static double rosenbrock(size_t n, const double *a, const double *b, const doubl
 static int pencil_scales(size_t n, const double *a0, const double *b0, const double *c0, double *ls,
                          double *rs)
 {
-    size_t m = n + 1, i, j;
+    size_t m = n + 1, i;
     double *a = calloc(m * m, sizeof *a), *b = calloc(m * m, sizeof *b);
     lapack_int ilo, ihi;
     int rc = TF_OK;
@@ -686,13 +696,7 @@ static int pencil_scales(size_t n, const double *a0, const double *b0, const dou
         rc = TF_ENOMEM;
         goto done;
     }
-    for (j = 0; j < n; j++) {
-        for (i = 0; i < n; i++)
-            a[i + j * m] = a0[i + j * n];
-        a[n + j * m] = c0[j];
-        a[j + n * m] = b0[j];
-        b[j + j * m] = 1.0;
-    }
+    system_pencil(n, a0, b0, c0, a, b);
     if (LAPACKE_dggbal(LAPACK_COL_MAJOR, 'S', (lapack_int)m, a, (lapack_int)m, b, (lapack_int)m,
                        &ilo, &ihi, ls, rs) != 0) {
         for (i = 0; i < m; i++)
