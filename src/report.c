@@ -149,11 +149,39 @@ static int num17_digits(uint64_t m, int e, int x, uint64_t *d, int *up)
     return 1;
 }
 
+/* "00" to "99", for two digits a division. */
+static const char digit_pairs[201] = "00010203040506070809101112131415161718192021222324"
+                                     "25262728293031323334353637383940414243444546474849"
+                                     "50515253545556575859606162636465666768697071727374"
+                                     "75767778798081828384858687888990919293949596979899";
+
+/* The four digits of v < 10^4 at out[0..4). */
+static void put4(char *out, uint32_t v)
+{
+    memcpy(out, digit_pairs + 2 * (v / 100u), 2);
+    memcpy(out + 2, digit_pairs + 2 * (v % 100u), 2);
+}
+
+/* The 17 digits of d (10^16 <= d < 10^17) at dig[0..17), then '0' up to
+ * dig[32): 1 + 4 x 4 digits, the groups independent of each other. */
+static void num17_put_digits(char *dig, uint64_t d)
+{
+    uint32_t hi = (uint32_t)(d / 100000000u), lo = (uint32_t)(d % 100000000u);
+
+    dig[0] = (char)('0' + hi / 100000000u);
+    hi %= 100000000u;
+    put4(dig + 1, hi / 10000u);
+    put4(dig + 5, hi % 10000u);
+    put4(dig + 9, lo / 10000u);
+    put4(dig + 13, lo % 10000u);
+    memset(dig + 17, '0', 15);
+}
+
 int tf_report_num17(char *buf, double v)
 {
-    char dig[17], *p = buf;
+    char dig[32], *p = buf;
     uint64_t bits, m, d = 0;
-    int bexp, e, x, i, last, tries, up;
+    int bexp, e, x, last, tries, up;
 
     memcpy(&bits, &v, sizeof bits);
     bexp = (int)((bits >> 52) & 0x7ff);
@@ -176,7 +204,14 @@ int tf_report_num17(char *buf, double v)
     /* floor(log10 |v|): from the binary exponent (e2 log10(2), low by at
      * most one) and one comparison with the table; the loop below corrects
      * what rounding in the table may leave.  Subnormals use log10. */
-    x = bexp == 0 ? (int)floor(log10(fabs(v))) : (int)floor((bexp - 1023) * 0.30102999566398120);
+    if (bexp == 0) {
+        x = (int)floor(log10(fabs(v)));
+    } else {
+        /* floor(k log10 2) as floor(k 78913 / 2^18), exact for |k| <= 1650 */
+        int k = bexp - 1023;
+
+        x = k >= 0 ? (k * 78913) >> 18 : -((-k * 78913 + (1 << 18) - 1) >> 18);
+    }
     if (bexp != 0 && x + 1 >= NUM17_P10_MIN && x + 1 < NUM17_P10_MIN + 71 &&
         fabs(v) >= pow10_tab[x + 1 - NUM17_P10_MIN])
         x++;
@@ -205,52 +240,44 @@ int tf_report_num17(char *buf, double v)
             break;
         }
     }
-    {
-        /* Two halves of 9 and 8 digits, in 32-bit arithmetic. */
-        uint32_t hi = (uint32_t)(d / 100000000u), lo = (uint32_t)(d % 100000000u);
-
-        for (i = 16; i >= 9; i--) {
-            dig[i] = (char)('0' + lo % 10u);
-            lo /= 10u;
-        }
-        for (; i >= 0; i--) {
-            dig[i] = (char)('0' + hi % 10u);
-            hi /= 10u;
-        }
-    }
+    num17_put_digits(dig, d);
     for (last = 16; last > 0 && dig[last] == '0'; last--)
         ;
+    /* The layouts copy whole 16- and 17-byte runs of dig (zero-padded to
+     * 32 bytes) and then cut the length: fixed-size copies, no loops; the
+     * longest write is 25 bytes, within the 32 bytes buf provides. */
     if (x < -4 || x >= 17) {
         /* d.ddd...e+XX, trailing zeros dropped, at least two exponent digits */
-        *p++ = dig[0];
-        if (last > 0) {
-            *p++ = '.';
-            for (i = 1; i <= last; i++)
-                *p++ = dig[i];
-        }
+        *p = dig[0];
+        p[1] = '.';
+        memcpy(p + 2, dig + 1, 16);
+        p += last > 0 ? 2 + last : 1;
         *p++ = 'e';
         *p++ = x < 0 ? '-' : '+';
         if (x < 0)
             x = -x;
         if (x >= 100)
             *p++ = (char)('0' + x / 100);
-        *p++ = (char)('0' + x / 10 % 10);
-        *p++ = (char)('0' + x % 10);
+        memcpy(p, digit_pairs + 2 * (x % 100), 2);
+        p += 2;
     } else if (x >= 0) {
-        for (i = 0; i <= x; i++)
-            *p++ = dig[i];
+        /* x + 1 integer digits, then the fraction moved up past the point,
+         * assembled in out so that the copy into buf has a fixed size */
+        char out[40];
+
+        memcpy(out, dig, 32);
         if (last > x) {
-            *p++ = '.';
-            for (i = x + 1; i <= last; i++)
-                *p++ = dig[i];
+            out[x + 1] = '.';
+            memcpy(out + x + 2, dig + x + 1, 16);
         }
+        memcpy(p, out, 24);
+        p += last > x ? last + 2 : x + 1;
     } else {
-        *p++ = '0';
-        *p++ = '.';
-        for (i = 0; i < -x - 1; i++)
-            *p++ = '0';
-        for (i = 0; i <= last; i++)
-            *p++ = dig[i];
+        /* 0.000ddd: -x - 1 zeros after the point */
+        memcpy(p, "0.0000", 6);
+        p += 1 - x;
+        memcpy(p, dig, 17);
+        p += last + 1;
     }
     *p = '\0';
     return (int)(p - buf);
