@@ -30,7 +30,7 @@ LDLIBS     = $(LAPACK_LIBS) -lm -pthread
 LIB_SRC = src/status.c src/model.c src/ss.c src/freqresp.c src/zpk.c src/report.c \
           src/outfile.c src/response.c src/equations.c src/sweep.c src/studyplot.c src/peaks.c \
           src/expm.c src/modes.c src/timeresp.c src/timefig.c \
-          src/fastresp.c \
+          src/fastresp.c src/bigmem.c \
           src/poly.c src/paper.c src/tfreport.c src/figures.c src/printed.c src/gpscript.c
 LIB_OBJ = $(LIB_SRC:src/%.c=$(BUILD)/%.o) $(BUILD)/embedded.o
 HEADERS = $(wildcard include/tfgen/*.h) src/embedded.h

@@ -1,5 +1,6 @@
 /* main.c: the tfgen command line: options, the analysis pipeline, output policy. */
 #define _POSIX_C_SOURCE 200809L
+#include "tfgen/bigmem.h"
 #include "tfgen/fastresp.h"
 #include "tfgen/equations.h"
 #include "tfgen/freqresp.h"
@@ -23,6 +24,7 @@
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -37,6 +39,19 @@
  * machine, oversubscribe the cores.  Large sweeps use their own threads
  * (fastresp.c). */
 void openblas_set_num_threads(int num_threads);
+
+/*
+ * openblas_set_num_threads(1) does not stop the worker threads OpenBLAS's
+ * library constructor already started (one per core unless
+ * OPENBLAS_NUM_THREADS says otherwise), and an idle worker spins on
+ * sched_yield for about its first 0.1 s: on two cores, about 0.14 s of CPU
+ * taken from every run, a quarter of a 10^6-point sweep.  OpenBLAS's own
+ * fork handler stops them with blas_thread_shutdown_, which tfgen calls
+ * too; it is declared weak, so that a BLAS without it (or a future OpenBLAS
+ * that renames it) links and runs, only with the idle workers.  A later
+ * BLAS call on one thread starts none.
+ */
+extern int blas_thread_shutdown_(void) __attribute__((weak));
 
 #define EXIT_CHECK 1 /* a check (--check-paper) found a difference */
 #define EXIT_INPUT 2 /* usage, input or numerical error */
@@ -641,16 +656,31 @@ static const char *out_name(const struct job *j, size_t k)
     return j->model->mass[j->out[k]].name;
 }
 
-/* Frequencies evaluated, and rows handed to the writer, at a time: the
- * per-frequency work stays in cache-sized buffers however long the grid. */
-#define BODE_BLOCK 65536
+/* Frequencies evaluated at a time by one thread: the per-frequency buffers
+ * (w, h, reference phases) stay in cache however long the grid. */
+#define BODE_CHUNK 4096
 
-/* Evaluates the frequencies f[0..n) into mag and ph (n x p, row i at i p),
+/* One thread's share of the Bode table: rows [from, to) of table (nf x
+ * ncol, row-major: the frequency, then gain and phase per output), with its
+ * own chunk buffers.  Without a reference phase one share covers every row,
+ * since each chunk continues the phase of the one before. */
+typedef struct {
+    const struct opts *o;
+    const struct job *j;
+    tf_fastresp *fr;
+    const double *f;
+    double *table;
+    size_t from, to;
+    int rc;
+    char err[TF_ERRLEN];
+} bode_share;
+
+/* Evaluates the frequencies f[0..n) into rows[0..n) (ncol = 1 + 2p apart),
  * the phase unwrapped and, with a reference, anchored at the low-frequency
- * asymptote; without one, each block continues from prev[0..p), the last
- * phases of the block before (first: first block). */
-static int bode_block(const struct opts *o, struct job *j, tf_fastresp *fr, const double *f,
-                      size_t n, int first, double *mag, double *ph, double *prev, double *wb,
+ * asymptote; without one, the chunk continues from prev[0..p), the last
+ * phases of the chunk before (first: first chunk). */
+static int bode_chunk(const struct opts *o, const struct job *j, tf_fastresp *fr, const double *f,
+                      size_t n, int first, double *rows, double *prev, double *wb,
                       double complex *hb, double *refb, double *colb, double *rcolb, char *err)
 {
     /* jw and -w^2 add 90 and 180 degrees to the displacement's phase. */
@@ -659,10 +689,12 @@ static int bode_block(const struct opts *o, struct job *j, tf_fastresp *fr, cons
     /* The factored form's continuous phase is the phase of the very value
      * it returns: then it is the unwrapped phase itself. */
     int exact_ref = have_ref && tf_fastresp_is_fast(fr);
-    size_t p = j->p, r, k;
+    size_t p = j->p, ncol = 1 + 2 * p, r, k;
 
-    for (r = 0; r < n; r++)
+    for (r = 0; r < n; r++) {
         wb[r] = 2.0 * M_PI * f[r];
+        rows[r * ncol] = o->rad ? wb[r] : f[r];
+    }
     if ((rc = tf_fastresp_sweep(fr, wb, n, hb, have_ref ? refb : NULL, err)) != TF_OK)
         return rc;
     for (k = 0; k < p; k++) {
@@ -674,7 +706,7 @@ static int bode_block(const struct opts *o, struct job *j, tf_fastresp *fr, cons
                                      "output '%s' is exactly 0 at %.17g Hz (a transmission zero "
                                      "on the frequency axis): its gain in dB is -infinity",
                                      out_name(j, k), f[r]);
-            mag[r * p + k] = tf_freqresp_db(v);
+            rows[r * ncol + 1 + 2 * k] = tf_freqresp_db(v);
             if (exact_ref) {
                 colb[r] = refb[r * p + k] + qphase;
                 continue;
@@ -692,9 +724,73 @@ static int bode_block(const struct opts *o, struct job *j, tf_fastresp *fr, cons
                 colb[r] += shift;
         }
         for (r = 0; r < n; r++)
-            ph[r * p + k] = colb[r];
+            rows[r * ncol + 2 + 2 * k] = colb[r];
         prev[k] = colb[n - 1];
     }
+    return TF_OK;
+}
+
+/* A thread's body: the rows of one share, chunk by chunk. */
+static void *bode_rows(void *arg)
+{
+    bode_share *s = arg;
+    size_t p = s->j->p, nb = BODE_CHUNK, i;
+    double *wb = malloc(nb * sizeof *wb), *refb = malloc(nb * p * sizeof *refb);
+    double *colb = malloc(nb * sizeof *colb), *rcolb = malloc(nb * sizeof *rcolb);
+    double *prev = malloc(p * sizeof *prev);
+    double complex *hb = malloc(nb * p * sizeof *hb);
+
+    s->rc = TF_OK;
+    if (!wb || !refb || !colb || !rcolb || !prev || !hb)
+        s->rc = tf_status_set(s->err, TF_ENOMEM, "out of memory");
+    for (i = s->from; i < s->to && s->rc == TF_OK; i += nb) {
+        size_t n = s->to - i < nb ? s->to - i : nb;
+
+        s->rc = bode_chunk(s->o, s->j, s->fr, s->f + i, n, i == 0, s->table + i * (1 + 2 * p), prev,
+                           wb, hb, refb, colb, rcolb, s->err);
+    }
+    free(wb);
+    free(refb);
+    free(colb);
+    free(rcolb);
+    free(prev);
+    free(hb);
+    return NULL;
+}
+
+/* Fills the Bode table (nf rows) from the grid f.  With the factored form's
+ * reference phase every chunk stands alone, and a long grid is split
+ * between two threads; the error reported is the one at the lowest
+ * frequency. */
+static int bode_table(const struct opts *o, const struct job *j, tf_fastresp *fr, const double *f,
+                      size_t nf, double *table, char *err)
+{
+    bode_share s[2];
+    pthread_t tid;
+    int threaded = 0;
+
+    s[0].o = s[1].o = o;
+    s[0].j = s[1].j = j;
+    s[0].fr = s[1].fr = fr;
+    s[0].f = s[1].f = f;
+    s[0].table = s[1].table = table;
+    s[0].from = 0;
+    s[0].to = nf;
+    if (tf_fastresp_has_phase(fr) && nf >= TF_FAST_THREAD_MIN) {
+        s[0].to = s[1].from = nf / 2;
+        s[1].to = nf;
+        threaded = pthread_create(&tid, NULL, bode_rows, &s[1]) == 0;
+        if (!threaded)
+            s[0].to = nf; /* without a second thread, all of it on this one */
+    }
+    bode_rows(&s[0]);
+    if (threaded) {
+        pthread_join(tid, NULL);
+        if (s[0].rc == TF_OK && s[1].rc != TF_OK)
+            s[0] = s[1];
+    }
+    if (s[0].rc != TF_OK)
+        return tf_status_set(err, s[0].rc, "%s", s[0].err);
     return TF_OK;
 }
 
@@ -703,22 +799,16 @@ static int bode_block(const struct opts *o, struct job *j, tf_fastresp *fr, cons
  * numerical error leaves no partial table behind. */
 static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
-    size_t nf = o->points, p = j->p, ncol = 1 + 2 * p, nb = nf < BODE_BLOCK ? nf : BODE_BLOCK;
-    size_t i, k, r;
-    double *f = malloc(nf * sizeof *f);
-    double *mag = malloc(nf * p * sizeof *mag), *ph = malloc(nf * p * sizeof *ph);
-    double *wb = malloc(nb * sizeof *wb), *refb = malloc(nb * p * sizeof *refb);
-    double *colb = malloc(nb * sizeof *colb), *rcolb = malloc(nb * sizeof *rcolb);
-    double *prev = malloc(p * sizeof *prev), *block = malloc(nb * ncol * sizeof *block);
-    double complex *hb = malloc(nb * p * sizeof *hb);
+    size_t nf = o->points, p = j->p, ncol = 1 + 2 * p, k;
+    double *f = tf_bigmem_alloc(nf * sizeof *f);
+    double *table = tf_bigmem_alloc(nf * ncol * sizeof *table);
     tf_column *cols = malloc(ncol * sizeof *cols);
     char(*names)[TF_NAMELEN + 16] = malloc(ncol * sizeof *names);
     tf_fastresp *fr = NULL;
     tf_table *t = NULL;
     int rc;
 
-    if (!f || !mag || !ph || !wb || !refb || !colb || !rcolb || !prev || !block || !hb || !cols ||
-        !names) {
+    if (!f || !table || !cols || !names) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nf);
         goto done;
     }
@@ -733,13 +823,8 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
     if (!tf_fastresp_has_phase(fr))
         fprintf(stderr, "tfgen: note: %s; phase unwrapped from the lowest frequency\n",
                 tf_fastresp_note(fr));
-    for (i = 0; i < nf; i += nb) {
-        size_t n = nf - i < nb ? nf - i : nb;
-
-        if ((rc = bode_block(o, j, fr, f + i, n, i == 0, mag + i * p, ph + i * p, prev, wb, hb,
-                             refb, colb, rcolb, err)) != TF_OK)
-            goto done;
-    }
+    if ((rc = bode_table(o, j, fr, f, nf, table, err)) != TF_OK)
+        goto done;
     cols[0].name = o->rad ? "freq_rad_s" : "freq_hz";
     cols[0].type = TF_COL_NUM;
     for (k = 0; k < p; k++) {
@@ -761,34 +846,12 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
                   "degrees (unwrapped, anchored at the low-frequency asymptote)",
                   nf, o->fmin, o->fmax);
     tf_table_note(t, "%s", tf_fastresp_note(fr));
-    /* Rows go out a block at a time, formatted on two threads when long. */
-    for (i = 0; i < nf && rc == TF_OK; i += nb) {
-        size_t n = nf - i < nb ? nf - i : nb;
-
-        for (r = 0; r < n; r++) {
-            double *row = block + r * ncol;
-
-            row[0] = o->rad ? 2.0 * M_PI * f[i + r] : f[i + r];
-            for (k = 0; k < p; k++) {
-                row[1 + 2 * k] = mag[(i + r) * p + k];
-                row[2 + 2 * k] = ph[(i + r) * p + k];
-            }
-        }
-        rc = tf_table_numeric_rows(t, block, n, err);
-    }
+    rc = tf_table_numeric_rows(t, table, nf, err);
     rc = tf_table_close(t, rc, err);
 done:
     tf_fastresp_free(fr);
-    free(f);
-    free(mag);
-    free(ph);
-    free(wb);
-    free(refb);
-    free(colb);
-    free(rcolb);
-    free(prev);
-    free(block);
-    free(hb);
+    tf_bigmem_free(f);
+    tf_bigmem_free(table);
     free(cols);
     free(names);
     return rc;
@@ -1059,6 +1122,8 @@ int main(int argc, char **argv)
     int exit_now = 0, rc, werr;
 
     openblas_set_num_threads(1);
+    if (blas_thread_shutdown_ != NULL)
+        blas_thread_shutdown_();
     rc = parse_options(argc, argv, &o, &exit_now, err);
     if (rc != TF_OK) {
         fprintf(stderr, "tfgen: %s\n", err);
