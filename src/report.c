@@ -528,48 +528,127 @@ int tf_table_close(tf_table *t, int rc, char *err)
     return rc;
 }
 
-/* Rows per block of tf_table_numeric_rows, and the longest formatted number
- * ("-2.2250738585072014e-308", 24 bytes) with its separator. */
-#define BLOCK_ROWS 8192
-#define CELL_MAX   25
+/*
+ * tf_table_numeric_rows on long tables: a pipeline.  Two threads format
+ * blocks of BLOCK_ROWS rows into SLOTS buffers, taking block numbers in
+ * order, while the calling thread writes the finished blocks in order, so
+ * that the kernel's copy of one block overlaps the formatting of the next.
+ * Block b goes to slot b % SLOTS, which is free once block b - SLOTS has
+ * been written.  One mutex and one condition variable guard the counters;
+ * a failed write sets stop, and the formatters quit at their next block.
+ */
+#define BLOCK_ROWS     4096
+#define SLOTS          4
+#define FORMAT_THREADS 2
+/* The longest formatted number ("-2.2250738585072014e-308", 24 bytes) with
+ * its separator, and the 32 bytes tf_report_num17 may write. */
+#define CELL_MAX  25
+#define NUM17_BUF 32
 
 typedef struct {
     const tf_table *t;
     const double *v;
-    size_t nrow;
-    char *buf;
-    size_t len;
-} block_job;
+    size_t nrow, nblock;
+    pthread_mutex_t lock;
+    pthread_cond_t changed;
+    size_t next;    /* the next block to format */
+    size_t written; /* blocks written so far */
+    int stop;
+    char *buf[SLOTS];
+    size_t len[SLOTS];
+    int ready[SLOTS]; /* the slot holds a formatted block not yet written */
+} pipeline;
 
-/* Formats job->nrow delimited rows into job->buf (a thread's body). */
-static void *format_block(void *arg)
+/* Formats rows [from, from + n) of p's table into out; returns the length. */
+static size_t format_rows(const pipeline *pl, size_t from, size_t n, char *out)
 {
-    block_job *job = arg;
-    const size_t ncol = job->t->ncol;
-    char sep = job->t->fmt == TF_FMT_CSV ? ',' : '\t', *p = job->buf;
+    const size_t ncol = pl->t->ncol;
+    char sep = pl->t->fmt == TF_FMT_CSV ? ',' : '\t', *q = out;
     size_t i, k;
 
-    for (i = 0; i < job->nrow; i++) {
-        const double *row = job->v + i * ncol;
+    for (i = from; i < from + n; i++) {
+        const double *row = pl->v + i * ncol;
 
         for (k = 0; k < ncol; k++) {
             if (k)
-                *p++ = sep;
+                *q++ = sep;
             if (!isnan(row[k]))
-                p += tf_report_num17(p, row[k]);
+                q += tf_report_num17(q, row[k]);
         }
-        *p++ = '\n';
+        *q++ = '\n';
     }
-    job->len = (size_t)(p - job->buf);
+    return (size_t)(q - out);
+}
+
+static size_t block_rows(const pipeline *pl, size_t b)
+{
+    size_t from = b * BLOCK_ROWS;
+
+    return pl->nrow - from < BLOCK_ROWS ? pl->nrow - from : BLOCK_ROWS;
+}
+
+/* A formatting thread's body. */
+static void *format_blocks(void *arg)
+{
+    pipeline *pl = arg;
+
+    pthread_mutex_lock(&pl->lock);
+    for (;;) {
+        size_t b, len;
+
+        while (!pl->stop && pl->next < pl->nblock && pl->next >= pl->written + SLOTS)
+            pthread_cond_wait(&pl->changed, &pl->lock);
+        if (pl->stop || pl->next >= pl->nblock)
+            break;
+        b = pl->next++;
+        pthread_mutex_unlock(&pl->lock);
+        len = format_rows(pl, b * BLOCK_ROWS, block_rows(pl, b), pl->buf[b % SLOTS]);
+        pthread_mutex_lock(&pl->lock);
+        pl->len[b % SLOTS] = len;
+        pl->ready[b % SLOTS] = 1;
+        pthread_cond_broadcast(&pl->changed);
+    }
+    pthread_mutex_unlock(&pl->lock);
     return NULL;
+}
+
+/* Writes every block in order, formatting on the calling thread what no
+ * formatter took (all of it when no thread could be started). */
+static int write_blocks(pipeline *pl, int nthread)
+{
+    size_t b;
+
+    for (b = 0; b < pl->nblock; b++) {
+        size_t s = b % SLOTS;
+        int ok;
+
+        if (nthread == 0) {
+            pl->len[s] = format_rows(pl, b * BLOCK_ROWS, block_rows(pl, b), pl->buf[s]);
+        } else {
+            pthread_mutex_lock(&pl->lock);
+            while (!pl->ready[s])
+                pthread_cond_wait(&pl->changed, &pl->lock);
+            pthread_mutex_unlock(&pl->lock);
+        }
+        ok = fwrite(pl->buf[s], 1, pl->len[s], pl->t->fp) == pl->len[s];
+        pthread_mutex_lock(&pl->lock);
+        pl->ready[s] = 0;
+        pl->written++;
+        pl->stop = !ok;
+        pthread_cond_broadcast(&pl->changed);
+        pthread_mutex_unlock(&pl->lock);
+        if (!ok)
+            return TF_EIO;
+    }
+    return TF_OK;
 }
 
 int tf_table_numeric_rows(tf_table *t, const double *v, size_t nrow, char *err)
 {
-    size_t half = BLOCK_ROWS / 2, i, k;
-    block_job job[2];
-    char *buf = NULL;
-    int rc = TF_OK;
+    pipeline pl;
+    pthread_t th[FORMAT_THREADS];
+    size_t slot_bytes, i, k;
+    int nthread = 0, rc = TF_OK;
 
     if (!t->header_done)
         write_header(t);
@@ -586,34 +665,29 @@ int tf_table_numeric_rows(tf_table *t, const double *v, size_t nrow, char *err)
         free(cells);
         return rc == TF_OK ? TF_OK : tf_status_set(err, rc, "write error");
     }
-    buf = malloc(2 * half * t->ncol * CELL_MAX);
-    if (buf == NULL)
+    memset(&pl, 0, sizeof pl);
+    pl.t = t;
+    pl.v = v;
+    pl.nrow = nrow;
+    pl.nblock = (nrow + BLOCK_ROWS - 1) / BLOCK_ROWS;
+    slot_bytes = BLOCK_ROWS * t->ncol * CELL_MAX + NUM17_BUF;
+    pl.buf[0] = malloc(SLOTS * slot_bytes);
+    if (pl.buf[0] == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
-    for (i = 0; i < nrow && rc == TF_OK; i += 2 * half) {
-        size_t n = nrow - i < 2 * half ? nrow - i : 2 * half;
-        pthread_t th;
-        int threaded;
-
-        job[0].t = job[1].t = t;
-        job[0].v = v + i * t->ncol;
-        job[0].nrow = n / 2;
-        job[0].buf = buf;
-        job[1].v = job[0].v + job[0].nrow * t->ncol;
-        job[1].nrow = n - job[0].nrow;
-        job[1].buf = buf + half * t->ncol * CELL_MAX;
-        /* Without a second thread, the same work on this one. */
-        threaded = pthread_create(&th, NULL, format_block, &job[1]) == 0;
-        format_block(&job[0]);
-        if (threaded)
-            pthread_join(th, NULL);
-        else
-            format_block(&job[1]);
-        fwrite(job[0].buf, 1, job[0].len, t->fp);
-        fwrite(job[1].buf, 1, job[1].len, t->fp);
-        t->nrow += n;
-        if (ferror(t->fp))
-            rc = tf_status_set(err, TF_EIO, "write error");
-    }
-    free(buf);
-    return rc;
+    for (i = 1; i < SLOTS; i++)
+        pl.buf[i] = pl.buf[0] + i * slot_bytes;
+    pthread_mutex_init(&pl.lock, NULL);
+    pthread_cond_init(&pl.changed, NULL);
+    while (nthread < FORMAT_THREADS && pthread_create(&th[nthread], NULL, format_blocks, &pl) == 0)
+        nthread++;
+    rc = write_blocks(&pl, nthread);
+    for (i = 0; i < (size_t)nthread; i++)
+        pthread_join(th[i], NULL);
+    pthread_cond_destroy(&pl.changed);
+    pthread_mutex_destroy(&pl.lock);
+    free(pl.buf[0]);
+    t->nrow += nrow;
+    if (rc != TF_OK || ferror(t->fp))
+        return tf_status_set(err, TF_EIO, "write error");
+    return TF_OK;
 }

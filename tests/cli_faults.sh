@@ -65,7 +65,7 @@ fi
 
 # --- write errors ---------------------------------------------------------------
 if [ -w /dev/full ]; then
-    for pts in 5 5000; do
+    for pts in 5 5000 200000; do
         "$TFGEN" --points $pts --format tsv >/dev/full 2>"$tmp/stderr"
         status=$?
         if [ "$status" -eq 2 ] && [ "$(wc -l <"$tmp/stderr")" -eq 1 ] &&
@@ -91,6 +91,14 @@ if [ ! -s "$tmp/pipe.err" ] && [ "$(cat "$tmp/pipe.rc")" -ne 0 ]; then
     ok "tfgen | head with SIGPIPE ignored: EPIPE, quiet, exit $(cat "$tmp/pipe.rc")"
 else
     notok "tfgen | head with SIGPIPE ignored (status $(cat "$tmp/pipe.rc")): $(cat "$tmp/pipe.err")"
+fi
+# 200000 rows go through the pipelined writer (report.c), whose threads must
+# stop when the reader does.
+( trap '' PIPE; "$TFGEN" --points 200000 --format tsv 2>"$tmp/pipe.err"; echo $? >"$tmp/pipe.rc" ) | head -n 3 >/dev/null
+if [ ! -s "$tmp/pipe.err" ] && [ "$(cat "$tmp/pipe.rc")" -ne 0 ]; then
+    ok "200000 rows | head with SIGPIPE ignored: quiet, exit $(cat "$tmp/pipe.rc")"
+else
+    notok "200000 rows | head with SIGPIPE ignored (status $(cat "$tmp/pipe.rc")): $(cat "$tmp/pipe.err")"
 fi
 
 # --- atomic -o --------------------------------------------------------------------

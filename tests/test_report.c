@@ -1,4 +1,4 @@
-/* test_report.c: the table writer: the two-thread numeric path writes what the row path writes. */
+/* test_report.c: the table writer: the pipelined numeric path writes what the row path writes. */
 #define _POSIX_C_SOURCE 200809L
 #include "testutil.h"
 
@@ -75,10 +75,39 @@ static void test_numeric_rows_match_row_path(void **state)
     free(v);
 }
 
+/* A write that fails in the middle of the pipeline stops it: the formatters
+ * quit, the call returns TF_EIO with "write error", and nothing hangs. */
+static void test_numeric_rows_write_error(void **state)
+{
+    size_t nrow = 40 * 4096 + 3, i;
+    double *v = malloc(nrow * 3 * sizeof *v);
+    char err[TF_ERRLEN] = "";
+    FILE *fp = fopen("/dev/full", "w");
+    tf_table *t = NULL;
+    int rc;
+
+    (void)state;
+    assert_non_null(v);
+    if (fp == NULL) {
+        free(v);
+        skip();
+    }
+    for (i = 0; i < nrow * 3; i++)
+        v[i] = 0.1 * (double)i - 7.3;
+    assert_int_equal(tf_table_begin(fp, TF_FMT_TSV, "test", cols, 3, &t, err), TF_OK);
+    rc = tf_table_numeric_rows(t, v, nrow, err);
+    assert_int_equal(rc, TF_EIO);
+    assert_string_equal(err, "write error");
+    assert_int_equal(tf_table_close(t, rc, err), TF_EIO);
+    fclose(fp);
+    free(v);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_numeric_rows_match_row_path),
+        cmocka_unit_test(test_numeric_rows_write_error),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);
