@@ -197,7 +197,13 @@ static inline void prod_mul(prod *p, double fr, double fi)
 {
     double r = p->re * fr - p->im * fi, i = p->re * fi + p->im * fr, s;
 
-    p->turns += (p->im >= 0.0) & (i < 0.0);
+    /* The angle passes pi when p was in the upper half plane and the
+     * product is in the lower one, or when p and the factor were both on
+     * the negative real axis (an undamped factor beyond its frequency):
+     * 2 pi, a positive real product whose imaginary part is a signed 0. */
+    p->turns +=
+        (p->im >= 0.0) &
+        ((i < 0.0) | ((i == 0.0) & (p->im == 0.0) & (fi == 0.0) & (p->re < 0.0) & (fr < 0.0)));
     p->re = r;
     p->im = i;
     s = fabs(r) + fabs(i);
@@ -324,13 +330,16 @@ static void prod_times(prod *p, const prod *q, int conj_q)
 
 /* The value up[0] up[1] conj(down) as a normalised complex and a binary
  * exponent, and its continuous phase in radians (the down quadratics'
- * branch as in tf_zpk_phase: 360 degrees minus the phase of their
- * conjugate). */
+ * branch as in tf_zpk_phase: minus the phase of their conjugate, which
+ * starts at 0 for w -> 0). */
 static double complex flist_value(const flist *l, prod *up, prod *down, int *exp, double *phase)
 {
     /* The two chains' angles lie in (-pi, pi]; "upper" is the closed upper
      * half plane of that convention (+pi included, -0.0 counted as 0). */
     int upper0 = up[0].im >= 0.0, upper1 = up[1].im >= 0.0;
+    /* Both chains at exactly pi: their product is positive real (see
+     * prod_mul), at 2 pi. */
+    int both_pi = up[0].im == 0.0 && up[1].im == 0.0 && up[0].re < 0.0 && up[1].re < 0.0;
     long turns = up[0].turns + up[1].turns;
     size_t i;
 
@@ -343,14 +352,14 @@ static double complex flist_value(const flist *l, prod *up, prod *down, int *exp
          * angles are in the upper half and their sum passed pi, minus one
          * when both are in the lower half and it passed -pi: one atan2
          * for the two chains. */
-        if (upper0 && upper1 && up[0].im < 0.0)
+        if (upper0 && upper1 && (up[0].im < 0.0 || both_pi))
             turns++;
         else if (!upper0 && !upper1 && up[0].im >= 0.0)
             turns--;
         up[0].turns = turns;
         *phase = prod_phase(&up[0]);
         if (l->ndown > 0)
-            *phase += 2.0 * M_PI * (double)l->ndown - prod_phase(down);
+            *phase -= prod_phase(down);
     }
     if (l->ndown > 0) {
         if (down->re != 0.0 || down->im != 0.0)

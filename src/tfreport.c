@@ -68,8 +68,11 @@ int tf_tfreport_poles(FILE *fp, tf_format fmt, const tf_zpk *z, const char *sour
     if ((rc = tf_table_begin(fp, fmt, "poles", cols, 6, &t, err)) != TF_OK)
         return rc;
     tf_table_note(t,
-                  "model %s: %zu poles, eigenvalues of A (dgeevx, balanced), sorted by "
-                  "frequency",
+                  z->undamped ? "model %s: %zu poles, +-j sqrt(eigenvalues of M^-1/2 K M^-1/2) "
+                                "(dsyev: no dampers, so exactly on the imaginary axis), sorted by "
+                                "frequency"
+                              : "model %s: %zu poles, eigenvalues of A (dgeevx, balanced), sorted "
+                                "by frequency",
                   source, z->n);
     tf_table_note(t, "wn = |p| rad/s, f = wn / 2 pi Hz, zeta = -Re p / |p|, tau = -1 / Re p s");
     zero_pole_note(t, z);

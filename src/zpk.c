@@ -140,6 +140,55 @@ done:
     return rc;
 }
 
+/* Whether the model has no damper at all (every damping coefficient 0). */
+static int undamped(const tf_ss *ss)
+{
+    size_t i;
+
+    for (i = 0; i < ss->n_dof * ss->n_dof; i++)
+        if (ss->bmat[i] != 0.0)
+            return 0;
+    return 1;
+}
+
+/*
+ * The poles of an undamped model: +-j sqrt(lambda) for the eigenvalues
+ * lambda >= 0 of the symmetric M^-1/2 K M^-1/2 (dsyev), purely imaginary by
+ * construction.  The nonsymmetric eig of A gives them real parts of about
+ * 1e-15 |A| with signs that are rounding, which would put half of them in
+ * the right half plane and turn the phase the wrong way at resonance.
+ */
+static int undamped_poles(const tf_ss *ss, double complex *pole, char *err)
+{
+    size_t nd = ss->n_dof, i, j;
+    double *s = malloc(nd * nd * sizeof *s), *lambda = malloc(nd * sizeof *lambda);
+    lapack_int info;
+    int rc = TF_OK;
+
+    if (s == NULL || lambda == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    for (j = 0; j < nd; j++)
+        for (i = 0; i < nd; i++)
+            s[i + j * nd] = ss->kmat[i + j * nd] / sqrt(ss->mvec[i] * ss->mvec[j]);
+    info = LAPACKE_dsyev(LAPACK_COL_MAJOR, 'N', 'U', (lapack_int)nd, s, (lapack_int)nd, lambda);
+    if (info != 0) {
+        rc = tf_status_set(err, TF_ELAPACK, "dsyev failed (info = %d)", (int)info);
+        goto done;
+    }
+    for (i = 0; i < nd; i++) {
+        double w = sqrt(fmax(lambda[i], 0.0));
+
+        pole[2 * i] = CMPLX(0.0, w);
+        pole[2 * i + 1] = CMPLX(0.0, -w);
+    }
+done:
+    free(s);
+    free(lambda);
+    return rc;
+}
+
 int tf_zpk_poles(const tf_ss *ss, double complex *pole, char *err)
 {
     size_t n = ss->n, i, nz = ss->n_zero_poles;
@@ -150,7 +199,8 @@ int tf_zpk_poles(const tf_ss *ss, double complex *pole, char *err)
     if (a == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
     memcpy(a, ss->a, n * n * sizeof *a);
-    if ((rc = tf_zpk_eig(a, n, pole, err)) != TF_OK)
+    rc = undamped(ss) ? undamped_poles(ss, pole, err) : tf_zpk_eig(a, n, pole, err);
+    if (rc != TF_OK)
         goto done;
     sort_roots(pole, n);
     /* The nz eigenvalues nearest 0 are exact zeros by topology (ss.c); eig
@@ -1091,6 +1141,26 @@ static int split_zeros(const tf_ss *ss, graph_ws *g, size_t f, size_t j, double 
  * whole pencil counts) and must find exactly n - r zeros; otherwise the
  * whole system pencil is used.
  */
+/*
+ * Without dampers H(s) is a function of s^2, so its zeros come as z, -z:
+ * pairs on the imaginary axis, real pairs +-sigma, or quadruples.  A zero
+ * within TF_AXIS_TOL |z| of the axis is put on it: rounding leaves axis
+ * zeros 1e-15 |z| off it (1e-8 |z| for a double one) on either side, and
+ * the side decides which way the phase turns at the antiresonance; a true
+ * quadruple that close to the axis is not resolved from a double axis zero
+ * in double precision anyway.
+ */
+#define TF_AXIS_TOL 1e-9
+
+static void axis_zeros(double complex *zero, size_t nz)
+{
+    size_t i;
+
+    for (i = 0; i < nz; i++)
+        if (fabs(creal(zero[i])) <= TF_AXIS_TOL * cabs(zero[i]))
+            zero[i] = CMPLX(0.0, cimag(zero[i]));
+}
+
 static int output_zeros(const tf_ss *ss, size_t k, size_t r, double complex *zero, char *err)
 {
     size_t nd = ss->n_dof, n = ss->n, nz = 0, v, cnt;
@@ -1113,6 +1183,8 @@ static int output_zeros(const tf_ss *ss, size_t k, size_t r, double complex *zer
     }
     if (rc != TF_OK || nz != n - r)
         rc = best_zeros(n, ss->a, ss->b, ss->c + k * n, r, zero, msg);
+    if (rc == TF_OK && undamped(ss))
+        axis_zeros(zero, n - r);
     if (rc == TF_OK)
         sort_roots(zero, n - r);
     else
@@ -1146,6 +1218,7 @@ int tf_zpk_build(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err)
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto fail;
     }
+    z->undamped = undamped(ss);
     if ((rc = tf_zpk_poles(ss, z->pole, err)) != TF_OK)
         goto fail;
     for (k = 0; k < ss->p; k++) {
@@ -1219,22 +1292,35 @@ static double factor_phase(double complex r, double omega)
     return t;
 }
 
+/*
+ * factor_phase puts each right-half-plane root on (90, 270), so a pair of
+ * them adds 360 at w -> 0, where (jw - r)(jw - conj r) tends to |r|^2 > 0
+ * and the principal phase is 0.  Each pair is taken back by 360, so that a
+ * non-minimum-phase pair starts at 0 like MATLAB's and scipy's curves do
+ * (an odd root left over keeps its 180: the sign it gives H(0)).  The
+ * factored form (fastresp.c) uses the same branches.
+ */
 double tf_zpk_phase(const tf_zpk *z, size_t k, double omega)
 {
     const double complex *zk = z->zero + k * z->n;
     double ph = z->gain[k] < 0.0 ? -180.0 : 0.0;
-    size_t i;
+    size_t i, rhp_zeros = 0, rhp_poles = 0;
 
-    for (i = 0; i < z->n_zero[k]; i++)
+    for (i = 0; i < z->n_zero[k]; i++) {
         ph += factor_phase(zk[i], omega);
-    for (i = 0; i < z->n; i++)
+        rhp_zeros += creal(zk[i]) > 0.0;
+    }
+    for (i = 0; i < z->n; i++) {
         ph -= factor_phase(z->pole[i], omega);
-    return ph;
+        rhp_poles += creal(z->pole[i]) > 0.0;
+    }
+    return ph - 360.0 * ((double)(rhp_zeros / 2) - (double)(rhp_poles / 2));
 }
 
 double tf_zpk_zeta(double complex p)
 {
-    return -creal(p) / cabs(p);
+    /* + 0.0: an undamped pole (Re p = +0) has zeta 0, not -0. */
+    return -creal(p) / cabs(p) + 0.0;
 }
 
 int tf_zpk_coeffs(const tf_zpk *z, size_t k, double *num, double *den, char *err)

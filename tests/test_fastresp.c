@@ -187,6 +187,93 @@ static void test_undamped_pole(void **state)
     tf_model_free(m);
 }
 
+/* An undamped two-mass chain: the poles are exactly +-j sqrt(lambda), with
+ * lambda = 160 and 800 from det(K - lambda M) = 0.9375 lambda^2 - 900 lambda
+ * + 120000 by hand, and the phase turns as in the limit of light damping:
+ * -180 at each resonance, +180 at a's antiresonance w = sqrt(300 / 0.75). */
+static void test_undamped_phase(void **state)
+{
+    tf_model *m = parse_model("mass a 1.25\nmass b 0.75\nlink s a ground 400 0\n"
+                              "link t a b 300 0\nforce a\noutput a b\n");
+    tf_ss *ss = build(m);
+    tf_fastresp *f = fast(ss, 1.0, 100.0);
+    tf_zpk *z = NULL;
+    static const double w[4] = {5.0, 15.0, 25.0, 40.0};
+    static const double want_a[4] = {0.0, -180.0, 0.0, -180.0},
+                        want_b[4] = {0.0, -180.0, -180.0, -360.0};
+    double complex h[8];
+    double phase[8];
+    char err[TF_ERRLEN];
+    size_t i;
+
+    (void)state;
+    assert_int_equal(tf_zpk_build(ss, TF_DISP, &z, err), TF_OK);
+    for (i = 0; i < z->n; i++)
+        assert_true(creal(z->pole[i]) == 0.0);
+    assert_rel(cabs(z->pole[0]), sqrt(160.0), 1e-14);
+    assert_rel(cabs(z->pole[2]), sqrt(800.0), 1e-14);
+    assert_true(creal(z->zero[0]) == 0.0);
+    assert_rel(cabs(z->zero[0]), 20.0, 1e-14);
+    assert_int_equal(tf_fastresp_sweep(f, w, 4, h, phase, err), TF_OK);
+    for (i = 0; i < 4; i++) {
+        assert_abs(phase[2 * i], want_a[i], 1e-12);
+        assert_abs(phase[2 * i + 1], want_b[i], 1e-12);
+        assert_abs(tf_zpk_phase(z, 0, w[i]), want_a[i], 1e-12);
+        assert_abs(tf_zpk_phase(z, 1, w[i]), want_b[i], 1e-12);
+    }
+    tf_zpk_free(z);
+    tf_fastresp_free(f);
+    tf_ss_free(ss);
+    tf_model_free(m);
+}
+
+/* A non-minimum-phase output (a, off the force's branch in a loop): its
+ * zeros include a right-half-plane pair, whose phase starts at 0 for
+ * w -> 0 (the factor tends to |z|^2 > 0), not at 360.  The continuous phase
+ * is the principal one at the lowest frequency, equals the response's own
+ * angle modulo 360 everywhere, and never jumps on a fine grid. */
+static void test_rhp_zero_phase(void **state)
+{
+    tf_model *m = parse_model("mass a 2\nmass b 1\nmass c 1\nmass d 3\n"
+                              "link l1 ground a 2000 5\nlink l2 a b 800 2\nlink l3 a c 300 0.5\n"
+                              "link l4 b d 900 3\nlink l5 c d 100 0.2\nforce b\noutput a\n");
+    tf_ss *ss = build(m);
+    tf_fastresp *f = fast(ss, 0.1, 1000.0);
+    tf_zpk *z = NULL;
+    enum { NF = 4000 };
+    double *w = malloc(NF * sizeof *w), *phase = malloc(NF * sizeof *phase);
+    double complex *h = malloc(NF * sizeof *h);
+    char err[TF_ERRLEN];
+    size_t i, rhp = 0;
+
+    (void)state;
+    assert_true(w && phase && h);
+    assert_int_equal(tf_zpk_build(ss, TF_DISP, &z, err), TF_OK);
+    for (i = 0; i < z->n_zero[0]; i++)
+        rhp += creal(z->zero[i]) > 0.0;
+    assert_int_equal(rhp, 2);
+    for (i = 0; i < NF; i++)
+        w[i] = 0.1 * pow(1e4, (double)i / (NF - 1));
+    assert_int_equal(tf_fastresp_sweep(f, w, NF, h, phase, err), TF_OK);
+    assert_abs(phase[0], carg(h[0]) * (180.0 / M_PI), 1e-9);
+    assert_true(fabs(phase[0]) < 1.0);
+    for (i = 0; i < NF; i++) {
+        double d = phase[i] - carg(h[i]) * (180.0 / M_PI);
+
+        assert_true(fabs(d - 360.0 * round(d / 360.0)) < 1e-9);
+        assert_abs(tf_zpk_phase(z, 0, w[i]), phase[i], 1e-9);
+        if (i > 0)
+            assert_true(fabs(phase[i] - phase[i - 1]) < 10.0);
+    }
+    free(w);
+    free(phase);
+    free(h);
+    tf_zpk_free(z);
+    tf_fastresp_free(f);
+    tf_ss_free(ss);
+    tf_model_free(m);
+}
+
 /* Random branched and floating models: wherever the fast path is taken it
  * matches zgesv to 1e-9 and tf_zpk_phase; otherwise the note says why and
  * the values are the Hessenberg solve's. */
@@ -306,6 +393,7 @@ int main(void)
         cmocka_unit_test(test_one_mass_closed_form), cmocka_unit_test(test_paper_vs_zgesv),
         cmocka_unit_test(test_threaded_sweep),       cmocka_unit_test(test_undamped_pole),
         cmocka_unit_test(test_random_models),        cmocka_unit_test(test_large_model_hessenberg),
+        cmocka_unit_test(test_undamped_phase),       cmocka_unit_test(test_rhp_zero_phase),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);

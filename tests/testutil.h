@@ -28,6 +28,19 @@ static inline void assert_rel_(double got, double want, double rtol, const char 
     }
 }
 
+/* Fails the test, printing both values, unless |got - want| <= atol (for
+ * values such as phases, where 0 is an ordinary answer). */
+#define assert_abs(got, want, atol) assert_abs_((got), (want), (atol), __FILE__, __LINE__)
+
+static inline void assert_abs_(double got, double want, double atol, const char *file, int line)
+{
+    if (!(fabs(got - want) <= atol)) {
+        print_error("%s:%d: got %.17g, want %.17g (error %.3g > %.3g)\n", file, line, got, want,
+                    fabs(got - want), atol);
+        _fail(file, line);
+    }
+}
+
 /* The same for complex values, relative to |want|. */
 #define assert_crel(got, want, rtol) assert_crel_((got), (want), (rtol), __FILE__, __LINE__)
 

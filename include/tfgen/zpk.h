@@ -25,6 +25,7 @@ typedef struct tf_zpk {
     double complex *zero; /* zeros of output k at zero + k * n, sorted as the poles */
     double *gain;         /* per output: the first nonzero Markov parameter */
     size_t *reldeg;       /* per output: relative degree (n - n_zero) */
+    int undamped;         /* no damper: poles from K and M (dsyev), zeros put on the axis */
 } tf_zpk;
 
 /* Largest |eigenvalue|, relative to the 1-norm of A, that the topology may
