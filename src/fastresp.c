@@ -200,10 +200,11 @@ static inline void prod_mul(prod *p, double fr, double fi)
     /* The angle passes pi when p was in the upper half plane and the
      * product is in the lower one, or when p and the factor were both on
      * the negative real axis (an undamped factor beyond its frequency):
-     * 2 pi, a positive real product whose imaginary part is a signed 0. */
-    p->turns +=
-        (p->im >= 0.0) &
-        ((i < 0.0) | ((i == 0.0) & (p->im == 0.0) & (fi == 0.0) & (p->re < 0.0) & (fr < 0.0)));
+     * 2 pi, a positive real product whose imaginary part is a signed 0.
+     * That case is a branch, taken almost never and so well predicted. */
+    p->turns += (p->im >= 0.0) & (i < 0.0);
+    if (i == 0.0 && p->im == 0.0 && fi == 0.0 && p->re < 0.0 && fr < 0.0)
+        p->turns++;
     p->re = r;
     p->im = i;
     s = fabs(r) + fabs(i);
