@@ -110,8 +110,8 @@ memcheck: $(BUILD)/tfgen
 $(BUILD)/bench: bench/bench.c $(BUILD)/libtfgen.a
 	$(CC) $(ALL_CFLAGS) $< $(BUILD)/libtfgen.a $(LDLIBS) -o $@
 
-bench: $(BUILD)/bench
-	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench
+bench: $(BUILD)/bench $(BUILD)/tfgen
+	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench $(BUILD)/tfgen
 
 # ---- fuzzing (libFuzzer: Debian's clang) ----------------------------------
 # make fuzz [FUZZ_SECONDS=60]: each target runs for FUZZ_SECONDS on a working

@@ -6,11 +6,14 @@
 #include "tfgen/ss.h"
 #include "tfgen/status.h"
 
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 #include <time.h>
+#include <unistd.h>
 
 /*
  * For each model (the paper's, and chains of 12 to 1000 masses) and each
@@ -19,7 +22,9 @@
  * at once), frequencies per second and the largest relative error against
  * zgesv; then sweeps of 10^3, 10^5 and 10^6 frequencies of the paper model,
  * the exponents of cost growth with n fitted over the chains, and the
- * targets of issue 5 as ratios measured in this run.  BLAS runs on one
+ * targets of issue 5 as ratios measured in this run.  Given the tfgen
+ * binary as its argument, it also times the tool itself: a 10^6-point tsv
+ * sweep into a file, and --figures.  BLAS runs on one
  * thread (OPENBLAS_NUM_THREADS=1 and openblas_set_num_threads).
  */
 
@@ -353,7 +358,52 @@ static double paper_sweep(const tf_ss *ss, int method, size_t nf, int with_phase
     return t;
 }
 
-int main(void)
+/* Runs the command argv (argv[0] a path) with its output to /dev/null and
+ * returns its elapsed seconds, or -1 if it could not run or failed. */
+static double run_command(char *const argv[])
+{
+    double t0 = now(), t1;
+    int status;
+    pid_t pid = fork();
+
+    if (pid < 0)
+        return -1.0;
+    if (pid == 0) {
+        int fd = open("/dev/null", O_WRONLY);
+
+        if (fd >= 0) {
+            dup2(fd, STDOUT_FILENO);
+            dup2(fd, STDERR_FILENO);
+        }
+        execv(argv[0], argv);
+        _exit(127);
+    }
+    if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+        return -1.0;
+    t1 = now();
+    return t1 - t0;
+}
+
+/* The fastest of TOOL_RUNS runs of a command (a whole tfgen process). */
+#define TOOL_RUNS 5
+
+static double best_run(char *const argv[])
+{
+    double best = -1.0;
+    int i;
+
+    for (i = 0; i < TOOL_RUNS; i++) {
+        double t = run_command(argv);
+
+        if (t < 0.0)
+            return -1.0;
+        if (best < 0.0 || t < best)
+            best = t;
+    }
+    return best;
+}
+
+int main(int argc, char **argv)
 {
     static const size_t chain[] = {12, 50, 200, 1000};
     enum { NCHAIN = sizeof chain / sizeof chain[0] };
@@ -438,6 +488,45 @@ int main(void)
         printf("%s hessenberg setup grows as n^%.2f (target <= 3)\n", ss3 <= 3.1 ? "PASS" : "FAIL",
                ss3);
         ok &= sp <= 2.1 && ss3 <= 3.1;
+    }
+    if (argc > 1) {
+        /* The whole tool as a user runs it: process start, the model, the
+         * sweep, formatting and the file (a new one each time, in a
+         * private directory: replacing a 138 MB file costs the kernel as
+         * much again). */
+        char dir[] = "/tmp/tfgen-bench-XXXXXX", out[64], figs[64], cmd[512];
+        char *tsv_argv[] = {argv[1], "--points", "1000000", "--format", "tsv", "-o", out, NULL};
+        char *fig_argv[] = {argv[1], "--figures", figs, NULL};
+        double ttsv = -1.0, tfig = -1.0;
+
+        if (mkdtemp(dir) == NULL)
+            die("bench", "cannot make a temporary directory");
+        snprintf(out, sizeof out, "%s/bode.tsv", dir);
+        snprintf(figs, sizeof figs, "%s/figures", dir);
+        for (i = 0; i < TOOL_RUNS; i++) {
+            double t;
+
+            unlink(out);
+            t = run_command(tsv_argv);
+            if (t < 0.0) {
+                ttsv = -1.0;
+                break;
+            }
+            if (ttsv < 0.0 || t < ttsv)
+                ttsv = t;
+        }
+        tfig = best_run(fig_argv);
+        snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+        if (system(cmd) != 0)
+            fprintf(stderr, "bench: could not remove %s\n", dir);
+        printf("\n# the tool itself (%s), fastest of %d runs, elapsed\n", argv[1], TOOL_RUNS);
+        printf("tfgen --points 1000000 --format tsv -o FILE  %.3f s\n", ttsv);
+        printf("tfgen --figures DIR                          %.3f s\n", tfig);
+        printf("%s 10^6-point tsv sweep: %.3f s (target: well under a second, <= 0.5)\n",
+               ttsv >= 0.0 && ttsv <= 0.5 ? "PASS" : "FAIL", ttsv);
+        printf("%s --figures: %.3f s (target: a small fraction of a second, <= 0.2)\n",
+               tfig >= 0.0 && tfig <= 0.2 ? "PASS" : "FAIL", tfig);
+        ok &= ttsv >= 0.0 && ttsv <= 0.5 && tfig >= 0.0 && tfig <= 0.2;
     }
     tf_ss_free(ss);
     tf_model_free(m);
