@@ -532,6 +532,13 @@ double complex tf_freqresp_quantity(double complex h, double omega, tf_quantity 
 
 double tf_freqresp_db(double complex h)
 {
+    double re = creal(h), im = cimag(h), s = re * re + im * im;
+
+    /* 10 log10 |h|^2 needs no hypot while |h|^2 is a normal number (about
+     * -3070 to +3080 dB); outside that the square loses digits or
+     * overflows, and cabs scales. */
+    if (s >= DBL_MIN && s <= DBL_MAX)
+        return 10.0 * log10(s);
     return 20.0 * log10(cabs(h));
 }
 
