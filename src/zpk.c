@@ -192,14 +192,18 @@ done:
 int tf_zpk_poles(const tf_ss *ss, double complex *pole, char *err)
 {
     size_t n = ss->n, i, nz = ss->n_zero_poles;
-    double *a = malloc(n * n * sizeof *a);
+    double *a = NULL; /* eig overwrites its matrix: a copy of A */
     double tol;
     int rc;
 
-    if (a == NULL)
+    if (undamped(ss)) {
+        rc = undamped_poles(ss, pole, err);
+    } else if ((a = malloc(n * n * sizeof *a)) == NULL) {
         return tf_status_set(err, TF_ENOMEM, "out of memory");
-    memcpy(a, ss->a, n * n * sizeof *a);
-    rc = undamped(ss) ? undamped_poles(ss, pole, err) : tf_zpk_eig(a, n, pole, err);
+    } else {
+        memcpy(a, ss->a, n * n * sizeof *a);
+        rc = tf_zpk_eig(a, n, pole, err);
+    }
     if (rc != TF_OK)
         goto done;
     sort_roots(pole, n);
@@ -1135,13 +1139,6 @@ static int split_zeros(const tf_ss *ss, graph_ws *g, size_t f, size_t j, double 
 }
 
 /*
- * The n - r finite zeros of output k into zero[0..n-r).  The structured
- * split (split_zeros) needs every mass joined to the force mass (masses out
- * of its reach add their own poles as cancelling zeros, which only the
- * whole pencil counts) and must find exactly n - r zeros; otherwise the
- * whole system pencil is used.
- */
-/*
  * Without dampers H(s) is a function of s^2, so its zeros come as z, -z:
  * pairs on the imaginary axis, real pairs +-sigma, or quadruples.  A zero
  * within TF_AXIS_TOL |z| of the axis is put on it: rounding leaves axis
@@ -1161,7 +1158,16 @@ static void axis_zeros(double complex *zero, size_t nz)
             zero[i] = CMPLX(0.0, cimag(zero[i]));
 }
 
-static int output_zeros(const tf_ss *ss, size_t k, size_t r, double complex *zero, char *err)
+/*
+ * The n - r finite zeros of output k into zero[0..n-r).  The structured
+ * split (split_zeros) needs every mass joined to the force mass (masses out
+ * of its reach add their own poles as cancelling zeros, which only the
+ * whole pencil counts) and must find exactly n - r zeros; otherwise the
+ * whole system pencil is used.  With on_axis (an undamped model) the
+ * zeros next to the imaginary axis are put on it (axis_zeros).
+ */
+static int output_zeros(const tf_ss *ss, size_t k, size_t r, int on_axis, double complex *zero,
+                        char *err)
 {
     size_t nd = ss->n_dof, n = ss->n, nz = 0, v, cnt;
     graph_ws g;
@@ -1183,7 +1189,7 @@ static int output_zeros(const tf_ss *ss, size_t k, size_t r, double complex *zer
     }
     if (rc != TF_OK || nz != n - r)
         rc = best_zeros(n, ss->a, ss->b, ss->c + k * n, r, zero, msg);
-    if (rc == TF_OK && undamped(ss))
+    if (rc == TF_OK && on_axis)
         axis_zeros(zero, n - r);
     if (rc == TF_OK)
         sort_roots(zero, n - r);
@@ -1242,7 +1248,7 @@ int tf_zpk_build(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err)
         /* Velocity and acceleration: s and s^2 times the displacement. */
         for (i = 0; i < extra; i++)
             zk[i] = 0.0;
-        if ((rc = output_zeros(ss, k, r, zk + extra, err)) != TF_OK)
+        if ((rc = output_zeros(ss, k, r, z->undamped, zk + extra, err)) != TF_OK)
             goto fail;
         z->n_zero[k] = n - r + extra;
         z->reldeg[k] = r - extra;
