@@ -384,17 +384,22 @@ static double run_command(char *const argv[])
     return t1 - t0;
 }
 
-/* The fastest of TOOL_RUNS runs of a command (a whole tfgen process). */
+/* The fastest of TOOL_RUNS runs of a command (a whole tfgen process), or
+ * -1 if one failed; fresh, when not NULL, is removed before each run, so
+ * that every run writes a new file. */
 #define TOOL_RUNS 5
 
-static double best_run(char *const argv[])
+static double best_run(char *const argv[], const char *fresh)
 {
     double best = -1.0;
     int i;
 
     for (i = 0; i < TOOL_RUNS; i++) {
-        double t = run_command(argv);
+        double t;
 
+        if (fresh != NULL)
+            unlink(fresh);
+        t = run_command(argv);
         if (t < 0.0)
             return -1.0;
         if (best < 0.0 || t < best)
@@ -497,25 +502,14 @@ int main(int argc, char **argv)
         char dir[] = "/tmp/tfgen-bench-XXXXXX", out[64], figs[64], cmd[512];
         char *tsv_argv[] = {argv[1], "--points", "1000000", "--format", "tsv", "-o", out, NULL};
         char *fig_argv[] = {argv[1], "--figures", figs, NULL};
-        double ttsv = -1.0, tfig = -1.0;
+        double ttsv, tfig;
 
         if (mkdtemp(dir) == NULL)
             die("bench", "cannot make a temporary directory");
         snprintf(out, sizeof out, "%s/bode.tsv", dir);
         snprintf(figs, sizeof figs, "%s/figures", dir);
-        for (i = 0; i < TOOL_RUNS; i++) {
-            double t;
-
-            unlink(out);
-            t = run_command(tsv_argv);
-            if (t < 0.0) {
-                ttsv = -1.0;
-                break;
-            }
-            if (ttsv < 0.0 || t < ttsv)
-                ttsv = t;
-        }
-        tfig = best_run(fig_argv);
+        ttsv = best_run(tsv_argv, out);
+        tfig = best_run(fig_argv, NULL);
         snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
         if (system(cmd) != 0)
             fprintf(stderr, "bench: could not remove %s\n", dir);
