@@ -27,19 +27,21 @@ endif
 ALL_CFLAGS = $(STD) $(WARN) $(CFLAGS) $(SANFLAGS) -Iinclude -Isrc -I$(BUILD) $(LAPACK_CFLAGS)
 LDLIBS     = $(LAPACK_LIBS) -lm -pthread
 
-LIB_SRC = src/status.c src/model.c src/ss.c src/freqresp.c src/zpk.c src/report.c \
-          src/outfile.c src/response.c src/equations.c src/sweep.c src/studyplot.c src/peaks.c \
-          src/expm.c src/modes.c src/timeresp.c src/timefig.c \
-          src/fastresp.c src/bigmem.c \
-          src/poly.c src/paper.c src/tfreport.c src/figures.c src/printed.c src/gpscript.c
+# One folder a layer (include/tfgen.h lists them); the library is every
+# source but the command line's.
+LAYERS  = base model system numeric report plot
+LIB_SRC = $(foreach l,$(LAYERS),$(wildcard src/$(l)/*.c))
+CLI_SRC = $(wildcard src/cli/*.c)
 LIB_OBJ = $(LIB_SRC:src/%.c=$(BUILD)/%.o) $(BUILD)/embedded.o
-HEADERS = $(wildcard include/tfgen/*.h) src/embedded.h
+CLI_OBJ = $(CLI_SRC:src/%.c=$(BUILD)/%.o)
+HEADERS = include/tfgen.h $(wildcard include/tfgen/*.h) $(foreach l,$(LAYERS) cli,$(wildcard src/$(l)/*.h))
 TESTS   = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
 
 .PHONY: all test unit-test cli-test clean install fuzz bench memcheck figures
 all: tfgen
 
 $(BUILD)/%.o: src/%.c $(HEADERS) | $(BUILD)
+	@mkdir -p $(@D)
 	$(CC) $(ALL_CFLAGS) -c $< -o $@
 
 $(BUILD):
@@ -61,10 +63,10 @@ $(BUILD)/libtfgen.a: $(LIB_OBJ)
 	rm -f $@
 	ar rcs $@ $^
 
-tfgen: $(BUILD)/main.o $(BUILD)/libtfgen.a
+tfgen: $(CLI_OBJ) $(BUILD)/libtfgen.a
 	$(CC) $(ALL_CFLAGS) $^ $(LDLIBS) -o $@
 
-$(BUILD)/tfgen: $(BUILD)/main.o $(BUILD)/libtfgen.a
+$(BUILD)/tfgen: $(CLI_OBJ) $(BUILD)/libtfgen.a
 	$(CC) $(ALL_CFLAGS) $^ $(LDLIBS) -o $@
 
 $(BUILD)/test_%: tests/test_%.c tests/testutil.h $(BUILD)/libtfgen.a
@@ -138,10 +140,10 @@ $(FUZZ_DIR)/fuzz_model: fuzz/fuzz_model.c $(LIB_SRC) $(BUILD)/embedded.c $(HEADE
 	$(FUZZ_CC) $(STD) $(FUZZ_FLAGS) -Iinclude -Isrc $(LAPACK_CFLAGS) fuzz/fuzz_model.c \
 	    $(LIB_SRC) $(BUILD)/embedded.c $(LDLIBS) -o $@
 
-$(FUZZ_DIR)/fuzz_options: fuzz/fuzz_options.c src/main.c $(LIB_SRC) $(BUILD)/embedded.c \
+$(FUZZ_DIR)/fuzz_options: fuzz/fuzz_options.c $(CLI_SRC) $(LIB_SRC) $(BUILD)/embedded.c \
 	    $(HEADERS) | $(FUZZ_DIR)
 	$(FUZZ_CC) $(STD) $(FUZZ_FLAGS) -Iinclude -Isrc $(LAPACK_CFLAGS) -Dmain=tfgen_main \
-	    fuzz/fuzz_options.c src/main.c $(LIB_SRC) $(BUILD)/embedded.c $(LDLIBS) -o $@
+	    fuzz/fuzz_options.c $(CLI_SRC) $(LIB_SRC) $(BUILD)/embedded.c $(LDLIBS) -o $@
 
 fuzz: $(FUZZ_TARGETS:%=$(FUZZ_DIR)/%)
 	@for t in $(FUZZ_TARGETS); do \

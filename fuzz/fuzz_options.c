@@ -13,7 +13,7 @@
 #define FUZZ_MAX_ARGS   64 /* arguments taken from one input */
 #define FUZZ_MAX_DIGITS 4  /* longest run of digits allowed: bounds --points and sizes */
 
-int tfgen_main(int argc, char **argv); /* src/main.c, built with -Dmain=tfgen_main */
+int tfgen_main(int argc, char **argv); /* src/cli/main.c, built with -Dmain=tfgen_main */
 int LLVMFuzzerInitialize(int *argc, char ***argv);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 

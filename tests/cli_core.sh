@@ -79,14 +79,14 @@ bad "frequency at an undamped pole" "is at a pole of the model" \
 "$TFGEN" --help >"$tmp/o" 2>&1
 status=$?
 missing=""
-for opt in $(sed -n 's/.*{"\([a-z-]*\)", [a-z_]*_argument.*/\1/p' src/main.c 2>/dev/null); do
+for opt in $(sed -n 's/.*{"\([a-z-]*\)", [a-z_]*_argument.*/\1/p' src/cli/main.c 2>/dev/null); do
     grep -q -- "--$opt" "$tmp/o" || missing="$missing --$opt"
 done
 [ $status -eq 0 ] && [ -z "$missing" ] && grep -q '^usage: tfgen' "$tmp/o" &&
     ok "--help lists every option" || notok "--help lists every option (missing:$missing)"
 "$TFGEN" --version | grep -Eq '^tfgen [0-9]+\.[0-9]+' && ok "--version" || notok "--version"
 missing=""
-for opt in $(sed -n 's/.*{"\([a-z-]*\)", [a-z_]*_argument.*/\1/p' src/main.c 2>/dev/null); do
+for opt in $(sed -n 's/.*{"\([a-z-]*\)", [a-z_]*_argument.*/\1/p' src/cli/main.c 2>/dev/null); do
     esc=$(printf '%s' "$opt" | sed 's/-/\\-/g')
     grep -qF -- "\\-\\-$esc" doc/tfgen.1 || missing="$missing --$opt"
 done

@@ -1,7 +1,7 @@
 /* model.c: netlist parser and validator, parameter overrides and link-graph topology. */
 #include "tfgen/model.h"
 #include "tfgen/status.h"
-#include "embedded.h"
+#include "model/embedded.h"
 
 #include <ctype.h>
 #include <errno.h>

@@ -2,7 +2,7 @@
 #include "tfgen/paper.h"
 #include "tfgen/status.h"
 
-#include "embedded.h"
+#include "model/embedded.h"
 
 #include <ctype.h>
 #include <errno.h>
