@@ -19,6 +19,7 @@
 
 #include "tfgen/status.h"
 
+#include "tfgen/graph.h"
 #include "tfgen/model.h"
 
 #include "tfgen/ss.h"

@@ -104,13 +104,16 @@ int tf_model_set(tf_model *m, const char *assignment, char *err);
  * exact double eigenvalue 0 of the state matrix.  Spring-free parts are the
  * components of the graph of springs alone (links with k > 0) with no spring
  * to ground: each gives one eigenvalue 0, so the state matrix has exactly
- * spring_free + floating eigenvalues at 0 (proof in ss.c).
+ * spring_free + floating eigenvalues at 0 (proof in ss.c).  Both build the
+ * link graph (tfgen/graph.h) for the question; 0 when out of memory.
  */
 size_t tf_model_floating_parts(const tf_model *m);
 size_t tf_model_spring_free_parts(const tf_model *m);
 
 /* Marks in reach[0..n_mass) (1 or 0) the masses joined to mass `from` by a
- * path of links.  A mass not joined to the force mass does not move. */
-void tf_model_reach(const tf_model *m, size_t from, unsigned char *reach);
+ * path of links.  A mass not joined to the force mass does not move.
+ * TF_ENOMEM when the link graph cannot be built (reach then marks only
+ * from). */
+int tf_model_reach(const tf_model *m, size_t from, unsigned char *reach);
 
 #endif

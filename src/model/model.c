@@ -1,4 +1,4 @@
-/* model.c: netlist parser and validator, parameter overrides and link-graph topology. */
+/* model.c: netlist parser and validator, and parameter overrides. */
 #include "tfgen/model.h"
 #include "tfgen/status.h"
 #include "model/embedded.h"
@@ -651,77 +651,4 @@ syntax:
     return tf_status_set(err, TF_EINPUT,
                          "--set %s: expected mass.NAME=KG, link.NAME.k=VALUE or link.NAME.c=VALUE",
                          assignment);
-}
-
-/* Union-find over the masses, with one extra node standing for ground. */
-static size_t uf_find(size_t *parent, size_t x)
-{
-    while (parent[x] != x) {
-        parent[x] = parent[parent[x]];
-        x = parent[x];
-    }
-    return x;
-}
-
-/* Counts the components without a link to ground, over all links or over
- * springs only. */
-static size_t count_free_parts(const tf_model *m, int springs_only)
-{
-    size_t n = m->n_mass, i, count = 0;
-    size_t *parent = malloc((n + 1) * sizeof *parent);
-
-    if (parent == NULL)
-        return 0;
-    for (i = 0; i <= n; i++)
-        parent[i] = i;
-    for (i = 0; i < m->n_link; i++) {
-        const tf_link *l = &m->link[i];
-        size_t a, b;
-
-        if (springs_only && l->k == 0.0)
-            continue;
-        a = uf_find(parent, l->a);
-        b = uf_find(parent, l->b == TF_GROUND ? n : l->b);
-        if (a != b)
-            parent[a] = b;
-    }
-    for (i = 0; i < n; i++)
-        if (uf_find(parent, i) == i && uf_find(parent, n) != i)
-            count++;
-    free(parent);
-    return count;
-}
-
-size_t tf_model_floating_parts(const tf_model *m)
-{
-    return count_free_parts(m, 0);
-}
-
-size_t tf_model_spring_free_parts(const tf_model *m)
-{
-    return count_free_parts(m, 1);
-}
-
-void tf_model_reach(const tf_model *m, size_t from, unsigned char *reach)
-{
-    size_t i;
-    int changed = 1;
-
-    memset(reach, 0, m->n_mass);
-    reach[from] = 1;
-    /* Relax over the link list until nothing changes: at most n_mass sweeps,
-     * fine for the model sizes tfgen accepts. */
-    while (changed) {
-        changed = 0;
-        for (i = 0; i < m->n_link; i++) {
-            const tf_link *l = &m->link[i];
-
-            if (l->b == TF_GROUND)
-                continue;
-            if (reach[l->a] != reach[l->b]) {
-                reach[l->a] = reach[l->b] = 1;
-                changed = 1;
-            }
-        }
-    }
 }

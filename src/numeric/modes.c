@@ -1,5 +1,6 @@
 /* modes.c: undamped modes by LAPACKE_dsygv with exact rigid-body modes; damped modes from poles. */
 #include "tfgen/modes.h"
+#include "tfgen/graph.h"
 #include "tfgen/status.h"
 #include "tfgen/zpk.h"
 
@@ -17,53 +18,6 @@ void tf_modes_free(tf_modes *md)
     free(md->shape);
     free(md->modal_mass);
     free(md);
-}
-
-static size_t uf_find(size_t *parent, size_t x)
-{
-    while (parent[x] != x) {
-        parent[x] = parent[parent[x]];
-        x = parent[x];
-    }
-    return x;
-}
-
-/*
- * Labels every mass with its spring-free part: part[i] = 0..nr-1 for a mass
- * in a component of the spring graph with no spring to ground (numbered in
- * order of each part's first mass), or (size_t)-1.  Returns nr.  parent is
- * scratch of n + 1 entries (node n is ground).
- */
-static size_t spring_free_parts(const tf_model *m, size_t *parent, size_t *part)
-{
-    size_t n = m->n_mass, i, j, nr = 0, g;
-
-    for (i = 0; i <= n; i++)
-        parent[i] = i;
-    for (i = 0; i < m->n_link; i++) {
-        const tf_link *l = &m->link[i];
-        size_t a, b;
-
-        if (l->k == 0.0)
-            continue;
-        a = uf_find(parent, l->a);
-        b = uf_find(parent, l->b == TF_GROUND ? n : l->b);
-        if (a != b)
-            parent[a] = b;
-    }
-    g = uf_find(parent, n);
-    for (i = 0; i < n; i++) {
-        size_t r = uf_find(parent, i);
-
-        part[i] = (size_t)-1;
-        if (r == g)
-            continue;
-        for (j = 0; j < i; j++)
-            if (part[j] != (size_t)-1 && uf_find(parent, j) == r)
-                break;
-        part[i] = j < i ? part[j] : nr++;
-    }
-    return nr;
 }
 
 /* Scales column phi[0..n) to max |phi_i| = 1, the largest component positive
@@ -92,7 +46,8 @@ int tf_modes_build(const tf_model *m, const tf_ss *ss, tf_modes **out, char *err
     lapack_int ln = (lapack_int)n, info;
     double *k = malloc(n * n * sizeof *k), *mm = calloc(n * n, sizeof *mm);
     double *w2 = malloc(n * sizeof *w2);
-    size_t *parent = malloc((n + 1) * sizeof *parent), *part = malloc(n * sizeof *part);
+    size_t *part = malloc(n * sizeof *part);
+    tf_graph *graph = NULL;
     tf_modes *md = calloc(1, sizeof *md);
     double top, tol;
     int rc = TF_OK;
@@ -104,7 +59,7 @@ int tf_modes_build(const tf_model *m, const tf_ss *ss, tf_modes **out, char *err
         md->shape = malloc(n * n * sizeof *md->shape);
         md->modal_mass = malloc(n * sizeof *md->modal_mass);
     }
-    if (!k || !mm || !w2 || !parent || !part || !md || !md->wn || !md->shape || !md->modal_mass) {
+    if (!k || !mm || !w2 || !part || !md || !md->wn || !md->shape || !md->modal_mass) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu modes", n);
         goto done;
     }
@@ -117,7 +72,10 @@ int tf_modes_build(const tf_model *m, const tf_ss *ss, tf_modes **out, char *err
         rc = tf_status_set(err, TF_ELAPACK, "dsygv failed (info = %d)", (int)info);
         goto done;
     }
-    nr = spring_free_parts(m, parent, part);
+    if ((rc = tf_graph_from_model(m, &graph, err)) != TF_OK)
+        goto done;
+    /* An exact rigid-body mode is the indicator of a spring-free part. */
+    nr = tf_graph_spring_free_parts(graph, part);
     md->n_rigid = nr;
     top = fabs(w2[n - 1]) > fabs(w2[0]) ? fabs(w2[n - 1]) : fabs(w2[0]);
     tol = TF_MODES_ZERO_TOL * (top > 0.0 ? top : 1.0);
@@ -159,7 +117,7 @@ done:
     free(k);
     free(mm);
     free(w2);
-    free(parent);
+    tf_graph_free(graph);
     free(part);
     return rc;
 }

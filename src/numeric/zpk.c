@@ -1,5 +1,6 @@
 /* zpk.c: poles by dgeevx, zeros by the system pencil (dggevx), gain by Markov parameters. */
 #include "tfgen/zpk.h"
+#include "tfgen/graph.h"
 #include "tfgen/poly.h"
 #include "tfgen/status.h"
 
@@ -860,140 +861,30 @@ static int joined(const tf_ss *ss, size_t i, size_t j)
     return ss->bmat[i + j * nd] != 0.0 || ss->kmat[i + j * nd] != 0.0;
 }
 
-/* The link graph as adjacency lists, and what the split needs. */
-typedef struct {
-    size_t nd;
-    size_t *start, *adj;   /* neighbours of v: adj[start[v] .. start[v + 1]) */
-    size_t *disc, *low;    /* DFS discovery times (0: unvisited) and low links */
-    size_t *parent, *iter; /* DFS tree parent (nd for a root), next neighbour */
-    unsigned char *bridge; /* bridge[v]: the tree edge (parent[v], v) is a bridge */
-    unsigned char *cut;    /* cut[v]: the tree edge (parent[v], v) is removed */
-    size_t *comp, *queue, *member;
-} graph_ws;
-
-static void graph_free(graph_ws *g)
+/* The link graph of the degrees of freedom, read off B and K (parallel
+ * links are one entry there, as they are one impedance c s + k). */
+static int ss_graph(const tf_ss *ss, tf_graph **out)
 {
-    free(g->start);
-    free(g->adj);
-    free(g->disc);
-    free(g->low);
-    free(g->parent);
-    free(g->iter);
-    free(g->bridge);
-    free(g->cut);
-    free(g->comp);
-    free(g->queue);
-    free(g->member);
-}
+    size_t nd = ss->n_dof, i, q, ne = 0;
+    tf_graph_edge *e;
+    int rc;
 
-static int graph_alloc(const tf_ss *ss, graph_ws *g)
-{
-    size_t nd = ss->n_dof, i, q, e = 0;
-
-    memset(g, 0, sizeof *g);
-    g->nd = nd;
-    g->start = malloc((nd + 1) * sizeof *g->start);
-    g->disc = calloc(nd, sizeof *g->disc);
-    g->low = malloc(nd * sizeof *g->low);
-    g->parent = malloc(nd * sizeof *g->parent);
-    g->iter = malloc(nd * sizeof *g->iter);
-    g->bridge = calloc(nd, 1);
-    g->cut = calloc(nd, 1);
-    g->comp = malloc(nd * sizeof *g->comp);
-    g->queue = malloc(nd * sizeof *g->queue);
-    g->member = malloc(nd * sizeof *g->member);
-    if (!g->start || !g->disc || !g->low || !g->parent || !g->iter || !g->bridge || !g->cut ||
-        !g->comp || !g->queue || !g->member)
-        return TF_ENOMEM;
-    /* Masses the DFS never visits keep "no parent", so that tree_child
-     * reads no uninitialised entry (valgrind, make memcheck). */
     for (i = 0; i < nd; i++)
-        g->parent[i] = nd;
-    for (i = 0; i < nd; i++)
-        for (q = 0; q < nd; q++)
-            e += q != i && joined(ss, i, q);
-    g->adj = malloc((e ? e : 1) * sizeof *g->adj);
-    if (g->adj == NULL)
+        for (q = i + 1; q < nd; q++)
+            ne += joined(ss, i, q);
+    if ((e = malloc((ne ? ne : 1) * sizeof *e)) == NULL)
         return TF_ENOMEM;
-    e = 0;
-    for (i = 0; i < nd; i++) {
-        g->start[i] = e;
-        for (q = 0; q < nd; q++)
-            if (q != i && joined(ss, i, q))
-                g->adj[e++] = q;
-    }
-    g->start[nd] = e;
-    return TF_OK;
-}
-
-/* Tarjan's bridges of the component of root, by an iterative DFS (the
- * graph is simple: parallel links are one entry of B and K). */
-static void find_bridges(graph_ws *g, size_t root)
-{
-    size_t nd = g->nd, top = 0, timer = 1, v, q;
-
-    g->disc[root] = g->low[root] = timer++;
-    g->parent[root] = nd;
-    g->iter[root] = g->start[root];
-    g->queue[top++] = root; /* the DFS stack */
-    while (top > 0) {
-        v = g->queue[top - 1];
-        if (g->iter[v] < g->start[v + 1]) {
-            q = g->adj[g->iter[v]++];
-            if (q == g->parent[v])
-                continue;
-            if (g->disc[q]) {
-                if (g->disc[q] < g->low[v])
-                    g->low[v] = g->disc[q];
-            } else {
-                g->parent[q] = v;
-                g->disc[q] = g->low[q] = timer++;
-                g->iter[q] = g->start[q];
-                g->queue[top++] = q;
+    ne = 0;
+    for (i = 0; i < nd; i++)
+        for (q = i + 1; q < nd; q++)
+            if (joined(ss, i, q)) {
+                e[ne].a = i;
+                e[ne].b = q;
+                e[ne++].spring = ss->kmat[i + q * nd] != 0.0;
             }
-        } else {
-            top--;
-            if (g->parent[v] != nd) {
-                size_t pv = g->parent[v];
-
-                if (g->low[v] < g->low[pv])
-                    g->low[pv] = g->low[v];
-                g->bridge[v] = g->low[v] > g->disc[pv];
-            }
-        }
-    }
-}
-
-/* The DFS child of tree edge (a, b), or nd when (a, b) is no tree edge. */
-static size_t tree_child(const graph_ws *g, size_t a, size_t b)
-{
-    if (g->parent[b] == a)
-        return b;
-    if (g->parent[a] == b)
-        return a;
-    return g->nd;
-}
-
-/* Labels in g->comp (from label) the masses reachable from s without
- * crossing a cut edge; returns how many. */
-static size_t label(graph_ws *g, size_t s, size_t lab)
-{
-    size_t head = 0, tail = 0, v, e, q, c;
-
-    g->comp[s] = lab;
-    g->queue[tail++] = s;
-    while (head < tail) {
-        v = g->queue[head++];
-        for (e = g->start[v]; e < g->start[v + 1]; e++) {
-            q = g->adj[e];
-            c = tree_child(g, v, q);
-            if (g->comp[q] != g->nd || (c != g->nd && g->cut[c]))
-                continue;
-            g->comp[q] = lab;
-            g->queue[tail++] = q;
-        }
-    }
-    return tail;
+    rc = tf_graph_alloc(nd, e, ne, out, NULL);
+    free(e);
+    return rc;
 }
 
 /* The state space (paper's interleaved order) of the masses member[0..m)
@@ -1023,19 +914,20 @@ static void sub_ss(const tf_ss *ss, const size_t *member, size_t m, size_t f, si
     }
 }
 
-/* The zeros of the block of masses labelled lab, from mass f to mass j,
- * appended at zero[*nz..] (at most cap in all). */
-static int block_zeros(const tf_ss *ss, graph_ws *g, size_t lab, size_t f, size_t j,
-                       double complex *zero, size_t *nz, size_t cap, char *err)
+/* The zeros of the block of masses labelled lab in block[], from mass f to
+ * mass j, appended at zero[*nz..] (at most cap in all); member is scratch
+ * of n_dof entries. */
+static int block_zeros(const tf_ss *ss, const size_t *block, size_t lab, size_t f, size_t j,
+                       size_t *member, double complex *zero, size_t *nz, size_t cap, char *err)
 {
-    size_t nd = g->nd, m = 0, n, r = 0, v;
+    size_t nd = ss->n_dof, m = 0, n, r = 0, v;
     double *a, *b, *c, gain;
     int gexp;
     int rc;
 
     for (v = 0; v < nd; v++)
-        if (g->comp[v] == lab)
-            g->member[m++] = v;
+        if (block[v] == lab)
+            member[m++] = v;
     n = 2 * m;
     a = malloc(n * n * sizeof *a);
     b = malloc(n * sizeof *b);
@@ -1044,7 +936,7 @@ static int block_zeros(const tf_ss *ss, graph_ws *g, size_t lab, size_t f, size_
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
     }
-    sub_ss(ss, g->member, m, f, j, a, b, c);
+    sub_ss(ss, member, m, f, j, a, b, c);
     if ((rc = markov(n, a, b, c, &r, &gain, &gexp, err)) != TF_OK)
         goto done;
     if (*nz + (n - r) > cap) {
@@ -1071,71 +963,55 @@ done:
  *   N_jf(D) = z_e  N_uf(D[Gf])  N_jv(D[Gj]),
  *
  * D[G] the principal submatrix (the masses of G, every link leaving G
- * acting as a link to ground).  The bridges that separate f from j are the
- * bridges (Tarjan) on any path from f to j; cutting them all leaves blocks
- * with no such bridge inside, whose zeros come from the system pencil
- * (pencil_zeros).  Every such bridge contributes its zero -k/c exactly (0
- * for a damper alone, none for a spring alone): the zeros of lightly damped
- * links far beyond |A|, and the multiple zeros of equal links, which no
- * normwise-stable method on the whole pencil delivers, come out exact, and
- * a chain or tree reduces to links and small clamped subsystems.
+ * acting as a link to ground).  Cutting every bridge that separates f from
+ * j (tf_graph_separating) leaves blocks with no such bridge inside, whose
+ * zeros come from the system pencil (pencil_zeros).  Every such bridge
+ * contributes its zero -k/c exactly (0 for a damper alone, none for a
+ * spring alone): the zeros of lightly damped links far beyond |A|, and the
+ * multiple zeros of equal links, which no normwise-stable method on the
+ * whole pencil delivers, come out exact, and a chain or tree reduces to
+ * links and small clamped subsystems.  It needs every mass joined to f
+ * (masses out of its reach add their own poles as cancelling zeros, which
+ * only the whole pencil counts): TF_EINPUT otherwise.
  */
-static int split_zeros(const tf_ss *ss, graph_ws *g, size_t f, size_t j, double complex *zero,
+static int split_zeros(const tf_ss *ss, tf_graph *g, size_t f, size_t j, double complex *zero,
                        size_t *nz, size_t cap, char *err)
 {
-    size_t nd = g->nd, v, src, lab = 0, head = 0, tail = 0, e, q;
-    int rc;
+    size_t nd = ss->n_dof, nb, b, v;
+    size_t *s = malloc(4 * nd * sizeof *s), *near_to = s, *near_from = s + nd, *block = s + 2 * nd;
+    int rc = TF_OK;
 
-    find_bridges(g, f);
-    /* A BFS path from f to j: g->iter holds the BFS parents here. */
-    for (v = 0; v < nd; v++)
-        g->comp[v] = nd;
-    g->comp[f] = 0;
-    g->iter[f] = nd;
-    g->queue[tail++] = f;
-    while (head < tail) {
-        v = g->queue[head++];
-        for (e = g->start[v]; e < g->start[v + 1]; e++)
-            if (g->comp[(q = g->adj[e])] == nd) {
-                g->comp[q] = 0;
-                g->iter[q] = v;
-                g->queue[tail++] = q;
-            }
+    if (s == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    nb = tf_graph_separating(g, f, j, near_to, near_from, block);
+    for (v = 0; v < nd && nb != TF_GRAPH_NONE; v++)
+        if (block[v] == TF_GRAPH_NONE)
+            nb = TF_GRAPH_NONE;
+    if (nb == TF_GRAPH_NONE) {
+        rc = tf_status_set(err, TF_EINPUT, "a mass is not joined to the force");
+        goto done;
     }
-    /* Cut the bridges on that path; each gives its exact zero. */
-    for (v = j; v != f; v = g->iter[v]) {
-        size_t pv = g->iter[v], ch = tree_child(g, pv, v);
+    /* Each bridge gives its exact zero, in order from j toward f. */
+    for (b = 0; b < nb; b++) {
+        double cc = -ss->bmat[near_from[b] + near_to[b] * nd];
+        double kk = -ss->kmat[near_from[b] + near_to[b] * nd];
 
-        if (ch != nd && g->bridge[ch]) {
-            double cc = -ss->bmat[pv + v * nd], kk = -ss->kmat[pv + v * nd];
-
-            g->cut[ch] = 1;
-            if (cc != 0.0) {
-                if (*nz >= cap)
-                    return tf_status_set(err, TF_ENUMERIC, "structured zero count exceeds n - r");
-                zero[(*nz)++] = kk == 0.0 ? 0.0 : -kk / cc;
+        if (cc != 0.0) {
+            if (*nz >= cap) {
+                rc = tf_status_set(err, TF_ENUMERIC, "structured zero count exceeds n - r");
+                goto done;
             }
+            zero[(*nz)++] = kk == 0.0 ? 0.0 : -kk / cc;
         }
     }
-    for (v = 0; v < nd; v++)
-        g->comp[v] = nd;
-    /* The blocks along the path, from f: each from where the path enters
-     * it to where it leaves (BFS parents lead from j back to f). */
-    for (v = j, src = j;; v = g->iter[v]) {
-        size_t pv = v == f ? nd : g->iter[v], ch = pv == nd ? nd : tree_child(g, pv, v);
-
-        if (v == f || (ch != nd && g->cut[ch])) {
-            /* The block entered at v (from pv, or v = f) and left at src. */
-            label(g, v, lab);
-            if ((rc = block_zeros(ss, g, lab, v, src, zero, nz, cap, err)) != TF_OK)
-                return rc;
-            lab++;
-            src = pv;
-            if (v == f)
-                break;
-        }
-    }
-    return TF_OK;
+    /* Block b is entered (from f's side) at near_to[b], or at f, and left
+     * toward j at near_from[b - 1], or at j. */
+    for (b = 0; b <= nb && rc == TF_OK; b++)
+        rc = block_zeros(ss, block, b, b < nb ? near_to[b] : f, b == 0 ? j : near_from[b - 1],
+                         s + 3 * nd, zero, nz, cap, err);
+done:
+    free(s);
+    return rc;
 }
 
 /*
@@ -1160,29 +1036,21 @@ static void axis_zeros(double complex *zero, size_t nz)
 
 /*
  * The n - r finite zeros of output k into zero[0..n-r).  The structured
- * split (split_zeros) needs every mass joined to the force mass (masses out
- * of its reach add their own poles as cancelling zeros, which only the
- * whole pencil counts) and must find exactly n - r zeros; otherwise the
- * whole system pencil is used.  With on_axis (an undamped model) the
- * zeros next to the imaginary axis are put on it (axis_zeros).
+ * split (split_zeros) is used where it applies and finds exactly n - r
+ * zeros; otherwise the whole system pencil.  With on_axis (an undamped
+ * model) the zeros next to the imaginary axis are put on it (axis_zeros).
  */
 static int output_zeros(const tf_ss *ss, size_t k, size_t r, int on_axis, double complex *zero,
                         char *err)
 {
-    size_t nd = ss->n_dof, n = ss->n, nz = 0, v, cnt;
-    graph_ws g;
+    size_t n = ss->n, nz = 0;
+    tf_graph *g = NULL;
     char msg[TF_ERRLEN];
     int rc;
 
-    if (graph_alloc(ss, &g) != TF_OK) {
-        graph_free(&g);
+    if (ss_graph(ss, &g) != TF_OK)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
-    }
-    for (v = 0; v < nd; v++)
-        g.comp[v] = nd;
-    cnt = label(&g, ss->force, 0);
-    rc = cnt == nd ? split_zeros(ss, &g, ss->force, ss->output[k], zero, &nz, n - r, msg)
-                   : TF_EINPUT;
+    rc = split_zeros(ss, g, ss->force, ss->output[k], zero, &nz, n - r, msg);
     if (rc == TF_ENOMEM) {
         tf_status_set(err, rc, "out of memory");
         goto done;
@@ -1196,7 +1064,7 @@ static int output_zeros(const tf_ss *ss, size_t k, size_t r, int on_axis, double
     else
         tf_status_set(err, rc, "output %zu: %s", k + 1, msg);
 done:
-    graph_free(&g);
+    tf_graph_free(g);
     return rc;
 }
 

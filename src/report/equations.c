@@ -1,5 +1,6 @@
 /* equations.c: equations of motion (paper section 3.3 form) and M, B, K from the links. */
 #include "tfgen/equations.h"
+#include "tfgen/graph.h"
 #include "tfgen/ss.h"
 #include "tfgen/status.h"
 
@@ -7,18 +8,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* One end of a link seen from a mass: the mass at the other end (TF_GROUND
- * for a link to ground) and the link's index. */
-typedef struct {
-    size_t other, link;
-} incidence;
-
-/* The links of every mass, grouped by the mass at the other end in
- * increasing number (ground last), links in file order within a group. */
-typedef struct {
-    incidence *inc; /* all incidences, mass by mass */
-    size_t *start;  /* n_mass + 1 offsets into inc */
-} adjacency;
+/* A link seen from a mass (tfgen/graph.h): the mass at the other end and
+ * the link's index, grouped by the other mass in increasing number (ground
+ * last), links in file order within a group. */
+typedef tf_graph_link incidence;
 
 /* A growing string: one equation or one matrix entry at a time. */
 typedef struct {
@@ -71,58 +64,6 @@ static void sb_clear(strbuf *b)
         b->s[0] = '\0';
 }
 
-static int cmp_incidence(const void *pa, const void *pb)
-{
-    const incidence *a = pa, *b = pb;
-
-    if (a->other != b->other)
-        return a->other < b->other ? -1 : 1; /* TF_GROUND, the largest size_t, sorts last */
-    return a->link < b->link ? -1 : a->link > b->link;
-}
-
-static int adjacency_build(const tf_model *m, adjacency *adj)
-{
-    size_t n = m->n_mass, i, *fill;
-
-    adj->start = calloc(n + 1, sizeof *adj->start);
-    adj->inc = malloc((2 * m->n_link + 1) * sizeof *adj->inc);
-    fill = calloc(n + 1, sizeof *fill);
-    if (adj->start == NULL || adj->inc == NULL || fill == NULL) {
-        free(fill);
-        return TF_ENOMEM;
-    }
-    for (i = 0; i < m->n_link; i++) {
-        adj->start[m->link[i].a + 1]++;
-        if (m->link[i].b != TF_GROUND)
-            adj->start[m->link[i].b + 1]++;
-    }
-    for (i = 0; i < n; i++)
-        adj->start[i + 1] += adj->start[i];
-    for (i = 0; i < m->n_link; i++) {
-        size_t a = m->link[i].a, b = m->link[i].b;
-        incidence *e = &adj->inc[adj->start[a] + fill[a]++];
-
-        e->other = b;
-        e->link = i;
-        if (b != TF_GROUND) {
-            e = &adj->inc[adj->start[b] + fill[b]++];
-            e->other = a;
-            e->link = i;
-        }
-    }
-    for (i = 0; i < n; i++)
-        qsort(adj->inc + adj->start[i], adj->start[i + 1] - adj->start[i], sizeof *adj->inc,
-              cmp_incidence);
-    free(fill);
-    return TF_OK;
-}
-
-static void adjacency_free(adjacency *adj)
-{
-    free(adj->inc);
-    free(adj->start);
-}
-
 /* A link's name as a LaTeX subscript: \mathrm{...} for more than one
  * character, '_' escaped (names are letters, digits, '_' and '-'). */
 static void latex_name(strbuf *b, const char *name)
@@ -146,7 +87,7 @@ static size_t symbols(strbuf *b, const tf_model *m, const incidence *inc, size_t
     size_t i, count = 0;
 
     for (i = 0; i < n; i++) {
-        const tf_link *l = &m->link[inc[i].link];
+        const tf_link *l = &m->link[inc[i].edge];
 
         count += (letter == 'B' ? l->c : l->k) != 0.0;
     }
@@ -156,7 +97,7 @@ static size_t symbols(strbuf *b, const tf_model *m, const incidence *inc, size_t
         sb_printf(b, style == TF_EQ_LATEX ? "\\left(" : "(");
     count = 0;
     for (i = 0; i < n; i++) {
-        const tf_link *l = &m->link[inc[i].link];
+        const tf_link *l = &m->link[inc[i].edge];
 
         if ((letter == 'B' ? l->c : l->k) == 0.0)
             continue;
@@ -182,7 +123,7 @@ static double value_sum(const tf_model *m, const incidence *inc, size_t n, char 
     size_t i;
 
     for (i = 0; i < n; i++)
-        s += letter == 'B' ? tf_model_link_c(m, inc[i].link) : tf_model_link_k(m, inc[i].link);
+        s += letter == 'B' ? tf_model_link_c(m, inc[i].edge) : tf_model_link_k(m, inc[i].edge);
     return s;
 }
 
@@ -224,11 +165,11 @@ static void term(strbuf *b, const tf_model *m, const incidence *grp, size_t ng, 
 }
 
 /* The right-hand side of mass i's equation, without 1/mi. */
-static void equation(strbuf *b, const tf_model *m, const adjacency *adj, size_t i, int numeric,
+static void equation(strbuf *b, const tf_model *m, const tf_graph *adj, size_t i, int numeric,
                      tf_eq_style style)
 {
-    const incidence *all = adj->inc + adj->start[i];
-    size_t n = adj->start[i + 1] - adj->start[i], g = 0;
+    size_t n, g = 0;
+    const incidence *all = tf_graph_links(adj, i, &n);
     int first = 1, diag_done = 0;
 
     if (i == m->force) {
@@ -260,11 +201,11 @@ static void equation(strbuf *b, const tf_model *m, const adjacency *adj, size_t 
 
 /* Matrix entry (i, j) of B or K: its symbols ("BL + BA", "-BL", "0") into
  * b and its SI value. */
-static double entry(strbuf *b, const tf_model *m, const adjacency *adj, size_t i, size_t j,
+static double entry(strbuf *b, const tf_model *m, const tf_graph *adj, size_t i, size_t j,
                     char letter, tf_eq_style style)
 {
-    const incidence *all = adj->inc + adj->start[i];
-    size_t n = adj->start[i + 1] - adj->start[i], g = 0, e;
+    size_t n, g = 0, e;
+    const incidence *all = tf_graph_links(adj, i, &n);
 
     if (i == j) {
         if (symbols(b, m, all, n, letter, 0, style) == 0)
@@ -288,7 +229,7 @@ static double entry(strbuf *b, const tf_model *m, const adjacency *adj, size_t i
     return -value_sum(m, all + g, e - g, letter);
 }
 
-static void write_text(FILE *fp, const tf_model *m, const adjacency *adj, strbuf *b)
+static void write_text(FILE *fp, const tf_model *m, const tf_graph *adj, strbuf *b)
 {
     size_t n = m->n_mass, i, j, l;
     const char *mat;
@@ -365,7 +306,7 @@ static void write_text(FILE *fp, const tf_model *m, const adjacency *adj, strbuf
     }
 }
 
-static void latex_matrix(FILE *fp, const tf_model *m, const adjacency *adj, strbuf *b, char mat,
+static void latex_matrix(FILE *fp, const tf_model *m, const tf_graph *adj, strbuf *b, char mat,
                          int numeric)
 {
     size_t n = m->n_mass, i, j;
@@ -388,7 +329,7 @@ static void latex_matrix(FILE *fp, const tf_model *m, const adjacency *adj, strb
             numeric ? (mat == 'B' ? "\\ \\mathrm{N\\,s/m}" : "\\ \\mathrm{N/m}") : "");
 }
 
-static void write_latex(FILE *fp, const tf_model *m, const adjacency *adj, strbuf *b)
+static void write_latex(FILE *fp, const tf_model *m, const tf_graph *adj, strbuf *b)
 {
     size_t n = m->n_mass, i;
     const char *mat;
@@ -445,26 +386,26 @@ int tf_equations_style_parse(const char *name, tf_eq_style *style)
 
 int tf_equations_write(FILE *fp, const tf_model *m, tf_eq_style style, char *err)
 {
-    adjacency adj = {NULL, NULL};
+    tf_graph *adj = NULL;
     strbuf b = {NULL, 0, 0, 0};
     int rc = TF_OK;
 
-    if (adjacency_build(m, &adj) != TF_OK || (b.s = malloc(256)) == NULL) {
+    if (tf_graph_from_model(m, &adj, NULL) != TF_OK || (b.s = malloc(256)) == NULL) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
     }
     b.cap = 256;
     b.s[0] = '\0';
     if (style == TF_EQ_LATEX)
-        write_latex(fp, m, &adj, &b);
+        write_latex(fp, m, adj, &b);
     else
-        write_text(fp, m, &adj, &b);
+        write_text(fp, m, adj, &b);
     if (b.nomem)
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
     else if (ferror(fp))
         rc = tf_status_set(err, TF_EIO, "write error");
 done:
     free(b.s);
-    adjacency_free(&adj);
+    tf_graph_free(adj);
     return rc;
 }
