@@ -56,7 +56,7 @@ bad "unknown --output lists the valid names" "--output: unknown mass 'hed' (vali
     "${m2}link l a b 100 1\nforce a\n" --output a,hed
 bad "fmin zero" "frequencies must be finite and > 0" "${m2}link l a b 100 1\nforce a\n" --fmin 0
 bad "fmin negative" "frequencies must be finite and > 0" "${m2}link l a b 100 1\nforce a\n" --fmin -1
-bad "fmax below fmin" "--fmax 1 is below --fmin 10" "${m2}link l a b 100 1\nforce a\n" --fmin 10 --fmax 1
+bad "fmax below fmin" "fmax 1 Hz is below fmin 10 Hz" "${m2}link l a b 100 1\nforce a\n" --fmin 10 --fmax 1
 bad "frequency at an undamped pole" "is at a pole of the model" \
     "mass a 1\nlink s a ground 39.47841760435743 0\nforce a\n" --fmin 1 --fmax 1 --points 1
 

@@ -39,8 +39,8 @@ awk 'BEGIN { print "mass a 1"; print "force a"; for (i = 0; i < 42000; i++) prin
     >"$tmp/big.model"
 refused "a file above 4 MiB" "big.model:1: file is larger than the limit of 4194304 bytes" \
     --model "$tmp/big.model"
-refused "--points above 10^8" "--points must be 1 to 100000000, got 100000001" --points 100000001
-refused "--points 0" "--points must be 1 to 100000000, got 0" --points 0
+refused "--points above 10^8" "the number of frequencies must be 1 to 100000000, got 100000001" --points 100000001
+refused "--points 0" "the number of frequencies must be 1 to 100000000, got 0" --points 0
 
 # --- models whose numbers overflow -------------------------------------------
 printf 'mass a 1e-300\nmass b 2\nlink s a b 1e300 5\nforce b\noutput a b\n' >"$tmp/over.model"

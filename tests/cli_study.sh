@@ -92,15 +92,15 @@ check "--set mass.seat=12 --check-paper: same report" cmp -s "$tmp/cp1.body" "$t
 check "--set mass.seat=12 --check-paper: same message" cmp -s "$tmp/cp1.err" "$tmp/cp2.err"
 check "--check-paper reports differences" grep -q differ "$tmp/cp1.body"
 
-bad "--set unknown mass" "--set mass.sat=12: unknown mass 'sat'" --set mass.sat=12
-bad "--set unknown link" "--set link.Q.k=1: unknown link 'Q'" --set link.Q.k=1
-bad "--set bad value" "--set link.L.c=4O: expected a number" --set link.L.c=4O
-bad "--set bad name" "--set seat=12: expected mass.NAME=KG" --set seat=12
+bad "--set unknown mass" "mass.sat=12: unknown mass 'sat'" --set mass.sat=12
+bad "--set unknown link" "link.Q.k=1: unknown link 'Q' (links: L, " --set link.Q.k=1
+bad "--set bad value" "link.L.c=4O: expected a number" --set link.L.c=4O
+bad "--set bad name" "'seat=12': expected mass.NAME=KG" --set seat=12
 bad "--sweep syntax" "--sweep link.L.k=1:2: expected NAME=FROM:TO:N" --sweep link.L.k=1:2
 bad "--sweep N" "--sweep link.L.k=1:2:0: N must be 1 to" --sweep link.L.k=1:2:0
 bad "--sweep log of 0" "a log sweep needs FROM, TO > 0" --sweep link.L.k=0:2:3:log
 bad "--sweep unknown parameter" "unknown link 'Q'" --sweep link.Q.k=1:2:3
-bad "--sweep invalid value" "--sweep mass.seat at -5: --set mass.seat=-5: a mass must be > 0 kg" \
+bad "--sweep invalid value" "--sweep mass.seat at -5: mass.seat=-5: a mass must be > 0 kg" \
     --sweep mass.seat=-5:5:3
 
 # A sweep row is the --set model's --peaks row: same peak, same gain.

@@ -281,8 +281,9 @@ static void test_grid(void **state)
     assert_non_null(strstr(err, "> 0"));
     assert_int_equal(tf_freqresp_grid(-1.0, 100.0, 10, f, err), TF_EINPUT);
     assert_int_equal(tf_freqresp_grid(10.0, 1.0, 10, f, err), TF_EINPUT);
-    assert_non_null(strstr(err, "below"));
+    assert_string_equal(err, "fmax 1 Hz is below fmin 10 Hz");
     assert_int_equal(tf_freqresp_grid(1.0, 10.0, 0, f, err), TF_EINPUT);
+    assert_string_equal(err, "the number of frequencies must be 1 to 100000000, got 0");
     assert_int_equal(tf_freqresp_grid(1.0, INFINITY, 10, f, err), TF_EINPUT);
 }
 

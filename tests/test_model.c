@@ -239,16 +239,23 @@ static void test_set(void **state)
     assert_int_equal(tf_model_set(m, "link.L.c=40.5", err), TF_OK);
     assert_rel(m->link[0].c, 40.5, 0.0);
     assert_int_equal(tf_model_set(m, "mass.sat=12", err), TF_EINPUT);
-    assert_non_null(strstr(err, "--set mass.sat=12: unknown mass 'sat' (masses: seat, pelvis"));
+    assert_non_null(strstr(err, "mass.sat=12: unknown mass 'sat' (masses: seat, pelvis"));
     assert_int_equal(tf_model_set(m, "link.Q.k=1", err), TF_EINPUT);
-    assert_string_equal(err, "--set link.Q.k=1: unknown link 'Q'");
+    /* An unknown link lists the valid ones, as an unknown mass does. */
+    assert_string_equal(err, "link.Q.k=1: unknown link 'Q' (links: L, A, B, C, D, E, F, G, H, I, "
+                             "J, K)");
     assert_int_equal(tf_model_set(m, "link.L.m=1", err), TF_EINPUT);
     assert_int_equal(tf_model_set(m, "mass.seat", err), TF_EINPUT);
     assert_int_equal(tf_model_set(m, "mass.seat=abc", err), TF_EINPUT);
     assert_int_equal(tf_model_set(m, "mass.seat=0", err), TF_EINPUT);
+    assert_string_equal(err, "mass.seat=0: a mass must be > 0 kg");
     assert_int_equal(tf_model_set(m, "mass.seat=nan", err), TF_EINPUT);
     assert_int_equal(tf_model_set(m, "link.L.k=-1", err), TF_EINPUT);
     assert_int_equal(tf_model_set(m, "volume.seat=1", err), TF_EINPUT);
+    assert_string_equal(err, "'volume.seat=1': expected mass.NAME=KG, link.NAME.k=VALUE or "
+                             "link.NAME.c=VALUE");
+    /* No message names a command-line option: the caller adds it. */
+    assert_null(strstr(err, "--"));
     assert_rel(m->mass[0].m, 12.0, 0.0);
     tf_model_free(m);
 }

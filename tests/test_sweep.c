@@ -202,7 +202,8 @@ static void test_set_errors(void **state)
         assert_non_null(strstr(err, bad[i]));
     }
     assert_int_equal(tf_model_set(c, "link.Q.c=1", err), TF_EINPUT);
-    assert_string_equal(err, "--set link.Q.c=1: unknown link 'Q'");
+    assert_string_equal(err,
+                        "link.Q.c=1: unknown link 'Q' (links: L, A, B, C, D, E, F, G, H, I, J, K)");
     /* A link cannot lose both its spring and damper. */
     assert_int_equal(tf_model_set(c, "link.L.k=0", err), TF_OK);
     assert_int_equal(tf_model_set(c, "link.L.c=0", err), TF_EINPUT);
@@ -288,7 +289,8 @@ static void test_sweep_models(void **state)
     assert_int_equal(tf_sweep_parse("link.Z.c=1:2:2", &s, err), TF_OK);
     assert_int_equal(tf_sweep_model(m, &s, 0, &v, err), TF_EINPUT);
     assert_null(v);
-    assert_string_equal(err, "--set link.Z.c=1: unknown link 'Z'");
+    assert_string_equal(err,
+                        "link.Z.c=1: unknown link 'Z' (links: L, A, B, C, D, E, F, G, H, I, J, K)");
     assert_int_equal(tf_sweep_parse("mass.head=-1:1:3", &s, err), TF_OK);
     assert_int_equal(tf_sweep_model(m, &s, 0, &v, err), TF_EINPUT);
     tf_model_free(m);
@@ -367,7 +369,7 @@ static void test_sweep_failure(void **state)
     o.fmax_hz = 200.0;
     o.points = 50;
     assert_int_equal(tf_sweep_report(fp, m, &out, 1, &o, err), TF_EINPUT);
-    assert_string_equal(err, "--sweep mass.m at 0: --set mass.m=0: a mass must be > 0 kg");
+    assert_string_equal(err, "--sweep mass.m at 0: mass.m=0: a mass must be > 0 kg");
     fclose(fp);
     assert_int_equal(len, 0);
     free(buf);

@@ -47,7 +47,10 @@ size_t tf_freqresp_states(const tf_freqresp *w);
 /* Fills f[0..npts) with npts frequencies from fmin to fmax, equally spaced
  * in log frequency with both ends exact (MATLAB's logspace); npts = 1 gives
  * fmax alone, as logspace does.  TF_EINPUT for fmin <= 0, fmax < fmin,
- * non-finite ends, or npts = 0 or above TF_MAX_POINTS. */
+ * non-finite ends, or npts = 0 or above TF_MAX_POINTS; the message names
+ * the quantities in Hz ("fmax 10 Hz is below fmin 100 Hz"): the grid
+ * itself works in any unit, and a caller in another unit checks its range
+ * first. */
 int tf_freqresp_grid(double fmin, double fmax, size_t npts, double *f, char *err);
 
 /* Multiplies a displacement response at w rad/s by jw (TF_VEL) or -w^2 (TF_ACC). */

@@ -86,6 +86,9 @@ int tf_model_find_mass(const tf_model *m, const char *name, size_t *index);
  * with "..." if needed; used in messages that list the valid names. */
 void tf_model_mass_list(const tf_model *m, char *buf, size_t len);
 
+/* The same for the link names. */
+void tf_model_link_list(const tf_model *m, char *buf, size_t len);
+
 /* The link's stiffness (N/m) and damping (N s/m) in SI units. */
 double tf_model_link_k(const tf_model *m, size_t link);
 double tf_model_link_c(const tf_model *m, size_t link);
@@ -94,7 +97,9 @@ double tf_model_link_c(const tf_model *m, size_t link);
  * Overrides one parameter from an assignment "mass.NAME=KG", "link.NAME.k=K"
  * or "link.NAME.c=C" (k and c in the model's units, as in the file).  The
  * result is validated like a file: a mass must stay > 0, k and c >= 0 and
- * not both 0.  err names the assignment on failure (TF_EINPUT).
+ * not both 0.  On failure (TF_EINPUT) err starts with the assignment as
+ * written ("mass.sat=12: unknown mass 'sat' (masses: seat, ...)"); an unknown
+ * name lists the valid ones.
  */
 int tf_model_set(tf_model *m, const char *assignment, char *err);
 

@@ -562,22 +562,35 @@ int tf_model_find_mass(const tf_model *m, const char *name, size_t *index)
     return find_mass(m, name, index) ? TF_OK : TF_EINPUT;
 }
 
-void tf_model_mass_list(const tf_model *m, char *buf, size_t len)
+/* Writes "a, b, c" (count names, each at name + i * stride) into buf of size
+ * len, truncated with "..." if needed. */
+static void name_list(const char *name, size_t stride, size_t count, char *buf, size_t len)
 {
     size_t i, used = 0;
 
     if (len == 0)
         return;
     buf[0] = '\0';
-    for (i = 0; i < m->n_mass; i++) {
-        size_t need = strlen(m->mass[i].name) + (i ? 2 : 0);
+    for (i = 0; i < count; i++) {
+        const char *s = name + i * stride;
+        size_t need = strlen(s) + (i ? 2 : 0);
 
         if (used + need + 4 >= len) {
             snprintf(buf + used, len - used, "%s...", i ? ", " : "");
             return;
         }
-        used += (size_t)snprintf(buf + used, len - used, "%s%s", i ? ", " : "", m->mass[i].name);
+        used += (size_t)snprintf(buf + used, len - used, "%s%s", i ? ", " : "", s);
     }
+}
+
+void tf_model_mass_list(const tf_model *m, char *buf, size_t len)
+{
+    name_list(m->n_mass ? m->mass[0].name : "", sizeof *m->mass, m->n_mass, buf, len);
+}
+
+void tf_model_link_list(const tf_model *m, char *buf, size_t len)
+{
+    name_list(m->n_link ? m->link[0].name : "", sizeof *m->link, m->n_link, buf, len);
 }
 
 double tf_model_link_k(const tf_model *m, size_t link)
@@ -607,19 +620,19 @@ int tf_model_set(tf_model *m, const char *assignment, char *err)
     errno = 0;
     v = strtod(vtext, &end);
     if (*vtext == '\0' || *end != '\0' || strspn(vtext, "0123456789+-.eE") != strlen(vtext))
-        return tf_status_set(err, TF_EINPUT, "--set %s: expected a number after '=', got '%s'",
+        return tf_status_set(err, TF_EINPUT, "%s: expected a number after '=', got '%s'",
                              assignment, vtext);
     if (errno == ERANGE || !isfinite(v))
-        return tf_status_set(err, TF_EINPUT, "--set %s: '%s' is out of range", assignment, vtext);
+        return tf_status_set(err, TF_EINPUT, "%s: '%s' is out of range", assignment, vtext);
     if (strncmp(key, "mass.", 5) == 0) {
         name = key + 5;
         if (!find_mass(m, name, &i)) {
             tf_model_mass_list(m, names, sizeof names);
-            return tf_status_set(err, TF_EINPUT, "--set %s: unknown mass '%s' (masses: %s)",
-                                 assignment, name, names);
+            return tf_status_set(err, TF_EINPUT, "%s: unknown mass '%s' (masses: %s)", assignment,
+                                 name, names);
         }
         if (!(v > 0.0))
-            return tf_status_set(err, TF_EINPUT, "--set %s: a mass must be > 0 kg", assignment);
+            return tf_status_set(err, TF_EINPUT, "%s: a mass must be > 0 kg", assignment);
         m->mass[i].m = v;
         m->mass[i].line = 0;
         return TF_OK;
@@ -633,14 +646,17 @@ int tf_model_set(tf_model *m, const char *assignment, char *err)
         for (i = 0; i < m->n_link; i++)
             if (strcmp(m->link[i].name, name) == 0)
                 break;
-        if (i == m->n_link)
-            return tf_status_set(err, TF_EINPUT, "--set %s: unknown link '%s'", assignment, name);
+        if (i == m->n_link) {
+            tf_model_link_list(m, names, sizeof names);
+            return tf_status_set(err, TF_EINPUT, "%s: unknown link '%s' (links: %s)", assignment,
+                                 name, m->n_link ? names : "none");
+        }
         if (v < 0.0)
-            return tf_status_set(err, TF_EINPUT, "--set %s: k and c must be >= 0", assignment);
+            return tf_status_set(err, TF_EINPUT, "%s: k and c must be >= 0", assignment);
         if (dot[1] == 'k' ? (v == 0.0 && m->link[i].c == 0.0) : (v == 0.0 && m->link[i].k == 0.0))
             return tf_status_set(err, TF_EINPUT,
-                                 "--set %s: link '%s' would have neither spring nor damper",
-                                 assignment, name);
+                                 "%s: link '%s' would have neither spring nor damper", assignment,
+                                 name);
         if (dot[1] == 'k')
             m->link[i].k = v;
         else
@@ -649,6 +665,6 @@ int tf_model_set(tf_model *m, const char *assignment, char *err)
     }
 syntax:
     return tf_status_set(err, TF_EINPUT,
-                         "--set %s: expected mass.NAME=KG, link.NAME.k=VALUE or link.NAME.c=VALUE",
+                         "'%s': expected mass.NAME=KG, link.NAME.k=VALUE or link.NAME.c=VALUE",
                          assignment);
 }

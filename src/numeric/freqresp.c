@@ -498,12 +498,13 @@ int tf_freqresp_grid(double fmin, double fmax, size_t npts, double *f, char *err
     size_t i;
 
     if (!isfinite(fmin) || !isfinite(fmax) || !(fmin > 0.0))
-        return tf_status_set(err, TF_EINPUT, "frequencies must be finite and > 0 (got %g to %g)",
+        return tf_status_set(err, TF_EINPUT,
+                             "frequencies must be finite and > 0 Hz (got fmin %g Hz, fmax %g Hz)",
                              fmin, fmax);
     if (fmax < fmin)
-        return tf_status_set(err, TF_EINPUT, "--fmax %g is below --fmin %g", fmax, fmin);
+        return tf_status_set(err, TF_EINPUT, "fmax %g Hz is below fmin %g Hz", fmax, fmin);
     if (npts == 0 || npts > TF_MAX_POINTS)
-        return tf_status_set(err, TF_EINPUT, "--points must be 1 to %u, got %zu",
+        return tf_status_set(err, TF_EINPUT, "the number of frequencies must be 1 to %u, got %zu",
                              (unsigned)TF_MAX_POINTS, npts);
     if (npts == 1) {
         f[0] = fmax;
