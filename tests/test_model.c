@@ -67,9 +67,36 @@ static const bad_case bad_cases[] = {
     {"# only a comment\n\n", TF_EINPUT, "test.model:2: no 'mass' directive"},
     {"force a\n", TF_EINPUT, "test.model:1: no 'mass' directive"},
     {"mass ground 1\nforce ground\n", TF_EINPUT, "test.model:1: 'ground' is the inertial frame"},
-    {"mass a.b 1\nforce a\n", TF_EPARSE, "test.model:1: bad mass name 'a.b'"},
     {"mass a 1\nlink x=y a ground 1 1\nforce a\n", TF_EPARSE, "test.model:2: bad link name 'x=y'"},
     {"mass a 1\nforce a\x01\n", TF_EPARSE, "test.model:2: not a text file (byte 0x01 at column 8)"},
+    /* What editors and copies from a PDF leave: named, with line and column
+     * (counted in characters: the 'é' on line 1 is one column). */
+    {"# d\xc3\xa9j\xc3\xa0\nmass a 1\nforce\xc2\xa0"
+     "a\n",
+     TF_EPARSE, "test.model:3:6: no-break space (U+00A0): use a plain space"},
+    {"mass a\xc3\xa9 1\xc2\xa0\nforce a\n", TF_EPARSE,
+     "test.model:1:10: no-break space (U+00A0): use a plain space"},
+    {"mass a 1\nlink l a\xe2\x80\x8b ground 1 1\nforce a\n", TF_EPARSE,
+     "test.model:2:9: zero-width space (U+200B): delete it"},
+    {"mass a 1\nforce\xe2\x80\xaf a\n", TF_EPARSE,
+     "test.model:2:6: narrow no-break space (U+202F): use a plain space"},
+    {"mass a 1\n\xef\xbb\xbf force a\n", TF_EPARSE,
+     "test.model:2:1: byte-order mark (U+FEFF) inside the file: delete it"},
+    {"mass a 1\rforce a\n", TF_EPARSE,
+     "test.model:1:9: carriage return (CR) inside a line: use LF or CRLF line ends"},
+    {"# old Mac line ends\rmass a 1\rforce a\r", TF_EPARSE,
+     "test.model:1:20: carriage return (CR) inside a line"},
+    {"mass sitzfl\xc3\xa4"
+     "che 1\nforce a\n",
+     TF_EPARSE,
+     "test.model:1:12: mass name 'sitzfl\xc3\xa4"
+     "che' has a character that is not ASCII: names "
+     "are ASCII letters (A-Z, a-z), digits (0-9), '_' and '-'"},
+    {"mass a 1\nlink \xce\xb1 a ground 1 1\nforce a\n", TF_EPARSE,
+     "test.model:2:6: link name '\xce\xb1' has a character that is not ASCII"},
+    {"mass a.b 1\nforce a\n", TF_EPARSE,
+     "test.model:1: bad mass name 'a.b' (names are ASCII letters (A-Z, a-z), digits (0-9), '_' "
+     "and '-', at most 63 of them)"},
     {"mass a 1\n\x7f"
      "ELF\n",
      TF_EPARSE, "test.model:2: not a text file (byte 0x7f"},
@@ -106,6 +133,60 @@ static void test_empty_and_binary(void **state)
     assert_string_equal(err, "e.model:1: empty file: expected a model");
     assert_int_equal(tf_model_parse(nul_text, sizeof nul_text - 1, "n.model", &m, err), TF_EPARSE);
     assert_string_equal(err, "n.model:2: not a text file (byte 0x00 at column 8)");
+}
+
+/* A UTF-8 byte-order mark at the start is skipped, CRLF line ends and
+ * UTF-8 (even a no-break space) in comments are fine: the same model. */
+static void test_editor_files(void **state)
+{
+    static const char plain[] = "mass seat 15.3\nlink cushion seat ground 3000 60\nforce seat\n";
+    static const char edited[] = "\xef\xbb\xbfmass seat 15.3\r\n"
+                                 "link cushion seat ground 3000 60 # \xc2\xa0Sitzfl\xc3\xa4"
+                                 "che\r\n"
+                                 "force seat\r\n";
+    tf_model *a = parse_model(plain), *b = parse_model(edited), *m = NULL;
+    char err[TF_ERRLEN];
+
+    (void)state;
+    assert_int_equal(b->n_mass, 1);
+    assert_string_equal(b->mass[0].name, "seat");
+    assert_true(b->mass[0].m == a->mass[0].m);
+    assert_true(b->link[0].k == a->link[0].k && b->link[0].c == a->link[0].c);
+    /* A mark alone is an empty file. */
+    assert_int_equal(tf_model_parse("\xef\xbb\xbf", 3, "bom.model", &m, err), TF_EINPUT);
+    assert_string_equal(err, "bom.model:1: empty file: expected a model");
+    tf_model_free(a);
+    tf_model_free(b);
+}
+
+/* The path "-" reads standard input, named "stdin" in messages. */
+static void test_read_stdin(void **state)
+{
+    char path[] = "/tmp/test_model_stdinXXXXXX", err[TF_ERRLEN];
+    int fd = mkstemp(path);
+    FILE *fp;
+    tf_model *m = NULL;
+
+    (void)state;
+    assert_true(fd >= 0);
+    fp = fdopen(fd, "w");
+    assert_non_null(fp);
+    fputs("mass a 2.5\nlink l a ground 1 1\nforce a\nmass b 0\n", fp);
+    fclose(fp);
+    assert_non_null(freopen(path, "rb", stdin));
+    assert_int_equal(tf_model_read("-", &m, err), TF_EINPUT);
+    assert_null(m);
+    assert_string_equal(err, "stdin:4: mass 'b' must be > 0 kg, got '0'");
+    fp = fopen(path, "w");
+    assert_non_null(fp);
+    fputs("mass a 2.5\nlink l a ground 1 1\nforce a\n", fp);
+    fclose(fp);
+    assert_non_null(freopen(path, "rb", stdin));
+    assert_int_equal(tf_model_read("-", &m, err), TF_OK);
+    assert_string_equal(m->source, "stdin");
+    assert_true(m->mass[0].m == 2.5);
+    tf_model_free(m);
+    remove(path);
 }
 
 static void test_limits(void **state)
@@ -263,10 +344,11 @@ static void test_set(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_bad_inputs),  cmocka_unit_test(test_empty_and_binary),
-        cmocka_unit_test(test_limits),      cmocka_unit_test(test_too_many_masses),
-        cmocka_unit_test(test_valid_model), cmocka_unit_test(test_builtin_paper_model),
-        cmocka_unit_test(test_topology),    cmocka_unit_test(test_set),
+        cmocka_unit_test(test_bad_inputs),   cmocka_unit_test(test_empty_and_binary),
+        cmocka_unit_test(test_limits),       cmocka_unit_test(test_too_many_masses),
+        cmocka_unit_test(test_valid_model),  cmocka_unit_test(test_builtin_paper_model),
+        cmocka_unit_test(test_topology),     cmocka_unit_test(test_set),
+        cmocka_unit_test(test_editor_files), cmocka_unit_test(test_read_stdin),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -11,7 +11,8 @@
  * One mass carries the input force; some masses are the default outputs.
  *
  * The netlist format, one directive a line, '#' to the end of a line is a
- * comment:
+ * comment (any UTF-8 there; a UTF-8 byte-order mark at the start of the
+ * file is skipped, LF or CRLF line ends):
  *
  *   units  kgf 9.81          k and c below are in kgf units (x 9.81); or: units si
  *   mass   NAME KG
@@ -60,14 +61,21 @@ typedef struct tf_model {
 } tf_model;
 
 /* Parses a netlist held in text[0..len) (need not be NUL-terminated); source
- * names it in messages ("seated12.model:14: ...").  On success *out is a new
+ * names it in messages ("seated12.model:14: ...").  Names are ASCII letters,
+ * digits, '_' and '-'.  A character that would make a line read otherwise
+ * than it looks is refused with its column ("m.model:3:9: no-break space
+ * (U+00A0): use a plain space"): a carriage return inside a line, and
+ * outside comments a no-break, narrow no-break or zero-width space or a
+ * byte-order mark (one at the very start of text is skipped).  On success *out is a new
  * model the caller frees with tf_model_free.  On failure *out is NULL and err
  * holds "SOURCE:LINE: what was wrong" (TF_EPARSE for syntax, TF_EINPUT for
  * content that parses but is not a valid model). */
 int tf_model_parse(const char *text, size_t len, const char *source, tf_model **out, char *err);
 
-/* Reads and parses the file at path (see tf_model_parse).  TF_EIO with
- * "cannot open 'path': reason" when it cannot be read. */
+/* Reads and parses the file at path (see tf_model_parse); the path "-"
+ * reads standard input to its end (named "stdin" in messages; stdin is
+ * left open).  TF_EIO with "cannot open 'path': reason" when it cannot be
+ * read. */
 int tf_model_read(const char *path, tf_model **out, char *err);
 
 /* Parses the paper's model that is built into the binary (data/seated12.model). */

@@ -25,7 +25,8 @@ typedef struct {
     char force[TF_NAMELEN];
     char (*outname)[TF_NAMELEN];
     size_t n_outname;
-    char **field; /* MAX_FIELDS pointers into the current line */
+    char **field;     /* MAX_FIELDS pointers into the current line */
+    const char *text; /* the current line, which the fields point into */
     unsigned units_line, last_line;
 } parser;
 
@@ -80,13 +81,78 @@ static int parse_number(const parser *p, unsigned line, const char *what, const 
     return TF_OK;
 }
 
+/* The 1-based column of byte off of line, counted in characters (UTF-8
+ * continuation bytes do not start one), as editors number columns. */
+static size_t column(const char *line, size_t off)
+{
+    size_t i, col = 1;
+
+    for (i = 0; i < off; i++)
+        col += ((unsigned char)line[i] & 0xc0) != 0x80;
+    return col;
+}
+
+/* Names are ASCII so that they mean the same in every tool a model meets
+ * (gnuplot, LaTeX, tsv headers, MATLAB variable names). */
+#define NAME_RULE "names are ASCII letters (A-Z, a-z), digits (0-9), '_' and '-'"
+
 static int check_name(const parser *p, unsigned line, const char *kind, const char *name, char *err)
 {
-    if (!valid_name(name))
-        return tf_status_set(err, TF_EPARSE,
-                             "%s:%u: bad %s name '%.80s' (letters, digits, '_' and '-', at most "
-                             "%d of them)",
-                             p->source, line, kind, name, TF_NAMELEN - 1);
+    size_t i;
+
+    if (valid_name(name))
+        return TF_OK;
+    for (i = 0; name[i] != '\0'; i++)
+        if ((unsigned char)name[i] >= 0x80)
+            return tf_status_set(err, TF_EPARSE,
+                                 "%s:%u:%zu: %s name '%.80s' has a character that is not ASCII: "
+                                 "%s",
+                                 p->source, line, column(p->text, (size_t)(name + i - p->text)),
+                                 kind, name, NAME_RULE);
+    return tf_status_set(err, TF_EPARSE, "%s:%u: bad %s name '%.80s' (%s, at most %d of them)",
+                         p->source, line, kind, name, NAME_RULE, TF_NAMELEN - 1);
+}
+
+/* Characters an editor or a copy from a web page or a PDF leaves in a line
+ * that look like (or are invisible next to) a plain space. */
+static const struct {
+    const char *bytes, *what, *fix;
+} invisible[] = {
+    {"\xc2\xa0", "no-break space (U+00A0)", "use a plain space"},
+    {"\xe2\x80\x8b", "zero-width space (U+200B)", "delete it"},
+    {"\xef\xbb\xbf", "byte-order mark (U+FEFF) inside the file", "delete it"},
+    {"\xe2\x80\xaf", "narrow no-break space (U+202F)", "use a plain space"},
+};
+
+/*
+ * Refuses, with its line and column, a character that would make a line
+ * read differently than it looks: a carriage return that does not end the
+ * line (a CRLF line end is fine; a lone CR shows as a line break in an
+ * editor, even inside a comment), and in the directive part (before any
+ * '#': a comment may hold any UTF-8) the invisible spaces above.
+ */
+static int check_chars(const parser *p, unsigned line, const char *s, size_t n, char *err)
+{
+    size_t i, k;
+    int comment = 0;
+
+    for (i = 0; i < n; i++) {
+        if (s[i] == '\r' && i + 1 < n)
+            return tf_status_set(err, TF_EPARSE,
+                                 "%s:%u:%zu: carriage return (CR) inside a line: use LF or CRLF "
+                                 "line ends",
+                                 p->source, line, column(s, i));
+        comment |= s[i] == '#';
+        if (comment || (unsigned char)s[i] < 0x80)
+            continue;
+        for (k = 0; k < sizeof invisible / sizeof *invisible; k++) {
+            size_t len = strlen(invisible[k].bytes);
+
+            if (i + len <= n && memcmp(s + i, invisible[k].bytes, len) == 0)
+                return tf_status_set(err, TF_EPARSE, "%s:%u:%zu: %s: %s", p->source, line,
+                                     column(s, i), invisible[k].what, invisible[k].fix);
+        }
+    }
     return TF_OK;
 }
 
@@ -323,7 +389,10 @@ static size_t split_fields(char *s, char **f)
 static int parse_line(parser *p, unsigned line, char *text, char *err)
 {
     char **f = p->field;
-    size_t nf = split_fields(text, f);
+    size_t nf;
+
+    p->text = text;
+    nf = split_fields(text, f);
 
     if (nf == 0)
         return TF_OK;
@@ -418,6 +487,12 @@ int tf_model_parse(const char *text, size_t len, const char *source, tf_model **
     if (len > TF_MAX_FILE)
         return tf_status_set(err, TF_EINPUT, "%s:1: file is %zu bytes, more than the limit of %u",
                              source, len, (unsigned)TF_MAX_FILE);
+    /* A UTF-8 byte-order mark, which some editors write first, says nothing
+     * to a parser of ASCII directives: skip it. */
+    if (len >= 3 && memcmp(text, "\xef\xbb\xbf", 3) == 0) {
+        text += 3;
+        len -= 3;
+    }
     if (len == 0)
         return tf_status_set(err, TF_EINPUT, "%s:1: empty file: expected a model", source);
     p.m = calloc(1, sizeof *p.m);
@@ -450,7 +525,9 @@ int tf_model_parse(const char *text, size_t len, const char *source, tf_model **
         }
         memcpy(buf, text + pos, n);
         buf[n] = '\0';
-        rc = parse_line(&p, line, buf, err);
+        rc = check_chars(&p, line, buf, n, err);
+        if (rc == TF_OK)
+            rc = parse_line(&p, line, buf, err);
         if (rc != TF_OK)
             goto done;
         pos += n + 1;
@@ -470,51 +547,59 @@ done:
     return TF_OK;
 }
 
-int tf_model_read(const char *path, tf_model **out, char *err)
+/* Reads all of fp, at most one byte past TF_MAX_FILE (so that an oversized
+ * or endless input is refused without reading all of it), into *text
+ * (caller frees) and *len. */
+static int slurp(FILE *fp, const char *name, char **text, size_t *len, char *err)
 {
-    FILE *fp;
-    char *text = NULL;
-    size_t len = 0, cap = 0, got;
-    int rc;
+    size_t cap = 0, got;
 
-    *out = NULL;
-    fp = fopen(path, "rb");
-    if (fp == NULL)
-        return tf_status_set(err, TF_EIO, "cannot open '%s': %s", path, strerror(errno));
-    /* Read at most one byte past the limit, so that an oversized (or endless)
-     * input is refused without reading all of it. */
+    *text = NULL;
+    *len = 0;
     for (;;) {
-        if (len == cap) {
+        if (*len == cap) {
             char *nt;
 
             cap = cap ? 2 * cap : 65536;
             if (cap > (size_t)TF_MAX_FILE + 1)
                 cap = (size_t)TF_MAX_FILE + 1;
-            nt = realloc(text, cap);
-            if (nt == NULL) {
-                rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-                goto done;
-            }
-            text = nt;
+            nt = realloc(*text, cap);
+            if (nt == NULL)
+                return tf_status_set(err, TF_ENOMEM, "out of memory");
+            *text = nt;
         }
-        got = fread(text + len, 1, cap - len, fp);
-        len += got;
-        if (got == 0 || len > TF_MAX_FILE)
+        got = fread(*text + *len, 1, cap - *len, fp);
+        *len += got;
+        if (got == 0 || *len > TF_MAX_FILE)
             break;
     }
-    if (ferror(fp)) {
-        rc = tf_status_set(err, TF_EIO, "cannot read '%s': %s", path, strerror(errno));
-        goto done;
-    }
-    if (len > TF_MAX_FILE) {
-        rc = tf_status_set(err, TF_EINPUT, "%s:1: file is larger than the limit of %u bytes", path,
-                           (unsigned)TF_MAX_FILE);
-        goto done;
-    }
-    rc = tf_model_parse(text, len, path, out, err);
-done:
+    if (ferror(fp))
+        return tf_status_set(err, TF_EIO, "cannot read '%s': %s", name, strerror(errno));
+    if (*len > TF_MAX_FILE)
+        return tf_status_set(err, TF_EINPUT, "%s:1: file is larger than the limit of %u bytes",
+                             name, (unsigned)TF_MAX_FILE);
+    return TF_OK;
+}
+
+int tf_model_read(const char *path, tf_model **out, char *err)
+{
+    int from_stdin = strcmp(path, "-") == 0;
+    const char *name = from_stdin ? "stdin" : path;
+    FILE *fp;
+    char *text = NULL;
+    size_t len = 0;
+    int rc;
+
+    *out = NULL;
+    fp = from_stdin ? stdin : fopen(path, "rb");
+    if (fp == NULL)
+        return tf_status_set(err, TF_EIO, "cannot open '%s': %s", path, strerror(errno));
+    rc = slurp(fp, name, &text, &len, err);
+    if (rc == TF_OK)
+        rc = tf_model_parse(text, len, name, out, err);
     free(text);
-    fclose(fp);
+    if (!from_stdin)
+        fclose(fp);
     return rc;
 }
 
