@@ -103,10 +103,10 @@ static void test_small_latex(void **state)
 static void test_paper_corrections(void **state)
 {
     tf_model *m = NULL;
-    char err[TF_ERRLEN], *t;
+    char *t;
 
     (void)state;
-    assert_int_equal(tf_model_builtin(&m, err), TF_OK);
+    m = paper_model();
     t = equations(m, TF_EQ_TEXT);
     assert_contains(t, "z1'' = 1/m1 (f - BL z1' - KL z1 + BL z2' + KL z2)\n");
     assert_contains(t, "z2'' = 1/m2 (BL z1' + KL z1 - (BL + BA + BB) z2' - (KL + KA + KB) z2 + "
@@ -142,12 +142,12 @@ static void test_matrices_match_ss(void **state)
                               "link e r p 12.3456 0.0789\nforce q\n");
     tf_ss *ss = NULL;
     size_t out = 0, i, j, n = 4;
-    char err[TF_ERRLEN], *t, *pos;
+    char *t, *pos;
     const char *hdr[2] = {"B (N s/m), row by row:\n", "K (N/m), row by row:\n"};
     int which;
 
     (void)state;
-    assert_int_equal(tf_ss_build(m, &out, 1, &ss, err), TF_OK);
+    ss = build_ss(m, &out, 1);
     t = equations(m, TF_EQ_TEXT);
     for (which = 0; which < 2; which++) {
         const double *x = which ? ss->kmat : ss->bmat;

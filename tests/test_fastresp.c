@@ -9,15 +9,6 @@
 
 #include <stdlib.h>
 
-static tf_ss *build(const tf_model *m)
-{
-    tf_ss *ss = NULL;
-    char err[TF_ERRLEN];
-
-    assert_int_equal(tf_ss_build(m, m->output, m->n_output, &ss, err), TF_OK);
-    return ss;
-}
-
 static tf_fastresp *fast(const tf_ss *ss, double wmin, double wmax)
 {
     tf_fastresp *f = NULL;
@@ -80,7 +71,7 @@ static void test_paper_vs_zgesv(void **state)
     size_t i, k;
 
     (void)state;
-    assert_int_equal(tf_model_builtin(&m, err), TF_OK);
+    m = paper_model();
     ss = build(m);
     f = fast(ss, 2 * M_PI * 0.01, 2 * M_PI * 1000.0);
     if (!tf_fastresp_is_fast(f))
@@ -122,7 +113,7 @@ static void test_threaded_sweep(void **state)
     size_t i, k;
 
     (void)state;
-    assert_int_equal(tf_model_builtin(&m, err), TF_OK);
+    m = paper_model();
     ss = build(m);
     f = fast(ss, 0.1, 1e3);
     assert_int_equal(tf_freqresp_grid(0.1, 1e3, nf, w, err), TF_OK);

@@ -7,24 +7,6 @@
 
 #include <stdlib.h>
 
-static tf_ss *build(const tf_model *m)
-{
-    tf_ss *ss = NULL;
-    char err[TF_ERRLEN];
-
-    assert_int_equal(tf_ss_build(m, m->output, m->n_output, &ss, err), TF_OK);
-    return ss;
-}
-
-static tf_model *paper_model(void)
-{
-    tf_model *m = NULL;
-    char err[TF_ERRLEN];
-
-    assert_int_equal(tf_model_builtin(&m, err), TF_OK);
-    return m;
-}
-
 /* One mass on a spring and damper to ground: H = 1 / (k - m w^2 + j c w). */
 static void test_one_mass_closed_form(void **state)
 {

@@ -15,16 +15,6 @@
  * generalized eigen-solution to 1e-9 relative. */
 #define ORACLE_TOL 1e-9
 
-static tf_ss *build_all(const tf_model *m)
-{
-    tf_ss *ss = NULL;
-    char err[TF_ERRLEN] = "";
-    size_t out = 0;
-
-    assert_int_equal(tf_ss_build(m, &out, 1, &ss, err), TF_OK);
-    return ss;
-}
-
 static tf_modes *modes_of(const tf_model *m, const tf_ss *ss)
 {
     tf_modes *md = NULL;
@@ -77,7 +67,7 @@ static void test_one_mass(void **state)
 {
     tf_model *m = parse_model("units si\nmass m 3.17\nlink s m ground 1234.5 7.7\nforce m\n"
                               "output m\n");
-    tf_ss *ss = build_all(m);
+    tf_ss *ss = build_first(m);
     tf_modes *md = modes_of(m, ss);
 
     (void)state;
@@ -102,7 +92,7 @@ static void test_two_masses(void **state)
     double disc = sqrt(qb * qb - 4.0 * qa * qc);
     /* The smaller root without cancellation: l1 = 2c / (-b + disc). */
     double lam[2] = {2.0 * qc / (-qb + disc), (-qb + disc) / (2.0 * qa)};
-    tf_ss *ss = build_all(m);
+    tf_ss *ss = build_first(m);
     tf_modes *md = modes_of(m, ss);
     size_t j;
 
@@ -131,7 +121,7 @@ static void test_floating_pair(void **state)
     tf_model *m = parse_model("units si\nmass a 3.71\nmass b 1.29\nlink j a b 517.3 2.9\n"
                               "force a\noutput b\n");
     double want[2] = {1.0, -3.71 / 1.29};
-    tf_ss *ss = build_all(m);
+    tf_ss *ss = build_first(m);
     tf_modes *md = modes_of(m, ss);
 
     (void)state;
@@ -159,7 +149,7 @@ static void test_damper_grounded(void **state)
                               "link cg c ground 2900 1.1\nlink ca c a 0 0.8\nforce a\n"
                               "output b\n");
     double w_ab = sqrt(410.0 * (1.0 / 1.7 + 1.0 / 0.93)), w_c = sqrt(2900.0 / 2.2);
-    tf_ss *ss = build_all(m);
+    tf_ss *ss = build_first(m);
     tf_modes *md = modes_of(m, ss);
 
     (void)state;
@@ -182,7 +172,6 @@ static void test_damper_grounded(void **state)
 static void test_paper_vs_qz(void **state)
 {
     tf_model *m = NULL;
-    char err[TF_ERRLEN] = "";
     tf_ss *ss;
     tf_modes *md;
     size_t n, i, j, *order;
@@ -190,8 +179,8 @@ static void test_paper_vs_qz(void **state)
     double *k, *mm, *ar, *ai, *be, *vr, *lam, worst_f = 0.0, worst_s = 0.0;
 
     (void)state;
-    assert_int_equal(tf_model_builtin(&m, err), TF_OK);
-    ss = build_all(m);
+    m = paper_model();
+    ss = build_first(m);
     md = modes_of(m, ss);
     n = md->n;
     ln = (lapack_int)n;
@@ -263,7 +252,7 @@ static void test_damped_one_mass(void **state)
 {
     tf_model *m = parse_model("units si\nmass m 3.17\nlink s m ground 1234.5 7.7\nforce m\n"
                               "output m\n");
-    tf_ss *ss = build_all(m);
+    tf_ss *ss = build_first(m);
     tf_damped_mode *dm = NULL;
     size_t count = 0;
     char err[TF_ERRLEN] = "";
@@ -287,7 +276,7 @@ static void test_damped_floating(void **state)
 {
     tf_model *m = parse_model("units si\nmass a 3.71\nmass b 1.29\nlink j a b 517.3 2.9\n"
                               "force a\noutput b\n");
-    tf_ss *ss = build_all(m);
+    tf_ss *ss = build_first(m);
     tf_damped_mode *dm = NULL;
     size_t count = 0, j, pairs = 0;
     char err[TF_ERRLEN] = "";
@@ -303,8 +292,8 @@ static void test_damped_floating(void **state)
     tf_ss_free(ss);
     tf_model_free(m);
     m = NULL;
-    assert_int_equal(tf_model_builtin(&m, err), TF_OK);
-    ss = build_all(m);
+    m = paper_model();
+    ss = build_first(m);
     assert_int_equal(tf_modes_damped(ss, &dm, &count, err), TF_OK);
     assert_int_equal(count, 20);
     for (j = 1; j < count; j++) {

@@ -9,15 +9,6 @@
 #include <float.h>
 #include <stdlib.h>
 
-static tf_ss *build(const tf_model *m)
-{
-    tf_ss *ss = NULL;
-    char err[TF_ERRLEN];
-
-    assert_int_equal(tf_ss_build(m, m->output, m->n_output, &ss, err), TF_OK);
-    return ss;
-}
-
 /* Peaks of output k of ss for quantity q on npts log points from wmin to
  * wmax plus the pole detail; *np peaks, the caller frees the array. */
 static tf_peak *find(const tf_ss *ss, tf_quantity q, size_t k, double wmin, double wmax,

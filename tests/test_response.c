@@ -32,15 +32,6 @@ static double complex eval1(tf_response *r, double w, tf_response_kind kind)
     return v[0];
 }
 
-static tf_model *paper_model(void)
-{
-    tf_model *m = NULL;
-    char err[TF_ERRLEN];
-
-    assert_int_equal(tf_model_builtin(&m, err), TF_OK);
-    return m;
-}
-
 /* One free mass: a = F / m at every frequency, so M = m, Z = jwm, T = 1,
  * and there is no body beyond the force mass. */
 static void test_free_mass(void **state)
@@ -263,12 +254,11 @@ static void test_paper_body_mass_oracle(void **state)
     const size_t nd = 12, nb = 11;
     lapack_complex_double d[121], rhs[11];
     lapack_int ipiv[11];
-    char err[TF_ERRLEN];
     double f;
     size_t i, j, l;
 
     (void)state;
-    assert_int_equal(tf_ss_build(m, m->output, m->n_output, &ss, err), TF_OK);
+    ss = build(m);
     for (f = 0.0123; f < 300.0; f *= 1.37) {
         double w = 2 * M_PI * f;
         double complex want = 0.0, got;
@@ -313,7 +303,7 @@ static void test_against_lu(void **state)
     double f;
 
     (void)state;
-    assert_int_equal(tf_ss_build(m, all, 4, &ss, err), TF_OK);
+    ss = build_ss(m, all, 4);
     assert_int_equal(tf_freqresp_alloc(ss, TF_FREQ_LU, &lu, err), TF_OK);
     assert_rel(tf_response_total_mass(r), 7.1 + 2.3 + 3.9 + 0.77, 1e-15);
     for (f = 0.05; f < 200.0; f *= 1.29) {

@@ -6,20 +6,6 @@
 
 #include <stdlib.h>
 
-static tf_ss *build_all(const tf_model *m)
-{
-    tf_ss *ss = NULL;
-    size_t *out = malloc(m->n_mass * sizeof *out), i;
-    char err[TF_ERRLEN];
-
-    assert_non_null(out);
-    for (i = 0; i < m->n_mass; i++)
-        out[i] = i;
-    assert_int_equal(tf_ss_build(m, out, m->n_mass, &ss, err), TF_OK);
-    free(out);
-    return ss;
-}
-
 /* 1 where entry (i, j) of an nd x nd matrix may change when link l (or
  * mass `mass`, if l is -1) changes: the link's two masses' rows/columns. */
 static int touched(const tf_model *m, long l, size_t mass, size_t i, size_t j)
@@ -87,14 +73,14 @@ static void check_set(const char *assignment, long link, size_t mass, char which
     char err[TF_ERRLEN];
     size_t i;
 
-    assert_int_equal(tf_model_builtin(&base, err), TF_OK);
+    base = paper_model();
     set = tf_model_copy(base);
     assert_non_null(set);
     assert_int_equal(tf_model_set(set, assignment, err), TF_OK);
     ref = parse_model(expect_text);
-    s0 = build_all(base);
-    s1 = build_all(set);
-    s2 = build_all(ref);
+    s0 = build_every(base);
+    s1 = build_every(set);
+    s2 = build_every(ref);
     assert_only(s0, s1, base, link, mass, which);
     /* The --set model is the model file with the value edited, bit for bit. */
     for (i = 0; i < s1->n * s1->n; i++)
@@ -165,11 +151,11 @@ static void test_set_table1(void **state)
     size_t i;
 
     (void)state;
-    assert_int_equal(tf_model_builtin(&a, err), TF_OK);
+    a = paper_model();
     assert_int_equal(tf_model_set(a, "mass.seat=12", err), TF_OK);
     assert_int_equal(tf_model_read("data/seated12-table1.model", &b, err), TF_OK);
-    sa = build_all(a);
-    sb = build_all(b);
+    sa = build_every(a);
+    sb = build_every(b);
     assert_memory_equal(sa->a, sb->a, sa->n * sa->n * sizeof *sa->a);
     assert_memory_equal(sa->b, sb->b, sa->n * sizeof *sa->b);
     for (i = 0; i < a->n_mass; i++)
@@ -193,7 +179,7 @@ static void test_set_errors(void **state)
     size_t i;
 
     (void)state;
-    assert_int_equal(tf_model_builtin(&m, err), TF_OK);
+    m = paper_model();
     c = tf_model_copy(m);
     for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         err[0] = '\0';
@@ -271,7 +257,7 @@ static void test_sweep_models(void **state)
     size_t i, l;
 
     (void)state;
-    assert_int_equal(tf_model_builtin(&m, err), TF_OK);
+    m = paper_model();
     assert_int_equal(tf_sweep_parse("link.D.c=100:500:7", &s, err), TF_OK);
     for (i = 0; i < s.n; i++) {
         assert_int_equal(tf_sweep_model(m, &s, i, &v, err), TF_OK);

@@ -75,15 +75,6 @@ static double normwise(const struct run *r, size_t i, int q, const double *want)
     return num / den;
 }
 
-static tf_ss *build(const tf_model *m, const size_t *out, size_t p)
-{
-    tf_ss *ss = NULL;
-    char err[TF_ERRLEN] = "";
-
-    assert_int_equal(tf_ss_build(m, out, p, &ss, err), TF_OK);
-    return ss;
-}
-
 /* ---- one mass on a spring and damper: closed forms -------------------- */
 
 static const char one_mass[] = "units si\n"
@@ -97,7 +88,7 @@ static void test_one_mass_impulse(void **state)
 {
     tf_model *m = parse_model(one_mass);
     size_t out = 0, ns = 1501, k;
-    tf_ss *ss = build(m, &out, 1);
+    tf_ss *ss = build_ss(m, &out, 1);
     tf_input in = {TF_INPUT_IMPULSE, 0.0, 0.0};
     double mm = 2.37, kk = 873.1, cc = 5.13, sg = cc / (2.0 * mm);
     double wd = sqrt(kk / mm - sg * sg), dt = 2e-3;
@@ -136,7 +127,7 @@ static void test_one_mass_sine(void **state)
 {
     tf_model *m = parse_model(one_mass);
     size_t out = 0, ns = 2001, k;
-    tf_ss *ss = build(m, &out, 1);
+    tf_ss *ss = build_ss(m, &out, 1);
     double amp = 15.3, fhz = 3.17, w = 2.0 * M_PI * fhz;
     tf_input in = {TF_INPUT_SINE, amp, fhz};
     double mm = 2.37, kk = 873.1, cc = 5.13, sg = cc / (2.0 * mm);
@@ -182,7 +173,7 @@ static void test_floating_impulse(void **state)
     tf_model *m = parse_model("units si\nmass a 3.71\nmass b 1.29\nlink j a b 517.3 2.9\n"
                               "force a\noutput a b\n");
     size_t out[2] = {0, 1}, ns = 3001, k, i;
-    tf_ss *ss = build(m, out, 2);
+    tf_ss *ss = build_ss(m, out, 2);
     tf_input in = {TF_INPUT_IMPULSE, 0.0, 0.0};
     double m1 = 3.71, m2 = 1.29, mt = m1 + m2, mu = m1 * m2 / mt, kk = 517.3, cc = 2.9;
     double sg = cc / (2.0 * mu), wd = sqrt(kk / mu - sg * sg), dt = 1e-3;
@@ -363,7 +354,7 @@ static void two_methods(tf_model *m, const char *const names[3], const tf_input 
 
     for (i = 0; i < 3; i++)
         assert_int_equal(tf_model_find_mass(m, names[i], &out[i]), TF_OK);
-    ss = build(m, out, 3);
+    ss = build_ss(m, out, 3);
     n = ss->n;
     for (i = 0; i < m->n_mass; i++)
         mtotal += m->mass[i].m;
@@ -459,9 +450,8 @@ static void paper_two_methods(const tf_input *in, double dt, size_t ns, int dire
 {
     static const char *const names[3] = {"head", "lumbar", "seat"};
     tf_model *m = NULL;
-    char err[TF_ERRLEN] = "";
 
-    assert_int_equal(tf_model_builtin(&m, err), TF_OK);
+    m = paper_model();
     two_methods(m, names, in, dt, ns, direct_check);
 }
 
@@ -510,7 +500,7 @@ static void test_undamped_long(void **state)
                               "link p a b 3300 0\nlink q b c 870 0\nlink r c d 5100 0\n"
                               "force a\noutput d b\n");
     size_t out[2] = {3, 1}, ns = 60001, k, i, j;
-    tf_ss *ss = build(m, out, 2);
+    tf_ss *ss = build_ss(m, out, 2);
     tf_modes *md = NULL;
     char err[TF_ERRLEN] = "";
     tf_input in = {TF_INPUT_IMPULSE, 0.0, 0.0};
@@ -608,7 +598,7 @@ static void test_errors(void **state)
 {
     tf_model *m = parse_model(one_mass);
     size_t out = 0;
-    tf_ss *ss = build(m, &out, 1);
+    tf_ss *ss = build_ss(m, &out, 1);
     tf_timeresp *w = NULL;
     char err[TF_ERRLEN] = "";
     tf_input bad = {TF_INPUT_SINE, 1.0, 0.0};

@@ -9,15 +9,6 @@
 #include <lapacke.h>
 #include <stdlib.h>
 
-static tf_ss *build(const tf_model *m)
-{
-    tf_ss *ss = NULL;
-    char err[TF_ERRLEN];
-
-    assert_int_equal(tf_ss_build(m, m->output, m->n_output, &ss, err), TF_OK);
-    return ss;
-}
-
 static tf_zpk *zpk_of(const tf_ss *ss, tf_quantity q)
 {
     tf_zpk *z = NULL;
@@ -174,15 +165,6 @@ static void test_damper_only(void **state)
     tf_zpk_free(z);
     tf_ss_free(ss);
     tf_model_free(mod);
-}
-
-static tf_model *paper_model(void)
-{
-    tf_model *m = NULL;
-    char err[TF_ERRLEN];
-
-    assert_int_equal(tf_model_builtin(&m, err), TF_OK);
-    return m;
 }
 
 /* Relative degrees of seat, head and lumbar (2, 7, 4: the dampers on the

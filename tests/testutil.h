@@ -9,11 +9,13 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cmocka.h>
 
 #include "tfgen/model.h"
+#include "tfgen/ss.h"
 #include "tfgen/status.h"
 
 /* Fails the test, printing both values, unless |got - want| <= rtol |want|. */
@@ -66,6 +68,62 @@ static inline tf_model *parse_model(const char *text)
         print_error("model did not parse: %s\n", err);
     assert_int_equal(rc, TF_OK);
     return m;
+}
+
+/* The paper's model built into the library; fails the test if it does not load. */
+static inline tf_model *paper_model(void)
+{
+    tf_model *m = NULL;
+    char err[TF_ERRLEN] = "";
+    int rc = tf_model_builtin(&m, err);
+
+    if (rc != TF_OK)
+        print_error("the built-in model did not load: %s\n", err);
+    assert_int_equal(rc, TF_OK);
+    return m;
+}
+
+/* The state space of m for the outputs out[0..p); fails the test if it
+ * cannot be built.  Free with tf_ss_free. */
+static inline tf_ss *build_ss(const tf_model *m, const size_t *out, size_t p)
+{
+    tf_ss *ss = NULL;
+    char err[TF_ERRLEN] = "";
+    int rc = tf_ss_build(m, out, p, &ss, err);
+
+    if (rc != TF_OK)
+        print_error("the state space did not build: %s\n", err);
+    assert_int_equal(rc, TF_OK);
+    return ss;
+}
+
+/* The state space for the model's own outputs. */
+static inline tf_ss *build(const tf_model *m)
+{
+    return build_ss(m, m->output, m->n_output);
+}
+
+/* The state space with the first mass as its one output (for results
+ * that do not depend on the outputs: poles, modes). */
+static inline tf_ss *build_first(const tf_model *m)
+{
+    static const size_t first = 0;
+
+    return build_ss(m, &first, 1);
+}
+
+/* The state space with every mass as an output, in mass order. */
+static inline tf_ss *build_every(const tf_model *m)
+{
+    size_t *out = malloc(m->n_mass * sizeof *out), i;
+    tf_ss *ss;
+
+    assert_non_null(out);
+    for (i = 0; i < m->n_mass; i++)
+        out[i] = i;
+    ss = build_ss(m, out, m->n_mass);
+    free(out);
+    return ss;
 }
 
 #endif
