@@ -40,16 +40,61 @@ static void normalise(double *phi, size_t n)
         phi[i] = phi[i] * scale + 0.0; /* + 0.0: no -0 in the output */
 }
 
+/*
+ * The modes from dsygv's w2[0..n) and M-orthonormal vectors vec (column
+ * j for w2[j]) into md: the first md->n_rigid are the exact rigid-body
+ * modes, the indicators of the spring-free parts part[] (TF_ENUMERIC when
+ * dsygv finds w^2 far from 0 there), the rest elastic, normalised.
+ */
+static int fill_modes(const tf_ss *ss, const double *w2, const double *vec, const size_t *part,
+                      tf_modes *md, char *err)
+{
+    size_t n = md->n, nr = md->n_rigid, i, j;
+    double top, tol;
+
+    top = fabs(w2[n - 1]) > fabs(w2[0]) ? fabs(w2[n - 1]) : fabs(w2[0]);
+    tol = TF_MODES_ZERO_TOL * (top > 0.0 ? top : 1.0);
+    for (j = 0; j < n; j++) {
+        double *phi = md->shape + j * n;
+
+        if (j < nr) {
+            /* An exact rigid-body mode: the indicator of spring-free part j. */
+            if (fabs(w2[j]) > tol) {
+                return tf_status_set(err, TF_ENUMERIC,
+                                     "the link graph gives %zu rigid-body modes, but dsygv finds "
+                                     "w^2 = %.3g (above %.3g) for mode %zu",
+                                     nr, w2[j], tol, j + 1);
+            }
+            md->wn[j] = 0.0;
+            for (i = 0; i < n; i++)
+                phi[i] = part[i] == j ? 1.0 : 0.0;
+        } else {
+            if (!(w2[j] > 0.0)) {
+                return tf_status_set(err, TF_ENUMERIC,
+                                     "elastic mode %zu has w^2 = %.3g <= 0: the stiffnesses span "
+                                     "too many orders of magnitude for double precision",
+                                     j + 1, w2[j]);
+            }
+            md->wn[j] = sqrt(w2[j]);
+            memcpy(phi, vec + j * n, n * sizeof *phi);
+            normalise(phi, n);
+        }
+        md->modal_mass[j] = 0.0;
+        for (i = 0; i < n; i++)
+            md->modal_mass[j] += ss->mvec[i] * phi[i] * phi[i];
+    }
+    return TF_OK;
+}
+
 int tf_modes_build(const tf_model *m, const tf_ss *ss, tf_modes **out, char *err)
 {
-    size_t n = ss->n_dof, i, j, nr;
+    size_t n = ss->n_dof, i;
     lapack_int ln = (lapack_int)n, info;
     double *k = malloc(n * n * sizeof *k), *mm = calloc(n * n, sizeof *mm);
     double *w2 = malloc(n * sizeof *w2);
     size_t *part = malloc(n * sizeof *part);
     tf_graph *graph = NULL;
     tf_modes *md = calloc(1, sizeof *md);
-    double top, tol;
     int rc = TF_OK;
 
     *out = NULL;
@@ -75,41 +120,9 @@ int tf_modes_build(const tf_model *m, const tf_ss *ss, tf_modes **out, char *err
     if ((rc = tf_graph_from_model(m, &graph, err)) != TF_OK)
         goto done;
     /* An exact rigid-body mode is the indicator of a spring-free part. */
-    nr = tf_graph_spring_free_parts(graph, part);
-    md->n_rigid = nr;
-    top = fabs(w2[n - 1]) > fabs(w2[0]) ? fabs(w2[n - 1]) : fabs(w2[0]);
-    tol = TF_MODES_ZERO_TOL * (top > 0.0 ? top : 1.0);
-    for (j = 0; j < n; j++) {
-        double *phi = md->shape + j * n;
-
-        if (j < nr) {
-            /* An exact rigid-body mode: the indicator of spring-free part j. */
-            if (fabs(w2[j]) > tol) {
-                rc = tf_status_set(err, TF_ENUMERIC,
-                                   "the link graph gives %zu rigid-body modes, but dsygv finds "
-                                   "w^2 = %.3g (above %.3g) for mode %zu",
-                                   nr, w2[j], tol, j + 1);
-                goto done;
-            }
-            md->wn[j] = 0.0;
-            for (i = 0; i < n; i++)
-                phi[i] = part[i] == j ? 1.0 : 0.0;
-        } else {
-            if (!(w2[j] > 0.0)) {
-                rc = tf_status_set(err, TF_ENUMERIC,
-                                   "elastic mode %zu has w^2 = %.3g <= 0: the stiffnesses span "
-                                   "too many orders of magnitude for double precision",
-                                   j + 1, w2[j]);
-                goto done;
-            }
-            md->wn[j] = sqrt(w2[j]);
-            memcpy(phi, k + j * n, n * sizeof *phi);
-            normalise(phi, n);
-        }
-        md->modal_mass[j] = 0.0;
-        for (i = 0; i < n; i++)
-            md->modal_mass[j] += ss->mvec[i] * phi[i] * phi[i];
-    }
+    md->n_rigid = tf_graph_spring_free_parts(graph, part);
+    if ((rc = fill_modes(ss, w2, k, part, md, err)) != TF_OK)
+        goto done;
     *out = md;
     md = NULL;
 done:
