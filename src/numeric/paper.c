@@ -110,11 +110,13 @@ static int parse_row(const char *s, const char *e, unsigned ln, const char *sour
     f[0] = s;
     for (const char *p = s;; p++) {
         if (p == e || *p == '\t') {
-            if (nf >= 6)
-                return tf_status_set(err, TF_EPARSE, "%s:%u: more than 6 fields", source, ln);
             fe[nf++] = p;
             if (p == e)
                 break;
+            /* A tab after the sixth field starts a seventh: refused before
+             * it is stored. */
+            if (nf >= 6)
+                return tf_status_set(err, TF_EPARSE, "%s:%u: more than 6 fields", source, ln);
             f[nf] = p + 1;
         }
     }
