@@ -84,7 +84,8 @@ void tf_zpk_merge_clusters(double complex *r, size_t n)
                 for (g = 2; g < m; g++)
                     if (cabs(r[idx[g]] - r[i]) > cabs(r[idx[far]] - r[i]))
                         far = g;
-                idx[far] = idx[--m];
+                m--;
+                idx[far] = idx[m];
             }
         }
         if (m < 2) {
