@@ -54,7 +54,7 @@ refused "a lone CR inside a line" \
     "in.model:1:9: carriage return (CR) inside a line: use LF or CRLF line ends" \
     'mass a 1\rforce a\n'
 refused "a non-ASCII mass name says names are ASCII" \
-    "in.model:1:13: mass name 'pelvis_$(printf '\303\244')' has a character that is not ASCII: names are ASCII letters (A-Z, a-z), digits (0-9), '_' and '-'" \
+    "in.model:1:13: mass name 'pelvis_$(printf '\303\244')' has a character that is not ASCII: names are ASCII letters (A-Z, a-z), digits (0-9), '_' and '-', at most 63 of them" \
     'mass pelvis_\303\244 27.2\nforce a\n'
 
 # --- --set names the valid links ------------------------------------------

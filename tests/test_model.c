@@ -91,7 +91,7 @@ static const bad_case bad_cases[] = {
      TF_EPARSE,
      "test.model:1:12: mass name 'sitzfl\xc3\xa4"
      "che' has a character that is not ASCII: names "
-     "are ASCII letters (A-Z, a-z), digits (0-9), '_' and '-'"},
+     "are ASCII letters (A-Z, a-z), digits (0-9), '_' and '-', at most 63 of them"},
     {"mass a 1\nlink \xce\xb1 a ground 1 1\nforce a\n", TF_EPARSE,
      "test.model:2:6: link name '\xce\xb1' has a character that is not ASCII"},
     {"mass a.b 1\nforce a\n", TF_EPARSE,

@@ -106,9 +106,9 @@ static int check_name(const parser *p, unsigned line, const char *kind, const ch
         if ((unsigned char)name[i] >= 0x80)
             return tf_status_set(err, TF_EPARSE,
                                  "%s:%u:%zu: %s name '%.80s' has a character that is not ASCII: "
-                                 "%s",
+                                 "%s, at most %d of them",
                                  p->source, line, column(p->text, (size_t)(name + i - p->text)),
-                                 kind, name, NAME_RULE);
+                                 kind, name, NAME_RULE, TF_NAMELEN - 1);
     return tf_status_set(err, TF_EPARSE, "%s:%u: bad %s name '%.80s' (%s, at most %d of them)",
                          p->source, line, kind, name, NAME_RULE, TF_NAMELEN - 1);
 }
