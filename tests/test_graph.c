@@ -2,7 +2,9 @@
 #include "testutil.h"
 
 #include "tfgen/graph.h"
+#include "tfgen/zpk.h"
 
+#include <float.h>
 #include <stdlib.h>
 
 /*
@@ -136,6 +138,37 @@ static void test_bridges(void **state)
     tf_model_free(m);
 }
 
+/*
+ * Parallel links are one connection: in the chain a =(L1, L2)= b -(M)- c
+ * both connections are bridges, and the zeros of c's displacement per
+ * force at a are exactly those of the two connections' impedances,
+ * -(k1 + k2) / (c1 + c2) and -kM / cM: each block is one mass, which adds
+ * none.
+ */
+static void test_parallel_bridge(void **state)
+{
+    tf_model *m = parse_model("mass a 1.3\nmass b 2.7\nmass c 0.9\n"
+                              "link L1 a b 1200 3.1\nlink M b c 800 2.2\nlink L2 b a 10 0.5\n"
+                              "link G c ground 900 1.7\nforce a\noutput c\n");
+    tf_graph *g = graph_of(m);
+    tf_ss *ss = build(m);
+    tf_zpk *z = NULL;
+    char err[TF_ERRLEN] = "";
+
+    (void)state;
+    assert_true(tf_graph_is_bridge(g, 0, 1));
+    assert_true(tf_graph_is_bridge(g, 1, 2));
+    assert_int_equal(tf_zpk_build(ss, TF_DISP, &z, err), TF_OK);
+    assert_int_equal(z->n_zero[0], 2);
+    /* Sorted by modulus: 1210 / 3.6 = 336.1 before 800 / 2.2 = 363.6. */
+    assert_crel(z->zero[0], -(1200.0 + 10.0) / (3.1 + 0.5), 2 * DBL_EPSILON);
+    assert_crel(z->zero[1], -800.0 / 2.2, 2 * DBL_EPSILON);
+    tf_zpk_free(z);
+    tf_ss_free(ss);
+    tf_graph_free(g);
+    tf_model_free(m);
+}
+
 static void test_bad_edges(void **state)
 {
     const tf_graph_edge self = {1, 1, 1}, beyond = {0, 3, 0}, ground = {0, TF_GROUND, 1};
@@ -163,6 +196,7 @@ int main(void)
         cmocka_unit_test(test_links_and_neighbours),
         cmocka_unit_test(test_parts_and_reach),
         cmocka_unit_test(test_bridges),
+        cmocka_unit_test(test_parallel_bridge),
         cmocka_unit_test(test_bad_edges),
     };
 
