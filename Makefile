@@ -2,8 +2,13 @@
 
 # ---- settings -------------------------------------------------------------
 CC       ?= cc
+VERSION   = 0.1.0
 PREFIX   ?= /usr/local
 DESTDIR  ?=
+BINDIR   ?= $(PREFIX)/bin
+LIBDIR   ?= $(PREFIX)/lib
+INCDIR   ?= $(PREFIX)/include
+MANDIR   ?= $(PREFIX)/share/man
 OPT      ?= -O2
 WARN      = -Wall -Wextra -Wshadow -Wconversion -Wstrict-prototypes \
             -Wmissing-prototypes -Wno-sign-conversion
@@ -14,18 +19,27 @@ LAPACK_LIBS   := $(shell pkg-config --libs lapacke openblas 2>/dev/null || echo 
 CMOCKA_LIBS   := $(shell pkg-config --libs cmocka 2>/dev/null || echo -lcmocka)
 # make SANITIZE=1: AddressSanitizer + UndefinedBehaviorSanitizer, in build-san/
 # (or BUILD-san/ with BUILD=...), never mixed with unsanitized objects.
-ifeq ($(SANITIZE),1)
 BUILD    ?= build
+# What the command line asked for, before SANITIZE renames it: a test that
+# runs make again (tests/cli_install.sh) passes it back.
+BUILD_ARG := $(BUILD)
+ifeq ($(SANITIZE),1)
 override BUILD := $(BUILD)-san
 SANFLAGS  = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 else
-BUILD    ?= build
 SANFLAGS  =
 endif
 # ---------------------------------------------------------------------------
 
 ALL_CFLAGS = $(STD) $(WARN) $(CFLAGS) $(SANFLAGS) -Iinclude -Isrc -I$(BUILD) $(LAPACK_CFLAGS)
 LDLIBS     = $(LAPACK_LIBS) -lm -pthread
+# The library's objects are compiled once, position-independent, and go into
+# both libtfgen.a and libtfgen.so: on x86-64 PIC costs nothing measurable in
+# this code (make bench), and linking the static archive into tfgen lets the
+# linker turn the GOT and PLT references back into direct ones, whereas a
+# second object set would double the build for no gain.
+PIC        = -fPIC
+SONAME     = libtfgen.so.0
 
 # One folder a layer (include/tfgen.h lists them); the library is every
 # source but the command line's.
@@ -38,11 +52,12 @@ HEADERS = include/tfgen.h $(wildcard include/tfgen/*.h) $(foreach l,$(LAYERS) cl
 TESTS   = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
 
 .PHONY: all test unit-test cli-test clean install fuzz bench memcheck figures
-all: tfgen
+all: tfgen $(BUILD)/libtfgen.a $(BUILD)/libtfgen.so
 
-$(BUILD)/%.o: src/%.c $(HEADERS) | $(BUILD)
+# Objects depend on the Makefile too, since their flags are set here.
+$(BUILD)/%.o: src/%.c $(HEADERS) Makefile | $(BUILD)
 	@mkdir -p $(@D)
-	$(CC) $(ALL_CFLAGS) -c $< -o $@
+	$(CC) $(ALL_CFLAGS) $(PIC) -c $< -o $@
 
 $(BUILD):
 	mkdir -p $(BUILD)
@@ -56,12 +71,42 @@ $(BUILD)/embedded.c: $(BUILD)/embed data/seated12.model data/paper-coefficients.
 	$(BUILD)/embed $@ tf_embedded_seated12_model data/seated12.model \
 	    tf_embedded_paper_coefficients data/paper-coefficients.tsv
 
-$(BUILD)/embedded.o: $(BUILD)/embedded.c
-	$(CC) $(STD) $(CFLAGS) $(SANFLAGS) -c $< -o $@
+$(BUILD)/embedded.o: $(BUILD)/embedded.c Makefile
+	$(CC) $(STD) $(CFLAGS) $(SANFLAGS) $(PIC) -c $< -o $@
 
 $(BUILD)/libtfgen.a: $(LIB_OBJ)
 	rm -f $@
 	ar rcs $@ $^
+
+# The shared library records what it needs (LAPACKE, OpenBLAS, libm), so a
+# program links it with -ltfgen alone; tfgen itself links the archive and
+# needs no libtfgen.so at run time.
+$(BUILD)/libtfgen.so: $(LIB_OBJ)
+	$(CC) $(ALL_CFLAGS) -shared -Wl,-soname,$(SONAME) $^ $(LDLIBS) -o $@
+	ln -sf libtfgen.so $(BUILD)/$(SONAME)
+
+# write_pc FILE: pkg-config's file for the PREFIX given to make install, with
+# libdir and includedir relative to it so that pkg-config --define-prefix
+# can relocate an installed tree (one staged under DESTDIR, for instance).
+# Requires.private names LAPACKE and OpenBLAS where they have .pc files,
+# else Libs.private carries the plain -l flags the build used.
+define write_pc
+{ echo 'prefix=$(PREFIX)'; \
+  echo 'libdir=$(patsubst $(PREFIX)/%,$${prefix}/%,$(LIBDIR))'; \
+  echo 'includedir=$(patsubst $(PREFIX)/%,$${prefix}/%,$(INCDIR))'; \
+  echo; \
+  echo 'Name: tfgen'; \
+  echo 'Description: frequency-domain analysis of lumped mass-spring-damper models'; \
+  echo 'Version: $(VERSION)'; \
+  echo 'Cflags: -I$${includedir}'; \
+  echo 'Libs: -L$${libdir} -ltfgen'; \
+  if pkg-config --exists lapacke openblas 2>/dev/null; then \
+      echo 'Requires.private: lapacke openblas'; \
+      echo 'Libs.private: -lm -pthread'; \
+  else \
+      echo 'Libs.private: $(LAPACK_LIBS) -lm -pthread'; \
+  fi; } >$(1)
+endef
 
 tfgen: $(CLI_OBJ) $(BUILD)/libtfgen.a
 	$(CC) $(ALL_CFLAGS) $^ $(LDLIBS) -o $@
@@ -73,10 +118,21 @@ $(BUILD)/test_%: tests/test_%.c tests/testutil.h $(BUILD)/libtfgen.a
 	$(CC) $(ALL_CFLAGS) -Itests -DTFGEN_SRCDIR='"$(CURDIR)"' $< $(BUILD)/libtfgen.a \
 	    $(CMOCKA_LIBS) $(LDLIBS) -o $@
 
-# Unit tests (cmocka), then the end-to-end tests of the built binary; the
-# last line is the summary "N passed, N failed".
-test: $(TESTS:%=$(BUILD)/%) $(BUILD)/tfgen
-	@OPENBLAS_NUM_THREADS=1 TFGEN=$(BUILD)/tfgen BUILD=$(BUILD) sh tests/run.sh $(TESTS)
+# The example program, built as an outside program would be: the public
+# headers alone (no -Isrc), linked with the shared library of the build tree.
+$(BUILD)/bode_head: examples/bode_head.c $(BUILD)/libtfgen.so include/tfgen.h \
+	    $(wildcard include/tfgen/*.h)
+	$(CC) $(STD) $(WARN) $(CFLAGS) $(SANFLAGS) -Iinclude $< -L$(BUILD) -ltfgen \
+	    -Wl,-rpath,$(abspath $(BUILD)) -lm -o $@
+
+# Unit tests (cmocka), then the end-to-end tests of the built binary, the
+# example and the installed tree; the last line is the summary
+# "N passed, N failed".
+test: $(TESTS:%=$(BUILD)/%) $(BUILD)/tfgen $(BUILD)/bode_head $(BUILD)/libtfgen.a \
+	    $(BUILD)/libtfgen.so
+	@OPENBLAS_NUM_THREADS=1 TFGEN=$(BUILD)/tfgen BUILD=$(BUILD) MAKE='$(MAKE)' \
+	    TFGEN_MAKEVARS='BUILD=$(BUILD_ARG) SANITIZE=$(SANITIZE)' \
+	    TFGEN_CFLAGS='$(SANFLAGS)' sh tests/run.sh $(TESTS)
 
 clean:
 	rm -rf build build-san tfgen
@@ -96,19 +152,32 @@ figures: tfgen
 	         "(install it: apt-get install gnuplot-nox)"; \
 	fi
 
-install: tfgen
-	mkdir -p $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1
-	cp tfgen $(DESTDIR)$(PREFIX)/bin/tfgen
-	cp doc/tfgen.1 $(DESTDIR)$(PREFIX)/share/man/man1/tfgen.1
+# make install [PREFIX=/usr/local] [DESTDIR=]: the binary, both libraries
+# (libtfgen.so as the real file libtfgen.so.VERSION with the soname and
+# development links), the public headers (include/ only: the headers in src/
+# are internal), tfgen.pc and the man pages.
+install: $(BUILD)/tfgen $(BUILD)/libtfgen.a $(BUILD)/libtfgen.so
+	mkdir -p $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(INCDIR)/tfgen \
+	    $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5
+	cp $(BUILD)/tfgen $(DESTDIR)$(BINDIR)/tfgen
+	cp $(BUILD)/libtfgen.a $(DESTDIR)$(LIBDIR)/libtfgen.a
+	cp $(BUILD)/libtfgen.so $(DESTDIR)$(LIBDIR)/libtfgen.so.$(VERSION)
+	ln -sf libtfgen.so.$(VERSION) $(DESTDIR)$(LIBDIR)/$(SONAME)
+	ln -sf $(SONAME) $(DESTDIR)$(LIBDIR)/libtfgen.so
+	cp include/tfgen.h $(DESTDIR)$(INCDIR)/tfgen.h
+	cp include/tfgen/*.h $(DESTDIR)$(INCDIR)/tfgen/
+	$(call write_pc,$(DESTDIR)$(LIBDIR)/pkgconfig/tfgen.pc)
+	cp doc/tfgen.1 $(DESTDIR)$(MANDIR)/man1/tfgen.1
+	cp doc/tfgen.5 $(DESTDIR)$(MANDIR)/man5/tfgen.5
 
 # make memcheck: the CLI tests with every tfgen run under valgrind memcheck
 # (no errors, no leaks; tests/memcheck.sh, suppressions in tests/valgrind.supp).
-memcheck: $(BUILD)/tfgen
+memcheck: $(BUILD)/tfgen $(BUILD)/bode_head
 	sh tests/memcheck.sh $(BUILD)/tfgen
 
 # ---- benchmark -------------------------------------------------------------
 # make bench: setup and per-frequency cost, accuracy against zgesv, growth
-# with n, and the speed targets of issue 5 as ratios measured in one run.
+# with n, and the speed targets as ratios measured in one run.
 $(BUILD)/bench: bench/bench.c $(BUILD)/libtfgen.a
 	$(CC) $(ALL_CFLAGS) $< $(BUILD)/libtfgen.a $(LDLIBS) -o $@
 
