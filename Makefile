@@ -34,10 +34,10 @@ endif
 ALL_CFLAGS = $(STD) $(WARN) $(CFLAGS) $(SANFLAGS) -Iinclude -Isrc -I$(BUILD) $(LAPACK_CFLAGS)
 LDLIBS     = $(LAPACK_LIBS) -lm -pthread
 # The library's objects are compiled once, position-independent, and go into
-# both libtfgen.a and libtfgen.so: on x86-64 PIC costs nothing measurable in
-# this code (make bench), and linking the static archive into tfgen lets the
-# linker turn the GOT and PLT references back into direct ones, whereas a
-# second object set would double the build for no gain.
+# both libtfgen.a and libtfgen.so.  On x86-64 PIC addresses data relative to
+# the instruction pointer and costs little, and where tfgen and the tests link
+# the archive the linker turns GOT and PLT references back into direct ones;
+# a second, non-PIC object set would double the build on a small machine.
 PIC        = -fPIC
 SONAME     = libtfgen.so.0
 

@@ -22,7 +22,7 @@
  * at once), frequencies per second and the largest relative error against
  * zgesv; then sweeps of 10^3, 10^5 and 10^6 frequencies of the paper model,
  * the exponents of cost growth with n fitted over the chains, and the
- * targets of issue 5 as ratios measured in this run.  Given the tfgen
+ * speed targets (doc/performance.md) as ratios measured in this run.  Given the tfgen
  * binary as its argument, it also times the tool itself: a 10^6-point tsv
  * sweep into a file, and --figures.  BLAS runs on one
  * thread (OPENBLAS_NUM_THREADS=1 and openblas_set_num_threads).
@@ -474,7 +474,7 @@ int main(int argc, char **argv)
            slope(xs, ylp, NCHAIN));
     printf("hessenberg  per freq, last two sizes: n^%.2f\n", slope(xs + 2, yp + 2, 2));
 
-    printf("\n# targets (issue 5), measured in this run\n");
+    printf("\n# targets (doc/performance.md), measured in this run\n");
     ratio = paper.perfreq[M_LU] / paper.perfreq[M_FAST];
     printf("%s paper: zgesv per freq / fast per freq = %.1f (target >= 20)\n",
            ratio >= 20 ? "PASS" : "FAIL", ratio);

@@ -79,7 +79,7 @@ bad "--response-peaks on one frequency" "at least 2 frequencies" --response-peak
 check "--response on one frequency: a table without a peak search" sh -c "[ \$(wc -l <'$tmp/one.tsv') -eq 2 ]"
 
 # --- --set and --sweep --------------------------------------------------------
-# The acceptance test of issue 4: --set mass.seat=12 fails --check-paper
+# --set mass.seat=12 fails --check-paper
 # exactly as the Table 1 model does, apart from the line naming the model.
 "$TFGEN" --set mass.seat=12 --check-paper >"$tmp/cp1" 2>"$tmp/cp1.err"
 s1=$?
