@@ -9,7 +9,9 @@
 #   The lines after it, up to the next "$ " line or the end of the block,
 #   are what it prints (standard output and standard error together).
 #   A line that is exactly "..." stands for one or more lines left out;
-#   trailing white space is ignored.
+#   trailing white space is ignored.  Where the text differs only in numbers
+#   that agree to 1e-9 relative (the last digits depend on the machine's
+#   libm and BLAS), the test passes and says so.
 # - A fenced block opened with ```sh holds the set-up commands: each of its
 #   lines that is not a comment must be a line of .ci/run, which runs them;
 #   a part "./tfgen ARGS" of such a line is also run here (exit 0).
@@ -59,10 +61,31 @@ awk -v dir="$tmp/cmd" -v setup="$tmp/setup.txt" -v stray="$tmp/stray.txt" \
     END { printf "" >setup; printf "" >stray; printf "" >inline }
 ' "$readme"
 
-# match WANT GOT: exit 0 when GOT is WANT with each "..." line standing for
-# one or more lines (dynamic programming over both, so no greedy mistakes).
+# match TOL WANT GOT: exit 0 when GOT is WANT with each "..." line standing
+# for one or more lines (dynamic programming over both, so no greedy
+# mistakes).  With TOL > 0 two lines also match when they have the same
+# words and their numbers agree to TOL relative: the last printed digits of
+# a value depend on the libm and BLAS code paths (other CPUs, or valgrind's
+# emulated one), not on tfgen.
 match() {
-    awk '
+    awk -v tol="$1" '
+        function num(w) {
+            return w ~ /^[-+]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][-+]?[0-9]+)?$/
+        }
+        function same(x, y,    nx, ny, wx, wy, k, d, m) {
+            if (x == y) return 1
+            if (tol == 0) return 0
+            nx = split(x, wx); ny = split(y, wy)
+            if (nx != ny) return 0
+            for (k = 1; k <= nx; k++) {
+                if (wx[k] == wy[k]) continue
+                if (!num(wx[k]) || !num(wy[k])) return 0
+                d = wx[k] - wy[k]; if (d < 0) d = -d
+                m = wx[k] < 0 ? -wx[k] : wx[k]
+                if (d > tol * m) return 0
+            }
+            return 1
+        }
         FNR == 1 { f++ }
         { sub(/[ \t]+$/, "") }
         f == 1 { e[ne++] = $0; next }
@@ -73,10 +96,10 @@ match() {
                     if (i == ne) { d[i, j] = (j == na); continue }
                     if (j == na) { d[i, j] = 0; continue }
                     if (e[i] == "...") d[i, j] = d[i + 1, j + 1] || d[i, j + 1]
-                    else d[i, j] = (e[i] == a[j]) && d[i + 1, j + 1]
+                    else d[i, j] = d[i + 1, j + 1] && same(e[i], a[j])
                 }
             exit !d[0, 0]
-        }' "$1" "$2"
+        }' "$2" "$3"
 }
 
 ncmd=$(ls "$tmp/cmd" | grep -c '\.sh$')
@@ -96,8 +119,10 @@ while [ "$i" -le "$ncmd" ]; do
         sed 's/^/#   /' "$c.got" | head -n 5
     elif [ ! -s "$c.want" ]; then
         ok "README.md:$line: \$ $text (runs)"
-    elif match "$c.want" "$c.got"; then
+    elif match 0 "$c.want" "$c.got"; then
         ok "README.md:$line: \$ $text (output as shown)"
+    elif match 1e-9 "$c.want" "$c.got"; then
+        ok "README.md:$line: \$ $text (output as shown, numbers to 1e-9)"
     else
         notok "README.md:$line: \$ $text (output differs: README -, program +)"
         diff -u "$c.want" "$c.got" | sed 1,2d
