@@ -23,7 +23,7 @@ bad() {
 
 m2='mass a 1.5\nmass b 2.5\n'
 
-# --- every bad input of the core issue -------------------------------------
+# --- every bad input of a model or an option -------------------------------
 bad "unknown directive" "bad.model:3: unknown directive 'spring'" "mass a 1\nforce a\nspring s a ground 1 1\n"
 bad "wrong field count" "bad.model:3: expected 'link NAME MASS1 MASS2 K C', got 5 fields" "${m2}link l a b 1\nforce a\n"
 bad "number does not parse" "bad.model:1: mass: expected a number, got '1,5'" "mass a 1,5\nforce a\n"

@@ -96,9 +96,9 @@ static void test_small_latex(void **state)
 
 /*
  * The paper model: the generated equations carry the corrections of
- * ../shared/paper/README.md ("Known errors in the paper's printed
- * equations"): pelvis KA z3 (printed KL z3), thorax through link E (printed
- * BC, KC), [B] row 5 -BE, row 8 BH + BG, row 11 -BJ and BJ + BK.
+ * doc/paper.md ("The paper's equations and matrices"): pelvis KA z3
+ * (printed KL z3), thorax through link E (printed BC, KC), [B] row 5 -BE,
+ * row 8 BH + BG, row 11 -BJ and BJ + BK.
  */
 static void test_paper_corrections(void **state)
 {

@@ -11,8 +11,8 @@
  * the largest eigenvalue. */
 #define CLOSED_TOL 1e-12
 
-/* The issue's done-when: frequencies and shapes agree with an independent
- * generalized eigen-solution to 1e-9 relative. */
+/* The accuracy promised for --modes: frequencies and shapes agree with an
+ * independent generalized eigen-solution to 1e-9 relative. */
 #define ORACLE_TOL 1e-9
 
 static tf_ss *build_all(const tf_model *m)

@@ -10,8 +10,8 @@
 #include <lapacke.h>
 #include <stdlib.h>
 
-/* The two methods of the issue's done-when agree to this, norm-wise over a
- * run (max |difference| / max |value| per output and quantity). */
+/* The accuracy promised for time responses: two methods agree to this,
+ * norm-wise over a run (max |difference| / max |value| per output and quantity). */
 #define TWO_METHOD_TOL 1e-8
 
 /* Closed forms of one or two masses are evaluated to a few ulp: the only
