@@ -12,6 +12,10 @@ STD       = -std=c11 -D_DEFAULT_SOURCE
 LAPACK_CFLAGS := $(shell pkg-config --cflags lapacke openblas 2>/dev/null)
 LAPACK_LIBS   := $(shell pkg-config --libs lapacke openblas 2>/dev/null || echo -llapacke -lopenblas)
 CMOCKA_LIBS   := $(shell pkg-config --libs cmocka 2>/dev/null || echo -lcmocka)
+# SuiteSparse KLU (sparse.c); Debian's 5.x ships no .pc files, 7.x does.
+SUITESPARSE_CFLAGS := $(shell pkg-config --cflags klu 2>/dev/null || echo -I/usr/include/suitesparse)
+SUITESPARSE_LIBS   := $(shell pkg-config --libs klu 2>/dev/null || \
+                        echo -lklu -lamd -lcolamd -lbtf -lsuitesparseconfig)
 # make SANITIZE=1: AddressSanitizer + UndefinedBehaviorSanitizer, in build-san/
 # (or BUILD-san/ with BUILD=...), never mixed with unsanitized objects.
 ifeq ($(SANITIZE),1)
@@ -24,8 +28,9 @@ SANFLAGS  =
 endif
 # ---------------------------------------------------------------------------
 
-ALL_CFLAGS = $(STD) $(WARN) $(CFLAGS) $(SANFLAGS) -Iinclude -Isrc -I$(BUILD) $(LAPACK_CFLAGS)
-LDLIBS     = $(LAPACK_LIBS) -lm -pthread
+ALL_CFLAGS = $(STD) $(WARN) $(CFLAGS) $(SANFLAGS) -Iinclude -Isrc -I$(BUILD) $(LAPACK_CFLAGS) \
+             $(SUITESPARSE_CFLAGS)
+LDLIBS     = $(SUITESPARSE_LIBS) $(LAPACK_LIBS) -lm -pthread
 
 # One folder a layer (include/tfgen.h lists them); the library is every
 # source but the command line's.
@@ -37,7 +42,7 @@ CLI_OBJ = $(CLI_SRC:src/%.c=$(BUILD)/%.o)
 HEADERS = include/tfgen.h $(wildcard include/tfgen/*.h) $(foreach l,$(LAYERS) cli,$(wildcard src/$(l)/*.h))
 TESTS   = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
 
-.PHONY: all test unit-test cli-test clean install fuzz bench memcheck figures
+.PHONY: all test unit-test cli-test clean install fuzz bench bench-sparse memcheck figures
 all: tfgen
 
 $(BUILD)/%.o: src/%.c $(HEADERS) | $(BUILD)
@@ -115,6 +120,15 @@ $(BUILD)/bench: bench/bench.c $(BUILD)/libtfgen.a
 bench: $(BUILD)/bench $(BUILD)/tfgen
 	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench $(BUILD)/tfgen
 
+# make bench-sparse [SPARSE_MAX=1000000]: the sparse solve (sparse.h) against
+# the Hessenberg path, its cost and memory against the number of masses.
+SPARSE_MAX ?= 1000000
+$(BUILD)/bench_sparse: bench/bench_sparse.c $(BUILD)/libtfgen.a
+	$(CC) $(ALL_CFLAGS) $< $(BUILD)/libtfgen.a $(LDLIBS) -o $@
+
+bench-sparse: $(BUILD)/bench_sparse
+	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench_sparse $(SPARSE_MAX)
+
 # ---- fuzzing (libFuzzer: Debian's clang) ----------------------------------
 # make fuzz [FUZZ_SECONDS=60]: each target runs for FUZZ_SECONDS on a working
 # corpus in $(BUILD)/fuzz/ seeded from fuzz/corpus/; a crash or leak stops
@@ -137,12 +151,12 @@ $(FUZZ_DIR):
 	mkdir -p $(FUZZ_DIR)
 
 $(FUZZ_DIR)/fuzz_model: fuzz/fuzz_model.c $(LIB_SRC) $(BUILD)/embedded.c $(HEADERS) | $(FUZZ_DIR)
-	$(FUZZ_CC) $(STD) $(FUZZ_FLAGS) -Iinclude -Isrc $(LAPACK_CFLAGS) fuzz/fuzz_model.c \
+	$(FUZZ_CC) $(STD) $(FUZZ_FLAGS) -Iinclude -Isrc $(LAPACK_CFLAGS) $(SUITESPARSE_CFLAGS) fuzz/fuzz_model.c \
 	    $(LIB_SRC) $(BUILD)/embedded.c $(LDLIBS) -o $@
 
 $(FUZZ_DIR)/fuzz_options: fuzz/fuzz_options.c $(CLI_SRC) $(LIB_SRC) $(BUILD)/embedded.c \
 	    $(HEADERS) | $(FUZZ_DIR)
-	$(FUZZ_CC) $(STD) $(FUZZ_FLAGS) -Iinclude -Isrc $(LAPACK_CFLAGS) -Dmain=tfgen_main \
+	$(FUZZ_CC) $(STD) $(FUZZ_FLAGS) -Iinclude -Isrc $(LAPACK_CFLAGS) $(SUITESPARSE_CFLAGS) -Dmain=tfgen_main \
 	    fuzz/fuzz_options.c $(CLI_SRC) $(LIB_SRC) $(BUILD)/embedded.c $(LDLIBS) -o $@
 
 fuzz: $(FUZZ_TARGETS:%=$(FUZZ_DIR)/%)

@@ -1,0 +1,108 @@
+/* sparse.h: frequency response of large models by a sparse second-order solve (KLU). */
+#ifndef TFGEN_SPARSE_H
+#define TFGEN_SPARSE_H
+
+#include <complex.h>
+#include <stddef.h>
+
+#include "tfgen/model.h"
+
+/*
+ * For each frequency w > 0 this solves the second-order system
+ *
+ *   (K - w^2 M + jw B) z = e_force        (a unit force, 1 N, on the force mass)
+ *
+ * and reads the displacement responses h_k = z[output k] (m/N), the same
+ * quantities as tf_freqresp_eval's c_k (jwI - A)^-1 b.  M is diagonal, K
+ * and B are assembled straight from the links into a compressed-column
+ * matrix (SI values, tf_model_link_k/_c), never as dense matrices: memory
+ * and work per frequency grow with the number of links, not with n^2.
+ *
+ * Why KLU (SuiteSparse) and not UMFPACK.  A netlist's matrix is
+ * circuit-like: a few nonzeros a column, and on chains and trees almost no
+ * fill under a minimum-degree order.  KLU is made for exactly these
+ * matrices (it is SPICE's solver): a permutation to block triangular form
+ * (BTF), which splits parts of the model that share no link, then AMD on
+ * each block, once for all frequencies (the pattern of K - w^2 M + jw B
+ * does not depend on w); a left-looking sparse LU without supernodes, so
+ * there is no dense-kernel overhead on factors this sparse; and
+ * klu_refactor, which reuses the pivot order of the last factorisation and
+ * only recomputes the numbers.  UMFPACK's multifrontal BLAS-3 kernels pay
+ * off on matrices with dense fronts (3-D meshes), not here, and it has no
+ * cheap refactorisation of the same pivot sequence.
+ *
+ * Why 64-bit indices (klu_zl_*).  The target of 10^6 masses and 10^7
+ * links gives up to 2.1e7 nonzeros, within a 32-bit int, but the factors of
+ * a looped network can fill beyond 2^31 entries, where klu_z_* would stop
+ * with KLU_TOO_LARGE; the wider index costs 4 bytes more per entry against
+ * the 16 bytes of each complex value.
+ *
+ * Accuracy is componentwise, as on the Hessenberg path: after the solve, the
+ * residual e_force - (K - w^2 M + jw B) z is formed from the links in
+ * difference form, sum of (k + jwc)(z_i - z_j), so that a rigid motion
+ * common to two masses cancels exactly, and the correction is solved with
+ * the same factors, until no output changes (in its last bits, or at the
+ * noise floor the condition number sets).  Then every output is certified
+ * by a first-order bound on its error (one more solve, for all outputs at
+ * once); where a bound is above 1e-8 relative, even after a fresh
+ * factorisation with pivoting, the frequency is refused (TF_ENUMERIC)
+ * rather than answered with noise: within about 1e-7 relative of a pole of
+ * an undamped model, or, on a floating model, more than about 10^7 times
+ * below its lowest elastic mode, where K - w^2 M is singular to working
+ * precision (sparse.c gives the reasons).
+ */
+
+/* A workspace for one model, its outputs and its force, sized once; it
+ * holds no pointer into the model, which may be freed first.  Free with
+ * tf_sparse_free. */
+typedef struct tf_sparse tf_sparse;
+
+/*
+ * Validates the model (masses > 0, links between existing masses with
+ * finite k, c >= 0, not both 0; the force and the p outputs existing
+ * masses), assembles K, B and M in compressed columns, and runs KLU's
+ * symbolic analysis (BTF, AMD).  output[0..p) are mass indices.  On
+ * success *out is a new workspace the caller frees with tf_sparse_free;
+ * otherwise *out is NULL and err says why (TF_EINPUT, TF_ENOMEM, or
+ * TF_ELAPACK for a KLU failure).
+ */
+int tf_sparse_alloc(const tf_model *m, const size_t *output, size_t p, tf_sparse **out, char *err);
+
+/* Frees a workspace; NULL is a no-op. */
+void tf_sparse_free(tf_sparse *w);
+
+/*
+ * The displacement responses of the p outputs at w rad/s into the caller's
+ * h[0..p).  TF_EINPUT for w not finite and > 0 or so high that w^2 m
+ * overflows; TF_ENUMERIC at a pole (a zero pivot) or where an output's
+ * error bound is too large (see above).  No allocation, except when the pivot order
+ * of the last factorisation has gone bad and KLU factors afresh.
+ */
+int tf_sparse_eval(tf_sparse *w, double omega, double complex *h, char *err);
+
+/* Evaluates at nf frequencies omega[0..nf) into h (nf x p, h[i * p + k]);
+ * stops at the first frequency that fails, with its message.  An ordered
+ * grid keeps the pivot order good from one frequency to the next. */
+int tf_sparse_sweep(tf_sparse *w, const double *omega, size_t nf, double complex *h, char *err);
+
+/* What a workspace has done, for benchmarks and tests. */
+typedef struct {
+    size_t n_mass;       /* unknowns */
+    size_t nnz;          /* nonzeros of K - w^2 M + jw B */
+    size_t lu_nnz;       /* nonzeros of the last L and U, diagonals included */
+    size_t evals;        /* frequencies evaluated (successfully or not) */
+    size_t factors;      /* factorisations with pivoting (klu_zl_factor) */
+    size_t refactors;    /* refactorisations in the kept pivot order */
+    size_t refine_steps; /* corrections solved, over all frequencies */
+    size_t klu_mempeak;  /* KLU's own peak memory, bytes */
+    double max_bound;    /* largest relative error bound of an answered output */
+} tf_sparse_info;
+
+/* Fills *info with the workspace's counters. */
+void tf_sparse_stats(const tf_sparse *w, tf_sparse_info *info);
+
+/* Number of outputs p and of masses of the workspace's model. */
+size_t tf_sparse_outputs(const tf_sparse *w);
+size_t tf_sparse_masses(const tf_sparse *w);
+
+#endif

@@ -1,0 +1,683 @@
+/* sparse.c: the second-order solve (K - w^2 M + jw B) z = f by KLU, refined from the links. */
+#include "tfgen/sparse.h"
+#include "tfgen/status.h"
+
+#include <float.h>
+#include <klu.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef SuiteSparse_long sidx; /* KLU's 64-bit index (klu_zl_*): see sparse.h */
+
+/*
+ * Refinement (Skeel 1980: one working-precision step after a stable solve
+ * gives a small componentwise backward error) runs until no output
+ * changes: until the latest correction moved every output by at most
+ * TF_SPARSE_SETTLED relative, a few units in its last place, or until a
+ * correction is not at most TF_SPARSE_CONTRACT times the one before (the
+ * noise floor, close to a pole, where the residual's own rounding comes
+ * back amplified by the condition number), or after TF_SPARSE_REFINE_MAX
+ * steps.
+ *
+ * A small correction is no proof of accuracy: near a pole the residual can
+ * round to nearly 0 while the answer is wrong in its first digits.  So the
+ * answer is certified by a first-order bound on its error.  With
+ * y_k = A^-1 e_(output k) (A is complex symmetric, so y_k is the response
+ * to a unit force at output k; one solve for all p outputs), the error of
+ * output k is y_k' r for the exact residual r = f - A x.  The computed
+ * residual's part of it, |y_k' r|, keeps its signs (on a floating part at
+ * low frequency the link forces cancel in the sum, and absolute values
+ * would refuse an exact rigid-body motion); the rounding of the residual
+ * cannot be known and is bounded by |y_k|' u, u_i = (t_i + 2) eps S_i,
+ * where S_i sums the moduli of the t_i terms of row i (the link forces
+ * |k' (x_i - x_j)|, |(g_i - w^2 m_i) x_i| and the force).  A bound above
+ * TF_SPARSE_ACCEPT relative refuses the frequency.  The rounding part is a
+ * worst case (rounding errors add like sqrt(n), not n, and moduli are
+ * taken as |re| + |im|): on a 10^6-mass chain at low frequency it grows to
+ * about 1e-9 where the error is nearer 1e-14, hence 1e-8, which still
+ * guarantees eight digits.  An output below DBL_MIN (about -6150 dB re
+ * 1 m/N, at the far end of long chains) has fewer significant bits in the
+ * format itself, and is measured against DBL_MIN: an absolute test there.
+ */
+#define TF_SPARSE_SETTLED    (32.0 * DBL_EPSILON)
+#define TF_SPARSE_CONTRACT   0.5
+#define TF_SPARSE_REFINE_MAX 10
+#define TF_SPARSE_ACCEPT     1e-8
+
+/*
+ * klu_refactor keeps the pivot order of the last klu_factor, chosen for
+ * another frequency.  Its reciprocal pivot growth (klu_rgrowth: near 1 is
+ * stable, small means elements of U grew) is compared with that of the
+ * factorisation that chose the order; a drop by more than
+ * TF_SPARSE_GROWTH_KEEP costs more than two digits of backward error, which
+ * the refinement would have to win back in extra steps, so KLU factors
+ * afresh with pivoting instead.
+ */
+#define TF_SPARSE_GROWTH_KEEP 1e-2
+
+struct tf_sparse {
+    size_t n, nnz, p, force, n_floating;
+    sidx *ap, *ai;             /* pattern of K - w^2 M + jw B, compressed columns, sorted */
+    sidx *dpos;                /* position of each column's diagonal in ai */
+    double *kx, *cx;           /* K and B (SI) at the pattern's positions */
+    double *mass, *gk, *gc;    /* M's diagonal; each mass's links to ground, k and c */
+    double mmax, cmax;         /* largest mass and diagonal of B: overflow test */
+    double *ax;                /* the matrix at the current w, (re, im) pairs */
+    double *x, *d;             /* solution and correction, (re, im) pairs */
+    double *u;                 /* bound on the residual's rounding, per row */
+    double *y;                 /* A^-1 e_(output k), n x p (re, im) pairs */
+    double complex *last;      /* outputs before the latest correction */
+    size_t *output;            /* p unknowns, renumbered (see renumber) */
+    char (*oname)[TF_NAMELEN]; /* their names, for messages */
+    klu_l_common common;       /* KLU's settings and statistics */
+    klu_l_symbolic *sym;       /* of the renumbered matrix, natural order */
+    klu_l_numeric *num;        /* the latest factors */
+    double growth0;            /* reciprocal pivot growth of the latest klu_zl_factor */
+    int fresh;                 /* num was factored with pivoting at this frequency */
+    tf_sparse_info info;
+};
+
+static int validate(const tf_model *m, const size_t *output, size_t p, char *err)
+{
+    size_t i;
+
+    if (m->n_mass == 0)
+        return tf_status_set(err, TF_EINPUT, "%s: the model has no mass", m->source);
+    if (p == 0)
+        return tf_status_set(err, TF_EINPUT, "no output selected");
+    if (m->force >= m->n_mass)
+        return tf_status_set(err, TF_EINPUT, "%s: the force acts on mass %zu of %zu", m->source,
+                             m->force, m->n_mass);
+    for (i = 0; i < p; i++)
+        if (output[i] >= m->n_mass)
+            return tf_status_set(err, TF_EINPUT, "%s: output %zu is mass %zu of %zu", m->source,
+                                 i + 1, output[i], m->n_mass);
+    for (i = 0; i < m->n_mass; i++)
+        if (!(m->mass[i].m > 0.0) || !isfinite(m->mass[i].m))
+            return tf_status_set(err, TF_EINPUT, "%s:%u: mass '%s' must be finite and > 0 kg",
+                                 m->source, m->mass[i].line, m->mass[i].name);
+    for (i = 0; i < m->n_link; i++) {
+        const tf_link *l = &m->link[i];
+        double k = tf_model_link_k(m, i), c = tf_model_link_c(m, i);
+
+        if (l->a >= m->n_mass || (l->b != TF_GROUND && l->b >= m->n_mass) || l->a == l->b)
+            return tf_status_set(err, TF_EINPUT, "%s:%u: link '%s' does not join two masses",
+                                 m->source, l->line, l->name);
+        if (!(k >= 0.0) || !(c >= 0.0) || !isfinite(k) || !isfinite(c) || (k == 0.0 && c == 0.0))
+            return tf_status_set(err, TF_EINPUT,
+                                 "%s:%u: link '%s': k and c must be finite, >= 0 and not both 0",
+                                 m->source, l->line, l->name);
+    }
+    return TF_OK;
+}
+
+/*
+ * Assembles the pattern and the values of K and B in compressed columns
+ * with sorted row indices and no duplicates, in O(masses + links): each
+ * link is written into the rows of its two masses (a row-wise list), the
+ * rows are then read in increasing order into the columns (the matrix is
+ * symmetric, so a column's count is its row's), which sorts every column,
+ * and parallel links, now adjacent, are merged.  Diagonals hold the sums of
+ * all the mass's links, ground included; the ground part is also kept
+ * apart (gk, gc) for the residual's difference form.
+ */
+static int assemble(tf_sparse *w, const tf_model *m, char *err)
+{
+    size_t n = m->n_mass, i, q, nt;
+    sidx *rp = NULL, *rj = NULL, *next = NULL;
+    double *rk = NULL, *rc = NULL, *kd = NULL, *cd = NULL;
+    int rc_ = TF_OK;
+
+    rp = calloc(n + 1, sizeof *rp);
+    next = malloc((n + 1) * sizeof *next);
+    kd = calloc(n, sizeof *kd);
+    cd = calloc(n, sizeof *cd);
+    w->gk = calloc(n, sizeof *w->gk);
+    w->gc = calloc(n, sizeof *w->gc);
+    w->mass = malloc(n * sizeof *w->mass);
+    w->dpos = malloc(n * sizeof *w->dpos);
+    w->ap = malloc((n + 1) * sizeof *w->ap);
+    if (!rp || !next || !kd || !cd || !w->gk || !w->gc || !w->mass || !w->dpos || !w->ap) {
+        rc_ = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass sparse workspace", n);
+        goto done;
+    }
+    /* Row counts: the diagonal and one entry a link to another mass. */
+    for (i = 0; i < n; i++)
+        rp[i + 1] = 1;
+    for (q = 0; q < m->n_link; q++)
+        if (m->link[q].b != TF_GROUND) {
+            rp[m->link[q].a + 1]++;
+            rp[m->link[q].b + 1]++;
+        }
+    for (i = 0; i < n; i++)
+        rp[i + 1] += rp[i];
+    nt = (size_t)rp[n];
+    rj = malloc(nt * sizeof *rj);
+    rk = malloc(nt * sizeof *rk);
+    rc = malloc(nt * sizeof *rc);
+    w->ai = malloc(nt * sizeof *w->ai);
+    w->kx = malloc(nt * sizeof *w->kx);
+    w->cx = malloc(nt * sizeof *w->cx);
+    if (!rj || !rk || !rc || !w->ai || !w->kx || !w->cx) {
+        rc_ = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass sparse workspace", n);
+        goto done;
+    }
+    for (i = 0; i < n; i++) {
+        next[i] = rp[i];
+        rj[next[i]] = (sidx)i;
+        rk[next[i]] = rc[next[i]] = 0.0;
+        next[i]++;
+    }
+    for (q = 0; q < m->n_link; q++) {
+        const tf_link *l = &m->link[q];
+        double k = tf_model_link_k(m, q), c = tf_model_link_c(m, q);
+
+        kd[l->a] += k;
+        cd[l->a] += c;
+        if (l->b == TF_GROUND) {
+            w->gk[l->a] += k;
+            w->gc[l->a] += c;
+            continue;
+        }
+        kd[l->b] += k;
+        cd[l->b] += c;
+        rj[next[l->a]] = (sidx)l->b;
+        rk[next[l->a]] = -k;
+        rc[next[l->a]++] = -c;
+        rj[next[l->b]] = (sidx)l->a;
+        rk[next[l->b]] = -k;
+        rc[next[l->b]++] = -c;
+    }
+    /* Rows in increasing order into the columns: sorted columns. */
+    for (i = 0; i < n; i++)
+        next[i] = rp[i];
+    for (i = 0; i < n; i++)
+        for (q = (size_t)rp[i]; q < (size_t)rp[i + 1]; q++) {
+            sidx pos = next[rj[q]]++;
+
+            w->ai[pos] = (sidx)i;
+            w->kx[pos] = rk[q];
+            w->cx[pos] = rc[q];
+        }
+    /* Merge parallel links (equal, now adjacent, rows), in place. */
+    w->ap[0] = 0;
+    for (i = 0, nt = 0; i < n; i++) {
+        for (q = (size_t)rp[i]; q < (size_t)rp[i + 1]; q++) {
+            if (nt > (size_t)w->ap[i] && w->ai[nt - 1] == w->ai[q]) {
+                w->kx[nt - 1] += w->kx[q];
+                w->cx[nt - 1] += w->cx[q];
+                continue;
+            }
+            w->ai[nt] = w->ai[q];
+            w->kx[nt] = w->kx[q];
+            w->cx[nt] = w->cx[q];
+            if ((size_t)w->ai[nt] == i) {
+                w->dpos[i] = (sidx)nt;
+                w->kx[nt] = kd[i];
+                w->cx[nt] = cd[i];
+            }
+            nt++;
+        }
+        w->ap[i + 1] = (sidx)nt;
+    }
+    w->nnz = nt;
+    w->mmax = w->cmax = 0.0;
+    for (i = 0; i < n; i++) {
+        w->mass[i] = m->mass[i].m;
+        if (w->mass[i] > w->mmax)
+            w->mmax = w->mass[i];
+        if (cd[i] > w->cmax)
+            w->cmax = cd[i];
+        /* Finite links can still sum to more than a double holds. */
+        if (!isfinite(kd[i]) || !isfinite(cd[i])) {
+            rc_ = tf_status_set(err, TF_EINPUT,
+                                "%s:%u: mass '%s': the sum of its links' k or c overflows a "
+                                "double; rescale the model's units",
+                                m->source, m->mass[i].line, m->mass[i].name);
+            goto done;
+        }
+    }
+done:
+    free(rp);
+    free(next);
+    free(rj);
+    free(rk);
+    free(rc);
+    free(kd);
+    free(cd);
+    return rc_;
+}
+
+static int klu_failed(const tf_sparse *w, const char *what, char *err)
+{
+    if (w->common.status == KLU_OUT_OF_MEMORY)
+        return tf_status_set(err, TF_ENOMEM, "out of memory in %s (%zu masses)", what, w->n);
+    return tf_status_set(err, TF_ELAPACK, "%s failed (status %d)", what, (int)w->common.status);
+}
+
+/*
+ * Renumbers the unknowns in KLU's own order P (the symmetric permutation
+ * of BTF and AMD: P = Q here, since the diagonal is structurally nonzero):
+ * new unknown k is old unknown P[k].  Solving A(P,P) in its natural order
+ * gives the same factors, but the factorisation then walks memory almost
+ * in sequence (AMD's order is postordered, so a column's few entries sit
+ * near it) instead of jumping through a permutation: on a random tree of
+ * 10^5 masses this cuts the cost of a frequency to less than half.  Columns are re-sorted
+ * by the same row-to-column pass as in assemble.
+ */
+static int renumber(tf_sparse *w, const sidx *perm, char *err)
+{
+    size_t n = w->n, nz = w->nnz, i, k;
+    sidx *pinv = malloc(n * sizeof *pinv), *bp = malloc((n + 1) * sizeof *bp);
+    sidx *next = malloc(n * sizeof *next), *bi = malloc(nz * sizeof *bi);
+    double *bk = malloc(nz * sizeof *bk), *bc = malloc(nz * sizeof *bc);
+    double *vec = malloc(3 * n * sizeof *vec);
+    int rc = TF_OK;
+
+    if (!pinv || !bp || !next || !bi || !bk || !bc || !vec) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass sparse workspace", n);
+        goto done;
+    }
+    for (k = 0; k < n; k++)
+        pinv[perm[k]] = (sidx)k;
+    /* Column k of A(P,P) is column P[k] of A, which holds as many entries
+     * as row P[k]; rows are visited in the new order, so each column comes
+     * out sorted. */
+    bp[0] = 0;
+    for (k = 0; k < n; k++)
+        bp[k + 1] = bp[k] + (w->ap[perm[k] + 1] - w->ap[perm[k]]);
+    for (k = 0; k < n; k++)
+        next[k] = bp[k];
+    for (k = 0; k < n; k++) {
+        sidx q, old = perm[k];
+
+        /* Row k of A(P,P) = column k by symmetry: entries (k, pinv[ai]). */
+        for (q = w->ap[old]; q < w->ap[old + 1]; q++) {
+            sidx col = pinv[w->ai[q]], pos = next[col]++;
+
+            bi[pos] = (sidx)k;
+            bk[pos] = w->kx[q];
+            bc[pos] = w->cx[q];
+        }
+    }
+    for (k = 0; k < n; k++)
+        for (i = (size_t)bp[k]; i < (size_t)bp[k + 1]; i++)
+            if ((size_t)bi[i] == k)
+                w->dpos[k] = (sidx)i;
+    for (k = 0; k < n; k++) {
+        vec[k] = w->mass[perm[k]];
+        vec[n + k] = w->gk[perm[k]];
+        vec[2 * n + k] = w->gc[perm[k]];
+    }
+    for (k = 0; k < n; k++) {
+        w->mass[k] = vec[k];
+        w->gk[k] = vec[n + k];
+        w->gc[k] = vec[2 * n + k];
+    }
+    w->force = (size_t)pinv[w->force];
+    for (k = 0; k < w->p; k++)
+        w->output[k] = (size_t)pinv[w->output[k]];
+    memcpy(w->ap, bp, (n + 1) * sizeof *bp);
+    memcpy(w->ai, bi, nz * sizeof *bi);
+    memcpy(w->kx, bk, nz * sizeof *bk);
+    memcpy(w->cx, bc, nz * sizeof *bc);
+done:
+    free(pinv);
+    free(bp);
+    free(next);
+    free(bi);
+    free(bk);
+    free(bc);
+    free(vec);
+    return rc;
+}
+
+/* The pattern does not depend on w: it is ordered once, by BTF and then
+ * AMD on each block (KLU's defaults), renumbered in that order, and the
+ * renumbered matrix analysed in its natural order. */
+static int analyze(tf_sparse *w, char *err)
+{
+    klu_l_symbolic *first = klu_l_analyze((sidx)w->n, w->ap, w->ai, &w->common);
+    int rc;
+
+    if (first == NULL)
+        return klu_failed(w, "klu_l_analyze", err);
+    rc = renumber(w, first->P, err);
+    klu_l_free_symbolic(&first, &w->common);
+    if (rc != TF_OK)
+        return rc;
+    w->common.btf = 0; /* the order is final: no second BTF */
+    w->sym = klu_l_analyze_given((sidx)w->n, w->ap, w->ai, NULL, NULL, &w->common);
+    if (w->sym == NULL)
+        return klu_failed(w, "klu_l_analyze_given", err);
+    return TF_OK;
+}
+
+int tf_sparse_alloc(const tf_model *m, const size_t *output, size_t p, tf_sparse **out, char *err)
+{
+    tf_sparse *w;
+    size_t i, n = m->n_mass;
+    int rc;
+
+    *out = NULL;
+    if ((rc = validate(m, output, p, err)) != TF_OK)
+        return rc;
+    w = calloc(1, sizeof *w);
+    if (w == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    w->n = n;
+    w->p = p;
+    w->force = m->force;
+    klu_l_defaults(&w->common);
+    if ((rc = assemble(w, m, err)) != TF_OK)
+        goto fail;
+    w->ax = malloc(2 * w->nnz * sizeof *w->ax);
+    w->x = malloc(2 * n * sizeof *w->x);
+    w->d = malloc(2 * n * sizeof *w->d);
+    w->u = malloc(n * sizeof *w->u);
+    w->y = malloc(2 * n * p * sizeof *w->y);
+    w->last = malloc(p * sizeof *w->last);
+    w->output = malloc(p * sizeof *w->output);
+    w->oname = malloc(p * sizeof *w->oname);
+    if (!w->ax || !w->x || !w->d || !w->u || !w->y || !w->last || !w->output || !w->oname) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass sparse workspace", n);
+        goto fail;
+    }
+    for (i = 0; i < p; i++) {
+        w->output[i] = output[i];
+        memcpy(w->oname[i], m->mass[output[i]].name, TF_NAMELEN);
+        w->oname[i][TF_NAMELEN - 1] = '\0';
+    }
+    w->n_floating = tf_model_floating_parts(m);
+    if ((rc = analyze(w, err)) != TF_OK)
+        goto fail;
+    w->info.n_mass = n;
+    w->info.nnz = w->nnz;
+    *out = w;
+    return TF_OK;
+fail:
+    tf_sparse_free(w);
+    return rc;
+}
+
+void tf_sparse_free(tf_sparse *w)
+{
+    if (w == NULL)
+        return;
+    if (w->num != NULL)
+        klu_zl_free_numeric(&w->num, &w->common);
+    if (w->sym != NULL)
+        klu_l_free_symbolic(&w->sym, &w->common);
+    free(w->ap);
+    free(w->ai);
+    free(w->dpos);
+    free(w->kx);
+    free(w->cx);
+    free(w->mass);
+    free(w->gk);
+    free(w->gc);
+    free(w->ax);
+    free(w->x);
+    free(w->d);
+    free(w->u);
+    free(w->y);
+    free(w->last);
+    free(w->output);
+    free(w->oname);
+    free(w);
+}
+
+/* The hint for a floating model, where a frequency can be refused for
+ * being too low as well as for being at a pole. */
+#define FLOATING_HINT                                                                              \
+    ", or too far below the lowest mode of a floating model, where its rigid-body motion swamps "  \
+    "the elastic one"
+
+/* A zero pivot: the message of the Hessenberg path, unless the model floats. */
+static int at_pole(const tf_sparse *w, double omega, char *err)
+{
+    if (w->n_floating)
+        return tf_status_set(err, TF_ENUMERIC,
+                             "frequency %.17g rad/s (%.17g Hz): K - w^2 M + jw B is singular "
+                             "there: at a pole" FLOATING_HINT,
+                             omega, omega / (2.0 * M_PI));
+    return tf_status_set(err, TF_ENUMERIC,
+                         "frequency %.17g rad/s (%.17g Hz) is at a pole of the model: the "
+                         "response is unbounded there",
+                         omega, omega / (2.0 * M_PI));
+}
+
+/* K - w^2 M + jw B into ax. */
+static void fill(tf_sparse *w, double omega)
+{
+    const double w2 = omega * omega;
+    size_t i, q;
+
+    for (q = 0; q < w->nnz; q++) {
+        w->ax[2 * q] = w->kx[q];
+        w->ax[2 * q + 1] = omega * w->cx[q];
+    }
+    for (i = 0; i < w->n; i++)
+        w->ax[2 * w->dpos[i]] -= w2 * w->mass[i];
+}
+
+/*
+ * Factors ax: by klu_zl_refactor in the kept pivot order when allowed and
+ * its pivot growth stays within TF_SPARSE_GROWTH_KEEP of the order's own,
+ * otherwise by klu_zl_factor with pivoting (which allocates new factors).
+ */
+static int factor(tf_sparse *w, double omega, int allow_refactor, char *err)
+{
+    klu_l_common *cm = &w->common;
+
+    if (w->num != NULL && allow_refactor) {
+        w->info.refactors++;
+        if (klu_zl_refactor(w->ap, w->ai, w->ax, w->sym, w->num, cm) &&
+            klu_zl_rgrowth(w->ap, w->ai, w->ax, w->sym, w->num, cm) &&
+            cm->rgrowth >= TF_SPARSE_GROWTH_KEEP * w->growth0) {
+            w->fresh = 0;
+            return TF_OK;
+        }
+    }
+    if (w->num != NULL)
+        klu_zl_free_numeric(&w->num, cm);
+    w->info.factors++;
+    w->num = klu_zl_factor(w->ap, w->ai, w->ax, w->sym, cm);
+    if (w->num == NULL) {
+        if (cm->status == KLU_SINGULAR)
+            return at_pole(w, omega, err);
+        return klu_failed(w, "klu_zl_factor", err);
+    }
+    w->growth0 = klu_zl_rgrowth(w->ap, w->ai, w->ax, w->sym, w->num, cm) ? cm->rgrowth : 0.0;
+    w->info.lu_nnz = (size_t)(w->num->lnz + w->num->unz);
+    w->fresh = 1;
+    return TF_OK;
+}
+
+/*
+ * d = e_force - (K - w^2 M + jw B) x, in difference form: row i (= column
+ * i, the matrix being symmetric) is
+ *
+ *   f_i + sum_j A_ij (x_i - x_j) - (gk_i - w^2 m_i + jw gc_i) x_i,
+ *
+ * with A_ij = -(k + jw c) of the links between i and j.  A motion common to
+ * linked masses (a floating part at low frequency) cancels in x_i - x_j
+ * exactly, which the assembled diagonal would turn into rounding error of
+ * the size of the whole motion.  When u is not NULL it also receives the
+ * bound on each row's rounding (see TF_SPARSE_ACCEPT).
+ */
+static void residual(tf_sparse *w, double omega, double *u)
+{
+    const double w2 = omega * omega;
+    const double *x = w->x;
+    size_t i;
+    sidx q;
+
+    for (i = 0; i < w->n; i++) {
+        double xr = x[2 * i], xi = x[2 * i + 1];
+        double gr = w->gk[i] - w2 * w->mass[i], gi = omega * w->gc[i];
+        double sr = (i == w->force) ? 1.0 : 0.0, si = 0.0;
+        double mag = sr + (fabs(gr) + fabs(gi)) * (fabs(xr) + fabs(xi));
+
+        for (q = w->ap[i]; q < w->ap[i + 1]; q++) {
+            size_t j = (size_t)w->ai[q];
+            double ar = w->kx[q], ai = omega * w->cx[q], dr, di;
+
+            if (j == i)
+                continue;
+            dr = xr - x[2 * j];
+            di = xi - x[2 * j + 1];
+            sr += ar * dr - ai * di;
+            si += ar * di + ai * dr;
+            mag += (fabs(ar) + fabs(ai)) * (fabs(dr) + fabs(di));
+        }
+        sr -= gr * xr - gi * xi;
+        si -= gr * xi + gi * xr;
+        w->d[2 * i] = sr;
+        w->d[2 * i + 1] = si;
+        if (u != NULL)
+            u[i] = (double)(w->ap[i + 1] - w->ap[i] + 2) * DBL_EPSILON * mag;
+    }
+}
+
+static void outputs(const tf_sparse *w, double complex *h)
+{
+    size_t k;
+
+    for (k = 0; k < w->p; k++)
+        h[k] = CMPLX(w->x[2 * w->output[k]], w->x[2 * w->output[k] + 1]);
+}
+
+/*
+ * Solves with the current factors, refines and certifies (see
+ * TF_SPARSE_ACCEPT).  Returns TF_OK when every output's error bound is at
+ * most TF_SPARSE_ACCEPT relative; otherwise TF_ENUMERIC, with the output
+ * of the largest bound in *worst and that bound in *bound.  TF_ELAPACK
+ * when klu_zl_solve itself fails.
+ */
+static int solve(tf_sparse *w, double omega, double complex *h, size_t *worst, double *bound,
+                 char *err)
+{
+    klu_l_common *cm = &w->common;
+    const size_t n = w->n, p = w->p;
+    double prev = HUGE_VAL, big;
+    size_t i, k, it;
+
+    memset(w->x, 0, 2 * n * sizeof *w->x);
+    w->x[2 * w->force] = 1.0;
+    if (!klu_zl_solve(w->sym, w->num, (sidx)n, 1, w->x, cm))
+        return tf_status_set(err, TF_ELAPACK, "klu_zl_solve failed (status %d)", (int)cm->status);
+    outputs(w, h);
+    for (it = 0; it < TF_SPARSE_REFINE_MAX; it++) {
+        residual(w, omega, NULL);
+        if (!klu_zl_solve(w->sym, w->num, (sidx)n, 1, w->d, cm))
+            return tf_status_set(err, TF_ELAPACK, "klu_zl_solve failed (status %d)",
+                                 (int)cm->status);
+        for (i = 0; i < 2 * n; i++)
+            w->x[i] += w->d[i];
+        w->info.refine_steps++;
+        for (k = 0; k < p; k++)
+            w->last[k] = h[k];
+        outputs(w, h);
+        big = 0.0;
+        for (k = 0; k < p; k++) {
+            double dk = cabs(h[k] - w->last[k]), hk = cabs(h[k]);
+            double rel = dk == 0.0 ? 0.0 : dk / (hk > DBL_MIN ? hk : DBL_MIN);
+
+            if (!(rel <= big)) /* NaN counts as the largest */
+                big = rel;
+        }
+        if (big <= TF_SPARSE_SETTLED || !(big <= TF_SPARSE_CONTRACT * prev))
+            break; /* settled, or at the noise floor (or diverging) */
+        prev = big;
+    }
+    /* The certificate: |y_k|' u for each output. */
+    residual(w, omega, w->u);
+    memset(w->y, 0, 2 * n * p * sizeof *w->y);
+    for (k = 0; k < p; k++)
+        w->y[2 * (k * n + w->output[k])] = 1.0;
+    if (!klu_zl_solve(w->sym, w->num, (sidx)n, (sidx)p, w->y, cm))
+        return tf_status_set(err, TF_ELAPACK, "klu_zl_solve failed (status %d)", (int)cm->status);
+    *worst = 0;
+    *bound = 0.0;
+    for (k = 0; k < p; k++) {
+        const double *yk = w->y + 2 * k * n, *r = w->d;
+        double er = 0.0, ei = 0.0, e = 0.0, hk = cabs(h[k]), rel;
+
+        for (i = 0; i < n; i++) {
+            er += yk[2 * i] * r[2 * i] - yk[2 * i + 1] * r[2 * i + 1];
+            ei += yk[2 * i] * r[2 * i + 1] + yk[2 * i + 1] * r[2 * i];
+            e += (fabs(yk[2 * i]) + fabs(yk[2 * i + 1])) * w->u[i];
+        }
+        rel = (hypot(er, ei) + e) / (hk > DBL_MIN ? hk : DBL_MIN);
+        if (!(rel <= *bound)) { /* NaN counts as the largest */
+            *bound = rel;
+            *worst = k;
+        }
+    }
+    if (!(*bound <= TF_SPARSE_ACCEPT))
+        return TF_ENUMERIC;
+    if (*bound > w->info.max_bound)
+        w->info.max_bound = *bound;
+    return TF_OK;
+}
+
+int tf_sparse_eval(tf_sparse *w, double omega, double complex *h, char *err)
+{
+    size_t worst = 0;
+    double bound = 0.0;
+    int rc;
+
+    if (!(omega > 0.0) || !isfinite(omega))
+        return tf_status_set(err, TF_EINPUT, "frequency %g rad/s: frequencies must be > 0", omega);
+    if (!isfinite(omega * omega * w->mmax) || !isfinite(omega * w->cmax))
+        return tf_status_set(err, TF_EINPUT,
+                             "frequency %g rad/s is too high: w^2 m or w c overflows a double",
+                             omega);
+    w->info.evals++;
+    fill(w, omega);
+    if ((rc = factor(w, omega, 1, err)) != TF_OK)
+        return rc;
+    rc = solve(w, omega, h, &worst, &bound, err);
+    if (rc == TF_ENUMERIC && !w->fresh) {
+        /* The kept pivot order may be what failed: pivot afresh, once. */
+        if ((rc = factor(w, omega, 0, err)) != TF_OK)
+            return rc;
+        rc = solve(w, omega, h, &worst, &bound, err);
+    }
+    if (rc == TF_ENUMERIC)
+        return tf_status_set(err, TF_ENUMERIC,
+                             "frequency %.17g rad/s (%.17g Hz): the sparse solve cannot guarantee "
+                             "output '%s' (error bound %.2g relative): too close to a pole%s",
+                             omega, omega / (2.0 * M_PI), w->oname[worst], bound,
+                             w->n_floating ? FLOATING_HINT : "");
+    return rc;
+}
+
+int tf_sparse_sweep(tf_sparse *w, const double *omega, size_t nf, double complex *h, char *err)
+{
+    size_t i;
+    int rc;
+
+    for (i = 0; i < nf; i++)
+        if ((rc = tf_sparse_eval(w, omega[i], h + i * w->p, err)) != TF_OK)
+            return rc;
+    return TF_OK;
+}
+
+void tf_sparse_stats(const tf_sparse *w, tf_sparse_info *info)
+{
+    *info = w->info;
+    info->klu_mempeak = w->common.mempeak;
+}
+
+size_t tf_sparse_outputs(const tf_sparse *w)
+{
+    return w->p;
+}
+
+size_t tf_sparse_masses(const tf_sparse *w)
+{
+    return w->n;
+}
