@@ -1,5 +1,6 @@
 /* bench_sparse.c: the sparse solve against the Hessenberg path, and its growth with n (make
  * bench-sparse). */
+#include "tfgen/fastresp.h"
 #include "tfgen/freqresp.h"
 #include "tfgen/model.h"
 #include "tfgen/sparse.h"
@@ -22,7 +23,8 @@
  * 1. Cost per frequency (all outputs at once) of the sparse solve and of
  *    the Hessenberg path on the paper's model (24 states) and on random
  *    branched chains of 6 to 1000 masses (12 to 2000 states), their ratio,
- *    the crossover size, and the largest difference between the two.
+ *    the crossover size, and the largest difference between the two; for
+ *    reference, the factored form of fastresp.h where it is taken.
  * 2. Cost per frequency, setup and memory of the sparse solve against n,
  *    100 to argv[1] (default 10^6) masses, on branched chains with local
  *    and a few long cross links, and on random trees; exponents fitted by
@@ -184,15 +186,20 @@ static double *grid(size_t nf)
 
 /* ---- 1. against the Hessenberg path ------------------------------------ */
 
+enum { HESS, SPARSE, FAST };
+
 typedef struct {
     tf_freqresp *hess;
     tf_sparse *sp;
+    tf_fastresp *fast; /* the factored form, where it is taken (fastresp.h) */
 } paths;
 
 static int sweep(paths *p, int which, const double *w, size_t nf, double complex *h, char *err)
 {
-    return which ? tf_sparse_sweep(p->sp, w, nf, h, err)
-                 : tf_freqresp_sweep(p->hess, w, nf, h, err);
+    if (which == FAST)
+        return tf_fastresp_sweep(p->fast, w, nf, h, NULL, err);
+    return which == SPARSE ? tf_sparse_sweep(p->sp, w, nf, h, err)
+                           : tf_freqresp_sweep(p->hess, w, nf, h, err);
 }
 
 /* Seconds per frequency: the fastest of REPEATS sweeps of a grid sized to
@@ -213,8 +220,8 @@ static double per_freq(paths *p, int which, size_t np)
     t1 = now() - t0;
     free(h1);
     nf = (size_t)(BUDGET / REPEATS / (t1 > 1e-7 ? t1 : 1e-7)) + 1;
-    if (nf > 20000)
-        nf = 20000;
+    if (nf >= TF_FAST_THREAD_MIN) /* one thread on every path */
+        nf = TF_FAST_THREAD_MIN - 1;
     w = grid(nf);
     h = malloc(nf * np * sizeof *h);
     if (h == NULL)
@@ -243,7 +250,7 @@ static double difference(paths *p, size_t np)
 
     if (a == NULL || b == NULL)
         die("bench", "out of memory");
-    if (sweep(p, 0, w, nf, a, err) != TF_OK || sweep(p, 1, w, nf, b, err) != TF_OK)
+    if (sweep(p, HESS, w, nf, a, err) != TF_OK || sweep(p, SPARSE, w, nf, b, err) != TF_OK)
         die("sweep", err);
     for (i = 0; i < nf * np; i++)
         if (cabs(a[i]) >= DEEP && cabs(b[i] - a[i]) > worst * cabs(a[i]))
@@ -263,14 +270,14 @@ static void against_hessenberg(void)
     int found = 0;
 
     printf("\n1. sparse (KLU) against Hessenberg, per frequency, all outputs at once\n");
-    printf("%-22s %6s %11s %11s %11s %11s %8s %9s\n", "model", "states", "hess setup", "sparse set",
-           "hess /freq", "sparse/freq", "ratio", "max diff");
+    printf("%-22s %6s %11s %11s %11s %11s %8s %9s %11s\n", "model", "states", "hess setup",
+           "sparse set", "hess /freq", "sparse/freq", "ratio", "max diff", "fast/freq");
     for (i = 0; i < ns; i++) {
         tf_model *m;
         tf_ss *ss;
         paths p;
         char err[TF_ERRLEN], name[40];
-        double t0, setup_h, setup_s, th, ts, diff;
+        double t0, setup_h, setup_s, th, ts, diff, tfast = 0.0;
 
         if (sizes[i] == 0) {
             if (tf_model_builtin(&m, err) != TF_OK)
@@ -289,13 +296,22 @@ static void against_hessenberg(void)
         if (tf_sparse_alloc(m, m->output, m->n_output, &p.sp, err) != TF_OK)
             die("sparse", err);
         setup_s = now() - t0;
-        th = per_freq(&p, 0, m->n_output);
-        ts = per_freq(&p, 1, m->n_output);
+        if (tf_fastresp_alloc(ss, WMIN, WMAX, &p.fast, err) != TF_OK)
+            die("fastresp", err);
+        th = per_freq(&p, HESS, m->n_output);
+        ts = per_freq(&p, SPARSE, m->n_output);
+        if (tf_fastresp_is_fast(p.fast))
+            tfast = per_freq(&p, FAST, m->n_output);
         diff = difference(&p, m->n_output);
         states[i] = 2.0 * (double)m->n_mass;
         ratio[i] = th / ts;
-        printf("%-22s %6zu %9.3g s %9.3g s %9.3g s %9.3g s %8.3g %9.2g\n", name, 2 * m->n_mass,
+        printf("%-22s %6zu %9.3g s %9.3g s %9.3g s %9.3g s %8.3g %9.2g ", name, 2 * m->n_mass,
                setup_h, setup_s, th, ts, ratio[i], diff);
+        if (tfast > 0.0)
+            printf("%9.3g s\n", tfast);
+        else
+            printf("%11s\n", "not taken");
+        tf_fastresp_free(p.fast);
         tf_freqresp_free(p.hess);
         tf_sparse_free(p.sp);
         tf_ss_free(ss);
