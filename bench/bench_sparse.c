@@ -42,16 +42,17 @@
  * repetitions and the load average is printed.
  */
 
-#define BUDGET     0.3    /* seconds of sweeping per timing, about */
-#define REPEATS    3      /* sweeps per timing; the fastest is kept */
-#define FIT_FROM   1000   /* masses: smallest size in the fitted time exponents */
-#define MEM_FROM   100000 /* and in the memory one: below it RSS barely moves */
-#define WMIN       (2 * M_PI * 0.05)
-#define WMAX       (2 * M_PI * 200.0)
-#define DEEP       1e-15 /* -300 dB re 1 m/N: below it the paths are not compared */
-#define TREE_BODE  100000
-#define TREE_NF    200
-#define TREE_CHECK 20 /* frequencies of the 10^5 sweep checked against the recursion */
+#define BUDGET          0.3    /* seconds of sweeping per timing, about */
+#define REPEATS         3      /* sweeps per timing; the fastest is kept */
+#define FIT_FROM        1000   /* masses: smallest size in the fitted time exponents */
+#define MEM_FROM        100000 /* and in the memory one: below it RSS barely moves */
+#define WMIN            (2 * M_PI * 0.05)
+#define WMAX            (2 * M_PI * 200.0)
+#define FAST_MAX_STATES 120   /* the factored form's limit in fastresp.c */
+#define DEEP            1e-15 /* -300 dB re 1 m/N: below it the paths are not compared */
+#define TREE_BODE       100000
+#define TREE_NF         200
+#define TREE_CHECK      20 /* frequencies of the 10^5 sweep checked against the recursion */
 
 /* Processor time of this process: the machine may be shared, and wall time
  * would count the neighbours' turns.  Everything here runs on one thread. */
@@ -296,11 +297,14 @@ static void against_hessenberg(void)
         if (tf_sparse_alloc(m, m->output, m->n_output, &p.sp, err) != TF_OK)
             die("sparse", err);
         setup_s = now() - t0;
-        if (tf_fastresp_alloc(ss, WMIN, WMAX, &p.fast, err) != TF_OK)
+        /* The factored form is tried up to 120 states (fastresp.c); above,
+         * its setup would find the zeros for nothing. */
+        p.fast = NULL;
+        if (ss->n <= FAST_MAX_STATES && tf_fastresp_alloc(ss, WMIN, WMAX, &p.fast, err) != TF_OK)
             die("fastresp", err);
         th = per_freq(&p, HESS, m->n_output);
         ts = per_freq(&p, SPARSE, m->n_output);
-        if (tf_fastresp_is_fast(p.fast))
+        if (p.fast != NULL && tf_fastresp_is_fast(p.fast))
             tfast = per_freq(&p, FAST, m->n_output);
         diff = difference(&p, m->n_output);
         states[i] = 2.0 * (double)m->n_mass;

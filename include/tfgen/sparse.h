@@ -20,16 +20,17 @@
  *
  * Why KLU (SuiteSparse) and not UMFPACK.  A netlist's matrix is
  * circuit-like: a few nonzeros a column, and on chains and trees almost no
- * fill under a minimum-degree order.  KLU is made for exactly these
- * matrices (it is SPICE's solver): a permutation to block triangular form
- * (BTF), which splits parts of the model that share no link, then AMD on
- * each block, once for all frequencies (the pattern of K - w^2 M + jw B
- * does not depend on w); a left-looking sparse LU without supernodes, so
- * there is no dense-kernel overhead on factors this sparse; and
- * klu_refactor, which reuses the pivot order of the last factorisation and
- * only recomputes the numbers.  UMFPACK's multifrontal BLAS-3 kernels pay
- * off on matrices with dense fronts (3-D meshes), not here, and it has no
- * cheap refactorisation of the same pivot sequence.
+ * fill under a minimum-degree order.  KLU was written for the matrices of
+ * circuit simulation (SPICE-like simulators use it): a permutation to block
+ * triangular form (BTF), which splits parts of the model that share no
+ * link, then AMD on each block, once for all frequencies (the pattern of
+ * K - w^2 M + jw B does not depend on w); a left-looking sparse LU without
+ * supernodes, so there is no dense-kernel overhead on factors this sparse;
+ * and klu_refactor, which reuses the pivot order of the last factorisation
+ * and only recomputes the numbers, without a pivot search.  UMFPACK reuses
+ * a symbolic analysis too, but each numeric factorisation searches pivots
+ * again inside dense frontal matrices, whose BLAS kernels pay off on
+ * matrices with large fronts (3-D meshes), not on these.
  *
  * Why 64-bit indices (klu_zl_*).  The target of 10^6 masses and 10^7
  * links gives up to 2.1e7 nonzeros, within a 32-bit int, but the factors of
@@ -53,7 +54,9 @@
  */
 
 /* A workspace for one model, its outputs and its force, sized once; it
- * holds no pointer into the model, which may be freed first.  Free with
+ * holds no pointer into the model, which may be freed first.  One thread
+ * uses a workspace at a time; separate workspaces (each with its own
+ * factors) may sweep parts of a grid in parallel.  Free with
  * tf_sparse_free. */
 typedef struct tf_sparse tf_sparse;
 
