@@ -17,6 +17,10 @@ STD       = -std=c11 -D_DEFAULT_SOURCE
 LAPACK_CFLAGS := $(shell pkg-config --cflags lapacke openblas 2>/dev/null)
 LAPACK_LIBS   := $(shell pkg-config --libs lapacke openblas 2>/dev/null || echo -llapacke -lopenblas)
 CMOCKA_LIBS   := $(shell pkg-config --libs cmocka 2>/dev/null || echo -lcmocka)
+# SuiteSparse KLU (sparse.c); Debian's 5.x ships no .pc files, 7.x does.
+SUITESPARSE_CFLAGS := $(shell pkg-config --cflags klu 2>/dev/null || echo -I/usr/include/suitesparse)
+SUITESPARSE_LIBS   := $(shell pkg-config --libs klu 2>/dev/null || \
+                        echo -lklu -lamd -lcolamd -lbtf -lsuitesparseconfig)
 # make SANITIZE=1: AddressSanitizer + UndefinedBehaviorSanitizer, in build-san/
 # (or BUILD-san/ with BUILD=...), never mixed with unsanitized objects.
 BUILD    ?= build
@@ -31,8 +35,9 @@ SANFLAGS  =
 endif
 # ---------------------------------------------------------------------------
 
-ALL_CFLAGS = $(STD) $(WARN) $(CFLAGS) $(SANFLAGS) -Iinclude -Isrc -I$(BUILD) $(LAPACK_CFLAGS)
-LDLIBS     = $(LAPACK_LIBS) -lm -pthread
+ALL_CFLAGS = $(STD) $(WARN) $(CFLAGS) $(SANFLAGS) -Iinclude -Isrc -I$(BUILD) $(LAPACK_CFLAGS) \
+             $(SUITESPARSE_CFLAGS)
+LDLIBS     = $(SUITESPARSE_LIBS) $(LAPACK_LIBS) -lm -pthread
 # The library's objects are compiled once, position-independent, and go into
 # both libtfgen.a and libtfgen.so.  On x86-64 PIC addresses data relative to
 # the instruction pointer and costs little, and where tfgen and the tests link
@@ -51,7 +56,7 @@ CLI_OBJ = $(CLI_SRC:src/%.c=$(BUILD)/%.o)
 HEADERS = include/tfgen.h $(wildcard include/tfgen/*.h) $(foreach l,$(LAYERS) cli,$(wildcard src/$(l)/*.h))
 TESTS   = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
 
-.PHONY: all test unit-test cli-test clean install fuzz bench memcheck figures
+.PHONY: all test unit-test cli-test clean install fuzz bench bench-sparse memcheck figures
 all: tfgen $(BUILD)/libtfgen.a $(BUILD)/libtfgen.so
 
 # Objects depend on the Makefile too, since their flags are set here.
@@ -89,7 +94,8 @@ $(BUILD)/libtfgen.so: $(LIB_OBJ)
 # libdir and includedir relative to it so that pkg-config --define-prefix
 # can relocate an installed tree (one staged under DESTDIR, for instance).
 # Requires.private names LAPACKE and OpenBLAS where they have .pc files,
-# else Libs.private carries the plain -l flags the build used.
+# else Libs.private carries the plain -l flags the build used; SuiteSparse
+# (KLU) is always given by its -l flags, since Debian's 5.x has no .pc file.
 define write_pc
 { echo 'prefix=$(PREFIX)'; \
   echo 'libdir=$(patsubst $(PREFIX)/%,$${prefix}/%,$(LIBDIR))'; \
@@ -102,9 +108,9 @@ define write_pc
   echo 'Libs: -L$${libdir} -ltfgen'; \
   if pkg-config --exists lapacke openblas 2>/dev/null; then \
       echo 'Requires.private: lapacke openblas'; \
-      echo 'Libs.private: -lm -pthread'; \
+      echo 'Libs.private: $(SUITESPARSE_LIBS) -lm -pthread'; \
   else \
-      echo 'Libs.private: $(LAPACK_LIBS) -lm -pthread'; \
+      echo 'Libs.private: $(SUITESPARSE_LIBS) $(LAPACK_LIBS) -lm -pthread'; \
   fi; } >$(1)
 endef
 
@@ -184,6 +190,15 @@ $(BUILD)/bench: bench/bench.c $(BUILD)/libtfgen.a
 bench: $(BUILD)/bench $(BUILD)/tfgen
 	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench $(BUILD)/tfgen
 
+# make bench-sparse [SPARSE_MAX=1000000]: the sparse solve (sparse.h) against
+# the Hessenberg path, its cost and memory against the number of masses.
+SPARSE_MAX ?= 1000000
+$(BUILD)/bench_sparse: bench/bench_sparse.c $(BUILD)/libtfgen.a
+	$(CC) $(ALL_CFLAGS) $< $(BUILD)/libtfgen.a $(LDLIBS) -o $@
+
+bench-sparse: $(BUILD)/bench_sparse
+	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench_sparse $(SPARSE_MAX)
+
 # ---- fuzzing (libFuzzer: Debian's clang) ----------------------------------
 # make fuzz [FUZZ_SECONDS=60]: each target runs for FUZZ_SECONDS on a working
 # corpus in $(BUILD)/fuzz/ seeded from fuzz/corpus/; a crash or leak stops
@@ -206,12 +221,12 @@ $(FUZZ_DIR):
 	mkdir -p $(FUZZ_DIR)
 
 $(FUZZ_DIR)/fuzz_model: fuzz/fuzz_model.c $(LIB_SRC) $(BUILD)/embedded.c $(HEADERS) | $(FUZZ_DIR)
-	$(FUZZ_CC) $(STD) $(FUZZ_FLAGS) -Iinclude -Isrc $(LAPACK_CFLAGS) fuzz/fuzz_model.c \
+	$(FUZZ_CC) $(STD) $(FUZZ_FLAGS) -Iinclude -Isrc $(LAPACK_CFLAGS) $(SUITESPARSE_CFLAGS) fuzz/fuzz_model.c \
 	    $(LIB_SRC) $(BUILD)/embedded.c $(LDLIBS) -o $@
 
 $(FUZZ_DIR)/fuzz_options: fuzz/fuzz_options.c $(CLI_SRC) $(LIB_SRC) $(BUILD)/embedded.c \
 	    $(HEADERS) | $(FUZZ_DIR)
-	$(FUZZ_CC) $(STD) $(FUZZ_FLAGS) -Iinclude -Isrc $(LAPACK_CFLAGS) -Dmain=tfgen_main \
+	$(FUZZ_CC) $(STD) $(FUZZ_FLAGS) -Iinclude -Isrc $(LAPACK_CFLAGS) $(SUITESPARSE_CFLAGS) -Dmain=tfgen_main \
 	    fuzz/fuzz_options.c $(CLI_SRC) $(LIB_SRC) $(BUILD)/embedded.c $(LDLIBS) -o $@
 
 fuzz: $(FUZZ_TARGETS:%=$(FUZZ_DIR)/%)
