@@ -1,0 +1,363 @@
+/* series.c: reading two-column signal and spectrum files, streamed line by line. */
+#include "tfgen/series.h"
+#include "tfgen/model.h"
+#include "tfgen/status.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct tf_series_reader {
+    tf_series_kind kind;
+    FILE *fp;         /* NULL when reading from memory */
+    const char *text; /* memory: the buffer, position and end */
+    size_t pos, len;
+    char name[256]; /* the file name in messages */
+    char line[TF_MAX_LINE + 2];
+    unsigned lineno; /* of the last line read */
+    int seen_data;   /* a data row or the header has been read */
+    size_t rows;     /* data rows so far */
+    double last_x;   /* previous row's first column */
+    int failed;
+};
+
+static const char *col_name(tf_series_kind kind, int col)
+{
+    if (kind == TF_SERIES_SIGNAL)
+        return col == 0 ? "time" : "value";
+    return col == 0 ? "frequency" : "PSD";
+}
+
+static int reader_new(const char *name, tf_series_kind kind, tf_series_reader **out, char *err)
+{
+    tf_series_reader *r = calloc(1, sizeof *r);
+
+    *out = NULL;
+    if (r == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    r->kind = kind;
+    snprintf(r->name, sizeof r->name, "%s", name);
+    *out = r;
+    return TF_OK;
+}
+
+int tf_series_open(const char *path, const char *name, tf_series_kind kind, tf_series_reader **out,
+                   char *err)
+{
+    FILE *fp = fopen(path, "rb");
+    int rc;
+
+    *out = NULL;
+    if (fp == NULL)
+        return tf_status_set(err, TF_EIO, "cannot open '%s': %s", path, strerror(errno));
+    rc = reader_new(name != NULL ? name : path, kind, out, err);
+    if (rc != TF_OK) {
+        fclose(fp);
+        return rc;
+    }
+    (*out)->fp = fp;
+    return TF_OK;
+}
+
+int tf_series_open_mem(const char *text, size_t len, const char *name, tf_series_kind kind,
+                       tf_series_reader **out, char *err)
+{
+    int rc = reader_new(name != NULL ? name : "(buffer)", kind, out, err);
+
+    if (rc != TF_OK)
+        return rc;
+    (*out)->text = text;
+    (*out)->len = len;
+    return TF_OK;
+}
+
+void tf_series_close(tf_series_reader *r)
+{
+    if (r == NULL)
+        return;
+    if (r->fp != NULL)
+        fclose(r->fp);
+    free(r);
+}
+
+/* Reads the next line into r->line without its newline: 1 for a line, 0 at
+ * the end, minus a status code (message in err) for a read error, or a line
+ * longer than TF_MAX_LINE or a NUL byte, which mean this is not a text data
+ * file. */
+static int next_line(tf_series_reader *r, char *err)
+{
+    size_t n = 0;
+
+    if (r->fp != NULL) {
+        int c;
+
+        for (;;) {
+            c = getc(r->fp);
+            if (c == EOF) {
+                if (ferror(r->fp)) {
+                    return -tf_status_set(err, TF_EIO, "%s: read error: %s", r->name,
+                                          strerror(errno));
+                }
+                if (n == 0)
+                    return 0;
+                break;
+            }
+            if (c == '\n')
+                break;
+            if (c == '\0' || n >= TF_MAX_LINE) {
+                r->lineno++;
+                return -tf_status_set(err, TF_EPARSE, "%s:%u: %s", r->name, r->lineno,
+                                      c == '\0' ? "NUL byte: not a text file" : "line too long");
+            }
+            r->line[n++] = (char)c;
+        }
+    } else {
+        if (r->pos >= r->len)
+            return 0;
+        while (r->pos < r->len && r->text[r->pos] != '\n') {
+            char c = r->text[r->pos++];
+
+            if (c == '\0' || n >= TF_MAX_LINE) {
+                r->lineno++;
+                return -tf_status_set(err, TF_EPARSE, "%s:%u: %s", r->name, r->lineno,
+                                      c == '\0' ? "NUL byte: not a text file" : "line too long");
+            }
+            r->line[n++] = c;
+        }
+        if (r->pos < r->len)
+            r->pos++; /* the newline */
+    }
+    if (n > 0 && r->line[n - 1] == '\r')
+        n--;
+    r->line[n] = '\0';
+    r->lineno++;
+    return 1;
+}
+
+static int is_blank(char c)
+{
+    return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
+}
+
+/* Splits s in place into fields separated by blanks or by one comma (with
+ * blanks around it allowed): returns the count, 3 meaning three or more, or
+ * -1 for an empty field ("1,,2", a leading or trailing comma). */
+static int split(char *s, char **field)
+{
+    int n = 0;
+
+    while (is_blank(*s))
+        s++;
+    if (*s == '\0')
+        return 0;
+    for (;;) {
+        char *end;
+
+        if (*s == ',')
+            return -1;
+        if (n == 3)
+            return 3;
+        field[n++] = s;
+        while (*s != '\0' && *s != ',' && !is_blank(*s))
+            s++;
+        end = s;
+        while (is_blank(*s))
+            s++;
+        if (*s == ',') {
+            s++;
+            while (is_blank(*s))
+                s++;
+            if (*s == '\0' || *s == ',')
+                return -1;
+        }
+        *end = '\0';
+        if (*s == '\0')
+            return n;
+    }
+}
+
+/* Parses one number; 1 on success. */
+static int number(const char *s, double *v)
+{
+    char *end;
+
+    errno = 0;
+    *v = strtod(s, &end);
+    return end != s && *end == '\0';
+}
+
+int tf_series_next(tf_series_reader *r, double *x, double *y, size_t cap, size_t *got, char *err)
+{
+    size_t k = 0;
+    int code = TF_OK;
+
+    *got = 0;
+    if (r->failed)
+        return tf_status_set(err, TF_EINPUT, "%s: reader used after an error", r->name);
+    while (k < cap) {
+        char *field[3];
+        double v[2];
+        int nf, rc = next_line(r, err), i;
+
+        if (rc < 0) {
+            code = -rc;
+            goto fail;
+        }
+        if (rc == 0) {
+            if (k == 0 && r->rows < 2) {
+                code = tf_status_set(err, TF_EINPUT, "%s:%u: %s %s; at least two are needed",
+                                     r->name, r->lineno, r->rows == 0 ? "no" : "only one",
+                                     r->kind == TF_SERIES_SIGNAL
+                                         ? (r->rows == 0 ? "samples" : "sample")
+                                         : (r->rows == 0 ? "points" : "point"));
+                goto fail;
+            }
+            break;
+        }
+        nf = split(r->line, field);
+        if (nf == 0)
+            continue; /* blank */
+        if (!r->seen_data) {
+            r->seen_data = 1;
+            if (!number(field[0], &v[0]))
+                continue; /* the header */
+        }
+        if (nf != 2) {
+            code = tf_status_set(err, TF_EPARSE, "%s:%u: expected 2 columns (%s, %s), found %s",
+                                 r->name, r->lineno, col_name(r->kind, 0), col_name(r->kind, 1),
+                                 nf < 0    ? "an empty field"
+                                 : nf == 1 ? "1"
+                                           : "more");
+            goto fail;
+        }
+        for (i = 0; i < 2; i++) {
+            if (!number(field[i], &v[i])) {
+                code = tf_status_set(err, TF_EPARSE, "%s:%u: %s '%.40s' is not a number", r->name,
+                                     r->lineno, col_name(r->kind, i), field[i]);
+                goto fail;
+            }
+            if (!isfinite(v[i])) {
+                code = tf_status_set(err, TF_EINPUT, "%s:%u: %s '%.40s' is not finite", r->name,
+                                     r->lineno, col_name(r->kind, i), field[i]);
+                goto fail;
+            }
+        }
+        if (r->kind == TF_SERIES_PSD) {
+            if (!(v[0] > 0.0)) {
+                code = tf_status_set(err, TF_EINPUT, "%s:%u: frequency %.17g Hz is not above 0",
+                                     r->name, r->lineno, v[0]);
+                goto fail;
+            }
+            if (!(v[1] > 0.0)) {
+                code = tf_status_set(err, TF_EINPUT,
+                                     "%s:%u: PSD %.17g is not above 0 (points are joined on "
+                                     "log-log axes; leave a band out instead of giving it 0)",
+                                     r->name, r->lineno, v[1]);
+                goto fail;
+            }
+        }
+        if (r->rows > 0 && !(v[0] > r->last_x)) {
+            code =
+                tf_status_set(err, TF_EINPUT, "%s:%u: %s %.17g %s is not after the previous %.17g",
+                              r->name, r->lineno, col_name(r->kind, 0), v[0],
+                              r->kind == TF_SERIES_SIGNAL ? "s" : "Hz", r->last_x);
+            goto fail;
+        }
+        r->last_x = v[0];
+        r->rows++;
+        x[k] = v[0];
+        y[k] = v[1];
+        k++;
+    }
+    *got = k;
+    return TF_OK;
+fail:
+    r->failed = 1;
+    return code;
+}
+
+void tf_series_free(tf_series *s)
+{
+    if (s == NULL)
+        return;
+    free(s->x);
+    free(s->y);
+    free(s);
+}
+
+static int read_all(tf_series_reader *r, tf_series **out, char *err)
+{
+    tf_series *s = calloc(1, sizeof *s);
+    size_t cap = 0, got;
+    int rc = TF_OK;
+
+    *out = NULL;
+    if (s == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    for (;;) {
+        if (s->n == cap) {
+            size_t nc = cap == 0 ? 4096 : 2 * cap;
+            double *nx, *ny;
+
+            if (nc > TF_SERIES_MAX_ROWS)
+                nc = TF_SERIES_MAX_ROWS;
+            if (nc == cap) {
+                rc = tf_status_set(err, TF_EINPUT, "%s: more than %u rows", r->name,
+                                   TF_SERIES_MAX_ROWS);
+                goto done;
+            }
+            nx = realloc(s->x, nc * sizeof *nx);
+            if (nx != NULL)
+                s->x = nx;
+            ny = realloc(s->y, nc * sizeof *ny);
+            if (ny != NULL)
+                s->y = ny;
+            if (nx == NULL || ny == NULL) {
+                rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu rows", nc);
+                goto done;
+            }
+            cap = nc;
+        }
+        rc = tf_series_next(r, s->x + s->n, s->y + s->n, cap - s->n, &got, err);
+        if (rc != TF_OK)
+            goto done;
+        if (got == 0)
+            break;
+        s->n += got;
+    }
+    *out = s;
+    s = NULL;
+done:
+    tf_series_free(s);
+    return rc;
+}
+
+int tf_series_read(const char *path, const char *name, tf_series_kind kind, tf_series **out,
+                   char *err)
+{
+    tf_series_reader *r = NULL;
+    int rc = tf_series_open(path, name, kind, &r, err);
+
+    *out = NULL;
+    if (rc != TF_OK)
+        return rc;
+    rc = read_all(r, out, err);
+    tf_series_close(r);
+    return rc;
+}
+
+int tf_series_parse(const char *text, size_t len, const char *name, tf_series_kind kind,
+                    tf_series **out, char *err)
+{
+    tf_series_reader *r = NULL;
+    int rc = tf_series_open_mem(text, len, name, kind, &r, err);
+
+    *out = NULL;
+    if (rc != TF_OK)
+        return rc;
+    rc = read_all(r, out, err);
+    tf_series_close(r);
+    return rc;
+}
