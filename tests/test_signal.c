@@ -2,9 +2,12 @@
 #include "testutil.h"
 
 #include "tfgen/foh.h"
+#include "tfgen/iso2631.h"
 #include "tfgen/lti.h"
 #include "tfgen/series.h"
+#include "tfgen/spectrum.h"
 #include "tfgen/ss.h"
+#include "tfgen/weighting.h"
 
 #include <stdlib.h>
 
@@ -460,13 +463,81 @@ static void test_cache(void **state)
     tf_lti_free(sd);
 }
 
+/* The shipped record data/floor-signal.tsv: (1) its mean square is the
+ * sum of its spectrum's lines, sum S(k df) df, as tools/floorsig.c makes
+ * it (printed to 10 digits); (2) its Wk-weighted form by the first-order
+ * hold and the streaming metrics against RK4 on the same polygon and
+ * direct sums over the samples. */
+static void test_shipped_signal(void **state)
+{
+    tf_series *sig = NULL, *spec = NULL;
+    tf_psd *psd = NULL;
+    tf_lti *id = NULL, *wsys = NULL;
+    tf_iso2631 *acc = NULL;
+    tf_iso2631_row row;
+    char err[TF_ERRLEN] = "";
+    double *y, *yr, T, df, want = 0.0, s2 = 0.0, s4 = 0.0, peak = 0.0;
+    size_t n, k;
+
+    (void)state;
+    assert_int_equal(
+        tf_series_read(TFGEN_SRCDIR "/data/floor-signal.tsv", NULL, TF_SERIES_SIGNAL, &sig, err),
+        TF_OK);
+    assert_int_equal(
+        tf_series_read(TFGEN_SRCDIR "/data/floor-test.psd", NULL, TF_SERIES_PSD, &spec, err),
+        TF_OK);
+    assert_int_equal(tf_psd_alloc(spec->x, spec->y, spec->n, &psd, err), TF_OK);
+    n = sig->n;
+    assert_int_equal(n, 4001);
+    T = sig->x[n - 1] - sig->x[0];
+    df = 1.0 / T;
+    for (k = 1; df * (double)k < 250.0; k++)
+        want += tf_psd_eval(psd, df * (double)k) * df;
+    /* One pure-gain output, then its Wk form. */
+    assert_int_equal(tf_lti_alloc(0, 1, &id, err), TF_OK);
+    id->d[0] = 1.0;
+    assert_int_equal(tf_weighting_series(id, TF_WEIGHT_K, NULL, &wsys, err), TF_OK);
+    y = malloc(2 * n * sizeof *y);
+    yr = malloc(2 * n * sizeof *yr);
+    simulate(wsys, sig->x, sig->y, n, y, NULL);
+    rk4(wsys, sig->x, sig->y, n, yr);
+    assert_int_equal(tf_iso2631_alloc(2, &acc, err), TF_OK);
+    assert_int_equal(tf_iso2631_add(acc, sig->x, y, n, err), TF_OK);
+    assert_int_equal(tf_iso2631_eval(acc, 0, 1, 8.0, 1.0, &row, err), TF_OK);
+    assert_rel(row.rms * row.rms, want, 1e-8);
+    for (k = 0; k < n; k++) {
+        double a = yr[2 * k + 1];
+
+        peak = fmax(peak, fabs(a));
+        if (k > 0) {
+            double h = sig->x[k] - sig->x[k - 1], b = yr[2 * k - 1];
+
+            s2 += 0.5 * h * (a * a + b * b);
+            s4 += 0.5 * h * (a * a * a * a + b * b * b * b);
+        }
+    }
+    assert_rel(row.rms_w, sqrt(s2 / T), TWO_METHOD_TOL);
+    assert_rel(row.vdv, pow(s4, 0.25), TWO_METHOD_TOL);
+    assert_rel(row.peak_w, peak, TWO_METHOD_TOL);
+    /* A vehicle-floor-like record: Wk takes a fifth or so off. */
+    assert_true(row.rms_w < row.rms && row.rms_w > 0.5 * row.rms);
+    tf_iso2631_free(acc);
+    free(y);
+    free(yr);
+    tf_lti_free(wsys);
+    tf_lti_free(id);
+    tf_psd_free(psd);
+    tf_series_free(spec);
+    tf_series_free(sig);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_reader),       cmocka_unit_test(test_reader_blocks),
         cmocka_unit_test(test_ramp),         cmocka_unit_test(test_step),
         cmocka_unit_test(test_scalar_exact), cmocka_unit_test(test_two_mass_rk4),
-        cmocka_unit_test(test_cache),
+        cmocka_unit_test(test_cache),        cmocka_unit_test(test_shipped_signal),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

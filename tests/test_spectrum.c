@@ -3,6 +3,7 @@
 
 #include "tfgen/freqresp.h"
 #include "tfgen/lti.h"
+#include "tfgen/series.h"
 #include "tfgen/spectrum.h"
 #include "tfgen/ss.h"
 #include "tfgen/weighting.h"
@@ -193,12 +194,54 @@ static void test_two_mass_simpson(void **state)
     tf_model_free(mo);
 }
 
+/* The shipped test spectrum: read from its file, its mean square by the
+ * integrator (a pure gain) against the closed form, and its Wk-weighted
+ * mean square against Simpson's rule on the factored weighting. */
+static void test_shipped_psd(void **state)
+{
+    tf_series *spec = NULL;
+    tf_psd *p = NULL;
+    tf_lti *id = NULL, *wsys = NULL;
+    char err[TF_ERRLEN] = "";
+    double ms[2], want = 0.0;
+    size_t seg, i;
+
+    (void)state;
+    assert_int_equal(
+        tf_series_read(TFGEN_SRCDIR "/data/floor-test.psd", NULL, TF_SERIES_PSD, &spec, err),
+        TF_OK);
+    assert_int_equal(spec->n, 6);
+    assert_int_equal(tf_psd_alloc(spec->x, spec->y, spec->n, &p, err), TF_OK);
+    assert_int_equal(tf_lti_alloc(0, 1, &id, err), TF_OK);
+    id->d[0] = 1.0;
+    assert_int_equal(tf_weighting_series(id, TF_WEIGHT_K, NULL, &wsys, err), TF_OK);
+    assert_int_equal(tf_spectrum_lti_ms(p, wsys, ms, err), TF_OK);
+    assert_rel(ms[0], tf_psd_mean_square(p), 1e-10);
+    for (seg = 0; seg + 1 < p->n; seg++) {
+        const size_t np = (size_t)1 << 16;
+        double a = log(p->f[seg]), b = log(p->f[seg + 1]), h = (b - a) / (double)np;
+
+        for (i = 0; i <= np; i++) {
+            double fi = exp(a + h * (double)i), w = cabs(tf_weighting_eval(TF_WEIGHT_K, fi));
+            double sv = p->s[seg] * pow(fi / p->f[seg], p->alpha[seg]);
+
+            want += ((i == 0 || i == np) ? 1.0 : (i % 2 ? 4.0 : 2.0)) * h / 3.0 * w * w * sv * fi;
+        }
+    }
+    assert_rel(ms[1], want, INDEPENDENT_TOL);
+    tf_lti_free(wsys);
+    tf_lti_free(id);
+    tf_psd_free(p);
+    tf_series_free(spec);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_psd),
         cmocka_unit_test(test_one_mass_white),
         cmocka_unit_test(test_two_mass_simpson),
+        cmocka_unit_test(test_shipped_psd),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
