@@ -172,11 +172,18 @@ static double *uneven_times(size_t ns)
     return t;
 }
 
+/* Runs the default simulation (the modal path where verified) into y, and
+ * the dense path alongside: the two must agree to PATHS_TOL of each
+ * output's peak.  *n_expm (if not NULL) is the default's count of steps. */
+#define PATHS_TOL 1e-11
+
 static void simulate(const tf_lti *s, const double *t, const double *u, size_t ns, double *y,
                      size_t *n_expm)
 {
-    tf_foh *w = NULL;
+    tf_foh *w = NULL, *wd = NULL;
     char err[TF_ERRLEN] = "";
+    double *yd = malloc(ns * s->p * sizeof *yd);
+    size_t i, k;
     int rc;
 
     assert_int_equal(tf_foh_alloc(s, &w, err), TF_OK);
@@ -186,7 +193,52 @@ static void simulate(const tf_lti *s, const double *t, const double *u, size_t n
     assert_int_equal(rc, TF_OK);
     if (n_expm != NULL)
         *n_expm = tf_foh_exponentials(w);
+    assert_int_equal(tf_foh_alloc_dense(s, &wd, err), TF_OK);
+    assert_int_equal(tf_foh_run(wd, t, u, ns, yd, err), TF_OK);
+    assert_string_equal(tf_foh_method_name(wd), "dense");
+    for (i = 0; i < s->p; i++) {
+        double peak = 0.0, e = 0.0;
+
+        for (k = 0; k < ns; k++) {
+            peak = fmax(peak, fabs(yd[k * s->p + i]));
+            e = fmax(e, fabs(y[k * s->p + i] - yd[k * s->p + i]));
+        }
+        assert_true(e <= PATHS_TOL * peak);
+    }
     tf_foh_free(w);
+    tf_foh_free(wd);
+    free(yd);
+}
+
+/* The paths: a grounded model is diagonalizable and goes modal; a
+ * floating one (a double eigenvalue at 0, one eigenvector) stays dense. */
+static void test_paths(void **state)
+{
+    static const char grounded[] = "mass a 7.3\nlink s a ground 5130 41.7\nforce a\n";
+    static const char floating[] = "mass a 7.3\nmass b 2.2\nlink s a b 5130 41.7\nforce a\n";
+    const char *text[2] = {grounded, floating}, *want[2] = {"modal", "dense"};
+    double t[3] = {0.0, 1e-3, 2e-3}, u[3] = {0.0, 1.0, 1.0}, y[3];
+    int i;
+
+    (void)state;
+    for (i = 0; i < 2; i++) {
+        tf_model *m = parse_model(text[i]);
+        size_t out = 0;
+        tf_ss *ss = NULL;
+        tf_lti *s = NULL;
+        tf_foh *w = NULL;
+        char err[TF_ERRLEN] = "";
+
+        assert_int_equal(tf_ss_build(m, &out, 1, &ss, err), TF_OK);
+        assert_int_equal(tf_lti_from_ss(ss, TF_DISP, &s, err), TF_OK);
+        assert_int_equal(tf_foh_alloc(s, &w, err), TF_OK);
+        assert_int_equal(tf_foh_run(w, t, u, 3, y, err), TF_OK);
+        assert_string_equal(tf_foh_method_name(w), want[i]);
+        tf_foh_free(w);
+        tf_lti_free(s);
+        tf_ss_free(ss);
+        tf_model_free(m);
+    }
 }
 
 /* A ramp force F = r t on the one mass: x = r/k (t - c/k) + a decaying
@@ -301,9 +353,18 @@ static void test_scalar_exact(void **state)
     tf_lti_free(s);
 }
 
-/* RK4 on x' = A x + b u(t) with u linear between samples, 64 substeps a
+/* RK4 on x' = A x + b u(t) with u linear between samples, sub substeps a
  * sample step: an independent integration of the same input. */
+static void rk4_sub(const tf_lti *s, const double *t, const double *u, size_t ns, double *y,
+                    int sub);
+
 static void rk4(const tf_lti *s, const double *t, const double *u, size_t ns, double *y)
+{
+    rk4_sub(s, t, u, ns, y, 64);
+}
+
+static void rk4_sub(const tf_lti *s, const double *t, const double *u, size_t ns, double *y,
+                    int sub)
 {
     size_t n = s->n, p = s->p, k, j, i, q;
     double *x = calloc(n, sizeof *x), *k1 = malloc(n * sizeof *k1), *k2 = malloc(n * sizeof *k2),
@@ -319,7 +380,6 @@ static void rk4(const tf_lti *s, const double *t, const double *u, size_t ns, do
     }
     for (k = 0; k < ns; k++) {
         if (k > 0) {
-            const int sub = 64;
             double h = (t[k] - t[k - 1]) / sub, sl = (u[k] - u[k - 1]) / (t[k] - t[k - 1]);
 
             for (q = 0; q < (size_t)sub; q++) {
@@ -531,6 +591,73 @@ static void test_shipped_signal(void **state)
     tf_series_free(sig);
 }
 
+/* The stiff case: the paper's body on a cushion (|A|_1 3e7: a 0.45 kg mass
+ * on 1e5 N/m springs) with Wk on three accelerations, 48 states.  The
+ * paths agree (simulate) and match RK4 at 256 substeps; before the
+ * exponential was balanced the dense path was 8e-10 of the peaks off. */
+static void test_stiff(void **state)
+{
+    static const char extra[] = "\nlink cushion seat ground 3000 60\n";
+    char err[TF_ERRLEN] = "", *text = malloc(65536);
+    FILE *fp = fopen(TFGEN_SRCDIR "/data/seated12.model", "rb");
+    size_t len, outs[3], ns = 400, k, i;
+    tf_model *m = NULL;
+    tf_ss *ss = NULL;
+    tf_lti *acc = NULL, *sys = NULL;
+    double *t = malloc(ns * sizeof *t), *u = malloc(ns * sizeof *u), *y, *yr;
+
+    (void)state;
+    assert_non_null(fp);
+    len = fread(text, 1, 65000, fp);
+    fclose(fp);
+    memcpy(text + len, extra, sizeof extra);
+    assert_int_equal(tf_model_parse(text, strlen(text), "stiff", &m, err), TF_OK);
+    assert_int_equal(tf_model_find_mass(m, "seat", &outs[0]), TF_OK);
+    assert_int_equal(tf_model_find_mass(m, "head", &outs[1]), TF_OK);
+    assert_int_equal(tf_model_find_mass(m, "lumbar", &outs[2]), TF_OK);
+    assert_int_equal(tf_ss_build(m, outs, 3, &ss, err), TF_OK);
+    assert_int_equal(tf_lti_from_ss(ss, TF_ACC, &acc, err), TF_OK);
+    assert_int_equal(tf_weighting_series(acc, TF_WEIGHT_K, NULL, &sys, err), TF_OK);
+    assert_true(tf_lti_norm1(sys) > 1e7);
+    for (k = 0; k < ns; k++) {
+        t[k] = (double)k / 1000.0;
+        u[k] = 40.0 * sin(2.0 * M_PI * 4.1 * t[k]) + 25.0 * sin(2.0 * M_PI * 11.3 * t[k] + 0.3) +
+               5.0 * sin(2.0 * M_PI * 47.0 * t[k]);
+    }
+    y = malloc(ns * sys->p * sizeof *y);
+    yr = malloc(ns * sys->p * sizeof *yr);
+    simulate(sys, t, u, ns, y, NULL);
+    rk4_sub(sys, t, u, ns, yr, 256);
+    {
+        tf_foh *w = NULL;
+
+        /* Diagonalizable, and well conditioned once balanced: modal. */
+        assert_int_equal(tf_foh_alloc(sys, &w, err), TF_OK);
+        assert_int_equal(tf_foh_run(w, t, u, 3, y, err), TF_OK);
+        assert_string_equal(tf_foh_method_name(w), "modal");
+        tf_foh_free(w);
+        simulate(sys, t, u, ns, y, NULL);
+    }
+    for (i = 0; i < sys->p; i++) {
+        double peak = 0.0, e = 0.0;
+
+        for (k = 0; k < ns; k++) {
+            peak = fmax(peak, fabs(yr[k * sys->p + i]));
+            e = fmax(e, fabs(y[k * sys->p + i] - yr[k * sys->p + i]));
+        }
+        assert_true(e <= TWO_METHOD_TOL * peak);
+    }
+    free(y);
+    free(yr);
+    free(t);
+    free(u);
+    free(text);
+    tf_lti_free(sys);
+    tf_lti_free(acc);
+    tf_ss_free(ss);
+    tf_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -538,6 +665,7 @@ int main(void)
         cmocka_unit_test(test_ramp),         cmocka_unit_test(test_step),
         cmocka_unit_test(test_scalar_exact), cmocka_unit_test(test_two_mass_rk4),
         cmocka_unit_test(test_cache),        cmocka_unit_test(test_shipped_signal),
+        cmocka_unit_test(test_paths),        cmocka_unit_test(test_stiff),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -30,18 +30,45 @@
  * length.  The first sample ever passed sets x = 0 (rest); a unit step is
  * the signal u = 1 from t = 0.
  *
+ * The exponential is taken of the balanced matrix (LAPACKE_dgebal, exact
+ * powers of 2): a stiff model with filters (|A|_1 3e7 for the seated body
+ * on a cushion with three Wk filters) otherwise loses up to 1e-9 of the
+ * outputs' peaks in Phi's small entries.
+ *
+ * Two paths compute the same recursion.  The dense one propagates x by
+ * Phi, n^2 operations a sample.  The modal one, used when it is verified,
+ * propagates the modal coordinates z = V^-1 x of A = V diag(lambda) V^-1
+ * (LAPACKE_dgeev), one complex scalar recursion per eigenvalue pair,
+ * z+ = e^(lambda h) z + beta h (phi1(lambda h) u_k + phi2(lambda h) du),
+ * O(n p) a sample (the outputs of 256 samples as one matrix product).  It
+ * is taken only when the eigenvector matrix is well
+ * conditioned (reciprocal condition number from zgecon above
+ * TF_FOH_MODAL_RCOND) and, at the first step length, the modal Phi, g1
+ * and g2 agree with the dense exponential's to TF_FOH_MODAL_TOL of their
+ * largest entry; otherwise (a defective or nearly defective A, such as a
+ * floating body's double eigenvalue at 0) the dense path is used.
+ *
  * A floating model (no link to ground) carries undamped rigid-body modes
  * that rounding excites as it does in any propagation by Phi; timeresp.h
  * separates them for the impulse and sine reports, this module does not.
  */
-#define TF_FOH_CACHE    4
-#define TF_FOH_STEP_TOL 1e-8
+#define TF_FOH_CACHE       4
+#define TF_FOH_STEP_TOL    1e-8
+#define TF_FOH_MODAL_RCOND 1e-6
+#define TF_FOH_MODAL_TOL   1e-12
 
 typedef struct tf_foh tf_foh;
 
 /* A simulation of sys (copied: sys may be freed after), at rest.  Free with
  * tf_foh_free. */
 int tf_foh_alloc(const tf_lti *sys, tf_foh **out, char *err);
+
+/* The same, always on the dense path (the reference for the modal one). */
+int tf_foh_alloc_dense(const tf_lti *sys, tf_foh **out, char *err);
+
+/* "modal" or "dense": the path the simulation is on (the modal path is
+ * confirmed or abandoned at the first step). */
+const char *tf_foh_method_name(const tf_foh *w);
 
 /* Frees a simulation; NULL is a no-op. */
 void tf_foh_free(tf_foh *w);
@@ -58,7 +85,9 @@ void tf_foh_reset(tf_foh *w);
  */
 int tf_foh_run(tf_foh *w, const double *t, const double *u, size_t n, double *y, char *err);
 
-/* The number of matrix exponentials computed so far. */
+/* The number of distinct step lengths computed so far (a matrix
+ * exponential each on the dense path, and one for the modal path's
+ * verification). */
 size_t tf_foh_exponentials(const tf_foh *w);
 
 /* The number of outputs p of the simulated system. */

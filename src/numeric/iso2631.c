@@ -38,9 +38,9 @@ struct tf_iso2631 {
     double *best;  /* nsig: largest window mean square so far (-1: none) */
     /* The ring of the samples within tau of the newest: times, and per
      * signal a^2 and the integral of a^2 up to that sample. */
-    size_t cap, head, len;
-    double *rt;      /* cap */
-    double *rq, *rs; /* cap x nsig */
+    size_t cap, head, len; /* cap a power of 2, so that & (cap - 1) wraps */
+    double *rt;            /* cap */
+    double *rq, *rs;       /* cap x nsig */
 };
 
 int tf_iso2631_alloc(size_t nsig, tf_iso2631 **out, char *err)
@@ -103,7 +103,7 @@ static int grow(tf_iso2631 *w, char *err)
         return tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-sample window", nc);
     }
     for (i = 0; i < w->len; i++) {
-        size_t src = (w->head + i) % w->cap;
+        size_t src = (w->head + i) & (w->cap - 1);
 
         rt[i] = w->rt[src];
         for (j = 0; j < ns; j++) {
@@ -134,15 +134,15 @@ static int ring_push(tf_iso2631 *w, double t, const double *a, char *err)
         if (rc != TF_OK)
             return rc;
     }
-    slot = (w->head + w->len) % w->cap;
+    slot = (w->head + w->len) & (w->cap - 1);
     w->rt[slot] = t;
     for (j = 0; j < ns; j++) {
         w->rq[slot * ns + j] = a[j] * a[j];
         w->rs[slot * ns + j] = kval(&w->s2[j]);
     }
     w->len++;
-    while (w->len >= 2 && w->rt[(w->head + 1) % w->cap] <= t - TF_ISO_TAU_S) {
-        w->head = (w->head + 1) % w->cap;
+    while (w->len >= 2 && w->rt[(w->head + 1) & (w->cap - 1)] <= t - TF_ISO_TAU_S) {
+        w->head = (w->head + 1) & (w->cap - 1);
         w->len--;
     }
     return TF_OK;
@@ -158,8 +158,8 @@ static void window(tf_iso2631 *w, double t)
     if (!(ts >= w->t_first) || w->len < 2)
         return;
     i0 = w->head;
-    i1 = (w->head + 1) % w->cap;
-    in = (w->head + w->len - 1) % w->cap;
+    i1 = (w->head + 1) & (w->cap - 1);
+    in = (w->head + w->len - 1) & (w->cap - 1);
     d = ts - w->rt[i0];
     h = w->rt[i1] - w->rt[i0];
     for (j = 0; j < ns; j++) {

@@ -1,0 +1,193 @@
+/* signal_bench.c: one hour at 1 kHz through the seated body on a cushion, Wk on three outputs. */
+
+/*
+ * The paper's 12-mass body (data/seated12.model) on a cushion link to
+ * ground (k = 3000 kgf/m, c = 60 kgf s/m in the file's units), a force on
+ * the seat, the accelerations of seat, head and lumbar with their Wk forms
+ * (24 + 3 x 8 = 48 states, 6 outputs), driven by N samples of a
+ * deterministic broadband input at t = k / 1000 s (computed, so that the
+ * steps differ in their last bits as read ones do; made before the clock
+ * starts, so reading a file is not part of the time).  It times the
+ * first-order hold plus the streaming ISO 2631-1 metrics (metrics only:
+ * the outputs of a block are consumed and overwritten), and a direct
+ * evaluation (one dense exponential of the augmented matrix per step) on
+ * a prefix, extrapolated, for the ratio.  Build and run from the source
+ * tree after make:
+ *
+ *   cc -std=c11 -D_DEFAULT_SOURCE -O2 -Iinclude bench/signal_bench.c build/libtfgen.a \
+ *       -llapacke -lopenblas -lm -o build/signal_bench
+ *   OPENBLAS_NUM_THREADS=1 build/signal_bench [N]
+ */
+#include "tfgen/expm.h"
+#include "tfgen/foh.h"
+#include "tfgen/iso2631.h"
+#include "tfgen/lti.h"
+#include "tfgen/model.h"
+#include "tfgen/ss.h"
+#include "tfgen/status.h"
+#include "tfgen/weighting.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define BLOCK 4096
+
+/* Process CPU time: the machine is shared, and wall time would count the
+ * other processes' turns. */
+static double now(void)
+{
+    struct timespec ts;
+
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double wall(void)
+{
+    struct timespec ts;
+
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int die(const char *what, const char *err)
+{
+    fprintf(stderr, "signal_bench: %s: %s\n", what, err);
+    return 1;
+}
+
+/* A broadband input: a few incommensurate sines and a chirp-like term. */
+static double input(double t)
+{
+    return 40.0 * sin(2.0 * M_PI * 4.1 * t) + 25.0 * sin(2.0 * M_PI * 11.3 * t + 0.3) +
+           10.0 * sin(2.0 * M_PI * (1.0 + 30.0 * fmod(t, 17.0) / 17.0) * t) +
+           5.0 * sin(2.0 * M_PI * 47.0 * t);
+}
+
+int main(int argc, char **argv)
+{
+    static const char extra[] = "\nlink cushion seat ground 3000 60\n";
+    char err[TF_ERRLEN] = "", *text;
+    FILE *fp = fopen("data/seated12.model", "rb");
+    long len;
+    tf_model *m = NULL;
+    size_t outs[3], n = argc > 1 ? (size_t)strtod(argv[1], NULL) : 3600000, done, i, k, p;
+    tf_ss *ss = NULL;
+    tf_lti *acc = NULL, *sys = NULL;
+    tf_foh *w = NULL;
+    tf_iso2631 *ev = NULL;
+    tf_iso2631_row row;
+    double *tt, *uu, *y, t0, t1, tfoh, w0;
+    const char *names[3] = {"seat", "head", "lumbar"};
+
+    if (fp == NULL)
+        return die("data/seated12.model", "cannot open (run from the source tree)");
+    fseek(fp, 0, SEEK_END);
+    len = ftell(fp);
+    rewind(fp);
+    text = malloc((size_t)len + sizeof extra);
+    if (fread(text, 1, (size_t)len, fp) != (size_t)len)
+        return die("data/seated12.model", "short read");
+    fclose(fp);
+    memcpy(text + len, extra, sizeof extra);
+    if (tf_model_parse(text, strlen(text), "seated12+cushion", &m, err) != TF_OK)
+        return die("model", err);
+    for (i = 0; i < 3; i++)
+        if (tf_model_find_mass(m, names[i], &outs[i]) != TF_OK)
+            return die("model", names[i]);
+    if (tf_ss_build(m, outs, 3, &ss, err) != TF_OK || tf_lti_from_ss(ss, TF_ACC, &acc, err) ||
+        tf_weighting_series(acc, TF_WEIGHT_K, NULL, &sys, err) != TF_OK)
+        return die("system", err);
+    p = sys->p;
+    printf("system: %zu states, %zu outputs; %zu samples at 1 kHz (%.2f h)\n", sys->n, p, n,
+           (double)n / 3.6e6);
+    y = malloc(BLOCK * p * sizeof *y);
+    if (tf_foh_alloc(sys, &w, err) != TF_OK || tf_iso2631_alloc(p, &ev, err) != TF_OK)
+        return die("alloc", err);
+    /* The input is made before the clock starts: what is timed is the
+     * simulation and the metrics, not sin(). */
+    tt = malloc(n * sizeof *tt);
+    uu = malloc(n * sizeof *uu);
+    if (tt == NULL || uu == NULL)
+        return die("alloc", "input arrays");
+    for (i = 0; i < n; i++) {
+        tt[i] = (double)i / 1000.0;
+        uu[i] = input(tt[i]);
+    }
+    t0 = now();
+    w0 = wall();
+    for (done = 0; done < n; done += k) {
+        k = n - done < BLOCK ? n - done : BLOCK;
+        if (tf_foh_run(w, tt + done, uu + done, k, y, err) != TF_OK ||
+            tf_iso2631_add(ev, tt + done, y, k, err) != TF_OK)
+            return die("run", err);
+    }
+    t1 = now();
+    tfoh = t1 - t0;
+    printf("first-order hold + metrics: %.3f s CPU (%.1f ns a sample; %.3f s wall), %zu "
+           "exponential(s), %s path\n",
+           tfoh, 1e9 * tfoh / (double)n, wall() - w0, tf_foh_exponentials(w),
+           tf_foh_method_name(w));
+    for (i = 0; i < 3; i++) {
+        if (tf_iso2631_eval(ev, i, 3 + i, 8.0, 1.0, &row, err) != TF_OK)
+            return die("eval", err);
+        printf("  %-7s rms %.6g  rms_w %.6g  mtvv %.6g  vdv %.6g m/s^1.75\n", names[i], row.rms,
+               row.rms_w, row.mtvv, row.vdv);
+    }
+    /* The direct evaluation: a dense exponential of the augmented matrix
+     * for every step, on a prefix. */
+    {
+        size_t nd = n < 20000 ? n : 20000, na = sys->n + 2, j, q;
+        tf_expm *ex = NULL;
+        double *mat = calloc(na * na, sizeof *mat), *e = malloc(na * na * sizeof *e),
+               *x = calloc(sys->n, sizeof *x), *xn = malloc(sys->n * sizeof *xn), tdir;
+
+        if (tf_expm_alloc(na, &ex, err) != TF_OK)
+            return die("expm", err);
+        t0 = now();
+        for (k = 1; k < nd; k++) {
+            double tk0 = (double)(k - 1) / 1000.0, tk1 = (double)k / 1000.0, h = tk1 - tk0;
+            double u0 = input(tk0), u1 = input(tk1);
+
+            for (j = 0; j < sys->n; j++) {
+                for (q = 0; q < sys->n; q++)
+                    mat[q + j * na] = sys->a[q + j * sys->n];
+                mat[j + sys->n * na] = sys->b[j];
+            }
+            mat[sys->n + (sys->n + 1) * na] = 1.0 / h;
+            if (tf_expm_eval(ex, mat, h, e, NULL, err) != TF_OK)
+                return die("expm", err);
+            for (q = 0; q < sys->n; q++) {
+                double s = e[q + sys->n * na] * u0 + e[q + (sys->n + 1) * na] * (u1 - u0);
+
+                for (j = 0; j < sys->n; j++)
+                    s += e[q + j * na] * x[j];
+                xn[q] = s;
+            }
+            memcpy(x, xn, sys->n * sizeof *x);
+        }
+        tdir = (now() - t0) * (double)n / (double)nd;
+        printf(
+            "direct (dense exponential a step): %.1f s extrapolated from %zu steps; ratio %.0f\n",
+            tdir, nd, tdir / tfoh);
+        tf_expm_free(ex);
+        free(mat);
+        free(e);
+        free(x);
+        free(xn);
+    }
+    tf_iso2631_free(ev);
+    tf_foh_free(w);
+    free(y);
+    tf_lti_free(sys);
+    tf_lti_free(acc);
+    tf_ss_free(ss);
+    tf_model_free(m);
+    free(text);
+    free(tt);
+    free(uu);
+    return 0;
+}
