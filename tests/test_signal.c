@@ -61,6 +61,13 @@ static void test_reader(void **state)
     s = parse_ok("  0   7\n 2  8 \n", TF_SERIES_SIGNAL);
     assert_int_equal(s->n, 2);
     tf_series_free(s);
+    /* A byte-order mark before the first sample keeps it a sample. */
+    s = parse_ok("\xEF\xBB\xBF"
+                 "0.25 4\n0.5 5\n",
+                 TF_SERIES_SIGNAL);
+    assert_int_equal(s->n, 2);
+    assert_true(s->x[0] == 0.25 && s->y[0] == 4.0);
+    tf_series_free(s);
     s = parse_ok("freq psd\n1 0.01\n80 1e-4\n", TF_SERIES_PSD);
     assert_int_equal(s->n, 2);
     tf_series_free(s);
@@ -74,7 +81,9 @@ static void test_reader(void **state)
               "sig.tsv:2: only one sample; at least two are needed");
     parse_bad("t v\n", TF_SERIES_SIGNAL, TF_EINPUT,
               "sig.tsv:1: no samples; at least two are needed");
-    parse_bad("", TF_SERIES_SIGNAL, TF_EINPUT, "sig.tsv:0: no samples; at least two are needed");
+    parse_bad("", TF_SERIES_SIGNAL, TF_EINPUT,
+              "sig.tsv: empty file, no samples; at least two are needed");
+    parse_bad("\n\n", TF_SERIES_PSD, TF_EINPUT, "sig.tsv:2: no points; at least two are needed");
     parse_bad("0 1\n0.5 1\n0.5 2\n", TF_SERIES_SIGNAL, TF_EINPUT,
               "sig.tsv:3: time 0.5 s is not after the previous 0.5");
     parse_bad("0 1\n0.5 1\n0.25 2\n", TF_SERIES_SIGNAL, TF_EINPUT,

@@ -94,7 +94,7 @@ static int next_line(tf_series_reader *r, char *err)
         int c;
 
         for (;;) {
-            c = getc(r->fp);
+            c = getc_unlocked(r->fp); /* one reader a stream: no locking per byte */
             if (c == EOF) {
                 if (ferror(r->fp)) {
                     return -tf_status_set(err, TF_EIO, "%s: read error: %s", r->name,
@@ -207,15 +207,27 @@ int tf_series_next(tf_series_reader *r, double *x, double *y, size_t cap, size_t
         }
         if (rc == 0) {
             if (k == 0 && r->rows < 2) {
-                code = tf_status_set(err, TF_EINPUT, "%s:%u: %s %s; at least two are needed",
-                                     r->name, r->lineno, r->rows == 0 ? "no" : "only one",
-                                     r->kind == TF_SERIES_SIGNAL
-                                         ? (r->rows == 0 ? "samples" : "sample")
-                                         : (r->rows == 0 ? "points" : "point"));
+                const char *what = r->kind == TF_SERIES_SIGNAL
+                                       ? (r->rows == 0 ? "samples" : "sample")
+                                       : (r->rows == 0 ? "points" : "point");
+
+                if (r->lineno == 0)
+                    code = tf_status_set(err, TF_EINPUT,
+                                         "%s: empty file, no %s; at least two are needed", r->name,
+                                         what);
+                else
+                    code =
+                        tf_status_set(err, TF_EINPUT, "%s:%u: %s %s; at least two are needed",
+                                      r->name, r->lineno, r->rows == 0 ? "no" : "only one", what);
                 goto fail;
             }
             break;
         }
+        /* A UTF-8 byte-order mark would turn the first row into a header
+         * (its first field no number) and drop a sample unseen. */
+        if (r->lineno == 1 && (unsigned char)r->line[0] == 0xEF &&
+            (unsigned char)r->line[1] == 0xBB && (unsigned char)r->line[2] == 0xBF)
+            memmove(r->line, r->line + 3, strlen(r->line + 3) + 1);
         nf = split(r->line, field);
         if (nf == 0)
             continue; /* blank */
