@@ -277,12 +277,75 @@ static void test_series(void **state)
     tf_model_free(m);
 }
 
+/* tf_lti_from_ss's velocity against jw times the Hessenberg displacement,
+ * its refusal of a row with a feedthrough, a pole hit exactly, and the
+ * poles of a known 2 x 2. */
+static void test_lti(void **state)
+{
+    static const char text[] = "mass a 7.3\nlink s a ground 5130 41.7\nforce a\noutput a\n";
+    tf_model *m = parse_model(text);
+    size_t out = 0;
+    tf_ss *ss = NULL, fake;
+    tf_lti *vel = NULL, *g = NULL;
+    tf_lti_freq *fr = NULL;
+    tf_freqresp *hw = NULL;
+    char err[TF_ERRLEN] = "";
+    double a2[4] = {0.0, -5130.0 / 7.3, 1.0, -41.7 / 7.3}, b2[2] = {0.0, 1.0}, c2[2] = {1.0, 1.0};
+    double complex h, z, poles[2];
+
+    (void)state;
+    assert_int_equal(tf_ss_build(m, &out, 1, &ss, err), TF_OK);
+    assert_int_equal(tf_lti_from_ss(ss, TF_VEL, &vel, err), TF_OK);
+    assert_true(vel->d[0] == 0.0);
+    assert_int_equal(tf_lti_freq_alloc(vel, &fr, err), TF_OK);
+    assert_int_equal(tf_freqresp_alloc(ss, TF_FREQ_HESS, &hw, err), TF_OK);
+    assert_int_equal(tf_lti_freq_eval(fr, CMPLX(0.0, 2.0 * M_PI * 3.7), &h, err), TF_OK);
+    assert_int_equal(tf_freqresp_eval(hw, 2.0 * M_PI * 3.7, &z, err), TF_OK);
+    assert_crel(h, tf_freqresp_quantity(z, 2.0 * M_PI * 3.7, TF_VEL), 1e-12);
+    /* A row that sees the input directly cannot be differentiated. */
+    fake = *ss;
+    fake.n = 2;
+    fake.p = 1;
+    fake.a = a2;
+    fake.b = b2;
+    fake.c = c2;
+    assert_int_equal(tf_lti_from_ss(&fake, TF_ACC, &g, err), TF_EINPUT);
+    assert_string_equal(err, "output 1 has a feedthrough term, so its acceleration is not a "
+                             "state-space output");
+    /* x' = -2 x + u at s = -2. */
+    tf_lti_freq_free(fr);
+    assert_int_equal(tf_lti_alloc(1, 1, &g, err), TF_OK);
+    g->a[0] = -2.0;
+    g->b[0] = 1.0;
+    g->c[0] = 1.0;
+    assert_int_equal(tf_lti_freq_alloc(g, &fr, err), TF_OK);
+    assert_int_equal(tf_lti_freq_eval(fr, CMPLX(-2.0, 0.0), &h, err), TF_ENUMERIC);
+    assert_int_equal(tf_lti_freq_eval(fr, CMPLX(0.0, 3.0), &h, err), TF_OK);
+    assert_crel(h, 1.0 / CMPLX(2.0, 3.0), 1e-15);
+    tf_lti_free(g);
+    /* The one mass's poles: -c/2m +/- j sqrt(k/m - (c/2m)^2). */
+    assert_int_equal(tf_lti_poles(vel, poles, err), TF_OK);
+    {
+        double sig = 41.7 / (2.0 * 7.3), wd = sqrt(5130.0 / 7.3 - sig * sig);
+
+        assert_rel(creal(poles[0]), -sig, 1e-12);
+        assert_rel(fabs(cimag(poles[0])), wd, 1e-12);
+        assert_rel(cimag(poles[0]), -cimag(poles[1]), 1e-15);
+    }
+    tf_freqresp_free(hw);
+    tf_lti_freq_free(fr);
+    tf_lti_free(vel);
+    tf_ss_free(ss);
+    tf_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_annex_b),     cmocka_unit_test(test_iso2631_table3),
         cmocka_unit_test(test_state_space), cmocka_unit_test(test_asymptotes),
         cmocka_unit_test(test_parse),       cmocka_unit_test(test_series),
+        cmocka_unit_test(test_lti),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
