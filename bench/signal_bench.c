@@ -11,7 +11,8 @@
  * first-order hold plus the streaming ISO 2631-1 metrics (metrics only:
  * the outputs of a block are consumed and overwritten), and a direct
  * evaluation (one dense exponential of the augmented matrix per step) on
- * a prefix, extrapolated, for the ratio.  Build and run from the source
+ * a prefix, extrapolated, for the ratio; and how far the modal path is
+ * from the dense one on that prefix.  Times are process CPU time.  Build and run from the source
  * tree after make:
  *
  *   cc -std=c11 -D_DEFAULT_SOURCE -O2 -Iinclude bench/signal_bench.c build/libtfgen.a \
@@ -145,8 +146,22 @@ int main(int argc, char **argv)
         double *mat = calloc(na * na, sizeof *mat), *e = malloc(na * na * sizeof *e),
                *x = calloc(sys->n, sizeof *x), *xn = malloc(sys->n * sizeof *xn), tdir;
 
+        double *yref = malloc(nd * p * sizeof *yref), *yfast = malloc(nd * p * sizeof *yfast),
+               maxdiff = 0.0;
+        tf_foh *w2 = NULL;
+
         if (tf_expm_alloc(na, &ex, err) != TF_OK)
             return die("expm", err);
+        /* The fast path again on the prefix, kept for the comparison. */
+        if (tf_foh_alloc(sys, &w2, err) != TF_OK || tf_foh_run(w2, tt, uu, nd, yfast, err) != TF_OK)
+            return die("prefix", err);
+        tf_foh_free(w2);
+        /* And the library's dense path (balanced exponential, propagation
+         * by Phi) as the reference for the accuracy. */
+        if (tf_foh_alloc_dense(sys, &w2, err) != TF_OK ||
+            tf_foh_run(w2, tt, uu, nd, yref, err) != TF_OK)
+            return die("prefix", err);
+        tf_foh_free(w2);
         t0 = now();
         for (k = 1; k < nd; k++) {
             double tk0 = (double)(k - 1) / 1000.0, tk1 = (double)k / 1000.0, h = tk1 - tk0;
@@ -170,6 +185,19 @@ int main(int argc, char **argv)
             memcpy(x, xn, sys->n * sizeof *x);
         }
         tdir = (now() - t0) * (double)n / (double)nd;
+        for (q = 0; q < p; q++) {
+            double peak = 0.0, diff = 0.0;
+
+            for (k = 0; k < nd; k++) {
+                peak = fmax(peak, fabs(yref[k * p + q]));
+                diff = fmax(diff, fabs(yfast[k * p + q] - yref[k * p + q]));
+            }
+            maxdiff = fmax(maxdiff, diff / peak);
+        }
+        printf("modal path against the dense one over %zu steps: %.2g of the peaks at most\n", nd,
+               maxdiff);
+        free(yref);
+        free(yfast);
         printf(
             "direct (dense exponential a step): %.1f s extrapolated from %zu steps; ratio %.0f\n",
             tdir, nd, tdir / tfoh);
