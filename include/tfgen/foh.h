@@ -18,7 +18,8 @@
  * gives x_(k+1) = Phi x_k + g1 u_k + g2 (u_(k+1) - u_k) exactly (tf_expm,
  * scaling and squaring).  One exponential serves every step of the same
  * length: the last TF_FOH_CACHE distinct steps are kept.  Steps that differ
- * from a kept one h_c by |h - h_c| max(|A|_1, 1/h_c) <= TF_FOH_STEP_TOL
+ * from a kept one h_c by |h - h_c| max(|A_b|_1, 1/h_c) <= TF_FOH_STEP_TOL
+ * (A_b the balanced A, below)
  * (the rounding of decimal time stamps: 0.001 s steps read from a file
  * differ in their last bits) reuse it and add the first-order correction
  * (h - h_c) x'(t_k + h_c), whose neglected second-order term is below
@@ -37,15 +38,16 @@
  *
  * Two paths compute the same recursion.  The dense one propagates x by
  * Phi, n^2 operations a sample.  The modal one, used when it is verified,
- * propagates the modal coordinates z = V^-1 x of A = V diag(lambda) V^-1
- * (LAPACKE_dgeev), one complex scalar recursion per eigenvalue pair,
+ * propagates the modal coordinates z = V^-1 D^-1 x of the balanced
+ * A_b = D^-1 A D = V diag(lambda) V^-1 (LAPACKE_dgeev), one complex scalar
+ * recursion per real eigenvalue or conjugate pair,
  * z+ = e^(lambda h) z + beta h (phi1(lambda h) u_k + phi2(lambda h) du),
  * O(n p) a sample (the outputs of 256 samples as one matrix product).  It
- * is taken only when the eigenvector matrix is well
- * conditioned (reciprocal condition number from zgecon above
- * TF_FOH_MODAL_RCOND) and, at the first step length, the modal Phi, g1
- * and g2 agree with the dense exponential's to TF_FOH_MODAL_TOL of their
- * largest entry; otherwise (a defective or nearly defective A, such as a
+ * is taken only when the eigenvector matrix is well conditioned
+ * (reciprocal condition number from zgecon above TF_FOH_MODAL_RCOND) and,
+ * at the first step length, the modal Phi, g1 and g2 agree with the dense
+ * exponential's to TF_FOH_MODAL_TOL of their largest entry (in balanced
+ * coordinates); otherwise (a defective or nearly defective A, such as a
  * floating body's double eigenvalue at 0) the dense path is used.
  *
  * A floating model (no link to ground) carries undamped rigid-body modes
