@@ -33,7 +33,17 @@ typedef struct tf_ss {
     size_t force;        /* mass index of the input force */
     size_t n_floating;   /* floating parts: double eigenvalues at 0 */
     size_t n_zero_poles; /* all eigenvalues of A at exactly 0 */
+    /* Per mass, from the link graph: the index (0 .. n_zero_poles -
+     * n_floating - 1) of its spring-free part (tf_model_spring_free_parts)
+     * and of its floating part (0 .. n_floating - 1), TF_NO_PART when it
+     * has none.  They span the eigenvectors of A at 0 exactly, which the
+     * frequency response deflates (freqresp.c).  NULL in a state space
+     * that is not a model's (then nothing is deflated). */
+    size_t *spring_part, *float_part;
 } tf_ss;
+
+/* The part index of a mass in no spring-free or floating part. */
+#define TF_NO_PART ((size_t)-1)
 
 /* Assembles M, B, K from the links (symmetric by construction) and A, b, C
  * for the p outputs (mass indices).  Values are SI.  On success *out is

@@ -17,6 +17,62 @@
  * graph Laplacians plus ground terms).  tf_model_*_parts count them.
  */
 
+static size_t find_root(size_t *parent, size_t i)
+{
+    while (parent[i] != i)
+        i = parent[i] = parent[parent[i]];
+    return i;
+}
+
+/*
+ * Labels each mass with the index of its component of the link graph (all
+ * links, or springs alone with springs_only) when that component has no
+ * link (spring) to ground, TF_NO_PART otherwise: the same components
+ * tf_model_floating_parts and tf_model_spring_free_parts count, numbered
+ * in the order of their lowest mass.  Returns the count, or -1 when out of
+ * memory.
+ */
+static long label_parts(const tf_model *m, int springs_only, size_t *label)
+{
+    size_t n = m->n_mass, i, count = 0;
+    size_t *parent = malloc((n + 1) * sizeof *parent), *index = malloc((n + 1) * sizeof *index);
+
+    if (parent == NULL || index == NULL) {
+        free(parent);
+        free(index);
+        return -1;
+    }
+    for (i = 0; i <= n; i++) {
+        parent[i] = i;
+        index[i] = TF_NO_PART;
+    }
+    for (i = 0; i < m->n_link; i++) {
+        const tf_link *l = &m->link[i];
+        size_t a, b;
+
+        if (springs_only && l->k == 0.0)
+            continue;
+        a = find_root(parent, l->a);
+        b = find_root(parent, l->b == TF_GROUND ? n : l->b);
+        if (a != b)
+            parent[a] = b;
+    }
+    for (i = 0; i < n; i++) {
+        size_t r = find_root(parent, i);
+
+        if (r == find_root(parent, n)) {
+            label[i] = TF_NO_PART;
+            continue;
+        }
+        if (index[r] == TF_NO_PART)
+            index[r] = count++;
+        label[i] = index[r];
+    }
+    free(parent);
+    free(index);
+    return (long)count;
+}
+
 /* Adds a link of value v between masses i and j (j may be ground) to the
  * n x n symmetric matrix x. */
 static void stamp(double *x, size_t n, size_t i, size_t j, double v)
@@ -51,7 +107,10 @@ int tf_ss_build(const tf_model *m, const size_t *output, size_t p, tf_ss **out, 
     ss->b = calloc(n, sizeof *ss->b);
     ss->c = calloc(p * n, sizeof *ss->c);
     ss->output = malloc(p * sizeof *ss->output);
-    if (!ss->mvec || !ss->bmat || !ss->kmat || !ss->a || !ss->b || !ss->c || !ss->output) {
+    ss->spring_part = malloc((nd ? nd : 1) * sizeof *ss->spring_part);
+    ss->float_part = malloc((nd ? nd : 1) * sizeof *ss->float_part);
+    if (!ss->mvec || !ss->bmat || !ss->kmat || !ss->a || !ss->b || !ss->c || !ss->output ||
+        !ss->spring_part || !ss->float_part) {
         tf_ss_free(ss);
         return tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state model", n);
     }
@@ -99,6 +158,10 @@ int tf_ss_build(const tf_model *m, const size_t *output, size_t p, tf_ss **out, 
     }
     ss->n_floating = tf_model_floating_parts(m);
     ss->n_zero_poles = ss->n_floating + tf_model_spring_free_parts(m);
+    if (label_parts(m, 1, ss->spring_part) < 0 || label_parts(m, 0, ss->float_part) < 0) {
+        tf_ss_free(ss);
+        return tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state model", n);
+    }
     *out = ss;
     return TF_OK;
 }
@@ -114,6 +177,8 @@ void tf_ss_free(tf_ss *ss)
     free(ss->b);
     free(ss->c);
     free(ss->output);
+    free(ss->spring_part);
+    free(ss->float_part);
     free(ss);
 }
 
