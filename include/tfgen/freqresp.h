@@ -34,7 +34,13 @@ void tf_freqresp_free(tf_freqresp *w);
 /* Evaluates the displacement responses H_k(jw) = c_k (jwI - A)^-1 b of all p
  * outputs at w rad/s (w > 0) into h[0..p).  TF_ENUMERIC when jw is at a pole
  * (the solve's smallest pivot below TF_POLE_TOL of its scale, where the
- * result would carry a relative error above about 1e-3). */
+ * result would carry a relative error above about 1e-3), and when a
+ * response lies outside the range of a double (below about -5840 dB or
+ * overflowing).  For TF_FREQ_HESS every value returned is componentwise
+ * accurate at any frequency: the eigenvalues at 0 of a model's state space
+ * (tf_ss_build) are deflated exactly where they dominate, and far above
+ * the model's frequencies the Markov series with its own error bound
+ * replaces the solve (freqresp.c). */
 int tf_freqresp_eval(tf_freqresp *w, double omega, double complex *h, char *err);
 
 /* Evaluates at nf frequencies omega[0..nf) into h (nf x p, h[i * p + k]). */

@@ -35,6 +35,14 @@ struct tf_freqresp {
     size_t *acol;
     double *aval;
     double complex *last;           /* HESS: outputs before the latest correction */
+    double abal;                    /* HESS: max row sum of |D^-1 A D| (the series' rate) */
+    double *dc;                     /* HESS: p: sum_i |c_ki| d_i (the series' tail bound) */
+    size_t rowmax;                  /* HESS: most nonzeros in a row of A */
+    double *tr, *tn, *ts, *tsn;     /* HESS: the series' terms and their bounds */
+    double *mag;                    /* HESS: p, the series' error bounds */
+    tf_freqresp *defl;              /* HESS: the deflated system (no eigenvalue at 0), or NULL */
+    double *nul1, *nul2;            /* HESS: p: the part at 0 is nul1 / (jw) + nul2 / (jw)^2 */
+    double wdefl;                   /* HESS: below this w the deflated system is tried first */
     double *a;                      /* LU: A, column-major */
     lapack_complex_double *t, *rhs; /* LU: jwI - A and b */
     lapack_int *ipiv;
@@ -80,13 +88,20 @@ static int alloc_hess(tf_freqresp *w, const tf_ss *ss, char *err)
     w->ri = malloc(n * sizeof *w->ri);
     w->arow = malloc((n + 1) * sizeof *w->arow);
     w->last = malloc(p * sizeof *w->last);
+    w->dc = malloc(p * sizeof *w->dc);
+    w->tr = malloc(n * sizeof *w->tr);
+    w->tn = malloc(n * sizeof *w->tn);
+    w->ts = malloc(n * sizeof *w->ts);
+    w->tsn = malloc(n * sizeof *w->tsn);
+    w->mag = malloc(p * sizeof *w->mag);
     for (i = 0, k = 0; i < n * n; i++)
         k += ss->a[i] != 0.0;
     w->acol = malloc((k ? k : 1) * sizeof *w->acol);
     w->aval = malloc((k ? k : 1) * sizeof *w->aval);
     if (!h || !q || !tau || !scale || !w->negh || !w->g || !w->cq || !w->ur || !w->ui || !w->xr ||
         !w->xi || !w->cr || !w->ci || !w->b || !w->sr || !w->si || !w->rr || !w->ri || !w->arow ||
-        !w->acol || !w->aval || !w->last) {
+        !w->acol || !w->aval || !w->last || !w->dc || !w->tr || !w->tn || !w->ts || !w->tsn ||
+        !w->mag) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state workspace", n);
         goto done;
     }
@@ -100,6 +115,9 @@ static int alloc_hess(tf_freqresp *w, const tf_ss *ss, char *err)
             }
     }
     w->arow[n] = k;
+    for (i = 0; i < n; i++)
+        if (w->arow[i + 1] - w->arow[i] > w->rowmax)
+            w->rowmax = w->arow[i + 1] - w->arow[i];
     memcpy(h, ss->a, n * n * sizeof *h);
     /* Scaling only (job 'S'): a diagonal similarity D^-1 A D that evens the
      * row and column norms without permuting, so ilo = 1 and ihi = n. */
@@ -109,6 +127,21 @@ static int alloc_hess(tf_freqresp *w, const tf_ss *ss, char *err)
         goto done;
     }
     w->norm = norm1(h, n);
+    for (i = 0; i < n; i++) {
+        double r = 0.0;
+
+        for (j = 0; j < n; j++)
+            r += fabs(h[i + j * n]);
+        if (r > w->abal)
+            w->abal = r;
+    }
+    for (k = 0; k < p; k++) {
+        double acc = 0.0;
+
+        for (i = 0; i < n; i++)
+            acc += fabs(ss->c[k * n + i]) * scale[i];
+        w->dc[k] = acc;
+    }
     info = LAPACKE_dgehrd(LAPACK_COL_MAJOR, ln, 1, ln, h, ln, tau);
     if (info != 0) {
         rc = tf_status_set(err, TF_ELAPACK, "dgehrd failed (info = %d)", (int)info);
@@ -144,6 +177,166 @@ done:
     return rc;
 }
 
+/*
+ * Exact deflation of the eigenvalues at 0.  With w_i the indicators of the
+ * q spring-free parts and u_a those of the f floating parts (tf_ss's
+ * spring_part and float_part; every floating part is a union of
+ * spring-free ones), K w_i = 0 and K u_a = B u_a = 0, so in the state order
+ * of ss.h the columns of V,
+ *
+ *   r_i = (velocity 0, displacement w_i),  g_a = (velocity u_a, displacement 0),
+ *
+ * span A's generalized null space exactly: A r_i = 0 and A g_a = sum of the
+ * r_i inside a, i.e. A V = V N with N nilpotent (N^2 = 0).  The rows
+ * (w_i' M, w_i' B) and (0, u_a' M) span its left counterpart (W' A = N' W'
+ * in the same sense), so with G = W' V (a small saddle-point matrix:
+ * w_i' B w_j, w_i' M u_a, 0, nonsingular because B is positive definite on
+ * the spring-free parts of a grounded piece and the part masses are
+ * positive) and W = G^-1 W', P = V W is the spectral projector onto the
+ * eigenvalues at 0 and
+ *
+ *   c (sI - A)^-1 b = c V (W b / s + N W b / s^2) + c (sI - A')^-1 (b - V W b),
+ *   A' = A - V (N + sigma I) W.
+ *
+ * The first term is the rigid-body and damper-only motion in closed form;
+ * A' equals A on the complement of V and moves the eigenvalues at 0 to
+ * -sigma, so the second term is the response of a system without a pole
+ * at 0, whose Hessenberg solve stays as accurate as w -> 0 as it is
+ * anywhere (the plain solve's error grows like eps |A| / w^2 at a double
+ * pole: 0.08 dB at 1e-6 Hz on the paper's model, 98 dB at 1e-9 Hz).
+ * Rounding in W only moves P by eps, which changes the result by eps
+ * relative to the first term.  The sum is used where it does not cancel
+ * (below TF_DEFL_CANCEL), i.e. where the motion at 0 dominates; elsewhere
+ * the plain solve is as accurate.
+ */
+#define TF_DEFL_CANCEL 16.0
+
+static int alloc_deflation(tf_freqresp *w, const tf_ss *ss, char *err)
+{
+    size_t nd = ss->n_dof, n = ss->n, p = ss->p, q, f, d, i, j, k;
+    double *g = NULL, *wt = NULL, *z = NULL;
+    lapack_int *ipiv = NULL, info;
+    tf_ss t;
+    int rc = TF_OK;
+
+    if (ss->spring_part == NULL || ss->float_part == NULL || ss->mvec == NULL || ss->bmat == NULL ||
+        ss->output == NULL || n != 2 * nd || ss->n_zero_poles == 0)
+        return TF_OK;
+    f = ss->n_floating;
+    q = ss->n_zero_poles - f;
+    d = q + f;
+    memset(&t, 0, sizeof t);
+    t.n = n;
+    t.p = p;
+    g = calloc(d * d, sizeof *g);
+    wt = calloc(d * (n + 1), sizeof *wt); /* W' then W, d x (n + 1): the last column W b */
+    z = malloc(d * n * sizeof *z);
+    ipiv = malloc(d * sizeof *ipiv);
+    t.a = malloc(n * n * sizeof *t.a);
+    t.b = malloc(n * sizeof *t.b);
+    t.c = ss->c;
+    w->nul1 = calloc(p, sizeof *w->nul1);
+    w->nul2 = calloc(p, sizeof *w->nul2);
+    if (!g || !wt || !z || !ipiv || !t.a || !t.b || !w->nul1 || !w->nul2) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state workspace", n);
+        goto done;
+    }
+    /* G (column-major d x d) and W' (column-major d x n). */
+    for (i = 0; i < nd; i++) {
+        size_t si = ss->spring_part[i], fi = ss->float_part[i];
+
+        if (si == TF_NO_PART)
+            continue; /* grounded by a spring: not in any part */
+        if (si >= q || (fi != TF_NO_PART && fi >= f)) {
+            rc = tf_status_set(err, TF_EINPUT, "inconsistent part labels in the state space");
+            goto done;
+        }
+        for (j = 0; j < nd; j++)
+            if (ss->spring_part[j] != TF_NO_PART)
+                g[si + ss->spring_part[j] * d] += ss->bmat[i + j * nd];
+        /* Row si: (w' M, w' B), w' B reaching past the part through dampers. */
+        wt[si + (2 * i) * d] += ss->mvec[i];
+        for (j = 0; j < nd; j++)
+            wt[si + (2 * j + 1) * d] += ss->bmat[i + j * nd];
+        if (fi != TF_NO_PART) {
+            g[si + (q + fi) * d] += ss->mvec[i];
+            g[(q + fi) + si * d] += ss->mvec[i];
+            wt[(q + fi) + (2 * i + 1) * d] += ss->mvec[i];
+        }
+    }
+    for (k = 0; k < d; k++) {
+        double acc = 0.0;
+
+        for (i = 0; i < n; i++)
+            acc += wt[k + i * d] * ss->b[i];
+        wt[k + n * d] = acc;
+    }
+    info = LAPACKE_dgesv(LAPACK_COL_MAJOR, (lapack_int)d, (lapack_int)(n + 1), g, (lapack_int)d,
+                         ipiv, wt, (lapack_int)d);
+    if (info != 0) {
+        rc = tf_status_set(err, TF_ELAPACK, "dgesv failed on the deflation (info = %d)", (int)info);
+        goto done;
+    }
+    /* Z = (N + sigma I) W; N maps floating part a onto its spring-free parts. */
+    for (i = 0; i < n; i++)
+        for (k = 0; k < d; k++)
+            z[k + i * d] = w->norm * wt[k + i * d];
+    for (j = 0; j < nd; j++) {
+        size_t si = ss->spring_part[j], fi = ss->float_part[j];
+        int first = 1;
+
+        /* Each spring-free part once: its lowest mass. */
+        for (k = 0; k < j && first; k++)
+            first = ss->spring_part[k] != si;
+        if (si == TF_NO_PART || fi == TF_NO_PART || !first)
+            continue;
+        for (i = 0; i < n; i++)
+            z[si + i * d] += wt[(q + fi) + i * d];
+    }
+    /* A' = A - V Z and b' = b - V W b: V has one 1 in the row of each state
+     * of a part (displacement: its spring-free part, velocity: its floating
+     * part). */
+    memcpy(t.a, ss->a, n * n * sizeof *t.a);
+    memcpy(t.b, ss->b, n * sizeof *t.b);
+    for (i = 0; i < nd; i++) {
+        size_t part[2] = {ss->float_part[i] == TF_NO_PART ? TF_NO_PART : q + ss->float_part[i],
+                          ss->spring_part[i]};
+
+        for (k = 0; k < 2; k++) {
+            size_t row = 2 * i + k;
+
+            if (part[k] == TF_NO_PART)
+                continue;
+            for (j = 0; j < n; j++)
+                t.a[row + j * n] -= z[part[k] + j * d];
+            t.b[row] -= wt[part[k] + n * d];
+        }
+    }
+    /* c V (W b) and c V N (W b): an output (a displacement) sees its
+     * spring-free part's entry, and through N its floating part's. */
+    for (k = 0; k < p; k++) {
+        size_t o = ss->output[k];
+
+        if (ss->spring_part[o] != TF_NO_PART)
+            w->nul1[k] = wt[ss->spring_part[o] + n * d];
+        if (ss->float_part[o] != TF_NO_PART)
+            w->nul2[k] = wt[(q + ss->float_part[o]) + n * d];
+    }
+    if ((rc = tf_freqresp_alloc(&t, TF_FREQ_HESS, &w->defl, err)) != TF_OK)
+        goto done;
+    /* Below |A| the motion at 0 can dominate; above it the plain solve is
+     * accurate (its error is eps |A| / w^2 relative, at most). */
+    w->wdefl = w->norm;
+done:
+    free(g);
+    free(wt);
+    free(z);
+    free(ipiv);
+    free(t.a);
+    free(t.b);
+    return rc;
+}
+
 static int alloc_lu(tf_freqresp *w, const tf_ss *ss, char *err)
 {
     size_t n = ss->n;
@@ -175,6 +368,8 @@ int tf_freqresp_alloc(const tf_ss *ss, tf_freq_method method, tf_freqresp **out,
     w->n = ss->n;
     w->p = ss->p;
     rc = method == TF_FREQ_HESS ? alloc_hess(w, ss, err) : alloc_lu(w, ss, err);
+    if (rc == TF_OK && method == TF_FREQ_HESS)
+        rc = alloc_deflation(w, ss, err);
     if (rc != TF_OK) {
         tf_freqresp_free(w);
         return rc;
@@ -207,6 +402,15 @@ void tf_freqresp_free(tf_freqresp *w)
     free(w->acol);
     free(w->aval);
     free(w->last);
+    free(w->dc);
+    free(w->tr);
+    free(w->tn);
+    free(w->ts);
+    free(w->tsn);
+    free(w->mag);
+    tf_freqresp_free(w->defl);
+    free(w->nul1);
+    free(w->nul2);
     free(w->a);
     free(w->t);
     free(w->rhs);
@@ -435,6 +639,175 @@ static int solve_hess(tf_freqresp *w, double omega, double complex *h, char *err
     return TF_OK;
 }
 
+/*
+ * Far above the model's frequencies the Hessenberg solve is no longer
+ * componentwise accurate: the residual of the largest state (the force
+ * mass's velocity) leaves an error of eps^2 times it in every state even
+ * after refinement, while a distant displacement falls like w^-r (the
+ * paper's head: -1543 dB at 1e12 Hz, 1e-40 of the force mass's, printed as
+ * -1186 dB).  There the Markov series
+ *
+ *   (jwI - A)^-1 b = sum_k A^k b / (jw)^(k+1)
+ *
+ * converges fast, and it is componentwise accurate with a bound computed
+ * alongside: the terms t_k = A t_(k-1) / w are formed with A's nonzeros,
+ * and s_k = |A| s_(k-1) / w (s_0 = |b| / w) bounds both |t_k| and, times
+ * (k + 1) gamma (gamma = (most nonzeros in a row + n + 4) eps), its
+ * rounding error.  The first nonzero term of an output, c A^(r-1) b, is a
+ * sum of positive products (zpk.c's markov), so the bound is then about
+ * r gamma of the value itself.  With D the balancing scale (|A| =
+ * D |A_bal| D^-1, a = max row sum of |A_bal|), the terms not yet summed
+ * are at most (sum_i |c_i| d_i) max_i (s_k,i / d_i) (a/w) / (1 - a/w), and
+ * underflow adds at most (nonzeros + 1) times the least subnormal per
+ * entry and step, carried in the same scaled norm.  An output is accepted
+ * when rounding, underflow and tail together are below TF_SERIES_TOL of
+ * it.  At w >= TF_SERIES_RATIO a a term is at most 1/16 of the one before
+ * in that norm, so a few dozen terms suffice at any frequency, until
+ * values leave the range of a double: then no method in double precision
+ * can give the response, and the frequency is refused.
+ */
+#define TF_SERIES_RATIO 16.0
+#define TF_SERIES_TOL   1e-12
+
+/* Sets *done to 1 when the series gave every output to TF_SERIES_TOL. */
+static void series(tf_freqresp *w, double omega, double complex *h, int *done)
+{
+    const size_t n = w->n, p = w->p, kmax = 4 * n + 64;
+    double *t = w->tr, *tn = w->tn, *sb = w->ts, *sbn = w->tsn, *bound = w->mag;
+    double r = w->abal / omega, gam = (double)(w->rowmax + n + 4) * DBL_EPSILON;
+    double dmin = HUGE_VAL, uflow;
+    size_t i, j, k, step;
+
+    *done = 0;
+    for (i = 0; i < n; i++) {
+        t[i] = w->b[i] / omega;
+        sb[i] = fabs(t[i]);
+        if (w->scale[i] < dmin)
+            dmin = w->scale[i];
+    }
+    uflow = DBL_TRUE_MIN / dmin;
+    for (k = 0; k < p; k++) {
+        h[k] = 0.0;
+        bound[k] = 0.0;
+    }
+    for (step = 0; step < kmax; step++) {
+        double dmax = 0.0;
+        int ok = 1;
+
+        /* Term step is (-j)^(step+1) c t: -j, -1, j, 1 in turn. */
+        for (k = 0; k < p; k++) {
+            const double *c = w->cq + k * n;
+            double v = 0.0, m = 0.0;
+            size_t ph = (step + 1) & 3;
+
+            for (i = 0; i < n; i++) {
+                v += c[i] * t[i];
+                m += fabs(c[i]) * sb[i];
+            }
+            h[k] += CMPLX(ph == 2 ? -v : ph == 0 ? v : 0.0, ph == 1 ? -v : ph == 3 ? v : 0.0);
+            bound[k] += (double)(step + 1) * gam * m + w->dc[k] * uflow;
+        }
+        for (i = 0; i < n; i++)
+            if (sb[i] / w->scale[i] > dmax)
+                dmax = sb[i] / w->scale[i];
+        /* Summed until the tail is below half an ulp of every output;
+         * accepted when rounding and underflow are below TF_SERIES_TOL. */
+        for (k = 0; k < p && ok; k++)
+            ok = w->dc[k] * dmax * r / (1.0 - r) <= 0.5 * DBL_EPSILON * cabs(h[k]);
+        if (ok) {
+            for (k = 0; k < p && ok; k++)
+                ok = bound[k] <= TF_SERIES_TOL * cabs(h[k]);
+            *done = ok;
+            return;
+        }
+        if (dmax < 0x1p-1000)
+            return; /* every further term is below the range of a double */
+        for (i = 0; i < n; i++) {
+            double v = 0.0, m = 0.0;
+
+            for (j = w->arow[i]; j < w->arow[i + 1]; j++) {
+                v += w->aval[j] * t[w->acol[j]];
+                m += fabs(w->aval[j]) * sb[w->acol[j]];
+            }
+            tn[i] = v / omega;
+            sbn[i] = m / omega;
+        }
+        memcpy(t, tn, n * sizeof *t);
+        memcpy(sb, sbn, n * sizeof *sb);
+        uflow = r * uflow + (double)(w->rowmax + 1) * DBL_TRUE_MIN / dmin;
+    }
+}
+
+/* The smallest |H| returned: below it (2^-969, about -5840 dB) a double
+ * has lost digits to gradual underflow, or the quantity's w^2 could not
+ * be applied without losing them. */
+#define TF_H_MIN 0x1p-969
+
+/* A result that a double cannot carry is refused rather than printed. */
+static int check_range(const tf_freqresp *w, double omega, const double complex *h, char *err)
+{
+    size_t k;
+
+    for (k = 0; k < w->p; k++) {
+        double a = cabs(h[k]);
+
+        if (!isfinite(a))
+            return tf_status_set(err, TF_ENUMERIC,
+                                 "at %.17g Hz the response exceeds the range of double precision",
+                                 omega / (2.0 * M_PI));
+        if (a < TF_H_MIN)
+            return tf_status_set(err, TF_ENUMERIC,
+                                 "at %.17g Hz the response is below the range of double precision "
+                                 "(about -5840 dB)",
+                                 omega / (2.0 * M_PI));
+    }
+    return TF_OK;
+}
+
+/* H = the motion at 0 in closed form plus the deflated system's response;
+ * TF_OK when no output cancels by more than TF_DEFL_CANCEL. */
+static int solve_deflated(tf_freqresp *w, double omega, double complex *h, char *err)
+{
+    size_t k;
+    int rc;
+
+    if ((rc = tf_freqresp_eval(w->defl, omega, h, err)) != TF_OK)
+        return rc;
+    for (k = 0; k < w->p; k++) {
+        /* nul1 / (jw) + nul2 / (jw)^2 */
+        double complex z = CMPLX(-w->nul2[k] / (omega * omega), -w->nul1[k] / omega);
+        double complex v = z + h[k];
+
+        if (!(cabs(z) + cabs(h[k]) <= TF_DEFL_CANCEL * cabs(v)))
+            return tf_status_set(err, TF_ENUMERIC, "deflation cancels");
+        h[k] = v;
+    }
+    return TF_OK;
+}
+
+/* The Hessenberg workspace's evaluation: the series far above the model's
+ * frequencies (where nothing else is accurate, so its failure is a
+ * refusal), the deflated system where the motion at 0 dominates, and the
+ * refined Hessenberg solve everywhere else. */
+static int eval_hess(tf_freqresp *w, double omega, double complex *h, char *err)
+{
+    int rc, done;
+
+    if (omega >= TF_SERIES_RATIO * w->abal) {
+        series(w, omega, h, &done);
+        if (!done)
+            return tf_status_set(err, TF_ENUMERIC,
+                                 "at %.17g Hz the response is below the range of double precision",
+                                 omega / (2.0 * M_PI));
+        return check_range(w, omega, h, err);
+    }
+    if (w->defl != NULL && omega < w->wdefl && solve_deflated(w, omega, h, err) == TF_OK)
+        return check_range(w, omega, h, err);
+    if ((rc = solve_hess(w, omega, h, err)) != TF_OK)
+        return rc;
+    return check_range(w, omega, h, err);
+}
+
 static int solve_lu(tf_freqresp *w, double omega, double complex *h, char *err)
 {
     const size_t n = w->n;
@@ -468,7 +841,7 @@ int tf_freqresp_eval(tf_freqresp *w, double omega, double complex *h, char *err)
 {
     if (!(omega > 0.0) || !isfinite(omega))
         return tf_status_set(err, TF_EINPUT, "frequency %g rad/s: frequencies must be > 0", omega);
-    return w->method == TF_FREQ_HESS ? solve_hess(w, omega, h, err) : solve_lu(w, omega, h, err);
+    return w->method == TF_FREQ_HESS ? eval_hess(w, omega, h, err) : solve_lu(w, omega, h, err);
 }
 
 int tf_freqresp_sweep(tf_freqresp *w, const double *omega, size_t nf, double complex *h, char *err)
