@@ -13,13 +13,28 @@ exact to far beyond the 1e-9 that the tests ask of tfgen, at any frequency
 (no state space, no roots, no rigid-body special case).
 
 usage: mp_response.py MODEL {disp,vel,acc} FREQ_HZ...
-prints one line per output mass and frequency:
+       mp_response.py MODEL response FREQ_HZ...
+       mp_response.py MODEL {disp,vel,acc} --peak OUTPUT FREQ_HZ [OUTPUT FREQ_HZ...]
+
+The first form prints one line per output mass and frequency:
     OUTPUT FREQ_HZ MAG_DB PHASE_DEG LOW_ORDER HIGH_ORDER
 where PHASE_DEG is in (-180, 180], and LOW_ORDER and HIGH_ORDER are the
 integers n with |H| ~ w^-n for w -> 0 and w -> infinity (from the
 50-digit slope between 1e-12 and 1e-11 Hz, and 1e20 and 1e21 Hz), for the
 quantity asked for: they fix the phase's low- and high-frequency asymptotes
-(-90 n degrees, plus 180 for acceleration by the sign of -w^2).
+(-90 n degrees).
+
+The second prints, per frequency, the response functions of ISO 5982 from
+their definitions (F the force on the force mass f, H_j = z_j / F):
+apparent mass M = -1 / (w^2 H_f), body apparent mass M - m_f + g_f / w^2
+(g_f = k + j w c of the force mass's links to ground), impedance
+1 / (j w H_f) and the transmissibility H_j / H_f of each output mass:
+    NAME FREQ_HZ MAG PHASE_DEG RE IM
+
+The third refines the maximum of |H| of each OUTPUT nearest its FREQ_HZ (a
+root of d ln|H| / d ln w by the secant method on the 50-digit derivative)
+and prints
+    OUTPUT FREQ_HZ PEAK_FREQ_HZ PEAK_MAG_DB
 """
 import sys
 
@@ -91,9 +106,67 @@ def order(model, quantity, f1, f2):
     }
 
 
+def functions(model, f_hz):
+    m, b, k, index, force, outputs = model
+    w = 2 * mp.pi * mp.mpf(f_hz)
+    h = response(model, f_hz, "disp")
+    hf = response((m, b, k, index, force, [name_of(index, force)]), f_hz, "disp")
+    hf = hf[name_of(index, force)]
+    am = -1 / (w * w * hf)
+    # The force mass's links to ground: the diagonal of K and B minus its links to masses.
+    gk = sum(k[force, j] for j in range(m.rows))
+    gc = sum(b[force, j] for j in range(m.rows))
+    g = gk + 1j * w * gc
+    out = [("apparent_mass", am), ("body_apparent_mass", am - m[force, force] + g / (w * w)),
+           ("impedance", 1 / (1j * w * hf))]
+    out += [("transmissibility_" + name, h[name] / hf) for name in outputs]
+    return out
+
+
+def name_of(index, i):
+    return next(name for name, j in index.items() if j == i)
+
+
+def peak(model, quantity, name, f_hz):
+    m, b, k, index, force, _ = model
+    extra = {"disp": 0, "vel": 1, "acc": 2}[quantity]
+    n = m.rows
+
+    def slope(u):
+        # d ln|H| / d ln w = w Re(H' / H) with H' = -D^-1 D' D^-1 f, D' = -2 w M + j B.
+        w = 2 * mp.pi * mp.exp(u)
+        d = mp.matrix(n, n)
+        dd = mp.matrix(n, n)
+        for i in range(n):
+            for j in range(n):
+                d[i, j] = k[i, j] - w * w * m[i, j] + 1j * w * b[i, j]
+                dd[i, j] = -2 * w * m[i, j] + 1j * b[i, j]
+        rhs = mp.matrix(n, 1)
+        rhs[force] = 1
+        z = mp.lu_solve(d, rhs)
+        dz = -mp.lu_solve(d, dd * z)
+        return w * mp.re(dz[index[name]] / z[index[name]]) + extra
+
+    u = mp.findroot(slope, mp.log(mp.mpf(f_hz)))
+    f = mp.exp(u)
+    h = response((m, b, k, index, force, [name]), f, quantity)[name]
+    return f, 20 * mp.log10(abs(h))
+
+
 def main():
     model = parse(sys.argv[1])
     quantity = sys.argv[2]
+    if quantity == "response":
+        for f in sys.argv[3:]:
+            for name, v in functions(model, f):
+                print(name, f, mp.nstr(abs(v), 20), mp.nstr(mp.degrees(mp.arg(v)), 20),
+                      mp.nstr(mp.re(v), 20), mp.nstr(mp.im(v), 20))
+        return
+    if sys.argv[3] == "--peak":
+        for name, f0 in zip(sys.argv[4::2], sys.argv[5::2]):
+            f, db = peak(model, quantity, name, f0)
+            print(name, f0, mp.nstr(f, 20), mp.nstr(db, 20))
+        return
     low = order(model, quantity, mp.mpf("1e-12"), mp.mpf("1e-11"))
     high = order(model, quantity, mp.mpf("1e20"), mp.mpf("1e21"))
     for f in sys.argv[3:]:

@@ -43,6 +43,13 @@ void tf_freqresp_free(tf_freqresp *w);
  * replaces the solve (freqresp.c). */
 int tf_freqresp_eval(tf_freqresp *w, double omega, double complex *h, char *err);
 
+/* As tf_freqresp_eval for a TF_FREQ_HESS workspace, and also
+ * g[0..p) = c_k (jwI - A)^-2 b, so that dH/dw = -j g (the slope of a gain):
+ * from the doubled system ([A I; 0 A], [0; b], [c 0]), made on the first
+ * call, with the same deflation and series as H. */
+int tf_freqresp_eval_deriv(tf_freqresp *w, double omega, double complex *h, double complex *g,
+                           char *err);
+
 /* Evaluates at nf frequencies omega[0..nf) into h (nf x p, h[i * p + k]). */
 int tf_freqresp_sweep(tf_freqresp *w, const double *omega, size_t nf, double complex *h, char *err);
 

@@ -65,10 +65,10 @@ typedef struct tf_response tf_response;
  * output and reduces it to Hessenberg form once (tf_freqresp, TF_FREQ_HESS).
  * target[0..nt) are the masses whose transmissibility is wanted (nt may be
  * 0); TF_EINPUT if one is out of range or not joined to the force mass.
- * With slopes nonzero it also reduces the doubled system ([A I; 0 A],
- * [0; b], [c 0; 0 c]), whose outputs are c (jwI - A)^-2 b and H, so that
- * tf_response_eval_deriv and tf_response_gain can give dR/dw exactly by the
- * same O(n^2) solve (dH/dw = -j c (jwI - A)^-2 b).
+ * With slopes nonzero tf_response_eval_deriv and tf_response_gain use
+ * tf_freqresp_eval_deriv, whose doubled system ([A I; 0 A], [0; b],
+ * [c 0; 0 c]) has the outputs c (jwI - A)^-2 b and H: dR/dw exactly by
+ * the same O(n^2) solve (dH/dw = -j c (jwI - A)^-2 b).
  */
 int tf_response_alloc(const tf_model *m, const size_t *target, size_t nt, int slopes,
                       tf_response **out, char *err);

@@ -39,7 +39,9 @@ struct tf_freqresp {
     double *dc;                     /* HESS: p: sum_i |c_ki| d_i (the series' tail bound) */
     size_t rowmax;                  /* HESS: most nonzeros in a row of A */
     double *tr, *tn, *ts, *tsn;     /* HESS: the series' terms and their bounds */
-    double *mag;                    /* HESS: p, the series' error bounds */
+    double *mag, *gmag;             /* HESS: p each, the series' error bounds */
+    tf_freqresp *dbl;               /* HESS: the doubled system, made on first use */
+    double complex *hg;             /* HESS: 2p, the doubled system's outputs */
     tf_freqresp *defl;              /* HESS: the deflated system (no eigenvalue at 0), or NULL */
     double *nul1, *nul2;            /* HESS: p: the part at 0 is nul1 / (jw) + nul2 / (jw)^2 */
     double wdefl;                   /* HESS: below this w the deflated system is tried first */
@@ -94,6 +96,8 @@ static int alloc_hess(tf_freqresp *w, const tf_ss *ss, char *err)
     w->ts = malloc(n * sizeof *w->ts);
     w->tsn = malloc(n * sizeof *w->tsn);
     w->mag = malloc(p * sizeof *w->mag);
+    w->gmag = malloc(p * sizeof *w->gmag);
+    w->hg = malloc(2 * p * sizeof *w->hg);
     for (i = 0, k = 0; i < n * n; i++)
         k += ss->a[i] != 0.0;
     w->acol = malloc((k ? k : 1) * sizeof *w->acol);
@@ -101,7 +105,7 @@ static int alloc_hess(tf_freqresp *w, const tf_ss *ss, char *err)
     if (!h || !q || !tau || !scale || !w->negh || !w->g || !w->cq || !w->ur || !w->ui || !w->xr ||
         !w->xi || !w->cr || !w->ci || !w->b || !w->sr || !w->si || !w->rr || !w->ri || !w->arow ||
         !w->acol || !w->aval || !w->last || !w->dc || !w->tr || !w->tn || !w->ts || !w->tsn ||
-        !w->mag) {
+        !w->mag || !w->gmag || !w->hg) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state workspace", n);
         goto done;
     }
@@ -408,6 +412,9 @@ void tf_freqresp_free(tf_freqresp *w)
     free(w->ts);
     free(w->tsn);
     free(w->mag);
+    free(w->gmag);
+    free(w->hg);
+    tf_freqresp_free(w->dbl);
     tf_freqresp_free(w->defl);
     free(w->nul1);
     free(w->nul2);
@@ -669,11 +676,13 @@ static int solve_hess(tf_freqresp *w, double omega, double complex *h, char *err
 #define TF_SERIES_RATIO 16.0
 #define TF_SERIES_TOL   1e-12
 
-/* Sets *done to 1 when the series gave every output to TF_SERIES_TOL. */
-static void series(tf_freqresp *w, double omega, double complex *h, int *done)
+/* Sets *done to 1 when the series gave every output to TF_SERIES_TOL, and
+ * with g not NULL also g = c (jwI - A)^-2 b = sum (k + 1) A^k b / (jw)^(k+2),
+ * whose terms are those of h times (k + 1) / (jw), bounded alike. */
+static void series(tf_freqresp *w, double omega, double complex *h, double complex *g, int *done)
 {
     const size_t n = w->n, p = w->p, kmax = 4 * n + 64;
-    double *t = w->tr, *tn = w->tn, *sb = w->ts, *sbn = w->tsn, *bound = w->mag;
+    double *t = w->tr, *tn = w->tn, *sb = w->ts, *sbn = w->tsn, *bound = w->mag, *gb = w->gmag;
     double r = w->abal / omega, gam = (double)(w->rowmax + n + 4) * DBL_EPSILON;
     double dmin = HUGE_VAL, uflow;
     size_t i, j, k, step;
@@ -688,7 +697,9 @@ static void series(tf_freqresp *w, double omega, double complex *h, int *done)
     uflow = DBL_TRUE_MIN / dmin;
     for (k = 0; k < p; k++) {
         h[k] = 0.0;
-        bound[k] = 0.0;
+        bound[k] = gb[k] = 0.0;
+        if (g)
+            g[k] = 0.0;
     }
     for (step = 0; step < kmax; step++) {
         double dmax = 0.0;
@@ -706,17 +717,34 @@ static void series(tf_freqresp *w, double omega, double complex *h, int *done)
             }
             h[k] += CMPLX(ph == 2 ? -v : ph == 0 ? v : 0.0, ph == 1 ? -v : ph == 3 ? v : 0.0);
             bound[k] += (double)(step + 1) * gam * m + w->dc[k] * uflow;
+            if (g) {
+                double u = v * (double)(step + 1) / omega;
+
+                /* (-j)^(step+2): one quarter turn further. */
+                ph = (step + 2) & 3;
+                g[k] += CMPLX(ph == 2 ? -u : ph == 0 ? u : 0.0, ph == 1 ? -u : ph == 3 ? u : 0.0);
+                gb[k] +=
+                    (double)(step + 1) / omega * ((double)(step + 2) * gam * m + w->dc[k] * uflow);
+            }
         }
         for (i = 0; i < n; i++)
             if (sb[i] / w->scale[i] > dmax)
                 dmax = sb[i] / w->scale[i];
         /* Summed until the tail is below half an ulp of every output;
          * accepted when rounding and underflow are below TF_SERIES_TOL. */
-        for (k = 0; k < p && ok; k++)
-            ok = w->dc[k] * dmax * r / (1.0 - r) <= 0.5 * DBL_EPSILON * cabs(h[k]);
+        for (k = 0; k < p && ok; k++) {
+            double tail = w->dc[k] * dmax * r / (1.0 - r);
+            /* sum over i >= 1 of (step + 1 + i) r^i, over w */
+            double gtail = w->dc[k] * dmax / omega *
+                           ((double)(step + 1) * r / (1.0 - r) + r / ((1.0 - r) * (1.0 - r)));
+
+            ok = tail <= 0.5 * DBL_EPSILON * cabs(h[k]) &&
+                 (g == NULL || gtail <= 0.5 * DBL_EPSILON * cabs(g[k]));
+        }
         if (ok) {
             for (k = 0; k < p && ok; k++)
-                ok = bound[k] <= TF_SERIES_TOL * cabs(h[k]);
+                ok = bound[k] <= TF_SERIES_TOL * cabs(h[k]) &&
+                     (g == NULL || gb[k] <= TF_SERIES_TOL * cabs(g[k]));
             *done = ok;
             return;
         }
@@ -794,7 +822,7 @@ static int eval_hess(tf_freqresp *w, double omega, double complex *h, char *err)
     int rc, done;
 
     if (omega >= TF_SERIES_RATIO * w->abal) {
-        series(w, omega, h, &done);
+        series(w, omega, h, NULL, &done);
         if (!done)
             return tf_status_set(err, TF_ENUMERIC,
                                  "at %.17g Hz the response is below the range of double precision",
@@ -804,6 +832,110 @@ static int eval_hess(tf_freqresp *w, double omega, double complex *h, char *err)
     if (w->defl != NULL && omega < w->wdefl && solve_deflated(w, omega, h, err) == TF_OK)
         return check_range(w, omega, h, err);
     if ((rc = solve_hess(w, omega, h, err)) != TF_OK)
+        return rc;
+    return check_range(w, omega, h, err);
+}
+
+/*
+ * The doubled system ([A I; 0 A], [0; b], [c 0; 0 c]) of a Hessenberg
+ * workspace, built from its own copies of A (the nonzeros), b and C: its
+ * outputs are c (sI - A)^-2 b, then c (sI - A)^-1 b.
+ */
+static int make_double(tf_freqresp *w, char *err)
+{
+    size_t n = w->n, n2 = 2 * n, p = w->p, i, j, k;
+    tf_ss d;
+    int rc;
+
+    if (w->dbl != NULL)
+        return TF_OK;
+    memset(&d, 0, sizeof d);
+    d.n = n2;
+    d.p = 2 * p;
+    d.a = calloc(n2 * n2, sizeof *d.a);
+    d.b = calloc(n2, sizeof *d.b);
+    d.c = calloc(2 * p * n2, sizeof *d.c);
+    if (d.a == NULL || d.b == NULL || d.c == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state workspace", n2);
+        goto done;
+    }
+    for (i = 0; i < n; i++) {
+        for (j = w->arow[i]; j < w->arow[i + 1]; j++) {
+            d.a[i + w->acol[j] * n2] = w->aval[j];
+            d.a[(n + i) + (n + w->acol[j]) * n2] = w->aval[j];
+        }
+        d.a[i + (n + i) * n2] = 1.0;
+        d.b[n + i] = w->b[i];
+    }
+    for (k = 0; k < p; k++)
+        for (j = 0; j < n; j++) {
+            d.c[k * n2 + j] = w->cq[k * n + j];
+            d.c[(p + k) * n2 + n + j] = w->cq[k * n + j];
+        }
+    rc = tf_freqresp_alloc(&d, TF_FREQ_HESS, &w->dbl, err);
+done:
+    free(d.a);
+    free(d.b);
+    free(d.c);
+    return rc;
+}
+
+/* H and G = c (jwI - A)^-2 b by the doubled system, into h and g. */
+static int eval_double(tf_freqresp *w, double omega, double complex *h, double complex *g,
+                       char *err)
+{
+    size_t k, p = w->p;
+    int rc;
+
+    if ((rc = make_double(w, err)) != TF_OK)
+        return rc;
+    if ((rc = tf_freqresp_eval(w->dbl, omega, w->hg, err)) != TF_OK)
+        return rc;
+    for (k = 0; k < p; k++) {
+        g[k] = w->hg[k];
+        h[k] = w->hg[p + k];
+    }
+    return TF_OK;
+}
+
+int tf_freqresp_eval_deriv(tf_freqresp *w, double omega, double complex *h, double complex *g,
+                           char *err)
+{
+    size_t k;
+    int rc, done;
+
+    if (!(omega > 0.0) || !isfinite(omega))
+        return tf_status_set(err, TF_EINPUT, "frequency %g rad/s: frequencies must be > 0", omega);
+    if (w->method != TF_FREQ_HESS)
+        return tf_status_set(err, TF_EINPUT, "derivatives need a Hessenberg workspace");
+    if (omega >= TF_SERIES_RATIO * w->abal) {
+        series(w, omega, h, g, &done);
+        if (!done)
+            return tf_status_set(err, TF_ENUMERIC,
+                                 "at %.17g Hz the response is below the range of double precision",
+                                 omega / (2.0 * M_PI));
+        return check_range(w, omega, h, err);
+    }
+    if (w->defl != NULL && omega < w->wdefl && eval_double(w->defl, omega, h, g, err) == TF_OK) {
+        int fine = 1;
+
+        /* H = nul1 / s + nul2 / s^2 + H', G = -dH/ds = nul1 / s^2 + 2 nul2 / s^3 + G'
+         * at s = jw: 1/s = -j/w, 1/s^2 = -1/w^2, 1/s^3 = j/w^3. */
+        for (k = 0; k < w->p && fine; k++) {
+            double w2 = omega * omega;
+            double complex zh = CMPLX(-w->nul2[k] / w2, -w->nul1[k] / omega);
+            double complex zg = CMPLX(-w->nul1[k] / w2, 2.0 * w->nul2[k] / (w2 * omega));
+            double complex vh = zh + h[k], vg = zg + g[k];
+
+            fine = cabs(zh) + cabs(h[k]) <= TF_DEFL_CANCEL * cabs(vh) &&
+                   cabs(zg) + cabs(g[k]) <= TF_DEFL_CANCEL * cabs(vg);
+            h[k] = vh;
+            g[k] = vg;
+        }
+        if (fine)
+            return check_range(w, omega, h, err);
+    }
+    if ((rc = eval_double(w, omega, h, g, err)) != TF_OK)
         return rc;
     return check_range(w, omega, h, err);
 }

@@ -21,56 +21,34 @@
 #define BRENT_MAXIT 200
 
 struct tf_peaks_ss {
-    tf_freqresp *plain; /* (A, b, C): the gain, exactly as the Bode table */
-    tf_freqresp *aug;   /* ([A I; 0 A], [0; b], [C 0]): c (jwI - A)^-2 b */
+    tf_freqresp *plain; /* (A, b, C): the gain, exactly as the Bode table, and
+                           c (jwI - A)^-2 b by tf_freqresp_eval_deriv */
     size_t p;
     tf_quantity q;
     double last_w, last_wd; /* the frequencies h and d hold, or 0 */
-    double complex *h, *d;  /* p responses and p second-resolvent products */
+    double complex *h, *d;  /* p responses and p second-resolvent products (then p
+                               scratch: the gain itself always comes from h) */
 };
 
 int tf_peaks_ss_alloc(const tf_ss *ss, tf_quantity q, tf_peaks_ss **out, char *err)
 {
-    size_t n = ss->n, n2 = 2 * n, p = ss->p, i, j, k;
+    size_t p = ss->p;
     tf_peaks_ss *g = calloc(1, sizeof *g);
-    tf_ss aug;
     int rc;
 
     *out = NULL;
-    memset(&aug, 0, sizeof aug);
     if (g == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
     g->p = p;
     g->q = q;
     g->h = malloc(p * sizeof *g->h);
-    g->d = malloc(p * sizeof *g->d);
-    aug.n = n2;
-    aug.p = p;
-    aug.a = calloc(n2 * n2, sizeof *aug.a);
-    aug.b = calloc(n2, sizeof *aug.b);
-    aug.c = calloc(p * n2, sizeof *aug.c);
-    if (!g->h || !g->d || !aug.a || !aug.b || !aug.c) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state model", n);
+    g->d = malloc(2 * p * sizeof *g->d);
+    if (!g->h || !g->d) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state model", ss->n);
         goto done;
     }
-    /* Column-major 2n x 2n: A in both diagonal blocks, I in the upper right. */
-    for (j = 0; j < n; j++) {
-        for (i = 0; i < n; i++) {
-            aug.a[i + j * n2] = ss->a[i + j * n];
-            aug.a[(n + i) + (n + j) * n2] = ss->a[i + j * n];
-        }
-        aug.a[j + (n + j) * n2] = 1.0;
-        aug.b[n + j] = ss->b[j];
-    }
-    for (k = 0; k < p; k++)
-        memcpy(aug.c + k * n2, ss->c + k * n, n * sizeof *aug.c);
-    if ((rc = tf_freqresp_alloc(ss, TF_FREQ_HESS, &g->plain, err)) != TF_OK ||
-        (rc = tf_freqresp_alloc(&aug, TF_FREQ_HESS, &g->aug, err)) != TF_OK)
-        goto done;
+    rc = tf_freqresp_alloc(ss, TF_FREQ_HESS, &g->plain, err);
 done:
-    free(aug.a);
-    free(aug.b);
-    free(aug.c);
     if (rc != TF_OK) {
         tf_peaks_ss_free(g);
         return rc;
@@ -84,7 +62,6 @@ void tf_peaks_ss_free(tf_peaks_ss *g)
     if (g == NULL)
         return;
     tf_freqresp_free(g->plain);
-    tf_freqresp_free(g->aug);
     free(g->h);
     free(g->d);
     free(g);
@@ -105,7 +82,8 @@ int tf_peaks_ss_gain(void *ctx, size_t k, double omega, double *db, double *slop
         g->last_w = omega;
     }
     if (slope != NULL && omega != g->last_wd) {
-        if ((rc = tf_freqresp_eval(g->aug, omega, g->d, err)) != TF_OK)
+        g->last_wd = 0.0;
+        if ((rc = tf_freqresp_eval_deriv(g->plain, omega, g->d + g->p, g->d, err)) != TF_OK)
             return rc;
         g->last_wd = omega;
     }

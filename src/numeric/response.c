@@ -19,9 +19,9 @@ struct tf_response {
     double *gk, *gc;    /* p sums of the stiffness (N/m) and damping (N s/m) to ground */
     size_t nt;          /* transmissibility targets */
     size_t *slot;       /* nt output slots of the targets */
-    tf_freqresp *fr2;   /* slopes: the doubled system, outputs G = c (jwI - A)^-2 b, then H */
     double complex *h;  /* p displacement responses at the last frequency */
-    double complex *h2; /* slopes: 2p outputs of fr2 */
+    double complex *h2; /* slopes: G = c (jwI - A)^-2 b of every output, then H
+                           (tf_freqresp_eval_deriv on fr) */
     double h_omega;     /* the frequency h holds (0: none), so that every function at one
                            frequency costs one solve */
     double h2_omega;    /* the same for h2 */
@@ -37,47 +37,6 @@ static const char *const kind_names[TF_RESP_KINDS] = {"apparent-mass", "body-app
 static const char *const kind_stems[TF_RESP_KINDS] = {"apparent_mass", "body_apparent_mass",
                                                       "impedance", "transmissibility"};
 static const char *const kind_units[TF_RESP_KINDS] = {"kg", "kg", "N s/m", "1"};
-
-/* The doubled system ([A I; 0 A], [0; b], [c 0; 0 c]) of ss: its state
- * (x1, x2) solves x2 = (sI - A)^-1 b and x1 = (sI - A)^-1 x2, so its first p
- * outputs are c (sI - A)^-2 b and the next p are H.  Only the fields that
- * tf_freqresp reads (n, p, a, b, c) are set. */
-static int doubled(const tf_ss *ss, tf_freqresp **out, char *err)
-{
-    size_t n = ss->n, n2 = 2 * n, p = ss->p, i, j;
-    tf_ss d;
-    int rc;
-
-    memset(&d, 0, sizeof d);
-    d.n = n2;
-    d.p = 2 * p;
-    d.a = calloc(n2 * n2, sizeof *d.a);
-    d.b = calloc(n2, sizeof *d.b);
-    d.c = calloc(2 * p * n2, sizeof *d.c);
-    if (d.a == NULL || d.b == NULL || d.c == NULL) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state workspace", n2);
-        goto done;
-    }
-    for (j = 0; j < n; j++) {
-        for (i = 0; i < n; i++) {
-            d.a[i + j * n2] = ss->a[i + j * n];
-            d.a[(n + i) + (n + j) * n2] = ss->a[i + j * n];
-        }
-        d.a[j + (n + j) * n2] = 1.0;
-        d.b[n + j] = ss->b[j];
-    }
-    for (i = 0; i < p; i++)
-        for (j = 0; j < n; j++) {
-            d.c[i * n2 + j] = ss->c[i * n + j];
-            d.c[(p + i) * n2 + n + j] = ss->c[i * n + j];
-        }
-    rc = tf_freqresp_alloc(&d, TF_FREQ_HESS, out, err);
-done:
-    free(d.a);
-    free(d.b);
-    free(d.c);
-    return rc;
-}
 
 /* The zeros of H_f, where the response functions have their poles (the
  * resonances of the body on a clamped force mass); NULL when they cannot be
@@ -176,8 +135,6 @@ int tf_response_alloc(const tf_model *m, const size_t *target, size_t nt, int sl
             rc = tf_status_set(err, TF_ENOMEM, "out of memory");
             goto done;
         }
-        if ((rc = doubled(ss, &r->fr2, err)) != TF_OK)
-            goto done;
         driving_point_zeros(m, r);
     }
 done:
@@ -197,7 +154,6 @@ void tf_response_free(tf_response *r)
     if (r == NULL)
         return;
     tf_freqresp_free(r->fr);
-    tf_freqresp_free(r->fr2);
     free(r->h2);
     free(r->gv);
     free(r->gdv);
@@ -242,11 +198,11 @@ static int compute(tf_response *r, double omega, tf_response_kind kind, double c
                              "apparent mass is identically 0",
                              r->force_name);
     if (dv != NULL) {
-        if (r->fr2 == NULL)
+        if (r->h2 == NULL)
             return tf_status_set(err, TF_EINPUT, "response workspace allocated without slopes");
         if (omega != r->h2_omega) {
             r->h2_omega = 0.0;
-            if ((rc = tf_freqresp_eval(r->fr2, omega, r->h2, err)) != TF_OK)
+            if ((rc = tf_freqresp_eval_deriv(r->fr, omega, r->h2 + p, r->h2, err)) != TF_OK)
                 return rc;
             r->h2_omega = omega;
         }
