@@ -6,6 +6,7 @@
 #include "tfgen/zpk.h"
 
 #include <stdlib.h>
+#include <string.h>
 
 static tf_ss *build(const tf_model *m)
 {
@@ -311,11 +312,70 @@ static void test_frequency_at_pole(void **state)
     tf_model_free(m);
 }
 
+/* The closed form of a free pair m1 -k,c- m2 with the force on m1:
+ * H1 = (m2 s^2 + z) / (s^2 q), H2 = z / (s^2 q), z = c s + k,
+ * q = m1 m2 s^2 + (m1 + m2) z, and their derivatives G = -dH/ds.  At
+ * either end of the band each sum is dominated by one term, so the formula
+ * itself is accurate to a few ulps there. */
+static void free_pair(double m1, double m2, double k, double c, double complex s, double complex *h,
+                      double complex *g)
+{
+    double complex z = c * s + k, q = m1 * m2 * s * s + (m1 + m2) * z;
+    double complex d = s * s * q, dd = 2.0 * s * q + s * s * (2.0 * m1 * m2 * s + (m1 + m2) * c);
+    double complex n1 = m2 * s * s + z, dn1 = 2.0 * m2 * s + c;
+
+    h[0] = n1 / d;
+    h[1] = z / d;
+    g[0] = -(dn1 * d - n1 * dd) / (d * d);
+    g[1] = -(c * d - z * dd) / (d * d);
+}
+
+/* A floating model from 1e-9 Hz to 1e15 Hz: the double pole at 0 deflated
+ * exactly (the plain solve was 98 dB off at 1e-9 Hz on the paper's model),
+ * the Markov series far above the resonance, and the derivative
+ * c (jwI - A)^-2 b by tf_freqresp_eval_deriv through the same paths. */
+static void test_free_pair_extremes(void **state)
+{
+    const double m1 = 3.217, m2 = 0.8123, k = 987.6, c = 3.21;
+    tf_model *m = parse_model("units si\nmass a 3.217\nmass b 0.8123\n"
+                              "link ab a b 987.6 3.21\nforce a\noutput a b\n");
+    tf_ss *ss = build(m);
+    tf_freqresp *hess = NULL;
+    char err[TF_ERRLEN];
+    double complex big[2];
+    double f;
+
+    (void)state;
+    assert_int_equal(ss->n_zero_poles, 2);
+    assert_int_equal(tf_freqresp_alloc(ss, TF_FREQ_HESS, &hess, err), TF_OK);
+    for (f = 1.234e-9; f < 1e15; f *= 7.89) {
+        double w = 2.0 * M_PI * f;
+        double complex h[2], g[2], hw[2], gw[2], hd[2];
+
+        free_pair(m1, m2, k, c, I * w, hw, gw);
+        assert_int_equal(tf_freqresp_eval(hess, w, h, err), TF_OK);
+        assert_int_equal(tf_freqresp_eval_deriv(hess, w, hd, g, err), TF_OK);
+        assert_crel(h[0], hw[0], 1e-12);
+        assert_crel(h[1], hw[1], 1e-12);
+        assert_crel(hd[0], hw[0], 1e-12);
+        assert_crel(hd[1], hw[1], 1e-12);
+        assert_crel(g[0], gw[0], 1e-11);
+        assert_crel(g[1], gw[1], 1e-11);
+    }
+    /* A response below the range of a double is refused, not returned as 0. */
+    assert_int_equal(tf_freqresp_eval(hess, 1e200, big, err), TF_ENUMERIC);
+    assert_non_null(strstr(err, "below the range of double precision"));
+    tf_freqresp_free(hess);
+    tf_ss_free(ss);
+    tf_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_one_mass_closed_form),
         cmocka_unit_test(test_two_mass_closed_form),
+        cmocka_unit_test(test_free_pair_extremes),
         cmocka_unit_test(test_paper_state_space),
         cmocka_unit_test(test_paper_hessenberg_vs_lu),
         cmocka_unit_test(test_paper_phase_continuity),
