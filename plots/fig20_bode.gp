@@ -26,40 +26,49 @@ if (term eq "pngcairo") {
 # fs: the font size in points; titles and notes are sized relative to it.
 set output base.".".ext
 
-set multiplot title "Bode Diagram: displacement of seat, head and lumbar per unit force at the seat" font sprintf(",%d", fs + 2)
+set multiplot title "Bode diagram: displacement of masses seat, head and lumbar per unit force at mass seat" font sprintf(",%d", fs + 2)
 set logscale x 10
 set xrange [1:100000]
-set mxtics 10
 set xtics format "10^{%L}"
+set mxtics 10
 set grid xtics mxtics ytics lt 1 lc rgb "#c0c0c0" lw 0.7, lt 1 lc rgb "#e4e4e4" lw 0.5
 set border lw 1
 set lmargin at screen 0.11
 set rmargin at screen 0.96
 
-# Magnitude, above.
-set tmargin at screen 0.91
-set bmargin at screen 0.54
+# Magnitude, above; the legend above it, outside the data.
 set format x ""
 unset xlabel
 set ylabel "Magnitude (dB re 1 m/N)"
-set yrange [-500:0]
-set ytics 100
-set key bottom left box opaque samplen 3 spacing 1.2
 if (printed) {
+    set key at screen 0.1100,0.9450 left top vertical maxrows 3 Left reverse samplen 3 spacing 1 nobox noopaque
+    set tmargin at screen 0.8740
+    set bmargin at screen 0.5400
+    set yrange [-500:0]
+    set ytics 100
+    set label 1 "34.2 rad/s" at graph 0.3172, graph 0.8721 left front tc rgb "#0072BD" font sprintf(",%d", fs - 2)
     plot "fig20_bode.dat" using 1:2 with lines lw 2 lc rgb "#0072BD" title "seat (z_{1})", \
          "fig20_bode.dat" using 1:4 with lines lw 2 lc rgb "#D95319" title "head (z_{10})", \
          "fig20_bode.dat" using 1:6 with lines lw 2 lc rgb "#77AC30" title "lumbar (z_{4})", \
          "fig20_printed.dat" using 1:2 with lines lw 1.5 dt 2 lc rgb "#0072BD" title "seat, printed (Fig. 21)", \
          "fig20_printed.dat" using 1:4 with lines lw 1.5 dt 2 lc rgb "#D95319" title "head, printed (Fig. 22)", \
          "fig20_printed.dat" using 1:6 with lines lw 1.5 dt 2 lc rgb "#77AC30" title "lumbar, printed (Fig. 23)", \
-         "fig20_peaks.dat" using 1:2 with points pt 6 ps 1.6 lw 1.5 lc rgb "black" title "resonance peak", \
-         "fig20_peaks.dat" using 1:2:(sprintf("%.4g rad/s", $1)) with labels left offset 1.2,0.9 font sprintf(",%d", fs - 2) notitle
+         "fig20_peaks.dat" using 1:2 with points pt 6 ps 1.6 lw 1.5 lc rgb "black" title "resonance peak"
+    unset label
+    unset arrow
 } else {
+    set key at screen 0.1100,0.9450 left top vertical maxrows 1 Left reverse samplen 3 spacing 1 nobox noopaque
+    set tmargin at screen 0.9134
+    set bmargin at screen 0.5400
+    set yrange [-500:0]
+    set ytics 100
+    set label 1 "34.2 rad/s" at graph 0.3172, graph 0.8673 left front tc rgb "#0072BD" font sprintf(",%d", fs - 2)
     plot "fig20_bode.dat" using 1:2 with lines lw 2 lc rgb "#0072BD" title "seat (z_{1})", \
          "fig20_bode.dat" using 1:4 with lines lw 2 lc rgb "#D95319" title "head (z_{10})", \
          "fig20_bode.dat" using 1:6 with lines lw 2 lc rgb "#77AC30" title "lumbar (z_{4})", \
-         "fig20_peaks.dat" using 1:2 with points pt 6 ps 1.6 lw 1.5 lc rgb "black" title "resonance peak", \
-         "fig20_peaks.dat" using 1:2:(sprintf("%.4g rad/s", $1)) with labels left offset 1.2,0.9 font sprintf(",%d", fs - 2) notitle
+         "fig20_peaks.dat" using 1:2 with points pt 6 ps 1.6 lw 1.5 lc rgb "black" title "resonance peak"
+    unset label
+    unset arrow
 }
 
 # Phase, below, on the same frequency axis.

@@ -30,7 +30,7 @@ unset key
 set margins 0,0,0,0
 set xrange [0:1]
 set yrange [0:1]
-set label "Transfer function of the seat (displacement z_{1}) per unit force F at the seat" at screen 0.5,0.9298 center font sprintf(",%d", fs + 3)
+set label "Transfer function of mass seat (displacement z_{1}) per unit force F at mass seat" at screen 0.5,0.9298 center font sprintf(",%d", fs + 3)
 set label "G(s) = " at screen 0.07,0.4956 left font sprintf(",%d", fs + 2)
 set label "0.067 s^{22} + 1148 s^{21} + 7.3×10^{6} s^{20} + 2.3×10^{10} s^{19} + 3.9×10^{13} s^{18} + 4×10^{16} s^{17}" at screen 0.5600,0.8070 center
 set label "+ 2.6×10^{19} s^{16} + 1×10^{22} s^{15} + 2.9×10^{24} s^{14} + 5.3×10^{26} s^{13} + 6.8×10^{28} s^{12} + 6.3×10^{30} s^{11}" at screen 0.5600,0.7193 center

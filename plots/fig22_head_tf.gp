@@ -30,7 +30,7 @@ unset key
 set margins 0,0,0,0
 set xrange [0:1]
 set yrange [0:1]
-set label "Transfer function of the head (displacement z_{10}) per unit force F at the seat" at screen 0.5,0.9231 center font sprintf(",%d", fs + 3)
+set label "Transfer function of mass head (displacement z_{10}) per unit force F at mass seat" at screen 0.5,0.9231 center font sprintf(",%d", fs + 3)
 set label "G(s) = " at screen 0.07,0.5433 left font sprintf(",%d", fs + 2)
 set label "2.6×10^{12} s^{17} + 1×10^{16} s^{16} + 1.7×10^{19} s^{15} + 1.3×10^{22} s^{14} + 5.4×10^{24} s^{13} + 1.4×10^{27} s^{12}" at screen 0.5600,0.7885 center
 set label "+ 2.3×10^{29} s^{11} + 2.6×10^{31} s^{10} + 2.1×10^{33} s^{9} + 1.3×10^{35} s^{8} + 5.3×10^{36} s^{7} + 1.6×10^{38} s^{6}" at screen 0.5600,0.6923 center

@@ -30,7 +30,7 @@ unset key
 set margins 0,0,0,0
 set xrange [0:1]
 set yrange [0:1]
-set label "Transfer function of the lumbar (displacement z_{4}) per unit force F at the seat" at screen 0.5,0.9298 center font sprintf(",%d", fs + 3)
+set label "Transfer function of mass lumbar (displacement z_{4}) per unit force F at mass seat" at screen 0.5,0.9298 center font sprintf(",%d", fs + 3)
 set label "G(s) = " at screen 0.07,0.4956 left font sprintf(",%d", fs + 2)
 set label "1600 s^{20} + 2.2×10^{7} s^{19} + 9.9×10^{10} s^{18} + 2.1×10^{14} s^{17} + 2.5×10^{17} s^{16} + 1.8×10^{20} s^{15}" at screen 0.5600,0.8070 center
 set label "+ 7.9×10^{22} s^{14} + 2.26×10^{25} s^{13} + 4.3×10^{27} s^{12} + 5.7×10^{29} s^{11} + 5.5×10^{31} s^{10} + 3.8×10^{33} s^{9}" at screen 0.5600,0.7193 center

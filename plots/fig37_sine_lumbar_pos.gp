@@ -21,28 +21,30 @@ if (term eq "pngcairo") {
     print base.".gp: term must be pngcairo, pdfcairo or svg, not ".term
     exit status 2
 } } }
+# fs: the font size in points; titles and notes are sized relative to it.
 set output base.".".ext
 
 set multiplot title "Figure 37. Sinusoidal wave input signal and the corresponding lumbar spine's position" font sprintf(",%d", fs + 3)
 set xrange [0:2]
-set grid lt 1 lc rgb "#d0d0d0" lw 0.7
+set grid xtics ytics lt 1 lc rgb "#c0c0c0" lw 0.7
 set border lw 1
 set lmargin at screen 0.13
 set rmargin at screen 0.96
-set key top right box opaque samplen 3
 
-# The input force, above.
-set tmargin at screen 0.90
-set bmargin at screen 0.66
+# The input force, above; each legend above its panel, outside the data.
+set key at screen 0.1300,0.9350 left top vertical maxrows 1 Left reverse samplen 3 spacing 1 nobox noopaque
+set tmargin at screen 0.9003
+set bmargin at screen 0.6603
 set format x ""
 unset xlabel
 set ylabel "Input force (N)"
 set yrange [*:*]
 set offsets 0, 0, graph 0.08, graph 0.08
-plot "time_sine.dat" using 1:2 with lines lw 2 lc rgb "#0072BD" title "F(t) = 15 sin(2π·5 t) N at the seat"
+plot "time_sine.dat" using 1:2 with lines lw 2 lc rgb "#0072BD" title "F(t) = 15 sin(2π·5 t) N at mass seat"
 
 # The response, below.
-set tmargin at screen 0.60
+set key at screen 0.1300,0.6403 left top vertical maxrows 2 Left reverse samplen 3 spacing 1 nobox noopaque
+set tmargin at screen 0.5839
 set bmargin at screen 0.10
 set format x "%g"
 set xlabel "Time (s)"

@@ -21,19 +21,20 @@ if (term eq "pngcairo") {
     print base.".gp: term must be pngcairo, pdfcairo or svg, not ".term
     exit status 2
 } } }
+# fs: the font size in points; titles and notes are sized relative to it.
 set output base.".".ext
 
 set multiplot title "Figure 39. Impulse-function input signal and the corresponding head's velocity" font sprintf(",%d", fs + 3)
 set xrange [-0.050000000000000003:2]
-set grid lt 1 lc rgb "#d0d0d0" lw 0.7
+set grid xtics ytics lt 1 lc rgb "#c0c0c0" lw 0.7
 set border lw 1
 set lmargin at screen 0.13
 set rmargin at screen 0.96
-set key top right box opaque samplen 3
 
-# The input force, above.
-set tmargin at screen 0.90
-set bmargin at screen 0.66
+# The input force, above; each legend above its panel, outside the data.
+set key at screen 0.1300,0.9350 left top vertical maxrows 1 Left reverse samplen 3 spacing 1 nobox noopaque
+set tmargin at screen 0.9003
+set bmargin at screen 0.6603
 set format x ""
 unset xlabel
 set ylabel "Input force (N)"
@@ -41,13 +42,14 @@ set yrange [-0.1:1.3]
 set ytics 0.5
 set arrow 1 from 0,0 to 0,1 head filled size screen 0.012,25 lw 3 lc rgb "#0072BD"
 set label 1 "unit impulse, 1 N s, at t = 0 (F(t) = δ(t))" at graph 0.06, 0.72 left
-plot "time_impulse.dat" using 1:2 with lines lw 2 lc rgb "#0072BD" title "F(t) at the seat"
+plot "time_impulse.dat" using 1:2 with lines lw 2 lc rgb "#0072BD" title "F(t) at mass seat"
 unset arrow 1
 unset label 1
 set ytics autofreq
 
 # The response, below.
-set tmargin at screen 0.60
+set key at screen 0.1300,0.6403 left top vertical maxrows 1 Left reverse samplen 3 spacing 1 nobox noopaque
+set tmargin at screen 0.6056
 set bmargin at screen 0.10
 set format x "%g"
 set xlabel "Time (s)"

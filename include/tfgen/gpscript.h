@@ -20,6 +20,74 @@ void tf_gp_num(FILE *fp, double v);
 void tf_gp_preamble(FILE *fp, const char *base, const char *what, const char *option,
                     const char *source);
 
+/* The curve colour of curve k, the same in every figure: MATLAB's default
+ * line colour order with its yellow left out (too pale on white), cycled. */
+const char *tf_gp_colour(size_t k);
+
+/* Writes the terminal block every figure shares: the variable `term`
+ * chooses pngcairo (width x height pixels), pdfcairo (pdf_w x pdf_h inches)
+ * or svg, all in DejaVu Sans at `font` points (3/4 of it in the PDF, whose
+ * page is smaller); `fs` holds that size for the script's relative fonts,
+ * and the output is base.<png|pdf|svg> (the script's variable `base`). */
+void tf_gp_terminal(FILE *fp, int width, int height, double pdf_w, double pdf_h, int font);
+
+/* The grid and border of every panel: major lines, and minor ones on a log
+ * x axis when minor_x is 1. */
+void tf_gp_grid(FILE *fp, int minor_x);
+
+/* An axis range [*a, *b] in steps *step that holds [lo, hi] with air at
+ * both ends: steps of {1, 2, 5} x 10^k, or multiples of 90 when degrees is
+ * 1, at most 8 of them (an empty span is widened by 10, or 90 degrees, on
+ * either side). */
+void tf_gp_axis(double lo, double hi, int degrees, double *a, double *b, double *step);
+
+/*
+ * Text extents for layout, measured on the cairo terminals with DejaVu
+ * Sans: a character is about TF_GP_CHAR_W x the font size in points wide
+ * and a line TF_GP_LINE_H x it high, in pixels of the PNG (the PDF's page
+ * and font are in the same proportion).  A layout that keeps text apart
+ * with these keeps it apart when rendered.
+ */
+#define TF_GP_CHAR_W 0.86
+#define TF_GP_LINE_H 1.55
+
+/* The characters s shows: UTF-8 sequences count one, enhanced-text
+ * markup (_{ ^{ } and backslash escapes) none. */
+size_t tf_gp_textlen(const char *s);
+
+/*
+ * A legend above a panel, outside the data: n entries, the longest maxlen
+ * characters, in columns of equal width across screen x from left to
+ * right, as many as fit (gnuplot's own width estimate is below the one used
+ * here), filled column by column.  tf_gp_key_rows returns the number of rows;
+ * tf_gp_key_above writes the `set key` that puts them with their top at
+ * screen y = top (a canvas of width pixels, font points).
+ */
+size_t tf_gp_key_rows(size_t n, size_t maxlen, double left, double right, int width, int font);
+void tf_gp_key_above(FILE *fp, size_t n, size_t maxlen, double left, double right, double top,
+                     int width, int font);
+
+/*
+ * Labels of marked points that never overlap.  Each label starts at its
+ * point offset by (dx, dy) (by (-dx - its width, dy) where it would pass
+ * the panel's right edge); taken from the lowest point up, a label whose
+ * box meets one already placed moves up one line at a time until it meets
+ * none, so stacked labels keep their points' vertical order.  Coordinates
+ * are graph units (0 to 1 across and up the panel); cw and lh are a
+ * character's width and a line's height in them.
+ */
+typedef struct {
+    double x, y;   /* the marked point */
+    size_t len;    /* characters of the label */
+    double lx, ly; /* out: the label's left end, at the middle of its line */
+    int moved;     /* out: 1 when stacked away from its natural place */
+} tf_gp_tag;
+
+/* Places t[0..n) (see above) and returns the top of the highest label, in
+ * graph units.  order (n entries) is scratch. */
+double tf_gp_tags_place(tf_gp_tag *t, size_t n, size_t *order, double dx, double dy, double cw,
+                        double lh);
+
 /*
  * The files of one figure run, in one directory: each is written to a
  * temporary name and all are renamed together by tf_gpfiles_commit, so a

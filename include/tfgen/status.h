@@ -16,7 +16,8 @@ enum tf_status {
     TF_EIO,      /* a file that cannot be read or written */
     TF_ELAPACK,  /* a LAPACK routine returned info != 0 */
     TF_ENUMERIC, /* a numerically meaningless request (frequency at a pole, ...) */
-    TF_ENOMEM    /* allocation failed */
+    TF_ENOMEM,   /* allocation failed */
+    TF_ENODATA   /* nothing to draw: a figure writer wrote no file (the message says why) */
 };
 
 #define TF_ERRLEN 512

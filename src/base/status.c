@@ -33,6 +33,8 @@ const char *tf_status_name(int code)
         return "numerical trouble";
     case TF_ENOMEM:
         return "out of memory";
+    case TF_ENODATA:
+        return "nothing to draw";
     default:
         return "unknown error";
     }

@@ -672,11 +672,16 @@ static int write_figures(const tf_response_opts *o, const tf_model *m, const val
                          size_t nval, const double *f, size_t nf, const double complex *val,
                          const double *ph, tf_peak *const *pk, const size_t *np, char *err)
 {
+    /* Plain text (the figure shows it as written): no markup to go raw. */
     static const char *const titles[TF_RESP_KINDS] = {
         "Apparent mass F/a", "Apparent mass of the body (force mass excluded)",
-        "Driving-point mechanical impedance F/v", "Transmissibility a_j/a"};
-    static const char *const ylabels[TF_RESP_KINDS] = {"|M| (kg)", "|M_{body}| (kg)", "|Z| (N s/m)",
-                                                       "|T|"};
+        "Driving-point mechanical impedance F/v",
+        "Transmissibility (acceleration over that of the force mass)"};
+    static const char *const ylabels[TF_RESP_KINDS] = {
+        "Apparent mass |M| (kg)", "Apparent mass of the body (kg)", "Impedance |Z| (N s/m)",
+        "Transmissibility |T|"};
+    static const char *const legends[TF_RESP_KINDS] = {"apparent mass", "body apparent mass",
+                                                       "impedance", ""};
     size_t c0 = 0, i, kk;
     int rc = TF_OK;
 
@@ -704,10 +709,10 @@ static int write_figures(const tf_response_opts *o, const tf_model *m, const val
                 phase[i * cnt + kk] = ph[i * nval + c0 + kk];
             }
         for (c = 0; c < cnt; c++)
-            names[c] =
-                vc[c0 + c].kind == TF_RESP_TRANSMISSIBILITY ? vc[c0 + c].target : vc[c0 + c].stem;
+            names[c] = vc[c0 + c].kind == TF_RESP_TRANSMISSIBILITY ? vc[c0 + c].target
+                                                                   : legends[vc[c0 + c].kind];
         snprintf(base, sizeof base, "response_%s", kind_stems[vc[c0].kind]);
-        snprintf(title, sizeof title, "%s, force at %s", titles[vc[c0].kind],
+        snprintf(title, sizeof title, "%s, force at mass %s", titles[vc[c0].kind],
                  m->mass[m->force].name);
         sc.base = base;
         sc.title = title;

@@ -177,7 +177,7 @@ int tf_sweep_report(FILE *fp, const tf_model *m, const size_t *out, size_t p,
     size_t nrow = 0, cap = 0, vi, i, k;
     tf_cell cells[6];
     tf_table *t = NULL;
-    char inner[TF_ERRLEN];
+    char inner[TF_ERRLEN], noplot[TF_ERRLEN] = "";
     int rc = TF_OK;
 
     memset(cells, 0, sizeof cells);
@@ -189,8 +189,13 @@ int tf_sweep_report(FILE *fp, const tf_model *m, const size_t *out, size_t p,
             goto done;
         }
     if (o->plot_dir != NULL &&
-        (rc = tf_studyplot_sweep(o->plot_dir, m, out, p, o, row, nrow, err)) != TF_OK)
-        goto done;
+        (rc = tf_studyplot_sweep(o->plot_dir, m, out, p, o, row, nrow, err)) != TF_OK) {
+        if (rc != TF_ENODATA)
+            goto done;
+        /* An empty figure is not an error: the table says why there is none. */
+        memcpy(noplot, err, sizeof noplot);
+        rc = TF_OK;
+    }
     if ((rc = tf_table_begin(fp, o->format, "sweep", cols, 6, &t, err)) != TF_OK)
         goto done;
     tf_table_note(t, "model %s; force at '%s'; %s = %.17g to %.17g, %zu values, %s spacing",
@@ -213,6 +218,8 @@ int tf_sweep_report(FILE *fp, const tf_model *m, const size_t *out, size_t p,
             tf_table_note(t, "output '%s': no local maximum of the gain in range at any value",
                           m->mass[out[k]].name);
     }
+    if (noplot[0] != '\0')
+        tf_table_note(t, "figure: %s", noplot);
     for (i = 0; i < nrow && rc == TF_OK; i++) {
         cells[0].num = row[i].value;
         cells[1].str = m->mass[out[row[i].output]].name;

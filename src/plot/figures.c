@@ -22,49 +22,16 @@
 /* Coefficient digits where the paper prints none: MATLAB's short format. */
 #define DEFAULT_DIGITS 4
 
-/* Curve colours: MATLAB's default line colour order, yellow left out
- * (too pale on white), cycled beyond seven outputs. */
-static const char *const colours[] = {"#0072BD", "#D95319", "#77AC30", "#7E2F8E",
-                                      "#4DBEEE", "#A2142F", "#000000"};
-#define NCOLOURS (sizeof colours / sizeof colours[0])
-
-/* A step from {1, 2, 5} x 10^k (dB) or multiples of 90 (degrees) that
- * divides [lo, hi] into at most max_tics intervals. */
-static double nice_step(double lo, double hi, int degrees, int max_tics)
-{
-    static const double base[] = {1.0, 2.0, 5.0};
-    double span = hi - lo, s;
-    int e, i;
-
-    if (degrees) {
-        for (s = 90.0; span / s > max_tics; s *= 2.0)
-            ;
-        return s;
-    }
-    for (e = -3; e < 10; e++)
-        for (i = 0; i < 3; i++) {
-            s = base[i] * pow(10.0, e);
-            if (span / s <= max_tics)
-                return s;
-        }
-    return pow(10.0, 10);
-}
-
-static void axis_range(double lo, double hi, int degrees, double *a, double *b, double *step)
-{
-    if (!(hi > lo)) {
-        lo -= degrees ? 90.0 : 10.0;
-        hi += degrees ? 90.0 : 10.0;
-    }
-    *step = nice_step(lo, hi, degrees, 8);
-    *a = floor(lo / *step) * *step;
-    *b = ceil(hi / *step) * *step;
-    /* Curves that touch the frame are hard to read: a step of air. */
-    if (*b - hi < 0.02 * (*b - *a))
-        *b += *step;
-    if (lo - *a < 0.02 * (*b - *a))
-        *a -= *step;
-}
+/* The Bode figure's canvas (pixels) and font (points), and its panels'
+ * screen edges: the same for every model, so that the two panels and
+ * figures of different models line up. */
+#define BODE_W      1400
+#define BODE_H      1100
+#define BODE_FONT   14
+#define BODE_LEFT   0.11
+#define BODE_RIGHT  0.96
+#define BODE_KEYTOP 0.945 /* the legend's top, under the title */
+#define BODE_SPLIT  0.54  /* the magnitude panel's bottom */
 
 /* The mass number (1-based index) and the name of output k. */
 static const char *out_name(const tf_model *m, const tf_ss *ss, size_t k)
@@ -91,28 +58,7 @@ static void script_head(FILE *fp, const char *base, const char *what, const tf_m
     if (*vars)
         fprintf(fp, "if (printed) base = base.\"_printed\"\n");
     fputc('\n', fp);
-    fprintf(fp, "set encoding utf8\n");
-    fprintf(fp,
-            "if (term eq \"pngcairo\") {\n"
-            "    set terminal pngcairo enhanced size %d,%d font \"DejaVu Sans,%d\" "
-            "linewidth 1.5\n"
-            "    ext = \"png\"; fs = %d\n"
-            "} else { if (term eq \"pdfcairo\") {\n"
-            "    set terminal pdfcairo enhanced size %.2fin,%.2fin font \"DejaVu Sans,%d\" "
-            "linewidth 1\n"
-            "    ext = \"pdf\"; fs = %d\n"
-            "} else { if (term eq \"svg\") {\n"
-            "    set terminal svg enhanced size %d,%d font \"DejaVu Sans,%d\" linewidth 1.5 "
-            "background \"white\"\n"
-            "    ext = \"svg\"; fs = %d\n"
-            "} else {\n"
-            "    print base.\".gp: term must be pngcairo, pdfcairo or svg, not \".term\n"
-            "    exit status 2\n"
-            "} } }\n",
-            width, height, font, font, pdf_w, pdf_h, (font * 3 + 2) / 4, (font * 3 + 2) / 4, width,
-            height, font, font);
-    fprintf(fp, "# fs: the font size in points; titles and notes are sized relative to it.\n");
-    fprintf(fp, "set output base.\".\".ext\n\n");
+    tf_gp_terminal(fp, width, height, pdf_w, pdf_h, font);
 }
 
 /* The response of every output on the grid, as gain (dB) and phase
@@ -192,14 +138,14 @@ static int printed_data(const tf_printed *const *pt, size_t p, tf_quantity q, co
 }
 
 static void bode_plot_cmd(FILE *fp, const tf_model *m, const tf_ss *ss, int phase, int with_printed,
-                          const tf_printed *const *pt)
+                          const tf_printed *const *pt, int peaks)
 {
     size_t k, p = ss->p;
 
     fprintf(fp, "    plot ");
     for (k = 0; k < p; k++) {
         fprintf(fp, "%s\"fig20_bode.dat\" using 1:%zu with lines lw 2 lc rgb \"%s\" title \"",
-                k ? ", \\\n         " : "", 2 + 2 * k + (size_t)phase, colours[k % NCOLOURS]);
+                k ? ", \\\n         " : "", 2 + 2 * k + (size_t)phase, tf_gp_colour(k));
         tf_gp_text(fp, out_name(m, ss, k));
         fprintf(fp, " (z_{%zu})\"", ss->output[k] + 1);
     }
@@ -210,17 +156,103 @@ static void bode_plot_cmd(FILE *fp, const tf_model *m, const tf_ss *ss, int phas
             fprintf(fp,
                     ", \\\n         \"fig20_printed.dat\" using 1:%zu with lines lw 1.5 dt 2 "
                     "lc rgb \"%s\" title \"",
-                    2 + 2 * k + (size_t)phase, colours[k % NCOLOURS]);
+                    2 + 2 * k + (size_t)phase, tf_gp_colour(k));
             tf_gp_text(fp, out_name(m, ss, k));
             fprintf(fp, ", printed (Fig. %d)\"", tf_printed_figure(pt[k]));
         }
-    if (!phase) {
+    if (!phase && peaks)
         fprintf(fp, ", \\\n         \"fig20_peaks.dat\" using 1:2 with points pt 6 ps 1.6 lw 1.5 "
                     "lc rgb \"black\" title \"resonance peak\"");
-        fprintf(fp, ", \\\n         \"fig20_peaks.dat\" using 1:2:(sprintf(\"%%.4g rad/s\", $1)) "
-                    "with labels left offset 1.2,0.9 font sprintf(\",%%d\", fs - 2) notitle");
-    }
     fprintf(fp, "\n");
+}
+
+/* A resonance peak's label on the magnitude panel. */
+typedef struct {
+    double w, db;
+    size_t k; /* the output */
+    char text[32];
+} peak_label;
+
+/* The legend entries of one variant of the magnitude panel and the
+ * characters of the longest. */
+static size_t bode_legend(const tf_model *m, const tf_ss *ss, int with_printed,
+                          const tf_printed *const *pt, int peaks, size_t *maxlen)
+{
+    size_t k, n = 0, len;
+    char suffix[64];
+
+    *maxlen = 0;
+    for (k = 0; k < ss->p; k++) {
+        snprintf(suffix, sizeof suffix, " (z_{%zu})", ss->output[k] + 1);
+        len = tf_gp_textlen(out_name(m, ss, k)) + tf_gp_textlen(suffix);
+        *maxlen = len > *maxlen ? len : *maxlen;
+        n++;
+        if (with_printed && pt[k] != NULL) {
+            snprintf(suffix, sizeof suffix, ", printed (Fig. %d)", tf_printed_figure(pt[k]));
+            len = tf_gp_textlen(out_name(m, ss, k)) + tf_gp_textlen(suffix);
+            *maxlen = len > *maxlen ? len : *maxlen;
+            n++;
+        }
+    }
+    if (peaks) {
+        len = tf_gp_textlen("resonance peak");
+        *maxlen = len > *maxlen ? len : *maxlen;
+        n++;
+    }
+    return n;
+}
+
+/* One variant of the magnitude panel (with or without the printed forms):
+ * the legend above it, its range, the peak labels (tf_gp_tags_place: they
+ * never overlap; a label stacked away from its peak gets a leader line;
+ * the range grows by a step until every label is inside), the plot. */
+static void bode_mag_panel(FILE *fp, const tf_model *m, const tf_ss *ss, int with_printed,
+                           const tf_printed *const *pt, const peak_label *lab, size_t nlab,
+                           tf_gp_tag *tag, size_t *order, double wmin, double wmax, double mlo,
+                           double mhi)
+{
+    size_t maxlen, n = bode_legend(m, ss, with_printed, pt, nlab > 0, &maxlen), rows, i;
+    double line = TF_GP_LINE_H * BODE_FONT / BODE_H, top, a, b, step, cw, lh;
+
+    rows = tf_gp_key_rows(n, maxlen, BODE_LEFT, BODE_RIGHT, BODE_W, BODE_FONT);
+    top = BODE_KEYTOP - (double)rows * line - 0.6 * line;
+    fprintf(fp, "    ");
+    tf_gp_key_above(fp, n, maxlen, BODE_LEFT, BODE_RIGHT, BODE_KEYTOP, BODE_W, BODE_FONT);
+    fprintf(fp, "    set tmargin at screen %.4f\n    set bmargin at screen %.4f\n", top,
+            BODE_SPLIT);
+    tf_gp_axis(mlo, mhi, 0, &a, &b, &step);
+    /* The labels' font is fs - 2. */
+    cw = TF_GP_CHAR_W * (BODE_FONT - 2) / ((BODE_RIGHT - BODE_LEFT) * BODE_W);
+    lh = TF_GP_LINE_H * (BODE_FONT - 2) / ((top - BODE_SPLIT) * BODE_H);
+    for (;;) {
+        for (i = 0; i < nlab; i++) {
+            tag[i].x = log(lab[i].w / wmin) / log(wmax / wmin);
+            tag[i].y = (lab[i].db - a) / (b - a);
+            tag[i].len = tf_gp_textlen(lab[i].text);
+        }
+        if (tf_gp_tags_place(tag, nlab, order, 1.2 * cw, 0.9 * lh, cw, lh) <= 0.99)
+            break;
+        b += step;
+    }
+    fprintf(fp, "    set yrange [%.17g:%.17g]\n    set ytics %.17g\n", a + 0.0, b + 0.0, step);
+    for (i = 0; i < nlab; i++) {
+        fprintf(fp,
+                "    set label %zu \"%s\" at graph %.4f, graph %.4f left front tc rgb \"%s\" "
+                "font sprintf(\",%%d\", fs - 2)\n",
+                i + 1, lab[i].text, tag[i].lx, tag[i].ly, tf_gp_colour(lab[i].k));
+        if (tag[i].moved) {
+            fprintf(fp, "    set arrow %zu from ", i + 1);
+            tf_gp_num(fp, lab[i].w);
+            fprintf(fp, ", ");
+            tf_gp_num(fp, lab[i].db);
+            fprintf(fp, " to graph %.4f, graph %.4f nohead front lw 0.8 lc rgb \"%s\"\n",
+                    tag[i].lx < tag[i].x ? tag[i].lx + cw * (double)tag[i].len + 0.3 * cw
+                                         : tag[i].lx - 0.3 * cw,
+                    tag[i].ly, tf_gp_colour(lab[i].k));
+        }
+    }
+    bode_plot_cmd(fp, m, ss, 0, with_printed, pt, nlab > 0);
+    fprintf(fp, "    unset label\n    unset arrow\n");
 }
 
 static int write_bode(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
@@ -232,6 +264,9 @@ static int write_bode(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const 
     double a, b, step;
     tf_peaks_ss *g = NULL;
     tf_peak *pk = NULL;
+    peak_label *lab = NULL;
+    tf_gp_tag *tag = NULL;
+    size_t nlab = 0, *order = NULL;
     FILE *fp;
     int rc;
 
@@ -303,8 +338,29 @@ static int write_bode(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const 
             tf_gp_num(fp, pk[i].omega / (2.0 * M_PI));
             fputc('\n', fp);
         }
+        if (np > 0) {
+            peak_label *nl = realloc(lab, (nlab + np) * sizeof *nl);
+
+            if (nl == NULL) {
+                rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+                goto done;
+            }
+            lab = nl;
+            for (i = 0; i < np; i++, nlab++) {
+                lab[nlab].w = pk[i].omega;
+                lab[nlab].db = pk[i].mag_db;
+                lab[nlab].k = k;
+                snprintf(lab[nlab].text, sizeof lab[nlab].text, "%.4g rad/s", pk[i].omega);
+            }
+        }
         free(pk);
         pk = NULL;
+    }
+    tag = malloc((nlab ? nlab : 1) * sizeof *tag);
+    order = malloc((nlab ? nlab : 1) * sizeof *order);
+    if (tag == NULL || order == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
     }
 
     if (npr) {
@@ -335,55 +391,56 @@ static int write_bode(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const 
     /* The script. */
     if ((rc = tf_gpfiles_open(fs, "fig20_bode.gp", &fp, err)) != TF_OK)
         goto done;
-    script_head(fp, "fig20_bode", "Bode plot of the outputs (the paper's Figure 20)", m, 1400, 1100,
-                7.5, 6.0, 14,
+    script_head(fp, "fig20_bode", "Bode plot of the outputs (the paper's Figure 20)", m, BODE_W,
+                BODE_H, 7.5, 6.0, BODE_FONT,
                 npr ? "if (!exists(\"printed\")) printed = 0   # 1: overlay the printed transfer "
                       "functions, dashed (output fig20_bode_printed.*)\n"
                     : "if (!exists(\"printed\")) printed = 0   # (no printed forms for this "
                       "model's outputs)\n");
-    fprintf(fp, "set multiplot title \"Bode Diagram: %s of ", quantity_word(o->quantity));
+    fprintf(fp, "set multiplot title \"Bode diagram: %s of mass%s ", quantity_word(o->quantity),
+            p > 1 ? "es" : "");
     for (k = 0; k < p; k++) {
         fprintf(fp, "%s", k == 0 ? "" : k + 1 == p ? " and " : ", ");
         tf_gp_text(fp, out_name(m, ss, k));
     }
-    fprintf(fp, " per unit force at the ");
+    fprintf(fp, " per unit force at mass ");
     tf_gp_text(fp, m->mass[m->force].name);
     fprintf(fp, "\" font sprintf(\",%%d\", fs + 2)\n");
     fprintf(fp, "set logscale x 10\nset xrange [");
     tf_gp_num(fp, wmin);
     fputc(':', fp);
     tf_gp_num(fp, wmax);
-    fprintf(fp, "]\nset mxtics 10\nset xtics format \"10^{%%L}\"\n"
-                "set grid xtics mxtics ytics lt 1 lc rgb \"#c0c0c0\" lw 0.7, "
-                "lt 1 lc rgb \"#e4e4e4\" lw 0.5\n"
-                "set border lw 1\nset lmargin at screen 0.11\nset rmargin at screen 0.96\n\n");
-    axis_range(mlo, mhi, 0, &a, &b, &step);
+    fprintf(fp, "]\nset xtics format \"10^{%%L}\"\n");
+    tf_gp_grid(fp, 1);
+    fprintf(fp, "set lmargin at screen %.2f\nset rmargin at screen %.2f\n\n", BODE_LEFT,
+            BODE_RIGHT);
     fprintf(fp,
-            "# Magnitude, above.\nset tmargin at screen 0.91\nset bmargin at screen 0.54\n"
-            "set format x \"\"\nunset xlabel\nset ylabel \"Magnitude (dB re 1 %s)\"\n"
-            "set yrange [%.17g:%.17g]\nset ytics %.17g\n"
-            "set key bottom left box opaque samplen 3 spacing 1.2\n",
-            quantity_unit(o->quantity), a + 0.0, b + 0.0, step);
+            "# Magnitude, above; the legend above it, outside the data.\n"
+            "set format x \"\"\nunset xlabel\nset ylabel \"Magnitude (dB re 1 %s)\"\n",
+            quantity_unit(o->quantity));
     fprintf(fp, "if (printed) {\n");
-    bode_plot_cmd(fp, m, ss, 0, 1, pt);
+    bode_mag_panel(fp, m, ss, 1, pt, lab, nlab, tag, order, wmin, wmax, mlo, mhi);
     fprintf(fp, "} else {\n");
-    bode_plot_cmd(fp, m, ss, 0, 0, pt);
+    bode_mag_panel(fp, m, ss, 0, pt, lab, nlab, tag, order, wmin, wmax, mlo, mhi);
     fprintf(fp, "}\n\n");
-    axis_range(plo, phi, 1, &a, &b, &step);
+    tf_gp_axis(plo, phi, 1, &a, &b, &step);
     fprintf(fp,
-            "# Phase, below, on the same frequency axis.\nset tmargin at screen 0.50\n"
+            "# Phase, below, on the same frequency axis.\nset tmargin at screen %.2f\n"
             "set bmargin at screen 0.09\nset format x \"10^{%%L}\"\n"
             "set xlabel \"Frequency (rad/s)\"\nset ylabel \"Phase (deg)\"\n"
             "set yrange [%.17g:%.17g]\nset ytics %.17g\nunset key\n",
-            a + 0.0, b + 0.0, step);
+            BODE_SPLIT - 0.04, a + 0.0, b + 0.0, step);
     fprintf(fp, "if (printed) {\n");
-    bode_plot_cmd(fp, m, ss, 1, 1, pt);
+    bode_plot_cmd(fp, m, ss, 1, 1, pt, 0);
     fprintf(fp, "} else {\n");
-    bode_plot_cmd(fp, m, ss, 1, 0, pt);
+    bode_plot_cmd(fp, m, ss, 1, 0, pt, 0);
     fprintf(fp, "}\nunset multiplot\n");
 done:
     tf_peaks_ss_free(g);
     free(pk);
+    free(lab);
+    free(tag);
+    free(order);
     free(w);
     free(mag);
     free(ph);
@@ -398,6 +455,27 @@ static int printed_digits(const tf_paper_coef *c)
     double r = fabs(c->printed) / c->unit;
 
     return r >= 1.0 ? (int)floor(log10(r) + 1e-9) + 1 : 1;
+}
+
+/* Whether the paper's printed form of output name is one of this model:
+ * it prints one, with a numerator of degree nnum and a denominator of
+ * degree nden (the paper's model, or it with other values).  A user's model
+ * that happens to name a mass "head" is not the paper's. */
+static int paper_applies(const tf_paper *pp, const char *name, size_t nnum, size_t nden)
+{
+    size_t i, deg[2] = {0, 0}, have = 0;
+
+    if (pp == NULL)
+        return 0;
+    for (i = 0; i < pp->n; i++)
+        if (strcmp(pp->row[i].output, name) == 0) {
+            size_t part = pp->row[i].den ? 1 : 0;
+
+            have |= 1u << part;
+            if (pp->row[i].power > deg[part])
+                deg[part] = pp->row[i].power;
+        }
+    return have == 3 && deg[0] == nnum && deg[1] == nden;
 }
 
 /* The paper's digits for output name's coefficient (den, power), or 0. */
@@ -458,8 +536,9 @@ static size_t typeset_poly(FILE *fp, const double *coef, size_t deg, const tf_pa
         else
             fprintf(fp, "%s", neg ? " − " : " + ");
         gp_coef(coef[i], digits ? digits : DEFAULT_DIGITS, c, sizeof c);
-        /* A coefficient of exactly 1 before a power of s is not written. */
-        if (!(strcmp(c, "1") == 0 && power > 0 && fabs(coef[i]) == 1.0))
+        /* A coefficient of exactly 1 before a power of s is not written
+         * (the monic denominator's s^n, not 1.000 s^n). */
+        if (!(power > 0 && fabs(coef[i]) == 1.0))
             fprintf(fp, "%s%s", c, power > 0 ? " " : "");
         if (power == 1)
             fprintf(fp, "s");
@@ -489,6 +568,7 @@ static int write_tf(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf
 {
     const char *name = out_name(m, ss, k);
     size_t nz = z->n_zero[k], n = z->n, nl_num, nl_den, lowest;
+    const tf_paper *pp = paper_applies(o->paper, name, nz, n) ? o->paper : NULL;
     double *num = malloc((nz + 1) * sizeof *num), *den = malloc((n + 1) * sizeof *den);
     double dy, ybar, xc = 0.56;
     char base[TF_NAMELEN + 16], fname[TF_NAMELEN + 20];
@@ -520,21 +600,25 @@ static int write_tf(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf
     ybar = 1.0 - dy * (1.6 + (double)nl_num + 0.15);
     fprintf(fp, "unset border\nunset tics\nunset key\nset margins 0,0,0,0\n"
                 "set xrange [0:1]\nset yrange [0:1]\n");
-    fprintf(fp, "set label \"Transfer function of the ");
+    fprintf(fp, "set label \"Transfer function of mass ");
     tf_gp_text(fp, name);
-    fprintf(fp, " (%s z_{%zu}) per unit force F at the ", quantity_word(o->quantity),
+    fprintf(fp, " (%s z_{%zu}) per unit force F at mass ", quantity_word(o->quantity),
             ss->output[k] + 1);
     tf_gp_text(fp, m->mass[m->force].name);
     fprintf(fp, "\" at screen 0.5,%.4f center font sprintf(\",%%d\", fs + 3)\n", 1.0 - 0.8 * dy);
     fprintf(fp, "set label \"G(s) = \" at screen 0.07,%.4f left font sprintf(\",%%d\", fs + 2)\n",
             ybar);
-    typeset_poly(fp, num, nz, o->paper, name, 0, xc, ybar + dy * ((double)nl_num - 0.45), dy);
+    typeset_poly(fp, num, nz, pp, name, 0, xc, ybar + dy * ((double)nl_num - 0.45), dy);
     fprintf(fp, "set arrow from screen 0.18,%.4f to screen 0.94,%.4f nohead lw 1.2\n", ybar, ybar);
-    typeset_poly(fp, den, n, o->paper, name, 1, xc, ybar - dy * 0.6, dy);
-    fprintf(fp,
-            "set label \"Coefficients computed by tfgen from the model's poles and zeros, "
-            "rounded to the digits the paper prints%s.",
-            o->paper ? "" : " (4 significant)");
+    typeset_poly(fp, den, n, pp, name, 1, xc, ybar - dy * 0.6, dy);
+    if (pp)
+        fprintf(fp, "set label \"Coefficients computed by tfgen from the model's poles and zeros, "
+                    "rounded to the digits the paper prints.");
+    else
+        fprintf(fp,
+                "set label \"Coefficients computed by tfgen from the model's poles and zeros, "
+                "rounded to %d significant digits.",
+                DEFAULT_DIGITS);
     if (lowest >= 2)
         fprintf(fp,
                 " The denominator ends in exactly s^{%zu}: %zu pole%s at s = 0 (the body "
@@ -586,7 +670,8 @@ int tf_figures_write(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const t
         goto done;
     if (o->paper)
         for (k = 0; k < ss->p; k++)
-            if ((rc = tf_printed_from_paper(o->paper, out_name(m, ss, k), &pt[k], err)) != TF_OK)
+            if (paper_applies(o->paper, out_name(m, ss, k), z->n_zero[k], z->n) &&
+                (rc = tf_printed_from_paper(o->paper, out_name(m, ss, k), &pt[k], err)) != TF_OK)
                 goto done;
     if ((rc = write_bode(fs, m, ss, o, z, (const tf_printed *const *)pt, err)) != TF_OK)
         goto done;

@@ -56,6 +56,175 @@ void tf_gp_preamble(FILE *fp, const char *base, const char *what, const char *op
     fprintf(fp, "if (!exists(\"term\")) term = \"pngcairo\"   # pngcairo, pdfcairo or svg\n");
 }
 
+/* MATLAB's default line colour order, yellow left out. */
+static const char *const colours[] = {"#0072BD", "#D95319", "#77AC30", "#7E2F8E",
+                                      "#4DBEEE", "#A2142F", "#000000"};
+
+const char *tf_gp_colour(size_t k)
+{
+    return colours[k % (sizeof colours / sizeof colours[0])];
+}
+
+void tf_gp_terminal(FILE *fp, int width, int height, double pdf_w, double pdf_h, int font)
+{
+    int pdf_font = (font * 3 + 2) / 4;
+
+    fprintf(fp, "set encoding utf8\n");
+    fprintf(fp,
+            "if (term eq \"pngcairo\") {\n"
+            "    set terminal pngcairo enhanced size %d,%d font \"DejaVu Sans,%d\" "
+            "linewidth 1.5\n"
+            "    ext = \"png\"; fs = %d\n"
+            "} else { if (term eq \"pdfcairo\") {\n"
+            "    set terminal pdfcairo enhanced size %.2fin,%.2fin font \"DejaVu Sans,%d\" "
+            "linewidth 1\n"
+            "    ext = \"pdf\"; fs = %d\n"
+            "} else { if (term eq \"svg\") {\n"
+            "    set terminal svg enhanced size %d,%d font \"DejaVu Sans,%d\" linewidth 1.5 "
+            "background \"white\"\n"
+            "    ext = \"svg\"; fs = %d\n"
+            "} else {\n"
+            "    print base.\".gp: term must be pngcairo, pdfcairo or svg, not \".term\n"
+            "    exit status 2\n"
+            "} } }\n",
+            width, height, font, font, pdf_w, pdf_h, pdf_font, pdf_font, width, height, font, font);
+    fprintf(fp, "# fs: the font size in points; titles and notes are sized relative to it.\n");
+    fprintf(fp, "set output base.\".\".ext\n\n");
+}
+
+void tf_gp_grid(FILE *fp, int minor_x)
+{
+    if (minor_x)
+        fprintf(fp, "set mxtics 10\n"
+                    "set grid xtics mxtics ytics lt 1 lc rgb \"#c0c0c0\" lw 0.7, "
+                    "lt 1 lc rgb \"#e4e4e4\" lw 0.5\n");
+    else
+        fprintf(fp, "set grid xtics ytics lt 1 lc rgb \"#c0c0c0\" lw 0.7\n");
+    fprintf(fp, "set border lw 1\n");
+}
+
+/* A step from {1, 2, 5} x 10^k (dB) or multiples of 90 (degrees) that
+ * divides [lo, hi] into at most max_tics intervals. */
+static double nice_step(double lo, double hi, int degrees, int max_tics)
+{
+    static const double base[] = {1.0, 2.0, 5.0};
+    double span = hi - lo, s;
+    int e, i;
+
+    if (degrees) {
+        for (s = 90.0; span / s > max_tics; s *= 2.0)
+            ;
+        return s;
+    }
+    for (e = -3; e < 10; e++)
+        for (i = 0; i < 3; i++) {
+            s = base[i] * pow(10.0, e);
+            if (span / s <= max_tics)
+                return s;
+        }
+    return pow(10.0, 10);
+}
+
+void tf_gp_axis(double lo, double hi, int degrees, double *a, double *b, double *step)
+{
+    if (!(hi > lo)) {
+        lo -= degrees ? 90.0 : 10.0;
+        hi += degrees ? 90.0 : 10.0;
+    }
+    *step = nice_step(lo, hi, degrees, 8);
+    *a = floor(lo / *step) * *step;
+    *b = ceil(hi / *step) * *step;
+    /* Curves that touch the frame are hard to read: a step of air. */
+    if (*b - hi < 0.02 * (*b - *a))
+        *b += *step;
+    if (lo - *a < 0.02 * (*b - *a))
+        *a -= *step;
+}
+
+size_t tf_gp_textlen(const char *s)
+{
+    size_t n = 0;
+
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+
+        if (c == '\\') {
+            if (s[1] != '\0')
+                s++;
+            n++;
+        } else if ((c == '_' || c == '^') && s[1] == '{') {
+            s++;
+        } else if (c != '}' && (c & 0xC0) != 0x80) {
+            n++;
+        }
+    }
+    return n;
+}
+
+/* A key column: the sample (samplen 3), the gaps around it and the text. */
+#define KEY_COLUMN_EXTRA 7
+
+size_t tf_gp_key_rows(size_t n, size_t maxlen, double left, double right, int width, int font)
+{
+    double cw = TF_GP_CHAR_W * font / width;
+    size_t cols = (size_t)((right - left) / (cw * (double)(maxlen + KEY_COLUMN_EXTRA)));
+
+    if (cols < 1)
+        cols = 1;
+    return n == 0 ? 0 : (n + cols - 1) / cols;
+}
+
+void tf_gp_key_above(FILE *fp, size_t n, size_t maxlen, double left, double right, double top,
+                     int width, int font)
+{
+    size_t rows = tf_gp_key_rows(n, maxlen, left, right, width, font);
+
+    fprintf(fp,
+            "set key at screen %.4f,%.4f left top vertical maxrows %zu Left reverse "
+            "samplen 3 spacing 1 nobox noopaque\n",
+            left, top, rows ? rows : 1);
+}
+
+double tf_gp_tags_place(tf_gp_tag *t, size_t n, size_t *order, double dx, double dy, double cw,
+                        double lh)
+{
+    double top = 0.0;
+    size_t i, j, k;
+
+    /* The lowest point first (insertion sort: a figure has few labels). */
+    for (i = 0; i < n; i++) {
+        for (j = i; j > 0 && t[order[j - 1]].y > t[i].y; j--)
+            order[j] = order[j - 1];
+        order[j] = i;
+    }
+    for (i = 0; i < n; i++) {
+        tf_gp_tag *a = &t[order[i]];
+        int clash = 1;
+
+        /* Right of the point, or left of it where the panel ends. */
+        a->lx =
+            a->x + dx + cw * (double)a->len <= 1.0 ? a->x + dx : a->x - dx - cw * (double)a->len;
+        a->ly = a->y + dy;
+        a->moved = 0;
+        while (clash) {
+            clash = 0;
+            for (k = 0; k < i && !clash; k++) {
+                const tf_gp_tag *b = &t[order[k]];
+
+                clash = a->lx < b->lx + cw * (double)b->len &&
+                        b->lx < a->lx + cw * (double)a->len && fabs(a->ly - b->ly) < lh;
+            }
+            if (clash) {
+                a->ly += lh;
+                a->moved = 1;
+            }
+        }
+        if (a->ly + 0.5 * lh > top)
+            top = a->ly + 0.5 * lh;
+    }
+    return top;
+}
+
 int tf_gpfiles_alloc(const char *dir, tf_gpfiles **out, char *err)
 {
     tf_gpfiles *fs = calloc(1, sizeof *fs);

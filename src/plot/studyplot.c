@@ -5,6 +5,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* A script and its data in dir, renamed together when both are complete. */
@@ -39,30 +40,81 @@ static int close_pair(tf_gpfiles *fs, int rc, char *err)
     return tf_gpfiles_commit(fs, err);
 }
 
-/* The top of a script: how to render it, then the terminal from `term`. */
+/* The canvas, font and panel edges of both figures: those of the Bode
+ * figure of --figures (figures.c), so that all the figures look alike. */
+#define PLOT_W      1400
+#define PLOT_H      1100
+#define PLOT_FONT   14
+#define PLOT_LEFT   0.11
+#define PLOT_RIGHT  0.96
+#define PLOT_KEYTOP 0.945 /* the legend's top, under the title */
+#define PLOT_SPLIT  0.54  /* the upper panel's bottom */
+
+/* The top of a script: how to render it, then the terminal from `term`,
+ * the title, the shared style and margins. */
 static void script_head(FILE *fp, const char *base, const char *what, const char *source,
-                        const char *option)
+                        const char *option, const char *title, int log_x)
 {
     tf_gp_preamble(fp, base, what, option, source);
     fprintf(fp, "base = \"%s\"\n\n", base);
-    fprintf(fp, "set encoding utf8\n"
-                "if (term eq \"pngcairo\") {\n"
-                "    set terminal pngcairo enhanced size 900,800 font \"DejaVu Sans,11\" "
-                "linewidth 1.5\n"
-                "    ext = \"png\"\n"
-                "} else { if (term eq \"pdfcairo\") {\n"
-                "    set terminal pdfcairo enhanced size 7in,6.2in font \"DejaVu Sans,9\"\n"
-                "    ext = \"pdf\"\n"
-                "} else { if (term eq \"svg\") {\n"
-                "    set terminal svg enhanced size 900,800 font \"DejaVu Sans,11\" "
-                "background \"white\"\n"
-                "    ext = \"svg\"\n"
-                "} else {\n"
-                "    print base.\".gp: term must be pngcairo, pdfcairo or svg, not \".term\n"
-                "    exit status 2\n"
-                "} } }\n"
-                "set output base.\".\".ext\n"
-                "set grid\nset key outside right top\n\n");
+    tf_gp_terminal(fp, PLOT_W, PLOT_H, 7.5, 6.0, PLOT_FONT);
+    fprintf(fp, "set multiplot title \"");
+    tf_gp_text(fp, title);
+    fprintf(fp, "\" font sprintf(\",%%d\", fs + 2)\n");
+    if (log_x)
+        fprintf(fp, "set logscale x 10\n");
+    tf_gp_grid(fp, log_x);
+    fprintf(fp, "set lmargin at screen %.2f\nset rmargin at screen %.2f\n", PLOT_LEFT, PLOT_RIGHT);
+}
+
+/* The upper panel's legend (n entries, the longest maxlen characters) and
+ * margins; returns the panel's top (screen). */
+static double upper_panel(FILE *fp, size_t n, size_t maxlen)
+{
+    double line = TF_GP_LINE_H * PLOT_FONT / PLOT_H;
+    double top =
+        PLOT_KEYTOP -
+        ((double)tf_gp_key_rows(n, maxlen, PLOT_LEFT, PLOT_RIGHT, PLOT_W, PLOT_FONT) + 0.6) * line;
+
+    tf_gp_key_above(fp, n, maxlen, PLOT_LEFT, PLOT_RIGHT, PLOT_KEYTOP, PLOT_W, PLOT_FONT);
+    fprintf(fp, "set tmargin at screen %.4f\nset bmargin at screen %.2f\n", top, PLOT_SPLIT);
+    return top;
+}
+
+/* The lower panel's margins, under the upper one; no legend (the upper
+ * panel's names its curves). */
+static void lower_panel(FILE *fp)
+{
+    fprintf(fp, "unset key\nset tmargin at screen %.2f\nset bmargin at screen 0.09\n",
+            PLOT_SPLIT - 0.04);
+}
+
+/* Writes a curve name as a data column name: spaces become '_'. */
+static void column_name(FILE *fp, const char *name)
+{
+    for (; *name; name++)
+        fputc(*name == ' ' ? '_' : *name, fp);
+}
+
+/* The range of the finite values v[0], v[stride], ... (n of them) into
+ * [*lo, *hi]; returns 0 when there is none. */
+static int finite_range(const double *v, size_t n, size_t stride, double *lo, double *hi)
+{
+    size_t i;
+    int any = 0;
+
+    for (i = 0; i < n; i++) {
+        double x = v[i * stride];
+
+        if (!isfinite(x))
+            continue;
+        if (!any || x < *lo)
+            *lo = x;
+        if (!any || x > *hi)
+            *hi = x;
+        any = 1;
+    }
+    return any;
 }
 
 int tf_studyplot_response(const char *dir, const char *source, const tf_studyplot_curves *c,
@@ -70,16 +122,39 @@ int tf_studyplot_response(const char *dir, const char *source, const tf_studyplo
 {
     tf_gpfiles *fs = NULL;
     FILE *gp, *dat;
-    size_t i, k, q;
+    size_t i, k, q, npk = 0, nl = 0, maxlen, *order = NULL;
+    double mlo = 0.0, mhi = 0.0, plo = 0.0, phi = 0.0, a, b, step, top, cw, lh;
+    tf_gp_tag *tag = NULL;
     int rc;
 
-    if ((rc = open_pair(dir, c->base, &fs, &gp, &dat, err)) != TF_OK)
+    for (k = 0; k < c->nval; k++)
+        npk += c->npeak[k];
+    if (c->nf == 0 || c->nval == 0 || !finite_range(c->mag, c->nf * c->nval, 1, &mlo, &mhi) ||
+        !finite_range(c->phase, c->nf * c->nval, 1, &plo, &phi) || (c->log_mag && !(mlo > 0.0)))
+        return tf_status_set(err, TF_ENODATA, "%s: no value to draw, no %s.gp written to %s",
+                             c->title, c->base, dir);
+    tag = malloc((npk ? npk : 1) * sizeof *tag);
+    order = malloc((npk ? npk : 1) * sizeof *order);
+    if (tag == NULL || order == NULL) {
+        free(tag);
+        free(order);
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    }
+    if ((rc = open_pair(dir, c->base, &fs, &gp, &dat, err)) != TF_OK) {
+        free(tag);
+        free(order);
         return rc;
+    }
     /* Data: index 0 the curves (freq_hz, then mag and phase per curve),
      * index 1 the peaks (f_hz, mag, curve number). */
     fprintf(dat, "# %s: freq_hz", c->base);
-    for (k = 0; k < c->nval; k++)
-        fprintf(dat, " %s_mag %s_phase_deg", c->name[k], c->name[k]);
+    for (k = 0; k < c->nval; k++) {
+        fputc(' ', dat);
+        column_name(dat, c->name[k]);
+        fprintf(dat, "_mag ");
+        column_name(dat, c->name[k]);
+        fprintf(dat, "_phase_deg");
+    }
     fputc('\n', dat);
     for (i = 0; i < c->nf; i++) {
         tf_gp_num(dat, c->f[i]);
@@ -101,27 +176,168 @@ int tf_studyplot_response(const char *dir, const char *source, const tf_studyplo
         }
     fprintf(dat, "NaN NaN 0\n"); /* keeps index 1 non-empty when there is no peak */
 
-    script_head(gp, c->base, c->title, source, "--response --plot");
-    fprintf(gp, "names = \"");
-    for (k = 0; k < c->nval; k++)
-        fprintf(gp, "%s%s", k ? " " : "", c->name[k]);
-    fprintf(gp, "\"\nn = %zu\n\n", c->nval);
-    fprintf(gp, "set multiplot layout 2,1 title \"");
-    tf_gp_text(gp, c->title);
-    fprintf(gp, "\"\nset logscale x\nset format x \"10^{%%T}\"\nset xlabel \"frequency (Hz)\"\n");
-    fprintf(gp, "set ylabel \"");
+    script_head(gp, c->base, c->title, source, "--response --plot", c->title, 1);
+    fprintf(gp, "set xrange [");
+    tf_gp_num(gp, c->f[0]);
+    fputc(':', gp);
+    tf_gp_num(gp, c->f[c->nf - 1]);
+    fprintf(gp, "]\nset xtics format \"10^{%%T}\"\n\n# Magnitude, above; the legend above it, "
+                "outside the data.\nset format x \"\"\nunset xlabel\nset ylabel \"");
     tf_gp_text(gp, c->ylabel);
-    fprintf(gp, "\"\n%s", c->log_mag ? "set logscale y\n" : "");
-    fprintf(gp, "plot for [k=1:n] base.\".dat\" index 0 using 1:(column(2*k)) with lines "
-                "title word(names, k) noenhanced, \\\n"
-                "     base.\".dat\" index 1 using 1:2 with points pt 7 ps 1 lc \"black\" "
-                "title \"peaks\"\n");
-    fprintf(gp, "unset logscale y\nset ylabel \"phase (degrees)\"\n");
-    fprintf(gp, "plot for [k=1:n] base.\".dat\" index 0 using 1:(column(2*k+1)) with lines "
-                "title word(names, k) noenhanced\n");
-    fprintf(gp, "unset multiplot\n");
+    fprintf(gp, "\"\n");
+    maxlen = npk ? tf_gp_textlen("resonance peak") : 0;
+    for (k = 0; k < c->nval; k++)
+        if (tf_gp_textlen(c->name[k]) > maxlen)
+            maxlen = tf_gp_textlen(c->name[k]);
+    top = upper_panel(gp, c->nval + (npk > 0), maxlen);
+    /* The peak labels as in the Bode figure (tf_gp_tags_place), font fs - 2;
+     * the range grows until they are inside. */
+    cw = TF_GP_CHAR_W * (PLOT_FONT - 2) / ((PLOT_RIGHT - PLOT_LEFT) * PLOT_W);
+    lh = TF_GP_LINE_H * (PLOT_FONT - 2) / ((top - PLOT_SPLIT) * PLOT_H);
+    if (c->log_mag) {
+        a = pow(10.0, floor(log10(mlo)));
+        b = pow(10.0, ceil(log10(mhi)));
+        if (!(b > a))
+            b = 10.0 * a;
+        step = 10.0;
+    } else {
+        tf_gp_axis(mlo < 0.0 ? mlo : 0.0, mhi, 0, &a, &b, &step);
+        if (mlo >= 0.0 && a < 0.0)
+            a = 0.0; /* a magnitude: the axis starts at 0 */
+    }
+    for (;;) {
+        double lf0 = log(c->f[0]), lf1 = log(c->f[c->nf - 1]);
+
+        for (k = 0, nl = 0; k < c->nval; k++)
+            for (q = 0; q < c->npeak[k]; q++, nl++) {
+                double v = pow(10.0, c->peak[k][q].mag_db / 20.0);
+
+                tag[nl].x =
+                    lf1 > lf0 ? (log(c->peak[k][q].omega / (2.0 * M_PI)) - lf0) / (lf1 - lf0) : 0.5;
+                tag[nl].y = c->log_mag ? log(v / a) / log(b / a) : (v - a) / (b - a);
+                tag[nl].len =
+                    (size_t)snprintf(NULL, 0, "%.4g Hz", c->peak[k][q].omega / (2.0 * M_PI));
+            }
+        if (tf_gp_tags_place(tag, nl, order, 1.2 * cw, 0.9 * lh, cw, lh) <= 0.99)
+            break;
+        b = c->log_mag ? b * 10.0 : b + step;
+    }
+    fprintf(gp, "%sset yrange [%.17g:%.17g]\n", c->log_mag ? "set logscale y 10\n" : "", a, b);
+    if (!c->log_mag)
+        fprintf(gp, "set ytics %.17g\n", step);
+    for (k = 0, nl = 0; k < c->nval; k++)
+        for (q = 0; q < c->npeak[k]; q++, nl++) {
+            double fk = c->peak[k][q].omega / (2.0 * M_PI);
+
+            fprintf(gp,
+                    "set label %zu \"%.4g Hz\" at graph %.4f, graph %.4f left front tc rgb \"%s\" "
+                    "font sprintf(\",%%d\", fs - 2)\n",
+                    nl + 1, fk, tag[nl].lx, tag[nl].ly, tf_gp_colour(k));
+            if (tag[nl].moved) {
+                fprintf(gp, "set arrow %zu from ", nl + 1);
+                tf_gp_num(gp, fk);
+                fprintf(gp, ", ");
+                tf_gp_num(gp, pow(10.0, c->peak[k][q].mag_db / 20.0));
+                fprintf(gp, " to graph %.4f, graph %.4f nohead front lw 0.8 lc rgb \"%s\"\n",
+                        tag[nl].lx < tag[nl].x ? tag[nl].lx + cw * (double)tag[nl].len + 0.3 * cw
+                                               : tag[nl].lx - 0.3 * cw,
+                        tag[nl].ly, tf_gp_colour(k));
+            }
+        }
+    fprintf(gp, "plot ");
+    for (k = 0; k < c->nval; k++) {
+        fprintf(gp, "%sbase.\".dat\" index 0 using 1:%zu with lines lw 2 lc rgb \"%s\" title \"",
+                k ? ", \\\n     " : "", 2 + 2 * k, tf_gp_colour(k));
+        tf_gp_text(gp, c->name[k]);
+        fprintf(gp, "\"");
+    }
+    if (npk)
+        fprintf(gp, ", \\\n     base.\".dat\" index 1 using 1:2 with points pt 6 ps 1.6 lw 1.5 "
+                    "lc rgb \"black\" title \"resonance peak\"");
+    fprintf(gp, "\nunset label\nunset arrow\n%s\n# Phase, below, on the same frequency axis.\n",
+            c->log_mag ? "unset logscale y" : "");
+    lower_panel(gp);
+    tf_gp_axis(plo, phi, 1, &a, &b, &step);
+    fprintf(gp,
+            "set format x \"10^{%%T}\"\nset xlabel \"Frequency (Hz)\"\nset ylabel \"Phase (deg)\"\n"
+            "set yrange [%.17g:%.17g]\nset ytics %.17g\nplot ",
+            a + 0.0, b + 0.0, step);
+    for (k = 0; k < c->nval; k++)
+        fprintf(gp, "%sbase.\".dat\" index 0 using 1:%zu with lines lw 2 lc rgb \"%s\" notitle",
+                k ? ", \\\n     " : "", 3 + 2 * k, tf_gp_colour(k));
+    fprintf(gp, "\nunset multiplot\n");
+    free(tag);
+    free(order);
     return close_pair(
         fs, ferror(gp) || ferror(dat) ? tf_status_set(err, TF_EIO, "write error") : TF_OK, err);
+}
+
+/* The swept parameter in words into buf, with its unit when unit is 1:
+ * "mass of seat (kg)", "stiffness k of link L (kgf/m)", "damping c of link
+ * L (N s/m)". */
+static void parameter_words(char *buf, size_t len, const tf_model *m, const char *spec, int unit)
+{
+    const char *dot = strrchr(spec, '.');
+    int si = strcmp(m->units, "si") == 0;
+
+    if (strncmp(spec, "mass.", 5) == 0) {
+        snprintf(buf, len, "mass of %s%s", spec + 5, unit ? " (kg)" : "");
+    } else if (strncmp(spec, "link.", 5) == 0 && dot != NULL && dot > spec + 5) {
+        int k = dot[1] == 'k';
+
+        snprintf(buf, len, "%s of link %.*s%s%s%s", k ? "stiffness k" : "damping c",
+                 (int)(dot - (spec + 5)), spec + 5, unit ? " (" : "",
+                 unit ? (k ? (si ? "N/m" : "kgf/m") : (si ? "N s/m" : "kgf s/m")) : "",
+                 unit ? ")" : "");
+    } else {
+        snprintf(buf, len, "%s", spec);
+    }
+}
+
+/* The sweep figure's air beyond the values: a fraction of the axis. */
+#define SWEEP_AIR 0.03
+
+/* Tics of a log axis from x0 to x1 (> 0) that label more than its decades:
+ * 1, 2 and 5 times the powers of ten, or every digit where those give
+ * fewer than three tics, or three tics inside one digit's interval;
+ * gnuplot's own beyond 12 decades. */
+static void log_tics(FILE *fp, double x0, double x1)
+{
+    static const double steps[2][9] = {{1, 2, 5}, {1, 2, 3, 4, 5, 6, 7, 8, 9}};
+    static const size_t nsteps[2] = {3, 9};
+    int e0 = (int)floor(log10(x0)), e1 = (int)ceil(log10(x1)), e, pass;
+    size_t i, count = 0;
+
+    if (e1 - e0 > 12)
+        return;
+    for (pass = 0; pass < 2; pass++) {
+        count = 0;
+        for (e = e0; e <= e1; e++)
+            for (i = 0; i < nsteps[pass]; i++) {
+                double v = steps[pass][i] * pow(10.0, e);
+
+                count += v >= x0 && v <= x1;
+            }
+        if (count >= 3 || pass == 1)
+            break;
+    }
+    if (count < 2) {
+        /* Inside one digit's interval: the middle (the value of a sweep of
+         * one) and points halfway to the ends, to 3 digits. */
+        double mid = sqrt(x0 * x1), r = pow(x1 / x0, 0.25);
+
+        fprintf(fp, "set xtics (%.3g, %.3g, %.3g)\nset mxtics 10\n", mid / r, mid, mid * r);
+        return;
+    }
+    fprintf(fp, "set xtics (");
+    for (e = e0, count = 0; e <= e1; e++)
+        for (i = 0; i < nsteps[pass]; i++) {
+            double v = steps[pass][i] * pow(10.0, e);
+
+            if (v >= x0 && v <= x1)
+                fprintf(fp, "%s%.6g", count++ ? ", " : "", v);
+        }
+    fprintf(fp, ")\nset mxtics 10\n");
 }
 
 int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, size_t p,
@@ -129,28 +345,41 @@ int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, si
 {
     tf_gpfiles *fs = NULL;
     FILE *gp, *dat;
-    size_t k, j, i, maxpeak = 0;
-    char what[512], unit[64];
-    int rc;
+    size_t k, j, i, maxpeak = 0, maxlen = 0, ndrawn = 0, *rows = NULL;
+    double x0 = o->spec.from, x1 = o->spec.to;
+    char what[512], words[512], title[600];
+    const char *qw = o->quantity == TF_DISP  ? "displacement"
+                     : o->quantity == TF_VEL ? "velocity"
+                                             : "acceleration";
+    int rc, pass;
 
-    if ((rc = open_pair(dir, "sweep", &fs, &gp, &dat, err)) != TF_OK)
-        return rc;
-    for (i = 0; i < nrow; i++)
+    /* Nothing to draw: no file, and the caller says why. */
+    if (nrow == 0)
+        return tf_status_set(err, TF_ENODATA,
+                             "no output has a peak of its %s gain in range at any value: "
+                             "nothing to draw, no sweep.gp written to %s",
+                             qw, dir);
+    if ((rows = calloc(p, sizeof *rows)) == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    for (i = 0; i < nrow; i++) {
         if (row[i].peak > maxpeak)
             maxpeak = row[i].peak;
-    if (strncmp(o->spec.name, "mass.", 5) == 0)
-        snprintf(unit, sizeof unit, "kg");
-    else if (strcmp(m->units, "si") == 0)
-        snprintf(unit, sizeof unit, "%s",
-                 o->spec.name[strlen(o->spec.name) - 1] == 'k' ? "N/m" : "N s/m");
-    else
-        snprintf(unit, sizeof unit, "%s",
-                 o->spec.name[strlen(o->spec.name) - 1] == 'k' ? "kgf/m" : "kgf s/m");
+        if (row[i].output < p)
+            rows[row[i].output]++;
+    }
+    for (k = 0; k < p; k++)
+        if (rows[k]) {
+            ndrawn++;
+            if (tf_gp_textlen(m->mass[out[k]].name) > maxlen)
+                maxlen = tf_gp_textlen(m->mass[out[k]].name);
+        }
+    if ((rc = open_pair(dir, "sweep", &fs, &gp, &dat, err)) != TF_OK) {
+        free(rows);
+        return rc;
+    }
     /* Data: one index per output; within it one block per peak number
      * (value, f_hz, mag_db), so that gnuplot joins a peak across values. */
     for (k = 0; k < p; k++) {
-        size_t rows = 0;
-
         fprintf(dat, "%s# output %s: value f_hz mag_db, one block per peak number\n",
                 k ? "\n\n" : "", m->mass[out[k]].name);
         for (j = 1; j <= maxpeak; j++) {
@@ -169,33 +398,72 @@ int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, si
             }
             if (inblock)
                 fputc('\n', dat);
-            rows += inblock;
         }
-        if (rows == 0)
+        if (rows[k] == 0)
             fprintf(dat, "NaN NaN NaN\n"); /* an output without peaks keeps its index */
     }
     snprintf(what, sizeof what, "resonance peaks against %s (%s spacing)", o->spec.name,
              o->spec.log ? "log" : "linear");
-    script_head(gp, "sweep", what, m->source, "--sweep --plot");
-    fprintf(gp, "names = \"");
-    for (k = 0; k < p; k++)
-        fprintf(gp, "%s%s", k ? " " : "", m->mass[out[k]].name);
-    fprintf(gp, "\"\nn = %zu\n\n", p);
-    fprintf(gp, "set multiplot layout 2,1 title \"Resonance peaks of the %s gain against ",
-            o->quantity == TF_DISP  ? "displacement"
-            : o->quantity == TF_VEL ? "velocity"
-                                    : "acceleration");
-    tf_gp_text(gp, o->spec.name);
-    fprintf(gp, "\"\n%sset xlabel \"", o->spec.log ? "set logscale x\n" : "");
-    tf_gp_text(gp, o->spec.name);
-    fprintf(gp, " (%s)\"\n", unit);
-    fprintf(gp, "set ylabel \"peak frequency (Hz)\"\n"
-                "plot for [k=1:n] base.\".dat\" index (k-1) using 1:2 with linespoints pt 7 "
-                "ps 0.6 lc k title word(names, k) noenhanced\n"
-                "set ylabel \"peak gain (dB)\"\n"
-                "plot for [k=1:n] base.\".dat\" index (k-1) using 1:3 with linespoints pt 7 "
-                "ps 0.6 lc k title word(names, k) noenhanced\n"
-                "unset multiplot\n");
+    parameter_words(words, sizeof words, m, o->spec.name, 0);
+    snprintf(title, sizeof title, "Resonance peaks of the %s gain against the %s", qw, words);
+    script_head(gp, "sweep", what, m->source, "--sweep --plot", title, o->spec.log);
+    /* The values' ends, exactly; one value gets a range around it. */
+    if (!(x1 > x0)) {
+        x0 = o->spec.log ? x0 / 1.25 : x0 - (x0 != 0.0 ? 0.1 * fabs(x0) : 1.0);
+        x1 = o->spec.log ? x1 * 1.25 : x1 + (x1 != 0.0 ? 0.1 * fabs(x1) : 1.0);
+    }
+    /* A little air beyond the first and last values, so that their points
+     * are not cut by the frame. */
+    if (o->spec.log) {
+        double r = pow(x1 / x0, SWEEP_AIR);
+
+        x0 /= r;
+        x1 *= r;
+    } else {
+        double d = SWEEP_AIR * (x1 - x0);
+
+        x0 -= d;
+        x1 += d;
+    }
+    fprintf(gp, "set xrange [");
+    tf_gp_num(gp, x0);
+    fputc(':', gp);
+    tf_gp_num(gp, x1);
+    fprintf(gp, "]\nset offsets 0, 0, graph 0.05, graph 0.05\n");
+    if (o->spec.log)
+        log_tics(gp, x0, x1);
+    fprintf(gp, "set xtics format \"%%g\"\n\n# Peak frequencies, above; the legend above them, "
+                "outside the data.\nset format x \"\"\nunset xlabel\n"
+                "set ylabel \"Peak frequency (Hz)\"\n");
+    upper_panel(gp, ndrawn, maxlen);
+    for (pass = 0; pass < 2; pass++) {
+        size_t drawn = 0;
+
+        if (pass == 1) {
+            fprintf(gp, "\n# Peak gains, below, against the same values.\n");
+            lower_panel(gp);
+            parameter_words(words, sizeof words, m, o->spec.name, 1);
+            if (words[0] >= 'a' && words[0] <= 'z')
+                words[0] = (char)(words[0] - 'a' + 'A');
+            fprintf(gp, "set format x \"%%g\"\nset xlabel \"");
+            tf_gp_text(gp, words);
+            fprintf(gp, "\"\nset ylabel \"Peak gain (dB)\"\n");
+        }
+        fprintf(gp, "plot ");
+        for (k = 0; k < p; k++) {
+            if (rows[k] == 0)
+                continue; /* no peak at any value: the table's note says so */
+            fprintf(gp,
+                    "%sbase.\".dat\" index %zu using 1:%d with linespoints lw 2 pt 7 ps 0.8 "
+                    "lc rgb \"%s\" title \"",
+                    drawn++ ? ", \\\n     " : "", k, pass ? 3 : 2, tf_gp_colour(k));
+            tf_gp_text(gp, m->mass[out[k]].name);
+            fprintf(gp, "\"");
+        }
+        fputc('\n', gp);
+    }
+    fprintf(gp, "unset multiplot\n");
+    free(rows);
     return close_pair(
         fs, ferror(gp) || ferror(dat) ? tf_status_set(err, TF_EIO, "write error") : TF_OK, err);
 }

@@ -13,31 +13,25 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The time figures' canvas (pixels), font (points) and panel edges
+ * (screen): the input's panel is TIME_INPUT_H high, the response's takes
+ * the rest down to TIME_BOTTOM; each panel's legend sits above it. */
+#define TIME_W       1400
+#define TIME_H       1000
+#define TIME_FONT    14
+#define TIME_LEFT    0.13
+#define TIME_RIGHT   0.96
+#define TIME_KEYTOP  0.935
+#define TIME_INPUT_H 0.24
+#define TIME_BOTTOM  0.10
+
 /* The top of every script: what it is, how to render it, the terminal. */
 static void script_head(FILE *fp, const char *base, const char *what, const tf_model *m, int width,
                         int height)
 {
     tf_gp_preamble(fp, base, what, "--figures", m->source);
     fprintf(fp, "base = \"%s\"\n\n", base);
-    fprintf(fp, "set encoding utf8\n");
-    fprintf(fp,
-            "if (term eq \"pngcairo\") {\n"
-            "    set terminal pngcairo enhanced size %d,%d font \"DejaVu Sans,14\" linewidth 1.5\n"
-            "    ext = \"png\"; fs = 14\n"
-            "} else { if (term eq \"pdfcairo\") {\n"
-            "    set terminal pdfcairo enhanced size %.2fin,%.2fin font \"DejaVu Sans,11\" "
-            "linewidth 1\n"
-            "    ext = \"pdf\"; fs = 11\n"
-            "} else { if (term eq \"svg\") {\n"
-            "    set terminal svg enhanced size %d,%d font \"DejaVu Sans,14\" linewidth 1.5 "
-            "background \"white\"\n"
-            "    ext = \"svg\"; fs = 14\n"
-            "} else {\n"
-            "    print base.\".gp: term must be pngcairo, pdfcairo or svg, not \".term\n"
-            "    exit status 2\n"
-            "} } }\n",
-            width, height, width / 186.7, height / 186.7, width, height);
-    fprintf(fp, "set output base.\".\".ext\n\n");
+    tf_gp_terminal(fp, width, height, width / 186.7, height / 186.7, TIME_FONT);
 }
 
 static const char *const qfile[3] = {"pos", "vel", "acc"}; /* TF_DISP, TF_VEL, TF_ACC */
@@ -131,8 +125,11 @@ static int write_time_script(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss,
     int sine = in->kind == TF_INPUT_SINE, second = 0, first = 0, third = 0, rc;
     const char *oname = m->mass[ss->output[k]].name;
     const char *data = sine ? "time_sine.dat" : "time_impulse.dat";
-    char base[TF_NAMELEN + 64], file[TF_NAMELEN + 72], what[300];
-    double x0 = sine ? 0.0 : -0.025 * o->tmax;
+    char base[TF_NAMELEN + 64], file[TF_NAMELEN + 72], what[300], key_in[128], key_out[64];
+    const char *drift = "centre of mass: the free body's rigid-body drift";
+    double x0 = sine ? 0.0 : -0.025 * o->tmax, line = TF_GP_LINE_H * TIME_FONT / TIME_H;
+    double top_in, key_out_top, top_out;
+    size_t len_in, len_out, n_out;
     size_t col = 4 + 3 * k + (size_t)q;
     FILE *fp;
 
@@ -156,7 +153,30 @@ static int write_time_script(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss,
     snprintf(file, sizeof file, "%s.gp", base);
     if ((rc = tf_gpfiles_open(fs, file, &fp, err)) != TF_OK)
         return rc;
-    script_head(fp, base, what, m, 1400, 1000);
+    script_head(fp, base, what, m, TIME_W, TIME_H);
+    /* The legends' entries, to size the strips above the panels. */
+    if (sine)
+        snprintf(key_in, sizeof key_in, "F(t) = %.4g sin(2π·%.4g t) N at mass ", in->amp,
+                 in->freq_hz);
+    else
+        snprintf(key_in, sizeof key_in, "F(t) at mass ");
+    len_in = tf_gp_textlen(key_in) + tf_gp_textlen(m->mass[ss->force].name);
+    snprintf(key_out, sizeof key_out, " (z_{%zu})%s", ss->output[k] + 1,
+             q == TF_VEL   ? ", dz/dt"
+             : q == TF_ACC ? ", d^2z/dt^2"
+                           : "");
+    len_out = tf_gp_textlen(oname) + tf_gp_textlen(key_out);
+    n_out = q == TF_DISP && floating ? 2 : 1;
+    if (n_out == 2 && tf_gp_textlen(drift) > len_out)
+        len_out = tf_gp_textlen(drift);
+    top_in =
+        TIME_KEYTOP -
+        ((double)tf_gp_key_rows(1, len_in, TIME_LEFT, TIME_RIGHT, TIME_W, TIME_FONT) + 0.6) * line;
+    key_out_top = top_in - TIME_INPUT_H - 0.02;
+    top_out =
+        key_out_top -
+        ((double)tf_gp_key_rows(n_out, len_out, TIME_LEFT, TIME_RIGHT, TIME_W, TIME_FONT) + 0.6) *
+            line;
     /* The caption as the paper prints it, then what tfgen adds. */
     fprintf(fp, "set multiplot title \"");
     if (paper)
@@ -164,64 +184,66 @@ static int write_time_script(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss,
                 sine ? "Sinusoidal wave" : "Impulse-function", k == 0 ? "head" : "lumbar spine",
                 qword[q]);
     else {
-        fprintf(fp, "%s input signal and the corresponding ",
-                sine ? "Sinusoidal wave" : "Impulse-function");
+        fprintf(fp, "%s input signal and the corresponding %s of mass ",
+                sine ? "Sinusoidal wave" : "Impulse-function", qword[q]);
         tf_gp_text(fp, oname);
-        fprintf(fp, " %s", qword[q]);
     }
     fprintf(fp, "\" font sprintf(\",%%d\", fs + 3)\n");
     fprintf(fp, "set xrange [");
     tf_gp_num(fp, x0);
     fprintf(fp, ":");
     tf_gp_num(fp, o->tmax);
-    fprintf(fp, "]\nset grid lt 1 lc rgb \"#d0d0d0\" lw 0.7\nset border lw 1\n"
-                "set lmargin at screen 0.13\nset rmargin at screen 0.96\n"
-                "set key top right box opaque samplen 3\n\n");
+    fprintf(fp, "]\n");
+    tf_gp_grid(fp, 0);
+    fprintf(fp, "set lmargin at screen %.2f\nset rmargin at screen %.2f\n\n", TIME_LEFT,
+            TIME_RIGHT);
+    fprintf(fp, "# The input force, above; each legend above its panel, outside the data.\n");
+    tf_gp_key_above(fp, 1, len_in, TIME_LEFT, TIME_RIGHT, TIME_KEYTOP, TIME_W, TIME_FONT);
     fprintf(fp,
-            "# The input force, above.\nset tmargin at screen 0.90\nset bmargin at screen 0.66\n"
-            "set format x \"\"\nunset xlabel\nset ylabel \"Input force (N)\"\n");
+            "set tmargin at screen %.4f\nset bmargin at screen %.4f\n"
+            "set format x \"\"\nunset xlabel\nset ylabel \"Input force (N)\"\n",
+            top_in, top_in - TIME_INPUT_H);
     if (sine) {
         fprintf(fp, "set yrange [*:*]\nset offsets 0, 0, graph 0.08, graph 0.08\n");
-        fprintf(fp, "plot \"%s\" using 1:2 with lines lw 2 lc rgb \"#0072BD\" title \"", data);
-        fprintf(fp, "F(t) = %.4g sin(2π·%.4g t) N at the ", in->amp, in->freq_hz);
+        fprintf(fp, "plot \"%s\" using 1:2 with lines lw 2 lc rgb \"%s\" title \"%s", data,
+                tf_gp_colour(0), key_in);
         tf_gp_text(fp, m->mass[ss->force].name);
         fprintf(fp, "\"\n");
     } else {
         /* A delta cannot be sampled: an arrow of unit area at t = 0. */
         fprintf(fp, "set yrange [-0.1:1.3]\nset ytics 0.5\n");
-        fprintf(fp, "set arrow 1 from 0,0 to 0,1 head filled size screen 0.012,25 lw 3 lc rgb "
-                    "\"#0072BD\"\n");
+        fprintf(fp,
+                "set arrow 1 from 0,0 to 0,1 head filled size screen 0.012,25 lw 3 lc rgb "
+                "\"%s\"\n",
+                tf_gp_colour(0));
         fprintf(fp, "set label 1 \"unit impulse, 1 N s, at t = 0 (F(t) = δ(t))\" at graph "
                     "0.06, 0.72 left\n");
-        fprintf(fp,
-                "plot \"%s\" using 1:2 with lines lw 2 lc rgb \"#0072BD\" title \"F(t) at "
-                "the ",
-                data);
+        fprintf(fp, "plot \"%s\" using 1:2 with lines lw 2 lc rgb \"%s\" title \"%s", data,
+                tf_gp_colour(0), key_in);
         tf_gp_text(fp, m->mass[ss->force].name);
         fprintf(fp, "\"\nunset arrow 1\nunset label 1\nset ytics autofreq\n");
     }
-    fprintf(fp, "\n# The response, below.\nset tmargin at screen 0.60\nset bmargin at screen 0.10\n"
-                "set format x \"%%g\"\nset xlabel \"Time (s)\"\nset yrange [*:*]\n"
-                "set offsets 0, 0, graph 0.05, graph 0.05\nset ylabel \"");
+    fprintf(fp, "\n# The response, below.\n");
+    tf_gp_key_above(fp, n_out, len_out, TIME_LEFT, TIME_RIGHT, key_out_top, TIME_W, TIME_FONT);
+    fprintf(fp,
+            "set tmargin at screen %.4f\nset bmargin at screen %.2f\n"
+            "set format x \"%%g\"\nset xlabel \"Time (s)\"\nset yrange [*:*]\n"
+            "set offsets 0, 0, graph 0.05, graph 0.05\nset ylabel \"",
+            top_out, TIME_BOTTOM);
     if (paper)
         fprintf(fp, "%s %s", k == 0 ? "Head" : "Lumbar spine", qword[q]);
-    else {
-        tf_gp_text(fp, oname);
-        fprintf(fp, " %s", qword[q]);
-    }
+    else /* the legend names the mass: a long name would not fit up the axis */
+        fprintf(fp, "%c%s", qword[q][0] - 'a' + 'A', qword[q] + 1);
     fprintf(fp, " (%s%s)\"\n", qunit[q], sine ? "" : " per N s");
     fprintf(fp, "plot \"%s\" using 1:%zu with lines lw 2 lc rgb \"%s\" title \"", data, col,
             qcolor[q]);
     tf_gp_text(fp, oname);
-    fprintf(fp, " (z_{%zu})", ss->output[k] + 1);
-    if (q != TF_DISP)
-        fprintf(fp, q == TF_VEL ? ", dz/dt" : ", d^2z/dt^2");
-    fprintf(fp, "\"");
-    if (q == TF_DISP && floating)
+    fprintf(fp, "%s\"", key_out);
+    if (n_out == 2)
         fprintf(fp,
                 ", \\\n     \"%s\" using 1:3 with lines lw 1.5 dt 2 lc rgb \"black\" "
-                "title \"centre of mass: the free body's rigid-body drift\"",
-                data);
+                "title \"%s\"",
+                data, drift);
     fprintf(fp, "\nunset multiplot\n");
     return TF_OK;
 }
@@ -233,7 +255,7 @@ static int write_modes(tf_gpfiles *fs, const tf_model *m, char *err)
     tf_modes *md = NULL;
     size_t out = m->force, n = m->n_mass, nm, i, j, cols, rows;
     FILE *fp;
-    int rc;
+    int rc, dec = 0;
 
     if ((rc = tf_ss_build(m, &out, 1, &ss, err)) != TF_OK ||
         (rc = tf_modes_build(m, ss, &md, err)) != TF_OK ||
@@ -261,13 +283,14 @@ static int write_modes(tf_gpfiles *fs, const tf_model *m, char *err)
     cols = nm <= 3 ? nm : nm <= 9 ? 3 : 4;
     rows = (nm + cols - 1) / cols;
     script_head(fp, "modes", "the undamped mode shapes (modal analysis, the paper's section 4.3)",
-                m, 420 * (int)cols + 200, 90 + (int)rows * (int)(60 + 26 * (n < 30 ? n : 30)));
+                m, 420 * (int)cols + 200, 90 + (int)rows * (int)(86 + 26 * (n < 30 ? n : 30)));
     fprintf(fp,
             "set multiplot layout %zu,%zu title \"Undamped mode shapes (K φ = ω^2 M φ), "
             "largest component = 1%s\" font sprintf(\",%%d\", fs + 3)\n",
             rows, cols, n > nm ? ", lowest modes" : "");
     fprintf(fp,
             "set xrange [-1.15:1.15]\nset yrange [0.4:%zu.6]\nset xtics 0.5\n"
+            "set xlabel \"relative displacement φ_i\" font \",\".(fs - 3)\n"
             "set grid xtics lt 1 lc rgb \"#d0d0d0\"\nset xzeroaxis lt 1 lc rgb \"black\"\n"
             "unset key\nset style fill solid 0.7 noborder\n"
             "set ytics noenhanced\nset ytics font \",\".(fs - 3)\nset ytics (",
@@ -282,13 +305,20 @@ static int write_modes(tf_gpfiles *fs, const tf_model *m, char *err)
         fprintf(fp, "\" %zu", i + 1);
     }
     fprintf(fp, ")\n");
+    /* One precision for every panel: 3 significant digits of the lowest
+     * elastic mode (at most 6 decimals, as the data file prints). */
+    for (j = md->n_rigid, dec = 0; j < nm && md->wn[j] > 0.0; j = nm) {
+        double d = 2.0 - floor(log10(md->wn[j] / (2.0 * M_PI)));
+
+        dec = d < 0.0 ? 0 : d > 6.0 ? 6 : (int)d;
+    }
     for (j = 0; j < nm; j++) {
         double f = md->wn[j] / (2.0 * M_PI);
 
         if (j < md->n_rigid)
             fprintf(fp, "set title \"Mode %zu: 0 Hz (rigid body)\"\n", j + 1);
         else
-            fprintf(fp, "set title \"Mode %zu: %.4g Hz\"\n", j + 1, f);
+            fprintf(fp, "set title \"Mode %zu: %.*f Hz\"\n", j + 1, dec, f);
         fprintf(fp,
                 "plot \"modes.dat\" using ($%zu/2):1:(0):%zu:($1-0.36):($1+0.36) with "
                 "boxxyerror lc rgb \"%s\"\n",
