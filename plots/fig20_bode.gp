@@ -41,7 +41,7 @@ set format x ""
 unset xlabel
 set ylabel "Magnitude (dB re 1 m/N)"
 if (printed) {
-    set key at screen 0.1100,0.9450 left top vertical maxrows 3 Left reverse samplen 3 spacing 1 nobox noopaque
+    set key at screen 0.1100,0.9450 left top vertical maxrows 3 Left reverse samplen 3 spacing 1 width 0 nobox noopaque
     set tmargin at screen 0.8740
     set bmargin at screen 0.5400
     set yrange [-500:0]
@@ -57,7 +57,7 @@ if (printed) {
     unset label
     unset arrow
 } else {
-    set key at screen 0.1100,0.9450 left top vertical maxrows 1 Left reverse samplen 3 spacing 1 nobox noopaque
+    set key at screen 0.1100,0.9450 left top vertical maxrows 1 Left reverse samplen 3 spacing 1 width 0 nobox noopaque
     set tmargin at screen 0.9134
     set bmargin at screen 0.5400
     set yrange [-500:0]

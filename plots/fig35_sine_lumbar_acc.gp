@@ -32,7 +32,7 @@ set lmargin at screen 0.13
 set rmargin at screen 0.96
 
 # The input force, above; each legend above its panel, outside the data.
-set key at screen 0.1300,0.9350 left top vertical maxrows 1 Left reverse samplen 3 spacing 1 nobox noopaque
+set key at screen 0.1300,0.9350 left top vertical maxrows 1 Left reverse samplen 3 spacing 1 width 0 nobox noopaque
 set tmargin at screen 0.9003
 set bmargin at screen 0.6603
 set format x ""
@@ -43,7 +43,7 @@ set offsets 0, 0, graph 0.08, graph 0.08
 plot "time_sine.dat" using 1:2 with lines lw 2 lc rgb "#0072BD" title "F(t) = 15 sin(2π·5 t) N at mass seat"
 
 # The response, below.
-set key at screen 0.1300,0.6403 left top vertical maxrows 1 Left reverse samplen 3 spacing 1 nobox noopaque
+set key at screen 0.1300,0.6403 left top vertical maxrows 1 Left reverse samplen 3 spacing 1 width 0 nobox noopaque
 set tmargin at screen 0.6056
 set bmargin at screen 0.10
 set format x "%g"

@@ -164,9 +164,16 @@ size_t tf_gp_textlen(const char *s)
 /* A key column: the sample (samplen 3), the gaps around it and the text. */
 #define KEY_COLUMN_EXTRA 7
 
+/* Entries of fewer characters get the width of this many, so that short
+ * names ("m1") are not crowded against the next entry's sample. */
+#define KEY_MIN_TEXT 8
+
 size_t tf_gp_key_rows(size_t n, size_t maxlen, double left, double right, int width, int font)
 {
     double cw = TF_GP_CHAR_W * font / width;
+
+    if (maxlen < KEY_MIN_TEXT)
+        maxlen = KEY_MIN_TEXT;
     size_t cols = (size_t)((right - left) / (cw * (double)(maxlen + KEY_COLUMN_EXTRA)));
 
     if (cols < 1)
@@ -181,8 +188,8 @@ void tf_gp_key_above(FILE *fp, size_t n, size_t maxlen, double left, double righ
 
     fprintf(fp,
             "set key at screen %.4f,%.4f left top vertical maxrows %zu Left reverse "
-            "samplen 3 spacing 1 nobox noopaque\n",
-            left, top, rows ? rows : 1);
+            "samplen 3 spacing 1 width %d nobox noopaque\n",
+            left, top, rows ? rows : 1, maxlen < KEY_MIN_TEXT ? (int)(KEY_MIN_TEXT - maxlen) : 0);
 }
 
 double tf_gp_tags_place(tf_gp_tag *t, size_t n, size_t *order, double dx, double dy, double cw,

@@ -283,7 +283,10 @@ static int write_modes(tf_gpfiles *fs, const tf_model *m, char *err)
     cols = nm <= 3 ? nm : nm <= 9 ? 3 : 4;
     rows = (nm + cols - 1) / cols;
     script_head(fp, "modes", "the undamped mode shapes (modal analysis, the paper's section 4.3)",
-                m, 420 * (int)cols + 200, 90 + (int)rows * (int)(86 + 26 * (n < 30 ? n : 30)));
+                m, 420 * (int)cols + 200,
+                100 + (int)rows * (int)(96 + 26 * (n < 4    ? 4
+                                                   : n < 30 ? n
+                                                            : 30)));
     fprintf(fp,
             "set multiplot layout %zu,%zu title \"Undamped mode shapes (K φ = ω^2 M φ), "
             "largest component = 1%s\" font sprintf(\",%%d\", fs + 3)\n",
