@@ -172,6 +172,15 @@ if [ -d "$tmp/keep" ] && [ -z "$(ls "$tmp/keep")" ] && grep -q 'nothing to draw,
 else
     notok "empty sweep into an existing directory: $(ls "$tmp/keep")"
 fi
+# The README's sweep example draws something: rows and a script.
+ex=$(sed -n 's/^tfgen \(--sweep mass.seat=[^#]*--plot\) plots\/ .*/\1/p' README.md)
+# shellcheck disable=SC2086
+if [ -n "$ex" ] && "$TFGEN" $ex "$tmp/readme" >"$tmp/out" 2>&1 &&
+    [ "$(grep -c '^ *[0-9]' "$tmp/out")" -ge 10 ] && [ -s "$tmp/readme/sweep.gp" ]; then
+    ok "the README's --sweep --plot example has rows and writes sweep.gp"
+else
+    notok "README sweep example '$ex': $(head -c 300 "$tmp/out")"
+fi
 # One output with peaks and one without: only the first is drawn.
 check "--sweep --plot with one output without peaks" run --sweep mass.seat=5:50:4:log --output head,seat \
     --plot "$tmp/half"
@@ -183,7 +192,7 @@ fi
 
 # --- every script renders silently --------------------------------------------
 if command -v gnuplot >/dev/null 2>&1; then
-    for d in paper chain2 branch3 seathead study ustudy one half; do
+    for d in paper chain2 branch3 seathead study ustudy one half readme; do
         fails=""
         count=0
         for s in "$tmp/$d"/*.gp; do

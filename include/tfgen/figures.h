@@ -21,8 +21,11 @@
  *       lumbar, for an output it prints; the next free number from 21 up
  *       for any other output, in output order)
  *       the output's transfer function typeset as a fraction, coefficients
- *       rounded to the digits the paper prints for them (4 where it prints
- *       none, MATLAB's short format), exact zeros left out.
+ *       rounded to the digits the paper prints for them where the paper's
+ *       printed form has the model's degrees (the paper's model), else to 4
+ *       (MATLAB's short format), exact zeros left out, a leading 1 unwritten.
+ *       Printed forms (fig20_printed.dat) are likewise only the paper's
+ *       model's.
  *
  * Every script starts with `term` (pngcairo, pdfcairo or svg) and writes
  * <script name>.png/.pdf/.svg beside itself; data are read by relative path,

@@ -16,7 +16,11 @@
  * svg: gnuplot -e 'term="svg"' BASE.gp), reads BASE.dat by relative path and
  * writes BASE.png/.pdf/.svg beside itself; numbers have 17 significant
  * digits.  Both files are written atomically (outfile.h) and renamed only
- * when both are complete.
+ * when both are complete.  The style is that of figures.h (gpscript.h's
+ * terminal, palette, grid, legends above the panels and peak labels).
+ * Texts are plain: they are shown as written, markup characters included.
+ * With nothing to draw a writer writes no file (not even the directory)
+ * and returns TF_ENODATA with a message that says why.
  */
 
 /* One response-function figure: magnitude above phase on a log frequency
@@ -27,7 +31,7 @@ typedef struct {
     const char *ylabel;      /* magnitude axis label, with the unit */
     int log_mag;             /* magnitude on a log axis */
     size_t nval;             /* curves */
-    const char *const *name; /* nval curve names */
+    const char *const *name; /* nval curve names, the legend (spaces: '_' in the data's header) */
     const double *f;         /* nf frequencies, Hz */
     size_t nf;
     const double *mag;          /* nf x nval magnitudes (mag[i * nval + c]) */
