@@ -87,11 +87,13 @@ if [ -z "$bad" ]; then
 else
     notok "legends inside a panel:$bad"
 fi
-# Peak labels: the chain's two resonances carry four labels (each output has
-# both peaks).  Labels are 0.86 x 12 px a character wide on a 0.85 x 1400 px
-# panel and a 1.55 x 12 px line high: no two boxes may meet.
+# Peak labels: the chain's two resonances are peaks of both outputs, 0.1%
+# and 0.8% apart: one black label each, naming both frequencies.  The
+# branched model's three peaks (31.11, 38.91, 46.9 rad/s) are 7% to 20%
+# apart: three labels, stacked.  Labels are 0.86 x 12 px a character wide on
+# a 0.85 x 1400 px panel and a 1.55 x 12 px line high: no two boxes may meet.
 labels_apart() {
-    awk -v cw="$(echo | awk '{ print 0.86 * 12 / (0.85 * 1400) }')" '
+    awk -v want="$2" -v cw="$(echo | awk '{ print 0.86 * 12 / (0.85 * 1400) }')" '
         $0 == "if (printed) {" { started = 1 }
         $0 == "} else {" && started { done = 1 }
         done || !started { next }
@@ -106,7 +108,7 @@ labels_apart() {
         }
         END {
             lh = 1.55 * 12 / ((top - 0.54) * 1100)
-            if (n < 4) exit 1
+            if (n < want) exit 1
             for (i = 1; i <= n; i++) {
                 if (y[i] > 0.995) exit 1
                 for (j = i + 1; j <= n; j++) {
@@ -116,11 +118,19 @@ labels_apart() {
             }
         }' "$1"
 }
-check "chain2 fig20: the four peak labels never overlap and stay inside" labels_apart "$tmp/chain2/fig20_bode.gp"
-if grep -q '^    set arrow [0-9]* from .* nohead' "$tmp/chain2/fig20_bode.gp"; then
+check "chain2 fig20: the peak labels never overlap and stay inside" labels_apart "$tmp/chain2/fig20_bode.gp" 2
+check "branch3 fig20: the three peak labels never overlap and stay inside" labels_apart "$tmp/branch3/fig20_bode.gp" 3
+if grep -q '^    set label 1 "42.79–43.13 rad/s" .* tc rgb "#000000"' "$tmp/chain2/fig20_bode.gp" &&
+    grep -q '^    set label 2 "19.38–19.4 rad/s" .* tc rgb "#000000"' "$tmp/chain2/fig20_bode.gp" &&
+    [ "$(grep -c '^    set label' "$tmp/branch3/fig20_bode.gp")" -eq 6 ]; then
+    ok "peaks of several outputs at one frequency share a label naming their span"
+else
+    notok "shared peak labels: $(grep '^    set label' "$tmp/chain2/fig20_bode.gp" | cut -c1-60)"
+fi
+if grep -q '^    set arrow [0-9]* from .* nohead' "$tmp/branch3/fig20_bode.gp"; then
     ok "a stacked peak label gets a leader line to its peak"
 else
-    notok "no leader line in chain2 fig20_bode.gp"
+    notok "no leader line in branch3 fig20_bode.gp"
 fi
 
 # --- --plot: the same style, words not markup --------------------------------

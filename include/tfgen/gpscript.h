@@ -68,25 +68,51 @@ void tf_gp_key_above(FILE *fp, size_t n, size_t maxlen, double left, double righ
                      int width, int font);
 
 /*
- * Labels of marked points that never overlap.  Each label starts at its
- * point offset by (dx, dy) (by (-dx - its width, dy) where it would pass
- * the panel's right edge); taken from the lowest point up, a label whose
- * box meets one already placed moves up one line at a time until it meets
- * none, so stacked labels keep their points' vertical order.  Coordinates
- * are graph units (0 to 1 across and up the panel); cw and lh are a
- * character's width and a line's height in them.
+ * Labels of marked points (resonance peaks) that never overlap:
+ *  - a label is the point's px and unit ("19.38 rad/s", 4 digits); points
+ *    less than one character apart across share one label, placed at the
+ *    highest of them and naming the span of their px ("42.79-43.13
+ *    rad/s"), in black when they belong to different curves;
+ *  - each label starts at its point offset by (dx, dy), or by (-dx - its
+ *    width, dy) where it would pass the panel's right edge;
+ *  - taken from the lowest point up, a label whose box meets one already
+ *    placed moves up one line at a time until it meets none (so stacked
+ *    labels keep their points' vertical order) and gets a leader line.
+ * Coordinates are graph units (0 to 1 across and up the panel); cw and lh
+ * are a character's width and a line's height in them.  A caller that
+ * cannot make room above for every label (tf_gp_tags_place returns the top)
+ * leaves out the labels of the lowest points (tf_gp_tags_drop) until the
+ * rest fit: their points stay marked.
  */
+/* How far a panel's value axis may grow to make room above for labels: to
+ * this many times its span (data keep two thirds of the panel). */
+#define TF_GP_TAG_ROOM 1.5
+
 typedef struct {
-    double x, y;   /* the marked point */
-    size_t len;    /* characters of the label */
+    double x, y;   /* the marked point, graph units */
+    double px, py; /* the same point in the plot's first axes (the leader's end) */
+    size_t curve;  /* the curve of the point: tf_gp_colour(curve) */
+    int drop;      /* in: 1 leaves the point unlabelled (tf_gp_tags_drop) */
+    char text[96]; /* out: the label */
     double lx, ly; /* out: the label's left end, at the middle of its line */
     int moved;     /* out: 1 when stacked away from its natural place */
+    int shared;    /* out: 1 when it labels points of several curves */
+    int shown;     /* out: 0 when another label stands for this point */
 } tf_gp_tag;
 
-/* Places t[0..n) (see above) and returns the top of the highest label, in
- * graph units.  order (n entries) is scratch. */
-double tf_gp_tags_place(tf_gp_tag *t, size_t n, size_t *order, double dx, double dy, double cw,
-                        double lh);
+/* Labels and places t[0..n) (see above) and returns the top of the highest
+ * label, in graph units.  order (n entries) is scratch. */
+double tf_gp_tags_place(tf_gp_tag *t, size_t n, size_t *order, const char *unit, double dx,
+                        double dy, double cw, double lh);
+
+/* Sets drop on the lowest point that has a label of its own; returns 0 when
+ * no label is left to drop. */
+int tf_gp_tags_drop(tf_gp_tag *t, size_t n);
+
+/* Writes the placed labels (and leader lines) not dropped as
+ * `set label` and `set arrow` commands, each line after indent, in font
+ * fs - 2; the caller unsets them after its plot. */
+void tf_gp_tags_write(FILE *fp, const tf_gp_tag *t, size_t n, double cw, const char *indent);
 
 /*
  * The files of one figure run, in one directory: each is written to a

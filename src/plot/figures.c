@@ -166,13 +166,6 @@ static void bode_plot_cmd(FILE *fp, const tf_model *m, const tf_ss *ss, int phas
     fprintf(fp, "\n");
 }
 
-/* A resonance peak's label on the magnitude panel. */
-typedef struct {
-    double w, db;
-    size_t k; /* the output */
-    char text[32];
-} peak_label;
-
 /* The legend entries of one variant of the magnitude panel and the
  * characters of the longest. */
 static size_t bode_legend(const tf_model *m, const tf_ss *ss, int with_printed,
@@ -205,14 +198,14 @@ static size_t bode_legend(const tf_model *m, const tf_ss *ss, int with_printed,
 /* One variant of the magnitude panel (with or without the printed forms):
  * the legend above it, its range, the peak labels (tf_gp_tags_place: they
  * never overlap; a label stacked away from its peak gets a leader line;
- * the range grows by a step until every label is inside), the plot. */
+ * the range grows by a step, up to TF_GP_TAG_ROOM times its span, until
+ * every label is inside), the plot. */
 static void bode_mag_panel(FILE *fp, const tf_model *m, const tf_ss *ss, int with_printed,
-                           const tf_printed *const *pt, const peak_label *lab, size_t nlab,
-                           tf_gp_tag *tag, size_t *order, double wmin, double wmax, double mlo,
-                           double mhi)
+                           const tf_printed *const *pt, tf_gp_tag *tag, size_t nlab, size_t *order,
+                           double wmin, double wmax, double mlo, double mhi)
 {
     size_t maxlen, n = bode_legend(m, ss, with_printed, pt, nlab > 0, &maxlen), rows, i;
-    double line = TF_GP_LINE_H * BODE_FONT / BODE_H, top, a, b, step, cw, lh;
+    double line = TF_GP_LINE_H * BODE_FONT / BODE_H, top, a, b, step, cw, lh, span;
 
     rows = tf_gp_key_rows(n, maxlen, BODE_LEFT, BODE_RIGHT, BODE_W, BODE_FONT);
     top = BODE_KEYTOP - (double)rows * line - 0.6 * line;
@@ -221,36 +214,26 @@ static void bode_mag_panel(FILE *fp, const tf_model *m, const tf_ss *ss, int wit
     fprintf(fp, "    set tmargin at screen %.4f\n    set bmargin at screen %.4f\n", top,
             BODE_SPLIT);
     tf_gp_axis(mlo, mhi, 0, &a, &b, &step);
+    span = b - a;
     /* The labels' font is fs - 2. */
     cw = TF_GP_CHAR_W * (BODE_FONT - 2) / ((BODE_RIGHT - BODE_LEFT) * BODE_W);
     lh = TF_GP_LINE_H * (BODE_FONT - 2) / ((top - BODE_SPLIT) * BODE_H);
+    for (i = 0; i < nlab; i++)
+        tag[i].drop = 0;
     for (;;) {
         for (i = 0; i < nlab; i++) {
-            tag[i].x = log(lab[i].w / wmin) / log(wmax / wmin);
-            tag[i].y = (lab[i].db - a) / (b - a);
-            tag[i].len = tf_gp_textlen(lab[i].text);
+            tag[i].x = log(tag[i].px / wmin) / log(wmax / wmin);
+            tag[i].y = (tag[i].py - a) / (b - a);
         }
-        if (tf_gp_tags_place(tag, nlab, order, 1.2 * cw, 0.9 * lh, cw, lh) <= 0.99)
+        if (tf_gp_tags_place(tag, nlab, order, "rad/s", 1.2 * cw, 0.9 * lh, cw, lh) <= 0.99)
             break;
-        b += step;
+        if (b + step - a <= TF_GP_TAG_ROOM * span)
+            b += step;
+        else if (!tf_gp_tags_drop(tag, nlab))
+            break;
     }
     fprintf(fp, "    set yrange [%.17g:%.17g]\n    set ytics %.17g\n", a + 0.0, b + 0.0, step);
-    for (i = 0; i < nlab; i++) {
-        fprintf(fp,
-                "    set label %zu \"%s\" at graph %.4f, graph %.4f left front tc rgb \"%s\" "
-                "font sprintf(\",%%d\", fs - 2)\n",
-                i + 1, lab[i].text, tag[i].lx, tag[i].ly, tf_gp_colour(lab[i].k));
-        if (tag[i].moved) {
-            fprintf(fp, "    set arrow %zu from ", i + 1);
-            tf_gp_num(fp, lab[i].w);
-            fprintf(fp, ", ");
-            tf_gp_num(fp, lab[i].db);
-            fprintf(fp, " to graph %.4f, graph %.4f nohead front lw 0.8 lc rgb \"%s\"\n",
-                    tag[i].lx < tag[i].x ? tag[i].lx + cw * (double)tag[i].len + 0.3 * cw
-                                         : tag[i].lx - 0.3 * cw,
-                    tag[i].ly, tf_gp_colour(lab[i].k));
-        }
-    }
+    tf_gp_tags_write(fp, tag, nlab, cw, "    ");
     bode_plot_cmd(fp, m, ss, 0, with_printed, pt, nlab > 0);
     fprintf(fp, "    unset label\n    unset arrow\n");
 }
@@ -264,7 +247,6 @@ static int write_bode(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const 
     double a, b, step;
     tf_peaks_ss *g = NULL;
     tf_peak *pk = NULL;
-    peak_label *lab = NULL;
     tf_gp_tag *tag = NULL;
     size_t nlab = 0, *order = NULL;
     FILE *fp;
@@ -339,26 +321,24 @@ static int write_bode(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const 
             fputc('\n', fp);
         }
         if (np > 0) {
-            peak_label *nl = realloc(lab, (nlab + np) * sizeof *nl);
+            tf_gp_tag *nt = realloc(tag, (nlab + np) * sizeof *nt);
 
-            if (nl == NULL) {
+            if (nt == NULL) {
                 rc = tf_status_set(err, TF_ENOMEM, "out of memory");
                 goto done;
             }
-            lab = nl;
+            tag = nt;
             for (i = 0; i < np; i++, nlab++) {
-                lab[nlab].w = pk[i].omega;
-                lab[nlab].db = pk[i].mag_db;
-                lab[nlab].k = k;
-                snprintf(lab[nlab].text, sizeof lab[nlab].text, "%.4g rad/s", pk[i].omega);
+                tag[nlab].px = pk[i].omega;
+                tag[nlab].py = pk[i].mag_db;
+                tag[nlab].curve = k;
             }
         }
         free(pk);
         pk = NULL;
     }
-    tag = malloc((nlab ? nlab : 1) * sizeof *tag);
     order = malloc((nlab ? nlab : 1) * sizeof *order);
-    if (tag == NULL || order == NULL) {
+    if (order == NULL) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
     }
@@ -419,9 +399,9 @@ static int write_bode(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const 
             "set format x \"\"\nunset xlabel\nset ylabel \"Magnitude (dB re 1 %s)\"\n",
             quantity_unit(o->quantity));
     fprintf(fp, "if (printed) {\n");
-    bode_mag_panel(fp, m, ss, 1, pt, lab, nlab, tag, order, wmin, wmax, mlo, mhi);
+    bode_mag_panel(fp, m, ss, 1, pt, tag, nlab, order, wmin, wmax, mlo, mhi);
     fprintf(fp, "} else {\n");
-    bode_mag_panel(fp, m, ss, 0, pt, lab, nlab, tag, order, wmin, wmax, mlo, mhi);
+    bode_mag_panel(fp, m, ss, 0, pt, tag, nlab, order, wmin, wmax, mlo, mhi);
     fprintf(fp, "}\n\n");
     tf_gp_axis(plo, phi, 1, &a, &b, &step);
     fprintf(fp,
@@ -438,7 +418,6 @@ static int write_bode(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const 
 done:
     tf_peaks_ss_free(g);
     free(pk);
-    free(lab);
     free(tag);
     free(order);
     free(w);

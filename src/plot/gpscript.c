@@ -192,25 +192,71 @@ void tf_gp_key_above(FILE *fp, size_t n, size_t maxlen, double left, double righ
             left, top, rows ? rows : 1, maxlen < KEY_MIN_TEXT ? (int)(KEY_MIN_TEXT - maxlen) : 0);
 }
 
-double tf_gp_tags_place(tf_gp_tag *t, size_t n, size_t *order, double dx, double dy, double cw,
-                        double lh)
+/* The text length of a tag's label. */
+static size_t tag_len(const tf_gp_tag *t)
+{
+    return tf_gp_textlen(t->text);
+}
+
+double tf_gp_tags_place(tf_gp_tag *t, size_t n, size_t *order, const char *unit, double dx,
+                        double dy, double cw, double lh)
 {
     double top = 0.0;
-    size_t i, j, k;
+    size_t i, j, k, m = 0;
 
-    /* The lowest point first (insertion sort: a figure has few labels). */
+    /* The highest point first: it keeps the label of the points within a
+     * character of it across. */
     for (i = 0; i < n; i++) {
-        for (j = i; j > 0 && t[order[j - 1]].y > t[i].y; j--)
+        for (j = i; j > 0 && t[order[j - 1]].y < t[i].y; j--)
             order[j] = order[j - 1];
         order[j] = i;
     }
     for (i = 0; i < n; i++) {
+        t[i].lx = t[i].ly = t[i].px; /* the span of px the label names, for now */
+        t[i].shown = !t[i].drop;
+        t[i].shared = 0;
+    }
+    for (i = 0; i < n; i++) {
         tf_gp_tag *a = &t[order[i]];
+
+        for (k = 0; k < i && a->shown; k++) {
+            tf_gp_tag *b = &t[order[k]];
+
+            if (b->shown && !b->drop && fabs(a->x - b->x) < cw) {
+                a->shown = 0;
+                b->shared |= a->curve != b->curve;
+                b->lx = fmin(b->lx, a->px);
+                b->ly = fmax(b->ly, a->px);
+            }
+        }
+    }
+    for (i = 0; i < n; i++) {
+        char a[24], b[24];
+
+        snprintf(a, sizeof a, "%.4g", t[i].lx);
+        snprintf(b, sizeof b, "%.4g", t[i].ly);
+        if (strcmp(a, b) == 0)
+            snprintf(t[i].text, sizeof t[i].text, "%s %.32s", a, unit);
+        else
+            snprintf(t[i].text, sizeof t[i].text, "%s–%s %.32s", a, b, unit);
+    }
+    /* Then the shown ones from the lowest up. */
+    for (i = 0; i < n / 2; i++) {
+        size_t s = order[i];
+
+        order[i] = order[n - 1 - i];
+        order[n - 1 - i] = s;
+    }
+    for (i = 0; i < n; i++)
+        if (t[order[i]].shown)
+            order[m++] = order[i];
+    for (i = 0; i < m; i++) {
+        tf_gp_tag *a = &t[order[i]];
+        double w = cw * (double)tag_len(a);
         int clash = 1;
 
         /* Right of the point, or left of it where the panel ends. */
-        a->lx =
-            a->x + dx + cw * (double)a->len <= 1.0 ? a->x + dx : a->x - dx - cw * (double)a->len;
+        a->lx = a->x + dx + w <= 1.0 ? a->x + dx : a->x - dx - w;
         a->ly = a->y + dy;
         a->moved = 0;
         while (clash) {
@@ -218,8 +264,8 @@ double tf_gp_tags_place(tf_gp_tag *t, size_t n, size_t *order, double dx, double
             for (k = 0; k < i && !clash; k++) {
                 const tf_gp_tag *b = &t[order[k]];
 
-                clash = a->lx < b->lx + cw * (double)b->len &&
-                        b->lx < a->lx + cw * (double)a->len && fabs(a->ly - b->ly) < lh;
+                clash = a->lx < b->lx + cw * (double)tag_len(b) && b->lx < a->lx + w &&
+                        fabs(a->ly - b->ly) < lh;
             }
             if (clash) {
                 a->ly += lh;
@@ -230,6 +276,46 @@ double tf_gp_tags_place(tf_gp_tag *t, size_t n, size_t *order, double dx, double
             top = a->ly + 0.5 * lh;
     }
     return top;
+}
+
+int tf_gp_tags_drop(tf_gp_tag *t, size_t n)
+{
+    size_t i, low = n;
+
+    for (i = 0; i < n; i++)
+        if (t[i].shown && !t[i].drop && (low == n || t[i].y < t[low].y))
+            low = i;
+    if (low == n)
+        return 0;
+    t[low].drop = 1;
+    return 1;
+}
+
+void tf_gp_tags_write(FILE *fp, const tf_gp_tag *t, size_t n, double cw, const char *indent)
+{
+    size_t i, id = 0;
+
+    for (i = 0; i < n; i++) {
+        const tf_gp_tag *a = &t[i];
+        const char *colour = a->shared ? "#000000" : tf_gp_colour(a->curve);
+
+        if (!a->shown || a->drop)
+            continue;
+        id++;
+        fprintf(fp,
+                "%sset label %zu \"%s\" at graph %.4f, graph %.4f left front tc rgb \"%s\" "
+                "font sprintf(\",%%d\", fs - 2)\n",
+                indent, id, a->text, a->lx, a->ly, colour);
+        if (a->moved) {
+            fprintf(fp, "%sset arrow %zu from ", indent, id);
+            tf_gp_num(fp, a->px);
+            fprintf(fp, ", ");
+            tf_gp_num(fp, a->py);
+            fprintf(fp, " to graph %.4f, graph %.4f nohead front lw 0.8 lc rgb \"%s\"\n",
+                    a->lx < a->x ? a->lx + cw * (double)tag_len(a) + 0.3 * cw : a->lx - 0.3 * cw,
+                    a->ly, colour);
+        }
+    }
 }
 
 int tf_gpfiles_alloc(const char *dir, tf_gpfiles **out, char *err)

@@ -123,7 +123,7 @@ int tf_studyplot_response(const char *dir, const char *source, const tf_studyplo
     tf_gpfiles *fs = NULL;
     FILE *gp, *dat;
     size_t i, k, q, npk = 0, nl = 0, maxlen, *order = NULL;
-    double mlo = 0.0, mhi = 0.0, plo = 0.0, phi = 0.0, a, b, step, top, cw, lh;
+    double mlo = 0.0, mhi = 0.0, plo = 0.0, phi = 0.0, a, b, step, top, cw, lh, span;
     tf_gp_tag *tag = NULL;
     int rc;
 
@@ -205,45 +205,33 @@ int tf_studyplot_response(const char *dir, const char *source, const tf_studyplo
         if (mlo >= 0.0 && a < 0.0)
             a = 0.0; /* a magnitude: the axis starts at 0 */
     }
+    for (k = 0, nl = 0; k < c->nval; k++)
+        for (q = 0; q < c->npeak[k]; q++, nl++) {
+            tag[nl].px = c->peak[k][q].omega / (2.0 * M_PI);
+            tag[nl].py = pow(10.0, c->peak[k][q].mag_db / 20.0);
+            tag[nl].curve = k;
+            tag[nl].drop = 0;
+        }
+    span = c->log_mag ? log(b / a) : b - a;
     for (;;) {
-        double lf0 = log(c->f[0]), lf1 = log(c->f[c->nf - 1]);
+        double lf0 = log(c->f[0]), lf1 = log(c->f[c->nf - 1]),
+               nb = c->log_mag ? b * 10.0 : b + step;
 
-        for (k = 0, nl = 0; k < c->nval; k++)
-            for (q = 0; q < c->npeak[k]; q++, nl++) {
-                double v = pow(10.0, c->peak[k][q].mag_db / 20.0);
-
-                tag[nl].x =
-                    lf1 > lf0 ? (log(c->peak[k][q].omega / (2.0 * M_PI)) - lf0) / (lf1 - lf0) : 0.5;
-                tag[nl].y = c->log_mag ? log(v / a) / log(b / a) : (v - a) / (b - a);
-                tag[nl].len =
-                    (size_t)snprintf(NULL, 0, "%.4g Hz", c->peak[k][q].omega / (2.0 * M_PI));
-            }
-        if (tf_gp_tags_place(tag, nl, order, 1.2 * cw, 0.9 * lh, cw, lh) <= 0.99)
+        for (i = 0; i < nl; i++) {
+            tag[i].x = lf1 > lf0 ? (log(tag[i].px) - lf0) / (lf1 - lf0) : 0.5;
+            tag[i].y = c->log_mag ? log(tag[i].py / a) / log(b / a) : (tag[i].py - a) / (b - a);
+        }
+        if (tf_gp_tags_place(tag, nl, order, "Hz", 1.2 * cw, 0.9 * lh, cw, lh) <= 0.99)
             break;
-        b = c->log_mag ? b * 10.0 : b + step;
+        if ((c->log_mag ? log(nb / a) : nb - a) <= TF_GP_TAG_ROOM * span)
+            b = nb;
+        else if (!tf_gp_tags_drop(tag, nl))
+            break;
     }
     fprintf(gp, "%sset yrange [%.17g:%.17g]\n", c->log_mag ? "set logscale y 10\n" : "", a, b);
     if (!c->log_mag)
         fprintf(gp, "set ytics %.17g\n", step);
-    for (k = 0, nl = 0; k < c->nval; k++)
-        for (q = 0; q < c->npeak[k]; q++, nl++) {
-            double fk = c->peak[k][q].omega / (2.0 * M_PI);
-
-            fprintf(gp,
-                    "set label %zu \"%.4g Hz\" at graph %.4f, graph %.4f left front tc rgb \"%s\" "
-                    "font sprintf(\",%%d\", fs - 2)\n",
-                    nl + 1, fk, tag[nl].lx, tag[nl].ly, tf_gp_colour(k));
-            if (tag[nl].moved) {
-                fprintf(gp, "set arrow %zu from ", nl + 1);
-                tf_gp_num(gp, fk);
-                fprintf(gp, ", ");
-                tf_gp_num(gp, pow(10.0, c->peak[k][q].mag_db / 20.0));
-                fprintf(gp, " to graph %.4f, graph %.4f nohead front lw 0.8 lc rgb \"%s\"\n",
-                        tag[nl].lx < tag[nl].x ? tag[nl].lx + cw * (double)tag[nl].len + 0.3 * cw
-                                               : tag[nl].lx - 0.3 * cw,
-                        tag[nl].ly, tf_gp_colour(k));
-            }
-        }
+    tf_gp_tags_write(gp, tag, nl, cw, "");
     fprintf(gp, "plot ");
     for (k = 0; k < c->nval; k++) {
         fprintf(gp, "%sbase.\".dat\" index 0 using 1:%zu with lines lw 2 lc rgb \"%s\" title \"",
