@@ -9,13 +9,13 @@ base = "modes"
 
 set encoding utf8
 if (term eq "pngcairo") {
-    set terminal pngcairo enhanced size 1880,1324 font "DejaVu Sans,14" linewidth 1.5
+    set terminal pngcairo enhanced size 1860,1324 font "DejaVu Sans,14" linewidth 1.5
     ext = "png"; fs = 14
 } else { if (term eq "pdfcairo") {
-    set terminal pdfcairo enhanced size 10.07in,7.09in font "DejaVu Sans,11" linewidth 1
+    set terminal pdfcairo enhanced size 9.96in,7.09in font "DejaVu Sans,11" linewidth 1
     ext = "pdf"; fs = 11
 } else { if (term eq "svg") {
-    set terminal svg enhanced size 1880,1324 font "DejaVu Sans,14" linewidth 1.5 background "white"
+    set terminal svg enhanced size 1860,1324 font "DejaVu Sans,14" linewidth 1.5 background "white"
     ext = "svg"; fs = 14
 } else {
     print base.".gp: term must be pngcairo, pdfcairo or svg, not ".term

@@ -14,12 +14,19 @@ printf 'units si\nmass trunk 12.5\nmass upper_arm 2.2\nmass leg 3.4\nlink should
 printf 'units si\nmass seat 10\nmass head 5\nlink cushion seat ground 30000 300\nlink neck seat head 20000 100\nforce seat\noutput seat head\n' \
     >"$tmp/seathead.model"
 
+# Names of the longest length a model allows (63 characters).
+n1=lower_lumbar_spine_segment_with_intervertebral_disc_l4_l5_ab
+n2=head_and_neck_assembly_including_cervical_vertebrae_c1_c7_abcd
+printf 'units si\nmass %s 10\nmass %s 5\nlink cushion %s ground 30000 300\nlink neck %s %s 20000 100\nforce %s\noutput %s %s\n' \
+    "$n1" "$n2" "$n1" "$n1" "$n2" "$n1" "$n1" "$n2" >"$tmp/long.model"
+
 run() { "$TFGEN" "$@" >"$tmp/out" 2>"$tmp/err"; }
 check "--figures of the paper model" run --figures "$tmp/paper"
 check "--figures of a two-mass chain" run --model "$tmp/chain2.model" --figures "$tmp/chain2"
 check "--figures of a branched model" run --model "$tmp/branch3.model" --figures "$tmp/branch3"
 check "--figures of a user model with masses seat and head" \
     run --model "$tmp/seathead.model" --figures "$tmp/seathead"
+check "--figures of a model with 63-character names" run --model "$tmp/long.model" --figures "$tmp/long"
 check "--figures of the paper model, pelvis" run --figures "$tmp/pelvis" --output pelvis,head
 
 # --- titles and footnotes --------------------------------------------------
@@ -41,6 +48,19 @@ if ! grep -q 'digits the paper prints' "$tmp/chain2/fig21_m1_tf.gp" &&
     ok "the paper's digits and footnote only for the paper's model's printed outputs"
 else
     notok "paper footnote: $(grep -h 'Coefficients' "$tmp/chain2/fig21_m1_tf.gp" "$tmp/seathead/fig22_head_tf.gp" | cut -c1-160)"
+fi
+# Titles that would be cut at the canvas's edges leave names out (the
+# legends keep them); the mode panels widen for the names beside them.
+if grep -qx 'set multiplot title "Bode diagram: displacement per unit force" font sprintf(",%d", fs + 2)' \
+    "$tmp/long/fig20_bode.gp" &&
+    grep -q '^set multiplot title "Sinusoidal wave input signal and the corresponding position" ' \
+        "$tmp/long/time_sine_${n2}_pos.gp" &&
+    grep -q "title \"$(echo "$n2" | sed 's/_/\\\\\\\\_/g') (z_{2})\"" "$tmp/long/time_sine_${n2}_pos.gp" &&
+    grep -q '^    set terminal pngcairo enhanced size 2[0-9][0-9][0-9],' "$tmp/long/modes.gp" &&
+    grep -q 'at mass seat"' "$tmp/paper/fig20_bode.gp"; then
+    ok "63-character names: shorter titles, the names in the legends, wider mode panels"
+else
+    notok "long names: $(grep -h 'multiplot title' "$tmp/long/fig20_bode.gp" "$tmp/long/modes.gp")"
 fi
 # The chain's denominator is monic: (s^2 ...)(s^2 ...) has a leading 1.
 if grep -q '^set label "s^{4} + ' "$tmp/chain2/fig21_m1_tf.gp" &&
@@ -202,7 +222,7 @@ fi
 
 # --- every script renders silently --------------------------------------------
 if command -v gnuplot >/dev/null 2>&1; then
-    for d in paper chain2 branch3 seathead study ustudy one half readme; do
+    for d in paper chain2 branch3 seathead long study ustudy one half readme; do
         fails=""
         count=0
         for s in "$tmp/$d"/*.gp; do

@@ -51,6 +51,11 @@ void tf_gp_axis(double lo, double hi, int degrees, double *a, double *b, double 
 #define TF_GP_CHAR_W 0.86
 #define TF_GP_LINE_H 1.55
 
+/* Whether a text of chars characters in font points fits in frac of a
+ * canvas width pixels wide (TF_GP_CHAR_W): titles that would be cut at the
+ * canvas's edges are written shorter. */
+int tf_gp_fits(size_t chars, int font, int width, double frac);
+
 /* The characters s shows: UTF-8 sequences count one, enhanced-text
  * markup (_{ ^{ } and backslash escapes) none. */
 size_t tf_gp_textlen(const char *s);

@@ -19,6 +19,10 @@
  * fits the width of the figure at its font size. */
 #define TERMS_PER_LINE 6
 
+/* The typeset transfer function's canvas width (pixels) and font (points). */
+#define TF_FIG_W    1500
+#define TF_FIG_FONT 15
+
 /* Coefficient digits where the paper prints none: MATLAB's short format. */
 #define DEFAULT_DIGITS 4
 
@@ -377,14 +381,28 @@ static int write_bode(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const 
                       "functions, dashed (output fig20_bode_printed.*)\n"
                     : "if (!exists(\"printed\")) printed = 0   # (no printed forms for this "
                       "model's outputs)\n");
-    fprintf(fp, "set multiplot title \"Bode diagram: %s of mass%s ", quantity_word(o->quantity),
-            p > 1 ? "es" : "");
-    for (k = 0; k < p; k++) {
-        fprintf(fp, "%s", k == 0 ? "" : k + 1 == p ? " and " : ", ");
-        tf_gp_text(fp, out_name(m, ss, k));
+    /* The outputs' names, the force's, or neither, as the width allows
+     * (the legend names the outputs). */
+    {
+        size_t len = 60 + tf_gp_textlen(m->mass[m->force].name), lout = 0;
+
+        for (k = 0; k < p; k++)
+            lout += tf_gp_textlen(out_name(m, ss, k)) + 5;
+        fprintf(fp, "set multiplot title \"Bode diagram: %s ", quantity_word(o->quantity));
+        if (tf_gp_fits(len + lout, BODE_FONT + 2, BODE_W, 0.94)) {
+            fprintf(fp, "of mass%s ", p > 1 ? "es" : "");
+            for (k = 0; k < p; k++) {
+                fprintf(fp, "%s", k == 0 ? "" : k + 1 == p ? " and " : ", ");
+                tf_gp_text(fp, out_name(m, ss, k));
+            }
+            fputc(' ', fp);
+        }
+        fprintf(fp, "per unit force");
+        if (tf_gp_fits(len, BODE_FONT + 2, BODE_W, 0.94)) {
+            fprintf(fp, " at mass ");
+            tf_gp_text(fp, m->mass[m->force].name);
+        }
     }
-    fprintf(fp, " per unit force at mass ");
-    tf_gp_text(fp, m->mass[m->force].name);
     fprintf(fp, "\" font sprintf(\",%%d\", fs + 2)\n");
     fprintf(fp, "set logscale x 10\nset xrange [");
     tf_gp_num(fp, wmin);
@@ -572,18 +590,30 @@ static int write_tf(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf
     script_head(fp, base,
                 "the transfer function of one output, typeset as the paper prints it "
                 "(Figures 21-23)",
-                m, 1500, (int)(62.0 * ((double)(nl_num + nl_den) + 3.4)), 10.0,
-                0.41 * ((double)(nl_num + nl_den) + 3.4), 15, "");
+                m, TF_FIG_W, (int)(62.0 * ((double)(nl_num + nl_den) + 3.4)), 10.0,
+                0.41 * ((double)(nl_num + nl_den) + 3.4), TF_FIG_FONT, "");
     /* Screen layout: title, numerator lines, bar, denominator lines, notes. */
     dy = 1.0 / ((double)(nl_num + nl_den) + 3.4);
     ybar = 1.0 - dy * (1.6 + (double)nl_num + 0.15);
     fprintf(fp, "unset border\nunset tics\nunset key\nset margins 0,0,0,0\n"
                 "set xrange [0:1]\nset yrange [0:1]\n");
-    fprintf(fp, "set label \"Transfer function of mass ");
-    tf_gp_text(fp, name);
-    fprintf(fp, " (%s z_{%zu}) per unit force F at mass ", quantity_word(o->quantity),
-            ss->output[k] + 1);
-    tf_gp_text(fp, m->mass[m->force].name);
+    /* Both names where the width allows, else the output's, else none. */
+    {
+        size_t ln = tf_gp_textlen(name), lf = tf_gp_textlen(m->mass[m->force].name);
+        int both = tf_gp_fits(60 + ln + lf, TF_FIG_FONT + 3, TF_FIG_W, 0.94);
+
+        fprintf(fp, "set label \"Transfer function ");
+        if (both || tf_gp_fits(50 + ln, TF_FIG_FONT + 3, TF_FIG_W, 0.94)) {
+            fprintf(fp, "of mass ");
+            tf_gp_text(fp, name);
+            fputc(' ', fp);
+        }
+        fprintf(fp, "(%s z_{%zu}) per unit force F", quantity_word(o->quantity), ss->output[k] + 1);
+        if (both) {
+            fprintf(fp, " at mass ");
+            tf_gp_text(fp, m->mass[m->force].name);
+        }
+    }
     fprintf(fp, "\" at screen 0.5,%.4f center font sprintf(\",%%d\", fs + 3)\n", 1.0 - 0.8 * dy);
     fprintf(fp, "set label \"G(s) = \" at screen 0.07,%.4f left font sprintf(\",%%d\", fs + 2)\n",
             ybar);

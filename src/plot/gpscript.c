@@ -141,6 +141,11 @@ void tf_gp_axis(double lo, double hi, int degrees, double *a, double *b, double 
         *a -= *step;
 }
 
+int tf_gp_fits(size_t chars, int font, int width, double frac)
+{
+    return TF_GP_CHAR_W * font * (double)chars <= frac * width;
+}
+
 size_t tf_gp_textlen(const char *s)
 {
     size_t n = 0;

@@ -130,6 +130,7 @@ static int write_time_script(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss,
     double x0 = sine ? 0.0 : -0.025 * o->tmax, line = TF_GP_LINE_H * TIME_FONT / TIME_H;
     double top_in, key_out_top, top_out;
     size_t len_in, len_out, n_out;
+    int name_in;
     size_t col = 4 + 3 * k + (size_t)q;
     FILE *fp;
 
@@ -161,6 +162,12 @@ static int write_time_script(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss,
     else
         snprintf(key_in, sizeof key_in, "F(t) at mass ");
     len_in = tf_gp_textlen(key_in) + tf_gp_textlen(m->mass[ss->force].name);
+    /* A force mass's name too long for the panel's width is left out. */
+    name_in = tf_gp_fits(len_in + 7, TIME_FONT, TIME_W, TIME_RIGHT - TIME_LEFT);
+    if (!name_in) {
+        key_in[strlen(key_in) - strlen(" at mass ")] = '\0';
+        len_in = tf_gp_textlen(key_in);
+    }
     snprintf(key_out, sizeof key_out, " (z_{%zu})%s", ss->output[k] + 1,
              q == TF_VEL   ? ", dz/dt"
              : q == TF_ACC ? ", d^2z/dt^2"
@@ -184,9 +191,13 @@ static int write_time_script(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss,
                 sine ? "Sinusoidal wave" : "Impulse-function", k == 0 ? "head" : "lumbar spine",
                 qword[q]);
     else {
-        fprintf(fp, "%s input signal and the corresponding %s of mass ",
+        fprintf(fp, "%s input signal and the corresponding %s",
                 sine ? "Sinusoidal wave" : "Impulse-function", qword[q]);
-        tf_gp_text(fp, oname);
+        /* The mass where the width allows (the legend names it). */
+        if (tf_gp_fits(70 + tf_gp_textlen(oname), TIME_FONT + 3, TIME_W, 0.94)) {
+            fprintf(fp, " of mass ");
+            tf_gp_text(fp, oname);
+        }
     }
     fprintf(fp, "\" font sprintf(\",%%d\", fs + 3)\n");
     fprintf(fp, "set xrange [");
@@ -207,7 +218,8 @@ static int write_time_script(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss,
         fprintf(fp, "set yrange [*:*]\nset offsets 0, 0, graph 0.08, graph 0.08\n");
         fprintf(fp, "plot \"%s\" using 1:2 with lines lw 2 lc rgb \"%s\" title \"%s", data,
                 tf_gp_colour(0), key_in);
-        tf_gp_text(fp, m->mass[ss->force].name);
+        if (name_in)
+            tf_gp_text(fp, m->mass[ss->force].name);
         fprintf(fp, "\"\n");
     } else {
         /* A delta cannot be sampled: an arrow of unit area at t = 0. */
@@ -220,7 +232,8 @@ static int write_time_script(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss,
                     "0.06, 0.72 left\n");
         fprintf(fp, "plot \"%s\" using 1:2 with lines lw 2 lc rgb \"%s\" title \"%s", data,
                 tf_gp_colour(0), key_in);
-        tf_gp_text(fp, m->mass[ss->force].name);
+        if (name_in)
+            tf_gp_text(fp, m->mass[ss->force].name);
         fprintf(fp, "\"\nunset arrow 1\nunset label 1\nset ytics autofreq\n");
     }
     fprintf(fp, "\n# The response, below.\n");
@@ -253,7 +266,7 @@ static int write_modes(tf_gpfiles *fs, const tf_model *m, char *err)
 {
     tf_ss *ss = NULL;
     tf_modes *md = NULL;
-    size_t out = m->force, n = m->n_mass, nm, i, j, cols, rows;
+    size_t out = m->force, n = m->n_mass, nm, i, j, cols, rows, namelen;
     FILE *fp;
     int rc, dec = 0;
 
@@ -282,8 +295,13 @@ static int write_modes(tf_gpfiles *fs, const tf_model *m, char *err)
         goto done;
     cols = nm <= 3 ? nm : nm <= 9 ? 3 : 4;
     rows = (nm + cols - 1) / cols;
+    /* A column: the panel and the longest mass name beside it (fs - 3). */
+    for (i = 0, namelen = 0; i < n; i++)
+        if (tf_gp_textlen(m->mass[i].name) > namelen)
+            namelen = tf_gp_textlen(m->mass[i].name);
     script_head(fp, "modes", "the undamped mode shapes (modal analysis, the paper's section 4.3)",
-                m, 420 * (int)cols + 200,
+                m,
+                (330 + (int)(TF_GP_CHAR_W * (TIME_FONT - 3) * (double)namelen)) * (int)cols + 200,
                 100 + (int)rows * (int)(96 + 26 * (n < 4    ? 4
                                                    : n < 30 ? n
                                                             : 30)));
