@@ -50,6 +50,28 @@ static int close_pair(tf_gpfiles *fs, int rc, char *err)
 #define PLOT_KEYTOP 0.945 /* the legend's top, under the title */
 #define PLOT_SPLIT  0.54  /* the upper panel's bottom */
 
+/* Writes title, or where it would be cut at the canvas's edges (a long
+ * mass name) its part before the first ", " or " against ": the rest is
+ * in the axis labels and legends. */
+static void fit_title(FILE *fp, const char *title)
+{
+    static const char *const cut[] = {", ", " against "};
+    char part[600];
+    size_t i;
+
+    for (i = 0; i < 2 && !tf_gp_fits(tf_gp_textlen(title), PLOT_FONT + 2, PLOT_W, 0.94); i++) {
+        const char *at = strstr(title, cut[i]);
+
+        if (at != NULL && (size_t)(at - title) < sizeof part) {
+            memcpy(part, title, (size_t)(at - title));
+            part[at - title] = '\0';
+            tf_gp_text(fp, part);
+            return;
+        }
+    }
+    tf_gp_text(fp, title);
+}
+
 /* The top of a script: how to render it, then the terminal from `term`,
  * the title, the shared style and margins. */
 static void script_head(FILE *fp, const char *base, const char *what, const char *source,
@@ -59,7 +81,7 @@ static void script_head(FILE *fp, const char *base, const char *what, const char
     fprintf(fp, "base = \"%s\"\n\n", base);
     tf_gp_terminal(fp, PLOT_W, PLOT_H, 7.5, 6.0, PLOT_FONT);
     fprintf(fp, "set multiplot title \"");
-    tf_gp_text(fp, title);
+    fit_title(fp, title);
     fprintf(fp, "\" font sprintf(\",%%d\", fs + 2)\n");
     if (log_x)
         fprintf(fp, "set logscale x 10\n");
