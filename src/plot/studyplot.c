@@ -118,15 +118,15 @@ static void column_name(FILE *fp, const char *name)
         fputc(*name == ' ' ? '_' : *name, fp);
 }
 
-/* The range of the finite values v[0], v[stride], ... (n of them) into
- * [*lo, *hi]; returns 0 when there is none. */
-static int finite_range(const double *v, size_t n, size_t stride, double *lo, double *hi)
+/* The range of the finite values among v[0..n) into [*lo, *hi]; returns 0
+ * when there is none. */
+static int finite_range(const double *v, size_t n, double *lo, double *hi)
 {
     size_t i;
     int any = 0;
 
     for (i = 0; i < n; i++) {
-        double x = v[i * stride];
+        double x = v[i];
 
         if (!isfinite(x))
             continue;
@@ -151,8 +151,8 @@ int tf_studyplot_response(const char *dir, const char *source, const tf_studyplo
 
     for (k = 0; k < c->nval; k++)
         npk += c->npeak[k];
-    if (c->nf == 0 || c->nval == 0 || !finite_range(c->mag, c->nf * c->nval, 1, &mlo, &mhi) ||
-        !finite_range(c->phase, c->nf * c->nval, 1, &plo, &phi) || (c->log_mag && !(mlo > 0.0)))
+    if (c->nf == 0 || c->nval == 0 || !finite_range(c->mag, c->nf * c->nval, &mlo, &mhi) ||
+        !finite_range(c->phase, c->nf * c->nval, &plo, &phi) || (c->log_mag && !(mlo > 0.0)))
         return tf_status_set(err, TF_ENODATA, "%s: no value to draw, no %s.gp written to %s",
                              c->title, c->base, dir);
     tag = malloc((npk ? npk : 1) * sizeof *tag);
