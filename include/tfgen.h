@@ -24,6 +24,7 @@
 #include "tfgen/ss.h"
 
 #include "tfgen/bigmem.h"
+#include "tfgen/bode.h"
 #include "tfgen/expm.h"
 #include "tfgen/fastresp.h"
 #include "tfgen/freqresp.h"
@@ -32,6 +33,7 @@
 #include "tfgen/peaks.h"
 #include "tfgen/poly.h"
 #include "tfgen/printed.h"
+#include "tfgen/quantity.h"
 #include "tfgen/response.h"
 #include "tfgen/sweep.h"
 #include "tfgen/timeresp.h"

@@ -1,6 +1,8 @@
 /* main.c: the tfgen command line: options, the analysis pipeline, output policy. */
 #define _POSIX_C_SOURCE 200809L
 #include "tfgen/bigmem.h"
+#include "tfgen/bode.h"
+#include "tfgen/quantity.h"
 #include "tfgen/fastresp.h"
 #include "tfgen/equations.h"
 #include "tfgen/freqresp.h"
@@ -656,174 +658,43 @@ static const char *out_name(const struct job *j, size_t k)
     return j->model->mass[j->out[k]].name;
 }
 
-/* Frequencies evaluated at a time by one thread: the per-frequency buffers
- * (w, h, reference phases) stay in cache however long the grid. */
-#define BODE_CHUNK 4096
-
-/* One thread's share of the Bode table: rows [from, to) of table (nf x
- * ncol, row-major: the frequency, then gain and phase per output), with its
- * own chunk buffers.  Without a reference phase one share covers every row,
- * since each chunk continues the phase of the one before. */
-typedef struct {
-    const struct opts *o;
-    const struct job *j;
-    tf_fastresp *fr;
-    const double *f;
-    double *table;
-    size_t from, to;
-    int rc;
-    char err[TF_ERRLEN];
-} bode_share;
-
-/* Evaluates the frequencies f[0..n) into rows[0..n) (ncol = 1 + 2p apart),
- * the phase unwrapped and, with a reference, anchored at the low-frequency
- * asymptote; without one, the chunk continues from prev[0..p), the last
- * phases of the chunk before (first: first chunk). */
-static int bode_chunk(const struct opts *o, const struct job *j, tf_fastresp *fr, const double *f,
-                      size_t n, int first, double *rows, double *prev, double *wb,
-                      double complex *hb, double *refb, double *colb, double *rcolb, char *err)
-{
-    /* jw and -w^2 add 90 and 180 degrees to the displacement's phase. */
-    double qphase = o->quantity == TF_VEL ? 90.0 : o->quantity == TF_ACC ? 180.0 : 0.0;
-    int have_ref = tf_fastresp_has_phase(fr), rc;
-    /* The factored form's continuous phase is the phase of the very value
-     * it returns: then it is the unwrapped phase itself. */
-    int exact_ref = have_ref && tf_fastresp_is_fast(fr);
-    size_t p = j->p, ncol = 1 + 2 * p, r, k;
-
-    for (r = 0; r < n; r++) {
-        wb[r] = 2.0 * M_PI * f[r];
-        rows[r * ncol] = o->rad ? wb[r] : f[r];
-    }
-    if ((rc = tf_fastresp_sweep(fr, wb, n, hb, have_ref ? refb : NULL, err)) != TF_OK)
-        return rc;
-    for (k = 0; k < p; k++) {
-        for (r = 0; r < n; r++) {
-            double complex v = tf_freqresp_quantity(hb[r * p + k], wb[r], o->quantity);
-
-            if (v == 0.0)
-                return tf_status_set(err, TF_ENUMERIC,
-                                     "output '%s' is exactly 0 at %.17g Hz (a transmission zero "
-                                     "on the frequency axis): its gain in dB is -infinity",
-                                     out_name(j, k), f[r]);
-            rows[r * ncol + 1 + 2 * k] = tf_freqresp_db(v);
-            if (exact_ref) {
-                colb[r] = refb[r * p + k] + qphase;
-                continue;
-            }
-            colb[r] = carg(v) * (180.0 / M_PI);
-            if (have_ref)
-                rcolb[r] = refb[r * p + k] + qphase;
-        }
-        if (!exact_ref)
-            tf_freqresp_unwrap(colb, have_ref ? rcolb : NULL, n);
-        if (!have_ref && !first) {
-            double shift = 360.0 * round((prev[k] - colb[0]) / 360.0);
-
-            for (r = 0; r < n; r++)
-                colb[r] += shift;
-        }
-        for (r = 0; r < n; r++)
-            rows[r * ncol + 2 + 2 * k] = colb[r];
-        prev[k] = colb[n - 1];
-    }
-    return TF_OK;
-}
-
-/* A thread's body: the rows of one share, chunk by chunk. */
-static void *bode_rows(void *arg)
-{
-    bode_share *s = arg;
-    size_t p = s->j->p, nb = BODE_CHUNK, i;
-    double *wb = malloc(nb * sizeof *wb), *refb = malloc(nb * p * sizeof *refb);
-    double *colb = malloc(nb * sizeof *colb), *rcolb = malloc(nb * sizeof *rcolb);
-    double *prev = malloc(p * sizeof *prev);
-    double complex *hb = malloc(nb * p * sizeof *hb);
-
-    s->rc = TF_OK;
-    if (!wb || !refb || !colb || !rcolb || !prev || !hb)
-        s->rc = tf_status_set(s->err, TF_ENOMEM, "out of memory");
-    for (i = s->from; i < s->to && s->rc == TF_OK; i += nb) {
-        size_t n = s->to - i < nb ? s->to - i : nb;
-
-        s->rc = bode_chunk(s->o, s->j, s->fr, s->f + i, n, i == 0, s->table + i * (1 + 2 * p), prev,
-                           wb, hb, refb, colb, rcolb, s->err);
-    }
-    free(wb);
-    free(refb);
-    free(colb);
-    free(rcolb);
-    free(prev);
-    free(hb);
-    return NULL;
-}
-
-/* Fills the Bode table (nf rows) from the grid f.  With the factored form's
- * reference phase every chunk stands alone, and a long grid is split
- * between two threads; the error reported is the one at the lowest
- * frequency. */
-static int bode_table(const struct opts *o, const struct job *j, tf_fastresp *fr, const double *f,
-                      size_t nf, double *table, char *err)
-{
-    bode_share s[2];
-    pthread_t tid;
-    int threaded = 0;
-
-    s[0].o = s[1].o = o;
-    s[0].j = s[1].j = j;
-    s[0].fr = s[1].fr = fr;
-    s[0].f = s[1].f = f;
-    s[0].table = s[1].table = table;
-    s[0].from = 0;
-    s[0].to = nf;
-    if (tf_fastresp_has_phase(fr) && nf >= TF_FAST_THREAD_MIN) {
-        s[0].to = s[1].from = nf / 2;
-        s[1].to = nf;
-        threaded = pthread_create(&tid, NULL, bode_rows, &s[1]) == 0;
-        if (!threaded)
-            s[0].to = nf; /* without a second thread, all of it on this one */
-    }
-    bode_rows(&s[0]);
-    if (threaded) {
-        pthread_join(tid, NULL);
-        if (s[0].rc == TF_OK && s[1].rc != TF_OK)
-            s[0] = s[1];
-    }
-    if (s[0].rc != TF_OK)
-        return tf_status_set(err, s[0].rc, "%s", s[0].err);
-    return TF_OK;
-}
-
-/* The Bode table: frequency, then gain (dB) and unwrapped phase per output.
- * Every frequency is evaluated before the first row is written, so a
- * numerical error leaves no partial table behind. */
+/* The Bode table: frequency, then gain (dB) and unwrapped phase per output
+ * (bode.h).  Every frequency is evaluated before the first row is written,
+ * so a numerical error leaves no partial table behind. */
 static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
-    size_t nf = o->points, p = j->p, ncol = 1 + 2 * p, k;
-    double *f = tf_bigmem_alloc(nf * sizeof *f);
+    size_t nf = o->points, p = j->p, ncol = 1 + 2 * p, k, r;
+    double *f = tf_bigmem_alloc(nf * sizeof *f), *w = tf_bigmem_alloc(nf * sizeof *w);
     double *table = tf_bigmem_alloc(nf * ncol * sizeof *table);
     tf_column *cols = malloc(ncol * sizeof *cols);
     char(*names)[TF_NAMELEN + 16] = malloc(ncol * sizeof *names);
-    tf_fastresp *fr = NULL;
+    const char **outs = malloc(p * sizeof *outs);
+    tf_bode *bd = NULL;
     tf_table *t = NULL;
     int rc;
 
-    if (!f || !table || !cols || !names) {
+    if (!f || !w || !table || !cols || !names || !outs) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nf);
         goto done;
     }
     if ((rc = tf_freqresp_grid(o->fmin, o->fmax, nf, f, err)) != TF_OK)
         goto done;
+    for (r = 0; r < nf; r++) {
+        w[r] = 2.0 * M_PI * f[r];
+        table[r * ncol] = o->rad ? w[r] : f[r];
+    }
+    for (k = 0; k < p; k++)
+        outs[k] = out_name(j, k);
     /* The factored form, checked against the Hessenberg solve on the grid's
-     * range (fastresp.h), gives the response and the continuous reference
-     * phase; without it the phase is unwrapped point to point. */
-    if ((rc = tf_fastresp_alloc(j->ss, 2.0 * M_PI * f[0], 2.0 * M_PI * f[nf - 1], &fr, err)) !=
+     * range, gives the response and the continuous reference phase; without
+     * it the phase is unwrapped point to point. */
+    if ((rc = tf_bode_alloc(j->ss, o->quantity, w[0], w[nf - 1], TF_BODE_FAST, outs, &bd, err)) !=
         TF_OK)
         goto done;
-    if (!tf_fastresp_has_phase(fr))
+    if (!tf_bode_anchored(bd))
         fprintf(stderr, "tfgen: note: %s; phase unwrapped from the lowest frequency\n",
-                tf_fastresp_note(fr));
-    if ((rc = bode_table(o, j, fr, f, nf, table, err)) != TF_OK)
+                tf_bode_note(bd));
+    if ((rc = tf_bode_eval(bd, w, nf, table + 1, ncol, err)) != TF_OK)
         goto done;
     cols[0].name = o->rad ? "freq_rad_s" : "freq_hz";
     cols[0].type = TF_COL_NUM;
@@ -837,23 +708,23 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
     if ((rc = tf_table_begin(fp, o->format, "bode", cols, ncol, &t, err)) != TF_OK)
         goto done;
     tf_table_note(t, "model %s; force at '%s'; %s response to the force, in %s", j->model->source,
-                  j->model->mass[j->model->force].name, quantity_names[o->quantity],
-                  o->quantity == TF_DISP  ? "m/N"
-                  : o->quantity == TF_VEL ? "m/s/N"
-                                          : "m/s^2/N");
+                  j->model->mass[j->model->force].name, tf_quantity_name(o->quantity),
+                  tf_quantity_per_force(o->quantity));
     tf_table_note(t,
                   "%zu frequencies from %g Hz to %g Hz, log-spaced; gain in dB, phase in "
                   "degrees (unwrapped, anchored at the low-frequency asymptote)",
                   nf, o->fmin, o->fmax);
-    tf_table_note(t, "%s", tf_fastresp_note(fr));
+    tf_table_note(t, "%s", tf_bode_note(bd));
     rc = tf_table_numeric_rows(t, table, nf, err);
     rc = tf_table_close(t, rc, err);
 done:
-    tf_fastresp_free(fr);
+    tf_bode_free(bd);
     tf_bigmem_free(f);
+    tf_bigmem_free(w);
     tf_bigmem_free(table);
     free(cols);
     free(names);
+    free(outs);
     return rc;
 }
 

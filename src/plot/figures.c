@@ -1,6 +1,7 @@
 /* figures.c: gnuplot scripts and data: the Bode plot (Figure 20), the typeset TFs (21-23). */
 #define _POSIX_C_SOURCE 200809L
 #include "tfgen/figures.h"
+#include "tfgen/bode.h"
 #include "tfgen/gpscript.h"
 #include "tfgen/outfile.h"
 #include "tfgen/peaks.h"
@@ -116,47 +117,27 @@ static void script_head(FILE *fp, const char *base, const char *what, const tf_m
 }
 
 /* The response of every output on the grid, as gain (dB) and phase
- * (degrees, unwrapped against the factored form's continuous phase). */
-static int bode_data(const tf_ss *ss, const tf_zpk *z, tf_quantity q, const double *w, size_t nw,
-                     double *mag, double *ph, char *err)
+ * (degrees, unwrapped against the factored form's continuous phase), by the
+ * Bode engine's Hessenberg path (bode.h). */
+static int bode_data(const tf_ss *ss, const char *const *names, tf_quantity q, const double *w,
+                     size_t nw, double *mag, double *ph, char *err)
 {
     size_t p = ss->p, i, k;
-    double complex *h = malloc(nw * p * sizeof *h);
-    double *col = malloc(nw * sizeof *col), *ref = malloc(nw * sizeof *ref);
-    tf_freqresp *fr = NULL;
+    double *out = malloc(nw * 2 * p * sizeof *out);
+    tf_bode *bd = NULL;
     int rc;
 
-    if (!h || !col || !ref) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nw);
-        goto done;
-    }
-    if ((rc = tf_freqresp_alloc(ss, TF_FREQ_HESS, &fr, err)) != TF_OK ||
-        (rc = tf_freqresp_sweep(fr, w, nw, h, err)) != TF_OK)
-        goto done;
-    for (k = 0; k < p; k++) {
-        for (i = 0; i < nw; i++) {
-            double complex v = tf_freqresp_quantity(h[i * p + k], w[i], q);
-
-            if (v == 0.0) {
-                rc = tf_status_set(err, TF_ENUMERIC,
-                                   "output %zu is exactly 0 at %.17g rad/s: its "
-                                   "gain in dB is -infinity",
-                                   k + 1, w[i]);
-                goto done;
-            }
-            mag[i * p + k] = tf_freqresp_db(v);
-            col[i] = carg(v) * (180.0 / M_PI);
-            ref[i] = tf_zpk_phase(z, k, w[i]);
-        }
-        tf_freqresp_unwrap(col, ref, nw);
+    if (out == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nw);
+    if ((rc = tf_bode_alloc(ss, q, w[0], w[nw - 1], TF_BODE_HESS, names, &bd, err)) == TF_OK &&
+        (rc = tf_bode_eval(bd, w, nw, out, 2 * p, err)) == TF_OK)
         for (i = 0; i < nw; i++)
-            ph[i * p + k] = col[i];
-    }
-done:
-    tf_freqresp_free(fr);
-    free(h);
-    free(col);
-    free(ref);
+            for (k = 0; k < p; k++) {
+                mag[i * p + k] = out[i * 2 * p + 2 * k];
+                ph[i * p + k] = out[i * 2 * p + 2 * k + 1];
+            }
+    tf_bode_free(bd);
+    free(out);
     return rc;
 }
 
@@ -232,6 +213,7 @@ static int write_bode(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const 
     double a, b, step;
     tf_peaks_ss *g = NULL;
     tf_peak *pk = NULL;
+    const char **names = malloc(p * sizeof *names);
     FILE *fp;
     int rc;
 
@@ -248,7 +230,13 @@ static int write_bode(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const 
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nw);
         goto done;
     }
-    if ((rc = bode_data(ss, z, o->quantity, w, nw, mag, ph, err)) != TF_OK)
+    for (k = 0; k < p && names != NULL; k++)
+        names[k] = out_name(m, ss, k);
+    if (names == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    if ((rc = bode_data(ss, names, o->quantity, w, nw, mag, ph, err)) != TF_OK)
         goto done;
     if (npr && (rc = printed_data(pt, p, o->quantity, w, nw, ph, pmag, pph, err)) != TF_OK)
         goto done;
@@ -383,6 +371,7 @@ static int write_bode(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const 
     fprintf(fp, "}\nunset multiplot\n");
 done:
     tf_peaks_ss_free(g);
+    free(names);
     free(pk);
     free(w);
     free(mag);

@@ -1,0 +1,72 @@
+/* bode.h: the Bode engine: gain (dB) and unwrapped phase of every output on a frequency grid. */
+#ifndef TFGEN_BODE_H
+#define TFGEN_BODE_H
+
+#include <stddef.h>
+
+#include "tfgen/freqresp.h"
+#include "tfgen/ss.h"
+
+/*
+ * The frequency grid every frequency-domain report works on: points
+ * log-spaced frequencies from fmin_hz to fmax_hz, both ends exact
+ * (tf_freqresp_grid), printed in rad/s when rad is set.  Reports whose
+ * range can be chosen automatically (the peak search, the figures) take an
+ * end given as 0 to mean "automatic".
+ */
+typedef struct {
+    double fmin_hz, fmax_hz; /* Hz */
+    size_t points;
+    int rad; /* frequency column in rad/s instead of Hz */
+} tf_grid;
+
+/* Where the responses come from. */
+typedef enum {
+    TF_BODE_FAST, /* the factored form where it is verified on the range, else
+                     the Hessenberg solve (fastresp.h); long grids on two threads */
+    TF_BODE_HESS  /* always the Hessenberg solve (freqresp.h), the phase put on
+                     the branch of the factored form's continuous phase */
+} tf_bode_path;
+
+/* A workspace for one state space, one quantity and one path.  It holds no
+ * pointer into ss.  Free with tf_bode_free. */
+typedef struct tf_bode tf_bode;
+
+/* Grids of at least this many frequencies are split over two threads on
+ * the TF_BODE_FAST path: below it a thread costs more than it saves. */
+#define TF_BODE_THREAD_MIN 20000
+
+/*
+ * Prepares the Bode of ss for quantity q on [wmin, wmax] rad/s (0 < wmin
+ * <= wmax, the range the factored form is checked on).  names[k] names
+ * output k in messages (names may be NULL: "output 1", ...); the strings
+ * must outlive the workspace.  Errors are those of tf_fastresp_alloc or
+ * tf_freqresp_alloc and tf_zpk_build.
+ */
+int tf_bode_alloc(const tf_ss *ss, tf_quantity q, double wmin, double wmax, tf_bode_path path,
+                  const char *const *names, tf_bode **out, char *err);
+
+/* Frees a workspace; NULL is a no-op. */
+void tf_bode_free(tf_bode *b);
+
+/* 1 when the phase is anchored at the low-frequency asymptote by a
+ * continuous reference; 0 when it is unwrapped point to point from the
+ * lowest frequency (the factored form could not be built). */
+int tf_bode_anchored(const tf_bode *b);
+
+/* One line saying which path answers and why (owned by b). */
+const char *tf_bode_note(const tf_bode *b);
+
+/*
+ * Evaluates the nf frequencies omega[0..nf) (rad/s, increasing, > 0) into
+ * out, caller-owned, row i at out + i * ld (ld >= 2 p): out[i * ld + 2 k]
+ * is output k's gain in dB (20 log10 |H_k|), out[i * ld + 2 k + 1] its
+ * phase in degrees, unwrapped.  Entries of a row beyond 2 p are left alone,
+ * so a table with a frequency column can be filled in place.  Every row is
+ * evaluated before the call returns; on an error (a pole, an output exactly
+ * 0 on the axis) the message names the lowest failing frequency and out is
+ * partly written.
+ */
+int tf_bode_eval(tf_bode *b, const double *omega, size_t nf, double *out, size_t ld, char *err);
+
+#endif

@@ -1,0 +1,230 @@
+/* bode.c: the Bode engine: chunked, threaded evaluation of gain and unwrapped phase. */
+#define _POSIX_C_SOURCE 200809L
+#include "tfgen/bode.h"
+#include "tfgen/fastresp.h"
+#include "tfgen/status.h"
+#include "tfgen/zpk.h"
+
+#include <complex.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+/* Frequencies evaluated at a time by one thread: the per-frequency buffers
+ * (w, h, reference phases) stay in cache however long the grid. */
+#define BODE_CHUNK 4096
+
+struct tf_bode {
+    tf_bode_path path;
+    tf_quantity q;
+    size_t p;
+    const char *const *names;
+    tf_fastresp *fast; /* TF_BODE_FAST */
+    tf_freqresp *hess; /* TF_BODE_HESS */
+    tf_zpk *zpk;       /* TF_BODE_HESS: the continuous phase of the quantity */
+    char note[TF_ERRLEN];
+};
+
+int tf_bode_alloc(const tf_ss *ss, tf_quantity q, double wmin, double wmax, tf_bode_path path,
+                  const char *const *names, tf_bode **out, char *err)
+{
+    tf_bode *b = calloc(1, sizeof *b);
+    int rc;
+
+    *out = NULL;
+    if (b == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    b->path = path;
+    b->q = q;
+    b->p = ss->p;
+    b->names = names;
+    if (path == TF_BODE_FAST) {
+        rc = tf_fastresp_alloc(ss, wmin, wmax, &b->fast, err);
+    } else {
+        rc = tf_freqresp_alloc(ss, TF_FREQ_HESS, &b->hess, err);
+        if (rc == TF_OK)
+            rc = tf_zpk_build(ss, q, &b->zpk, err);
+        snprintf(b->note, sizeof b->note,
+                 "Hessenberg solve at every frequency; phase on the branch of the factored "
+                 "form's continuous phase");
+    }
+    if (rc != TF_OK) {
+        tf_bode_free(b);
+        return rc;
+    }
+    *out = b;
+    return TF_OK;
+}
+
+void tf_bode_free(tf_bode *b)
+{
+    if (b == NULL)
+        return;
+    tf_fastresp_free(b->fast);
+    tf_freqresp_free(b->hess);
+    tf_zpk_free(b->zpk);
+    free(b);
+}
+
+int tf_bode_anchored(const tf_bode *b)
+{
+    return b->path == TF_BODE_HESS || tf_fastresp_has_phase(b->fast);
+}
+
+const char *tf_bode_note(const tf_bode *b)
+{
+    return b->path == TF_BODE_FAST ? tf_fastresp_note(b->fast) : b->note;
+}
+
+/* One thread's buffers, a chunk long, and where its share of the grid is. */
+typedef struct {
+    tf_bode *b;
+    const double *omega;
+    double *out;
+    size_t ld, from, to;
+    double *prev;             /* p: the last phases of the chunk before */
+    double complex *h;        /* chunk x p responses */
+    double *ref, *col, *rcol; /* chunk x p reference phases; one column, raw and reference */
+    int rc;
+    char err[TF_ERRLEN];
+} share;
+
+/* The responses of a chunk and, when anchored, their continuous reference
+ * phases of the quantity (degrees). */
+static int chunk_source(tf_bode *b, const double *w, size_t n, double complex *h, double *ref,
+                        char *err)
+{
+    /* jw and -w^2 add 90 and 180 degrees to the displacement's phase. */
+    double qphase = b->q == TF_VEL ? 90.0 : b->q == TF_ACC ? 180.0 : 0.0;
+    size_t r, k, p = b->p;
+    int rc;
+
+    if (b->path == TF_BODE_HESS) {
+        if ((rc = tf_freqresp_sweep(b->hess, w, n, h, err)) != TF_OK)
+            return rc;
+        for (r = 0; r < n; r++)
+            for (k = 0; k < p; k++)
+                ref[r * p + k] = tf_zpk_phase(b->zpk, k, w[r]);
+        return TF_OK;
+    }
+    if ((rc = tf_fastresp_sweep(b->fast, w, n, h, tf_fastresp_has_phase(b->fast) ? ref : NULL,
+                                err)) != TF_OK)
+        return rc;
+    if (tf_fastresp_has_phase(b->fast))
+        for (r = 0; r < n * p; r++)
+            ref[r] += qphase;
+    return TF_OK;
+}
+
+/* Evaluates w[0..n) into rows (ld apart): the phase unwrapped and, with a
+ * reference, on its branch; without one, the chunk continues from
+ * s->prev, the last phases of the chunk before (first: the first chunk). */
+static int chunk(share *s, const double *w, size_t n, int first, double *rows)
+{
+    tf_bode *b = s->b;
+    int have_ref = tf_bode_anchored(b), rc;
+    /* The factored form's continuous phase is the phase of the very value
+     * it returns: then it is the unwrapped phase itself. */
+    int exact_ref = b->path == TF_BODE_FAST && have_ref && tf_fastresp_is_fast(b->fast);
+    size_t p = b->p, r, k;
+
+    if ((rc = chunk_source(b, w, n, s->h, s->ref, s->err)) != TF_OK)
+        return rc;
+    for (k = 0; k < p; k++) {
+        for (r = 0; r < n; r++) {
+            double complex v = tf_freqresp_quantity(s->h[r * p + k], w[r], b->q);
+
+            if (v == 0.0) {
+                char name[32];
+
+                if (b->names == NULL)
+                    snprintf(name, sizeof name, "output %zu", k + 1);
+                return tf_status_set(s->err, TF_ENUMERIC,
+                                     "'%s' is exactly 0 at %.17g rad/s (%.6g Hz: a transmission "
+                                     "zero on the frequency axis): its gain in dB is -infinity",
+                                     b->names ? b->names[k] : name, w[r], w[r] / (2.0 * M_PI));
+            }
+            rows[r * s->ld + 2 * k] = tf_freqresp_db(v);
+            if (exact_ref) {
+                s->col[r] = s->ref[r * p + k];
+                continue;
+            }
+            s->col[r] = carg(v) * (180.0 / M_PI);
+            if (have_ref)
+                s->rcol[r] = s->ref[r * p + k];
+        }
+        if (!exact_ref)
+            tf_freqresp_unwrap(s->col, have_ref ? s->rcol : NULL, n);
+        if (!have_ref && !first) {
+            double shift = 360.0 * round((s->prev[k] - s->col[0]) / 360.0);
+
+            for (r = 0; r < n; r++)
+                s->col[r] += shift;
+        }
+        for (r = 0; r < n; r++)
+            rows[r * s->ld + 2 * k + 1] = s->col[r];
+        s->prev[k] = s->col[n - 1];
+    }
+    return TF_OK;
+}
+
+/* A thread's body: the rows of one share, chunk by chunk. */
+static void *share_rows(void *arg)
+{
+    share *s = arg;
+    size_t p = s->b->p, nb = BODE_CHUNK, i;
+
+    s->h = malloc(nb * p * sizeof *s->h);
+    s->ref = malloc(nb * p * sizeof *s->ref);
+    s->col = malloc(nb * sizeof *s->col);
+    s->rcol = malloc(nb * sizeof *s->rcol);
+    s->prev = malloc(p * sizeof *s->prev);
+    s->rc = TF_OK;
+    if (!s->h || !s->ref || !s->col || !s->rcol || !s->prev)
+        s->rc = tf_status_set(s->err, TF_ENOMEM, "out of memory");
+    for (i = s->from; i < s->to && s->rc == TF_OK; i += nb) {
+        size_t n = s->to - i < nb ? s->to - i : nb;
+
+        s->rc = chunk(s, s->omega + i, n, i == 0, s->out + i * s->ld);
+    }
+    free(s->h);
+    free(s->ref);
+    free(s->col);
+    free(s->rcol);
+    free(s->prev);
+    return NULL;
+}
+
+/* With a reference phase every chunk stands alone, and a long grid is split
+ * between two threads; the error reported is the one at the lowest
+ * frequency.  Without one, one share covers every row, since each chunk
+ * continues the phase of the one before. */
+int tf_bode_eval(tf_bode *b, const double *omega, size_t nf, double *out, size_t ld, char *err)
+{
+    share s[2] = {{0}, {0}};
+    pthread_t tid;
+    int threaded = 0;
+
+    s[0].b = s[1].b = b;
+    s[0].omega = s[1].omega = omega;
+    s[0].out = s[1].out = out;
+    s[0].ld = s[1].ld = ld;
+    s[0].to = nf;
+    if (b->path == TF_BODE_FAST && tf_bode_anchored(b) && nf >= TF_BODE_THREAD_MIN) {
+        s[0].to = s[1].from = nf / 2;
+        s[1].to = nf;
+        threaded = pthread_create(&tid, NULL, share_rows, &s[1]) == 0;
+        if (!threaded)
+            s[0].to = nf; /* without a second thread, all of it on this one */
+    }
+    share_rows(&s[0]);
+    if (threaded) {
+        pthread_join(tid, NULL);
+        if (s[0].rc == TF_OK && s[1].rc != TF_OK)
+            s[0] = s[1];
+    }
+    if (s[0].rc != TF_OK)
+        return tf_status_set(err, s[0].rc, "%s", s[0].err);
+    return TF_OK;
+}
