@@ -62,8 +62,9 @@ bad "frequency at an undamped pole" "is at a pole of the model" \
 
 # --- command line ------------------------------------------------------------
 "$TFGEN" --no-such-option >"$tmp/o" 2>"$tmp/e"
-[ $? -eq 2 ] && grep -q "unknown option '--no-such-option'" "$tmp/e" && grep -q '^usage:' "$tmp/e" &&
-    ok "unknown option: usage and exit 2" || notok "unknown option: usage and exit 2"
+[ $? -eq 2 ] && [ "$(cat "$tmp/e")" = "$(printf "tfgen: unknown option '--no-such-option'\ntry 'tfgen --help'")" ] &&
+    ok "unknown option: one line, a pointer to --help, exit 2" ||
+    notok "unknown option: one line, a pointer to --help, exit 2 ($(cat "$tmp/e"))"
 "$TFGEN" --points abc >/dev/null 2>"$tmp/e"
 [ $? -eq 2 ] && grep -q "points: expected a positive integer, got 'abc'" "$tmp/e" &&
     ok "--points abc quoted" || notok "--points abc quoted"
@@ -78,15 +79,18 @@ bad "frequency at an undamped pole" "is at a pole of the model" \
     ok "missing model file" || notok "missing model file"
 "$TFGEN" --help >"$tmp/o" 2>&1
 status=$?
+# The options are the rows of the table in src/cli/options.c.
+nopts=$(sed -n "s/^ *{\"\([a-z-]*\)\", [0-9a-zA-Z']*, [a-z_]*_argument.*/\1/p" src/cli/options.c | wc -l)
+check "the option table has its 34 rows" [ "$nopts" -eq 34 ]
 missing=""
-for opt in $(sed -n 's/.*{"\([a-z-]*\)", [a-z_]*_argument.*/\1/p' src/cli/main.c 2>/dev/null); do
+for opt in $(sed -n "s/^ *{\"\([a-z-]*\)\", [0-9a-zA-Z']*, [a-z_]*_argument.*/\1/p" src/cli/options.c 2>/dev/null); do
     grep -q -- "--$opt" "$tmp/o" || missing="$missing --$opt"
 done
 [ $status -eq 0 ] && [ -z "$missing" ] && grep -q '^usage: tfgen' "$tmp/o" &&
     ok "--help lists every option" || notok "--help lists every option (missing:$missing)"
 "$TFGEN" --version | grep -Eq '^tfgen [0-9]+\.[0-9]+' && ok "--version" || notok "--version"
 missing=""
-for opt in $(sed -n 's/.*{"\([a-z-]*\)", [a-z_]*_argument.*/\1/p' src/cli/main.c 2>/dev/null); do
+for opt in $(sed -n "s/^ *{\"\([a-z-]*\)\", [0-9a-zA-Z']*, [a-z_]*_argument.*/\1/p" src/cli/options.c 2>/dev/null); do
     esc=$(printf '%s' "$opt" | sed 's/-/\\-/g')
     grep -qF -- "\\-\\-$esc" doc/tfgen.1 || missing="$missing --$opt"
 done

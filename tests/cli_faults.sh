@@ -115,7 +115,10 @@ if [ $? -eq 0 ] && [ "$(wc -l <"$tmp/keep.tsv")" -eq 10 ] && [ -z "$(ls "$tmp" |
 else
     notok "a successful run did not replace the -o file"
 fi
-refused "-o into a missing directory" "cannot create '$tmp/no/such/dir.tsv'" -o "$tmp/no/such/dir.tsv"
+"$TFGEN" -o "$tmp/no/such/dir.tsv" >"$tmp/stdout" 2>"$tmp/stderr"
+[ $? -eq 2 ] && [ "$(wc -l <"$tmp/stderr")" -eq 1 ] &&
+    grep -qF "cannot create '$tmp/no/such/dir.tsv'" "$tmp/stderr" && [ ! -e "$tmp/no" ] &&
+    ok "-o into a missing directory" || notok "-o into a missing directory ($(cat "$tmp/stderr"))"
 # A FIFO (like /dev/null or /dev/stdout, which a test must not touch) is
 # written in place: renaming a temporary over it would replace the node.
 if mkfifo "$tmp/fifo" 2>/dev/null; then

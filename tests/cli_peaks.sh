@@ -17,13 +17,14 @@ force m1
 output m1 m2 m3
 EOF
 
-# dense_check LABEL MODEL-OPTION...: every --peaks row must be the maximum of
+# dense_check LABEL MODEL-OPTION...: every --peaks row (of the outputs in
+# $outs, or the model's) must be the maximum of
 # the Bode gain on 2001 points within +-1e-4 of it (1e-7 apart): frequency to 1e-6
 # relative, gain to 1e-6 dB.
 dense_check() {
     label=$1
     shift
-    if ! "$TFGEN" "$@" --peaks --format tsv >"$tmp/peaks.tsv" 2>"$tmp/err"; then
+    if ! "$TFGEN" "$@" ${outs:+--output "$outs"} --peaks --format tsv >"$tmp/peaks.tsv" 2>"$tmp/err"; then
         notok "$label: --peaks failed: $(cat "$tmp/err")"
         return
     fi
@@ -54,8 +55,9 @@ for q in disp vel acc; do
     dense_check "paper model $q" --quantity "$q"
     dense_check "light chain $q" --model "$tmp/chain.model" --quantity "$q"
 done
-dense_check "Table 1 seat mass, every mass" --set mass.seat=12 --quantity acc \
-    --output seat,pelvis,head,lumbar,upperarm
+outs=seat,pelvis,head,lumbar,upperarm
+dense_check "Table 1 seat mass, every mass" --set mass.seat=12 --quantity acc
+outs=
 
 # Columns, as DESIGN.md and the README give them.
 if "$TFGEN" --peaks --format tsv | head -n 1 |

@@ -138,4 +138,4 @@ check "--equations: numbers" grep -qxF "  z2'' = 1/1.25 (2 z1' + 100 z1 - 2 z2' 
 check "--equations=latex: a document" sh -c "head -n 2 '$tmp/eq.tex' | grep -q documentclass && tail -n 1 '$tmp/eq.tex' | grep -qx '.end{document}'"
 check "--equations=latex: corrected pelvis term" grep -qF 'B_{A} \dot{z}_{3} + K_{A} z_{3}' "$tmp/eq.tex"
 bad "--equations style" "--equations: expected text or latex, got 'pdf'" --equations=pdf
-bad "--equations with --format" "--equations: --format does not apply" --equations --format json
+bad "--equations with --format" "--format does not apply to --equations" --equations --format json

@@ -163,7 +163,7 @@ bad() {
         notok "$name (status $status, stderr: $(head -n 1 "$tmp/stderr"))"
     fi
 }
-bad "--tmax not a multiple of --dt" "--tmax 1.0005 is not a whole multiple of --dt 0.001" --impulse --tmax 1.0005
+bad "--tmax not a multiple of --dt" "--tmax/--dt: tmax 1.0005 s is not a whole multiple of dt 0.001 s" --impulse --tmax 1.0005
 bad "--dt 0" "--dt: expected a time step > 0" --impulse --dt 0
 bad "--tmax negative" "--tmax: expected a time > 0" --sine 15 --tmax -1
 bad "too many samples" "samples" --impulse --tmax 1000 --dt 1e-5

@@ -367,7 +367,8 @@ static void test_sweep_failure(void **state)
     o.fmax_hz = 200.0;
     o.points = 50;
     assert_int_equal(tf_sweep_report(fp, m, &out, 1, &o, err), TF_EINPUT);
-    assert_string_equal(err, "--sweep mass.m at 0: --set mass.m=0: a mass must be > 0 kg");
+    /* The library names the parameter; the command line adds "--sweep". */
+    assert_string_equal(err, "mass.m at 0: --set mass.m=0: a mass must be > 0 kg");
     fclose(fp);
     assert_int_equal(len, 0);
     free(buf);

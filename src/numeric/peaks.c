@@ -436,7 +436,7 @@ int tf_peaks_auto_range(const double complex *root, size_t nroot, double *wmin, 
     if (!(hi > 0.0))
         return tf_status_set(err, TF_EINPUT,
                              "no nonzero pole or zero to choose a frequency range "
-                             "from: give --fmin and --fmax");
+                             "from: give both ends (fmin and fmax)");
     *wmin = pow(10.0, floor(log10(lo)) - 1.0);
     *wmax = pow(10.0, ceil(log10(hi)) + 1.0);
     return TF_OK;
@@ -487,11 +487,11 @@ int tf_peaks_grid(const tf_zpk *z, double wmin, double wmax, size_t npts, double
     *nw = 0;
     if (npts < 2)
         return tf_status_set(err, TF_EINPUT,
-                             "--points must be at least 2 for a peak search or a "
-                             "figure, got %zu",
+                             "a peak search or a figure needs at least 2 "
+                             "frequencies, got %zu",
                              npts);
     if (npts > TF_MAX_POINTS)
-        return tf_status_set(err, TF_EINPUT, "--points must be at most %u",
+        return tf_status_set(err, TF_EINPUT, "a peak search grid has at most %u frequencies",
                              (unsigned)TF_MAX_POINTS);
     for (k = 0; k < z->p; k++)
         nr += z->n_zero[k];

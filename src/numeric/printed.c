@@ -249,7 +249,7 @@ int tf_printed_report(FILE *fp, const tf_model *m, const tf_ss *ss, const tf_pap
     }
     if (have == 0) {
         rc = tf_status_set(err, TF_EINPUT,
-                           "--paper-peaks: the paper prints no transfer function "
+                           "the paper prints no transfer function "
                            "for the outputs chosen (it prints seat, head and lumbar)");
         goto done;
     }

@@ -403,7 +403,7 @@ int tf_response_parse_list(const char *list, tf_response_kind *kind, size_t *n, 
             goto bad;
         for (i = 0; i < *n; i++)
             if (kind[i] == k)
-                return tf_status_set(err, TF_EINPUT, "--response: '%s' listed twice", name);
+                return tf_status_set(err, TF_EINPUT, "'%s' listed twice", name);
         kind[(*n)++] = k;
         if (e == NULL)
             return TF_OK;
@@ -411,7 +411,7 @@ int tf_response_parse_list(const char *list, tf_response_kind *kind, size_t *n, 
     }
 bad:
     return tf_status_set(err, TF_EINPUT,
-                         "--response: expected a comma-separated list of apparent-mass, "
+                         "expected a comma-separated list of apparent-mass, "
                          "body-apparent-mass, impedance, transmissibility; got '%s'",
                          list);
 }

@@ -43,38 +43,36 @@ int tf_sweep_parse(const char *text, tf_sweep_spec *s, char *err)
     c3 = strchr(c2 + 1, ':');
     if (!number(eq + 1, (size_t)(c1 - eq - 1), &s->from) ||
         !number(c1 + 1, (size_t)(c2 - c1 - 1), &s->to))
-        return tf_status_set(err, TF_EINPUT, "--sweep %s: FROM and TO must be finite numbers",
-                             text);
+        return tf_status_set(err, TF_EINPUT, "%s: FROM and TO must be finite numbers", text);
     e = c3 ? c3 : c2 + 1 + strlen(c2 + 1);
     len = (size_t)(e - c2 - 1);
     if (len == 0 || len >= sizeof nbuf || strspn(c2 + 1, "0123456789") < len)
-        return tf_status_set(err, TF_EINPUT, "--sweep %s: N must be a positive integer", text);
+        return tf_status_set(err, TF_EINPUT, "%s: N must be a positive integer", text);
     memcpy(nbuf, c2 + 1, len);
     nbuf[len] = '\0';
     errno = 0;
     n = strtoull(nbuf, &end, 10);
     if (errno == ERANGE || n == 0 || n > TF_SWEEP_MAX_VALUES)
-        return tf_status_set(err, TF_EINPUT, "--sweep %s: N must be 1 to %u", text,
+        return tf_status_set(err, TF_EINPUT, "%s: N must be 1 to %u", text,
                              (unsigned)TF_SWEEP_MAX_VALUES);
     s->n = (size_t)n;
     if (c3 != NULL) {
         if (strcmp(c3 + 1, "log") != 0)
             return tf_status_set(err, TF_EINPUT,
-                                 "--sweep %s: expected ':log' or nothing after N, got ':%s'", text,
-                                 c3 + 1);
+                                 "%s: expected ':log' or nothing after N, got ':%s'", text, c3 + 1);
         s->log = 1;
         if (!(s->from > 0.0 && s->to > 0.0))
-            return tf_status_set(err, TF_EINPUT, "--sweep %s: a log sweep needs FROM, TO > 0",
-                                 text);
+            return tf_status_set(err, TF_EINPUT, "%s: a log sweep needs FROM, TO > 0", text);
     }
     if (s->n == 1 && s->to != s->from)
-        return tf_status_set(err, TF_EINPUT, "--sweep %s: one value needs TO = FROM", text);
+        return tf_status_set(err, TF_EINPUT, "%s: one value needs TO = FROM", text);
     return TF_OK;
 syntax:
-    return tf_status_set(err, TF_EINPUT,
-                         "--sweep %s: expected NAME=FROM:TO:N or "
-                         "NAME=FROM:TO:N:log (NAME as for --set)",
-                         text);
+    return tf_status_set(
+        err, TF_EINPUT,
+        "%s: expected NAME=FROM:TO:N or "
+        "NAME=FROM:TO:N:log (NAME a model parameter: mass.NAME, link.NAME.k, link.NAME.c)",
+        text);
 }
 
 double tf_sweep_value(const tf_sweep_spec *s, size_t i)
@@ -184,8 +182,8 @@ int tf_sweep_report(FILE *fp, const tf_model *m, const size_t *out, size_t p,
     for (vi = 0; vi < o->spec.n; vi++)
         if ((rc = value_peaks(m, out, p, o, vi, &row, &nrow, &cap, err)) != TF_OK) {
             memcpy(inner, err, sizeof inner);
-            tf_status_set(err, rc, "--sweep %s at %.17g: %s", o->spec.name,
-                          tf_sweep_value(&o->spec, vi), inner);
+            tf_status_set(err, rc, "%s at %.17g: %s", o->spec.name, tf_sweep_value(&o->spec, vi),
+                          inner);
             goto done;
         }
     if (o->plot_dir != NULL &&

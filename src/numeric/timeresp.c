@@ -34,17 +34,17 @@ int tf_timeresp_samples(double tmax, double dt, size_t *n, char *err)
 
     *n = 0;
     if (!(isfinite(dt) && dt > 0.0))
-        return tf_status_set(err, TF_EINPUT, "--dt: expected a time step > 0, got %g", dt);
+        return tf_status_set(err, TF_EINPUT, "time step dt must be > 0 s, got %g", dt);
     if (!(isfinite(tmax) && tmax > 0.0))
-        return tf_status_set(err, TF_EINPUT, "--tmax: expected a time > 0, got %g", tmax);
+        return tf_status_set(err, TF_EINPUT, "end time tmax must be > 0 s, got %g", tmax);
     r = tmax / dt;
     if (!(r < (double)TF_MAX_SAMPLES))
-        return tf_status_set(err, TF_EINPUT, "--tmax %g / --dt %g gives more than %u samples", tmax,
+        return tf_status_set(err, TF_EINPUT, "tmax %g s / dt %g s gives more than %u samples", tmax,
                              dt, TF_MAX_SAMPLES);
     k = floor(r + 0.5);
     if (k < 1.0 || fabs(r - k) > TF_TIME_MULTIPLE_TOL * r)
         return tf_status_set(err, TF_EINPUT,
-                             "--tmax %.15g is not a whole multiple of --dt %.15g (ratio %.15g)",
+                             "tmax %.15g s is not a whole multiple of dt %.15g s (ratio %.15g)",
                              tmax, dt, r);
     *n = (size_t)k + 1;
     return TF_OK;
@@ -123,7 +123,7 @@ int tf_timeresp_alloc(const tf_model *m, const tf_ss *ss, const tf_input *in, do
     if (in->kind == TF_INPUT_SINE &&
         (!isfinite(in->amp) || !(isfinite(in->freq_hz) && in->freq_hz > 0.0)))
         return tf_status_set(err, TF_EINPUT,
-                             "--sine: expected a finite amplitude and a frequency > 0 Hz, got "
+                             "sine input: expected a finite amplitude and a frequency > 0 Hz, got "
                              "%g, %g",
                              in->amp, in->freq_hz);
     na = in->kind == TF_INPUT_SINE ? n + 2 : n;

@@ -1,0 +1,92 @@
+/* cli.h: what the command line's files share: the parsed options, the job, the runners. */
+#ifndef TFGEN_CLI_H
+#define TFGEN_CLI_H
+
+#include <stdio.h>
+
+#include "tfgen/bode.h"
+#include "tfgen/equations.h"
+#include "tfgen/model.h"
+#include "tfgen/report.h"
+#include "tfgen/ss.h"
+#include "tfgen/tfreport.h"
+#include "tfgen/timeresp.h"
+
+#define EXIT_CHECK 1 /* a check (--check-paper) found a difference */
+#define EXIT_INPUT 2 /* usage, input or numerical error */
+
+/* The reports, one per run; R_BODE when none is given. */
+enum report {
+    R_BODE,
+    R_POLES,
+    R_ZEROS,
+    R_ZPK,
+    R_TF,
+    R_CHECK_PAPER,
+    R_PEAKS,
+    R_PAPER_PEAKS,
+    R_FIGURES,
+    R_RESPONSE,
+    R_RESPONSE_PEAKS,
+    R_EQUATIONS,
+    R_SWEEP,
+    R_MODES,
+    R_IMPULSE,
+    R_SINE,
+    R_COUNT
+};
+
+struct opts {
+    const char *model_path; /* NULL: the built-in paper model */
+    const char *outputs;    /* comma-separated names; NULL: the model's output line */
+    const char *out_path;   /* -o FILE; NULL: standard output */
+    const char **sets;      /* --set NAME=VALUE, in order */
+    size_t n_sets;
+    tf_quantity quantity;
+    int quantity_all; /* --quantity all (time responses): disp, vel and acc */
+    tf_format format;
+    tf_grid grid;            /* --fmin, --fmax, --points, --rad */
+    int fmin_set, fmax_set;  /* given (peaks and figures: else automatic) */
+    const char *figures_dir; /* --figures[=DIR] or --figures DIR; NULL: plots */
+    int damped;              /* --modes --damped: the damped modes from the poles */
+    tf_input sine;           /* --sine AMP[,HZ] */
+    double tmax, dt;         /* time responses: last sample and step, s */
+    enum report report;
+    int digits;           /* --digits N for --tf text; 0: the style's default */
+    tf_tf_style tf_style; /* --tf-style paper|matlab|latex */
+    const char *response; /* --response / --response-peaks LIST */
+    tf_eq_style eq_style; /* --equations[=text|latex] */
+    const char *sweep;    /* --sweep NAME=FROM:TO:N[:log] */
+    const char *plot_dir; /* --plot DIR (--response, --sweep) */
+};
+
+/* What every report works from, built once from the options. */
+struct job {
+    tf_model *model;
+    size_t *out; /* selected output masses */
+    size_t p;
+    tf_ss *ss;
+};
+
+/* options.c: fills o from argv, or returns a usage error (one line in
+ * err); *exit_now is set when --help or --version has been answered.
+ * o->sets is allocated (free it) whatever the result. */
+int cli_parse(int argc, char **argv, struct opts *o, int *exit_now, char *err);
+
+/* The option that chooses report r ("--bode", ...). */
+const char *cli_report_name(enum report r);
+
+/* job.c: checks the option values that only make sense together (grid,
+ * time span), loads the model with its --set overrides, selects the
+ * outputs and builds the state space.  free_job frees what it built. */
+int cli_load_job(const struct opts *o, struct job *j, char *err);
+void cli_free_job(struct job *j);
+
+/* The name of output k. */
+const char *cli_out_name(const struct job *j, size_t k);
+
+/* run.c: runs the chosen report into fp; returns a status, or -1 for a
+ * failed check (--check-paper). */
+int cli_run(const struct opts *o, struct job *j, FILE *fp, char *err);
+
+#endif

@@ -1,0 +1,221 @@
+/* job.c: from the options to what every report works from: model, outputs, state space. */
+#define _POSIX_C_SOURCE 200809L
+#include "cli.h"
+#include "tfgen/peaks.h"
+#include "tfgen/status.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* The reports that search peaks or draw figures on a grid with detail. */
+static int needs_two_points(enum report r)
+{
+    return r == R_PEAKS || r == R_PAPER_PEAKS || r == R_FIGURES || r == R_RESPONSE_PEAKS ||
+           r == R_SWEEP;
+}
+
+/* The frequency grid as given: the library says what is wrong in terms of
+ * frequencies, the command line in terms of its options.  An end the peak
+ * search and the figures choose by themselves is not checked here. */
+static int check_grid(const struct opts *o, char *err)
+{
+    const tf_grid *g = &o->grid;
+    int automatic = o->report == R_PEAKS || o->report == R_PAPER_PEAKS || o->report == R_FIGURES;
+    int lo = !automatic || o->fmin_set, hi = !automatic || o->fmax_set;
+
+    if (lo && !(isfinite(g->fmin_hz) && g->fmin_hz > 0.0))
+        return tf_status_set(err, TF_EINPUT, "--fmin %g: frequencies must be finite and > 0",
+                             g->fmin_hz);
+    if (hi && !(isfinite(g->fmax_hz) && g->fmax_hz > 0.0))
+        return tf_status_set(err, TF_EINPUT, "--fmax %g: frequencies must be finite and > 0",
+                             g->fmax_hz);
+    if (lo && hi && g->fmax_hz < g->fmin_hz)
+        return tf_status_set(err, TF_EINPUT, "--fmax %g is below --fmin %g", g->fmax_hz,
+                             g->fmin_hz);
+    if (g->points == 0 || g->points > TF_MAX_POINTS)
+        return tf_status_set(err, TF_EINPUT, "--points must be 1 to %u, got %zu",
+                             (unsigned)TF_MAX_POINTS, g->points);
+    if (g->points < 2 && needs_two_points(o->report))
+        return tf_status_set(err, TF_EINPUT,
+                             "--points %zu: a peak search or a figure needs at least 2 frequencies",
+                             g->points);
+    return TF_OK;
+}
+
+/* The time span of --impulse, --sine and --figures: the simple cases in
+ * the options' words, the rest (a whole multiple, the sample limit) as the
+ * library words it, after the options' names. */
+static int check_time(const struct opts *o, char *err)
+{
+    char inner[TF_ERRLEN];
+    size_t n;
+    int rc;
+
+    if (o->report != R_IMPULSE && o->report != R_SINE && o->report != R_FIGURES)
+        return TF_OK;
+    if (!(o->dt > 0.0))
+        return tf_status_set(err, TF_EINPUT, "--dt: expected a time step > 0, got %g", o->dt);
+    if (!(o->tmax > 0.0))
+        return tf_status_set(err, TF_EINPUT, "--tmax: expected a time > 0, got %g", o->tmax);
+    if ((rc = tf_timeresp_samples(o->tmax, o->dt, &n, inner)) != TF_OK)
+        return tf_status_set(err, rc, "--tmax/--dt: %s", inner);
+    return TF_OK;
+}
+
+/* The values of options that only make sense together. */
+static int check_values(const struct opts *o, char *err)
+{
+    int rc;
+
+    if (o->report == R_POLES || o->report == R_ZEROS || o->report == R_ZPK ||
+        o->report == R_CHECK_PAPER || o->report == R_MODES || o->report == R_EQUATIONS ||
+        o->report == R_IMPULSE || o->report == R_SINE)
+        rc = TF_OK;
+    else
+        rc = check_grid(o, err);
+    return rc == TF_OK ? check_time(o, err) : rc;
+}
+
+/* Resolves the --output list (or the model's output line) to mass indices
+ * and refuses masses that no link path joins to the force mass. */
+static int select_outputs(const struct opts *o, struct job *j, char *err)
+{
+    const tf_model *m = j->model;
+    unsigned char *reach = malloc(m->n_mass);
+    char names[400];
+    int rc = TF_OK;
+    size_t i, k;
+
+    j->out = malloc(m->n_mass * sizeof *j->out);
+    if (reach == NULL || j->out == NULL) {
+        free(reach);
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    }
+    j->p = 0;
+    if (o->outputs == NULL) {
+        memcpy(j->out, m->output, m->n_output * sizeof *j->out);
+        j->p = m->n_output;
+    } else {
+        const char *s = o->outputs;
+
+        while (rc == TF_OK) {
+            const char *e = strchr(s, ',');
+            size_t len = e ? (size_t)(e - s) : strlen(s);
+            char name[TF_NAMELEN];
+            size_t idx;
+
+            if (len == 0 || len >= TF_NAMELEN) {
+                rc = tf_status_set(err, TF_EINPUT, "--output: bad list '%s'", o->outputs);
+                break;
+            }
+            memcpy(name, s, len);
+            name[len] = '\0';
+            if (tf_model_find_mass(m, name, &idx) != TF_OK) {
+                tf_model_mass_list(m, names, sizeof names);
+                rc = tf_status_set(err, TF_EINPUT, "--output: unknown mass '%s' (valid: %s)", name,
+                                   names);
+                break;
+            }
+            for (k = 0; k < j->p; k++)
+                if (j->out[k] == idx)
+                    break;
+            if (k < j->p) {
+                rc = tf_status_set(err, TF_EINPUT, "--output: '%s' listed twice", name);
+                break;
+            }
+            if (j->p == m->n_mass)
+                break;
+            j->out[j->p++] = idx;
+            if (e == NULL)
+                break;
+            s = e + 1;
+        }
+    }
+    if (rc == TF_OK) {
+        tf_model_reach(m, m->force, reach);
+        for (i = 0; i < j->p; i++) {
+            char where[300];
+
+            if (reach[j->out[i]])
+                continue;
+            if (o->outputs)
+                snprintf(where, sizeof where, "--output");
+            else
+                snprintf(where, sizeof where, "%s:%u", m->source, m->output_line);
+            rc = tf_status_set(err, TF_EINPUT,
+                               "%s: output '%s' is not joined to the force mass '%s' by any "
+                               "link: its response is identically zero",
+                               where, m->mass[j->out[i]].name, m->mass[m->force].name);
+            break;
+        }
+    }
+    free(reach);
+    return rc;
+}
+
+/* Warns (stderr) about masses that the force cannot move. */
+static void warn_unreached(const tf_model *m)
+{
+    unsigned char *reach = malloc(m->n_mass);
+    size_t i, count = 0;
+
+    if (reach == NULL)
+        return;
+    tf_model_reach(m, m->force, reach);
+    for (i = 0; i < m->n_mass; i++)
+        if (!reach[i]) {
+            if (count++ == 0)
+                fprintf(stderr,
+                        "tfgen: note: %s: not joined to the force mass '%s', so not moved "
+                        "by it:",
+                        m->source, m->mass[m->force].name);
+            fprintf(stderr, " %s", m->mass[i].name);
+        }
+    if (count)
+        fputc('\n', stderr);
+    free(reach);
+}
+
+int cli_load_job(const struct opts *o, struct job *j, char *err)
+{
+    size_t i;
+    int rc;
+
+    memset(j, 0, sizeof *j);
+    if ((rc = check_values(o, err)) != TF_OK)
+        return rc;
+    rc = o->model_path ? tf_model_read(o->model_path, &j->model, err)
+                       : tf_model_builtin(&j->model, err);
+    if (rc != TF_OK)
+        return rc;
+    for (i = 0; i < o->n_sets; i++)
+        if ((rc = tf_model_set(j->model, o->sets[i], err)) != TF_OK)
+            return rc;
+    if ((rc = select_outputs(o, j, err)) != TF_OK)
+        return rc;
+    warn_unreached(j->model);
+    /* Reports name their model by its source: say what --set changed, now
+     * that no message needs the bare file name for FILE:LINE any more. */
+    for (i = 0; i < o->n_sets; i++) {
+        char *src = j->model->source;
+        size_t used = strlen(src), room = sizeof j->model->source - used;
+
+        if ((size_t)snprintf(src + used, room, "%s--set %s", i ? ", " : " with ", o->sets[i]) >=
+            room)
+            strcpy(src + sizeof j->model->source - 4, "...");
+    }
+    return tf_ss_build(j->model, j->out, j->p, &j->ss, err);
+}
+
+void cli_free_job(struct job *j)
+{
+    tf_ss_free(j->ss);
+    free(j->out);
+    tf_model_free(j->model);
+}
+
+const char *cli_out_name(const struct job *j, size_t k)
+{
+    return j->model->mass[j->out[k]].name;
+}

@@ -1,0 +1,361 @@
+/* run.c: each report: compute with the library, then write the table or the figures. */
+#define _POSIX_C_SOURCE 200809L
+#include "cli.h"
+#include "tfgen/bigmem.h"
+#include "tfgen/bode.h"
+#include "tfgen/figures.h"
+#include "tfgen/freqresp.h"
+#include "tfgen/modes.h"
+#include "tfgen/paper.h"
+#include "tfgen/peaks.h"
+#include "tfgen/printed.h"
+#include "tfgen/quantity.h"
+#include "tfgen/response.h"
+#include "tfgen/status.h"
+#include "tfgen/sweep.h"
+#include "tfgen/timefig.h"
+#include "tfgen/zpk.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Puts the option's spelling before a library message: "--sweep" and
+ * "link.L.k=1:2: N must be 1 to 100000" make "--sweep link.L.k=1:2: ...". */
+static int prefixed(int rc, const char *opt, const char *sep, char *err)
+{
+    char inner[TF_ERRLEN];
+
+    if (rc == TF_OK || rc == -1)
+        return rc;
+    memcpy(inner, err, sizeof inner);
+    return tf_status_set(err, rc, "%s%s%s", opt, sep, inner);
+}
+
+/* The Bode table: frequency, then gain (dB) and unwrapped phase per output
+ * (bode.h).  Every frequency is evaluated before the first row is written,
+ * so a numerical error leaves no partial table behind. */
+static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    size_t nf = o->grid.points, p = j->p, ncol = 1 + 2 * p, k, r;
+    double *f = tf_bigmem_alloc(nf * sizeof *f), *w = tf_bigmem_alloc(nf * sizeof *w);
+    double *table = tf_bigmem_alloc(nf * ncol * sizeof *table);
+    tf_column *cols = malloc(ncol * sizeof *cols);
+    char(*names)[TF_NAMELEN + 16] = malloc(ncol * sizeof *names);
+    const char **outs = malloc(p * sizeof *outs);
+    tf_bode *bd = NULL;
+    tf_table *t = NULL;
+    int rc;
+
+    if (!f || !w || !table || !cols || !names || !outs) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nf);
+        goto done;
+    }
+    if ((rc = tf_freqresp_grid(o->grid.fmin_hz, o->grid.fmax_hz, nf, f, err)) != TF_OK)
+        goto done;
+    for (r = 0; r < nf; r++) {
+        w[r] = 2.0 * M_PI * f[r];
+        table[r * ncol] = o->grid.rad ? w[r] : f[r];
+    }
+    for (k = 0; k < p; k++)
+        outs[k] = cli_out_name(j, k);
+    /* The factored form, checked against the Hessenberg solve on the grid's
+     * range, gives the response and the continuous reference phase; without
+     * it the phase is unwrapped point to point. */
+    if ((rc = tf_bode_alloc(j->ss, o->quantity, w[0], w[nf - 1], TF_BODE_FAST, outs, &bd, err)) !=
+        TF_OK)
+        goto done;
+    if (!tf_bode_anchored(bd))
+        fprintf(stderr, "tfgen: note: %s; phase unwrapped from the lowest frequency\n",
+                tf_bode_note(bd));
+    if ((rc = tf_bode_eval(bd, w, nf, table + 1, ncol, err)) != TF_OK)
+        goto done;
+    cols[0].name = o->grid.rad ? "freq_rad_s" : "freq_hz";
+    cols[0].type = TF_COL_NUM;
+    for (k = 0; k < p; k++) {
+        snprintf(names[1 + 2 * k], sizeof names[0], "%s_mag_db", cli_out_name(j, k));
+        snprintf(names[2 + 2 * k], sizeof names[0], "%s_phase_deg", cli_out_name(j, k));
+        cols[1 + 2 * k].name = names[1 + 2 * k];
+        cols[2 + 2 * k].name = names[2 + 2 * k];
+        cols[1 + 2 * k].type = cols[2 + 2 * k].type = TF_COL_NUM;
+    }
+    if ((rc = tf_table_begin(fp, o->format, "bode", cols, ncol, &t, err)) != TF_OK)
+        goto done;
+    tf_table_note(t, "model %s; force at '%s'; %s response to the force, in %s", j->model->source,
+                  j->model->mass[j->model->force].name, tf_quantity_name(o->quantity),
+                  tf_quantity_per_force(o->quantity));
+    tf_table_note(t,
+                  "%zu frequencies from %g Hz to %g Hz, log-spaced; gain in dB, phase in "
+                  "degrees (unwrapped, anchored at the low-frequency asymptote)",
+                  nf, o->grid.fmin_hz, o->grid.fmax_hz);
+    tf_table_note(t, "%s", tf_bode_note(bd));
+    rc = tf_table_numeric_rows(t, table, nf, err);
+    rc = tf_table_close(t, rc, err);
+done:
+    tf_bode_free(bd);
+    tf_bigmem_free(f);
+    tf_bigmem_free(w);
+    tf_bigmem_free(table);
+    free(cols);
+    free(names);
+    free(outs);
+    return rc;
+}
+
+/* Resonance peaks (peaks.h); --fmin/--fmax only when given, else automatic. */
+static int run_peaks(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    tf_peaks_opts po;
+
+    po.quantity = o->quantity;
+    po.fmin_hz = o->fmin_set ? o->grid.fmin_hz : 0.0;
+    po.fmax_hz = o->fmax_set ? o->grid.fmax_hz : 0.0;
+    po.points = o->grid.points;
+    po.format = o->format;
+    return tf_peaks_report(fp, j->model, j->ss, &po, err);
+}
+
+/* --poles, --zeros, --zpk and --tf: the factored and the coefficient forms. */
+static int run_tf(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    const char **names = malloc(j->p * sizeof *names);
+    const char *src = j->model->source;
+    double *f = NULL, *w = NULL, worst = 0.0;
+    tf_zpk *z = NULL;
+    size_t i, nf = o->grid.points;
+    int rc, digits = o->digits ? o->digits : o->tf_style == TF_STYLE_MATLAB ? 17 : 4;
+
+    if (names == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    for (i = 0; i < j->p; i++)
+        names[i] = cli_out_name(j, i);
+    if ((rc = tf_zpk_build(j->ss, o->quantity, &z, err)) != TF_OK)
+        goto done;
+    if (o->report == R_POLES) {
+        rc = tf_tfreport_poles(fp, o->format, z, src, err);
+    } else if (o->report == R_ZEROS) {
+        rc = tf_tfreport_zeros(fp, o->format, z, names, src, err);
+    } else if (o->report == R_ZPK) {
+        rc = tf_tfreport_zpk(fp, o->format, z, names, src, err);
+    } else {
+        /* The self-check runs on the Bode grid (--fmin, --fmax, --points). */
+        f = malloc(nf * sizeof *f);
+        w = malloc(nf * sizeof *w);
+        if (f == NULL || w == NULL) {
+            rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nf);
+            goto done;
+        }
+        if ((rc = tf_freqresp_grid(o->grid.fmin_hz, o->grid.fmax_hz, nf, f, err)) != TF_OK)
+            goto done;
+        for (i = 0; i < nf; i++)
+            w[i] = 2.0 * M_PI * f[i];
+        rc = tf_tfreport_tf(fp, o->format, o->tf_style, digits, j->ss, z, names, src, w, nf, &worst,
+                            err);
+        if (rc == TF_OK && worst > TF_COEFF_WARN)
+            fprintf(stderr,
+                    "tfgen: warning: the coefficient form is ill-conditioned for this "
+                    "model (self-check error %.2g > %.0g); use --zpk\n",
+                    worst, TF_COEFF_WARN);
+        else if (rc == TF_OK && (o->format == TF_FMT_TSV || o->format == TF_FMT_CSV))
+            fprintf(stderr,
+                    "tfgen: note: self-check: the coefficient form reproduces the "
+                    "state-space response to %.2g\n",
+                    worst);
+    }
+done:
+    tf_zpk_free(z);
+    free(names);
+    free(f);
+    free(w);
+    return rc;
+}
+
+/* --check-paper: -1 (exit status 1) when a printed coefficient differs. */
+static int run_check_paper(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    char summary[200];
+    size_t differ = 0;
+    int rc;
+
+    if (o->quantity != TF_DISP)
+        return tf_status_set(err, TF_EINPUT,
+                             "--check-paper: the paper prints displacement "
+                             "transfer functions; drop --quantity");
+    rc = tf_tfreport_check_paper(fp, o->format, j->model, summary, sizeof summary, &differ, err);
+    if (rc != TF_OK)
+        return rc;
+    if (differ > 0) {
+        fprintf(stderr, "tfgen: check-paper failed: %s (rows with status 'differ')\n", summary);
+        return -1;
+    }
+    if (o->format == TF_FMT_TSV || o->format == TF_FMT_CSV)
+        fprintf(stderr, "tfgen: %s\n", summary);
+    return TF_OK;
+}
+
+/* Biodynamic response functions (response.h) of the model on the --fmin/--fmax
+ * grid; the transmissibility goes to each selected output. */
+static int run_response(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    tf_response_opts ro;
+    int rc;
+
+    memset(&ro, 0, sizeof ro);
+    if ((rc = tf_response_parse_list(o->response, ro.kind, &ro.nkind, err)) != TF_OK)
+        return prefixed(rc, cli_report_name(o->report), ": ", err);
+    ro.fmin_hz = o->grid.fmin_hz;
+    ro.fmax_hz = o->grid.fmax_hz;
+    ro.points = o->grid.points;
+    ro.rad = o->grid.rad;
+    ro.format = o->format;
+    ro.plot_dir = o->plot_dir;
+    if (o->report == R_RESPONSE_PEAKS)
+        return tf_response_peaks_report(fp, j->model, j->out, j->p, &ro, err);
+    return tf_response_report(fp, j->model, j->out, j->p, &ro, err);
+}
+
+/* Peaks of the model beside those of the printed coefficients (printed.h). */
+static int run_paper_peaks(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    tf_peaks_opts po;
+    tf_paper *pp = NULL;
+    int rc;
+
+    po.quantity = o->quantity;
+    po.fmin_hz = o->fmin_set ? o->grid.fmin_hz : 0.0;
+    po.fmax_hz = o->fmax_set ? o->grid.fmax_hz : 0.0;
+    po.points = o->grid.points;
+    po.format = o->format;
+    if ((rc = tf_paper_builtin(&pp, err)) == TF_OK)
+        rc = tf_printed_report(fp, j->model, j->ss, pp, &po, err);
+    if (rc == TF_EINPUT)
+        rc = prefixed(rc, "--paper-peaks", ": ", err);
+    tf_paper_free(pp);
+    return rc;
+}
+
+/* Figures 20-23 as gnuplot scripts and data (figures.h); says how to render. */
+static int run_figures(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    const char *dir = o->figures_dir ? o->figures_dir : "plots";
+    tf_figures_opts fo;
+    tf_timefig_opts to;
+    tf_gpfiles *fs = NULL;
+    tf_paper *pp = NULL;
+    size_t n = 0;
+    int rc;
+
+    fo.quantity = o->quantity;
+    fo.fmin_hz = o->fmin_set ? o->grid.fmin_hz : 0.0;
+    fo.fmax_hz = o->fmax_set ? o->grid.fmax_hz : 0.0;
+    fo.points = o->grid.points;
+    to.tmax = o->tmax;
+    to.dt = o->dt;
+    to.sine = o->sine;
+    /* The time span is checked before any figure file is written. */
+    if ((rc = tf_timeresp_samples(o->tmax, o->dt, &n, err)) != TF_OK)
+        return rc;
+    if ((rc = tf_paper_builtin(&pp, err)) != TF_OK)
+        return rc;
+    fo.paper = pp;
+    /* Figures 20-23, then 32-43 and the mode shapes (timefig.h), all renamed
+     * into place together: a run that fails leaves none of them. */
+    if ((rc = tf_gpfiles_alloc(dir, &fs, err)) == TF_OK &&
+        (rc = tf_figures_write(fs, j->model, j->ss, &fo, err)) == TF_OK &&
+        (rc = tf_timefig_write(fs, j->model, j->out, j->p, &to, err)) == TF_OK) {
+        n = tf_gpfiles_count(fs);
+        rc = tf_gpfiles_commit(fs, err);
+        fs = NULL;
+    }
+    tf_gpfiles_abort(fs);
+    tf_paper_free(pp);
+    if (rc == TF_OK)
+        fprintf(fp,
+                "tfgen: %zu files written to %s/; render with: cd %s && gnuplot "
+                "fig20_bode.gp (term=\"pdfcairo\" or \"svg\" via gnuplot -e)\n",
+                n, dir, dir);
+    return rc;
+}
+
+/* --modes: the undamped modes, or with --damped the damped modes (modes.h). */
+static int run_modes(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    tf_modes *md = NULL;
+    int rc;
+
+    if (o->damped)
+        return tf_modes_write_damped(fp, o->format, j->model, j->ss, err);
+    if ((rc = tf_modes_build(j->model, j->ss, &md, err)) == TF_OK)
+        rc = tf_modes_write(fp, o->format, j->model, md, err);
+    tf_modes_free(md);
+    return rc;
+}
+
+/* --impulse, --sine: the outputs at t = 0, dt, ..., tmax (timeresp.h). */
+static int run_time(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    tf_input in = o->sine;
+    size_t ns;
+    int rc;
+
+    in.kind = o->report == R_SINE ? TF_INPUT_SINE : TF_INPUT_IMPULSE;
+    if ((rc = tf_timeresp_samples(o->tmax, o->dt, &ns, err)) != TF_OK)
+        return rc;
+    return tf_timeresp_write(fp, o->format, j->model, j->ss, &in, o->tmax, ns,
+                             o->quantity_all ? TF_TIME_ALL_QUANTITIES : 1u << o->quantity, err);
+}
+
+/* --sweep: the peaks of each output at every value of one parameter (sweep.h),
+ * searched on the --fmin/--fmax grid. */
+static int run_sweep(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    tf_sweep_opts so;
+    int rc;
+
+    memset(&so, 0, sizeof so);
+    if ((rc = tf_sweep_parse(o->sweep, &so.spec, err)) != TF_OK)
+        return prefixed(rc, "--sweep", " ", err);
+    so.quantity = o->quantity;
+    so.fmin_hz = o->grid.fmin_hz;
+    so.fmax_hz = o->grid.fmax_hz;
+    so.points = o->grid.points;
+    so.format = o->format;
+    so.plot_dir = o->plot_dir;
+    rc = tf_sweep_report(fp, j->model, j->out, j->p, &so, err);
+    /* A value that failed is named by the parameter and value. */
+    if (rc != TF_OK && strncmp(err, so.spec.name, strlen(so.spec.name)) == 0)
+        rc = prefixed(rc, "--sweep", " ", err);
+    return rc;
+}
+
+static int run_equations(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    return tf_equations_write(fp, j->model, o->eq_style, err);
+}
+
+typedef int (*runner)(const struct opts *o, struct job *j, FILE *fp, char *err);
+
+/* The runner of each report, in enum report's order. */
+static const runner runners[R_COUNT] = {
+    [R_BODE] = run_bode,
+    [R_POLES] = run_tf,
+    [R_ZEROS] = run_tf,
+    [R_ZPK] = run_tf,
+    [R_TF] = run_tf,
+    [R_CHECK_PAPER] = run_check_paper,
+    [R_PEAKS] = run_peaks,
+    [R_PAPER_PEAKS] = run_paper_peaks,
+    [R_FIGURES] = run_figures,
+    [R_RESPONSE] = run_response,
+    [R_RESPONSE_PEAKS] = run_response,
+    [R_EQUATIONS] = run_equations,
+    [R_SWEEP] = run_sweep,
+    [R_MODES] = run_modes,
+    [R_IMPULSE] = run_time,
+    [R_SINE] = run_time,
+};
+
+int cli_run(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    return runners[o->report](o, j, fp, err);
+}
