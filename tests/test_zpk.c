@@ -3,6 +3,7 @@
 
 #include "tfgen/paper.h"
 #include "tfgen/poly.h"
+#include "tfgen/polyfmt.h"
 #include "tfgen/ss.h"
 #include "tfgen/zpk.h"
 

@@ -5,10 +5,7 @@
 #include <complex.h>
 #include <stddef.h>
 
-#include <stdio.h>
-
 #include "tfgen/model.h"
-#include "tfgen/report.h"
 #include "tfgen/ss.h"
 
 /*
@@ -75,17 +72,5 @@ typedef struct {
  * entries) is new; the caller frees it with free().
  */
 int tf_modes_damped(const tf_ss *ss, tf_damped_mode **out, size_t *count, char *err);
-
-/*
- * The --modes report on fp: columns mode (1-based), f_hz, wn_rad_s, then
- * one column per mass (its name) holding the shape; notes give the
- * normalisation, the rigid-body modes and the modal masses.
- */
-int tf_modes_write(FILE *fp, tf_format fmt, const tf_model *m, const tf_modes *md, char *err);
-
-/* The --modes --damped report on fp: columns mode, f_hz (wn / 2 pi),
- * wn_rad_s, zeta (missing for a rigid-body mode), fd_hz (wd / 2 pi),
- * wd_rad_s, one row per entry of tf_modes_damped. */
-int tf_modes_write_damped(FILE *fp, tf_format fmt, const tf_model *m, const tf_ss *ss, char *err);
 
 #endif

@@ -5,11 +5,9 @@
 #include <complex.h>
 #include <stddef.h>
 
-#include <stdio.h>
-
 #include "tfgen/freqresp.h"
 #include "tfgen/model.h"
-#include "tfgen/report.h"
+#include "tfgen/bode.h"
 #include "tfgen/ss.h"
 #include "tfgen/zpk.h"
 
@@ -116,22 +114,42 @@ int tf_peaks_range(const tf_zpk *z, double fmin_hz, double fmax_hz, double *wmin
 int tf_peaks_grid(const tf_zpk *z, double wmin, double wmax, size_t npts, double **w, size_t *nw,
                   char *err);
 
-/* What the --peaks report works from. */
+/* The pole nearest to a peak (tf_peaks_nearest_pole): found is 0 when the
+ * model has no candidate pole, and then pole and zeta mean nothing. */
 typedef struct {
-    tf_quantity quantity;
-    double fmin_hz, fmax_hz; /* range ends; 0: automatic (tf_peaks_range) */
-    size_t points;           /* core grid size before detail */
-    tf_format format;
-} tf_peaks_opts;
+    int found;
+    double complex pole; /* rad/s */
+    double zeta;         /* -Re p / |p| */
+} tf_peak_pole;
 
 /*
- * Writes the --peaks table of the state space ss of model m to fp (not
- * owned): one row per peak of every output, columns output, f_hz, mag_db,
- * w_rad_s, pole_re, pole_im (rad/s), pole_fd_hz (the nearest pole's damped
- * frequency Im p / 2 pi) and pole_zeta; an output without a peak in range
- * gets a note.
+ * The peaks of every output of a state space: the range (tf_peaks_range
+ * from the grid's ends, 0 for automatic), the grid searched (points
+ * log-spaced plus detail, tf_peaks_grid) and, per output k, npeak[k]
+ * peaks (peak[k], increasing frequency; NULL when none) with their nearest
+ * poles (pole[k]).  Free with tf_peaks_set_free.
  */
-int tf_peaks_report(FILE *fp, const tf_model *m, const tf_ss *ss, const tf_peaks_opts *o,
-                    char *err);
+typedef struct {
+    size_t p;
+    double wmin, wmax; /* the range searched, rad/s */
+    size_t points;     /* log-spaced frequencies before detail */
+    double *w;         /* nw frequencies, rad/s */
+    size_t nw;
+    tf_peak **peak;
+    tf_peak_pole **pole;
+    size_t *npeak;
+} tf_peaks_set;
+
+/*
+ * Finds the peaks of every output of ss for quantity q on the grid of g
+ * (fmin_hz, fmax_hz: 0 for automatic; points; rad is not used), whose
+ * range, detail and nearest poles come from the zpk z of ss.  names[k]
+ * names output k in messages (NULL: "output 1", ...).  *out is new.
+ */
+int tf_peaks_search(const tf_ss *ss, const tf_zpk *z, tf_quantity q, const tf_grid *g,
+                    const char *const *names, tf_peaks_set **out, char *err);
+
+/* Frees a peak set; NULL is a no-op. */
+void tf_peaks_set_free(tf_peaks_set *s);
 
 #endif

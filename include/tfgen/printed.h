@@ -4,8 +4,8 @@
 
 #include <complex.h>
 #include <stddef.h>
-#include <stdio.h>
 
+#include "tfgen/bode.h"
 #include "tfgen/model.h"
 #include "tfgen/paper.h"
 #include "tfgen/peaks.h"
@@ -54,18 +54,34 @@ typedef struct {
 int tf_printed_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err);
 
 /*
- * The --paper-peaks table: per output of ss that the paper prints, the
- * peaks of the model (source "model") and of the printed form ("printed"),
- * refined alike, on one grid (the peaks grid with detail around the
- * model's poles and the printed denominator's roots).  Columns: output,
- * source, f_hz, mag_db, w_rad_s, max_dev_db (the largest |gain difference|
- * of printed and model over the grid, on printed rows), max_dev_f_hz (where),
- * den_rhp_roots and den_max_re (the printed denominator's roots in the
- * closed right half plane and the largest real part).  A source without a
- * peak gets a row with f_hz and mag_db missing.  TF_EINPUT when no output
- * has a printed form.
+ * The model's peaks beside those of the printed forms: per output k of ss
+ * that the paper prints (pt[k] not NULL; names[k] matched to the paper's
+ * output names), the peaks of the model (peak[0][k], npeak[0][k]) and of
+ * the printed form (peak[1][k], npeak[1][k]) for quantity q, refined alike
+ * on one grid w[0..nw) (the peaks grid of grid's range, with detail around
+ * the model's poles and the printed denominators' roots), the largest
+ * |gain difference| dev_db[k] (dB) and where (dev_w[k], rad/s), and the
+ * printed denominator's roots in the closed right half plane (den_rhp[k]
+ * of den_degree[k]; largest real part den_max_re[k]).  TF_EINPUT when no
+ * output has a printed form.  *out is new; free it with tf_printed_cmp_free.
  */
-int tf_printed_report(FILE *fp, const tf_model *m, const tf_ss *ss, const tf_paper *pp,
-                      const tf_peaks_opts *o, char *err);
+typedef struct {
+    size_t p;
+    tf_printed **pt;
+    int *figure;        /* the paper's figure of each printed form, or 0 */
+    size_t *den_degree; /* the printed denominator's degree */
+    double *w, wmin, wmax;
+    size_t nw;
+    tf_peak **peak[2]; /* [0] the model, [1] the printed form */
+    size_t *npeak[2];
+    double *dev_db, *dev_w, *den_max_re;
+    long *den_rhp;
+} tf_printed_cmp;
+
+int tf_printed_compare(const tf_ss *ss, const tf_paper *pp, const char *const *names, tf_quantity q,
+                       const tf_grid *grid, tf_printed_cmp **out, char *err);
+
+/* Frees a comparison; NULL is a no-op. */
+void tf_printed_cmp_free(tf_printed_cmp *c);
 
 #endif

@@ -79,4 +79,16 @@ int tf_format_parse(const char *name, tf_format *fmt);
  * bytes); returns the length.  Missing values are the caller's business. */
 int tf_report_num17(char *buf, double v);
 
+/* Formats v with the fewest significant digits (1 to 17) that read back
+ * to the same double into buf (len bytes, 32 are enough), as "%.*g":
+ * 0.005 and 0.1 as written, not 0.0050000000000000001.  Returns the
+ * length written. */
+int tf_report_shortest(char *buf, size_t len, double v);
+
+/* Formats v with the fewest significant digits (1 to 17) that read back
+ * to the same double into buf (len bytes, 32 are enough), as "%.*g":
+ * 0.005 and 0.1 as written, not 0.0050000000000000001.  Returns the
+ * length written. */
+int tf_report_shortest(char *buf, size_t len, double v);
+
 #endif

@@ -3,10 +3,8 @@
 #define TFGEN_TIMERESP_H
 
 #include <stddef.h>
-#include <stdio.h>
 
 #include "tfgen/model.h"
-#include "tfgen/report.h"
 #include "tfgen/ss.h"
 
 /*
@@ -89,13 +87,5 @@ int tf_timeresp_next(tf_timeresp *w, double *t, double *force, double *y, char *
 
 /* Bits of a quantity selection: (1u << TF_DISP) | (1u << TF_VEL) | ... */
 #define TF_TIME_ALL_QUANTITIES 7u
-
-/*
- * The --impulse / --sine report on fp: ns samples from 0 to tmax; columns
- * t_s, then for each output of ss (names from m) and each quantity in
- * qmask, in the order disp, vel, acc: <out>_disp, <out>_vel, <out>_acc.
- */
-int tf_timeresp_write(FILE *fp, tf_format fmt, const tf_model *m, const tf_ss *ss,
-                      const tf_input *in, double tmax, size_t ns, unsigned qmask, char *err);
 
 #endif

@@ -63,7 +63,8 @@ struct opts {
 /* What every report works from, built once from the options. */
 struct job {
     tf_model *model;
-    size_t *out; /* selected output masses */
+    size_t *out;        /* selected output masses */
+    const char **names; /* their names (the model's strings) */
     size_t p;
     tf_ss *ss;
 };

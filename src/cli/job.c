@@ -195,6 +195,10 @@ int cli_load_job(const struct opts *o, struct job *j, char *err)
     if ((rc = select_outputs(o, j, err)) != TF_OK)
         return rc;
     warn_unreached(j->model);
+    if ((j->names = malloc((j->p ? j->p : 1) * sizeof *j->names)) == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    for (i = 0; i < j->p; i++)
+        j->names[i] = j->model->mass[j->out[i]].name;
     /* Reports name their model by its source: say what --set changed, now
      * that no message needs the bare file name for FILE:LINE any more. */
     for (i = 0; i < o->n_sets; i++) {
@@ -211,6 +215,7 @@ int cli_load_job(const struct opts *o, struct job *j, char *err)
 void cli_free_job(struct job *j)
 {
     tf_ss_free(j->ss);
+    free(j->names);
     free(j->out);
     tf_model_free(j->model);
 }

@@ -6,14 +6,18 @@
 #include "tfgen/figures.h"
 #include "tfgen/freqresp.h"
 #include "tfgen/modes.h"
+#include "tfgen/modesreport.h"
 #include "tfgen/paper.h"
 #include "tfgen/peaks.h"
+#include "tfgen/peaksreport.h"
 #include "tfgen/printed.h"
+#include "tfgen/printedreport.h"
 #include "tfgen/quantity.h"
 #include "tfgen/response.h"
 #include "tfgen/status.h"
 #include "tfgen/sweep.h"
 #include "tfgen/timefig.h"
+#include "tfgen/timereport.h"
 #include "tfgen/zpk.h"
 
 #include <math.h>
@@ -102,17 +106,32 @@ done:
     return rc;
 }
 
-/* Resonance peaks (peaks.h); --fmin/--fmax only when given, else automatic. */
+/* The grid of the reports that choose an end by themselves: an end not
+ * given is 0, automatic (tf_peaks_range). */
+static tf_grid auto_grid(const struct opts *o)
+{
+    tf_grid g = o->grid;
+
+    g.fmin_hz = o->fmin_set ? g.fmin_hz : 0.0;
+    g.fmax_hz = o->fmax_set ? g.fmax_hz : 0.0;
+    return g;
+}
+
+/* Resonance peaks (peaks.h), on the range and detail of the displacement's
+ * poles and zeros, with the nearest pole; the table (peaksreport.h). */
 static int run_peaks(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
-    tf_peaks_opts po;
+    tf_grid g = auto_grid(o);
+    tf_zpk *z = NULL;
+    tf_peaks_set *s = NULL;
+    int rc;
 
-    po.quantity = o->quantity;
-    po.fmin_hz = o->fmin_set ? o->grid.fmin_hz : 0.0;
-    po.fmax_hz = o->fmax_set ? o->grid.fmax_hz : 0.0;
-    po.points = o->grid.points;
-    po.format = o->format;
-    return tf_peaks_report(fp, j->model, j->ss, &po, err);
+    if ((rc = tf_zpk_build(j->ss, TF_DISP, &z, err)) == TF_OK &&
+        (rc = tf_peaks_search(j->ss, z, o->quantity, &g, j->names, &s, err)) == TF_OK)
+        rc = tf_peaksreport_write(fp, o->format, j->model, j->names, o->quantity, &g, s, err);
+    tf_peaks_set_free(s);
+    tf_zpk_free(z);
+    return rc;
 }
 
 /* --poles, --zeros, --zpk and --tf: the factored and the coefficient forms. */
@@ -214,22 +233,21 @@ static int run_response(const struct opts *o, struct job *j, FILE *fp, char *err
     return tf_response_report(fp, j->model, j->out, j->p, &ro, err);
 }
 
-/* Peaks of the model beside those of the printed coefficients (printed.h). */
+/* Peaks of the model beside those of the printed coefficients (printed.h),
+ * the table (printedreport.h). */
 static int run_paper_peaks(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
-    tf_peaks_opts po;
+    tf_grid g = auto_grid(o);
+    tf_printed_cmp *c = NULL;
     tf_paper *pp = NULL;
     int rc;
 
-    po.quantity = o->quantity;
-    po.fmin_hz = o->fmin_set ? o->grid.fmin_hz : 0.0;
-    po.fmax_hz = o->fmax_set ? o->grid.fmax_hz : 0.0;
-    po.points = o->grid.points;
-    po.format = o->format;
-    if ((rc = tf_paper_builtin(&pp, err)) == TF_OK)
-        rc = tf_printed_report(fp, j->model, j->ss, pp, &po, err);
+    if ((rc = tf_paper_builtin(&pp, err)) == TF_OK &&
+        (rc = tf_printed_compare(j->ss, pp, j->names, o->quantity, &g, &c, err)) == TF_OK)
+        rc = tf_printedreport_write(fp, o->format, j->model, j->names, o->quantity, c, err);
     if (rc == TF_EINPUT)
         rc = prefixed(rc, "--paper-peaks", ": ", err);
+    tf_printed_cmp_free(c);
     tf_paper_free(pp);
     return rc;
 }
@@ -280,29 +298,40 @@ static int run_figures(const struct opts *o, struct job *j, FILE *fp, char *err)
 /* --modes: the undamped modes, or with --damped the damped modes (modes.h). */
 static int run_modes(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
+    tf_damped_mode *dm = NULL;
     tf_modes *md = NULL;
+    size_t count = 0;
     int rc;
 
-    if (o->damped)
-        return tf_modes_write_damped(fp, o->format, j->model, j->ss, err);
+    if (o->damped) {
+        if ((rc = tf_modes_damped(j->ss, &dm, &count, err)) == TF_OK)
+            rc = tf_modesreport_damped(fp, o->format, j->model, j->ss, dm, count, err);
+        free(dm);
+        return rc;
+    }
     if ((rc = tf_modes_build(j->model, j->ss, &md, err)) == TF_OK)
-        rc = tf_modes_write(fp, o->format, j->model, md, err);
+        rc = tf_modesreport_write(fp, o->format, j->model, md, err);
     tf_modes_free(md);
     return rc;
 }
 
-/* --impulse, --sine: the outputs at t = 0, dt, ..., tmax (timeresp.h). */
+/* --impulse, --sine: the outputs at t = 0, dt, ..., tmax (timeresp.h),
+ * written as they are computed (timereport.h). */
 static int run_time(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
     tf_input in = o->sine;
+    tf_timeresp *w = NULL;
     size_t ns;
     int rc;
 
     in.kind = o->report == R_SINE ? TF_INPUT_SINE : TF_INPUT_IMPULSE;
-    if ((rc = tf_timeresp_samples(o->tmax, o->dt, &ns, err)) != TF_OK)
+    if ((rc = tf_timeresp_samples(o->tmax, o->dt, &ns, err)) != TF_OK ||
+        (rc = tf_timeresp_alloc(j->model, j->ss, &in, o->tmax, ns, &w, err)) != TF_OK)
         return rc;
-    return tf_timeresp_write(fp, o->format, j->model, j->ss, &in, o->tmax, ns,
+    rc = tf_timereport_write(fp, o->format, j->model, j->ss, &in, w, o->tmax, ns,
                              o->quantity_all ? TF_TIME_ALL_QUANTITIES : 1u << o->quantity, err);
+    tf_timeresp_free(w);
+    return rc;
 }
 
 /* --sweep: the peaks of each output at every value of one parameter (sweep.h),

@@ -516,97 +516,87 @@ done:
     return rc;
 }
 
-static const char *quantity_unit(tf_quantity q)
+void tf_peaks_set_free(tf_peaks_set *s)
 {
-    return q == TF_DISP ? "m/N" : q == TF_VEL ? "m/s/N" : "m/s^2/N";
+    size_t k;
+
+    if (s == NULL)
+        return;
+    for (k = 0; s->peak != NULL && k < s->p; k++)
+        free(s->peak[k]);
+    for (k = 0; s->pole != NULL && k < s->p; k++)
+        free(s->pole[k]);
+    free(s->peak);
+    free(s->pole);
+    free(s->npeak);
+    free(s->w);
+    free(s);
 }
 
-static const char *quantity_name(tf_quantity q)
+/* The nearest pole of every peak of output k (tf_peaks_nearest_pole). */
+static int match_poles(tf_peaks_set *s, const tf_zpk *z, size_t k, char *err)
 {
-    return q == TF_DISP ? "displacement" : q == TF_VEL ? "velocity" : "acceleration";
+    size_t i;
+
+    if (s->npeak[k] == 0)
+        return TF_OK;
+    if ((s->pole[k] = malloc(s->npeak[k] * sizeof *s->pole[k])) == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    for (i = 0; i < s->npeak[k]; i++) {
+        size_t j = tf_peaks_nearest_pole(z->pole, z->n, s->peak[k][i].omega);
+        tf_peak_pole *pp = &s->pole[k][i];
+
+        pp->found = j < z->n;
+        pp->pole = pp->found ? z->pole[j] : 0.0;
+        pp->zeta = pp->found ? tf_zpk_zeta(z->pole[j]) : NAN;
+    }
+    return TF_OK;
 }
 
-int tf_peaks_report(FILE *fp, const tf_model *m, const tf_ss *ss, const tf_peaks_opts *o, char *err)
+int tf_peaks_search(const tf_ss *ss, const tf_zpk *z, tf_quantity q, const tf_grid *g,
+                    const char *const *names, tf_peaks_set **out, char *err)
 {
-    static const tf_column cols[] = {{"output", TF_COL_STR},     {"f_hz", TF_COL_NUM},
-                                     {"mag_db", TF_COL_NUM},     {"w_rad_s", TF_COL_NUM},
-                                     {"pole_re", TF_COL_NUM},    {"pole_im", TF_COL_NUM},
-                                     {"pole_fd_hz", TF_COL_NUM}, {"pole_zeta", TF_COL_NUM}};
-    const size_t ncol = sizeof cols / sizeof cols[0];
-    tf_zpk *z = NULL;
-    tf_peaks_ss *g = NULL;
-    tf_table *t = NULL;
-    tf_peak **pk = calloc(ss->p, sizeof *pk);
-    size_t *np = calloc(ss->p, sizeof *np);
-    double *w = NULL, wmin, wmax;
-    size_t nw = 0, k, i;
-    tf_cell cells[8];
+    tf_peaks_set *s = calloc(1, sizeof *s);
+    tf_peaks_ss *gain = NULL;
+    size_t k;
     int rc;
 
-    memset(cells, 0, sizeof cells);
-    if (pk == NULL || np == NULL) {
+    *out = NULL;
+    if (s == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    s->p = ss->p;
+    s->points = g->points;
+    s->peak = calloc(ss->p, sizeof *s->peak);
+    s->pole = calloc(ss->p, sizeof *s->pole);
+    s->npeak = calloc(ss->p, sizeof *s->npeak);
+    if (s->peak == NULL || s->pole == NULL || s->npeak == NULL) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
     }
-    if ((rc = tf_zpk_build(ss, TF_DISP, &z, err)) != TF_OK ||
-        (rc = tf_peaks_range(z, o->fmin_hz, o->fmax_hz, &wmin, &wmax, err)) != TF_OK ||
-        (rc = tf_peaks_grid(z, wmin, wmax, o->points, &w, &nw, err)) != TF_OK ||
-        (rc = tf_peaks_ss_alloc(ss, o->quantity, &g, err)) != TF_OK)
+    if ((rc = tf_peaks_range(z, g->fmin_hz, g->fmax_hz, &s->wmin, &s->wmax, err)) != TF_OK ||
+        (rc = tf_peaks_grid(z, s->wmin, s->wmax, g->points, &s->w, &s->nw, err)) != TF_OK ||
+        (rc = tf_peaks_ss_alloc(ss, q, &gain, err)) != TF_OK)
         goto done;
-    /* Every peak is found before the table starts: an error leaves no half table. */
     for (k = 0; k < ss->p; k++) {
-        if ((rc = tf_peaks_find(tf_peaks_ss_gain, g, k, w, nw, &pk[k], &np[k], err)) != TF_OK) {
+        if ((rc = tf_peaks_find(tf_peaks_ss_gain, gain, k, s->w, s->nw, &s->peak[k], &s->npeak[k],
+                                err)) != TF_OK) {
             char inner[TF_ERRLEN];
 
             memcpy(inner, err, sizeof inner);
-            tf_status_set(err, rc, "output '%s': %s", m->mass[ss->output[k]].name, inner);
+            if (names != NULL)
+                tf_status_set(err, rc, "output '%s': %s", names[k], inner);
+            else
+                tf_status_set(err, rc, "output %zu: %s", k + 1, inner);
             goto done;
         }
+        if ((rc = match_poles(s, z, k, err)) != TF_OK)
+            goto done;
     }
-    if ((rc = tf_table_begin(fp, o->format, "peaks", cols, ncol, &t, err)) != TF_OK)
-        goto done;
-    tf_table_note(t, "model %s; force at '%s'; peaks of the %s gain in dB re 1 %s", m->source,
-                  m->mass[m->force].name, quantity_name(o->quantity), quantity_unit(o->quantity));
-    tf_table_note(t,
-                  "searched %.6g to %.6g Hz (%s) on %zu frequencies (%zu log-spaced plus "
-                  "detail around the poles and zeros), refined to a root of d|H|/dw",
-                  wmin / (2.0 * M_PI), wmax / (2.0 * M_PI),
-                  o->fmin_hz > 0.0 && o->fmax_hz > 0.0 ? "--fmin/--fmax"
-                  : o->fmin_hz > 0.0 || o->fmax_hz > 0.0
-                      ? "partly automatic"
-                      : "automatic: a decade beyond the poles and zeros",
-                  nw, o->points);
-    for (k = 0; k < ss->p; k++)
-        if (np[k] == 0)
-            tf_table_note(t, "output '%s': no local maximum of the gain in range",
-                          m->mass[ss->output[k]].name);
-    for (k = 0; k < ss->p && rc == TF_OK; k++) {
-        for (i = 0; i < np[k] && rc == TF_OK; i++) {
-            size_t j = tf_peaks_nearest_pole(z->pole, z->n, pk[k][i].omega);
-
-            cells[0].str = m->mass[ss->output[k]].name;
-            cells[1].num = pk[k][i].omega / (2.0 * M_PI);
-            cells[2].num = pk[k][i].mag_db;
-            cells[3].num = pk[k][i].omega;
-            cells[4].null = cells[5].null = cells[6].null = cells[7].null = j >= z->n;
-            if (j < z->n) {
-                cells[4].num = creal(z->pole[j]);
-                cells[5].num = cimag(z->pole[j]);
-                cells[6].num = cimag(z->pole[j]) / (2.0 * M_PI);
-                cells[7].num = tf_zpk_zeta(z->pole[j]);
-            }
-            rc = tf_table_row(t, cells);
-        }
-    }
-    rc = tf_table_close(t, rc, err);
 done:
-    if (pk != NULL)
-        for (k = 0; k < ss->p; k++)
-            free(pk[k]);
-    free(pk);
-    free(np);
-    tf_peaks_ss_free(g);
-    tf_zpk_free(z);
-    free(w);
+    tf_peaks_ss_free(gain);
+    if (rc != TF_OK)
+        tf_peaks_set_free(s);
+    else
+        *out = s;
     return rc;
 }

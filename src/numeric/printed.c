@@ -1,6 +1,5 @@
 /* printed.c: the printed transfer functions: evaluation, roots, peaks beside the model's. */
 #include "tfgen/printed.h"
-#include "tfgen/report.h"
 #include "tfgen/status.h"
 #include "tfgen/zpk.h"
 
@@ -182,8 +181,8 @@ int tf_printed_gain(void *ctx, size_t k, double omega, double *db, double *slope
 
 /* The grid of the comparison: the peaks grid of the model, with detail
  * added around the roots of every printed denominator too. */
-static int compare_grid(const tf_zpk *z, const tf_peaks_opts *o, const tf_printed *const *pt,
-                        size_t p, double **w, size_t *nw, double *wmin, double *wmax, char *err)
+static int compare_grid(const tf_zpk *z, const tf_grid *o, const tf_printed *const *pt, size_t p,
+                        double **w, size_t *nw, double *wmin, double *wmax, char *err)
 {
     double *w1 = NULL;
     double complex *roots = NULL;
@@ -213,39 +212,116 @@ static int compare_grid(const tf_zpk *z, const tf_peaks_opts *o, const tf_printe
     return rc;
 }
 
-int tf_printed_report(FILE *fp, const tf_model *m, const tf_ss *ss, const tf_paper *pp,
-                      const tf_peaks_opts *o, char *err)
+void tf_printed_cmp_free(tf_printed_cmp *c)
 {
-    static const tf_column cols[] = {
-        {"output", TF_COL_STR},       {"source", TF_COL_STR},        {"f_hz", TF_COL_NUM},
-        {"mag_db", TF_COL_NUM},       {"w_rad_s", TF_COL_NUM},       {"max_dev_db", TF_COL_NUM},
-        {"max_dev_f_hz", TF_COL_NUM}, {"den_rhp_roots", TF_COL_NUM}, {"den_max_re", TF_COL_NUM}};
-    const size_t ncol = sizeof cols / sizeof cols[0], p = ss->p;
-    tf_printed **pt = calloc(p, sizeof *pt);
-    tf_peak **pk[2] = {calloc(p, sizeof(tf_peak *)), calloc(p, sizeof(tf_peak *))};
-    size_t *np[2] = {calloc(p, sizeof(size_t)), calloc(p, sizeof(size_t))};
-    double *dev = calloc(p, sizeof *dev), *devw = calloc(p, sizeof *devw);
-    double *maxre = calloc(p, sizeof *maxre);
-    long *rhp = calloc(p, sizeof *rhp);
-    double complex *roots = NULL;
+    size_t k, s;
+
+    if (c == NULL)
+        return;
+    for (k = 0; k < c->p; k++) {
+        if (c->pt != NULL)
+            tf_printed_free(c->pt[k]);
+        for (s = 0; s < 2; s++)
+            if (c->peak[s] != NULL)
+                free(c->peak[s][k]);
+    }
+    for (s = 0; s < 2; s++) {
+        free(c->peak[s]);
+        free(c->npeak[s]);
+    }
+    free(c->pt);
+    free(c->figure);
+    free(c->den_degree);
+    free(c->dev_db);
+    free(c->dev_w);
+    free(c->den_max_re);
+    free(c->den_rhp);
+    free(c->w);
+    free(c);
+}
+
+/* A new comparison of p outputs with every array allocated and zeroed. */
+static tf_printed_cmp *cmp_alloc(size_t p)
+{
+    tf_printed_cmp *c = calloc(1, sizeof *c);
+    size_t s;
+
+    if (c == NULL)
+        return NULL;
+    c->p = p;
+    c->pt = calloc(p, sizeof *c->pt);
+    c->figure = calloc(p, sizeof *c->figure);
+    c->den_degree = calloc(p, sizeof *c->den_degree);
+    c->dev_db = calloc(p, sizeof *c->dev_db);
+    c->dev_w = calloc(p, sizeof *c->dev_w);
+    c->den_max_re = calloc(p, sizeof *c->den_max_re);
+    c->den_rhp = calloc(p, sizeof *c->den_rhp);
+    for (s = 0; s < 2; s++) {
+        c->peak[s] = calloc(p, sizeof *c->peak[s]);
+        c->npeak[s] = calloc(p, sizeof *c->npeak[s]);
+    }
+    if (!c->pt || !c->figure || !c->den_degree || !c->dev_db || !c->dev_w || !c->den_max_re ||
+        !c->den_rhp || !c->peak[0] || !c->peak[1] || !c->npeak[0] || !c->npeak[1]) {
+        tf_printed_cmp_free(c);
+        return NULL;
+    }
+    return c;
+}
+
+/* The largest gain difference of model and printed form over the grid,
+ * and the printed denominator's roots in the closed right half plane. */
+static int compare_output(tf_printed_cmp *c, tf_peaks_ss *g, tf_printed_gain_ctx *pc, size_t k,
+                          char *err)
+{
+    size_t dd = c->den_degree[k], i;
+    double complex *roots = malloc((dd ? dd : 1) * sizeof *roots);
+    int rc = TF_OK;
+
+    if (roots == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    for (i = 0; i < c->nw && rc == TF_OK; i++) {
+        double gm, gp;
+
+        if ((rc = tf_peaks_ss_gain(g, k, c->w[i], &gm, NULL, err)) != TF_OK ||
+            (rc = tf_printed_gain(pc, k, c->w[i], &gp, NULL, err)) != TF_OK)
+            break;
+        if (fabs(gp - gm) > c->dev_db[k] || i == 0) {
+            c->dev_db[k] = fabs(gp - gm);
+            c->dev_w[k] = c->w[i];
+        }
+    }
+    if (rc == TF_OK && (rc = tf_printed_den_roots(c->pt[k], roots, err)) == TF_OK) {
+        c->den_max_re[k] = -HUGE_VAL;
+        for (i = 0; i < dd; i++) {
+            c->den_max_re[k] = fmax(c->den_max_re[k], creal(roots[i]));
+            c->den_rhp[k] += creal(roots[i]) >= 0.0;
+        }
+    }
+    free(roots);
+    return rc;
+}
+
+int tf_printed_compare(const tf_ss *ss, const tf_paper *pp, const char *const *names, tf_quantity q,
+                       const tf_grid *grid, tf_printed_cmp **out, char *err)
+{
+    tf_printed_cmp *c = cmp_alloc(ss->p);
     tf_printed_gain_ctx pc;
     tf_peaks_ss *g = NULL;
     tf_zpk *z = NULL;
-    tf_table *t = NULL;
-    double *w = NULL, wmin, wmax;
-    size_t nw = 0, k, i, src, have = 0;
-    tf_cell cells[9];
+    size_t k, have = 0;
     int rc = TF_OK;
 
-    memset(cells, 0, sizeof cells);
-    if (!pt || !pk[0] || !pk[1] || !np[0] || !np[1] || !dev || !devw || !maxre || !rhp) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-        goto done;
-    }
-    for (k = 0; k < p; k++) {
-        if ((rc = tf_printed_from_paper(pp, m->mass[ss->output[k]].name, &pt[k], err)) != TF_OK)
+    *out = NULL;
+    if (c == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    for (k = 0; k < c->p; k++) {
+        if ((rc = tf_printed_from_paper(pp, names[k], &c->pt[k], err)) != TF_OK)
             goto done;
-        have += pt[k] != NULL;
+        if (c->pt[k] != NULL) {
+            have++;
+            c->figure[k] = tf_printed_figure(c->pt[k]);
+            c->den_degree[k] = tf_printed_degree(c->pt[k], 1);
+        }
     }
     if (have == 0) {
         rc = tf_status_set(err, TF_EINPUT,
@@ -253,122 +329,29 @@ int tf_printed_report(FILE *fp, const tf_model *m, const tf_ss *ss, const tf_pap
                            "for the outputs chosen (it prints seat, head and lumbar)");
         goto done;
     }
-    pc.pt = (const tf_printed *const *)pt;
-    pc.q = o->quantity;
+    pc.pt = (const tf_printed *const *)c->pt;
+    pc.q = q;
     if ((rc = tf_zpk_build(ss, TF_DISP, &z, err)) != TF_OK ||
-        (rc = compare_grid(z, o, pc.pt, p, &w, &nw, &wmin, &wmax, err)) != TF_OK ||
-        (rc = tf_peaks_ss_alloc(ss, o->quantity, &g, err)) != TF_OK)
+        (rc = compare_grid(z, grid, pc.pt, c->p, &c->w, &c->nw, &c->wmin, &c->wmax, err)) !=
+            TF_OK ||
+        (rc = tf_peaks_ss_alloc(ss, q, &g, err)) != TF_OK)
         goto done;
-    for (k = 0; k < p; k++) {
-        size_t dd;
-
-        if (pt[k] == NULL)
+    for (k = 0; k < c->p && rc == TF_OK; k++) {
+        if (c->pt[k] == NULL)
             continue;
-        if ((rc = tf_peaks_find(tf_peaks_ss_gain, g, k, w, nw, &pk[0][k], &np[0][k], err)) !=
-                TF_OK ||
-            (rc = tf_peaks_find(tf_printed_gain, &pc, k, w, nw, &pk[1][k], &np[1][k], err)) !=
-                TF_OK)
-            goto done;
-        /* The largest gain difference over the grid. */
-        for (i = 0; i < nw; i++) {
-            double gm, gp;
-
-            if ((rc = tf_peaks_ss_gain(g, k, w[i], &gm, NULL, err)) != TF_OK ||
-                (rc = tf_printed_gain(&pc, k, w[i], &gp, NULL, err)) != TF_OK)
-                goto done;
-            if (fabs(gp - gm) > dev[k] || i == 0) {
-                dev[k] = fabs(gp - gm);
-                devw[k] = w[i];
-            }
-        }
-        dd = tf_printed_degree(pt[k], 1);
-        free(roots);
-        if ((roots = malloc(dd * sizeof *roots)) == NULL) {
-            rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-            goto done;
-        }
-        if ((rc = tf_printed_den_roots(pt[k], roots, err)) != TF_OK)
-            goto done;
-        maxre[k] = -HUGE_VAL;
-        for (i = 0; i < dd; i++) {
-            maxre[k] = fmax(maxre[k], creal(roots[i]));
-            rhp[k] += creal(roots[i]) >= 0.0;
-        }
+        if ((rc = tf_peaks_find(tf_peaks_ss_gain, g, k, c->w, c->nw, &c->peak[0][k],
+                                &c->npeak[0][k], err)) != TF_OK ||
+            (rc = tf_peaks_find(tf_printed_gain, &pc, k, c->w, c->nw, &c->peak[1][k],
+                                &c->npeak[1][k], err)) != TF_OK)
+            break;
+        rc = compare_output(c, g, &pc, k, err);
     }
-    if ((rc = tf_table_begin(fp, o->format, "paper-peaks", cols, ncol, &t, err)) != TF_OK)
-        goto done;
-    tf_table_note(t,
-                  "model %s against the transfer functions as the paper prints them "
-                  "(data/paper-coefficients.tsv, 2.8e34 s + 5e34 included); %s gain",
-                  m->source,
-                  o->quantity == TF_DISP  ? "displacement"
-                  : o->quantity == TF_VEL ? "velocity"
-                                          : "acceleration");
-    tf_table_note(t,
-                  "%zu frequencies from %.6g to %.6g Hz; peaks refined to a root of d|H|/dw "
-                  "for both forms; max_dev_db = max |printed - model| over the grid",
-                  nw, wmin / (2.0 * M_PI), wmax / (2.0 * M_PI));
-    for (k = 0; k < p; k++) {
-        if (pt[k] == NULL) {
-            tf_table_note(t, "output '%s': the paper prints no transfer function for it",
-                          m->mass[ss->output[k]].name);
-            continue;
-        }
-        tf_table_note(t,
-                      "output '%s' (Figure %d): printed denominator has %ld of %zu roots in "
-                      "the closed right half plane (largest real part %.3g): %s",
-                      m->mass[ss->output[k]].name, tf_printed_figure(pt[k]), rhp[k],
-                      tf_printed_degree(pt[k], 1), maxre[k], rhp[k] ? "UNSTABLE" : "stable");
-    }
-    tf_table_note(t, "the model's own double pole at s = 0 (the free-floating body) is exact and "
-                     "not counted; the printed 2.8e34 s + 5e34 move it to a pair near 0");
-    for (k = 0; k < p && rc == TF_OK; k++) {
-        if (pt[k] == NULL)
-            continue;
-        for (src = 0; src < 2 && rc == TF_OK; src++) {
-            size_t n = np[src][k] ? np[src][k] : 1;
-
-            for (i = 0; i < n && rc == TF_OK; i++) {
-                int none = np[src][k] == 0;
-
-                cells[0].str = m->mass[ss->output[k]].name;
-                cells[1].str = src ? "printed" : "model";
-                cells[2].null = cells[3].null = cells[4].null = none;
-                if (!none) {
-                    cells[2].num = pk[src][k][i].omega / (2.0 * M_PI);
-                    cells[3].num = pk[src][k][i].mag_db;
-                    cells[4].num = pk[src][k][i].omega;
-                }
-                cells[5].null = cells[6].null = cells[7].null = cells[8].null = !src;
-                cells[5].num = dev[k];
-                cells[6].num = devw[k] / (2.0 * M_PI);
-                cells[7].num = (double)rhp[k];
-                cells[8].num = maxre[k];
-                rc = tf_table_row(t, cells);
-            }
-        }
-    }
-    rc = tf_table_close(t, rc, err);
 done:
-    for (k = 0; pt != NULL && k < p; k++) {
-        tf_printed_free(pt[k]);
-        if (pk[0])
-            free(pk[0][k]);
-        if (pk[1])
-            free(pk[1][k]);
-    }
-    free(pt);
-    free(pk[0]);
-    free(pk[1]);
-    free(np[0]);
-    free(np[1]);
-    free(dev);
-    free(devw);
-    free(maxre);
-    free(rhp);
-    free(roots);
     tf_peaks_ss_free(g);
     tf_zpk_free(z);
-    free(w);
+    if (rc != TF_OK)
+        tf_printed_cmp_free(c);
+    else
+        *out = c;
     return rc;
 }

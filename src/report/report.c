@@ -691,3 +691,15 @@ int tf_table_numeric_rows(tf_table *t, const double *v, size_t nrow, char *err)
         return tf_status_set(err, TF_EIO, "write error");
     return TF_OK;
 }
+
+int tf_report_shortest(char *buf, size_t len, double v)
+{
+    int prec, n = 0;
+
+    for (prec = 1; prec <= 17; prec++) {
+        n = snprintf(buf, len, "%.*g", prec, v);
+        if (!isfinite(v) || strtod(buf, NULL) == v)
+            break;
+    }
+    return n;
+}

@@ -2,6 +2,7 @@
 #include "tfgen/tfreport.h"
 #include "tfgen/paper.h"
 #include "tfgen/poly.h"
+#include "tfgen/polyfmt.h"
 #include "tfgen/status.h"
 
 #include <math.h>
