@@ -46,6 +46,8 @@
 #include "tfgen/modesreport.h"
 #include "tfgen/peaksreport.h"
 #include "tfgen/printedreport.h"
+#include "tfgen/sweepreport.h"
+#include "tfgen/responsereport.h"
 #include "tfgen/tfreport.h"
 #include "tfgen/timereport.h"
 

@@ -3,6 +3,7 @@
 
 #include "tfgen/ss.h"
 #include "tfgen/sweep.h"
+#include "tfgen/sweepreport.h"
 
 #include <stdlib.h>
 
@@ -304,18 +305,21 @@ static void sweep_closed_form(const char *spec, int sweep_mass)
     const double mass = 1.7, k = 2345.6, c = 3.21;
     tf_model *m = parse_model("mass m 1.7\nlink s m ground 2345.6 3.21\nforce m\n");
     tf_sweep_opts o;
+    tf_sweep_row *row = NULL;
+    const char *names[1] = {"m"};
     char err[TF_ERRLEN], *buf = NULL, line[512];
-    size_t len = 0, out = 0, rows = 0;
+    size_t len = 0, out = 0, rows = 0, nrow = 0;
     FILE *fp = open_memstream(&buf, &len);
 
     memset(&o, 0, sizeof o);
     assert_int_equal(tf_sweep_parse(spec, &o.spec, err), TF_OK);
     o.quantity = TF_DISP;
-    o.fmin_hz = 0.5;
-    o.fmax_hz = 200.0;
-    o.points = 300;
-    o.format = TF_FMT_TSV;
-    assert_int_equal(tf_sweep_report(fp, m, &out, 1, &o, err), TF_OK);
+    o.grid.fmin_hz = 0.5;
+    o.grid.fmax_hz = 200.0;
+    o.grid.points = 300;
+    assert_int_equal(tf_sweep_run(m, &out, 1, &o, &row, &nrow, err), TF_OK);
+    assert_int_equal(tf_sweepreport_write(fp, TF_FMT_TSV, m, names, 1, &o, row, nrow, err), TF_OK);
+    free(row);
     fclose(fp);
     fp = fmemopen(buf, len, "r");
     assert_non_null(fgets(line, sizeof line, fp));
@@ -351,27 +355,26 @@ static void test_sweep_closed_form(void **state)
     sweep_closed_form("mass.m=0.5:20:5:log", 1);
 }
 
-/* A failing value writes nothing and names the value. */
+/* A failing value gives no rows and names the value. */
 static void test_sweep_failure(void **state)
 {
     tf_model *m = parse_model("mass m 1.7\nlink s m ground 2345.6 3.21\nforce m\n");
     tf_sweep_opts o;
-    char err[TF_ERRLEN], *buf = NULL;
-    size_t len = 0, out = 0;
-    FILE *fp = open_memstream(&buf, &len);
+    tf_sweep_row *row = NULL;
+    char err[TF_ERRLEN];
+    size_t out = 0, nrow = 7;
 
     (void)state;
     memset(&o, 0, sizeof o);
     assert_int_equal(tf_sweep_parse("mass.m=2:-2:3", &o.spec, err), TF_OK);
-    o.fmin_hz = 0.5;
-    o.fmax_hz = 200.0;
-    o.points = 50;
-    assert_int_equal(tf_sweep_report(fp, m, &out, 1, &o, err), TF_EINPUT);
+    o.grid.fmin_hz = 0.5;
+    o.grid.fmax_hz = 200.0;
+    o.grid.points = 50;
+    assert_int_equal(tf_sweep_run(m, &out, 1, &o, &row, &nrow, err), TF_EINPUT);
     /* The library names the parameter; the command line adds "--sweep". */
     assert_string_equal(err, "mass.m at 0: --set mass.m=0: a mass must be > 0 kg");
-    fclose(fp);
-    assert_int_equal(len, 0);
-    free(buf);
+    assert_null(row);
+    assert_int_equal(nrow, 0);
     tf_model_free(m);
 }
 

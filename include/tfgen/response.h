@@ -4,11 +4,11 @@
 
 #include <complex.h>
 #include <stddef.h>
-#include <stdio.h>
 
 #include "tfgen/model.h"
 #include "tfgen/peaks.h"
-#include "tfgen/report.h"
+#include "tfgen/bode.h"
+#include "tfgen/status.h"
 
 /*
  * With F the force on the force mass f and H_j(jw) = Z_j / F the
@@ -122,37 +122,51 @@ int tf_response_parse(const char *name, tf_response_kind *kind);
  * TF_RESP_KINDS, no repeats); TF_EINPUT with a message quoting the list. */
 int tf_response_parse_list(const char *list, tf_response_kind *kind, size_t *n, char *err);
 
-/* What the --response and --response-peaks reports work from. */
+/* One column of a tabulation: a kind and, for the transmissibility, the
+ * index of its target; stem names its columns ("apparent_mass",
+ * "transmissibility_head"), target the mass (the force mass but for the
+ * transmissibility). */
 typedef struct {
-    tf_response_kind kind[TF_RESP_KINDS]; /* the functions, in the order given */
-    size_t nkind;
-    double fmin_hz, fmax_hz; /* the grid: points log-spaced frequencies, both ends exact */
-    size_t points;
-    int rad; /* frequency column in rad/s instead of Hz */
-    tf_format format;
-    const char *plot_dir; /* --response also writes response_<stem>.gp/.dat there
-                             (studyplot.h), one figure per function; NULL: none */
-} tf_response_opts;
+    tf_response_kind kind;
+    size_t k;
+    char stem[TF_NAMELEN + 32];
+    char target[TF_NAMELEN];
+} tf_response_col;
 
 /*
- * Writes the --response table of model m to fp (not owned): column freq_hz
- * (or freq_rad_s), then for each function (transmissibility: each target)
- * <stem>_mag (in the kind's unit), <stem>_phase_deg (unwrapped from the
- * lowest frequency), <stem>_re, <stem>_im, where the stem of a
- * transmissibility is transmissibility_<target>.  The peaks of each
- * function (tf_response_peaks) are listed as notes.
+ * The response functions kind[0..nkind) of model m (transmissibility: to
+ * each of target[0..nt)) on the grid g (points log-spaced frequencies, both
+ * ends exact; rad is not used): nval columns col[], the grid f (Hz) and w
+ * (rad/s), nf long, and per column c its peaks (tf_response_peaks, with
+ * the table's cached gains): peak[c], npeak[c].
+ *
+ * With values set, every value val[i * nval + c] (complex, the kind's
+ * unit) and its phase phase[i * nval + c] (degrees, unwrapped from the
+ * lowest frequency) are computed, the peaks only when nf >= 2, and a column
+ * whose peak is unbounded (an undamped zero of the driving point) gets the
+ * reason in why[c] instead of failing.  Without values (the peaks alone),
+ * such a column fails the call, and peak_val[c][q] holds the value at each
+ * peak.  *out is new; free it with tf_response_set_free.
  */
-int tf_response_report(FILE *fp, const tf_model *m, const size_t *target, size_t nt,
-                       const tf_response_opts *o, char *err);
+typedef struct {
+    size_t nval;
+    tf_response_col *col;
+    size_t nf;
+    double *f, *w;
+    double complex *val; /* values only */
+    double *phase;       /* values only */
+    tf_peak **peak;
+    size_t *npeak;
+    double complex **peak_val; /* peaks only */
+    char (*why)[TF_ERRLEN];
+} tf_response_set;
 
-/*
- * Writes the --response-peaks table: one row per peak of every function,
- * columns function, target (the transmissibility's mass, else the force
- * mass), f_hz, mag (kind's unit), mag_db (re 1 unit), phase_deg (in
- * (-180, 180]), w_rad_s.
- */
-int tf_response_peaks_report(FILE *fp, const tf_model *m, const size_t *target, size_t nt,
-                             const tf_response_opts *o, char *err);
+int tf_response_tabulate(const tf_model *m, const size_t *target, size_t nt,
+                         const tf_response_kind *kind, size_t nkind, const tf_grid *g, int values,
+                         tf_response_set **out, char *err);
+
+/* Frees a set; NULL is a no-op. */
+void tf_response_set_free(tf_response_set *s);
 
 /*
  * The peaks of value k of kind on the grid w[0..nw) (rad/s, increasing),

@@ -7,6 +7,7 @@
 
 #include "tfgen/model.h"
 #include "tfgen/peaks.h"
+#include "tfgen/response.h"
 #include "tfgen/sweep.h"
 
 /*
@@ -41,10 +42,15 @@ typedef struct {
 int tf_studyplot_response(const char *dir, const char *source, const tf_studyplot_curves *c,
                           char *err);
 
+/* Writes one figure per function of s (tf_response_tabulate with values;
+ * the transmissibility's targets in one figure) into dir:
+ * response_<stem>.gp and .dat, magnitude above phase, peaks marked. */
+int tf_studyplot_responses(const char *dir, const tf_model *m, const tf_response_set *s, char *err);
+
 /* Writes sweep.gp and sweep.dat into dir: each output's peak frequencies
  * (Hz) above their gains (dB) against the parameter's value, one line per
- * (output, peak number). */
-int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, size_t p,
+ * (output, peak number); names[k] names output k. */
+int tf_studyplot_sweep(const char *dir, const tf_model *m, const char *const *names, size_t p,
                        const tf_sweep_opts *o, const tf_sweep_row *row, size_t nrow, char *err);
 
 #endif

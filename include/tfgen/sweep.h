@@ -3,11 +3,10 @@
 #define TFGEN_SWEEP_H
 
 #include <stddef.h>
-#include <stdio.h>
 
 #include "tfgen/freqresp.h"
 #include "tfgen/model.h"
-#include "tfgen/report.h"
+#include "tfgen/bode.h"
 
 /* The most values one sweep takes: each is a full model analysis. */
 #define TF_SWEEP_MAX_VALUES 100000u
@@ -50,24 +49,23 @@ typedef struct {
     double mag_db; /* gain at omega */
 } tf_sweep_row;
 
-/* What the --sweep report works from. */
+/* What a sweep works from. */
 typedef struct {
     tf_sweep_spec spec;
     tf_quantity quantity;
-    double fmin_hz, fmax_hz; /* the search range, the same for every value */
-    size_t points;           /* log-spaced grid before detail around the poles */
-    tf_format format;
-    const char *plot_dir; /* also write sweep.gp and sweep.dat there; NULL: no figure */
+    tf_grid grid; /* the search range (both ends given) and log-spaced points,
+                     the same for every value; rad is not used */
 } tf_sweep_opts;
 
 /*
- * Writes the --sweep table to fp (not owned): for every value, every output
- * out[0..p) and every peak of its gain (peaks.h: on the log grid with detail
- * around the poles, refined on the exact slope), a row with columns value,
- * output, peak (1, 2, ... in increasing frequency at that value), f_hz,
- * mag_db, w_rad_s.  Everything is computed before anything is written.
+ * For every value, every output out[0..p) and every peak of its gain
+ * (peaks.h: on the log grid with detail around the poles, refined on the
+ * exact slope), a row: value, output index, peak (1, 2, ... in increasing
+ * frequency at that value), omega, mag_db.  *row is new (free()), *nrow
+ * long.  A value that fails names the parameter and value ("mass.seat at
+ * -5: ...") and returns no rows.
  */
-int tf_sweep_report(FILE *fp, const tf_model *m, const size_t *out, size_t p,
-                    const tf_sweep_opts *o, char *err);
+int tf_sweep_run(const tf_model *m, const size_t *out, size_t p, const tf_sweep_opts *o,
+                 tf_sweep_row **row, size_t *nrow, char *err);
 
 #endif

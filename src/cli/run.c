@@ -14,8 +14,11 @@
 #include "tfgen/printedreport.h"
 #include "tfgen/quantity.h"
 #include "tfgen/response.h"
+#include "tfgen/responsereport.h"
 #include "tfgen/status.h"
+#include "tfgen/studyplot.h"
 #include "tfgen/sweep.h"
+#include "tfgen/sweepreport.h"
 #include "tfgen/timefig.h"
 #include "tfgen/timereport.h"
 #include "tfgen/zpk.h"
@@ -213,24 +216,27 @@ static int run_check_paper(const struct opts *o, struct job *j, FILE *fp, char *
 }
 
 /* Biodynamic response functions (response.h) of the model on the --fmin/--fmax
- * grid; the transmissibility goes to each selected output. */
+ * grid, the transmissibility to each selected output; --plot's figures
+ * (studyplot.h) before the table (responsereport.h). */
 static int run_response(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
-    tf_response_opts ro;
-    int rc;
+    tf_response_kind kind[TF_RESP_KINDS];
+    tf_response_set *s = NULL;
+    int table = o->report == R_RESPONSE, rc;
+    size_t nkind = 0;
 
-    memset(&ro, 0, sizeof ro);
-    if ((rc = tf_response_parse_list(o->response, ro.kind, &ro.nkind, err)) != TF_OK)
+    if ((rc = tf_response_parse_list(o->response, kind, &nkind, err)) != TF_OK)
         return prefixed(rc, cli_report_name(o->report), ": ", err);
-    ro.fmin_hz = o->grid.fmin_hz;
-    ro.fmax_hz = o->grid.fmax_hz;
-    ro.points = o->grid.points;
-    ro.rad = o->grid.rad;
-    ro.format = o->format;
-    ro.plot_dir = o->plot_dir;
-    if (o->report == R_RESPONSE_PEAKS)
-        return tf_response_peaks_report(fp, j->model, j->out, j->p, &ro, err);
-    return tf_response_report(fp, j->model, j->out, j->p, &ro, err);
+    if ((rc = tf_response_tabulate(j->model, j->out, j->p, kind, nkind, &o->grid, table, &s,
+                                   err)) != TF_OK)
+        return rc;
+    if (table && o->plot_dir != NULL)
+        rc = tf_studyplot_responses(o->plot_dir, j->model, s, err);
+    if (rc == TF_OK)
+        rc = table ? tf_responsereport_write(fp, o->format, j->model, &o->grid, s, err)
+                   : tf_responsereport_peaks(fp, o->format, j->model, &o->grid, s, err);
+    tf_response_set_free(s);
+    return rc;
 }
 
 /* Peaks of the model beside those of the printed coefficients (printed.h),
@@ -335,25 +341,27 @@ static int run_time(const struct opts *o, struct job *j, FILE *fp, char *err)
 }
 
 /* --sweep: the peaks of each output at every value of one parameter (sweep.h),
- * searched on the --fmin/--fmax grid. */
+ * searched on the --fmin/--fmax grid; the figure (studyplot.h) before the
+ * table (sweepreport.h). */
 static int run_sweep(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
     tf_sweep_opts so;
+    tf_sweep_row *row = NULL;
+    size_t nrow = 0;
     int rc;
 
     memset(&so, 0, sizeof so);
     if ((rc = tf_sweep_parse(o->sweep, &so.spec, err)) != TF_OK)
         return prefixed(rc, "--sweep", " ", err);
     so.quantity = o->quantity;
-    so.fmin_hz = o->grid.fmin_hz;
-    so.fmax_hz = o->grid.fmax_hz;
-    so.points = o->grid.points;
-    so.format = o->format;
-    so.plot_dir = o->plot_dir;
-    rc = tf_sweep_report(fp, j->model, j->out, j->p, &so, err);
-    /* A value that failed is named by the parameter and value. */
-    if (rc != TF_OK && strncmp(err, so.spec.name, strlen(so.spec.name)) == 0)
-        rc = prefixed(rc, "--sweep", " ", err);
+    so.grid = o->grid;
+    if ((rc = tf_sweep_run(j->model, j->out, j->p, &so, &row, &nrow, err)) != TF_OK)
+        return prefixed(rc, "--sweep", " ", err); /* names the parameter and value */
+    if (o->plot_dir != NULL)
+        rc = tf_studyplot_sweep(o->plot_dir, j->model, j->names, j->p, &so, row, nrow, err);
+    if (rc == TF_OK)
+        rc = tf_sweepreport_write(fp, o->format, j->model, j->names, j->p, &so, row, nrow, err);
+    free(row);
     return rc;
 }
 

@@ -3,7 +3,6 @@
 #include "tfgen/freqresp.h"
 #include "tfgen/ss.h"
 #include "tfgen/status.h"
-#include "tfgen/studyplot.h"
 #include "tfgen/zpk.h"
 
 #include <math.h>
@@ -479,87 +478,36 @@ int tf_response_peaks(tf_response *r, tf_response_kind kind, size_t k, const dou
     return rc;
 }
 
-/* The values a report tabulates: every (kind, index) pair of o, with the
- * stem of its columns ("apparent_mass", "transmissibility_head"). */
-typedef struct {
-    tf_response_kind kind;
-    size_t k;
-    char stem[TF_NAMELEN + 32];
-    const char *target; /* the transmissibility's mass, else the force mass */
-} value_col;
-
-static value_col *value_cols(const tf_model *m, const size_t *target, size_t nt,
-                             const tf_response_opts *o, size_t *nval)
+/* The columns of the kinds kind[0..nkind): every (kind, index) pair, with
+ * its stem ("apparent_mass", "transmissibility_head"); a new array. */
+static tf_response_col *value_cols(const tf_model *m, const size_t *target, size_t nt,
+                                   const tf_response_kind *kind, size_t nkind, size_t *nval)
 {
     size_t i, k, n = 0, total = 0;
-    value_col *v;
+    tf_response_col *v;
 
-    for (i = 0; i < o->nkind; i++)
-        total += o->kind[i] == TF_RESP_TRANSMISSIBILITY ? nt : 1;
+    for (i = 0; i < nkind; i++)
+        total += kind[i] == TF_RESP_TRANSMISSIBILITY ? nt : 1;
     v = calloc(total ? total : 1, sizeof *v);
     if (v == NULL)
         return NULL;
-    for (i = 0; i < o->nkind; i++) {
-        size_t count = o->kind[i] == TF_RESP_TRANSMISSIBILITY ? nt : 1;
+    for (i = 0; i < nkind; i++) {
+        size_t count = kind[i] == TF_RESP_TRANSMISSIBILITY ? nt : 1;
 
         for (k = 0; k < count; k++, n++) {
-            v[n].kind = o->kind[i];
+            v[n].kind = kind[i];
             v[n].k = k;
-            if (o->kind[i] == TF_RESP_TRANSMISSIBILITY) {
-                v[n].target = m->mass[target[k]].name;
+            if (kind[i] == TF_RESP_TRANSMISSIBILITY) {
+                snprintf(v[n].target, sizeof v[n].target, "%s", m->mass[target[k]].name);
                 snprintf(v[n].stem, sizeof v[n].stem, "transmissibility_%s", v[n].target);
             } else {
-                v[n].target = m->mass[m->force].name;
-                snprintf(v[n].stem, sizeof v[n].stem, "%s", kind_stems[o->kind[i]]);
+                snprintf(v[n].target, sizeof v[n].target, "%s", m->mass[m->force].name);
+                snprintf(v[n].stem, sizeof v[n].stem, "%s", kind_stems[kind[i]]);
             }
         }
     }
     *nval = n;
     return v;
-}
-
-/* The log-spaced grid of a report in Hz and rad/s (new arrays). */
-static int report_grid(const tf_response_opts *o, double **f, double **w, char *err)
-{
-    size_t i;
-    int rc;
-
-    *f = malloc(o->points * sizeof **f);
-    *w = malloc(o->points * sizeof **w);
-    if (*f == NULL || *w == NULL)
-        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", o->points);
-    if ((rc = tf_freqresp_grid(o->fmin_hz, o->fmax_hz, o->points, *f, err)) != TF_OK)
-        return rc;
-    for (i = 0; i < o->points; i++)
-        (*w)[i] = 2.0 * M_PI * (*f)[i];
-    return TF_OK;
-}
-
-static void note_definitions(tf_table *t, const tf_model *m, const tf_response_opts *o)
-{
-    size_t i;
-    const char *fm = m->mass[m->force].name;
-
-    tf_table_note(t, "model %s; force F at '%s'; a_j, v_j: acceleration and velocity of mass j",
-                  m->source, fm);
-    for (i = 0; i < o->nkind; i++)
-        switch (o->kind[i]) {
-        case TF_RESP_APPARENT_MASS:
-            tf_table_note(t, "apparent_mass = F / a_%s (kg)", fm);
-            break;
-        case TF_RESP_BODY_APPARENT_MASS:
-            tf_table_note(t,
-                          "body_apparent_mass = (force through the links of '%s' into the "
-                          "body) / a_%s (kg)",
-                          fm, fm);
-            break;
-        case TF_RESP_IMPEDANCE:
-            tf_table_note(t, "impedance = F / v_%s (N s/m)", fm);
-            break;
-        case TF_RESP_TRANSMISSIBILITY:
-            tf_table_note(t, "transmissibility_<mass> = a_<mass> / a_%s (dimensionless)", fm);
-            break;
-        }
 }
 
 /* A tf_gain_fn that serves the gain at the search grid's own points from a
@@ -600,8 +548,8 @@ static int cached_gain_fn(void *ctx, size_t k, double omega, double *db, double 
  * (free()), np[c] long.  With why, a column without finite peaks (an
  * undamped zero of the driving point) gets its message there instead of
  * failing the call. */
-static int all_peaks(tf_response *r, const value_col *vc, size_t nval, const double *w, size_t nw,
-                     tf_peak **pk, size_t *np, char (*why)[TF_ERRLEN], char *err)
+static int all_peaks(tf_response *r, const tf_response_col *vc, size_t nval, const double *w,
+                     size_t nw, tf_peak **pk, size_t *np, char (*why)[TF_ERRLEN], char *err)
 {
     double *wd = NULL, *db = NULL;
     double complex *tmp = NULL;
@@ -655,271 +603,142 @@ done:
     return rc;
 }
 
-static void free_peaks(tf_peak **pk, size_t nval)
+void tf_response_set_free(tf_response_set *s)
 {
     size_t c;
 
-    if (pk == NULL)
+    if (s == NULL)
         return;
-    for (c = 0; c < nval; c++)
-        free(pk[c]);
-    free(pk);
-}
-
-/* One figure per function of o (transmissibility: every target in one
- * figure), from the values val and unwrapped phases ph (nf x nval). */
-static int write_figures(const tf_response_opts *o, const tf_model *m, const value_col *vc,
-                         size_t nval, const double *f, size_t nf, const double complex *val,
-                         const double *ph, tf_peak *const *pk, const size_t *np, char *err)
-{
-    static const char *const titles[TF_RESP_KINDS] = {
-        "Apparent mass F/a", "Apparent mass of the body (force mass excluded)",
-        "Driving-point mechanical impedance F/v", "Transmissibility a_j/a"};
-    static const char *const ylabels[TF_RESP_KINDS] = {"|M| (kg)", "|M_{body}| (kg)", "|Z| (N s/m)",
-                                                       "|T|"};
-    size_t c0 = 0, i, kk;
-    int rc = TF_OK;
-
-    while (c0 < nval && rc == TF_OK) {
-        size_t cnt = 1, c;
-        double *mag, *phase;
-        const char **names;
-        char base[64], title[256];
-        tf_studyplot_curves sc;
-
-        while (c0 + cnt < nval && vc[c0 + cnt].kind == vc[c0].kind)
-            cnt++;
-        mag = malloc(nf * cnt * sizeof *mag);
-        phase = malloc(nf * cnt * sizeof *phase);
-        names = malloc(cnt * sizeof *names);
-        if (!mag || !phase || !names) {
-            free(mag);
-            free(phase);
-            free(names);
-            return tf_status_set(err, TF_ENOMEM, "out of memory");
-        }
-        for (i = 0; i < nf; i++)
-            for (kk = 0; kk < cnt; kk++) {
-                mag[i * cnt + kk] = cabs(val[i * nval + c0 + kk]);
-                phase[i * cnt + kk] = ph[i * nval + c0 + kk];
-            }
-        for (c = 0; c < cnt; c++)
-            names[c] =
-                vc[c0 + c].kind == TF_RESP_TRANSMISSIBILITY ? vc[c0 + c].target : vc[c0 + c].stem;
-        snprintf(base, sizeof base, "response_%s", kind_stems[vc[c0].kind]);
-        snprintf(title, sizeof title, "%s, force at %s", titles[vc[c0].kind],
-                 m->mass[m->force].name);
-        sc.base = base;
-        sc.title = title;
-        sc.ylabel = ylabels[vc[c0].kind];
-        sc.log_mag = vc[c0].kind == TF_RESP_IMPEDANCE;
-        sc.nval = cnt;
-        sc.name = names;
-        sc.f = f;
-        sc.nf = nf;
-        sc.mag = mag;
-        sc.phase = phase;
-        sc.peak = (const tf_peak *const *)(pk + c0);
-        sc.npeak = np + c0;
-        rc = tf_studyplot_response(o->plot_dir, m->source, &sc, err);
-        free(mag);
-        free(phase);
-        free(names);
-        c0 += cnt;
+    for (c = 0; c < s->nval; c++) {
+        if (s->peak != NULL)
+            free(s->peak[c]);
+        if (s->peak_val != NULL)
+            free(s->peak_val[c]);
     }
-    return rc;
+    free(s->peak);
+    free(s->peak_val);
+    free(s->npeak);
+    free(s->why);
+    free(s->col);
+    free(s->f);
+    free(s->w);
+    free(s->val);
+    free(s->phase);
+    free(s);
 }
 
-int tf_response_report(FILE *fp, const tf_model *m, const size_t *target, size_t nt,
-                       const tf_response_opts *o, char *err)
+/* The grid (Hz and rad/s) and the per-column arrays of a new set. */
+static int set_alloc(const tf_model *m, const size_t *target, size_t nt,
+                     const tf_response_kind *kind, size_t nkind, const tf_grid *g,
+                     tf_response_set *s, char *err)
 {
-    size_t nf = o->points, nval = 0, ncol, i, c, kk;
-    double *f = NULL, *w = NULL, *ph = NULL, *col = NULL;
-    double complex *val = NULL, *tmp = NULL;
-    value_col *vc = NULL;
-    tf_peak **pk = NULL;
-    size_t *np = NULL;
-    tf_column *cols = NULL;
-    tf_cell *cells = NULL;
-    char(*names)[TF_NAMELEN + 48] = NULL;
-    char(*why)[TF_ERRLEN] = NULL;
-    tf_response *r = NULL;
-    tf_table *t = NULL;
+    size_t i, nv;
     int rc;
 
-    if ((rc = report_grid(o, &f, &w, err)) != TF_OK)
-        goto done;
-    if ((rc = tf_response_alloc(m, target, nt, 1, &r, err)) != TF_OK)
-        goto done;
-    vc = value_cols(m, target, nt, o, &nval);
-    why = calloc(nval ? nval : 1, sizeof *why);
-    ncol = 1 + 4 * nval;
-    val = malloc(nf * (nval ? nval : 1) * sizeof *val);
-    ph = malloc(nf * (nval ? nval : 1) * sizeof *ph);
-    col = malloc(nf * sizeof *col);
-    tmp = malloc((nt > 1 ? nt : 1) * sizeof *tmp);
-    pk = calloc(nval ? nval : 1, sizeof *pk);
-    np = calloc(nval ? nval : 1, sizeof *np);
-    cols = malloc(ncol * sizeof *cols);
-    cells = calloc(ncol, sizeof *cells);
-    names = malloc(ncol * sizeof *names);
-    if (!vc || !why || !val || !ph || !col || !tmp || !pk || !np || !cols || !cells || !names) {
+    s->nf = g->points;
+    s->col = value_cols(m, target, nt, kind, nkind, &s->nval);
+    nv = s->nval ? s->nval : 1;
+    s->f = malloc(s->nf * sizeof *s->f);
+    s->w = malloc(s->nf * sizeof *s->w);
+    s->peak = calloc(nv, sizeof *s->peak);
+    s->peak_val = calloc(nv, sizeof *s->peak_val);
+    s->npeak = calloc(nv, sizeof *s->npeak);
+    s->why = calloc(nv, sizeof *s->why);
+    if (!s->col || !s->f || !s->w || !s->peak || !s->peak_val || !s->npeak || !s->why)
+        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", s->nf);
+    if ((rc = tf_freqresp_grid(g->fmin_hz, g->fmax_hz, s->nf, s->f, err)) != TF_OK)
+        return rc;
+    for (i = 0; i < s->nf; i++)
+        s->w[i] = 2.0 * M_PI * s->f[i];
+    return TF_OK;
+}
+
+/* Every value at every frequency, and the phases unwrapped per column. */
+static int set_values(tf_response *r, tf_response_set *s, char *err)
+{
+    size_t nf = s->nf, nval = s->nval, nv = nval ? nval : 1, i, c, kk;
+    double complex *tmp = malloc((r->nt > 1 ? r->nt : 1) * sizeof *tmp);
+    double *col = malloc(nf * sizeof *col);
+    int rc = TF_OK;
+
+    s->val = malloc(nf * nv * sizeof *s->val);
+    s->phase = malloc(nf * nv * sizeof *s->phase);
+    if (!tmp || !col || !s->val || !s->phase) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nf);
         goto done;
     }
-    /* Every value at every frequency and every peak first, so that a
-     * failure writes nothing; the phases are unwrapped per column. */
     for (i = 0; i < nf; i++)
-        for (c = 0; c < nval; c += tf_response_count(r, vc[c].kind)) {
-            if ((rc = tf_response_eval(r, w[i], vc[c].kind, tmp, err)) != TF_OK)
+        for (c = 0; c < nval; c += tf_response_count(r, s->col[c].kind)) {
+            if ((rc = tf_response_eval(r, s->w[i], s->col[c].kind, tmp, err)) != TF_OK)
                 goto done;
-            for (kk = 0; kk < tf_response_count(r, vc[c].kind); kk++)
-                val[i * nval + c + kk] = tmp[kk];
+            for (kk = 0; kk < tf_response_count(r, s->col[c].kind); kk++)
+                s->val[i * nval + c + kk] = tmp[kk];
         }
     for (c = 0; c < nval; c++) {
         for (i = 0; i < nf; i++)
-            col[i] = carg(val[i * nval + c]) * (180.0 / M_PI);
+            col[i] = carg(s->val[i * nval + c]) * (180.0 / M_PI);
         tf_freqresp_unwrap(col, NULL, nf);
         for (i = 0; i < nf; i++)
-            ph[i * nval + c] = col[i];
+            s->phase[i * nval + c] = col[i];
     }
-    /* A single frequency is a table, but no peak search. */
-    if (nf >= 2 && (rc = all_peaks(r, vc, nval, w, nf, pk, np, why, err)) != TF_OK)
-        goto done;
-    if (o->plot_dir != NULL &&
-        (rc = write_figures(o, m, vc, nval, f, nf, val, ph, pk, np, err)) != TF_OK)
-        goto done;
-    cols[0].name = o->rad ? "freq_rad_s" : "freq_hz";
-    cols[0].type = TF_COL_NUM;
-    for (c = 0; c < nval; c++) {
-        static const char *const suffix[4] = {"mag", "phase_deg", "re", "im"};
-        size_t s;
-
-        for (s = 0; s < 4; s++) {
-            snprintf(names[1 + 4 * c + s], sizeof names[0], "%s_%s", vc[c].stem, suffix[s]);
-            cols[1 + 4 * c + s].name = names[1 + 4 * c + s];
-            cols[1 + 4 * c + s].type = TF_COL_NUM;
-        }
-    }
-    if ((rc = tf_table_begin(fp, o->format, "response", cols, ncol, &t, err)) != TF_OK)
-        goto done;
-    note_definitions(t, m, o);
-    tf_table_note(t,
-                  "%zu frequencies from %g Hz to %g Hz, log-spaced; mag = |value| in the "
-                  "unit above, phase in degrees (unwrapped from the lowest frequency)",
-                  nf, o->fmin_hz, o->fmax_hz);
-    for (c = 0; c < nval; c++) {
-        size_t q;
-
-        if (why[c][0] != '\0')
-            tf_table_note(t, "%s: %s", vc[c].stem, why[c]);
-        else if (np[c] == 0)
-            tf_table_note(t, "%s: %s", vc[c].stem,
-                          nf >= 2 ? "no peak in range" : "no peak search on one frequency");
-        for (q = 0; q < np[c]; q++)
-            tf_table_note(t, "%s: peak at %.6g Hz, |value| %.6g%s%s", vc[c].stem,
-                          pk[c][q].omega / (2.0 * M_PI), pow(10.0, pk[c][q].mag_db / 20.0),
-                          vc[c].kind == TF_RESP_TRANSMISSIBILITY ? "" : " ",
-                          vc[c].kind == TF_RESP_TRANSMISSIBILITY ? "" : kind_units[vc[c].kind]);
-    }
-    for (i = 0; i < nf && rc == TF_OK; i++) {
-        cells[0].num = o->rad ? w[i] : f[i];
-        for (c = 0; c < nval; c++) {
-            double complex v = val[i * nval + c];
-
-            cells[1 + 4 * c].num = cabs(v);
-            cells[2 + 4 * c].num = ph[i * nval + c];
-            cells[3 + 4 * c].num = creal(v);
-            cells[4 + 4 * c].num = cimag(v);
-        }
-        rc = tf_table_row(t, cells);
-    }
-    rc = tf_table_close(t, rc, err);
 done:
-    free_peaks(pk, nval);
-    tf_response_free(r);
-    free(f);
-    free(w);
-    free(ph);
-    free(col);
-    free(val);
     free(tmp);
-    free(np);
-    free(vc);
-    free(cols);
-    free(cells);
-    free(names);
-    free(why);
+    free(col);
     return rc;
 }
 
-int tf_response_peaks_report(FILE *fp, const tf_model *m, const size_t *target, size_t nt,
-                             const tf_response_opts *o, char *err)
+/* The value of every column at each of its peaks. */
+static int set_peak_values(tf_response *r, tf_response_set *s, char *err)
 {
-    static const tf_column cols[] = {{"function", TF_COL_STR}, {"target", TF_COL_STR},
-                                     {"f_hz", TF_COL_NUM},     {"mag", TF_COL_NUM},
-                                     {"mag_db", TF_COL_NUM},   {"phase_deg", TF_COL_NUM},
-                                     {"w_rad_s", TF_COL_NUM}};
-    const size_t ncol = sizeof cols / sizeof cols[0];
-    size_t nval = 0, c, q;
-    double *f = NULL, *w = NULL;
-    double complex *tmp = NULL;
-    value_col *vc = NULL;
-    tf_peak **pk = NULL;
-    size_t *np = NULL;
-    tf_cell cells[7];
+    double complex *tmp = malloc((r->nt > 1 ? r->nt : 1) * sizeof *tmp);
+    size_t c, q;
+    int rc = TF_OK;
+
+    if (tmp == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    for (c = 0; c < s->nval && rc == TF_OK; c++) {
+        if (s->npeak[c] == 0)
+            continue;
+        if ((s->peak_val[c] = malloc(s->npeak[c] * sizeof *s->peak_val[c])) == NULL) {
+            rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+            break;
+        }
+        for (q = 0; q < s->npeak[c] && rc == TF_OK; q++)
+            if ((rc = tf_response_eval(r, s->peak[c][q].omega, s->col[c].kind, tmp, err)) == TF_OK)
+                s->peak_val[c][q] = tmp[s->col[c].k];
+    }
+    free(tmp);
+    return rc;
+}
+
+int tf_response_tabulate(const tf_model *m, const size_t *target, size_t nt,
+                         const tf_response_kind *kind, size_t nkind, const tf_grid *g, int values,
+                         tf_response_set **out, char *err)
+{
+    tf_response_set *s = calloc(1, sizeof *s);
     tf_response *r = NULL;
-    tf_table *t = NULL;
     int rc;
 
-    memset(cells, 0, sizeof cells);
-    if ((rc = report_grid(o, &f, &w, err)) != TF_OK)
+    *out = NULL;
+    if (s == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    if ((rc = set_alloc(m, target, nt, kind, nkind, g, s, err)) != TF_OK ||
+        (rc = tf_response_alloc(m, target, nt, 1, &r, err)) != TF_OK)
         goto done;
-    if ((rc = tf_response_alloc(m, target, nt, 1, &r, err)) != TF_OK)
-        goto done;
-    vc = value_cols(m, target, nt, o, &nval);
-    tmp = malloc((nt > 1 ? nt : 1) * sizeof *tmp);
-    pk = calloc(nval ? nval : 1, sizeof *pk);
-    np = calloc(nval ? nval : 1, sizeof *np);
-    if (!vc || !tmp || !pk || !np) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-        goto done;
+    if (values) {
+        /* A single frequency is a table, but no peak search; a column
+         * without a finite peak says why instead of failing. */
+        if ((rc = set_values(r, s, err)) == TF_OK && s->nf >= 2)
+            rc = all_peaks(r, s->col, s->nval, s->w, s->nf, s->peak, s->npeak, s->why, err);
+    } else if ((rc = all_peaks(r, s->col, s->nval, s->w, s->nf, s->peak, s->npeak, NULL, err)) ==
+               TF_OK) {
+        rc = set_peak_values(r, s, err);
     }
-    if ((rc = all_peaks(r, vc, nval, w, o->points, pk, np, NULL, err)) != TF_OK)
-        goto done;
-    if ((rc = tf_table_begin(fp, o->format, "response-peaks", cols, ncol, &t, err)) != TF_OK)
-        goto done;
-    note_definitions(t, m, o);
-    tf_table_note(t,
-                  "searched %g Hz to %g Hz on %zu log-spaced frequencies plus detail around "
-                  "the zeros of the driving-point response, refined to a root of d|value|/dw",
-                  o->fmin_hz, o->fmax_hz, o->points);
-    for (c = 0; c < nval; c++)
-        if (np[c] == 0)
-            tf_table_note(t, "%s: no peak in range", vc[c].stem);
-    for (c = 0; c < nval && rc == TF_OK; c++)
-        for (q = 0; q < np[c] && rc == TF_OK; q++) {
-            if ((rc = tf_response_eval(r, pk[c][q].omega, vc[c].kind, tmp, err)) != TF_OK)
-                break;
-            cells[0].str = kind_names[vc[c].kind];
-            cells[1].str = vc[c].target;
-            cells[2].num = pk[c][q].omega / (2.0 * M_PI);
-            cells[3].num = cabs(tmp[vc[c].k]);
-            cells[4].num = pk[c][q].mag_db;
-            cells[5].num = carg(tmp[vc[c].k]) * (180.0 / M_PI);
-            cells[6].num = pk[c][q].omega;
-            rc = tf_table_row(t, cells);
-            if (rc != TF_OK)
-                rc = tf_status_set(err, TF_EIO, "write error");
-        }
-    rc = tf_table_close(t, rc, err);
 done:
-    free_peaks(pk, nval);
     tf_response_free(r);
-    free(f);
-    free(w);
-    free(tmp);
-    free(np);
-    free(vc);
+    if (rc != TF_OK)
+        tf_response_set_free(s);
+    else
+        *out = s;
     return rc;
 }

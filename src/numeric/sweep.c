@@ -3,11 +3,11 @@
 #include "tfgen/peaks.h"
 #include "tfgen/ss.h"
 #include "tfgen/status.h"
-#include "tfgen/studyplot.h"
 #include "tfgen/zpk.h"
 
 #include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -124,8 +124,8 @@ static int value_peaks(const tf_model *m, const size_t *out, size_t p, const tf_
         (rc = tf_ss_build(mv, out, p, &ss, err)) != TF_OK ||
         (rc = tf_zpk_build(ss, o->quantity, &z, err)) != TF_OK ||
         (rc = tf_peaks_ss_alloc(ss, o->quantity, &g, err)) != TF_OK ||
-        (rc = tf_peaks_grid(z, 2.0 * M_PI * o->fmin_hz, 2.0 * M_PI * o->fmax_hz, o->points, &w, &nw,
-                            err)) != TF_OK)
+        (rc = tf_peaks_grid(z, 2.0 * M_PI * o->grid.fmin_hz, 2.0 * M_PI * o->grid.fmax_hz,
+                            o->grid.points, &w, &nw, err)) != TF_OK)
         goto done;
     for (k = 0; k < p; k++) {
         tf_peak *pk = NULL;
@@ -165,63 +165,24 @@ done:
     return rc;
 }
 
-int tf_sweep_report(FILE *fp, const tf_model *m, const size_t *out, size_t p,
-                    const tf_sweep_opts *o, char *err)
+int tf_sweep_run(const tf_model *m, const size_t *out, size_t p, const tf_sweep_opts *o,
+                 tf_sweep_row **row, size_t *nrow, char *err)
 {
-    static const tf_column cols[] = {{"value", TF_COL_NUM},  {"output", TF_COL_STR},
-                                     {"peak", TF_COL_INT},   {"f_hz", TF_COL_NUM},
-                                     {"mag_db", TF_COL_NUM}, {"w_rad_s", TF_COL_NUM}};
-    tf_sweep_row *row = NULL;
-    size_t nrow = 0, cap = 0, vi, i, k;
-    tf_cell cells[6];
-    tf_table *t = NULL;
+    size_t cap = 0, vi;
     char inner[TF_ERRLEN];
     int rc = TF_OK;
 
-    memset(cells, 0, sizeof cells);
+    *row = NULL;
+    *nrow = 0;
     for (vi = 0; vi < o->spec.n; vi++)
-        if ((rc = value_peaks(m, out, p, o, vi, &row, &nrow, &cap, err)) != TF_OK) {
+        if ((rc = value_peaks(m, out, p, o, vi, row, nrow, &cap, err)) != TF_OK) {
             memcpy(inner, err, sizeof inner);
             tf_status_set(err, rc, "%s at %.17g: %s", o->spec.name, tf_sweep_value(&o->spec, vi),
                           inner);
-            goto done;
+            free(*row);
+            *row = NULL;
+            *nrow = 0;
+            return rc;
         }
-    if (o->plot_dir != NULL &&
-        (rc = tf_studyplot_sweep(o->plot_dir, m, out, p, o, row, nrow, err)) != TF_OK)
-        goto done;
-    if ((rc = tf_table_begin(fp, o->format, "sweep", cols, 6, &t, err)) != TF_OK)
-        goto done;
-    tf_table_note(t, "model %s; force at '%s'; %s = %.17g to %.17g, %zu values, %s spacing",
-                  m->source, m->mass[m->force].name, o->spec.name, o->spec.from, o->spec.to,
-                  o->spec.n, o->spec.log ? "log" : "linear");
-    tf_table_note(t,
-                  "peaks of the %s gain (dB) searched from %g to %g Hz on %zu log-spaced "
-                  "frequencies plus detail around the poles, refined to a root of d|H|/dw; "
-                  "peak numbers count in increasing frequency at each value",
-                  o->quantity == TF_DISP  ? "displacement"
-                  : o->quantity == TF_VEL ? "velocity"
-                                          : "acceleration",
-                  o->fmin_hz, o->fmax_hz, o->points);
-    for (k = 0; k < p; k++) {
-        size_t count = 0;
-
-        for (i = 0; i < nrow; i++)
-            count += row[i].output == k;
-        if (count == 0)
-            tf_table_note(t, "output '%s': no local maximum of the gain in range at any value",
-                          m->mass[out[k]].name);
-    }
-    for (i = 0; i < nrow && rc == TF_OK; i++) {
-        cells[0].num = row[i].value;
-        cells[1].str = m->mass[out[row[i].output]].name;
-        cells[2].i = (long)row[i].peak;
-        cells[3].num = row[i].omega / (2.0 * M_PI);
-        cells[4].num = row[i].mag_db;
-        cells[5].num = row[i].omega;
-        rc = tf_table_row(t, cells);
-    }
-    rc = tf_table_close(t, rc, err);
-done:
-    free(row);
-    return rc;
+    return TF_OK;
 }

@@ -1,9 +1,11 @@
 /* studyplot.c: gnuplot scripts and data of the response functions and of the sweeps. */
 #include "tfgen/studyplot.h"
+#include "tfgen/quantity.h"
 #include "tfgen/gpscript.h"
 #include "tfgen/status.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -124,7 +126,7 @@ int tf_studyplot_response(const char *dir, const char *source, const tf_studyplo
         fs, ferror(gp) || ferror(dat) ? tf_status_set(err, TF_EIO, "write error") : TF_OK, err);
 }
 
-int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, size_t p,
+int tf_studyplot_sweep(const char *dir, const tf_model *m, const char *const *names, size_t p,
                        const tf_sweep_opts *o, const tf_sweep_row *row, size_t nrow, char *err)
 {
     tf_gpfiles *fs = NULL;
@@ -152,7 +154,7 @@ int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, si
         size_t rows = 0;
 
         fprintf(dat, "%s# output %s: value f_hz mag_db, one block per peak number\n",
-                k ? "\n\n" : "", m->mass[out[k]].name);
+                k ? "\n\n" : "", names[k]);
         for (j = 1; j <= maxpeak; j++) {
             size_t inblock = 0;
 
@@ -179,12 +181,10 @@ int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, si
     script_head(gp, "sweep", what, m->source, "--sweep --plot");
     fprintf(gp, "names = \"");
     for (k = 0; k < p; k++)
-        fprintf(gp, "%s%s", k ? " " : "", m->mass[out[k]].name);
+        fprintf(gp, "%s%s", k ? " " : "", names[k]);
     fprintf(gp, "\"\nn = %zu\n\n", p);
     fprintf(gp, "set multiplot layout 2,1 title \"Resonance peaks of the %s gain against ",
-            o->quantity == TF_DISP  ? "displacement"
-            : o->quantity == TF_VEL ? "velocity"
-                                    : "acceleration");
+            tf_quantity_word(o->quantity));
     tf_gp_text(gp, o->spec.name);
     fprintf(gp, "\"\n%sset xlabel \"", o->spec.log ? "set logscale x\n" : "");
     tf_gp_text(gp, o->spec.name);
@@ -198,4 +198,68 @@ int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, si
                 "unset multiplot\n");
     return close_pair(
         fs, ferror(gp) || ferror(dat) ? tf_status_set(err, TF_EIO, "write error") : TF_OK, err);
+}
+
+int tf_studyplot_responses(const char *dir, const tf_model *m, const tf_response_set *s, char *err)
+{
+    const tf_response_col *vc = s->col;
+    const double complex *val = s->val;
+    const double *ph = s->phase;
+    size_t nval = s->nval, nf = s->nf;
+    static const char *const titles[TF_RESP_KINDS] = {
+        "Apparent mass F/a", "Apparent mass of the body (force mass excluded)",
+        "Driving-point mechanical impedance F/v", "Transmissibility a_j/a"};
+    static const char *const ylabels[TF_RESP_KINDS] = {"|M| (kg)", "|M_{body}| (kg)", "|Z| (N s/m)",
+                                                       "|T|"};
+    size_t c0 = 0, i, kk;
+    int rc = TF_OK;
+
+    while (c0 < nval && rc == TF_OK) {
+        size_t cnt = 1, c;
+        double *mag, *phase;
+        const char **names;
+        char base[64], title[256];
+        tf_studyplot_curves sc;
+
+        while (c0 + cnt < nval && vc[c0 + cnt].kind == vc[c0].kind)
+            cnt++;
+        mag = malloc(nf * cnt * sizeof *mag);
+        phase = malloc(nf * cnt * sizeof *phase);
+        names = malloc(cnt * sizeof *names);
+        if (!mag || !phase || !names) {
+            free(mag);
+            free(phase);
+            free(names);
+            return tf_status_set(err, TF_ENOMEM, "out of memory");
+        }
+        for (i = 0; i < nf; i++)
+            for (kk = 0; kk < cnt; kk++) {
+                mag[i * cnt + kk] = cabs(val[i * nval + c0 + kk]);
+                phase[i * cnt + kk] = ph[i * nval + c0 + kk];
+            }
+        for (c = 0; c < cnt; c++)
+            names[c] =
+                vc[c0 + c].kind == TF_RESP_TRANSMISSIBILITY ? vc[c0 + c].target : vc[c0 + c].stem;
+        snprintf(base, sizeof base, "response_%s", tf_response_stem(vc[c0].kind));
+        snprintf(title, sizeof title, "%s, force at %s", titles[vc[c0].kind],
+                 m->mass[m->force].name);
+        sc.base = base;
+        sc.title = title;
+        sc.ylabel = ylabels[vc[c0].kind];
+        sc.log_mag = vc[c0].kind == TF_RESP_IMPEDANCE;
+        sc.nval = cnt;
+        sc.name = names;
+        sc.f = s->f;
+        sc.nf = nf;
+        sc.mag = mag;
+        sc.phase = phase;
+        sc.peak = (const tf_peak *const *)(s->peak + c0);
+        sc.npeak = s->npeak + c0;
+        rc = tf_studyplot_response(dir, m->source, &sc, err);
+        free(mag);
+        free(phase);
+        free(names);
+        c0 += cnt;
+    }
+    return rc;
 }
