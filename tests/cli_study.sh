@@ -67,7 +67,9 @@ bad "--response body of a lone mass" "has no link to another mass" --model "$tmp
     --response body-apparent-mass
 bad "--response-peaks and --bode" "only one report per run" --response-peaks impedance --bode
 bad "--plot without a study" "--plot: only with --response or --sweep" --bode --plot "$tmp/p"
-bad "--plot into a missing parent" "cannot create directory" --response impedance --plot "$tmp/no/such"
+"$TFGEN" --response impedance --plot "$tmp/no/such" >/dev/null 2>"$tmp/stderr"
+check "--plot creates missing parents, as --figures does" \
+    sh -c "[ $? -eq 0 ] && [ -s '$tmp/no/such/response_impedance.gp' ]"
 printf 'mass a 1.5\nmass b 2.5\nlink l a b 100 0\nforce a\n' >"$tmp/undamped.model"
 bad "--response-peaks: unbounded peak of an undamped body" \
     "the apparent-mass is unbounded at 1.00658424 Hz" --model "$tmp/undamped.model" \

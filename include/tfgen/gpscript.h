@@ -27,7 +27,7 @@ void tf_gp_preamble(FILE *fp, const char *base, const char *what, const char *op
  */
 typedef struct tf_gpfiles tf_gpfiles;
 
-/* Creates dir if it does not exist (one level) and an empty file set. */
+/* Creates dir and its missing parents, as mkdir -p, and an empty file set. */
 int tf_gpfiles_alloc(const char *dir, tf_gpfiles **out, char *err);
 
 /* Opens dir/name for writing; *fp stays owned by the set. */
@@ -41,7 +41,7 @@ size_t tf_gpfiles_count(const tf_gpfiles *fs);
 int tf_gpfiles_commit(tf_gpfiles *fs, char *err);
 
 /* Removes every file, the directory if tf_gpfiles_alloc made it (and it is
- * empty again), and frees fs.  NULL is a no-op. */
+ * empty again, and the parents it made), and frees fs.  NULL is a no-op. */
 void tf_gpfiles_abort(tf_gpfiles *fs);
 
 #endif

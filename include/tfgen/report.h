@@ -80,15 +80,17 @@ int tf_format_parse(const char *name, tf_format *fmt);
 int tf_report_num17(char *buf, double v);
 
 /* Formats v with the fewest significant digits (1 to 17) that read back
- * to the same double into buf (len bytes, 32 are enough), as "%.*g":
- * 0.005 and 0.1 as written, not 0.0050000000000000001.  Returns the
- * length written. */
+ * to the same double into buf (len bytes, 32 are enough): 0.005 and 0.1
+ * as written, not 0.0050000000000000001; plain decimals from 1e-4 to 1e16
+ * (100, not 1e+02), "%g"'s exponent form outside.  Returns the length
+ * written. */
 int tf_report_shortest(char *buf, size_t len, double v);
 
 /* Formats v with the fewest significant digits (1 to 17) that read back
- * to the same double into buf (len bytes, 32 are enough), as "%.*g":
- * 0.005 and 0.1 as written, not 0.0050000000000000001.  Returns the
- * length written. */
+ * to the same double into buf (len bytes, 32 are enough): 0.005 and 0.1
+ * as written, not 0.0050000000000000001; plain decimals from 1e-4 to 1e16
+ * (100, not 1e+02), "%g"'s exponent form outside.  Returns the length
+ * written. */
 int tf_report_shortest(char *buf, size_t len, double v);
 
 #endif

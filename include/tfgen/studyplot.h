@@ -12,7 +12,7 @@
 
 /*
  * The figures follow the conventions of figures.h: a script BASE.gp and
- * its data BASE.dat in a directory (created if missing, one level); the
+ * its data BASE.dat in a directory (created with its missing parents); the
  * script starts with the variable `term` (pngcairo by default, pdfcairo or
  * svg: gnuplot -e 'term="svg"' BASE.gp), reads BASE.dat by relative path and
  * writes BASE.png/.pdf/.svg beside itself; numbers have 17 significant

@@ -91,10 +91,16 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
     tf_table_note(t, "model %s; force at '%s'; %s response to the force, in %s", j->model->source,
                   j->model->mass[j->model->force].name, tf_quantity_name(o->quantity),
                   tf_quantity_per_force(o->quantity));
-    tf_table_note(t,
-                  "%zu frequencies from %g Hz to %g Hz, log-spaced; gain in dB, phase in "
-                  "degrees (unwrapped, anchored at the low-frequency asymptote)",
-                  nf, o->grid.fmin_hz, o->grid.fmax_hz);
+    if (nf == 1) /* the grid is fmax alone */
+        tf_table_note(t,
+                      "1 frequency at %g Hz; gain in dB, phase in degrees (anchored at the "
+                      "low-frequency asymptote)",
+                      o->grid.fmax_hz);
+    else
+        tf_table_note(t,
+                      "%zu frequencies from %g Hz to %g Hz, log-spaced; gain in dB, phase in "
+                      "degrees (unwrapped, anchored at the low-frequency asymptote)",
+                      nf, o->grid.fmin_hz, o->grid.fmax_hz);
     tf_table_note(t, "%s", tf_bode_note(bd));
     rc = tf_table_numeric_rows(t, table, nf, err);
     rc = tf_table_close(t, rc, err);

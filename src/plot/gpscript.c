@@ -16,7 +16,7 @@ struct tf_gpfiles {
     char *dir;
     tf_outfile **f;
     size_t n, cap;
-    int made; /* the directory did not exist before */
+    int made; /* how many levels of dir this set created (the deepest ones) */
 };
 
 void tf_gp_text(FILE *fp, const char *s)
@@ -56,6 +56,31 @@ void tf_gp_preamble(FILE *fp, const char *base, const char *what, const char *op
     fprintf(fp, "if (!exists(\"term\")) term = \"pngcairo\"   # pngcairo, pdfcairo or svg\n");
 }
 
+/* Creates path (modified in place, restored) and its missing parents, as
+ * mkdir -p; *made counts the levels it created, which are the deepest
+ * ones.  -1 with errno on failure. */
+static int make_dirs(char *path, int *made)
+{
+    size_t len = strlen(path), i;
+
+    *made = 0;
+    for (i = 1; i <= len; i++) {
+        char c = path[i];
+
+        if ((c != '/' && c != '\0') || path[i - 1] == '/')
+            continue;
+        path[i] = '\0';
+        if (mkdir(path, 0777) == 0) {
+            (*made)++;
+        } else if (errno != EEXIST) {
+            path[i] = c;
+            return -1;
+        }
+        path[i] = c;
+    }
+    return 0;
+}
+
 int tf_gpfiles_alloc(const char *dir, tf_gpfiles **out, char *err)
 {
     tf_gpfiles *fs = calloc(1, sizeof *fs);
@@ -67,9 +92,7 @@ int tf_gpfiles_alloc(const char *dir, tf_gpfiles **out, char *err)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
     }
     memcpy(fs->dir, dir, len + 1);
-    if (mkdir(dir, 0777) == 0) {
-        fs->made = 1;
-    } else if (errno != EEXIST) {
+    if (make_dirs(fs->dir, &fs->made) != 0) {
         int rc =
             tf_status_set(err, TF_EIO, "cannot create directory '%s': %s", dir, strerror(errno));
 
@@ -130,6 +153,21 @@ int tf_gpfiles_commit(tf_gpfiles *fs, char *err)
     return TF_OK;
 }
 
+/* Removes the made deepest levels of dir (each only if empty). */
+static void remove_dirs(char *dir, int made)
+{
+    size_t len = strlen(dir);
+
+    while (made-- > 0) {
+        while (len > 1 && dir[len - 1] == '/')
+            dir[--len] = '\0';
+        if (rmdir(dir) != 0)
+            return;
+        while (len > 0 && dir[len - 1] != '/')
+            dir[--len] = '\0';
+    }
+}
+
 void tf_gpfiles_abort(tf_gpfiles *fs)
 {
     size_t i;
@@ -138,8 +176,7 @@ void tf_gpfiles_abort(tf_gpfiles *fs)
         return;
     for (i = 0; i < fs->n; i++)
         tf_outfile_abort(fs->f[i]);
-    if (fs->made)
-        (void)rmdir(fs->dir);
+    remove_dirs(fs->dir, fs->made);
     free(fs->f);
     free(fs->dir);
     free(fs);

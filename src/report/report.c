@@ -694,12 +694,17 @@ int tf_table_numeric_rows(tf_table *t, const double *v, size_t nrow, char *err)
 
 int tf_report_shortest(char *buf, size_t len, double v)
 {
-    int prec, n = 0;
+    int prec, n = 0, x;
+    char *e;
 
     for (prec = 1; prec <= 17; prec++) {
         n = snprintf(buf, len, "%.*g", prec, v);
         if (!isfinite(v) || strtod(buf, NULL) == v)
             break;
     }
+    /* %g writes 100 at one digit as 1e+02: plain decimals from 1e-4 up to
+     * 1e16, where a double's integers are still written exactly. */
+    if (prec <= 17 && (e = strchr(buf, 'e')) != NULL && (x = atoi(e + 1)) >= -4 && x < 16)
+        n = snprintf(buf, len, "%.*f", prec - 1 - x > 0 ? prec - 1 - x : 0, v);
     return n;
 }

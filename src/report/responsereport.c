@@ -96,10 +96,14 @@ int tf_responsereport_write(FILE *fp, tf_format fmt, const tf_model *m, const tf
     if ((rc = tf_table_begin(fp, fmt, "response", cols, ncol, &t, err)) != TF_OK)
         goto done;
     note_definitions(t, m, s);
-    tf_table_note(t,
-                  "%zu frequencies from %g Hz to %g Hz, log-spaced; mag = |value| in the "
-                  "unit above, phase in degrees (unwrapped from the lowest frequency)",
-                  s->nf, g->fmin_hz, g->fmax_hz);
+    if (s->nf == 1) /* the grid is fmax alone */
+        tf_table_note(t, "1 frequency at %g Hz; mag = |value| in the unit above, phase in degrees",
+                      g->fmax_hz);
+    else
+        tf_table_note(t,
+                      "%zu frequencies from %g Hz to %g Hz, log-spaced; mag = |value| in the "
+                      "unit above, phase in degrees (unwrapped from the lowest frequency)",
+                      s->nf, g->fmin_hz, g->fmax_hz);
     note_peaks(t, s);
     for (i = 0; i < s->nf && rc == TF_OK; i++) {
         cells[0].num = g->rad ? s->w[i] : s->f[i];
