@@ -3,6 +3,7 @@
 #define TFGEN_FIGURES_H
 
 #include "tfgen/freqresp.h"
+#include "tfgen/peaks.h"
 #include "tfgen/gpscript.h"
 #include "tfgen/model.h"
 #include "tfgen/paper.h"
@@ -32,15 +33,29 @@
  */
 typedef struct {
     tf_quantity quantity;
-    double fmin_hz, fmax_hz; /* range ends; 0: automatic (tf_peaks_range) */
-    size_t points;           /* core grid size before detail */
-    const tf_paper *paper;   /* printed coefficients, or NULL */
-} tf_figures_opts;
+    const tf_paper *paper; /* printed coefficients (their digits), or NULL */
+    size_t points;         /* log-spaced frequencies before detail (for the notes) */
+    double wmin, wmax;     /* the frequency axis, rad/s */
+    const double *w;       /* nw frequencies, rad/s, increasing */
+    size_t nw;
+    const double *bode;         /* nw x 2p: row i gain (dB) and phase (deg) of each
+                                   output, as tf_bode_eval writes them */
+    const tf_peak *const *peak; /* p arrays of npeak[k] peaks */
+    const size_t *npeak;
+    const double *printed;    /* nw x 2p as bode for the printed forms (NaN: none
+                                 there), or NULL when no output has one */
+    const int *figure;        /* p: the paper's figure of output k's printed form, 0 none */
+    const double *const *num; /* p numerators, descending, of degree nzero[k] */
+    const size_t *nzero;
+    const double *den; /* the common denominator, monic, of degree n */
+    size_t n;
+} tf_figures_data;
 
-/* Writes the figures of state space ss of model m into the file set fs
- * (see above), whose directory and final renaming are the caller's
- * (gpscript.h): nothing appears unless every figure of a run is complete. */
-int tf_figures_write(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
+/* Writes the figures of the outputs of ss (state space of model m) from
+ * the computed d into the file set fs (see above), whose directory and
+ * final renaming are the caller's (gpscript.h): nothing appears unless
+ * every figure of a run is complete.  It computes nothing. */
+int tf_figures_write(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf_figures_data *d,
                      char *err);
 
 #endif

@@ -83,11 +83,18 @@ const char *cli_report_name(enum report r);
 int cli_load_job(const struct opts *o, struct job *j, char *err);
 void cli_free_job(struct job *j);
 
+/* The grid of the reports that choose an end by themselves (the peak
+ * search, the figures): an end not given is 0, automatic. */
+tf_grid cli_auto_grid(const struct opts *o);
+
 /* The name of output k. */
 const char *cli_out_name(const struct job *j, size_t k);
 
 /* run.c: runs the chosen report into fp; returns a status, or -1 for a
  * failed check (--check-paper). */
 int cli_run(const struct opts *o, struct job *j, FILE *fp, char *err);
+
+/* figdata.c: --figures, the figures' results computed, then written. */
+int cli_run_figures(const struct opts *o, struct job *j, FILE *fp, char *err);
 
 #endif

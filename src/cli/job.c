@@ -220,6 +220,15 @@ void cli_free_job(struct job *j)
     tf_model_free(j->model);
 }
 
+tf_grid cli_auto_grid(const struct opts *o)
+{
+    tf_grid g = o->grid;
+
+    g.fmin_hz = o->fmin_set ? g.fmin_hz : 0.0;
+    g.fmax_hz = o->fmax_set ? g.fmax_hz : 0.0;
+    return g;
+}
+
 const char *cli_out_name(const struct job *j, size_t k)
 {
     return j->model->mass[j->out[k]].name;

@@ -115,22 +115,11 @@ done:
     return rc;
 }
 
-/* The grid of the reports that choose an end by themselves: an end not
- * given is 0, automatic (tf_peaks_range). */
-static tf_grid auto_grid(const struct opts *o)
-{
-    tf_grid g = o->grid;
-
-    g.fmin_hz = o->fmin_set ? g.fmin_hz : 0.0;
-    g.fmax_hz = o->fmax_set ? g.fmax_hz : 0.0;
-    return g;
-}
-
 /* Resonance peaks (peaks.h), on the range and detail of the displacement's
  * poles and zeros, with the nearest pole; the table (peaksreport.h). */
 static int run_peaks(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
-    tf_grid g = auto_grid(o);
+    tf_grid g = cli_auto_grid(o);
     tf_zpk *z = NULL;
     tf_peaks_set *s = NULL;
     int rc;
@@ -249,7 +238,7 @@ static int run_response(const struct opts *o, struct job *j, FILE *fp, char *err
  * the table (printedreport.h). */
 static int run_paper_peaks(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
-    tf_grid g = auto_grid(o);
+    tf_grid g = cli_auto_grid(o);
     tf_printed_cmp *c = NULL;
     tf_paper *pp = NULL;
     int rc;
@@ -261,49 +250,6 @@ static int run_paper_peaks(const struct opts *o, struct job *j, FILE *fp, char *
         rc = prefixed(rc, "--paper-peaks", ": ", err);
     tf_printed_cmp_free(c);
     tf_paper_free(pp);
-    return rc;
-}
-
-/* Figures 20-23 as gnuplot scripts and data (figures.h); says how to render. */
-static int run_figures(const struct opts *o, struct job *j, FILE *fp, char *err)
-{
-    const char *dir = o->figures_dir ? o->figures_dir : "plots";
-    tf_figures_opts fo;
-    tf_timefig_opts to;
-    tf_gpfiles *fs = NULL;
-    tf_paper *pp = NULL;
-    size_t n = 0;
-    int rc;
-
-    fo.quantity = o->quantity;
-    fo.fmin_hz = o->fmin_set ? o->grid.fmin_hz : 0.0;
-    fo.fmax_hz = o->fmax_set ? o->grid.fmax_hz : 0.0;
-    fo.points = o->grid.points;
-    to.tmax = o->tmax;
-    to.dt = o->dt;
-    to.sine = o->sine;
-    /* The time span is checked before any figure file is written. */
-    if ((rc = tf_timeresp_samples(o->tmax, o->dt, &n, err)) != TF_OK)
-        return rc;
-    if ((rc = tf_paper_builtin(&pp, err)) != TF_OK)
-        return rc;
-    fo.paper = pp;
-    /* Figures 20-23, then 32-43 and the mode shapes (timefig.h), all renamed
-     * into place together: a run that fails leaves none of them. */
-    if ((rc = tf_gpfiles_alloc(dir, &fs, err)) == TF_OK &&
-        (rc = tf_figures_write(fs, j->model, j->ss, &fo, err)) == TF_OK &&
-        (rc = tf_timefig_write(fs, j->model, j->out, j->p, &to, err)) == TF_OK) {
-        n = tf_gpfiles_count(fs);
-        rc = tf_gpfiles_commit(fs, err);
-        fs = NULL;
-    }
-    tf_gpfiles_abort(fs);
-    tf_paper_free(pp);
-    if (rc == TF_OK)
-        fprintf(fp,
-                "tfgen: %zu files written to %s/; render with: cd %s && gnuplot "
-                "fig20_bode.gp (term=\"pdfcairo\" or \"svg\" via gnuplot -e)\n",
-                n, dir, dir);
     return rc;
 }
 
@@ -388,7 +334,7 @@ static const runner runners[R_COUNT] = {
     [R_CHECK_PAPER] = run_check_paper,
     [R_PEAKS] = run_peaks,
     [R_PAPER_PEAKS] = run_paper_peaks,
-    [R_FIGURES] = run_figures,
+    [R_FIGURES] = cli_run_figures,
     [R_RESPONSE] = run_response,
     [R_RESPONSE_PEAKS] = run_response,
     [R_EQUATIONS] = run_equations,

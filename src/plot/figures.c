@@ -1,15 +1,9 @@
 /* figures.c: gnuplot scripts and data: the Bode plot (Figure 20), the typeset TFs (21-23). */
 #define _POSIX_C_SOURCE 200809L
 #include "tfgen/figures.h"
-#include "tfgen/bode.h"
 #include "tfgen/gpscript.h"
-#include "tfgen/outfile.h"
-#include "tfgen/peaks.h"
-#include "tfgen/poly.h"
-#include "tfgen/printed.h"
-#include "tfgen/report.h"
+#include "tfgen/quantity.h"
 #include "tfgen/status.h"
-#include "tfgen/zpk.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -73,11 +67,7 @@ static const char *out_name(const tf_model *m, const tf_ss *ss, size_t k)
     return m->mass[ss->output[k]].name;
 }
 
-static const char *quantity_word(tf_quantity q)
-{
-    return q == TF_DISP ? "displacement" : q == TF_VEL ? "velocity" : "acceleration";
-}
-
+/* The unit of a response per force in gnuplot's enhanced text. */
 static const char *quantity_unit(tf_quantity q)
 {
     return q == TF_DISP ? "m/N" : q == TF_VEL ? "m s^{-1}/N" : "m s^{-2}/N";
@@ -116,64 +106,8 @@ static void script_head(FILE *fp, const char *base, const char *what, const tf_m
     fprintf(fp, "set output base.\".\".ext\n\n");
 }
 
-/* The response of every output on the grid, as gain (dB) and phase
- * (degrees, unwrapped against the factored form's continuous phase), by the
- * Bode engine's Hessenberg path (bode.h). */
-static int bode_data(const tf_ss *ss, const char *const *names, tf_quantity q, const double *w,
-                     size_t nw, double *mag, double *ph, char *err)
-{
-    size_t p = ss->p, i, k;
-    double *out = malloc(nw * 2 * p * sizeof *out);
-    tf_bode *bd = NULL;
-    int rc;
-
-    if (out == NULL)
-        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nw);
-    if ((rc = tf_bode_alloc(ss, q, w[0], w[nw - 1], TF_BODE_HESS, names, &bd, err)) == TF_OK &&
-        (rc = tf_bode_eval(bd, w, nw, out, 2 * p, err)) == TF_OK)
-        for (i = 0; i < nw; i++)
-            for (k = 0; k < p; k++) {
-                mag[i * p + k] = out[i * 2 * p + 2 * k];
-                ph[i * p + k] = out[i * 2 * p + 2 * k + 1];
-            }
-    tf_bode_free(bd);
-    free(out);
-    return rc;
-}
-
-/* The printed forms' gain and phase on the grid for the outputs that have
- * one (have[k]); phase unwrapped point to point and put on the branch of
- * the model's phase at the first frequency. */
-static int printed_data(const tf_printed *const *pt, size_t p, tf_quantity q, const double *w,
-                        size_t nw, const double *mph, double *mag, double *ph, char *err)
-{
-    double *col = malloc(nw * sizeof *col);
-    size_t i, k;
-
-    if (col == NULL)
-        return tf_status_set(err, TF_ENOMEM, "out of memory");
-    for (k = 0; k < p; k++) {
-        double shift;
-
-        if (pt[k] == NULL)
-            continue;
-        for (i = 0; i < nw; i++) {
-            double complex v = tf_freqresp_quantity(tf_printed_eval(pt[k], w[i], NULL), w[i], q);
-
-            mag[i * p + k] = v == 0.0 || !isfinite(cabs(v)) ? NAN : tf_freqresp_db(v);
-            col[i] = carg(v) * (180.0 / M_PI);
-        }
-        tf_freqresp_unwrap(col, NULL, nw);
-        shift = 360.0 * round((mph[k] - col[0]) / 360.0);
-        for (i = 0; i < nw; i++)
-            ph[i * p + k] = col[i] + shift;
-    }
-    free(col);
-    return TF_OK;
-}
-
 static void bode_plot_cmd(FILE *fp, const tf_model *m, const tf_ss *ss, int phase, int with_printed,
-                          const tf_printed *const *pt)
+                          const int *figure)
 {
     size_t k, p = ss->p;
 
@@ -186,14 +120,14 @@ static void bode_plot_cmd(FILE *fp, const tf_model *m, const tf_ss *ss, int phas
     }
     if (with_printed)
         for (k = 0; k < p; k++) {
-            if (pt[k] == NULL)
+            if (figure[k] == 0)
                 continue;
             fprintf(fp,
                     ", \\\n         \"fig20_printed.dat\" using 1:%zu with lines lw 1.5 dt 2 "
                     "lc rgb \"%s\" title \"",
                     2 + 2 * k + (size_t)phase, colours[k % NCOLOURS]);
             tf_gp_text(fp, out_name(m, ss, k));
-            fprintf(fp, ", printed (Fig. %d)\"", tf_printed_figure(pt[k]));
+            fprintf(fp, ", printed (Fig. %d)\"", figure[k]);
         }
     if (!phase) {
         fprintf(fp, ", \\\n         \"fig20_peaks.dat\" using 1:2 with points pt 6 ps 1.6 lw 1.5 "
@@ -204,132 +138,111 @@ static void bode_plot_cmd(FILE *fp, const tf_model *m, const tf_ss *ss, int phas
     fprintf(fp, "\n");
 }
 
-static int write_bode(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
-                      const tf_zpk *z, const tf_printed *const *pt, char *err)
+/* fig20_printed.dat: the printed forms on the grid of fig20_bode.dat. */
+static int write_printed_data(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss,
+                              const tf_figures_data *d, char *err)
 {
-    size_t p = ss->p, nw = 0, i, k, np, npr = 0;
-    double *w = NULL, *mag = NULL, *ph = NULL, *pmag = NULL, *pph = NULL;
-    double wmin, wmax, mlo = HUGE_VAL, mhi = -HUGE_VAL, plo = HUGE_VAL, phi = -HUGE_VAL;
-    double a, b, step;
-    tf_peaks_ss *g = NULL;
-    tf_peak *pk = NULL;
-    const char **names = malloc(p * sizeof *names);
+    size_t p = ss->p, i, k;
     FILE *fp;
     int rc;
 
+    if ((rc = tf_gpfiles_open(fs, "fig20_printed.dat", &fp, err)) != TF_OK)
+        return rc;
+    fprintf(fp, "# fig20_printed.dat: tfgen --figures; the transfer functions as the paper "
+                "prints their coefficients (data/paper-coefficients.tsv), evaluated on the "
+                "grid of fig20_bode.dat\n# w_rad_s");
     for (k = 0; k < p; k++)
-        npr += pt[k] != NULL;
-    if ((rc = tf_peaks_range(z, o->fmin_hz, o->fmax_hz, &wmin, &wmax, err)) != TF_OK ||
-        (rc = tf_peaks_grid(z, wmin, wmax, o->points, &w, &nw, err)) != TF_OK)
-        goto done;
-    mag = malloc(nw * p * sizeof *mag);
-    ph = malloc(nw * p * sizeof *ph);
-    pmag = malloc(nw * p * sizeof *pmag);
-    pph = malloc(nw * p * sizeof *pph);
-    if (!mag || !ph || !pmag || !pph) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nw);
-        goto done;
-    }
-    for (k = 0; k < p && names != NULL; k++)
-        names[k] = out_name(m, ss, k);
-    if (names == NULL) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-        goto done;
-    }
-    if ((rc = bode_data(ss, names, o->quantity, w, nw, mag, ph, err)) != TF_OK)
-        goto done;
-    if (npr && (rc = printed_data(pt, p, o->quantity, w, nw, ph, pmag, pph, err)) != TF_OK)
-        goto done;
-    for (i = 0; i < nw * p; i++) {
-        mlo = fmin(mlo, mag[i]);
-        mhi = fmax(mhi, mag[i]);
-        plo = fmin(plo, ph[i]);
-        phi = fmax(phi, ph[i]);
-    }
+        fprintf(fp, " %s_mag_db %s_phase_deg", out_name(m, ss, k), out_name(m, ss, k));
+    fprintf(fp, "\n# (NaN: no printed form for that output)\n");
+    for (i = 0; i < d->nw; i++) {
+        tf_gp_num(fp, d->w[i]);
+        for (k = 0; k < p; k++) {
+            const double *v = d->printed + i * 2 * p + 2 * k;
 
-    /* The data: frequency, then gain and phase per output. */
+            fputc(' ', fp);
+            if (d->figure[k] == 0 || isnan(v[0])) {
+                fputs("NaN NaN", fp);
+                continue;
+            }
+            tf_gp_num(fp, v[0]);
+            fputc(' ', fp);
+            tf_gp_num(fp, v[1]);
+        }
+        fputc('\n', fp);
+    }
+    return TF_OK;
+}
+
+/* fig20_bode.dat, fig20_peaks.dat and (with printed forms) fig20_printed.dat. */
+static int write_bode_data(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss,
+                           const tf_figures_data *d, char *err)
+{
+    size_t p = ss->p, i, k;
+    FILE *fp;
+    int rc;
+
     if ((rc = tf_gpfiles_open(fs, "fig20_bode.dat", &fp, err)) != TF_OK)
-        goto done;
+        return rc;
     fprintf(fp, "# fig20_bode.dat: tfgen --figures; model %s; %s response to the force at '%s'\n",
-            m->source, quantity_word(o->quantity), m->mass[m->force].name);
+            m->source, tf_quantity_word(d->quantity), m->mass[m->force].name);
     fprintf(
         fp,
         "# %zu frequencies (%zu log-spaced plus detail around the poles and zeros); gain in dB re "
         "1 %s, phase in degrees\n# w_rad_s",
-        nw, o->points,
-        o->quantity == TF_DISP  ? "m/N"
-        : o->quantity == TF_VEL ? "m/s/N"
-                                : "m/s^2/N");
+        d->nw, d->points, tf_quantity_per_force(d->quantity));
     for (k = 0; k < p; k++)
         fprintf(fp, " %s_mag_db %s_phase_deg", out_name(m, ss, k), out_name(m, ss, k));
     fputc('\n', fp);
-    for (i = 0; i < nw; i++) {
-        tf_gp_num(fp, w[i]);
-        for (k = 0; k < p; k++) {
+    for (i = 0; i < d->nw; i++) {
+        tf_gp_num(fp, d->w[i]);
+        for (k = 0; k < 2 * p; k++) {
             fputc(' ', fp);
-            tf_gp_num(fp, mag[i * p + k]);
-            fputc(' ', fp);
-            tf_gp_num(fp, ph[i * p + k]);
+            tf_gp_num(fp, d->bode[i * 2 * p + k]);
         }
         fputc('\n', fp);
     }
-
     /* The peaks, refined as --peaks does. */
-    if ((rc = tf_peaks_ss_alloc(ss, o->quantity, &g, err)) != TF_OK ||
-        (rc = tf_gpfiles_open(fs, "fig20_peaks.dat", &fp, err)) != TF_OK)
-        goto done;
+    if ((rc = tf_gpfiles_open(fs, "fig20_peaks.dat", &fp, err)) != TF_OK)
+        return rc;
     fprintf(fp, "# fig20_peaks.dat: tfgen --figures; the resonance peaks of fig20_bode.dat "
                 "(tfgen --peaks)\n# w_rad_s mag_db output f_hz\n");
-    for (k = 0; k < p; k++) {
-        if ((rc = tf_peaks_find(tf_peaks_ss_gain, g, k, w, nw, &pk, &np, err)) != TF_OK)
-            goto done;
-        for (i = 0; i < np; i++) {
-            tf_gp_num(fp, pk[i].omega);
+    for (k = 0; k < p; k++)
+        for (i = 0; i < d->npeak[k]; i++) {
+            tf_gp_num(fp, d->peak[k][i].omega);
             fputc(' ', fp);
-            tf_gp_num(fp, pk[i].mag_db);
+            tf_gp_num(fp, d->peak[k][i].mag_db);
             fprintf(fp, " %s ", out_name(m, ss, k));
-            tf_gp_num(fp, pk[i].omega / (2.0 * M_PI));
+            tf_gp_num(fp, d->peak[k][i].omega / (2.0 * M_PI));
             fputc('\n', fp);
         }
-        free(pk);
-        pk = NULL;
-    }
+    return d->printed != NULL ? write_printed_data(fs, m, ss, d, err) : TF_OK;
+}
 
-    if (npr) {
-        if ((rc = tf_gpfiles_open(fs, "fig20_printed.dat", &fp, err)) != TF_OK)
-            goto done;
-        fprintf(fp, "# fig20_printed.dat: tfgen --figures; the transfer functions as the paper "
-                    "prints their coefficients (data/paper-coefficients.tsv), evaluated on the "
-                    "grid of fig20_bode.dat\n# w_rad_s");
-        for (k = 0; k < p; k++)
-            fprintf(fp, " %s_mag_db %s_phase_deg", out_name(m, ss, k), out_name(m, ss, k));
-        fprintf(fp, "\n# (NaN: no printed form for that output)\n");
-        for (i = 0; i < nw; i++) {
-            tf_gp_num(fp, w[i]);
-            for (k = 0; k < p; k++) {
-                fputc(' ', fp);
-                if (pt[k] == NULL || isnan(pmag[i * p + k])) {
-                    fputs("NaN NaN", fp);
-                    continue;
-                }
-                tf_gp_num(fp, pmag[i * p + k]);
-                fputc(' ', fp);
-                tf_gp_num(fp, pph[i * p + k]);
-            }
-            fputc('\n', fp);
+/* fig20_bode.gp: gain above phase, the printed forms dashed when asked for. */
+static int write_bode_script(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss,
+                             const tf_figures_data *d, char *err)
+{
+    size_t p = ss->p, i, k;
+    double mlo = HUGE_VAL, mhi = -HUGE_VAL, plo = HUGE_VAL, phi = -HUGE_VAL, a, b, step;
+    FILE *fp;
+    int rc;
+
+    for (i = 0; i < d->nw; i++)
+        for (k = 0; k < p; k++) {
+            mlo = fmin(mlo, d->bode[i * 2 * p + 2 * k]);
+            mhi = fmax(mhi, d->bode[i * 2 * p + 2 * k]);
+            plo = fmin(plo, d->bode[i * 2 * p + 2 * k + 1]);
+            phi = fmax(phi, d->bode[i * 2 * p + 2 * k + 1]);
         }
-    }
-
-    /* The script. */
     if ((rc = tf_gpfiles_open(fs, "fig20_bode.gp", &fp, err)) != TF_OK)
-        goto done;
+        return rc;
     script_head(fp, "fig20_bode", "Bode plot of the outputs (the paper's Figure 20)", m, 1400, 1100,
                 7.5, 6.0, 14,
-                npr ? "if (!exists(\"printed\")) printed = 0   # 1: overlay the printed transfer "
-                      "functions, dashed (output fig20_bode_printed.*)\n"
-                    : "if (!exists(\"printed\")) printed = 0   # (no printed forms for this "
-                      "model's outputs)\n");
-    fprintf(fp, "set multiplot title \"Bode Diagram: %s of ", quantity_word(o->quantity));
+                d->printed ? "if (!exists(\"printed\")) printed = 0   # 1: overlay the printed "
+                             "transfer functions, dashed (output fig20_bode_printed.*)\n"
+                           : "if (!exists(\"printed\")) printed = 0   # (no printed forms for "
+                             "this model's outputs)\n");
+    fprintf(fp, "set multiplot title \"Bode Diagram: %s of ", tf_quantity_word(d->quantity));
     for (k = 0; k < p; k++) {
         fprintf(fp, "%s", k == 0 ? "" : k + 1 == p ? " and " : ", ");
         tf_gp_text(fp, out_name(m, ss, k));
@@ -338,9 +251,9 @@ static int write_bode(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const 
     tf_gp_text(fp, m->mass[m->force].name);
     fprintf(fp, "\" font sprintf(\",%%d\", fs + 2)\n");
     fprintf(fp, "set logscale x 10\nset xrange [");
-    tf_gp_num(fp, wmin);
+    tf_gp_num(fp, d->wmin);
     fputc(':', fp);
-    tf_gp_num(fp, wmax);
+    tf_gp_num(fp, d->wmax);
     fprintf(fp, "]\nset mxtics 10\nset xtics format \"10^{%%L}\"\n"
                 "set grid xtics mxtics ytics lt 1 lc rgb \"#c0c0c0\" lw 0.7, "
                 "lt 1 lc rgb \"#e4e4e4\" lw 0.5\n"
@@ -351,11 +264,11 @@ static int write_bode(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const 
             "set format x \"\"\nunset xlabel\nset ylabel \"Magnitude (dB re 1 %s)\"\n"
             "set yrange [%.17g:%.17g]\nset ytics %.17g\n"
             "set key bottom left box opaque samplen 3 spacing 1.2\n",
-            quantity_unit(o->quantity), a + 0.0, b + 0.0, step);
+            quantity_unit(d->quantity), a + 0.0, b + 0.0, step);
     fprintf(fp, "if (printed) {\n");
-    bode_plot_cmd(fp, m, ss, 0, 1, pt);
+    bode_plot_cmd(fp, m, ss, 0, 1, d->figure);
     fprintf(fp, "} else {\n");
-    bode_plot_cmd(fp, m, ss, 0, 0, pt);
+    bode_plot_cmd(fp, m, ss, 0, 0, d->figure);
     fprintf(fp, "}\n\n");
     axis_range(plo, phi, 1, &a, &b, &step);
     fprintf(fp,
@@ -365,20 +278,11 @@ static int write_bode(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const 
             "set yrange [%.17g:%.17g]\nset ytics %.17g\nunset key\n",
             a + 0.0, b + 0.0, step);
     fprintf(fp, "if (printed) {\n");
-    bode_plot_cmd(fp, m, ss, 1, 1, pt);
+    bode_plot_cmd(fp, m, ss, 1, 1, d->figure);
     fprintf(fp, "} else {\n");
-    bode_plot_cmd(fp, m, ss, 1, 0, pt);
+    bode_plot_cmd(fp, m, ss, 1, 0, d->figure);
     fprintf(fp, "}\nunset multiplot\n");
-done:
-    tf_peaks_ss_free(g);
-    free(names);
-    free(pk);
-    free(w);
-    free(mag);
-    free(ph);
-    free(pmag);
-    free(pph);
-    return rc;
+    return TF_OK;
 }
 
 /* The significant digits of a printed number: value / unit has that many. */
@@ -473,28 +377,21 @@ static size_t count_lines(const double *coef, size_t deg)
     return terms ? (terms + TERMS_PER_LINE - 1) / TERMS_PER_LINE : 1;
 }
 
-static int write_tf(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
-                    const tf_zpk *z, size_t k, int fig, char *err)
+static int write_tf(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf_figures_data *d,
+                    size_t k, int fig, char *err)
 {
     const char *name = out_name(m, ss, k);
-    size_t nz = z->n_zero[k], n = z->n, nl_num, nl_den, lowest;
-    double *num = malloc((nz + 1) * sizeof *num), *den = malloc((n + 1) * sizeof *den);
+    size_t nz = d->nzero[k], n = d->n, nl_num, nl_den, lowest;
+    const double *num = d->num[k], *den = d->den;
     double dy, ybar, xc = 0.56;
     char base[TF_NAMELEN + 16], fname[TF_NAMELEN + 20];
     FILE *fp;
     int rc;
 
-    if (!num || !den) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-        goto done;
-    }
-    if ((rc = tf_poly_from_roots(z->zero + k * n, nz, z->gain[k], num, err)) != TF_OK ||
-        (rc = tf_poly_from_roots(z->pole, n, 1.0, den, err)) != TF_OK)
-        goto done;
     snprintf(base, sizeof base, "fig%d_%s_tf", fig, name);
     snprintf(fname, sizeof fname, "%s.gp", base);
     if ((rc = tf_gpfiles_open(fs, fname, &fp, err)) != TF_OK)
-        goto done;
+        return rc;
     nl_num = count_lines(num, nz);
     nl_den = count_lines(den, n);
     for (lowest = 0; lowest < n && den[n - lowest] == 0.0; lowest++)
@@ -511,19 +408,19 @@ static int write_tf(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf
                 "set xrange [0:1]\nset yrange [0:1]\n");
     fprintf(fp, "set label \"Transfer function of the ");
     tf_gp_text(fp, name);
-    fprintf(fp, " (%s z_{%zu}) per unit force F at the ", quantity_word(o->quantity),
+    fprintf(fp, " (%s z_{%zu}) per unit force F at the ", tf_quantity_word(d->quantity),
             ss->output[k] + 1);
     tf_gp_text(fp, m->mass[m->force].name);
     fprintf(fp, "\" at screen 0.5,%.4f center font sprintf(\",%%d\", fs + 3)\n", 1.0 - 0.8 * dy);
     fprintf(fp, "set label \"G(s) = \" at screen 0.07,%.4f left font sprintf(\",%%d\", fs + 2)\n",
             ybar);
-    typeset_poly(fp, num, nz, o->paper, name, 0, xc, ybar + dy * ((double)nl_num - 0.45), dy);
+    typeset_poly(fp, num, nz, d->paper, name, 0, xc, ybar + dy * ((double)nl_num - 0.45), dy);
     fprintf(fp, "set arrow from screen 0.18,%.4f to screen 0.94,%.4f nohead lw 1.2\n", ybar, ybar);
-    typeset_poly(fp, den, n, o->paper, name, 1, xc, ybar - dy * 0.6, dy);
+    typeset_poly(fp, den, n, d->paper, name, 1, xc, ybar - dy * 0.6, dy);
     fprintf(fp,
             "set label \"Coefficients computed by tfgen from the model's poles and zeros, "
             "rounded to the digits the paper prints%s.",
-            o->paper ? "" : " (4 significant)");
+            d->paper ? "" : " (4 significant)");
     if (lowest >= 2)
         fprintf(fp,
                 " The denominator ends in exactly s^{%zu}: %zu pole%s at s = 0 (the body "
@@ -531,62 +428,44 @@ static int write_tf(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf
                 lowest, lowest, lowest == 1 ? "" : "s");
     fprintf(fp, "\" at screen 0.5,%.4f center font sprintf(\",%%d\", fs - 3)\n", 0.6 * dy);
     fprintf(fp, "plot NaN notitle\n");
-done:
-    free(num);
-    free(den);
-    return rc;
+    return TF_OK;
 }
 
 /* The figure number of output k's transfer function: the paper's (21, 22,
- * 23) for an output it prints, else the next number from 21 up that
- * neither the paper's outputs nor earlier outputs use. */
-static int figure_number(const tf_printed *const *pt, size_t p, size_t k)
+ * 23) for an output it prints (figure[k]), else the next number from 21 up
+ * that neither the paper's outputs nor earlier outputs use. */
+static int figure_number(const int *figure, size_t p, size_t k)
 {
     int fig = 20;
     size_t i, j, rank = 0;
 
-    if (pt[k] != NULL)
-        return tf_printed_figure(pt[k]);
+    if (figure[k] != 0)
+        return figure[k];
     for (i = 0; i < k; i++)
-        rank += pt[i] == NULL;
+        rank += figure[i] == 0;
     /* The rank-th unused number from 21 up. */
     for (;;) {
         int used = 0;
 
         fig++;
         for (j = 0; j < p; j++)
-            used |= pt[j] != NULL && tf_printed_figure(pt[j]) == fig;
+            used |= figure[j] == fig;
         if (!used && rank-- == 0)
             return fig;
     }
 }
 
-int tf_figures_write(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
+int tf_figures_write(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf_figures_data *d,
                      char *err)
 {
-    tf_zpk *z = NULL;
-    tf_printed **pt = calloc(ss->p, sizeof *pt);
     size_t k;
-    int rc = TF_OK;
+    int rc;
 
-    if (pt == NULL)
-        return tf_status_set(err, TF_ENOMEM, "out of memory");
-    if ((rc = tf_zpk_build(ss, o->quantity, &z, err)) != TF_OK)
-        goto done;
-    if (o->paper)
-        for (k = 0; k < ss->p; k++)
-            if ((rc = tf_printed_from_paper(o->paper, out_name(m, ss, k), &pt[k], err)) != TF_OK)
-                goto done;
-    if ((rc = write_bode(fs, m, ss, o, z, (const tf_printed *const *)pt, err)) != TF_OK)
-        goto done;
+    if ((rc = write_bode_data(fs, m, ss, d, err)) != TF_OK ||
+        (rc = write_bode_script(fs, m, ss, d, err)) != TF_OK)
+        return rc;
     for (k = 0; k < ss->p; k++)
-        if ((rc = write_tf(fs, m, ss, o, z, k,
-                           figure_number((const tf_printed *const *)pt, ss->p, k), err)) != TF_OK)
-            goto done;
-done:
-    for (k = 0; k < ss->p; k++)
-        tf_printed_free(pt[k]);
-    free(pt);
-    tf_zpk_free(z);
-    return rc;
+        if ((rc = write_tf(fs, m, ss, d, k, figure_number(d->figure, ss->p, k), err)) != TF_OK)
+            return rc;
+    return TF_OK;
 }

@@ -1,0 +1,214 @@
+/* figdata.c: --figures: compute every figure's results, then hand them to the writers. */
+#define _POSIX_C_SOURCE 200809L
+#include "cli.h"
+#include "tfgen/bode.h"
+#include "tfgen/figures.h"
+#include "tfgen/freqresp.h"
+#include "tfgen/gpscript.h"
+#include "tfgen/paper.h"
+#include "tfgen/peaks.h"
+#include "tfgen/poly.h"
+#include "tfgen/printed.h"
+#include "tfgen/status.h"
+#include "tfgen/timefig.h"
+#include "tfgen/zpk.h"
+
+#include <complex.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* What Figures 20-23 are drawn from, and the storage behind it. */
+struct fig20 {
+    tf_figures_data d;
+    tf_zpk *z;          /* the quantity's zeros and poles */
+    tf_printed **pt;    /* p printed forms, NULL where the paper prints none */
+    tf_peaks_set *ps;   /* range, grid and peaks */
+    double *bode;       /* nw x 2p */
+    double *printed;    /* nw x 2p, or NULL */
+    int *figure;        /* p */
+    double **num, *den; /* p numerators, the denominator */
+    size_t *nzero;
+};
+
+static void fig20_free(struct fig20 *f, size_t p)
+{
+    size_t k;
+
+    for (k = 0; k < p; k++) {
+        if (f->pt != NULL)
+            tf_printed_free(f->pt[k]);
+        if (f->num != NULL)
+            free(f->num[k]);
+    }
+    free(f->pt);
+    free(f->num);
+    free(f->nzero);
+    free(f->den);
+    free(f->figure);
+    free(f->bode);
+    free(f->printed);
+    tf_peaks_set_free(f->ps);
+    tf_zpk_free(f->z);
+}
+
+/* The printed forms' gain and phase on the grid for the outputs that have
+ * one; the phase unwrapped point to point and put on the branch of the
+ * model's phase at the first frequency. */
+static int printed_bode(struct fig20 *f, size_t p, tf_quantity q, char *err)
+{
+    size_t nw = f->ps->nw, i, k;
+    const double *w = f->ps->w;
+    double *col = malloc(nw * sizeof *col);
+
+    f->printed = malloc(nw * 2 * p * sizeof *f->printed);
+    if (col == NULL || f->printed == NULL) {
+        free(col);
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    }
+    for (i = 0; i < nw * 2 * p; i++)
+        f->printed[i] = NAN;
+    for (k = 0; k < p; k++) {
+        double shift;
+
+        if (f->pt[k] == NULL)
+            continue;
+        for (i = 0; i < nw; i++) {
+            double complex v = tf_freqresp_quantity(tf_printed_eval(f->pt[k], w[i], NULL), w[i], q);
+
+            f->printed[i * 2 * p + 2 * k] =
+                v == 0.0 || !isfinite(cabs(v)) ? NAN : tf_freqresp_db(v);
+            col[i] = carg(v) * (180.0 / M_PI);
+        }
+        tf_freqresp_unwrap(col, NULL, nw);
+        shift = 360.0 * round((f->bode[2 * k + 1] - col[0]) / 360.0);
+        for (i = 0; i < nw; i++)
+            f->printed[i * 2 * p + 2 * k + 1] = col[i] + shift;
+    }
+    free(col);
+    return TF_OK;
+}
+
+/* Each output's numerator and the common denominator, from the roots. */
+static int coefficients(struct fig20 *f, size_t p, char *err)
+{
+    const tf_zpk *z = f->z;
+    size_t n = z->n, k;
+    int rc;
+
+    f->num = calloc(p, sizeof *f->num);
+    f->nzero = calloc(p, sizeof *f->nzero);
+    f->den = malloc((n + 1) * sizeof *f->den);
+    if (f->num == NULL || f->nzero == NULL || f->den == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    if ((rc = tf_poly_from_roots(z->pole, n, 1.0, f->den, err)) != TF_OK)
+        return rc;
+    for (k = 0; k < p; k++) {
+        f->nzero[k] = z->n_zero[k];
+        if ((f->num[k] = malloc((z->n_zero[k] + 1) * sizeof *f->num[k])) == NULL)
+            return tf_status_set(err, TF_ENOMEM, "out of memory");
+        if ((rc = tf_poly_from_roots(z->zero + k * n, z->n_zero[k], z->gain[k], f->num[k], err)) !=
+            TF_OK)
+            return rc;
+    }
+    return TF_OK;
+}
+
+/* The Bode of every output on the peaks' grid, by the Bode engine's
+ * Hessenberg path (bode.h), with the printed forms beside it. */
+static int fig20_bode(struct fig20 *f, const struct job *j, tf_quantity q, size_t npr, char *err)
+{
+    const tf_peaks_set *ps = f->ps;
+    tf_bode *bd = NULL;
+    int rc;
+
+    if ((f->bode = malloc(ps->nw * 2 * j->p * sizeof *f->bode)) == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", ps->nw);
+    if ((rc = tf_bode_alloc(j->ss, q, ps->w[0], ps->w[ps->nw - 1], TF_BODE_HESS, j->names, &bd,
+                            err)) == TF_OK)
+        rc = tf_bode_eval(bd, ps->w, ps->nw, f->bode, 2 * j->p, err);
+    tf_bode_free(bd);
+    if (rc == TF_OK && npr > 0)
+        rc = printed_bode(f, j->p, q, err);
+    return rc;
+}
+
+static int fig20_build(const struct opts *o, const struct job *j, const tf_paper *pp,
+                       struct fig20 *f, char *err)
+{
+    tf_grid g = cli_auto_grid(o);
+    size_t p = j->p, k, npr = 0;
+    int rc;
+
+    memset(f, 0, sizeof *f);
+    f->pt = calloc(p, sizeof *f->pt);
+    f->figure = calloc(p, sizeof *f->figure);
+    if (f->pt == NULL || f->figure == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    if ((rc = tf_zpk_build(j->ss, o->quantity, &f->z, err)) != TF_OK)
+        return rc;
+    for (k = 0; k < p; k++) {
+        if ((rc = tf_printed_from_paper(pp, j->names[k], &f->pt[k], err)) != TF_OK)
+            return rc;
+        f->figure[k] = f->pt[k] != NULL ? tf_printed_figure(f->pt[k]) : 0;
+        npr += f->pt[k] != NULL;
+    }
+    if ((rc = tf_peaks_search(j->ss, f->z, o->quantity, &g, j->names, &f->ps, err)) != TF_OK ||
+        (rc = fig20_bode(f, j, o->quantity, npr, err)) != TF_OK ||
+        (rc = coefficients(f, p, err)) != TF_OK)
+        return rc;
+    f->d.quantity = o->quantity;
+    f->d.paper = pp;
+    f->d.points = g.points;
+    f->d.wmin = f->ps->wmin;
+    f->d.wmax = f->ps->wmax;
+    f->d.w = f->ps->w;
+    f->d.nw = f->ps->nw;
+    f->d.bode = f->bode;
+    f->d.peak = (const tf_peak *const *)f->ps->peak;
+    f->d.npeak = f->ps->npeak;
+    f->d.printed = f->printed;
+    f->d.figure = f->figure;
+    f->d.num = (const double *const *)f->num;
+    f->d.nzero = f->nzero;
+    f->d.den = f->den;
+    f->d.n = f->z->n;
+    return TF_OK;
+}
+
+/* Figures 20-23, 32-43 and the mode shapes: everything is computed first,
+ * then written and renamed into place together, so a run that fails
+ * leaves none of them (and no directory it made). */
+int cli_run_figures(const struct opts *o, struct job *j, FILE *fp, char *err)
+{
+    const char *dir = o->figures_dir ? o->figures_dir : "plots";
+    struct fig20 f;
+    tf_timefig_opts to;
+    tf_gpfiles *fs = NULL;
+    tf_paper *pp = NULL;
+    size_t n = 0;
+    int rc;
+
+    memset(&f, 0, sizeof f);
+    to.tmax = o->tmax;
+    to.dt = o->dt;
+    to.sine = o->sine;
+    if ((rc = tf_paper_builtin(&pp, err)) == TF_OK &&
+        (rc = fig20_build(o, j, pp, &f, err)) == TF_OK &&
+        (rc = tf_gpfiles_alloc(dir, &fs, err)) == TF_OK &&
+        (rc = tf_figures_write(fs, j->model, j->ss, &f.d, err)) == TF_OK &&
+        (rc = tf_timefig_write(fs, j->model, j->out, j->p, &to, err)) == TF_OK) {
+        n = tf_gpfiles_count(fs);
+        rc = tf_gpfiles_commit(fs, err);
+        fs = NULL;
+    }
+    tf_gpfiles_abort(fs);
+    fig20_free(&f, j->p);
+    tf_paper_free(pp);
+    if (rc == TF_OK)
+        fprintf(fp,
+                "tfgen: %zu files written to %s/; render with: cd %s && gnuplot "
+                "fig20_bode.gp (term=\"pdfcairo\" or \"svg\" via gnuplot -e)\n",
+                n, dir, dir);
+    return rc;
+}
