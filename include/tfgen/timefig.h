@@ -7,6 +7,8 @@
 
 #include "tfgen/gpscript.h"
 #include "tfgen/model.h"
+#include "tfgen/modes.h"
+#include "tfgen/ss.h"
 #include "tfgen/timeresp.h"
 
 /*
@@ -34,14 +36,21 @@
 #define TF_TIMEFIG_MAX_MODES 16
 
 typedef struct {
-    double tmax, dt; /* s: samples 0, dt, ..., tmax (tf_timeresp_samples) */
-    tf_input sine;   /* amplitude and frequency of the sine input */
-} tf_timefig_opts;
+    double tmax;           /* s: the last sample */
+    size_t ns;             /* samples 0, tmax / (ns - 1), ..., tmax */
+    tf_input sine;         /* amplitude and frequency of the sine input */
+    const tf_ss *ss;       /* the outputs drawn (force mass, output masses) */
+    int paper;             /* 1: the outputs are the masses head and lumbar,
+                              numbered as the paper's Figures 32-43 */
+    int floating;          /* the force's part has no link to ground */
+    const double *hist[2]; /* [0] the sine, [1] the impulse response:
+                              tf_timeresp_history rows (3 + 3 p columns) */
+    const tf_modes *modes; /* the undamped modes of the model */
+} tf_timefig_data;
 
-/* Writes the time-response and mode-shape figures of model m into the file
- * set fs, whose renaming is the caller's (gpscript.h).  outputs (p mass
- * indices) are used when the model has no masses named head and lumbar. */
-int tf_timefig_write(tf_gpfiles *fs, const tf_model *m, const size_t *outputs, size_t p,
-                     const tf_timefig_opts *o, char *err);
+/* Writes the time-response and mode-shape figures of model m from the
+ * computed d into the file set fs, whose renaming is the caller's
+ * (gpscript.h).  It computes nothing. */
+int tf_timefig_write(tf_gpfiles *fs, const tf_model *m, const tf_timefig_data *d, char *err);
 
 #endif

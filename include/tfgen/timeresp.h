@@ -88,4 +88,14 @@ int tf_timeresp_next(tf_timeresp *w, double *t, double *force, double *y, char *
 /* Bits of a quantity selection: (1u << TF_DISP) | (1u << TF_VEL) | ... */
 #define TF_TIME_ALL_QUANTITIES 7u
 
+/*
+ * The whole response of ss to in at ns samples from 0 to tmax, one row of
+ * 3 + 3 p numbers a sample: t (s), the input force (N), the centre of
+ * mass of the floating part the force moves (m; 0 when that part is
+ * grounded: the rigid-body drift, in closed form), then per output disp,
+ * vel, acc as tf_timeresp_next gives them.  *out is new (free()).
+ */
+int tf_timeresp_history(const tf_model *m, const tf_ss *ss, const tf_input *in, double tmax,
+                        size_t ns, double **out, char *err);
+
 #endif

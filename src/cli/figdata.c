@@ -5,12 +5,14 @@
 #include "tfgen/figures.h"
 #include "tfgen/freqresp.h"
 #include "tfgen/gpscript.h"
+#include "tfgen/modes.h"
 #include "tfgen/paper.h"
 #include "tfgen/peaks.h"
 #include "tfgen/poly.h"
 #include "tfgen/printed.h"
 #include "tfgen/status.h"
 #include "tfgen/timefig.h"
+#include "tfgen/timeresp.h"
 #include "tfgen/zpk.h"
 
 #include <complex.h>
@@ -176,6 +178,84 @@ static int fig20_build(const struct opts *o, const struct job *j, const tf_paper
     return TF_OK;
 }
 
+/* What Figures 32-43 and the mode shapes are drawn from. */
+struct timefig {
+    tf_timefig_data d;
+    tf_ss *ss;       /* the outputs drawn */
+    double *hist[2]; /* sine, impulse */
+    tf_ss *mss;      /* the state space the modes come from */
+    tf_modes *md;
+};
+
+static void timefig_free(struct timefig *t)
+{
+    tf_ss_free(t->ss);
+    free(t->hist[0]);
+    free(t->hist[1]);
+    tf_ss_free(t->mss);
+    tf_modes_free(t->md);
+}
+
+/* 1 when the part the force moves has no link to ground. */
+static int floating(const tf_model *m, int *out, char *err)
+{
+    unsigned char *reach = malloc(m->n_mass);
+    size_t i;
+
+    if (reach == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    tf_model_reach(m, m->force, reach);
+    *out = 1;
+    for (i = 0; i < m->n_link; i++)
+        if (m->link[i].b == TF_GROUND && reach[m->link[i].a])
+            *out = 0;
+    free(reach);
+    return TF_OK;
+}
+
+/* The time responses of the masses named head and lumbar when the model
+ * has both (the paper's figures), else of the outputs; and the modes. */
+static int timefig_build(const struct opts *o, const struct job *j, struct timefig *t, char *err)
+{
+    const tf_model *m = j->model;
+    size_t sel[2], force = m->force, p = j->p, ns;
+    const size_t *out = j->out;
+    tf_input in[2];
+    int paper, rc, i;
+
+    memset(t, 0, sizeof *t);
+    if ((rc = tf_timeresp_samples(o->tmax, o->dt, &ns, err)) != TF_OK)
+        return rc;
+    paper = tf_model_find_mass(m, "head", &sel[0]) == TF_OK &&
+            tf_model_find_mass(m, "lumbar", &sel[1]) == TF_OK;
+    if (paper) {
+        out = sel;
+        p = 2;
+    }
+    in[0] = o->sine;
+    in[0].kind = TF_INPUT_SINE;
+    in[1].kind = TF_INPUT_IMPULSE;
+    in[1].amp = in[1].freq_hz = 0.0;
+    if ((rc = tf_ss_build(m, out, p, &t->ss, err)) != TF_OK)
+        return rc;
+    for (i = 0; i < 2; i++)
+        if ((rc = tf_timeresp_history(m, t->ss, &in[i], o->tmax, ns, &t->hist[i], err)) != TF_OK)
+            return rc;
+    if ((rc = floating(m, &t->d.floating, err)) != TF_OK ||
+        (rc = tf_ss_build(m, &force, 1, &t->mss, err)) != TF_OK ||
+        (rc = tf_modes_build(m, t->mss, &t->md, err)) != TF_OK)
+        return rc;
+    t->d.tmax = o->tmax;
+    t->d.ns = ns;
+    t->d.sine = in[0];
+    t->d.ss = t->ss;
+    t->d.paper = paper;
+    t->d.hist[0] = t->hist[0];
+    t->d.hist[1] = t->hist[1];
+    t->d.modes = t->md;
+    return TF_OK;
+}
+
 /* Figures 20-23, 32-43 and the mode shapes: everything is computed first,
  * then written and renamed into place together, so a run that fails
  * leaves none of them (and no directory it made). */
@@ -183,27 +263,27 @@ int cli_run_figures(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
     const char *dir = o->figures_dir ? o->figures_dir : "plots";
     struct fig20 f;
-    tf_timefig_opts to;
+    struct timefig tm;
     tf_gpfiles *fs = NULL;
     tf_paper *pp = NULL;
     size_t n = 0;
     int rc;
 
     memset(&f, 0, sizeof f);
-    to.tmax = o->tmax;
-    to.dt = o->dt;
-    to.sine = o->sine;
+    memset(&tm, 0, sizeof tm);
     if ((rc = tf_paper_builtin(&pp, err)) == TF_OK &&
         (rc = fig20_build(o, j, pp, &f, err)) == TF_OK &&
+        (rc = timefig_build(o, j, &tm, err)) == TF_OK &&
         (rc = tf_gpfiles_alloc(dir, &fs, err)) == TF_OK &&
         (rc = tf_figures_write(fs, j->model, j->ss, &f.d, err)) == TF_OK &&
-        (rc = tf_timefig_write(fs, j->model, j->out, j->p, &to, err)) == TF_OK) {
+        (rc = tf_timefig_write(fs, j->model, &tm.d, err)) == TF_OK) {
         n = tf_gpfiles_count(fs);
         rc = tf_gpfiles_commit(fs, err);
         fs = NULL;
     }
     tf_gpfiles_abort(fs);
     fig20_free(&f, j->p);
+    timefig_free(&tm);
     tf_paper_free(pp);
     if (rc == TF_OK)
         fprintf(fp,

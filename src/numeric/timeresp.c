@@ -289,3 +289,39 @@ int tf_timeresp_next(tf_timeresp *w, double *t, double *force, double *y, char *
     w->k = k + 1;
     return TF_OK;
 }
+
+int tf_timeresp_history(const tf_model *m, const tf_ss *ss, const tf_input *in, double tmax,
+                        size_t ns, double **out, char *err)
+{
+    size_t ncol = 3 + 3 * ss->p, i;
+    double *h = malloc(ns * ncol * sizeof *h), mr, om = 2.0 * M_PI * in->freq_hz;
+    tf_timeresp *w = NULL;
+    int rc;
+
+    *out = NULL;
+    if (h == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu samples", ns);
+    if ((rc = tf_timeresp_alloc(m, ss, in, tmax, ns, &w, err)) != TF_OK)
+        goto done;
+    mr = tf_timeresp_rigid_mass(w);
+    for (i = 0; i < ns; i++) {
+        double *row = h + i * ncol, t;
+
+        if ((rc = tf_timeresp_next(w, &row[0], &row[1], row + 3, err)) != TF_OK)
+            goto done;
+        t = row[0];
+        /* The centre of mass of the floating part: the momentum of the
+         * input over the part's mass, integrated in closed form. */
+        row[2] = 0.0;
+        if (mr > 0.0)
+            row[2] =
+                in->kind == TF_INPUT_SINE ? in->amp * (t - sin(om * t) / om) / (om * mr) : t / mr;
+    }
+done:
+    tf_timeresp_free(w);
+    if (rc != TF_OK)
+        free(h);
+    else
+        *out = h;
+    return rc;
+}

@@ -1,11 +1,8 @@
 /* timefig.c: gnuplot scripts and data for the impulse and sine responses and the mode shapes. */
 #define _POSIX_C_SOURCE 200809L
 #include "tfgen/timefig.h"
-#include "tfgen/gpscript.h"
 #include "tfgen/freqresp.h"
-#include "tfgen/modes.h"
-#include "tfgen/report.h"
-#include "tfgen/ss.h"
+#include "tfgen/gpscript.h"
 #include "tfgen/status.h"
 
 #include <math.h>
@@ -63,35 +60,31 @@ static void paper_numbers(int sine, size_t k, tf_quantity q, int *second, int *f
 }
 
 /* The data of one input: t, force, centre-of-mass drift, then per output
- * disp, vel, acc. */
-static int write_data(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf_input *in,
-                      const tf_timefig_opts *o, size_t ns, char *err)
+ * disp, vel, acc (the rows of hist). */
+static int write_data(tf_gpfiles *fs, const tf_model *m, const tf_timefig_data *d, int sine,
+                      char *err)
 {
-    const char *name = in->kind == TF_INPUT_SINE ? "time_sine.dat" : "time_impulse.dat";
-    tf_timeresp *w = NULL;
-    double *y = malloc(3 * ss->p * sizeof *y), t, u, mr, om = 2.0 * M_PI * in->freq_hz;
+    const char *name = sine ? "time_sine.dat" : "time_impulse.dat";
+    const tf_ss *ss = d->ss;
+    const double *h = d->hist[sine ? 0 : 1];
+    size_t ncol = 3 + 3 * ss->p, i, k;
     FILE *fp;
-    size_t i, k;
     int rc;
 
-    if (y == NULL)
-        return tf_status_set(err, TF_ENOMEM, "out of memory");
-    if ((rc = tf_timeresp_alloc(m, ss, in, o->tmax, ns, &w, err)) != TF_OK ||
-        (rc = tf_gpfiles_open(fs, name, &fp, err)) != TF_OK)
-        goto done;
-    mr = tf_timeresp_rigid_mass(w);
+    if ((rc = tf_gpfiles_open(fs, name, &fp, err)) != TF_OK)
+        return rc;
     fprintf(fp, "# %s: tfgen --figures; model %s; ", name, m->source);
-    if (in->kind == TF_INPUT_SINE) {
-        fprintf(fp, "response from rest to the force %.17g sin(2 pi %.17g t) N at '%s'\n", in->amp,
-                in->freq_hz, m->mass[ss->force].name);
+    if (sine) {
+        fprintf(fp, "response from rest to the force %.17g sin(2 pi %.17g t) N at '%s'\n",
+                d->sine.amp, d->sine.freq_hz, m->mass[ss->force].name);
     } else {
         fprintf(fp,
                 "response to a unit impulse (1 N s) at t = 0 at '%s' (t = 0 holds the "
                 "limits t -> 0+; force_n omits the impulse itself)\n",
                 m->mass[ss->force].name);
     }
-    fprintf(fp, "# %zu samples from 0 to %.17g s, exact at the samples (matrix exponential)\n", ns,
-            o->tmax);
+    fprintf(fp, "# %zu samples from 0 to %.17g s, exact at the samples (matrix exponential)\n",
+            d->ns, d->tmax);
     fprintf(fp, "# cm_disp_m: the centre of mass of the floating body (rigid-body drift; 0: "
                 "the body is grounded)\n");
     fprintf(fp, "# t_s force_n cm_disp_m");
@@ -99,40 +92,28 @@ static int write_data(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const 
         fprintf(fp, " %s_disp %s_vel %s_acc", m->mass[ss->output[k]].name,
                 m->mass[ss->output[k]].name, m->mass[ss->output[k]].name);
     fputc('\n', fp);
-    for (i = 0; i < ns; i++) {
-        double cm = 0.0;
-
-        if ((rc = tf_timeresp_next(w, &t, &u, y, err)) != TF_OK)
-            goto done;
-        if (mr > 0.0)
-            cm = in->kind == TF_INPUT_SINE ? in->amp * (t - sin(om * t) / om) / (om * mr) : t / mr;
-        tf_gp_num(fp, t);
-        fputc(' ', fp);
-        tf_gp_num(fp, u);
-        fputc(' ', fp);
-        tf_gp_num(fp, cm);
-        for (k = 0; k < 3 * ss->p; k++) {
-            fputc(' ', fp);
-            tf_gp_num(fp, y[k]);
+    for (i = 0; i < d->ns; i++) {
+        for (k = 0; k < ncol; k++) {
+            if (k)
+                fputc(' ', fp);
+            tf_gp_num(fp, h[i * ncol + k]);
         }
         fputc('\n', fp);
     }
-done:
-    tf_timeresp_free(w);
-    free(y);
-    return rc;
+    return TF_OK;
 }
 
 /* One figure: the input above, output k's quantity q below. */
-static int write_time_script(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf_input *in,
-                             const tf_timefig_opts *o, size_t k, tf_quantity q, int paper,
-                             int floating, char *err)
+static int write_time_script(tf_gpfiles *fs, const tf_model *m, const tf_timefig_data *d, int sine,
+                             size_t k, tf_quantity q, char *err)
 {
-    int sine = in->kind == TF_INPUT_SINE, second = 0, first = 0, third = 0, rc;
+    const tf_ss *ss = d->ss;
+    const tf_input *in = &d->sine;
+    int paper = d->paper, floating = d->floating, second = 0, first = 0, third = 0, rc;
     const char *oname = m->mass[ss->output[k]].name;
     const char *data = sine ? "time_sine.dat" : "time_impulse.dat";
     char base[TF_NAMELEN + 64], file[TF_NAMELEN + 72], what[300];
-    double x0 = sine ? 0.0 : -0.025 * o->tmax;
+    double x0 = sine ? 0.0 : -0.025 * d->tmax;
     size_t col = 4 + 3 * k + (size_t)q;
     FILE *fp;
 
@@ -173,7 +154,7 @@ static int write_time_script(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss,
     fprintf(fp, "set xrange [");
     tf_gp_num(fp, x0);
     fprintf(fp, ":");
-    tf_gp_num(fp, o->tmax);
+    tf_gp_num(fp, d->tmax);
     fprintf(fp, "]\nset grid lt 1 lc rgb \"#d0d0d0\" lw 0.7\nset border lw 1\n"
                 "set lmargin at screen 0.13\nset rmargin at screen 0.96\n"
                 "set key top right box opaque samplen 3\n\n");
@@ -227,18 +208,14 @@ static int write_time_script(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss,
 }
 
 /* modes.dat and modes.gp: one horizontal bar chart per mode. */
-static int write_modes(tf_gpfiles *fs, const tf_model *m, char *err)
+static int write_modes(tf_gpfiles *fs, const tf_model *m, const tf_modes *md, char *err)
 {
-    tf_ss *ss = NULL;
-    tf_modes *md = NULL;
-    size_t out = m->force, n = m->n_mass, nm, i, j, cols, rows;
+    size_t n = m->n_mass, nm, i, j, cols, rows;
     FILE *fp;
     int rc;
 
-    if ((rc = tf_ss_build(m, &out, 1, &ss, err)) != TF_OK ||
-        (rc = tf_modes_build(m, ss, &md, err)) != TF_OK ||
-        (rc = tf_gpfiles_open(fs, "modes.dat", &fp, err)) != TF_OK)
-        goto done;
+    if ((rc = tf_gpfiles_open(fs, "modes.dat", &fp, err)) != TF_OK)
+        return rc;
     nm = n < TF_TIMEFIG_MAX_MODES ? n : TF_TIMEFIG_MAX_MODES;
     fprintf(fp,
             "# modes.dat: tfgen --figures; model %s; undamped mode shapes (K phi = w^2 M "
@@ -257,7 +234,7 @@ static int write_modes(tf_gpfiles *fs, const tf_model *m, char *err)
         fprintf(fp, " # %s\n", m->mass[i].name);
     }
     if ((rc = tf_gpfiles_open(fs, "modes.gp", &fp, err)) != TF_OK)
-        goto done;
+        return rc;
     cols = nm <= 3 ? nm : nm <= 9 ? 3 : 4;
     rows = (nm + cols - 1) / cols;
     script_head(fp, "modes", "the undamped mode shapes (modal analysis, the paper's section 4.3)",
@@ -295,62 +272,21 @@ static int write_modes(tf_gpfiles *fs, const tf_model *m, char *err)
                 j + 2, j + 2, j < md->n_rigid ? "#7f7f7f" : "#0072BD");
     }
     fprintf(fp, "unset multiplot\n");
-done:
-    tf_modes_free(md);
-    tf_ss_free(ss);
-    return rc;
+    return TF_OK;
 }
 
-int tf_timefig_write(tf_gpfiles *fs, const tf_model *m, const size_t *outputs, size_t p,
-                     const tf_timefig_opts *o, char *err)
+int tf_timefig_write(tf_gpfiles *fs, const tf_model *m, const tf_timefig_data *d, char *err)
 {
-    size_t sel[2], ns, i, k;
-    const size_t *out = outputs;
-    tf_ss *ss = NULL;
-    tf_input in[2];
-    int paper, rc, floating = 0, q;
+    size_t k;
+    int rc, sine, q;
 
-    if ((rc = tf_timeresp_samples(o->tmax, o->dt, &ns, err)) != TF_OK)
-        return rc;
-    paper = tf_model_find_mass(m, "head", &sel[0]) == TF_OK &&
-            tf_model_find_mass(m, "lumbar", &sel[1]) == TF_OK;
-    if (paper) {
-        out = sel;
-        p = 2;
-    }
-    if ((rc = tf_ss_build(m, out, p, &ss, err)) != TF_OK)
-        goto done;
-    in[0] = o->sine;
-    in[0].kind = TF_INPUT_SINE;
-    in[1].kind = TF_INPUT_IMPULSE;
-    in[1].amp = in[1].freq_hz = 0.0;
-    for (i = 0; i < 2; i++)
-        if ((rc = write_data(fs, m, ss, &in[i], o, ns, err)) != TF_OK)
-            goto done;
-    {
-        /* Floating: the force's part has no link to ground. */
-        unsigned char *reach = malloc(m->n_mass);
-
-        if (reach == NULL) {
-            rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-            goto done;
-        }
-        tf_model_reach(m, m->force, reach);
-        floating = 1;
-        for (i = 0; i < m->n_link; i++)
-            if (m->link[i].b == TF_GROUND && reach[m->link[i].a])
-                floating = 0;
-        free(reach);
-    }
-    for (i = 0; i < 2; i++)
-        for (k = 0; k < p; k++)
+    for (sine = 1; sine >= 0; sine--)
+        if ((rc = write_data(fs, m, d, sine, err)) != TF_OK)
+            return rc;
+    for (sine = 1; sine >= 0; sine--)
+        for (k = 0; k < d->ss->p; k++)
             for (q = 2; q >= 0; q--) /* acceleration, velocity, position: the paper's order */
-                if ((rc = write_time_script(fs, m, ss, &in[i], o, k, (tf_quantity)q, paper,
-                                            floating, err)) != TF_OK)
-                    goto done;
-    if ((rc = write_modes(fs, m, err)) != TF_OK)
-        goto done;
-done:
-    tf_ss_free(ss);
-    return rc;
+                if ((rc = write_time_script(fs, m, d, sine, k, (tf_quantity)q, err)) != TF_OK)
+                    return rc;
+    return write_modes(fs, m, d->modes, err);
 }
