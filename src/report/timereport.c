@@ -6,6 +6,37 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+/* The notes: the input, the samples (as written), the rigid-body drift. */
+static void notes(tf_table *tab, const tf_model *m, const tf_ss *ss, const tf_input *in,
+                  double tmax, size_t ns)
+{
+    char end[32], step[32];
+
+    if (in->kind == TF_INPUT_SINE)
+        tf_table_note(tab,
+                      "model %s: response from rest to the force %.17g sin(2 pi %.17g t) N "
+                      "at '%s'; m, m/s, m/s^2",
+                      m->source, in->amp, in->freq_hz, m->mass[ss->force].name);
+    else
+        tf_table_note(tab,
+                      "model %s: response to a unit impulse (1 N s) at '%s' at t = 0; "
+                      "m, m/s, m/s^2 per N s; t = 0 holds the limits t -> 0+",
+                      m->source, m->mass[ss->force].name);
+    /* The ends and the step as written: the shortest decimals of the doubles. */
+    tf_report_shortest(end, sizeof end, tmax);
+    tf_report_shortest(step, sizeof step, tmax / (double)(ns - 1));
+    tf_table_note(tab,
+                  "%zu samples t = 0 to %s s in steps of %s s, exact at the samples "
+                  "(matrix exponential, no integrator)",
+                  ns, end, step);
+    if (ss->n_floating > 0 && in->kind == TF_INPUT_IMPULSE)
+        tf_table_note(tab, "the body floats (no link to ground): its displacement drifts "
+                           "linearly, t / M_total, after the impulse");
+    else if (ss->n_floating > 0)
+        tf_table_note(tab, "the body floats (no link to ground): its displacement carries a "
+                           "steady drift from the start of the sine");
+}
+
 int tf_timereport_write(FILE *fp, tf_format fmt, const tf_model *m, const tf_ss *ss,
                         const tf_input *in, tf_timeresp *w, double tmax, size_t ns, unsigned qmask,
                         char *err)
@@ -16,7 +47,6 @@ int tf_timereport_write(FILE *fp, tf_format fmt, const tf_model *m, const tf_ss 
     tf_cell *cells = NULL;
     char(*names)[TF_NAMELEN + 8] = NULL;
     double *y = malloc(3 * p * sizeof *y), t, u;
-    char end[32], step[32];
     tf_table *tab = NULL;
     int rc;
 
@@ -50,29 +80,7 @@ int tf_timereport_write(FILE *fp, tf_format fmt, const tf_model *m, const tf_ss 
                         err);
     if (rc != TF_OK)
         goto done;
-    if (in->kind == TF_INPUT_SINE)
-        tf_table_note(tab,
-                      "model %s: response from rest to the force %.17g sin(2 pi %.17g t) N "
-                      "at '%s'; m, m/s, m/s^2",
-                      m->source, in->amp, in->freq_hz, m->mass[ss->force].name);
-    else
-        tf_table_note(tab,
-                      "model %s: response to a unit impulse (1 N s) at '%s' at t = 0; "
-                      "m, m/s, m/s^2 per N s; t = 0 holds the limits t -> 0+",
-                      m->source, m->mass[ss->force].name);
-    /* The ends and the step as written: the shortest decimals of the doubles. */
-    tf_report_shortest(end, sizeof end, tmax);
-    tf_report_shortest(step, sizeof step, tmax / (double)(ns - 1));
-    tf_table_note(tab,
-                  "%zu samples t = 0 to %s s in steps of %s s, exact at the samples "
-                  "(matrix exponential, no integrator)",
-                  ns, end, step);
-    if (ss->n_floating > 0 && in->kind == TF_INPUT_IMPULSE)
-        tf_table_note(tab, "the body floats (no link to ground): its displacement drifts "
-                           "linearly, t / M_total, after the impulse");
-    else if (ss->n_floating > 0)
-        tf_table_note(tab, "the body floats (no link to ground): its displacement carries a "
-                           "steady drift from the start of the sine");
+    notes(tab, m, ss, in, tmax, ns);
     for (k = 0; k < ns; k++) {
         if ((rc = tf_timeresp_next(w, &t, &u, y, err)) != TF_OK)
             break;
