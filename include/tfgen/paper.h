@@ -67,4 +67,26 @@ const char *tf_paper_status_name(tf_paper_status s);
  */
 tf_paper_status tf_paper_classify(const tf_paper_coef *c, double computed, int rigid_zero);
 
+/*
+ * Every coefficient printed in Figures 21-23 (tf_paper_builtin) against
+ * the displacement transfer functions of model m, the figures' outputs
+ * matched to m's masses by name: computed[i] and status[i] for row i of
+ * paper, counts[] of each status, and n_zero_poles (the exact poles at
+ * s = 0 that make the lowest denominator coefficients 0).  TF_EINPUT when
+ * m has no mass of a figure's output name.  *out is new; free it with
+ * tf_paper_check_free.
+ */
+typedef struct {
+    tf_paper *paper;
+    double *computed;
+    tf_paper_status *status;
+    size_t counts[3];
+    size_t n_zero_poles;
+} tf_paper_check;
+
+int tf_paper_check_model(const tf_model *m, tf_paper_check **out, char *err);
+
+/* Frees a check; NULL is a no-op. */
+void tf_paper_check_free(tf_paper_check *c);
+
 #endif

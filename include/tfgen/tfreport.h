@@ -5,6 +5,7 @@
 #include <stdio.h>
 
 #include "tfgen/model.h"
+#include "tfgen/paper.h"
 #include "tfgen/report.h"
 #include "tfgen/ss.h"
 #include "tfgen/zpk.h"
@@ -55,16 +56,12 @@ int tf_tfreport_tf(FILE *fp, tf_format fmt, tf_tf_style style, int digits, const
                    const double *omega, size_t nf, double *worst, char *err);
 
 /*
- * --check-paper: every coefficient printed in Figures 21-23 (the built-in
- * data/paper-coefficients.tsv) against the displacement transfer functions
- * of model m, the figures' outputs matched to m's masses by name.  Columns
- * figure, output, part, power, printed (as printed), computed, status
- * (match, round-off, differ).  summary (len bytes) receives
- * "137 coefficients: 131 match, 6 round-off in the paper, 0 differ" and
- * *n_differ the count that differ.  TF_EINPUT when m has no mass of a
- * figure's output name.
+ * --check-paper: the check c (tf_paper_check_model of model m) as a table:
+ * columns figure, output, part, power, printed (as printed), computed,
+ * status (match, round-off, differ).  summary (len bytes) receives "137
+ * coefficients: 131 match, 6 round-off in the paper, 0 differ".
  */
-int tf_tfreport_check_paper(FILE *fp, tf_format fmt, const tf_model *m, char *summary, size_t len,
-                            size_t *n_differ, char *err);
+int tf_tfreport_check_paper(FILE *fp, tf_format fmt, const tf_model *m, const tf_paper_check *c,
+                            char *summary, size_t len, char *err);
 
 #endif

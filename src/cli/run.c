@@ -190,15 +190,20 @@ done:
 /* --check-paper: -1 (exit status 1) when a printed coefficient differs. */
 static int run_check_paper(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
+    tf_paper_check *c = NULL;
     char summary[200];
-    size_t differ = 0;
+    size_t differ;
     int rc;
 
     if (o->quantity != TF_DISP)
         return tf_status_set(err, TF_EINPUT,
                              "--check-paper: the paper prints displacement "
                              "transfer functions; drop --quantity");
-    rc = tf_tfreport_check_paper(fp, o->format, j->model, summary, sizeof summary, &differ, err);
+    if ((rc = tf_paper_check_model(j->model, &c, err)) != TF_OK)
+        return rc == TF_EINPUT ? prefixed(rc, "--check-paper", ": ", err) : rc;
+    rc = tf_tfreport_check_paper(fp, o->format, j->model, c, summary, sizeof summary, err);
+    differ = c->counts[TF_PAPER_DIFFER];
+    tf_paper_check_free(c);
     if (rc != TF_OK)
         return rc;
     if (differ > 0) {

@@ -1,5 +1,7 @@
 /* paper.c: reading the printed Figure 21-23 coefficients and the one-unit matching rule. */
 #include "tfgen/paper.h"
+#include "tfgen/ss.h"
+#include "tfgen/zpk.h"
 #include "tfgen/status.h"
 
 #include "model/embedded.h"
@@ -207,4 +209,120 @@ void tf_paper_free(tf_paper *p)
         return;
     free(p->row);
     free(p);
+}
+
+void tf_paper_check_free(tf_paper_check *c)
+{
+    if (c == NULL)
+        return;
+    tf_paper_free(c->paper);
+    free(c->computed);
+    free(c->status);
+    free(c);
+}
+
+/* The figures' outputs matched to m's masses by name: outs[0..*p) the
+ * distinct masses, which[i] the index into outs of row i. */
+static int match_outputs(const tf_model *m, const tf_paper *pc, size_t *outs, size_t *which,
+                         size_t *p, char *err)
+{
+    size_t i, k;
+
+    *p = 0;
+    for (i = 0; i < pc->n; i++) {
+        size_t idx;
+
+        if (tf_model_find_mass(m, pc->row[i].output, &idx) != TF_OK) {
+            char names[300];
+
+            tf_model_mass_list(m, names, sizeof names);
+            return tf_status_set(err, TF_EINPUT,
+                                 "Figure %d shows mass '%s', which model %s does not have "
+                                 "(masses: %s)",
+                                 pc->row[i].figure, pc->row[i].output, m->source, names);
+        }
+        for (k = 0; k < *p && outs[k] != idx; k++)
+            ;
+        if (k == *p)
+            outs[(*p)++] = idx;
+        which[i] = k;
+    }
+    return TF_OK;
+}
+
+/* Every printed coefficient against the model's, from the zpk z of the
+ * figures' outputs (which[i]: row i's output). */
+static int classify_rows(tf_paper_check *c, const tf_zpk *z, const size_t *which, char *err)
+{
+    const tf_paper *pc = c->paper;
+    double **num = calloc(z->p, sizeof *num), *den = malloc((z->n + 1) * sizeof *den);
+    size_t i, k;
+    int rc = TF_OK;
+
+    if (!num || !den) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    for (k = 0; k < z->p && rc == TF_OK; k++) {
+        if ((num[k] = malloc((z->n_zero[k] + 1) * sizeof **num)) == NULL)
+            rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        else
+            rc = tf_zpk_coeffs(z, k, num[k], den, err);
+    }
+    for (i = 0; i < pc->n && rc == TF_OK; i++) {
+        const tf_paper_coef *r = &pc->row[i];
+        size_t deg = r->den ? z->n : z->n_zero[which[i]];
+        const double *coef = r->den ? den : num[which[i]];
+        /* The coefficient is exactly 0 because of the exact poles at s = 0. */
+        int rigid = r->den && r->power < z->n_zero_poles;
+
+        c->computed[i] = r->power <= deg ? coef[deg - r->power] : 0.0;
+        c->status[i] = tf_paper_classify(r, c->computed[i], rigid);
+        c->counts[c->status[i]]++;
+    }
+done:
+    for (k = 0; num != NULL && k < z->p; k++)
+        free(num[k]);
+    free(num);
+    free(den);
+    return rc;
+}
+
+int tf_paper_check_model(const tf_model *m, tf_paper_check **out, char *err)
+{
+    tf_paper_check *c = calloc(1, sizeof *c);
+    size_t *outs = NULL, *which = NULL, p = 0;
+    tf_ss *ss = NULL;
+    tf_zpk *z = NULL;
+    int rc;
+
+    *out = NULL;
+    if (c == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    if ((rc = tf_paper_builtin(&c->paper, err)) != TF_OK)
+        goto done;
+    outs = malloc(c->paper->n * sizeof *outs);
+    which = malloc(c->paper->n * sizeof *which);
+    c->computed = malloc(c->paper->n * sizeof *c->computed);
+    c->status = malloc(c->paper->n * sizeof *c->status);
+    if (!outs || !which || !c->computed || !c->status) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    if ((rc = match_outputs(m, c->paper, outs, which, &p, err)) != TF_OK ||
+        (rc = tf_ss_build(m, outs, p, &ss, err)) != TF_OK ||
+        (rc = tf_zpk_build(ss, TF_DISP, &z, err)) != TF_OK ||
+        (rc = classify_rows(c, z, which, err)) != TF_OK)
+        goto done;
+    c->n_zero_poles = z->n_zero_poles;
+done:
+    free(outs);
+    free(which);
+    tf_zpk_free(z);
+    tf_ss_free(ss);
+    if (rc != TF_OK)
+        tf_paper_check_free(c);
+    else
+        *out = c;
+    return rc;
 }

@@ -351,139 +351,73 @@ static void fold_word(char *buf, size_t len, size_t m)
         snprintf(buf, len, "%zu-fold", m);
 }
 
-int tf_tfreport_check_paper(FILE *fp, tf_format fmt, const tf_model *m, char *summary, size_t len,
-                            size_t *n_differ, char *err)
+/* The check's notes: what is compared, the summary, every row that is not a match. */
+static void check_notes(tf_table *t, const tf_model *m, const tf_paper_check *c,
+                        const char *summary)
 {
-    static const tf_column cols[] = {{"figure", TF_COL_INT},  {"output", TF_COL_STR},
-                                     {"part", TF_COL_STR},    {"power", TF_COL_INT},
-                                     {"printed", TF_COL_STR}, {"computed", TF_COL_NUM},
-                                     {"status", TF_COL_STR}};
-    tf_paper *pc = NULL;
-    tf_ss *ss = NULL;
-    tf_zpk *z = NULL;
-    size_t *outs = NULL, *which = NULL, p = 0, i, k, counts[3] = {0, 0, 0};
-    double **num = NULL, *den = NULL, *computed = NULL;
-    tf_paper_status *st = NULL;
-    tf_table *t = NULL;
-    tf_cell c[7];
+    const tf_paper *pc = c->paper;
     char fold[32];
-    int rc;
+    size_t i;
 
-    memset(c, 0, sizeof c);
-    *n_differ = 0;
-    if ((rc = tf_paper_builtin(&pc, err)) != TF_OK)
-        return rc;
-    outs = malloc(pc->n * sizeof *outs);
-    which = malloc(pc->n * sizeof *which);
-    computed = malloc(pc->n * sizeof *computed);
-    st = malloc(pc->n * sizeof *st);
-    if (!outs || !which || !computed || !st) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-        goto done;
-    }
-    /* The figures' outputs, matched to the model's masses by name. */
-    for (i = 0; i < pc->n; i++) {
-        size_t idx;
-
-        if (tf_model_find_mass(m, pc->row[i].output, &idx) != TF_OK) {
-            char names[300];
-
-            tf_model_mass_list(m, names, sizeof names);
-            rc = tf_status_set(err, TF_EINPUT,
-                               "--check-paper: Figure %d shows mass '%s', which model %s does "
-                               "not have (masses: %s)",
-                               pc->row[i].figure, pc->row[i].output, m->source, names);
-            goto done;
-        }
-        for (k = 0; k < p && outs[k] != idx; k++)
-            ;
-        if (k == p)
-            outs[p++] = idx;
-        which[i] = k;
-    }
-    if ((rc = tf_ss_build(m, outs, p, &ss, err)) != TF_OK ||
-        (rc = tf_zpk_build(ss, TF_DISP, &z, err)) != TF_OK)
-        goto done;
-    num = calloc(p, sizeof *num);
-    den = malloc((z->n + 1) * sizeof *den);
-    if (!num || !den) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-        goto done;
-    }
-    for (k = 0; k < p; k++) {
-        if ((num[k] = malloc((z->n_zero[k] + 1) * sizeof **num)) == NULL) {
-            rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-            goto done;
-        }
-        if ((rc = tf_zpk_coeffs(z, k, num[k], den, err)) != TF_OK)
-            goto done;
-    }
-    for (i = 0; i < pc->n; i++) {
-        const tf_paper_coef *r = &pc->row[i];
-        size_t deg = r->den ? z->n : z->n_zero[which[i]];
-        const double *coef = r->den ? den : num[which[i]];
-        /* The coefficient is exactly 0 because of the exact poles at s = 0. */
-        int rigid = r->den && r->power < z->n_zero_poles;
-
-        computed[i] = r->power <= deg ? coef[deg - r->power] : 0.0;
-        st[i] = tf_paper_classify(r, computed[i], rigid);
-        counts[st[i]]++;
-    }
-    *n_differ = counts[TF_PAPER_DIFFER];
-    snprintf(summary, len, "%zu coefficients: %zu match, %zu round-off in the paper, %zu differ",
-             pc->n, counts[TF_PAPER_MATCH], counts[TF_PAPER_ROUNDOFF], counts[TF_PAPER_DIFFER]);
-    if ((rc = tf_table_begin(fp, fmt, "check-paper", cols, 7, &t, err)) != TF_OK)
-        goto done;
     tf_table_note(t,
                   "model %s against the coefficients printed in Figures 21-23 "
                   "(data/paper-coefficients.tsv); a printed value matches when the computed one "
                   "is within one unit of its last significant digit",
                   m->source);
     tf_table_note(t, "%s", summary);
-    fold_word(fold, sizeof fold, z->n_zero_poles);
+    fold_word(fold, sizeof fold, c->n_zero_poles);
     for (i = 0; i < pc->n; i++) {
         const tf_paper_coef *r = &pc->row[i];
 
-        if (st[i] == TF_PAPER_ROUNDOFF)
+        if (c->status[i] == TF_PAPER_ROUNDOFF)
             tf_table_note(t,
                           "round-off: Figure %d %s s^%u: paper prints %s; exact value 0: %s "
                           "pole at s = 0",
                           r->figure, r->den ? "den" : "num", r->power, r->text, fold);
-        else if (st[i] == TF_PAPER_DIFFER)
+        else if (c->status[i] == TF_PAPER_DIFFER)
             tf_table_note(t,
                           "differs: Figure %d (%s) %s s^%u: paper prints %s, computed %.6g "
                           "(more than one unit, %g, apart)",
                           r->figure, r->output, r->den ? "den" : "num", r->power, r->text,
-                          computed[i], r->unit);
+                          c->computed[i], r->unit);
     }
+}
+
+int tf_tfreport_check_paper(FILE *fp, tf_format fmt, const tf_model *m, const tf_paper_check *c,
+                            char *summary, size_t len, char *err)
+{
+    static const tf_column cols[] = {{"figure", TF_COL_INT},  {"output", TF_COL_STR},
+                                     {"part", TF_COL_STR},    {"power", TF_COL_INT},
+                                     {"printed", TF_COL_STR}, {"computed", TF_COL_NUM},
+                                     {"status", TF_COL_STR}};
+    const tf_paper *pc = c->paper;
+    tf_table *t = NULL;
+    tf_cell cell[7];
+    size_t i;
+    int rc;
+
+    memset(cell, 0, sizeof cell);
+    snprintf(summary, len, "%zu coefficients: %zu match, %zu round-off in the paper, %zu differ",
+             pc->n, c->counts[TF_PAPER_MATCH], c->counts[TF_PAPER_ROUNDOFF],
+             c->counts[TF_PAPER_DIFFER]);
+    if ((rc = tf_table_begin(fp, fmt, "check-paper", cols, 7, &t, err)) != TF_OK)
+        return rc;
+    check_notes(t, m, c, summary);
     for (i = 0; i < pc->n && rc == TF_OK; i++) {
         const tf_paper_coef *r = &pc->row[i];
 
-        c[0].i = r->figure;
-        c[1].str = r->output;
-        c[2].str = r->den ? "den" : "num";
-        c[3].i = (long)r->power;
-        c[4].str = r->text;
-        c[5].num = computed[i];
-        c[6].str = tf_paper_status_name(st[i]);
-        rc = tf_table_row(t, c);
+        cell[0].i = r->figure;
+        cell[1].str = r->output;
+        cell[2].str = r->den ? "den" : "num";
+        cell[3].i = (long)r->power;
+        cell[4].str = r->text;
+        cell[5].num = c->computed[i];
+        cell[6].str = tf_paper_status_name(c->status[i]);
+        rc = tf_table_row(t, cell);
     }
     rc = tf_table_close(t, rc, err);
     /* The summary closes the text table too, where a reader looks last. */
     if (rc == TF_OK && fmt == TF_FMT_TEXT && fprintf(fp, "# %s\n", summary) < 0)
         rc = tf_status_set(err, TF_EIO, "write error");
-done:
-    if (num)
-        for (k = 0; k < p; k++)
-            free(num[k]);
-    free(num);
-    free(den);
-    free(computed);
-    free(st);
-    free(outs);
-    free(which);
-    tf_zpk_free(z);
-    tf_ss_free(ss);
-    tf_paper_free(pc);
     return rc;
 }
