@@ -43,17 +43,25 @@ int tf_tfreport_zeros(FILE *fp, tf_format fmt, const tf_zpk *z, const char *cons
 int tf_tfreport_zpk(FILE *fp, tf_format fmt, const tf_zpk *z, const char *const *names,
                     const char *source, char *err);
 
+/* The coefficient forms of every output of a zpk z and their self-check
+ * (tf_zpk_coeffs, tf_zpk_coeff_error): num[k] (z->n_zero[k] + 1
+ * coefficients), den (z->n + 1), descending powers, and maxrel[k], the
+ * largest relative error of output k's coefficient form against the
+ * state-space response over nf frequencies. */
+typedef struct {
+    const double *const *num;
+    const double *den;
+    const double *maxrel;
+    size_t nf;
+} tf_tf_forms;
+
 /*
- * --tf: the coefficient forms, expanded from zeros and poles, and their
- * self-check against the state-space response at the nf frequencies
- * omega[] (rad/s).  Text prints in `style` with `digits` significant
- * digits; tsv, csv and json print columns output, part (num or den), power,
- * coeff at full precision.  *worst receives the largest self-check error
- * over the outputs, so the caller can warn when it exceeds TF_COEFF_WARN.
+ * --tf: the coefficient forms f of z.  Text prints in `style` with
+ * `digits` significant digits; tsv, csv and json print columns output,
+ * part (num or den), power, coeff at full precision.
  */
-int tf_tfreport_tf(FILE *fp, tf_format fmt, tf_tf_style style, int digits, const tf_ss *ss,
-                   const tf_zpk *z, const char *const *names, const char *source,
-                   const double *omega, size_t nf, double *worst, char *err);
+int tf_tfreport_tf(FILE *fp, tf_format fmt, tf_tf_style style, int digits, const tf_zpk *z,
+                   const tf_tf_forms *f, const char *const *names, const char *source, char *err);
 
 /*
  * --check-paper: the check c (tf_paper_check_model of model m) as a table:

@@ -10,6 +10,7 @@
 #include "tfgen/paper.h"
 #include "tfgen/peaks.h"
 #include "tfgen/peaksreport.h"
+#include "tfgen/poly.h"
 #include "tfgen/printed.h"
 #include "tfgen/printedreport.h"
 #include "tfgen/quantity.h"
@@ -132,58 +133,81 @@ static int run_peaks(const struct opts *o, struct job *j, FILE *fp, char *err)
     return rc;
 }
 
+/* The coefficient forms of z and their self-check on the Bode grid
+ * (--fmin, --fmax, --points), written by tfreport.c; stderr says how
+ * well they reproduce the state-space response. */
+static int run_coeffs(const struct opts *o, const struct job *j, const tf_zpk *z, FILE *fp,
+                      char *err)
+{
+    size_t p = z->p, n = z->n, nf = o->grid.points, k, i;
+    double **num = calloc(p, sizeof *num), *den = malloc((n + 1) * sizeof *den);
+    double *maxrel = malloc(p * sizeof *maxrel), *f = malloc(nf * sizeof *f);
+    double *w = malloc(nf * sizeof *w), worst = 0.0;
+    int digits = o->digits ? o->digits : o->tf_style == TF_STYLE_MATLAB ? 17 : 4, rc = TF_OK;
+    tf_tf_forms forms;
+
+    if (!num || !den || !maxrel || !f || !w)
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nf);
+    for (k = 0; k < p && rc == TF_OK; k++)
+        if ((num[k] = malloc((z->n_zero[k] + 1) * sizeof **num)) == NULL)
+            rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+    if (rc == TF_OK &&
+        (rc = tf_freqresp_grid(o->grid.fmin_hz, o->grid.fmax_hz, nf, f, err)) == TF_OK)
+        for (i = 0; i < nf; i++)
+            w[i] = 2.0 * M_PI * f[i];
+    if (rc == TF_OK)
+        rc = tf_poly_from_roots(z->pole, n, 1.0, den, err);
+    for (k = 0; k < p && rc == TF_OK; k++)
+        rc = tf_zpk_coeffs(z, k, num[k], den, err);
+    if (rc == TF_OK && (rc = tf_zpk_coeff_error(j->ss, z, (const double *const *)num, den, w, nf,
+                                                maxrel, err)) == TF_OK) {
+        for (k = 0; k < p; k++)
+            worst = fmax(worst, maxrel[k]);
+        forms.num = (const double *const *)num;
+        forms.den = den;
+        forms.maxrel = maxrel;
+        forms.nf = nf;
+        rc = tf_tfreport_tf(fp, o->format, o->tf_style, digits, z, &forms, j->names,
+                            j->model->source, err);
+    }
+    for (k = 0; num != NULL && k < p; k++)
+        free(num[k]);
+    free(num);
+    free(den);
+    free(maxrel);
+    free(f);
+    free(w);
+    if (rc == TF_OK && worst > TF_COEFF_WARN)
+        fprintf(stderr,
+                "tfgen: warning: the coefficient form is ill-conditioned for this "
+                "model (self-check error %.2g > %.0g); use --zpk\n",
+                worst, TF_COEFF_WARN);
+    else if (rc == TF_OK && (o->format == TF_FMT_TSV || o->format == TF_FMT_CSV))
+        fprintf(stderr,
+                "tfgen: note: self-check: the coefficient form reproduces the "
+                "state-space response to %.2g\n",
+                worst);
+    return rc;
+}
+
 /* --poles, --zeros, --zpk and --tf: the factored and the coefficient forms. */
 static int run_tf(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
-    const char **names = malloc(j->p * sizeof *names);
     const char *src = j->model->source;
-    double *f = NULL, *w = NULL, worst = 0.0;
     tf_zpk *z = NULL;
-    size_t i, nf = o->grid.points;
-    int rc, digits = o->digits ? o->digits : o->tf_style == TF_STYLE_MATLAB ? 17 : 4;
+    int rc;
 
-    if (names == NULL)
-        return tf_status_set(err, TF_ENOMEM, "out of memory");
-    for (i = 0; i < j->p; i++)
-        names[i] = cli_out_name(j, i);
     if ((rc = tf_zpk_build(j->ss, o->quantity, &z, err)) != TF_OK)
-        goto done;
-    if (o->report == R_POLES) {
+        return rc;
+    if (o->report == R_POLES)
         rc = tf_tfreport_poles(fp, o->format, z, src, err);
-    } else if (o->report == R_ZEROS) {
-        rc = tf_tfreport_zeros(fp, o->format, z, names, src, err);
-    } else if (o->report == R_ZPK) {
-        rc = tf_tfreport_zpk(fp, o->format, z, names, src, err);
-    } else {
-        /* The self-check runs on the Bode grid (--fmin, --fmax, --points). */
-        f = malloc(nf * sizeof *f);
-        w = malloc(nf * sizeof *w);
-        if (f == NULL || w == NULL) {
-            rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nf);
-            goto done;
-        }
-        if ((rc = tf_freqresp_grid(o->grid.fmin_hz, o->grid.fmax_hz, nf, f, err)) != TF_OK)
-            goto done;
-        for (i = 0; i < nf; i++)
-            w[i] = 2.0 * M_PI * f[i];
-        rc = tf_tfreport_tf(fp, o->format, o->tf_style, digits, j->ss, z, names, src, w, nf, &worst,
-                            err);
-        if (rc == TF_OK && worst > TF_COEFF_WARN)
-            fprintf(stderr,
-                    "tfgen: warning: the coefficient form is ill-conditioned for this "
-                    "model (self-check error %.2g > %.0g); use --zpk\n",
-                    worst, TF_COEFF_WARN);
-        else if (rc == TF_OK && (o->format == TF_FMT_TSV || o->format == TF_FMT_CSV))
-            fprintf(stderr,
-                    "tfgen: note: self-check: the coefficient form reproduces the "
-                    "state-space response to %.2g\n",
-                    worst);
-    }
-done:
+    else if (o->report == R_ZEROS)
+        rc = tf_tfreport_zeros(fp, o->format, z, j->names, src, err);
+    else if (o->report == R_ZPK)
+        rc = tf_tfreport_zpk(fp, o->format, z, j->names, src, err);
+    else
+        rc = run_coeffs(o, j, z, fp, err);
     tf_zpk_free(z);
-    free(names);
-    free(f);
-    free(w);
     return rc;
 }
 

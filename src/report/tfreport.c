@@ -211,7 +211,7 @@ static int put_poly(FILE *fp, const double *coef, size_t deg, int digits, tf_pol
 
 /* The text forms of --tf: paper style, MATLAB/Octave or LaTeX. */
 static int tf_text(FILE *fp, tf_tf_style style, int digits, const tf_zpk *z,
-                   const char *const *names, const char *source, double *const *num,
+                   const char *const *names, const char *source, const double *const *num,
                    const double *den, const double *maxrel, size_t nf, char *err)
 {
     const char *cm = style == TF_STYLE_PAPER ? "#" : "%";
@@ -265,51 +265,26 @@ static int tf_text(FILE *fp, tf_tf_style style, int digits, const tf_zpk *z,
     return rc;
 }
 
-int tf_tfreport_tf(FILE *fp, tf_format fmt, tf_tf_style style, int digits, const tf_ss *ss,
-                   const tf_zpk *z, const char *const *names, const char *source,
-                   const double *omega, size_t nf, double *worst, char *err)
+int tf_tfreport_tf(FILE *fp, tf_format fmt, tf_tf_style style, int digits, const tf_zpk *z,
+                   const tf_tf_forms *f, const char *const *names, const char *source, char *err)
 {
     static const tf_column cols[] = {
         {"output", TF_COL_STR}, {"part", TF_COL_STR}, {"power", TF_COL_INT}, {"coeff", TF_COL_NUM}};
     size_t p = z->p, n = z->n, k, i;
-    double **num = calloc(p, sizeof *num), *den = malloc((n + 1) * sizeof *den);
-    double *maxrel = malloc(p * sizeof *maxrel);
     tf_table *t = NULL;
     tf_cell c[4];
     char sentence[400];
-    int rc = TF_OK;
+    int rc;
 
     memset(c, 0, sizeof c);
-    *worst = 0.0;
-    if (!num || !den || !maxrel) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-        goto done;
-    }
-    for (k = 0; k < p; k++)
-        if ((num[k] = malloc((z->n_zero[k] + 1) * sizeof **num)) == NULL) {
-            rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-            goto done;
-        }
-    if ((rc = tf_poly_from_roots(z->pole, n, 1.0, den, err)) != TF_OK)
-        goto done;
-    for (k = 0; k < p; k++)
-        if ((rc = tf_zpk_coeffs(z, k, num[k], den, err)) != TF_OK)
-            goto done;
-    if ((rc = tf_zpk_coeff_error(ss, z, (const double *const *)num, den, omega, nf, maxrel, err)) !=
-        TF_OK)
-        goto done;
-    for (k = 0; k < p; k++)
-        *worst = fmax(*worst, maxrel[k]);
-    if (fmt == TF_FMT_TEXT) {
-        rc = tf_text(fp, style, digits, z, names, source, num, den, maxrel, nf, err);
-        goto done;
-    }
+    if (fmt == TF_FMT_TEXT)
+        return tf_text(fp, style, digits, z, names, source, f->num, f->den, f->maxrel, f->nf, err);
     if ((rc = tf_table_begin(fp, fmt, "tf", cols, 4, &t, err)) != TF_OK)
-        goto done;
+        return rc;
     tf_table_note(t, "model %s: %s / force in %s, coefficients of descending powers of s", source,
                   quantity_word[z->quantity], quantity_unit[z->quantity]);
     for (k = 0; k < p; k++) {
-        check_sentence(sentence, sizeof sentence, maxrel[k], nf);
+        check_sentence(sentence, sizeof sentence, f->maxrel[k], f->nf);
         tf_table_note(t, "%s: %s", names[k], sentence);
     }
     for (k = 0; k < p && rc == TF_OK; k++) {
@@ -317,28 +292,19 @@ int tf_tfreport_tf(FILE *fp, tf_format fmt, tf_tf_style style, int digits, const
         c[1].str = "num";
         for (i = 0; i <= z->n_zero[k] && rc == TF_OK; i++) {
             c[2].i = (long)(z->n_zero[k] - i);
-            c[3].num = num[k][i];
+            c[3].num = f->num[k][i];
             rc = tf_table_row(t, c);
         }
         c[1].str = "den";
         for (i = 0; i <= n && rc == TF_OK; i++) {
             c[2].i = (long)(n - i);
-            c[3].num = den[i];
+            c[3].num = f->den[i];
             rc = tf_table_row(t, c);
         }
     }
-    rc = tf_table_close(t, rc, err);
-done:
-    if (num)
-        for (k = 0; k < p; k++)
-            free(num[k]);
-    free(num);
-    free(den);
-    free(maxrel);
-    return rc;
+    return tf_table_close(t, rc, err);
 }
 
-/* "double", "triple" or "N-fold" for a pole of multiplicity m. */
 static void fold_word(char *buf, size_t len, size_t m)
 {
     if (m == 1)
