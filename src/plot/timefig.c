@@ -103,12 +103,42 @@ static int write_data(tf_gpfiles *fs, const tf_model *m, const tf_timefig_data *
     return TF_OK;
 }
 
+/* The input force panel, above: the sine, or the impulse as an arrow. */
+static void input_panel(FILE *fp, const tf_model *m, const tf_timefig_data *d, int sine,
+                        const char *data)
+{
+    const tf_input *in = &d->sine;
+
+    fprintf(fp,
+            "# The input force, above.\nset tmargin at screen 0.90\nset bmargin at screen 0.66\n"
+            "set format x \"\"\nunset xlabel\nset ylabel \"Input force (N)\"\n");
+    if (sine) {
+        fprintf(fp, "set yrange [*:*]\nset offsets 0, 0, graph 0.08, graph 0.08\n");
+        fprintf(fp, "plot \"%s\" using 1:2 with lines lw 2 lc rgb \"#0072BD\" title \"", data);
+        fprintf(fp, "F(t) = %.4g sin(2π·%.4g t) N at the ", in->amp, in->freq_hz);
+        tf_gp_text(fp, m->mass[d->ss->force].name);
+        fprintf(fp, "\"\n");
+    } else {
+        /* A delta cannot be sampled: an arrow of unit area at t = 0. */
+        fprintf(fp, "set yrange [-0.1:1.3]\nset ytics 0.5\n");
+        fprintf(fp, "set arrow 1 from 0,0 to 0,1 head filled size screen 0.012,25 lw 3 lc rgb "
+                    "\"#0072BD\"\n");
+        fprintf(fp, "set label 1 \"unit impulse, 1 N s, at t = 0 (F(t) = δ(t))\" at graph "
+                    "0.06, 0.72 left\n");
+        fprintf(fp,
+                "plot \"%s\" using 1:2 with lines lw 2 lc rgb \"#0072BD\" title \"F(t) at "
+                "the ",
+                data);
+        tf_gp_text(fp, m->mass[d->ss->force].name);
+        fprintf(fp, "\"\nunset arrow 1\nunset label 1\nset ytics autofreq\n");
+    }
+}
+
 /* One figure: the input above, output k's quantity q below. */
 static int write_time_script(tf_gpfiles *fs, const tf_model *m, const tf_timefig_data *d, int sine,
                              size_t k, tf_quantity q, char *err)
 {
     const tf_ss *ss = d->ss;
-    const tf_input *in = &d->sine;
     int paper = d->paper, floating = d->floating, second = 0, first = 0, third = 0, rc;
     const char *oname = m->mass[ss->output[k]].name;
     const char *data = sine ? "time_sine.dat" : "time_impulse.dat";
@@ -158,29 +188,7 @@ static int write_time_script(tf_gpfiles *fs, const tf_model *m, const tf_timefig
     fprintf(fp, "]\nset grid lt 1 lc rgb \"#d0d0d0\" lw 0.7\nset border lw 1\n"
                 "set lmargin at screen 0.13\nset rmargin at screen 0.96\n"
                 "set key top right box opaque samplen 3\n\n");
-    fprintf(fp,
-            "# The input force, above.\nset tmargin at screen 0.90\nset bmargin at screen 0.66\n"
-            "set format x \"\"\nunset xlabel\nset ylabel \"Input force (N)\"\n");
-    if (sine) {
-        fprintf(fp, "set yrange [*:*]\nset offsets 0, 0, graph 0.08, graph 0.08\n");
-        fprintf(fp, "plot \"%s\" using 1:2 with lines lw 2 lc rgb \"#0072BD\" title \"", data);
-        fprintf(fp, "F(t) = %.4g sin(2π·%.4g t) N at the ", in->amp, in->freq_hz);
-        tf_gp_text(fp, m->mass[ss->force].name);
-        fprintf(fp, "\"\n");
-    } else {
-        /* A delta cannot be sampled: an arrow of unit area at t = 0. */
-        fprintf(fp, "set yrange [-0.1:1.3]\nset ytics 0.5\n");
-        fprintf(fp, "set arrow 1 from 0,0 to 0,1 head filled size screen 0.012,25 lw 3 lc rgb "
-                    "\"#0072BD\"\n");
-        fprintf(fp, "set label 1 \"unit impulse, 1 N s, at t = 0 (F(t) = δ(t))\" at graph "
-                    "0.06, 0.72 left\n");
-        fprintf(fp,
-                "plot \"%s\" using 1:2 with lines lw 2 lc rgb \"#0072BD\" title \"F(t) at "
-                "the ",
-                data);
-        tf_gp_text(fp, m->mass[ss->force].name);
-        fprintf(fp, "\"\nunset arrow 1\nunset label 1\nset ytics autofreq\n");
-    }
+    input_panel(fp, m, d, sine, data);
     fprintf(fp, "\n# The response, below.\nset tmargin at screen 0.60\nset bmargin at screen 0.10\n"
                 "set format x \"%%g\"\nset xlabel \"Time (s)\"\nset yrange [*:*]\n"
                 "set offsets 0, 0, graph 0.05, graph 0.05\nset ylabel \"");
