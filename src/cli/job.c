@@ -177,6 +177,18 @@ static void warn_unreached(const tf_model *m)
     free(reach);
 }
 
+/* A failed --set: the library's message names the assignment; the command
+ * line adds the option's name where the message does not carry it yet. */
+static int set_error(int rc, char *err)
+{
+    char inner[TF_ERRLEN];
+
+    if (strncmp(err, "--set ", 6) == 0)
+        return rc;
+    memcpy(inner, err, sizeof inner);
+    return tf_status_set(err, rc, "--set %s", inner);
+}
+
 int cli_load_job(const struct opts *o, struct job *j, char *err)
 {
     size_t i;
@@ -191,7 +203,7 @@ int cli_load_job(const struct opts *o, struct job *j, char *err)
         return rc;
     for (i = 0; i < o->n_sets; i++)
         if ((rc = tf_model_set(j->model, o->sets[i], err)) != TF_OK)
-            return rc;
+            return set_error(rc, err);
     if ((rc = select_outputs(o, j, err)) != TF_OK)
         return rc;
     warn_unreached(j->model);
