@@ -3,14 +3,12 @@
 #include "tfgen/paper.h"
 #include "tfgen/poly.h"
 #include "tfgen/polyfmt.h"
+#include "tfgen/quantity.h"
 #include "tfgen/status.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-static const char *const quantity_unit[] = {"m/N", "m/s/N", "m/s^2/N"};
-static const char *const quantity_word[] = {"displacement", "velocity", "acceleration"};
 
 int tf_tfreport_style_parse(const char *name, tf_tf_style *style)
 {
@@ -101,8 +99,9 @@ static void zero_notes(tf_table *t, const tf_zpk *z, const char *const *names)
 
     for (k = 0; k < z->p; k++)
         tf_table_note(t, "%s: %s / force, gain %.6g %s, relative degree %zu, %zu zero%s%s",
-                      names[k], quantity_word[z->quantity], z->gain[k], quantity_unit[z->quantity],
-                      z->reldeg[k], z->n_zero[k], z->n_zero[k] == 1 ? "" : "s",
+                      names[k], tf_quantity_word(z->quantity), z->gain[k],
+                      tf_quantity_per_force(z->quantity), z->reldeg[k], z->n_zero[k],
+                      z->n_zero[k] == 1 ? "" : "s",
                       extra == 0   ? ""
                       : extra == 1 ? " (one exact zero at s = 0 from the velocity)"
                                    : " (two exact zeros at s = 0 from the acceleration)");
@@ -222,7 +221,7 @@ static int tf_text(FILE *fp, tf_tf_style style, int digits, const tf_zpk *z,
     fprintf(fp,
             "%s tf: %s / force transfer functions, model %s, in %s; coefficients expanded "
             "from zeros and poles, descending powers of s\n",
-            cm, quantity_word[z->quantity], source, quantity_unit[z->quantity]);
+            cm, tf_quantity_word(z->quantity), source, tf_quantity_per_force(z->quantity));
     for (k = 0; k < z->p; k++) {
         check_sentence(sentence, sizeof sentence, maxrel[k], nf);
         fprintf(fp, "%s %s: %s\n", cm, names[k], sentence);
@@ -282,7 +281,7 @@ int tf_tfreport_tf(FILE *fp, tf_format fmt, tf_tf_style style, int digits, const
     if ((rc = tf_table_begin(fp, fmt, "tf", cols, 4, &t, err)) != TF_OK)
         return rc;
     tf_table_note(t, "model %s: %s / force in %s, coefficients of descending powers of s", source,
-                  quantity_word[z->quantity], quantity_unit[z->quantity]);
+                  tf_quantity_word(z->quantity), tf_quantity_per_force(z->quantity));
     for (k = 0; k < p; k++) {
         check_sentence(sentence, sizeof sentence, f->maxrel[k], f->nf);
         tf_table_note(t, "%s: %s", names[k], sentence);
