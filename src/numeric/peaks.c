@@ -245,6 +245,38 @@ static int bracket(const gain_call *c, const double *w, double *s, size_t lo, si
     return TF_OK;
 }
 
+/* The maximum inside the bracket [w[a], w[b]] (slopes s of opposite
+ * signs): the root *u (ln w) of the slope and the gain *dbu there. */
+static int refine(const gain_call *c, const double *w, const double *s, const double *db, size_t a,
+                  size_t b, double *u, double *dbu, char *err)
+{
+    double su;
+    int rc = brent_root(c, log(w[a]), log(w[b]), s[a], s[b], u, err);
+
+    if (rc == TF_OK)
+        rc = c->fn(c->ctx, c->k, exp(*u), dbu, &su, err);
+    if (rc != TF_OK) {
+        /* The slope runs to +inf and back from -inf only across a
+         * pole on the axis: an undamped mode, whose peak is infinite. */
+        if (rc == TF_ENUMERIC)
+            tf_status_set(err, rc,
+                          "the gain is unbounded between %.9g and %.9g Hz: a "
+                          "pole on the frequency axis (an undamped mode) has no finite "
+                          "peak",
+                          w[a] / (2.0 * M_PI), w[b] / (2.0 * M_PI));
+        return rc;
+    }
+    /* The slope's root is the maximum: the gain there is at least that
+     * of the bracket's ends, up to rounding.  A grid point higher still
+     * would mean an evaluation in trouble. */
+    if (*dbu < fmax(db[a], db[b]) - 1e-9)
+        return tf_status_set(err, TF_ENUMERIC,
+                             "peak refinement near %.6g rad/s lost accuracy (%.17g dB below "
+                             "the grid's %.17g dB)",
+                             exp(*u), *dbu, fmax(db[a], db[b]));
+    return TF_OK;
+}
+
 int tf_peaks_find(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw, tf_peak **out,
                   size_t *npeak, char *err)
 {
@@ -277,7 +309,7 @@ int tf_peaks_find(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw
     for (i = 0; i < nw; i++) {
         size_t a, b;
         int local = i > 0 && i + 1 < nw && db[i] > db[i - 1] && db[i] >= db[i + 1];
-        double u, ua, ub, dbu, su;
+        double u, dbu;
 
         if (i == 0 && !(nw > 2 && db[1] > db[0] && db[1] >= db[2]))
             rc = bracket(&c, w, s, 0, 0, 1, &a, &b, err);
@@ -291,32 +323,8 @@ int tf_peaks_find(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw
             goto done;
         if (a == b)
             continue;
-        ua = log(w[a]);
-        ub = log(w[b]);
-        rc = brent_root(&c, ua, ub, s[a], s[b], &u, err);
-        if (rc == TF_OK)
-            rc = fn(ctx, k, exp(u), &dbu, &su, err);
-        if (rc != TF_OK) {
-            /* The slope runs to +inf and back from -inf only across a
-             * pole on the axis: an undamped mode, whose peak is infinite. */
-            if (rc == TF_ENUMERIC)
-                tf_status_set(err, rc,
-                              "the gain is unbounded between %.9g and %.9g Hz: a "
-                              "pole on the frequency axis (an undamped mode) has no finite "
-                              "peak",
-                              w[a] / (2.0 * M_PI), w[b] / (2.0 * M_PI));
+        if ((rc = refine(&c, w, s, db, a, b, &u, &dbu, err)) != TF_OK)
             goto done;
-        }
-        /* The slope's root is the maximum: the gain there is at least that
-         * of the bracket's ends, up to rounding.  A grid point higher still
-         * would mean an evaluation in trouble. */
-        if (dbu < fmax(db[a], db[b]) - 1e-9) {
-            rc = tf_status_set(err, TF_ENUMERIC,
-                               "peak refinement near %.6g rad/s lost accuracy (%.17g dB below "
-                               "the grid's %.17g dB)",
-                               exp(u), dbu, fmax(db[a], db[b]));
-            goto done;
-        }
         /* Neighbouring brackets share an end; a root found twice counts once. */
         if (np > 0 && fabs(u - log(pk[np - 1].omega)) <= 8.0 * DBL_EPSILON * fabs(u))
             continue;
