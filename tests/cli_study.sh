@@ -67,7 +67,9 @@ bad "--response body of a lone mass" "has no link to another mass" --model "$tmp
     --response body-apparent-mass
 bad "--response-peaks and --bode" "only one report per run" --response-peaks impedance --bode
 bad "--plot without a study" "--plot: only with --response or --sweep" --bode --plot "$tmp/p"
-bad "--plot into a missing parent" "cannot create directory" --response impedance --plot "$tmp/no/such"
+"$TFGEN" --response impedance --plot "$tmp/no/such" >/dev/null 2>"$tmp/stderr"
+check "--plot creates missing parents, as --figures does" \
+    sh -c "[ $? -eq 0 ] && [ -s '$tmp/no/such/response_impedance.gp' ]"
 printf 'mass a 1.5\nmass b 2.5\nlink l a b 100 0\nforce a\n' >"$tmp/undamped.model"
 bad "--response-peaks: unbounded peak of an undamped body" \
     "the apparent-mass is unbounded at 1.00658424 Hz" --model "$tmp/undamped.model" \
@@ -138,4 +140,4 @@ check "--equations: numbers" grep -qxF "  z2'' = 1/1.25 (2 z1' + 100 z1 - 2 z2' 
 check "--equations=latex: a document" sh -c "head -n 2 '$tmp/eq.tex' | grep -q documentclass && tail -n 1 '$tmp/eq.tex' | grep -qx '.end{document}'"
 check "--equations=latex: corrected pelvis term" grep -qF 'B_{A} \dot{z}_{3} + K_{A} z_{3}' "$tmp/eq.tex"
 bad "--equations style" "--equations: expected text or latex, got 'pdf'" --equations=pdf
-bad "--equations with --format" "--equations: --format does not apply" --equations --format json
+bad "--equations with --format" "--format does not apply to --equations" --equations --format json

@@ -2,6 +2,7 @@
 #include "testutil.h"
 
 #include "tfgen/poly.h"
+#include "tfgen/polyfmt.h"
 
 #include <float.h>
 

@@ -5,6 +5,7 @@
 #include <stdio.h>
 
 #include "tfgen/model.h"
+#include "tfgen/paper.h"
 #include "tfgen/report.h"
 #include "tfgen/ss.h"
 #include "tfgen/zpk.h"
@@ -42,29 +43,33 @@ int tf_tfreport_zeros(FILE *fp, tf_format fmt, const tf_zpk *z, const char *cons
 int tf_tfreport_zpk(FILE *fp, tf_format fmt, const tf_zpk *z, const char *const *names,
                     const char *source, char *err);
 
-/*
- * --tf: the coefficient forms, expanded from zeros and poles, and their
- * self-check against the state-space response at the nf frequencies
- * omega[] (rad/s).  Text prints in `style` with `digits` significant
- * digits; tsv, csv and json print columns output, part (num or den), power,
- * coeff at full precision.  *worst receives the largest self-check error
- * over the outputs, so the caller can warn when it exceeds TF_COEFF_WARN.
- */
-int tf_tfreport_tf(FILE *fp, tf_format fmt, tf_tf_style style, int digits, const tf_ss *ss,
-                   const tf_zpk *z, const char *const *names, const char *source,
-                   const double *omega, size_t nf, double *worst, char *err);
+/* The coefficient forms of every output of a zpk z and their self-check
+ * (tf_zpk_coeffs, tf_zpk_coeff_error): num[k] (z->n_zero[k] + 1
+ * coefficients), den (z->n + 1), descending powers, and maxrel[k], the
+ * largest relative error of output k's coefficient form against the
+ * state-space response over nf frequencies. */
+typedef struct {
+    const double *const *num;
+    const double *den;
+    const double *maxrel;
+    size_t nf;
+} tf_tf_forms;
 
 /*
- * --check-paper: every coefficient printed in Figures 21-23 (the built-in
- * data/paper-coefficients.tsv) against the displacement transfer functions
- * of model m, the figures' outputs matched to m's masses by name.  Columns
- * figure, output, part, power, printed (as printed), computed, status
- * (match, round-off, differ).  summary (len bytes) receives
- * "137 coefficients: 131 match, 6 round-off in the paper, 0 differ" and
- * *n_differ the count that differ.  TF_EINPUT when m has no mass of a
- * figure's output name.
+ * --tf: the coefficient forms f of z.  Text prints in `style` with
+ * `digits` significant digits; tsv, csv and json print columns output,
+ * part (num or den), power, coeff at full precision.
  */
-int tf_tfreport_check_paper(FILE *fp, tf_format fmt, const tf_model *m, char *summary, size_t len,
-                            size_t *n_differ, char *err);
+int tf_tfreport_tf(FILE *fp, tf_format fmt, tf_tf_style style, int digits, const tf_zpk *z,
+                   const tf_tf_forms *f, const char *const *names, const char *source, char *err);
+
+/*
+ * --check-paper: the check c (tf_paper_check_model of model m) as a table:
+ * columns figure, output, part, power, printed (as printed), computed,
+ * status (match, round-off, differ).  summary (len bytes) receives "137
+ * coefficients: 131 match, 6 round-off in the paper, 0 differ".
+ */
+int tf_tfreport_check_paper(FILE *fp, tf_format fmt, const tf_model *m, const tf_paper_check *c,
+                            char *summary, size_t len, char *err);
 
 #endif

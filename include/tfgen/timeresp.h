@@ -3,10 +3,8 @@
 #define TFGEN_TIMERESP_H
 
 #include <stddef.h>
-#include <stdio.h>
 
 #include "tfgen/model.h"
-#include "tfgen/report.h"
 #include "tfgen/ss.h"
 
 /*
@@ -91,11 +89,13 @@ int tf_timeresp_next(tf_timeresp *w, double *t, double *force, double *y, char *
 #define TF_TIME_ALL_QUANTITIES 7u
 
 /*
- * The --impulse / --sine report on fp: ns samples from 0 to tmax; columns
- * t_s, then for each output of ss (names from m) and each quantity in
- * qmask, in the order disp, vel, acc: <out>_disp, <out>_vel, <out>_acc.
+ * The whole response of ss to in at ns samples from 0 to tmax, one row of
+ * 3 + 3 p numbers a sample: t (s), the input force (N), the centre of
+ * mass of the floating part the force moves (m; 0 when that part is
+ * grounded: the rigid-body drift, in closed form), then per output disp,
+ * vel, acc as tf_timeresp_next gives them.  *out is new (free()).
  */
-int tf_timeresp_write(FILE *fp, tf_format fmt, const tf_model *m, const tf_ss *ss,
-                      const tf_input *in, double tmax, size_t ns, unsigned qmask, char *err);
+int tf_timeresp_history(const tf_model *m, const tf_ss *ss, const tf_input *in, double tmax,
+                        size_t ns, double **out, char *err);
 
 #endif

@@ -3,11 +3,11 @@
 #include "tfgen/peaks.h"
 #include "tfgen/ss.h"
 #include "tfgen/status.h"
-#include "tfgen/studyplot.h"
 #include "tfgen/zpk.h"
 
 #include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -43,38 +43,36 @@ int tf_sweep_parse(const char *text, tf_sweep_spec *s, char *err)
     c3 = strchr(c2 + 1, ':');
     if (!number(eq + 1, (size_t)(c1 - eq - 1), &s->from) ||
         !number(c1 + 1, (size_t)(c2 - c1 - 1), &s->to))
-        return tf_status_set(err, TF_EINPUT, "--sweep %s: FROM and TO must be finite numbers",
-                             text);
+        return tf_status_set(err, TF_EINPUT, "%s: FROM and TO must be finite numbers", text);
     e = c3 ? c3 : c2 + 1 + strlen(c2 + 1);
     len = (size_t)(e - c2 - 1);
     if (len == 0 || len >= sizeof nbuf || strspn(c2 + 1, "0123456789") < len)
-        return tf_status_set(err, TF_EINPUT, "--sweep %s: N must be a positive integer", text);
+        return tf_status_set(err, TF_EINPUT, "%s: N must be a positive integer", text);
     memcpy(nbuf, c2 + 1, len);
     nbuf[len] = '\0';
     errno = 0;
     n = strtoull(nbuf, &end, 10);
     if (errno == ERANGE || n == 0 || n > TF_SWEEP_MAX_VALUES)
-        return tf_status_set(err, TF_EINPUT, "--sweep %s: N must be 1 to %u", text,
+        return tf_status_set(err, TF_EINPUT, "%s: N must be 1 to %u", text,
                              (unsigned)TF_SWEEP_MAX_VALUES);
     s->n = (size_t)n;
     if (c3 != NULL) {
         if (strcmp(c3 + 1, "log") != 0)
             return tf_status_set(err, TF_EINPUT,
-                                 "--sweep %s: expected ':log' or nothing after N, got ':%s'", text,
-                                 c3 + 1);
+                                 "%s: expected ':log' or nothing after N, got ':%s'", text, c3 + 1);
         s->log = 1;
         if (!(s->from > 0.0 && s->to > 0.0))
-            return tf_status_set(err, TF_EINPUT, "--sweep %s: a log sweep needs FROM, TO > 0",
-                                 text);
+            return tf_status_set(err, TF_EINPUT, "%s: a log sweep needs FROM, TO > 0", text);
     }
     if (s->n == 1 && s->to != s->from)
-        return tf_status_set(err, TF_EINPUT, "--sweep %s: one value needs TO = FROM", text);
+        return tf_status_set(err, TF_EINPUT, "%s: one value needs TO = FROM", text);
     return TF_OK;
 syntax:
-    return tf_status_set(err, TF_EINPUT,
-                         "--sweep %s: expected NAME=FROM:TO:N or "
-                         "NAME=FROM:TO:N:log (NAME as for --set)",
-                         text);
+    return tf_status_set(
+        err, TF_EINPUT,
+        "%s: expected NAME=FROM:TO:N or "
+        "NAME=FROM:TO:N:log (NAME a model parameter: mass.NAME, link.NAME.k, link.NAME.c)",
+        text);
 }
 
 double tf_sweep_value(const tf_sweep_spec *s, size_t i)
@@ -126,8 +124,8 @@ static int value_peaks(const tf_model *m, const size_t *out, size_t p, const tf_
         (rc = tf_ss_build(mv, out, p, &ss, err)) != TF_OK ||
         (rc = tf_zpk_build(ss, o->quantity, &z, err)) != TF_OK ||
         (rc = tf_peaks_ss_alloc(ss, o->quantity, &g, err)) != TF_OK ||
-        (rc = tf_peaks_grid(z, 2.0 * M_PI * o->fmin_hz, 2.0 * M_PI * o->fmax_hz, o->points, &w, &nw,
-                            err)) != TF_OK)
+        (rc = tf_peaks_grid(z, 2.0 * M_PI * o->grid.fmin_hz, 2.0 * M_PI * o->grid.fmax_hz,
+                            o->grid.points, &w, &nw, err)) != TF_OK)
         goto done;
     for (k = 0; k < p; k++) {
         tf_peak *pk = NULL;
@@ -167,70 +165,24 @@ done:
     return rc;
 }
 
-int tf_sweep_report(FILE *fp, const tf_model *m, const size_t *out, size_t p,
-                    const tf_sweep_opts *o, char *err)
+int tf_sweep_run(const tf_model *m, const size_t *out, size_t p, const tf_sweep_opts *o,
+                 tf_sweep_row **row, size_t *nrow, char *err)
 {
-    static const tf_column cols[] = {{"value", TF_COL_NUM},  {"output", TF_COL_STR},
-                                     {"peak", TF_COL_INT},   {"f_hz", TF_COL_NUM},
-                                     {"mag_db", TF_COL_NUM}, {"w_rad_s", TF_COL_NUM}};
-    tf_sweep_row *row = NULL;
-    size_t nrow = 0, cap = 0, vi, i, k;
-    tf_cell cells[6];
-    tf_table *t = NULL;
-    char inner[TF_ERRLEN], noplot[TF_ERRLEN] = "";
+    size_t cap = 0, vi;
+    char inner[TF_ERRLEN];
     int rc = TF_OK;
 
-    memset(cells, 0, sizeof cells);
+    *row = NULL;
+    *nrow = 0;
     for (vi = 0; vi < o->spec.n; vi++)
-        if ((rc = value_peaks(m, out, p, o, vi, &row, &nrow, &cap, err)) != TF_OK) {
+        if ((rc = value_peaks(m, out, p, o, vi, row, nrow, &cap, err)) != TF_OK) {
             memcpy(inner, err, sizeof inner);
-            tf_status_set(err, rc, "--sweep %s at %.17g: %s", o->spec.name,
-                          tf_sweep_value(&o->spec, vi), inner);
-            goto done;
+            tf_status_set(err, rc, "%s at %.17g: %s", o->spec.name, tf_sweep_value(&o->spec, vi),
+                          inner);
+            free(*row);
+            *row = NULL;
+            *nrow = 0;
+            return rc;
         }
-    if (o->plot_dir != NULL &&
-        (rc = tf_studyplot_sweep(o->plot_dir, m, out, p, o, row, nrow, err)) != TF_OK) {
-        if (rc != TF_ENODATA)
-            goto done;
-        /* An empty figure is not an error: the table says why there is none. */
-        memcpy(noplot, err, sizeof noplot);
-        rc = TF_OK;
-    }
-    if ((rc = tf_table_begin(fp, o->format, "sweep", cols, 6, &t, err)) != TF_OK)
-        goto done;
-    tf_table_note(t, "model %s; force at '%s'; %s = %.17g to %.17g, %zu values, %s spacing",
-                  m->source, m->mass[m->force].name, o->spec.name, o->spec.from, o->spec.to,
-                  o->spec.n, o->spec.log ? "log" : "linear");
-    tf_table_note(t,
-                  "peaks of the %s gain (dB) searched from %g to %g Hz on %zu log-spaced "
-                  "frequencies plus detail around the poles, refined to a root of d|H|/dw; "
-                  "peak numbers count in increasing frequency at each value",
-                  o->quantity == TF_DISP  ? "displacement"
-                  : o->quantity == TF_VEL ? "velocity"
-                                          : "acceleration",
-                  o->fmin_hz, o->fmax_hz, o->points);
-    for (k = 0; k < p; k++) {
-        size_t count = 0;
-
-        for (i = 0; i < nrow; i++)
-            count += row[i].output == k;
-        if (count == 0)
-            tf_table_note(t, "output '%s': no local maximum of the gain in range at any value",
-                          m->mass[out[k]].name);
-    }
-    if (noplot[0] != '\0')
-        tf_table_note(t, "figure: %s", noplot);
-    for (i = 0; i < nrow && rc == TF_OK; i++) {
-        cells[0].num = row[i].value;
-        cells[1].str = m->mass[out[row[i].output]].name;
-        cells[2].i = (long)row[i].peak;
-        cells[3].num = row[i].omega / (2.0 * M_PI);
-        cells[4].num = row[i].mag_db;
-        cells[5].num = row[i].omega;
-        rc = tf_table_row(t, cells);
-    }
-    rc = tf_table_close(t, rc, err);
-done:
-    free(row);
-    return rc;
+    return TF_OK;
 }

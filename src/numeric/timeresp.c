@@ -34,17 +34,17 @@ int tf_timeresp_samples(double tmax, double dt, size_t *n, char *err)
 
     *n = 0;
     if (!(isfinite(dt) && dt > 0.0))
-        return tf_status_set(err, TF_EINPUT, "--dt: expected a time step > 0, got %g", dt);
+        return tf_status_set(err, TF_EINPUT, "time step dt must be > 0 s, got %g", dt);
     if (!(isfinite(tmax) && tmax > 0.0))
-        return tf_status_set(err, TF_EINPUT, "--tmax: expected a time > 0, got %g", tmax);
+        return tf_status_set(err, TF_EINPUT, "end time tmax must be > 0 s, got %g", tmax);
     r = tmax / dt;
     if (!(r < (double)TF_MAX_SAMPLES))
-        return tf_status_set(err, TF_EINPUT, "--tmax %g / --dt %g gives more than %u samples", tmax,
+        return tf_status_set(err, TF_EINPUT, "tmax %g s / dt %g s gives more than %u samples", tmax,
                              dt, TF_MAX_SAMPLES);
     k = floor(r + 0.5);
     if (k < 1.0 || fabs(r - k) > TF_TIME_MULTIPLE_TOL * r)
         return tf_status_set(err, TF_EINPUT,
-                             "--tmax %.15g is not a whole multiple of --dt %.15g (ratio %.15g)",
+                             "tmax %.15g s is not a whole multiple of dt %.15g s (ratio %.15g)",
                              tmax, dt, r);
     *n = (size_t)k + 1;
     return TF_OK;
@@ -123,7 +123,7 @@ int tf_timeresp_alloc(const tf_model *m, const tf_ss *ss, const tf_input *in, do
     if (in->kind == TF_INPUT_SINE &&
         (!isfinite(in->amp) || !(isfinite(in->freq_hz) && in->freq_hz > 0.0)))
         return tf_status_set(err, TF_EINPUT,
-                             "--sine: expected a finite amplitude and a frequency > 0 Hz, got "
+                             "sine input: expected a finite amplitude and a frequency > 0 Hz, got "
                              "%g, %g",
                              in->amp, in->freq_hz);
     na = in->kind == TF_INPUT_SINE ? n + 2 : n;
@@ -290,94 +290,38 @@ int tf_timeresp_next(tf_timeresp *w, double *t, double *force, double *y, char *
     return TF_OK;
 }
 
-static const char *const qname[3] = {"disp", "vel", "acc"};
-
-int tf_timeresp_write(FILE *fp, tf_format fmt, const tf_model *m, const tf_ss *ss,
-                      const tf_input *in, double tmax, size_t ns, unsigned qmask, char *err)
+int tf_timeresp_history(const tf_model *m, const tf_ss *ss, const tf_input *in, double tmax,
+                        size_t ns, double **out, char *err)
 {
-    size_t p = ss->p, nq = 0, ncol, i, k, c;
-    unsigned q;
-    tf_column *cols = NULL;
-    tf_cell *cells = NULL;
-    char(*names)[TF_NAMELEN + 8] = NULL;
-    double *y = malloc(3 * p * sizeof *y), t, u;
+    size_t ncol = 3 + 3 * ss->p, i;
+    double *h = malloc(ns * ncol * sizeof *h), mr, om = 2.0 * M_PI * in->freq_hz;
     tf_timeresp *w = NULL;
-    tf_table *tab = NULL;
     int rc;
 
-    for (q = 0; q < 3; q++)
-        if (qmask & (1u << q))
-            nq++;
-    ncol = 1 + p * nq;
-    cols = malloc(ncol * sizeof *cols);
-    cells = calloc(ncol, sizeof *cells);
-    names = malloc(ncol * sizeof *names);
-    if (y == NULL || cols == NULL || cells == NULL || names == NULL) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-        goto done;
-    }
-    if (nq == 0) {
-        rc = tf_status_set(err, TF_EINPUT, "no quantity selected");
-        goto done;
-    }
+    *out = NULL;
+    if (h == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu samples", ns);
     if ((rc = tf_timeresp_alloc(m, ss, in, tmax, ns, &w, err)) != TF_OK)
         goto done;
-    cols[0].name = "t_s";
-    cols[0].type = TF_COL_NUM;
-    for (i = 0, c = 1; i < p; i++)
-        for (q = 0; q < 3; q++)
-            if (qmask & (1u << q)) {
-                snprintf(names[c], sizeof names[c], "%s_%s", m->mass[ss->output[i]].name, qname[q]);
-                cols[c].name = names[c];
-                cols[c].type = TF_COL_NUM;
-                c++;
-            }
-    rc = tf_table_begin(fp, fmt, in->kind == TF_INPUT_SINE ? "sine" : "impulse", cols, ncol, &tab,
-                        err);
-    if (rc != TF_OK)
-        goto done;
-    if (in->kind == TF_INPUT_SINE)
-        tf_table_note(tab,
-                      "model %s: response from rest to the force %.17g sin(2 pi %.17g t) N "
-                      "at '%s'; m, m/s, m/s^2",
-                      m->source, in->amp, in->freq_hz, m->mass[ss->force].name);
-    else
-        tf_table_note(tab,
-                      "model %s: response to a unit impulse (1 N s) at '%s' at t = 0; "
-                      "m, m/s, m/s^2 per N s; t = 0 holds the limits t -> 0+",
-                      m->source, m->mass[ss->force].name);
-    tf_table_note(tab,
-                  "%zu samples t = 0 to %.17g s in steps of %.17g s, exact at the samples "
-                  "(matrix exponential, no integrator)",
-                  ns, tmax, tmax / (double)(ns - 1));
-    if (ss->n_floating > 0 && in->kind == TF_INPUT_IMPULSE)
-        tf_table_note(tab, "the body floats (no link to ground): its displacement drifts "
-                           "linearly, t / M_total, after the impulse");
-    else if (ss->n_floating > 0)
-        tf_table_note(tab, "the body floats (no link to ground): its displacement carries a "
-                           "steady drift from the start of the sine");
-    for (k = 0; k < ns; k++) {
-        if ((rc = tf_timeresp_next(w, &t, &u, y, err)) != TF_OK)
-            break;
-        cells[0].num = t;
-        for (i = 0, c = 1; i < p; i++)
-            for (q = 0; q < 3; q++)
-                if (qmask & (1u << q))
-                    cells[c++].num = y[3 * i + q];
-        if ((rc = tf_table_row(tab, cells)) != TF_OK) {
-            rc = tf_status_set(err, TF_EIO, "write error");
-            break;
-        }
+    mr = tf_timeresp_rigid_mass(w);
+    for (i = 0; i < ns; i++) {
+        double *row = h + i * ncol, t;
+
+        if ((rc = tf_timeresp_next(w, &row[0], &row[1], row + 3, err)) != TF_OK)
+            goto done;
+        t = row[0];
+        /* The centre of mass of the floating part: the momentum of the
+         * input over the part's mass, integrated in closed form. */
+        row[2] = 0.0;
+        if (mr > 0.0)
+            row[2] =
+                in->kind == TF_INPUT_SINE ? in->amp * (t - sin(om * t) / om) / (om * mr) : t / mr;
     }
-    if (rc != TF_OK)
-        tf_table_end(tab, NULL);
-    else
-        rc = tf_table_end(tab, err);
 done:
     tf_timeresp_free(w);
-    free(y);
-    free(cols);
-    free(cells);
-    free(names);
+    if (rc != TF_OK)
+        free(h);
+    else
+        *out = h;
     return rc;
 }

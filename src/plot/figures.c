@@ -2,13 +2,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include "tfgen/figures.h"
 #include "tfgen/gpscript.h"
-#include "tfgen/outfile.h"
-#include "tfgen/peaks.h"
-#include "tfgen/poly.h"
-#include "tfgen/printed.h"
-#include "tfgen/report.h"
+#include "tfgen/quantity.h"
 #include "tfgen/status.h"
-#include "tfgen/zpk.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -43,11 +38,6 @@ static const char *out_name(const tf_model *m, const tf_ss *ss, size_t k)
     return m->mass[ss->output[k]].name;
 }
 
-static const char *quantity_word(tf_quantity q)
-{
-    return q == TF_DISP ? "displacement" : q == TF_VEL ? "velocity" : "acceleration";
-}
-
 static const char *quantity_unit(tf_quantity q)
 {
     return q == TF_DISP ? "m/N" : q == TF_VEL ? "m s^{-1}/N" : "m s^{-2}/N";
@@ -65,84 +55,8 @@ static void script_head(FILE *fp, const char *base, const char *what, const tf_m
     tf_gp_terminal(fp, width, height, pdf_w, pdf_h, font);
 }
 
-/* The response of every output on the grid, as gain (dB) and phase
- * (degrees, unwrapped against the factored form's continuous phase). */
-static int bode_data(const tf_ss *ss, const tf_zpk *z, tf_quantity q, const double *w, size_t nw,
-                     double *mag, double *ph, char *err)
-{
-    size_t p = ss->p, i, k;
-    double complex *h = malloc(nw * p * sizeof *h);
-    double *col = malloc(nw * sizeof *col), *ref = malloc(nw * sizeof *ref);
-    tf_freqresp *fr = NULL;
-    int rc;
-
-    if (!h || !col || !ref) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nw);
-        goto done;
-    }
-    if ((rc = tf_freqresp_alloc(ss, TF_FREQ_HESS, &fr, err)) != TF_OK ||
-        (rc = tf_freqresp_sweep(fr, w, nw, h, err)) != TF_OK)
-        goto done;
-    for (k = 0; k < p; k++) {
-        for (i = 0; i < nw; i++) {
-            double complex v = tf_freqresp_quantity(h[i * p + k], w[i], q);
-
-            if (v == 0.0) {
-                rc = tf_status_set(err, TF_ENUMERIC,
-                                   "output %zu is exactly 0 at %.17g rad/s: its "
-                                   "gain in dB is -infinity",
-                                   k + 1, w[i]);
-                goto done;
-            }
-            mag[i * p + k] = tf_freqresp_db(v);
-            col[i] = carg(v) * (180.0 / M_PI);
-            ref[i] = tf_zpk_phase(z, k, w[i]);
-        }
-        tf_freqresp_unwrap(col, ref, nw);
-        for (i = 0; i < nw; i++)
-            ph[i * p + k] = col[i];
-    }
-done:
-    tf_freqresp_free(fr);
-    free(h);
-    free(col);
-    free(ref);
-    return rc;
-}
-
-/* The printed forms' gain and phase on the grid for the outputs that have
- * one (have[k]); phase unwrapped point to point and put on the branch of
- * the model's phase at the first frequency. */
-static int printed_data(const tf_printed *const *pt, size_t p, tf_quantity q, const double *w,
-                        size_t nw, const double *mph, double *mag, double *ph, char *err)
-{
-    double *col = malloc(nw * sizeof *col);
-    size_t i, k;
-
-    if (col == NULL)
-        return tf_status_set(err, TF_ENOMEM, "out of memory");
-    for (k = 0; k < p; k++) {
-        double shift;
-
-        if (pt[k] == NULL)
-            continue;
-        for (i = 0; i < nw; i++) {
-            double complex v = tf_freqresp_quantity(tf_printed_eval(pt[k], w[i], NULL), w[i], q);
-
-            mag[i * p + k] = v == 0.0 || !isfinite(cabs(v)) ? NAN : tf_freqresp_db(v);
-            col[i] = carg(v) * (180.0 / M_PI);
-        }
-        tf_freqresp_unwrap(col, NULL, nw);
-        shift = 360.0 * round((mph[k] - col[0]) / 360.0);
-        for (i = 0; i < nw; i++)
-            ph[i * p + k] = col[i] + shift;
-    }
-    free(col);
-    return TF_OK;
-}
-
 static void bode_plot_cmd(FILE *fp, const tf_model *m, const tf_ss *ss, int phase, int with_printed,
-                          const tf_printed *const *pt, int peaks)
+                          const int *figure, int peaks)
 {
     size_t k, p = ss->p;
 
@@ -155,14 +69,14 @@ static void bode_plot_cmd(FILE *fp, const tf_model *m, const tf_ss *ss, int phas
     }
     if (with_printed)
         for (k = 0; k < p; k++) {
-            if (pt[k] == NULL)
+            if (figure[k] == 0)
                 continue;
             fprintf(fp,
                     ", \\\n         \"fig20_printed.dat\" using 1:%zu with lines lw 1.5 dt 2 "
                     "lc rgb \"%s\" title \"",
                     2 + 2 * k + (size_t)phase, tf_gp_colour(k));
             tf_gp_text(fp, out_name(m, ss, k));
-            fprintf(fp, ", printed (Fig. %d)\"", tf_printed_figure(pt[k]));
+            fprintf(fp, ", printed (Fig. %d)\"", figure[k]);
         }
     if (!phase && peaks)
         fprintf(fp, ", \\\n         \"fig20_peaks.dat\" using 1:2 with points pt 6 ps 1.6 lw 1.5 "
@@ -172,8 +86,8 @@ static void bode_plot_cmd(FILE *fp, const tf_model *m, const tf_ss *ss, int phas
 
 /* The legend entries of one variant of the magnitude panel and the
  * characters of the longest. */
-static size_t bode_legend(const tf_model *m, const tf_ss *ss, int with_printed,
-                          const tf_printed *const *pt, int peaks, size_t *maxlen)
+static size_t bode_legend(const tf_model *m, const tf_ss *ss, int with_printed, const int *figure,
+                          int peaks, size_t *maxlen)
 {
     size_t k, n = 0, len;
     char suffix[64];
@@ -184,8 +98,8 @@ static size_t bode_legend(const tf_model *m, const tf_ss *ss, int with_printed,
         len = tf_gp_textlen(out_name(m, ss, k)) + tf_gp_textlen(suffix);
         *maxlen = len > *maxlen ? len : *maxlen;
         n++;
-        if (with_printed && pt[k] != NULL) {
-            snprintf(suffix, sizeof suffix, ", printed (Fig. %d)", tf_printed_figure(pt[k]));
+        if (with_printed && figure[k] != 0) {
+            snprintf(suffix, sizeof suffix, ", printed (Fig. %d)", figure[k]);
             len = tf_gp_textlen(out_name(m, ss, k)) + tf_gp_textlen(suffix);
             *maxlen = len > *maxlen ? len : *maxlen;
             n++;
@@ -205,10 +119,10 @@ static size_t bode_legend(const tf_model *m, const tf_ss *ss, int with_printed,
  * the range grows by a step, up to TF_GP_TAG_ROOM times its span, until
  * every label is inside), the plot. */
 static void bode_mag_panel(FILE *fp, const tf_model *m, const tf_ss *ss, int with_printed,
-                           const tf_printed *const *pt, tf_gp_tag *tag, size_t nlab, size_t *order,
+                           const int *figure, tf_gp_tag *tag, size_t nlab, size_t *order,
                            double wmin, double wmax, double mlo, double mhi)
 {
-    size_t maxlen, n = bode_legend(m, ss, with_printed, pt, nlab > 0, &maxlen), rows, i;
+    size_t maxlen, n = bode_legend(m, ss, with_printed, figure, nlab > 0, &maxlen), rows, i;
     double line = TF_GP_LINE_H * BODE_FONT / BODE_H, top, a, b, step, cw, lh, span;
 
     rows = tf_gp_key_rows(n, maxlen, BODE_LEFT, BODE_RIGHT, BODE_W, BODE_FONT);
@@ -238,141 +152,135 @@ static void bode_mag_panel(FILE *fp, const tf_model *m, const tf_ss *ss, int wit
     }
     fprintf(fp, "    set yrange [%.17g:%.17g]\n    set ytics %.17g\n", a + 0.0, b + 0.0, step);
     tf_gp_tags_write(fp, tag, nlab, cw, "    ");
-    bode_plot_cmd(fp, m, ss, 0, with_printed, pt, nlab > 0);
+    bode_plot_cmd(fp, m, ss, 0, with_printed, figure, nlab > 0);
     fprintf(fp, "    unset label\n    unset arrow\n");
 }
 
-static int write_bode(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
-                      const tf_zpk *z, const tf_printed *const *pt, char *err)
+/* fig20_printed.dat: the printed forms on the grid of fig20_bode.dat. */
+static int write_printed_data(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss,
+                              const tf_figures_data *d, char *err)
 {
-    size_t p = ss->p, nw = 0, i, k, np, npr = 0;
-    double *w = NULL, *mag = NULL, *ph = NULL, *pmag = NULL, *pph = NULL;
-    double wmin, wmax, mlo = HUGE_VAL, mhi = -HUGE_VAL, plo = HUGE_VAL, phi = -HUGE_VAL;
-    double a, b, step;
-    tf_peaks_ss *g = NULL;
-    tf_peak *pk = NULL;
-    tf_gp_tag *tag = NULL;
-    size_t nlab = 0, *order = NULL;
+    size_t p = ss->p, i, k;
     FILE *fp;
     int rc;
 
+    if ((rc = tf_gpfiles_open(fs, "fig20_printed.dat", &fp, err)) != TF_OK)
+        return rc;
+    fprintf(fp, "# fig20_printed.dat: tfgen --figures; the transfer functions as the paper "
+                "prints their coefficients (data/paper-coefficients.tsv), evaluated on the "
+                "grid of fig20_bode.dat\n# w_rad_s");
     for (k = 0; k < p; k++)
-        npr += pt[k] != NULL;
-    if ((rc = tf_peaks_range(z, o->fmin_hz, o->fmax_hz, &wmin, &wmax, err)) != TF_OK ||
-        (rc = tf_peaks_grid(z, wmin, wmax, o->points, &w, &nw, err)) != TF_OK)
-        goto done;
-    mag = malloc(nw * p * sizeof *mag);
-    ph = malloc(nw * p * sizeof *ph);
-    pmag = malloc(nw * p * sizeof *pmag);
-    pph = malloc(nw * p * sizeof *pph);
-    if (!mag || !ph || !pmag || !pph) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nw);
-        goto done;
-    }
-    if ((rc = bode_data(ss, z, o->quantity, w, nw, mag, ph, err)) != TF_OK)
-        goto done;
-    if (npr && (rc = printed_data(pt, p, o->quantity, w, nw, ph, pmag, pph, err)) != TF_OK)
-        goto done;
-    for (i = 0; i < nw * p; i++) {
-        mlo = fmin(mlo, mag[i]);
-        mhi = fmax(mhi, mag[i]);
-        plo = fmin(plo, ph[i]);
-        phi = fmax(phi, ph[i]);
-    }
+        fprintf(fp, " %s_mag_db %s_phase_deg", out_name(m, ss, k), out_name(m, ss, k));
+    fprintf(fp, "\n# (NaN: no printed form for that output)\n");
+    for (i = 0; i < d->nw; i++) {
+        tf_gp_num(fp, d->w[i]);
+        for (k = 0; k < p; k++) {
+            const double *v = d->printed + i * 2 * p + 2 * k;
 
-    /* The data: frequency, then gain and phase per output. */
+            fputc(' ', fp);
+            if (d->figure[k] == 0 || isnan(v[0])) {
+                fputs("NaN NaN", fp);
+                continue;
+            }
+            tf_gp_num(fp, v[0]);
+            fputc(' ', fp);
+            tf_gp_num(fp, v[1]);
+        }
+        fputc('\n', fp);
+    }
+    return TF_OK;
+}
+
+/* fig20_bode.dat, fig20_peaks.dat and (with printed forms) fig20_printed.dat. */
+static int write_bode_data(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss,
+                           const tf_figures_data *d, char *err)
+{
+    size_t p = ss->p, i, k;
+    FILE *fp;
+    int rc;
+
     if ((rc = tf_gpfiles_open(fs, "fig20_bode.dat", &fp, err)) != TF_OK)
-        goto done;
+        return rc;
     fprintf(fp, "# fig20_bode.dat: tfgen --figures; model %s; %s response to the force at '%s'\n",
-            m->source, quantity_word(o->quantity), m->mass[m->force].name);
+            m->source, tf_quantity_word(d->quantity), m->mass[m->force].name);
     fprintf(
         fp,
         "# %zu frequencies (%zu log-spaced plus detail around the poles and zeros); gain in dB re "
         "1 %s, phase in degrees\n# w_rad_s",
-        nw, o->points,
-        o->quantity == TF_DISP  ? "m/N"
-        : o->quantity == TF_VEL ? "m/s/N"
-                                : "m/s^2/N");
+        d->nw, d->points, tf_quantity_per_force(d->quantity));
     for (k = 0; k < p; k++)
         fprintf(fp, " %s_mag_db %s_phase_deg", out_name(m, ss, k), out_name(m, ss, k));
     fputc('\n', fp);
-    for (i = 0; i < nw; i++) {
-        tf_gp_num(fp, w[i]);
-        for (k = 0; k < p; k++) {
+    for (i = 0; i < d->nw; i++) {
+        tf_gp_num(fp, d->w[i]);
+        for (k = 0; k < 2 * p; k++) {
             fputc(' ', fp);
-            tf_gp_num(fp, mag[i * p + k]);
-            fputc(' ', fp);
-            tf_gp_num(fp, ph[i * p + k]);
+            tf_gp_num(fp, d->bode[i * 2 * p + k]);
         }
         fputc('\n', fp);
     }
-
     /* The peaks, refined as --peaks does. */
-    if ((rc = tf_peaks_ss_alloc(ss, o->quantity, &g, err)) != TF_OK ||
-        (rc = tf_gpfiles_open(fs, "fig20_peaks.dat", &fp, err)) != TF_OK)
-        goto done;
+    if ((rc = tf_gpfiles_open(fs, "fig20_peaks.dat", &fp, err)) != TF_OK)
+        return rc;
     fprintf(fp, "# fig20_peaks.dat: tfgen --figures; the resonance peaks of fig20_bode.dat "
                 "(tfgen --peaks)\n# w_rad_s mag_db output f_hz\n");
-    for (k = 0; k < p; k++) {
-        if ((rc = tf_peaks_find(tf_peaks_ss_gain, g, k, w, nw, &pk, &np, err)) != TF_OK)
-            goto done;
-        for (i = 0; i < np; i++) {
-            tf_gp_num(fp, pk[i].omega);
+    for (k = 0; k < p; k++)
+        for (i = 0; i < d->npeak[k]; i++) {
+            tf_gp_num(fp, d->peak[k][i].omega);
             fputc(' ', fp);
-            tf_gp_num(fp, pk[i].mag_db);
+            tf_gp_num(fp, d->peak[k][i].mag_db);
             fprintf(fp, " %s ", out_name(m, ss, k));
-            tf_gp_num(fp, pk[i].omega / (2.0 * M_PI));
+            tf_gp_num(fp, d->peak[k][i].omega / (2.0 * M_PI));
             fputc('\n', fp);
         }
-        if (np > 0) {
-            tf_gp_tag *nt = realloc(tag, (nlab + np) * sizeof *nt);
+    return d->printed != NULL ? write_printed_data(fs, m, ss, d, err) : TF_OK;
+}
 
-            if (nt == NULL) {
-                rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-                goto done;
-            }
-            tag = nt;
-            for (i = 0; i < np; i++, nlab++) {
-                tag[nlab].px = pk[i].omega;
-                tag[nlab].py = pk[i].mag_db;
-                tag[nlab].curve = k;
-            }
+/* The peaks as labels to place (tf_gp_tags_place), and their order. */
+static int bode_tags(const tf_figures_data *d, size_t p, tf_gp_tag **tag, size_t **order,
+                     size_t *nlab, char *err)
+{
+    size_t k, i, n = 0;
+
+    for (k = 0; k < p; k++)
+        n += d->npeak[k];
+    *tag = malloc((n ? n : 1) * sizeof **tag);
+    *order = malloc((n ? n : 1) * sizeof **order);
+    if (*tag == NULL || *order == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    for (k = 0, n = 0; k < p; k++)
+        for (i = 0; i < d->npeak[k]; i++, n++) {
+            (*tag)[n].px = d->peak[k][i].omega;
+            (*tag)[n].py = d->peak[k][i].mag_db;
+            (*tag)[n].curve = k;
         }
-        free(pk);
-        pk = NULL;
-    }
-    order = malloc((nlab ? nlab : 1) * sizeof *order);
-    if (order == NULL) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+    *nlab = n;
+    return TF_OK;
+}
+
+/* fig20_bode.gp: gain above phase, the printed forms dashed when asked
+ * for, each legend above its panel and the peaks labelled apart. */
+static int write_bode_script(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss,
+                             const tf_figures_data *d, char *err)
+{
+    size_t p = ss->p, i, k, nlab = 0, *order = NULL;
+    double mlo = HUGE_VAL, mhi = -HUGE_VAL, plo = HUGE_VAL, phi = -HUGE_VAL, a, b, step;
+    double wmin = d->wmin, wmax = d->wmax;
+    const int *figure = d->figure;
+    int npr = d->printed != NULL;
+    tf_gp_tag *tag = NULL;
+    FILE *fp;
+    int rc;
+
+    for (i = 0; i < d->nw; i++)
+        for (k = 0; k < p; k++) {
+            mlo = fmin(mlo, d->bode[i * 2 * p + 2 * k]);
+            mhi = fmax(mhi, d->bode[i * 2 * p + 2 * k]);
+            plo = fmin(plo, d->bode[i * 2 * p + 2 * k + 1]);
+            phi = fmax(phi, d->bode[i * 2 * p + 2 * k + 1]);
+        }
+    if ((rc = bode_tags(d, p, &tag, &order, &nlab, err)) != TF_OK)
         goto done;
-    }
-
-    if (npr) {
-        if ((rc = tf_gpfiles_open(fs, "fig20_printed.dat", &fp, err)) != TF_OK)
-            goto done;
-        fprintf(fp, "# fig20_printed.dat: tfgen --figures; the transfer functions as the paper "
-                    "prints their coefficients (data/paper-coefficients.tsv), evaluated on the "
-                    "grid of fig20_bode.dat\n# w_rad_s");
-        for (k = 0; k < p; k++)
-            fprintf(fp, " %s_mag_db %s_phase_deg", out_name(m, ss, k), out_name(m, ss, k));
-        fprintf(fp, "\n# (NaN: no printed form for that output)\n");
-        for (i = 0; i < nw; i++) {
-            tf_gp_num(fp, w[i]);
-            for (k = 0; k < p; k++) {
-                fputc(' ', fp);
-                if (pt[k] == NULL || isnan(pmag[i * p + k])) {
-                    fputs("NaN NaN", fp);
-                    continue;
-                }
-                tf_gp_num(fp, pmag[i * p + k]);
-                fputc(' ', fp);
-                tf_gp_num(fp, pph[i * p + k]);
-            }
-            fputc('\n', fp);
-        }
-    }
-
-    /* The script. */
     if ((rc = tf_gpfiles_open(fs, "fig20_bode.gp", &fp, err)) != TF_OK)
         goto done;
     script_head(fp, "fig20_bode", "Bode plot of the outputs (the paper's Figure 20)", m, BODE_W,
@@ -388,7 +296,7 @@ static int write_bode(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const 
 
         for (k = 0; k < p; k++)
             lout += tf_gp_textlen(out_name(m, ss, k)) + 5;
-        fprintf(fp, "set multiplot title \"Bode diagram: %s ", quantity_word(o->quantity));
+        fprintf(fp, "set multiplot title \"Bode diagram: %s ", tf_quantity_word(d->quantity));
         if (tf_gp_fits(len + lout, BODE_FONT + 2, BODE_W, 0.94)) {
             fprintf(fp, "of mass%s ", p > 1 ? "es" : "");
             for (k = 0; k < p; k++) {
@@ -415,11 +323,11 @@ static int write_bode(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const 
     fprintf(fp,
             "# Magnitude, above; the legend above it, outside the data.\n"
             "set format x \"\"\nunset xlabel\nset ylabel \"Magnitude (dB re 1 %s)\"\n",
-            quantity_unit(o->quantity));
+            quantity_unit(d->quantity));
     fprintf(fp, "if (printed) {\n");
-    bode_mag_panel(fp, m, ss, 1, pt, tag, nlab, order, wmin, wmax, mlo, mhi);
+    bode_mag_panel(fp, m, ss, 1, figure, tag, nlab, order, wmin, wmax, mlo, mhi);
     fprintf(fp, "} else {\n");
-    bode_mag_panel(fp, m, ss, 0, pt, tag, nlab, order, wmin, wmax, mlo, mhi);
+    bode_mag_panel(fp, m, ss, 0, figure, tag, nlab, order, wmin, wmax, mlo, mhi);
     fprintf(fp, "}\n\n");
     tf_gp_axis(plo, phi, 1, &a, &b, &step);
     fprintf(fp,
@@ -429,20 +337,13 @@ static int write_bode(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const 
             "set yrange [%.17g:%.17g]\nset ytics %.17g\nunset key\n",
             BODE_SPLIT - 0.04, a + 0.0, b + 0.0, step);
     fprintf(fp, "if (printed) {\n");
-    bode_plot_cmd(fp, m, ss, 1, 1, pt, 0);
+    bode_plot_cmd(fp, m, ss, 1, 1, figure, 0);
     fprintf(fp, "} else {\n");
-    bode_plot_cmd(fp, m, ss, 1, 0, pt, 0);
+    bode_plot_cmd(fp, m, ss, 1, 0, figure, 0);
     fprintf(fp, "}\nunset multiplot\n");
 done:
-    tf_peaks_ss_free(g);
-    free(pk);
     free(tag);
     free(order);
-    free(w);
-    free(mag);
-    free(ph);
-    free(pmag);
-    free(pph);
     return rc;
 }
 
@@ -452,27 +353,6 @@ static int printed_digits(const tf_paper_coef *c)
     double r = fabs(c->printed) / c->unit;
 
     return r >= 1.0 ? (int)floor(log10(r) + 1e-9) + 1 : 1;
-}
-
-/* Whether the paper's printed form of output name is one of this model:
- * it prints one, with a numerator of degree nnum and a denominator of
- * degree nden (the paper's model, or it with other values).  A user's model
- * that happens to name a mass "head" is not the paper's. */
-static int paper_applies(const tf_paper *pp, const char *name, size_t nnum, size_t nden)
-{
-    size_t i, deg[2] = {0, 0}, have = 0;
-
-    if (pp == NULL)
-        return 0;
-    for (i = 0; i < pp->n; i++)
-        if (strcmp(pp->row[i].output, name) == 0) {
-            size_t part = pp->row[i].den ? 1 : 0;
-
-            have |= 1u << part;
-            if (pp->row[i].power > deg[part])
-                deg[part] = pp->row[i].power;
-        }
-    return have == 3 && deg[0] == nnum && deg[1] == nden;
 }
 
 /* The paper's digits for output name's coefficient (den, power), or 0. */
@@ -560,29 +440,24 @@ static size_t count_lines(const double *coef, size_t deg)
     return terms ? (terms + TERMS_PER_LINE - 1) / TERMS_PER_LINE : 1;
 }
 
-static int write_tf(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
-                    const tf_zpk *z, size_t k, int fig, char *err)
+/* Output k's transfer function typeset as a fraction: the paper's digits
+ * where the paper prints this output (figure[k]), else DEFAULT_DIGITS. */
+static int write_tf(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf_figures_data *d,
+                    size_t k, int fig, char *err)
 {
     const char *name = out_name(m, ss, k);
-    size_t nz = z->n_zero[k], n = z->n, nl_num, nl_den, lowest;
-    const tf_paper *pp = paper_applies(o->paper, name, nz, n) ? o->paper : NULL;
-    double *num = malloc((nz + 1) * sizeof *num), *den = malloc((n + 1) * sizeof *den);
+    size_t nz = d->nzero[k], n = d->n, nl_num, nl_den, lowest;
+    const tf_paper *pp = d->figure[k] != 0 ? d->paper : NULL;
+    const double *num = d->num[k], *den = d->den;
     double dy, ybar, xc = 0.56;
     char base[TF_NAMELEN + 16], fname[TF_NAMELEN + 20];
     FILE *fp;
     int rc;
 
-    if (!num || !den) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-        goto done;
-    }
-    if ((rc = tf_poly_from_roots(z->zero + k * n, nz, z->gain[k], num, err)) != TF_OK ||
-        (rc = tf_poly_from_roots(z->pole, n, 1.0, den, err)) != TF_OK)
-        goto done;
     snprintf(base, sizeof base, "fig%d_%s_tf", fig, name);
     snprintf(fname, sizeof fname, "%s.gp", base);
     if ((rc = tf_gpfiles_open(fs, fname, &fp, err)) != TF_OK)
-        goto done;
+        return rc;
     nl_num = count_lines(num, nz);
     nl_den = count_lines(den, n);
     for (lowest = 0; lowest < n && den[n - lowest] == 0.0; lowest++)
@@ -608,7 +483,8 @@ static int write_tf(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf
             tf_gp_text(fp, name);
             fputc(' ', fp);
         }
-        fprintf(fp, "(%s z_{%zu}) per unit force F", quantity_word(o->quantity), ss->output[k] + 1);
+        fprintf(fp, "(%s z_{%zu}) per unit force F", tf_quantity_word(d->quantity),
+                ss->output[k] + 1);
         if (both) {
             fprintf(fp, " at mass ");
             tf_gp_text(fp, m->mass[m->force].name);
@@ -635,63 +511,44 @@ static int write_tf(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf
                 lowest, lowest, lowest == 1 ? "" : "s");
     fprintf(fp, "\" at screen 0.5,%.4f center font sprintf(\",%%d\", fs - 3)\n", 0.6 * dy);
     fprintf(fp, "plot NaN notitle\n");
-done:
-    free(num);
-    free(den);
-    return rc;
+    return TF_OK;
 }
 
 /* The figure number of output k's transfer function: the paper's (21, 22,
- * 23) for an output it prints, else the next number from 21 up that
- * neither the paper's outputs nor earlier outputs use. */
-static int figure_number(const tf_printed *const *pt, size_t p, size_t k)
+ * 23) for an output it prints (figure[k]), else the next number from 21 up
+ * that neither the paper's outputs nor earlier outputs use. */
+static int figure_number(const int *figure, size_t p, size_t k)
 {
     int fig = 20;
     size_t i, j, rank = 0;
 
-    if (pt[k] != NULL)
-        return tf_printed_figure(pt[k]);
+    if (figure[k] != 0)
+        return figure[k];
     for (i = 0; i < k; i++)
-        rank += pt[i] == NULL;
+        rank += figure[i] == 0;
     /* The rank-th unused number from 21 up. */
     for (;;) {
         int used = 0;
 
         fig++;
         for (j = 0; j < p; j++)
-            used |= pt[j] != NULL && tf_printed_figure(pt[j]) == fig;
+            used |= figure[j] == fig;
         if (!used && rank-- == 0)
             return fig;
     }
 }
 
-int tf_figures_write(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf_figures_opts *o,
+int tf_figures_write(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const tf_figures_data *d,
                      char *err)
 {
-    tf_zpk *z = NULL;
-    tf_printed **pt = calloc(ss->p, sizeof *pt);
     size_t k;
-    int rc = TF_OK;
+    int rc;
 
-    if (pt == NULL)
-        return tf_status_set(err, TF_ENOMEM, "out of memory");
-    if ((rc = tf_zpk_build(ss, o->quantity, &z, err)) != TF_OK)
-        goto done;
-    if (o->paper)
-        for (k = 0; k < ss->p; k++)
-            if (paper_applies(o->paper, out_name(m, ss, k), z->n_zero[k], z->n) &&
-                (rc = tf_printed_from_paper(o->paper, out_name(m, ss, k), &pt[k], err)) != TF_OK)
-                goto done;
-    if ((rc = write_bode(fs, m, ss, o, z, (const tf_printed *const *)pt, err)) != TF_OK)
-        goto done;
+    if ((rc = write_bode_data(fs, m, ss, d, err)) != TF_OK ||
+        (rc = write_bode_script(fs, m, ss, d, err)) != TF_OK)
+        return rc;
     for (k = 0; k < ss->p; k++)
-        if ((rc = write_tf(fs, m, ss, o, z, k,
-                           figure_number((const tf_printed *const *)pt, ss->p, k), err)) != TF_OK)
-            goto done;
-done:
-    for (k = 0; k < ss->p; k++)
-        tf_printed_free(pt[k]);
-    free(pt);
-    tf_zpk_free(z);
-    return rc;
+        if ((rc = write_tf(fs, m, ss, d, k, figure_number(d->figure, ss->p, k), err)) != TF_OK)
+            return rc;
+    return TF_OK;
 }

@@ -1,5 +1,6 @@
 /* studyplot.c: gnuplot scripts and data of the response functions and of the sweeps. */
 #include "tfgen/studyplot.h"
+#include "tfgen/quantity.h"
 #include "tfgen/gpscript.h"
 #include "tfgen/status.h"
 
@@ -350,7 +351,7 @@ static void log_tics(FILE *fp, double x0, double x1)
     fprintf(fp, ")\nset mxtics 10\n");
 }
 
-int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, size_t p,
+int tf_studyplot_sweep(const char *dir, const tf_model *m, const char *const *names, size_t p,
                        const tf_sweep_opts *o, const tf_sweep_row *row, size_t nrow, char *err)
 {
     tf_gpfiles *fs = NULL;
@@ -358,9 +359,7 @@ int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, si
     size_t k, j, i, maxpeak = 0, maxlen = 0, ndrawn = 0, *rows = NULL;
     double x0 = o->spec.from, x1 = o->spec.to;
     char what[512], words[512], title[600];
-    const char *qw = o->quantity == TF_DISP  ? "displacement"
-                     : o->quantity == TF_VEL ? "velocity"
-                                             : "acceleration";
+    const char *qw = tf_quantity_word(o->quantity);
     int rc, pass;
 
     /* Nothing to draw: no file, and the caller says why. */
@@ -380,8 +379,8 @@ int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, si
     for (k = 0; k < p; k++)
         if (rows[k]) {
             ndrawn++;
-            if (tf_gp_textlen(m->mass[out[k]].name) > maxlen)
-                maxlen = tf_gp_textlen(m->mass[out[k]].name);
+            if (tf_gp_textlen(names[k]) > maxlen)
+                maxlen = tf_gp_textlen(names[k]);
         }
     if ((rc = open_pair(dir, "sweep", &fs, &gp, &dat, err)) != TF_OK) {
         free(rows);
@@ -391,7 +390,7 @@ int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, si
      * (value, f_hz, mag_db), so that gnuplot joins a peak across values. */
     for (k = 0; k < p; k++) {
         fprintf(dat, "%s# output %s: value f_hz mag_db, one block per peak number\n",
-                k ? "\n\n" : "", m->mass[out[k]].name);
+                k ? "\n\n" : "", names[k]);
         for (j = 1; j <= maxpeak; j++) {
             size_t inblock = 0;
 
@@ -467,7 +466,7 @@ int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, si
                     "%sbase.\".dat\" index %zu using 1:%d with linespoints lw 2 pt 7 ps 0.8 "
                     "lc rgb \"%s\" title \"",
                     drawn++ ? ", \\\n     " : "", k, pass ? 3 : 2, tf_gp_colour(k));
-            tf_gp_text(gp, m->mass[out[k]].name);
+            tf_gp_text(gp, names[k]);
             fprintf(gp, "\"");
         }
         fputc('\n', gp);
@@ -476,4 +475,73 @@ int tf_studyplot_sweep(const char *dir, const tf_model *m, const size_t *out, si
     free(rows);
     return close_pair(
         fs, ferror(gp) || ferror(dat) ? tf_status_set(err, TF_EIO, "write error") : TF_OK, err);
+}
+
+int tf_studyplot_responses(const char *dir, const tf_model *m, const tf_response_set *s, char *err)
+{
+    const tf_response_col *vc = s->col;
+    const double complex *val = s->val;
+    const double *ph = s->phase;
+    size_t nval = s->nval, nf = s->nf;
+    /* Plain text (the figure shows it as written): no markup to go raw. */
+    static const char *const titles[TF_RESP_KINDS] = {
+        "Apparent mass F/a", "Apparent mass of the body (force mass excluded)",
+        "Driving-point mechanical impedance F/v",
+        "Transmissibility (acceleration over that of the force mass)"};
+    static const char *const ylabels[TF_RESP_KINDS] = {
+        "Apparent mass |M| (kg)", "Apparent mass of the body (kg)", "Impedance |Z| (N s/m)",
+        "Transmissibility |T|"};
+    static const char *const legends[TF_RESP_KINDS] = {"apparent mass", "body apparent mass",
+                                                       "impedance", ""};
+    size_t c0 = 0, i, kk;
+    int rc = TF_OK;
+
+    while (c0 < nval && rc == TF_OK) {
+        size_t cnt = 1, c;
+        double *mag, *phase;
+        const char **names;
+        char base[64], title[256];
+        tf_studyplot_curves sc;
+
+        while (c0 + cnt < nval && vc[c0 + cnt].kind == vc[c0].kind)
+            cnt++;
+        mag = malloc(nf * cnt * sizeof *mag);
+        phase = malloc(nf * cnt * sizeof *phase);
+        names = malloc(cnt * sizeof *names);
+        if (!mag || !phase || !names) {
+            free(mag);
+            free(phase);
+            free(names);
+            return tf_status_set(err, TF_ENOMEM, "out of memory");
+        }
+        for (i = 0; i < nf; i++)
+            for (kk = 0; kk < cnt; kk++) {
+                mag[i * cnt + kk] = cabs(val[i * nval + c0 + kk]);
+                phase[i * cnt + kk] = ph[i * nval + c0 + kk];
+            }
+        for (c = 0; c < cnt; c++)
+            names[c] = vc[c0 + c].kind == TF_RESP_TRANSMISSIBILITY ? vc[c0 + c].target
+                                                                   : legends[vc[c0 + c].kind];
+        snprintf(base, sizeof base, "response_%s", tf_response_stem(vc[c0].kind));
+        snprintf(title, sizeof title, "%s, force at mass %s", titles[vc[c0].kind],
+                 m->mass[m->force].name);
+        sc.base = base;
+        sc.title = title;
+        sc.ylabel = ylabels[vc[c0].kind];
+        sc.log_mag = vc[c0].kind == TF_RESP_IMPEDANCE;
+        sc.nval = cnt;
+        sc.name = names;
+        sc.f = s->f;
+        sc.nf = nf;
+        sc.mag = mag;
+        sc.phase = phase;
+        sc.peak = (const tf_peak *const *)(s->peak + c0);
+        sc.npeak = s->npeak + c0;
+        rc = tf_studyplot_response(dir, m->source, &sc, err);
+        free(mag);
+        free(phase);
+        free(names);
+        c0 += cnt;
+    }
+    return rc;
 }
