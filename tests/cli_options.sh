@@ -97,6 +97,11 @@ check "t = 0 to 0.05 s, as written" grep -q '^# 51 samples t = 0 to 0.05 s in st
 "$TFGEN" --impulse --tmax 100 --dt 0.5 >"$tmp/imp100.txt"
 check "t = 0 to 100 s, not 1e+02" grep -q '^# 201 samples t = 0 to 100 s in steps of 0.5 s,' "$tmp/imp100.txt"
 
+"$TFGEN" --sine 7.5,0.1 --tmax 0.01 >"$tmp/sine01.txt"
+check "the sine input as written: 7.5 sin(2 pi 0.1 t)" grep -q ' 7.5 sin(2 pi 0.1 t) N ' "$tmp/sine01.txt"
+"$TFGEN" --sweep link.L.k=0.1:0.3:3 --output head >"$tmp/sw.txt"
+check "the sweep's range as written: 0.1 to 0.3" grep -q 'link.L.k = 0.1 to 0.3, 3 values' "$tmp/sw.txt"
+
 # --- MATLAB coefficients: the shortest decimal that reads back --------------------
 # Oracle: Python's repr is the shortest round-tripping decimal (David Gay's
 # algorithm); every number must be that one and equal the tsv's 17 digits.

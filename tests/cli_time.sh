@@ -108,7 +108,7 @@ else
     notok "--impulse one mass closed form"
 fi
 "$TFGEN" --sine 7.5,3.3 --format json --tmax 0.002 >"$tmp/sine.json"
-if grep -q '^{"report": "sine", "columns": \[' "$tmp/sine.json" && grep -q '7.5 sin(2 pi 3.2999999999999998 t)' "$tmp/sine.json"; then
+if grep -q '^{"report": "sine", "columns": \[' "$tmp/sine.json" && grep -q '7.5 sin(2 pi 3.3 t)' "$tmp/sine.json"; then
     ok "--sine AMP,HZ --format json"
 else
     notok "--sine json: $(head -c 300 "$tmp/sine.json")"

@@ -6,17 +6,20 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-/* The notes: the input, the samples (as written), the rigid-body drift. */
+/* The notes: the input and the samples (numbers as written: the shortest
+ * decimals of the doubles), the rigid-body drift. */
 static void notes(tf_table *tab, const tf_model *m, const tf_ss *ss, const tf_input *in,
                   double tmax, size_t ns)
 {
-    char end[32], step[32];
+    char end[32], step[32], amp[32], hz[32];
 
+    tf_report_shortest(amp, sizeof amp, in->amp);
+    tf_report_shortest(hz, sizeof hz, in->freq_hz);
     if (in->kind == TF_INPUT_SINE)
         tf_table_note(tab,
-                      "model %s: response from rest to the force %.17g sin(2 pi %.17g t) N "
+                      "model %s: response from rest to the force %s sin(2 pi %s t) N "
                       "at '%s'; m, m/s, m/s^2",
-                      m->source, in->amp, in->freq_hz, m->mass[ss->force].name);
+                      m->source, amp, hz, m->mass[ss->force].name);
     else
         tf_table_note(tab,
                       "model %s: response to a unit impulse (1 N s) at '%s' at t = 0; "
