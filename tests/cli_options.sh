@@ -135,4 +135,8 @@ printf 'units si\nmass m 10\nlink s m ground 1 0.1\nforce m\n' >"$tmp/round.mode
 "$TFGEN" --model "$tmp/round.model" --tf --tf-style matlab >"$tmp/round.txt"
 check "--tf-style matlab prints 0.1 (1 / 10 kg), not 0.10000000000000001" \
     grep -q '^num = \[0.1\];' "$tmp/round.txt"
+# The --help's example of the paper style is what --tf prints for the seat.
+ex=$("$TFGEN" --help | sed -n 's/.*paper (default: \([^.]*\.[0-9]* s^22 + [0-9]* s^21\) + .*/\1/p')
+check "--help's --tf-style example is the seat's numerator as --tf prints it" \
+    sh -c "[ -n '$ex' ] && \"$TFGEN\" --tf --output seat | grep -q 'num: $ex '"
 exit 0
