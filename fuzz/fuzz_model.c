@@ -49,7 +49,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     tf_freqresp *fr = NULL;
     tf_zpk *z = NULL;
     tf_fastresp *fast = NULL;
-    double complex h[TF_MAX_MASSES];
+    double complex h[TF_DENSE_MAX_MASSES]; /* tf_ss_build refuses more masses */
     size_t i;
 
     if (tf_model_parse(text, size, "fuzz.model", &m, err) != TF_OK)

@@ -23,22 +23,17 @@ refused() {
 }
 
 # --- documented limits (model.h, freqresp.h) ---------------------------------
-awk 'BEGIN { for (i = 0; i <= 1000; i++) printf "mass m%d 1.5\n", i; print "force m0" }' \
-    >"$tmp/masses.model"
-refused "1001 masses: the limit of 1000" "masses.model:1001: more than 1000 masses" \
+# The model-file limits (10^6 masses, 10^7 links, 1 GiB) are in cli_large.sh.
+awk 'BEGIN { for (i = 0; i <= 1000; i++) printf "mass m%d 1.5\n", i;
+             print "link g m0 ground 100 1";
+             for (i = 1; i <= 1000; i++) printf "link l%d m%d m%d 10 1\n", i, i - 1, i;
+             print "force m0" }' >"$tmp/masses.model"
+refused "1001 masses: the dense limit of 1000" \
+    "masses.model' has 1001 masses; the dense state space (poles, zeros, modes, time responses, the Hessenberg response) is limited to 1000 masses" \
     --model "$tmp/masses.model"
-awk 'BEGIN { for (i = 0; i < 200; i++) printf "mass m%d 1.5\n", i;
-             for (l = 0; l <= 20000; l++) printf "link l%d m%d m%d 10 1\n", l, l % 200, (l + 1 + int(l / 200)) % 200;
-             print "force m0" }' >"$tmp/links.model"
-refused "20001 links: the limit of 20000" "links.model:20201: more than 20000 links" \
-    --model "$tmp/links.model"
 awk 'BEGIN { printf "mass a 1 #"; for (i = 0; i < 4100; i++) printf "x"; print ""; print "force a" }' \
     >"$tmp/line.model"
 refused "a line above 4096 bytes" "line.model:1: line longer than 4096 bytes" --model "$tmp/line.model"
-awk 'BEGIN { print "mass a 1"; print "force a"; for (i = 0; i < 42000; i++) printf "# %097d\n", i }' \
-    >"$tmp/big.model"
-refused "a file above 4 MiB" "big.model:1: file is larger than the limit of 4194304 bytes" \
-    --model "$tmp/big.model"
 refused "--points above 10^8" "the number of frequencies must be 1 to 100000000, got 100000001" --points 100000001
 refused "--points 0" "the number of frequencies must be 1 to 100000000, got 0" --points 0
 

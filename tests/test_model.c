@@ -1,7 +1,9 @@
 /* test_model.c: the netlist parser: valid models, topology, overrides, and every error path. */
 #include "testutil.h"
 
+#include <ctype.h>
 #include <stdlib.h>
+#include <unistd.h>
 
 /* A model with one mistake, the status it must give and the text its
  * message must contain (file and line first). */
@@ -212,20 +214,176 @@ static void test_limits(void **state)
     assert_string_equal(err, "cannot open '/nonexistent/x.model': No such file or directory");
 }
 
+/* A text of count masses "m0".."m<count-1>" and a force line; caller frees. */
+static char *many_masses(size_t count, size_t *len)
+{
+    size_t cap = 24 * (count + 2), i;
+    char *text = malloc(cap);
+
+    assert_non_null(text);
+    *len = 0;
+    for (i = 0; i < count; i++)
+        *len += (size_t)snprintf(text + *len, cap - *len, "mass m%zu 1.5\n", i);
+    *len += (size_t)snprintf(text + *len, cap - *len, "force m0\n");
+    return text;
+}
+
+/* 10^6 masses are a model; one more is refused at the line that adds it. */
 static void test_too_many_masses(void **state)
 {
-    size_t cap = 32 * (TF_MAX_MASSES + 2), len = 0, i;
-    char *text = malloc(cap);
+    size_t len;
+    char *text = many_masses(TF_MAX_MASSES, &len);
     tf_model *m;
     char err[TF_ERRLEN];
 
     (void)state;
-    assert_non_null(text);
-    for (i = 0; i <= TF_MAX_MASSES; i++)
-        len += (size_t)snprintf(text + len, cap - len, "mass m%zu 1\n", i);
-    assert_int_equal(tf_model_parse(text, len, "many.model", &m, err), TF_EINPUT);
-    assert_string_equal(err, "many.model:1001: more than 1000 masses");
+    assert_int_equal(tf_model_parse(text, len, "many.model", &m, err), TF_OK);
+    assert_int_equal(m->n_mass, 1000000);
+    assert_string_equal(m->mass[999999].name, "m999999");
+    tf_model_free(m);
     free(text);
+    text = many_masses(TF_MAX_MASSES + 1, &len);
+    assert_int_equal(tf_model_parse(text, len, "many.model", &m, err), TF_EINPUT);
+    assert_string_equal(err, "many.model:1000001: more than 1000000 masses");
+    free(text);
+}
+
+/* Writes n bytes of text to a new temporary file whose name goes to path
+ * (a buffer of 32). */
+static void write_temp(char *path, const char *text, size_t n)
+{
+    int fd;
+    FILE *fp;
+
+    strcpy(path, "/tmp/test_modelXXXXXX");
+    fd = mkstemp(path);
+    assert_true(fd >= 0);
+    fp = fdopen(fd, "wb");
+    assert_non_null(fp);
+    assert_int_equal(fwrite(text, 1, n, fp), n);
+    assert_int_equal(fclose(fp), 0);
+}
+
+/* The two readers are one parser fed two ways: tf_model_read (a line at a
+ * time from the file) must give what tf_model_parse gives for the same
+ * bytes, the same model or the same message. */
+static void read_as_parse(const char *text, size_t n)
+{
+    char path[32], err1[TF_ERRLEN] = "", err2[TF_ERRLEN] = "";
+    tf_model *a = NULL, *b = NULL;
+    int rc1, rc2;
+    size_t i;
+
+    write_temp(path, text, n);
+    rc1 = tf_model_parse(text, n, path, &a, err1);
+    rc2 = tf_model_read(path, &b, err2);
+    remove(path);
+    if (rc1 != rc2 || strcmp(err1, err2) != 0) {
+        print_error("parse: %d '%s'; read: %d '%s'\n", rc1, err1, rc2, err2);
+        fail();
+    }
+    if (rc1 != TF_OK)
+        return;
+    assert_int_equal(a->n_mass, b->n_mass);
+    assert_int_equal(a->n_link, b->n_link);
+    assert_true(a->scale == b->scale);
+    assert_int_equal(a->force, b->force);
+    assert_int_equal(a->n_output, b->n_output);
+    for (i = 0; i < a->n_mass; i++) {
+        assert_string_equal(a->mass[i].name, b->mass[i].name);
+        assert_true(a->mass[i].m == b->mass[i].m && a->mass[i].line == b->mass[i].line);
+    }
+    for (i = 0; i < a->n_link; i++) {
+        assert_string_equal(a->link[i].name, b->link[i].name);
+        assert_true(a->link[i].a == b->link[i].a && a->link[i].b == b->link[i].b);
+        assert_true(a->link[i].k == b->link[i].k && a->link[i].c == b->link[i].c);
+        assert_int_equal(a->link[i].line, b->link[i].line);
+    }
+    for (i = 0; i < a->n_output; i++)
+        assert_int_equal(a->output[i], b->output[i]);
+    tf_model_free(a);
+    tf_model_free(b);
+}
+
+static void test_read_as_parse(void **state)
+{
+    static const char *const good[] = {
+        "mass a 1.5\nforce a",                   /* no newline at the end */
+        "\xef\xbb\xbfmass a 1.5\r\nforce a\r\n", /* a mark, CRLF */
+        "\xef\xbb\xbf",                          /* a mark alone: empty */
+        "",
+        "\n\n",
+    };
+    size_t i, len = 0, cap = 400000, k;
+    char *text = malloc(cap), *copy = malloc(cap);
+
+    (void)state;
+    assert_non_null(text);
+    assert_non_null(copy);
+    for (i = 0; i < sizeof bad_cases / sizeof bad_cases[0]; i++)
+        read_as_parse(bad_cases[i].text, strlen(bad_cases[i].text));
+    for (i = 0; i < sizeof good / sizeof good[0]; i++)
+        read_as_parse(good[i], strlen(good[i]));
+    /* Several 64 KiB blocks: links that name masses further down, comment
+     * lines of up to the longest a line may be, at every offset against
+     * the block boundaries. */
+    len += (size_t)snprintf(text + len, cap - len, "units kgf 9.81\n");
+    for (i = 1; i < 300; i++)
+        len += (size_t)snprintf(text + len, cap - len, "link l%zu m%zu m%zu %zu.25 0.5\n", i,
+                                i - 1 - (i * 7919) % i, i, i);
+    for (i = 0; len + 5000 < cap - 20000; i++) {
+        size_t n = (i * 1237) % (TF_MAX_LINE - 2);
+
+        text[len++] = '#';
+        for (k = 0; k < n; k++)
+            text[len++] = (char)('a' + k % 26);
+        if (i % 3 == 0)
+            text[len++] = '\r';
+        text[len++] = '\n';
+    }
+    for (i = 0; i < 300; i++)
+        len += (size_t)snprintf(text + len, cap - len, "mass m%zu %zu.5\n", i, i + 1);
+    len += (size_t)snprintf(text + len, cap - len, "force m3\noutput m299 m0");
+    read_as_parse(text, len);
+    /* The same with a no-break space split by the first block boundary,
+     * outside a comment (the line that holds it made a directive), and
+     * then instead a line one byte too long across the second. */
+    for (i = 65535; text[i - 1] != '\n'; i--)
+        ;
+    assert_true(text[i] == '#' && isalpha((unsigned char)text[65535]) &&
+                isalpha((unsigned char)text[65536]));
+    memcpy(copy, text, len);
+    text[i] = ' ';
+    memcpy(text + 65535, "\xc2\xa0", 2);
+    read_as_parse(text, len);
+    memcpy(text, copy, len);
+    for (i = 2 * 65536 - 100; text[i - 1] != '\n'; i++)
+        ;
+    memset(text + i, '#', TF_MAX_LINE + 1);
+    read_as_parse(text, len);
+    free(text);
+    free(copy);
+}
+
+/* An input too large: a file is refused before it is read, by its size. */
+static void test_read_limit(void **state)
+{
+    char path[32], err[TF_ERRLEN];
+    tf_model *m = NULL;
+    FILE *fp;
+
+    (void)state;
+    write_temp(path, "mass a 1\nforce a\n", 17);
+    fp = fopen(path, "r+b");
+    assert_non_null(fp);
+    /* Sparse: no disk is written. */
+    assert_int_equal(ftruncate(fileno(fp), (off_t)TF_MAX_FILE + 1), 0);
+    fclose(fp);
+    assert_int_equal(tf_model_read(path, &m, err), TF_EINPUT);
+    assert_null(m);
+    assert_true(
+        strcmp(err + strlen(path), ":1: file is larger than the limit of 1073741824 bytes") == 0);
+    remove(path);
 }
 
 /* Comments, blank lines, CR LF, tabs, ground on either side, default output. */
@@ -344,11 +502,12 @@ static void test_set(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_bad_inputs),   cmocka_unit_test(test_empty_and_binary),
-        cmocka_unit_test(test_limits),       cmocka_unit_test(test_too_many_masses),
-        cmocka_unit_test(test_valid_model),  cmocka_unit_test(test_builtin_paper_model),
-        cmocka_unit_test(test_topology),     cmocka_unit_test(test_set),
-        cmocka_unit_test(test_editor_files), cmocka_unit_test(test_read_stdin),
+        cmocka_unit_test(test_bad_inputs),    cmocka_unit_test(test_empty_and_binary),
+        cmocka_unit_test(test_limits),        cmocka_unit_test(test_too_many_masses),
+        cmocka_unit_test(test_valid_model),   cmocka_unit_test(test_builtin_paper_model),
+        cmocka_unit_test(test_topology),      cmocka_unit_test(test_set),
+        cmocka_unit_test(test_editor_files),  cmocka_unit_test(test_read_stdin),
+        cmocka_unit_test(test_read_as_parse), cmocka_unit_test(test_read_limit),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);

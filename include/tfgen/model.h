@@ -27,11 +27,15 @@
 #define TF_NAMELEN 64           /* longest name + 1 */
 #define TF_GROUND  ((size_t)-1) /* the index that stands for the inertial frame */
 
-/* Limits: beyond them a model is rejected with a message, not by exhaustion. */
-#define TF_MAX_MASSES 1000 /* 2000 states: the largest benchmark chain */
-#define TF_MAX_LINKS  20000
+/* Limits: beyond them a model is rejected with a message, not by exhaustion.
+ * A model at the limits takes about 1.2 GB (104 bytes a link, 80 a mass,
+ * and the parser's name index); reading it is linear in the file.  What
+ * stays dense (the state space, poles, zeros, modes, time responses) has
+ * the lower limit TF_DENSE_MAX_MASSES of tfgen/ss.h. */
+#define TF_MAX_MASSES 1000000
+#define TF_MAX_LINKS  10000000
 #define TF_MAX_LINE   4096       /* bytes in one line, newline excluded */
-#define TF_MAX_FILE   (4u << 20) /* bytes in one model file */
+#define TF_MAX_FILE   (1u << 30) /* bytes in one model file: 1 GiB */
 
 typedef struct {
     char name[TF_NAMELEN];
@@ -72,10 +76,11 @@ typedef struct tf_model {
  * content that parses but is not a valid model). */
 int tf_model_parse(const char *text, size_t len, const char *source, tf_model **out, char *err);
 
-/* Reads and parses the file at path (see tf_model_parse); the path "-"
- * reads standard input to its end (named "stdin" in messages; stdin is
- * left open).  TF_EIO with "cannot open 'path': reason" when it cannot be
- * read. */
+/* Reads and parses the file at path (see tf_model_parse) in one pass, a
+ * line at a time, never holding its text; the path "-" reads standard
+ * input to its end (named "stdin" in messages; stdin is left open).
+ * TF_EIO with "cannot open 'path': reason" when it cannot be read; a file
+ * (or an input) of more than TF_MAX_FILE bytes is TF_EINPUT. */
 int tf_model_read(const char *path, tf_model **out, char *err);
 
 /* Parses the paper's model that is built into the binary (data/seated12.model). */
@@ -117,16 +122,17 @@ int tf_model_set(tf_model *m, const char *assignment, char *err);
  * exact double eigenvalue 0 of the state matrix.  Spring-free parts are the
  * components of the graph of springs alone (links with k > 0) with no spring
  * to ground: each gives one eigenvalue 0, so the state matrix has exactly
- * spring_free + floating eigenvalues at 0 (proof in ss.c).  Both build the
- * link graph (tfgen/graph.h) for the question; 0 when out of memory.
+ * spring_free + floating eigenvalues at 0 (proof in ss.c).  Both, and
+ * tf_model_reach, cost O(masses + links) time and O(masses) memory (a
+ * union-find of the links; tfgen/graph.h gives the same answers); 0 when
+ * out of memory.
  */
 size_t tf_model_floating_parts(const tf_model *m);
 size_t tf_model_spring_free_parts(const tf_model *m);
 
 /* Marks in reach[0..n_mass) (1 or 0) the masses joined to mass `from` by a
  * path of links.  A mass not joined to the force mass does not move.
- * TF_ENOMEM when the link graph cannot be built (reach then marks only
- * from). */
+ * TF_ENOMEM when out of memory (reach then marks only from). */
 int tf_model_reach(const tf_model *m, size_t from, unsigned char *reach);
 
 #endif

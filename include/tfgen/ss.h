@@ -35,9 +35,21 @@ typedef struct tf_ss {
     size_t n_zero_poles; /* all eigenvalues of A at exactly 0 */
 } tf_ss;
 
+/*
+ * The dense limit.  Everything built on the state space is dense: A is
+ * 2n x 2n (32 MB at the limit), and poles, zeros, coefficients, modes, time
+ * responses and the Hessenberg response cost O(n^3) (at 1000 masses one
+ * QZ of the zeros takes minutes).  A larger model (up to TF_MAX_MASSES)
+ * is for what takes the model itself: the sparse response (tfgen/sparse.h)
+ * and the topology (tfgen/graph.h).
+ */
+#define TF_DENSE_MAX_MASSES 1000
+
 /* Assembles M, B, K from the links (symmetric by construction) and A, b, C
  * for the p outputs (mass indices).  Values are SI.  On success *out is
- * a new state space the caller frees with tf_ss_free. */
+ * a new state space the caller frees with tf_ss_free.  A model of more than
+ * TF_DENSE_MAX_MASSES masses is TF_EINPUT ("model 'big.model' has 5000
+ * masses; the dense state space (...) is limited to 1000 masses"). */
 int tf_ss_build(const tf_model *m, const size_t *output, size_t p, tf_ss **out, char *err);
 
 /* Frees a state space; NULL is a no-op. */

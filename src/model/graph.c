@@ -145,9 +145,14 @@ static size_t label_parts(const tf_graph *g, const tf_graph_edge *edge, size_t n
 /*
  * Tarjan's bridges over every component, by an iterative depth-first search
  * on the simple graph (a parallel pair of links is one neighbour entry, so
- * it is judged as one connection).  disc and low are scratch of n entries.
+ * it is judged as one connection).  disc, low, iter, down and up are
+ * scratch of n entries; down[q] and up[q] keep the two entries of q's tree
+ * connection (in its parent's list, in its own), so that marking a bridge
+ * costs O(1) and the search O(masses + connections), even at a mass with a
+ * million neighbours.
  */
-static void find_bridges(tf_graph *g, size_t *disc, size_t *low, size_t *iter)
+static void find_bridges(tf_graph *g, size_t *disc, size_t *low, size_t *iter, size_t *down,
+                         size_t *up)
 {
     size_t n = g->n, root, timer = 1, *parent = g->parent, *stack = g->queue;
 
@@ -166,15 +171,18 @@ static void find_bridges(tf_graph *g, size_t *disc, size_t *low, size_t *iter)
             size_t v = stack[top - 1];
 
             if (iter[v] < g->nstart[v + 1]) {
-                size_t q = g->nb[iter[v]++];
+                size_t e = iter[v]++, q = g->nb[e];
 
-                if (q == parent[v])
+                if (q == parent[v]) {
+                    up[v] = e;
                     continue;
+                }
                 if (disc[q]) {
                     if (disc[q] < low[v])
                         low[v] = disc[q];
                 } else {
                     parent[q] = v;
+                    down[q] = e;
                     disc[q] = low[q] = timer++;
                     iter[q] = g->nstart[q];
                     stack[top++] = q;
@@ -188,14 +196,8 @@ static void find_bridges(tf_graph *g, size_t *disc, size_t *low, size_t *iter)
                         low[pv] = low[v];
                     /* low[] of v is final here; the mark goes on both entries. */
                     if (low[v] > disc[pv]) {
-                        size_t e;
-
-                        for (e = g->nstart[v]; e < g->nstart[v + 1]; e++)
-                            if (g->nb[e] == pv)
-                                g->bridge[e] = 1;
-                        for (e = g->nstart[pv]; e < g->nstart[pv + 1]; e++)
-                            if (g->nb[e] == v)
-                                g->bridge[e] = 1;
+                        g->bridge[down[v]] = 1;
+                        g->bridge[up[v]] = 1;
                     }
                 }
             }
@@ -203,10 +205,10 @@ static void find_bridges(tf_graph *g, size_t *disc, size_t *low, size_t *iter)
     }
 }
 
-/* Parts and bridges, with scratch of 4 n sizes and n bytes. */
+/* Parts and bridges, with scratch of 5 n sizes and n bytes. */
 static int analyse(tf_graph *g, const tf_graph_edge *edge, size_t n_edge)
 {
-    size_t n = g->n, *s = malloc(4 * (n ? n : 1) * sizeof *s), *spring_comp;
+    size_t n = g->n, *s = malloc(5 * (n ? n : 1) * sizeof *s), *spring_comp;
     unsigned char *grounded = malloc(n ? n : 1);
 
     if (s == NULL || grounded == NULL) {
@@ -217,7 +219,7 @@ static int analyse(tf_graph *g, const tf_graph_edge *edge, size_t n_edge)
     spring_comp = s + 3 * n;
     g->n_float = label_parts(g, edge, n_edge, 0, s, grounded, g->comp, g->float_part);
     g->n_spring = label_parts(g, edge, n_edge, 1, s, grounded, spring_comp, g->spring_part);
-    find_bridges(g, s, s + n, s + 2 * n);
+    find_bridges(g, s, s + n, s + 2 * n, s + 3 * n, s + 4 * n);
     free(s);
     free(grounded);
     return TF_OK;
@@ -412,40 +414,113 @@ size_t tf_graph_separating(tf_graph *g, size_t from, size_t to, size_t *near_to,
     return nb;
 }
 
-/* The model-level questions, each answered by one graph built for it. */
+/*
+ * The model-level questions, asked of every model the command line reads
+ * (up to TF_MAX_MASSES masses and TF_MAX_LINKS links), are answered by a
+ * union-find of the links alone: O((masses + links) alpha) time and one
+ * size and one byte a mass, where the whole graph would cost some 50 bytes
+ * a link.  They agree with the graph's answers (tests/test_graph.c).
+ */
+typedef struct {
+    size_t *up;            /* parent, a root points to itself */
+    unsigned char *rank;   /* upper bound on the height of a root's tree */
+    unsigned char *ground; /* per root: the set has a link to ground */
+} model_sets;
+
+static size_t set_find(size_t *up, size_t x)
+{
+    while (up[x] != x) {
+        up[x] = up[up[x]]; /* path halving */
+        x = up[x];
+    }
+    return x;
+}
+
+/* The sets of masses joined by links (springs only, or every link). */
+static int model_sets_build(const tf_model *m, int springs_only, model_sets *s)
+{
+    size_t n = m->n_mass, i;
+
+    s->up = malloc((n ? n : 1) * sizeof *s->up);
+    s->rank = calloc(n ? n : 1, 1);
+    s->ground = calloc(n ? n : 1, 1);
+    if (s->up == NULL || s->rank == NULL || s->ground == NULL)
+        return TF_ENOMEM;
+    for (i = 0; i < n; i++)
+        s->up[i] = i;
+    for (i = 0; i < m->n_link; i++) {
+        const tf_link *l = &m->link[i];
+        size_t a, b;
+
+        if (springs_only && l->k == 0.0)
+            continue;
+        if (l->b == TF_GROUND)
+            continue;
+        a = set_find(s->up, l->a);
+        b = set_find(s->up, l->b);
+        if (a == b)
+            continue;
+        /* Union by rank keeps every tree O(log n) high. */
+        if (s->rank[a] < s->rank[b]) {
+            size_t t = a;
+
+            a = b;
+            b = t;
+        }
+        s->up[b] = a;
+        if (s->rank[a] == s->rank[b])
+            s->rank[a]++;
+    }
+    for (i = 0; i < m->n_link; i++)
+        if ((!springs_only || m->link[i].k != 0.0) && m->link[i].b == TF_GROUND)
+            s->ground[set_find(s->up, m->link[i].a)] = 1;
+    return TF_OK;
+}
+
+static void model_sets_free(model_sets *s)
+{
+    free(s->up);
+    free(s->rank);
+    free(s->ground);
+}
+
+/* The sets without a link to ground; 0 when out of memory. */
+static size_t ungrounded_sets(const tf_model *m, int springs_only)
+{
+    model_sets s;
+    size_t i, count = 0;
+
+    if (model_sets_build(m, springs_only, &s) == TF_OK)
+        for (i = 0; i < m->n_mass; i++)
+            count += s.up[i] == i && !s.ground[i];
+    model_sets_free(&s);
+    return count;
+}
+
 size_t tf_model_floating_parts(const tf_model *m)
 {
-    tf_graph *g;
-    size_t count;
-
-    if (tf_graph_from_model(m, &g, NULL) != TF_OK)
-        return 0;
-    count = tf_graph_floating_parts(g, NULL);
-    tf_graph_free(g);
-    return count;
+    return ungrounded_sets(m, 0);
 }
 
 size_t tf_model_spring_free_parts(const tf_model *m)
 {
-    tf_graph *g;
-    size_t count;
-
-    if (tf_graph_from_model(m, &g, NULL) != TF_OK)
-        return 0;
-    count = tf_graph_spring_free_parts(g, NULL);
-    tf_graph_free(g);
-    return count;
+    return ungrounded_sets(m, 1);
 }
 
 int tf_model_reach(const tf_model *m, size_t from, unsigned char *reach)
 {
-    tf_graph *g;
+    model_sets s;
+    size_t i, r;
+    int rc;
 
     memset(reach, 0, m->n_mass);
     reach[from] = 1;
-    if (tf_graph_from_model(m, &g, NULL) != TF_OK)
-        return TF_ENOMEM;
-    tf_graph_reach(g, from, reach);
-    tf_graph_free(g);
-    return TF_OK;
+    rc = model_sets_build(m, 0, &s);
+    if (rc == TF_OK) {
+        r = set_find(s.up, from);
+        for (i = 0; i < m->n_mass; i++)
+            reach[i] = set_find(s.up, i) == r;
+    }
+    model_sets_free(&s);
+    return rc;
 }

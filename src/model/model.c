@@ -2,6 +2,7 @@
 #include "tfgen/model.h"
 #include "tfgen/status.h"
 #include "model/embedded.h"
+#include "model/names.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -9,11 +10,20 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #define MAX_FIELDS (TF_MAX_LINE / 2 + 1)
 
-/* A link's end points as written, resolved to indices once every mass is known. */
+/* Bytes tf_model_read asks of the file at a time: large enough that the
+ * stdio calls cost nothing next to the parsing, small next to any model. */
+#define READ_BLOCK 65536
+
+/* The end points as written of a link that names a mass defined further
+ * down the file, resolved once every mass is known.  A link whose masses
+ * are already known is resolved at once and needs no entry, so a file that
+ * defines its masses first (every generated one) keeps none of these. */
 typedef struct {
+    size_t link;
     char a[TF_NAMELEN], b[TF_NAMELEN];
 } link_ends;
 
@@ -21,7 +31,10 @@ typedef struct {
     const char *source;
     tf_model *m;
     size_t cap_mass, cap_link;
-    link_ends *ends; /* parallel to m->link */
+    tf_names masses, links; /* name -> index of m->mass, m->link */
+    link_ends *ends;        /* the links left to resolve, in file order */
+    size_t n_ends, cap_ends;
+    char *buf; /* the current line, TF_MAX_LINE + 1 bytes */
     char force[TF_NAMELEN];
     char (*outname)[TF_NAMELEN];
     size_t n_outname;
@@ -156,6 +169,24 @@ static int check_chars(const parser *p, unsigned line, const char *s, size_t n, 
     return TF_OK;
 }
 
+/* The parser's lookups, through its name index. */
+static int lookup_mass(const parser *p, const char *name, size_t *index)
+{
+    const tf_model *m = p->m;
+
+    return m->n_mass > 0 &&
+           tf_names_find(&p->masses, m->mass[0].name, sizeof *m->mass, name, index);
+}
+
+static int lookup_link(const parser *p, const char *name, size_t *index)
+{
+    const tf_model *m = p->m;
+
+    return m->n_link > 0 && tf_names_find(&p->links, m->link[0].name, sizeof *m->link, name, index);
+}
+
+/* A model's lookup without an index: a linear scan, for the few names a
+ * caller asks about (outputs, assignments) after parsing. */
 static int find_mass(const tf_model *m, const char *name, size_t *index)
 {
     size_t i;
@@ -232,7 +263,7 @@ static int do_mass(parser *p, unsigned line, char **f, size_t nf, char *err)
     if (strcmp(f[1], "ground") == 0)
         return tf_status_set(err, TF_EINPUT, "%s:%u: 'ground' is the inertial frame, not a mass",
                              p->source, line);
-    if (find_mass(m, f[1], &i))
+    if (lookup_mass(p, f[1], &i))
         return tf_status_set(err, TF_EINPUT, "%s:%u: duplicate mass '%s' (first at line %u)",
                              p->source, line, f[1], m->mass[i].line);
     if (m->n_mass == TF_MAX_MASSES)
@@ -249,6 +280,8 @@ static int do_mass(parser *p, unsigned line, char **f, size_t nf, char *err)
     snprintf(m->mass[m->n_mass].name, TF_NAMELEN, "%s", f[1]);
     m->mass[m->n_mass].m = v;
     m->mass[m->n_mass].line = line;
+    if (tf_names_add(&p->masses, m->mass[0].name, sizeof *m->mass, m->n_mass) != TF_OK)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
     m->n_mass++;
     return TF_OK;
 }
@@ -257,9 +290,10 @@ static int do_link(parser *p, unsigned line, char **f, size_t nf, char *err)
 {
     tf_model *m = p->m;
     tf_link *l;
-    size_t i, cap;
+    const char *a, *b;
+    size_t i;
     double k, c;
-    int rc;
+    int rc, to_ground;
     char what[TF_NAMELEN + 16];
 
     if (nf != 6)
@@ -270,10 +304,9 @@ static int do_link(parser *p, unsigned line, char **f, size_t nf, char *err)
         (rc = check_name(p, line, "mass", f[2], err)) != TF_OK ||
         (rc = check_name(p, line, "mass", f[3], err)) != TF_OK)
         return rc;
-    for (i = 0; i < m->n_link; i++)
-        if (strcmp(m->link[i].name, f[1]) == 0)
-            return tf_status_set(err, TF_EINPUT, "%s:%u: duplicate link '%s' (first at line %u)",
-                                 p->source, line, f[1], m->link[i].line);
+    if (lookup_link(p, f[1], &i))
+        return tf_status_set(err, TF_EINPUT, "%s:%u: duplicate link '%s' (first at line %u)",
+                             p->source, line, f[1], m->link[i].line);
     if (m->n_link == TF_MAX_LINKS)
         return tf_status_set(err, TF_EINPUT, "%s:%u: more than %d links", p->source, line,
                              TF_MAX_LINKS);
@@ -295,10 +328,7 @@ static int do_link(parser *p, unsigned line, char **f, size_t nf, char *err)
     if (strcmp(f[2], f[3]) == 0)
         return tf_status_set(err, TF_EINPUT, "%s:%u: link '%s' joins '%s' to itself", p->source,
                              line, f[1], f[2]);
-    cap = p->cap_link;
     if (grow((void **)&m->link, &p->cap_link, m->n_link + 1, sizeof *m->link) != TF_OK)
-        return tf_status_set(err, TF_ENOMEM, "out of memory");
-    if (grow((void **)&p->ends, &cap, m->n_link + 1, sizeof *p->ends) != TF_OK)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
     l = &m->link[m->n_link];
     snprintf(l->name, TF_NAMELEN, "%s", f[1]);
@@ -307,12 +337,25 @@ static int do_link(parser *p, unsigned line, char **f, size_t nf, char *err)
     l->line = line;
     /* Keep ground, if named, as the second end. */
     if (strcmp(f[2], "ground") == 0) {
-        snprintf(p->ends[m->n_link].a, TF_NAMELEN, "%s", f[3]);
-        snprintf(p->ends[m->n_link].b, TF_NAMELEN, "%s", f[2]);
+        a = f[3];
+        b = f[2];
     } else {
-        snprintf(p->ends[m->n_link].a, TF_NAMELEN, "%s", f[2]);
-        snprintf(p->ends[m->n_link].b, TF_NAMELEN, "%s", f[3]);
+        a = f[2];
+        b = f[3];
     }
+    to_ground = strcmp(b, "ground") == 0;
+    if (to_ground)
+        l->b = TF_GROUND;
+    if (!lookup_mass(p, a, &l->a) || (!to_ground && !lookup_mass(p, b, &l->b))) {
+        if (grow((void **)&p->ends, &p->cap_ends, p->n_ends + 1, sizeof *p->ends) != TF_OK)
+            return tf_status_set(err, TF_ENOMEM, "out of memory");
+        p->ends[p->n_ends].link = m->n_link;
+        snprintf(p->ends[p->n_ends].a, TF_NAMELEN, "%s", a);
+        snprintf(p->ends[p->n_ends].b, TF_NAMELEN, "%s", b);
+        p->n_ends++;
+    }
+    if (tf_names_add(&p->links, m->link[0].name, sizeof *m->link, m->n_link) != TF_OK)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
     m->n_link++;
     return TF_OK;
 }
@@ -422,11 +465,11 @@ static int resolve(parser *p, char *err)
     if (m->n_mass == 0)
         return tf_status_set(err, TF_EINPUT, "%s:%u: no 'mass' directive: a model needs a mass",
                              p->source, p->last_line);
-    for (i = 0; i < m->n_link; i++) {
-        tf_link *l = &m->link[i];
+    for (i = 0; i < p->n_ends; i++) {
         const link_ends *e = &p->ends[i];
+        tf_link *l = &m->link[e->link];
 
-        if (!find_mass(m, e->a, &l->a)) {
+        if (!lookup_mass(p, e->a, &l->a)) {
             tf_model_mass_list(m, names, sizeof names);
             return tf_status_set(err, TF_EINPUT, "%s:%u: link '%s': unknown mass '%s' (masses: %s)",
                                  p->source, l->line, l->name,
@@ -434,7 +477,7 @@ static int resolve(parser *p, char *err)
         }
         if (strcmp(e->b, "ground") == 0) {
             l->b = TF_GROUND;
-        } else if (!find_mass(m, e->b, &l->b)) {
+        } else if (!lookup_mass(p, e->b, &l->b)) {
             tf_model_mass_list(m, names, sizeof names);
             return tf_status_set(err, TF_EINPUT, "%s:%u: link '%s': unknown mass '%s' (masses: %s)",
                                  p->source, l->line, l->name, e->b, names);
@@ -445,7 +488,7 @@ static int resolve(parser *p, char *err)
                              "%s:%u: no 'force' directive: say where the input force acts, e.g. "
                              "'force %s'",
                              p->source, p->last_line, m->mass[0].name);
-    if (!find_mass(m, p->force, &m->force)) {
+    if (!lookup_mass(p, p->force, &m->force)) {
         tf_model_mass_list(m, names, sizeof names);
         return tf_status_set(err, TF_EINPUT, "%s:%u: force: unknown mass '%s' (masses: %s)",
                              p->source, m->force_line, p->force, names);
@@ -463,7 +506,7 @@ static int resolve(parser *p, char *err)
     if (m->output == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
     for (i = 0; i < p->n_outname; i++) {
-        if (!find_mass(m, p->outname[i], &m->output[i])) {
+        if (!lookup_mass(p, p->outname[i], &m->output[i])) {
             tf_model_mass_list(m, names, sizeof names);
             return tf_status_set(err, TF_EINPUT, "%s:%u: output: unknown mass '%s' (masses: %s)",
                                  p->source, m->output_line, p->outname[i], names);
@@ -473,131 +516,202 @@ static int resolve(parser *p, char *err)
     return TF_OK;
 }
 
+/* Starts a parse of the model named source: the empty model (SI units)
+ * and the parser's buffers. */
+static int parser_begin(parser *p, const char *source, char *err)
+{
+    memset(p, 0, sizeof *p);
+    p->source = source;
+    p->m = calloc(1, sizeof *p->m);
+    p->buf = malloc(TF_MAX_LINE + 1);
+    p->field = malloc(MAX_FIELDS * sizeof *p->field);
+    if (p->m == NULL || p->buf == NULL || p->field == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    snprintf(p->m->source, sizeof p->m->source, "%s", source);
+    strcpy(p->m->units, "si");
+    p->m->scale = 1.0;
+    return TF_OK;
+}
+
+/* Ends a parse: on success (rc TF_OK) hands the model to *out, otherwise
+ * frees it; frees the parser's buffers either way.  Returns rc. */
+static int parser_end(parser *p, int rc, tf_model **out)
+{
+    free(p->buf);
+    free(p->field);
+    free(p->ends);
+    free(p->outname);
+    tf_names_free(&p->masses);
+    tf_names_free(&p->links);
+    if (rc != TF_OK) {
+        tf_model_free(p->m);
+        return rc;
+    }
+    *out = p->m;
+    return TF_OK;
+}
+
+/* Parses line number line, its n bytes (n <= TF_MAX_LINE, newline
+ * excluded) in p->buf, which has room for the terminating NUL. */
+static int feed_line(parser *p, unsigned line, size_t n, char *err)
+{
+    char *s = p->buf;
+    size_t i;
+    int rc;
+
+    for (i = 0; i < n; i++)
+        if (is_binary((unsigned char)s[i]))
+            return tf_status_set(err, TF_EPARSE,
+                                 "%s:%u: not a text file (byte 0x%02x at column %zu)", p->source,
+                                 line, (unsigned char)s[i], i + 1);
+    s[n] = '\0';
+    rc = check_chars(p, line, s, n, err);
+    if (rc == TF_OK)
+        rc = parse_line(p, line, s, err);
+    return rc;
+}
+
+static int too_long(const parser *p, unsigned line, char *err)
+{
+    return tf_status_set(err, TF_EPARSE, "%s:%u: line longer than %d bytes", p->source, line,
+                         TF_MAX_LINE);
+}
+
+/* A UTF-8 byte-order mark, which some editors write first, says nothing to
+ * a parser of ASCII directives: it is skipped. */
+static const char bom[] = "\xef\xbb\xbf";
+
 int tf_model_parse(const char *text, size_t len, const char *source, tf_model **out, char *err)
 {
     parser p;
-    char *buf = NULL;
-    size_t pos = 0, i;
+    size_t pos = 0;
     unsigned line = 0;
-    int rc = TF_OK;
+    int rc;
 
     *out = NULL;
-    memset(&p, 0, sizeof p);
-    p.source = source;
     if (len > TF_MAX_FILE)
         return tf_status_set(err, TF_EINPUT, "%s:1: file is %zu bytes, more than the limit of %u",
                              source, len, (unsigned)TF_MAX_FILE);
-    /* A UTF-8 byte-order mark, which some editors write first, says nothing
-     * to a parser of ASCII directives: skip it. */
-    if (len >= 3 && memcmp(text, "\xef\xbb\xbf", 3) == 0) {
+    if (len >= 3 && memcmp(text, bom, 3) == 0) {
         text += 3;
         len -= 3;
     }
     if (len == 0)
         return tf_status_set(err, TF_EINPUT, "%s:1: empty file: expected a model", source);
-    p.m = calloc(1, sizeof *p.m);
-    buf = malloc(TF_MAX_LINE + 1);
-    p.field = malloc(MAX_FIELDS * sizeof *p.field);
-    if (p.m == NULL || buf == NULL || p.field == NULL) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-        goto done;
-    }
-    snprintf(p.m->source, sizeof p.m->source, "%s", source);
-    strcpy(p.m->units, "si");
-    p.m->scale = 1.0;
-    while (pos < len) {
+    rc = parser_begin(&p, source, err);
+    while (rc == TF_OK && pos < len) {
         const char *nl = memchr(text + pos, '\n', len - pos);
         size_t n = nl ? (size_t)(nl - (text + pos)) : len - pos;
 
         line++;
         if (n > TF_MAX_LINE) {
-            rc = tf_status_set(err, TF_EPARSE, "%s:%u: line longer than %d bytes", source, line,
-                               TF_MAX_LINE);
-            goto done;
+            rc = too_long(&p, line, err);
+            break;
         }
-        for (i = 0; i < n; i++) {
-            if (is_binary((unsigned char)text[pos + i])) {
-                rc = tf_status_set(err, TF_EPARSE,
-                                   "%s:%u: not a text file (byte 0x%02x at column %zu)", source,
-                                   line, (unsigned char)text[pos + i], i + 1);
-                goto done;
-            }
-        }
-        memcpy(buf, text + pos, n);
-        buf[n] = '\0';
-        rc = check_chars(&p, line, buf, n, err);
-        if (rc == TF_OK)
-            rc = parse_line(&p, line, buf, err);
-        if (rc != TF_OK)
-            goto done;
+        memcpy(p.buf, text + pos, n);
+        rc = feed_line(&p, line, n, err);
         pos += n + 1;
     }
-    p.last_line = line;
-    rc = resolve(&p, err);
-done:
-    free(buf);
-    free(p.field);
-    free(p.ends);
-    free(p.outname);
-    if (rc != TF_OK) {
-        tf_model_free(p.m);
-        return rc;
+    if (rc == TF_OK) {
+        p.last_line = line;
+        rc = resolve(&p, err);
     }
-    *out = p.m;
-    return TF_OK;
+    return parser_end(&p, rc, out);
 }
 
-/* Reads all of fp, at most one byte past TF_MAX_FILE (so that an oversized
- * or endless input is refused without reading all of it), into *text
- * (caller frees) and *len. */
-static int slurp(FILE *fp, const char *name, char **text, size_t *len, char *err)
+/*
+ * Parses fp to its end a block at a time, each line gathered into p->buf
+ * and parsed as soon as it ends, so that a file of any size up to
+ * TF_MAX_FILE costs the model and one block, never its text.  An input
+ * that grows past TF_MAX_FILE (a pipe, a device) is refused when it does,
+ * without reading the rest.
+ */
+static int parse_stream(parser *p, FILE *fp, char *err)
 {
-    size_t cap = 0, got;
+    char *blk = malloc(READ_BLOCK);
+    size_t total = 0, body = 0, n = 0, got;
+    unsigned line = 0;
+    int rc = TF_OK, open = 0;
 
-    *text = NULL;
-    *len = 0;
-    for (;;) {
-        if (*len == cap) {
-            char *nt;
+    if (blk == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    while (rc == TF_OK && (got = fread(blk, 1, READ_BLOCK, fp)) > 0) {
+        const char *s = blk;
+        size_t left = got;
 
-            cap = cap ? 2 * cap : 65536;
-            if (cap > (size_t)TF_MAX_FILE + 1)
-                cap = (size_t)TF_MAX_FILE + 1;
-            nt = realloc(*text, cap);
-            if (nt == NULL)
-                return tf_status_set(err, TF_ENOMEM, "out of memory");
-            *text = nt;
-        }
-        got = fread(*text + *len, 1, cap - *len, fp);
-        *len += got;
-        if (got == 0 || *len > TF_MAX_FILE)
+        if (got > (size_t)TF_MAX_FILE - total) {
+            rc = tf_status_set(err, TF_EINPUT, "%s:1: file is larger than the limit of %u bytes",
+                               p->source, (unsigned)TF_MAX_FILE);
             break;
+        }
+        /* fread fills the block unless the input ends, so a mark is never
+         * split across two blocks. */
+        if (total == 0 && got >= 3 && memcmp(blk, bom, 3) == 0) {
+            s += 3;
+            left -= 3;
+        }
+        total += got;
+        body += left;
+        while (left > 0) {
+            const char *nl = memchr(s, '\n', left);
+            size_t seg = nl ? (size_t)(nl - s) : left;
+
+            if (seg > TF_MAX_LINE - n) {
+                rc = too_long(p, line + 1, err);
+                break;
+            }
+            memcpy(p->buf + n, s, seg);
+            n += seg;
+            open = 1;
+            if (nl == NULL)
+                break;
+            rc = feed_line(p, ++line, n, err);
+            if (rc != TF_OK)
+                break;
+            n = 0;
+            open = 0;
+            s = nl + 1;
+            left -= seg + 1;
+        }
     }
-    if (ferror(fp))
-        return tf_status_set(err, TF_EIO, "cannot read '%s': %s", name, strerror(errno));
-    if (*len > TF_MAX_FILE)
-        return tf_status_set(err, TF_EINPUT, "%s:1: file is larger than the limit of %u bytes",
-                             name, (unsigned)TF_MAX_FILE);
-    return TF_OK;
+    if (rc == TF_OK && ferror(fp))
+        rc = tf_status_set(err, TF_EIO, "cannot read '%s': %s", p->source, strerror(errno));
+    if (rc == TF_OK && body == 0)
+        rc = tf_status_set(err, TF_EINPUT, "%s:1: empty file: expected a model", p->source);
+    if (rc == TF_OK && open)
+        rc = feed_line(p, ++line, n, err);
+    if (rc == TF_OK) {
+        p->last_line = line;
+        rc = resolve(p, err);
+    }
+    free(blk);
+    return rc;
 }
 
 int tf_model_read(const char *path, tf_model **out, char *err)
 {
     int from_stdin = strcmp(path, "-") == 0;
     const char *name = from_stdin ? "stdin" : path;
+    struct stat st;
+    parser p;
     FILE *fp;
-    char *text = NULL;
-    size_t len = 0;
     int rc;
 
     *out = NULL;
     fp = from_stdin ? stdin : fopen(path, "rb");
     if (fp == NULL)
         return tf_status_set(err, TF_EIO, "cannot open '%s': %s", path, strerror(errno));
-    rc = slurp(fp, name, &text, &len, err);
+    /* A regular file too large is refused before a byte of it is read. */
+    if (fstat(fileno(fp), &st) == 0 && S_ISREG(st.st_mode) && st.st_size > (off_t)TF_MAX_FILE) {
+        rc = tf_status_set(err, TF_EINPUT, "%s:1: file is larger than the limit of %u bytes", name,
+                           (unsigned)TF_MAX_FILE);
+        goto done;
+    }
+    rc = parser_begin(&p, name, err);
     if (rc == TF_OK)
-        rc = tf_model_parse(text, len, name, out, err);
-    free(text);
+        rc = parse_stream(&p, fp, err);
+    rc = parser_end(&p, rc, out);
+done:
     if (!from_stdin)
         fclose(fp);
     return rc;

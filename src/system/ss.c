@@ -37,6 +37,12 @@ int tf_ss_build(const tf_model *m, const size_t *output, size_t p, tf_ss **out, 
     *out = NULL;
     if (p == 0)
         return tf_status_set(err, TF_EINPUT, "no output selected");
+    if (nd > TF_DENSE_MAX_MASSES)
+        return tf_status_set(err, TF_EINPUT,
+                             "model '%s' has %zu masses; the dense state space (poles, zeros, "
+                             "modes, time responses, the Hessenberg response) is limited to %d "
+                             "masses",
+                             m->source, nd, TF_DENSE_MAX_MASSES);
     ss = calloc(1, sizeof *ss);
     if (ss == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
