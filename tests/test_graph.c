@@ -190,6 +190,132 @@ static void test_bad_edges(void **state)
     tf_graph_free(NULL);
 }
 
+/* A small linear congruential generator, so that the cases are the same on every run. */
+static unsigned long lcg(unsigned long *x)
+{
+    *x = *x * 6364136223846793005u + 1442695040888963407u;
+    return (*x >> 33) & 0x7fffffff;
+}
+
+/* The components of the links (springs only, or all) by a closure of the
+ * adjacency matrix, the slow way: comp[i] is the smallest mass joined to i. */
+static void closure(const tf_model *m, int springs_only, size_t *comp)
+{
+    size_t n = m->n_mass, i, l;
+    int changed = 1;
+
+    for (i = 0; i < n; i++)
+        comp[i] = i;
+    while (changed) {
+        changed = 0;
+        for (l = 0; l < m->n_link; l++) {
+            size_t a = m->link[l].a, b = m->link[l].b, lo;
+
+            if (b == TF_GROUND || (springs_only && m->link[l].k == 0.0))
+                continue;
+            lo = comp[a] < comp[b] ? comp[a] : comp[b];
+            if (comp[a] != lo || comp[b] != lo) {
+                comp[a] = comp[b] = lo;
+                changed = 1;
+            }
+        }
+    }
+}
+
+static size_t ungrounded(const tf_model *m, int springs_only, const size_t *comp)
+{
+    size_t i, l, count = 0;
+
+    for (i = 0; i < m->n_mass; i++) {
+        int ground = 0;
+
+        if (comp[i] != i)
+            continue;
+        for (l = 0; l < m->n_link; l++)
+            ground |= m->link[l].b == TF_GROUND && comp[m->link[l].a] == i &&
+                      (!springs_only || m->link[l].k != 0.0);
+        count += !ground;
+    }
+    return count;
+}
+
+/* The model-level union-find (parts, reach) against the closure, on random
+ * models with parallel links, dampers alone and links to ground. */
+static void test_model_sets_random(void **state)
+{
+    unsigned long x = 12345;
+    char buf[8192];
+    size_t trial, i, comp[40], scomp[40];
+    unsigned char reach[40];
+
+    (void)state;
+    for (trial = 0; trial < 200; trial++) {
+        size_t n = 1 + lcg(&x) % 40, nl = lcg(&x) % 45, len = 0;
+        tf_model *m;
+
+        for (i = 0; i < n; i++)
+            len += (size_t)snprintf(buf + len, sizeof buf - len, "mass m%zu 1\n", i);
+        for (i = 0; i < nl; i++) {
+            size_t a = lcg(&x) % n, b = lcg(&x) % (n + 3); /* n and up: ground */
+            int damper_only = lcg(&x) % 3 == 0;
+
+            if (a == b)
+                continue;
+            if (b >= n)
+                len += (size_t)snprintf(buf + len, sizeof buf - len, "link l%zu m%zu ground %d 1\n",
+                                        i, a, damper_only ? 0 : 2);
+            else
+                len += (size_t)snprintf(buf + len, sizeof buf - len, "link l%zu m%zu m%zu %d 1\n",
+                                        i, a, b, damper_only ? 0 : 2);
+        }
+        snprintf(buf + len, sizeof buf - len, "force m0\n");
+        m = parse_model(buf);
+        closure(m, 0, comp);
+        closure(m, 1, scomp);
+        assert_int_equal(tf_model_floating_parts(m), ungrounded(m, 0, comp));
+        assert_int_equal(tf_model_spring_free_parts(m), ungrounded(m, 1, scomp));
+        for (i = 0; i < n; i += 1 + n / 5) {
+            size_t k;
+
+            assert_int_equal(tf_model_reach(m, i, reach), TF_OK);
+            for (k = 0; k < n; k++)
+                assert_int_equal(reach[k], comp[k] == comp[i]);
+        }
+        tf_model_free(m);
+    }
+}
+
+/* A star of 200,000 leaves with one cycle (1-2): every spoke but 0-1 and
+ * 0-2 is a bridge.  Marking the bridges by rescanning the centre's list
+ * per spoke took 4 10^10 steps here; now it is linear. */
+static void test_star_bridges(void **state)
+{
+    size_t n = 200001, i, ne = n, count;
+    tf_graph_edge *e = malloc(ne * sizeof *e);
+    tf_graph *g;
+    char err[TF_ERRLEN];
+
+    (void)state;
+    assert_non_null(e);
+    for (i = 1; i < n; i++) {
+        e[i - 1].a = i;
+        e[i - 1].b = 0;
+        e[i - 1].spring = 1;
+    }
+    e[n - 1].a = 1;
+    e[n - 1].b = 2;
+    e[n - 1].spring = 0;
+    assert_int_equal(tf_graph_alloc(n, e, ne, &g, err), TF_OK);
+    for (i = 1, count = 0; i < n; i++)
+        count += (size_t)tf_graph_is_bridge(g, i, 0);
+    assert_int_equal(count, n - 3);
+    assert_false(tf_graph_is_bridge(g, 1, 0) || tf_graph_is_bridge(g, 2, 0) ||
+                 tf_graph_is_bridge(g, 1, 2));
+    assert_int_equal(tf_graph_floating_parts(g, NULL), 1);
+    tf_graph_free(g);
+    free(e);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -198,6 +324,8 @@ int main(void)
         cmocka_unit_test(test_bridges),
         cmocka_unit_test(test_parallel_bridge),
         cmocka_unit_test(test_bad_edges),
+        cmocka_unit_test(test_model_sets_random),
+        cmocka_unit_test(test_star_bridges),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -1,6 +1,8 @@
 /* test_model.c: the netlist parser: valid models, topology, overrides, and every error path. */
 #include "testutil.h"
 
+#include "model/names.h"
+
 #include <ctype.h>
 #include <stdlib.h>
 #include <unistd.h>
@@ -499,6 +501,112 @@ static void test_set(void **state)
     tf_model_free(m);
 }
 
+/* Names that share a full 32-bit hash (found among 200,000 generated
+ * ones) each find their own item, and the one of a pair left out of the
+ * table is not found through its partner; the table starts at 16 slots
+ * and grows through 14 doublings. */
+typedef struct {
+    uint32_t h;
+    size_t i;
+} hashed;
+
+static int cmp_hashed(const void *pa, const void *pb)
+{
+    const hashed *a = pa, *b = pb;
+
+    return a->h != b->h ? (a->h < b->h ? -1 : 1) : (a->i > b->i) - (a->i < b->i);
+}
+
+static void test_name_index(void **state)
+{
+    enum { N = 200000, W = 16 };
+    char(*name)[W] = malloc(N * sizeof *name);
+    hashed *h = malloc(N * sizeof *h);
+    unsigned char *left_out = calloc(N, 1);
+    tf_names t;
+    size_t i, k, pairs = 0;
+
+    (void)state;
+    assert_true(name != NULL && h != NULL && left_out != NULL);
+    for (i = 0; i < N; i++) {
+        snprintf(name[i], W, "n%zu", i * 7 + 3);
+        h[i].h = tf_names_hash(name[i]);
+        h[i].i = i;
+    }
+    qsort(h, N, sizeof *h, cmp_hashed);
+    for (i = 1; i < N; i++)
+        if (h[i].h == h[i - 1].h) {
+            left_out[h[i].i] = 1;
+            pairs++;
+        }
+    /* About N^2 / 2^33 = 4.7 pairs are expected; FNV-1a gives these. */
+    assert_true(pairs >= 1);
+    tf_names_init(&t, 0);
+    for (i = 0; i < N; i++)
+        if (!left_out[i])
+            assert_int_equal(tf_names_add(&t, name[0], W, i), TF_OK);
+    assert_int_equal(t.count, N - pairs);
+    for (i = 0; i < N; i++) {
+        int found = tf_names_find(&t, name[0], W, name[i], &k);
+
+        assert_int_equal(found, !left_out[i]);
+        if (found)
+            assert_int_equal(k, i);
+    }
+    /* Names never added, and the empty string. */
+    assert_false(tf_names_find(&t, name[0], W, "n0", &k));
+    assert_false(tf_names_find(&t, name[0], W, "n1400004", &k));
+    assert_false(tf_names_find(&t, name[0], W, "", &k));
+    tf_names_free(&t);
+    assert_false(tf_names_find(&t, name[0], W, name[0], &k));
+    free(name);
+    free(h);
+    free(left_out);
+}
+
+/* The mass that link i of test_large_duplicates joins to mass i. */
+static size_t other_end(size_t i, size_t n)
+{
+    size_t b = (i * 7919 + 13) % n;
+
+    return b == i ? (b + 1) % n : b;
+}
+
+/* Duplicates far apart in a large file are named with both lines, and
+ * links resolve to the right masses, whether these come before them (half
+ * of them, resolved at once) or after (resolved at the end). */
+static void test_large_duplicates(void **state)
+{
+    size_t n = 100000, cap = 48 * (2 * n + 4), len = 0, i;
+    char *text = malloc(cap), err[TF_ERRLEN];
+    tf_model *m;
+
+    (void)state;
+    assert_non_null(text);
+    for (i = 0; i < n / 2; i++)
+        len += (size_t)snprintf(text + len, cap - len, "mass q%zu %zu\n", i, i + 1);
+    for (i = 1; i < n; i++)
+        len += (size_t)snprintf(text + len, cap - len, "link s%zu q%zu q%zu 1 0\n", i, i,
+                                other_end(i, n));
+    for (i = n / 2; i < n; i++)
+        len += (size_t)snprintf(text + len, cap - len, "mass q%zu %zu\n", i, i + 1);
+    len += (size_t)snprintf(text + len, cap - len, "force q5\n");
+    assert_int_equal(tf_model_parse(text, len, "big.model", &m, err), TF_OK);
+    for (i = 1; i < n; i++) {
+        assert_int_equal(m->link[i - 1].a, i);
+        assert_int_equal(m->link[i - 1].b, other_end(i, n));
+    }
+    assert_int_equal(m->force, 5);
+    tf_model_free(m);
+    snprintf(text + len, cap - len, "mass q77777 1\n");
+    assert_int_equal(tf_model_parse(text, strlen(text), "big.model", &m, err), TF_EINPUT);
+    assert_string_equal(err, "big.model:200001: duplicate mass 'q77777' (first at line 177777)");
+    snprintf(text + len, cap - len, "link s4242 q1 q2 1 1\n");
+    assert_int_equal(tf_model_parse(text, strlen(text), "big.model", &m, err), TF_EINPUT);
+    assert_string_equal(err, "big.model:200001: duplicate link 's4242' (first at line 54242)");
+    free(text);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -508,6 +616,7 @@ int main(void)
         cmocka_unit_test(test_topology),      cmocka_unit_test(test_set),
         cmocka_unit_test(test_editor_files),  cmocka_unit_test(test_read_stdin),
         cmocka_unit_test(test_read_as_parse), cmocka_unit_test(test_read_limit),
+        cmocka_unit_test(test_name_index),    cmocka_unit_test(test_large_duplicates),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);
