@@ -28,9 +28,9 @@ awk 'BEGIN { for (i = 0; i <= 1000; i++) printf "mass m%d 1.5\n", i;
              print "link g m0 ground 100 1";
              for (i = 1; i <= 1000; i++) printf "link l%d m%d m%d 10 1\n", i, i - 1, i;
              print "force m0" }' >"$tmp/masses.model"
-refused "1001 masses: the dense limit of 1000" \
+refused "1001 masses: the dense limit of 1000 (--poles)" \
     "masses.model' has 1001 masses; the dense state space (poles, zeros, modes, time responses, the Hessenberg response) is limited to 1000 masses" \
-    --model "$tmp/masses.model"
+    --model "$tmp/masses.model" --poles
 awk 'BEGIN { printf "mass a 1 #"; for (i = 0; i < 4100; i++) printf "x"; print ""; print "force a" }' \
     >"$tmp/line.model"
 refused "a line above 4096 bytes" "line.model:1: line longer than 4096 bytes" --model "$tmp/line.model"

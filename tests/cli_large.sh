@@ -36,8 +36,8 @@ awk 'BEGIN { n = 20000; srand(7);
 # The count in the message is the parsed model's: the file was read whole.
 refused "a 20,000-mass chain parses; --poles names the dense limit" \
     "model '$tmp/chain.model' has 20000 masses; $dense" --model "$tmp/chain.model" --poles
-refused "--bode on it too (until the sparse path answers large models)" \
-    "model 'stdin' has 20000 masses; $dense" --model - --bode <"$tmp/chain.model"
+refused "--peaks on it too (only --bode has a sparse path)" \
+    "model 'stdin' has 20000 masses; $dense" --model - --peaks <"$tmp/chain.model"
 cp "$tmp/chain.model" "$tmp/dup.model"
 echo "link l17 m3 m4 1 1" >>"$tmp/dup.model"
 refused "a duplicate link at the end of it names both lines" \

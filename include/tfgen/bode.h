@@ -22,10 +22,13 @@ typedef struct {
 
 /* Where the responses come from. */
 typedef enum {
-    TF_BODE_FAST, /* the factored form where it is verified on the range, else
-                     the Hessenberg solve (fastresp.h); long grids on two threads */
-    TF_BODE_HESS  /* always the Hessenberg solve (freqresp.h), the phase put on
+    TF_BODE_FAST,  /* the factored form where it is verified on the range, else
+                      the Hessenberg solve (fastresp.h); long grids on two threads */
+    TF_BODE_HESS,  /* always the Hessenberg solve (freqresp.h), the phase put on
                      the branch of the factored form's continuous phase */
+    TF_BODE_SPARSE /* the sparse second-order solve (sparse.h), for models too
+                      large for a dense state space: no factored form, so the
+                      phase is unwrapped along the grid (tf_bode_anchored 0) */
 } tf_bode_path;
 
 /* A workspace for one state space, one quantity and one path.  It holds no
@@ -47,6 +50,15 @@ int tf_bode_alloc(const tf_ss *ss, tf_quantity q, double wmin, double wmax, tf_b
                   const char *const *names, tf_bode **out, char *err);
 
 /* Frees a workspace; NULL is a no-op. */
+/*
+ * The same engine on the sparse second-order solve (TF_BODE_SPARSE) of
+ * model m's force input and its outputs out[0..p): no state space is built,
+ * so it serves models beyond the dense limit.  Each frequency is certified
+ * by the solve's error bound or refused (sparse.h).  Free with tf_bode_free.
+ */
+int tf_bode_alloc_sparse(const tf_model *m, const size_t *out, size_t p, tf_quantity q,
+                         const char *const *names, tf_bode **b, char *err);
+
 void tf_bode_free(tf_bode *b);
 
 /* 1 when the phase is anchored at the low-frequency asymptote by a

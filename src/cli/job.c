@@ -221,6 +221,11 @@ int cli_load_job(const struct opts *o, struct job *j, char *err)
             room)
             strcpy(src + sizeof j->model->source - 4, "...");
     }
+    /* A model beyond the dense limit has no state space: the Bode table
+     * is then the sparse solve's, and every other report refuses it with
+     * the dense limit's message. */
+    if (o->report == R_BODE && j->model->n_mass > TF_DENSE_MAX_MASSES)
+        return TF_OK;
     return tf_ss_build(j->model, j->out, j->p, &j->ss, err);
 }
 

@@ -53,6 +53,7 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
     const char **outs = malloc(p * sizeof *outs);
     tf_bode *bd = NULL;
     tf_table *t = NULL;
+    const char *anchor;
     int rc;
 
     if (!f || !w || !table || !cols || !names || !outs) {
@@ -70,8 +71,10 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
     /* The factored form, checked against the Hessenberg solve on the grid's
      * range, gives the response and the continuous reference phase; without
      * it the phase is unwrapped point to point. */
-    if ((rc = tf_bode_alloc(j->ss, o->quantity, w[0], w[nf - 1], TF_BODE_FAST, outs, &bd, err)) !=
-        TF_OK)
+    rc = j->ss != NULL
+             ? tf_bode_alloc(j->ss, o->quantity, w[0], w[nf - 1], TF_BODE_FAST, outs, &bd, err)
+             : tf_bode_alloc_sparse(j->model, j->out, p, o->quantity, outs, &bd, err);
+    if (rc != TF_OK)
         goto done;
     if (!tf_bode_anchored(bd))
         fprintf(stderr, "tfgen: note: %s; phase unwrapped from the lowest frequency\n",
@@ -92,16 +95,16 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
     tf_table_note(t, "model %s; force at '%s'; %s response to the force, in %s", j->model->source,
                   j->model->mass[j->model->force].name, tf_quantity_name(o->quantity),
                   tf_quantity_per_force(o->quantity));
+    anchor = tf_bode_anchored(bd) ? "anchored at the low-frequency asymptote"
+                                  : "from its principal value at the lowest frequency";
     if (nf == 1) /* the grid is fmax alone */
-        tf_table_note(t,
-                      "1 frequency at %g Hz; gain in dB, phase in degrees (anchored at the "
-                      "low-frequency asymptote)",
-                      o->grid.fmax_hz);
+        tf_table_note(t, "1 frequency at %g Hz; gain in dB, phase in degrees (%s)", o->grid.fmax_hz,
+                      anchor);
     else
         tf_table_note(t,
                       "%zu frequencies from %g Hz to %g Hz, log-spaced; gain in dB, phase in "
-                      "degrees (unwrapped, anchored at the low-frequency asymptote)",
-                      nf, o->grid.fmin_hz, o->grid.fmax_hz);
+                      "degrees (unwrapped, %s)",
+                      nf, o->grid.fmin_hz, o->grid.fmax_hz, anchor);
     tf_table_note(t, "%s", tf_bode_note(bd));
     rc = tf_table_numeric_rows(t, table, nf, err);
     rc = tf_table_close(t, rc, err);

@@ -2,6 +2,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "tfgen/bode.h"
 #include "tfgen/fastresp.h"
+#include "tfgen/sparse.h"
 #include "tfgen/status.h"
 #include "tfgen/zpk.h"
 
@@ -23,6 +24,7 @@ struct tf_bode {
     tf_fastresp *fast; /* TF_BODE_FAST */
     tf_freqresp *hess; /* TF_BODE_HESS */
     tf_zpk *zpk;       /* TF_BODE_HESS: the continuous phase of the quantity */
+    tf_sparse *sparse; /* TF_BODE_SPARSE */
     char note[TF_ERRLEN];
 };
 
@@ -57,6 +59,30 @@ int tf_bode_alloc(const tf_ss *ss, tf_quantity q, double wmin, double wmax, tf_b
     return TF_OK;
 }
 
+int tf_bode_alloc_sparse(const tf_model *m, const size_t *out, size_t p, tf_quantity q,
+                         const char *const *names, tf_bode **b, char *err)
+{
+    tf_bode *e = calloc(1, sizeof *e);
+    int rc;
+
+    *b = NULL;
+    if (e == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    e->path = TF_BODE_SPARSE;
+    e->q = q;
+    e->p = p;
+    e->names = names;
+    snprintf(e->note, sizeof e->note,
+             "sparse second-order solve (KLU) at every frequency, each certified by its error "
+             "bound");
+    if ((rc = tf_sparse_alloc(m, out, p, &e->sparse, err)) != TF_OK) {
+        tf_bode_free(e);
+        return rc;
+    }
+    *b = e;
+    return TF_OK;
+}
+
 void tf_bode_free(tf_bode *b)
 {
     if (b == NULL)
@@ -64,12 +90,13 @@ void tf_bode_free(tf_bode *b)
     tf_fastresp_free(b->fast);
     tf_freqresp_free(b->hess);
     tf_zpk_free(b->zpk);
+    tf_sparse_free(b->sparse);
     free(b);
 }
 
 int tf_bode_anchored(const tf_bode *b)
 {
-    return b->path == TF_BODE_HESS || tf_fastresp_has_phase(b->fast);
+    return b->path == TF_BODE_HESS || (b->path == TF_BODE_FAST && tf_fastresp_has_phase(b->fast));
 }
 
 const char *tf_bode_note(const tf_bode *b)
@@ -100,6 +127,8 @@ static int chunk_source(tf_bode *b, const double *w, size_t n, double complex *h
     size_t r, k, p = b->p;
     int rc;
 
+    if (b->path == TF_BODE_SPARSE)
+        return tf_sparse_sweep(b->sparse, w, n, h, err);
     if (b->path == TF_BODE_HESS) {
         if ((rc = tf_freqresp_sweep(b->hess, w, n, h, err)) != TF_OK)
             return rc;
