@@ -20,11 +20,11 @@
 #include "tfgen/status.h"
 
 #include "tfgen/graph.h"
-#include "tfgen/graph.h"
 #include "tfgen/model.h"
 #include "tfgen/series.h"
 
 #include "tfgen/lti.h"
+#include "tfgen/quantity.h"
 #include "tfgen/ss.h"
 #include "tfgen/weighting.h"
 
@@ -39,9 +39,7 @@
 #include "tfgen/paper.h"
 #include "tfgen/peaks.h"
 #include "tfgen/poly.h"
-#include "tfgen/polyfmt.h"
 #include "tfgen/printed.h"
-#include "tfgen/quantity.h"
 #include "tfgen/response.h"
 #include "tfgen/sparse.h"
 #include "tfgen/spectrum.h"
@@ -50,13 +48,14 @@
 #include "tfgen/zpk.h"
 
 #include "tfgen/equations.h"
-#include "tfgen/outfile.h"
-#include "tfgen/report.h"
 #include "tfgen/modesreport.h"
+#include "tfgen/outfile.h"
 #include "tfgen/peaksreport.h"
+#include "tfgen/polyfmt.h"
 #include "tfgen/printedreport.h"
-#include "tfgen/sweepreport.h"
+#include "tfgen/report.h"
 #include "tfgen/responsereport.h"
+#include "tfgen/sweepreport.h"
 #include "tfgen/tfreport.h"
 #include "tfgen/timereport.h"
 

@@ -5,6 +5,7 @@
 #include <complex.h>
 #include <stddef.h>
 
+#include "tfgen/quantity.h"
 #include "tfgen/ss.h"
 
 /* How a response is evaluated at one frequency. */
@@ -14,8 +15,6 @@ typedef enum {
     TF_FREQ_LU    /* dense complex LU per frequency (LAPACKE_zgesv): the test oracle */
 } tf_freq_method;
 
-/* Which derivative of the displacement an output reports: jw and -w^2 times it. */
-typedef enum { TF_DISP, TF_VEL, TF_ACC } tf_quantity;
 
 /* The grid's largest size: --points beyond it is refused, not allocated. */
 #define TF_MAX_POINTS 100000000u

@@ -2,7 +2,8 @@
 #ifndef TFGEN_QUANTITY_H
 #define TFGEN_QUANTITY_H
 
-#include "tfgen/freqresp.h"
+/* Which derivative of the displacement an output reports: jw and -w^2 times it. */
+typedef enum { TF_DISP, TF_VEL, TF_ACC } tf_quantity;
 
 /* The short name, as column suffixes and the command line spell it:
  * "disp", "vel", "acc". */
