@@ -522,7 +522,10 @@ int tf_studyplot_responses(const char *dir, const tf_model *m, const tf_response
         for (c = 0; c < cnt; c++)
             names[c] = vc[c0 + c].kind == TF_RESP_TRANSMISSIBILITY ? vc[c0 + c].target
                                                                    : legends[vc[c0 + c].kind];
-        snprintf(base, sizeof base, "response_%s", tf_response_stem(vc[c0].kind));
+        /* A function's columns carry its stem; the transmissibilities'
+         * name their targets too, and share one figure. */
+        snprintf(base, sizeof base, "response_%s",
+                 vc[c0].kind == TF_RESP_TRANSMISSIBILITY ? "transmissibility" : vc[c0].stem);
         snprintf(title, sizeof title, "%s, force at mass %s", titles[vc[c0].kind],
                  m->mass[m->force].name);
         sc.base = base;

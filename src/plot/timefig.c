@@ -1,7 +1,7 @@
 /* timefig.c: gnuplot scripts and data for the impulse and sine responses and the mode shapes. */
 #define _POSIX_C_SOURCE 200809L
 #include "tfgen/timefig.h"
-#include "tfgen/freqresp.h"
+#include "tfgen/quantity.h"
 #include "tfgen/gpscript.h"
 #include "tfgen/status.h"
 
