@@ -500,7 +500,7 @@ int tf_studyplot_responses(const char *dir, const tf_model *m, const tf_response
         size_t cnt = 1, c;
         double *mag, *phase;
         const char **names;
-        char base[64], title[256];
+        char base[TF_NAMELEN + 48], title[256];
         tf_studyplot_curves sc;
 
         while (c0 + cnt < nval && vc[c0 + cnt].kind == vc[c0].kind)
