@@ -140,36 +140,13 @@ static int finite_range(const double *v, size_t n, double *lo, double *hi)
     return any;
 }
 
-int tf_studyplot_response(const char *dir, const char *source, const tf_studyplot_curves *c,
-                          char *err)
+/* Writes the data of the response figure: index 0 the curves (freq_hz,
+ * then mag and phase per curve), index 1 the peaks (f_hz, mag, curve
+ * number). */
+static void response_data(FILE *dat, const tf_studyplot_curves *c)
 {
-    tf_gpfiles *fs = NULL;
-    FILE *gp, *dat;
-    size_t i, k, q, npk = 0, nl = 0, maxlen, *order = NULL;
-    double mlo = 0.0, mhi = 0.0, plo = 0.0, phi = 0.0, a, b, step, top, cw, lh, span;
-    tf_gp_tag *tag = NULL;
-    int rc;
+    size_t i, k, q;
 
-    for (k = 0; k < c->nval; k++)
-        npk += c->npeak[k];
-    if (c->nf == 0 || c->nval == 0 || !finite_range(c->mag, c->nf * c->nval, &mlo, &mhi) ||
-        !finite_range(c->phase, c->nf * c->nval, &plo, &phi) || (c->log_mag && !(mlo > 0.0)))
-        return tf_status_set(err, TF_ENODATA, "%s: no value to draw, no %s.gp written to %s",
-                             c->title, c->base, dir);
-    tag = malloc((npk ? npk : 1) * sizeof *tag);
-    order = malloc((npk ? npk : 1) * sizeof *order);
-    if (tag == NULL || order == NULL) {
-        free(tag);
-        free(order);
-        return tf_status_set(err, TF_ENOMEM, "out of memory");
-    }
-    if ((rc = open_pair(dir, c->base, &fs, &gp, &dat, err)) != TF_OK) {
-        free(tag);
-        free(order);
-        return rc;
-    }
-    /* Data: index 0 the curves (freq_hz, then mag and phase per curve),
-     * index 1 the peaks (f_hz, mag, curve number). */
     fprintf(dat, "# %s: freq_hz", c->base);
     for (k = 0; k < c->nval; k++) {
         fputc(' ', dat);
@@ -198,6 +175,114 @@ int tf_studyplot_response(const char *dir, const char *source, const tf_studyplo
             fprintf(dat, " %zu\n", k + 1);
         }
     fprintf(dat, "NaN NaN 0\n"); /* keeps index 1 non-empty when there is no peak */
+}
+
+/* The magnitude axis [*a, *b] with tic step *step from the values' range
+ * [mlo, mhi]: whole decades on a log axis, from 0 for a magnitude. */
+static void magnitude_axis(const tf_studyplot_curves *c, double mlo, double mhi, double *a,
+                           double *b, double *step)
+{
+    if (c->log_mag) {
+        *a = pow(10.0, floor(log10(mlo)));
+        *b = pow(10.0, ceil(log10(mhi)));
+        if (!(*b > *a))
+            *b = 10.0 * *a;
+        *step = 10.0;
+    } else {
+        tf_gp_axis(mlo < 0.0 ? mlo : 0.0, mhi, 0, a, b, step);
+        if (mlo >= 0.0 && *a < 0.0)
+            *a = 0.0; /* a magnitude: the axis starts at 0 */
+    }
+}
+
+/* Fills tag[] with the peaks of every curve, in curve order; returns how
+ * many. */
+static size_t peak_tags(const tf_studyplot_curves *c, tf_gp_tag *tag)
+{
+    size_t k, q, nl;
+
+    for (k = 0, nl = 0; k < c->nval; k++)
+        for (q = 0; q < c->npeak[k]; q++, nl++) {
+            tag[nl].px = c->peak[k][q].omega / (2.0 * M_PI);
+            tag[nl].py = pow(10.0, c->peak[k][q].mag_db / 20.0);
+            tag[nl].curve = k;
+            tag[nl].drop = 0;
+        }
+    return nl;
+}
+
+/* Places the peak labels (tf_gp_tags_place), raising the axis top *b by
+ * one step while that stays within TF_GP_TAG_ROOM of the span, else
+ * dropping labels, until they are inside. */
+static void fit_tags(const tf_studyplot_curves *c, tf_gp_tag *tag, size_t nl, size_t *order,
+                     double a, double *b, double step, double cw, double lh)
+{
+    double span = c->log_mag ? log(*b / a) : *b - a;
+    size_t i;
+
+    for (;;) {
+        double lf0 = log(c->f[0]), lf1 = log(c->f[c->nf - 1]),
+               nb = c->log_mag ? *b * 10.0 : *b + step;
+
+        for (i = 0; i < nl; i++) {
+            tag[i].x = lf1 > lf0 ? (log(tag[i].px) - lf0) / (lf1 - lf0) : 0.5;
+            tag[i].y = c->log_mag ? log(tag[i].py / a) / log(*b / a) : (tag[i].py - a) / (*b - a);
+        }
+        if (tf_gp_tags_place(tag, nl, order, "Hz", 1.2 * cw, 0.9 * lh, cw, lh) <= 0.99)
+            break;
+        if ((c->log_mag ? log(nb / a) : nb - a) <= TF_GP_TAG_ROOM * span)
+            *b = nb;
+        else if (!tf_gp_tags_drop(tag, nl))
+            break;
+    }
+}
+
+/* Writes the plot command of the magnitude panel: one line per curve, then
+ * the peaks' points when there are any. */
+static void magnitude_plot(FILE *gp, const tf_studyplot_curves *c, size_t npk)
+{
+    size_t k;
+
+    fprintf(gp, "plot ");
+    for (k = 0; k < c->nval; k++) {
+        fprintf(gp, "%sbase.\".dat\" index 0 using 1:%zu with lines lw 2 lc rgb \"%s\" title \"",
+                k ? ", \\\n     " : "", 2 + 2 * k, tf_gp_colour(k));
+        tf_gp_text(gp, c->name[k]);
+        fprintf(gp, "\"");
+    }
+    if (npk)
+        fprintf(gp, ", \\\n     base.\".dat\" index 1 using 1:2 with points pt 6 ps 1.6 lw 1.5 "
+                    "lc rgb \"black\" title \"resonance peak\"");
+    fprintf(gp, "\nunset label\nunset arrow\n%s\n# Phase, below, on the same frequency axis.\n",
+            c->log_mag ? "unset logscale y" : "");
+}
+
+/* Writes the phase panel, below, over the phases' range [plo, phi]. */
+static void phase_panel(FILE *gp, const tf_studyplot_curves *c, double plo, double phi)
+{
+    double a, b, step;
+    size_t k;
+
+    lower_panel(gp);
+    tf_gp_axis(plo, phi, 1, &a, &b, &step);
+    fprintf(gp,
+            "set format x \"10^{%%T}\"\nset xlabel \"Frequency (Hz)\"\nset ylabel \"Phase (deg)\"\n"
+            "set yrange [%.17g:%.17g]\nset ytics %.17g\nplot ",
+            a + 0.0, b + 0.0, step);
+    for (k = 0; k < c->nval; k++)
+        fprintf(gp, "%sbase.\".dat\" index 0 using 1:%zu with lines lw 2 lc rgb \"%s\" notitle",
+                k ? ", \\\n     " : "", 3 + 2 * k, tf_gp_colour(k));
+    fprintf(gp, "\nunset multiplot\n");
+}
+
+/* Writes the response figure's script: the magnitude panel with its peak
+ * labels above, the phase panel below; npk peaks, tag and order sized for
+ * them. */
+static void response_script(FILE *gp, const char *source, const tf_studyplot_curves *c, size_t npk,
+                            const double range[4], tf_gp_tag *tag, size_t *order)
+{
+    size_t k, nl, maxlen;
+    double a, b, step, top, cw, lh;
 
     script_head(gp, c->base, c->title, source, "--response --plot", c->title, 1);
     fprintf(gp, "set xrange [");
@@ -217,66 +302,49 @@ int tf_studyplot_response(const char *dir, const char *source, const tf_studyplo
      * the range grows until they are inside. */
     cw = TF_GP_CHAR_W * (PLOT_FONT - 2) / ((PLOT_RIGHT - PLOT_LEFT) * PLOT_W);
     lh = TF_GP_LINE_H * (PLOT_FONT - 2) / ((top - PLOT_SPLIT) * PLOT_H);
-    if (c->log_mag) {
-        a = pow(10.0, floor(log10(mlo)));
-        b = pow(10.0, ceil(log10(mhi)));
-        if (!(b > a))
-            b = 10.0 * a;
-        step = 10.0;
-    } else {
-        tf_gp_axis(mlo < 0.0 ? mlo : 0.0, mhi, 0, &a, &b, &step);
-        if (mlo >= 0.0 && a < 0.0)
-            a = 0.0; /* a magnitude: the axis starts at 0 */
-    }
-    for (k = 0, nl = 0; k < c->nval; k++)
-        for (q = 0; q < c->npeak[k]; q++, nl++) {
-            tag[nl].px = c->peak[k][q].omega / (2.0 * M_PI);
-            tag[nl].py = pow(10.0, c->peak[k][q].mag_db / 20.0);
-            tag[nl].curve = k;
-            tag[nl].drop = 0;
-        }
-    span = c->log_mag ? log(b / a) : b - a;
-    for (;;) {
-        double lf0 = log(c->f[0]), lf1 = log(c->f[c->nf - 1]),
-               nb = c->log_mag ? b * 10.0 : b + step;
-
-        for (i = 0; i < nl; i++) {
-            tag[i].x = lf1 > lf0 ? (log(tag[i].px) - lf0) / (lf1 - lf0) : 0.5;
-            tag[i].y = c->log_mag ? log(tag[i].py / a) / log(b / a) : (tag[i].py - a) / (b - a);
-        }
-        if (tf_gp_tags_place(tag, nl, order, "Hz", 1.2 * cw, 0.9 * lh, cw, lh) <= 0.99)
-            break;
-        if ((c->log_mag ? log(nb / a) : nb - a) <= TF_GP_TAG_ROOM * span)
-            b = nb;
-        else if (!tf_gp_tags_drop(tag, nl))
-            break;
-    }
+    magnitude_axis(c, range[0], range[1], &a, &b, &step);
+    nl = peak_tags(c, tag);
+    fit_tags(c, tag, nl, order, a, &b, step, cw, lh);
     fprintf(gp, "%sset yrange [%.17g:%.17g]\n", c->log_mag ? "set logscale y 10\n" : "", a, b);
     if (!c->log_mag)
         fprintf(gp, "set ytics %.17g\n", step);
     tf_gp_tags_write(gp, tag, nl, cw, "");
-    fprintf(gp, "plot ");
-    for (k = 0; k < c->nval; k++) {
-        fprintf(gp, "%sbase.\".dat\" index 0 using 1:%zu with lines lw 2 lc rgb \"%s\" title \"",
-                k ? ", \\\n     " : "", 2 + 2 * k, tf_gp_colour(k));
-        tf_gp_text(gp, c->name[k]);
-        fprintf(gp, "\"");
-    }
-    if (npk)
-        fprintf(gp, ", \\\n     base.\".dat\" index 1 using 1:2 with points pt 6 ps 1.6 lw 1.5 "
-                    "lc rgb \"black\" title \"resonance peak\"");
-    fprintf(gp, "\nunset label\nunset arrow\n%s\n# Phase, below, on the same frequency axis.\n",
-            c->log_mag ? "unset logscale y" : "");
-    lower_panel(gp);
-    tf_gp_axis(plo, phi, 1, &a, &b, &step);
-    fprintf(gp,
-            "set format x \"10^{%%T}\"\nset xlabel \"Frequency (Hz)\"\nset ylabel \"Phase (deg)\"\n"
-            "set yrange [%.17g:%.17g]\nset ytics %.17g\nplot ",
-            a + 0.0, b + 0.0, step);
+    magnitude_plot(gp, c, npk);
+    phase_panel(gp, c, range[2], range[3]);
+}
+
+int tf_studyplot_response(const char *dir, const char *source, const tf_studyplot_curves *c,
+                          char *err)
+{
+    tf_gpfiles *fs = NULL;
+    FILE *gp, *dat;
+    size_t k, npk = 0, *order = NULL;
+    double range[4] = {0.0, 0.0, 0.0, 0.0}; /* magnitudes' low, high; phases' low, high */
+    tf_gp_tag *tag = NULL;
+    int rc;
+
     for (k = 0; k < c->nval; k++)
-        fprintf(gp, "%sbase.\".dat\" index 0 using 1:%zu with lines lw 2 lc rgb \"%s\" notitle",
-                k ? ", \\\n     " : "", 3 + 2 * k, tf_gp_colour(k));
-    fprintf(gp, "\nunset multiplot\n");
+        npk += c->npeak[k];
+    if (c->nf == 0 || c->nval == 0 ||
+        !finite_range(c->mag, c->nf * c->nval, &range[0], &range[1]) ||
+        !finite_range(c->phase, c->nf * c->nval, &range[2], &range[3]) ||
+        (c->log_mag && !(range[0] > 0.0)))
+        return tf_status_set(err, TF_ENODATA, "%s: no value to draw, no %s.gp written to %s",
+                             c->title, c->base, dir);
+    tag = malloc((npk ? npk : 1) * sizeof *tag);
+    order = malloc((npk ? npk : 1) * sizeof *order);
+    if (tag == NULL || order == NULL) {
+        free(tag);
+        free(order);
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    }
+    if ((rc = open_pair(dir, c->base, &fs, &gp, &dat, err)) != TF_OK) {
+        free(tag);
+        free(order);
+        return rc;
+    }
+    response_data(dat, c);
+    response_script(gp, source, c, npk, range, tag, order);
     free(tag);
     free(order);
     return close_pair(
@@ -351,43 +419,36 @@ static void log_tics(FILE *fp, double x0, double x1)
     fprintf(fp, ")\nset mxtics 10\n");
 }
 
-int tf_studyplot_sweep(const char *dir, const tf_model *m, const char *const *names, size_t p,
-                       const tf_sweep_opts *o, const tf_sweep_row *row, size_t nrow, char *err)
+/* Counts the rows of each output into rows[0..p) and the largest peak
+ * number into *maxpeak; *ndrawn outputs have a row, the longest of their
+ * names *maxlen characters. */
+static void sweep_counts(const char *const *names, size_t p, const tf_sweep_row *row, size_t nrow,
+                         size_t *rows, size_t *maxpeak, size_t *ndrawn, size_t *maxlen)
 {
-    tf_gpfiles *fs = NULL;
-    FILE *gp, *dat;
-    size_t k, j, i, maxpeak = 0, maxlen = 0, ndrawn = 0, *rows = NULL;
-    double x0 = o->spec.from, x1 = o->spec.to;
-    char what[512], words[512], title[600];
-    const char *qw = tf_quantity_word(o->quantity);
-    int rc, pass;
+    size_t i, k;
 
-    /* Nothing to draw: no file, and the caller says why. */
-    if (nrow == 0)
-        return tf_status_set(err, TF_ENODATA,
-                             "no output has a peak of its %s gain in range at any value: "
-                             "nothing to draw, no sweep.gp written to %s",
-                             qw, dir);
-    if ((rows = calloc(p, sizeof *rows)) == NULL)
-        return tf_status_set(err, TF_ENOMEM, "out of memory");
     for (i = 0; i < nrow; i++) {
-        if (row[i].peak > maxpeak)
-            maxpeak = row[i].peak;
+        if (row[i].peak > *maxpeak)
+            *maxpeak = row[i].peak;
         if (row[i].output < p)
             rows[row[i].output]++;
     }
     for (k = 0; k < p; k++)
         if (rows[k]) {
-            ndrawn++;
-            if (tf_gp_textlen(names[k]) > maxlen)
-                maxlen = tf_gp_textlen(names[k]);
+            (*ndrawn)++;
+            if (tf_gp_textlen(names[k]) > *maxlen)
+                *maxlen = tf_gp_textlen(names[k]);
         }
-    if ((rc = open_pair(dir, "sweep", &fs, &gp, &dat, err)) != TF_OK) {
-        free(rows);
-        return rc;
-    }
-    /* Data: one index per output; within it one block per peak number
-     * (value, f_hz, mag_db), so that gnuplot joins a peak across values. */
+}
+
+/* Writes the sweep's data: one index per output; within it one block per
+ * peak number (value, f_hz, mag_db), so that gnuplot joins a peak across
+ * values. */
+static void sweep_data(FILE *dat, const char *const *names, size_t p, const tf_sweep_row *row,
+                       size_t nrow, size_t maxpeak, const size_t *rows)
+{
+    size_t i, j, k;
+
     for (k = 0; k < p; k++) {
         fprintf(dat, "%s# output %s: value f_hz mag_db, one block per peak number\n",
                 k ? "\n\n" : "", names[k]);
@@ -411,40 +472,41 @@ int tf_studyplot_sweep(const char *dir, const tf_model *m, const char *const *na
         if (rows[k] == 0)
             fprintf(dat, "NaN NaN NaN\n"); /* an output without peaks keeps its index */
     }
-    snprintf(what, sizeof what, "resonance peaks against %s (%s spacing)", o->spec.name,
-             o->spec.log ? "log" : "linear");
-    parameter_words(words, sizeof words, m, o->spec.name, 0);
-    snprintf(title, sizeof title, "Resonance peaks of the %s gain against the %s", qw, words);
-    script_head(gp, "sweep", what, m->source, "--sweep --plot", title, o->spec.log);
+}
+
+/* The x range [*x0, *x1] of the sweep figure: the values' ends with
+ * SWEEP_AIR beyond them, and a range around a single value. */
+static void sweep_xrange(const tf_sweep_opts *o, double *x0, double *x1)
+{
     /* The values' ends, exactly; one value gets a range around it. */
-    if (!(x1 > x0)) {
-        x0 = o->spec.log ? x0 / 1.25 : x0 - (x0 != 0.0 ? 0.1 * fabs(x0) : 1.0);
-        x1 = o->spec.log ? x1 * 1.25 : x1 + (x1 != 0.0 ? 0.1 * fabs(x1) : 1.0);
+    if (!(*x1 > *x0)) {
+        *x0 = o->spec.log ? *x0 / 1.25 : *x0 - (*x0 != 0.0 ? 0.1 * fabs(*x0) : 1.0);
+        *x1 = o->spec.log ? *x1 * 1.25 : *x1 + (*x1 != 0.0 ? 0.1 * fabs(*x1) : 1.0);
     }
     /* A little air beyond the first and last values, so that their points
      * are not cut by the frame. */
     if (o->spec.log) {
-        double r = pow(x1 / x0, SWEEP_AIR);
+        double r = pow(*x1 / *x0, SWEEP_AIR);
 
-        x0 /= r;
-        x1 *= r;
+        *x0 /= r;
+        *x1 *= r;
     } else {
-        double d = SWEEP_AIR * (x1 - x0);
+        double d = SWEEP_AIR * (*x1 - *x0);
 
-        x0 -= d;
-        x1 += d;
+        *x0 -= d;
+        *x1 += d;
     }
-    fprintf(gp, "set xrange [");
-    tf_gp_num(gp, x0);
-    fputc(':', gp);
-    tf_gp_num(gp, x1);
-    fprintf(gp, "]\nset offsets 0, 0, graph 0.05, graph 0.05\n");
-    if (o->spec.log)
-        log_tics(gp, x0, x1);
-    fprintf(gp, "set xtics format \"%%g\"\n\n# Peak frequencies, above; the legend above them, "
-                "outside the data.\nset format x \"\"\nunset xlabel\n"
-                "set ylabel \"Peak frequency (Hz)\"\n");
-    upper_panel(gp, ndrawn, maxlen);
+}
+
+/* Writes the two panels' plot commands: peak frequencies (pass 0) and, below
+ * them, peak gains (pass 1), one line per output that has a row. */
+static void sweep_panels(FILE *gp, const tf_model *m, const char *const *names, size_t p,
+                         const tf_sweep_opts *o, const size_t *rows)
+{
+    char words[512];
+    size_t k;
+    int pass;
+
     for (pass = 0; pass < 2; pass++) {
         size_t drawn = 0;
 
@@ -471,6 +533,51 @@ int tf_studyplot_sweep(const char *dir, const tf_model *m, const char *const *na
         }
         fputc('\n', gp);
     }
+}
+
+int tf_studyplot_sweep(const char *dir, const tf_model *m, const char *const *names, size_t p,
+                       const tf_sweep_opts *o, const tf_sweep_row *row, size_t nrow, char *err)
+{
+    tf_gpfiles *fs = NULL;
+    FILE *gp, *dat;
+    size_t maxpeak = 0, maxlen = 0, ndrawn = 0, *rows = NULL;
+    double x0 = o->spec.from, x1 = o->spec.to;
+    char what[512], words[512], title[600];
+    const char *qw = tf_quantity_word(o->quantity);
+    int rc;
+
+    /* Nothing to draw: no file, and the caller says why. */
+    if (nrow == 0)
+        return tf_status_set(err, TF_ENODATA,
+                             "no output has a peak of its %s gain in range at any value: "
+                             "nothing to draw, no sweep.gp written to %s",
+                             qw, dir);
+    if ((rows = calloc(p, sizeof *rows)) == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    sweep_counts(names, p, row, nrow, rows, &maxpeak, &ndrawn, &maxlen);
+    if ((rc = open_pair(dir, "sweep", &fs, &gp, &dat, err)) != TF_OK) {
+        free(rows);
+        return rc;
+    }
+    sweep_data(dat, names, p, row, nrow, maxpeak, rows);
+    snprintf(what, sizeof what, "resonance peaks against %s (%s spacing)", o->spec.name,
+             o->spec.log ? "log" : "linear");
+    parameter_words(words, sizeof words, m, o->spec.name, 0);
+    snprintf(title, sizeof title, "Resonance peaks of the %s gain against the %s", qw, words);
+    script_head(gp, "sweep", what, m->source, "--sweep --plot", title, o->spec.log);
+    sweep_xrange(o, &x0, &x1);
+    fprintf(gp, "set xrange [");
+    tf_gp_num(gp, x0);
+    fputc(':', gp);
+    tf_gp_num(gp, x1);
+    fprintf(gp, "]\nset offsets 0, 0, graph 0.05, graph 0.05\n");
+    if (o->spec.log)
+        log_tics(gp, x0, x1);
+    fprintf(gp, "set xtics format \"%%g\"\n\n# Peak frequencies, above; the legend above them, "
+                "outside the data.\nset format x \"\"\nunset xlabel\n"
+                "set ylabel \"Peak frequency (Hz)\"\n");
+    upper_panel(gp, ndrawn, maxlen);
+    sweep_panels(gp, m, names, p, o, rows);
     fprintf(gp, "unset multiplot\n");
     free(rows);
     return close_pair(
