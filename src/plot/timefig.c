@@ -97,12 +97,137 @@ static int write_data(tf_gpfiles *fs, const tf_model *m, const tf_timefig_data *
     return TF_OK;
 }
 
+/* The name of output k's figure into base and what it shows into what, for
+ * input `sine` and quantity q; returns the paper's figure number (0 when not
+ * the paper's model). */
+static int time_names(const tf_model *m, const tf_timefig_data *d, int sine, size_t k,
+                      tf_quantity q, char *base, size_t nbase, char *what, size_t nwhat)
+{
+    int paper = d->paper, second = 0, first = 0, third = 0;
+    const char *oname = m->mass[d->ss->output[k]].name;
+
+    if (paper) {
+        paper_numbers(sine, k, q, &second, &first, &third);
+        snprintf(base, nbase, "fig%d_%s_%s_%s", second, sine ? "sine" : "impulse", oname, qfile[q]);
+    } else {
+        snprintf(base, nbase, "time_%s_%s_%s", sine ? "sine" : "impulse", oname, qfile[q]);
+    }
+    if (first)
+        snprintf(what, nwhat,
+                 "the paper's Figure %d, and its Figures %d and %d (the "
+                 "three models are one linear system)",
+                 second, first, third);
+    else if (paper)
+        snprintf(what, nwhat, "the paper's Figure %d", second);
+    else
+        snprintf(what, nwhat, "%s input and the %s of %s", sine ? "sine" : "impulse", qword[q],
+                 oname);
+    return second;
+}
+
+/* The input's legend entry into key_in (without the force mass's name) and
+ * its length with that name into *len_in; returns 1 when the name fits the
+ * panel's width, else 0 and the entry ends before " at mass ". */
+static int input_key(const tf_model *m, const tf_timefig_data *d, int sine, char *key_in,
+                     size_t nkey, size_t *len_in)
+{
+    int name_in;
+
+    if (sine)
+        snprintf(key_in, nkey, "F(t) = %.4g sin(2π·%.4g t) N at mass ", d->sine.amp,
+                 d->sine.freq_hz);
+    else
+        snprintf(key_in, nkey, "F(t) at mass ");
+    *len_in = tf_gp_textlen(key_in) + tf_gp_textlen(m->mass[d->ss->force].name);
+    /* A force mass's name too long for the panel's width is left out. */
+    name_in = tf_gp_fits(*len_in + 7, TIME_FONT, TIME_W, TIME_RIGHT - TIME_LEFT);
+    if (!name_in) {
+        key_in[strlen(key_in) - strlen(" at mass ")] = '\0';
+        *len_in = tf_gp_textlen(key_in);
+    }
+    return name_in;
+}
+
+/* Writes the figure's caption as the paper prints it (figure number
+ * second), or tfgen's own for another model. */
+static void time_caption(FILE *fp, int paper, int sine, size_t k, tf_quantity q, int second,
+                         const char *oname)
+{
+    fprintf(fp, "set multiplot title \"");
+    if (paper)
+        fprintf(fp, "Figure %d. %s input signal and the corresponding %s's %s", second,
+                sine ? "Sinusoidal wave" : "Impulse-function", k == 0 ? "head" : "lumbar spine",
+                qword[q]);
+    else {
+        fprintf(fp, "%s input signal and the corresponding %s",
+                sine ? "Sinusoidal wave" : "Impulse-function", qword[q]);
+        /* The mass where the width allows (the legend names it). */
+        if (tf_gp_fits(70 + tf_gp_textlen(oname), TIME_FONT + 3, TIME_W, 0.94)) {
+            fprintf(fp, " of mass ");
+            tf_gp_text(fp, oname);
+        }
+    }
+    fprintf(fp, "\" font sprintf(\",%%d\", fs + 3)\n");
+}
+
+/* Writes the input panel's plot: the sine's samples, or the impulse as an
+ * arrow of unit area at t = 0. */
+static void input_plot(FILE *fp, const char *data, const char *key_in, const char *force, int sine,
+                       int name_in)
+{
+    if (sine) {
+        fprintf(fp, "set yrange [*:*]\nset offsets 0, 0, graph 0.08, graph 0.08\n");
+        fprintf(fp, "plot \"%s\" using 1:2 with lines lw 2 lc rgb \"%s\" title \"%s", data,
+                tf_gp_colour(0), key_in);
+        if (name_in)
+            tf_gp_text(fp, force);
+        fprintf(fp, "\"\n");
+    } else {
+        /* A delta cannot be sampled: an arrow of unit area at t = 0. */
+        fprintf(fp, "set yrange [-0.1:1.3]\nset ytics 0.5\n");
+        fprintf(fp,
+                "set arrow 1 from 0,0 to 0,1 head filled size screen 0.012,25 lw 3 lc rgb "
+                "\"%s\"\n",
+                tf_gp_colour(0));
+        fprintf(fp, "set label 1 \"unit impulse, 1 N s, at t = 0 (F(t) = δ(t))\" at graph "
+                    "0.06, 0.72 left\n");
+        fprintf(fp, "plot \"%s\" using 1:2 with lines lw 2 lc rgb \"%s\" title \"%s", data,
+                tf_gp_colour(0), key_in);
+        if (name_in)
+            tf_gp_text(fp, force);
+        fprintf(fp, "\"\nunset arrow 1\nunset label 1\nset ytics autofreq\n");
+    }
+}
+
+/* Writes the response panel's axis label and plot: column col of data,
+ * with the free body's drift (column 3) when n_out is 2. */
+static void output_plot(FILE *fp, const char *data, int paper, int sine, size_t k, tf_quantity q,
+                        const char *oname, const char *key_out, size_t col, size_t n_out,
+                        const char *drift)
+{
+    if (paper)
+        fprintf(fp, "%s %s", k == 0 ? "Head" : "Lumbar spine", qword[q]);
+    else /* the legend names the mass: a long name would not fit up the axis */
+        fprintf(fp, "%c%s", qword[q][0] - 'a' + 'A', qword[q] + 1);
+    fprintf(fp, " (%s%s)\"\n", qunit[q], sine ? "" : " per N s");
+    fprintf(fp, "plot \"%s\" using 1:%zu with lines lw 2 lc rgb \"%s\" title \"", data, col,
+            qcolor[q]);
+    tf_gp_text(fp, oname);
+    fprintf(fp, "%s\"", key_out);
+    if (n_out == 2)
+        fprintf(fp,
+                ", \\\n     \"%s\" using 1:3 with lines lw 1.5 dt 2 lc rgb \"black\" "
+                "title \"%s\"",
+                data, drift);
+    fprintf(fp, "\nunset multiplot\n");
+}
+
 /* One figure: the input above, output k's quantity q below. */
 static int write_time_script(tf_gpfiles *fs, const tf_model *m, const tf_timefig_data *d, int sine,
                              size_t k, tf_quantity q, char *err)
 {
     const tf_ss *ss = d->ss;
-    int paper = d->paper, floating = d->floating, second = 0, first = 0, third = 0, rc;
+    int paper = d->paper, floating = d->floating, second, rc;
     const char *oname = m->mass[ss->output[k]].name;
     const char *data = sine ? "time_sine.dat" : "time_impulse.dat";
     char base[TF_NAMELEN + 64], file[TF_NAMELEN + 72], what[300], key_in[128], key_out[64];
@@ -114,40 +239,13 @@ static int write_time_script(tf_gpfiles *fs, const tf_model *m, const tf_timefig
     size_t col = 4 + 3 * k + (size_t)q;
     FILE *fp;
 
-    if (paper) {
-        paper_numbers(sine, k, q, &second, &first, &third);
-        snprintf(base, sizeof base, "fig%d_%s_%s_%s", second, sine ? "sine" : "impulse", oname,
-                 qfile[q]);
-    } else {
-        snprintf(base, sizeof base, "time_%s_%s_%s", sine ? "sine" : "impulse", oname, qfile[q]);
-    }
-    if (first)
-        snprintf(what, sizeof what,
-                 "the paper's Figure %d, and its Figures %d and %d (the "
-                 "three models are one linear system)",
-                 second, first, third);
-    else if (paper)
-        snprintf(what, sizeof what, "the paper's Figure %d", second);
-    else
-        snprintf(what, sizeof what, "%s input and the %s of %s", sine ? "sine" : "impulse",
-                 qword[q], oname);
+    second = time_names(m, d, sine, k, q, base, sizeof base, what, sizeof what);
     snprintf(file, sizeof file, "%s.gp", base);
     if ((rc = tf_gpfiles_open(fs, file, &fp, err)) != TF_OK)
         return rc;
     script_head(fp, base, what, m, TIME_W, TIME_H);
     /* The legends' entries, to size the strips above the panels. */
-    if (sine)
-        snprintf(key_in, sizeof key_in, "F(t) = %.4g sin(2π·%.4g t) N at mass ", d->sine.amp,
-                 d->sine.freq_hz);
-    else
-        snprintf(key_in, sizeof key_in, "F(t) at mass ");
-    len_in = tf_gp_textlen(key_in) + tf_gp_textlen(m->mass[ss->force].name);
-    /* A force mass's name too long for the panel's width is left out. */
-    name_in = tf_gp_fits(len_in + 7, TIME_FONT, TIME_W, TIME_RIGHT - TIME_LEFT);
-    if (!name_in) {
-        key_in[strlen(key_in) - strlen(" at mass ")] = '\0';
-        len_in = tf_gp_textlen(key_in);
-    }
+    name_in = input_key(m, d, sine, key_in, sizeof key_in, &len_in);
     snprintf(key_out, sizeof key_out, " (z_{%zu})%s", ss->output[k] + 1,
              q == TF_VEL   ? ", dz/dt"
              : q == TF_ACC ? ", d^2z/dt^2"
@@ -165,21 +263,7 @@ static int write_time_script(tf_gpfiles *fs, const tf_model *m, const tf_timefig
         ((double)tf_gp_key_rows(n_out, len_out, TIME_LEFT, TIME_RIGHT, TIME_W, TIME_FONT) + 0.6) *
             line;
     /* The caption as the paper prints it, then what tfgen adds. */
-    fprintf(fp, "set multiplot title \"");
-    if (paper)
-        fprintf(fp, "Figure %d. %s input signal and the corresponding %s's %s", second,
-                sine ? "Sinusoidal wave" : "Impulse-function", k == 0 ? "head" : "lumbar spine",
-                qword[q]);
-    else {
-        fprintf(fp, "%s input signal and the corresponding %s",
-                sine ? "Sinusoidal wave" : "Impulse-function", qword[q]);
-        /* The mass where the width allows (the legend names it). */
-        if (tf_gp_fits(70 + tf_gp_textlen(oname), TIME_FONT + 3, TIME_W, 0.94)) {
-            fprintf(fp, " of mass ");
-            tf_gp_text(fp, oname);
-        }
-    }
-    fprintf(fp, "\" font sprintf(\",%%d\", fs + 3)\n");
+    time_caption(fp, paper, sine, k, q, second, oname);
     fprintf(fp, "set xrange [");
     tf_gp_num(fp, x0);
     fprintf(fp, ":");
@@ -194,28 +278,7 @@ static int write_time_script(tf_gpfiles *fs, const tf_model *m, const tf_timefig
             "set tmargin at screen %.4f\nset bmargin at screen %.4f\n"
             "set format x \"\"\nunset xlabel\nset ylabel \"Input force (N)\"\n",
             top_in, top_in - TIME_INPUT_H);
-    if (sine) {
-        fprintf(fp, "set yrange [*:*]\nset offsets 0, 0, graph 0.08, graph 0.08\n");
-        fprintf(fp, "plot \"%s\" using 1:2 with lines lw 2 lc rgb \"%s\" title \"%s", data,
-                tf_gp_colour(0), key_in);
-        if (name_in)
-            tf_gp_text(fp, m->mass[ss->force].name);
-        fprintf(fp, "\"\n");
-    } else {
-        /* A delta cannot be sampled: an arrow of unit area at t = 0. */
-        fprintf(fp, "set yrange [-0.1:1.3]\nset ytics 0.5\n");
-        fprintf(fp,
-                "set arrow 1 from 0,0 to 0,1 head filled size screen 0.012,25 lw 3 lc rgb "
-                "\"%s\"\n",
-                tf_gp_colour(0));
-        fprintf(fp, "set label 1 \"unit impulse, 1 N s, at t = 0 (F(t) = δ(t))\" at graph "
-                    "0.06, 0.72 left\n");
-        fprintf(fp, "plot \"%s\" using 1:2 with lines lw 2 lc rgb \"%s\" title \"%s", data,
-                tf_gp_colour(0), key_in);
-        if (name_in)
-            tf_gp_text(fp, m->mass[ss->force].name);
-        fprintf(fp, "\"\nunset arrow 1\nunset label 1\nset ytics autofreq\n");
-    }
+    input_plot(fp, data, key_in, m->mass[ss->force].name, sine, name_in);
     fprintf(fp, "\n# The response, below.\n");
     tf_gp_key_above(fp, n_out, len_out, TIME_LEFT, TIME_RIGHT, key_out_top, TIME_W, TIME_FONT);
     fprintf(fp,
@@ -223,34 +286,16 @@ static int write_time_script(tf_gpfiles *fs, const tf_model *m, const tf_timefig
             "set format x \"%%g\"\nset xlabel \"Time (s)\"\nset yrange [*:*]\n"
             "set offsets 0, 0, graph 0.05, graph 0.05\nset ylabel \"",
             top_out, TIME_BOTTOM);
-    if (paper)
-        fprintf(fp, "%s %s", k == 0 ? "Head" : "Lumbar spine", qword[q]);
-    else /* the legend names the mass: a long name would not fit up the axis */
-        fprintf(fp, "%c%s", qword[q][0] - 'a' + 'A', qword[q] + 1);
-    fprintf(fp, " (%s%s)\"\n", qunit[q], sine ? "" : " per N s");
-    fprintf(fp, "plot \"%s\" using 1:%zu with lines lw 2 lc rgb \"%s\" title \"", data, col,
-            qcolor[q]);
-    tf_gp_text(fp, oname);
-    fprintf(fp, "%s\"", key_out);
-    if (n_out == 2)
-        fprintf(fp,
-                ", \\\n     \"%s\" using 1:3 with lines lw 1.5 dt 2 lc rgb \"black\" "
-                "title \"%s\"",
-                data, drift);
-    fprintf(fp, "\nunset multiplot\n");
+    output_plot(fp, data, paper, sine, k, q, oname, key_out, col, n_out, drift);
     return TF_OK;
 }
 
-/* modes.dat and modes.gp: one horizontal bar chart per mode. */
-static int write_modes(tf_gpfiles *fs, const tf_model *m, const tf_modes *md, char *err)
+/* Writes modes.dat's rows: per mass its number, then its component in each
+ * of the n modes. */
+static void modes_data(FILE *fp, const tf_model *m, const tf_modes *md, size_t n)
 {
-    size_t n = m->n_mass, nm, i, j, cols, rows, namelen;
-    FILE *fp;
-    int rc, dec = 0;
+    size_t i, j;
 
-    if ((rc = tf_gpfiles_open(fs, "modes.dat", &fp, err)) != TF_OK)
-        return rc;
-    nm = n < TF_TIMEFIG_MAX_MODES ? n : TF_TIMEFIG_MAX_MODES;
     fprintf(fp,
             "# modes.dat: tfgen --figures; model %s; undamped mode shapes (K phi = w^2 M "
             "phi), max |phi| = 1, largest component positive\n",
@@ -267,6 +312,37 @@ static int write_modes(tf_gpfiles *fs, const tf_model *m, const tf_modes *md, ch
         }
         fprintf(fp, " # %s\n", m->mass[i].name);
     }
+}
+
+/* Writes the y tics of the mode panels: each mass's name, quoted for
+ * gnuplot, at its number. */
+static void mass_tics(FILE *fp, const tf_model *m, size_t n)
+{
+    size_t i;
+
+    for (i = 0; i < n; i++) {
+        fprintf(fp, "%s\"", i ? ", " : "");
+        for (const char *c = m->mass[i].name; *c; c++) {
+            if (*c == '"' || *c == '\\')
+                fputc('\\', fp);
+            fputc(*c, fp);
+        }
+        fprintf(fp, "\" %zu", i + 1);
+    }
+    fprintf(fp, ")\n");
+}
+
+/* modes.dat and modes.gp: one horizontal bar chart per mode. */
+static int write_modes(tf_gpfiles *fs, const tf_model *m, const tf_modes *md, char *err)
+{
+    size_t n = m->n_mass, nm, i, j, cols, rows, namelen;
+    FILE *fp;
+    int rc, dec = 0;
+
+    if ((rc = tf_gpfiles_open(fs, "modes.dat", &fp, err)) != TF_OK)
+        return rc;
+    nm = n < TF_TIMEFIG_MAX_MODES ? n : TF_TIMEFIG_MAX_MODES;
+    modes_data(fp, m, md, n);
     if ((rc = tf_gpfiles_open(fs, "modes.gp", &fp, err)) != TF_OK)
         return rc;
     cols = nm <= 3 ? nm : nm <= 9 ? 3 : 4;
@@ -292,16 +368,7 @@ static int write_modes(tf_gpfiles *fs, const tf_model *m, const tf_modes *md, ch
             "unset key\nset style fill solid 0.7 noborder\n"
             "set ytics noenhanced\nset ytics font \",\".(fs - 3)\nset ytics (",
             n);
-    for (i = 0; i < n; i++) {
-        fprintf(fp, "%s\"", i ? ", " : "");
-        for (const char *c = m->mass[i].name; *c; c++) {
-            if (*c == '"' || *c == '\\')
-                fputc('\\', fp);
-            fputc(*c, fp);
-        }
-        fprintf(fp, "\" %zu", i + 1);
-    }
-    fprintf(fp, ")\n");
+    mass_tics(fp, m, n);
     /* One precision for every panel: 3 significant digits of the lowest
      * elastic mode (at most 6 decimals, as the data file prints). */
     for (j = md->n_rigid, dec = 0; j < nm && md->wn[j] > 0.0; j = nm) {
