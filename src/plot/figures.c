@@ -258,6 +258,32 @@ static int bode_tags(const tf_figures_data *d, size_t p, tf_gp_tag **tag, size_t
     return TF_OK;
 }
 
+/* Writes the Bode figure's title with the outputs' names, the force's, or
+ * neither, as the width allows (the legend names the outputs). */
+static void bode_title(FILE *fp, const tf_model *m, const tf_ss *ss, const tf_figures_data *d)
+{
+    size_t p = ss->p, k;
+    size_t len = 60 + tf_gp_textlen(m->mass[m->force].name), lout = 0;
+
+    for (k = 0; k < p; k++)
+        lout += tf_gp_textlen(out_name(m, ss, k)) + 5;
+    fprintf(fp, "set multiplot title \"Bode diagram: %s ", tf_quantity_word(d->quantity));
+    if (tf_gp_fits(len + lout, BODE_FONT + 2, BODE_W, 0.94)) {
+        fprintf(fp, "of mass%s ", p > 1 ? "es" : "");
+        for (k = 0; k < p; k++) {
+            fprintf(fp, "%s", k == 0 ? "" : k + 1 == p ? " and " : ", ");
+            tf_gp_text(fp, out_name(m, ss, k));
+        }
+        fputc(' ', fp);
+    }
+    fprintf(fp, "per unit force");
+    if (tf_gp_fits(len, BODE_FONT + 2, BODE_W, 0.94)) {
+        fprintf(fp, " at mass ");
+        tf_gp_text(fp, m->mass[m->force].name);
+    }
+    fprintf(fp, "\" font sprintf(\",%%d\", fs + 2)\n");
+}
+
 /* fig20_bode.gp: gain above phase, the printed forms dashed when asked
  * for, each legend above its panel and the peaks labelled apart. */
 static int write_bode_script(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss,
@@ -289,29 +315,7 @@ static int write_bode_script(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss,
                       "functions, dashed (output fig20_bode_printed.*)\n"
                     : "if (!exists(\"printed\")) printed = 0   # (no printed forms for this "
                       "model's outputs)\n");
-    /* The outputs' names, the force's, or neither, as the width allows
-     * (the legend names the outputs). */
-    {
-        size_t len = 60 + tf_gp_textlen(m->mass[m->force].name), lout = 0;
-
-        for (k = 0; k < p; k++)
-            lout += tf_gp_textlen(out_name(m, ss, k)) + 5;
-        fprintf(fp, "set multiplot title \"Bode diagram: %s ", tf_quantity_word(d->quantity));
-        if (tf_gp_fits(len + lout, BODE_FONT + 2, BODE_W, 0.94)) {
-            fprintf(fp, "of mass%s ", p > 1 ? "es" : "");
-            for (k = 0; k < p; k++) {
-                fprintf(fp, "%s", k == 0 ? "" : k + 1 == p ? " and " : ", ");
-                tf_gp_text(fp, out_name(m, ss, k));
-            }
-            fputc(' ', fp);
-        }
-        fprintf(fp, "per unit force");
-        if (tf_gp_fits(len, BODE_FONT + 2, BODE_W, 0.94)) {
-            fprintf(fp, " at mass ");
-            tf_gp_text(fp, m->mass[m->force].name);
-        }
-    }
-    fprintf(fp, "\" font sprintf(\",%%d\", fs + 2)\n");
+    bode_title(fp, m, ss, d);
     fprintf(fp, "set logscale x 10\nset xrange [");
     tf_gp_num(fp, wmin);
     fputc(':', fp);
