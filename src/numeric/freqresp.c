@@ -67,13 +67,11 @@ static double norm1(const double *a, size_t n)
     return best;
 }
 
-static int alloc_hess(tf_freqresp *w, const tf_ss *ss, char *err)
+/* Allocates the Hessenberg workspace's buffers (those tf_freqresp_free
+ * frees) for ss's sizes; returns 0 when one is missing. */
+static int hess_buffers(tf_freqresp *w, const tf_ss *ss)
 {
-    size_t n = ss->n, p = ss->p, i, j, k;
-    double *h = malloc(n * n * sizeof *h), *q = malloc(n * n * sizeof *q);
-    double *tau = malloc((n > 1 ? n - 1 : 1) * sizeof *tau), *scale = malloc(n * sizeof *scale);
-    lapack_int ilo, ihi, info, ln = (lapack_int)n;
-    int rc = TF_OK;
+    size_t n = ss->n, p = ss->p, i, k;
 
     w->negh = malloc(n * n * sizeof *w->negh);
     w->g = malloc(n * sizeof *w->g);
@@ -103,14 +101,16 @@ static int alloc_hess(tf_freqresp *w, const tf_ss *ss, char *err)
         k += ss->a[i] != 0.0;
     w->acol = malloc((k ? k : 1) * sizeof *w->acol);
     w->aval = malloc((k ? k : 1) * sizeof *w->aval);
-    if (!h || !q || !tau || !scale || !w->negh || !w->g || !w->cq || !w->ur || !w->ui || !w->xr ||
-        !w->xi || !w->cr || !w->ci || !w->b || !w->sr || !w->si || !w->rr || !w->ri || !w->arow ||
-        !w->acol || !w->aval || !w->last || !w->dc || !w->tr || !w->tn || !w->ts || !w->tsn ||
-        !w->mag || !w->gmag || !w->hg) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state workspace", n);
-        goto done;
-    }
-    memcpy(w->b, ss->b, n * sizeof *w->b);
+    return w->negh && w->g && w->cq && w->ur && w->ui && w->xr && w->xi && w->cr && w->ci && w->b &&
+           w->sr && w->si && w->rr && w->ri && w->arow && w->acol && w->aval && w->last && w->dc &&
+           w->tr && w->tn && w->ts && w->tsn && w->mag && w->gmag && w->hg;
+}
+
+/* Stores A's nonzeros by row (CSR) and the most nonzeros in a row. */
+static void csr_rows(tf_freqresp *w, const tf_ss *ss)
+{
+    size_t n = ss->n, i, j, k;
+
     for (i = 0, k = 0; i < n; i++) {
         w->arow[i] = k;
         for (j = 0; j < n; j++)
@@ -123,14 +123,14 @@ static int alloc_hess(tf_freqresp *w, const tf_ss *ss, char *err)
     for (i = 0; i < n; i++)
         if (w->arow[i + 1] - w->arow[i] > w->rowmax)
             w->rowmax = w->arow[i + 1] - w->arow[i];
-    memcpy(h, ss->a, n * n * sizeof *h);
-    /* Scaling only (job 'S'): a diagonal similarity D^-1 A D that evens the
-     * row and column norms without permuting, so ilo = 1 and ihi = n. */
-    info = LAPACKE_dgebal(LAPACK_COL_MAJOR, 'S', ln, h, ln, &ilo, &ihi, scale);
-    if (info != 0) {
-        rc = tf_status_set(err, TF_ELAPACK, "dgebal failed (info = %d)", (int)info);
-        goto done;
-    }
+}
+
+/* The scales of the balanced A (h, column-major, scale its D): its 1-norm,
+ * its max row sum and the series' tail bounds sum_i |c_ki| d_i. */
+static void bounds(tf_freqresp *w, const tf_ss *ss, const double *h, const double *scale)
+{
+    size_t n = ss->n, p = ss->p, i, j, k;
+
     w->norm = norm1(h, n);
     for (i = 0; i < n; i++) {
         double r = 0.0;
@@ -147,17 +147,15 @@ static int alloc_hess(tf_freqresp *w, const tf_ss *ss, char *err)
             acc += fabs(ss->c[k * n + i]) * scale[i];
         w->dc[k] = acc;
     }
-    info = LAPACKE_dgehrd(LAPACK_COL_MAJOR, ln, 1, ln, h, ln, tau);
-    if (info != 0) {
-        rc = tf_status_set(err, TF_ELAPACK, "dgehrd failed (info = %d)", (int)info);
-        goto done;
-    }
-    memcpy(q, h, n * n * sizeof *q);
-    info = LAPACKE_dorghr(LAPACK_COL_MAJOR, ln, 1, ln, q, ln, tau);
-    if (info != 0) {
-        rc = tf_status_set(err, TF_ELAPACK, "dorghr failed (info = %d)", (int)info);
-        goto done;
-    }
+}
+
+/* Stores -H row-major from dgehrd's h, g = Q' D^-1 b from Q (q) and D
+ * (scale), and C. */
+static void hess_finish(tf_freqresp *w, const tf_ss *ss, const double *h, const double *q,
+                        const double *scale)
+{
+    size_t n = ss->n, p = ss->p, i, j;
+
     /* -H row-major, zero below the subdiagonal (dgehrd leaves reflectors there). */
     for (i = 0; i < n; i++)
         for (j = 0; j < n; j++)
@@ -171,6 +169,44 @@ static int alloc_hess(tf_freqresp *w, const tf_ss *ss, char *err)
         w->g[j] = acc;
     }
     memcpy(w->cq, ss->c, p * n * sizeof *w->cq);
+}
+
+static int alloc_hess(tf_freqresp *w, const tf_ss *ss, char *err)
+{
+    size_t n = ss->n;
+    double *h = malloc(n * n * sizeof *h), *q = malloc(n * n * sizeof *q);
+    double *tau = malloc((n > 1 ? n - 1 : 1) * sizeof *tau), *scale = malloc(n * sizeof *scale);
+    lapack_int ilo, ihi, info, ln = (lapack_int)n;
+    int rc = TF_OK, ok;
+
+    ok = hess_buffers(w, ss);
+    if (!ok || !h || !q || !tau || !scale) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state workspace", n);
+        goto done;
+    }
+    memcpy(w->b, ss->b, n * sizeof *w->b);
+    csr_rows(w, ss);
+    memcpy(h, ss->a, n * n * sizeof *h);
+    /* Scaling only (job 'S'): a diagonal similarity D^-1 A D that evens the
+     * row and column norms without permuting, so ilo = 1 and ihi = n. */
+    info = LAPACKE_dgebal(LAPACK_COL_MAJOR, 'S', ln, h, ln, &ilo, &ihi, scale);
+    if (info != 0) {
+        rc = tf_status_set(err, TF_ELAPACK, "dgebal failed (info = %d)", (int)info);
+        goto done;
+    }
+    bounds(w, ss, h, scale);
+    info = LAPACKE_dgehrd(LAPACK_COL_MAJOR, ln, 1, ln, h, ln, tau);
+    if (info != 0) {
+        rc = tf_status_set(err, TF_ELAPACK, "dgehrd failed (info = %d)", (int)info);
+        goto done;
+    }
+    memcpy(q, h, n * n * sizeof *q);
+    info = LAPACKE_dorghr(LAPACK_COL_MAJOR, ln, 1, ln, q, ln, tau);
+    if (info != 0) {
+        rc = tf_status_set(err, TF_ELAPACK, "dorghr failed (info = %d)", (int)info);
+        goto done;
+    }
+    hess_finish(w, ss, h, q, scale);
     w->q = q;
     w->scale = scale;
     q = scale = NULL;
@@ -216,9 +252,115 @@ done:
  */
 #define TF_DEFL_CANCEL 16.0
 
+/* Fills G (column-major d x d, zeroed) and W' (column-major d x n, zeroed)
+ * of the q spring-free and f floating parts, and W' b as wt's last column. */
+static int deflation_system(const tf_ss *ss, size_t q, size_t f, double *g, double *wt, char *err)
+{
+    size_t nd = ss->n_dof, n = ss->n, d = q + f, i, j, k;
+
+    /* G (column-major d x d) and W' (column-major d x n). */
+    for (i = 0; i < nd; i++) {
+        size_t si = ss->spring_part[i], fi = ss->float_part[i];
+
+        if (si == TF_NO_PART)
+            continue; /* grounded by a spring: not in any part */
+        if (si >= q || (fi != TF_NO_PART && fi >= f)) {
+            return tf_status_set(err, TF_EINPUT, "inconsistent part labels in the state space");
+        }
+        for (j = 0; j < nd; j++)
+            if (ss->spring_part[j] != TF_NO_PART)
+                g[si + ss->spring_part[j] * d] += ss->bmat[i + j * nd];
+        /* Row si: (w' M, w' B), w' B reaching past the part through dampers. */
+        wt[si + (2 * i) * d] += ss->mvec[i];
+        for (j = 0; j < nd; j++)
+            wt[si + (2 * j + 1) * d] += ss->bmat[i + j * nd];
+        if (fi != TF_NO_PART) {
+            g[si + (q + fi) * d] += ss->mvec[i];
+            g[(q + fi) + si * d] += ss->mvec[i];
+            wt[(q + fi) + (2 * i + 1) * d] += ss->mvec[i];
+        }
+    }
+    for (k = 0; k < d; k++) {
+        double acc = 0.0;
+
+        for (i = 0; i < n; i++)
+            acc += wt[k + i * d] * ss->b[i];
+        wt[k + n * d] = acc;
+    }
+    return TF_OK;
+}
+
+/* Z = (N + sigma I) W (column-major d x n) from W (wt), sigma = |A|. */
+static void deflation_z(const tf_freqresp *w, const tf_ss *ss, size_t q, const double *wt,
+                        double *z)
+{
+    size_t nd = ss->n_dof, n = ss->n, d = ss->n_zero_poles, i, j, k;
+
+    /* Z = (N + sigma I) W; N maps floating part a onto its spring-free parts. */
+    for (i = 0; i < n; i++)
+        for (k = 0; k < d; k++)
+            z[k + i * d] = w->norm * wt[k + i * d];
+    for (j = 0; j < nd; j++) {
+        size_t si = ss->spring_part[j], fi = ss->float_part[j];
+        int first = 1;
+
+        /* Each spring-free part once: its lowest mass. */
+        for (k = 0; k < j && first; k++)
+            first = ss->spring_part[k] != si;
+        if (si == TF_NO_PART || fi == TF_NO_PART || !first)
+            continue;
+        for (i = 0; i < n; i++)
+            z[si + i * d] += wt[(q + fi) + i * d];
+    }
+}
+
+/* The deflated system's A' = A - V Z and b' = b - V W b into t (a and b
+ * allocated, n x n and n). */
+static void deflated_system(const tf_ss *ss, size_t q, const double *wt, const double *z, tf_ss *t)
+{
+    size_t nd = ss->n_dof, n = ss->n, d = ss->n_zero_poles, i, j, k;
+
+    /* A' = A - V Z and b' = b - V W b: V has one 1 in the row of each state
+     * of a part (displacement: its spring-free part, velocity: its floating
+     * part). */
+    memcpy(t->a, ss->a, n * n * sizeof *t->a);
+    memcpy(t->b, ss->b, n * sizeof *t->b);
+    for (i = 0; i < nd; i++) {
+        size_t part[2] = {ss->float_part[i] == TF_NO_PART ? TF_NO_PART : q + ss->float_part[i],
+                          ss->spring_part[i]};
+
+        for (k = 0; k < 2; k++) {
+            size_t row = 2 * i + k;
+
+            if (part[k] == TF_NO_PART)
+                continue;
+            for (j = 0; j < n; j++)
+                t->a[row + j * n] -= z[part[k] + j * d];
+            t->b[row] -= wt[part[k] + n * d];
+        }
+    }
+}
+
+/* The outputs' parts at 0: nul1 = c V (W b) and nul2 = c V N (W b). */
+static void null_parts(tf_freqresp *w, const tf_ss *ss, size_t q, const double *wt)
+{
+    size_t n = ss->n, p = ss->p, d = ss->n_zero_poles, k;
+
+    /* c V (W b) and c V N (W b): an output (a displacement) sees its
+     * spring-free part's entry, and through N its floating part's. */
+    for (k = 0; k < p; k++) {
+        size_t o = ss->output[k];
+
+        if (ss->spring_part[o] != TF_NO_PART)
+            w->nul1[k] = wt[ss->spring_part[o] + n * d];
+        if (ss->float_part[o] != TF_NO_PART)
+            w->nul2[k] = wt[(q + ss->float_part[o]) + n * d];
+    }
+}
+
 static int alloc_deflation(tf_freqresp *w, const tf_ss *ss, char *err)
 {
-    size_t nd = ss->n_dof, n = ss->n, p = ss->p, q, f, d, i, j, k;
+    size_t nd = ss->n_dof, n = ss->n, p = ss->p, q, f, d;
     double *g = NULL, *wt = NULL, *z = NULL;
     lapack_int *ipiv = NULL, info;
     tf_ss t;
@@ -246,87 +388,17 @@ static int alloc_deflation(tf_freqresp *w, const tf_ss *ss, char *err)
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state workspace", n);
         goto done;
     }
-    /* G (column-major d x d) and W' (column-major d x n). */
-    for (i = 0; i < nd; i++) {
-        size_t si = ss->spring_part[i], fi = ss->float_part[i];
-
-        if (si == TF_NO_PART)
-            continue; /* grounded by a spring: not in any part */
-        if (si >= q || (fi != TF_NO_PART && fi >= f)) {
-            rc = tf_status_set(err, TF_EINPUT, "inconsistent part labels in the state space");
-            goto done;
-        }
-        for (j = 0; j < nd; j++)
-            if (ss->spring_part[j] != TF_NO_PART)
-                g[si + ss->spring_part[j] * d] += ss->bmat[i + j * nd];
-        /* Row si: (w' M, w' B), w' B reaching past the part through dampers. */
-        wt[si + (2 * i) * d] += ss->mvec[i];
-        for (j = 0; j < nd; j++)
-            wt[si + (2 * j + 1) * d] += ss->bmat[i + j * nd];
-        if (fi != TF_NO_PART) {
-            g[si + (q + fi) * d] += ss->mvec[i];
-            g[(q + fi) + si * d] += ss->mvec[i];
-            wt[(q + fi) + (2 * i + 1) * d] += ss->mvec[i];
-        }
-    }
-    for (k = 0; k < d; k++) {
-        double acc = 0.0;
-
-        for (i = 0; i < n; i++)
-            acc += wt[k + i * d] * ss->b[i];
-        wt[k + n * d] = acc;
-    }
+    if ((rc = deflation_system(ss, q, f, g, wt, err)) != TF_OK)
+        goto done;
     info = LAPACKE_dgesv(LAPACK_COL_MAJOR, (lapack_int)d, (lapack_int)(n + 1), g, (lapack_int)d,
                          ipiv, wt, (lapack_int)d);
     if (info != 0) {
         rc = tf_status_set(err, TF_ELAPACK, "dgesv failed on the deflation (info = %d)", (int)info);
         goto done;
     }
-    /* Z = (N + sigma I) W; N maps floating part a onto its spring-free parts. */
-    for (i = 0; i < n; i++)
-        for (k = 0; k < d; k++)
-            z[k + i * d] = w->norm * wt[k + i * d];
-    for (j = 0; j < nd; j++) {
-        size_t si = ss->spring_part[j], fi = ss->float_part[j];
-        int first = 1;
-
-        /* Each spring-free part once: its lowest mass. */
-        for (k = 0; k < j && first; k++)
-            first = ss->spring_part[k] != si;
-        if (si == TF_NO_PART || fi == TF_NO_PART || !first)
-            continue;
-        for (i = 0; i < n; i++)
-            z[si + i * d] += wt[(q + fi) + i * d];
-    }
-    /* A' = A - V Z and b' = b - V W b: V has one 1 in the row of each state
-     * of a part (displacement: its spring-free part, velocity: its floating
-     * part). */
-    memcpy(t.a, ss->a, n * n * sizeof *t.a);
-    memcpy(t.b, ss->b, n * sizeof *t.b);
-    for (i = 0; i < nd; i++) {
-        size_t part[2] = {ss->float_part[i] == TF_NO_PART ? TF_NO_PART : q + ss->float_part[i],
-                          ss->spring_part[i]};
-
-        for (k = 0; k < 2; k++) {
-            size_t row = 2 * i + k;
-
-            if (part[k] == TF_NO_PART)
-                continue;
-            for (j = 0; j < n; j++)
-                t.a[row + j * n] -= z[part[k] + j * d];
-            t.b[row] -= wt[part[k] + n * d];
-        }
-    }
-    /* c V (W b) and c V N (W b): an output (a displacement) sees its
-     * spring-free part's entry, and through N its floating part's. */
-    for (k = 0; k < p; k++) {
-        size_t o = ss->output[k];
-
-        if (ss->spring_part[o] != TF_NO_PART)
-            w->nul1[k] = wt[ss->spring_part[o] + n * d];
-        if (ss->float_part[o] != TF_NO_PART)
-            w->nul2[k] = wt[(q + ss->float_part[o]) + n * d];
-    }
+    deflation_z(w, ss, q, wt, z);
+    deflated_system(ss, q, wt, z, &t);
+    null_parts(w, ss, q, wt);
     if ((rc = tf_freqresp_alloc(&t, TF_FREQ_HESS, &w->defl, err)) != TF_OK)
         goto done;
     /* Below |A| the motion at 0 can dominate; above it the plain solve is
@@ -477,6 +549,36 @@ static int at_pole(double omega, char *err)
                          omega, omega / (2.0 * M_PI));
 }
 
+/* Back substitution with hess_solve's U into (xr, xi); refuses omega as at
+ * a pole when a pivot is below TF_POLE_TOL of the scale of (jwI - H). */
+static int back_substitute(tf_freqresp *w, double omega, char *err)
+{
+    const size_t n = w->n;
+    const double *ur = w->ur, *ui = w->ui;
+    double *xr = w->xr, *xi = w->xi, minpiv = HUGE_VAL;
+    size_t k, j;
+
+    for (k = n; k-- > 0;) {
+        const double *uk_r = ur + k * n, *uk_i = ui + k * n;
+        double sr = xr[k], si = xi[k], pr = uk_r[k], pi = uk_i[k], d;
+
+        for (j = k + 1; j < n; j++) {
+            sr -= uk_r[j] * xr[j] - uk_i[j] * xi[j];
+            si -= uk_r[j] * xi[j] + uk_i[j] * xr[j];
+        }
+        d = pr * pr + pi * pi;
+        if (sqrt(d) < minpiv)
+            minpiv = sqrt(d);
+        if (d == 0.0)
+            return at_pole(omega, err);
+        xr[k] = (sr * pr + si * pi) / d;
+        xi[k] = (si * pr - sr * pi) / d;
+    }
+    if (minpiv < TF_POLE_TOL * (w->norm + omega))
+        return at_pole(omega, err);
+    return TF_OK;
+}
+
 /*
  * Solves (jwI - H) y = r for upper Hessenberg H, in place: r comes in and
  * y goes out in (xr, xi).  Gaussian elimination with partial pivoting
@@ -492,7 +594,7 @@ static int hess_solve(tf_freqresp *w, double omega, char *err)
     const size_t n = w->n;
     const double *negh = w->negh;
     double *ur = w->ur, *ui = w->ui, *cr = w->cr, *ci = w->ci, *xr = w->xr, *xi = w->xi;
-    double cxr, cxi, minpiv = HUGE_VAL;
+    double cxr, cxi;
     size_t k, j;
 
     /* The carried row starts as row 0 of jwI - H. */
@@ -553,26 +655,7 @@ static int hess_solve(tf_freqresp *w, double omega, char *err)
     memcpy(ui + (n - 1) * n, ci, n * sizeof *ci);
     xr[n - 1] = cxr;
     xi[n - 1] = cxi;
-    /* Back substitution with U. */
-    for (k = n; k-- > 0;) {
-        const double *uk_r = ur + k * n, *uk_i = ui + k * n;
-        double sr = xr[k], si = xi[k], pr = uk_r[k], pi = uk_i[k], d;
-
-        for (j = k + 1; j < n; j++) {
-            sr -= uk_r[j] * xr[j] - uk_i[j] * xi[j];
-            si -= uk_r[j] * xi[j] + uk_i[j] * xr[j];
-        }
-        d = pr * pr + pi * pi;
-        if (sqrt(d) < minpiv)
-            minpiv = sqrt(d);
-        if (d == 0.0)
-            return at_pole(omega, err);
-        xr[k] = (sr * pr + si * pi) / d;
-        xi[k] = (si * pr - sr * pi) / d;
-    }
-    if (minpiv < TF_POLE_TOL * (w->norm + omega))
-        return at_pole(omega, err);
-    return TF_OK;
+    return back_substitute(w, omega, err);
 }
 
 /* Adds D Q (xr + j xi) to the state (sr, si): back to original
@@ -720,16 +803,91 @@ static int solve_hess(tf_freqresp *w, double omega, double complex *h, char *err
 #define TF_SERIES_RATIO 16.0
 #define TF_SERIES_TOL   1e-12
 
+/* Adds term step of the series, (-j)^(step+1) c t (-j, -1, j, 1 in turn),
+ * to h and its rounding and underflow bounds, and with g not NULL the
+ * term of g. */
+static void series_add(tf_freqresp *w, double omega, size_t step, double gam, double uflow,
+                       double complex *h, double complex *g)
+{
+    const size_t n = w->n, p = w->p;
+    const double *t = w->tr, *sb = w->ts;
+    double *bound = w->mag, *gb = w->gmag;
+    size_t i, k;
+
+    for (k = 0; k < p; k++) {
+        const double *c = w->cq + k * n;
+        double v = 0.0, m = 0.0;
+        size_t ph = (step + 1) & 3;
+
+        for (i = 0; i < n; i++) {
+            v += c[i] * t[i];
+            m += fabs(c[i]) * sb[i];
+        }
+        h[k] += CMPLX(ph == 2 ? -v : ph == 0 ? v : 0.0, ph == 1 ? -v : ph == 3 ? v : 0.0);
+        bound[k] += (double)(step + 1) * gam * m + w->dc[k] * uflow;
+        if (g) {
+            double u = v * (double)(step + 1) / omega;
+
+            /* (-j)^(step+2): one quarter turn further. */
+            ph = (step + 2) & 3;
+            g[k] += CMPLX(ph == 2 ? -u : ph == 0 ? u : 0.0, ph == 1 ? -u : ph == 3 ? u : 0.0);
+            gb[k] += (double)(step + 1) / omega * ((double)(step + 2) * gam * m + w->dc[k] * uflow);
+        }
+    }
+}
+
+/* Returns 1 when the terms not yet summed (at most dmax (a/w) / (1 - a/w) in
+ * the scaled norm, r = a/w) are below half an ulp of every output. */
+static int series_tail_small(const tf_freqresp *w, double omega, size_t step, double r, double dmax,
+                             const double complex *h, const double complex *g)
+{
+    const size_t p = w->p;
+    size_t k;
+    int ok = 1;
+
+    for (k = 0; k < p && ok; k++) {
+        double tail = w->dc[k] * dmax * r / (1.0 - r);
+        /* sum over i >= 1 of (step + 1 + i) r^i, over w */
+        double gtail = w->dc[k] * dmax / omega *
+                       ((double)(step + 1) * r / (1.0 - r) + r / ((1.0 - r) * (1.0 - r)));
+
+        ok = tail <= 0.5 * DBL_EPSILON * cabs(h[k]) &&
+             (g == NULL || gtail <= 0.5 * DBL_EPSILON * cabs(g[k]));
+    }
+    return ok;
+}
+
+/* The next term t <- A t / w and its bound sb <- |A| sb / w, by A's rows. */
+static void series_advance(tf_freqresp *w, double omega)
+{
+    const size_t n = w->n;
+    double *t = w->tr, *tn = w->tn, *sb = w->ts, *sbn = w->tsn;
+    size_t i, j;
+
+    for (i = 0; i < n; i++) {
+        double v = 0.0, m = 0.0;
+
+        for (j = w->arow[i]; j < w->arow[i + 1]; j++) {
+            v += w->aval[j] * t[w->acol[j]];
+            m += fabs(w->aval[j]) * sb[w->acol[j]];
+        }
+        tn[i] = v / omega;
+        sbn[i] = m / omega;
+    }
+    memcpy(t, tn, n * sizeof *t);
+    memcpy(sb, sbn, n * sizeof *sb);
+}
+
 /* Sets *done to 1 when the series gave every output to TF_SERIES_TOL, and
  * with g not NULL also g = c (jwI - A)^-2 b = sum (k + 1) A^k b / (jw)^(k+2),
  * whose terms are those of h times (k + 1) / (jw), bounded alike. */
 static void series(tf_freqresp *w, double omega, double complex *h, double complex *g, int *done)
 {
     const size_t n = w->n, p = w->p, kmax = 4 * n + 64;
-    double *t = w->tr, *tn = w->tn, *sb = w->ts, *sbn = w->tsn, *bound = w->mag, *gb = w->gmag;
+    double *t = w->tr, *sb = w->ts, *bound = w->mag, *gb = w->gmag;
     double r = w->abal / omega, gam = (double)(w->rowmax + n + 4) * DBL_EPSILON;
     double dmin = HUGE_VAL, uflow;
-    size_t i, j, k, step;
+    size_t i, k, step;
 
     *done = 0;
     for (i = 0; i < n; i++) {
@@ -747,44 +905,15 @@ static void series(tf_freqresp *w, double omega, double complex *h, double compl
     }
     for (step = 0; step < kmax; step++) {
         double dmax = 0.0;
-        int ok = 1;
+        int ok;
 
-        /* Term step is (-j)^(step+1) c t: -j, -1, j, 1 in turn. */
-        for (k = 0; k < p; k++) {
-            const double *c = w->cq + k * n;
-            double v = 0.0, m = 0.0;
-            size_t ph = (step + 1) & 3;
-
-            for (i = 0; i < n; i++) {
-                v += c[i] * t[i];
-                m += fabs(c[i]) * sb[i];
-            }
-            h[k] += CMPLX(ph == 2 ? -v : ph == 0 ? v : 0.0, ph == 1 ? -v : ph == 3 ? v : 0.0);
-            bound[k] += (double)(step + 1) * gam * m + w->dc[k] * uflow;
-            if (g) {
-                double u = v * (double)(step + 1) / omega;
-
-                /* (-j)^(step+2): one quarter turn further. */
-                ph = (step + 2) & 3;
-                g[k] += CMPLX(ph == 2 ? -u : ph == 0 ? u : 0.0, ph == 1 ? -u : ph == 3 ? u : 0.0);
-                gb[k] +=
-                    (double)(step + 1) / omega * ((double)(step + 2) * gam * m + w->dc[k] * uflow);
-            }
-        }
+        series_add(w, omega, step, gam, uflow, h, g);
         for (i = 0; i < n; i++)
             if (sb[i] / w->scale[i] > dmax)
                 dmax = sb[i] / w->scale[i];
         /* Summed until the tail is below half an ulp of every output;
          * accepted when rounding and underflow are below TF_SERIES_TOL. */
-        for (k = 0; k < p && ok; k++) {
-            double tail = w->dc[k] * dmax * r / (1.0 - r);
-            /* sum over i >= 1 of (step + 1 + i) r^i, over w */
-            double gtail = w->dc[k] * dmax / omega *
-                           ((double)(step + 1) * r / (1.0 - r) + r / ((1.0 - r) * (1.0 - r)));
-
-            ok = tail <= 0.5 * DBL_EPSILON * cabs(h[k]) &&
-                 (g == NULL || gtail <= 0.5 * DBL_EPSILON * cabs(g[k]));
-        }
+        ok = series_tail_small(w, omega, step, r, dmax, h, g);
         if (ok) {
             for (k = 0; k < p && ok; k++)
                 ok = bound[k] <= TF_SERIES_TOL * cabs(h[k]) &&
@@ -794,18 +923,7 @@ static void series(tf_freqresp *w, double omega, double complex *h, double compl
         }
         if (dmax < 0x1p-1000)
             return; /* every further term is below the range of a double */
-        for (i = 0; i < n; i++) {
-            double v = 0.0, m = 0.0;
-
-            for (j = w->arow[i]; j < w->arow[i + 1]; j++) {
-                v += w->aval[j] * t[w->acol[j]];
-                m += fabs(w->aval[j]) * sb[w->acol[j]];
-            }
-            tn[i] = v / omega;
-            sbn[i] = m / omega;
-        }
-        memcpy(t, tn, n * sizeof *t);
-        memcpy(sb, sbn, n * sizeof *sb);
+        series_advance(w, omega);
         uflow = r * uflow + (double)(w->rowmax + 1) * DBL_TRUE_MIN / dmin;
     }
 }
