@@ -56,6 +56,66 @@ static void driving_point_zeros(const tf_model *m, tf_response *r)
     tf_ss_free(ss);
 }
 
+/* The masses the force reaches into r->mass, the force mass first, and each
+ * one's output slot into slot_of (-1 where not reached). */
+static void reached_masses(const tf_model *m, const unsigned char *reach, tf_response *r,
+                           size_t *slot_of)
+{
+    size_t i, k;
+
+    r->mass[r->p++] = m->force;
+    for (i = 0; i < m->n_mass; i++)
+        if (reach[i] && i != m->force)
+            r->mass[r->p++] = i;
+    for (i = 0; i < m->n_mass; i++)
+        slot_of[i] = (size_t)-1;
+    for (k = 0; k < r->p; k++)
+        slot_of[r->mass[k]] = k;
+}
+
+/* The output slot of each transmissibility target into r->slot; refuses a
+ * target the force does not reach. */
+static int target_slots(const tf_model *m, const size_t *target, size_t nt, const size_t *slot_of,
+                        tf_response *r, char *err)
+{
+    size_t k;
+
+    for (k = 0; k < nt; k++) {
+        if (target[k] >= m->n_mass) {
+            return tf_status_set(err, TF_EINPUT, "transmissibility target %zu out of range",
+                                 target[k]);
+        }
+        if (slot_of[target[k]] == (size_t)-1) {
+            return tf_status_set(err, TF_EINPUT,
+                                 "transmissibility to '%s': not joined to the force mass '%s' by "
+                                 "any link",
+                                 m->mass[target[k]].name, r->force_name);
+        }
+        r->slot[k] = slot_of[target[k]];
+    }
+    return TF_OK;
+}
+
+/* The reached masses, their total and the stiffness and damping of their
+ * links to ground into r. */
+static void masses_to_ground(const tf_model *m, const size_t *slot_of, tf_response *r)
+{
+    size_t i, k;
+
+    for (k = 0; k < r->p; k++) {
+        r->m[k] = m->mass[r->mass[k]].m;
+        r->total += r->m[k];
+    }
+    for (i = 0; i < m->n_link; i++) {
+        size_t s = slot_of[m->link[i].a];
+
+        if (m->link[i].b != TF_GROUND || s == (size_t)-1)
+            continue;
+        r->gk[s] += tf_model_link_k(m, i);
+        r->gc[s] += tf_model_link_c(m, i);
+    }
+}
+
 int tf_response_alloc(const tf_model *m, const size_t *target, size_t nt, int slopes,
                       tf_response **out, char *err)
 {
@@ -63,7 +123,6 @@ int tf_response_alloc(const tf_model *m, const size_t *target, size_t nt, int sl
     unsigned char *reach = malloc(m->n_mass);
     size_t *slot_of = malloc(m->n_mass * sizeof *slot_of);
     tf_ss *ss = NULL;
-    size_t i, k;
     int rc = TF_OK;
 
     *out = NULL;
@@ -79,29 +138,9 @@ int tf_response_alloc(const tf_model *m, const size_t *target, size_t nt, int sl
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
     }
-    r->mass[r->p++] = m->force;
-    for (i = 0; i < m->n_mass; i++)
-        if (reach[i] && i != m->force)
-            r->mass[r->p++] = i;
-    for (i = 0; i < m->n_mass; i++)
-        slot_of[i] = (size_t)-1;
-    for (k = 0; k < r->p; k++)
-        slot_of[r->mass[k]] = k;
-    for (k = 0; k < nt; k++) {
-        if (target[k] >= m->n_mass) {
-            rc = tf_status_set(err, TF_EINPUT, "transmissibility target %zu out of range",
-                               target[k]);
-            goto done;
-        }
-        if (slot_of[target[k]] == (size_t)-1) {
-            rc = tf_status_set(err, TF_EINPUT,
-                               "transmissibility to '%s': not joined to the force mass '%s' by "
-                               "any link",
-                               m->mass[target[k]].name, r->force_name);
-            goto done;
-        }
-        r->slot[k] = slot_of[target[k]];
-    }
+    reached_masses(m, reach, r, slot_of);
+    if ((rc = target_slots(m, target, nt, slot_of, r, err)) != TF_OK)
+        goto done;
     r->nt = nt;
     r->m = malloc(r->p * sizeof *r->m);
     r->gk = calloc(r->p, sizeof *r->gk);
@@ -111,18 +150,7 @@ int tf_response_alloc(const tf_model *m, const size_t *target, size_t nt, int sl
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
     }
-    for (k = 0; k < r->p; k++) {
-        r->m[k] = m->mass[r->mass[k]].m;
-        r->total += r->m[k];
-    }
-    for (i = 0; i < m->n_link; i++) {
-        size_t s = slot_of[m->link[i].a];
-
-        if (m->link[i].b != TF_GROUND || s == (size_t)-1)
-            continue;
-        r->gk[s] += tf_model_link_k(m, i);
-        r->gc[s] += tf_model_link_c(m, i);
-    }
+    masses_to_ground(m, slot_of, r);
     if ((rc = tf_ss_build(m, r->mass, r->p, &ss, err)) != TF_OK ||
         (rc = tf_freqresp_alloc(ss, TF_FREQ_HESS, &r->fr, err)) != TF_OK)
         goto done;
@@ -176,15 +204,110 @@ double tf_response_total_mass(const tf_response *r)
     return r->total;
 }
 
+/* Points *h at the displacement responses of every reached mass at omega
+ * (with deriv, those of tf_freqresp_eval_deriv and *dhf = H_f'), solving only
+ * when the cache holds another frequency. */
+static int displacements(tf_response *r, double omega, int deriv, const double complex **h,
+                         double complex *dhf, char *err)
+{
+    size_t p = r->p;
+    int rc;
+
+    if (deriv) {
+        if (r->h2 == NULL)
+            return tf_status_set(err, TF_EINPUT, "response workspace allocated without slopes");
+        if (omega != r->h2_omega) {
+            r->h2_omega = 0.0;
+            if ((rc = tf_freqresp_eval_deriv(r->fr, omega, r->h2 + p, r->h2, err)) != TF_OK)
+                return rc;
+            r->h2_omega = omega;
+        }
+        *h = r->h2 + p;
+        *dhf = CMPLX(cimag(r->h2[0]), -creal(r->h2[0])); /* -j G_f */
+    } else {
+        if (omega != r->h_omega) {
+            r->h_omega = 0.0;
+            if ((rc = tf_freqresp_eval(r->fr, omega, r->h, err)) != TF_OK)
+                return rc;
+            r->h_omega = omega;
+        }
+        *h = r->h;
+    }
+    return TF_OK;
+}
+
+/* The transmissibilities H_t / H_f into v and, when dv is not NULL, their
+ * derivatives into dv. */
+static void transmissibility(const tf_response *r, const double complex *h, double complex hf,
+                             double complex dhf, double complex *v, double complex *dv)
+{
+    size_t k;
+
+    for (k = 0; k < r->nt; k++) {
+        size_t q = r->slot[k];
+
+        v[k] = h[q] / hf;
+        if (dv)
+            dv[k] = (CMPLX(cimag(r->h2[q]), -creal(r->h2[q])) - v[k] * dhf) / hf;
+    }
+}
+
+/* The apparent mass, the body's apparent mass or the impedance (kind) into
+ * v[0] and, when dv is not NULL, its derivative into dv[0]. */
+static void apparent(const tf_response *r, double omega, tf_response_kind kind,
+                     const double complex *h, double complex hf, double complex dhf,
+                     double complex *v, double complex *dv)
+{
+    const double w2 = omega * omega;
+    double complex s, ds, mb, dmb, am, dam;
+    size_t k, p = r->p;
+
+    /* Mb = S / H_f with S = sum over the body of c_i H_i, c_i = m_i -
+     * g_i / w^2; then M = m_f - g_f / w^2 + Mb (Newton for the force
+     * mass) and Z = jw M.  Not M = -1 / (w^2 H_f): see response.h. */
+    s = ds = 0.0;
+    for (k = 1; k < p; k++) {
+        double complex c = CMPLX(r->m[k] - r->gk[k] / w2, -r->gc[k] / omega);
+
+        s += c * h[k];
+        if (dv) {
+            double complex dc = CMPLX(2.0 * r->gk[k] / (w2 * omega), r->gc[k] / w2);
+            double complex dh = CMPLX(cimag(r->h2[k]), -creal(r->h2[k]));
+
+            ds += dc * h[k] + c * dh;
+        }
+    }
+    mb = s / hf;
+    dmb = dv ? (ds - mb * dhf) / hf : 0.0;
+    am = CMPLX(r->m[0] - r->gk[0] / w2, -r->gc[0] / omega) + mb;
+    dam = CMPLX(2.0 * r->gk[0] / (w2 * omega), r->gc[0] / w2) + dmb;
+    switch (kind) {
+    case TF_RESP_BODY_APPARENT_MASS:
+        v[0] = mb;
+        if (dv)
+            dv[0] = dmb;
+        break;
+    case TF_RESP_IMPEDANCE:
+        v[0] = CMPLX(0.0, omega) * am;
+        if (dv)
+            dv[0] = CMPLX(0.0, 1.0) * am + CMPLX(0.0, omega) * dam;
+        break;
+    default:
+        v[0] = am;
+        if (dv)
+            dv[0] = dam;
+        break;
+    }
+}
+
 /* Evaluates kind at w into v and, when dv is not NULL, dR/dw into dv: the
  * responses H_i (and H_i' = -j G_i) of every reached mass come from one
  * Hessenberg solve, the functions from the formulas of response.h. */
 static int compute(tf_response *r, double omega, tf_response_kind kind, double complex *v,
                    double complex *dv, char *err)
 {
-    const double w2 = omega * omega;
-    const double complex *h;
-    double complex hf, dhf = 0.0, s, ds, mb, dmb, am, dam;
+    const double complex *h = NULL;
+    double complex hf, dhf = 0.0;
     size_t k, p = r->p;
     int rc;
 
@@ -196,78 +319,18 @@ static int compute(tf_response *r, double omega, tf_response_kind kind, double c
                              "the force mass '%s' has no link to another mass: the body's "
                              "apparent mass is identically 0",
                              r->force_name);
-    if (dv != NULL) {
-        if (r->h2 == NULL)
-            return tf_status_set(err, TF_EINPUT, "response workspace allocated without slopes");
-        if (omega != r->h2_omega) {
-            r->h2_omega = 0.0;
-            if ((rc = tf_freqresp_eval_deriv(r->fr, omega, r->h2 + p, r->h2, err)) != TF_OK)
-                return rc;
-            r->h2_omega = omega;
-        }
-        h = r->h2 + p;
-        dhf = CMPLX(cimag(r->h2[0]), -creal(r->h2[0])); /* -j G_f */
-    } else {
-        if (omega != r->h_omega) {
-            r->h_omega = 0.0;
-            if ((rc = tf_freqresp_eval(r->fr, omega, r->h, err)) != TF_OK)
-                return rc;
-            r->h_omega = omega;
-        }
-        h = r->h;
-    }
+    if ((rc = displacements(r, omega, dv != NULL, &h, &dhf, err)) != TF_OK)
+        return rc;
     hf = h[0];
     if (hf == 0.0)
         return tf_status_set(err, TF_ENUMERIC,
                              "%.17g Hz is a zero of the driving-point response of '%s': the "
                              "response functions are unbounded there",
                              omega / (2.0 * M_PI), r->force_name);
-    if (kind == TF_RESP_TRANSMISSIBILITY) {
-        for (k = 0; k < r->nt; k++) {
-            size_t q = r->slot[k];
-
-            v[k] = h[q] / hf;
-            if (dv)
-                dv[k] = (CMPLX(cimag(r->h2[q]), -creal(r->h2[q])) - v[k] * dhf) / hf;
-        }
-    } else {
-        /* Mb = S / H_f with S = sum over the body of c_i H_i, c_i = m_i -
-         * g_i / w^2; then M = m_f - g_f / w^2 + Mb (Newton for the force
-         * mass) and Z = jw M.  Not M = -1 / (w^2 H_f): see response.h. */
-        s = ds = 0.0;
-        for (k = 1; k < p; k++) {
-            double complex c = CMPLX(r->m[k] - r->gk[k] / w2, -r->gc[k] / omega);
-
-            s += c * h[k];
-            if (dv) {
-                double complex dc = CMPLX(2.0 * r->gk[k] / (w2 * omega), r->gc[k] / w2);
-                double complex dh = CMPLX(cimag(r->h2[k]), -creal(r->h2[k]));
-
-                ds += dc * h[k] + c * dh;
-            }
-        }
-        mb = s / hf;
-        dmb = dv ? (ds - mb * dhf) / hf : 0.0;
-        am = CMPLX(r->m[0] - r->gk[0] / w2, -r->gc[0] / omega) + mb;
-        dam = CMPLX(2.0 * r->gk[0] / (w2 * omega), r->gc[0] / w2) + dmb;
-        switch (kind) {
-        case TF_RESP_BODY_APPARENT_MASS:
-            v[0] = mb;
-            if (dv)
-                dv[0] = dmb;
-            break;
-        case TF_RESP_IMPEDANCE:
-            v[0] = CMPLX(0.0, omega) * am;
-            if (dv)
-                dv[0] = CMPLX(0.0, 1.0) * am + CMPLX(0.0, omega) * dam;
-            break;
-        default:
-            v[0] = am;
-            if (dv)
-                dv[0] = dam;
-            break;
-        }
-    }
+    if (kind == TF_RESP_TRANSMISSIBILITY)
+        transmissibility(r, h, hf, dhf, v, dv);
+    else
+        apparent(r, omega, kind, h, hf, dhf, v, dv);
     for (k = 0; k < tf_response_count(r, kind); k++)
         if (!isfinite(creal(v[k])) || !isfinite(cimag(v[k])) ||
             (dv && (!isfinite(creal(dv[k])) || !isfinite(cimag(dv[k])))))
