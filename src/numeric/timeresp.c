@@ -106,6 +106,68 @@ static void project_elastic(const tf_timeresp *w, const double *mvec, double *e)
         }
 }
 
+/* The force's part of the link graph into w->rigid when it floats (all 0
+ * when a link grounds it), the masses, b, and the part's total mass. */
+static void rigid_part(tf_timeresp *w, const tf_model *m, const tf_ss *ss)
+{
+    size_t n = ss->n, i;
+
+    /* The force's part of the link graph, and whether it floats. */
+    tf_model_reach(m, ss->force, w->rigid);
+    for (i = 0; i < m->n_link; i++)
+        if (m->link[i].b == TF_GROUND && w->rigid[m->link[i].a])
+            break;
+    if (i < m->n_link)
+        memset(w->rigid, 0, ss->n_dof);
+    memcpy(w->mvec, ss->mvec, ss->n_dof * sizeof *w->mvec);
+    memcpy(w->b, ss->b, n * sizeof *w->b);
+    w->mrigid = 0.0;
+    for (i = 0; i < ss->n_dof; i++)
+        if (w->rigid[i])
+            w->mrigid += ss->mvec[i];
+}
+
+/* The outputs' masses and their velocity rows of A (the accelerations). */
+static void output_rows(tf_timeresp *w, const tf_ss *ss)
+{
+    size_t n = ss->n, p = ss->p, i, j;
+
+    for (i = 0; i < p; i++) {
+        w->out[i] = ss->output[i];
+        for (j = 0; j < n; j++)
+            w->arow[i * n + j] = ss->a[2 * ss->output[i] + j * n];
+    }
+}
+
+/* The input's columns: the sine's generator states in F, or the impulse's
+ * initial state z0; then its elastic part, less the rigid share. */
+static void input_columns(tf_timeresp *w, const tf_ss *ss, const tf_input *in)
+{
+    size_t n = ss->n, na = w->na, i;
+
+    if (in->kind == TF_INPUT_SINE) {
+        double om = 2.0 * M_PI * in->freq_hz;
+
+        /* x' = A x + b amp s,  s' = w c,  c' = -w s;  s(0) = 0, c(0) = 1. */
+        for (i = 0; i < n; i++)
+            w->f[i + n * na] = ss->b[i] * in->amp;
+        w->f[n + (n + 1) * na] = om;
+        w->f[(n + 1) + n * na] = -om;
+        w->z0[n + 1] = 1.0;
+    } else {
+        memcpy(w->z0, ss->b, n * sizeof *w->z0);
+    }
+    /* The elastic part of the input: b less its rigid share 1/M_P on P. */
+    if (w->mrigid > 0.0) {
+        double share = 1.0 / w->mrigid, g = in->kind == TF_INPUT_SINE ? in->amp : 1.0;
+        double *col = in->kind == TF_INPUT_SINE ? w->f + n * na : w->z0;
+
+        for (i = 0; i < ss->n_dof; i++)
+            if (w->rigid[i])
+                col[2 * i] -= share * g;
+    }
+}
+
 int tf_timeresp_alloc(const tf_model *m, const tf_ss *ss, const tf_input *in, double tmax,
                       size_t ns, tf_timeresp **out, char *err)
 {
@@ -159,45 +221,9 @@ int tf_timeresp_alloc(const tf_model *m, const tf_ss *ss, const tf_input *in, do
     for (j = 0; j < n; j++)
         for (i = 0; i < n; i++)
             w->f[i + j * na] = ss->a[i + j * n];
-    /* The force's part of the link graph, and whether it floats. */
-    tf_model_reach(m, ss->force, w->rigid);
-    for (i = 0; i < m->n_link; i++)
-        if (m->link[i].b == TF_GROUND && w->rigid[m->link[i].a])
-            break;
-    if (i < m->n_link)
-        memset(w->rigid, 0, ss->n_dof);
-    memcpy(w->mvec, ss->mvec, ss->n_dof * sizeof *w->mvec);
-    memcpy(w->b, ss->b, n * sizeof *w->b);
-    w->mrigid = 0.0;
-    for (i = 0; i < ss->n_dof; i++)
-        if (w->rigid[i])
-            w->mrigid += ss->mvec[i];
-    for (i = 0; i < p; i++) {
-        w->out[i] = ss->output[i];
-        for (j = 0; j < n; j++)
-            w->arow[i * n + j] = ss->a[2 * ss->output[i] + j * n];
-    }
-    if (in->kind == TF_INPUT_SINE) {
-        double om = 2.0 * M_PI * in->freq_hz;
-
-        /* x' = A x + b amp s,  s' = w c,  c' = -w s;  s(0) = 0, c(0) = 1. */
-        for (i = 0; i < n; i++)
-            w->f[i + n * na] = ss->b[i] * in->amp;
-        w->f[n + (n + 1) * na] = om;
-        w->f[(n + 1) + n * na] = -om;
-        w->z0[n + 1] = 1.0;
-    } else {
-        memcpy(w->z0, ss->b, n * sizeof *w->z0);
-    }
-    /* The elastic part of the input: b less its rigid share 1/M_P on P. */
-    if (w->mrigid > 0.0) {
-        double share = 1.0 / w->mrigid, g = in->kind == TF_INPUT_SINE ? in->amp : 1.0;
-        double *col = in->kind == TF_INPUT_SINE ? w->f + n * na : w->z0;
-
-        for (i = 0; i < ss->n_dof; i++)
-            if (w->rigid[i])
-                col[2 * i] -= share * g;
-    }
+    rigid_part(w, m, ss);
+    output_rows(w, ss);
+    input_columns(w, ss, in);
     if ((rc = tf_expm_eval(w->ex, w->f, dt, w->phi, NULL, err)) != TF_OK)
         goto fail;
     *out = w;
