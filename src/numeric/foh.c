@@ -173,31 +173,12 @@ static void free_verify(tf_foh *w)
  * when dgeev fails or V is ill conditioned; only allocation failures are
  * errors.
  */
-static int modal_setup(tf_foh *w, char *err)
+/* Stores dgeev's eigenvalues (wr, wi) and right eigenvectors (vr) as
+ * complex lam and vfull; returns 0 when the pairs are not dgeev's. */
+static int modal_vectors(tf_foh *w, const double *wr, const double *wi, const double *vr)
 {
-    size_t n = w->n, p = w->p, i, j, k, m = 0;
-    lapack_int ln = (lapack_int)n, info, *ipiv = NULL;
-    double *a = malloc(n * n * sizeof *a), *wr = malloc(n * sizeof *wr),
-           *wi = malloc(n * sizeof *wi), *vr = malloc(n * n * sizeof *vr), anorm = 0.0, rcond = 0.0;
-    lapack_complex_double *lu = malloc(n * n * sizeof *lu);
-    int rc = TF_OK;
+    size_t n = w->n, i, j;
 
-    ipiv = malloc(n * sizeof *ipiv);
-    w->vfull = malloc(n * n * sizeof *w->vfull);
-    w->vinv = malloc(n * n * sizeof *w->vinv);
-    w->lam = malloc(n * sizeof *w->lam);
-    w->beta = malloc(n * sizeof *w->beta);
-    if (!a || !wr || !wi || !vr || !lu || !ipiv || !w->vfull || !w->vinv || !w->lam || !w->beta) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-        goto done;
-    }
-    /* The balanced A_b = D^-1 A D: its modal coordinates are z = V_b^-1 D^-1 x. */
-    for (j = 0; j < n; j++)
-        for (i = 0; i < n; i++)
-            a[i + j * n] = w->s->a[i + j * n] * w->dsc[j] / w->dsc[i];
-    info = LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'V', ln, a, ln, wr, wi, NULL, 1, vr, ln);
-    if (info != 0)
-        goto dense;
     for (j = 0; j < n; j++) {
         w->lam[j] = CMPLX(wr[j], wi[j]);
         if (wi[j] == 0.0) {
@@ -211,9 +192,21 @@ static int modal_setup(tf_foh *w, char *err)
             w->lam[j + 1] = CMPLX(wr[j + 1], wi[j + 1]);
             j++;
         } else {
-            goto dense; /* not dgeev's pairing: stay safe */
+            return 0; /* not dgeev's pairing: stay safe */
         }
     }
+    return 1;
+}
+
+/* vinv = V^-1 and beta = V^-1 D^-1 b through the LU of V (lu, ipiv: n x n
+ * and n); returns 0 when V is too ill-conditioned (TF_FOH_MODAL_RCOND) or
+ * LAPACK fails. */
+static int modal_inverse(tf_foh *w, lapack_complex_double *lu, lapack_int *ipiv)
+{
+    size_t n = w->n, i, j;
+    lapack_int ln = (lapack_int)n, info;
+    double anorm = 0.0, rcond = 0.0;
+
     memcpy(lu, w->vfull, n * n * sizeof *lu);
     for (j = 0; j < n; j++) {
         double col = 0.0;
@@ -225,10 +218,10 @@ static int modal_setup(tf_foh *w, char *err)
     }
     info = LAPACKE_zgetrf(LAPACK_COL_MAJOR, ln, ln, lu, ln, ipiv);
     if (info != 0)
-        goto dense;
+        return 0;
     info = LAPACKE_zgecon(LAPACK_COL_MAJOR, '1', ln, lu, ln, anorm, &rcond);
     if (info != 0 || !(rcond >= TF_FOH_MODAL_RCOND))
-        goto dense;
+        return 0;
     for (j = 0; j < n; j++) {
         for (i = 0; i < n; i++)
             w->vinv[i + j * n] = i == j ? 1.0 : 0.0;
@@ -236,12 +229,16 @@ static int modal_setup(tf_foh *w, char *err)
     }
     if (LAPACKE_zgetrs(LAPACK_COL_MAJOR, 'N', ln, ln, lu, ln, ipiv, w->vinv, ln) != 0 ||
         LAPACKE_zgetrs(LAPACK_COL_MAJOR, 'N', ln, 1, lu, ln, ipiv, w->beta, ln) != 0)
-        goto dense;
-    for (j = 0; j < n; j++)
-        if (cimag(w->lam[j]) >= 0.0)
-            m++;
-    m += m % 2; /* an inert last mode (all coefficients 0) pads to even */
-    w->nm = m;
+        return 0;
+    return 1;
+}
+
+/* Allocates the buffers of m modes and the step cache's; returns 0 when one
+ * is missing (tf_foh_free frees those made). */
+static int modal_buffers(tf_foh *w, size_t m)
+{
+    size_t p = w->p, i;
+
     w->lr = calloc(m, sizeof *w->lr);
     w->li = calloc(m, sizeof *w->li);
     w->wt = calloc(m, sizeof *w->wt);
@@ -254,10 +251,8 @@ static int modal_setup(tf_foh *w, char *err)
     w->bzr = calloc(m * TF_FOH_CHUNK + 1, sizeof *w->bzr);
     w->bzi = calloc(m * TF_FOH_CHUNK + 1, sizeof *w->bzi);
     if (!w->lr || !w->li || !w->wt || !w->br || !w->bi || !w->zr || !w->zi || !w->cr || !w->ci ||
-        !w->bzr || !w->bzi) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-        goto done;
-    }
+        !w->bzr || !w->bzi)
+        return 0;
     for (i = 0; i < TF_FOH_CACHE; i++) {
         step_entry *c = &w->cache[i];
 
@@ -267,11 +262,18 @@ static int modal_setup(tf_foh *w, char *err)
         c->c1i = calloc(m, sizeof *c->c1i);
         c->c2r = calloc(m, sizeof *c->c2r);
         c->c2i = calloc(m, sizeof *c->c2i);
-        if (!c->er || !c->ei || !c->c1r || !c->c1i || !c->c2r || !c->c2i) {
-            rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-            goto done;
-        }
+        if (!c->er || !c->ei || !c->c1r || !c->c1i || !c->c2r || !c->c2i)
+            return 0;
     }
+    return 1;
+}
+
+/* One mode per eigenvalue of Im >= 0, a pair weighted 2: its eigenvalue,
+ * input and output coefficients. */
+static void modal_coefficients(tf_foh *w)
+{
+    size_t n = w->n, p = w->p, i, j, k;
+
     for (j = 0, k = 0; j < n; j++) {
         double complex cv;
         size_t q;
@@ -292,6 +294,47 @@ static int modal_setup(tf_foh *w, char *err)
         }
         k++;
     }
+}
+
+static int modal_setup(tf_foh *w, char *err)
+{
+    size_t n = w->n, i, j, m = 0;
+    lapack_int ln = (lapack_int)n, info, *ipiv = NULL;
+    double *a = malloc(n * n * sizeof *a), *wr = malloc(n * sizeof *wr),
+           *wi = malloc(n * sizeof *wi), *vr = malloc(n * n * sizeof *vr);
+    lapack_complex_double *lu = malloc(n * n * sizeof *lu);
+    int rc = TF_OK;
+
+    ipiv = malloc(n * sizeof *ipiv);
+    w->vfull = malloc(n * n * sizeof *w->vfull);
+    w->vinv = malloc(n * n * sizeof *w->vinv);
+    w->lam = malloc(n * sizeof *w->lam);
+    w->beta = malloc(n * sizeof *w->beta);
+    if (!a || !wr || !wi || !vr || !lu || !ipiv || !w->vfull || !w->vinv || !w->lam || !w->beta) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    /* The balanced A_b = D^-1 A D: its modal coordinates are z = V_b^-1 D^-1 x. */
+    for (j = 0; j < n; j++)
+        for (i = 0; i < n; i++)
+            a[i + j * n] = w->s->a[i + j * n] * w->dsc[j] / w->dsc[i];
+    info = LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'V', ln, a, ln, wr, wi, NULL, 1, vr, ln);
+    if (info != 0)
+        goto dense;
+    if (!modal_vectors(w, wr, wi, vr))
+        goto dense;
+    if (!modal_inverse(w, lu, ipiv))
+        goto dense;
+    for (j = 0; j < n; j++)
+        if (cimag(w->lam[j]) >= 0.0)
+            m++;
+    m += m % 2; /* an inert last mode (all coefficients 0) pads to even */
+    w->nm = m;
+    if (!modal_buffers(w, m)) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    modal_coefficients(w);
     w->modal = 1;
     goto done;
 dense:
