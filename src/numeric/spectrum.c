@@ -228,29 +228,14 @@ static int cmp_double(const void *x, const void *y)
     return (a > b) - (a < b);
 }
 
-int tf_spectrum_ms(const tf_psd *psd, tf_resp_fn fn, void *ctx, size_t p,
-                   const double complex *poles, size_t npoles, double rtol, double *ms, char *err)
+/* The integration's breakpoints into bp, sorted: the PSD's frequencies and,
+ * inside its range, each resonance's frequency and the points 1 and 4
+ * half-widths either side; returns how many. */
+static size_t breakpoints(const tf_psd *psd, const double complex *poles, size_t npoles, double *bp)
 {
-    integrand q = {psd, fn, ctx, p, NULL, NULL};
-    interval *iv = NULL;
-    double *bp = NULL, *pool = NULL, *tot = NULL, *terr = NULL;
-    size_t nbp = 0, niv = 0, cap = TF_SPECTRUM_MAX_INTERVALS, i, k;
     double flo = psd->f[0], fhi = psd->f[psd->n - 1];
-    int rc = TF_OK;
+    size_t nbp = 0, i;
 
-    if (rtol <= 0.0)
-        rtol = TF_SPECTRUM_RTOL;
-    q.h = malloc((p + 1) * sizeof *q.h);
-    q.g = malloc((p + 1) * sizeof *q.g);
-    bp = malloc((psd->n + 5 * npoles) * sizeof *bp);
-    iv = malloc(cap * sizeof *iv);
-    pool = malloc(2 * cap * p * sizeof *pool);
-    tot = malloc(p * sizeof *tot);
-    terr = malloc(p * sizeof *terr);
-    if (!q.h || !q.g || !bp || !iv || !pool || !tot || !terr) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-        goto done;
-    }
     for (i = 0; i < psd->n; i++)
         bp[nbp++] = psd->f[i];
     for (i = 0; i < npoles; i++) {
@@ -265,6 +250,17 @@ int tf_spectrum_ms(const tf_psd *psd, tf_resp_fn fn, void *ctx, size_t p,
                 bp[nbp++] = cand[j];
     }
     qsort(bp, nbp, sizeof *bp, cmp_double);
+    return nbp;
+}
+
+/* The first intervals, between distinct breakpoints, each integrated by
+ * gk15 with its value and error in pool; their count into *niv. */
+static int first_intervals(integrand *q, const double *bp, size_t nbp, interval *iv, double *pool,
+                           size_t *niv_out, char *err)
+{
+    size_t p = q->p, niv = 0, i;
+    int rc;
+
     /* Intervals between distinct breakpoints (closer than 1e-12 relative
      * are one). */
     for (i = 0; i + 1 < nbp; i++) {
@@ -280,28 +276,102 @@ int tf_spectrum_ms(const tf_psd *psd, tf_resp_fn fn, void *ctx, size_t p,
         iv[niv].b = b;
         iv[niv].val = pool + 2 * niv * p;
         iv[niv].err = pool + (2 * niv + 1) * p;
-        rc = gk15(&q, &iv[niv], err);
+        rc = gk15(q, &iv[niv], err);
         if (rc != TF_OK)
-            goto done;
+            return rc;
         niv++;
         i = j - 1;
     }
-    for (;;) {
-        size_t worst = 0;
-        double wscore = -1.0;
-        int converged = 1;
+    *niv_out = niv;
+    return TF_OK;
+}
 
-        for (k = 0; k < p; k++)
-            tot[k] = terr[k] = 0.0;
-        for (i = 0; i < niv; i++)
-            for (k = 0; k < p; k++) {
-                tot[k] += iv[i].val[k];
-                terr[k] += iv[i].err[k];
+/* Each output's total and error estimate over the niv intervals into tot
+ * and terr; returns 1 when every error is within rtol of its total. */
+static int totals(const interval *iv, size_t niv, size_t p, double rtol, double *tot, double *terr)
+{
+    size_t i, k;
+    int converged = 1;
+
+    for (k = 0; k < p; k++)
+        tot[k] = terr[k] = 0.0;
+    for (i = 0; i < niv; i++)
+        for (k = 0; k < p; k++) {
+            tot[k] += iv[i].val[k];
+            terr[k] += iv[i].err[k];
+        }
+    for (k = 0; k < p; k++)
+        if (terr[k] > rtol * tot[k] && terr[k] > 1e-300)
+            converged = 0;
+    return converged;
+}
+
+/* The interval whose error weighs most against its output's total. */
+static size_t worst_interval(const interval *iv, size_t niv, size_t p, const double *tot)
+{
+    size_t worst = 0, i, k;
+    double wscore = -1.0;
+
+    for (i = 0; i < niv; i++)
+        for (k = 0; k < p; k++) {
+            double sc = iv[i].err[k] / (tot[k] > 1e-300 ? tot[k] : 1e-300);
+
+            if (sc > wscore) {
+                wscore = sc;
+                worst = i;
             }
-        for (k = 0; k < p; k++)
-            if (terr[k] > rtol * tot[k] && terr[k] > 1e-300)
-                converged = 0;
-        if (converged)
+        }
+    return worst;
+}
+
+/* Bisects interval worst into it and the new interval niv, integrating
+ * both again. */
+static int bisect(integrand *q, interval *iv, double *pool, size_t worst, size_t niv, char *err)
+{
+    size_t p = q->p;
+    double a = iv[worst].a, b = iv[worst].b, mid = 0.5 * (a + b);
+    int rc;
+
+    iv[niv].a = mid;
+    iv[niv].b = b;
+    iv[niv].val = pool + 2 * niv * p;
+    iv[niv].err = pool + (2 * niv + 1) * p;
+    iv[worst].b = mid;
+    rc = gk15(q, &iv[worst], err);
+    if (rc == TF_OK)
+        rc = gk15(q, &iv[niv], err);
+    return rc;
+}
+
+int tf_spectrum_ms(const tf_psd *psd, tf_resp_fn fn, void *ctx, size_t p,
+                   const double complex *poles, size_t npoles, double rtol, double *ms, char *err)
+{
+    integrand q = {psd, fn, ctx, p, NULL, NULL};
+    interval *iv = NULL;
+    double *bp = NULL, *pool = NULL, *tot = NULL, *terr = NULL;
+    size_t nbp = 0, niv = 0, cap = TF_SPECTRUM_MAX_INTERVALS, k;
+    int rc = TF_OK;
+
+    if (rtol <= 0.0)
+        rtol = TF_SPECTRUM_RTOL;
+    q.h = malloc((p + 1) * sizeof *q.h);
+    q.g = malloc((p + 1) * sizeof *q.g);
+    bp = malloc((psd->n + 5 * npoles) * sizeof *bp);
+    iv = malloc(cap * sizeof *iv);
+    pool = malloc(2 * cap * p * sizeof *pool);
+    tot = malloc(p * sizeof *tot);
+    terr = malloc(p * sizeof *terr);
+    if (!q.h || !q.g || !bp || !iv || !pool || !tot || !terr) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    nbp = breakpoints(psd, poles, npoles, bp);
+    if ((rc = first_intervals(&q, bp, nbp, iv, pool, &niv, err)) != TF_OK)
+        goto done;
+    for (;;) {
+        size_t worst;
+
+        if (totals(iv, niv, p, rtol, tot, terr))
             break;
         if (niv + 1 >= cap) {
             rc = tf_status_set(err, TF_ENUMERIC,
@@ -311,30 +381,10 @@ int tf_spectrum_ms(const tf_psd *psd, tf_resp_fn fn, void *ctx, size_t p,
         }
         /* Bisect the interval whose error weighs most against its
          * output's total. */
-        for (i = 0; i < niv; i++)
-            for (k = 0; k < p; k++) {
-                double sc = iv[i].err[k] / (tot[k] > 1e-300 ? tot[k] : 1e-300);
-
-                if (sc > wscore) {
-                    wscore = sc;
-                    worst = i;
-                }
-            }
-        {
-            double a = iv[worst].a, b = iv[worst].b, mid = 0.5 * (a + b);
-
-            iv[niv].a = mid;
-            iv[niv].b = b;
-            iv[niv].val = pool + 2 * niv * p;
-            iv[niv].err = pool + (2 * niv + 1) * p;
-            iv[worst].b = mid;
-            rc = gk15(&q, &iv[worst], err);
-            if (rc == TF_OK)
-                rc = gk15(&q, &iv[niv], err);
-            if (rc != TF_OK)
-                goto done;
-            niv++;
-        }
+        worst = worst_interval(iv, niv, p, tot);
+        if ((rc = bisect(&q, iv, pool, worst, niv, err)) != TF_OK)
+            goto done;
+        niv++;
     }
     for (k = 0; k < p; k++)
         ms[k] = tot[k];
