@@ -112,36 +112,12 @@ static int validate(const tf_model *m, const size_t *output, size_t p, char *err
     return TF_OK;
 }
 
-/*
- * Assembles the pattern and the values of K and B in compressed columns
- * with sorted row indices and no duplicates, in O(masses + links): each
- * link is written into the rows of its two masses (a row-wise list), the
- * rows are then read in increasing order into the columns (the matrix is
- * symmetric, so a column's count is its row's), which sorts every column,
- * and parallel links, now adjacent, are merged.  Diagonals hold the sums of
- * all the mass's links, ground included; the ground part is also kept
- * apart (gk, gc) for the residual's difference form.
- */
-static int assemble(tf_sparse *w, const tf_model *m, char *err)
+/* The row starts rp[0..n] of K's pattern: each row the diagonal and one
+ * entry per link to another mass. */
+static void row_counts(const tf_model *m, sidx *rp)
 {
-    size_t n = m->n_mass, i, q, nt;
-    sidx *rp = NULL, *rj = NULL, *next = NULL;
-    double *rk = NULL, *rc = NULL, *kd = NULL, *cd = NULL;
-    int rc_ = TF_OK;
+    size_t n = m->n_mass, i, q;
 
-    rp = calloc(n + 1, sizeof *rp);
-    next = malloc((n + 1) * sizeof *next);
-    kd = calloc(n, sizeof *kd);
-    cd = calloc(n, sizeof *cd);
-    w->gk = calloc(n, sizeof *w->gk);
-    w->gc = calloc(n, sizeof *w->gc);
-    w->mass = malloc(n * sizeof *w->mass);
-    w->dpos = malloc(n * sizeof *w->dpos);
-    w->ap = malloc((n + 1) * sizeof *w->ap);
-    if (!rp || !next || !kd || !cd || !w->gk || !w->gc || !w->mass || !w->dpos || !w->ap) {
-        rc_ = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass sparse workspace", n);
-        goto done;
-    }
     /* Row counts: the diagonal and one entry a link to another mass. */
     for (i = 0; i < n; i++)
         rp[i + 1] = 1;
@@ -152,17 +128,15 @@ static int assemble(tf_sparse *w, const tf_model *m, char *err)
         }
     for (i = 0; i < n; i++)
         rp[i + 1] += rp[i];
-    nt = (size_t)rp[n];
-    rj = malloc(nt * sizeof *rj);
-    rk = malloc(nt * sizeof *rk);
-    rc = malloc(nt * sizeof *rc);
-    w->ai = malloc(nt * sizeof *w->ai);
-    w->kx = malloc(nt * sizeof *w->kx);
-    w->cx = malloc(nt * sizeof *w->cx);
-    if (!rj || !rk || !rc || !w->ai || !w->kx || !w->cx) {
-        rc_ = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass sparse workspace", n);
-        goto done;
-    }
+}
+
+/* Fills the rows (columns rj, -k in rk, -c in rc) with the diagonal first,
+ * the diagonal sums into kd and cd and the links to ground into w. */
+static void fill_rows(tf_sparse *w, const tf_model *m, const sidx *rp, sidx *next, sidx *rj,
+                      double *rk, double *rc, double *kd, double *cd)
+{
+    size_t n = m->n_mass, i, q;
+
     for (i = 0; i < n; i++) {
         next[i] = rp[i];
         rj[next[i]] = (sidx)i;
@@ -189,6 +163,15 @@ static int assemble(tf_sparse *w, const tf_model *m, char *err)
         rk[next[l->b]] = -k;
         rc[next[l->b]++] = -c;
     }
+}
+
+/* The rows, in increasing order, into w's columns (ai, kx, cx): sorted
+ * columns. */
+static void sorted_columns(tf_sparse *w, size_t n, const sidx *rp, sidx *next, const sidx *rj,
+                           const double *rk, const double *rc)
+{
+    size_t i, q;
+
     /* Rows in increasing order into the columns: sorted columns. */
     for (i = 0; i < n; i++)
         next[i] = rp[i];
@@ -200,7 +183,15 @@ static int assemble(tf_sparse *w, const tf_model *m, char *err)
             w->kx[pos] = rk[q];
             w->cx[pos] = rc[q];
         }
-    /* Merge parallel links (equal, now adjacent, rows), in place. */
+}
+
+/* Merges parallel links (equal, now adjacent, rows) in place, puts the
+ * diagonal sums kd and cd in place and records where each diagonal is. */
+static void merge_parallel(tf_sparse *w, size_t n, const sidx *rp, const double *kd,
+                           const double *cd)
+{
+    size_t i, q, nt;
+
     w->ap[0] = 0;
     for (i = 0, nt = 0; i < n; i++) {
         for (q = (size_t)rp[i]; q < (size_t)rp[i + 1]; q++) {
@@ -222,6 +213,15 @@ static int assemble(tf_sparse *w, const tf_model *m, char *err)
         w->ap[i + 1] = (sidx)nt;
     }
     w->nnz = nt;
+}
+
+/* The masses and the largest mass and damping sum into w; refuses a sum
+ * that overflows. */
+static int mass_scales(tf_sparse *w, const tf_model *m, const double *kd, const double *cd,
+                       char *err)
+{
+    size_t n = m->n_mass, i;
+
     w->mmax = w->cmax = 0.0;
     for (i = 0; i < n; i++) {
         w->mass[i] = m->mass[i].m;
@@ -231,13 +231,61 @@ static int assemble(tf_sparse *w, const tf_model *m, char *err)
             w->cmax = cd[i];
         /* Finite links can still sum to more than a double holds. */
         if (!isfinite(kd[i]) || !isfinite(cd[i])) {
-            rc_ = tf_status_set(err, TF_EINPUT,
-                                "%s:%u: mass '%s': the sum of its links' k or c overflows a "
-                                "double; rescale the model's units",
-                                m->source, m->mass[i].line, m->mass[i].name);
-            goto done;
+            return tf_status_set(err, TF_EINPUT,
+                                 "%s:%u: mass '%s': the sum of its links' k or c overflows a "
+                                 "double; rescale the model's units",
+                                 m->source, m->mass[i].line, m->mass[i].name);
         }
     }
+    return TF_OK;
+}
+
+/*
+ * Assembles the pattern and the values of K and B in compressed columns
+ * with sorted row indices and no duplicates, in O(masses + links): each
+ * link is written into the rows of its two masses (a row-wise list), the
+ * rows are then read in increasing order into the columns (the matrix is
+ * symmetric, so a column's count is its row's), which sorts every column,
+ * and parallel links, now adjacent, are merged.  Diagonals hold the sums of
+ * all the mass's links, ground included; the ground part is also kept
+ * apart (gk, gc) for the residual's difference form.
+ */
+static int assemble(tf_sparse *w, const tf_model *m, char *err)
+{
+    size_t n = m->n_mass, nt;
+    sidx *rp = NULL, *rj = NULL, *next = NULL;
+    double *rk = NULL, *rc = NULL, *kd = NULL, *cd = NULL;
+    int rc_ = TF_OK;
+
+    rp = calloc(n + 1, sizeof *rp);
+    next = malloc((n + 1) * sizeof *next);
+    kd = calloc(n, sizeof *kd);
+    cd = calloc(n, sizeof *cd);
+    w->gk = calloc(n, sizeof *w->gk);
+    w->gc = calloc(n, sizeof *w->gc);
+    w->mass = malloc(n * sizeof *w->mass);
+    w->dpos = malloc(n * sizeof *w->dpos);
+    w->ap = malloc((n + 1) * sizeof *w->ap);
+    if (!rp || !next || !kd || !cd || !w->gk || !w->gc || !w->mass || !w->dpos || !w->ap) {
+        rc_ = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass sparse workspace", n);
+        goto done;
+    }
+    row_counts(m, rp);
+    nt = (size_t)rp[n];
+    rj = malloc(nt * sizeof *rj);
+    rk = malloc(nt * sizeof *rk);
+    rc = malloc(nt * sizeof *rc);
+    w->ai = malloc(nt * sizeof *w->ai);
+    w->kx = malloc(nt * sizeof *w->kx);
+    w->cx = malloc(nt * sizeof *w->cx);
+    if (!rj || !rk || !rc || !w->ai || !w->kx || !w->cx) {
+        rc_ = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass sparse workspace", n);
+        goto done;
+    }
+    fill_rows(w, m, rp, next, rj, rk, rc, kd, cd);
+    sorted_columns(w, n, rp, next, rj, rk, rc);
+    merge_parallel(w, n, rp, kd, cd);
+    rc_ = mass_scales(w, m, kd, cd, err);
 done:
     free(rp);
     free(next);
