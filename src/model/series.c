@@ -188,6 +188,72 @@ static int number(const char *s, double *v)
     return end != s && *end == '\0';
 }
 
+/* The message for a file that ended with fewer than two rows. */
+static int too_few(const tf_series_reader *r, char *err)
+{
+    const char *what = r->kind == TF_SERIES_SIGNAL ? (r->rows == 0 ? "samples" : "sample")
+                                                   : (r->rows == 0 ? "points" : "point");
+
+    if (r->lineno == 0)
+        return tf_status_set(err, TF_EINPUT, "%s: empty file, no %s; at least two are needed",
+                             r->name, what);
+    return tf_status_set(err, TF_EINPUT, "%s:%u: %s %s; at least two are needed", r->name,
+                         r->lineno, r->rows == 0 ? "no" : "only one", what);
+}
+
+/* Removes a UTF-8 byte-order mark from the first line: it would turn the
+ * first row into a header (its first field no number) and drop a sample
+ * unseen. */
+static void strip_bom(tf_series_reader *r)
+{
+    if (r->lineno == 1 && (unsigned char)r->line[0] == 0xEF && (unsigned char)r->line[1] == 0xBB &&
+        (unsigned char)r->line[2] == 0xBF)
+        memmove(r->line, r->line + 3, strlen(r->line + 3) + 1);
+}
+
+/* Checks a data row of nf fields and reads its two numbers into v: finite,
+ * above 0 for a spectrum, and after the previous row's first column. */
+static int check_row(const tf_series_reader *r, char **field, int nf, double *v, char *err)
+{
+    int i;
+
+    if (nf != 2) {
+        return tf_status_set(err, TF_EPARSE, "%s:%u: expected 2 columns (%s, %s), found %s",
+                             r->name, r->lineno, col_name(r->kind, 0), col_name(r->kind, 1),
+                             nf < 0    ? "an empty field"
+                             : nf == 1 ? "1"
+                                       : "more");
+    }
+    for (i = 0; i < 2; i++) {
+        if (!number(field[i], &v[i])) {
+            return tf_status_set(err, TF_EPARSE, "%s:%u: %s '%.40s' is not a number", r->name,
+                                 r->lineno, col_name(r->kind, i), field[i]);
+        }
+        if (!isfinite(v[i])) {
+            return tf_status_set(err, TF_EINPUT, "%s:%u: %s '%.40s' is not finite", r->name,
+                                 r->lineno, col_name(r->kind, i), field[i]);
+        }
+    }
+    if (r->kind == TF_SERIES_PSD) {
+        if (!(v[0] > 0.0)) {
+            return tf_status_set(err, TF_EINPUT, "%s:%u: frequency %.17g Hz is not above 0",
+                                 r->name, r->lineno, v[0]);
+        }
+        if (!(v[1] > 0.0)) {
+            return tf_status_set(err, TF_EINPUT,
+                                 "%s:%u: PSD %.17g is not above 0 (points are joined on "
+                                 "log-log axes; leave a band out instead of giving it 0)",
+                                 r->name, r->lineno, v[1]);
+        }
+    }
+    if (r->rows > 0 && !(v[0] > r->last_x)) {
+        return tf_status_set(err, TF_EINPUT, "%s:%u: %s %.17g %s is not after the previous %.17g",
+                             r->name, r->lineno, col_name(r->kind, 0), v[0],
+                             r->kind == TF_SERIES_SIGNAL ? "s" : "Hz", r->last_x);
+    }
+    return TF_OK;
+}
+
 int tf_series_next(tf_series_reader *r, double *x, double *y, size_t cap, size_t *got, char *err)
 {
     size_t k = 0;
@@ -199,7 +265,7 @@ int tf_series_next(tf_series_reader *r, double *x, double *y, size_t cap, size_t
     while (k < cap) {
         char *field[3];
         double v[2];
-        int nf, rc = next_line(r, err), i;
+        int nf, rc = next_line(r, err);
 
         if (rc < 0) {
             code = -rc;
@@ -207,27 +273,12 @@ int tf_series_next(tf_series_reader *r, double *x, double *y, size_t cap, size_t
         }
         if (rc == 0) {
             if (k == 0 && r->rows < 2) {
-                const char *what = r->kind == TF_SERIES_SIGNAL
-                                       ? (r->rows == 0 ? "samples" : "sample")
-                                       : (r->rows == 0 ? "points" : "point");
-
-                if (r->lineno == 0)
-                    code = tf_status_set(err, TF_EINPUT,
-                                         "%s: empty file, no %s; at least two are needed", r->name,
-                                         what);
-                else
-                    code =
-                        tf_status_set(err, TF_EINPUT, "%s:%u: %s %s; at least two are needed",
-                                      r->name, r->lineno, r->rows == 0 ? "no" : "only one", what);
+                code = too_few(r, err);
                 goto fail;
             }
             break;
         }
-        /* A UTF-8 byte-order mark would turn the first row into a header
-         * (its first field no number) and drop a sample unseen. */
-        if (r->lineno == 1 && (unsigned char)r->line[0] == 0xEF &&
-            (unsigned char)r->line[1] == 0xBB && (unsigned char)r->line[2] == 0xBF)
-            memmove(r->line, r->line + 3, strlen(r->line + 3) + 1);
+        strip_bom(r);
         nf = split(r->line, field);
         if (nf == 0)
             continue; /* blank */
@@ -236,47 +287,8 @@ int tf_series_next(tf_series_reader *r, double *x, double *y, size_t cap, size_t
             if (!number(field[0], &v[0]))
                 continue; /* the header */
         }
-        if (nf != 2) {
-            code = tf_status_set(err, TF_EPARSE, "%s:%u: expected 2 columns (%s, %s), found %s",
-                                 r->name, r->lineno, col_name(r->kind, 0), col_name(r->kind, 1),
-                                 nf < 0    ? "an empty field"
-                                 : nf == 1 ? "1"
-                                           : "more");
+        if ((code = check_row(r, field, nf, v, err)) != TF_OK)
             goto fail;
-        }
-        for (i = 0; i < 2; i++) {
-            if (!number(field[i], &v[i])) {
-                code = tf_status_set(err, TF_EPARSE, "%s:%u: %s '%.40s' is not a number", r->name,
-                                     r->lineno, col_name(r->kind, i), field[i]);
-                goto fail;
-            }
-            if (!isfinite(v[i])) {
-                code = tf_status_set(err, TF_EINPUT, "%s:%u: %s '%.40s' is not finite", r->name,
-                                     r->lineno, col_name(r->kind, i), field[i]);
-                goto fail;
-            }
-        }
-        if (r->kind == TF_SERIES_PSD) {
-            if (!(v[0] > 0.0)) {
-                code = tf_status_set(err, TF_EINPUT, "%s:%u: frequency %.17g Hz is not above 0",
-                                     r->name, r->lineno, v[0]);
-                goto fail;
-            }
-            if (!(v[1] > 0.0)) {
-                code = tf_status_set(err, TF_EINPUT,
-                                     "%s:%u: PSD %.17g is not above 0 (points are joined on "
-                                     "log-log axes; leave a band out instead of giving it 0)",
-                                     r->name, r->lineno, v[1]);
-                goto fail;
-            }
-        }
-        if (r->rows > 0 && !(v[0] > r->last_x)) {
-            code =
-                tf_status_set(err, TF_EINPUT, "%s:%u: %s %.17g %s is not after the previous %.17g",
-                              r->name, r->lineno, col_name(r->kind, 0), v[0],
-                              r->kind == TF_SERIES_SIGNAL ? "s" : "Hz", r->last_x);
-            goto fail;
-        }
         r->last_x = v[0];
         r->rows++;
         x[k] = v[0];
