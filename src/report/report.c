@@ -162,6 +162,49 @@ static void put4(char *out, uint32_t v)
     memcpy(out + 2, digit_pairs + 2 * (v % 100u), 2);
 }
 
+/* Writes the 17 significant digits dig (last: the last nonzero) with decimal
+ * exponent x at p as printf's %.17g lays them out; returns the end. */
+static char *num17_layout(char *p, const char *dig, int last, int x)
+{
+    /* The layouts copy whole 16- and 17-byte runs of dig (zero-padded to
+     * 32 bytes) and then cut the length: fixed-size copies, no loops; the
+     * longest write is 25 bytes, within the 32 bytes buf provides. */
+    if (x < -4 || x >= 17) {
+        /* d.ddd...e+XX, trailing zeros dropped, at least two exponent digits */
+        *p = dig[0];
+        p[1] = '.';
+        memcpy(p + 2, dig + 1, 16);
+        p += last > 0 ? 2 + last : 1;
+        *p++ = 'e';
+        *p++ = x < 0 ? '-' : '+';
+        if (x < 0)
+            x = -x;
+        if (x >= 100)
+            *p++ = (char)('0' + x / 100);
+        memcpy(p, digit_pairs + 2 * (x % 100), 2);
+        p += 2;
+    } else if (x >= 0) {
+        /* x + 1 integer digits, then the fraction moved up past the point,
+         * assembled in out so that the copy into buf has a fixed size */
+        char out[40];
+
+        memcpy(out, dig, 32);
+        if (last > x) {
+            out[x + 1] = '.';
+            memcpy(out + x + 2, dig + x + 1, 16);
+        }
+        memcpy(p, out, 24);
+        p += last > x ? last + 2 : x + 1;
+    } else {
+        /* 0.000ddd: -x - 1 zeros after the point */
+        memcpy(p, "0.0000", 6);
+        p += 1 - x;
+        memcpy(p, dig, 17);
+        p += last + 1;
+    }
+    return p;
+}
+
 /* The 17 digits of d (10^16 <= d < 10^17) at dig[0..17), then '0' up to
  * dig[32): 1 + 4 x 4 digits, the groups independent of each other. */
 static void num17_put_digits(char *dig, uint64_t d)
@@ -243,42 +286,7 @@ int tf_report_num17(char *buf, double v)
     num17_put_digits(dig, d);
     for (last = 16; last > 0 && dig[last] == '0'; last--)
         ;
-    /* The layouts copy whole 16- and 17-byte runs of dig (zero-padded to
-     * 32 bytes) and then cut the length: fixed-size copies, no loops; the
-     * longest write is 25 bytes, within the 32 bytes buf provides. */
-    if (x < -4 || x >= 17) {
-        /* d.ddd...e+XX, trailing zeros dropped, at least two exponent digits */
-        *p = dig[0];
-        p[1] = '.';
-        memcpy(p + 2, dig + 1, 16);
-        p += last > 0 ? 2 + last : 1;
-        *p++ = 'e';
-        *p++ = x < 0 ? '-' : '+';
-        if (x < 0)
-            x = -x;
-        if (x >= 100)
-            *p++ = (char)('0' + x / 100);
-        memcpy(p, digit_pairs + 2 * (x % 100), 2);
-        p += 2;
-    } else if (x >= 0) {
-        /* x + 1 integer digits, then the fraction moved up past the point,
-         * assembled in out so that the copy into buf has a fixed size */
-        char out[40];
-
-        memcpy(out, dig, 32);
-        if (last > x) {
-            out[x + 1] = '.';
-            memcpy(out + x + 2, dig + x + 1, 16);
-        }
-        memcpy(p, out, 24);
-        p += last > x ? last + 2 : x + 1;
-    } else {
-        /* 0.000ddd: -x - 1 zeros after the point */
-        memcpy(p, "0.0000", 6);
-        p += 1 - x;
-        memcpy(p, dig, 17);
-        p += last + 1;
-    }
+    p = num17_layout(p, dig, last, x);
     *p = '\0';
     return (int)(p - buf);
 }
