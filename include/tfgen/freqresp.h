@@ -15,7 +15,6 @@ typedef enum {
     TF_FREQ_LU    /* dense complex LU per frequency (LAPACKE_zgesv): the test oracle */
 } tf_freq_method;
 
-
 /* The grid's largest size: --points beyond it is refused, not allocated. */
 #define TF_MAX_POINTS 100000000u
 

@@ -1,4 +1,5 @@
-/* zpk_zeros.c: a block's zeros by two pencils, judged by the Rosenbrock matrix where they differ. */
+/* zpk_zeros.c: a block's zeros by two pencils, judged by the Rosenbrock matrix where they differ.
+ */
 #include "tfgen/status.h"
 #include "numeric/zpk_internal.h"
 
