@@ -114,11 +114,30 @@ define write_pc
   fi; } >$(1)
 endef
 
+# The tfgen program links KLU, LAPACKE and OpenBLAS statically where their
+# archives link (Debian's -dev packages ship them): the shared OpenBLAS's
+# relocations cost every process about 8 ms at start, as much as a
+# 10^4-point Bode, and the tests start tfgen thousands of times.  OpenBLAS's
+# Fortran parts need libgfortran, named by its soname because Debian keeps
+# the libgfortran.so link in a compiler package this build does not need.
+# Where the static link fails (no archives, another BLAS), the shared
+# libraries are linked instead; make STATIC_DEPS=0 asks for them.
+STATIC_DEPS ?= 1
+STATIC_LIBS  = -Wl,-Bstatic $(SUITESPARSE_LIBS) $(LAPACK_LIBS) -Wl,-Bdynamic \
+               -l:libgfortran.so.5 -lm -pthread
+ifeq ($(STATIC_DEPS),1)
+link_tool = $(CC) $(ALL_CFLAGS) $^ $(STATIC_LIBS) -o $@ 2>/dev/null || \
+            { echo "tfgen: static KLU/LAPACKE/OpenBLAS did not link; linking the shared ones"; \
+              $(CC) $(ALL_CFLAGS) $^ $(LDLIBS) -o $@; }
+else
+link_tool = $(CC) $(ALL_CFLAGS) $^ $(LDLIBS) -o $@
+endif
+
 tfgen: $(CLI_OBJ) $(BUILD)/libtfgen.a
-	$(CC) $(ALL_CFLAGS) $^ $(LDLIBS) -o $@
+	$(link_tool)
 
 $(BUILD)/tfgen: $(CLI_OBJ) $(BUILD)/libtfgen.a
-	$(CC) $(ALL_CFLAGS) $^ $(LDLIBS) -o $@
+	$(link_tool)
 
 $(BUILD)/test_%: tests/test_%.c tests/testutil.h $(BUILD)/libtfgen.a
 	$(CC) $(ALL_CFLAGS) -Itests -DTFGEN_SRCDIR='"$(CURDIR)"' $< $(BUILD)/libtfgen.a \
