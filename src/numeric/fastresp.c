@@ -270,51 +270,72 @@ static double prod_phase(const prod *p)
     return atan2(im, p->re) + 2.0 * M_PI * (double)p->turns;
 }
 
+/* Independent chains of multiplies a list is split over: each step of a
+ * chain waits for the step before (a multiply and an add), and two
+ * chains keep the processor's floating-point units busy in the meantime. */
+#define NCHAIN 2
+
 /*
- * Multiplies out list l at w (w2 = w^2) into up[0] and up[1] (the up
- * quadratics and the linear factors, alternately: two independent chains of
- * multiplies run in parallel in the processor) and down (the conjugates of
+ * Multiplies out list l at w (w2 = w^2) into up[0..NCHAIN) (the up
+ * quadratics and the linear factors, in turn) and down (the conjugates of
  * the down quadratics).  Returns 0 when, with near_tol > 0, w is within
  * near_tol (|r| + w) of a root (a quadratic factor below near_tol (q0 + w^2)),
  * or when a factor is below TINY_FACTOR; the products are complete either
  * way.  safe selects prod_mul_safe, for w outside [W_MIN, W_MAX].
  */
+/* The factor of a quadratic (q0, q1) at w into *c; the near-root and tiny
+ * tests into *far and *tiny. */
+static inline void quad_step(double q0, double q1, double w, double w2, double near_tol, prod *c,
+                             int *far, int *tiny, int safe)
+{
+    double a = q0 - w2, b = q1 * w, s = fabs(a) + b;
+
+    *far &= !(s < near_tol * (q0 + w2));
+    *tiny |= s < TINY_FACTOR;
+    if (safe)
+        prod_mul_safe(c, a, b);
+    else
+        prod_mul(c, a, b);
+}
+
+/* flist_eval's body, with safe a constant where it is inlined; the chains
+ * are locals so that they live in registers. */
+static inline int flist_eval_chains(const flist *l, double w, double w2, double near_tol, prod *up,
+                                    prod *down, int safe)
+{
+    prod c0, c1, d;
+    size_t i = 0, n = l->nup;
+    int far = 1, tiny = 0;
+
+    prod_init(&c0);
+    prod_init(&c1);
+    prod_init(&d);
+    for (; i + 2 <= n; i += 2) {
+        quad_step(l->uq0[i], l->uq1[i], w, w2, near_tol, &c0, &far, &tiny, safe);
+        quad_step(l->uq0[i + 1], l->uq1[i + 1], w, w2, near_tol, &c1, &far, &tiny, safe);
+    }
+    if (i < n)
+        quad_step(l->uq0[i], l->uq1[i], w, w2, near_tol, &c0, &far, &tiny, safe);
+    /* linear factors (at most one a list, or a few without partners) */
+    for (i = 0; i < l->nlin; i++) {
+        if (safe)
+            prod_mul_safe(&c1, -l->lin[i], w);
+        else
+            prod_mul(&c1, -l->lin[i], w);
+    }
+    for (i = 0; i < l->ndown; i++)
+        quad_step(l->dq0[i], l->dq1[i], w, w2, near_tol, &d, &far, &tiny, safe);
+    up[0] = c0;
+    up[1] = c1;
+    *down = d;
+    return far && !tiny;
+}
+
 static int flist_eval(const flist *l, double w, double w2, double near_tol, prod *up, prod *down,
                       int safe)
 {
-    size_t i;
-    int far = 1, tiny = 0;
-
-    prod_init(&up[0]);
-    prod_init(&up[1]);
-    prod_init(down);
-    for (i = 0; i < l->nup; i++) {
-        double a = l->uq0[i] - w2, b = l->uq1[i] * w, s = fabs(a) + b;
-
-        far &= !(s < near_tol * (l->uq0[i] + w2));
-        tiny |= s < TINY_FACTOR;
-        if (safe)
-            prod_mul_safe(&up[i & 1], a, b);
-        else
-            prod_mul(&up[i & 1], a, b);
-    }
-    for (i = 0; i < l->nlin; i++) {
-        if (safe)
-            prod_mul_safe(&up[(l->nup + i) & 1], -l->lin[i], w);
-        else
-            prod_mul(&up[(l->nup + i) & 1], -l->lin[i], w);
-    }
-    for (i = 0; i < l->ndown; i++) {
-        double a = l->dq0[i] - w2, b = l->dq1[i] * w, s = fabs(a) + b;
-
-        far &= !(s < near_tol * (l->dq0[i] + w2));
-        tiny |= s < TINY_FACTOR;
-        if (safe)
-            prod_mul_safe(down, a, b);
-        else
-            prod_mul(down, a, b);
-    }
-    return far && !tiny;
+    return safe ? flist_eval_chains(l, w, w2, near_tol, up, down, 1)
+                : flist_eval_chains(l, w, w2, near_tol, up, down, 0);
 }
 
 /* p times q (both normalised), normalised again. */
@@ -329,46 +350,82 @@ static void prod_times(prod *p, const prod *q, int conj_q)
     p->exp += q->exp;
 }
 
-/* The value up[0] up[1] conj(down) as a normalised complex and a binary
- * exponent, and its continuous phase in radians (the down quadratics'
- * branch as in tf_zpk_phase: minus the phase of their conjugate, which
- * starts at 0 for w -> 0). */
-static double complex flist_value(const flist *l, prod *up, prod *down, int *exp, double *phase)
+/* a = a b (both normalised, or 0), with the turn count of the sum of their
+ * angles.  Each angle lies in (-pi, pi], "upper" meaning the closed upper
+ * half plane of that convention (+pi included, -0.0 counted as 0); the sum
+ * is the product's angle plus one turn when both were upper and the sum
+ * passed pi, minus one when both were lower and it passed -pi.  Both at
+ * exactly pi make a positive real product (see prod_mul), at 2 pi. */
+static void prod_merge(prod *a, const prod *b)
 {
-    /* The two chains' angles lie in (-pi, pi]; "upper" is the closed upper
-     * half plane of that convention (+pi included, -0.0 counted as 0). */
-    int upper0 = up[0].im >= 0.0, upper1 = up[1].im >= 0.0;
-    /* Both chains at exactly pi: their product is positive real (see
-     * prod_mul), at 2 pi. */
-    int both_pi = up[0].im == 0.0 && up[1].im == 0.0 && up[0].re < 0.0 && up[1].re < 0.0;
-    long turns = up[0].turns + up[1].turns;
+    int upper_a = a->im >= 0.0, upper_b = b->im >= 0.0;
+    int both_pi = a->im == 0.0 && b->im == 0.0 && a->re < 0.0 && b->re < 0.0;
+    long turns = a->turns + b->turns;
+
+    prod_times(a, b, 0);
+    if (upper_a && upper_b && (a->im < 0.0 || both_pi))
+        turns++;
+    else if (!upper_a && !upper_b && a->im >= 0.0)
+        turns--;
+    a->turns = turns;
+}
+
+/* The value of the chains up[0..NCHAIN) times conj(down) as a complex of
+ * modulus about 1 and a binary exponent.  up[0] becomes the product of the
+ * chains with its turn count, and down is normalised: list_phase takes the
+ * phase from them. */
+static double complex flist_value(const flist *l, prod *up, prod *down, int *exp)
+{
     size_t i;
 
-    for (i = 0; i < 2; i++)
+    for (i = 0; i < NCHAIN; i++)
         if (up[i].re != 0.0 || up[i].im != 0.0)
             prod_norm(&up[i]);
-    prod_times(&up[0], &up[1], 0);
-    if (phase) {
-        /* arg(up0) + arg(up1) is arg(up0 up1) plus one turn when both
-         * angles are in the upper half and their sum passed pi, minus one
-         * when both are in the lower half and it passed -pi: one atan2
-         * for the two chains. */
-        if (upper0 && upper1 && (up[0].im < 0.0 || both_pi))
-            turns++;
-        else if (!upper0 && !upper1 && up[0].im >= 0.0)
-            turns--;
-        up[0].turns = turns;
-        *phase = prod_phase(&up[0]);
-        if (l->ndown > 0)
-            *phase -= prod_phase(down);
-    }
-    if (l->ndown > 0) {
-        if (down->re != 0.0 || down->im != 0.0)
-            prod_norm(down);
-        prod_times(&up[0], down, 1);
-    }
+    prod_merge(&up[0], &up[1]);
+    if (l->ndown > 0 && (down->re != 0.0 || down->im != 0.0))
+        prod_norm(down);
     *exp = up[0].exp;
-    return CMPLX(up[0].re, up[0].im);
+    if (l->ndown == 0)
+        return CMPLX(up[0].re, up[0].im);
+    return CMPLX(up[0].re * down->re + up[0].im * down->im,
+                 up[0].im * down->re - up[0].re * down->im);
+}
+
+/*
+ * arg(x + j y) in (-pi, pi] to within ARG_APPROX_ERR, with atan(a) for
+ * 0 <= a <= 1 as pi/4 a + 0.273 a (1 - a) (largest error 0.0038 rad):
+ * enough to tell which turn a continuous phase is on, for a fifth of the
+ * cost of atan2.  The negative real axis gives +pi, -0.0 included, as
+ * prod_phase does.
+ */
+#define ARG_APPROX_ERR 0.004
+
+static double arg_approx(double x, double y)
+{
+    double ax = fabs(x), ay = fabs(y), a, t;
+
+    if (ax == 0.0 && ay == 0.0)
+        return 0.0;
+    a = ay > ax ? ax / ay : ay / ax;
+    t = a * (M_PI / 4.0 + 0.273 * (1.0 - a));
+    if (ay > ax)
+        t = M_PI / 2.0 - t;
+    if (x < 0.0)
+        t = M_PI - t;
+    return y < 0.0 ? -t : t;
+}
+
+/* The continuous phase (radians) of a list's value from the products
+ * flist_value leaves: exactly, or with exact 0 to within 2 ARG_APPROX_ERR. */
+static double list_phase(const flist *l, const prod *up, const prod *down, int exact)
+{
+    double ph =
+        exact ? prod_phase(up) : arg_approx(up->re, up->im) + 2.0 * M_PI * (double)up->turns;
+
+    if (l->ndown > 0)
+        ph -= exact ? prod_phase(down)
+                    : arg_approx(down->re, down->im) + 2.0 * M_PI * (double)down->turns;
+    return ph;
 }
 
 /*
@@ -376,17 +433,29 @@ static double complex flist_value(const flist *l, prod *up, prod *down, int *exp
  * the continuous phases in degrees.  Returns 1 on success, 0 when the
  * frequency must go to the Hessenberg solve (near a pole, out of range);
  * phase is filled in either case when the factored form exists.
+ *
+ * The phase of output k is arg(gain nv / dv) on the branch of the sum of
+ * its products' angles.  One atan2, of nv conj(dv), gives the value; the
+ * branch comes from the same sum taken with arg_approx, off by at most
+ * 4 ARG_APPROX_ERR, far below the half turn that would make the rounding
+ * pick the wrong one.  Where nv or dv is exactly 0 every product's atan2
+ * is taken instead (the earlier, slower way; the response is refused there
+ * in any case).
  */
 static int fast_point(const tf_fastresp *f, double w, double complex *h, double *phase)
 {
-    double w2 = w * w, dph = 0.0, nph = 0.0;
-    prod up[2], down;
+    double w2 = w * w, dph = 0.0;
+    prod up[NCHAIN], down, dup, ddown;
     double complex dv;
     int ok, dexp, nexp, safe = f->wide || !(w >= W_MIN && w <= W_MAX);
     size_t k;
 
     ok = flist_eval(&f->den, w, w2, TF_FAST_NEAR_POLE, up, &down, safe) && !safe;
-    dv = flist_value(&f->den, up, &down, &dexp, phase ? &dph : NULL);
+    dv = flist_value(&f->den, up, &down, &dexp);
+    dup = up[0];
+    ddown = down;
+    if (phase)
+        dph = list_phase(&f->den, &dup, &ddown, 0);
     for (k = 0; k < f->p; k++) {
         double complex nv, q;
         double d2, mag;
@@ -394,9 +463,23 @@ static int fast_point(const tf_fastresp *f, double w, double complex *h, double 
 
         if (!flist_eval(&f->num[k], w, w2, 0.0, up, &down, safe))
             ok = 0;
-        nv = flist_value(&f->num[k], up, &down, &nexp, phase ? &nph : NULL);
-        if (phase)
-            phase[k] = ((f->gain[k] < 0.0 ? -M_PI : 0.0) + nph - dph) * (180.0 / M_PI);
+        nv = flist_value(&f->num[k], up, &down, &nexp);
+        if (phase) {
+            double sign = f->gain[k] < 0.0 ? -M_PI : 0.0;
+            double cr = creal(nv) * creal(dv) + cimag(nv) * cimag(dv);
+            double ci = cimag(nv) * creal(dv) - creal(nv) * cimag(dv);
+
+            if (nv != 0.0 && dv != 0.0) {
+                double approx = sign + list_phase(&f->num[k], up, &down, 0) - dph;
+                double value = sign + atan2(ci, cr);
+
+                phase[k] = value + 2.0 * M_PI * round((approx - value) / (2.0 * M_PI));
+            } else {
+                phase[k] = sign + list_phase(&f->num[k], up, &down, 1) -
+                           list_phase(&f->den, &dup, &ddown, 1);
+            }
+            phase[k] *= 180.0 / M_PI;
+        }
         if (!ok)
             continue;
         /* nv / dv, both of modulus about 1, then the gain and the scale. */
@@ -454,17 +537,66 @@ static void add_check(double *list, size_t *n, double w, double wmin, double wma
         list[(*n)++] = w;
 }
 
+/* One thread's part of the check: the frequencies wc[0..nc) with its own
+ * Hessenberg workspace. */
+typedef struct {
+    const tf_fastresp *f;
+    tf_freqresp *hess;
+    const double *wc;
+    size_t nc;
+    double err, worst_w; /* the largest relative difference, and where */
+    size_t count;        /* frequencies compared */
+    int nomem;
+} check_part;
+
+static void *check_run(void *arg)
+{
+    check_part *c = arg;
+    size_t p = c->f->p, i, k;
+    double complex *hf = malloc(2 * (p ? p : 1) * sizeof *hf), *hh = hf + p;
+    char herr[TF_ERRLEN];
+
+    c->err = c->worst_w = 0.0;
+    c->count = 0;
+    c->nomem = hf == NULL;
+    for (i = 0; i < c->nc && hf != NULL; i++) {
+        if (tf_freqresp_eval(c->hess, c->wc[i], hh, herr) != TF_OK)
+            continue; /* at a pole: no value to compare */
+        if (!fast_point(c->f, c->wc[i], hf, NULL))
+            continue; /* near a pole: the Hessenberg solve answers there anyway */
+        c->count++;
+        for (k = 0; k < p; k++) {
+            double e = cabs(hf[k] - hh[k]) / cabs(hh[k]);
+
+            if (!(e <= c->err) && hh[k] != 0.0) {
+                c->err = isnan(e) ? HUGE_VAL : e;
+                c->worst_w = c->wc[i];
+            }
+        }
+    }
+    free(hf);
+    return NULL;
+}
+
+/* Check lists at least this long are split over two threads, the second
+ * with a Hessenberg workspace of its own (a reduction of the n-state
+ * matrix, cheap beside the solves it saves). */
+#define CHECK_THREAD_MIN 64
+
 /* Compares the factored form with the Hessenberg solve at the check
  * frequencies; sets f->fast and the note. */
-static int check(tf_fastresp *f, const tf_zpk *z, double wmin, double wmax, char *err)
+static int check(tf_fastresp *f, const tf_ss *ss, const tf_zpk *z, double wmin, double wmax,
+                 char *err)
 {
     size_t cap = TF_FAST_CHECK_POINTS + 2 * z->n * (1 + z->p), nc = 0, i, k;
     double *wc = malloc(cap * sizeof *wc), worst_w = 0.0;
-    double complex *hf = malloc(2 * f->p * sizeof *hf), *hh = hf + f->p;
+    check_part part[2];
+    tf_freqresp *hess2 = NULL;
+    pthread_t tid;
+    int rc = TF_OK, threaded = 0;
     char herr[TF_ERRLEN];
-    int rc = TF_OK;
 
-    if (wc == NULL || hf == NULL) {
+    if (wc == NULL) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
     }
@@ -484,21 +616,38 @@ static int check(tf_fastresp *f, const tf_zpk *z, double wmin, double wmax, char
             add_check(wc, &nc, cabs(z->zero[k * z->n + i]), wmin, wmax);
         }
     f->fast = 1;
-    for (i = 0; i < nc; i++) {
-        if (tf_freqresp_eval(f->hess, wc[i], hh, herr) != TF_OK)
-            continue; /* at a pole: no value to compare */
-        if (!fast_point(f, wc[i], hf, NULL))
-            continue; /* near a pole: the Hessenberg solve answers there anyway */
-        f->check_count++;
-        for (k = 0; k < f->p; k++) {
-            double e = cabs(hf[k] - hh[k]) / cabs(hh[k]);
-
-            if (!(e <= f->check_err) && hh[k] != 0.0) {
-                f->check_err = isnan(e) ? HUGE_VAL : e;
-                worst_w = wc[i];
-            }
+    part[0].f = part[1].f = f;
+    part[0].hess = f->hess;
+    part[0].wc = wc;
+    part[0].nc = nc;
+    if (nc >= CHECK_THREAD_MIN && tf_freqresp_alloc(ss, TF_FREQ_HESS, &hess2, herr) == TF_OK) {
+        part[0].nc = nc / 2;
+        part[1].hess = hess2;
+        part[1].wc = wc + nc / 2;
+        part[1].nc = nc - nc / 2;
+        threaded = pthread_create(&tid, NULL, check_run, &part[1]) == 0;
+        if (!threaded)
+            part[0].nc = nc;
+    }
+    check_run(&part[0]);
+    if (threaded) {
+        pthread_join(tid, NULL);
+        /* the first frequency of the list with the largest difference */
+        part[0].nomem |= part[1].nomem;
+        part[0].count += part[1].count;
+        if (!(part[1].err <= part[0].err)) {
+            part[0].err = part[1].err;
+            part[0].worst_w = part[1].worst_w;
         }
     }
+    tf_freqresp_free(hess2);
+    if (part[0].nomem) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    f->check_count = part[0].count;
+    f->check_err = part[0].err;
+    worst_w = part[0].worst_w;
     if (f->check_count < TF_FAST_CHECK_MIN) {
         f->fast = 0;
         snprintf(f->note, sizeof f->note,
@@ -519,7 +668,6 @@ static int check(tf_fastresp *f, const tf_zpk *z, double wmin, double wmax, char
     }
 done:
     free(wc);
-    free(hf);
     return rc;
 }
 
@@ -619,7 +767,7 @@ int tf_fastresp_alloc(const tf_ss *ss, double wmin, double wmax, tf_fastresp **o
                  "response by the Hessenberg solve (%zu states: the factored form is tried up to "
                  "%d)",
                  ss->n, TF_FAST_MAX_STATES);
-    } else if ((rc = check(f, z, wmin, wmax, err)) != TF_OK) {
+    } else if ((rc = check(f, ss, z, wmin, wmax, err)) != TF_OK) {
         goto fail;
     }
     tf_zpk_free(z);
