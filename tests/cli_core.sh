@@ -114,6 +114,23 @@ awk -F'\t' 'NR == 2 { if ($3 > -179 || $3 < -181) bad = 1 }
     NR > 1 { for (c = 3; c <= 7; c += 2) prev[c] = $c }
     END { exit bad }' "$tmp/all.tsv"
 check "phase anchored at -180 and continuous" [ $? -eq 0 ]
+# A long table into a file is written while it is computed, into a pipe only
+# after every row is: the same bytes either way; a failed run leaves a file
+# that stdout appends to as it was.
+"$TFGEN" --format tsv --points 60001 -o "$tmp/long.tsv"
+"$TFGEN" --format tsv --points 60001 | cat >"$tmp/long-pipe.tsv"
+"$TFGEN" --format tsv --points 60001 >"$tmp/long-redirect.tsv"
+check "a streamed long table equals the one written after computing" \
+    cmp -s "$tmp/long.tsv" "$tmp/long-pipe.tsv"
+check "standard output to a file streams the same table" cmp -s "$tmp/long.tsv" "$tmp/long-redirect.tsv"
+check "the long table has every row" [ "$(wc -l <"$tmp/long.tsv")" -eq 60002 ]
+printf 'kept\n' >"$tmp/append.txt"
+"$TFGEN" --format tsv --points 60001 --output nosuch >>"$tmp/append.txt" 2>/dev/null
+check "a failed run leaves the file stdout appends to as it was" \
+    [ $? -eq 2 ] && [ "$(cat "$tmp/append.txt")" = kept ]
+"$TFGEN" --format tsv --points 3 >>"$tmp/append.txt"
+check "a run appending to a file adds its table after the old text" \
+    [ "$(wc -l <"$tmp/append.txt")" -eq 5 ] && [ "$(head -n 1 "$tmp/append.txt")" = kept ]
 "$TFGEN" --format csv --points 3 --rad --output lumbar >"$tmp/x.csv"
 check "csv with --rad" [ "$(head -n 1 "$tmp/x.csv")" = "freq_rad_s,lumbar_mag_db,lumbar_phase_deg" ]
 check "csv rad column" grep -q '^628.31853071795' "$tmp/x.csv"

@@ -5,7 +5,9 @@
 #include "tfgen/outfile.h"
 
 #include <dirent.h>
+#include <fcntl.h>
 #include <stdlib.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 /* The number of entries of dir other than . and .., and whether one of
@@ -125,13 +127,106 @@ static void test_write_error(void **state)
     assert_true(err[0] != '\0');
 }
 
+/* Standard output on the file at path (append or at its end), the old
+ * descriptor returned for put_back_stdout. */
+static int stdout_to(const char *path, int append)
+{
+    int saved, fd;
+
+    fflush(stdout);
+    saved = dup(1);
+    fd = open(path, O_WRONLY | (append ? O_APPEND : 0));
+    assert_true(saved >= 0 && fd >= 0);
+    if (!append)
+        assert_true(lseek(fd, 0, SEEK_END) > 0);
+    assert_int_equal(dup2(fd, 1), 1);
+    close(fd);
+    return saved;
+}
+
+static void put_back_stdout(int saved)
+{
+    fflush(stdout);
+    clearerr(stdout);
+    assert_int_equal(dup2(saved, 1), 1);
+    close(saved);
+}
+
+/* Standard output to a regular file, plain (>) or appended (>>): written in
+ * place; an abort cuts it back to what it held, a commit keeps the new
+ * text after the old. */
+static void test_stdout_file(void **state)
+{
+    char dir[] = "/tmp/test_outfileXXXXXX", path[64], err[TF_ERRLEN] = "";
+    int append, commit;
+
+    (void)state;
+    assert_non_null(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/stdout.tsv", dir);
+    for (append = 0; append < 2; append++)
+        for (commit = 0; commit < 2; commit++) {
+            tf_outfile *f = NULL;
+            FILE *fp = fopen(path, "w");
+            int saved;
+
+            assert_non_null(fp);
+            fputs("old\n", fp);
+            fclose(fp);
+            saved = stdout_to(path, append);
+            assert_int_equal(tf_outfile_stdout(&f, err), TF_OK);
+            assert_non_null(f);
+            assert_true(tf_outfile_retractable(f));
+            assert_ptr_equal(tf_outfile_stream(f), stdout);
+            /* more than stdio buffers, so that some of it reached the file */
+            for (int i = 0; i < 20000; i++)
+                fputs("new, half written\n", tf_outfile_stream(f));
+            if (commit) {
+                assert_int_equal(tf_outfile_commit(f, err), TF_OK);
+            } else {
+                tf_outfile_abort(f);
+                /* what is written next (an error message) follows the old text */
+                fputs("next\n", stdout);
+            }
+            put_back_stdout(saved);
+            if (!commit) {
+                contents_are(path, "old\nnext\n");
+            } else {
+                struct stat st;
+
+                assert_int_equal(stat(path, &st), 0);
+                assert_int_equal(st.st_size, 4 + 20000 * 18);
+            }
+        }
+    remove(path);
+    rmdir(dir);
+}
+
+/* Standard output to a pipe cannot be taken back: no outfile for it. */
+static void test_stdout_pipe(void **state)
+{
+    char err[TF_ERRLEN] = "";
+    tf_outfile *f = (tf_outfile *)1;
+    int fds[2], saved;
+
+    (void)state;
+    assert_int_equal(pipe(fds), 0);
+    fflush(stdout);
+    saved = dup(1);
+    assert_int_equal(dup2(fds[1], 1), 1);
+    assert_int_equal(tf_outfile_stdout(&f, err), TF_OK);
+    assert_null(f);
+    assert_false(tf_outfile_retractable(f));
+    put_back_stdout(saved);
+    close(fds[0]);
+    close(fds[1]);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_commit),
-        cmocka_unit_test(test_abort_keeps_old),
-        cmocka_unit_test(test_cannot_create),
-        cmocka_unit_test(test_write_error),
+        cmocka_unit_test(test_stdout_file),   cmocka_unit_test(test_stdout_pipe),
+        cmocka_unit_test(test_commit),        cmocka_unit_test(test_abort_keeps_old),
+        cmocka_unit_test(test_cannot_create), cmocka_unit_test(test_write_error),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);

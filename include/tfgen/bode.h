@@ -73,6 +73,13 @@ void tf_bode_free(tf_bode *b);
  * lowest frequency (the factored form could not be built). */
 int tf_bode_anchored(const tf_bode *b);
 
+/* 1 when parts of a grid may be evaluated by separate tf_bode_eval calls,
+ * concurrently from two threads, with the rows a single call would give:
+ * each frequency's phase then stands alone (TF_BODE_FAST, anchored).
+ * Otherwise the phase is unwrapped along the grid or a path keeps a cache,
+ * and the whole grid must go to one call. */
+int tf_bode_blockwise(const tf_bode *b);
+
 /* One line saying which path answers and why (owned by b). */
 const char *tf_bode_note(const tf_bode *b);
 

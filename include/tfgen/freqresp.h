@@ -70,6 +70,12 @@ size_t tf_freqresp_states(const tf_freqresp *w);
  * first. */
 int tf_freqresp_grid(double fmin, double fmax, size_t npts, double *f, char *err);
 
+/* Points from to from + n - 1 of that grid into f[0..n), the very values
+ * tf_freqresp_grid gives there: a long grid can be made a block at a time.
+ * The errors of tf_freqresp_grid, and TF_EINPUT for a part beyond npts. */
+int tf_freqresp_grid_part(double fmin, double fmax, size_t npts, size_t from, size_t n, double *f,
+                          char *err);
+
 /* Multiplies a displacement response at w rad/s by jw (TF_VEL) or -w^2 (TF_ACC). */
 double complex tf_freqresp_quantity(double complex h, double omega, tf_quantity q);
 

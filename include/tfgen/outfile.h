@@ -16,6 +16,18 @@ typedef struct tf_outfile tf_outfile;
 /* Opens a temporary file beside path; (*out)->fp is where to write. */
 int tf_outfile_open(const char *path, tf_outfile **out, char *err);
 
+/* Standard output as an outfile when it is a regular file (tfgen ... >
+ * FILE): written in place, and cut back on tf_outfile_abort to the size it
+ * had, so that a failed run leaves it as it found it.  *out is NULL (and
+ * the status TF_OK) for anything else, a pipe or a terminal, whose output
+ * cannot be taken back. */
+int tf_outfile_stdout(tf_outfile **out, char *err);
+
+/* 1 when tf_outfile_abort withdraws everything written (a temporary file or
+ * standard output to a regular file); 0 for a device or FIFO written in
+ * place, and for NULL. */
+int tf_outfile_retractable(const tf_outfile *f);
+
 /* The stream to write to. */
 FILE *tf_outfile_stream(tf_outfile *f);
 

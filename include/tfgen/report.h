@@ -62,6 +62,27 @@ int tf_table_row(tf_table *t, const tf_cell *cells);
  * TF_EIO ("write error") or TF_ENOMEM with a message in err. */
 int tf_table_numeric_rows(tf_table *t, const double *v, size_t nrow, char *err);
 
+/* The most rows a tf_table_fill_fn is asked for at once. */
+#define TF_TABLE_FILL_ROWS 1024
+
+/* Writes rows [from, from + n) (n <= TF_TABLE_FILL_ROWS) of a numeric table,
+ * ncol numbers each, row-major, into rows; TF_OK, or an error with its
+ * message in err.  Called from two threads at once, on different rows. */
+typedef int (*tf_table_fill_fn)(void *ctx, size_t from, size_t n, double *rows, char *err);
+
+/*
+ * Writes nrow rows that fill computes, as tf_table_numeric_rows would write
+ * them.  Every row is computed before the first is written, so that a
+ * failed fill (its status and message: the failure at the lowest row)
+ * leaves the table without rows; except with stream set, where a long tsv
+ * or csv table is written while it is computed, holding a few blocks at a
+ * time instead of the whole table: the caller sets stream only when output
+ * written before a failure is withdrawn (outfile.h).  Either way fill runs
+ * on two threads.
+ */
+int tf_table_numeric_fill(tf_table *t, size_t nrow, tf_table_fill_fn fill, void *ctx, int stream,
+                          char *err);
+
 /* Finishes the table, frees t, and reports a write error (TF_EIO) if any
  * write to fp failed.  t may be NULL. */
 int tf_table_end(tf_table *t, char *err);
@@ -69,7 +90,8 @@ int tf_table_end(tf_table *t, char *err);
 /* Ends t after its rows were written with status rc: TF_OK finishes it as
  * tf_table_end does; a failed row (TF_EIO, which tf_table_row returns
  * without a message) becomes "write error"; any other error keeps its code
- * and message.  Frees t either way. */
+ * and message.  A table that failed before its header went out writes
+ * nothing more: no header, no notes.  Frees t either way. */
 int tf_table_close(tf_table *t, int rc, char *err);
 
 /* Parses "text", "tsv", "csv" or "json". */

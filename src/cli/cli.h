@@ -48,6 +48,7 @@ struct opts {
     const char *outputs;    /* comma-separated names; NULL: the model's output line */
     const char *input;      /* --input force:MASS|motion:MASS|motion:ground; NULL: the model's */
     const char *out_path;   /* -o FILE; NULL: standard output */
+    int out_retractable;    /* what a failed report wrote is withdrawn (outfile.h) */
     const char **sets;      /* --set NAME=VALUE, in order */
     size_t n_sets;
     tf_quantity quantity;

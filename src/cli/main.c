@@ -52,8 +52,12 @@ int main(int argc, char **argv)
         return fflush(stdout) == 0 ? EXIT_SUCCESS : EXIT_INPUT;
     }
     rc = cli_load_job(&o, &j, err);
-    if (rc == TF_OK && o.out_path != NULL && (rc = tf_outfile_open(o.out_path, &of, err)) == TF_OK)
+    if (rc == TF_OK)
+        rc = o.out_path != NULL ? tf_outfile_open(o.out_path, &of, err)
+                                : tf_outfile_stdout(&of, err);
+    if (rc == TF_OK && of != NULL)
         fp = tf_outfile_stream(of);
+    o.out_retractable = tf_outfile_retractable(of);
     if (rc == TF_OK)
         rc = cli_run(&o, &j, fp, err);
     werr = errno; /* why the last write failed, if one did */

@@ -41,32 +41,85 @@ static int prefixed(int rc, const char *opt, const char *sep, char *err)
     return tf_status_set(err, rc, "%s%s%s", opt, sep, inner);
 }
 
+/* The rows of a Bode table, a block at a time (tf_table_fill_fn). */
+typedef struct {
+    const struct opts *o;
+    tf_bode *bd;
+    size_t ncol, p;
+} bode_rows;
+
+/* Rows [from, from + n) into rows, with f and w n long for the grid's
+ * frequencies in Hz and rad/s. */
+static int grid_rows(const bode_rows *c, size_t from, size_t n, double *f, double *w, double *rows,
+                     char *err)
+{
+    const tf_grid *g = &c->o->grid;
+    size_t r;
+    int rc;
+
+    if ((rc = tf_freqresp_grid_part(g->fmin_hz, g->fmax_hz, g->points, from, n, f, err)) != TF_OK)
+        return rc;
+    for (r = 0; r < n; r++) {
+        w[r] = 2.0 * M_PI * f[r];
+        rows[r * c->ncol] = g->rad ? w[r] : f[r];
+    }
+    if ((rc = tf_bode_eval(c->bd, w, n, rows + 1, c->ncol, err)) != TF_OK)
+        return rc;
+    cli_weight_bode(c->o->weighting, f, rows, n, c->ncol, c->p);
+    return TF_OK;
+}
+
+static int bode_fill(void *ctx, size_t from, size_t n, double *rows, char *err)
+{
+    double f[TF_TABLE_FILL_ROWS], w[TF_TABLE_FILL_ROWS];
+
+    return grid_rows(ctx, from, n, f, w, rows, err);
+}
+
+/* The whole grid in one tf_bode_eval call, for a phase that continues from
+ * row to row; table is points x ncol. */
+static int whole_grid(const bode_rows *c, double *table, char *err)
+{
+    size_t nf = c->o->grid.points;
+    double *f = tf_bigmem_alloc(nf * sizeof *f), *w = tf_bigmem_alloc(nf * sizeof *w);
+    int rc = f && w ? grid_rows(c, 0, nf, f, w, table, err)
+                    : tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nf);
+
+    tf_bigmem_free(f);
+    tf_bigmem_free(w);
+    return rc;
+}
+
 /* The Bode table: frequency, then gain (dB) and unwrapped phase per output
  * (bode.h).  Every frequency is evaluated before the first row is written,
- * so a numerical error leaves no partial table behind. */
+ * so a numerical error leaves no partial table behind; where what is written
+ * would be withdrawn anyway (o->out_retractable) and the phase of each
+ * frequency stands alone, a long table is written as it is computed. */
 static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
-    size_t nf = o->grid.points, p = j->p, ncol = 1 + 2 * p, k, r;
-    double *f = tf_bigmem_alloc(nf * sizeof *f), *w = tf_bigmem_alloc(nf * sizeof *w);
-    double *table = tf_bigmem_alloc(nf * ncol * sizeof *table);
+    size_t nf = o->grid.points, p = j->p, ncol = 1 + 2 * p, k;
+    double wends[2];
     tf_column *cols = malloc(ncol * sizeof *cols);
     char(*names)[TF_OUTLEN + 16] = malloc(ncol * sizeof *names);
     const char **outs = malloc(p * sizeof *outs);
     tf_bode *bd = NULL;
     tf_table *t = NULL;
+    bode_rows br;
     const char *anchor;
     int rc;
 
-    if (!f || !w || !table || !cols || !names || !outs) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nf);
+    if (!cols || !names || !outs) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
     }
-    if ((rc = tf_freqresp_grid(o->grid.fmin_hz, o->grid.fmax_hz, nf, f, err)) != TF_OK)
+    /* The grid's ends (rad/s), the range the factored form is checked on. */
+    if ((rc = tf_freqresp_grid_part(o->grid.fmin_hz, o->grid.fmax_hz, nf, 0, 1, &wends[0], err)) !=
+            TF_OK ||
+        (rc = tf_freqresp_grid_part(o->grid.fmin_hz, o->grid.fmax_hz, nf, nf - 1, 1, &wends[1],
+                                    err)) != TF_OK)
         goto done;
-    for (r = 0; r < nf; r++) {
-        w[r] = 2.0 * M_PI * f[r];
-        table[r * ncol] = o->grid.rad ? w[r] : f[r];
-    }
+    wends[0] *= 2.0 * M_PI;
+    wends[1] *= 2.0 * M_PI;
     for (k = 0; k < p; k++)
         outs[k] = cli_out_name(j, k);
     /* The factored form, checked against the Hessenberg solve on the grid's
@@ -75,7 +128,7 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
     if (j->drive != NULL)
         rc = tf_bode_alloc_drive(j->drive, o->quantity, outs, &bd, err);
     else if (j->ss != NULL)
-        rc = tf_bode_alloc(j->ss, o->quantity, w[0], w[nf - 1], TF_BODE_FAST, outs, &bd, err);
+        rc = tf_bode_alloc(j->ss, o->quantity, wends[0], wends[1], TF_BODE_FAST, outs, &bd, err);
     else
         rc = tf_bode_alloc_sparse(j->model, j->out, p, o->quantity, outs, &bd, err);
     if (rc != TF_OK)
@@ -83,9 +136,6 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
     if (!tf_bode_anchored(bd))
         fprintf(stderr, "tfgen: note: %s; phase unwrapped from the lowest frequency\n",
                 tf_bode_note(bd));
-    if ((rc = tf_bode_eval(bd, w, nf, table + 1, ncol, err)) != TF_OK)
-        goto done;
-    cli_weight_bode(o->weighting, f, table, nf, ncol, p);
     cols[0].name = o->grid.rad ? "freq_rad_s" : "freq_hz";
     cols[0].type = TF_COL_NUM;
     for (k = 0; k < p; k++) {
@@ -123,13 +173,26 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
                       "weighted: gain and phase include the ISO 2631-1 weighting %s (the exact "
                       "ISO 8041-1 filter's value multiplied in)",
                       tf_weighting_name(o->weighting));
-    rc = tf_table_numeric_rows(t, table, nf, err);
+    br.o = o;
+    br.bd = bd;
+    br.ncol = ncol;
+    br.p = p;
+    if (tf_bode_blockwise(bd)) {
+        rc = tf_table_numeric_fill(t, nf, bode_fill, &br, o->out_retractable, err);
+    } else {
+        /* The phase continues from row to row: one call for the whole grid. */
+        double *table = tf_bigmem_alloc(nf * ncol * sizeof *table);
+
+        rc = table ? TF_OK : tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nf);
+        if (rc == TF_OK)
+            rc = whole_grid(&br, table, err);
+        if (rc == TF_OK)
+            rc = tf_table_numeric_rows(t, table, nf, err);
+        tf_bigmem_free(table);
+    }
     rc = tf_table_close(t, rc, err);
 done:
     tf_bode_free(bd);
-    tf_bigmem_free(f);
-    tf_bigmem_free(w);
-    tf_bigmem_free(table);
     free(cols);
     free(names);
     free(outs);

@@ -128,6 +128,13 @@ int tf_bode_anchored(const tf_bode *b)
            (b->path == TF_BODE_FAST && tf_fastresp_has_phase(b->fast));
 }
 
+int tf_bode_blockwise(const tf_bode *b)
+{
+    /* The factored form's phase needs no neighbour, and its workspace is
+     * read-only but for the Hessenberg fallback, which takes a lock. */
+    return b->path == TF_BODE_FAST && tf_bode_anchored(b);
+}
+
 const char *tf_bode_note(const tf_bode *b)
 {
     return b->path == TF_BODE_FAST ? tf_fastresp_note(b->fast) : b->note;
@@ -234,13 +241,17 @@ static int chunk(share *s, const double *w, size_t n, int first, double *rows)
 static void *share_rows(void *arg)
 {
     share *s = arg;
-    size_t p = s->b->p, nb = BODE_CHUNK, i;
+    size_t p = s->b->p, nb = s->to - s->from < BODE_CHUNK ? s->to - s->from : BODE_CHUNK, i;
 
+    /* Buffers of a short grid's own length, not a chunk's: a caller that
+     * evaluates a long grid block by block (tf_bode_blockwise) then reuses
+     * the same small heap blocks instead of fresh pages each call. */
+    nb = nb ? nb : 1;
     s->h = malloc(nb * p * sizeof *s->h);
     s->ref = malloc(nb * p * sizeof *s->ref);
     s->col = malloc(nb * sizeof *s->col);
     s->rcol = malloc(nb * sizeof *s->rcol);
-    s->prev = malloc(p * sizeof *s->prev);
+    s->prev = malloc((p ? p : 1) * sizeof *s->prev);
     s->rc = TF_OK;
     if (!s->h || !s->ref || !s->col || !s->rcol || !s->prev)
         s->rc = tf_status_set(s->err, TF_ENOMEM, "out of memory");

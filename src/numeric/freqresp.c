@@ -1205,6 +1205,12 @@ size_t tf_freqresp_states(const tf_freqresp *w)
 
 int tf_freqresp_grid(double fmin, double fmax, size_t npts, double *f, char *err)
 {
+    return tf_freqresp_grid_part(fmin, fmax, npts, 0, npts, f, err);
+}
+
+int tf_freqresp_grid_part(double fmin, double fmax, size_t npts, size_t from, size_t n, double *f,
+                          char *err)
+{
     double l0, l1;
     size_t i;
 
@@ -1217,16 +1223,20 @@ int tf_freqresp_grid(double fmin, double fmax, size_t npts, double *f, char *err
     if (npts == 0 || npts > TF_MAX_POINTS)
         return tf_status_set(err, TF_EINPUT, "the number of frequencies must be 1 to %u, got %zu",
                              (unsigned)TF_MAX_POINTS, npts);
+    if (from > npts || n > npts - from)
+        return tf_status_set(err, TF_EINPUT, "frequencies %zu to %zu of a grid of %zu", from,
+                             from + n, npts);
     if (npts == 1) {
-        f[0] = fmax;
+        if (n == 1)
+            f[0] = fmax;
         return TF_OK;
     }
     l0 = log10(fmin);
     l1 = log10(fmax);
-    for (i = 0; i < npts; i++)
-        f[i] = pow(10.0, l0 + (l1 - l0) * (double)i / (double)(npts - 1));
-    f[0] = fmin;
-    f[npts - 1] = fmax;
+    for (i = from; i < from + n; i++)
+        f[i - from] = i == 0          ? fmin
+                      : i + 1 == npts ? fmax
+                                      : pow(10.0, l0 + (l1 - l0) * (double)i / (double)(npts - 1));
     return TF_OK;
 }
 

@@ -4,6 +4,7 @@
 #include "tfgen/status.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -16,6 +17,8 @@ struct tf_outfile {
     FILE *fp;
     char *buf; /* fp's buffer: freed only after fp is closed */
     char *path, *tmp;
+    int is_stdout; /* standard output, a regular file: cut back to start on abort */
+    off_t start;
 };
 
 int tf_outfile_open(const char *path, tf_outfile **out, char *err)
@@ -80,6 +83,32 @@ int tf_outfile_open(const char *path, tf_outfile **out, char *err)
     return TF_OK;
 }
 
+int tf_outfile_stdout(tf_outfile **out, char *err)
+{
+    struct stat st;
+    int fd = fileno(stdout), flags;
+    off_t start;
+
+    *out = NULL;
+    if (fd < 0 || fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || (flags = fcntl(fd, F_GETFL)) < 0)
+        return TF_OK;
+    /* Appended output (>>) goes to the end whatever the offset says. */
+    start = (flags & O_APPEND) ? st.st_size : lseek(fd, 0, SEEK_CUR);
+    if (start < 0)
+        return TF_OK;
+    if ((*out = calloc(1, sizeof **out)) == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    (*out)->fp = stdout;
+    (*out)->is_stdout = 1;
+    (*out)->start = start;
+    return TF_OK;
+}
+
+int tf_outfile_retractable(const tf_outfile *f)
+{
+    return f != NULL && (f->tmp != NULL || f->is_stdout);
+}
+
 FILE *tf_outfile_stream(tf_outfile *f)
 {
     return f->fp;
@@ -88,6 +117,19 @@ FILE *tf_outfile_stream(tf_outfile *f)
 int tf_outfile_commit(tf_outfile *f, char *err)
 {
     int bad = ferror(f->fp), e = 0;
+
+    if (f->is_stdout) {
+        if (fflush(f->fp) != 0 && !bad) {
+            bad = 1;
+            e = errno;
+        }
+        f->fp = NULL; /* stdout stays open */
+        tf_outfile_abort(f);
+        if (bad)
+            return tf_status_set(err, TF_EIO, "cannot write standard output: %s",
+                                 e ? strerror(e) : "write error");
+        return TF_OK;
+    }
 
     if (fflush(f->fp) != 0 && !bad) {
         bad = 1;
@@ -119,6 +161,17 @@ void tf_outfile_abort(tf_outfile *f)
 {
     if (f == NULL)
         return;
+    if (f->is_stdout && f->fp != NULL) {
+        /* What this run wrote goes: the file ends where it ended before, and
+         * the offset (shared with a stderr sent to the same file) is put
+         * back there, so that the error message does not follow a hole. */
+        int fd = fileno(f->fp);
+
+        (void)fflush(f->fp);
+        if (ftruncate(fd, f->start) == 0)
+            (void)lseek(fd, f->start, SEEK_SET);
+        f->fp = NULL;
+    }
     if (f->fp != NULL)
         fclose(f->fp);
     if (f->tmp != NULL)

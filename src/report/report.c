@@ -1,11 +1,13 @@
 /* report.c: streamed tables in text, tsv, csv and json. */
 #include "tfgen/report.h"
+#include "tfgen/bigmem.h"
 #include "tfgen/status.h"
 
 #include <math.h>
 #include <pthread.h>
 #include <stdarg.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -149,31 +151,75 @@ static int num17_digits(uint64_t m, int e, int x, uint64_t *d, int *up)
     return 1;
 }
 
-/* "00" to "99", for two digits a division. */
+/* "00" to "99", for the exponent's digits. */
 static const char digit_pairs[201] = "00010203040506070809101112131415161718192021222324"
                                      "25262728293031323334353637383940414243444546474849"
                                      "50515253545556575859606162636465666768697071727374"
                                      "75767778798081828384858687888990919293949596979899";
 
-/* The four digits of v < 10^4 at out[0..4). */
-static void put4(char *out, uint32_t v)
+/*
+ * The digits are made in registers and stored whole, never written a byte
+ * at a time and read back: a wide load of bytes still in the store buffer
+ * cannot be forwarded and stalls for a dozen cycles, several times a
+ * number.  A string of up to 16 digits is an unsigned __int128 whose byte
+ * i (from the low end) is character i, as little-endian memory holds it;
+ * store8 puts 8 such bytes in memory order on any byte order.
+ */
+#define ASCII_ZEROS 0x3030303030303030ull
+
+static void store8(char *p, uint64_t w)
 {
-    memcpy(out, digit_pairs + 2 * (v / 100u), 2);
-    memcpy(out + 2, digit_pairs + 2 * (v % 100u), 2);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+    w = __builtin_bswap64(w);
+#endif
+    memcpy(p, &w, 8);
 }
 
-/* Writes the 17 significant digits dig (last: the last nonzero) with decimal
- * exponent x at p as printf's %.17g lays them out; returns the end. */
-static char *num17_layout(char *p, const char *dig, int last, int x)
+static void store16(char *p, unsigned __int128 s)
 {
-    /* The layouts copy whole 16- and 17-byte runs of dig (zero-padded to
-     * 32 bytes) and then cut the length: fixed-size copies, no loops; the
-     * longest write is 25 bytes, within the 32 bytes buf provides. */
+    store8(p, (uint64_t)s);
+    store8(p + 8, (uint64_t)(s >> 64));
+}
+
+/* The 8 digits of n < 10^8 as characters, first digit in the low byte:
+ * split into two 4-digit lanes, then 2-digit and 1-digit lanes, dividing
+ * every lane at once by multiplying with a rounded-up reciprocal (5243 /
+ * 2^19 is 1/100 exactly enough below 10^4, 103 / 2^10 is 1/10 below 100;
+ * no lane's product reaches the next lane). */
+static uint64_t eight_digits(uint32_t n)
+{
+    uint64_t y = (uint64_t)(n / 10000u) | ((uint64_t)(n % 10000u) << 32), hi;
+
+    hi = ((y * 5243u) >> 19) & 0x000000ff000000ffull;
+    y = hi | ((y - hi * 100u) << 16);
+    hi = ((y * 103u) >> 10) & 0x000f000f000f000full;
+    y = hi | ((y - hi * 10u) << 8);
+    return y | ASCII_ZEROS;
+}
+
+/*
+ * Writes D (10^16 <= D < 10^17) with decimal exponent x at p as printf's
+ * %.17g lays it out (trailing zeros of the fraction dropped); returns the
+ * end.  Each layout stores fixed-size runs and then sets the length; the
+ * longest reach is 25 bytes past p, within the 32 bytes buf provides.
+ */
+static char *num17_layout(char *p, uint64_t d, int x)
+{
+    uint32_t hi8 = (uint32_t)(d / 100000000u), lo8 = (uint32_t)(d % 100000000u);
+    char first = (char)('0' + hi8 / 100000000u);
+    uint64_t w1 = eight_digits(hi8 % 100000000u), w2 = eight_digits(lo8);
+    /* digits 1..16, and the index of the last nonzero digit (0 to 16):
+     * trailing '0' characters are the high zero bytes of w ^ ASCII_ZEROS */
+    unsigned __int128 rest = (unsigned __int128)w2 << 64 | w1;
+    uint64_t z1 = w1 ^ ASCII_ZEROS, z2 = w2 ^ ASCII_ZEROS;
+    int trailing = z2 ? __builtin_clzll(z2) / 8 : 8 + (z1 ? __builtin_clzll(z1) / 8 : 8);
+    int last = 16 - trailing;
+
     if (x < -4 || x >= 17) {
-        /* d.ddd...e+XX, trailing zeros dropped, at least two exponent digits */
-        *p = dig[0];
+        /* d.ddd...e+XX, at least two exponent digits */
+        *p = first;
         p[1] = '.';
-        memcpy(p + 2, dig + 1, 16);
+        store16(p + 2, rest);
         p += last > 0 ? 2 + last : 1;
         *p++ = 'e';
         *p++ = x < 0 ? '-' : '+';
@@ -184,47 +230,39 @@ static char *num17_layout(char *p, const char *dig, int last, int x)
         memcpy(p, digit_pairs + 2 * (x % 100), 2);
         p += 2;
     } else if (x >= 0) {
-        /* x + 1 integer digits, then the fraction moved up past the point,
-         * assembled in out so that the copy into buf has a fixed size */
-        char out[40];
-
-        memcpy(out, dig, 32);
+        /* x + 1 integer digits; a fraction goes one place up, past the
+         * point: digits x + 1 on are rest shifted down by x characters
+         * (16 - x of them, so 8 bytes hold them when x >= 8) */
+        *p = first;
+        store16(p + 1, rest);
         if (last > x) {
-            out[x + 1] = '.';
-            memcpy(out + x + 2, dig + x + 1, 16);
+            unsigned __int128 frac = rest >> (8 * x);
+
+            p[x + 1] = '.';
+            if (x >= 8)
+                store8(p + x + 2, (uint64_t)frac);
+            else
+                store16(p + x + 2, frac);
+            p += last + 2;
+        } else {
+            p += x + 1;
         }
-        memcpy(p, out, 24);
-        p += last > x ? last + 2 : x + 1;
     } else {
         /* 0.000ddd: -x - 1 zeros after the point */
         memcpy(p, "0.0000", 6);
         p += 1 - x;
-        memcpy(p, dig, 17);
+        *p = first;
+        store16(p + 1, rest);
         p += last + 1;
     }
     return p;
 }
 
-/* The 17 digits of d (10^16 <= d < 10^17) at dig[0..17), then '0' up to
- * dig[32): 1 + 4 x 4 digits, the groups independent of each other. */
-static void num17_put_digits(char *dig, uint64_t d)
-{
-    uint32_t hi = (uint32_t)(d / 100000000u), lo = (uint32_t)(d % 100000000u);
-
-    dig[0] = (char)('0' + hi / 100000000u);
-    hi %= 100000000u;
-    put4(dig + 1, hi / 10000u);
-    put4(dig + 5, hi % 10000u);
-    put4(dig + 9, lo / 10000u);
-    put4(dig + 13, lo % 10000u);
-    memset(dig + 17, '0', 15);
-}
-
 int tf_report_num17(char *buf, double v)
 {
-    char dig[32], *p = buf;
+    char *p = buf;
     uint64_t bits, m, d = 0;
-    int bexp, e, x, last, tries, up;
+    int bexp, e, x, tries, up;
 
     memcpy(&bits, &v, sizeof bits);
     bexp = (int)((bits >> 52) & 0x7ff);
@@ -283,10 +321,7 @@ int tf_report_num17(char *buf, double v)
             break;
         }
     }
-    num17_put_digits(dig, d);
-    for (last = 16; last > 0 && dig[last] == '0'; last--)
-        ;
-    p = num17_layout(p, dig, last, x);
+    p = num17_layout(p, d, x);
     *p = '\0';
     return (int)(p - buf);
 }
@@ -530,22 +565,30 @@ int tf_table_close(tf_table *t, int rc, char *err)
 {
     if (rc == TF_OK)
         return tf_table_end(t, err);
-    tf_table_end(t, NULL);
+    if (t != NULL && !t->header_done)
+        free(t); /* failed before its first row: the table writes nothing */
+    else
+        tf_table_end(t, NULL);
     if (rc == TF_EIO)
         return tf_status_set(err, TF_EIO, "write error");
     return rc;
 }
 
 /*
- * tf_table_numeric_rows on long tables: a pipeline.  Two threads format
+ * Long tsv and csv tables go through a pipeline.  Two threads format
  * blocks of BLOCK_ROWS rows into SLOTS buffers, taking block numbers in
  * order, while the calling thread writes the finished blocks in order, so
  * that the kernel's copy of one block overlaps the formatting of the next.
  * Block b goes to slot b % SLOTS, which is free once block b - SLOTS has
  * been written.  One mutex and one condition variable guard the counters;
- * a failed write sets stop, and the formatters quit at their next block.
+ * a failed write or fill sets stop, and the formatters quit at their next
+ * block.  The rows come from a table in memory or, streamed, from a fill
+ * function each formatter calls for its block into a buffer of its own:
+ * then no table of the whole grid is ever touched, which on a virtual
+ * machine, where each fresh megabyte costs milliseconds of page faults, is
+ * much of the time of a long table.  Small blocks keep the slots small.
  */
-#define BLOCK_ROWS     4096
+#define BLOCK_ROWS     TF_TABLE_FILL_ROWS
 #define SLOTS          4
 #define FORMAT_THREADS 2
 /* The longest formatted number ("-2.2250738585072014e-308", 24 bytes) with
@@ -555,27 +598,32 @@ int tf_table_close(tf_table *t, int rc, char *err)
 
 typedef struct {
     const tf_table *t;
-    const double *v;
+    const double *v; /* the table, or NULL when fill supplies the rows */
+    tf_table_fill_fn fill;
+    void *ctx;
     size_t nrow, nblock;
     pthread_mutex_t lock;
     pthread_cond_t changed;
     size_t next;    /* the next block to format */
     size_t written; /* blocks written so far */
     int stop;
+    int fill_rc;       /* the first failed block's status (lowest block) */
+    size_t fill_block; /* and its number */
+    char fill_err[TF_ERRLEN];
     char *buf[SLOTS];
     size_t len[SLOTS];
     int ready[SLOTS]; /* the slot holds a formatted block not yet written */
 } pipeline;
 
-/* Formats rows [from, from + n) of p's table into out; returns the length. */
-static size_t format_rows(const pipeline *pl, size_t from, size_t n, char *out)
+/* Formats n rows of ncol numbers from v into out; returns the length. */
+static size_t format_rows(const pipeline *pl, const double *v, size_t n, char *out)
 {
     const size_t ncol = pl->t->ncol;
     char sep = pl->t->fmt == TF_FMT_CSV ? ',' : '\t', *q = out;
     size_t i, k;
 
-    for (i = from; i < from + n; i++) {
-        const double *row = pl->v + i * ncol;
+    for (i = 0; i < n; i++) {
+        const double *row = v + i * ncol;
 
         for (k = 0; k < ncol; k++) {
             if (k)
@@ -595,13 +643,47 @@ static size_t block_rows(const pipeline *pl, size_t b)
     return pl->nrow - from < BLOCK_ROWS ? pl->nrow - from : BLOCK_ROWS;
 }
 
+/* Block b's rows: in the table, or filled into rows (BLOCK_ROWS x ncol).
+ * A failed fill is recorded (the lowest block's) and stops the pipeline;
+ * returns NULL then. */
+static const double *block_source(pipeline *pl, size_t b, double *rows)
+{
+    char err[TF_ERRLEN];
+    int rc;
+
+    if (pl->v != NULL)
+        return pl->v + b * BLOCK_ROWS * pl->t->ncol;
+    rc = pl->fill(pl->ctx, b * BLOCK_ROWS, block_rows(pl, b), rows, err);
+    if (rc == TF_OK)
+        return rows;
+    pthread_mutex_lock(&pl->lock);
+    if (pl->fill_rc == TF_OK || b < pl->fill_block) {
+        pl->fill_rc = rc;
+        pl->fill_block = b;
+        memcpy(pl->fill_err, err, sizeof err);
+    }
+    pl->stop = 1;
+    pthread_cond_broadcast(&pl->changed);
+    pthread_mutex_unlock(&pl->lock);
+    return NULL;
+}
+
 /* A formatting thread's body. */
 static void *format_blocks(void *arg)
 {
     pipeline *pl = arg;
+    double *rows = pl->v ? NULL : malloc(BLOCK_ROWS * pl->t->ncol * sizeof *rows);
 
     pthread_mutex_lock(&pl->lock);
+    if (pl->v == NULL && rows == NULL && pl->fill_rc == TF_OK) {
+        pl->fill_rc = TF_ENOMEM;
+        pl->fill_block = 0;
+        snprintf(pl->fill_err, sizeof pl->fill_err, "out of memory");
+        pl->stop = 1;
+        pthread_cond_broadcast(&pl->changed);
+    }
     for (;;) {
+        const double *v;
         size_t b, len;
 
         while (!pl->stop && pl->next < pl->nblock && pl->next >= pl->written + SLOTS)
@@ -610,19 +692,25 @@ static void *format_blocks(void *arg)
             break;
         b = pl->next++;
         pthread_mutex_unlock(&pl->lock);
-        len = format_rows(pl, b * BLOCK_ROWS, block_rows(pl, b), pl->buf[b % SLOTS]);
+        if ((v = block_source(pl, b, rows)) == NULL) {
+            pthread_mutex_lock(&pl->lock);
+            break;
+        }
+        len = format_rows(pl, v, block_rows(pl, b), pl->buf[b % SLOTS]);
         pthread_mutex_lock(&pl->lock);
         pl->len[b % SLOTS] = len;
         pl->ready[b % SLOTS] = 1;
         pthread_cond_broadcast(&pl->changed);
     }
     pthread_mutex_unlock(&pl->lock);
+    free(rows);
     return NULL;
 }
 
 /* Writes every block in order, formatting on the calling thread what no
- * formatter took (all of it when no thread could be started). */
-static int write_blocks(pipeline *pl, int nthread)
+ * formatter took (all of it when no thread could be started).  Returns
+ * TF_EIO on a failed write, -1 when a fill failed (pl->fill_rc says why). */
+static int write_blocks(pipeline *pl, int nthread, double *rows)
 {
     size_t b;
 
@@ -631,18 +719,25 @@ static int write_blocks(pipeline *pl, int nthread)
         int ok;
 
         if (nthread == 0) {
-            pl->len[s] = format_rows(pl, b * BLOCK_ROWS, block_rows(pl, b), pl->buf[s]);
+            const double *v = block_source(pl, b, rows);
+
+            if (v == NULL)
+                return -1;
+            pl->len[s] = format_rows(pl, v, block_rows(pl, b), pl->buf[s]);
         } else {
             pthread_mutex_lock(&pl->lock);
-            while (!pl->ready[s])
+            while (!pl->ready[s] && pl->fill_rc == TF_OK)
                 pthread_cond_wait(&pl->changed, &pl->lock);
+            ok = pl->ready[s];
             pthread_mutex_unlock(&pl->lock);
+            if (!ok)
+                return -1;
         }
         ok = fwrite(pl->buf[s], 1, pl->len[s], pl->t->fp) == pl->len[s];
         pthread_mutex_lock(&pl->lock);
         pl->ready[s] = 0;
         pl->written++;
-        pl->stop = !ok;
+        pl->stop |= !ok;
         pthread_cond_broadcast(&pl->changed);
         pthread_mutex_unlock(&pl->lock);
         if (!ok)
@@ -651,53 +746,170 @@ static int write_blocks(pipeline *pl, int nthread)
     return TF_OK;
 }
 
-int tf_table_numeric_rows(tf_table *t, const double *v, size_t nrow, char *err)
+/* Runs the pipeline over pl's rows (v or fill already set). */
+static int run_pipeline(tf_table *t, pipeline *pl, char *err)
 {
-    pipeline pl;
     pthread_t th[FORMAT_THREADS];
-    size_t slot_bytes, i, k;
-    int nthread = 0, rc = TF_OK;
+    size_t slot_bytes, i;
+    double *rows = NULL;
+    int nthread = 0, rc;
 
-    if (!t->header_done)
-        write_header(t);
-    if ((t->fmt != TF_FMT_TSV && t->fmt != TF_FMT_CSV) || nrow < TF_TABLE_PARALLEL_ROWS) {
-        tf_cell *cells = calloc(t->ncol, sizeof *cells);
-
-        if (cells == NULL)
-            return tf_status_set(err, TF_ENOMEM, "out of memory");
-        for (i = 0; i < nrow && rc == TF_OK; i++) {
-            for (k = 0; k < t->ncol; k++)
-                cells[k].num = v[i * t->ncol + k];
-            rc = tf_table_row(t, cells);
-        }
-        free(cells);
-        return rc == TF_OK ? TF_OK : tf_status_set(err, rc, "write error");
-    }
-    memset(&pl, 0, sizeof pl);
-    pl.t = t;
-    pl.v = v;
-    pl.nrow = nrow;
-    pl.nblock = (nrow + BLOCK_ROWS - 1) / BLOCK_ROWS;
+    pl->t = t;
+    pl->nblock = (pl->nrow + BLOCK_ROWS - 1) / BLOCK_ROWS;
     slot_bytes = BLOCK_ROWS * t->ncol * CELL_MAX + NUM17_BUF;
-    pl.buf[0] = malloc(SLOTS * slot_bytes);
-    if (pl.buf[0] == NULL)
+    pl->buf[0] = malloc(SLOTS * slot_bytes);
+    if (pl->buf[0] == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
     for (i = 1; i < SLOTS; i++)
-        pl.buf[i] = pl.buf[0] + i * slot_bytes;
-    pthread_mutex_init(&pl.lock, NULL);
-    pthread_cond_init(&pl.changed, NULL);
-    while (nthread < FORMAT_THREADS && pthread_create(&th[nthread], NULL, format_blocks, &pl) == 0)
+        pl->buf[i] = pl->buf[0] + i * slot_bytes;
+    pthread_mutex_init(&pl->lock, NULL);
+    pthread_cond_init(&pl->changed, NULL);
+    while (nthread < FORMAT_THREADS && pthread_create(&th[nthread], NULL, format_blocks, pl) == 0)
         nthread++;
-    rc = write_blocks(&pl, nthread);
+    if (nthread == 0 && pl->v == NULL &&
+        (rows = malloc(BLOCK_ROWS * t->ncol * sizeof *rows)) == NULL) {
+        rc = TF_ENOMEM;
+        pl->fill_rc = TF_ENOMEM;
+        snprintf(pl->fill_err, sizeof pl->fill_err, "out of memory");
+    } else {
+        rc = write_blocks(pl, nthread, rows);
+    }
+    if (rc != TF_OK) { /* let the formatters see it and quit */
+        pthread_mutex_lock(&pl->lock);
+        pl->stop = 1;
+        pthread_cond_broadcast(&pl->changed);
+        pthread_mutex_unlock(&pl->lock);
+    }
     for (i = 0; i < (size_t)nthread; i++)
         pthread_join(th[i], NULL);
-    pthread_cond_destroy(&pl.changed);
-    pthread_mutex_destroy(&pl.lock);
-    free(pl.buf[0]);
-    t->nrow += nrow;
+    pthread_cond_destroy(&pl->changed);
+    pthread_mutex_destroy(&pl->lock);
+    free(pl->buf[0]);
+    free(rows);
+    if (pl->fill_rc != TF_OK)
+        return tf_status_set(err, pl->fill_rc, "%s", pl->fill_err);
+    t->nrow += pl->nrow;
     if (rc != TF_OK || ferror(t->fp))
         return tf_status_set(err, TF_EIO, "write error");
     return TF_OK;
+}
+
+/* 1 when nrow rows of t go through the pipeline. */
+static int pipelined(const tf_table *t, size_t nrow)
+{
+    return (t->fmt == TF_FMT_TSV || t->fmt == TF_FMT_CSV) && nrow >= TF_TABLE_PARALLEL_ROWS;
+}
+
+/* Writes rows one at a time (every format). */
+static int serial_rows(tf_table *t, const double *v, size_t nrow)
+{
+    tf_cell *cells = calloc(t->ncol ? t->ncol : 1, sizeof *cells);
+    size_t i, k;
+    int rc = TF_OK;
+
+    if (cells == NULL)
+        return TF_ENOMEM;
+    for (i = 0; i < nrow && rc == TF_OK; i++) {
+        for (k = 0; k < t->ncol; k++)
+            cells[k].num = v[i * t->ncol + k];
+        rc = tf_table_row(t, cells);
+    }
+    free(cells);
+    return rc;
+}
+
+int tf_table_numeric_rows(tf_table *t, const double *v, size_t nrow, char *err)
+{
+    pipeline pl;
+    int rc;
+
+    if (!t->header_done)
+        write_header(t);
+    if (!pipelined(t, nrow)) {
+        rc = serial_rows(t, v, nrow);
+        if (rc == TF_ENOMEM)
+            return tf_status_set(err, TF_ENOMEM, "out of memory");
+        return rc == TF_OK ? TF_OK : tf_status_set(err, rc, "write error");
+    }
+    memset(&pl, 0, sizeof pl);
+    pl.v = v;
+    pl.nrow = nrow;
+    return run_pipeline(t, &pl, err);
+}
+
+/* One thread's share of fill_table: blocks taken in order from a counter. */
+typedef struct {
+    pipeline *pl;
+    double *table;
+} filler;
+
+static void *fill_share(void *arg)
+{
+    filler *f = arg;
+    pipeline *pl = f->pl;
+    const size_t ncol = pl->t->ncol;
+
+    for (;;) {
+        size_t b;
+        int stop;
+
+        pthread_mutex_lock(&pl->lock);
+        b = pl->next++;
+        stop = pl->stop || b >= pl->nblock;
+        pthread_mutex_unlock(&pl->lock);
+        if (stop || block_source(pl, b, f->table + b * BLOCK_ROWS * ncol) == NULL)
+            break;
+    }
+    return NULL;
+}
+
+/* Fills every row of pl into table (nrow x ncol) on two threads; the
+ * status of the lowest failed block. */
+static int fill_table(pipeline *pl, double *table, char *err)
+{
+    filler f = {pl, table};
+    pthread_t tid;
+    int threaded;
+
+    pl->nblock = (pl->nrow + BLOCK_ROWS - 1) / BLOCK_ROWS;
+    pthread_mutex_init(&pl->lock, NULL);
+    pthread_cond_init(&pl->changed, NULL);
+    threaded = pl->nblock > 1 && pthread_create(&tid, NULL, fill_share, &f) == 0;
+    fill_share(&f);
+    if (threaded)
+        pthread_join(tid, NULL);
+    pthread_cond_destroy(&pl->changed);
+    pthread_mutex_destroy(&pl->lock);
+    if (pl->fill_rc != TF_OK)
+        return tf_status_set(err, pl->fill_rc, "%s", pl->fill_err);
+    return TF_OK;
+}
+
+int tf_table_numeric_fill(tf_table *t, size_t nrow, tf_table_fill_fn fill, void *ctx, int stream,
+                          char *err)
+{
+    pipeline pl;
+    double *table;
+    int rc;
+
+    memset(&pl, 0, sizeof pl);
+    pl.t = t;
+    pl.fill = fill;
+    pl.ctx = ctx;
+    pl.nrow = nrow;
+    if (stream && pipelined(t, nrow)) {
+        if (!t->header_done)
+            write_header(t);
+        return run_pipeline(t, &pl, err);
+    }
+    table = tf_bigmem_alloc((nrow ? nrow : 1) * t->ncol * sizeof *table);
+    if (table == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu rows", nrow);
+    rc = fill_table(&pl, table, err);
+    if (rc == TF_OK)
+        rc = tf_table_numeric_rows(t, table, nrow, err);
+    tf_bigmem_free(table);
+    return rc;
 }
 
 int tf_report_shortest(char *buf, size_t len, double v)
