@@ -428,85 +428,247 @@ static double list_phase(const flist *l, const prod *up, const prod *down, int e
     return ph;
 }
 
+/* The denominator at one frequency, as output_value needs it. */
+typedef struct {
+    prod up, down;    /* the merged products (flist_value) */
+    double complex v; /* the value, of modulus about 1, times 2^exp */
+    int exp;
+    double phase; /* the arg_approx sum of its angles, when phases are wanted */
+} den_at;
+
+/* d from the denominator's products up, down (flist_eval's). */
+static void den_finish(const tf_fastresp *f, prod *up, prod *down, int want_phase, den_at *d)
+{
+    d->v = flist_value(&f->den, up, down, &d->exp);
+    d->up = up[0];
+    d->down = *down;
+    d->phase = want_phase ? list_phase(&f->den, &d->up, &d->down, 0) : 0.0;
+}
+
+/*
+ * Output k at a frequency from its numerator's products up, down
+ * (flist_eval's) and the denominator d: phase[k] (degrees) when phase is
+ * not NULL, and h[k] when ok.  Returns ok, or 0 when h[k] cannot be given
+ * (exactly at a pole, a result out of range).
+ *
+ * The phase is arg(gain nv / dv) on the branch of the sum of its products'
+ * angles.  One atan2, of nv conj(dv), gives the value; the branch comes
+ * from the same sum taken with arg_approx, off by at most 4 ARG_APPROX_ERR,
+ * far below the half turn that would make the rounding pick the wrong one.
+ * Where nv or dv is exactly 0 every product's atan2 is taken instead (the
+ * response is refused there in any case).
+ */
+static int output_value(const tf_fastresp *f, size_t k, den_at *d, prod *up, prod *down, int ok,
+                        double complex *h, double *phase)
+{
+    int nexp, e;
+    double complex nv = flist_value(&f->num[k], up, down, &nexp), dv = d->v;
+    double cr = creal(nv) * creal(dv) + cimag(nv) * cimag(dv);
+    double ci = cimag(nv) * creal(dv) - creal(nv) * cimag(dv), d2, mag;
+
+    if (phase) {
+        double sign = f->gain[k] < 0.0 ? -M_PI : 0.0;
+
+        if (nv != 0.0 && dv != 0.0) {
+            double approx = sign + list_phase(&f->num[k], up, down, 0) - d->phase;
+            double value = sign + atan2(ci, cr);
+
+            phase[k] = value + 2.0 * M_PI * round((approx - value) / (2.0 * M_PI));
+        } else {
+            phase[k] = sign + list_phase(&f->num[k], up, down, 1) -
+                       list_phase(&f->den, &d->up, &d->down, 1);
+        }
+        phase[k] *= 180.0 / M_PI;
+    }
+    if (!ok)
+        return 0;
+    /* nv / dv, both of modulus about 1, then the gain and the scale. */
+    d2 = creal(dv) * creal(dv) + cimag(dv) * cimag(dv);
+    if (d2 == 0.0)
+        return 0; /* exactly at a pole */
+    mag = f->gmant[k];
+    e = f->gexp[k] + nexp - d->exp;
+    /* Results that would be subnormal or overflow go to the Hessenberg
+     * solve, which reports them as it reports any other. */
+    if (e < DBL_MIN_EXP + 4 || e > DBL_MAX_EXP - 4)
+        return 0;
+    {
+        double sc = pow2(e), hr = cr / d2 * mag * sc, hi = ci / d2 * mag * sc;
+
+        /* A root list with nan or inf in it (degenerate models) must not
+         * be reported as a response. */
+        h[k] = CMPLX(hr, hi);
+        return isfinite(hr) && isfinite(hi);
+    }
+}
+
 /*
  * The factored form at one frequency: h[0..p) and, when phase is not NULL,
  * the continuous phases in degrees.  Returns 1 on success, 0 when the
  * frequency must go to the Hessenberg solve (near a pole, out of range);
  * phase is filled in either case when the factored form exists.
- *
- * The phase of output k is arg(gain nv / dv) on the branch of the sum of
- * its products' angles.  One atan2, of nv conj(dv), gives the value; the
- * branch comes from the same sum taken with arg_approx, off by at most
- * 4 ARG_APPROX_ERR, far below the half turn that would make the rounding
- * pick the wrong one.  Where nv or dv is exactly 0 every product's atan2
- * is taken instead (the earlier, slower way; the response is refused there
- * in any case).
  */
 static int fast_point(const tf_fastresp *f, double w, double complex *h, double *phase)
 {
-    double w2 = w * w, dph = 0.0;
-    prod up[NCHAIN], down, dup, ddown;
-    double complex dv;
-    int ok, dexp, nexp, safe = f->wide || !(w >= W_MIN && w <= W_MAX);
+    double w2 = w * w;
+    prod up[NCHAIN], down;
+    den_at d;
+    int ok, safe = f->wide || !(w >= W_MIN && w <= W_MAX);
     size_t k;
 
     ok = flist_eval(&f->den, w, w2, TF_FAST_NEAR_POLE, up, &down, safe) && !safe;
-    dv = flist_value(&f->den, up, &down, &dexp);
-    dup = up[0];
-    ddown = down;
-    if (phase)
-        dph = list_phase(&f->den, &dup, &ddown, 0);
+    den_finish(f, up, &down, phase != NULL, &d);
     for (k = 0; k < f->p; k++) {
-        double complex nv, q;
-        double d2, mag;
-        int e;
+        int nok = flist_eval(&f->num[k], w, w2, 0.0, up, &down, safe);
 
-        if (!flist_eval(&f->num[k], w, w2, 0.0, up, &down, safe))
-            ok = 0;
-        nv = flist_value(&f->num[k], up, &down, &nexp);
-        if (phase) {
-            double sign = f->gain[k] < 0.0 ? -M_PI : 0.0;
-            double cr = creal(nv) * creal(dv) + cimag(nv) * cimag(dv);
-            double ci = cimag(nv) * creal(dv) - creal(nv) * cimag(dv);
-
-            if (nv != 0.0 && dv != 0.0) {
-                double approx = sign + list_phase(&f->num[k], up, &down, 0) - dph;
-                double value = sign + atan2(ci, cr);
-
-                phase[k] = value + 2.0 * M_PI * round((approx - value) / (2.0 * M_PI));
-            } else {
-                phase[k] = sign + list_phase(&f->num[k], up, &down, 1) -
-                           list_phase(&f->den, &dup, &ddown, 1);
-            }
-            phase[k] *= 180.0 / M_PI;
-        }
-        if (!ok)
-            continue;
-        /* nv / dv, both of modulus about 1, then the gain and the scale. */
-        d2 = creal(dv) * creal(dv) + cimag(dv) * cimag(dv);
-        if (d2 == 0.0) {
-            ok = 0; /* exactly at a pole */
-            continue;
-        }
-        q = CMPLX((creal(nv) * creal(dv) + cimag(nv) * cimag(dv)) / d2,
-                  (cimag(nv) * creal(dv) - creal(nv) * cimag(dv)) / d2);
-        mag = f->gmant[k];
-        e = f->gexp[k] + nexp - dexp;
-        /* Results that would be subnormal or overflow go to the Hessenberg
-         * solve, which reports them as it reports any other. */
-        if (e < DBL_MIN_EXP + 4 || e > DBL_MAX_EXP - 4) {
-            ok = 0;
-        } else {
-            double sc = pow2(e), hr = creal(q) * mag * sc, hi = cimag(q) * mag * sc;
-
-            /* A root list with nan or inf in it (degenerate models) must
-             * not be reported as a response. */
-            if (!isfinite(hr) || !isfinite(hi))
-                ok = 0;
-            h[k] = CMPLX(hr, hi);
-        }
+        ok = output_value(f, k, &d, up, &down, ok && nok, h, phase);
     }
     return ok;
+}
+
+/*
+ * Two frequencies at once: the same operations as fast_point, lane by
+ * lane, in the two halves of SSE2 registers (GCC's vector extension), so
+ * that the products are bit for bit fast_point's at half the instructions.
+ * A product that leaves [2^-400, 2^400] in either lane is renormalised in
+ * that lane as prod_mul does it.
+ */
+typedef double v2d __attribute__((vector_size(16)));
+typedef long long v2l __attribute__((vector_size(16)));
+
+typedef struct {
+    v2d re, im;
+    v2l turns;
+    int exp[2];
+} prod2;
+
+static inline v2d v2_abs(v2d x)
+{
+    const v2l magnitude = {INT64_MAX, INT64_MAX};
+
+    return (v2d)((v2l)x & magnitude);
+}
+
+static inline void prod2_init(prod2 *p)
+{
+    p->re = (v2d){1.0, 1.0};
+    p->im = (v2d){0.0, 0.0};
+    p->turns = (v2l){0, 0};
+    p->exp[0] = p->exp[1] = 0;
+}
+
+/* Renormalises the lanes of p marked in out, as prod_mul does; s holds
+ * |re| + |im| of each lane.  Rarely called: kept out of line. */
+static void __attribute__((noinline)) prod2_renorm(prod2 *p, v2d s, v2l out)
+{
+    int l;
+
+    for (l = 0; l < 2; l++) {
+        int e;
+
+        if (!out[l])
+            continue;
+        (void)frexp(s[l], &e);
+        p->re[l] = ldexp(p->re[l], -e);
+        p->im[l] = ldexp(p->im[l], -e);
+        p->exp[l] += e;
+    }
+}
+
+/* prod_mul in each lane; a vector comparison is -1 where it holds. */
+static inline __attribute__((always_inline)) void prod2_mul(prod2 *p, v2d fr, v2d fi)
+{
+    v2d r = p->re * fr - p->im * fi, i = p->re * fi + p->im * fr, s;
+    v2l wrap = (p->im >= 0.0) & (i < 0.0);
+    v2l at_pi = (i == 0.0) & (p->im == 0.0) & (fi == 0.0) & (p->re < 0.0) & (fr < 0.0);
+    v2l out;
+
+    p->turns -= wrap + at_pi;
+    p->re = r;
+    p->im = i;
+    s = v2_abs(r) + v2_abs(i);
+    out = ((s > 0x1p400) | (s < 0x1p-400)) & (s > 0.0);
+    if (out[0] | out[1])
+        prod2_renorm(p, s, out);
+}
+
+static inline __attribute__((always_inline)) void
+quad_step2(double q0, double q1, v2d w, v2d w2, double near_tol, prod2 *c, v2l *near, v2l *tiny)
+{
+    v2d a = q0 - w2, b = q1 * w, s = v2_abs(a) + b;
+
+    *near |= s < near_tol * (q0 + w2);
+    *tiny |= s < TINY_FACTOR;
+    prod2_mul(c, a, b);
+}
+
+/* Lane l of p as a prod. */
+static prod prod2_lane(const prod2 *p, int l)
+{
+    prod q;
+
+    q.re = p->re[l];
+    q.im = p->im[l];
+    q.exp = p->exp[l];
+    q.turns = (long)p->turns[l];
+    return q;
+}
+
+/* flist_eval_chains (not safe) at w[0] and w[1]: up[l], down[l] and the
+ * return value ok[l] of lane l as flist_eval gives them. */
+static void flist_eval2(const flist *l, v2d w, v2d w2, double near_tol, prod (*up)[NCHAIN],
+                        prod *down, int *ok)
+{
+    prod2 c0, c1, d;
+    v2l near = {0, 0}, tiny = {0, 0};
+    size_t i = 0, n = l->nup;
+    int k;
+
+    prod2_init(&c0);
+    prod2_init(&c1);
+    prod2_init(&d);
+    for (; i + 2 <= n; i += 2) {
+        quad_step2(l->uq0[i], l->uq1[i], w, w2, near_tol, &c0, &near, &tiny);
+        quad_step2(l->uq0[i + 1], l->uq1[i + 1], w, w2, near_tol, &c1, &near, &tiny);
+    }
+    if (i < n)
+        quad_step2(l->uq0[i], l->uq1[i], w, w2, near_tol, &c0, &near, &tiny);
+    for (i = 0; i < l->nlin; i++)
+        prod2_mul(&c1, (v2d){-l->lin[i], -l->lin[i]}, w);
+    for (i = 0; i < l->ndown; i++)
+        quad_step2(l->dq0[i], l->dq1[i], w, w2, near_tol, &d, &near, &tiny);
+    for (k = 0; k < 2; k++) {
+        up[k][0] = prod2_lane(&c0, k);
+        up[k][1] = prod2_lane(&c1, k);
+        down[k] = prod2_lane(&d, k);
+        ok[k] = !near[k] && !tiny[k];
+    }
+}
+
+/* fast_point at w[0] and w[1]: into h[l] and phase[l] (each NULL or not
+ * together), the return values into ok[l]. */
+static void fast_pair(const tf_fastresp *f, const double *w, double complex **h, double **phase,
+                      int *ok)
+{
+    v2d wv = {w[0], w[1]}, w2 = wv * wv;
+    prod up[2][NCHAIN], down[2];
+    den_at d[2];
+    int nok[2], l;
+    size_t k;
+
+    if (f->wide || !(w[0] >= W_MIN && w[0] <= W_MAX && w[1] >= W_MIN && w[1] <= W_MAX)) {
+        for (l = 0; l < 2; l++)
+            ok[l] = fast_point(f, w[l], h[l], phase[l]);
+        return;
+    }
+    flist_eval2(&f->den, wv, w2, TF_FAST_NEAR_POLE, up, down, ok);
+    for (l = 0; l < 2; l++)
+        den_finish(f, up[l], &down[l], phase[l] != NULL, &d[l]);
+    for (k = 0; k < f->p; k++) {
+        flist_eval2(&f->num[k], wv, w2, 0.0, up, down, nok);
+        for (l = 0; l < 2; l++)
+            ok[l] = output_value(f, k, &d[l], up[l], &down[l], ok[l] && nok[l], h[l], phase[l]);
+    }
 }
 
 static int hess_point(tf_fastresp *f, double w, double complex *h, char *err)
@@ -528,6 +690,25 @@ static int eval_point(tf_fastresp *f, double w, double complex *h, double *phase
             return TF_OK;
     }
     return hess_point(f, w, h, err);
+}
+
+/* eval_point at w[0] and w[1] (h[l], phase[l] as fast_pair takes them),
+ * the factored form of both in one pass; the first failure is w[0]'s. */
+static int eval_pair(tf_fastresp *f, const double *w, double complex **h, double **phase, char *err)
+{
+    int ok[2] = {0, 0}, l, rc;
+
+    if (!(w[0] > 0.0) || !isfinite(w[0]) || !(w[1] > 0.0) || !isfinite(w[1])) {
+        if ((rc = eval_point(f, w[0], h[0], phase[0], err)) != TF_OK)
+            return rc;
+        return eval_point(f, w[1], h[1], phase[1], err);
+    }
+    if (f->fast || (phase[0] && f->have_phase))
+        fast_pair(f, w, h, phase, ok);
+    for (l = 0; l < 2; l++)
+        if (!(ok[l] && f->fast) && (rc = hess_point(f, w[l], h[l], err)) != TF_OK)
+            return rc;
+    return TF_OK;
 }
 
 /* Adds w to the check list when it lies in [wmin, wmax]. */
@@ -845,12 +1026,16 @@ static void *sweep_share(void *arg)
     size_t i, p = s->f->p;
 
     s->rc = TF_OK;
-    for (i = 0; i < s->nf; i++) {
+    for (i = 0; i + 1 < s->nf && s->rc == TF_OK; i += 2) {
+        double complex *h[2] = {s->h + i * p, s->h + (i + 1) * p};
+        double *ph[2] = {s->phase ? s->phase + i * p : NULL,
+                         s->phase ? s->phase + (i + 1) * p : NULL};
+
+        s->rc = eval_pair(s->f, s->omega + i, h, ph, s->err);
+    }
+    if (i < s->nf && s->rc == TF_OK)
         s->rc =
             eval_point(s->f, s->omega[i], s->h + i * p, s->phase ? s->phase + i * p : NULL, s->err);
-        if (s->rc != TF_OK)
-            break;
-    }
     return NULL;
 }
 
