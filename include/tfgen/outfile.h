@@ -8,6 +8,7 @@
  * An output file is created as PATH.tmpXXXXXX in the same directory and
  * renamed to PATH only by tf_outfile_commit, after every byte reached the
  * file: a failed or interrupted run leaves no file at PATH (or the old one).
+ * The commit removes the old file just before the rename (see outfile.c).
  * A PATH that exists and is not a regular file (a device such as /dev/null,
  * a FIFO) is written in place instead, since a rename would replace it.
  */

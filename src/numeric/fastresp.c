@@ -796,6 +796,13 @@ static int check(tf_fastresp *f, const tf_ss *ss, const tf_zpk *z, double wmin, 
             add_check(wc, &nc, fabs(cimag(z->zero[k * z->n + i])), wmin, wmax);
             add_check(wc, &nc, cabs(z->zero[k * z->n + i]), wmin, wmax);
         }
+    /* A conjugate pair adds the same two frequencies twice, and a mode
+     * can be a pole and a zero's neighbour: each frequency is checked once. */
+    qsort(wc, nc, sizeof *wc, cmp_double);
+    for (i = k = 0; i < nc; i++)
+        if (k == 0 || wc[i] != wc[k - 1])
+            wc[k++] = wc[i];
+    nc = k;
     f->fast = 1;
     part[0].f = part[1].f = f;
     part[0].hess = f->hess;

@@ -140,6 +140,13 @@ int tf_outfile_commit(tf_outfile *f, char *err)
         e = errno;
     }
     f->fp = NULL;
+    /* The old file goes first: renaming over it would make ext4 (its
+     * auto_da_alloc heuristic) write the new file's data out before the
+     * rename, several milliseconds for a table of a few megabytes.  Between
+     * the two calls the path holds no file, which an interrupted run may
+     * also leave; the old file is gone only once the new one is complete. */
+    if (!bad && f->tmp != NULL)
+        (void)unlink(f->path);
     if (!bad && f->tmp != NULL && rename(f->tmp, f->path) != 0) {
         bad = 1;
         e = errno;
