@@ -197,32 +197,39 @@ memcheck: $(BUILD)/tfgen $(BUILD)/bode_head
 # ---- benchmark -------------------------------------------------------------
 # make bench: setup and per-frequency cost, accuracy against zgesv, growth
 # with n, and the speed targets as ratios measured in one run.
-$(BUILD)/bench: bench/bench.c $(BUILD)/libtfgen.a
-	$(CC) $(ALL_CFLAGS) $< $(BUILD)/libtfgen.a $(LDLIBS) -o $@
+
+# The clocks and process timings every benchmark shares.
+BENCH_LIB = bench/benchlib.c bench/benchlib.h
+
+$(BUILD)/bench: bench/bench.c $(BENCH_LIB) $(BUILD)/libtfgen.a
+	$(CC) $(ALL_CFLAGS) $< bench/benchlib.c $(BUILD)/libtfgen.a $(LDLIBS) -o $@
 
 # The signal benchmark: one hour at 1 kHz through the body on a cushion,
 # three outputs with Wk, against a dense exponential a step, and the
 # command line's memory at two lengths (bench/signal_bench.c).
-$(BUILD)/signal_bench: bench/signal_bench.c $(BUILD)/libtfgen.a
-	$(CC) $(ALL_CFLAGS) $< $(BUILD)/libtfgen.a $(LDLIBS) -o $@
+$(BUILD)/signal_bench: bench/signal_bench.c $(BENCH_LIB) $(BUILD)/libtfgen.a
+	$(CC) $(ALL_CFLAGS) $< bench/benchlib.c $(BUILD)/libtfgen.a $(LDLIBS) -o $@
 
 # Then the sparse solve's part (make bench-sparse) and whole processes as
-# users run them (bench/bench_tool.c: --peaks and --sweep over --bode, the
-# paper model against GNU Octave's freqresp where octave-cli is installed).
-$(BUILD)/bench_tool: bench/bench_tool.c $(BUILD)/libtfgen.a
-	$(CC) $(ALL_CFLAGS) $< $(BUILD)/libtfgen.a $(LDLIBS) -o $@
+# users run them (bench/bench_tool.c: --peaks, --sweep and --response-peaks
+# over --bode, the paper model against GNU Octave's freqresp where
+# octave-cli is installed).  RESPONSE_PEAKS_LIMIT: seconds a
+# --response-peaks run may take (0: that column is not run).
+RESPONSE_PEAKS_LIMIT ?= 60
+$(BUILD)/bench_tool: bench/bench_tool.c $(BENCH_LIB) $(BUILD)/libtfgen.a
+	$(CC) $(ALL_CFLAGS) $< bench/benchlib.c $(BUILD)/libtfgen.a $(LDLIBS) -o $@
 
 bench: $(BUILD)/bench $(BUILD)/signal_bench $(BUILD)/bench_sparse $(BUILD)/bench_tool $(BUILD)/tfgen
 	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench $(BUILD)/tfgen
 	OPENBLAS_NUM_THREADS=1 $(BUILD)/signal_bench 3600000 $(BUILD)/tfgen
 	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench_sparse $(SPARSE_MAX)
-	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench_tool $(BUILD)/tfgen $(CURDIR)
+	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench_tool $(BUILD)/tfgen $(CURDIR) $(RESPONSE_PEAKS_LIMIT)
 
 # make bench-sparse [SPARSE_MAX=1000000]: the sparse solve (sparse.h) against
 # the Hessenberg path, its cost and memory against the number of masses.
 SPARSE_MAX ?= 1000000
-$(BUILD)/bench_sparse: bench/bench_sparse.c $(BUILD)/libtfgen.a
-	$(CC) $(ALL_CFLAGS) $< $(BUILD)/libtfgen.a $(LDLIBS) -o $@
+$(BUILD)/bench_sparse: bench/bench_sparse.c $(BENCH_LIB) $(BUILD)/libtfgen.a
+	$(CC) $(ALL_CFLAGS) $< bench/benchlib.c $(BUILD)/libtfgen.a $(LDLIBS) -o $@
 
 bench-sparse: $(BUILD)/bench_sparse
 	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench_sparse $(SPARSE_MAX)

@@ -6,14 +6,12 @@
 #include "tfgen/ss.h"
 #include "tfgen/status.h"
 
-#include <fcntl.h>
+#include "benchlib.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
-#include <time.h>
-#include <unistd.h>
 
 /*
  * For each model (the paper's, and chains of 12 to 1000 masses) and each
@@ -46,14 +44,6 @@ void openblas_set_num_threads(int num_threads); /* OpenBLAS, see main.c */
 
 enum { M_HESS, M_LU, M_FAST, NMETHOD };
 static const char *const method_name[NMETHOD] = {"hessenberg", "zgesv", "fast"};
-
-static double now(void)
-{
-    struct timespec t;
-
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 /* What a timed job works on. */
 typedef struct {
@@ -108,20 +98,20 @@ static void run_sweep(job *j)
 /* Seconds per call of fn, the fastest batch mean (see BATCH_SECONDS). */
 static double timeit(void (*fn)(job *), job *j)
 {
-    double t0 = now(), t1, best = HUGE_VAL;
+    double t0 = bench_wall(), t1, best = HUGE_VAL;
     long reps, r;
     int b;
 
     fn(j);
-    t1 = now() - t0;
+    t1 = bench_wall() - t0;
     if (t1 >= BATCH_SECONDS) {
         /* A long call: up to two more tries while they cost under LONG_TRIES s. */
         for (b = 0; b < 2 && t1 < LONG_TRIES; b++) {
             double t2;
 
-            t0 = now();
+            t0 = bench_wall();
             fn(j);
-            t2 = now() - t0;
+            t2 = bench_wall() - t0;
             if (t2 < t1)
                 t1 = t2;
         }
@@ -129,10 +119,10 @@ static double timeit(void (*fn)(job *), job *j)
     }
     reps = (long)(BATCH_SECONDS / (t1 > 1e-9 ? t1 : 1e-9)) + 1;
     for (b = 0; b < BATCHES; b++) {
-        t0 = now();
+        t0 = bench_wall();
         for (r = 0; r < reps; r++)
             fn(j);
-        t1 = (now() - t0) / (double)reps;
+        t1 = (bench_wall() - t0) / (double)reps;
         if (t1 < best)
             best = t1;
     }
@@ -309,23 +299,6 @@ static void measure(const char *name, const tf_ss *ss, double wmin, double wmax,
     free(ref);
 }
 
-/* Least-squares slope of log y against log x. */
-static double slope(const double *x, const double *y, size_t n)
-{
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    size_t i;
-
-    for (i = 0; i < n; i++) {
-        double lx = log(x[i]), ly = log(y[i]);
-
-        sx += lx;
-        sy += ly;
-        sxx += lx * lx;
-        sxy += lx * ly;
-    }
-    return ((double)n * sxy - sx * sy) / ((double)n * sxx - sx * sx);
-}
-
 /* A sweep of nf frequencies of the paper model: seconds for the whole. */
 static double paper_sweep(const tf_ss *ss, int method, size_t nf, int with_phase)
 {
@@ -339,7 +312,7 @@ static double paper_sweep(const tf_ss *ss, int method, size_t nf, int with_phase
 
     if (h == NULL || (with_phase && ph == NULL))
         die("sweep", "out of memory");
-    t0 = now();
+    t0 = bench_wall();
     if (method == M_FAST) {
         rc = tf_fastresp_alloc(ss, w[0], w[nf - 1], &fs, err);
         if (rc == TF_OK)
@@ -349,7 +322,7 @@ static double paper_sweep(const tf_ss *ss, int method, size_t nf, int with_phase
         if (rc == TF_OK)
             rc = tf_freqresp_sweep(fr, w, nf, h, err);
     }
-    t = now() - t0;
+    t = bench_wall() - t0;
     if (rc != TF_OK)
         die("sweep", err);
     tf_fastresp_free(fs);
@@ -360,55 +333,8 @@ static double paper_sweep(const tf_ss *ss, int method, size_t nf, int with_phase
     return t;
 }
 
-/* Runs the command argv (argv[0] a path) with its output to /dev/null and
- * returns its elapsed seconds, or -1 if it could not run or failed. */
-static double run_command(char *const argv[])
-{
-    double t0 = now(), t1;
-    int status;
-    pid_t pid = fork();
-
-    if (pid < 0)
-        return -1.0;
-    if (pid == 0) {
-        int fd = open("/dev/null", O_WRONLY);
-
-        if (fd >= 0) {
-            dup2(fd, STDOUT_FILENO);
-            dup2(fd, STDERR_FILENO);
-        }
-        execv(argv[0], argv);
-        _exit(127);
-    }
-    if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-        return -1.0;
-    t1 = now();
-    return t1 - t0;
-}
-
-/* The fastest of TOOL_RUNS runs of a command (a whole tfgen process), or
- * -1 if one failed; fresh, when not NULL, is removed before each run, so
- * that every run writes a new file. */
+/* Whole tfgen processes are timed as the fastest of TOOL_RUNS runs. */
 #define TOOL_RUNS 5
-
-static double best_run(char *const argv[], const char *fresh)
-{
-    double best = -1.0;
-    int i;
-
-    for (i = 0; i < TOOL_RUNS; i++) {
-        double t;
-
-        if (fresh != NULL)
-            unlink(fresh);
-        t = run_command(argv);
-        if (t < 0.0)
-            return -1.0;
-        if (best < 0.0 || t < best)
-            best = t;
-    }
-    return best;
-}
 
 int main(int argc, char **argv)
 {
@@ -470,11 +396,11 @@ int main(int argc, char **argv)
     }
     printf("\n# growth with n over the chains (n = %g to %g states): fitted exponents\n", xs[0],
            xs[NCHAIN - 1]);
-    printf("hessenberg  setup n^%.2f  per freq n^%.2f\n", slope(xs, ys, NCHAIN),
-           slope(xs, yp, NCHAIN));
-    printf("zgesv       setup n^%.2f  per freq n^%.2f\n", slope(xs, yl, NCHAIN),
-           slope(xs, ylp, NCHAIN));
-    printf("hessenberg  per freq, last two sizes: n^%.2f\n", slope(xs + 2, yp + 2, 2));
+    printf("hessenberg  setup n^%.2f  per freq n^%.2f\n", bench_slope(xs, ys, NCHAIN),
+           bench_slope(xs, yp, NCHAIN));
+    printf("zgesv       setup n^%.2f  per freq n^%.2f\n", bench_slope(xs, yl, NCHAIN),
+           bench_slope(xs, ylp, NCHAIN));
+    printf("hessenberg  per freq, last two sizes: n^%.2f\n", bench_slope(xs + 2, yp + 2, 2));
 
     printf("\n# targets (doc/performance.md), measured in this run\n");
     ratio = paper.perfreq[M_LU] / paper.perfreq[M_FAST];
@@ -487,7 +413,7 @@ int main(int argc, char **argv)
     printf("     paper: zgesv per freq / hessenberg per freq = %.1f\n",
            paper.perfreq[M_LU] / paper.perfreq[M_HESS]);
     {
-        double sp = slope(xs, yp, NCHAIN), ss3 = slope(xs, ys, NCHAIN);
+        double sp = bench_slope(xs, yp, NCHAIN), ss3 = bench_slope(xs, ys, NCHAIN);
 
         /* 0.1 of slack: the fit is over four sizes of a timing on a shared machine. */
         printf("%s hessenberg per freq grows as n^%.2f (target <= 2)\n",
@@ -510,8 +436,8 @@ int main(int argc, char **argv)
             die("bench", "cannot make a temporary directory");
         snprintf(out, sizeof out, "%s/bode.tsv", dir);
         snprintf(figs, sizeof figs, "%s/figures", dir);
-        ttsv = best_run(tsv_argv, out);
-        tfig = best_run(fig_argv, NULL);
+        ttsv = bench_best(tsv_argv, out, TOOL_RUNS, 0);
+        tfig = bench_best(fig_argv, NULL, TOOL_RUNS, 0);
         snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
         if (system(cmd) != 0)
             fprintf(stderr, "bench: could not remove %s\n", dir);

@@ -7,6 +7,8 @@
 #include "tfgen/ss.h"
 #include "tfgen/status.h"
 
+#include "benchlib.h"
+
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>
@@ -14,7 +16,6 @@
 #include <string.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
 
 /* The output masses of a model made here (at most three). */
@@ -57,41 +58,10 @@ static size_t out_idx[3];
 #define TREE_NF         200
 #define TREE_CHECK      20 /* frequencies of the 10^5 sweep checked against the recursion */
 
-/* Processor time of this process: the machine may be shared, and wall time
- * would count the neighbours' turns.  Everything here runs on one thread. */
-static double now(void)
-{
-    struct timespec t;
-
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static double wall(void)
-{
-    struct timespec t;
-
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 static void die(const char *what, const char *err)
 {
     fprintf(stderr, "bench_sparse: %s: %s\n", what, err);
     exit(1);
-}
-
-static void load(const char *when)
-{
-    FILE *fp = fopen("/proc/loadavg", "r");
-    char buf[128] = "?";
-
-    if (fp != NULL) {
-        if (fgets(buf, sizeof buf, fp) == NULL)
-            strcpy(buf, "?\n");
-        fclose(fp);
-    }
-    printf("load average (%s): %s", when, buf);
 }
 
 /* splitmix64: a seeded stream of 64-bit values. */
@@ -218,10 +188,10 @@ static double per_freq(paths *p, int which, size_t np)
 
     if (h1 == NULL)
         die("bench", "out of memory");
-    t0 = now();
+    t0 = bench_cpu();
     if (sweep(p, which, (double[]){1.0}, 1, h1, err) != TF_OK)
         die("sweep", err);
-    t1 = now() - t0;
+    t1 = bench_cpu() - t0;
     free(h1);
     nf = (size_t)(BUDGET / REPEATS / (t1 > 1e-7 ? t1 : 1e-7)) + 1;
     if (nf >= TF_FAST_THREAD_MIN) /* one thread on every path */
@@ -231,10 +201,10 @@ static double per_freq(paths *p, int which, size_t np)
     if (h == NULL)
         die("bench", "out of memory");
     for (r = 0; r < REPEATS; r++) {
-        t0 = now();
+        t0 = bench_cpu();
         if (sweep(p, which, w, nf, h, err) != TF_OK)
             die("sweep", err);
-        t1 = (now() - t0) / (double)nf;
+        t1 = (bench_cpu() - t0) / (double)nf;
         if (t1 < best)
             best = t1;
     }
@@ -291,15 +261,15 @@ static void against_hessenberg(void)
             m = make_model(sizes[i], CHAIN, 1000 + sizes[i]);
             snprintf(name, sizeof name, "branched chain %zu", sizes[i]);
         }
-        t0 = now();
+        t0 = bench_cpu();
         if (tf_ss_build(m, out_idx, tf_model_out_masses(m, out_idx), &ss, err) != TF_OK ||
             tf_freqresp_alloc(ss, TF_FREQ_HESS, &p.hess, err) != TF_OK)
             die("hessenberg", err);
-        setup_h = now() - t0;
-        t0 = now();
+        setup_h = bench_cpu() - t0;
+        t0 = bench_cpu();
         if (tf_sparse_alloc(m, out_idx, tf_model_out_masses(m, out_idx), &p.sp, err) != TF_OK)
             die("sparse", err);
-        setup_s = now() - t0;
+        setup_s = bench_cpu() - t0;
         /* The factored form is tried up to 120 states (fastresp.c); above,
          * its setup would find the zeros for nothing. */
         p.fast = NULL;
@@ -381,14 +351,14 @@ static void growth_child(size_t n, int shape, int fd)
     m = make_model(n, shape, 7 + n);
     rss1 = max_rss_kb();
     g.model_mb = (double)(rss1 - rss0) / 1024.0;
-    t0 = now();
+    t0 = bench_cpu();
     if (tf_sparse_alloc(m, out_idx, tf_model_out_masses(m, out_idx), &w, g.err) != TF_OK)
         goto out;
-    g.setup = now() - t0;
-    t0 = now();
+    g.setup = bench_cpu() - t0;
+    t0 = bench_cpu();
     if (tf_sparse_eval(w, WMIN, h, g.err) != TF_OK)
         goto out;
-    t1 = now() - t0;
+    t1 = bench_cpu() - t0;
     nf = (size_t)(BUDGET / t1) + 1;
     if (nf < 5)
         nf = 5;
@@ -400,13 +370,13 @@ static void growth_child(size_t n, int shape, int fd)
 
         if (hs == NULL)
             die("bench", "out of memory");
-        t0 = now();
+        t0 = bench_cpu();
         if (tf_sparse_sweep(w, om, nf, hs, g.err) != TF_OK) {
             free(hs);
             free(om);
             goto out;
         }
-        g.perfreq = (now() - t0) / (double)nf;
+        g.perfreq = (bench_cpu() - t0) / (double)nf;
         free(hs);
     }
     free(om);
@@ -458,23 +428,6 @@ static int run_growth(size_t n, int shape, growth *g)
     return got == (ssize_t)sizeof *g && WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
-/* Least-squares slope of log y against log x. */
-static double slope(const double *x, const double *y, size_t k)
-{
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    size_t i;
-
-    for (i = 0; i < k; i++) {
-        double lx = log(x[i]), ly = log(y[i]);
-
-        sx += lx;
-        sy += ly;
-        sxx += lx * lx;
-        sxy += lx * ly;
-    }
-    return ((double)k * sxy - sx * sy) / ((double)k * sxx - sx * sx);
-}
-
 static void growth_with_n(size_t nmax)
 {
     static const size_t sizes[] = {100,   300,    1000,   3000,    10000,
@@ -522,10 +475,11 @@ static void growth_with_n(size_t nmax)
         if (k >= 2)
             printf("%s: fitted over %.0f to %.0f masses: per frequency ~ n^%.2f (target <= 1.2), "
                    "setup ~ n^%.2f\n",
-                   shape_name[shape], xs[0], xs[k - 1], slope(xs, ts, k), slope(xs, ss, k));
+                   shape_name[shape], xs[0], xs[k - 1], bench_slope(xs, ts, k),
+                   bench_slope(xs, ss, k));
         if (km >= 2)
             printf("%s: peak RSS of the setup and solve ~ n^%.2f over %.0f to %.0f masses\n",
-                   shape_name[shape], slope(xm, ms, km), xm[0], xm[km - 1]);
+                   shape_name[shape], bench_slope(xm, ms, km), xm[0], xm[km - 1]);
     }
 }
 
@@ -637,13 +591,13 @@ static void tree_bode(void)
            TREE_NF);
     if (h == NULL)
         die("bench", "out of memory");
-    t0 = now();
-    w0 = wall();
+    t0 = bench_cpu();
+    w0 = bench_wall();
     if (tf_sparse_alloc(m, out_idx, tf_model_out_masses(m, out_idx), &w, err) != TF_OK ||
         tf_sparse_sweep(w, om, TREE_NF, h, err) != TF_OK)
         die("sparse", err);
-    total = now() - t0;
-    w0 = wall() - w0;
+    total = bench_cpu() - t0;
+    w0 = bench_wall() - w0;
     tree_prepare(m, &t);
     for (i = 0; i < TREE_NF; i += TREE_NF / TREE_CHECK) {
         tree_solve(m, &t, om[i]);
@@ -683,10 +637,10 @@ int main(int argc, char **argv)
     nmax = argc > 1 ? (size_t)strtoull(argv[1], NULL, 10) : 1000000;
 
     printf("bench_sparse: KLU (klu_zl) second-order solve; BLAS on one thread\n");
-    load("start");
+    bench_load("start");
     against_hessenberg();
     growth_with_n(nmax);
     tree_bode();
-    load("end");
+    bench_load("end");
     return 0;
 }

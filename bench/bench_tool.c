@@ -6,24 +6,26 @@
 #include "tfgen/ss.h"
 #include "tfgen/status.h"
 
+#include "benchlib.h"
+
 #include <complex.h>
-#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
 
 /*
- * Usage: bench_tool TFGEN SRCDIR.  Every time is the elapsed time of a whole
- * process (start, model, setup, computing, formatting, the file written),
- * the fastest of RUNS runs, each writing a new file.
+ * Usage: bench_tool TFGEN SRCDIR [LIMIT].  Every time is the elapsed time
+ * of a whole process (start, model, setup, computing, formatting, the file
+ * written), the fastest of RUNS runs, each writing a new file.
  *
  * 1. On random branched chains of 50, 100 and 200 masses (bench/branched.py,
- *    seed 1): --peaks, and --sweep of two values of one spring (per value),
- *    over a 500-point --bode; target at most 2.
+ *    seed 1): --peaks, --sweep of two values of one spring (per value) and
+ *    --response-peaks transmissibility, over a 500-point --bode; target at
+ *    most 2.  A --response-peaks run is killed after LIMIT seconds (default
+ *    DEFAULT_LIMIT; 0: not run), and one slower than SLOW_RUN is not
+ *    repeated.
  * 2. The paper model: tfgen --output seat,head,lumbar --points 100000
  *    --format tsv -o FILE against GNU Octave's control package computing
  *    freqresp of the same state space on the same grid (0.1 to 100 Hz,
@@ -36,13 +38,12 @@
 
 #define RUNS 3
 
-static double wall(void)
-{
-    struct timespec t;
+/* Seconds a --response-peaks run may take by default (the third argument
+ * sets it; 0 leaves the column out). */
+#define DEFAULT_LIMIT 60
 
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
+/* bench_run's failures and timeouts are -1 and -2; a run not made is -3. */
+#define BENCH_SKIPPED (-3.0)
 
 static void die(const char *what, const char *err)
 {
@@ -50,72 +51,56 @@ static void die(const char *what, const char *err)
     exit(1);
 }
 
-/* Elapsed seconds of argv with its output to /dev/null, or -1 if it failed. */
-static double run_command(char *const argv[])
+/* A --response-peaks run that takes longer than this is not repeated for
+ * the fastest of RUNS: at tens of seconds the repeats would not change the
+ * picture, only the length of the bench. */
+#define SLOW_RUN 10.0
+
+/* Prints a time or what stopped it, in a column of width 11. */
+static void print_time(double t, unsigned limit)
 {
-    double t0 = wall();
-    int status;
-    pid_t pid = fork();
-
-    if (pid < 0)
-        return -1.0;
-    if (pid == 0) {
-        int fd = open("/dev/null", O_WRONLY);
-
-        if (fd >= 0) {
-            dup2(fd, STDOUT_FILENO);
-            dup2(fd, STDERR_FILENO);
-        }
-        execv(argv[0], argv);
-        _exit(127);
-    }
-    if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-        return -1.0;
-    return wall() - t0;
+    if (t >= 0.0)
+        printf(" %9.3f s", t);
+    else if (t == BENCH_TIMEOUT)
+        printf("   > %4u s", limit);
+    else
+        printf(" %11s", t == BENCH_SKIPPED ? "not run" : "failed");
 }
 
-/* The fastest of RUNS runs, fresh (when not NULL) removed before each. */
-static double best_run(char *const argv[], const char *fresh)
+/* The --response-peaks time: the fastest of RUNS runs, or of one when the
+ * first is slower than SLOW_RUN; BENCH_SKIPPED with limit 0. */
+static double response_peaks_time(char *const argv[], const char *fresh, unsigned limit, int *runs)
 {
-    double best = -1.0;
-    int i;
+    double t, more;
 
-    for (i = 0; i < RUNS; i++) {
-        double t;
-
-        if (fresh != NULL)
-            unlink(fresh);
-        if ((t = run_command(argv)) < 0.0)
-            return -1.0;
-        if (best < 0.0 || t < best)
-            best = t;
-    }
-    return best;
+    *runs = 0;
+    if (limit == 0)
+        return BENCH_SKIPPED;
+    unlink(fresh);
+    t = bench_run(argv, limit);
+    *runs = 1;
+    if (t < 0.0 || t > SLOW_RUN)
+        return t;
+    more = bench_best(argv, fresh, RUNS - 1, limit);
+    *runs = RUNS;
+    return more >= 0.0 && more < t ? more : t;
 }
 
-static void load(const char *when)
-{
-    FILE *fp = fopen("/proc/loadavg", "r");
-    char buf[128] = "?\n";
-
-    if (fp != NULL) {
-        if (fgets(buf, sizeof buf, fp) == NULL)
-            strcpy(buf, "?\n");
-        fclose(fp);
-    }
-    printf("load average (%s): %s", when, buf);
-}
-
-/* Part 1: peaks and sweeps over Bode on the branched chains. */
-static int peaks_over_bode(const char *tfgen, const char *src, const char *dir)
+/* Part 1: peaks, sweeps and response peaks over Bode on the branched
+ * chains; limit is the --response-peaks run's time limit in seconds. */
+static int peaks_over_bode(const char *tfgen, const char *src, const char *dir, unsigned limit)
 {
     static const int sizes[] = {50, 100, 200};
     char model[256], out[256], cmd[1024];
     int ok = 1;
     size_t i;
 
-    printf("\n# --peaks and --sweep (per value) over a 500-point --bode, random branched chains\n");
-    printf("masses   bode 500 pts     peaks   sweep/value  peaks/bode  sweep/bode\n");
+    printf("\n# --peaks, --sweep (per value) and --response-peaks transmissibility over a "
+           "500-point --bode,\n# random branched chains; --response-peaks: at most %u s a run "
+           "(make bench RESPONSE_PEAKS_LIMIT=%u),\n# one run where the first is over %.0f s\n",
+           limit, limit, SLOW_RUN);
+    printf("masses   bode 500 pts     peaks   sweep/value   resp peaks  peaks/bode  sweep/bode  "
+           "resp/bode\n");
     for (i = 0; i < sizeof sizes / sizeof sizes[0]; i++) {
         char *bode[] = {(char *)tfgen, "--model", model, "--bode", "--points", "500",
                         "--format",    "tsv",     "-o",  out,      NULL};
@@ -124,7 +109,18 @@ static int peaks_over_bode(const char *tfgen, const char *src, const char *dir)
         char *sweep[] = {(char *)tfgen, "--model", model,    "--sweep", "link.l5.k=1000:3000:2",
                          "--fmin",      "0.01",    "--fmax", "1000",    "--format",
                          "tsv",         "-o",      out,      NULL};
-        double tb, tp, ts;
+        char *resp[] = {(char *)tfgen,
+                        "--model",
+                        model,
+                        "--response-peaks",
+                        "transmissibility",
+                        "--format",
+                        "tsv",
+                        "-o",
+                        out,
+                        NULL};
+        double tb, tp, ts, tr;
+        int runs;
 
         snprintf(model, sizeof model, "%s/b%d.model", dir, sizes[i]);
         snprintf(out, sizeof out, "%s/out.tsv", dir);
@@ -134,21 +130,34 @@ static int peaks_over_bode(const char *tfgen, const char *src, const char *dir)
             printf("python3 cannot run bench/branched.py: part 1 skipped\n");
             return 1;
         }
-        tb = best_run(bode, out);
-        tp = best_run(peaks, out);
-        ts = best_run(sweep, out);
-        if (tb < 0.0 || tp < 0.0 || ts < 0.0) {
-            printf("%6d   a run failed (bode %.3f, peaks %.3f, sweep %.3f s)\n", sizes[i], tb, tp,
-                   ts);
+        tb = bench_best(bode, out, RUNS, 0);
+        tp = bench_best(peaks, out, RUNS, 0);
+        ts = bench_best(sweep, out, RUNS, 0);
+        tr = response_peaks_time(resp, out, limit, &runs);
+        if (tb < 0.0 || tp < 0.0 || ts < 0.0 || tr == BENCH_FAILED) {
+            printf("%6d   a run failed (bode %.3f, peaks %.3f, sweep %.3f, response peaks %.3f "
+                   "s)\n",
+                   sizes[i], tb, tp, ts, tr);
             ok = 0;
             continue;
         }
         ts /= 2.0;
-        printf("%6d   %10.3f s %9.3f s %11.3f s %11.2f %11.2f\n", sizes[i], tb, tp, ts, tp / tb,
-               ts / tb);
+        printf("%6d   %10.3f s %9.3f s %11.3f s", sizes[i], tb, tp, ts);
+        print_time(tr, limit);
+        printf(" %11.2f %11.2f", tp / tb, ts / tb);
+        if (tr >= 0.0)
+            printf(" %10.2f%s\n", tr / tb, runs == 1 ? " (1 run)" : "");
+        else if (tr == BENCH_TIMEOUT)
+            printf("  > %6.0f\n", (double)limit / tb);
+        else
+            printf(" %10s\n", "-");
         ok &= tp / tb <= 2.0 && ts / tb <= 2.0;
+        /* A --response-peaks column that was not run is not a miss. */
+        if (tr != BENCH_SKIPPED)
+            ok &= tr >= 0.0 && tr / tb <= 2.0;
     }
-    printf("%s peaks and sweep per value at most 2 times a 500-point bode\n", ok ? "PASS" : "FAIL");
+    printf("%s peaks, sweep per value and response peaks at most 2 times a 500-point bode%s\n",
+           ok ? "PASS" : "FAIL", limit == 0 ? " (response peaks not run)" : "");
     return ok;
 }
 
@@ -226,7 +235,7 @@ static int paper_against_octave(const char *tfgen, const char *dir)
     snprintf(script, sizeof script, "%s/paper.m", dir);
     printf("\n# the paper model: tfgen --output seat,head,lumbar --points 100000 --format tsv"
            " -o FILE\n");
-    tt = best_run(argv, out);
+    tt = bench_best(argv, out, RUNS, 0);
     printf("tfgen, whole process, fastest of %d: %.4f s\n", RUNS, tt);
     if (system("command -v octave-cli >/dev/null 2>&1") != 0) {
         printf("octave not installed: the Octave ratio is skipped (apt-get install octave "
@@ -267,17 +276,19 @@ static int paper_against_octave(const char *tfgen, const char *dir)
 int main(int argc, char **argv)
 {
     char dir[] = "/tmp/tfgen-bench-tool-XXXXXX", cmd[128];
+    unsigned limit;
     int ok;
 
-    if (argc != 3)
-        die("usage", "bench_tool TFGEN SRCDIR");
+    if (argc != 3 && argc != 4)
+        die("usage", "bench_tool TFGEN SRCDIR [RESPONSE_PEAKS_LIMIT]");
+    limit = argc == 4 ? (unsigned)strtoul(argv[3], NULL, 10) : DEFAULT_LIMIT;
     if (mkdtemp(dir) == NULL)
         die("bench", "cannot make a temporary directory");
     printf("# whole tfgen processes, elapsed time, fastest of %d runs\n", RUNS);
-    load("start");
-    ok = peaks_over_bode(argv[1], argv[2], dir);
+    bench_load("start");
+    ok = peaks_over_bode(argv[1], argv[2], dir, limit);
     ok &= paper_against_octave(argv[1], dir);
-    load("end");
+    bench_load("end");
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     if (system(cmd) != 0)
         fprintf(stderr, "bench_tool: could not remove %s\n", dir);

@@ -34,6 +34,8 @@
 #include "tfgen/status.h"
 #include "tfgen/weighting.h"
 
+#include "benchlib.h"
+
 #include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
@@ -41,28 +43,9 @@
 #include <string.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
 
 #define BLOCK 4096
-
-/* Process CPU time: the machine is shared, and wall time would count the
- * other processes' turns. */
-static double now(void)
-{
-    struct timespec ts;
-
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static double wall(void)
-{
-    struct timespec ts;
-
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static int die(const char *what, const char *err)
 {
@@ -212,19 +195,19 @@ int main(int argc, char **argv)
         tt[i] = (double)i / 1000.0;
         uu[i] = input(tt[i]);
     }
-    t0 = now();
-    w0 = wall();
+    t0 = bench_cpu();
+    w0 = bench_wall();
     for (done = 0; done < n; done += k) {
         k = n - done < BLOCK ? n - done : BLOCK;
         if (tf_foh_run(w, tt + done, uu + done, k, y, err) != TF_OK ||
             tf_iso2631_add(ev, tt + done, y, k, err) != TF_OK)
             return die("run", err);
     }
-    t1 = now();
+    t1 = bench_cpu();
     tfoh = t1 - t0;
     printf("first-order hold + metrics: %.3f s CPU (%.1f ns a sample; %.3f s wall), %zu "
            "exponential(s), %s path\n",
-           tfoh, 1e9 * tfoh / (double)n, wall() - w0, tf_foh_exponentials(w),
+           tfoh, 1e9 * tfoh / (double)n, bench_wall() - w0, tf_foh_exponentials(w),
            tf_foh_method_name(w));
     for (i = 0; i < 3; i++) {
         if (tf_iso2631_eval(ev, i, 3 + i, 8.0, 1.0, &row, err) != TF_OK)
@@ -256,7 +239,7 @@ int main(int argc, char **argv)
             tf_foh_run(w2, tt, uu, nd, yref, err) != TF_OK)
             return die("prefix", err);
         tf_foh_free(w2);
-        t0 = now();
+        t0 = bench_cpu();
         for (k = 1; k < nd; k++) {
             double tk0 = (double)(k - 1) / 1000.0, tk1 = (double)k / 1000.0, h = tk1 - tk0;
             double u0 = input(tk0), u1 = input(tk1);
@@ -278,7 +261,7 @@ int main(int argc, char **argv)
             }
             memcpy(x, xn, sys->n * sizeof *x);
         }
-        tdir = (now() - t0) * (double)n / (double)nd;
+        tdir = (bench_cpu() - t0) * (double)n / (double)nd;
         for (q = 0; q < p; q++) {
             double peak = 0.0, diff = 0.0;
 
