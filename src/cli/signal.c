@@ -399,36 +399,88 @@ static const char *report_title(enum report r)
     return r == R_STEP ? "step" : r == R_SINE ? "sine" : r == R_IMPULSE ? "impulse" : "signal";
 }
 
+/*
+ * The columns and rows of a channel table (the time and PSD tables): the
+ * abscissa, then per channel its value and, when weighted, its weighted
+ * value.  An output row y holds the channels' values, then (weighted) their
+ * weighted values, as the series system's outputs come.
+ */
+struct chantable {
+    size_t per, ncol; /* columns per channel; in all */
+    tf_column *cols;
+    char (*names)[TF_OUTLEN + 16];
+    double *rows; /* nrows rows of ncol */
+};
+
+/* Allocates t for s's channels and nrows rows and names its columns:
+ * first, then per channel <stem>_<suffix> (suffix NULL: "force" for a
+ * force, "acc" for a motion input, else the quantity) and, weighted,
+ * <stem>_<wsuffix>.  chantable_free frees it, also after a failure. */
+static int chantable_alloc(struct chantable *t, const struct sigsys *s, size_t nrows,
+                           const char *first, const char *suffix, const char *wsuffix, char *err)
+{
+    size_t c;
+
+    t->per = s->weighted ? 2 : 1;
+    t->ncol = 1 + t->per * s->nch;
+    t->cols = malloc(t->ncol * sizeof *t->cols);
+    t->names = malloc(t->ncol * sizeof *t->names);
+    t->rows = malloc(nrows * t->ncol * sizeof *t->rows);
+    if (t->cols == NULL || t->names == NULL || t->rows == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    t->cols[0].name = first;
+    t->cols[0].type = TF_COL_NUM;
+    for (c = 0; c < s->nch; c++) {
+        snprintf(t->names[1 + t->per * c], sizeof t->names[0], "%s_%s", s->stem[c],
+                 suffix != NULL           ? suffix
+                 : s->force[c]            ? "force"
+                 : c == 0 && s->input_acc ? "acc"
+                                          : tf_quantity_name(s->q));
+        if (s->weighted)
+            snprintf(t->names[2 + t->per * c], sizeof t->names[0], "%s_%s", s->stem[c], wsuffix);
+    }
+    for (c = 1; c < t->ncol; c++) {
+        t->cols[c].name = t->names[c];
+        t->cols[c].type = TF_COL_NUM;
+    }
+    return TF_OK;
+}
+
+/* Row r of t: the abscissa x, then the channels' values from y. */
+static void chantable_row(struct chantable *t, const struct sigsys *s, size_t r, double x,
+                          const double *y)
+{
+    double *row = t->rows + r * t->ncol;
+    size_t c;
+
+    row[0] = x;
+    for (c = 0; c < s->nch; c++) {
+        row[1 + t->per * c] = y[c];
+        if (s->weighted)
+            row[2 + t->per * c] = y[s->nch + c];
+    }
+}
+
+static void chantable_free(struct chantable *t)
+{
+    free(t->cols);
+    free(t->names);
+    free(t->rows);
+}
+
 /* The time table: t_s, then per channel <stem>_<q> and <stem>_acc_w. */
 static int write_time(const struct opts *o, const struct sigsys *s, const struct history *h,
                       char **lines, FILE *fp, char *err)
 {
-    size_t per = s->weighted ? 2 : 1, ncol = 1 + per * s->nch, i, c, r;
-    tf_column *cols = malloc(ncol * sizeof *cols);
-    char(*names)[TF_OUTLEN + 16] = malloc(ncol * sizeof *names);
-    double *rows = malloc(BLOCK * ncol * sizeof *rows);
+    struct chantable ct = {0};
     tf_table *t = NULL;
+    size_t i, r;
     int rc;
 
-    if (cols == NULL || names == NULL || rows == NULL) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+    if ((rc = chantable_alloc(&ct, s, BLOCK, "t_s", NULL, "acc_w", err)) != TF_OK)
         goto done;
-    }
-    cols[0].name = "t_s";
-    cols[0].type = TF_COL_NUM;
-    for (c = 0; c < s->nch; c++) {
-        snprintf(names[1 + per * c], sizeof names[0], "%s_%s", s->stem[c],
-                 s->force[c]              ? "force"
-                 : c == 0 && s->input_acc ? "acc"
-                                          : tf_quantity_name(s->q));
-        if (s->weighted)
-            snprintf(names[2 + per * c], sizeof names[0], "%s_acc_w", s->stem[c]);
-    }
-    for (c = 1; c < ncol; c++) {
-        cols[c].name = names[c];
-        cols[c].type = TF_COL_NUM;
-    }
-    if ((rc = tf_table_begin(fp, o->format, report_title(o->report), cols, ncol, &t, err)) != TF_OK)
+    if ((rc = tf_table_begin(fp, o->format, report_title(o->report), ct.cols, ct.ncol, &t, err)) !=
+        TF_OK)
         goto done;
     for (i = 0; i < 3; i++)
         tf_table_note(t, "%s", lines[i]);
@@ -442,23 +494,13 @@ static int write_time(const struct opts *o, const struct sigsys *s, const struct
     for (i = 0; i < h->n && rc == TF_OK; i += BLOCK) {
         size_t k = h->n - i < BLOCK ? h->n - i : BLOCK;
 
-        for (r = 0; r < k; r++) {
-            const double *y = h->y + (i + r) * h->p;
-
-            rows[r * ncol] = h->t[i + r];
-            for (c = 0; c < s->nch; c++) {
-                rows[r * ncol + 1 + per * c] = y[c];
-                if (s->weighted)
-                    rows[r * ncol + 2 + per * c] = y[s->nch + c];
-            }
-        }
-        rc = tf_table_numeric_rows(t, rows, k, err);
+        for (r = 0; r < k; r++)
+            chantable_row(&ct, s, r, h->t[i + r], h->y + (i + r) * h->p);
+        rc = tf_table_numeric_rows(t, ct.rows, k, err);
     }
     rc = tf_table_close(t, rc, err);
 done:
-    free(cols);
-    free(names);
-    free(rows);
+    chantable_free(&ct);
     return rc;
 }
 
@@ -637,46 +679,23 @@ static int read_psd(const char *path, tf_psd **psd, char *err)
 static int write_psd(const struct opts *o, const struct sigsys *s, const double *f,
                      const double *out, size_t nf, char **lines, size_t nlines, FILE *fp, char *err)
 {
-    size_t per = s->weighted ? 2 : 1, ncol = 1 + per * s->nch, P = s->sys->p, i, c;
-    tf_column *cols = malloc(ncol * sizeof *cols);
-    char(*names)[TF_OUTLEN + 16] = malloc(ncol * sizeof *names);
-    double *rows = malloc(nf * ncol * sizeof *rows);
+    struct chantable ct = {0};
+    size_t P = s->sys->p, i;
     tf_table *t = NULL;
     int rc;
 
-    if (cols == NULL || names == NULL || rows == NULL) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+    if ((rc = chantable_alloc(&ct, s, nf, "freq_hz", "psd", "psd_w", err)) != TF_OK)
         goto done;
-    }
-    cols[0].name = "freq_hz";
-    cols[0].type = TF_COL_NUM;
-    for (c = 0; c < s->nch; c++) {
-        snprintf(names[1 + per * c], sizeof names[0], "%s_psd", s->stem[c]);
-        if (s->weighted)
-            snprintf(names[2 + per * c], sizeof names[0], "%s_psd_w", s->stem[c]);
-    }
-    for (c = 1; c < ncol; c++) {
-        cols[c].name = names[c];
-        cols[c].type = TF_COL_NUM;
-    }
-    for (i = 0; i < nf; i++) {
-        rows[i * ncol] = f[i];
-        for (c = 0; c < s->nch; c++) {
-            rows[i * ncol + 1 + per * c] = out[i * P + c];
-            if (s->weighted)
-                rows[i * ncol + 2 + per * c] = out[i * P + s->nch + c];
-        }
-    }
-    if ((rc = tf_table_begin(fp, o->format, "psd", cols, ncol, &t, err)) != TF_OK)
+    for (i = 0; i < nf; i++)
+        chantable_row(&ct, s, i, f[i], out + i * P);
+    if ((rc = tf_table_begin(fp, o->format, "psd", ct.cols, ct.ncol, &t, err)) != TF_OK)
         goto done;
     for (i = 0; i < nlines; i++)
         tf_table_note(t, "%s", lines[i]);
-    rc = tf_table_numeric_rows(t, rows, nf, err);
+    rc = tf_table_numeric_rows(t, ct.rows, nf, err);
     rc = tf_table_close(t, rc, err);
 done:
-    free(cols);
-    free(names);
-    free(rows);
+    chantable_free(&ct);
     return rc;
 }
 
