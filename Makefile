@@ -222,17 +222,21 @@ $(BUILD)/bench_tool: bench/bench_tool.c $(BENCH_LIB) $(BUILD)/libtfgen.a
 bench: $(BUILD)/bench $(BUILD)/signal_bench $(BUILD)/bench_sparse $(BUILD)/bench_tool $(BUILD)/tfgen
 	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench $(BUILD)/tfgen
 	OPENBLAS_NUM_THREADS=1 $(BUILD)/signal_bench 3600000 $(BUILD)/tfgen
-	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench_sparse $(SPARSE_MAX)
+	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench_sparse $(SPARSE_MAX) $(HESS_KERNEL_STATES)
 	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench_tool $(BUILD)/tfgen $(CURDIR) $(RESPONSE_PEAKS_LIMIT)
 
-# make bench-sparse [SPARSE_MAX=1000000]: the sparse solve (sparse.h) against
-# the Hessenberg path, its cost and memory against the number of masses.
+# make bench-sparse [SPARSE_MAX=1000000] [HESS_KERNEL_STATES=20000]: the
+# sparse solve (sparse.h) against the Hessenberg path, its cost and memory
+# against the number of masses.  At HESS_KERNEL_STATES the Hessenberg side
+# is its work per frequency alone (6.4 GB at 20000 states, about a minute;
+# 0: not run).
 SPARSE_MAX ?= 1000000
+HESS_KERNEL_STATES ?= 20000
 $(BUILD)/bench_sparse: bench/bench_sparse.c $(BENCH_LIB) $(BUILD)/libtfgen.a
 	$(CC) $(ALL_CFLAGS) $< bench/benchlib.c $(BUILD)/libtfgen.a $(LDLIBS) -o $@
 
 bench-sparse: $(BUILD)/bench_sparse
-	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench_sparse $(SPARSE_MAX)
+	OPENBLAS_NUM_THREADS=1 $(BUILD)/bench_sparse $(SPARSE_MAX) $(HESS_KERNEL_STATES)
 
 # ---- fuzzing (libFuzzer: Debian's clang) ----------------------------------
 # make fuzz [FUZZ_SECONDS=60]: each target runs for FUZZ_SECONDS on a working

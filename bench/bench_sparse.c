@@ -5,6 +5,7 @@
 #include "tfgen/model.h"
 #include "tfgen/sparse.h"
 #include "tfgen/ss.h"
+#include "numeric/freqresp_hess.h"
 #include "tfgen/status.h"
 
 #include "benchlib.h"
@@ -28,7 +29,13 @@ static size_t out_idx[3];
  *    the Hessenberg path on the paper's model (24 states) and on random
  *    branched chains of 6 to 1000 masses (12 to 2000 states), their ratio,
  *    the crossover size, and the largest difference between the two; for
- *    reference, the factored form of fastresp.h where it is taken.
+ *    reference, the factored form of fastresp.h where it is taken.  Then
+ *    argv[2] states (default 20000, 10^4 masses; 0: not run): the sparse
+ *    solve on a chain, against the Hessenberg path's work per frequency
+ *    alone (freqresp_hess.h) on a Hessenberg matrix made directly, since
+ *    the reduction to it would take about an hour; that kernel is timed at
+ *    200 and 2000 states too, beside the whole path, to show how far it
+ *    stands for it, and the setup is extrapolated from the measured ones.
  * 2. Cost per frequency, setup and memory of the sparse solve against n,
  *    100 to argv[1] (default 10^6) masses, on branched chains with local
  *    and a few long cross links, and on random trees; exponents fitted by
@@ -56,7 +63,10 @@ static size_t out_idx[3];
 #define DEEP            1e-15 /* -300 dB re 1 m/N: below it the paths are not compared */
 #define TREE_BODE       100000
 #define TREE_NF         200
-#define TREE_CHECK      20 /* frequencies of the 10^5 sweep checked against the recursion */
+#define TREE_CHECK      20    /* frequencies of the 10^5 sweep checked against the recursion */
+#define KERNEL_STATES   20000 /* default size of the kernel's part */
+#define KERNEL_OMEGA    (2 * M_PI * 3.0) /* rad/s: the kernel's cost does not depend on it */
+#define KERNEL_SLACK    1.25             /* the memory it needs times this must be available */
 
 static void die(const char *what, const char *err)
 {
@@ -235,7 +245,13 @@ static double difference(paths *p, size_t np)
     return worst;
 }
 
-static void against_hessenberg(void)
+/* What part 1 measured on the chains, for the kernel's part. */
+typedef struct {
+    double states[16], setup[16], perfreq[16], ratio[16];
+    size_t n;
+} hess_costs;
+
+static void against_hessenberg(hess_costs *hc)
 {
     static const size_t sizes[] = {0, 6, 12, 25, 50, 100, 200, 500, 1000};
     const size_t ns = sizeof sizes / sizeof sizes[0];
@@ -243,6 +259,7 @@ static void against_hessenberg(void)
     size_t i;
     int found = 0;
 
+    hc->n = 0;
     printf("\n1. sparse (KLU) against Hessenberg, per frequency, all outputs at once\n");
     printf("%-22s %6s %11s %11s %11s %11s %8s %9s %11s\n", "model", "states", "hess setup",
            "sparse set", "hess /freq", "sparse/freq", "ratio", "max diff", "fast/freq");
@@ -282,6 +299,12 @@ static void against_hessenberg(void)
         diff = difference(&p, m->n_output);
         states[i] = 2.0 * (double)m->n_mass;
         ratio[i] = th / ts;
+        if (sizes[i] > 0) {
+            hc->states[hc->n] = states[i];
+            hc->setup[hc->n] = setup_h;
+            hc->ratio[hc->n] = ratio[i];
+            hc->perfreq[hc->n++] = th;
+        }
         printf("%-22s %6zu %9.3g s %9.3g s %9.3g s %9.3g s %8.3g %9.2g ", name, 2 * m->n_mass,
                setup_h, setup_s, th, ts, ratio[i], diff);
         if (tfast > 0.0)
@@ -294,9 +317,6 @@ static void against_hessenberg(void)
         tf_ss_free(ss);
         tf_model_free(m);
     }
-    printf(
-        "20000 states (10^4 masses): not run on the Hessenberg side: its setup (dgehrd, O(n^3))\n"
-        "  would take an estimated hour and its n x n matrices 3.2 GB each.\n");
     /* Crossover: the first chain where the sparse solve is faster,
      * interpolated in log(states) between it and the chain before. */
     for (i = 2; i < ns && !found; i++)
@@ -316,6 +336,282 @@ static void against_hessenberg(void)
         }
     if (!found)
         printf("crossover: none up to %.0f states\n", states[ns - 1]);
+}
+
+/* ---- 1b. the Hessenberg path's work per frequency, at any size ---------- */
+
+/* A Hessenberg system of n states made directly, and the arrays of one
+ * frequency of the Hessenberg path. */
+typedef struct {
+    double *buf, *ur, *ui, *vec, *g;
+    tf_freqresp_hess k;
+} kernel_ws;
+
+/* Bytes of memory available (MemAvailable), or 0 if unknown. */
+static double mem_available(void)
+{
+    FILE *fp = fopen("/proc/meminfo", "r");
+    char line[256];
+    double kb = 0.0;
+
+    if (fp == NULL)
+        return 0.0;
+    while (fgets(line, sizeof line, fp) != NULL)
+        if (sscanf(line, "MemAvailable: %lf kB", &kb) == 1)
+            break;
+    fclose(fp);
+    return kb * 1024.0;
+}
+
+/* Bytes the kernel's workspace touches at n states: the matrix, the upper
+ * triangles of U's two parts (the lower ones are never written, so never
+ * mapped), and the vectors. */
+static double kernel_bytes(size_t n)
+{
+    return 8.0 * ((double)n * (double)n * 2.0 + 12.0 * (double)n);
+}
+
+/*
+ * The workspace at n states.  One n x n row-major array buf serves as -H
+ * (its upper Hessenberg part: diagonal 1 to 2, subdiagonal up to 0.4,
+ * above it +-0.5/n, so jwI - H is diagonally dominant, its solve stable
+ * and every value a normal number) and as Q (all of it, column-major):
+ * the solve reads only the Hessenberg part and the products with Q read
+ * the whole array, as in the library, and their cost does not depend on
+ * the values, while a second n x n array would double the memory (3.2 GB
+ * at 20000 states).  The right-hand side g and D are 1 + small values.
+ */
+static int kernel_alloc(size_t n, kernel_ws *ws)
+{
+    unsigned long long seed = 99 + n;
+    size_t i, j;
+
+    memset(ws, 0, sizeof *ws);
+    ws->buf = malloc(n * n * sizeof *ws->buf);
+    ws->ur = malloc(n * n * sizeof *ws->ur);
+    ws->ui = malloc(n * n * sizeof *ws->ui);
+    ws->vec = malloc(11 * n * sizeof *ws->vec);
+    if (!ws->buf || !ws->ur || !ws->ui || !ws->vec) {
+        free(ws->buf);
+        free(ws->ur);
+        free(ws->ui);
+        free(ws->vec);
+        return 0;
+    }
+    for (i = 0; i < n; i++)
+        for (j = 0; j < n; j++) {
+            double u = unif(&seed);
+
+            ws->buf[i * n + j] = j == i ? 1.0 + u : j + 1 == i ? 0.4 * u : (u - 0.5) / (double)n;
+        }
+    ws->k.n = n;
+    ws->k.norm = 3.0; /* about the 1-norm of buf's Hessenberg part: only the pivot test reads it */
+    ws->k.negh = ws->buf;
+    ws->k.q = ws->buf;
+    ws->k.ur = ws->ur;
+    ws->k.ui = ws->ui;
+    ws->k.cr = ws->vec;
+    ws->k.ci = ws->vec + n;
+    ws->k.xr = ws->vec + 2 * n;
+    ws->k.xi = ws->vec + 3 * n;
+    ws->k.rr = ws->vec + 4 * n;
+    ws->k.ri = ws->vec + 5 * n;
+    ws->k.sr = ws->vec + 6 * n;
+    ws->k.si = ws->vec + 7 * n;
+    ws->k.scale = ws->vec + 8 * n;
+    ws->g = ws->vec + 9 * n;
+    for (i = 0; i < n; i++) {
+        ws->g[i] = 1.0 + 0.1 * unif(&seed);
+        ws->vec[8 * n + i] = 1.0 + 0.1 * unif(&seed);
+    }
+    return 1;
+}
+
+static void kernel_free(kernel_ws *ws)
+{
+    free(ws->buf);
+    free(ws->ur);
+    free(ws->ui);
+    free(ws->vec);
+}
+
+/*
+ * One frequency of the Hessenberg path with one refinement step, the
+ * fewest it takes (freqresp.c's solve_hess): solve, back to original
+ * coordinates, then the residual's projection, a second solve and state.
+ * The residual itself (A's nonzeros, O(nnz)) and the outputs (O(p n)) are
+ * stood in for by an O(n) copy: at these sizes they cost under 10^-3 of
+ * the rest.
+ */
+static void kernel_frequency(kernel_ws *ws)
+{
+    const tf_freqresp_hess *k = &ws->k;
+    char err[TF_ERRLEN];
+    size_t i, n = k->n;
+
+    for (i = 0; i < n; i++) {
+        k->xr[i] = ws->g[i];
+        k->xi[i] = 0.0;
+        k->sr[i] = k->si[i] = 0.0;
+    }
+    if (tf_freqresp_hess_solve(k, KERNEL_OMEGA, err) != TF_OK)
+        die("kernel", err);
+    tf_freqresp_hess_add_state(k);
+    for (i = 0; i < n; i++) {
+        k->rr[i] = 1e-16 * k->sr[i];
+        k->ri[i] = 1e-16 * k->si[i];
+    }
+    tf_freqresp_hess_project(k);
+    if (tf_freqresp_hess_solve(k, KERNEL_OMEGA, err) != TF_OK)
+        die("kernel", err);
+    tf_freqresp_hess_add_state(k);
+}
+
+/* The relative residual of one solve, |(jwI - H) y - g| / (|H| |y| + |g|)
+ * in the max norm: that the kernel solved the system it was given. */
+static double kernel_residual(kernel_ws *ws)
+{
+    const tf_freqresp_hess *k = &ws->k;
+    size_t n = k->n, i, j;
+    double rmax = 0.0, ymax = 0.0, gmax = 0.0, hmax = 0.0;
+    char err[TF_ERRLEN];
+
+    for (i = 0; i < n; i++) {
+        k->xr[i] = ws->g[i];
+        k->xi[i] = 0.0;
+    }
+    if (tf_freqresp_hess_solve(k, KERNEL_OMEGA, err) != TF_OK)
+        die("kernel", err);
+    for (i = 0; i < n; i++) {
+        const double *row = k->negh + i * n;
+        double re = -ws->g[i], im = KERNEL_OMEGA * k->xr[i], hs = KERNEL_OMEGA;
+
+        re -= KERNEL_OMEGA * k->xi[i];
+        for (j = i ? i - 1 : 0; j < n; j++) {
+            re += row[j] * k->xr[j];
+            im += row[j] * k->xi[j];
+            hs += fabs(row[j]);
+        }
+        rmax = fmax(rmax, hypot(re, im));
+        ymax = fmax(ymax, hypot(k->xr[i], k->xi[i]));
+        gmax = fmax(gmax, fabs(ws->g[i]));
+        hmax = fmax(hmax, hs);
+    }
+    return rmax / (hmax * ymax + gmax);
+}
+
+/* Seconds of processor time per frequency of the kernel at n states: the
+ * fastest of REPEATS batches of about BUDGET / REPEATS seconds (one
+ * frequency a batch at the largest sizes); *resid its check. */
+static double kernel_per_freq(size_t n, double *resid)
+{
+    kernel_ws ws;
+    double t0, t1, best = HUGE_VAL;
+    size_t reps, r;
+    int b;
+
+    if (!kernel_alloc(n, &ws))
+        die("kernel", "out of memory");
+    *resid = kernel_residual(&ws);
+    t0 = bench_cpu();
+    kernel_frequency(&ws);
+    t1 = bench_cpu() - t0;
+    reps = (size_t)(BUDGET / REPEATS / t1) + 1;
+    for (b = 0; b < REPEATS; b++) {
+        t0 = bench_cpu();
+        for (r = 0; r < reps; r++)
+            kernel_frequency(&ws);
+        t1 = (bench_cpu() - t0) / (double)reps;
+        if (t1 < best)
+            best = t1;
+    }
+    kernel_free(&ws);
+    return best;
+}
+
+/* The sparse solve's cost per frequency and setup on a branched chain of
+ * nm masses, as in part 1. */
+static double sparse_per_freq(size_t nm, double *setup)
+{
+    tf_model *m = make_model(nm, CHAIN, 1000 + nm);
+    char err[TF_ERRLEN];
+    paths p = {NULL, NULL, NULL};
+    double t0 = bench_cpu(), t;
+
+    if (tf_sparse_alloc(m, out_idx, tf_model_out_masses(m, out_idx), &p.sp, err) != TF_OK)
+        die("sparse", err);
+    *setup = bench_cpu() - t0;
+    t = per_freq(&p, SPARSE, m->n_output);
+    tf_sparse_free(p.sp);
+    tf_model_free(m);
+    return t;
+}
+
+static void against_kernel(const hess_costs *hc, size_t n)
+{
+    double need = kernel_bytes(n), have = mem_available(), resid, tk, ts, setup_s, c3, fit;
+    double k2000 = 0.0;
+    size_t i, last;
+
+    printf("\n1b. the Hessenberg path's work per frequency alone (freqresp_hess.h: two O(n^2)\n"
+           "    Hessenberg solves, two products with Q and one with Q', one refinement step, the\n"
+           "    fewest a frequency takes) on a Hessenberg matrix made directly, not reduced\n");
+    printf("%6s %11s %11s %9s %10s\n", "states", "whole path", "kernel", "path/kern", "residual");
+    for (i = 0; i < hc->n; i++) {
+        if (hc->states[i] != 200.0 && hc->states[i] != 2000.0)
+            continue;
+        tk = kernel_per_freq((size_t)hc->states[i], &resid);
+        printf("%6.0f %9.3g s %9.3g s %9.2f %10.2g\n", hc->states[i], hc->perfreq[i], tk,
+               hc->perfreq[i] / tk, resid);
+        if (hc->states[i] == 2000.0)
+            k2000 = hc->perfreq[i] / tk;
+    }
+    if (n == 0) {
+        printf("the large kernel is not run (make bench HESS_KERNEL_STATES=0)\n");
+        return;
+    }
+    if (n % 2 != 0 || n < 200) {
+        printf("kernel states %zu: must be even and at least 200; not run\n", n);
+        return;
+    }
+    if (have > 0.0 && need * KERNEL_SLACK > have) {
+        printf("%zu states: not run: the kernel needs %.1f GB, %.1f GB is available\n", n,
+               need / 1e9, have / 1e9);
+        return;
+    }
+    /* Setup: c n^3 through the largest chain's measured setup, and the
+     * exponent fitted over the chains of 200 states and up. */
+    last = hc->n - 1;
+    c3 = hc->setup[last] / pow(hc->states[last], 3.0);
+    for (i = 0; i < hc->n && hc->states[i] < 200.0; i++)
+        ;
+    fit = bench_slope(hc->states + i, hc->setup + i, hc->n - i);
+    tk = kernel_per_freq(n, &resid);
+    ts = sparse_per_freq(n / 2, &setup_s);
+    printf("%zu states (%zu masses, a branched chain for the sparse solve; %.1f GB for the "
+           "kernel):\n",
+           n, n / 2, need / 1e9);
+    printf("  Hessenberg kernel per frequency (measured)   %9.3g s  (relative residual %.2g)\n", tk,
+           resid);
+    printf("  sparse (KLU) per frequency (measured)        %9.3g s  (setup %.3g s)\n", ts, setup_s);
+    printf("  ratio kernel / sparse                        %9.3g\n", tk / ts);
+    printf("  the Hessenberg path per frequency over the sparse solve's, this run: ");
+    for (i = 0; i < hc->n; i++)
+        if (hc->states[i] == 24.0 || hc->states[i] == 200.0 || hc->states[i] == 2000.0)
+            printf("%.0f states %.3g, ", hc->states[i], hc->ratio[i]);
+    printf("%zu states at least %.3g (the kernel)\n", n, tk / ts);
+    /* The kernel takes one refinement step; the whole path often takes
+     * more, hence the ratio of the two measured at 2000 states above. */
+    if (k2000 > 0.0)
+        printf("  the whole Hessenberg path took %.2f times the kernel at 2000 states: at %zu "
+               "states\n  that would be about %.3g s a frequency, %.3g times the sparse solve "
+               "(an estimate, not measured)\n",
+               k2000, n, k2000 * tk, k2000 * tk / ts);
+    printf("  Hessenberg setup: NOT RUN; extrapolated as c n^3 from the %.0f-state setup "
+           "(%.3g s):\n  about %.3g s (%.2g h); measured setups grow as n^%.2f from 200 to %.0f "
+           "states\n",
+           hc->states[last], hc->setup[last], c3 * pow((double)n, 3.0),
+           c3 * pow((double)n, 3.0) / 3600.0, fit, hc->states[last]);
 }
 
 /* ---- 2. growth with n ---------------------------------------------------- */
@@ -628,7 +924,8 @@ static void tree_bode(void)
 
 int main(int argc, char **argv)
 {
-    size_t nmax;
+    size_t nmax, kstates;
+    hess_costs hc;
 
     if (argc == 5 && strcmp(argv[1], "--child") == 0) {
         growth_child((size_t)strtoull(argv[2], NULL, 10), atoi(argv[3]), atoi(argv[4]));
@@ -638,7 +935,9 @@ int main(int argc, char **argv)
 
     printf("bench_sparse: KLU (klu_zl) second-order solve; BLAS on one thread\n");
     bench_load("start");
-    against_hessenberg();
+    kstates = argc > 2 ? (size_t)strtoull(argv[2], NULL, 10) : KERNEL_STATES;
+    against_hessenberg(&hc);
+    against_kernel(&hc, kstates);
     growth_with_n(nmax);
     tree_bode();
     bench_load("end");

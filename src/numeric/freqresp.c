@@ -1,5 +1,6 @@
 /* freqresp.c: Hessenberg (Laub 1981) and dense-LU frequency responses; grids; Bode helpers. */
 #include "tfgen/freqresp.h"
+#include "numeric/freqresp_hess.h"
 #include "tfgen/status.h"
 
 #include <float.h>
@@ -589,9 +590,9 @@ static int at_pole(double omega, char *err)
                          omega, omega / (2.0 * M_PI));
 }
 
-/* Back substitution with hess_solve's U into (xr, xi); refuses omega as at
+/* Back substitution with tf_freqresp_hess_solve's U into (xr, xi); refuses omega as at
  * a pole when a pivot is below TF_POLE_TOL of the scale of (jwI - H). */
-static int back_substitute(tf_freqresp *w, double omega, char *err)
+static int back_substitute(const tf_freqresp_hess *w, double omega, char *err)
 {
     const size_t n = w->n;
     const double *ur = w->ur, *ui = w->ui;
@@ -629,7 +630,7 @@ static int back_substitute(tf_freqresp *w, double omega, char *err)
  * Complex arithmetic is spelt out in real and imaginary parts, which keeps
  * the inner loops free of the library's NaN-safe complex multiply.
  */
-static int hess_solve(tf_freqresp *w, double omega, char *err)
+int tf_freqresp_hess_solve(const tf_freqresp_hess *w, double omega, char *err)
 {
     const size_t n = w->n;
     const double *negh = w->negh;
@@ -700,7 +701,7 @@ static int hess_solve(tf_freqresp *w, double omega, char *err)
 
 /* Adds D Q (xr + j xi) to the state (sr, si): back to original
  * coordinates.  Uses (rr, ri) as scratch. */
-static void add_state(tf_freqresp *w)
+void tf_freqresp_hess_add_state(const tf_freqresp_hess *w)
 {
     const size_t n = w->n;
     size_t i, j;
@@ -753,9 +754,29 @@ static void outputs(const tf_freqresp *w, double complex *h)
     }
 }
 
+void tf_freqresp_hess_project(const tf_freqresp_hess *w)
+{
+    const size_t n = w->n;
+    size_t i, j;
+
+    for (j = 0; j < n; j++) {
+        const double *qj = w->q + j * n;
+        double yr = 0.0, yi = 0.0;
+
+        for (i = 0; i < n; i++) {
+            yr += qj[i] * w->rr[i];
+            yi += qj[i] * w->ri[i];
+        }
+        w->xr[j] = yr;
+        w->xi[j] = yi;
+    }
+}
+
 static int solve_hess(tf_freqresp *w, double omega, double complex *h, char *err)
 {
     const size_t n = w->n;
+    const tf_freqresp_hess hk = {n,     w->norm, w->negh, w->q,  w->scale, w->ur, w->ui, w->cr,
+                                 w->ci, w->xr,   w->xi,   w->rr, w->ri,    w->sr, w->si};
     double complex *last = w->last;
     size_t i, j, k, it;
     int rc;
@@ -765,9 +786,9 @@ static int solve_hess(tf_freqresp *w, double omega, double complex *h, char *err
         w->xi[i] = 0.0;
         w->sr[i] = w->si[i] = 0.0;
     }
-    if ((rc = hess_solve(w, omega, err)) != TF_OK)
+    if ((rc = tf_freqresp_hess_solve(&hk, omega, err)) != TF_OK)
         return rc;
-    add_state(w);
+    tf_freqresp_hess_add_state(&hk);
     outputs(w, h);
     for (it = 0; it < TF_REFINE_MAX; it++) {
         int done = 1;
@@ -784,20 +805,10 @@ static int solve_hess(tf_freqresp *w, double omega, double complex *h, char *err
             w->ri[i] = (0.0 - (omega * w->sr[i] - axi)) / w->scale[i];
         }
         /* Q' D^-1 r into the solver's right-hand side. */
-        for (j = 0; j < n; j++) {
-            const double *qj = w->q + j * n;
-            double yr = 0.0, yi = 0.0;
-
-            for (i = 0; i < n; i++) {
-                yr += qj[i] * w->rr[i];
-                yi += qj[i] * w->ri[i];
-            }
-            w->xr[j] = yr;
-            w->xi[j] = yi;
-        }
-        if ((rc = hess_solve(w, omega, err)) != TF_OK)
+        tf_freqresp_hess_project(&hk);
+        if ((rc = tf_freqresp_hess_solve(&hk, omega, err)) != TF_OK)
             return rc;
-        add_state(w);
+        tf_freqresp_hess_add_state(&hk);
         for (k = 0; k < w->p; k++)
             last[k] = h[k];
         outputs(w, h);
