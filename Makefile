@@ -147,7 +147,7 @@ clean:
 # (gnuplot scripts and data, by tfgen --figures), rendered to PNG and PDF
 # where gnuplot is installed; the figures of the body on a rigid seat and on
 # a cushion (motion inputs) in plots/rigid-seat/ and plots/seat-cushion/; and
-# the README's evaluation of the shipped signal, plots/floor_evaluate.png
+# the tour's (doc/tour.md) evaluation of the shipped signal, plots/floor_evaluate.png
 # (tfgen --signal --evaluate --plot).
 figures: tfgen
 	./tfgen --figures plots

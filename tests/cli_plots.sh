@@ -202,14 +202,14 @@ if [ -d "$tmp/keep" ] && [ -z "$(ls "$tmp/keep")" ] && grep -q 'nothing to draw,
 else
     notok "empty sweep into an existing directory: $(ls "$tmp/keep")"
 fi
-# The README's sweep example draws something: rows and a script.
-ex=$(sed -n 's/^\$ tfgen \(--sweep mass.seat=[^>#]*--plot\) [a-z]* .*/\1/p' README.md)
+# The tour's sweep example (doc/tour.md) draws something: rows and a script.
+ex=$(sed -n 's/^\$ tfgen \(--sweep mass.seat=[^>#]*--plot\) [a-z]* .*/\1/p' doc/tour.md)
 # shellcheck disable=SC2086
 if [ -n "$ex" ] && "$TFGEN" $ex "$tmp/readme" >"$tmp/out" 2>&1 &&
     [ "$(grep -c '^ *[0-9]' "$tmp/out")" -ge 10 ] && [ -s "$tmp/readme/sweep.gp" ]; then
-    ok "the README's --sweep --plot example has rows and writes sweep.gp"
+    ok "the tour's --sweep --plot example has rows and writes sweep.gp"
 else
-    notok "README sweep example '$ex': $(head -c 300 "$tmp/out")"
+    notok "tour sweep example '$ex': $(head -c 300 "$tmp/out")"
 fi
 # One output with peaks and one without: only the first is drawn.
 check "--sweep --plot with one output without peaks" run --sweep mass.seat=5:50:4:log --output head,seat \

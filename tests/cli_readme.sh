@@ -1,6 +1,7 @@
 #!/bin/sh
-# cli_readme.sh: every command README.md shows is run, and where it shows
-# the output, the output is compared.  The README's conventions:
+# cli_readme.sh: every command README.md and doc/tour.md (the rest of its
+# tour) show is run, and where they show the output, the output is
+# compared.  The pages' conventions:
 #
 # - A fenced block opened with ```console holds commands and their output.
 #   A line "$ COMMAND" is a command: it runs in sh, in a scratch directory
@@ -12,54 +13,26 @@
 #   trailing white space is ignored.  Where the text differs only in numbers
 #   that agree to 1e-9 relative (the last digits depend on the machine's
 #   libm and BLAS), the test passes and says so.
-# - A fenced block opened with ```sh holds the set-up commands: each of its
-#   lines that is not a comment must be a line of .ci/run, which runs them;
-#   a part "./tfgen ARGS" of such a line is also run here (exit 0).
+# - A fenced block opened with ```sh holds the set-up commands (in the
+#   README only): each of its lines that is not a comment must be a line of
+#   .ci/run, which runs them; a part "./tfgen ARGS" of such a line is also
+#   run here (exit 0).
 # - No line starting with "$ " may stand outside a ```console block.
 # - An inline code span of the prose that is a tfgen command (`tfgen --...`)
 #   runs too, with its output discarded, and must exit 0.
 #
-# On a mismatch the test prints a unified diff of the README's block against
-# what the command printed: update the README from the "+" lines.
+# On a mismatch the test prints a unified diff of the page's block against
+# what the command printed: update the page from the "+" lines.
 . "$(dirname "$0")/clilib.sh"
 readme=${README:-README.md}
+pages="$readme doc/tour.md"
 top=$PWD
 
-mkdir -p "$tmp/bin" "$tmp/work" "$tmp/cmd"
+mkdir -p "$tmp/bin" "$tmp/work"
 ln -s "$TFGEN" "$tmp/bin/tfgen"
 for d in data examples; do
     ln -s "$top/$d" "$tmp/work/$d"
 done
-
-# Splits the README into cmd/N.sh (a command), cmd/N.want (its output as
-# shown) and cmd/N.line (its line in the README); setup.txt gets the lines
-# of the ```sh blocks, stray.txt the "$ " lines outside console blocks and
-# inline.txt the tfgen commands of the prose.
-awk -v dir="$tmp/cmd" -v setup="$tmp/setup.txt" -v stray="$tmp/stray.txt" \
-    -v inline="$tmp/inline.txt" '
-    /^```/ {
-        if (lang == "") { lang = substr($0, 4); if (lang == "") lang = "-"; next }
-        lang = ""; next
-    }
-    lang == "console" && /^\$ / {
-        n++
-        printf "%s\n", substr($0, 3) >(dir "/" n ".sh")
-        printf "%d\n", NR >(dir "/" n ".line")
-        printf "" >(dir "/" n ".want")
-        next
-    }
-    lang == "console" && n > 0 { print >(dir "/" n ".want"); next }
-    lang == "sh" && !/^[ \t]*(#|$)/ { print >setup; next }
-    lang != "console" && /^\$ / { printf "%d: %s\n", NR, $0 >stray }
-    lang == "" {
-        line = $0
-        while (match(line, /`tfgen --[^`]*`/)) {
-            printf "%d\t%s\n", NR, substr(line, RSTART + 1, RLENGTH - 2) >inline
-            line = substr(line, RSTART + RLENGTH)
-        }
-    }
-    END { printf "" >setup; printf "" >stray; printf "" >inline }
-' "$readme"
 
 # match TOL WANT GOT: exit 0 when GOT is WANT with each "..." line standing
 # for one or more lines (dynamic programming over both, so no greedy
@@ -102,44 +75,88 @@ match() {
         }' "$2" "$3"
 }
 
-ncmd=$(ls "$tmp/cmd" | grep -c '\.sh$')
-check "README.md shows commands in console blocks ($ncmd)" [ "$ncmd" -gt 0 ]
-check "no \"\$ \" command outside a console block" [ ! -s "$tmp/stray.txt" ]
-[ -s "$tmp/stray.txt" ] && sed 's/^/#   /' "$tmp/stray.txt"
+# split_page PAGE: splits the page into cmd/N.sh (a command), cmd/N.want (its
+# output as shown) and cmd/N.line (its line in the page); setup.txt gets
+# the lines of the ```sh blocks, stray.txt the "$ " lines outside console
+# blocks and inline.txt the tfgen commands of the prose.
+split_page() {
+    rm -rf "$tmp/cmd"
+    mkdir "$tmp/cmd"
+    awk -v dir="$tmp/cmd" -v setup="$tmp/setup.txt" -v stray="$tmp/stray.txt" \
+        -v inline="$tmp/inline.txt" '
+        /^```/ {
+            if (lang == "") { lang = substr($0, 4); if (lang == "") lang = "-"; next }
+            lang = ""; next
+        }
+        lang == "console" && /^\$ / {
+            n++
+            printf "%s\n", substr($0, 3) >(dir "/" n ".sh")
+            printf "%d\n", NR >(dir "/" n ".line")
+            printf "" >(dir "/" n ".want")
+            next
+        }
+        lang == "console" && n > 0 { print >(dir "/" n ".want"); next }
+        lang == "sh" && !/^[ \t]*(#|$)/ { print >setup; next }
+        lang != "console" && /^\$ / { printf "%d: %s\n", NR, $0 >stray }
+        lang == "" {
+            line = $0
+            while (match(line, /`tfgen --[^`]*`/)) {
+                printf "%d\t%s\n", NR, substr(line, RSTART + 1, RLENGTH - 2) >inline
+                line = substr(line, RSTART + RLENGTH)
+            }
+        }
+        END { printf "" >setup; printf "" >stray; printf "" >inline }
+    ' "$1"
+}
 
-i=1
-while [ "$i" -le "$ncmd" ]; do
-    c=$tmp/cmd/$i
-    line=$(cat "$c.line")
-    text=$(cat "$c.sh")
-    (cd "$tmp/work" && PATH=$tmp/bin:$PATH sh "$c.sh") >"$c.got" 2>&1
-    status=$?
-    if [ "$status" -ne 0 ]; then
-        notok "README.md:$line: \$ $text (exit status $status)"
-        sed 's/^/#   /' "$c.got" | head -n 5
-    elif [ ! -s "$c.want" ]; then
-        ok "README.md:$line: \$ $text (runs)"
-    elif match 0 "$c.want" "$c.got"; then
-        ok "README.md:$line: \$ $text (output as shown)"
-    elif match 1e-9 "$c.want" "$c.got"; then
-        ok "README.md:$line: \$ $text (output as shown, numbers to 1e-9)"
-    else
-        notok "README.md:$line: \$ $text (output differs: README -, program +)"
-        diff -u "$c.want" "$c.got" | sed 1,2d
-    fi
-    i=$((i + 1))
+# check_page PAGE: runs and compares the page's commands.
+check_page() {
+    page=$1
+    split_page "$page"
+    ncmd=$(ls "$tmp/cmd" | grep -c '\.sh$')
+    check "$page shows commands in console blocks ($ncmd)" [ "$ncmd" -gt 0 ]
+    check "$page: no \"\$ \" command outside a console block" [ ! -s "$tmp/stray.txt" ]
+    [ -s "$tmp/stray.txt" ] && sed 's/^/#   /' "$tmp/stray.txt"
+
+    i=1
+    while [ "$i" -le "$ncmd" ]; do
+        c=$tmp/cmd/$i
+        line=$(cat "$c.line")
+        text=$(cat "$c.sh")
+        (cd "$tmp/work" && PATH=$tmp/bin:$PATH sh "$c.sh") >"$c.got" 2>&1
+        status=$?
+        if [ "$status" -ne 0 ]; then
+            notok "$page:$line: \$ $text (exit status $status)"
+            sed 's/^/#   /' "$c.got" | head -n 5
+        elif [ ! -s "$c.want" ]; then
+            ok "$page:$line: \$ $text (runs)"
+        elif match 0 "$c.want" "$c.got"; then
+            ok "$page:$line: \$ $text (output as shown)"
+        elif match 1e-9 "$c.want" "$c.got"; then
+            ok "$page:$line: \$ $text (output as shown, numbers to 1e-9)"
+        else
+            notok "$page:$line: \$ $text (output differs: page -, program +)"
+            diff -u "$c.want" "$c.got" | sed 1,2d
+        fi
+        i=$((i + 1))
+    done
+
+    # The prose's inline commands.
+    while IFS="$(printf '\t')" read -r line text; do
+        if (cd "$tmp/work" && PATH=$tmp/bin:$PATH sh -c "$text") >/dev/null 2>"$tmp/inline.err"; then
+            ok "$page:$line: \`$text\` runs"
+        else
+            notok "$page:$line: \`$text\` fails: $(head -n 1 "$tmp/inline.err")"
+        fi
+    done <"$tmp/inline.txt"
+}
+
+for p in $pages; do
+    check_page "$p"
 done
 
-# The prose's inline commands.
-while IFS="$(printf '\t')" read -r line text; do
-    if (cd "$tmp/work" && PATH=$tmp/bin:$PATH sh -c "$text") >/dev/null 2>"$tmp/inline.err"; then
-        ok "README.md:$line: \`$text\` runs"
-    else
-        notok "README.md:$line: \`$text\` fails: $(head -n 1 "$tmp/inline.err")"
-    fi
-done <"$tmp/inline.txt"
-
 # The set-up commands are .ci/run's, and their ./tfgen runs.
+split_page "$readme"
 while IFS= read -r l; do
     if grep -qxF -- "$l" .ci/run; then
         ok "README.md set-up command is in .ci/run: $l"
