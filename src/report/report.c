@@ -123,13 +123,15 @@ static int num17_digits(uint64_t m, int e, int x, uint64_t *d, int *up)
         t = -t;
         if (t >= 127)
             return 0;
-        q = big >> t;
-        r = big & ((((unsigned __int128)1) << t) - 1);
         {
-            unsigned __int128 half = ((unsigned __int128)1) << (t - 1);
+            /* Half to even without a branch (which way it goes is data):
+             * adding half - 1, plus 1 when the quotient is odd, carries
+             * into the quotient exactly when it must round up.  The sum
+             * stays below 2^128: big < 2^127.3 and half <= 2^125. */
+            unsigned __int128 down = big >> t, half = ((unsigned __int128)1) << (t - 1);
 
-            *up = r > half || (r == half && (q & 1u));
-            q += (unsigned)*up;
+            q = (big + (half - 1) + (down & 1u)) >> t;
+            *up = q != down;
         }
     } else {
         uint64_t p5;
@@ -293,9 +295,8 @@ int tf_report_num17(char *buf, double v)
 
         x = k >= 0 ? (k * 78913) >> 18 : -((-k * 78913 + (1 << 18) - 1) >> 18);
     }
-    if (bexp != 0 && x + 1 >= NUM17_P10_MIN && x + 1 < NUM17_P10_MIN + 71 &&
-        fabs(v) >= pow10_tab[x + 1 - NUM17_P10_MIN])
-        x++;
+    if (bexp != 0 && x + 1 >= NUM17_P10_MIN && x + 1 < NUM17_P10_MIN + 71)
+        x += fabs(v) >= pow10_tab[x + 1 - NUM17_P10_MIN]; /* no branch: it is data */
     for (tries = 0;; tries++) {
         if (tries == 4 || !num17_digits(m, e, x, &d, &up))
             return snprintf(buf, 32, "%.17g", v);
