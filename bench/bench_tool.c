@@ -37,6 +37,9 @@
  */
 
 #define RUNS 3
+/* The paper model's runs take tens of milliseconds: more of them make the
+ * fastest one the cost of the code rather than of the neighbours. */
+#define PAPER_RUNS 10
 
 /* Seconds a --response-peaks run may take by default (the third argument
  * sets it; 0 leaves the column out). */
@@ -235,8 +238,8 @@ static int paper_against_octave(const char *tfgen, const char *dir)
     snprintf(script, sizeof script, "%s/paper.m", dir);
     printf("\n# the paper model: tfgen --output seat,head,lumbar --points 100000 --format tsv"
            " -o FILE\n");
-    tt = bench_best(argv, out, RUNS, 0);
-    printf("tfgen, whole process, fastest of %d: %.4f s\n", RUNS, tt);
+    tt = bench_best(argv, out, PAPER_RUNS, 0);
+    printf("tfgen, whole process, fastest of %d: %.4f s\n", PAPER_RUNS, tt);
     if (system("command -v octave-cli >/dev/null 2>&1") != 0) {
         printf("octave not installed: the Octave ratio is skipped (apt-get install octave "
                "octave-control)\n");

@@ -55,6 +55,7 @@
 typedef struct {
     size_t nup, ndown, nlin;
     double *uq0, *uq1, *dq0, *dq1, *lin;
+    int undamped; /* some quadratic has q1 = 0 (its factor can be real) */
 } flist;
 
 /* A running complex product re + j im, times 2^exp, with its turn count. */
@@ -171,6 +172,10 @@ static int flist_build(flist *l, const double complex *r, size_t nr)
             i++;
         }
     }
+    for (i = 0; i < l->nup; i++)
+        l->undamped |= l->uq1[i] == 0.0;
+    for (i = 0; i < l->ndown; i++)
+        l->undamped |= l->dq1[i] == 0.0;
 done:
     free(used);
     free(real);
@@ -575,15 +580,19 @@ static void __attribute__((noinline)) prod2_renorm(prod2 *p, v2d s, v2l out)
     }
 }
 
-/* prod_mul in each lane; a vector comparison is -1 where it holds. */
-static inline __attribute__((always_inline)) void prod2_mul(prod2 *p, v2d fr, v2d fi)
+/* prod_mul in each lane; a vector comparison is -1 where it holds.  Only a
+ * factor with a zero imaginary part (may_pi: an undamped quadratic) can
+ * bring a product to the negative real axis's second turn; may_pi is a
+ * constant where this is inlined, and without it that test goes. */
+static inline __attribute__((always_inline)) void prod2_mul(prod2 *p, v2d fr, v2d fi, int may_pi)
 {
     v2d r = p->re * fr - p->im * fi, i = p->re * fi + p->im * fr, s;
-    v2l wrap = (p->im >= 0.0) & (i < 0.0);
-    v2l at_pi = (i == 0.0) & (p->im == 0.0) & (fi == 0.0) & (p->re < 0.0) & (fr < 0.0);
+    v2l turn = (p->im >= 0.0) & (i < 0.0);
     v2l out;
 
-    p->turns -= wrap + at_pi;
+    if (may_pi)
+        turn += (i == 0.0) & (p->im == 0.0) & (fi == 0.0) & (p->re < 0.0) & (fr < 0.0);
+    p->turns -= turn;
     p->re = r;
     p->im = i;
     s = v2_abs(r) + v2_abs(i);
@@ -592,14 +601,18 @@ static inline __attribute__((always_inline)) void prod2_mul(prod2 *p, v2d fr, v2
         prod2_renorm(p, s, out);
 }
 
-static inline __attribute__((always_inline)) void
-quad_step2(double q0, double q1, v2d w, v2d w2, double near_tol, prod2 *c, v2l *near, v2l *tiny)
+/* quad_step in each lane; near_on and may_pi are constants where this is
+ * inlined (the numerators have no near-root test: near_tol 0). */
+static inline __attribute__((always_inline)) void quad_step2(double q0, double q1, v2d w, v2d w2,
+                                                             double near_tol, prod2 *c, v2l *near,
+                                                             v2l *tiny, int near_on, int may_pi)
 {
     v2d a = q0 - w2, b = q1 * w, s = v2_abs(a) + b;
 
-    *near |= s < near_tol * (q0 + w2);
+    if (near_on)
+        *near |= s < near_tol * (q0 + w2);
     *tiny |= s < TINY_FACTOR;
-    prod2_mul(c, a, b);
+    prod2_mul(c, a, b, may_pi);
 }
 
 /* Lane l of p as a prod. */
@@ -615,9 +628,13 @@ static prod prod2_lane(const prod2 *p, int l)
 }
 
 /* flist_eval_chains (not safe) at w[0] and w[1]: up[l], down[l] and the
- * return value ok[l] of lane l as flist_eval gives them. */
-static void flist_eval2(const flist *l, v2d w, v2d w2, double near_tol, prod (*up)[NCHAIN],
-                        prod *down, int *ok)
+ * return value ok[l] of lane l as flist_eval gives them.  near_on says
+ * whether near_tol > 0, may_pi whether the list has an undamped quadratic:
+ * flist_eval2 calls this with constants, one specialised copy each. */
+static inline __attribute__((always_inline)) void flist_eval2_body(const flist *l, v2d w, v2d w2,
+                                                                   double near_tol,
+                                                                   prod (*up)[NCHAIN], prod *down,
+                                                                   int *ok, int near_on, int may_pi)
 {
     prod2 c0, c1, d;
     v2l near = {0, 0}, tiny = {0, 0};
@@ -628,20 +645,37 @@ static void flist_eval2(const flist *l, v2d w, v2d w2, double near_tol, prod (*u
     prod2_init(&c1);
     prod2_init(&d);
     for (; i + 2 <= n; i += 2) {
-        quad_step2(l->uq0[i], l->uq1[i], w, w2, near_tol, &c0, &near, &tiny);
-        quad_step2(l->uq0[i + 1], l->uq1[i + 1], w, w2, near_tol, &c1, &near, &tiny);
+        quad_step2(l->uq0[i], l->uq1[i], w, w2, near_tol, &c0, &near, &tiny, near_on, may_pi);
+        quad_step2(l->uq0[i + 1], l->uq1[i + 1], w, w2, near_tol, &c1, &near, &tiny, near_on,
+                   may_pi);
     }
     if (i < n)
-        quad_step2(l->uq0[i], l->uq1[i], w, w2, near_tol, &c0, &near, &tiny);
-    for (i = 0; i < l->nlin; i++)
-        prod2_mul(&c1, (v2d){-l->lin[i], -l->lin[i]}, w);
+        quad_step2(l->uq0[i], l->uq1[i], w, w2, near_tol, &c0, &near, &tiny, near_on, may_pi);
+    for (i = 0; i < l->nlin; i++) /* -r + j w: never real */
+        prod2_mul(&c1, (v2d){-l->lin[i], -l->lin[i]}, w, 0);
     for (i = 0; i < l->ndown; i++)
-        quad_step2(l->dq0[i], l->dq1[i], w, w2, near_tol, &d, &near, &tiny);
+        quad_step2(l->dq0[i], l->dq1[i], w, w2, near_tol, &d, &near, &tiny, near_on, may_pi);
     for (k = 0; k < 2; k++) {
         up[k][0] = prod2_lane(&c0, k);
         up[k][1] = prod2_lane(&c1, k);
         down[k] = prod2_lane(&d, k);
         ok[k] = !near[k] && !tiny[k];
+    }
+}
+
+static void flist_eval2(const flist *l, v2d w, v2d w2, double near_tol, prod (*up)[NCHAIN],
+                        prod *down, int *ok)
+{
+    if (near_tol > 0.0) {
+        if (l->undamped)
+            flist_eval2_body(l, w, w2, near_tol, up, down, ok, 1, 1);
+        else
+            flist_eval2_body(l, w, w2, near_tol, up, down, ok, 1, 0);
+    } else {
+        if (l->undamped)
+            flist_eval2_body(l, w, w2, 0.0, up, down, ok, 0, 1);
+        else
+            flist_eval2_body(l, w, w2, 0.0, up, down, ok, 0, 0);
     }
 }
 
