@@ -280,14 +280,6 @@ static double prod_phase(const prod *p)
  * chains keep the processor's floating-point units busy in the meantime. */
 #define NCHAIN 2
 
-/*
- * Multiplies out list l at w (w2 = w^2) into up[0..NCHAIN) (the up
- * quadratics and the linear factors, in turn) and down (the conjugates of
- * the down quadratics).  Returns 0 when, with near_tol > 0, w is within
- * near_tol (|r| + w) of a root (a quadratic factor below near_tol (q0 + w^2)),
- * or when a factor is below TINY_FACTOR; the products are complete either
- * way.  safe selects prod_mul_safe, for w outside [W_MIN, W_MAX].
- */
 /* The factor of a quadratic (q0, q1) at w into *c; the near-root and tiny
  * tests into *far and *tiny. */
 static inline void quad_step(double q0, double q1, double w, double w2, double near_tol, prod *c,
@@ -336,6 +328,15 @@ static inline int flist_eval_chains(const flist *l, double w, double w2, double 
     return far && !tiny;
 }
 
+/*
+ * Multiplies out list l at w (w2 = w^2) into up[0..NCHAIN) (the up
+ * quadratics alternately, the linear factors on the second chain) and down
+ * (the conjugates of the down quadratics).  Returns 0 when, with
+ * near_tol > 0, w is within near_tol (|r| + w) of a root (a quadratic
+ * factor below near_tol (q0 + w^2)), or when a factor is below TINY_FACTOR;
+ * the products are complete either way.  safe selects prod_mul_safe, for w
+ * outside [W_MIN, W_MAX].
+ */
 static int flist_eval(const flist *l, double w, double w2, double near_tol, prod *up, prod *down,
                       int safe)
 {
