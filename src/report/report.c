@@ -3,6 +3,7 @@
 #include "tfgen/bigmem.h"
 #include "tfgen/status.h"
 
+#include <errno.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdarg.h>
@@ -10,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #define TEXT_DIGITS 12
 #define TEXT_WIDTH  19 /* "-1.23456789012e+300" */
@@ -708,11 +710,33 @@ static void *format_blocks(void *arg)
     return NULL;
 }
 
+/* Writes a block: straight to the descriptor fd when there is one (fp's
+ * buffer emptied before the first block), so that a long table is not
+ * copied once more through stdio's buffer.  What a failed write leaves is
+ * written through fp, which then fails as the descriptor did and keeps
+ * the error and errno as any stdio write would. */
+static int put_block(FILE *fp, int fd, const char *p, size_t len)
+{
+    while (fd >= 0 && len > 0) {
+        ssize_t n = write(fd, p, len);
+
+        if (n < 0 && errno == EINTR)
+            continue;
+        if (n <= 0)
+            break;
+        p += n;
+        len -= (size_t)n;
+    }
+    return len == 0 || fwrite(p, 1, len, fp) == len;
+}
+
 /* Writes every block in order, formatting on the calling thread what no
  * formatter took (all of it when no thread could be started).  Returns
  * TF_EIO on a failed write, -1 when a fill failed (pl->fill_rc says why). */
 static int write_blocks(pipeline *pl, int nthread, double *rows)
 {
+    /* a stream without a descriptor (a string in memory) is written as such */
+    int fd = fflush(pl->t->fp) == 0 ? fileno(pl->t->fp) : -1;
     size_t b;
 
     for (b = 0; b < pl->nblock; b++) {
@@ -734,7 +758,7 @@ static int write_blocks(pipeline *pl, int nthread, double *rows)
             if (!ok)
                 return -1;
         }
-        ok = fwrite(pl->buf[s], 1, pl->len[s], pl->t->fp) == pl->len[s];
+        ok = put_block(pl->t->fp, fd, pl->buf[s], pl->len[s]);
         pthread_mutex_lock(&pl->lock);
         pl->ready[s] = 0;
         pl->written++;
