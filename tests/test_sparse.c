@@ -603,6 +603,65 @@ static void test_undamped_pole(void **state)
     tf_model_free(two);
 }
 
+/*
+ * tf_sparse_certify on a damped two-mass chain against its 2 x 2 inverse
+ * in long double: a weighted sum of the outputs, its bound small; a sum
+ * whose terms cancel to rounding is refused by its bound (bounded as the
+ * sum, not term by term); beside an undamped pole the uncertified solve
+ * answers but the certificate does not vouch for it; and a certificate
+ * asked at another frequency than the latest solve is refused.
+ */
+static void test_certify(void **state)
+{
+    tf_model *m = parse_model("mass a 1.3\nmass b 0.7\nlink g a ground 900 3.1\n"
+                              "link ab a b 400 0.37\nforce a\noutput a b\n");
+    tf_model *u = parse_model("mass a 1.3\nmass b 0.7\nlink g a ground 900 0\n"
+                              "link ab a b 400 0\nforce a\noutput a b\n");
+    tf_sparse *w = sparse(m), *wu = sparse(u);
+    const double m1 = 1.3, m2 = 0.7, k1 = 900.0, k2 = 400.0, c1 = 3.1, c2 = 0.37;
+    const double complex wt[2] = {0.37 - 0.21 * I, 1.9};
+    double bq = m1 * k2 + m2 * (k1 + k2), disc = sqrt(bq * bq - 4.0 * m1 * m2 * k1 * k2);
+    double wn = sqrt((bq - disc) / (2.0 * m1 * m2)), bound = 0.0;
+    double complex h[2], val = 0.0, cw[2];
+    char err[TF_ERRLEN] = "";
+    int i, rc;
+
+    (void)state;
+    for (i = 0; i < 7; i++) {
+        double om = 3.7 * pow(2.1, i);
+        long double complex lw = om, y2 = k2 + I * lw * c2;
+        long double complex z11 = k1 + I * lw * c1 + y2 - lw * lw * m1, z22 = y2 - lw * lw * m2;
+        long double complex det = z11 * z22 - y2 * y2, want = (wt[0] * z22 + wt[1] * y2) / det;
+
+        assert_int_equal(tf_sparse_eval_uncertified(w, om, 0, h, NULL, err), TF_OK);
+        assert_int_equal(tf_sparse_certify(w, om, wt, &val, &bound, err), TF_OK);
+        assert_crel(val, (double complex)want, 1e-13);
+        assert_true(bound < 1e-12);
+        /* Weights that cancel: h_a - (h_a / h_b) h_b is rounding alone. */
+        cw[0] = 1.0;
+        cw[1] = -h[0] / h[1];
+        assert_int_equal(tf_sparse_certify(w, om, cw, &val, &bound, err), TF_OK);
+        assert_true(bound > TF_SPARSE_ACCEPT);
+    }
+    assert_int_equal(tf_sparse_certify(w, 1.234, wt, &val, &bound, err), TF_EINPUT);
+    rc = tf_sparse_eval_uncertified(wu, wn * (1.0 + 1e-13), 0, h, NULL, err);
+    if (rc == TF_OK) {
+        assert_int_equal(tf_sparse_certify(wu, wn * (1.0 + 1e-13), wt, &val, &bound, err), TF_OK);
+        assert_true(bound > TF_SPARSE_ACCEPT);
+        assert_int_equal(tf_sparse_eval(wu, wn * (1.0 + 1e-13), h, err), TF_ENUMERIC);
+    } else {
+        assert_int_equal(rc, TF_ENUMERIC);
+    }
+    /* Repivoted, the same answer away from the pole. */
+    assert_int_equal(tf_sparse_eval_uncertified(w, 17.3, 1, h, NULL, err), TF_OK);
+    assert_int_equal(tf_sparse_certify(w, 17.3, wt, &val, &bound, err), TF_OK);
+    assert_true(bound < 1e-12);
+    tf_sparse_free(w);
+    tf_sparse_free(wu);
+    tf_model_free(m);
+    tf_model_free(u);
+}
+
 /* A model filled in memory that breaks an invariant is refused with a
  * message, and *out stays NULL. */
 static void test_bad_models(void **state)
@@ -693,6 +752,7 @@ int main(void)
         cmocka_unit_test(test_refactor_reused),
         cmocka_unit_test(test_bad_frequency),
         cmocka_unit_test(test_undamped_pole),
+        cmocka_unit_test(test_certify),
         cmocka_unit_test(test_bad_models),
         cmocka_unit_test(test_overflowing_sum),
     };

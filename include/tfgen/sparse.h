@@ -53,6 +53,10 @@
  * precision (sparse.c gives the reasons).
  */
 
+/* The largest relative error bound of an answer (sparse.c gives the
+ * reasons for the value): a bound above it refuses the answer. */
+#define TF_SPARSE_ACCEPT 1e-8
+
 /* A workspace for one model, its outputs and its force, sized once; it
  * holds no pointer into the model, which may be freed first.  One thread
  * uses a workspace at a time; separate workspaces (each with its own
@@ -98,6 +102,29 @@ int tf_sparse_sweep(tf_sparse *w, const double *omega, size_t nf, double complex
  */
 int tf_sparse_eval_deriv(tf_sparse *w, double omega, double complex *h, double complex *dh,
                          char *err);
+
+/*
+ * As tf_sparse_eval (dh NULL) or tf_sparse_eval_deriv, refined alike but
+ * not certified: TF_ENUMERIC only at a zero pivot.  The certificate costs
+ * one more solve for every output; a search that only compares gains on a
+ * grid (peaks.h) uses this and certifies, by tf_sparse_certify, the few
+ * answers it keeps.  With repivot, the matrix is factored afresh with
+ * pivoting instead of in the kept pivot order: a second chance for an
+ * answer whose certificate failed (tf_sparse_eval takes it by itself).
+ */
+int tf_sparse_eval_uncertified(tf_sparse *w, double omega, int repivot, double complex *h,
+                               double complex *dh, char *err);
+
+/*
+ * Certifies a linear combination of the outputs of the latest evaluation
+ * (which must be at omega; TF_EINPUT otherwise): *val = sum over k of
+ * wt[k] h_k (wt[0..p), one weight an output) and *bound its first-order
+ * error bound relative to |val| (as tf_sparse_eval bounds each output:
+ * see TF_SPARSE_ACCEPT), by one solve.  A sum whose terms cancel is bounded
+ * as the sum, not term by term.  TF_ELAPACK when KLU fails.
+ */
+int tf_sparse_certify(tf_sparse *w, double omega, const double complex *wt, double complex *val,
+                      double *bound, char *err);
 
 /* What a workspace has done, for benchmarks and tests. */
 typedef struct {

@@ -15,24 +15,27 @@
 #include <string.h>
 
 struct tf_response {
-    tf_freqresp *fr;    /* outputs: the force mass first, then every other reached mass */
-    tf_sparse *sp;      /* instead of fr from TF_PEAKS_SPARSE_MIN masses: the same outputs */
-    double complex *dh; /* with sp: dH/dw of every output */
-    size_t p;           /* outputs of fr: the masses the force reaches */
-    size_t *mass;       /* p mass indices, mass[0] = the force mass */
-    double *m;          /* p masses (kg) */
-    double *gk, *gc;    /* p sums of the stiffness (N/m) and damping (N s/m) to ground */
-    size_t nt;          /* transmissibility targets */
-    size_t *slot;       /* nt output slots of the targets */
-    double complex *h;  /* p displacement responses at the last frequency */
-    double complex *h2; /* slopes: G = c (jwI - A)^-2 b of every output, then H
-                           (tf_freqresp_eval_deriv on fr) */
-    double h_omega;     /* the frequency h holds (0: none), so that every function at one
-                           frequency costs one solve */
-    double h2_omega;    /* the same for h2 */
-    double complex *dz; /* zeros of the driving-point response H_f (NULL: unknown) */
+    tf_freqresp *fr;           /* outputs: the force mass first, then every other reached mass */
+    tf_sparse *sp;             /* instead of fr from TF_PEAKS_SPARSE_MIN masses: the same outputs */
+    double complex *dh;        /* with sp: dH/dw of every output */
+    size_t p;                  /* outputs of fr: the masses the force reaches */
+    size_t *mass;              /* p mass indices, mass[0] = the force mass */
+    double *m;                 /* p masses (kg) */
+    double *gk, *gc;           /* p sums of the stiffness (N/m) and damping (N s/m) to ground */
+    size_t nt;                 /* transmissibility targets */
+    size_t *slot;              /* nt output slots of the targets */
+    char (*tname)[TF_NAMELEN]; /* nt target names, for messages */
+    double complex *h;         /* p displacement responses at the last frequency */
+    double complex *h2;        /* slopes: G = c (jwI - A)^-2 b of every output, then H
+                                  (tf_freqresp_eval_deriv on fr) */
+    double h_omega;            /* the frequency h holds (0: none), so that every function at one
+                                  frequency costs one solve */
+    double h2_omega;           /* the same for h2 */
+    double complex *dz;        /* zeros of the driving-point response H_f (NULL: unknown) */
     size_t n_dz;
     double complex *gv, *gdv; /* slopes: values and derivatives for tf_response_gain */
+    double complex *wt;       /* with sp: p weights of a certified functional */
+    int sp_src;               /* with sp: the cache whose solve sp holds (1 h, 2 h2, 0 none) */
     double total;             /* sum of m[0..p) */
     char force_name[TF_NAMELEN];
     /* A motion input: the functions come straight from a drive of the
@@ -105,6 +108,7 @@ static int target_slots(const tf_model *m, const size_t *target, size_t nt, cons
                                  m->mass[target[k]].name, r->force_name);
         }
         r->slot[k] = slot_of[target[k]];
+        snprintf(r->tname[k], sizeof r->tname[k], "%s", m->mass[target[k]].name);
     }
     return TF_OK;
 }
@@ -190,7 +194,8 @@ int tf_response_alloc(const tf_model *m, const size_t *target, size_t nt, int sl
     tf_model_reach(m, m->force, reach);
     r->mass = malloc(m->n_mass * sizeof *r->mass);
     r->slot = malloc((nt ? nt : 1) * sizeof *r->slot);
-    if (r->mass == NULL || r->slot == NULL) {
+    r->tname = calloc(nt ? nt : 1, sizeof *r->tname);
+    if (r->mass == NULL || r->slot == NULL || r->tname == NULL) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
     }
@@ -212,7 +217,9 @@ int tf_response_alloc(const tf_model *m, const size_t *target, size_t nt, int sl
     if (m->n_mass >= TF_PEAKS_SPARSE_MIN) {
         if ((rc = tf_sparse_alloc(m, r->mass, r->p, &r->sp, err)) != TF_OK)
             goto done;
-        if ((r->dh = malloc(r->p * sizeof *r->dh)) == NULL) {
+        r->dh = malloc(r->p * sizeof *r->dh);
+        r->wt = malloc(r->p * sizeof *r->wt);
+        if (r->dh == NULL || r->wt == NULL) {
             rc = tf_status_set(err, TF_ENOMEM, "out of memory");
             goto done;
         }
@@ -252,6 +259,7 @@ void tf_response_free(tf_response *r)
     tf_freqresp_free(r->fr);
     tf_sparse_free(r->sp);
     free(r->dh);
+    free(r->wt);
     free(r->h2);
     free(r->gv);
     free(r->gdv);
@@ -261,6 +269,7 @@ void tf_response_free(tf_response *r)
     free(r->gk);
     free(r->gc);
     free(r->slot);
+    free(r->tname);
     free(r->h);
     free(r);
 }
@@ -277,23 +286,33 @@ double tf_response_total_mass(const tf_response *r)
 
 /* Points *h at the displacement responses of every reached mass at omega
  * (with deriv, those of tf_freqresp_eval_deriv and *dhf = H_f'), solving only
- * when the cache holds another frequency. */
-static int displacements(tf_response *r, double omega, int deriv, const double complex **h,
-                         double complex *dhf, char *err)
+ * when the cache holds another frequency or, with fresh, when the sparse
+ * workspace holds another solve (a certificate is of its latest solve).
+ * The sparse solve is not certified here (see certify()); repivot solves
+ * afresh, with new pivots (tf_sparse_eval_uncertified). */
+static int displacements(tf_response *r, double omega, int deriv, int fresh, int repivot,
+                         const double complex **h, double complex *dhf, char *err)
 {
     size_t p = r->p;
     int rc;
 
+    if (repivot && r->sp != NULL) {
+        r->h_omega = r->h2_omega = 0.0;
+        r->sp_src = 0;
+    }
     if (deriv) {
         if (r->h2 == NULL)
             return tf_status_set(err, TF_EINPUT, "response workspace allocated without slopes");
-        if (omega != r->h2_omega) {
+        if (omega != r->h2_omega || (fresh && r->sp != NULL && r->sp_src != 2)) {
             r->h2_omega = 0.0;
             if (r->sp != NULL) {
                 size_t k;
 
-                if ((rc = tf_sparse_eval_deriv(r->sp, omega, r->h2 + p, r->dh, err)) != TF_OK)
+                r->sp_src = 0;
+                if ((rc = tf_sparse_eval_uncertified(r->sp, omega, repivot, r->h2 + p, r->dh,
+                                                     err)) != TF_OK)
                     return rc;
+                r->sp_src = 2;
                 for (k = 0; k < p; k++) /* G = c (jwI - A)^-2 b = j dH/dw */
                     r->h2[k] = CMPLX(-cimag(r->dh[k]), creal(r->dh[k]));
             } else if ((rc = tf_freqresp_eval_deriv(r->fr, omega, r->h2 + p, r->h2, err)) !=
@@ -305,12 +324,17 @@ static int displacements(tf_response *r, double omega, int deriv, const double c
         *h = r->h2 + p;
         *dhf = CMPLX(cimag(r->h2[0]), -creal(r->h2[0])); /* -j G_f */
     } else {
-        if (omega != r->h_omega) {
+        if (omega != r->h_omega || (fresh && r->sp != NULL && r->sp_src != 1)) {
             r->h_omega = 0.0;
-            rc = r->sp != NULL ? tf_sparse_eval(r->sp, omega, r->h, err)
-                               : tf_freqresp_eval(r->fr, omega, r->h, err);
-            if (rc != TF_OK)
+            if (r->sp != NULL) {
+                r->sp_src = 0;
+                if ((rc = tf_sparse_eval_uncertified(r->sp, omega, repivot, r->h, NULL, err)) !=
+                    TF_OK)
+                    return rc;
+                r->sp_src = 1;
+            } else if ((rc = tf_freqresp_eval(r->fr, omega, r->h, err)) != TF_OK) {
                 return rc;
+            }
             r->h_omega = omega;
         }
         *h = r->h;
@@ -409,11 +433,80 @@ static int motion_compute(tf_response *r, double omega, tf_response_kind kind, d
     return TF_OK;
 }
 
-/* Evaluates kind at w into v and, when dv is not NULL, dR/dw into dv: the
- * responses H_i (and H_i' = -j G_i) of every reached mass come from one
- * Hessenberg solve, the functions from the formulas of response.h. */
-static int compute(tf_response *r, double omega, tf_response_kind kind, double complex *v,
-                   double complex *dv, char *err)
+/* Which of compute()'s values the sparse solve certifies: none (a search
+ * grid's or a root finder's, which only compare), value ck alone, or all. */
+typedef enum { CERT_NONE, CERT_ONE, CERT_ALL } cert_mode;
+
+/* A certified functional of the latest sparse solve: the output slot q
+ * alone (q < p), or with q = p the body's sum S of apparent(). */
+static int functional(tf_response *r, double omega, size_t q, double complex *val, double *bound,
+                      char *err)
+{
+    const double w2 = omega * omega;
+    size_t k;
+
+    memset(r->wt, 0, r->p * sizeof *r->wt);
+    if (q < r->p)
+        r->wt[q] = 1.0;
+    else
+        for (k = 1; k < r->p; k++)
+            r->wt[k] = CMPLX(r->m[k] - r->gk[k] / w2, -r->gc[k] / omega);
+    return tf_sparse_certify(r->sp, omega, r->wt, val, bound, err);
+}
+
+/*
+ * Certifies values v of kind at omega (CERT_ALL: all, CERT_ONE: value ck)
+ * from the sparse solve they came from.  Only the responses a value is
+ * made of are bounded (tf_sparse_certify: one solve each), H_f and H_t or
+ * the body's sum S, not every reached mass; to first order a ratio's
+ * relative error is the sum of its parts', and M = m_f - g_f / w^2 + S / H_f
+ * has that of S / H_f scaled by |S / H_f| / |M|.  TF_ENUMERIC when a bound
+ * is above TF_SPARSE_ACCEPT, as for a response the solve cannot guarantee.
+ */
+static int certify(tf_response *r, double omega, tf_response_kind kind, const double complex *v,
+                   cert_mode mode, size_t ck, int *uncertain, char *err)
+{
+    size_t k, lo = mode == CERT_ONE ? ck : 0;
+    size_t hi = mode == CERT_ONE ? ck + 1 : tf_response_count(r, kind);
+    double complex hf, val;
+    double bf, b = 0.0, bound;
+    int rc;
+
+    if ((rc = functional(r, omega, 0, &hf, &bf, err)) != TF_OK)
+        return rc;
+    for (k = lo; k < hi; k++) {
+        if (kind == TF_RESP_TRANSMISSIBILITY) {
+            if (r->slot[k] == 0) /* to the force mass: H_f / H_f = 1 */
+                continue;
+            rc = functional(r, omega, r->slot[k], &val, &b, err);
+            bound = b + bf;
+        } else {
+            rc = functional(r, omega, r->p, &val, &b, err);
+            bound = b + bf;
+            if (kind != TF_RESP_BODY_APPARENT_MASS)
+                bound *= cabs(val / hf) / (cabs(v[0]) / (kind == TF_RESP_IMPEDANCE ? omega : 1.0));
+        }
+        if (rc != TF_OK)
+            return rc;
+        if (!(bound <= TF_SPARSE_ACCEPT)) {
+            *uncertain = 1;
+            return tf_status_set(err, TF_ENUMERIC,
+                                 "the sparse solve cannot guarantee the %s%s%s%s at %.17g Hz "
+                                 "(error bound %.2g relative): too close to a pole of the model",
+                                 kind_names[kind], kind == TF_RESP_TRANSMISSIBILITY ? " to '" : "",
+                                 kind == TF_RESP_TRANSMISSIBILITY ? r->tname[k] : "",
+                                 kind == TF_RESP_TRANSMISSIBILITY ? "'" : "", omega / (2.0 * M_PI),
+                                 bound);
+        }
+    }
+    return TF_OK;
+}
+
+/* One pass of compute(), the sparse solve repivoted or not; *uncertain
+ * is set when the certificate (not the evaluation) failed. */
+static int compute_pass(tf_response *r, double omega, tf_response_kind kind, double complex *v,
+                        double complex *dv, cert_mode mode, size_t ck, int repivot, int *uncertain,
+                        char *err)
 {
     const double complex *h = NULL;
     double complex hf, dhf = 0.0;
@@ -430,7 +523,8 @@ static int compute(tf_response *r, double omega, tf_response_kind kind, double c
                              "the force mass '%s' has no link to another mass: the body's "
                              "apparent mass is identically 0",
                              r->force_name);
-    if ((rc = displacements(r, omega, dv != NULL, &h, &dhf, err)) != TF_OK)
+    if ((rc = displacements(r, omega, dv != NULL, mode != CERT_NONE, repivot, &h, &dhf, err)) !=
+        TF_OK)
         return rc;
     hf = h[0];
     if (hf == 0.0)
@@ -449,22 +543,43 @@ static int compute(tf_response *r, double omega, tf_response_kind kind, double c
                                  "the %s is not finite at %.17g Hz (a zero of the "
                                  "driving-point response of '%s')",
                                  kind_names[kind], omega / (2.0 * M_PI), r->force_name);
+    if (r->sp != NULL && mode != CERT_NONE)
+        return certify(r, omega, kind, v, mode, ck, uncertain, err);
     return TF_OK;
+}
+
+/* Evaluates kind at w into v and, when dv is not NULL, dR/dw into dv: the
+ * responses H_i (and H_i' = -j G_i) of every reached mass come from one
+ * Hessenberg or sparse solve, the functions from the formulas of
+ * response.h; mode says which values a sparse solve certifies.  A
+ * certificate that fails in the kept pivot order gets a second solve with
+ * pivots chosen afresh, as tf_sparse_eval gives its own. */
+static int compute(tf_response *r, double omega, tf_response_kind kind, double complex *v,
+                   double complex *dv, cert_mode mode, size_t ck, char *err)
+{
+    int uncertain = 0;
+    int rc = compute_pass(r, omega, kind, v, dv, mode, ck, 0, &uncertain, err);
+
+    if (rc == TF_ENUMERIC && uncertain)
+        rc = compute_pass(r, omega, kind, v, dv, mode, ck, 1, &uncertain, err);
+    return rc;
 }
 
 int tf_response_eval(tf_response *r, double omega, tf_response_kind kind, double complex *v,
                      char *err)
 {
-    return compute(r, omega, kind, v, NULL, err);
+    return compute(r, omega, kind, v, NULL, CERT_ALL, 0, err);
 }
 
 int tf_response_eval_deriv(tf_response *r, double omega, tf_response_kind kind, double complex *v,
                            double complex *dv, char *err)
 {
-    return compute(r, omega, kind, v, dv, err);
+    return compute(r, omega, kind, v, dv, CERT_ALL, 0, err);
 }
 
-int tf_response_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err)
+/* tf_response_gain, its value certified by mode (CERT_ONE or CERT_NONE). */
+static int gain(void *ctx, size_t k, double omega, double *db, double *slope, cert_mode mode,
+                char *err)
 {
     tf_response_gain_ctx *g = ctx;
     tf_response *r = g->r;
@@ -474,7 +589,7 @@ int tf_response_gain(void *ctx, size_t k, double omega, double *db, double *slop
     if (k >= tf_response_count(r, g->kind))
         return tf_status_set(err, TF_EINPUT, "response function %zu out of range", k);
     /* slope NULL: the gain alone, by the plain solve (half the work). */
-    if ((rc = compute(r, omega, g->kind, v, slope ? dv : NULL, err)) != TF_OK)
+    if ((rc = compute(r, omega, g->kind, v, slope ? dv : NULL, mode, k, err)) != TF_OK)
         return rc;
     if (v[k] == 0.0)
         return tf_status_set(err, TF_ENUMERIC, "the %s is exactly 0 at %.17g Hz",
@@ -483,6 +598,11 @@ int tf_response_gain(void *ctx, size_t k, double omega, double *db, double *slop
     if (slope)
         *slope = omega * creal(dv[k] / v[k]);
     return TF_OK;
+}
+
+int tf_response_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err)
+{
+    return gain(ctx, k, omega, db, slope, CERT_ONE, err);
 }
 
 const char *tf_response_name(tf_response_kind kind)
@@ -644,7 +764,9 @@ static tf_response_col *value_cols(const tf_model *m, const size_t *target, size
 /* A tf_gain_fn that serves the gain at the search grid's own points from a
  * table filled by one solve per point for every column at once (the peak
  * search of each column samples the same grid), and computes anything
- * else (slopes, points between) as tf_response_gain does. */
+ * else (slopes, points between) as tf_response_gain does, but without a
+ * certificate: the search only compares gains and slopes' signs, and
+ * all_peaks certifies each peak it keeps. */
 typedef struct {
     tf_response_gain_ctx g;
     const double *w; /* nw grid points, increasing */
@@ -671,20 +793,66 @@ static int cached_gain_fn(void *ctx, size_t k, double omega, double *db, double 
             return TF_OK;
         }
     }
-    return tf_response_gain((void *)&c->g, k, omega, db, slope, err);
+    return gain((void *)&c->g, k, omega, db, slope, CERT_NONE, err);
 }
 
-/* The peaks of every value column (see tf_response_peaks), found before a
- * table is begun so that a failure writes nothing.  pk[c] are new
- * (free()), np[c] long.  With why, a column without finite peaks (an
- * undamped zero of the driving point) gets its message there instead of
- * failing the call. */
-static int all_peaks(tf_response *r, const tf_response_col *vc, size_t nval, const double *w,
-                     size_t nw, tf_peak **pk, size_t *np, char (*why)[TF_ERRLEN], char *err)
+/*
+ * Certifies each peak pk[0..*np) of column vc (its value's sparse
+ * solve, certify()) and keeps its certified value in val[q] and gain in
+ * pk[q].mag_db; a peak the solve cannot guarantee is left out, with a note
+ * in why (the count and the first one's reason).
+ */
+static int keep_certified(tf_response *r, const tf_response_col *vc, tf_peak *pk, size_t *np,
+                          double complex *val, double complex *tmp, char *why, char *err)
 {
+    size_t q, kept = 0, dropped = 0;
+    double drop_hz = 0.0;
+    char first[TF_ERRLEN] = "";
+    int rc;
+
+    for (q = 0; q < *np; q++) {
+        rc = compute(r, pk[q].omega, vc->kind, tmp, NULL, CERT_ONE, vc->k, err);
+        if (rc == TF_OK && tmp[vc->k] == 0.0)
+            rc = tf_status_set(err, TF_ENUMERIC, "the %s is exactly 0 at %.17g Hz",
+                               kind_names[vc->kind], pk[q].omega / (2.0 * M_PI));
+        if (rc == TF_ENUMERIC) {
+            if (dropped++ == 0) {
+                drop_hz = pk[q].omega / (2.0 * M_PI);
+                memcpy(first, err, sizeof first);
+            }
+            continue;
+        }
+        if (rc != TF_OK)
+            return rc;
+        pk[kept].omega = pk[q].omega;
+        pk[kept].mag_db = 20.0 * log10(cabs(tmp[vc->k]));
+        val[kept++] = tmp[vc->k];
+    }
+    *np = kept;
+    if (dropped > 0)
+        tf_status_set(why, TF_ENUMERIC, "%zu peak%s left out, the first near %.6g Hz: %s", dropped,
+                      dropped > 1 ? "s" : "", drop_hz, first);
+    return TF_OK;
+}
+
+/*
+ * The peaks of every value column of s (see tf_response_peaks), found
+ * before a table is begun so that a failure writes nothing: s->peak[c]
+ * (new, free()), s->npeak[c] long, with their certified values
+ * s->peak_val[c].  The search itself compares uncertified gains; every
+ * peak it finds is then certified (keep_certified), so a sparse solve
+ * costs one certificate a peak, not one for every reached mass at every
+ * search frequency.  With tolerant, a column without finite peaks (an
+ * undamped zero of the driving point) gets its message in s->why[c]
+ * instead of failing the call.
+ */
+static int all_peaks(tf_response *r, tf_response_set *s, int tolerant, char *err)
+{
+    const tf_response_col *vc = s->col;
+    const double *w = s->w;
+    size_t nval = s->nval, nw = s->nf, nwd = 0, c, i, kk;
     double *wd = NULL, *db = NULL;
     double complex *tmp = NULL;
-    size_t nwd = 0, c, i, kk;
     int rc;
 
     if ((rc = search_grid(r, w, nw, &wd, &nwd, err)) != TF_OK)
@@ -697,7 +865,7 @@ static int all_peaks(tf_response *r, const tf_response_col *vc, size_t nval, con
     }
     for (i = 0; i < nwd; i++)
         for (c = 0; c < nval; c += tf_response_count(r, vc[c].kind)) {
-            if ((rc = compute(r, wd[i], vc[c].kind, tmp, NULL, err)) != TF_OK)
+            if ((rc = compute(r, wd[i], vc[c].kind, tmp, NULL, CERT_NONE, 0, err)) != TF_OK)
                 goto done;
             for (kk = 0; kk < tf_response_count(r, vc[c].kind); kk++) {
                 if (tmp[kk] == 0.0) {
@@ -718,13 +886,23 @@ static int all_peaks(tf_response *r, const tf_response_col *vc, size_t nval, con
         cg.db = db + c * nwd;
         rc = nw > 0 ? undamped_zero(r, vc[c].kind, w[0], w[nw - 1], err) : TF_OK;
         if (rc == TF_OK)
-            rc = tf_peaks_find(cached_gain_fn, &cg, vc[c].k, wd, nwd, &pk[c], &np[c], err);
-        if (rc == TF_ENUMERIC && why != NULL) {
-            memcpy(why[c], err, TF_ERRLEN);
+            rc = tf_peaks_find(cached_gain_fn, &cg, vc[c].k, wd, nwd, &s->peak[c], &s->npeak[c],
+                               err);
+        if (rc == TF_ENUMERIC && tolerant) {
+            memcpy(s->why[c], err, TF_ERRLEN);
             rc = TF_OK;
             continue;
         }
         if (rc != TF_OK)
+            goto done;
+        if (s->npeak[c] == 0)
+            continue;
+        if ((s->peak_val[c] = malloc(s->npeak[c] * sizeof *s->peak_val[c])) == NULL) {
+            rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+            goto done;
+        }
+        if ((rc = keep_certified(r, &vc[c], s->peak[c], &s->npeak[c], s->peak_val[c], tmp,
+                                 s->why[c], err)) != TF_OK)
             goto done;
     }
 done:
@@ -818,30 +996,6 @@ done:
     return rc;
 }
 
-/* The value of every column at each of its peaks. */
-static int set_peak_values(tf_response *r, tf_response_set *s, char *err)
-{
-    double complex *tmp = malloc((r->nt > 1 ? r->nt : 1) * sizeof *tmp);
-    size_t c, q;
-    int rc = TF_OK;
-
-    if (tmp == NULL)
-        return tf_status_set(err, TF_ENOMEM, "out of memory");
-    for (c = 0; c < s->nval && rc == TF_OK; c++) {
-        if (s->npeak[c] == 0)
-            continue;
-        if ((s->peak_val[c] = malloc(s->npeak[c] * sizeof *s->peak_val[c])) == NULL) {
-            rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-            break;
-        }
-        for (q = 0; q < s->npeak[c] && rc == TF_OK; q++)
-            if ((rc = tf_response_eval(r, s->peak[c][q].omega, s->col[c].kind, tmp, err)) == TF_OK)
-                s->peak_val[c][q] = tmp[s->col[c].k];
-    }
-    free(tmp);
-    return rc;
-}
-
 int tf_response_tabulate(const tf_model *m, const size_t *target, size_t nt,
                          const tf_response_kind *kind, size_t nkind, const tf_grid *g, int values,
                          tf_response_set **out, char *err)
@@ -860,10 +1014,9 @@ int tf_response_tabulate(const tf_model *m, const size_t *target, size_t nt,
         /* A single frequency is a table, but no peak search; a column
          * without a finite peak says why instead of failing. */
         if ((rc = set_values(r, s, err)) == TF_OK && s->nf >= 2)
-            rc = all_peaks(r, s->col, s->nval, s->w, s->nf, s->peak, s->npeak, s->why, err);
-    } else if ((rc = all_peaks(r, s->col, s->nval, s->w, s->nf, s->peak, s->npeak, NULL, err)) ==
-               TF_OK) {
-        rc = set_peak_values(r, s, err);
+            rc = all_peaks(r, s, 1, err);
+    } else {
+        rc = all_peaks(r, s, 0, err);
     }
 done:
     tf_response_free(r);

@@ -43,7 +43,6 @@ typedef SuiteSparse_long sidx; /* KLU's 64-bit index (klu_zl_*): see sparse.h */
 #define TF_SPARSE_SETTLED    (32.0 * DBL_EPSILON)
 #define TF_SPARSE_CONTRACT   0.5
 #define TF_SPARSE_REFINE_MAX 10
-#define TF_SPARSE_ACCEPT     1e-8
 
 /*
  * klu_refactor keeps the pivot order of the last klu_factor, chosen for
@@ -76,6 +75,7 @@ struct tf_sparse {
     klu_l_symbolic *sym;       /* of the renumbered matrix, natural order */
     klu_l_numeric *num;        /* the latest factors */
     double growth0;            /* reciprocal pivot growth of the latest klu_zl_factor */
+    double x_omega;            /* the frequency x solves at (0: none) */
     int fresh;                 /* num was factored with pivoting at this frequency */
     tf_sparse_info info;
 };
@@ -602,14 +602,35 @@ static void outputs(const tf_sparse *w, double complex *h)
 }
 
 /*
- * Solves with the current factors, refines and certifies (see
- * TF_SPARSE_ACCEPT).  Returns TF_OK when every output's error bound is at
- * most TF_SPARSE_ACCEPT relative; otherwise TF_ENUMERIC, with the output
- * of the largest bound in *worst and that bound in *bound.  TF_ELAPACK
- * when klu_zl_solve itself fails.
+ * The error bound of the functional y' x of the solution, relative to
+ * |val| (val = the functional's value): y = A^-1 e holds the solved weights
+ * (n (re, im) pairs), d the residual and u its rounding (residual(w, omega,
+ * w->u)); see TF_SPARSE_ACCEPT.
  */
-static int solve(tf_sparse *w, double omega, double complex *h, size_t *worst, double *bound,
-                 char *err)
+static double functional_bound(const tf_sparse *w, const double *y, double complex val)
+{
+    const double *r = w->d;
+    double er = 0.0, ei = 0.0, e = 0.0, a = cabs(val);
+    size_t i;
+
+    for (i = 0; i < w->n; i++) {
+        er += y[2 * i] * r[2 * i] - y[2 * i + 1] * r[2 * i + 1];
+        ei += y[2 * i] * r[2 * i + 1] + y[2 * i + 1] * r[2 * i];
+        e += (fabs(y[2 * i]) + fabs(y[2 * i + 1])) * w->u[i];
+    }
+    return (hypot(er, ei) + e) / (a > DBL_MIN ? a : DBL_MIN);
+}
+
+/*
+ * Solves with the current factors and refines; with certify, certifies
+ * every output too (see TF_SPARSE_ACCEPT).  Returns TF_OK when every
+ * output's error bound is at most TF_SPARSE_ACCEPT relative (or without
+ * certify); otherwise TF_ENUMERIC, with the output of the largest bound in
+ * *worst and that bound in *bound.  TF_ELAPACK when klu_zl_solve itself
+ * fails.
+ */
+static int solve(tf_sparse *w, double omega, int certify, double complex *h, size_t *worst,
+                 double *bound, char *err)
 {
     klu_l_common *cm = &w->common;
     const size_t n = w->n, p = w->p;
@@ -644,6 +665,10 @@ static int solve(tf_sparse *w, double omega, double complex *h, size_t *worst, d
             break; /* settled, or at the noise floor (or diverging) */
         prev = big;
     }
+    *worst = 0;
+    *bound = 0.0;
+    if (!certify)
+        return TF_OK;
     /* The certificate: |y_k|' u for each output. */
     residual(w, omega, w->u);
     memset(w->y, 0, 2 * n * p * sizeof *w->y);
@@ -651,18 +676,9 @@ static int solve(tf_sparse *w, double omega, double complex *h, size_t *worst, d
         w->y[2 * (k * n + w->output[k])] = 1.0;
     if (!klu_zl_solve(w->sym, w->num, (sidx)n, (sidx)p, w->y, cm))
         return tf_status_set(err, TF_ELAPACK, "klu_zl_solve failed (status %d)", (int)cm->status);
-    *worst = 0;
-    *bound = 0.0;
     for (k = 0; k < p; k++) {
-        const double *yk = w->y + 2 * k * n, *r = w->d;
-        double er = 0.0, ei = 0.0, e = 0.0, hk = cabs(h[k]), rel;
+        double rel = functional_bound(w, w->y + 2 * k * n, h[k]);
 
-        for (i = 0; i < n; i++) {
-            er += yk[2 * i] * r[2 * i] - yk[2 * i + 1] * r[2 * i + 1];
-            ei += yk[2 * i] * r[2 * i + 1] + yk[2 * i + 1] * r[2 * i];
-            e += (fabs(yk[2 * i]) + fabs(yk[2 * i + 1])) * w->u[i];
-        }
-        rel = (hypot(er, ei) + e) / (hk > DBL_MIN ? hk : DBL_MIN);
         if (!(rel <= *bound)) { /* NaN counts as the largest */
             *bound = rel;
             *worst = k;
@@ -675,7 +691,13 @@ static int solve(tf_sparse *w, double omega, double complex *h, size_t *worst, d
     return TF_OK;
 }
 
-int tf_sparse_eval(tf_sparse *w, double omega, double complex *h, char *err)
+/* How eval() answers: with the certificate, and/or factored afresh with
+ * pivoting rather than in the kept pivot order. */
+#define EVAL_CERTIFY 1
+#define EVAL_PIVOT   2
+
+/* tf_sparse_eval, certified or not (how: EVAL_* flags). */
+static int eval(tf_sparse *w, double omega, int how, double complex *h, char *err)
 {
     size_t worst = 0;
     double bound = 0.0;
@@ -688,16 +710,19 @@ int tf_sparse_eval(tf_sparse *w, double omega, double complex *h, char *err)
                              "frequency %g rad/s is too high: w^2 m or w c overflows a double",
                              omega);
     w->info.evals++;
+    w->x_omega = 0.0;
     fill(w, omega);
-    if ((rc = factor(w, omega, 1, err)) != TF_OK)
+    if ((rc = factor(w, omega, !(how & EVAL_PIVOT), err)) != TF_OK)
         return rc;
-    rc = solve(w, omega, h, &worst, &bound, err);
+    rc = solve(w, omega, how & EVAL_CERTIFY, h, &worst, &bound, err);
     if (rc == TF_ENUMERIC && !w->fresh) {
         /* The kept pivot order may be what failed: pivot afresh, once. */
         if ((rc = factor(w, omega, 0, err)) != TF_OK)
             return rc;
-        rc = solve(w, omega, h, &worst, &bound, err);
+        rc = solve(w, omega, how & EVAL_CERTIFY, h, &worst, &bound, err);
     }
+    if (rc == TF_OK)
+        w->x_omega = omega;
     if (rc == TF_ENUMERIC)
         return tf_status_set(err, TF_ENUMERIC,
                              "frequency %.17g rad/s (%.17g Hz): the sparse solve cannot guarantee "
@@ -705,6 +730,11 @@ int tf_sparse_eval(tf_sparse *w, double omega, double complex *h, char *err)
                              omega, omega / (2.0 * M_PI), w->oname[worst], bound,
                              w->n_floating ? FLOATING_HINT : "");
     return rc;
+}
+
+int tf_sparse_eval(tf_sparse *w, double omega, double complex *h, char *err)
+{
+    return eval(w, omega, EVAL_CERTIFY, h, err);
 }
 
 int tf_sparse_sweep(tf_sparse *w, const double *omega, size_t nf, double complex *h, char *err)
@@ -752,8 +782,9 @@ static int solve_deriv(tf_sparse *w, char *err)
     return TF_OK;
 }
 
-int tf_sparse_eval_deriv(tf_sparse *w, double omega, double complex *h, double complex *dh,
-                         char *err)
+/* tf_sparse_eval_deriv, certified or not (how: EVAL_* flags). */
+static int eval_deriv(tf_sparse *w, double omega, int how, double complex *h, double complex *dh,
+                      char *err)
 {
     const size_t n = w->n;
     size_t i, k;
@@ -767,7 +798,7 @@ int tf_sparse_eval_deriv(tf_sparse *w, double omega, double complex *h, double c
             return tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass sparse workspace",
                                  n);
     }
-    if ((rc = tf_sparse_eval(w, omega, h, err)) != TF_OK)
+    if ((rc = eval(w, omega, how, h, err)) != TF_OK)
         return rc;
     /* A(w) z = f with A = K - w^2 M + jw B gives A dz/dw = -A'(w) z =
      * (2 w M - j B) z: one more solve with the factors that gave z. */
@@ -787,6 +818,49 @@ int tf_sparse_eval_deriv(tf_sparse *w, double omega, double complex *h, double c
         return rc;
     for (k = 0; k < w->p; k++)
         dh[k] = CMPLX(w->dz[2 * w->output[k]], w->dz[2 * w->output[k] + 1]);
+    return TF_OK;
+}
+
+int tf_sparse_eval_deriv(tf_sparse *w, double omega, double complex *h, double complex *dh,
+                         char *err)
+{
+    return eval_deriv(w, omega, EVAL_CERTIFY, h, dh, err);
+}
+
+int tf_sparse_eval_uncertified(tf_sparse *w, double omega, int repivot, double complex *h,
+                               double complex *dh, char *err)
+{
+    int how = repivot ? EVAL_PIVOT : 0;
+
+    return dh != NULL ? eval_deriv(w, omega, how, h, dh, err) : eval(w, omega, how, h, err);
+}
+
+int tf_sparse_certify(tf_sparse *w, double omega, const double complex *wt, double complex *val,
+                      double *bound, char *err)
+{
+    klu_l_common *cm = &w->common;
+    double complex v = 0.0;
+    size_t k;
+
+    if (w->x_omega == 0.0 || omega != w->x_omega)
+        return tf_status_set(err, TF_EINPUT,
+                             "no solution at %.17g rad/s to certify (the latest is at %.17g)",
+                             omega, w->x_omega);
+    /* y = A^-1 sum_k wt_k e_(output k) gives the functional's error
+     * y' r, as the responses' certificate gives theirs. */
+    memset(w->y, 0, 2 * w->n * sizeof *w->y);
+    for (k = 0; k < w->p; k++) {
+        size_t i = w->output[k];
+
+        w->y[2 * i] += creal(wt[k]);
+        w->y[2 * i + 1] += cimag(wt[k]);
+        v += wt[k] * CMPLX(w->x[2 * i], w->x[2 * i + 1]);
+    }
+    if (!klu_zl_solve(w->sym, w->num, (sidx)w->n, 1, w->y, cm))
+        return tf_status_set(err, TF_ELAPACK, "klu_zl_solve failed (status %d)", (int)cm->status);
+    residual(w, omega, w->u);
+    *val = v;
+    *bound = functional_bound(w, w->y, v);
     return TF_OK;
 }
 

@@ -176,7 +176,9 @@ int tf_responsereport_peaks(FILE *fp, tf_format fmt, const tf_model *m, const tf
                   "the zeros of the driving-point response, refined to a root of d|value|/dw",
                   g->fmin_hz, g->fmax_hz, g->points);
     for (c = 0; c < s->nval; c++)
-        if (s->npeak[c] == 0)
+        if (s->why[c][0] != '\0')
+            tf_table_note(t, "%s: %s", s->col[c].stem, s->why[c]);
+        else if (s->npeak[c] == 0)
             tf_table_note(t, "%s: no peak in range", s->col[c].stem);
     for (c = 0; c < s->nval && rc == TF_OK; c++)
         for (q = 0; q < s->npeak[c] && rc == TF_OK; q++) {
