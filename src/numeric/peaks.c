@@ -67,11 +67,34 @@ void tf_peaks_ss_free(tf_peaks_ss *g)
     free(g);
 }
 
+/*
+ * The gain of a displacement response h (m/N) for quantity q at omega
+ * into *db and, unless slope is NULL, the slope from its derivative
+ * dhdw = dh/dw: d ln|H| / d ln w = w Re(conj(h) dh/dw) / |h|^2, plus
+ * 0, 1 or 2 for the quantity's factor jw.  The dense and the sparse gain
+ * share it.
+ */
+static int gain_of(double complex h, double complex dhdw, double omega, tf_quantity q, double *db,
+                   double *slope, char *err)
+{
+    double complex hq = tf_freqresp_quantity(h, omega, q);
+    double m = q == TF_ACC ? 2.0 : q == TF_VEL ? 1.0 : 0.0;
+    double a2 = creal(h) * creal(h) + cimag(h) * cimag(h);
+
+    if (hq == 0.0 || !(a2 > 0.0) || !isfinite(a2))
+        return tf_status_set(err, TF_ENUMERIC,
+                             "the response is exactly 0 at %.17g rad/s (a transmission zero on "
+                             "the frequency axis): its gain in dB is -infinity",
+                             omega);
+    *db = tf_freqresp_db(hq);
+    if (slope != NULL)
+        *slope = m + omega * creal(conj(h) * dhdw) / a2;
+    return TF_OK;
+}
+
 int tf_peaks_ss_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err)
 {
     tf_peaks_ss *g = ctx;
-    double complex h, hq;
-    double m = g->q == TF_ACC ? 2.0 : g->q == TF_VEL ? 1.0 : 0.0, a2;
     int rc;
 
     if (omega != g->last_w) {
@@ -87,20 +110,9 @@ int tf_peaks_ss_gain(void *ctx, size_t k, double omega, double *db, double *slop
             return rc;
         g->last_wd = omega;
     }
-    h = g->h[k];
-    hq = tf_freqresp_quantity(h, omega, g->q);
-    a2 = creal(h) * creal(h) + cimag(h) * cimag(h);
-    if (hq == 0.0 || !(a2 > 0.0) || !isfinite(a2))
-        return tf_status_set(err, TF_ENUMERIC,
-                             "the response is exactly 0 at %.17g rad/s (a transmission zero on "
-                             "the frequency axis): its gain in dB is -infinity",
-                             omega);
-    *db = tf_freqresp_db(hq);
-    /* d ln|H| / d ln w = w Re(conj(H) dH/dw) / |H|^2 with dH/dw = -j D,
-     * D = c (jwI - A)^-2 b; the quantity adds m = 0, 1 or 2. */
-    if (slope != NULL)
-        *slope = m + omega * cimag(conj(h) * g->d[k]) / a2;
-    return TF_OK;
+    /* dH/dw = -j D with D = c (jwI - A)^-2 b. */
+    return gain_of(g->h[k], slope != NULL ? CMPLX(cimag(g->d[k]), -creal(g->d[k])) : 0.0, omega,
+                   g->q, db, slope, err);
 }
 
 struct tf_peaks_sparse {
@@ -149,8 +161,6 @@ void tf_peaks_sparse_free(tf_peaks_sparse *g)
 int tf_peaks_sparse_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err)
 {
     tf_peaks_sparse *g = ctx;
-    double m = g->q == TF_ACC ? 2.0 : g->q == TF_VEL ? 1.0 : 0.0, a2;
-    double complex h, hq;
     int rc;
 
     if (slope != NULL && omega != g->last_wd) {
@@ -164,19 +174,7 @@ int tf_peaks_sparse_gain(void *ctx, size_t k, double omega, double *db, double *
             return rc;
         g->last_w = omega;
     }
-    h = g->h[k];
-    hq = tf_freqresp_quantity(h, omega, g->q);
-    a2 = creal(h) * creal(h) + cimag(h) * cimag(h);
-    if (hq == 0.0 || !(a2 > 0.0) || !isfinite(a2))
-        return tf_status_set(err, TF_ENUMERIC,
-                             "the response is exactly 0 at %.17g rad/s (a transmission zero on "
-                             "the frequency axis): its gain in dB is -infinity",
-                             omega);
-    *db = tf_freqresp_db(hq);
-    /* d ln|H| / d ln w = w Re(conj(H) dH/dw) / |H|^2; the quantity adds m. */
-    if (slope != NULL)
-        *slope = m + omega * creal(conj(h) * g->dh[k]) / a2;
-    return TF_OK;
+    return gain_of(g->h[k], slope != NULL ? g->dh[k] : 0.0, omega, g->q, db, slope, err);
 }
 
 typedef struct {
@@ -601,32 +599,45 @@ int tf_peaks_range(const tf_zpk *z, double fmin_hz, double fmax_hz, double *wmin
     return TF_OK;
 }
 
-int tf_peaks_grid(const tf_zpk *z, double wmin, double wmax, size_t npts, double **w, size_t *nw,
-                  char *err)
+/* npts log-spaced frequencies from wmin to wmax with detail around the
+ * roots root[0..nr) (tf_peaks_grid_detail): the grid of the dense and the
+ * sparse search alike.  *w is new, *nw long. */
+static int detail_grid(const double complex *root, size_t nr, double wmin, double wmax, size_t npts,
+                       double **w, size_t *nw, char *err)
 {
-    double *core = NULL;
-    double complex *roots = NULL;
-    size_t nr = z->n, k, i;
+    double *core;
     int rc;
 
     *w = NULL;
     *nw = 0;
     if (npts < 2)
         return tf_status_set(err, TF_EINPUT,
-                             "a peak search or a figure needs at least 2 "
-                             "frequencies, got %zu",
+                             "a peak search or a figure needs at least 2 frequencies, got %zu",
                              npts);
     if (npts > TF_MAX_POINTS)
         return tf_status_set(err, TF_EINPUT, "a peak search grid has at most %u frequencies",
                              (unsigned)TF_MAX_POINTS);
+    if ((core = malloc(npts * sizeof *core)) == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", npts);
+    if ((rc = tf_freqresp_grid(wmin, wmax, npts, core, err)) == TF_OK)
+        rc = tf_peaks_grid_detail(root, nr, core, npts, w, nw, err);
+    free(core);
+    return rc;
+}
+
+int tf_peaks_grid(const tf_zpk *z, double wmin, double wmax, size_t npts, double **w, size_t *nw,
+                  char *err)
+{
+    double complex *roots = NULL;
+    size_t nr = z->n, k, i;
+    int rc;
+
+    *w = NULL;
+    *nw = 0;
     for (k = 0; k < z->p; k++)
         nr += z->n_zero[k];
-    core = malloc(npts * sizeof *core);
-    roots = malloc((nr ? nr : 1) * sizeof *roots);
-    if (core == NULL || roots == NULL) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", npts);
-        goto done;
-    }
+    if ((roots = malloc((nr ? nr : 1) * sizeof *roots)) == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", npts);
     /* Lightly damped zeros matter as much as poles: a maximum between two
      * sharp antiresonances is a peak too, and the notches' depth is drawn. */
     memcpy(roots, z->pole, z->n * sizeof *roots);
@@ -634,10 +645,7 @@ int tf_peaks_grid(const tf_zpk *z, double wmin, double wmax, size_t npts, double
     for (k = 0; k < z->p; k++)
         for (i = 0; i < z->n_zero[k]; i++)
             roots[nr++] = z->zero[k * z->n + i];
-    if ((rc = tf_freqresp_grid(wmin, wmax, npts, core, err)) == TF_OK)
-        rc = tf_peaks_grid_detail(roots, nr, core, npts, w, nw, err);
-done:
-    free(core);
+    rc = detail_grid(roots, nr, wmin, wmax, npts, w, nw, err);
     free(roots);
     return rc;
 }
@@ -842,7 +850,7 @@ int tf_peaks_search(const tf_ss *ss, const tf_zpk *z, tf_quantity q, const tf_gr
 static int pole_grid(tf_peaks_set *s, const double complex *pole, size_t n, const tf_grid *g,
                      char *err)
 {
-    double alo = 0.0, ahi = 0.0, *core = NULL;
+    double alo = 0.0, ahi = 0.0;
     int rc = TF_OK;
 
     if (!(g->fmin_hz > 0.0) || !(g->fmax_hz > 0.0))
@@ -853,19 +861,7 @@ static int pole_grid(tf_peaks_set *s, const double complex *pole, size_t n, cons
     if (!(s->wmax > s->wmin))
         return tf_status_set(err, TF_EINPUT, "the frequency range %.6g to %.6g Hz is empty",
                              s->wmin / (2.0 * M_PI), s->wmax / (2.0 * M_PI));
-    if (g->points < 2)
-        return tf_status_set(err, TF_EINPUT,
-                             "a peak search or a figure needs at least 2 frequencies, got %zu",
-                             g->points);
-    if (g->points > TF_MAX_POINTS)
-        return tf_status_set(err, TF_EINPUT, "a peak search grid has at most %u frequencies",
-                             (unsigned)TF_MAX_POINTS);
-    if ((core = malloc(g->points * sizeof *core)) == NULL)
-        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", g->points);
-    if ((rc = tf_freqresp_grid(s->wmin, s->wmax, g->points, core, err)) == TF_OK)
-        rc = tf_peaks_grid_detail(pole, n, core, g->points, &s->w, &s->nw, err);
-    free(core);
-    return rc;
+    return detail_grid(pole, n, s->wmin, s->wmax, g->points, &s->w, &s->nw, err);
 }
 
 int tf_peaks_search_sparse(const tf_model *m, const size_t *out, size_t p, const tf_ss *ss,
