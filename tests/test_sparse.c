@@ -605,7 +605,8 @@ static void test_undamped_pole(void **state)
 
 /*
  * tf_sparse_certify on a damped two-mass chain against its 2 x 2 inverse
- * in long double: a weighted sum of the outputs, its bound small; a sum
+ * in long double: one unrefined solve (TF_SPARSE_UNREFINED) close to it,
+ * a weighted sum of the refined outputs, its bound small; a sum
  * whose terms cancel to rounding is refused by its bound (bounded as the
  * sum, not term by term); beside an undamped pole the uncertified solve
  * answers but the certificate does not vouch for it; and a certificate
@@ -633,6 +634,11 @@ static void test_certify(void **state)
         long double complex z11 = k1 + I * lw * c1 + y2 - lw * lw * m1, z22 = y2 - lw * lw * m2;
         long double complex det = z11 * z22 - y2 * y2, want = (wt[0] * z22 + wt[1] * y2) / det;
 
+        /* One unrefined solve: backward stable, close already. */
+        assert_int_equal(tf_sparse_eval_uncertified(w, om, TF_SPARSE_UNREFINED, h, NULL, err),
+                         TF_OK);
+        assert_crel(h[0], (double complex)(z22 / det), 1e-12);
+        assert_crel(h[1], (double complex)(y2 / det), 1e-12);
         assert_int_equal(tf_sparse_eval_uncertified(w, om, 0, h, NULL, err), TF_OK);
         assert_int_equal(tf_sparse_certify(w, om, wt, &val, &bound, err), TF_OK);
         assert_crel(val, (double complex)want, 1e-13);
@@ -653,7 +659,7 @@ static void test_certify(void **state)
         assert_int_equal(rc, TF_ENUMERIC);
     }
     /* Repivoted, the same answer away from the pole. */
-    assert_int_equal(tf_sparse_eval_uncertified(w, 17.3, 1, h, NULL, err), TF_OK);
+    assert_int_equal(tf_sparse_eval_uncertified(w, 17.3, TF_SPARSE_REPIVOT, h, NULL, err), TF_OK);
     assert_int_equal(tf_sparse_certify(w, 17.3, wt, &val, &bound, err), TF_OK);
     assert_true(bound < 1e-12);
     tf_sparse_free(w);

@@ -103,16 +103,23 @@ int tf_sparse_sweep(tf_sparse *w, const double *omega, size_t nf, double complex
 int tf_sparse_eval_deriv(tf_sparse *w, double omega, double complex *h, double complex *dh,
                          char *err);
 
+/* Flags of tf_sparse_eval_uncertified. */
+#define TF_SPARSE_REPIVOT   1 /* factor afresh with pivoting, not in the kept order */
+#define TF_SPARSE_UNREFINED 2 /* one solve, without the refinement */
+
 /*
  * As tf_sparse_eval (dh NULL) or tf_sparse_eval_deriv, refined alike but
  * not certified: TF_ENUMERIC only at a zero pivot.  The certificate costs
  * one more solve for every output; a search that only compares gains on a
  * grid (peaks.h) uses this and certifies, by tf_sparse_certify, the few
- * answers it keeps.  With repivot, the matrix is factored afresh with
- * pivoting instead of in the kept pivot order: a second chance for an
- * answer whose certificate failed (tf_sparse_eval takes it by itself).
+ * answers it keeps.  flags is 0 or a sum of: TF_SPARSE_REPIVOT, the
+ * matrix factored afresh with pivoting instead of in the kept pivot order
+ * (a second chance for an answer whose certificate failed, which
+ * tf_sparse_eval takes by itself); TF_SPARSE_UNREFINED, the solve alone,
+ * backward stable but without the refinement's componentwise accuracy
+ * (for the gains of a search grid, which only pick where to refine).
  */
-int tf_sparse_eval_uncertified(tf_sparse *w, double omega, int repivot, double complex *h,
+int tf_sparse_eval_uncertified(tf_sparse *w, double omega, int flags, double complex *h,
                                double complex *dh, char *err);
 
 /*

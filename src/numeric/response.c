@@ -36,6 +36,7 @@ struct tf_response {
     double complex *gv, *gdv; /* slopes: values and derivatives for tf_response_gain */
     double complex *wt;       /* with sp: p weights of a certified functional */
     int sp_src;               /* with sp: the cache whose solve sp holds (1 h, 2 h2, 0 none) */
+    int h_rough;              /* with sp: h is of one unrefined solve (TF_SPARSE_UNREFINED) */
     double total;             /* sum of m[0..p) */
     char force_name[TF_NAMELEN];
     /* A motion input: the functions come straight from a drive of the
@@ -53,6 +54,72 @@ static const char *const kind_stems[TF_RESP_KINDS] = {"apparent_mass", "body_app
                                                       "impedance", "transmissibility"};
 static const char *const kind_units[TF_RESP_KINDS] = {"kg", "kg", "N s/m", "1"};
 
+/* The body on a clamped force mass: the force mass removed, its links to
+ * the rest made links to ground (its own links to ground drop out).  A
+ * new model (tf_model_free), NULL without memory or other masses. */
+static tf_model *clamped_body(const tf_model *m)
+{
+    tf_model *h = tf_model_copy(m);
+    size_t i, n = 0, nl = 0, f = m->force;
+
+    if (h == NULL || m->n_mass < 2) {
+        tf_model_free(h);
+        return NULL;
+    }
+    for (i = 0; i < m->n_mass; i++)
+        if (i != f)
+            h->mass[n++] = m->mass[i];
+    h->n_mass = n;
+    for (i = 0; i < m->n_link; i++) {
+        tf_link l = m->link[i];
+
+        if (l.a == f && l.b == TF_GROUND)
+            continue;
+        if (l.a == f || l.b == f) {
+            l.a = l.a == f ? l.b : l.a;
+            l.b = TF_GROUND;
+        }
+        l.a -= l.a > f ? 1 : 0;
+        if (l.b != TF_GROUND)
+            l.b -= l.b > f ? 1 : 0;
+        h->link[nl++] = l;
+    }
+    h->n_link = nl;
+    /* No input of its own: a force on its first mass lets its state
+     * space be built (only A is used). */
+    h->force = 0;
+    h->n_output = 0;
+    return h;
+}
+
+/* For a large model, the zeros of H_f as the poles of the clamped body
+ * (the same numbers: H_f = 0 where the rest of the model, on a held force
+ * mass, resonates), by one eigenvalue problem of 2n - 2 states instead of
+ * the poles and then the zeros' generalized eigenvalue problem, the most
+ * of tf_zpk_build's cost; TF_OK or any failure (the caller falls back). */
+static int clamped_poles(const tf_model *m, tf_response *r)
+{
+    tf_model *h = clamped_body(m);
+    tf_ss *ss = NULL;
+    size_t zero = 0;
+    char err[TF_ERRLEN];
+    int rc = TF_ENOMEM;
+
+    if (h != NULL && (rc = tf_ss_build(h, &zero, 1, &ss, err)) == TF_OK) {
+        if ((r->dz = malloc(ss->n * sizeof *r->dz)) == NULL)
+            rc = TF_ENOMEM;
+        else if ((rc = tf_zpk_poles(ss, r->dz, err)) == TF_OK)
+            r->n_dz = ss->n;
+        if (rc != TF_OK) {
+            free(r->dz);
+            r->dz = NULL;
+        }
+    }
+    tf_ss_free(ss);
+    tf_model_free(h);
+    return rc;
+}
+
 /* The zeros of H_f, where the response functions have their poles (the
  * resonances of the body on a clamped force mass); NULL when they cannot be
  * computed, which only costs the peak search its grid detail. */
@@ -62,6 +129,8 @@ static void driving_point_zeros(const tf_model *m, tf_response *r)
     tf_zpk *z = NULL;
     char err[TF_ERRLEN];
 
+    if (m->n_mass >= TF_PEAKS_SPARSE_MIN && clamped_poles(m, r) == TF_OK)
+        return;
     if (tf_ss_build(m, &m->force, 1, &ss, err) == TF_OK &&
         tf_zpk_build(ss, TF_DISP, &z, err) == TF_OK && z->n_zero[0] > 0 &&
         (r->dz = malloc(z->n_zero[0] * sizeof *r->dz)) != NULL) {
@@ -289,8 +358,10 @@ double tf_response_total_mass(const tf_response *r)
  * when the cache holds another frequency or, with fresh, when the sparse
  * workspace holds another solve (a certificate is of its latest solve).
  * The sparse solve is not certified here (see certify()); repivot solves
- * afresh, with new pivots (tf_sparse_eval_uncertified). */
-static int displacements(tf_response *r, double omega, int deriv, int fresh, int repivot,
+ * afresh, with new pivots, and rough (without deriv) asks for one
+ * unrefined solve (tf_sparse_eval_uncertified), which no other request
+ * takes from the cache. */
+static int displacements(tf_response *r, double omega, int deriv, int fresh, int repivot, int rough,
                          const double complex **h, double complex *dhf, char *err)
 {
     size_t p = r->p;
@@ -324,14 +395,18 @@ static int displacements(tf_response *r, double omega, int deriv, int fresh, int
         *h = r->h2 + p;
         *dhf = CMPLX(cimag(r->h2[0]), -creal(r->h2[0])); /* -j G_f */
     } else {
-        if (omega != r->h_omega || (fresh && r->sp != NULL && r->sp_src != 1)) {
+        if (omega != r->h_omega || (r->h_rough && !rough) ||
+            (fresh && r->sp != NULL && r->sp_src != 1)) {
             r->h_omega = 0.0;
             if (r->sp != NULL) {
+                int flags = (repivot ? TF_SPARSE_REPIVOT : 0) | (rough ? TF_SPARSE_UNREFINED : 0);
+
                 r->sp_src = 0;
-                if ((rc = tf_sparse_eval_uncertified(r->sp, omega, repivot, r->h, NULL, err)) !=
+                if ((rc = tf_sparse_eval_uncertified(r->sp, omega, flags, r->h, NULL, err)) !=
                     TF_OK)
                     return rc;
                 r->sp_src = 1;
+                r->h_rough = rough;
             } else if ((rc = tf_freqresp_eval(r->fr, omega, r->h, err)) != TF_OK) {
                 return rc;
             }
@@ -433,9 +508,11 @@ static int motion_compute(tf_response *r, double omega, tf_response_kind kind, d
     return TF_OK;
 }
 
-/* Which of compute()'s values the sparse solve certifies: none (a search
- * grid's or a root finder's, which only compare), value ck alone, or all. */
-typedef enum { CERT_NONE, CERT_ONE, CERT_ALL } cert_mode;
+/* Which of compute()'s values the sparse solve certifies: none (a root
+ * finder's, which only needs the slope's sign; CERT_GRID: a search grid's,
+ * which only picks where to refine, from one unrefined solve), value ck
+ * alone, or all. */
+typedef enum { CERT_GRID, CERT_NONE, CERT_ONE, CERT_ALL } cert_mode;
 
 /* A certified functional of the latest sparse solve: the output slot q
  * alone (q < p), or with q = p the body's sum S of apparent(). */
@@ -523,8 +600,8 @@ static int compute_pass(tf_response *r, double omega, tf_response_kind kind, dou
                              "the force mass '%s' has no link to another mass: the body's "
                              "apparent mass is identically 0",
                              r->force_name);
-    if ((rc = displacements(r, omega, dv != NULL, mode != CERT_NONE, repivot, &h, &dhf, err)) !=
-        TF_OK)
+    if ((rc = displacements(r, omega, dv != NULL, mode > CERT_NONE, repivot, mode == CERT_GRID, &h,
+                            &dhf, err)) != TF_OK)
         return rc;
     hf = h[0];
     if (hf == 0.0)
@@ -543,7 +620,7 @@ static int compute_pass(tf_response *r, double omega, tf_response_kind kind, dou
                                  "the %s is not finite at %.17g Hz (a zero of the "
                                  "driving-point response of '%s')",
                                  kind_names[kind], omega / (2.0 * M_PI), r->force_name);
-    if (r->sp != NULL && mode != CERT_NONE)
+    if (r->sp != NULL && mode > CERT_NONE)
         return certify(r, omega, kind, v, mode, ck, uncertain, err);
     return TF_OK;
 }
@@ -835,14 +912,42 @@ static int keep_certified(tf_response *r, const tf_response_col *vc, tf_peak *pk
     return TF_OK;
 }
 
+/* The gain of every value column at every search frequency into db
+ * (column c at db + c * nwd), one solve per frequency and kind for all of
+ * its columns; mode CERT_GRID or CERT_NONE. */
+static int grid_table(tf_response *r, const tf_response_set *s, const double *wd, size_t nwd,
+                      cert_mode mode, double *db, double complex *tmp, char *err)
+{
+    const tf_response_col *vc = s->col;
+    size_t i, c, kk;
+    int rc;
+
+    for (i = 0; i < nwd; i++)
+        for (c = 0; c < s->nval; c += tf_response_count(r, vc[c].kind)) {
+            if ((rc = compute(r, wd[i], vc[c].kind, tmp, NULL, mode, 0, err)) != TF_OK)
+                return rc;
+            for (kk = 0; kk < tf_response_count(r, vc[c].kind); kk++) {
+                if (tmp[kk] == 0.0)
+                    return tf_status_set(err, TF_ENUMERIC, "the %s is exactly 0 at %.17g Hz",
+                                         kind_names[vc[c].kind], wd[i] / (2.0 * M_PI));
+                db[(c + kk) * nwd + i] = 20.0 * log10(cabs(tmp[kk]));
+            }
+        }
+    return TF_OK;
+}
+
 /*
  * The peaks of every value column of s (see tf_response_peaks), found
  * before a table is begun so that a failure writes nothing: s->peak[c]
  * (new, free()), s->npeak[c] long, with their certified values
- * s->peak_val[c].  The search itself compares uncertified gains; every
- * peak it finds is then certified (keep_certified), so a sparse solve
- * costs one certificate a peak, not one for every reached mass at every
- * search frequency.  With tolerant, a column without finite peaks (an
+ * s->peak_val[c].  The search itself compares uncertified gains, on the
+ * grid from one unrefined solve; every peak it finds is then certified
+ * (keep_certified), so a sparse solve costs one certificate a peak, not
+ * one for every reached mass at every search frequency.  Should a search
+ * fail on those grid gains (a refined peak below its grid neighbours:
+ * near an ill-conditioned frequency, the unrefined gain can be off by more
+ * than the search allows), the grid is evaluated again, refined, and the
+ * search repeated.  With tolerant, a column without finite peaks (an
  * undamped zero of the driving point) gets its message in s->why[c]
  * instead of failing the call.
  */
@@ -850,10 +955,10 @@ static int all_peaks(tf_response *r, tf_response_set *s, int tolerant, char *err
 {
     const tf_response_col *vc = s->col;
     const double *w = s->w;
-    size_t nval = s->nval, nw = s->nf, nwd = 0, c, i, kk;
+    size_t nval = s->nval, nw = s->nf, nwd = 0, c;
     double *wd = NULL, *db = NULL;
     double complex *tmp = NULL;
-    int rc;
+    int rc, refined = r->sp == NULL;
 
     if ((rc = search_grid(r, w, nw, &wd, &nwd, err)) != TF_OK)
         return rc;
@@ -863,19 +968,13 @@ static int all_peaks(tf_response *r, tf_response_set *s, int tolerant, char *err
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nwd);
         goto done;
     }
-    for (i = 0; i < nwd; i++)
-        for (c = 0; c < nval; c += tf_response_count(r, vc[c].kind)) {
-            if ((rc = compute(r, wd[i], vc[c].kind, tmp, NULL, CERT_NONE, 0, err)) != TF_OK)
-                goto done;
-            for (kk = 0; kk < tf_response_count(r, vc[c].kind); kk++) {
-                if (tmp[kk] == 0.0) {
-                    rc = tf_status_set(err, TF_ENUMERIC, "the %s is exactly 0 at %.17g Hz",
-                                       kind_names[vc[c].kind], wd[i] / (2.0 * M_PI));
-                    goto done;
-                }
-                db[(c + kk) * nwd + i] = 20.0 * log10(cabs(tmp[kk]));
-            }
-        }
+    rc = grid_table(r, s, wd, nwd, CERT_GRID, db, tmp, err);
+    if (rc == TF_ENUMERIC && !refined) {
+        refined = 1;
+        rc = grid_table(r, s, wd, nwd, CERT_NONE, db, tmp, err);
+    }
+    if (rc != TF_OK)
+        goto done;
     for (c = 0; c < nval; c++) {
         cached_gain cg;
 
@@ -885,9 +984,19 @@ static int all_peaks(tf_response *r, tf_response_set *s, int tolerant, char *err
         cg.nw = nwd;
         cg.db = db + c * nwd;
         rc = nw > 0 ? undamped_zero(r, vc[c].kind, w[0], w[nw - 1], err) : TF_OK;
-        if (rc == TF_OK)
+        if (rc == TF_OK) {
             rc = tf_peaks_find(cached_gain_fn, &cg, vc[c].k, wd, nwd, &s->peak[c], &s->npeak[c],
                                err);
+            if (rc == TF_ENUMERIC && !refined) {
+                /* Once: the refined grid for every column, then column c
+                 * again (c - 1 wraps at 0; the loop's c++ undoes it). */
+                refined = 1;
+                if ((rc = grid_table(r, s, wd, nwd, CERT_NONE, db, tmp, err)) != TF_OK)
+                    goto done;
+                c--;
+                continue;
+            }
+        }
         if (rc == TF_ENUMERIC && tolerant) {
             memcpy(s->why[c], err, TF_ERRLEN);
             rc = TF_OK;

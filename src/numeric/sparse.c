@@ -621,15 +621,19 @@ static double functional_bound(const tf_sparse *w, const double *y, double compl
     return (hypot(er, ei) + e) / (a > DBL_MIN ? a : DBL_MIN);
 }
 
+/* How eval() answers: the public TF_SPARSE_REPIVOT and TF_SPARSE_UNREFINED,
+ * and with the certificate. */
+#define EVAL_CERTIFY 4
+
 /*
- * Solves with the current factors and refines; with certify, certifies
- * every output too (see TF_SPARSE_ACCEPT).  Returns TF_OK when every
- * output's error bound is at most TF_SPARSE_ACCEPT relative (or without
- * certify); otherwise TF_ENUMERIC, with the output of the largest bound in
- * *worst and that bound in *bound.  TF_ELAPACK when klu_zl_solve itself
- * fails.
+ * Solves with the current factors and refines (not with
+ * TF_SPARSE_UNREFINED in how); with EVAL_CERTIFY, certifies every output
+ * too (see TF_SPARSE_ACCEPT).  Returns TF_OK when every output's error
+ * bound is at most TF_SPARSE_ACCEPT relative (or without the certificate);
+ * otherwise TF_ENUMERIC, with the output of the largest bound in *worst
+ * and that bound in *bound.  TF_ELAPACK when klu_zl_solve itself fails.
  */
-static int solve(tf_sparse *w, double omega, int certify, double complex *h, size_t *worst,
+static int solve(tf_sparse *w, double omega, int how, double complex *h, size_t *worst,
                  double *bound, char *err)
 {
     klu_l_common *cm = &w->common;
@@ -642,7 +646,7 @@ static int solve(tf_sparse *w, double omega, int certify, double complex *h, siz
     if (!klu_zl_solve(w->sym, w->num, (sidx)n, 1, w->x, cm))
         return tf_status_set(err, TF_ELAPACK, "klu_zl_solve failed (status %d)", (int)cm->status);
     outputs(w, h);
-    for (it = 0; it < TF_SPARSE_REFINE_MAX; it++) {
+    for (it = 0; it < TF_SPARSE_REFINE_MAX && !(how & TF_SPARSE_UNREFINED); it++) {
         residual(w, omega, NULL);
         if (!klu_zl_solve(w->sym, w->num, (sidx)n, 1, w->d, cm))
             return tf_status_set(err, TF_ELAPACK, "klu_zl_solve failed (status %d)",
@@ -667,7 +671,7 @@ static int solve(tf_sparse *w, double omega, int certify, double complex *h, siz
     }
     *worst = 0;
     *bound = 0.0;
-    if (!certify)
+    if (!(how & EVAL_CERTIFY))
         return TF_OK;
     /* The certificate: |y_k|' u for each output. */
     residual(w, omega, w->u);
@@ -691,11 +695,6 @@ static int solve(tf_sparse *w, double omega, int certify, double complex *h, siz
     return TF_OK;
 }
 
-/* How eval() answers: with the certificate, and/or factored afresh with
- * pivoting rather than in the kept pivot order. */
-#define EVAL_CERTIFY 1
-#define EVAL_PIVOT   2
-
 /* tf_sparse_eval, certified or not (how: EVAL_* flags). */
 static int eval(tf_sparse *w, double omega, int how, double complex *h, char *err)
 {
@@ -712,14 +711,14 @@ static int eval(tf_sparse *w, double omega, int how, double complex *h, char *er
     w->info.evals++;
     w->x_omega = 0.0;
     fill(w, omega);
-    if ((rc = factor(w, omega, !(how & EVAL_PIVOT), err)) != TF_OK)
+    if ((rc = factor(w, omega, !(how & TF_SPARSE_REPIVOT), err)) != TF_OK)
         return rc;
-    rc = solve(w, omega, how & EVAL_CERTIFY, h, &worst, &bound, err);
+    rc = solve(w, omega, how, h, &worst, &bound, err);
     if (rc == TF_ENUMERIC && !w->fresh) {
         /* The kept pivot order may be what failed: pivot afresh, once. */
         if ((rc = factor(w, omega, 0, err)) != TF_OK)
             return rc;
-        rc = solve(w, omega, how & EVAL_CERTIFY, h, &worst, &bound, err);
+        rc = solve(w, omega, how, h, &worst, &bound, err);
     }
     if (rc == TF_OK)
         w->x_omega = omega;
@@ -827,10 +826,10 @@ int tf_sparse_eval_deriv(tf_sparse *w, double omega, double complex *h, double c
     return eval_deriv(w, omega, EVAL_CERTIFY, h, dh, err);
 }
 
-int tf_sparse_eval_uncertified(tf_sparse *w, double omega, int repivot, double complex *h,
+int tf_sparse_eval_uncertified(tf_sparse *w, double omega, int flags, double complex *h,
                                double complex *dh, char *err)
 {
-    int how = repivot ? EVAL_PIVOT : 0;
+    int how = flags & (TF_SPARSE_REPIVOT | TF_SPARSE_UNREFINED);
 
     return dh != NULL ? eval_deriv(w, omega, how, h, dh, err) : eval(w, omega, how, h, err);
 }
