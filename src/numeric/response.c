@@ -849,14 +849,19 @@ typedef struct {
     const double *w; /* nw grid points, increasing */
     size_t nw;
     const double *db; /* nw gains of this column */
+    size_t next;      /* the point after the last one served: the search asks in order */
 } cached_gain;
 
 static int cached_gain_fn(void *ctx, size_t k, double omega, double *db, double *slope, char *err)
 {
-    const cached_gain *c = ctx;
+    cached_gain *c = ctx;
     size_t lo = 0, hi = c->nw;
 
     if (slope == NULL) {
+        if (c->next < c->nw && c->w[c->next] == omega) {
+            *db = c->db[c->next++];
+            return TF_OK;
+        }
         while (lo < hi) {
             size_t mid = lo + (hi - lo) / 2;
 
@@ -866,6 +871,7 @@ static int cached_gain_fn(void *ctx, size_t k, double omega, double *db, double 
                 hi = mid;
         }
         if (lo < c->nw && c->w[lo] == omega) {
+            c->next = lo + 1;
             *db = c->db[lo];
             return TF_OK;
         }
@@ -983,6 +989,7 @@ static int all_peaks(tf_response *r, tf_response_set *s, int tolerant, char *err
         cg.w = wd;
         cg.nw = nwd;
         cg.db = db + c * nwd;
+        cg.next = 0;
         rc = nw > 0 ? undamped_zero(r, vc[c].kind, w[0], w[nw - 1], err) : TF_OK;
         if (rc == TF_OK) {
             rc = tf_peaks_find(cached_gain_fn, &cg, vc[c].k, wd, nwd, &s->peak[c], &s->npeak[c],
