@@ -84,7 +84,11 @@ size_t tf_response_count(const tf_response *r, tf_response_kind kind);
  * Evaluates the response function kind at w rad/s (w > 0) into v[0..count).
  * TF_ENUMERIC when jw is at a pole or at a zero of H_f (the functions are
  * unbounded there); TF_EINPUT for the body's apparent mass of a force mass
- * with no link to another mass (it is identically 0).
+ * with no link to another mass (it is identically 0).  From
+ * TF_PEAKS_SPARSE_MIN masses the responses come from the sparse solve, and
+ * every value is certified by the responses it is made of (H_f and H_t, or
+ * H_f and the body's sum; tf_sparse_certify, one solve each): TF_ENUMERIC
+ * where its error bound is above TF_SPARSE_ACCEPT relative.
  */
 int tf_response_eval(tf_response *r, double omega, tf_response_kind kind, double complex *v,
                      char *err);
@@ -99,7 +103,9 @@ int tf_response_eval_deriv(tf_response *r, double omega, tf_response_kind kind, 
  * tf_response_gain_ctx, the value k of the context's kind at w rad/s as
  * *db = 20 log10 |R_k(jw)| (dB re 1 of the kind's unit) and *slope =
  * d ln|R_k| / d ln w = w Re(R_k' / R_k) (unless slope is NULL: the gain
- * alone).  Needs a workspace with slopes.
+ * alone).  Needs a workspace with slopes.  Value k is certified as by
+ * tf_response_eval (the others are not); the peak search of
+ * tf_response_tabulate uses an uncertified variant and certifies the peaks.
  */
 typedef struct {
     tf_response *r;
@@ -145,8 +151,10 @@ typedef struct {
  * lowest frequency) are computed, the peaks only when nf >= 2, and a column
  * whose peak is unbounded (an undamped zero of the driving point) gets the
  * reason in why[c] instead of failing.  Without values (the peaks alone),
- * such a column fails the call, and peak_val[c][q] holds the value at each
- * peak.  *out is new; free it with tf_response_set_free.
+ * such a column fails the call.  peak_val[c][q] holds the value at each
+ * peak, from the certified solve that gave its mag_db; a peak the sparse
+ * solve cannot certify is left out, and why[c] says how many and why.
+ * *out is new; free it with tf_response_set_free.
  */
 typedef struct {
     size_t nval;
@@ -157,7 +165,7 @@ typedef struct {
     double *phase;       /* values only */
     tf_peak **peak;
     size_t *npeak;
-    double complex **peak_val; /* peaks only */
+    double complex **peak_val; /* the value at each peak */
     char (*why)[TF_ERRLEN];
 } tf_response_set;
 
