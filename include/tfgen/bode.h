@@ -62,6 +62,13 @@ int tf_bode_alloc(const tf_ss *ss, tf_quantity q, double wmin, double wmax, tf_b
 int tf_bode_alloc_sparse(const tf_model *m, const size_t *out, size_t p, tf_quantity q,
                          const char *const *names, tf_bode **b, char *err);
 
+/* tf_bode_alloc_sparse with the phase on the branch of the continuous phase
+ * of ss's factored form (ss: the same model's state space, its outputs
+ * out[0..p)), as the Hessenberg path puts it; where the roots cannot be
+ * found the phase is unwrapped along the grid, as without ss. */
+int tf_bode_alloc_sparse_anchored(const tf_model *m, const size_t *out, size_t p, const tf_ss *ss,
+                                  tf_quantity q, const char *const *names, tf_bode **b, char *err);
+
 /* The same engine on a drive's outputs (TF_BODE_DRIVE): any input, any
  * outputs (drive.h).  d must outlive the workspace.  Free with tf_bode_free. */
 int tf_bode_alloc_drive(const tf_drive *d, tf_quantity q, const char *const *names, tf_bode **b,
@@ -72,6 +79,10 @@ void tf_bode_free(tf_bode *b);
  * continuous reference; 0 when it is unwrapped point to point from the
  * lowest frequency (the factored form could not be built). */
 int tf_bode_anchored(const tf_bode *b);
+
+/* 1 when the responses come from the verified factored form (TF_BODE_FAST
+ * with the factored form in use), 0 for a solve at every frequency. */
+int tf_bode_factored(const tf_bode *b);
 
 /* 1 when parts of a grid may be evaluated by separate tf_bode_eval calls,
  * concurrently from two threads, with the rows a single call would give:

@@ -38,6 +38,11 @@ typedef struct tf_fastresp tf_fastresp;
 /* Log-spaced check frequencies (besides the roots' damped frequencies). */
 #define TF_FAST_CHECK_POINTS 64
 
+/* Models above this many states use the Hessenberg solve without trying
+ * the factored form: the check would cost O(n^3) (n check frequencies of
+ * O(n^2) each), and the roots of large models are rarely accurate enough. */
+#define TF_FAST_MAX_STATES 120
+
 /* A frequency whose distance |jw - p| to a pole is below TF_FAST_NEAR_POLE
  * times (|p| + w) is left to the Hessenberg solve: there an error of
  * eps |p| in the computed pole would already cost 1e-10 relative. */

@@ -4,6 +4,7 @@
 #include "signal.h"
 #include "tfgen/bigmem.h"
 #include "tfgen/bode.h"
+#include "tfgen/fastresp.h"
 #include "tfgen/figures.h"
 #include "tfgen/freqresp.h"
 #include "tfgen/modes.h"
@@ -90,6 +91,21 @@ static int whole_grid(const bode_rows *c, double *table, char *err)
     return rc;
 }
 
+/* A plain Bode above the states the factored form is tried at goes to the
+ * sparse second-order solve, whose every value is certified by its error
+ * bound: the Hessenberg solve's refinement settles on its rounding floor for
+ * a far mass at high frequency (a 200-mass chain's end at 100 Hz printed
+ * -816 dB where 60 digits give -2623 dB; a 50-mass chain's, -814 dB for
+ * -841 dB).  Per frequency the sparse solve
+ * costs 1/30 (200 states) to 1/500 (2000) of the Hessenberg solve, and it
+ * needs no zeros, an eigenvalue problem that took 10 s of a 2-point Bode at
+ * 500 masses only to anchor the phase.  Its phase is unwrapped along the
+ * grid. */
+static int sparse_first(const struct job *j)
+{
+    return j->drive == NULL && j->ss != NULL && j->plain && j->ss->n > TF_FAST_MAX_STATES;
+}
+
 /* The Bode table: frequency, then gain (dB) and unwrapped phase per output
  * (bode.h).  Every frequency is evaluated before the first row is written,
  * so a numerical error leaves no partial table behind; where what is written
@@ -104,6 +120,7 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
     const char **outs = malloc(p * sizeof *outs);
     tf_bode *bd = NULL;
     tf_table *t = NULL;
+    double *table = NULL;
     bode_rows br;
     const char *anchor;
     int rc;
@@ -127,12 +144,32 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
      * it the phase is unwrapped point to point. */
     if (j->drive != NULL)
         rc = tf_bode_alloc_drive(j->drive, o->quantity, outs, &bd, err);
-    else if (j->ss != NULL)
+    else if (j->ss != NULL && !sparse_first(j))
         rc = tf_bode_alloc(j->ss, o->quantity, wends[0], wends[1], TF_BODE_FAST, outs, &bd, err);
     else
         rc = tf_bode_alloc_sparse(j->model, j->out, p, o->quantity, outs, &bd, err);
+    /* Where the factored form failed its check, the values come from the
+     * sparse solve too, the phase still on the roots' branch. */
+    if (rc == TF_OK && j->plain && j->ss != NULL && !sparse_first(j) && !tf_bode_factored(bd)) {
+        tf_bode_free(bd);
+        bd = NULL;
+        rc = tf_bode_alloc_sparse_anchored(j->model, j->out, p, j->ss, o->quantity, outs, &bd, err);
+    }
     if (rc != TF_OK)
         goto done;
+    br.o = o;
+    br.bd = bd;
+    br.ncol = ncol;
+    br.p = p;
+    /* A phase that continues from row to row: the whole grid in one call,
+     * before the table is begun. */
+    if (!tf_bode_blockwise(bd)) {
+        table = tf_bigmem_alloc(nf * ncol * sizeof *table);
+        rc = table ? whole_grid(&br, table, err)
+                   : tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nf);
+        if (rc != TF_OK)
+            goto done;
+    }
     if (!tf_bode_anchored(bd))
         fprintf(stderr, "tfgen: note: %s; phase unwrapped from the lowest frequency\n",
                 tf_bode_note(bd));
@@ -173,25 +210,13 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
                       "weighted: gain and phase include the ISO 2631-1 weighting %s (the exact "
                       "ISO 8041-1 filter's value multiplied in)",
                       tf_weighting_name(o->weighting));
-    br.o = o;
-    br.bd = bd;
-    br.ncol = ncol;
-    br.p = p;
-    if (tf_bode_blockwise(bd)) {
+    if (table == NULL)
         rc = tf_table_numeric_fill(t, nf, bode_fill, &br, o->out_retractable, err);
-    } else {
-        /* The phase continues from row to row: one call for the whole grid. */
-        double *table = tf_bigmem_alloc(nf * ncol * sizeof *table);
-
-        rc = table ? TF_OK : tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nf);
-        if (rc == TF_OK)
-            rc = whole_grid(&br, table, err);
-        if (rc == TF_OK)
-            rc = tf_table_numeric_rows(t, table, nf, err);
-        tf_bigmem_free(table);
-    }
+    else
+        rc = tf_table_numeric_rows(t, table, nf, err);
     rc = tf_table_close(t, rc, err);
 done:
+    tf_bigmem_free(table);
     tf_bode_free(bd);
     free(cols);
     free(names);

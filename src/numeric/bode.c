@@ -61,6 +61,24 @@ int tf_bode_alloc(const tf_ss *ss, tf_quantity q, double wmin, double wmax, tf_b
     return TF_OK;
 }
 
+int tf_bode_alloc_sparse_anchored(const tf_model *m, const size_t *out, size_t p, const tf_ss *ss,
+                                  tf_quantity q, const char *const *names, tf_bode **b, char *err)
+{
+    char zerr[TF_ERRLEN];
+    int rc = tf_bode_alloc_sparse(m, out, p, q, names, b, err);
+
+    if (rc != TF_OK)
+        return rc;
+    if (tf_zpk_build(ss, q, &(*b)->zpk, zerr) != TF_OK) {
+        (*b)->zpk = NULL; /* no roots: the phase is unwrapped along the grid */
+        return TF_OK;
+    }
+    snprintf((*b)->note, sizeof(*b)->note,
+             "sparse second-order solve (KLU) at every frequency, each certified by its error "
+             "bound; phase on the branch of the factored form's continuous phase");
+    return TF_OK;
+}
+
 int tf_bode_alloc_sparse(const tf_model *m, const size_t *out, size_t p, tf_quantity q,
                          const char *const *names, tf_bode **b, char *err)
 {
@@ -125,7 +143,13 @@ void tf_bode_free(tf_bode *b)
 int tf_bode_anchored(const tf_bode *b)
 {
     return b->path == TF_BODE_HESS || b->path == TF_BODE_DRIVE ||
+           (b->path == TF_BODE_SPARSE && b->zpk != NULL) ||
            (b->path == TF_BODE_FAST && tf_fastresp_has_phase(b->fast));
+}
+
+int tf_bode_factored(const tf_bode *b)
+{
+    return b->path == TF_BODE_FAST && tf_fastresp_is_fast(b->fast);
 }
 
 int tf_bode_blockwise(const tf_bode *b)
@@ -163,9 +187,11 @@ static int chunk_source(tf_bode *b, const double *w, size_t n, double complex *h
     size_t r, k, p = b->p;
     int rc;
 
-    if (b->path == TF_BODE_SPARSE)
+    if (b->path == TF_BODE_SPARSE && b->zpk == NULL)
         return tf_sparse_sweep(b->sparse, w, n, h, err);
-    if (b->path == TF_BODE_HESS || b->path == TF_BODE_DRIVE) {
+    if (b->path == TF_BODE_HESS || b->path == TF_BODE_DRIVE || b->path == TF_BODE_SPARSE) {
+        if (b->path == TF_BODE_SPARSE && (rc = tf_sparse_sweep(b->sparse, w, n, h, err)) != TF_OK)
+            return rc;
         for (r = 0; r < n && b->path == TF_BODE_DRIVE; r++)
             if ((rc = tf_driveresp_eval(b->drive, w[r], h + r * p, err)) != TF_OK)
                 return rc;
@@ -208,6 +234,15 @@ static int chunk(share *s, const double *w, size_t n, int first, double *rows)
 
                 if (b->names == NULL)
                     snprintf(name, sizeof name, "output %zu", k + 1);
+                /* The sparse solve holds its values as doubles: a response
+                 * below their range (about -6000 dB) comes out 0 too. */
+                if (b->path == TF_BODE_SPARSE)
+                    return tf_status_set(
+                        s->err, TF_ENUMERIC,
+                        "'%s' is 0 in double precision at %.17g rad/s (%.6g Hz): a transmission "
+                        "zero on the frequency axis, or a response below 1e-308 that the sparse "
+                        "solve cannot hold; no gain in dB is printed",
+                        b->names ? b->names[k] : name, w[r], w[r] / (2.0 * M_PI));
                 return tf_status_set(s->err, TF_ENUMERIC,
                                      "'%s' is exactly 0 at %.17g rad/s (%.6g Hz: a transmission "
                                      "zero on the frequency axis): its gain in dB is -infinity",

@@ -19,11 +19,6 @@
  * not next to a pole): half of the log-spaced ones. */
 #define TF_FAST_CHECK_MIN (TF_FAST_CHECK_POINTS / 2)
 
-/* Models above this many states use the Hessenberg solve without trying
- * the factored form: the check would cost O(n^3) (n check frequencies of
- * O(n^2) each), and the roots of large models are rarely accurate enough. */
-#define TF_FAST_MAX_STATES 120
-
 /* Conjugate partners must agree to this relative distance (zpk.h promises
  * exact conjugates; this only guards against a root list that breaks it). */
 #define PAIR_TOL (64.0 * DBL_EPSILON)

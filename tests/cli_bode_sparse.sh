@@ -1,0 +1,60 @@
+#!/bin/sh
+# cli_bode_sparse.sh: the Bode of branched chains of 50, 100 and 200 masses
+# (bench/branched.py N 1) at 100 Hz, where the far masses are 700 to 2600 dB
+# below the driving point, against 60-digit solves (tests/mp_chain.py,
+# values below).  Above 120 states, and where the factored form fails its
+# check, the sparse solve answers; the Hessenberg solve printed these ends
+# hundreds of dB off.
+. "$(dirname "$0")/clilib.sh"
+
+if ! command -v python3 >/dev/null 2>&1; then
+    ok "sparse --bode of branched chains # skip python3 (bench/branched.py) not installed"
+    exit 0
+fi
+
+# compare FILE "MASS dB phase ...": each output's dB within 1e-9 relative and
+# its phase within 1e-6 degrees modulo 360 at the last row (100 Hz).
+compare() {
+    awk -F'\t' -v want="$2" '
+        NR == 1 { for (c = 2; c <= NF; c++) col[$c] = c }
+        { last = $0 }
+        END {
+            split(last, v, "\t"); n = split(want, w, " ")
+            for (i = 1; i <= n; i += 3) {
+                db = v[col[w[i] "_mag_db"]]; ph = v[col[w[i] "_phase_deg"]]
+                e = (db - w[i + 1]) / w[i + 1]; if (e < 0) e = -e
+                d = ph - w[i + 2]; d -= 360 * int(d / 360); if (d > 180) d -= 360; if (d < -180) d += 360
+                if (d < 0) d = -d
+                if (e > 1e-9 || d > 1e-6) { print w[i], db, ph, "want", w[i + 1], w[i + 2]; bad = 1 }
+            }
+            exit bad
+        }' "$1"
+}
+
+for spec in "50 m0 -102.641596601 -173.190256 m25 -325.050910245 5.74800350908 m49 -841.248547085 10.2701438304" \
+    "100 m0 -102.004657273 -170.219048199 m50 -746.787159897 -178.367133497 m99 -1596.96347398 -158.166379004" \
+    "200 m0 -102.838278352 -171.418877083 m100 -995.291873374 25.9216043858 m199 -2622.61196308 51.8284103328"; do
+    set -- $spec
+    nm=$1
+    shift
+    python3 bench/branched.py "$nm" 1 >"$tmp/b$nm.model"
+    "$TFGEN" --model "$tmp/b$nm.model" --bode --points 2 --format tsv >"$tmp/b$nm.tsv" 2>"$tmp/e$nm"
+    check "--bode of the $nm-mass chain runs: $(head -c 200 "$tmp/e$nm")" [ $? -eq 0 ]
+    out=$(compare "$tmp/b$nm.tsv" "$*")
+    check "$nm masses at 100 Hz: every output within 1e-9 in dB of 60 digits $out" [ -z "$out" ]
+    grep -q "sparse second-order solve" "$tmp/b$nm.tsv" "$tmp/e$nm" 2>/dev/null ||
+        "$TFGEN" --model "$tmp/b$nm.model" --bode --points 2 2>&1 | grep -q "sparse second-order solve"
+    check "$nm masses: the sparse solve answers" [ $? -eq 0 ]
+done
+# Up to 120 states the phase stays on the roots' branch.
+"$TFGEN" --model "$tmp/b50.model" --bode --points 3 >"$tmp/b50.txt" 2>&1
+check "50 masses: the phase anchored by the factored form's roots" \
+    grep -q "phase on the branch of the factored form's continuous phase" "$tmp/b50.txt"
+# A far mass below a double's range is refused, never printed.
+python3 bench/branched.py 500 1 >"$tmp/b500.model"
+"$TFGEN" --model "$tmp/b500.model" --bode --format tsv -o "$tmp/b500.tsv" 2>"$tmp/e500"
+status=$?
+check "500 masses: a response below 1e-308 is refused with one line, no file" \
+    [ "$status" -eq 2 ] && [ "$(wc -l <"$tmp/e500")" -eq 1 ] && [ ! -e "$tmp/b500.tsv" ] &&
+    grep -q "below 1e-308 that the sparse solve cannot hold" "$tmp/e500"
+exit 0
