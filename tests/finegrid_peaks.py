@@ -2,8 +2,9 @@
 """finegrid_peaks.py TFGEN MODEL FMIN FMAX POINTS [FLOOR_DB]: checks tfgen --peaks
 against an independent search of its Bode table.
 
-The oracle is tfgen --bode (the factored form or the Hessenberg solve, not the
-sparse solve nor peaks.c) on POINTS log-spaced frequencies from FMIN to FMAX Hz;
+The oracle is tfgen --bode (the factored form, or above 120 states the sparse
+solve at each grid frequency: not peaks.c's search, its brackets or its
+refinement) on POINTS log-spaced frequencies from FMIN to FMAX Hz;
 every local maximum of an output's gain there above FLOOR_DB (default -300 dB)
 is zoomed twice, each time by a 201-point Bode between its grid neighbours, so
 that its frequency is known to about (2/200)^2 of the first spacing.  Every
