@@ -96,11 +96,10 @@ static int whole_grid(const bode_rows *c, double *table, char *err)
  * bound: the Hessenberg solve's refinement settles on its rounding floor for
  * a far mass at high frequency (a 200-mass chain's end at 100 Hz printed
  * -816 dB where 60 digits give -2623 dB; a 50-mass chain's, -814 dB for
- * -841 dB).  Per frequency the sparse solve
- * costs 1/30 (200 states) to 1/500 (2000) of the Hessenberg solve, and it
- * needs no zeros, an eigenvalue problem that took 10 s of a 2-point Bode at
- * 500 masses only to anchor the phase.  Its phase is unwrapped along the
- * grid. */
+ * -841 dB).  Per frequency the sparse solve costs 1/30 (200 states) to
+ * 1/500 (2000) of the Hessenberg solve, and it needs no zeros, an eigenvalue
+ * problem that took 10 s of a 2-point Bode at 500 masses only to anchor the
+ * phase.  Its phase is unwrapped along the grid. */
 static int sparse_first(const struct job *j)
 {
     return j->drive == NULL && j->ss != NULL && j->plain && j->ss->n > TF_FAST_MAX_STATES;

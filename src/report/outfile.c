@@ -118,24 +118,12 @@ int tf_outfile_commit(tf_outfile *f, char *err)
 {
     int bad = ferror(f->fp), e = 0;
 
-    if (f->is_stdout) {
-        if (fflush(f->fp) != 0 && !bad) {
-            bad = 1;
-            e = errno;
-        }
-        f->fp = NULL; /* stdout stays open */
-        tf_outfile_abort(f);
-        if (bad)
-            return tf_status_set(err, TF_EIO, "cannot write standard output: %s",
-                                 e ? strerror(e) : "write error");
-        return TF_OK;
-    }
-
     if (fflush(f->fp) != 0 && !bad) {
         bad = 1;
         e = errno;
     }
-    if (fclose(f->fp) != 0 && !bad) {
+    /* standard output stays open */
+    if (!f->is_stdout && fclose(f->fp) != 0 && !bad) {
         bad = 1;
         e = errno;
     }
@@ -152,8 +140,10 @@ int tf_outfile_commit(tf_outfile *f, char *err)
         e = errno;
     }
     if (bad) {
-        int rc = tf_status_set(err, TF_EIO, "cannot write '%s': %s", f->path,
-                               e ? strerror(e) : "write error");
+        int rc = f->is_stdout ? tf_status_set(err, TF_EIO, "cannot write standard output: %s",
+                                              e ? strerror(e) : "write error")
+                              : tf_status_set(err, TF_EIO, "cannot write '%s': %s", f->path,
+                                              e ? strerror(e) : "write error");
 
         tf_outfile_abort(f);
         return rc;
