@@ -514,8 +514,9 @@ static void test_sparse_slope(void **state)
 }
 
 /* A made-up gain: a peak at w = e (u = 1) of -(u-1)^2 dB, and a second
- * at w = e^3 whose refined value is 1 dB below the grid's (as when
- * rounding decides the slope, hundreds of dB down); no gain above e^4. */
+ * at w = e^3 whose refined value, within 0.02 of it, is 1 dB below its
+ * bracket's ends (as when rounding decides the slope, hundreds of dB
+ * down); no gain above e^4. */
 static int fake_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err)
 {
     double u = log(omega);
@@ -529,7 +530,7 @@ static int fake_gain(void *ctx, size_t k, double omega, double *db, double *slop
         if (slope != NULL)
             *slope = -2.0 * (u - 1.0);
     } else {
-        *db = -(u - 3.0) * (u - 3.0) - (slope != NULL ? 1.0 : 0.0);
+        *db = -(u - 3.0) * (u - 3.0) - (slope != NULL && fabs(u - 3.0) < 0.02 ? 1.0 : 0.0);
         if (slope != NULL)
             *slope = -2.0 * (u - 3.0);
     }

@@ -38,6 +38,16 @@
 #define TF_DETAIL_PER_HW     8
 #define TF_DETAIL_HALFWIDTHS 8
 
+/* The sparse search's detail (tf_peaks_search_sparse): half as dense and
+ * half as wide, a quarter of the points.  Its grid carries slopes too, so
+ * a maximum is a candidate wherever the slope turns from rising to
+ * falling, and where the cubic through two neighbours' gains and slopes
+ * bends up and down inside their interval (a shoulder's bump, a few
+ * thousandths of a dB, narrower than the spacing); on the branched chains
+ * of the tests it finds exactly the peaks of the denser grid. */
+#define TF_DETAIL_SPARSE_PER_HW     4
+#define TF_DETAIL_SPARSE_HALFWIDTHS 4
+
 /*
  * A gain function: for output k at w rad/s (w > 0), *db = 20 log10 |H_k(jw)|
  * and, unless slope is NULL (the gain alone is wanted, often cheaper),

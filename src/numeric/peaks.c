@@ -3,6 +3,7 @@
 #include "tfgen/status.h"
 
 #include <float.h>
+#include <pthread.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -119,7 +120,8 @@ struct tf_peaks_sparse {
     tf_sparse *sp;
     size_t p;
     tf_quantity q;
-    double last_w, last_wd; /* the frequencies h and dh hold, or 0 */
+    double last_w, last_wd; /* the frequencies h and dh hold, certified, or 0 */
+    double last_grid;       /* the frequency h holds from an unrefined solve, or 0 */
     double complex *h, *dh; /* p responses and their derivatives d/dw */
 };
 
@@ -163,6 +165,7 @@ int tf_peaks_sparse_gain(void *ctx, size_t k, double omega, double *db, double *
     tf_peaks_sparse *g = ctx;
     int rc;
 
+    g->last_grid = 0.0;
     if (slope != NULL && omega != g->last_wd) {
         g->last_w = g->last_wd = 0.0;
         if ((rc = tf_sparse_eval_deriv(g->sp, omega, g->h, g->dh, err)) != TF_OK)
@@ -177,8 +180,54 @@ int tf_peaks_sparse_gain(void *ctx, size_t k, double omega, double *db, double *
     return gain_of(g->h[k], slope != NULL ? g->dh[k] : 0.0, omega, g->q, db, slope, err);
 }
 
+/*
+ * The search grid's gain and slope for ctx = a tf_peaks_sparse: one
+ * unrefined, uncertified solve a frequency and one for the derivative
+ * (tf_sparse_eval_uncertified), under two thirds of a certified gain's
+ * cost.  Grid values only pick where to look: every bracket's ends and
+ * every peak are then evaluated certified by tf_peaks_sparse_gain, and a
+ * bracket whose certified slope fails is left out as an unevaluated
+ * frequency, as a failed grid gain was.
+ */
+static int sparse_grid_gain(void *ctx, size_t k, double omega, double *db, double *slope,
+                            char *err)
+{
+    tf_peaks_sparse *g = ctx;
+    int rc;
+
+    if (omega != g->last_grid) {
+        g->last_w = g->last_wd = g->last_grid = 0.0;
+        if ((rc = tf_sparse_eval_uncertified(g->sp, omega, TF_SPARSE_UNREFINED, g->h, g->dh,
+                                             err)) != TF_OK)
+            return rc;
+        g->last_grid = omega;
+    }
+    return gain_of(g->h[k], g->dh[k], omega, g->q, db, slope, err);
+}
+
+/* The gain of output k: fn for the values a search keeps (a bracket's
+ * ends, a peak), step for the slopes inside a refinement, which only lead
+ * to the root that fn then evaluates (it may skip a certificate). */
+/*
+ * A refinement step's gain and slope for ctx = a tf_peaks_sparse: refined
+ * as the certified gain is, but not certified (tf_sparse_eval_uncertified),
+ * two thirds of its cost.  Each step only leads Brent's search to the
+ * slope's root, where tf_peaks_sparse_gain then certifies the gain.
+ */
+static int sparse_step_gain(void *ctx, size_t k, double omega, double *db, double *slope,
+                            char *err)
+{
+    tf_peaks_sparse *g = ctx;
+    int rc;
+
+    g->last_w = g->last_wd = g->last_grid = 0.0;
+    if ((rc = tf_sparse_eval_uncertified(g->sp, omega, 0, g->h, g->dh, err)) != TF_OK)
+        return rc;
+    return gain_of(g->h[k], g->dh[k], omega, g->q, db, slope, err);
+}
+
 typedef struct {
-    tf_gain_fn fn;
+    tf_gain_fn fn, step;
     void *ctx;
     size_t k;
 } gain_call;
@@ -187,7 +236,7 @@ static int slope_at(const gain_call *c, double u, double *s, char *err)
 {
     double db;
 
-    return c->fn(c->ctx, c->k, exp(u), &db, s, err);
+    return c->step(c->ctx, c->k, exp(u), &db, s, err);
 }
 
 /*
@@ -255,14 +304,15 @@ static int brent_root(const gain_call *c, double a, double b, double fa, double 
     return TF_OK;
 }
 
-/* The slope at grid point i, evaluated once (s[i] is NAN until then). */
-static int slope_at_point(const gain_call *c, const double *w, double *s, size_t i, char *err)
+/* The slope at grid point i, evaluated once (s[i] is NAN until then),
+ * and the gain db[i] again from the same evaluation: a grid gain may come
+ * from a cheaper solve (sparse_grid_gain), a bracket's ends never do. */
+static int slope_at_point(const gain_call *c, const double *w, double *s, double *db, size_t i,
+                          char *err)
 {
-    double db;
-
     if (!isnan(s[i]))
         return TF_OK;
-    return c->fn(c->ctx, c->k, w[i], &db, &s[i], err);
+    return c->fn(c->ctx, c->k, w[i], &db[i], &s[i], err);
 }
 
 /*
@@ -271,21 +321,21 @@ static int slope_at_point(const gain_call *c, const double *w, double *s, size_t
  * < -tol at b, trying [i-1, i+1], then its halves.  *a = *b when the
  * neighbourhood is flat to TF_PEAK_SLOPE_TOL (rounding, not a peak).
  */
-static int bracket(const gain_call *c, const double *w, double *s, size_t lo, size_t mid, size_t hi,
-                   size_t *a, size_t *b, char *err)
+static int bracket(const gain_call *c, const double *w, double *s, double *db, size_t lo,
+                   size_t mid, size_t hi, size_t *a, size_t *b, char *err)
 {
     int rc;
 
     *a = *b = mid;
-    if ((rc = slope_at_point(c, w, s, lo, err)) != TF_OK ||
-        (rc = slope_at_point(c, w, s, hi, err)) != TF_OK)
+    if ((rc = slope_at_point(c, w, s, db, lo, err)) != TF_OK ||
+        (rc = slope_at_point(c, w, s, db, hi, err)) != TF_OK)
         return rc;
     if (s[lo] > TF_PEAK_SLOPE_TOL && s[hi] < -TF_PEAK_SLOPE_TOL) {
         *a = lo;
         *b = hi;
         return TF_OK;
     }
-    if (mid == lo || mid == hi || (rc = slope_at_point(c, w, s, mid, err)) != TF_OK)
+    if (mid == lo || mid == hi || (rc = slope_at_point(c, w, s, db, mid, err)) != TF_OK)
         return rc;
     if (s[lo] > TF_PEAK_SLOPE_TOL && s[mid] < -TF_PEAK_SLOPE_TOL) {
         *a = lo;
@@ -297,15 +347,15 @@ static int bracket(const gain_call *c, const double *w, double *s, size_t lo, si
     return TF_OK;
 }
 
-/* The maximum inside the bracket [w[a], w[b]] (slopes s of opposite
- * signs): the root *u (ln w) of the slope and the gain *dbu there.
- * *lost is set (and TF_OK returned) when the root's gain is below the
- * bracket's, if lost is not NULL; otherwise that is an error. */
-static int refine(const gain_call *c, const double *w, const double *s, const double *db, size_t a,
-                  size_t b, double *u, double *dbu, int *lost, char *err)
+/* The maximum inside the bracket [ua, ub] (ln w; slopes sa > 0 > sb
+ * there): the root *u of the slope and the gain *dbu there.  *lost is set
+ * (and TF_OK returned) when the root's gain is below dbend, the higher of
+ * the bracket's ends, if lost is not NULL; otherwise that is an error. */
+static int refine(const gain_call *c, double ua, double ub, double sa, double sb, double dbend,
+                  double *u, double *dbu, int *lost, char *err)
 {
     double su;
-    int rc = brent_root(c, log(w[a]), log(w[b]), s[a], s[b], u, err);
+    int rc = brent_root(c, ua, ub, sa, sb, u, err);
 
     if (rc == TF_OK)
         rc = c->fn(c->ctx, c->k, exp(*u), dbu, &su, err);
@@ -317,17 +367,17 @@ static int refine(const gain_call *c, const double *w, const double *s, const do
                           "the gain is unbounded between %.9g and %.9g Hz: a "
                           "pole on the frequency axis (an undamped mode) has no finite "
                           "peak",
-                          w[a] / (2.0 * M_PI), w[b] / (2.0 * M_PI));
+                          exp(ua) / (2.0 * M_PI), exp(ub) / (2.0 * M_PI));
         return rc;
     }
     /* The slope's root is the maximum: the gain there is at least that
      * of the bracket's ends, up to rounding.  A grid point higher still
      * would mean an evaluation in trouble. */
-    if (*dbu < fmax(db[a], db[b]) - 1e-9) {
+    if (*dbu < dbend - 1e-9) {
         rc = tf_status_set(err, TF_ENUMERIC,
                            "peak refinement near %.6g rad/s lost accuracy (%.17g dB below "
                            "the grid's %.17g dB)",
-                           exp(*u), *dbu, fmax(db[a], db[b]));
+                           exp(*u), *dbu, dbend);
         if (lost != NULL) {
             *lost = 1;
             rc = TF_OK;
@@ -391,13 +441,129 @@ static int candidate(const double *db, size_t nw, size_t i, size_t *lo, size_t *
     return !isnan(db[*lo]) && !isnan(db[*mid]) && !isnan(db[*hi]);
 }
 
-int tf_peaks_find_noted(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw,
-                        tf_peak **out, size_t *npeak, tf_peaks_skip *skip, char *err)
+/* Adds the refined maximum (u = ln w, its gain dbu) to pk[*np], or notes
+ * in skip a refinement that lost accuracy (near grid frequency wg, gain
+ * dbg).  pk stays increasing: a root found twice by neighbouring brackets
+ * counts once. */
+static int keep_peak(double u, double dbu, int lost, double wg, double dbg, tf_peak *pk, size_t *np,
+                     tf_peaks_skip *skip, const char *why)
 {
-    gain_call c = {fn, ctx, k};
+    if (lost) {
+        if (skip->dropped++ == 0) {
+            skip->drop_omega = wg;
+            skip->drop_db = dbg;
+            memcpy(skip->why, why, sizeof skip->why);
+        }
+        return TF_OK;
+    }
+    if (*np > 0 && fabs(u - log(pk[*np - 1].omega)) <= 8.0 * DBL_EPSILON * fabs(u))
+        return TF_OK;
+    pk[*np].omega = exp(u);
+    pk[*np].mag_db = dbu;
+    (*np)++;
+    return TF_OK;
+}
+
+/* Brackets and refines the maximum near grid point mid ([lo, hi] as
+ * candidate() gives), adding it to pk[*np] (keep_peak).  A bracket without
+ * a certified slope, or a refinement that lost accuracy, is noted in skip
+ * when skip is not NULL. */
+static int search_at(const gain_call *c, const double *w, double *s, double *db, size_t lo,
+                     size_t mid, size_t hi, tf_peak *pk, size_t *np, tf_peaks_skip *skip,
+                     char *err)
+{
+    size_t a, b;
+    double u, dbu;
+    int lost = 0, rc = bracket(c, w, s, db, lo, mid, hi, &a, &b, err);
+
+    if (rc == TF_ENUMERIC && skip != NULL) {
+        /* No certified slope next to this maximum of the grid's gains: it
+         * is not searched, as next to a failed grid gain. */
+        skip_point(skip, w[mid]);
+        return TF_OK;
+    }
+    if (rc != TF_OK || a == b)
+        return rc;
+    if ((rc = refine(c, log(w[a]), log(w[b]), s[a], s[b], fmax(db[a], db[b]), &u, &dbu,
+                     skip ? &lost : NULL, err)) != TF_OK)
+        return rc;
+    return keep_peak(u, dbu, lost, w[mid], db[mid], pk, np, skip, err);
+}
+
+/*
+ * The grid's slopes say a maximum may hide inside [w[i], w[i+1]]
+ * although they have the same sign at both ends: the cubic that matches
+ * both ends' gains and slopes (ln|H| against ln w) has a slope that
+ * changes sign twice inside, a maximum and a minimum closer together than
+ * the grid's spacing (a shoulder's small bump).  The slope where that
+ * cubic's slope is extreme, certified, then brackets the maximum with the
+ * interval's end on its far side.  f0, f1 are ln|H| and g0, g1 the slopes
+ * at the ends.  Nothing is searched when the cubic shows no maximum, or
+ * when the certified slope does not confirm it.
+ */
+static int search_inside(const gain_call *c, const double *w, double *s, double *db, size_t i,
+                         double g0, double g1, tf_peak *pk, size_t *np, tf_peaks_skip *skip,
+                         char *err)
+{
+    double u0 = log(w[i]), h = log(w[i + 1]) - u0;
+    double f0 = db[i] * (M_LN10 / 20.0), f1 = db[i + 1] * (M_LN10 / 20.0), d = (f1 - f0) / h;
+    double a1 = 2.0 * (3.0 * d - 2.0 * g0 - g1), a2 = 3.0 * (g0 + g1 - 2.0 * d);
+    double t, q, um, sm, dbm, u, dbu;
+    int lost = 0, rc;
+
+    /* q(t) = g0 + a1 t + a2 t^2, the cubic's slope on t in [0, 1]. */
+    if (a2 == 0.0 || !((g0 < 0.0 && g1 < 0.0 && a2 < 0.0) || (g0 > 0.0 && g1 > 0.0 && a2 > 0.0)))
+        return TF_OK;
+    t = -a1 / (2.0 * a2);
+    q = g0 + t * (a1 + a2 * t);
+    if (!(t > 0.0 && t < 1.0) || (g0 < 0.0 ? !(q > 0.0) : !(q < 0.0)))
+        return TF_OK;
+    um = u0 + t * h;
+    rc = c->fn(c->ctx, c->k, exp(um), &dbm, &sm, err);
+    if (rc == TF_OK && g0 < 0.0)
+        rc = slope_at_point(c, w, s, db, i + 1, err);
+    else if (rc == TF_OK)
+        rc = slope_at_point(c, w, s, db, i, err);
+    if (rc == TF_ENUMERIC && skip != NULL) {
+        skip_point(skip, exp(um));
+        return TF_OK;
+    }
+    if (rc != TF_OK)
+        return rc;
+    if (g0 < 0.0 && sm > TF_PEAK_SLOPE_TOL && s[i + 1] < -TF_PEAK_SLOPE_TOL)
+        rc = refine(c, um, u0 + h, sm, s[i + 1], fmax(dbm, db[i + 1]), &u, &dbu,
+                    skip ? &lost : NULL, err);
+    else if (g0 > 0.0 && s[i] > TF_PEAK_SLOPE_TOL && sm < -TF_PEAK_SLOPE_TOL)
+        rc = refine(c, u0, um, s[i], sm, fmax(db[i], dbm), &u, &dbu, skip ? &lost : NULL, err);
+    else
+        return TF_OK;
+    if (rc != TF_OK)
+        return rc;
+    return keep_peak(u, dbu, lost, exp(um), dbm, pk, np, skip, err);
+}
+
+static int cmp_peak(const void *pa, const void *pb)
+{
+    double a = ((const tf_peak *)pa)->omega, b = ((const tf_peak *)pb)->omega;
+
+    return a < b ? -1 : a > b ? 1 : 0;
+}
+
+/*
+ * tf_peaks_find_noted, and where gs is not NULL (the grid's slopes,
+ * gs[i * stride]: uncertified, from the grid's cheaper solve), every grid
+ * interval over which the slope turns from rising to falling is a
+ * candidate too, unless a sampled maximum's bracket already covers it: a
+ * maximum that the sampled gains do not show (a shoulder on a larger
+ * peak's flank) is still caught where the slope changes sign.
+ */
+static int find_peaks(const gain_call *c, const double *w, size_t nw, const double *gs,
+                      size_t stride, tf_peak **out, size_t *npeak, tf_peaks_skip *skip, char *err)
+{
     double *s = malloc(nw * sizeof *s), *db = malloc(nw * sizeof *db);
+    unsigned char *cover = gs != NULL ? calloc(nw, 1) : NULL;
     tf_peak *pk = NULL;
-    size_t i, np = 0;
+    size_t i, np = 0, np1;
     int rc = TF_OK;
 
     *out = NULL;
@@ -408,39 +574,50 @@ int tf_peaks_find_noted(tf_gain_fn fn, void *ctx, size_t k, const double *w, siz
         rc = tf_status_set(err, TF_EINPUT, "a peak search needs at least 2 frequencies");
         goto done;
     }
-    if (!s || !db || (pk = malloc(nw / 2 * sizeof *pk + 2 * sizeof *pk)) == NULL) {
+    if (!s || !db || (gs != NULL && cover == NULL) ||
+        (pk = malloc(nw * sizeof *pk + 2 * sizeof *pk)) == NULL) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nw);
         goto done;
     }
-    if ((rc = grid_gains(&c, w, nw, s, db, skip, err)) != TF_OK)
+    if ((rc = grid_gains(c, w, nw, s, db, skip, err)) != TF_OK)
         goto done;
     for (i = 0; i < nw; i++) {
-        size_t a, b, lo, mid, hi;
-        double u, dbu;
-        int lost = 0;
+        size_t lo, mid, hi, j, before;
 
         if (!candidate(db, nw, i, &lo, &mid, &hi))
             continue;
-        if ((rc = bracket(&c, w, s, lo, mid, hi, &a, &b, err)) != TF_OK)
+        before = np + (skip ? skip->unevaluated + skip->dropped : 0);
+        if ((rc = search_at(c, w, s, db, lo, mid, hi, pk, &np, skip, err)) != TF_OK)
             goto done;
-        if (a == b)
+        /* A bracket that found nothing leaves its intervals to the slopes. */
+        if (np + (skip ? skip->unevaluated + skip->dropped : 0) == before)
             continue;
-        if ((rc = refine(&c, w, s, db, a, b, &u, &dbu, skip ? &lost : NULL, err)) != TF_OK)
+        for (j = lo; cover != NULL && j < hi; j++)
+            cover[j] = 1;
+    }
+    np1 = np;
+    for (i = 0; gs != NULL && i + 1 < nw; i++) {
+        size_t mid = db[i] >= db[i + 1] ? i : i + 1;
+        double g0 = gs[i * stride], g1 = gs[(i + 1) * stride];
+
+        if (cover[i] || isnan(db[i]) || isnan(db[i + 1]) || isnan(g0) || isnan(g1))
+            continue;
+        if (g0 > 0.0 && g1 < 0.0)
+            rc = search_at(c, w, s, db, i, mid, i + 1, pk, &np, skip, err);
+        else
+            rc = search_inside(c, w, s, db, i, g0, g1, pk, &np, skip, err);
+        if (rc != TF_OK)
             goto done;
-        if (lost) {
-            if (skip->dropped++ == 0) {
-                skip->drop_omega = w[mid];
-                skip->drop_db = db[mid];
-                memcpy(skip->why, err, sizeof skip->why);
-            }
-            continue;
-        }
-        /* Neighbouring brackets share an end; a root found twice counts once. */
-        if (np > 0 && fabs(u - log(pk[np - 1].omega)) <= 8.0 * DBL_EPSILON * fabs(u))
-            continue;
-        pk[np].omega = exp(u);
-        pk[np].mag_db = dbu;
-        np++;
+    }
+    if (np > np1) {
+        /* The second pass's peaks lie in intervals the first left alone. */
+        size_t kept = 0;
+
+        qsort(pk, np, sizeof *pk, cmp_peak);
+        for (i = 0; i < np; i++)
+            if (kept == 0 || pk[i].omega > pk[kept - 1].omega * (1.0 + 8.0 * DBL_EPSILON))
+                pk[kept++] = pk[i];
+        np = kept;
     }
     if (np == 0) {
         free(pk);
@@ -453,7 +630,16 @@ done:
     free(pk);
     free(s);
     free(db);
+    free(cover);
     return rc;
+}
+
+int tf_peaks_find_noted(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw,
+                        tf_peak **out, size_t *npeak, tf_peaks_skip *skip, char *err)
+{
+    gain_call c = {fn, fn, ctx, k};
+
+    return find_peaks(&c, w, nw, NULL, 0, out, npeak, skip, err);
 }
 
 int tf_peaks_find(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw, tf_peak **out,
@@ -469,10 +655,11 @@ static int cmp_double(const void *pa, const void *pb)
     return a < b ? -1 : a > b ? 1 : 0;
 }
 
-int tf_peaks_grid_detail(const double complex *pole, size_t npole, const double *w, size_t nw,
-                         double **out, size_t *nout, char *err)
+/* tf_peaks_grid_detail with per_hw points a half-width over +-halfwidths. */
+static int grid_detail(const double complex *pole, size_t npole, const double *w, size_t nw,
+                       int per_hw, int halfwidths, double **out, size_t *nout, char *err)
 {
-    const size_t per = 2 * TF_DETAIL_PER_HW * TF_DETAIL_HALFWIDTHS + 1;
+    const size_t per = 2 * (size_t)per_hw * (size_t)halfwidths + 1;
     double lo, hi, h, *all = NULL;
     size_t i, j, n = 0, kept = 0, cap;
 
@@ -496,7 +683,7 @@ int tf_peaks_grid_detail(const double complex *pole, size_t npole, const double 
 
         if (!(wd > 0.0) || !(delta >= DETAIL_MIN_DELTA) || wd < lo || wd > hi)
             continue;
-        step = delta / TF_DETAIL_PER_HW;
+        step = delta / per_hw;
         if (!(step < h))
             continue;
         u0 = log(wd);
@@ -521,6 +708,12 @@ int tf_peaks_grid_detail(const double complex *pole, size_t npole, const double 
     *out = all;
     *nout = kept;
     return TF_OK;
+}
+
+int tf_peaks_grid_detail(const double complex *pole, size_t npole, const double *w, size_t nw,
+                         double **out, size_t *nout, char *err)
+{
+    return grid_detail(pole, npole, w, nw, TF_DETAIL_PER_HW, TF_DETAIL_HALFWIDTHS, out, nout, err);
 }
 
 size_t tf_peaks_nearest_pole(const double complex *pole, size_t npole, double omega)
@@ -603,7 +796,7 @@ int tf_peaks_range(const tf_zpk *z, double fmin_hz, double fmax_hz, double *wmin
  * roots root[0..nr) (tf_peaks_grid_detail): the grid of the dense and the
  * sparse search alike.  *w is new, *nw long. */
 static int detail_grid(const double complex *root, size_t nr, double wmin, double wmax, size_t npts,
-                       double **w, size_t *nw, char *err)
+                       int per_hw, int halfwidths, double **w, size_t *nw, char *err)
 {
     double *core;
     int rc;
@@ -620,7 +813,7 @@ static int detail_grid(const double complex *root, size_t nr, double wmin, doubl
     if ((core = malloc(npts * sizeof *core)) == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", npts);
     if ((rc = tf_freqresp_grid(wmin, wmax, npts, core, err)) == TF_OK)
-        rc = tf_peaks_grid_detail(root, nr, core, npts, w, nw, err);
+        rc = grid_detail(root, nr, core, npts, per_hw, halfwidths, w, nw, err);
     free(core);
     return rc;
 }
@@ -645,7 +838,8 @@ int tf_peaks_grid(const tf_zpk *z, double wmin, double wmax, size_t npts, double
     for (k = 0; k < z->p; k++)
         for (i = 0; i < z->n_zero[k]; i++)
             roots[nr++] = z->zero[k * z->n + i];
-    rc = detail_grid(roots, nr, wmin, wmax, npts, w, nw, err);
+    rc = detail_grid(roots, nr, wmin, wmax, npts, TF_DETAIL_PER_HW, TF_DETAIL_HALFWIDTHS, w, nw,
+                     err);
     free(roots);
     return rc;
 }
@@ -697,34 +891,92 @@ static int match_poles(tf_peaks_set *s, const double complex *pole, size_t npole
  * failure's status and message kept for the search to record.
  */
 typedef struct {
-    tf_gain_fn fn;
+    tf_gain_fn fn, grid_fn; /* the gain, and the grid's (may be cheaper, see sparse_grid_gain) */
+    tf_gain_fn step;        /* a refinement's slopes (gain_call), fn or cheaper */
     void *ctx;
+    void *ctx2; /* NULL, or a second workspace for grid_fn: the grid's upper half on a thread */
     const double *w;
     size_t nw, p;
     double *db;
-    int rc;
+    double *gs; /* with grid_slopes: the grid's slopes, as db (else NULL) */
+    int grid_slopes;
     char why[TF_ERRLEN];
 } grid_cache;
 
-static int cache_fill(grid_cache *c, char *err)
+/* Grids shorter than this are filled on one thread: a thread's start
+ * costs about as much as a few dozen sparse solves of a small model. */
+#define FILL_SPLIT_MIN 256
+
+/* Rows [from, to) of c's grid by grid_fn with ctx; TF_ENUMERIC at a point
+ * leaves NAN there, with the message in why. */
+static int fill_rows(grid_cache *c, void *ctx, size_t from, size_t to, char *why)
 {
     size_t i, k;
     int rc;
 
-    if ((c->db = malloc((c->nw ? c->nw : 1) * c->p * sizeof *c->db)) == NULL)
-        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", c->nw);
-    for (i = 0; i < c->nw; i++)
+    for (i = from; i < to; i++)
         for (k = 0; k < c->p; k++) {
-            double *v = &c->db[i * c->p + k];
+            double *v = &c->db[i * c->p + k], *sl = c->gs ? &c->gs[i * c->p + k] : NULL;
 
-            if ((rc = c->fn(c->ctx, k, c->w[i], v, NULL, c->why)) == TF_OK)
+            if ((rc = c->grid_fn(ctx, k, c->w[i], v, sl, why)) == TF_OK)
                 continue;
-            if (rc != TF_ENUMERIC) {
-                memcpy(err, c->why, TF_ERRLEN);
+            if (rc != TF_ENUMERIC)
                 return rc;
-            }
             *v = NAN;
+            if (sl != NULL)
+                *sl = NAN;
         }
+    return TF_OK;
+}
+
+typedef struct {
+    grid_cache *c;
+    size_t from, to;
+    int rc;
+    char why[TF_ERRLEN];
+} fill_part;
+
+static void *fill_thread(void *arg)
+{
+    fill_part *f = arg;
+
+    f->why[0] = '\0';
+    f->rc = fill_rows(f->c, f->c->ctx2, f->from, f->to, f->why);
+    return NULL;
+}
+
+static int cache_fill(grid_cache *c, char *err)
+{
+    size_t size = (c->nw ? c->nw : 1) * c->p * sizeof *c->db;
+    fill_part up = {c, c->nw, c->nw, TF_OK, ""};
+    pthread_t th;
+    int threaded = 0, rc;
+
+    c->why[0] = '\0';
+    if ((c->db = malloc(size)) == NULL || (c->grid_slopes && (c->gs = malloc(size)) == NULL))
+        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", c->nw);
+    /* Two contiguous halves keep each workspace's pivot order good along
+     * its part of the increasing grid. */
+    if (c->ctx2 != NULL && c->nw >= FILL_SPLIT_MIN) {
+        up.from = c->nw / 2;
+        threaded = pthread_create(&th, NULL, fill_thread, &up) == 0;
+        if (!threaded)
+            fill_thread(&up);
+    }
+    rc = fill_rows(c, c->ctx, 0, up.from, c->why);
+    if (threaded)
+        pthread_join(th, NULL);
+    if (rc != TF_OK) {
+        memcpy(err, c->why, TF_ERRLEN);
+        return rc;
+    }
+    if (up.rc != TF_OK) {
+        memcpy(err, up.why, TF_ERRLEN);
+        return up.rc;
+    }
+    /* The message a NAN point answers with (cached_gain): either half's. */
+    if (c->why[0] == '\0')
+        memcpy(c->why, up.why, TF_ERRLEN);
     return TF_OK;
 }
 
@@ -755,6 +1007,14 @@ static int cached_gain(void *ctx, size_t k, double omega, double *db, double *sl
     return c->fn(c->ctx, k, omega, db, slope, err);
 }
 
+/* A gain_call's step for ctx = a grid_cache. */
+static int cached_step(void *ctx, size_t k, double omega, double *db, double *slope, char *err)
+{
+    grid_cache *c = ctx;
+
+    return c->step(c->ctx, k, omega, db, slope, err);
+}
+
 /* A new set for p outputs, its arrays zeroed. */
 static int set_alloc(size_t p, const tf_grid *g, tf_peaks_set **out, char *err)
 {
@@ -777,39 +1037,112 @@ static int set_alloc(size_t p, const tf_grid *g, tf_peaks_set **out, char *err)
     return TF_OK;
 }
 
-/* Every output's peaks on s's grid by fn, with their nearest poles. */
-static int search_outputs(tf_peaks_set *s, tf_gain_fn fn, void *ctx, const double complex *pole,
+/* The peaks of output k on s's grid through the cache c, with their
+ * nearest poles; err names the output. */
+static int search_output(tf_peaks_set *s, grid_cache *c, size_t k, const double complex *pole,
+                         size_t npole, const char *const *names, char *err)
+{
+    gain_call gc = {cached_gain, cached_step, c, k};
+    int rc = find_peaks(&gc, s->w, s->nw, c->gs ? c->gs + k : NULL, s->p, &s->peak[k],
+                        &s->npeak[k], &s->skip[k], err);
+
+    if (rc != TF_OK) {
+        char inner[TF_ERRLEN];
+
+        memcpy(inner, err, sizeof inner);
+        if (names != NULL)
+            tf_status_set(err, rc, "output '%s': %s", names[k], inner);
+        else
+            tf_status_set(err, rc, "output %zu: %s", k + 1, inner);
+        return rc;
+    }
+    return match_poles(s, pole, npole, k, err);
+}
+
+/* Outputs first, first + 2, ... of a search, on one thread. */
+typedef struct {
+    tf_peaks_set *s;
+    grid_cache c; /* shares the grid's arrays; its own workspace in c.ctx */
+    const double complex *pole;
+    size_t npole, first, failed; /* failed: the output that failed, or p */
+    const char *const *names;
+    int rc;
+    char err[TF_ERRLEN];
+} search_part;
+
+static void *search_thread(void *arg)
+{
+    search_part *sp = arg;
+    size_t k;
+
+    sp->failed = sp->s->p;
+    sp->rc = TF_OK;
+    for (k = sp->first; k < sp->s->p; k += 2)
+        if ((sp->rc = search_output(sp->s, &sp->c, k, sp->pole, sp->npole, sp->names, sp->err)) !=
+            TF_OK) {
+            sp->failed = k;
+            break;
+        }
+    return NULL;
+}
+
+/*
+ * Every output's peaks on s's grid by fn, with their nearest poles; the
+ * grid's gains by grid_fn, and with grid_slopes its slopes too, which add
+ * candidates where the slope changes sign (find_peaks); a refinement's
+ * steps by step.  With a second workspace ctx2 (fn, grid_fn and step all
+ * take either), the grid's halves and then the odd and even outputs go to
+ * two threads; an output's peaks do not depend on which thread found them.
+ */
+static int search_outputs(tf_peaks_set *s, tf_gain_fn fn, tf_gain_fn grid_fn, tf_gain_fn step,
+                          int grid_slopes, void *ctx, void *ctx2, const double complex *pole,
                           size_t npole, const char *const *names, char *err)
 {
-    grid_cache c;
-    size_t k;
-    int rc;
+    search_part part[2];
+    pthread_t th;
+    int threaded = 0, rc;
+    size_t i;
 
-    memset(&c, 0, sizeof c);
-    c.fn = fn;
-    c.ctx = ctx;
-    c.w = s->w;
-    c.nw = s->nw;
-    c.p = s->p;
-    if ((rc = cache_fill(&c, err)) != TF_OK)
-        goto done;
-    for (k = 0; k < s->p; k++) {
-        if ((rc = tf_peaks_find_noted(cached_gain, &c, k, s->w, s->nw, &s->peak[k], &s->npeak[k],
-                                      &s->skip[k], err)) != TF_OK) {
-            char inner[TF_ERRLEN];
-
-            memcpy(inner, err, sizeof inner);
-            if (names != NULL)
-                tf_status_set(err, rc, "output '%s': %s", names[k], inner);
-            else
-                tf_status_set(err, rc, "output %zu: %s", k + 1, inner);
-            goto done;
-        }
-        if ((rc = match_poles(s, pole, npole, k, err)) != TF_OK)
-            goto done;
+    memset(part, 0, sizeof part);
+    for (i = 0; i < 2; i++) {
+        part[i].s = s;
+        part[i].pole = pole;
+        part[i].npole = npole;
+        part[i].names = names;
+        part[i].first = i;
     }
+    part[0].c.fn = fn;
+    part[0].c.grid_fn = grid_fn;
+    part[0].c.step = step;
+    part[0].c.grid_slopes = grid_slopes;
+    part[0].c.ctx = ctx;
+    part[0].c.ctx2 = ctx2;
+    part[0].c.w = s->w;
+    part[0].c.nw = s->nw;
+    part[0].c.p = s->p;
+    if ((rc = cache_fill(&part[0].c, err)) != TF_OK)
+        goto done;
+    if (ctx2 == NULL || s->p < 2) {
+        for (i = 0; i < s->p; i++)
+            if ((rc = search_output(s, &part[0].c, i, pole, npole, names, err)) != TF_OK)
+                goto done;
+        goto done;
+    }
+    part[1].c = part[0].c;
+    part[1].c.ctx = ctx2;
+    threaded = pthread_create(&th, NULL, search_thread, &part[1]) == 0;
+    if (!threaded)
+        search_thread(&part[1]);
+    search_thread(&part[0]);
+    if (threaded)
+        pthread_join(th, NULL);
+    /* The lowest output that failed speaks, as a serial search would. */
+    i = part[1].failed < part[0].failed ? 1 : 0;
+    if ((rc = part[i].rc) != TF_OK)
+        memcpy(err, part[i].err, TF_ERRLEN);
 done:
-    free(c.db);
+    free(part[0].c.db);
+    free(part[0].c.gs);
     return rc;
 }
 
@@ -824,7 +1157,7 @@ int tf_peaks_search_fn(tf_gain_fn fn, void *ctx, size_t p, const tf_zpk *z, cons
         return rc;
     if ((rc = tf_peaks_range(z, g->fmin_hz, g->fmax_hz, &s->wmin, &s->wmax, err)) == TF_OK &&
         (rc = tf_peaks_grid(z, s->wmin, s->wmax, g->points, &s->w, &s->nw, err)) == TF_OK)
-        rc = search_outputs(s, fn, ctx, z->pole, z->n, names, err);
+        rc = search_outputs(s, fn, fn, fn, 0, ctx, NULL, z->pole, z->n, names, err);
     if (rc != TF_OK)
         tf_peaks_set_free(s);
     else
@@ -861,7 +1194,8 @@ static int pole_grid(tf_peaks_set *s, const double complex *pole, size_t n, cons
     if (!(s->wmax > s->wmin))
         return tf_status_set(err, TF_EINPUT, "the frequency range %.6g to %.6g Hz is empty",
                              s->wmin / (2.0 * M_PI), s->wmax / (2.0 * M_PI));
-    return detail_grid(pole, n, s->wmin, s->wmax, g->points, &s->w, &s->nw, err);
+    return detail_grid(pole, n, s->wmin, s->wmax, g->points, TF_DETAIL_SPARSE_PER_HW,
+                       TF_DETAIL_SPARSE_HALFWIDTHS, &s->w, &s->nw, err);
 }
 
 int tf_peaks_search_sparse(const tf_model *m, const size_t *out, size_t p, const tf_ss *ss,
@@ -869,7 +1203,7 @@ int tf_peaks_search_sparse(const tf_model *m, const size_t *out, size_t p, const
                            tf_peaks_set **set, char *err)
 {
     tf_peaks_set *s = NULL;
-    tf_peaks_sparse *gain = NULL;
+    tf_peaks_sparse *gain = NULL, *gain2 = NULL;
     double complex *pole = malloc((ss->n ? ss->n : 1) * sizeof *pole);
     int rc;
 
@@ -881,12 +1215,15 @@ int tf_peaks_search_sparse(const tf_model *m, const size_t *out, size_t p, const
     s->sparse = 1;
     if ((rc = tf_zpk_poles(ss, pole, err)) != TF_OK ||
         (rc = pole_grid(s, pole, ss->n, g, err)) != TF_OK ||
-        (rc = tf_peaks_sparse_alloc(m, out, p, q, &gain, err)) != TF_OK)
+        (rc = tf_peaks_sparse_alloc(m, out, p, q, &gain, err)) != TF_OK ||
+        (rc = tf_peaks_sparse_alloc(m, out, p, q, &gain2, err)) != TF_OK)
         goto done;
-    rc = search_outputs(s, tf_peaks_sparse_gain, gain, pole, ss->n, names, err);
+    rc = search_outputs(s, tf_peaks_sparse_gain, sparse_grid_gain, sparse_step_gain, 1, gain, gain2,
+                        pole, ss->n, names, err);
 done:
     free(pole);
     tf_peaks_sparse_free(gain);
+    tf_peaks_sparse_free(gain2);
     if (rc != TF_OK)
         tf_peaks_set_free(s);
     else

@@ -747,10 +747,12 @@ int tf_sparse_sweep(tf_sparse *w, const double *omega, size_t nf, double complex
     return TF_OK;
 }
 
-/* dz = A^-1 rhs with the current factors, then one correction from the
- * residual rhs - A dz of the assembled matrix (a backward-stable solve
- * plus one step: enough for a slope, see tf_sparse_eval_deriv). */
-static int solve_deriv(tf_sparse *w, char *err)
+/* dz = A^-1 rhs with the current factors, then, if refined, one
+ * correction from the residual rhs - A dz of the assembled matrix (a
+ * backward-stable solve plus one step: enough for a slope, see
+ * tf_sparse_eval_deriv; without it, the solve alone, as
+ * TF_SPARSE_UNREFINED asks). */
+static int solve_deriv(tf_sparse *w, int refined, char *err)
 {
     klu_l_common *cm = &w->common;
     const size_t n = w->n;
@@ -760,6 +762,8 @@ static int solve_deriv(tf_sparse *w, char *err)
     memcpy(w->dz, w->rhs, 2 * n * sizeof *w->dz);
     if (!klu_zl_solve(w->sym, w->num, (sidx)n, 1, w->dz, cm))
         return tf_status_set(err, TF_ELAPACK, "klu_zl_solve failed (status %d)", (int)cm->status);
+    if (!refined)
+        return TF_OK;
     for (i = 0; i < n; i++) {
         double sr = w->rhs[2 * i], si = w->rhs[2 * i + 1];
 
@@ -813,7 +817,7 @@ static int eval_deriv(tf_sparse *w, double omega, int how, double complex *h, do
         w->rhs[2 * i] = 2.0 * omega * w->mass[i] * w->x[2 * i] + bi;
         w->rhs[2 * i + 1] = 2.0 * omega * w->mass[i] * w->x[2 * i + 1] - br;
     }
-    if ((rc = solve_deriv(w, err)) != TF_OK)
+    if ((rc = solve_deriv(w, !(how & TF_SPARSE_UNREFINED), err)) != TF_OK)
         return rc;
     for (k = 0; k < w->p; k++)
         dh[k] = CMPLX(w->dz[2 * w->output[k]], w->dz[2 * w->output[k] + 1]);

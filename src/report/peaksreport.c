@@ -51,8 +51,8 @@ int tf_peaksreport_table(FILE *fp, tf_format fmt, const char *what, const char *
                   s->wmin / (2.0 * M_PI), s->wmax / (2.0 * M_PI), range_origin(g, s), s->nw,
                   s->points, s->sparse ? "" : " and zeros");
     if (s->sparse)
-        tf_table_note(t, "gain and slope by the sparse second-order solve (KLU), each gain "
-                         "certified by its error bound");
+        tf_table_note(t, "gain and slope by the sparse second-order solve (KLU): on the grid "
+                         "from one solve each, each peak's gain certified by its error bound");
     for (k = 0; k < s->p; k++) {
         const tf_peaks_skip *sk = s->skip != NULL ? &s->skip[k] : NULL;
 
