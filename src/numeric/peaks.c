@@ -189,8 +189,7 @@ int tf_peaks_sparse_gain(void *ctx, size_t k, double omega, double *db, double *
  * bracket whose certified slope fails is left out as an unevaluated
  * frequency, as a failed grid gain was.
  */
-static int sparse_grid_gain(void *ctx, size_t k, double omega, double *db, double *slope,
-                            char *err)
+static int sparse_grid_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err)
 {
     tf_peaks_sparse *g = ctx;
     int rc;
@@ -214,8 +213,7 @@ static int sparse_grid_gain(void *ctx, size_t k, double omega, double *db, doubl
  * two thirds of its cost.  Each step only leads Brent's search to the
  * slope's root, where tf_peaks_sparse_gain then certifies the gain.
  */
-static int sparse_step_gain(void *ctx, size_t k, double omega, double *db, double *slope,
-                            char *err)
+static int sparse_step_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err)
 {
     tf_peaks_sparse *g = ctx;
     int rc;
@@ -469,8 +467,7 @@ static int keep_peak(double u, double dbu, int lost, double wg, double dbg, tf_p
  * a certified slope, or a refinement that lost accuracy, is noted in skip
  * when skip is not NULL. */
 static int search_at(const gain_call *c, const double *w, double *s, double *db, size_t lo,
-                     size_t mid, size_t hi, tf_peak *pk, size_t *np, tf_peaks_skip *skip,
-                     char *err)
+                     size_t mid, size_t hi, tf_peak *pk, size_t *np, tf_peaks_skip *skip, char *err)
 {
     size_t a, b;
     double u, dbu;
@@ -1043,8 +1040,8 @@ static int search_output(tf_peaks_set *s, grid_cache *c, size_t k, const double 
                          size_t npole, const char *const *names, char *err)
 {
     gain_call gc = {cached_gain, cached_step, c, k};
-    int rc = find_peaks(&gc, s->w, s->nw, c->gs ? c->gs + k : NULL, s->p, &s->peak[k],
-                        &s->npeak[k], &s->skip[k], err);
+    int rc = find_peaks(&gc, s->w, s->nw, c->gs ? c->gs + k : NULL, s->p, &s->peak[k], &s->npeak[k],
+                        &s->skip[k], err);
 
     if (rc != TF_OK) {
         char inner[TF_ERRLEN];
