@@ -385,6 +385,52 @@ static void test_paper_rosenbrock(void **state)
 }
 
 /* Expansion from roots: pairs in any order, exact zero roots last. */
+/* tf_zpk_for_quantity: a velocity's and an acceleration's form made from
+ * the displacement's is tf_zpk_build's for that quantity, bit for bit, on
+ * the paper model (every mass an output) and a floating pair; a form that
+ * is not a displacement's is refused. */
+static void test_for_quantity(void **state)
+{
+    tf_model *models[2];
+    char err[TF_ERRLEN];
+    size_t i, k, r;
+    tf_quantity q;
+
+    (void)state;
+    models[0] = paper_model();
+    models[1] = parse_model("mass m1 3.3333\nmass m2 1.2345\nlink l m1 m2 765.4 2.468\n"
+                            "force m1\noutput m1 m2\n");
+    for (i = 0; i < 2; i++) {
+        tf_ss *ss = build_every(models[i]);
+        tf_zpk *d = zpk_of(ss, TF_DISP), *c = NULL, *bad = NULL;
+
+        for (q = TF_VEL; q <= TF_ACC; q++) {
+            tf_zpk *want = zpk_of(ss, q);
+
+            assert_int_equal(tf_zpk_for_quantity(d, q, &c, err), TF_OK);
+            assert_int_equal(c->quantity, q);
+            assert_int_equal(c->n_zero_poles, want->n_zero_poles);
+            assert_memory_equal(c->pole, want->pole, ss->n * sizeof *c->pole);
+            for (k = 0; k < ss->p; k++) {
+                assert_int_equal(c->n_zero[k], want->n_zero[k]);
+                assert_int_equal(c->reldeg[k], want->reldeg[k]);
+                assert_true(c->gain[k] == want->gain[k]);
+                for (r = 0; r < c->n_zero[k]; r++)
+                    assert_true(c->zero[k * ss->n + r] == want->zero[k * ss->n + r]);
+            }
+            if (q == TF_VEL) {
+                assert_int_equal(tf_zpk_for_quantity(c, TF_ACC, &bad, err), TF_EINPUT);
+                assert_null(bad);
+            }
+            tf_zpk_free(c);
+            tf_zpk_free(want);
+        }
+        tf_zpk_free(d);
+        tf_ss_free(ss);
+        tf_model_free(models[i]);
+    }
+}
+
 static void test_poly(void **state)
 {
     const double complex r[] = {CMPLX(-1.5, 2.25),  -0.75,           0.0, CMPLX(-0.5, -4.0),
@@ -471,7 +517,7 @@ int main(void)
         cmocka_unit_test(test_floating_pair),    cmocka_unit_test(test_damper_only),
         cmocka_unit_test(test_paper_model),      cmocka_unit_test(test_big_models),
         cmocka_unit_test(test_paper_rosenbrock), cmocka_unit_test(test_poly),
-        cmocka_unit_test(test_paper_rule),
+        cmocka_unit_test(test_paper_rule),       cmocka_unit_test(test_for_quantity),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -69,6 +69,15 @@ int tf_bode_alloc_sparse(const tf_model *m, const size_t *out, size_t p, tf_quan
 int tf_bode_alloc_sparse_anchored(const tf_model *m, const size_t *out, size_t p, const tf_ss *ss,
                                   tf_quantity q, const char *const *names, tf_bode **b, char *err);
 
+/* Makes *b, a Bode of ss whose factored form failed its check
+ * (tf_bode_factored 0), the sparse solve's of the same model m and outputs
+ * out[0..p), for the same quantity and names: the values certified, the
+ * phase on the branch of the roots the check was made of, none computed
+ * again (ss's when *b kept none).  The old *b is freed on success and
+ * left alone otherwise. */
+int tf_bode_to_sparse(tf_bode **b, const tf_model *m, const size_t *out, const tf_ss *ss,
+                      char *err);
+
 /* The same engine on a drive's outputs (TF_BODE_DRIVE): any input, any
  * outputs (drive.h).  d must outlive the workspace.  Free with tf_bode_free. */
 int tf_bode_alloc_drive(const tf_drive *d, tf_quantity q, const char *const *names, tf_bode **b,

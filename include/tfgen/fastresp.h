@@ -7,6 +7,7 @@
 #include <stddef.h>
 
 #include "tfgen/ss.h"
+#include "tfgen/zpk.h"
 
 /*
  * The displacement responses H_k(jw) = c_k (jwI - A)^-1 b of all p outputs
@@ -72,6 +73,10 @@ int tf_fastresp_is_fast(const tf_fastresp *f);
  * whether or not it passed the check: the phase reference needs only to be
  * well within 180 degrees). */
 int tf_fastresp_has_phase(const tf_fastresp *f);
+
+/* The displacement's factored form the workspace was built from, whether
+ * or not it passed the check (owned by f), or NULL when none was built. */
+const tf_zpk *tf_fastresp_zpk(const tf_fastresp *f);
 
 /* The largest relative difference found at the check frequencies (0 when no
  * check ran), and how many check frequencies were compared. */

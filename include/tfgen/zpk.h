@@ -59,6 +59,13 @@ int tf_zpk_build(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err);
 /* Frees a zpk; NULL is a no-op. */
 void tf_zpk_free(tf_zpk *z);
 
+/* The factored form of quantity q made from z, a force's displacement form
+ * (tf_zpk_build with TF_DISP): the same poles, gains and zeros, and the
+ * quantity's exact zeros at 0 first, as tf_zpk_build(ss, q) gives them,
+ * without computing a root again.  *out is new (tf_zpk_free); TF_EINPUT
+ * when z is not such a form. */
+int tf_zpk_for_quantity(const tf_zpk *z, tf_quantity q, tf_zpk **out, char *err);
+
 /* The eigenvalues of the general real n x n matrix a (column-major,
  * overwritten) into w[0..n), by LAPACKE_dgeevx with balancing (permutation
  * and scaling), unsorted; TF_ELAPACK names the failed routine. */

@@ -149,11 +149,8 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
         rc = tf_bode_alloc_sparse(j->model, j->out, p, o->quantity, outs, &bd, err);
     /* Where the factored form failed its check, the values come from the
      * sparse solve too, the phase still on the roots' branch. */
-    if (rc == TF_OK && j->plain && j->ss != NULL && !sparse_first(j) && !tf_bode_factored(bd)) {
-        tf_bode_free(bd);
-        bd = NULL;
-        rc = tf_bode_alloc_sparse_anchored(j->model, j->out, p, j->ss, o->quantity, outs, &bd, err);
-    }
+    if (rc == TF_OK && j->plain && j->ss != NULL && !sparse_first(j) && !tf_bode_factored(bd))
+        rc = tf_bode_to_sparse(&bd, j->model, j->out, j->ss, err);
     if (rc != TF_OK)
         goto done;
     br.o = o;

@@ -79,6 +79,29 @@ int tf_bode_alloc_sparse_anchored(const tf_model *m, const size_t *out, size_t p
     return TF_OK;
 }
 
+int tf_bode_to_sparse(tf_bode **b, const tf_model *m, const size_t *out, const tf_ss *ss, char *err)
+{
+    const tf_zpk *z = (*b)->path == TF_BODE_FAST ? tf_fastresp_zpk((*b)->fast) : NULL;
+    char zerr[TF_ERRLEN];
+    tf_bode *e = NULL;
+    int rc = tf_bode_alloc_sparse(m, out, (*b)->p, (*b)->q, (*b)->names, &e, err);
+
+    if (rc != TF_OK)
+        return rc;
+    /* The roots the factored form's check was made of, when there are:
+     * the zeros are the costly part (an eigenvalue problem each output). */
+    if (z != NULL ? tf_zpk_for_quantity(z, e->q, &e->zpk, zerr) != TF_OK
+                  : tf_zpk_build(ss, e->q, &e->zpk, zerr) != TF_OK)
+        e->zpk = NULL; /* no roots: the phase is unwrapped along the grid */
+    if (e->zpk != NULL)
+        snprintf(e->note, sizeof e->note,
+                 "sparse second-order solve (KLU) at every frequency, each certified by its error "
+                 "bound; phase on the branch of the factored form's continuous phase");
+    tf_bode_free(*b);
+    *b = e;
+    return TF_OK;
+}
+
 int tf_bode_alloc_sparse(const tf_model *m, const size_t *out, size_t p, tf_quantity q,
                          const char *const *names, tf_bode **b, char *err)
 {

@@ -65,6 +65,7 @@ struct tf_fastresp {
     tf_freqresp *hess;    /* always present: fallback, near poles, the check */
     pthread_mutex_t lock; /* serialises hess between sweep threads */
     int fast, have_phase;
+    tf_zpk *zpk;   /* the displacement's factored form when have_phase, else NULL */
     int wide;      /* roots beyond Q0_MAX, Q1_MAX: safe multiplies, no fast path */
     flist den;     /* the poles */
     flist *num;    /* p lists: the zeros of each output */
@@ -988,7 +989,8 @@ int tf_fastresp_alloc(const tf_ss *ss, double wmin, double wmax, tf_fastresp **o
     } else if ((rc = check(f, ss, z, wmin, wmax, err)) != TF_OK) {
         goto fail;
     }
-    tf_zpk_free(z);
+    /* Kept: a caller whose check failed needs the roots for its phase. */
+    f->zpk = z;
     *out = f;
     return TF_OK;
 fail:
@@ -1004,6 +1006,7 @@ void tf_fastresp_free(tf_fastresp *f)
     if (f == NULL)
         return;
     tf_freqresp_free(f->hess);
+    tf_zpk_free(f->zpk);
     pthread_mutex_destroy(&f->lock);
     flist_free(&f->den);
     if (f->num)
@@ -1024,6 +1027,11 @@ int tf_fastresp_is_fast(const tf_fastresp *f)
 int tf_fastresp_has_phase(const tf_fastresp *f)
 {
     return f->have_phase;
+}
+
+const tf_zpk *tf_fastresp_zpk(const tf_fastresp *f)
+{
+    return f->zpk;
 }
 
 double tf_fastresp_check_error(const tf_fastresp *f)

@@ -6,6 +6,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 /*
  * Without dampers H(s) is a function of s^2, so its zeros come as z, -z:
@@ -190,6 +191,51 @@ fail:
     free(order);
     tf_zpk_free(z);
     return rc;
+}
+
+int tf_zpk_for_quantity(const tf_zpk *z, tf_quantity q, tf_zpk **out, char *err)
+{
+    size_t n = z->n, extra = q == TF_ACC ? 2 : q == TF_VEL ? 1 : 0, k, i;
+    tf_zpk *c;
+
+    *out = NULL;
+    if (z->quantity != TF_DISP || z->what != NULL || z->unit != NULL)
+        return tf_status_set(err, TF_EINPUT,
+                             "a quantity's form is made from a force's "
+                             "displacement form");
+    for (k = 0; k < z->p; k++)
+        if (z->n_zero[k] + extra > n)
+            return tf_status_set(err, TF_EINPUT,
+                                 "output %zu: relative degree %zu is below the quantity's %zu",
+                                 k + 1, z->reldeg[k], extra);
+    if ((c = calloc(1, sizeof *c)) == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    *c = *z;
+    c->quantity = q;
+    c->what = c->unit = NULL;
+    c->pole = malloc((n ? n : 1) * sizeof *c->pole);
+    c->zero = malloc((z->p > 0 && n > 0 ? z->p * n : 1) * sizeof *c->zero);
+    c->n_zero = malloc((z->p ? z->p : 1) * sizeof *c->n_zero);
+    c->gain = malloc((z->p ? z->p : 1) * sizeof *c->gain);
+    c->reldeg = malloc((z->p ? z->p : 1) * sizeof *c->reldeg);
+    if (!c->pole || !c->zero || !c->n_zero || !c->gain || !c->reldeg) {
+        tf_zpk_free(c);
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    }
+    memcpy(c->pole, z->pole, n * sizeof *c->pole);
+    memcpy(c->gain, z->gain, z->p * sizeof *c->gain);
+    /* As tf_zpk_build puts them: the quantity's exact zeros at 0 first. */
+    for (k = 0; k < z->p; k++) {
+        double complex *ck = c->zero + k * n;
+
+        for (i = 0; i < extra; i++)
+            ck[i] = 0.0;
+        memcpy(ck + extra, z->zero + k * n, z->n_zero[k] * sizeof *ck);
+        c->n_zero[k] = z->n_zero[k] + extra;
+        c->reldeg[k] = z->reldeg[k] - extra;
+    }
+    *out = c;
+    return TF_OK;
 }
 
 void tf_zpk_free(tf_zpk *z)
