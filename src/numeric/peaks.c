@@ -548,11 +548,13 @@ static int cmp_peak(const void *pa, const void *pb)
 
 /*
  * tf_peaks_find_noted, and where gs is not NULL (the grid's slopes,
- * gs[i * stride]: uncertified, from the grid's cheaper solve), every grid
- * interval over which the slope turns from rising to falling is a
- * candidate too, unless a sampled maximum's bracket already covers it: a
- * maximum that the sampled gains do not show (a shoulder on a larger
- * peak's flank) is still caught where the slope changes sign.
+ * gs[i * stride]: uncertified, from the grid's cheaper solve), a second
+ * pass over every interval that no sampled maximum's search covered (one
+ * that found, left out or skipped a peak): a candidate where the slope
+ * turns from rising to falling, or where its ends' cubic hides a bump
+ * (search_inside).  A maximum that the sampled gains do not show (a
+ * shoulder on a larger peak's flank) is still caught.  Each interval
+ * holds at most one peak, so pk needs at most nw of them.
  */
 static int find_peaks(const gain_call *c, const double *w, size_t nw, const double *gs,
                       size_t stride, tf_peak **out, size_t *npeak, tf_peaks_skip *skip, char *err)
