@@ -30,8 +30,10 @@ typedef enum {
     TF_BODE_SPARSE, /* the sparse second-order solve (sparse.h), for models too
                       large for a dense state space: no factored form, so the
                       phase is unwrapped along the grid (tf_bode_anchored 0) */
-    TF_BODE_DRIVE   /* a drive's outputs (driveresp.h): quotients of Hessenberg
-                       solves, the phase on the branch of the drive's factored form */
+    TF_BODE_DRIVE   /* a drive's outputs (driveresp.h): the held body's certified
+                       sparse solve, the phase on the branch of the drive's factored
+                       form up to TF_FAST_MAX_STATES held states, beyond (and
+                       without a dense state space) unwrapped along the grid */
 } tf_bode_path;
 
 /* A workspace for one state space, one quantity and one path.  It holds no

@@ -62,6 +62,30 @@ typedef struct tf_drive {
  */
 int tf_drive_build(const tf_model *m, const tf_out *out, size_t p, tf_drive **d, char *err);
 
+/* A body held at one node: the model without that mass (or with the frame
+ * fixed), the links to it made links to ground. */
+typedef struct {
+    tf_model *held;         /* the held body */
+    size_t *hidx;           /* n_mass: held index of each model mass, TF_GROUND for the node */
+    double *kd, *cd;        /* held->n_mass: the held links' k and c at each held mass */
+    unsigned char *hdriven; /* held->n_link: 1 for a link to the held node */
+} tf_drive_held;
+
+/*
+ * The model m held at node dm (a mass, or TF_GROUND for the frame) into
+ * *hb: with motion 0 and dm TF_GROUND, a copy with no link marked.  A drive
+ * holds its body at the driven node; the sparse evaluation of a force
+ * (driveresp.h) holds it at the force's mass.  Free with
+ * tf_drive_held_free (also after a failure).
+ */
+int tf_drive_hold(const tf_model *m, size_t dm, int motion, tf_drive_held *hb, char *err);
+void tf_drive_held_free(tf_drive_held *hb);
+
+/* As tf_drive_build, without the dense state spaces (fss and hss NULL):
+ * for the frequency response alone (driveresp.h), of any size, in memory
+ * linear in the model. */
+int tf_drive_build_sparse(const tf_model *m, const tf_out *out, size_t p, tf_drive **d, char *err);
+
 /* Frees a drive; NULL is a no-op. */
 void tf_drive_free(tf_drive *d);
 

@@ -133,6 +133,25 @@ int tf_sparse_eval_uncertified(tf_sparse *w, double omega, int flags, double com
 int tf_sparse_certify(tf_sparse *w, double omega, const double complex *wt, double complex *val,
                       double *bound, char *err);
 
+/*
+ * Replaces the unit force of the right-hand side by f[0..n) (one value a
+ * mass, in the model's order, N) for the evaluations that follow, until
+ * the next call; f NULL restores the unit force.  A drive (driveresp.h)
+ * solves its held body for the driven links' forces this way, the
+ * residual's rounding bound counting |f_i| as one more term of row i.
+ * TF_EINPUT for a value that is not finite, TF_ENOMEM.
+ */
+int tf_sparse_set_rhs(tf_sparse *w, const double complex *f, char *err);
+
+/*
+ * Solves again, with the factors of the latest evaluation (which must be
+ * at omega; TF_EINPUT otherwise), for the right-hand side set since, refined
+ * as tf_sparse_eval_uncertified refines: outputs into h[0..p), not
+ * certified (tf_sparse_certify certifies any combination of them after):
+ * two right-hand sides at one frequency share one factorisation.
+ */
+int tf_sparse_resolve(tf_sparse *w, double omega, double complex *h, char *err);
+
 /* What a workspace has done, for benchmarks and tests. */
 typedef struct {
     size_t n_mass;       /* unknowns */

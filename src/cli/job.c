@@ -285,6 +285,10 @@ int cli_load_job(const struct opts *o, struct job *j, char *err)
      * the dense limit's message. */
     if (o->report == R_BODE && j->model->n_mass > TF_DENSE_MAX_MASSES && j->plain)
         return TF_OK;
+    /* A drive's Bode needs no state space either (the held body's sparse
+     * solve); its other reports keep the dense limit. */
+    if (o->report == R_BODE && j->model->n_mass > TF_DENSE_MAX_MASSES)
+        return tf_drive_build_sparse(j->model, j->outs, j->p, &j->drive, err);
     /* A step, and weighted peaks, are a drive's reports for every input
      * (driverun.c). */
     if (!j->plain || o->report == R_STEP ||

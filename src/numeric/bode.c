@@ -117,12 +117,23 @@ int tf_bode_alloc_drive(const tf_drive *d, tf_quantity q, const char *const *nam
     e->p = d->p;
     e->names = names;
     snprintf(e->note, sizeof e->note,
-             "each output a quotient of Hessenberg solves of the force model; phase on the "
-             "branch of the factored form's continuous phase");
-    if ((rc = tf_driveresp_alloc(d, q, &e->drive, err)) != TF_OK ||
-        (rc = tf_drive_zpk(d, q, &e->zpk, err)) != TF_OK) {
+             "sparse second-order solve (KLU) of the held body at every frequency, each output "
+             "certified by its error bound");
+    if ((rc = tf_driveresp_alloc(d, q, &e->drive, err)) != TF_OK) {
         tf_bode_free(e);
         return rc;
+    }
+    /* The factored form's phase reference up to the states the force path
+     * keeps it at (run.c): beyond, its roots cost more than the Bode. */
+    if (d->hss != NULL && d->hss->n <= TF_FAST_MAX_STATES) {
+        if ((rc = tf_drive_zpk(d, q, &e->zpk, err)) != TF_OK) {
+            tf_bode_free(e);
+            return rc;
+        }
+        snprintf(e->note, sizeof e->note,
+                 "sparse second-order solve (KLU) of the held body at every frequency, each "
+                 "output certified by its error bound; phase on the branch of the factored "
+                 "form's continuous phase");
     }
     *b = e;
     return TF_OK;
@@ -142,8 +153,8 @@ void tf_bode_free(tf_bode *b)
 
 int tf_bode_anchored(const tf_bode *b)
 {
-    return b->path == TF_BODE_HESS || b->path == TF_BODE_DRIVE ||
-           (b->path == TF_BODE_SPARSE && b->zpk != NULL) ||
+    return b->path == TF_BODE_HESS ||
+           ((b->path == TF_BODE_SPARSE || b->path == TF_BODE_DRIVE) && b->zpk != NULL) ||
            (b->path == TF_BODE_FAST && tf_fastresp_has_phase(b->fast));
 }
 
@@ -195,6 +206,8 @@ static int chunk_source(tf_bode *b, const double *w, size_t n, double complex *h
         for (r = 0; r < n && b->path == TF_BODE_DRIVE; r++)
             if ((rc = tf_driveresp_eval(b->drive, w[r], h + r * p, err)) != TF_OK)
                 return rc;
+        if (b->zpk == NULL)
+            return TF_OK; /* a drive without its roots: unwrapped along the grid */
         if (b->path == TF_BODE_HESS && (rc = tf_freqresp_sweep(b->hess, w, n, h, err)) != TF_OK)
             return rc;
         for (r = 0; r < n; r++)
@@ -236,7 +249,7 @@ static int chunk(share *s, const double *w, size_t n, int first, double *rows)
                     snprintf(name, sizeof name, "output %zu", k + 1);
                 /* The sparse solve holds its values as doubles: a response
                  * below their range (about -6000 dB) comes out 0 too. */
-                if (b->path == TF_BODE_SPARSE)
+                if (b->path == TF_BODE_SPARSE || b->path == TF_BODE_DRIVE)
                     return tf_status_set(
                         s->err, TF_ENUMERIC,
                         "'%s' is 0 in double precision at %.17g rad/s (%.6g Hz): a transmission "

@@ -2,25 +2,215 @@
  * factored form. */
 #include "tfgen/driveresp.h"
 #include "tfgen/status.h"
+#include "tfgen/sparse.h"
 #include "numeric/zpk_internal.h"
+
+#include <float.h>
+#include <stdint.h>
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+/*
+ * The certified evaluation (see driveresp.h): every output is a sum of
+ * terms c_t z(node_t) over the nodes it reads, c_t = ck + jw cc, a node
+ * being a held mass, the driven node (z = 1: the responses are per unit
+ * motion of the support) or the fixed frame (z = 0).  In absolute
+ * coordinates the driven node's terms are a constant and the held masses'
+ * a functional of the solve; in relative coordinates, r = z - 1, the held
+ * masses' and the driven node's terms sum into the constant (0 for a
+ * relative motion, a link or the reaction) and the functional reads r.
+ */
+enum { NODE_HELD, NODE_DRIVEN, NODE_FIXED };
+
+typedef struct {
+    int kind;      /* NODE_* */
+    size_t s;      /* NODE_HELD: the sparse workspace's output index */
+    double ck, cc; /* the term's coefficient ck + jw cc */
+} term;
+
 struct tf_driveresp {
     const tf_drive *d;
     tf_quantity q;
-    tf_freqresp *f;        /* the force model's rows */
-    double complex *r, *g; /* p + 1: their values and their derivatives' solves */
-    double r_omega;        /* the frequency r holds alone (0: none): a gain function asked
-                              for each output in turn at one frequency solves once */
+    tf_freqresp *f;          /* the force model's rows (Hessenberg), for the slopes alone:
+                                allocated by the first tf_driveresp_eval_deriv */
+    double complex *r, *g;   /* p + 1: their values and their derivatives' solves */
+    double r_omega;          /* the frequency h holds (0: none): a gain function asked
+                                for each output in turn at one frequency solves once */
+    tf_sparse *sp;           /* the held body's sparse solve */
+    size_t ns;               /* its outputs: the held masses the outputs read */
+    term *t;                 /* the outputs' terms, t[start[k] .. start[k + 1]) */
+    size_t *start;           /* p + 1 */
+    double complex *fa, *fr; /* held->n_mass: the right-hand sides (absolute, relative) */
+    double *gk, *gc;         /* held->n_mass: the undriven links to the frame */
+    double complex *hs;      /* ns: the sparse outputs */
+    double complex *wt;      /* ns: one functional's weights */
+    double complex *h;       /* p: the latest certified values */
+    double *bound;           /* p: their error bounds, relative */
+    /* The held body: the drive's for a motion; for a force, the body held
+     * at the force's mass, whose motion z_f = 1 / D_f then scales every
+     * output (D_f the driving point's dynamic stiffness: see driveresp.h). */
+    const tf_model *hm;
+    const size_t *hidx;
+    const double *kd, *cd;
+    const unsigned char *hdriven;
+    int via_force;
+    tf_drive_held own; /* a force's held body */
+    size_t np;         /* the outputs and, for a force, D_f's reaction term (output p) */
+    double gkf, gcf;   /* a force: the force mass's links to the frame */
+    size_t worst;      /* the output of a refusal */
 };
+
+/* The node of model node i (TF_GROUND: the frame). */
+static int node_of(const tf_driveresp *w, size_t i, size_t *held)
+{
+    if (i == w->d->model->force)
+        return NODE_DRIVEN; /* the driven (or forced) mass, or the moving frame */
+    if (i == TF_GROUND)
+        return NODE_FIXED;
+    *held = w->hidx[i];
+    return NODE_HELD;
+}
+
+/* Appends the term c (z at model node i) to the list; held masses are
+ * numbered as sparse outputs through smap (held index to output, SIZE_MAX
+ * for none yet) into sout. */
+static void add_term(tf_driveresp *w, size_t *nt, size_t i, double ck, double cc, size_t *smap,
+                     size_t *sout)
+{
+    term *t = &w->t[(*nt)++];
+    size_t hi = 0;
+
+    t->kind = node_of(w, i, &hi);
+    t->ck = ck;
+    t->cc = cc;
+    t->s = 0;
+    if (t->kind != NODE_HELD)
+        return;
+    if (smap[hi] == SIZE_MAX) {
+        smap[hi] = w->ns;
+        sout[w->ns++] = hi;
+    }
+    t->s = smap[hi];
+}
+
+/* The terms of the held node's links to the body, k (z_d - z_i) + c (z_d'
+ * - z_i') summed: the support's push on the body. */
+static void reaction_terms(tf_driveresp *w, size_t *nt, size_t *smap, size_t *sout)
+{
+    const tf_model *m = w->d->model;
+    size_t i;
+
+    for (i = 0; i < m->n_link; i++) {
+        const tf_link *l = &m->link[i];
+        size_t body;
+        double kl = tf_model_link_k(m, i), cl = tf_model_link_c(m, i);
+
+        if (m->force == TF_GROUND ? l->b != TF_GROUND : (l->a != m->force && l->b != m->force))
+            continue;
+        body = l->a == m->force ? l->b : l->a;
+        if (body == TF_GROUND)
+            continue; /* the driven mass's own link to ground */
+        add_term(w, nt, m->force, kl, cl, smap, sout);
+        add_term(w, nt, body, -kl, -cl, smap, sout);
+    }
+}
+
+/* The terms of output k (drive.c's output_row, node by node); k = p: the
+ * reaction of a force's held body. */
+static void output_terms(tf_driveresp *w, size_t k, size_t *nt, size_t *smap, size_t *sout)
+{
+    const tf_drive *d = w->d;
+    const tf_model *m = d->model;
+    const tf_out *o = &d->out[k < d->p ? k : 0];
+
+    if (k == d->p) {
+        reaction_terms(w, nt, smap, sout);
+        return;
+    }
+    switch (o->kind) {
+    case TF_OUT_MASS:
+        add_term(w, nt, o->a, 1.0, 0.0, smap, sout);
+        break;
+    case TF_OUT_REL:
+        add_term(w, nt, o->a, 1.0, 0.0, smap, sout);
+        add_term(w, nt, o->b, -1.0, 0.0, smap, sout);
+        break;
+    case TF_OUT_LINK:
+        add_term(w, nt, m->link[o->a].a, 1.0, 0.0, smap, sout);
+        add_term(w, nt, m->link[o->a].b, -1.0, 0.0, smap, sout);
+        break;
+    case TF_OUT_REACTION:
+        if (!d->unit[k]) /* else the force itself */
+            reaction_terms(w, nt, smap, sout);
+        break;
+    }
+}
+
+/* The number of terms output k can have, at most. */
+static size_t max_terms(const tf_drive *d, size_t k)
+{
+    return k == d->p || d->out[k].kind == TF_OUT_REACTION ? 2 * d->model->n_link : 2;
+}
+
+/* The held body's sparse workspace over the masses the outputs read. */
+static int sparse_setup(tf_driveresp *w, char *err)
+{
+    const tf_drive *d = w->d;
+    const tf_model *h = w->hm;
+    size_t nh = h->n_mass, k, nt = 0, tmax = 0, q, np = w->np;
+    size_t *smap = malloc((nh ? nh : 1) * sizeof *smap),
+           *sout = malloc((nh ? nh : 1) * sizeof *sout);
+    int rc = TF_OK;
+
+    for (k = 0; k < np; k++)
+        tmax += max_terms(d, k);
+    w->t = malloc((tmax ? tmax : 1) * sizeof *w->t);
+    w->start = malloc((np + 1) * sizeof *w->start);
+    w->fa = malloc((nh ? nh : 1) * sizeof *w->fa);
+    w->fr = malloc((nh ? nh : 1) * sizeof *w->fr);
+    w->gk = calloc(nh ? nh : 1, sizeof *w->gk);
+    w->gc = calloc(nh ? nh : 1, sizeof *w->gc);
+    w->h = malloc((np ? np : 1) * sizeof *w->h);
+    w->bound = malloc((np ? np : 1) * sizeof *w->bound);
+    if (!smap || !sout || !w->t || !w->start || !w->fa || !w->fr || !w->gk || !w->gc || !w->h ||
+        !w->bound) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass drive", nh);
+        goto done;
+    }
+    for (k = 0; k < nh; k++)
+        smap[k] = SIZE_MAX;
+    for (k = 0; k < np; k++) {
+        w->start[k] = nt;
+        output_terms(w, k, &nt, smap, sout);
+    }
+    w->start[np] = nt;
+    for (q = 0; q < h->n_link; q++)
+        if (h->link[q].b == TF_GROUND && !w->hdriven[q]) {
+            w->gk[h->link[q].a] += tf_model_link_k(h, q);
+            w->gc[h->link[q].a] += tf_model_link_c(h, q);
+        }
+    if (w->ns == 0)
+        sout[w->ns++] = 0; /* every output a constant: one output for the workspace */
+    w->hs = malloc(w->ns * sizeof *w->hs);
+    w->wt = malloc(w->ns * sizeof *w->wt);
+    if (w->hs == NULL || w->wt == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass drive", nh);
+        goto done;
+    }
+    rc = tf_sparse_alloc(h, sout, w->ns, &w->sp, err);
+done:
+    free(smap);
+    free(sout);
+    return rc;
+}
+
+static int hess_setup(tf_driveresp *w, char *err);
 
 int tf_driveresp_alloc(const tf_drive *d, tf_quantity q, tf_driveresp **out, char *err)
 {
     tf_driveresp *w = calloc(1, sizeof *w);
-    size_t nr = d->fss->p;
     int rc;
 
     *out = NULL;
@@ -28,13 +218,37 @@ int tf_driveresp_alloc(const tf_drive *d, tf_quantity q, tf_driveresp **out, cha
         return tf_status_set(err, TF_ENOMEM, "out of memory");
     w->d = d;
     w->q = q;
-    w->r = malloc(nr * sizeof *w->r);
-    w->g = malloc(nr * sizeof *w->g);
-    if (w->r == NULL || w->g == NULL) {
-        tf_driveresp_free(w);
-        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    /* A force on a floating model: its rigid-body motion, which the
+     * Hessenberg path deflates exactly, swamps a relative motion or a link
+     * force at low frequency in any formulation that keeps it, and the
+     * relative coordinates of a motion input have no counterpart for a
+     * force (the driving point's own motion is the unknown). */
+    w->via_force = !d->motion;
+    w->np = d->p + (size_t)w->via_force;
+    if (d->motion) {
+        w->hm = d->held;
+        w->hidx = d->hidx;
+        w->kd = d->kd;
+        w->cd = d->cd;
+        w->hdriven = d->hdriven;
+        rc = TF_OK;
+    } else if ((rc = tf_drive_hold(d->model, d->model->force, 1, &w->own, err)) == TF_OK) {
+        size_t i;
+
+        w->hm = w->own.held;
+        w->hidx = w->own.hidx;
+        w->kd = w->own.kd;
+        w->cd = w->own.cd;
+        w->hdriven = w->own.hdriven;
+        for (i = 0; i < d->model->n_link; i++)
+            if (d->model->link[i].a == d->model->force && d->model->link[i].b == TF_GROUND) {
+                w->gkf += tf_model_link_k(d->model, i);
+                w->gcf += tf_model_link_c(d->model, i);
+            }
     }
-    if ((rc = tf_freqresp_alloc(d->fss, TF_FREQ_HESS, &w->f, err)) != TF_OK) {
+    if (rc == TF_OK)
+        rc = sparse_setup(w, err);
+    if (rc != TF_OK) {
         tf_driveresp_free(w);
         return rc;
     }
@@ -47,8 +261,20 @@ void tf_driveresp_free(tf_driveresp *w)
     if (w == NULL)
         return;
     tf_freqresp_free(w->f);
+    tf_sparse_free(w->sp);
+    tf_drive_held_free(&w->own);
     free(w->r);
     free(w->g);
+    free(w->t);
+    free(w->start);
+    free(w->fa);
+    free(w->fr);
+    free(w->gk);
+    free(w->gc);
+    free(w->hs);
+    free(w->wt);
+    free(w->h);
+    free(w->bound);
     free(w);
 }
 
@@ -61,30 +287,203 @@ static double complex jw_power(double omega, int e)
     return m * turn[((e % 4) + 4) % 4];
 }
 
-/* Output k from the force model's values r: s^e (fk + s fc) r_k / r_d. */
-static double complex combine(const tf_driveresp *w, size_t k, double omega)
+/* The factor of output k: s^e (fk + s fc). */
+static double complex factor_of(const tf_driveresp *w, size_t k, double omega)
 {
     const tf_drive *d = w->d;
-    double complex v;
 
-    if (d->unit[k])
-        return 1.0;
-    v = jw_power(omega, tf_drive_power(d, k, w->q)) * CMPLX(d->fk[k], omega * d->fc[k]) * w->r[k];
-    return d->motion ? v / w->r[d->p] : v;
+    return jw_power(omega, tf_drive_power(d, k, w->q)) * CMPLX(d->fk[k], omega * d->fc[k]);
 }
 
-int tf_driveresp_eval(tf_driveresp *w, double omega, double complex *h, char *err)
+/*
+ * Output k in the coordinates of the latest solve (rel: relative ones):
+ * the constant plus the certified functional into *v, its absolute error
+ * bound into *e.
+ */
+static int coordinate_value(tf_driveresp *w, size_t k, double omega, int rel, double complex *v,
+                            double *e, char *err)
 {
+    double complex c = 0.0, fv = 0.0;
+    size_t i, held = 0;
+    double b = 0.0;
+    int rc;
+
+    memset(w->wt, 0, w->ns * sizeof *w->wt);
+    for (i = w->start[k]; i < w->start[k + 1]; i++) {
+        const term *t = &w->t[i];
+        double complex ct = CMPLX(t->ck, omega * t->cc);
+
+        if (t->kind == NODE_HELD) {
+            w->wt[t->s] += ct;
+            held = 1;
+        }
+        /* z = 1 at the driven node; in relative coordinates z = r + 1 at
+         * every held mass, r = 0 at the driven node. */
+        if (t->kind == NODE_DRIVEN || (rel && t->kind == NODE_HELD))
+            c += ct;
+    }
+    if (held && (rc = tf_sparse_certify(w->sp, omega, w->wt, &fv, &b, err)) != TF_OK)
+        return rc;
+    *v = c + fv;
+    *e = b * fmax(cabs(fv), DBL_MIN) + DBL_EPSILON * cabs(c);
+    return TF_OK;
+}
+
+/* Relative error of value v with absolute bound e (DBL_MIN as floor, as
+ * the sparse certificate measures). */
+static double relative(double complex v, double e)
+{
+    double a = cabs(v);
+
+    return e / (a > DBL_MIN ? a : DBL_MIN);
+}
+
+/* The right-hand sides at omega: the driven links' forces on the held
+ * body per unit support motion, (k_d + jw c_d) 1 (a force input: its unit
+ * force), and those of the relative coordinates, w^2 M 1 less the undriven
+ * links to the frame, which no support motion moves. */
+static void rhs(tf_driveresp *w, double omega)
+{
+    const tf_model *h = w->hm;
+    size_t i;
+
+    for (i = 0; i < h->n_mass; i++) {
+        w->fa[i] = CMPLX(w->kd[i], omega * w->cd[i]);
+        w->fr[i] = CMPLX(omega * omega * h->mass[i].m - w->gk[i], -omega * w->gc[i]);
+    }
+}
+
+/* Whether term-output k is a constant 1 (a force's reaction). */
+static int is_unit(const tf_driveresp *w, size_t k)
+{
+    return k < w->d->p && w->d->unit[k];
+}
+
+/*
+ * One attempt at omega (flags: TF_SPARSE_REPIVOT or 0): each output per
+ * unit motion of the held node, in absolute and in relative coordinates,
+ * the one of smaller error bound kept; for a force, each divided by D_f.
+ * TF_OK when every output's bound is within TF_SPARSE_ACCEPT, TF_ENUMERIC
+ * (no message; w->worst the output) when one is not.
+ */
+static int attempt(tf_driveresp *w, double omega, int flags, char *err)
+{
+    double *b = w->bound;
+    size_t k;
+    int rc;
+
+    if ((rc = tf_sparse_set_rhs(w->sp, w->fa, err)) != TF_OK ||
+        (rc = tf_sparse_eval_uncertified(w->sp, omega, flags, w->hs, NULL, err)) != TF_OK)
+        return rc;
+    for (k = 0; k < w->np; k++) {
+        double e;
+
+        w->h[k] = 1.0;
+        b[k] = 0.0;
+        if (is_unit(w, k))
+            continue;
+        if ((rc = coordinate_value(w, k, omega, 0, &w->h[k], &e, err)) != TF_OK)
+            return rc;
+        b[k] = relative(w->h[k], e);
+    }
+    if ((rc = tf_sparse_set_rhs(w->sp, w->fr, err)) != TF_OK ||
+        (rc = tf_sparse_resolve(w->sp, omega, w->hs, err)) != TF_OK)
+        return rc;
+    for (k = 0; k < w->np; k++) {
+        double complex v;
+        double e, br;
+
+        if (is_unit(w, k))
+            continue;
+        if ((rc = coordinate_value(w, k, omega, 1, &v, &e, err)) != TF_OK)
+            return rc;
+        br = relative(v, e);
+        if (br < b[k] || !(b[k] <= b[k])) { /* NaN: the other one */
+            w->h[k] = v;
+            b[k] = br;
+        }
+    }
+    if (w->via_force) {
+        /* D_f = -w^2 m_f + (k_f + jw c_f) + the body's reaction: a force
+         * F moves its mass by F / D_f and the body with it. */
+        size_t p = w->d->p;
+        double mf = w->d->model->mass[w->d->model->force].m;
+        double complex c = CMPLX(w->gkf - omega * omega * mf, omega * w->gcf), dv = c + w->h[p];
+        double ed = relative(dv, b[p] * cabs(w->h[p]) + DBL_EPSILON * (cabs(c) + cabs(dv)));
+
+        for (k = 0; k < p; k++)
+            if (!is_unit(w, k)) {
+                w->h[k] /= dv;
+                b[k] += ed + DBL_EPSILON;
+            }
+    }
+    w->worst = 0;
+    for (k = 0; k < w->d->p; k++)
+        if (!(b[k] <= b[w->worst]))
+            w->worst = k;
+    return w->d->p > 0 && !(b[w->worst] <= TF_SPARSE_ACCEPT) ? TF_ENUMERIC : TF_OK;
+}
+
+/* The certified values at omega into w->h (see driveresp.h). */
+static int certified(tf_driveresp *w, double omega, char *err)
+{
+    char name[TF_OUTLEN];
     size_t k;
     int rc;
 
     w->r_omega = 0.0;
-    if ((rc = tf_freqresp_eval(w->f, omega, w->r, err)) != TF_OK)
+    rhs(w, omega);
+    rc = attempt(w, omega, 0, err);
+    if (rc == TF_ENUMERIC) /* the kept pivot order may be what failed */
+        rc = attempt(w, omega, TF_SPARSE_REPIVOT, err);
+    if (rc == TF_ENUMERIC) {
+        tf_model_out_name(w->d->model, &w->d->out[w->worst], name, sizeof name);
+        return tf_status_set(err, TF_ENUMERIC,
+                             "frequency %.17g rad/s (%.17g Hz): the sparse solve cannot "
+                             "guarantee output '%s' (error bound %.2g relative, the smaller of "
+                             "absolute and support-relative coordinates): too close to a pole, "
+                             "or a cancellation beyond double precision",
+                             omega, omega / (2.0 * M_PI), name, w->bound[w->worst]);
+    }
+    if (rc != TF_OK)
         return rc;
-    w->r_omega = omega;
     for (k = 0; k < w->d->p; k++)
-        h[k] = combine(w, k, omega);
+        if (!w->d->unit[k])
+            w->h[k] *= factor_of(w, k, omega);
+    w->r_omega = omega;
     return TF_OK;
+}
+
+int tf_driveresp_eval(tf_driveresp *w, double omega, double complex *h, char *err)
+{
+    int rc;
+
+    if ((rc = certified(w, omega, err)) != TF_OK)
+        return rc;
+    memcpy(h, w->h, w->d->p * sizeof *h);
+    return TF_OK;
+}
+
+/* The Hessenberg solve of the force model, for the slopes. */
+static int hess_setup(tf_driveresp *w, char *err)
+{
+    size_t nr;
+
+    if (w->f != NULL)
+        return TF_OK;
+    if (w->d->fss == NULL)
+        return tf_status_set(err, TF_EINPUT,
+                             "the slope of a drive's gain needs its dense state space, which a "
+                             "model of %zu masses does not have",
+                             w->d->model->n_mass);
+    nr = w->d->fss->p;
+    w->r = malloc(nr * sizeof *w->r);
+    w->g = malloc(nr * sizeof *w->g);
+    if (w->h == NULL)
+        w->h = malloc((w->d->p ? w->d->p : 1) * sizeof *w->h);
+    if (w->r == NULL || w->g == NULL || w->h == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    return tf_freqresp_alloc(w->d->fss, TF_FREQ_HESS, &w->f, err);
 }
 
 int tf_driveresp_eval_deriv(tf_driveresp *w, double omega, double complex *h, double complex *dlog,
@@ -94,7 +493,12 @@ int tf_driveresp_eval_deriv(tf_driveresp *w, double omega, double complex *h, do
     size_t k;
     int rc;
 
-    w->r_omega = 0.0; /* r is overwritten: with the derivatives' solve too */
+    /* The values are the certified ones; the slopes, which only steer a
+     * search whose roots the values then check, are the Hessenberg
+     * solve's logarithmic derivatives. */
+    if ((rc = hess_setup(w, err)) != TF_OK || (rc = certified(w, omega, err)) != TF_OK)
+        return rc;
+    memcpy(h, w->h, d->p * sizeof *h);
     if ((rc = tf_freqresp_eval_deriv(w->f, omega, w->r, w->g, err)) != TF_OK)
         return rc;
     for (k = 0; k < d->p; k++) {
@@ -102,7 +506,6 @@ int tf_driveresp_eval_deriv(tf_driveresp *w, double omega, double complex *h, do
         double complex lk = omega * (-I * w->g[k]) / w->r[k];
         double complex fac = CMPLX(d->fk[k], omega * d->fc[k]);
 
-        h[k] = combine(w, k, omega);
         if (d->unit[k]) {
             dlog[k] = 0.0;
             continue;
@@ -123,13 +526,9 @@ int tf_driveresp_gain(void *ctx, size_t k, double omega, double *db, double *slo
     /* One output is asked for, but the solve gives them all: the cost is
      * the same. */
     if (slope == NULL) {
-        if (omega != w->r_omega) {
-            w->r_omega = 0.0;
-            if ((rc = tf_freqresp_eval(w->f, omega, w->r, err)) != TF_OK)
-                return rc;
-            w->r_omega = omega;
-        }
-        h[0] = combine(w, k, omega);
+        if (omega != w->r_omega && (rc = certified(w, omega, err)) != TF_OK)
+            return rc;
+        h[0] = w->h[k];
     } else {
         double complex *hv = malloc(w->d->p * sizeof *hv), *dl = malloc(w->d->p * sizeof *dl);
 

@@ -69,6 +69,10 @@ struct tf_sparse {
     double complex *last;      /* outputs before the latest correction */
     double *rhs, *dz;          /* dz/dw's right-hand side and solution, (re, im) pairs,
                                   allocated by the first tf_sparse_eval_deriv */
+    double *f;                 /* a right-hand side of tf_sparse_set_rhs, renumbered (re, im)
+                                  pairs; NULL: the unit force */
+    size_t *pinv;              /* the renumbered index of each mass (see renumber) */
+    double f_omega;            /* the frequency num is factored at (0: none) */
     size_t *output;            /* p unknowns, renumbered (see renumber) */
     char (*oname)[TF_NAMELEN]; /* their names, for messages */
     klu_l_common common;       /* KLU's settings and statistics */
@@ -329,8 +333,10 @@ static int renumber(tf_sparse *w, const sidx *perm, char *err)
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass sparse workspace", n);
         goto done;
     }
-    for (k = 0; k < n; k++)
+    for (k = 0; k < n; k++) {
         pinv[perm[k]] = (sidx)k;
+        w->pinv[perm[k]] = k; /* kept, for tf_sparse_set_rhs */
+    }
     /* Column k of A(P,P) is column P[k] of A, which holds as many entries
      * as row P[k]; rows are visited in the new order, so each column comes
      * out sorted. */
@@ -430,7 +436,9 @@ int tf_sparse_alloc(const tf_model *m, const size_t *output, size_t p, tf_sparse
     w->last = malloc(p * sizeof *w->last);
     w->output = malloc(p * sizeof *w->output);
     w->oname = malloc(p * sizeof *w->oname);
-    if (!w->ax || !w->x || !w->d || !w->u || !w->y || !w->last || !w->output || !w->oname) {
+    w->pinv = malloc(n * sizeof *w->pinv);
+    if (!w->ax || !w->x || !w->d || !w->u || !w->y || !w->last || !w->output || !w->oname ||
+        !w->pinv) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass sparse workspace", n);
         goto fail;
     }
@@ -477,6 +485,8 @@ void tf_sparse_free(tf_sparse *w)
     free(w->dz);
     free(w->output);
     free(w->oname);
+    free(w->f);
+    free(w->pinv);
     free(w);
 }
 
@@ -569,8 +579,9 @@ static void residual(tf_sparse *w, double omega, double *u)
     for (i = 0; i < w->n; i++) {
         double xr = x[2 * i], xi = x[2 * i + 1];
         double gr = w->gk[i] - w2 * w->mass[i], gi = omega * w->gc[i];
-        double sr = (i == w->force) ? 1.0 : 0.0, si = 0.0;
-        double mag = sr + (fabs(gr) + fabs(gi)) * (fabs(xr) + fabs(xi));
+        double sr = w->f ? w->f[2 * i] : (i == w->force) ? 1.0 : 0.0;
+        double si = w->f ? w->f[2 * i + 1] : 0.0;
+        double mag = fabs(sr) + fabs(si) + (fabs(gr) + fabs(gi)) * (fabs(xr) + fabs(xi));
 
         for (q = w->ap[i]; q < w->ap[i + 1]; q++) {
             size_t j = (size_t)w->ai[q];
@@ -641,8 +652,12 @@ static int solve(tf_sparse *w, double omega, int how, double complex *h, size_t 
     double prev = HUGE_VAL, big;
     size_t i, k, it;
 
-    memset(w->x, 0, 2 * n * sizeof *w->x);
-    w->x[2 * w->force] = 1.0;
+    if (w->f != NULL) {
+        memcpy(w->x, w->f, 2 * n * sizeof *w->x);
+    } else {
+        memset(w->x, 0, 2 * n * sizeof *w->x);
+        w->x[2 * w->force] = 1.0;
+    }
     if (!klu_zl_solve(w->sym, w->num, (sidx)n, 1, w->x, cm))
         return tf_status_set(err, TF_ELAPACK, "klu_zl_solve failed (status %d)", (int)cm->status);
     outputs(w, h);
@@ -709,10 +724,11 @@ static int eval(tf_sparse *w, double omega, int how, double complex *h, char *er
                              "frequency %g rad/s is too high: w^2 m or w c overflows a double",
                              omega);
     w->info.evals++;
-    w->x_omega = 0.0;
+    w->x_omega = w->f_omega = 0.0;
     fill(w, omega);
     if ((rc = factor(w, omega, !(how & TF_SPARSE_REPIVOT), err)) != TF_OK)
         return rc;
+    w->f_omega = omega;
     rc = solve(w, omega, how, h, &worst, &bound, err);
     if (rc == TF_ENUMERIC && !w->fresh) {
         /* The kept pivot order may be what failed: pivot afresh, once. */
@@ -860,6 +876,44 @@ int tf_sparse_certify(tf_sparse *w, double omega, const double complex *wt, doub
     residual(w, omega, w->u);
     *val = v;
     *bound = functional_bound(w, w->y, v);
+    return TF_OK;
+}
+
+int tf_sparse_set_rhs(tf_sparse *w, const double complex *f, char *err)
+{
+    size_t i;
+
+    if (f == NULL) {
+        free(w->f);
+        w->f = NULL;
+        return TF_OK;
+    }
+    if (w->f == NULL && (w->f = malloc(2 * w->n * sizeof *w->f)) == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass sparse workspace", w->n);
+    for (i = 0; i < w->n; i++) {
+        if (!isfinite(creal(f[i])) || !isfinite(cimag(f[i])))
+            return tf_status_set(err, TF_EINPUT, "right-hand side %zu is not finite", i + 1);
+        w->f[2 * w->pinv[i]] = creal(f[i]);
+        w->f[2 * w->pinv[i] + 1] = cimag(f[i]);
+    }
+    w->x_omega = 0.0; /* x solves another right-hand side */
+    return TF_OK;
+}
+
+int tf_sparse_resolve(tf_sparse *w, double omega, double complex *h, char *err)
+{
+    size_t worst;
+    double bound;
+    int rc;
+
+    if (w->f_omega == 0.0 || omega != w->f_omega)
+        return tf_status_set(err, TF_EINPUT,
+                             "no factors at %.17g rad/s to solve with (the latest are at %.17g)",
+                             omega, w->f_omega);
+    w->x_omega = 0.0;
+    if ((rc = solve(w, omega, 0, h, &worst, &bound, err)) != TF_OK)
+        return rc;
+    w->x_omega = omega;
     return TF_OK;
 }
 

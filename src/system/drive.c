@@ -48,45 +48,42 @@ static int make_fmodel(tf_drive *d, char *err)
     return TF_OK;
 }
 
-/* The held body: a driven mass removed and its links to the body held
- * (made links to ground; its own links to ground drop out); the driven
- * links' k and c at each held mass into kd, cd. */
-static int make_held(tf_drive *d, char *err)
+int tf_drive_hold(const tf_model *m, size_t dm, int motion, tf_drive_held *hb, char *err)
 {
-    const tf_model *m = d->model;
-    size_t dm = d->motion ? m->force : TF_GROUND, i, n = 0, nl = 0;
+    size_t i, n = 0, nl = 0;
     tf_model *h = tf_model_copy(m);
 
-    if (h == NULL || (d->hidx = malloc(m->n_mass * sizeof *d->hidx)) == NULL) {
+    memset(hb, 0, sizeof *hb);
+    if (h == NULL || (hb->hidx = malloc((m->n_mass ? m->n_mass : 1) * sizeof *hb->hidx)) == NULL) {
         tf_model_free(h);
         return tf_status_set(err, TF_ENOMEM, "out of memory");
     }
-    d->held = h;
+    hb->held = h;
     for (i = 0; i < m->n_mass; i++) {
-        d->hidx[i] = i == dm ? TF_GROUND : n;
+        hb->hidx[i] = i == dm ? TF_GROUND : n;
         if (i != dm)
             h->mass[n++] = m->mass[i];
     }
     h->n_mass = n;
-    d->kd = calloc(n ? n : 1, sizeof *d->kd);
-    d->cd = calloc(n ? n : 1, sizeof *d->cd);
-    d->hdriven = calloc(m->n_link ? m->n_link : 1, 1);
-    if (d->kd == NULL || d->cd == NULL || d->hdriven == NULL)
+    hb->kd = calloc(n ? n : 1, sizeof *hb->kd);
+    hb->cd = calloc(n ? n : 1, sizeof *hb->cd);
+    hb->hdriven = calloc(m->n_link ? m->n_link : 1, 1);
+    if (hb->kd == NULL || hb->cd == NULL || hb->hdriven == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
     for (i = 0; i < m->n_link; i++) {
         tf_link l = m->link[i];
-        size_t a = d->hidx[l.a], b = l.b == TF_GROUND ? TF_GROUND : d->hidx[l.b];
-        int to_d = d->motion && (dm == TF_GROUND ? l.b == TF_GROUND : (l.a == dm || l.b == dm));
+        size_t a = hb->hidx[l.a], b = l.b == TF_GROUND ? TF_GROUND : hb->hidx[l.b];
+        int to_d = motion && (dm == TF_GROUND ? l.b == TF_GROUND : (l.a == dm || l.b == dm));
 
         if (a == TF_GROUND && b == TF_GROUND)
             continue; /* the driven mass's own link to ground */
         l.a = a == TF_GROUND ? b : a;
         l.b = a == TF_GROUND ? TF_GROUND : b;
         if (to_d) {
-            d->kd[l.a] += tf_model_link_k(m, i);
-            d->cd[l.a] += tf_model_link_c(m, i);
+            hb->kd[l.a] += tf_model_link_k(m, i);
+            hb->cd[l.a] += tf_model_link_c(m, i);
         }
-        d->hdriven[nl] = (unsigned char)to_d;
+        hb->hdriven[nl] = (unsigned char)to_d;
         h->link[nl++] = l;
     }
     h->n_link = nl;
@@ -98,6 +95,34 @@ static int make_held(tf_drive *d, char *err)
     return TF_OK;
 }
 
+void tf_drive_held_free(tf_drive_held *hb)
+{
+    tf_model_free(hb->held);
+    free(hb->hidx);
+    free(hb->kd);
+    free(hb->cd);
+    free(hb->hdriven);
+    memset(hb, 0, sizeof *hb);
+}
+
+/* The held body: a driven mass removed and its links to the body held
+ * (made links to ground; its own links to ground drop out); the driven
+ * links' k and c at each held mass into kd, cd. */
+static int make_held(tf_drive *d, char *err)
+{
+    const tf_model *m = d->model;
+    tf_drive_held hb;
+    int rc = tf_drive_hold(m, d->motion ? m->force : TF_GROUND, d->motion, &hb, err);
+
+    /* The drive owns the parts from here, freed by tf_drive_free. */
+    d->held = hb.held;
+    d->hidx = hb.hidx;
+    d->kd = hb.kd;
+    d->cd = hb.cd;
+    d->hdriven = hb.hdriven;
+    return rc;
+}
+
 /* Row of n states: +w at node i's displacement (velocity when vel). */
 static void put(double *row, size_t node, double w, int vel)
 {
@@ -105,15 +130,29 @@ static void put(double *row, size_t node, double w, int vel)
         row[2 * node + (vel ? 0 : 1)] += w;
 }
 
-/* Output k's row of the force model and its factor. */
+/* Output k's factor (a link's k and c, else 1 and 0), and whether it is
+ * the input itself (a force's reaction). */
+static void output_factor(tf_drive *d, size_t k)
+{
+    const tf_out *o = &d->out[k];
+
+    d->fk[k] = 1.0;
+    d->fc[k] = 0.0;
+    if (o->kind == TF_OUT_LINK) {
+        d->fk[k] = tf_model_link_k(d->model, o->a);
+        d->fc[k] = tf_model_link_c(d->model, o->a);
+    }
+    if (o->kind == TF_OUT_REACTION && !d->motion)
+        d->unit[k] = 1;
+}
+
+/* Output k's row of the force model. */
 static void output_row(tf_drive *d, size_t k, double *row)
 {
     const tf_model *m = d->model;
     const tf_out *o = &d->out[k];
     size_t i;
 
-    d->fk[k] = 1.0;
-    d->fc[k] = 0.0;
     switch (o->kind) {
     case TF_OUT_MASS:
         put(row, o->a, 1.0, 0);
@@ -125,12 +164,9 @@ static void output_row(tf_drive *d, size_t k, double *row)
     case TF_OUT_LINK:
         put(row, m->link[o->a].a, 1.0, 0);
         put(row, fnode(d, m->link[o->a].b), -1.0, 0);
-        d->fk[k] = tf_model_link_k(m, o->a);
-        d->fc[k] = tf_model_link_c(m, o->a);
         break;
     case TF_OUT_REACTION:
         if (!d->motion) {
-            d->unit[k] = 1;
             put(row, m->force, 1.0, 0); /* a placeholder: the value is 1 */
             break;
         }
@@ -188,7 +224,7 @@ static int check_output(const tf_drive *d, size_t k, const unsigned char *reach,
     return TF_OK;
 }
 
-static int build_rows(tf_drive *d, char *err)
+static int build_rows(tf_drive *d, int dense, char *err)
 {
     size_t p = d->p, nr = p + (d->motion ? 1 : 0), n, k, *pick;
     unsigned char *reach = malloc(d->fmodel->n_mass);
@@ -204,14 +240,16 @@ static int build_rows(tf_drive *d, char *err)
     rc = tf_model_reach(d->fmodel, d->driven, reach);
     for (k = 0; k < p && rc == TF_OK; k++)
         rc = check_output(d, k, reach, err);
-    if (rc == TF_OK) {
+    for (k = 0; k < p; k++)
+        output_factor(d, k);
+    if (rc == TF_OK && dense) {
         for (k = 0; k < nr; k++)
             pick[k] = d->driven;
         rc = tf_ss_build(d->fmodel, pick, nr, &d->fss, err);
     }
     free(reach);
     free(pick);
-    if (rc != TF_OK)
+    if (rc != TF_OK || !dense)
         return rc;
     n = d->fss->n;
     for (k = 0; k < p; k++) {
@@ -223,7 +261,9 @@ static int build_rows(tf_drive *d, char *err)
     return TF_OK;
 }
 
-int tf_drive_build(const tf_model *m, const tf_out *out, size_t p, tf_drive **dp, char *err)
+/* tf_drive_build, with the dense state spaces or (dense 0) without. */
+static int build(const tf_model *m, const tf_out *out, size_t p, int dense, tf_drive **dp,
+                 char *err)
 {
     tf_drive *d = calloc(1, sizeof *d);
     size_t zero = 0;
@@ -248,13 +288,23 @@ int tf_drive_build(const tf_model *m, const tf_out *out, size_t p, tf_drive **dp
     for (size_t k = 0; k < p; k++)
         d->is_force[k] = tf_model_out_is_force(&out[k]);
     if ((rc = tf_model_check_input(m, err)) != TF_OK || (rc = make_fmodel(d, err)) != TF_OK ||
-        (rc = make_held(d, err)) != TF_OK || (rc = build_rows(d, err)) != TF_OK ||
-        (rc = tf_ss_build(d->held, &zero, 1, &d->hss, err)) != TF_OK) {
+        (rc = make_held(d, err)) != TF_OK || (rc = build_rows(d, dense, err)) != TF_OK ||
+        (dense && (rc = tf_ss_build(d->held, &zero, 1, &d->hss, err)) != TF_OK)) {
         tf_drive_free(d);
         return rc;
     }
     *dp = d;
     return TF_OK;
+}
+
+int tf_drive_build(const tf_model *m, const tf_out *out, size_t p, tf_drive **dp, char *err)
+{
+    return build(m, out, p, 1, dp, err);
+}
+
+int tf_drive_build_sparse(const tf_model *m, const tf_out *out, size_t p, tf_drive **dp, char *err)
+{
+    return build(m, out, p, 0, dp, err);
 }
 
 void tf_drive_free(tf_drive *d)
