@@ -7,6 +7,7 @@
 
 #include <float.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include <math.h>
 #include <stdlib.h>
@@ -437,13 +438,20 @@ static int certified(tf_driveresp *w, double omega, char *err)
     if (rc == TF_ENUMERIC) /* the kept pivot order may be what failed */
         rc = attempt(w, omega, TF_SPARSE_REPIVOT, err);
     if (rc == TF_ENUMERIC) {
+        char bound[64];
+
         tf_model_out_name(w->d->model, &w->d->out[w->worst], name, sizeof name);
+        /* A bound beyond the value itself: not one digit is known. */
+        if (w->bound[w->worst] <= 1.0)
+            snprintf(bound, sizeof bound, "error bound %.2g relative", w->bound[w->worst]);
+        else
+            snprintf(bound, sizeof bound, "error bound above the value itself");
         return tf_status_set(err, TF_ENUMERIC,
                              "frequency %.17g rad/s (%.17g Hz): the sparse solve cannot "
-                             "guarantee output '%s' (error bound %.2g relative, the smaller of "
-                             "absolute and support-relative coordinates): too close to a pole, "
-                             "or a cancellation beyond double precision",
-                             omega, omega / (2.0 * M_PI), name, w->bound[w->worst]);
+                             "guarantee output '%s' (%s, in absolute and in support-relative "
+                             "coordinates): too close to a pole, or a cancellation beyond double "
+                             "precision",
+                             omega, omega / (2.0 * M_PI), name, bound);
     }
     if (rc != TF_OK)
         return rc;

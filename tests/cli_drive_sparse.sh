@@ -1,0 +1,127 @@
+#!/bin/sh
+# cli_drive_sparse.sh: the Bode of motion inputs by the held body's sparse
+# solve against independent high-precision values: random branched chains
+# of 50 to 200 masses (bench/branched.py) on a moving frame and driven at a
+# middle mass, from 1e-9 Hz to 1e9 Hz, every value against the 50-digit
+# dense solve in absolute coordinates of tests/mp_drive.py (committed in
+# tests/drive_sparse.exact, made by tests/mk_drive_sparse.sh), including a
+# far mass at 100 Hz that the Hessenberg quotient printed 1850 dB too high;
+# and a 2000-mass chain on a moving frame, above the dense limit, against a
+# 60-digit recursion (tests/mp_chainrec.py).
+. "$(dirname "$0")/clilib.sh"
+
+here=$(cd "$(dirname "$0")" && pwd)
+if ! command -v python3 >/dev/null 2>&1; then
+    ok "sparse drive --bode # skip python3 (bench/branched.py) not installed"
+    exit 0
+fi
+
+# model CASE: the case's model on standard output (as mk_drive_sparse.sh).
+model() {
+    case $1 in
+    ground*) python3 "$here/../bench/branched.py" "${1#ground}" 1 | sed 's/^force m0/motion ground/' ;;
+    mass*) python3 "$here/../bench/branched.py" "${1#mass}" 2 | sed 's/^force m0/motion m10/' ;;
+    esac
+}
+
+# close DB PH WANT_DB WANT_PH: gain within 1e-9 relative (8.7e-9 dB) and
+# phase within 1e-6 degrees modulo 360.
+close() {
+    awk -v a="$1" -v p="$2" -v b="$3" -v q="$4" 'BEGIN {
+        d = a - b; if (d < 0) d = -d
+        e = p - q; e -= 360 * int(e / 360); if (e > 180) e -= 360; if (e < -180) e += 360
+        if (e < 0) e = -e
+        exit !(d <= 8.7e-9 && e <= 1e-6) }'
+}
+
+# The one value refused: the force in link l1 of the chain driven at m10 at
+# 1e-9 Hz.  m1's branch hangs from m0, which the fixed frame holds back
+# while the support moves 2.5e16 m per m/s^2: z_0 - z_1 is the branch's
+# inertial stretch, 2e-16 of z_0 and of z_0 - z_d alike, below the rounding
+# of either coordinate system (the Hessenberg quotient printed 87.3 dB
+# there, 65 dB above the true 22.4 dB).
+refused="mass50 link:l1 1e-9"
+
+# Every (case, frequency) of the table: one single-frequency Bode of the
+# outputs listed for it, each compared with its value.
+exact="$here/drive_sparse.exact"
+bad=0
+runs=0
+for c in ground50 ground100 ground200 mass50 mass100; do
+    model "$c" >"$tmp/$c.model"
+    for f in $(awk -v c="$c" '$1 == c { print $3 }' "$exact" | sort -u -g); do
+        outs=$(awk -v c="$c" -v f="$f" -v r="$refused" '$1 == c && $3 == f && $1 " " $2 " " $3 != r {
+            printf "%s%s", s, $2; s = "," }' "$exact")
+        runs=$((runs + 1))
+        if ! "$TFGEN" --model "$tmp/$c.model" --bode --fmin "$f" --fmax "$f" --points 1 \
+            --output "$outs" --format tsv >"$tmp/b.tsv" 2>"$tmp/e"; then
+            echo "# $c at $f Hz: $(head -n 1 "$tmp/e")"
+            bad=$((bad + 1))
+            continue
+        fi
+        awk -F'\t' 'NR == 1 { for (i = 2; i <= NF; i += 2) n[i] = $i } NR == 2 {
+            for (i = 2; i <= NF; i += 2) { sub(/_mag_db$/, "", n[i]); print n[i], $i, $(i + 1) } }' \
+            "$tmp/b.tsv" >"$tmp/got"
+        while read -r name db ph; do
+            want=$(awk -v c="$c" -v f="$f" -v o="$name" '$1 == c && $3 == f { n = $2; gsub(/:/, "_", n); if (n == o) print $4, $5 }' "$exact")
+            # shellcheck disable=SC2086
+            if ! close "$db" "$ph" $want; then
+                echo "# $c $name at $f Hz: $db dB $ph deg, exact $want"
+                bad=$((bad + 1))
+            fi
+        done <"$tmp/got"
+    done
+done
+check "branched chains of 50-200 masses, moving frame and driven mass, 1e-9 Hz to 1e9 Hz: every gain within 1e-9 and phase within 1e-6 degrees of 50 digits ($runs runs)" [ "$bad" -eq 0 ] && [ "$runs" -eq 30 ]
+set -- $refused
+"$TFGEN" --model "$tmp/$1.model" --bode --fmin "$3" --fmax "$3" --points 1 --output "$2" \
+    >"$tmp/r.txt" 2>"$tmp/e"
+status=$?
+check "$1 $2 at $3 Hz: refused with one line, nothing printed" [ "$status" -eq 2 ] &&
+    [ ! -s "$tmp/r.txt" ] && [ "$(wc -l <"$tmp/e")" -eq 1 ] && grep -q "cannot guarantee output '$2'" "$tmp/e"
+
+# The old -799 dB case: the far mass of the 200-mass chain at 100 Hz.
+"$TFGEN" --model "$tmp/ground200.model" --bode --fmin 100 --fmax 100 --points 1 --output m199 \
+    --format tsv >"$tmp/far.tsv" 2>/dev/null
+check "200 masses on a moving frame: m199 at 100 Hz is 1854 dB below what the Hessenberg quotient printed" \
+    awk -F'\t' 'NR == 2 { exit !($2 < -2653 && $2 > -2654) }' "$tmp/far.tsv"
+"$TFGEN" --model "$tmp/ground50.model" --bode --points 3 >"$tmp/n50" 2>&1
+check "50 masses (100 held states): the phase on the factored form's branch" \
+    grep -q "certified by its error bound; phase on the branch of the factored form" "$tmp/n50"
+"$TFGEN" --model "$tmp/ground200.model" --bode --points 3 >"$tmp/n200" 2>&1
+check "200 masses: the phase unwrapped along the grid, and the note says so" \
+    grep -q "certified by its error bound; phase unwrapped from the lowest frequency" "$tmp/n200"
+
+# 2000 masses on a moving frame, above the dense limit: the Bode runs,
+# against the chain's recursion in 60 digits.
+awk -v n=2000 'BEGIN {
+    print "units si"
+    for (i = 0; i < n; i++) printf "mass c%d %.17g\n", i, 1 + ((i * 37) % 101) / 97
+    for (i = 0; i < n; i++) printf "link L%d c%d %s %.17g %.17g\n", i, i, i ? "c" (i - 1) : "ground", 5000 + ((i * 53) % 89) * 31, 3 + ((i * 29) % 83) / 41
+    print "motion ground"
+}' >"$tmp/c2000.model"
+python3 "$here/mp_chainrec.py" 2000 0.001 0.1 1 3 >"$tmp/rec"
+bad=0
+for f in 0.001 0.1 1 3; do
+    if ! "$TFGEN" --model "$tmp/c2000.model" --bode --fmin "$f" --fmax "$f" --points 1 \
+        --output c0,c5,rel:c5:c4,link:L5,reaction,c1999 --format tsv >"$tmp/c.tsv" 2>"$tmp/e"; then
+        echo "# 2000 masses at $f Hz: $(head -n 1 "$tmp/e")"
+        bad=$((bad + 1))
+        continue
+    fi
+    awk -F'\t' 'NR == 2 { for (i = 2; i <= NF; i += 2) print $i, $(i + 1) }' "$tmp/c.tsv" >"$tmp/got"
+    awk -v f="$f" '$2 == f { print $3, $4 }' "$tmp/rec" | paste -d' ' "$tmp/got" - >"$tmp/pair"
+    [ "$(wc -l <"$tmp/pair")" -eq 6 ] || bad=$((bad + 1))
+    while read -r db ph wdb wph; do
+        close "$db" "$ph" "$wdb" "$wph" || {
+            echo "# 2000 masses at $f Hz: $db $ph, recursion $wdb $wph"
+            bad=$((bad + 1))
+        }
+    done <"$tmp/pair"
+done
+check "2000 masses on a moving frame: mass, rel, link and reaction within 1e-9 of the 60-digit recursion" \
+    [ "$bad" -eq 0 ]
+"$TFGEN" --model "$tmp/c2000.model" --poles >/dev/null 2>"$tmp/e"
+check "2000 masses: --poles keeps the dense limit's message" \
+    grep -q "is limited to 1000 masses" "$tmp/e"
+exit 0
