@@ -1,7 +1,7 @@
 #!/bin/sh
 # cli_drive_sparse.sh: the Bode of motion inputs by the held body's sparse
 # solve against independent high-precision values: random branched chains
-# of 50 to 200 masses (bench/branched.py) on a moving frame and driven at a
+# of 20 to 200 masses (bench/branched.py) on a moving frame and driven at a
 # middle mass, from 1e-9 Hz to 1e9 Hz, every value against the 50-digit
 # dense solve in absolute coordinates of tests/mp_drive.py (committed in
 # tests/drive_sparse.exact, made by tests/mk_drive_sparse.sh), including a
@@ -47,7 +47,7 @@ refused="mass50 link:l1 1e-9"
 exact="$here/drive_sparse.exact"
 bad=0
 runs=0
-for c in ground50 ground100 ground200 mass50 mass100; do
+for c in ground20 ground50 ground100 ground200 mass20 mass50 mass100; do
     model "$c" >"$tmp/$c.model"
     for f in $(awk -v c="$c" '$1 == c { print $3 }' "$exact" | sort -u -g); do
         outs=$(awk -v c="$c" -v f="$f" -v r="$refused" '$1 == c && $3 == f && $1 " " $2 " " $3 != r {
@@ -72,7 +72,7 @@ for c in ground50 ground100 ground200 mass50 mass100; do
         done <"$tmp/got"
     done
 done
-check "branched chains of 50-200 masses, moving frame and driven mass, 1e-9 Hz to 1e9 Hz: every gain within 1e-9 and phase within 1e-6 degrees of 50 digits ($runs runs)" [ "$bad" -eq 0 ] && [ "$runs" -eq 30 ]
+check "branched chains of 20-200 masses, moving frame and driven mass, 1e-9 Hz to 1e9 Hz: every gain within 1e-9 and phase within 1e-6 degrees of 50 digits ($runs runs)" [ "$bad" -eq 0 ] && [ "$runs" -eq 42 ]
 set -- $refused
 "$TFGEN" --model "$tmp/$1.model" --bode --fmin "$3" --fmax "$3" --points 1 --output "$2" \
     >"$tmp/r.txt" 2>"$tmp/e"

@@ -10,7 +10,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 far="1e-9 1e-3 3 100"
 near="1e-9 1e-3 3 100 1e3 1e9"
-for n in 50 100 200; do
+for n in 20 50 100 200; do
     python3 bench/branched.py $n 1 | sed 's/^force m0/motion ground/' >"$tmp/g$n"
     h=$((n / 2))
     l=$((n - 1))
@@ -18,7 +18,7 @@ for n in 50 100 200; do
     python3 tests/mp_drive.py "$tmp/g$n" - m0,rel:m1:m0,link:l1,reaction disp $near |
         sed "s/^/ground$n /"
 done
-for n in 50 100; do
+for n in 20 50 100; do
     python3 bench/branched.py $n 2 | sed 's/^force m0/motion m10/' >"$tmp/m$n"
     l=$((n - 1))
     python3 tests/mp_drive.py "$tmp/m$n" - m$l disp $far | sed "s/^/mass$n /"

@@ -3,6 +3,7 @@
 #include "cli.h"
 #include "tfgen/bode.h"
 #include "tfgen/driveresp.h"
+#include "tfgen/fastresp.h"
 #include "tfgen/wgain.h"
 #include "tfgen/figures.h"
 #include "tfgen/freqresp.h"
@@ -124,8 +125,12 @@ static int coefficients(struct fig20 *f, size_t p, char *err)
     return TF_OK;
 }
 
-/* The Bode of every output on the peaks' grid, by the Bode engine's
- * Hessenberg path (bode.h), with the printed forms beside it. */
+/* The Bode of every output on the peaks' grid, by the Bode engine (bode.h),
+ * with the printed forms beside it: a drive's certified sparse solve; a
+ * force model's Hessenberg path, or above the states --bode keeps the
+ * factored form at (run.c) the certified sparse solve, whose values do not
+ * settle on the Hessenberg refinement's floor, the phase on the roots'
+ * branch alike. */
 static int fig20_bode(struct fig20 *f, const struct job *j, tf_quantity q, size_t npr, char *err)
 {
     const tf_peaks_set *ps = f->ps;
@@ -134,9 +139,12 @@ static int fig20_bode(struct fig20 *f, const struct job *j, tf_quantity q, size_
 
     if ((f->bode = malloc(ps->nw * 2 * j->p * sizeof *f->bode)) == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", ps->nw);
-    rc = j->drive != NULL ? tf_bode_alloc_drive(j->drive, q, j->names, &bd, err)
-                          : tf_bode_alloc(j->ss, q, ps->w[0], ps->w[ps->nw - 1], TF_BODE_HESS,
-                                          j->names, &bd, err);
+    if (j->drive != NULL)
+        rc = tf_bode_alloc_drive(j->drive, q, j->names, &bd, err);
+    else if (j->ss->n > TF_FAST_MAX_STATES)
+        rc = tf_bode_alloc_sparse_anchored(j->model, j->out, j->p, j->ss, q, j->names, &bd, err);
+    else
+        rc = tf_bode_alloc(j->ss, q, ps->w[0], ps->w[ps->nw - 1], TF_BODE_HESS, j->names, &bd, err);
     if (rc == TF_OK)
         rc = tf_bode_eval(bd, ps->w, ps->nw, f->bode, 2 * j->p, err);
     tf_bode_free(bd);
