@@ -668,6 +668,62 @@ static void test_certify(void **state)
     tf_model_free(u);
 }
 
+/*
+ * tf_sparse_set_rhs and tf_sparse_resolve on the damped two-mass chain
+ * against its 2 x 2 inverse in long double: a right-hand side on both
+ * masses (each value at its own mass, whatever KLU's order), a second one
+ * solved with the same factors, a functional of it certified; NULL brings
+ * back the unit force; a resolve at another frequency and a value that is
+ * not finite are refused.
+ */
+static void test_rhs(void **state)
+{
+    tf_model *m = parse_model("mass a 1.3\nmass b 0.7\nlink g a ground 900 3.1\n"
+                              "link ab a b 400 0.37\nforce a\noutput a b\n");
+    tf_sparse *w = sparse(m);
+    const double m1 = 1.3, m2 = 0.7, k1 = 900.0, k2 = 400.0, c1 = 3.1, c2 = 0.37;
+    const double complex f1[2] = {0.61 + 2.3 * I, -1.7}, f2[2] = {-0.29, 4.1 - 0.8 * I};
+    const double complex wt[2] = {1.0, -1.0};
+    double complex h[2], val, bad[2] = {1.0, NAN};
+    double bound, factors;
+    char err[TF_ERRLEN] = "";
+    tf_sparse_info info;
+    int i;
+
+    (void)state;
+    for (i = 0; i < 6; i++) {
+        double om = 2.9 * pow(2.3, i);
+        long double complex lw = om, y2 = k2 + I * lw * c2;
+        long double complex z11 = k1 + I * lw * c1 + y2 - lw * lw * m1, z22 = y2 - lw * lw * m2;
+        long double complex det = z11 * z22 - y2 * y2;
+
+        assert_int_equal(tf_sparse_set_rhs(w, f1, err), TF_OK);
+        assert_int_equal(tf_sparse_eval_uncertified(w, om, 0, h, NULL, err), TF_OK);
+        assert_crel(h[0], (double complex)((z22 * f1[0] + y2 * f1[1]) / det), 1e-13);
+        assert_crel(h[1], (double complex)((y2 * f1[0] + z11 * f1[1]) / det), 1e-13);
+        tf_sparse_stats(w, &info);
+        factors = (double)(info.factors + info.refactors);
+        assert_int_equal(tf_sparse_set_rhs(w, f2, err), TF_OK);
+        assert_int_equal(tf_sparse_resolve(w, om, h, err), TF_OK);
+        tf_sparse_stats(w, &info);
+        assert_true((double)(info.factors + info.refactors) == factors); /* no new factors */
+        assert_crel(h[0], (double complex)((z22 * f2[0] + y2 * f2[1]) / det), 1e-13);
+        assert_crel(h[1], (double complex)((y2 * f2[0] + z11 * f2[1]) / det), 1e-13);
+        assert_int_equal(tf_sparse_certify(w, om, wt, &val, &bound, err), TF_OK);
+        assert_crel(val, (double complex)(((z22 - y2) * f2[0] + (y2 - z11) * f2[1]) / det), 1e-12);
+        assert_true(bound < 1e-12);
+        assert_int_equal(tf_sparse_resolve(w, om * 1.01, h, err), TF_EINPUT);
+        /* The unit force again: the certified default. */
+        assert_int_equal(tf_sparse_set_rhs(w, NULL, err), TF_OK);
+        assert_int_equal(tf_sparse_eval(w, om, h, err), TF_OK);
+        assert_crel(h[0], (double complex)(z22 / det), 1e-13);
+        assert_crel(h[1], (double complex)(y2 / det), 1e-13);
+    }
+    assert_int_equal(tf_sparse_set_rhs(w, bad, err), TF_EINPUT);
+    tf_sparse_free(w);
+    tf_model_free(m);
+}
+
 /* A model filled in memory that breaks an invariant is refused with a
  * message, and *out stays NULL. */
 static void test_bad_models(void **state)
@@ -759,6 +815,7 @@ int main(void)
         cmocka_unit_test(test_bad_frequency),
         cmocka_unit_test(test_undamped_pole),
         cmocka_unit_test(test_certify),
+        cmocka_unit_test(test_rhs),
         cmocka_unit_test(test_bad_models),
         cmocka_unit_test(test_overflowing_sum),
     };

@@ -16,17 +16,30 @@ typedef struct tf_driveresp tf_driveresp;
 int tf_driveresp_alloc(const tf_drive *d, tf_quantity q, tf_driveresp **out, char *err);
 void tf_driveresp_free(tf_driveresp *w);
 
-/* y_k / u at w rad/s (w > 0) for the p outputs into h[0..p): per newton of
+/*
+ * y_k / u at w rad/s (w > 0) for the p outputs into h[0..p): per newton of
  * a force input, per m/s^2 of a motion, in the quantity's unit (N for
- * forces).  Each factor is evaluated on the accurate Hessenberg path
- * (freqresp.h), so the value is as accurate as they are; errors as
- * tf_freqresp_eval (a pole of the held body on the axis, a value out of
- * the range of a double). */
+ * forces).  The held body's sparse solve (sparse.h; the drive needs no
+ * dense state space): one factorisation of K_h - w^2 M + jw B_h and two
+ * right-hand sides, the driven links' forces per unit support motion
+ * (absolute coordinates) and w^2 M 1 less the undriven links to the frame
+ * (coordinates relative to the support, r = z - 1, free of the
+ * cancellation of a relative motion at low frequency).  Each output is a
+ * constant plus a functional of either solve, certified by its error bound
+ * (tf_sparse_certify); the smaller bound's value is returned.  A force
+ * input holds the body at the force's mass f instead and divides every
+ * output by D_f = -w^2 m_f + k_f + jw c_f + the body's reaction to a unit
+ * motion of f.  TF_ENUMERIC with a message naming the output where neither
+ * bound is within TF_SPARSE_ACCEPT (close to a pole of an undamped body, or
+ * a cancellation beyond double precision in both coordinates); errors of
+ * tf_sparse_eval otherwise.
+ */
 int tf_driveresp_eval(tf_driveresp *w, double omega, double complex *h, char *err);
 
 /* As tf_driveresp_eval, and also dlog[k] = d ln y_k / d ln w (complex; its
- * real part is the slope of the gain in ln|y| per ln w) from the same
- * solves' derivatives. */
+ * real part is the slope of the gain in ln|y| per ln w) from the force
+ * model's Hessenberg derivatives: they steer a search, whose gains are the
+ * certified values.  Needs the dense state space (TF_EINPUT without). */
 int tf_driveresp_eval_deriv(tf_driveresp *w, double omega, double complex *h, double complex *dlog,
                             char *err);
 
