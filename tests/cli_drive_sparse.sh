@@ -6,8 +6,8 @@
 # dense solve in absolute coordinates of tests/mp_drive.py (committed in
 # tests/drive_sparse.exact, made by tests/mk_drive_sparse.sh), including a
 # far mass at 100 Hz that the Hessenberg quotient printed 1850 dB too high;
-# and a 2000-mass chain on a moving frame, above the dense limit, against a
-# 60-digit recursion (tests/mp_chainrec.py).
+# and a 2000-mass chain on a moving frame and under a force, above the
+# dense limit, against a 60-digit recursion (tests/mp_chainrec.py).
 . "$(dirname "$0")/clilib.sh"
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -120,6 +120,24 @@ for f in 0.001 0.1 1 3; do
     done <"$tmp/pair"
 done
 check "2000 masses on a moving frame: mass, rel, link and reaction within 1e-9 of the 60-digit recursion" \
+    [ "$bad" -eq 0 ]
+# The same chain, the frame fixed and a force on c0 (the body held at c0,
+# divided by its dynamic stiffness there).
+sed 's/^motion ground/force c0/' "$tmp/c2000.model" >"$tmp/f2000.model"
+python3 "$here/mp_chainrec.py" --force 2000 0.001 0.1 1 3 >"$tmp/rec"
+bad=0
+for f in 0.001 0.1 1 3; do
+    "$TFGEN" --model "$tmp/f2000.model" --bode --fmin "$f" --fmax "$f" --points 1 \
+        --output c0,c5,rel:c5:c4,link:L5,c1999 --format tsv >"$tmp/c.tsv" 2>"$tmp/e" ||
+        bad=$((bad + 1))
+    awk -F'\t' 'NR == 2 { for (i = 2; i <= NF; i += 2) print $i, $(i + 1) }' "$tmp/c.tsv" >"$tmp/got"
+    awk -v f="$f" '$2 == f { print $3, $4 }' "$tmp/rec" | paste -d' ' "$tmp/got" - >"$tmp/pair"
+    [ "$(wc -l <"$tmp/pair")" -eq 5 ] || bad=$((bad + 1))
+    while read -r db ph wdb wph; do
+        close "$db" "$ph" "$wdb" "$wph" || bad=$((bad + 1))
+    done <"$tmp/pair"
+done
+check "2000 masses, a force on c0: mass, rel and link within 1e-9 of the 60-digit recursion" \
     [ "$bad" -eq 0 ]
 "$TFGEN" --model "$tmp/c2000.model" --poles >/dev/null 2>"$tmp/e"
 check "2000 masses: --poles keeps the dense limit's message" \

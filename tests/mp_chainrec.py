@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""mp_chainrec.py N FREQ_HZ...: a pure chain on a moving frame in 60 digits.
+"""mp_chainrec.py [--force] N FREQ_HZ...: a pure chain on a moving frame in 60 digits.
 
 The chain is ground -L0- c0 -L1- c1 ... -L(N-1)- c(N-1), link L_i written
 'c_i c_(i-1)' (L0 'c0 ground'), the ground's acceleration the input
@@ -21,7 +21,9 @@ each mass moves z_i = z_(i-1) s_i / (s_i + D_i) (z_(-1) = z_ground, here
 
 An independent method from tfgen's (a recursion, not a matrix solve); it
 prints 'OUTPUT FREQ_HZ MAG_DB PHASE_DEG' for c0, c5, rel:c5:c4, link:L5,
-reaction and c(N-1) at each frequency.
+reaction and c(N-1) at each frequency.  With --force the frame is fixed and
+a unit force acts on c0 instead: z_0 = 1 / (s_0 + D_0), the same recursion
+beyond, and the reaction (the force itself) is left out.
 """
 import sys
 
@@ -39,9 +41,13 @@ def chain(n):
 
 
 def main():
-    n = int(sys.argv[1])
+    args = sys.argv[1:]
+    force = args[0] == "--force"
+    if force:
+        args = args[1:]
+    n = int(args[0])
     m, k, c = chain(n)
-    for f in sys.argv[2:]:
+    for f in args[1:]:
         w = 2 * mp.pi * mp.mpf(f)
         s = [k[i] + 1j * w * c[i] for i in range(n)]
         d = [None] * n
@@ -54,6 +60,9 @@ def main():
         for i in range(n):
             z[i] = prev * s[i] / (s[i] + d[i])
             prev = z[i]
+            if force and i == 0:
+                z[0] = 1 / (s[0] + d[0])
+                prev = z[0]
         out = [
             ("c0", z[0]),
             ("c5", z[5]),
@@ -63,6 +72,8 @@ def main():
             ("c%d" % (n - 1), z[n - 1]),
         ]
         for name, v in out:
+            if force and name == "reaction":
+                continue
             print(name, f, mp.nstr(20 * mp.log10(abs(v)), 15), mp.nstr(mp.degrees(mp.arg(v)), 15))
 
 

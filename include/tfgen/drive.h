@@ -25,13 +25,12 @@
  *   y_k / a = s^(power_k) (fk_k + s fc_k) R_k(s) / H_d(s),  a = s^2 z_d,
  *
  * R_k the force model's response of output k's row (a displacement, a
- * difference of two, or the driven links' forces), each evaluated by the
- * accurate paths of freqresp.h: the rigid-body motion the force model has
- * (the frame made free) is deflated exactly there, and cancels exactly in
- * a relative motion or a force, whose rows sum to 0 over each part.  The
- * quotient is exact where each is; poles are the held body's (the zeros of
- * H_d), modes are the held body's.  A force input is the same with H_d = 1
- * and no s^-2.
+ * difference of two, or the driven links' forces): the factored form's
+ * zeros and gains come from those rows; poles are the held body's (the
+ * zeros of H_d), modes are the held body's.  A force input is the same
+ * with H_d = 1 and no s^-2.  The frequency response itself is the held
+ * body's sparse solve (driveresp.h), not the quotient, whose Hessenberg
+ * solves settle on their rounding floor far above resonance.
  */
 typedef struct tf_drive {
     const tf_model *model;  /* the model (not owned) */
