@@ -731,17 +731,19 @@ static void test_bad_models(void **state)
     tf_model *m = parse_model("mass a 1.5\nmass b 2.5\nlink l a b 100 1\nlink g a ground 50 "
                               "0.5\nforce a\noutput a b\n");
     tf_sparse *w = NULL;
-    size_t bad_out = 2;
+    size_t bad_out = 2, masses[2];
     char err[TF_ERRLEN];
     int i;
 
     (void)state;
     for (i = 0; i < 9; i++) {
         tf_model *c = tf_model_copy(m);
-        const size_t *out = c->output;
-        size_t p = c->n_output;
+        const size_t *out = masses;
+        size_t p;
 
         assert_non_null(c);
+        assert_true(c->n_output <= 2);
+        p = tf_model_out_masses(c, masses);
         switch (i) {
         case 0:
             p = 0;
