@@ -1,15 +1,14 @@
-/* driveresp.c: a drive's outputs per unit input: the force model's responses, their quotient, the
- * factored form. */
+/* driveresp.c: a drive's outputs per unit input: the held body's certified sparse solve in
+ * absolute and support-relative coordinates, the factored form. */
 #include "tfgen/driveresp.h"
-#include "tfgen/status.h"
 #include "tfgen/sparse.h"
+#include "tfgen/status.h"
 #include "numeric/zpk_internal.h"
 
 #include <float.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
-
-#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
