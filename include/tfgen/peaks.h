@@ -97,6 +97,17 @@ int tf_peaks_find_noted(tf_gain_fn fn, void *ctx, size_t k, const double *w, siz
                         tf_peak **out, size_t *npeak, tf_peaks_skip *skip, char *err);
 
 /*
+ * As tf_peaks_find, with the grid's slopes gs[0..nw) (d ln|H| / d ln w,
+ * uncertified, from the grid's own solves): an interval where the slope
+ * turns from rising to falling, or whose ends' cubic hides a bump, is a
+ * candidate too, as in the sparse search (TF_DETAIL_SPARSE_PER_HW), so
+ * that a grid with tf_peaks_grid_detail_sloped's coarser detail finds the
+ * peaks of tf_peaks_grid_detail's.
+ */
+int tf_peaks_find_sloped(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw,
+                         const double *gs, tf_peak **out, size_t *npeak, char *err);
+
+/*
  * The exact gain of a state space for a quantity, by the Hessenberg path of
  * freqresp.h: the gain from H(jw) = c (jwI - A)^-1 b, the slope from
  * dH/dw = -j c (jwI - A)^-2 b, which is the response of the 2n-state system
@@ -139,6 +150,12 @@ int tf_peaks_sparse_gain(void *ctx, size_t k, double omega, double *db, double *
  */
 int tf_peaks_grid_detail(const double complex *pole, size_t npole, const double *w, size_t nw,
                          double **out, size_t *nout, char *err);
+
+/* tf_peaks_grid_detail with the sparse search's coarser detail
+ * (TF_DETAIL_SPARSE_PER_HW over +-TF_DETAIL_SPARSE_HALFWIDTHS), for a
+ * search that has the grid's slopes (tf_peaks_find_sloped). */
+int tf_peaks_grid_detail_sloped(const double complex *root, size_t nroot, const double *w,
+                                size_t nw, double **out, size_t *nout, char *err);
 
 /* The index of the pole nearest to jw among those with Im p > 0 (among all
  * nonzero poles when none has), or npole when there is no candidate. */

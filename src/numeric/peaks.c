@@ -641,6 +641,14 @@ int tf_peaks_find_noted(tf_gain_fn fn, void *ctx, size_t k, const double *w, siz
     return find_peaks(&c, w, nw, NULL, 0, out, npeak, skip, err);
 }
 
+int tf_peaks_find_sloped(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw,
+                         const double *gs, tf_peak **out, size_t *npeak, char *err)
+{
+    gain_call c = {fn, fn, ctx, k};
+
+    return find_peaks(&c, w, nw, gs, 1, out, npeak, NULL, err);
+}
+
 int tf_peaks_find(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw, tf_peak **out,
                   size_t *npeak, char *err)
 {
@@ -713,6 +721,13 @@ int tf_peaks_grid_detail(const double complex *pole, size_t npole, const double 
                          double **out, size_t *nout, char *err)
 {
     return grid_detail(pole, npole, w, nw, TF_DETAIL_PER_HW, TF_DETAIL_HALFWIDTHS, out, nout, err);
+}
+
+int tf_peaks_grid_detail_sloped(const double complex *root, size_t nroot, const double *w,
+                                size_t nw, double **out, size_t *nout, char *err)
+{
+    return grid_detail(root, nroot, w, nw, TF_DETAIL_SPARSE_PER_HW, TF_DETAIL_SPARSE_HALFWIDTHS,
+                       out, nout, err);
 }
 
 size_t tf_peaks_nearest_pole(const double complex *pole, size_t npole, double omega)

@@ -775,6 +775,10 @@ static int undamped_zero(const tf_response *r, tf_response_kind kind, double w0,
 static int search_grid(const tf_response *r, const double *w, size_t nw, double **wd, size_t *nwd,
                        char *err)
 {
+    /* The sparse search has the grid's slopes (all_peaks): its detail
+     * may be the coarser one they make safe. */
+    if (r->n_dz > 0 && r->sp != NULL)
+        return tf_peaks_grid_detail_sloped(r->dz, r->n_dz, w, nw, wd, nwd, err);
     if (r->n_dz > 0)
         return tf_peaks_grid_detail(r->dz, r->n_dz, w, nw, wd, nwd, err);
     if ((*wd = malloc((nw ? nw : 1) * sizeof **wd)) == NULL)
@@ -920,9 +924,11 @@ static int keep_certified(tf_response *r, const tf_response_col *vc, tf_peak *pk
 
 /* The gain of every value column at every search frequency into db
  * (column c at db + c * nwd), one solve per frequency and kind for all of
- * its columns; mode CERT_GRID or CERT_NONE. */
+ * its columns; mode CERT_GRID or CERT_NONE.  With gs (laid out as db, and
+ * dtmp as tmp), the slopes d ln|R| / d ln w from the same solves too. */
 static int grid_table(tf_response *r, const tf_response_set *s, const double *wd, size_t nwd,
-                      cert_mode mode, double *db, double complex *tmp, char *err)
+                      cert_mode mode, double *db, double *gs, double complex *tmp,
+                      double complex *dtmp, char *err)
 {
     const tf_response_col *vc = s->col;
     size_t i, c, kk;
@@ -930,13 +936,15 @@ static int grid_table(tf_response *r, const tf_response_set *s, const double *wd
 
     for (i = 0; i < nwd; i++)
         for (c = 0; c < s->nval; c += tf_response_count(r, vc[c].kind)) {
-            if ((rc = compute(r, wd[i], vc[c].kind, tmp, NULL, mode, 0, err)) != TF_OK)
+            if ((rc = compute(r, wd[i], vc[c].kind, tmp, gs ? dtmp : NULL, mode, 0, err)) != TF_OK)
                 return rc;
             for (kk = 0; kk < tf_response_count(r, vc[c].kind); kk++) {
                 if (tmp[kk] == 0.0)
                     return tf_status_set(err, TF_ENUMERIC, "the %s is exactly 0 at %.17g Hz",
                                          kind_names[vc[c].kind], wd[i] / (2.0 * M_PI));
                 db[(c + kk) * nwd + i] = 20.0 * log10(cabs(tmp[kk]));
+                if (gs != NULL)
+                    gs[(c + kk) * nwd + i] = wd[i] * creal(dtmp[kk] / tmp[kk]);
             }
         }
     return TF_OK;
@@ -962,22 +970,29 @@ static int all_peaks(tf_response *r, tf_response_set *s, int tolerant, char *err
     const tf_response_col *vc = s->col;
     const double *w = s->w;
     size_t nval = s->nval, nw = s->nf, nwd = 0, c;
-    double *wd = NULL, *db = NULL;
-    double complex *tmp = NULL;
+    double *wd = NULL, *db = NULL, *gs = NULL;
+    double complex *tmp = NULL, *dtmp = NULL;
+    size_t size;
     int rc, refined = r->sp == NULL;
 
     if ((rc = search_grid(r, w, nw, &wd, &nwd, err)) != TF_OK)
         return rc;
-    db = malloc((nwd ? nwd : 1) * (nval ? nval : 1) * sizeof *db);
+    size = (nwd ? nwd : 1) * (nval ? nval : 1) * sizeof *db;
+    db = malloc(size);
     tmp = malloc((r->nt > 1 ? r->nt : 1) * sizeof *tmp);
-    if (db == NULL || tmp == NULL) {
+    /* The sparse search takes the grid's slopes too (search_grid). */
+    if (r->sp != NULL) {
+        gs = malloc(size);
+        dtmp = malloc((r->nt > 1 ? r->nt : 1) * sizeof *dtmp);
+    }
+    if (db == NULL || tmp == NULL || (r->sp != NULL && (gs == NULL || dtmp == NULL))) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nwd);
         goto done;
     }
-    rc = grid_table(r, s, wd, nwd, CERT_GRID, db, tmp, err);
+    rc = grid_table(r, s, wd, nwd, CERT_GRID, db, gs, tmp, dtmp, err);
     if (rc == TF_ENUMERIC && !refined) {
         refined = 1;
-        rc = grid_table(r, s, wd, nwd, CERT_NONE, db, tmp, err);
+        rc = grid_table(r, s, wd, nwd, CERT_NONE, db, gs, tmp, dtmp, err);
     }
     if (rc != TF_OK)
         goto done;
@@ -992,13 +1007,15 @@ static int all_peaks(tf_response *r, tf_response_set *s, int tolerant, char *err
         cg.next = 0;
         rc = nw > 0 ? undamped_zero(r, vc[c].kind, w[0], w[nw - 1], err) : TF_OK;
         if (rc == TF_OK) {
-            rc = tf_peaks_find(cached_gain_fn, &cg, vc[c].k, wd, nwd, &s->peak[c], &s->npeak[c],
-                               err);
+            rc = gs != NULL ? tf_peaks_find_sloped(cached_gain_fn, &cg, vc[c].k, wd, nwd,
+                                                   gs + c * nwd, &s->peak[c], &s->npeak[c], err)
+                            : tf_peaks_find(cached_gain_fn, &cg, vc[c].k, wd, nwd, &s->peak[c],
+                                            &s->npeak[c], err);
             if (rc == TF_ENUMERIC && !refined) {
                 /* Once: the refined grid for every column, then column c
                  * again (c - 1 wraps at 0; the loop's c++ undoes it). */
                 refined = 1;
-                if ((rc = grid_table(r, s, wd, nwd, CERT_NONE, db, tmp, err)) != TF_OK)
+                if ((rc = grid_table(r, s, wd, nwd, CERT_NONE, db, gs, tmp, dtmp, err)) != TF_OK)
                     goto done;
                 c--;
                 continue;
@@ -1024,7 +1041,9 @@ static int all_peaks(tf_response *r, tf_response_set *s, int tolerant, char *err
 done:
     free(wd);
     free(db);
+    free(gs);
     free(tmp);
+    free(dtmp);
     return rc;
 }
 
