@@ -4,8 +4,8 @@
 # of (K - w^2 M + j w B) z = f from the model file), for the paper's floating
 # model, a grounded chain, a damper-only model and a branched floating tree:
 # every printed gain within 1e-9 relative (8.7e-9 dB) and every phase within
-# 1e-6 degrees, or the frequency refused with one line and exit status 2,
-# which is allowed only outside 1e-6 Hz to 1e9 Hz.
+# 1e-6 degrees.  A --bode frequency is never refused; a --response one may
+# be, with one line and exit status 2, only outside 1e-6 Hz to 1e9 Hz.
 . "$(dirname "$0")/clilib.sh"
 
 oracle=$(dirname "$0")/mp_response.py
@@ -122,12 +122,10 @@ for m in seated grounded damper branched; do
             i=$((i + 1))
             set -- $(echo "$r" | tr ':' ' ')
             label="$m $q --bode on $1..$2 Hz ($3 points)"
+            # Every frequency is answered, a single one too (its factored
+            # form is checked over the decade around it).
             if [ "$(cat "$tmp/s$i")" -ne 0 ]; then
-                if refused "$(cat "$tmp/s$i")" "$tmp/e$i" "$1" "$2"; then
-                    ok "$label: refused ($(cat "$tmp/e$i"))"
-                else
-                    notok "$label: exit $(cat "$tmp/s$i"): $(head -n 2 "$tmp/e$i" | tr '\n' ';')"
-                fi
+                notok "$label: exit $(cat "$tmp/s$i"): $(head -n 2 "$tmp/e$i" | tr '\n' ';')"
             elif compare "$label" "$tmp/exact" "$tmp/b$i.tsv" >"$tmp/diff"; then
                 ok "$label"
             else

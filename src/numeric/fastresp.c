@@ -800,7 +800,7 @@ static void *check_run(void *arg)
 static int check(tf_fastresp *f, const tf_ss *ss, const tf_zpk *z, double wmin, double wmax,
                  char *err)
 {
-    size_t cap = TF_FAST_CHECK_POINTS + 2 * z->n * (1 + z->p), nc = 0, i, k;
+    size_t cap = TF_FAST_CHECK_POINTS + 1 + 2 * z->n * (1 + z->p), nc = 0, i, k;
     double *wc = malloc(cap * sizeof *wc), worst_w = 0.0;
     check_part part[2];
     tf_freqresp *hess2 = NULL;
@@ -811,6 +811,14 @@ static int check(tf_fastresp *f, const tf_ss *ss, const tf_zpk *z, double wmin, 
     if (wc == NULL) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
+    }
+    /* A one-frequency range has no TF_FAST_CHECK_MIN distinct frequencies:
+     * it is checked over the decade around it, its own frequency included,
+     * a stricter test than its own point alone. */
+    if (!(wmax > wmin)) {
+        add_check(wc, &nc, wmin, wmin, wmin);
+        wmin /= sqrt(10.0);
+        wmax *= sqrt(10.0);
     }
     for (i = 0; i < TF_FAST_CHECK_POINTS; i++) {
         double t = (double)i / (double)(TF_FAST_CHECK_POINTS - 1);
