@@ -92,6 +92,11 @@ void tf_drive_free(tf_drive *d);
  * force, and 2 less for a motion input (per acceleration). */
 int tf_drive_power(const tf_drive *d, size_t k, tf_quantity q);
 
+/* 1 when link i of m is one the input drives into the body (from the driven
+ * mass, or from the frame for a motion of the frame) and *body, the body
+ * mass it pushes, is not the frame: the links the reaction sums over. */
+int tf_drive_reaction_link(const tf_model *m, size_t i, size_t *body);
+
 /*
  * The time-domain system of the drive for quantity q: one input (the force,
  * N, or the acceleration of d, m/s^2), the p outputs as y = C x + D u.  A

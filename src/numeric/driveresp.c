@@ -103,15 +103,11 @@ static void reaction_terms(tf_driveresp *w, size_t *nt, size_t *smap, size_t *so
     size_t i;
 
     for (i = 0; i < m->n_link; i++) {
-        const tf_link *l = &m->link[i];
         size_t body;
         double kl = tf_model_link_k(m, i), cl = tf_model_link_c(m, i);
 
-        if (m->force == TF_GROUND ? l->b != TF_GROUND : (l->a != m->force && l->b != m->force))
+        if (!tf_drive_reaction_link(m, i, &body))
             continue;
-        body = l->a == m->force ? l->b : l->a;
-        if (body == TF_GROUND)
-            continue; /* the driven mass's own link to ground */
         add_term(w, nt, m->force, kl, cl, smap, sout);
         add_term(w, nt, body, -kl, -cl, smap, sout);
     }

@@ -173,15 +173,11 @@ static void output_row(tf_drive *d, size_t k, double *row)
         /* The support's push on the body: k (z_d - z_i) + c (z_d' - z_i')
          * summed over the driven links. */
         for (i = 0; i < m->n_link; i++) {
-            const tf_link *l = &m->link[i];
             size_t body;
             double kl = tf_model_link_k(m, i), cl = tf_model_link_c(m, i);
 
-            if (m->force == TF_GROUND ? l->b != TF_GROUND : (l->a != m->force && l->b != m->force))
+            if (!tf_drive_reaction_link(m, i, &body))
                 continue;
-            body = l->a == m->force ? l->b : l->a;
-            if (body == TF_GROUND)
-                continue; /* the driven mass's own link to ground */
             put(row, d->driven, kl, 0);
             put(row, body, -kl, 0);
             put(row, d->driven, cl, 1);
@@ -325,6 +321,16 @@ void tf_drive_free(tf_drive *d)
     free(d->cd);
     free(d->hdriven);
     free(d);
+}
+
+int tf_drive_reaction_link(const tf_model *m, size_t i, size_t *body)
+{
+    const tf_link *l = &m->link[i];
+
+    if (m->force == TF_GROUND ? l->b != TF_GROUND : (l->a != m->force && l->b != m->force))
+        return 0;
+    *body = l->a == m->force ? l->b : l->a;
+    return *body != TF_GROUND; /* not the driven mass's own link to ground */
 }
 
 int tf_drive_power(const tf_drive *d, size_t k, tf_quantity q)
