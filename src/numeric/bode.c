@@ -61,28 +61,35 @@ int tf_bode_alloc(const tf_ss *ss, tf_quantity q, double wmin, double wmax, tf_b
     return TF_OK;
 }
 
+/* Anchors a sparse Bode's phase on the branch of the factored form of its
+ * quantity: made from zdisp, the displacement's form, when there is one
+ * (no root computed again), else built from ss; without roots the phase
+ * stays unwrapped along the grid. */
+static void anchor_sparse(tf_bode *e, const tf_zpk *zdisp, const tf_ss *ss)
+{
+    char zerr[TF_ERRLEN];
+
+    if (zdisp != NULL ? tf_zpk_for_quantity(zdisp, e->q, &e->zpk, zerr) != TF_OK
+                      : tf_zpk_build(ss, e->q, &e->zpk, zerr) != TF_OK)
+        e->zpk = NULL;
+    if (e->zpk != NULL)
+        snprintf(e->note, sizeof e->note,
+                 "sparse second-order solve (KLU) at every frequency, each certified by its error "
+                 "bound; phase on the branch of the factored form's continuous phase");
+}
+
 int tf_bode_alloc_sparse_anchored(const tf_model *m, const size_t *out, size_t p, const tf_ss *ss,
                                   tf_quantity q, const char *const *names, tf_bode **b, char *err)
 {
-    char zerr[TF_ERRLEN];
     int rc = tf_bode_alloc_sparse(m, out, p, q, names, b, err);
 
-    if (rc != TF_OK)
-        return rc;
-    if (tf_zpk_build(ss, q, &(*b)->zpk, zerr) != TF_OK) {
-        (*b)->zpk = NULL; /* no roots: the phase is unwrapped along the grid */
-        return TF_OK;
-    }
-    snprintf((*b)->note, sizeof(*b)->note,
-             "sparse second-order solve (KLU) at every frequency, each certified by its error "
-             "bound; phase on the branch of the factored form's continuous phase");
-    return TF_OK;
+    if (rc == TF_OK)
+        anchor_sparse(*b, NULL, ss);
+    return rc;
 }
 
 int tf_bode_to_sparse(tf_bode **b, const tf_model *m, const size_t *out, const tf_ss *ss, char *err)
 {
-    const tf_zpk *z = (*b)->path == TF_BODE_FAST ? tf_fastresp_zpk((*b)->fast) : NULL;
-    char zerr[TF_ERRLEN];
     tf_bode *e = NULL;
     int rc = tf_bode_alloc_sparse(m, out, (*b)->p, (*b)->q, (*b)->names, &e, err);
 
@@ -90,13 +97,7 @@ int tf_bode_to_sparse(tf_bode **b, const tf_model *m, const size_t *out, const t
         return rc;
     /* The roots the factored form's check was made of, when there are:
      * the zeros are the costly part (an eigenvalue problem each output). */
-    if (z != NULL ? tf_zpk_for_quantity(z, e->q, &e->zpk, zerr) != TF_OK
-                  : tf_zpk_build(ss, e->q, &e->zpk, zerr) != TF_OK)
-        e->zpk = NULL; /* no roots: the phase is unwrapped along the grid */
-    if (e->zpk != NULL)
-        snprintf(e->note, sizeof e->note,
-                 "sparse second-order solve (KLU) at every frequency, each certified by its error "
-                 "bound; phase on the branch of the factored form's continuous phase");
+    anchor_sparse(e, (*b)->path == TF_BODE_FAST ? tf_fastresp_zpk((*b)->fast) : NULL, ss);
     tf_bode_free(*b);
     *b = e;
     return TF_OK;
