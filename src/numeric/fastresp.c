@@ -530,97 +530,126 @@ static int fast_point(const tf_fastresp *f, double w, double complex *h, double 
 
 /*
  * Two frequencies at once: the same operations as fast_point, lane by
- * lane, in the two halves of SSE2 registers (GCC's vector extension), so
- * that the products are bit for bit fast_point's at half the instructions.
- * A product that leaves [2^-400, 2^400] in either lane is renormalised in
- * that lane as prod_mul does it.
+ * lane, in the two halves of SSE2 registers, so that the products are bit
+ * for bit fast_point's at half the instructions.  SSE2 is part of every
+ * x86-64 processor; its intrinsics are written out because GCC's generic
+ * vector extension turned the comparisons' masks into a scalar round trip
+ * per lane, three times the instructions of the arithmetic.  A product
+ * that leaves [2^-400, 2^400] in either lane is renormalised in that lane
+ * as prod_mul does it.  Elsewhere fast_pair takes one frequency at a time.
  */
-typedef double v2d __attribute__((vector_size(16)));
-typedef long long v2l __attribute__((vector_size(16)));
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#define HAVE_PAIR 1
 
 typedef struct {
-    v2d re, im;
-    v2l turns;
+    __m128d re, im;
+    __m128i turns;
     int exp[2];
 } prod2;
 
-static inline v2d v2_abs(v2d x)
+/* |x| in each lane: the sign bit cleared. */
+static inline __m128d v2_abs(__m128d x)
 {
-    const v2l magnitude = {INT64_MAX, INT64_MAX};
-
-    return (v2d)((v2l)x & magnitude);
+    return _mm_andnot_pd(_mm_set1_pd(-0.0), x);
 }
 
 static inline void prod2_init(prod2 *p)
 {
-    p->re = (v2d){1.0, 1.0};
-    p->im = (v2d){0.0, 0.0};
-    p->turns = (v2l){0, 0};
+    p->re = _mm_set1_pd(1.0);
+    p->im = _mm_setzero_pd();
+    p->turns = _mm_setzero_si128();
     p->exp[0] = p->exp[1] = 0;
 }
 
-/* Renormalises the lanes of p marked in out, as prod_mul does; s holds
- * |re| + |im| of each lane.  Rarely called: kept out of line. */
-static void __attribute__((noinline)) prod2_renorm(prod2 *p, v2d s, v2l out)
+/* Renormalises the lanes of p whose bit is set in out (a movemask), as
+ * prod_mul does; s holds |re| + |im| of each lane.  Rarely called: kept
+ * out of line. */
+static void __attribute__((noinline)) prod2_renorm(prod2 *p, __m128d s, int out)
 {
+    double re[2], im[2], sv[2];
     int l;
 
+    _mm_storeu_pd(re, p->re);
+    _mm_storeu_pd(im, p->im);
+    _mm_storeu_pd(sv, s);
     for (l = 0; l < 2; l++) {
         int e;
 
-        if (!out[l])
+        if (!(out >> l & 1))
             continue;
-        (void)frexp(s[l], &e);
-        p->re[l] = ldexp(p->re[l], -e);
-        p->im[l] = ldexp(p->im[l], -e);
+        (void)frexp(sv[l], &e);
+        re[l] = ldexp(re[l], -e);
+        im[l] = ldexp(im[l], -e);
         p->exp[l] += e;
     }
+    p->re = _mm_loadu_pd(re);
+    p->im = _mm_loadu_pd(im);
 }
 
-/* prod_mul in each lane; a vector comparison is -1 where it holds.  Only a
- * factor with a zero imaginary part (may_pi: an undamped quadratic) can
- * bring a product to the negative real axis's second turn; may_pi is a
- * constant where this is inlined, and without it that test goes. */
-static inline __attribute__((always_inline)) void prod2_mul(prod2 *p, v2d fr, v2d fi, int may_pi)
+/* prod_mul in each lane; a comparison's mask is all ones (-1 as an
+ * integer) where it holds, so subtracting it counts a turn.  Only a factor
+ * with a zero imaginary part (may_pi: an undamped quadratic) can bring a
+ * product to the negative real axis's second turn; may_pi is a constant
+ * where this is inlined, and without it that test goes. */
+static inline __attribute__((always_inline)) void prod2_mul(prod2 *p, __m128d fr, __m128d fi,
+                                                            int may_pi)
 {
-    v2d r = p->re * fr - p->im * fi, i = p->re * fi + p->im * fr, s;
-    v2l turn = (p->im >= 0.0) & (i < 0.0);
-    v2l out;
+    const __m128d zero = _mm_setzero_pd();
+    __m128d r = _mm_sub_pd(_mm_mul_pd(p->re, fr), _mm_mul_pd(p->im, fi));
+    __m128d i = _mm_add_pd(_mm_mul_pd(p->re, fi), _mm_mul_pd(p->im, fr));
+    __m128d turn = _mm_and_pd(_mm_cmpge_pd(p->im, zero), _mm_cmplt_pd(i, zero)), s;
+    int out;
 
-    if (may_pi)
-        turn += (i == 0.0) & (p->im == 0.0) & (fi == 0.0) & (p->re < 0.0) & (fr < 0.0);
-    p->turns -= turn;
+    if (may_pi) {
+        __m128d pi2 = _mm_and_pd(_mm_and_pd(_mm_cmpeq_pd(i, zero), _mm_cmpeq_pd(p->im, zero)),
+                                 _mm_cmpeq_pd(fi, zero));
+
+        pi2 = _mm_and_pd(pi2, _mm_and_pd(_mm_cmplt_pd(p->re, zero), _mm_cmplt_pd(fr, zero)));
+        p->turns = _mm_sub_epi64(p->turns, _mm_castpd_si128(pi2));
+    }
+    p->turns = _mm_sub_epi64(p->turns, _mm_castpd_si128(turn));
     p->re = r;
     p->im = i;
-    s = v2_abs(r) + v2_abs(i);
-    out = ((s > 0x1p400) | (s < 0x1p-400)) & (s > 0.0);
-    if (out[0] | out[1])
+    s = _mm_add_pd(v2_abs(r), v2_abs(i));
+    out = _mm_movemask_pd(_mm_and_pd(
+        _mm_or_pd(_mm_cmpgt_pd(s, _mm_set1_pd(0x1p400)), _mm_cmplt_pd(s, _mm_set1_pd(0x1p-400))),
+        _mm_cmpgt_pd(s, zero)));
+    if (out)
         prod2_renorm(p, s, out);
 }
 
 /* quad_step in each lane; near_on and may_pi are constants where this is
  * inlined (the numerators have no near-root test: near_tol 0). */
-static inline __attribute__((always_inline)) void quad_step2(double q0, double q1, v2d w, v2d w2,
-                                                             double near_tol, prod2 *c, v2l *near,
-                                                             v2l *tiny, int near_on, int may_pi)
+static inline __attribute__((always_inline)) void quad_step2(double q0, double q1, __m128d w,
+                                                             __m128d w2, __m128d near_tol, prod2 *c,
+                                                             __m128d *near, __m128d *tiny,
+                                                             int near_on, int may_pi)
 {
-    v2d a = q0 - w2, b = q1 * w, s = v2_abs(a) + b;
+    __m128d q0v = _mm_set1_pd(q0);
+    __m128d a = _mm_sub_pd(q0v, w2), b = _mm_mul_pd(_mm_set1_pd(q1), w);
+    __m128d s = _mm_add_pd(v2_abs(a), b);
 
     if (near_on)
-        *near |= s < near_tol * (q0 + w2);
-    *tiny |= s < TINY_FACTOR;
+        *near = _mm_or_pd(*near, _mm_cmplt_pd(s, _mm_mul_pd(near_tol, _mm_add_pd(q0v, w2))));
+    *tiny = _mm_or_pd(*tiny, _mm_cmplt_pd(s, _mm_set1_pd(TINY_FACTOR)));
     prod2_mul(c, a, b, may_pi);
 }
 
 /* Lane l of p as a prod. */
 static prod prod2_lane(const prod2 *p, int l)
 {
+    double re[2], im[2];
+    long long turns[2];
     prod q;
 
-    q.re = p->re[l];
-    q.im = p->im[l];
+    _mm_storeu_pd(re, p->re);
+    _mm_storeu_pd(im, p->im);
+    _mm_storeu_si128((__m128i *)(void *)turns, p->turns);
+    q.re = re[l];
+    q.im = im[l];
     q.exp = p->exp[l];
-    q.turns = (long)p->turns[l];
+    q.turns = (long)turns[l];
     return q;
 }
 
@@ -628,40 +657,50 @@ static prod prod2_lane(const prod2 *p, int l)
  * return value ok[l] of lane l as flist_eval gives them.  near_on says
  * whether near_tol > 0, may_pi whether the list has an undamped quadratic:
  * flist_eval2 calls this with constants, one specialised copy each. */
-static inline __attribute__((always_inline)) void flist_eval2_body(const flist *l, v2d w, v2d w2,
-                                                                   double near_tol,
+static inline __attribute__((always_inline)) void flist_eval2_body(const flist *l, __m128d w,
+                                                                   __m128d w2, double near_tol,
                                                                    prod (*up)[NCHAIN], prod *down,
                                                                    int *ok, int near_on, int may_pi)
 {
+    const __m128d tol = _mm_set1_pd(near_tol);
     prod2 c0, c1, d;
-    v2l near = {0, 0}, tiny = {0, 0};
+    __m128d near = _mm_setzero_pd(), tiny = _mm_setzero_pd();
     size_t i = 0, n = l->nup;
-    int k;
+    int k, bad;
 
     prod2_init(&c0);
     prod2_init(&c1);
     prod2_init(&d);
     for (; i + 2 <= n; i += 2) {
-        quad_step2(l->uq0[i], l->uq1[i], w, w2, near_tol, &c0, &near, &tiny, near_on, may_pi);
-        quad_step2(l->uq0[i + 1], l->uq1[i + 1], w, w2, near_tol, &c1, &near, &tiny, near_on,
-                   may_pi);
+        quad_step2(l->uq0[i], l->uq1[i], w, w2, tol, &c0, &near, &tiny, near_on, may_pi);
+        quad_step2(l->uq0[i + 1], l->uq1[i + 1], w, w2, tol, &c1, &near, &tiny, near_on, may_pi);
     }
     if (i < n)
-        quad_step2(l->uq0[i], l->uq1[i], w, w2, near_tol, &c0, &near, &tiny, near_on, may_pi);
+        quad_step2(l->uq0[i], l->uq1[i], w, w2, tol, &c0, &near, &tiny, near_on, may_pi);
     for (i = 0; i < l->nlin; i++) /* -r + j w: never real */
-        prod2_mul(&c1, (v2d){-l->lin[i], -l->lin[i]}, w, 0);
+        prod2_mul(&c1, _mm_set1_pd(-l->lin[i]), w, 0);
     for (i = 0; i < l->ndown; i++)
-        quad_step2(l->dq0[i], l->dq1[i], w, w2, near_tol, &d, &near, &tiny, near_on, may_pi);
+        quad_step2(l->dq0[i], l->dq1[i], w, w2, tol, &d, &near, &tiny, near_on, may_pi);
+    bad = _mm_movemask_pd(_mm_or_pd(near, tiny));
     for (k = 0; k < 2; k++) {
         up[k][0] = prod2_lane(&c0, k);
         up[k][1] = prod2_lane(&c1, k);
         down[k] = prod2_lane(&d, k);
-        ok[k] = !near[k] && !tiny[k];
+        ok[k] = !(bad >> k & 1);
     }
 }
 
-static void flist_eval2(const flist *l, v2d w, v2d w2, double near_tol, prod (*up)[NCHAIN],
-                        prod *down, int *ok)
+/* With glibc's ifunc the kernel is compiled twice and the processor picks
+ * one at load time: with AVX's three-operand forms a step needs no register
+ * copies (a fifth fewer instructions), the arithmetic being the same. */
+#if defined(__GLIBC__) && defined(__x86_64__)
+#define EVAL2_CLONES __attribute__((target_clones("avx", "default")))
+#else
+#define EVAL2_CLONES
+#endif
+
+static void EVAL2_CLONES flist_eval2(const flist *l, __m128d w, __m128d w2, double near_tol,
+                                     prod (*up)[NCHAIN], prod *down, int *ok)
 {
     if (near_tol > 0.0) {
         if (l->undamped)
@@ -675,23 +714,31 @@ static void flist_eval2(const flist *l, v2d w, v2d w2, double near_tol, prod (*u
             flist_eval2_body(l, w, w2, 0.0, up, down, ok, 0, 0);
     }
 }
+#else
+#define HAVE_PAIR 0
+#endif
 
 /* fast_point at w[0] and w[1]: into h[l] and phase[l] (each NULL or not
  * together), the return values into ok[l]. */
 static void fast_pair(const tf_fastresp *f, const double *w, double complex **h, double **phase,
                       int *ok)
 {
-    v2d wv = {w[0], w[1]}, w2 = wv * wv;
+#if HAVE_PAIR
+    __m128d wv = _mm_set_pd(w[1], w[0]), w2 = _mm_mul_pd(wv, wv);
     prod up[2][NCHAIN], down[2];
     den_at d[2];
-    int nok[2], l;
+    int nok[2];
     size_t k;
+#endif
+    int l;
 
-    if (f->wide || !(w[0] >= W_MIN && w[0] <= W_MAX && w[1] >= W_MIN && w[1] <= W_MAX)) {
+    if (!HAVE_PAIR || f->wide ||
+        !(w[0] >= W_MIN && w[0] <= W_MAX && w[1] >= W_MIN && w[1] <= W_MAX)) {
         for (l = 0; l < 2; l++)
             ok[l] = fast_point(f, w[l], h[l], phase[l]);
         return;
     }
+#if HAVE_PAIR
     flist_eval2(&f->den, wv, w2, TF_FAST_NEAR_POLE, up, down, ok);
     for (l = 0; l < 2; l++)
         den_finish(f, up[l], &down[l], phase[l] != NULL, &d[l]);
@@ -700,6 +747,7 @@ static void fast_pair(const tf_fastresp *f, const double *w, double complex **h,
         for (l = 0; l < 2; l++)
             ok[l] = output_value(f, k, &d[l], up[l], &down[l], ok[l] && nok[l], h[l], phase[l]);
     }
+#endif
 }
 
 static int hess_point(tf_fastresp *f, double w, double complex *h, char *err)
