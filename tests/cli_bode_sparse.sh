@@ -56,5 +56,22 @@ python3 bench/branched.py 500 1 >"$tmp/b500.model"
 status=$?
 check "500 masses: a response below 1e-308 is refused with one line, no file" \
     [ "$status" -eq 2 ] && [ "$(wc -l <"$tmp/e500")" -eq 1 ] && [ ! -e "$tmp/b500.tsv" ] &&
-    grep -q "below 1e-308 that the sparse solve cannot hold" "$tmp/e500"
+    grep -q "below 1e-308" "$tmp/e500"
+# Below DBL_MIN a double has fewer significant bits the smaller it is: the
+# 500-mass chain's end is subnormal from about 81.5 Hz and the smallest one,
+# 4.9e-324 (-6466.12 dB), at 96 Hz, which were printed as gains to 17
+# digits.  Every such value is refused, in a Bode and in a
+# transmissibility, and the normal value at 80 Hz is printed.
+for f in 90 96; do
+    "$TFGEN" --model "$tmp/b500.model" --bode --fmin $f --fmax $f --points 1 --format tsv \
+        >"$tmp/s$f.tsv" 2>"$tmp/s$f.err"
+    status=$?
+    check "500 masses at $f Hz: m499 below 1e-308 is refused, not printed subnormal" \
+        [ "$status" -eq 2 ] && [ ! -s "$tmp/s$f.tsv" ] && grep -q "output 'm499' is below 1e-308" "$tmp/s$f.err"
+done
+"$TFGEN" --model "$tmp/b500.model" --response transmissibility --fmin 96 --fmax 96 --points 1 \
+    --format tsv >"$tmp/t96.tsv" 2>"$tmp/t96.err"
+status=$?
+check "500 masses at 96 Hz: the transmissibility to m499 below 1e-308 is refused" \
+    [ "$status" -eq 2 ] && [ ! -s "$tmp/t96.tsv" ] && grep -q "transmissibility to 'm499' at 96 Hz: it or its response is below 1e-308" "$tmp/t96.err"
 exit 0

@@ -8,6 +8,7 @@
 #include "tfgen/zpk.h"
 
 #include <complex.h>
+#include <float.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -266,19 +267,20 @@ static int chunk(share *s, const double *w, size_t n, int first, double *rows)
         for (r = 0; r < n; r++) {
             double complex v = tf_freqresp_quantity(s->h[r * p + k], w[r], b->q);
 
-            if (v == 0.0) {
+            if (!(cabs(v) >= DBL_MIN)) {
                 char name[32];
 
                 if (b->names == NULL)
                     snprintf(name, sizeof name, "output %zu", k + 1);
                 /* The sparse solve holds its values as doubles: a response
-                 * below their range (about -6000 dB) comes out 0 too. */
-                if (b->path == TF_BODE_SPARSE || b->path == TF_BODE_DRIVE)
+                 * below their normal range (about -6150 dB) has lost
+                 * significant bits, or comes out 0. */
+                if (b->path == TF_BODE_SPARSE || b->path == TF_BODE_DRIVE || v != 0.0)
                     return tf_status_set(
                         s->err, TF_ENUMERIC,
-                        "'%s' is 0 in double precision at %.17g rad/s (%.6g Hz): a transmission "
-                        "zero on the frequency axis, or a response below 1e-308 that the sparse "
-                        "solve cannot hold; no gain in dB is printed",
+                        "'%s' is below 1e-308 in double precision at %.17g rad/s (%.6g Hz): a "
+                        "transmission zero on the frequency axis, or a response too small for "
+                        "a double to hold with its digits; no gain in dB is printed",
                         b->names ? b->names[k] : name, w[r], w[r] / (2.0 * M_PI));
                 return tf_status_set(s->err, TF_ENUMERIC,
                                      "'%s' is exactly 0 at %.17g rad/s (%.6g Hz: a transmission "

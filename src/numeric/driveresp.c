@@ -450,9 +450,22 @@ static int certified(tf_driveresp *w, double omega, char *err)
     }
     if (rc != TF_OK)
         return rc;
-    for (k = 0; k < w->d->p; k++)
-        if (!w->d->unit[k])
-            w->h[k] *= factor_of(w, k, omega);
+    for (k = 0; k < w->d->p; k++) {
+        if (w->d->unit[k])
+            continue;
+        w->h[k] *= factor_of(w, k, omega);
+        /* Below a double's normal range a value has fewer significant
+         * bits the smaller it is (sparse.c): refused, never printed, but
+         * for an exact 0 with a zero bound (a part the drive cannot move). */
+        if (cabs(w->h[k]) < DBL_MIN && !(w->h[k] == 0.0 && w->bound[k] == 0.0)) {
+            tf_model_out_name(w->d->model, &w->d->out[k], name, sizeof name);
+            return tf_status_set(err, TF_ENUMERIC,
+                                 "frequency %.17g rad/s (%.17g Hz): output '%s' is below 1e-308 "
+                                 "(-6150 dB), beyond the digits of a double (or a transmission "
+                                 "zero on the frequency axis): no gain is printed",
+                                 omega, omega / (2.0 * M_PI), name);
+        }
+    }
     w->r_omega = omega;
     return TF_OK;
 }

@@ -9,6 +9,7 @@
 #include "tfgen/status.h"
 #include "tfgen/zpk.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -565,6 +566,17 @@ static int certify(tf_response *r, double omega, tf_response_kind kind, const do
         }
         if (rc != TF_OK)
             return rc;
+        /* A response below a double's normal range has lost significant
+         * bits (sparse.c): the ratio made of it is refused. */
+        if (kind == TF_RESP_TRANSMISSIBILITY && !(val == 0.0 && b == 0.0) &&
+            (cabs(val) < DBL_MIN || cabs(v[k]) < DBL_MIN)) {
+            *uncertain = 1;
+            return tf_status_set(err, TF_ENUMERIC,
+                                 "the transmissibility to '%s' at %.17g Hz: it or its response is "
+                                 "below 1e-308 (-6150 dB), beyond the digits of a double: no value "
+                                 "is printed",
+                                 r->tname[k], omega / (2.0 * M_PI));
+        }
         if (!(bound <= TF_SPARSE_ACCEPT)) {
             *uncertain = 1;
             return tf_status_set(err, TF_ENUMERIC,

@@ -36,9 +36,14 @@ typedef SuiteSparse_long sidx; /* KLU's 64-bit index (klu_zl_*): see sparse.h */
  * worst case (rounding errors add like sqrt(n), not n, and moduli are
  * taken as |re| + |im|): on a 10^6-mass chain at low frequency it grows to
  * about 1e-9 where the error is nearer 1e-14, hence 1e-8, which still
- * guarantees eight digits.  An output below DBL_MIN (about -6150 dB re
- * 1 m/N, at the far end of long chains) has fewer significant bits in the
- * format itself, and is measured against DBL_MIN: an absolute test there.
+ * guarantees eight digits.  A functional below DBL_MIN (tf_sparse_certify)
+ * is measured against DBL_MIN, an absolute test, which is what a caller
+ * adding it to a constant needs.  An output below DBL_MIN (about -6150 dB
+ * re 1 m/N, the far end of a long chain at high frequency) is refused
+ * whatever its bound: a subnormal double has fewer significant bits the
+ * smaller it is, down to one at 4.9e-324 (-6466 dB), and the solve's
+ * values below it are 0, so its gain in dB would be printed with digits it
+ * does not have, or not at all.
  */
 #define TF_SPARSE_SETTLED    (32.0 * DBL_EPSILON)
 #define TF_SPARSE_CONTRACT   0.5
@@ -698,6 +703,10 @@ static int solve(tf_sparse *w, double omega, int how, double complex *h, size_t 
     for (k = 0; k < p; k++) {
         double rel = functional_bound(w, w->y + 2 * k * n, h[k]);
 
+        /* Below a double's normal range (see above), unless exactly 0
+         * with a zero bound: a part of the model the force cannot reach. */
+        if (cabs(h[k]) < DBL_MIN && !(h[k] == 0.0 && rel == 0.0))
+            rel = HUGE_VAL;
         if (!(rel <= *bound)) { /* NaN counts as the largest */
             *bound = rel;
             *worst = k;
@@ -738,6 +747,12 @@ static int eval(tf_sparse *w, double omega, int how, double complex *h, char *er
     }
     if (rc == TF_OK)
         w->x_omega = omega;
+    if (rc == TF_ENUMERIC && bound == HUGE_VAL && cabs(h[worst]) < DBL_MIN)
+        return tf_status_set(err, TF_ENUMERIC,
+                             "frequency %.17g rad/s (%.17g Hz): output '%s' is below 1e-308 m/N "
+                             "(-6150 dB), beyond the digits of a double (or a transmission zero "
+                             "on the frequency axis): no gain is printed",
+                             omega, omega / (2.0 * M_PI), w->oname[worst]);
     if (rc == TF_ENUMERIC)
         return tf_status_set(err, TF_ENUMERIC,
                              "frequency %.17g rad/s (%.17g Hz): the sparse solve cannot guarantee "
