@@ -50,25 +50,39 @@ done
 "$TFGEN" --model "$tmp/b50.model" --bode --points 3 >"$tmp/b50.txt" 2>&1
 check "50 masses: the phase anchored by the factored form's roots" \
     grep -q "phase on the branch of the factored form's continuous phase" "$tmp/b50.txt"
-# A far mass below a double's range is refused, never printed.
+# Below DBL_MIN (1e-308, -6153.05 dB) a double has fewer significant bits
+# the smaller it is: the 500-mass chain's end is subnormal from about
+# 81.5 Hz, and at 96 Hz it was printed as -6466.12 dB, the gain of the
+# smallest subnormal, 4.9e-324.  Such a cell is left empty and said so;
+# the other outputs and the normal values are printed (at 80 Hz, within
+# 1e-9 of a 60-digit solve: tests/mp_chain.py, -6114.58137906 dB and
+# -129.522508606 degrees), and a transmissibility there is refused.
 python3 bench/branched.py 500 1 >"$tmp/b500.model"
 "$TFGEN" --model "$tmp/b500.model" --bode --format tsv -o "$tmp/b500.tsv" 2>"$tmp/e500"
 status=$?
-check "500 masses: a response below 1e-308 is refused with one line, no file" \
-    [ "$status" -eq 2 ] && [ "$(wc -l <"$tmp/e500")" -eq 1 ] && [ ! -e "$tmp/b500.tsv" ] &&
-    grep -q "below 1e-308" "$tmp/e500"
-# Below DBL_MIN a double has fewer significant bits the smaller it is: the
-# 500-mass chain's end is subnormal from about 81.5 Hz and the smallest one,
-# 4.9e-324 (-6466.12 dB), at 96 Hz, which were printed as gains to 17
-# digits.  Every such value is refused, in a Bode and in a
-# transmissibility, and the normal value at 80 Hz is printed.
+check "500 masses: the default Bode is written, m499 empty where below 1e-308, with a note" \
+    [ "$status" -eq 0 ] && grep -q "'m499' is below 1e-308 m/N (-6150 dB), beyond the digits of a double, at [0-9]* of 500 frequencies from 82.3819 Hz: those cells are empty" "$tmp/e500"
+out=$(awk -F'\t' 'NR == 1 { for (c = 2; c <= NF; c++) col[$c] = c; next }
+    { g = $col["m499_mag_db"]; p = $col["m499_phase_deg"]
+      if ((g == "") != (p == "")) print "half-empty", $1
+      if (g == "") { if ($1 < 81.5) print "empty below 81.5 Hz", $1; e++ }
+      else if (g + 0 < -6153.06) print "subnormal printed", $1, g
+      if ($col["m0_mag_db"] == "" || $col["m250_mag_db"] == "") print "other output empty", $1 }
+    END { if (e < 10) print "only", e, "empty" }' "$tmp/b500.tsv")
+check "500 masses: m499 empty exactly above about 81.5 Hz, no gain below -6153.06 dB, m0 and m250 full $out" [ -z "$out" ]
 for f in 90 96; do
     "$TFGEN" --model "$tmp/b500.model" --bode --fmin $f --fmax $f --points 1 --format tsv \
         >"$tmp/s$f.tsv" 2>"$tmp/s$f.err"
     status=$?
-    check "500 masses at $f Hz: m499 below 1e-308 is refused, not printed subnormal" \
-        [ "$status" -eq 2 ] && [ ! -s "$tmp/s$f.tsv" ] && grep -q "output 'm499' is below 1e-308" "$tmp/s$f.err"
+    check "500 masses at $f Hz: m499 below 1e-308 is an empty cell, not a subnormal's gain" \
+        [ "$status" -eq 0 ] && [ "$(tail -1 "$tmp/s$f.tsv" | cut -f6,7)" = "	" ] &&
+        grep -q "'m499' is below 1e-308" "$tmp/s$f.err"
 done
+"$TFGEN" --model "$tmp/b500.model" --bode --fmin 80 --fmax 80 --points 1 --format tsv >"$tmp/s80.tsv" 2>/dev/null
+printf 'freq_hz\tm499_mag_db\tm499_phase_deg\n' >"$tmp/s80c.tsv"
+tail -1 "$tmp/s80.tsv" | cut -f1,6,7 >>"$tmp/s80c.tsv"
+out=$(compare "$tmp/s80c.tsv" "m499 -6114.58137906 -129.522508606")
+check "500 masses at 80 Hz: m499 at -6114.6 dB within 1e-9 of 60 digits $out" [ -z "$out" ]
 "$TFGEN" --model "$tmp/b500.model" --response transmissibility --fmin 96 --fmax 96 --points 1 \
     --format tsv >"$tmp/t96.tsv" 2>"$tmp/t96.err"
 status=$?

@@ -102,6 +102,20 @@ int tf_bode_factored(const tf_bode *b);
  * and the whole grid must go to one call. */
 int tf_bode_blockwise(const tf_bode *b);
 
+/*
+ * On the sparse path (TF_BODE_SPARSE; elsewhere a no-op), lets tf_bode_eval
+ * leave an output's cell empty (gain and phase NaN) where its response is
+ * below 1e-308 (DBL_MIN: the far end of a long chain at high frequency,
+ * where a double keeps fewer significant bits the smaller it is) instead
+ * of failing the grid; the other outputs' values are certified as ever,
+ * and a phase is unwrapped across the empty cells.  TF_ENOMEM.
+ */
+int tf_bode_allow_tiny(tf_bode *b, char *err);
+
+/* The cells of output k left empty so far (tf_bode_allow_tiny), and the
+ * lowest of their frequencies into *omega (rad/s) when there is one. */
+size_t tf_bode_tiny(const tf_bode *b, size_t k, double *omega);
+
 /* One line saying which path answers and why (owned by b). */
 const char *tf_bode_note(const tf_bode *b);
 

@@ -103,6 +103,16 @@ int tf_sparse_sweep(tf_sparse *w, const double *omega, size_t nf, double complex
 int tf_sparse_eval_deriv(tf_sparse *w, double omega, double complex *h, double complex *dh,
                          char *err);
 
+/*
+ * With on nonzero, the certified evaluations that follow (tf_sparse_eval,
+ * tf_sparse_sweep, tf_sparse_eval_deriv) give an output below DBL_MIN
+ * (1e-308 m/N, a far mass at high frequency, where a double keeps fewer
+ * significant bits the smaller it is) as NaN instead of refusing the
+ * frequency, and answer the other outputs, certified as ever: for a table
+ * that leaves such a cell empty and says so (bode.h).  An output exactly
+ * 0 with a zero bound (a part the force cannot reach) stays 0.
+ */
+void tf_sparse_mark_tiny(tf_sparse *w, int on);
 /* Flags of tf_sparse_eval_uncertified. */
 #define TF_SPARSE_REPIVOT   1 /* factor afresh with pivoting, not in the kept order */
 #define TF_SPARSE_UNREFINED 2 /* one solve, without the refinement */

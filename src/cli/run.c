@@ -151,6 +151,10 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
      * sparse solve too, the phase still on the roots' branch. */
     if (rc == TF_OK && j->plain && j->ss != NULL && !sparse_first(j) && !tf_bode_factored(bd))
         rc = tf_bode_to_sparse(&bd, j->model, j->out, j->ss, err);
+    /* A far mass below a double's range leaves its cells empty rather than
+     * failing the table (said below, per output). */
+    if (rc == TF_OK)
+        rc = tf_bode_allow_tiny(bd, err);
     if (rc != TF_OK)
         goto done;
     br.o = o;
@@ -206,6 +210,21 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
                       "weighted: gain and phase include the ISO 2631-1 weighting %s (the exact "
                       "ISO 8041-1 filter's value multiplied in)",
                       tf_weighting_name(o->weighting));
+    for (k = 0; k < p; k++) {
+        double wt;
+        size_t nt = tf_bode_tiny(bd, k, &wt);
+        char line[TF_ERRLEN];
+
+        if (nt == 0)
+            continue;
+        snprintf(line, sizeof line,
+                 "'%s' is below 1e-308 %s (-6150 dB), beyond the digits of a double, at %zu of "
+                 "%zu frequencies from %.6g Hz: those cells are empty",
+                 cli_out_name(j, k), tf_quantity_per_force(o->quantity), nt, nf,
+                 wt / (2.0 * M_PI));
+        tf_table_note(t, "%s", line);
+        fprintf(stderr, "tfgen: note: %s\n", line);
+    }
     if (table == NULL)
         rc = tf_table_numeric_fill(t, nf, bode_fill, &br, o->out_retractable, err);
     else

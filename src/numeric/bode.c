@@ -28,6 +28,8 @@ struct tf_bode {
     tf_zpk *zpk;         /* TF_BODE_HESS: the continuous phase of the quantity */
     tf_sparse *sparse;   /* TF_BODE_SPARSE */
     tf_driveresp *drive; /* TF_BODE_DRIVE (zpk: its factored form) */
+    size_t *tiny;        /* p, with tf_bode_allow_tiny: each output's empty cells */
+    double *tiny_w;      /* p: the lowest frequency of one (rad/s) */
     char note[TF_ERRLEN];
 };
 
@@ -173,7 +175,38 @@ void tf_bode_free(tf_bode *b)
     tf_freqresp_free(b->hess);
     tf_zpk_free(b->zpk);
     tf_sparse_free(b->sparse);
+    free(b->tiny);
+    free(b->tiny_w);
     free(b);
+}
+
+int tf_bode_allow_tiny(tf_bode *b, char *err)
+{
+    size_t k;
+
+    if (b->path != TF_BODE_SPARSE || b->tiny != NULL)
+        return TF_OK;
+    b->tiny = calloc(b->p ? b->p : 1, sizeof *b->tiny);
+    b->tiny_w = malloc((b->p ? b->p : 1) * sizeof *b->tiny_w);
+    if (b->tiny == NULL || b->tiny_w == NULL) {
+        free(b->tiny);
+        free(b->tiny_w);
+        b->tiny = NULL;
+        b->tiny_w = NULL;
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    }
+    for (k = 0; k < b->p; k++)
+        b->tiny_w[k] = HUGE_VAL;
+    tf_sparse_mark_tiny(b->sparse, 1);
+    return TF_OK;
+}
+
+size_t tf_bode_tiny(const tf_bode *b, size_t k, double *omega)
+{
+    if (b->tiny == NULL || b->tiny[k] == 0)
+        return 0;
+    *omega = b->tiny_w[k];
+    return b->tiny[k];
 }
 
 int tf_bode_anchored(const tf_bode *b)
@@ -249,6 +282,22 @@ static int chunk_source(tf_bode *b, const double *w, size_t n, double complex *h
     return TF_OK;
 }
 
+/* tf_freqresp_unwrap over the entries that are not NaN (the empty cells
+ * of tf_bode_allow_tiny), each taken next to the one before it: the same
+ * arithmetic where there is none. */
+static void unwrap_present(double *phase, const double *ref, size_t n)
+{
+    double last = 0.0;
+    size_t i;
+
+    for (i = 0; i < n; i++) {
+        if (isnan(phase[i]))
+            continue;
+        phase[i] += 360.0 * round(((ref ? ref[i] : last) - phase[i]) / 360.0);
+        last = phase[i];
+    }
+}
+
 /* Evaluates w[0..n) into rows (ld apart): the phase unwrapped and, with a
  * reference, on its branch; without one, the chunk continues from
  * s->prev, the last phases of the chunk before (first: the first chunk). */
@@ -259,7 +308,7 @@ static int chunk(share *s, const double *w, size_t n, int first, double *rows)
     /* The factored form's continuous phase is the phase of the very value
      * it returns: then it is the unwrapped phase itself. */
     int exact_ref = b->path == TF_BODE_FAST && have_ref && tf_fastresp_is_fast(b->fast);
-    size_t p = b->p, r, k;
+    size_t p = b->p, r, k, i0, i1;
 
     if ((rc = chunk_source(b, w, n, s->h, s->ref, s->err)) != TF_OK)
         return rc;
@@ -267,6 +316,16 @@ static int chunk(share *s, const double *w, size_t n, int first, double *rows)
         for (r = 0; r < n; r++) {
             double complex v = tf_freqresp_quantity(s->h[r * p + k], w[r], b->q);
 
+            /* Below a double's normal range: an empty cell, counted, when
+             * allowed (tf_bode_allow_tiny); an exact 0 is refused. */
+            if (b->tiny != NULL && (isnan(creal(v)) || (v != 0.0 && cabs(v) < DBL_MIN))) {
+                rows[r * s->ld + 2 * k] = NAN;
+                s->col[r] = NAN;
+                b->tiny[k]++;
+                if (w[r] < b->tiny_w[k])
+                    b->tiny_w[k] = w[r];
+                continue;
+            }
             if (!(cabs(v) >= DBL_MIN)) {
                 char name[32];
 
@@ -297,16 +356,24 @@ static int chunk(share *s, const double *w, size_t n, int first, double *rows)
                 s->rcol[r] = s->ref[r * p + k];
         }
         if (!exact_ref)
-            tf_freqresp_unwrap(s->col, have_ref ? s->rcol : NULL, n);
-        if (!have_ref && !first) {
-            double shift = 360.0 * round((s->prev[k] - s->col[0]) / 360.0);
+            unwrap_present(s->col, have_ref ? s->rcol : NULL, n);
+        /* The first and last phases present (all but empty cells). */
+        for (i0 = 0; i0 < n && isnan(s->col[i0]); i0++)
+            ;
+        for (i1 = n; i1 > i0 && isnan(s->col[i1 - 1]); i1--)
+            ;
+        if (!have_ref && !first && i0 < n && !isnan(s->prev[k])) {
+            double shift = 360.0 * round((s->prev[k] - s->col[i0]) / 360.0);
 
             for (r = 0; r < n; r++)
                 s->col[r] += shift;
         }
         for (r = 0; r < n; r++)
             rows[r * s->ld + 2 * k + 1] = s->col[r];
-        s->prev[k] = s->col[n - 1];
+        if (i1 > i0)
+            s->prev[k] = s->col[i1 - 1];
+        else if (first)
+            s->prev[k] = NAN;
     }
     return TF_OK;
 }

@@ -62,6 +62,8 @@ typedef SuiteSparse_long sidx; /* KLU's 64-bit index (klu_zl_*): see sparse.h */
 
 struct tf_sparse {
     size_t n, nnz, p, force, n_floating;
+    int mark_tiny;             /* an output below DBL_MIN comes out NaN (tf_sparse_mark_tiny) */
+    unsigned char *apart;      /* p: no link path joins the output to the force */
     sidx *ap, *ai;             /* pattern of K - w^2 M + jw B, compressed columns, sorted */
     sidx *dpos;                /* position of each column's diagonal in ai */
     double *kx, *cx;           /* K and B (SI) at the pattern's positions */
@@ -415,6 +417,26 @@ static int analyze(tf_sparse *w, char *err)
     return TF_OK;
 }
 
+/* Which outputs no path of links joins to the force: their response is
+ * exactly 0, the one 0 an output below DBL_MIN may be (see solve). */
+static int mark_apart(tf_sparse *w, const tf_model *m, const size_t *output, char *err)
+{
+    unsigned char *reach = malloc(m->n_mass ? m->n_mass : 1);
+    size_t k;
+    int rc;
+
+    w->apart = malloc(w->p ? w->p : 1);
+    if (reach == NULL || w->apart == NULL) {
+        free(reach);
+        return tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass sparse workspace", w->n);
+    }
+    if ((rc = tf_model_reach(m, m->force, reach)) == TF_OK)
+        for (k = 0; k < w->p; k++)
+            w->apart[k] = !reach[output[k]];
+    free(reach);
+    return rc == TF_OK ? TF_OK : tf_status_set(err, rc, "out of memory");
+}
+
 int tf_sparse_alloc(const tf_model *m, const size_t *output, size_t p, tf_sparse **out, char *err)
 {
     tf_sparse *w;
@@ -453,7 +475,7 @@ int tf_sparse_alloc(const tf_model *m, const size_t *output, size_t p, tf_sparse
         w->oname[i][TF_NAMELEN - 1] = '\0';
     }
     w->n_floating = tf_model_floating_parts(m);
-    if ((rc = analyze(w, err)) != TF_OK)
+    if ((rc = mark_apart(w, m, output, err)) != TF_OK || (rc = analyze(w, err)) != TF_OK)
         goto fail;
     w->info.n_mass = n;
     w->info.nnz = w->nnz;
@@ -472,6 +494,7 @@ void tf_sparse_free(tf_sparse *w)
         klu_zl_free_numeric(&w->num, &w->common);
     if (w->sym != NULL)
         klu_l_free_symbolic(&w->sym, &w->common);
+    free(w->apart);
     free(w->ap);
     free(w->ai);
     free(w->dpos);
@@ -703,10 +726,17 @@ static int solve(tf_sparse *w, double omega, int how, double complex *h, size_t 
     for (k = 0; k < p; k++) {
         double rel = functional_bound(w, w->y + 2 * k * n, h[k]);
 
-        /* Below a double's normal range (see above), unless exactly 0
-         * with a zero bound: a part of the model the force cannot reach. */
-        if (cabs(h[k]) < DBL_MIN && !(h[k] == 0.0 && rel == 0.0))
+        /* Below a double's normal range (see above), unless exactly 0 on
+         * a part of the model no link joins to the force (with the unit
+         * force: another right-hand side may reach it).  Marked, it is NaN
+         * and the others are answered. */
+        if (cabs(h[k]) < DBL_MIN && !(h[k] == 0.0 && w->f == NULL && w->apart[k])) {
+            if (w->mark_tiny) {
+                h[k] = NAN;
+                continue;
+            }
             rel = HUGE_VAL;
+        }
         if (!(rel <= *bound)) { /* NaN counts as the largest */
             *bound = rel;
             *worst = k;
@@ -760,6 +790,11 @@ static int eval(tf_sparse *w, double omega, int how, double complex *h, char *er
                              omega, omega / (2.0 * M_PI), w->oname[worst], bound,
                              w->n_floating ? FLOATING_HINT : "");
     return rc;
+}
+
+void tf_sparse_mark_tiny(tf_sparse *w, int on)
+{
+    w->mark_tiny = on != 0;
 }
 
 int tf_sparse_eval(tf_sparse *w, double omega, double complex *h, char *err)
