@@ -4,7 +4,7 @@ REF (tsv) with the table of the same name in NEWDIR, printing "NAME ok" or
 "NAME why" a line.  The headers and the number of rows must agree; in every
 row the KEYS columns (comma-separated names; those a table lacks are left
 out) must be equal and the NUMS columns within 1e-9 relative.  Used by
-tests/cli_peaksref.sh and tests/cli_respeaks.sh."""
+tests/cli_peaksref.sh, tests/cli_respeaks.sh and tests/cli_drivepeaks.sh."""
 import os
 import sys
 

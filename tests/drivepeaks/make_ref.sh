@@ -1,0 +1,41 @@
+#!/bin/sh
+# make_ref.sh TFGEN [DIR]: writes the reference --peaks tables (tsv, 17
+# digits) of tests/cli_drivepeaks.sh into DIR (default: this folder).  The
+# tables were made by the tfgen whose drive peak search put detail points
+# around every pole and every zero of each output and steered its
+# refinement by the dense model's Hessenberg slopes; cli_drivepeaks.sh
+# checks that any later search finds the same peaks.  Run from the top of
+# the source tree.
+set -e
+tfgen=${1:-./tfgen}
+dir=${2:-tests/drivepeaks}
+outs=m0,rel:m3:m20,link:l5,reaction
+# run NAME N SEED INPUT [OPTION...]: the peaks of bench/branched.py N SEED
+# with its force on m0 replaced by INPUT (ground: a moving frame; m10: a
+# prescribed motion of m10) into DIR/NAME.tsv.
+run() {
+    name=$1 n=$2 s=$3 in=$4
+    shift 4
+    python3 bench/branched.py $n $s | sed "s/^force m0/motion $in/" >$dir/tmp.model
+    "$tfgen" --model $dir/tmp.model --peaks --format tsv "$@" >$dir/$name.tsv
+}
+# Random branched chains from 30 to 100 masses, all above the sparse
+# search's threshold, on a moving frame and driven at m10, with the
+# default outputs (masses) and with one output of every kind.
+run g30-1 30 1 ground
+run m30-2 30 2 m10
+run g30-3-kinds 30 3 ground --output $outs
+run g40-1 40 1 ground
+run m40-3 40 3 m10
+run m40-4-kinds 40 4 m10 --output $outs
+run g60-2 60 2 ground
+run m60-1 60 1 m10
+run g60-5-kinds 60 5 ground --output $outs
+run m60-6-kinds 60 6 m10 --output $outs
+run g60-1-wk 60 1 ground --weighting wk
+run m40-2-acc 40 2 m10 --quantity acc --output $outs
+run g100-1 100 1 ground
+run m100-2 100 2 m10
+run g100-3-kinds 100 3 ground --output $outs
+run m100-4-kinds 100 4 m10 --output $outs
+rm -f $dir/tmp.model
