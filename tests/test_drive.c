@@ -3,6 +3,7 @@
 
 #include "tfgen/drive.h"
 #include "tfgen/driveresp.h"
+#include "tfgen/freqresp.h"
 #include "tfgen/ltitime.h"
 
 /* A mass on a spring and damper to a moving base, with non-round numbers. */
@@ -191,12 +192,153 @@ static void test_refusals(void **state)
     tf_model_free(m);
 }
 
+/* A branched chain of nine masses with a loop (x1), non-round values,
+ * lightly damped (zeta about 0.01 to 0.1), for the slopes below. */
+static const char chain_model[] =
+    "units si\n"
+    "mass m0 3.17\nmass m1 1.29\nmass m2 7.43\nmass m3 0.861\nmass m4 5.02\n"
+    "mass m5 2.37\nmass m6 0.493\nmass m7 4.41\nmass m8 1.83\n"
+    "link g m0 ground 4210 3.7\nlink l1 m0 m1 1730 1.9\nlink l2 m1 m2 9120 6.3\n"
+    "link l3 m1 m3 612 0.43\nlink l4 m2 m4 2840 11.2\nlink l5 m3 m5 15300 2.2\n"
+    "link l6 m4 m6 388 0.71\nlink l7 m5 m7 5170 4.9\nlink l8 m6 m8 1290 1.35\n"
+    "link x1 m2 m7 733 0.58\nforce m0\noutput m3\n";
+
+/* The Hessenberg slope the drive's peak search once used: d ln y_k / d ln
+ * w from the force model's rows, w R' / R with R' = -j g (freqresp.h),
+ * plus the factor's and less the driven node's row for a motion. */
+static double complex hess_dlog(const tf_drive *d, tf_freqresp *f, size_t k, tf_quantity q,
+                                double w)
+{
+    double complex r[8], g[8];
+    char err[TF_ERRLEN];
+    double complex l, fac = CMPLX(d->fk[k], w * d->fc[k]);
+
+    assert_true(d->fss->p <= 8);
+    assert_int_equal(tf_freqresp_eval_deriv(f, w, r, g, err), TF_OK);
+    l = tf_drive_power(d, k, q) + CMPLX(0.0, w * d->fc[k]) / fac + w * (-I * g[k]) / r[k];
+    if (d->motion)
+        l -= w * (-I * g[d->p]) / r[d->p];
+    return l;
+}
+
+/* ln |y_k| at w, certified. */
+static double log_gain(tf_driveresp *r, size_t k, double w)
+{
+    double db, slope;
+    char err[TF_ERRLEN] = "";
+    int rc = tf_driveresp_gain(r, k, w, &db, NULL, err);
+
+    if (rc != TF_OK)
+        print_error("tf_driveresp_gain: %s\n", err);
+    assert_int_equal(rc, TF_OK);
+    (void)slope;
+    return db * (M_LN10 / 20.0);
+}
+
+/* d ln |y_k| / d ln w by central differences in ln w, extrapolated
+ * (Richardson: error of order delta^4). */
+static double fd_slope(tf_driveresp *r, size_t k, double w)
+{
+    const double delta = 1e-5;
+    double d1 = (log_gain(r, k, w * exp(delta)) - log_gain(r, k, w * exp(-delta))) / (2.0 * delta);
+    double d2 =
+        (log_gain(r, k, w * exp(0.5 * delta)) - log_gain(r, k, w * exp(-0.5 * delta))) / delta;
+
+    return (4.0 * d2 - d1) / 3.0;
+}
+
+/* The slopes of one drive (input in, outputs outs) at frequencies around
+ * and between its resonances: the sparse d ln y / d ln w against the
+ * certified gain's finite differences and the Hessenberg derivative; the
+ * search's uncertified gains (grid, step) against the certified ones. */
+static void check_slopes(const char *in, const char *const *outs, size_t p)
+{
+    static const double fhz[] = {0.137, 0.93, 2.71, 4.4, 6.83, 9.6, 13.1, 27.0, 61.0, 210.0};
+    static const tf_quantity qs[] = {TF_DISP, TF_ACC};
+    tf_model *m = parse_model(chain_model);
+    tf_out out[8];
+    tf_drive *d = NULL;
+    tf_freqresp *f = NULL;
+    char err[TF_ERRLEN] = "";
+    size_t i, k, iq;
+
+    assert_true(p <= 8);
+    assert_int_equal(tf_model_set_input(m, in, err), TF_OK);
+    for (k = 0; k < p; k++)
+        assert_int_equal(tf_model_parse_output(m, outs[k], &out[k], err), TF_OK);
+    assert_int_equal(tf_drive_build(m, out, p, &d, err), TF_OK);
+    assert_int_equal(tf_freqresp_alloc(d->fss, TF_FREQ_HESS, &f, err), TF_OK);
+    for (iq = 0; iq < 2; iq++) {
+        tf_driveresp *r = NULL;
+
+        assert_int_equal(tf_driveresp_alloc(d, qs[iq], &r, err), TF_OK);
+        for (i = 0; i < sizeof fhz / sizeof fhz[0]; i++) {
+            double w = 2.0 * M_PI * fhz[i];
+            double complex h[8], dl[8];
+
+            assert_int_equal(tf_driveresp_eval_deriv(r, w, h, dl, err), TF_OK);
+            for (k = 0; k < p; k++) {
+                double s = creal(dl[k]), fd, db, dbg, sg, dbs, ss;
+
+                if (d->unit[k]) {
+                    assert_true(dl[k] == 0.0);
+                    continue;
+                }
+                assert_crel(dl[k], hess_dlog(d, f, k, qs[iq], w), 1e-9);
+                fd = fd_slope(r, k, w);
+                if (fabs(s - fd) > 1e-7 * (1.0 + fabs(fd)))
+                    print_error("%s, %s at %g Hz: slope %.17g, finite differences %.17g\n", in,
+                                outs[k], fhz[i], s, fd);
+                assert_true(fabs(s - fd) <= 1e-7 * (1.0 + fabs(fd)));
+                assert_int_equal(tf_driveresp_gain(r, k, w, &db, NULL, err), TF_OK);
+                assert_int_equal(tf_driveresp_grid_gain(r, k, w, &dbg, &sg, err), TF_OK);
+                assert_abs(dbg, db, 1e-8);
+                assert_true(fabs(sg - s) <= 1e-7 * (1.0 + fabs(s)));
+                assert_int_equal(tf_driveresp_step_gain(r, k, w, &dbs, &ss, err), TF_OK);
+                assert_abs(dbs, db, 1e-10);
+                assert_true(fabs(ss - s) <= 1e-9 * (1.0 + fabs(s)));
+            }
+        }
+        tf_driveresp_free(r);
+    }
+    tf_freqresp_free(f);
+    tf_drive_free(d);
+    tf_model_free(m);
+}
+
+/* The sparse slopes of a moving frame, of a driven mass and of a force
+ * with relative and link outputs: every kind of output. */
+static void test_slopes_ground(void **state)
+{
+    static const char *const outs[] = {"m3", "rel:m2:m6", "link:l4", "reaction", "m8"};
+
+    (void)state;
+    check_slopes("motion:ground", outs, 5);
+}
+
+static void test_slopes_mass(void **state)
+{
+    static const char *const outs[] = {"m1", "rel:m0:m7", "link:l2", "reaction", "link:x1"};
+
+    (void)state;
+    check_slopes("motion:m4", outs, 5);
+}
+
+static void test_slopes_force(void **state)
+{
+    static const char *const outs[] = {"rel:m2:m5", "link:l3", "m7", "reaction", "rel:m8:ground"};
+
+    (void)state;
+    check_slopes("force:m0", outs, 5);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_rigid_seat_rows), cmocka_unit_test(test_base_closed_forms),
         cmocka_unit_test(test_base_zpk),        cmocka_unit_test(test_base_step),
-        cmocka_unit_test(test_refusals),
+        cmocka_unit_test(test_refusals),        cmocka_unit_test(test_slopes_ground),
+        cmocka_unit_test(test_slopes_mass),     cmocka_unit_test(test_slopes_force),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);

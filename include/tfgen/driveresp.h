@@ -6,7 +6,6 @@
 #include <stddef.h>
 
 #include "tfgen/drive.h"
-#include "tfgen/freqresp.h"
 #include "tfgen/zpk.h"
 
 /* A workspace for one drive and one quantity; it holds a pointer to d,
@@ -36,15 +35,36 @@ void tf_driveresp_free(tf_driveresp *w);
  */
 int tf_driveresp_eval(tf_driveresp *w, double omega, double complex *h, char *err);
 
-/* As tf_driveresp_eval, and also dlog[k] = d ln y_k / d ln w (complex; its
- * real part is the slope of the gain in ln|y| per ln w) from the force
- * model's Hessenberg derivatives: they steer a search, whose gains are the
- * certified values.  Needs the dense state space (TF_EINPUT without). */
+/*
+ * As tf_driveresp_eval, and also dlog[k] = d ln y_k / d ln w (complex; its
+ * real part is the slope of the gain in ln|y| per ln w) from the same
+ * solves: with A = K_h - w^2 M + jw B_h, A dz/dw = f'(w) - A'(w) z for each
+ * right-hand side f (f' = j c_d in absolute coordinates, 2 w M 1 - j c_g in
+ * relative ones: tf_sparse_set_drhs), then each output's terms (ck + jw cc)
+ * z differentiated, its factor's d ln / d ln w added and, for a force, D_f's
+ * subtracted.  The derivatives steer a search, whose gains are the
+ * certified values; they are not certified.  Needs no dense state space.
+ */
 int tf_driveresp_eval_deriv(tf_driveresp *w, double omega, double complex *h, double complex *dlog,
                             char *err);
 
-/* A peaks.h tf_gain_fn for ctx = a tf_driveresp. */
+/* A peaks.h tf_gain_fn for ctx = a tf_driveresp: the certified gain, and
+ * the slope of tf_driveresp_eval_deriv. */
 int tf_driveresp_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err);
+
+/*
+ * The uncertified gain functions of a sloped search (peaks.h
+ * tf_peaks_search_sloped) for ctx = a tf_driveresp: the same two
+ * right-hand sides and their derivatives, each output's value from the
+ * coordinates whose terms cancel less (the sum of the terms' moduli over
+ * the value's modulus) instead of the smaller certified bound, which would
+ * cost a solve per output.  tf_driveresp_grid_gain solves once, unrefined
+ * (TF_SPARSE_UNREFINED), for all outputs at a frequency (the grid's gains
+ * and slopes); tf_driveresp_step_gain refines (a refinement step's
+ * slope).  TF_ENUMERIC at a zero pivot or a gain that is not finite.
+ */
+int tf_driveresp_grid_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err);
+int tf_driveresp_step_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err);
 
 /*
  * The factored form of every output for quantity q: the poles are the held

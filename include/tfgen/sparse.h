@@ -94,8 +94,10 @@ int tf_sparse_sweep(tf_sparse *w, const double *omega, size_t nf, double complex
 
 /*
  * As tf_sparse_eval, and also the derivatives dh[0..p) = dh_k/dw (m/N per
- * rad/s) from the same factors: A(w) z = f gives A dz/dw = (2 w M - j B) z,
- * one more solve and one correction from its residual.  The derivative is
+ * rad/s) from the same factors: A(w) z = f gives A dz/dw = f'(w) + (2 w M
+ * - j B) z, one more solve and one correction from its residual; f' is 0
+ * (the unit force, or a right-hand side set by tf_sparse_set_rhs alone)
+ * unless tf_sparse_set_drhs gave it.  The derivative is
  * not certified as h is: it is for slopes (peaks.h), whose root the gain
  * itself then checks.  The first call allocates two vectors of n complex
  * values, kept for later calls.
@@ -139,9 +141,21 @@ int tf_sparse_certify(tf_sparse *w, double omega, const double complex *wt, doub
  * the next call; f NULL restores the unit force.  A drive (driveresp.h)
  * solves its held body for the driven links' forces this way, the
  * residual's rounding bound counting |f_i| as one more term of row i.
- * TF_EINPUT for a value that is not finite, TF_ENOMEM.
+ * The new right-hand side has no derivative (tf_sparse_set_drhs clears
+ * with it).  TF_EINPUT for a value that is not finite, TF_ENOMEM.
  */
 int tf_sparse_set_rhs(tf_sparse *w, const double complex *f, char *err);
+
+/*
+ * The derivative df/dw (df[0..n), one value a mass, N per rad/s) of the
+ * right-hand side set by the last tf_sparse_set_rhs, for the derivatives
+ * that follow (tf_sparse_eval_deriv, tf_sparse_eval_uncertified and
+ * tf_sparse_resolve_uncertified with dh), until the next tf_sparse_set_rhs;
+ * df NULL: 0.  A drive's right-hand sides, the driven links' forces
+ * (k_d + jw c_d) 1, depend on w.  TF_EINPUT for a value that is not finite
+ * (the derivative is then 0), TF_ENOMEM.
+ */
+int tf_sparse_set_drhs(tf_sparse *w, const double complex *df, char *err);
 
 /*
  * Solves again, with the factors of the latest evaluation (which must be
@@ -151,6 +165,13 @@ int tf_sparse_set_rhs(tf_sparse *w, const double complex *f, char *err);
  * two right-hand sides at one frequency share one factorisation.
  */
 int tf_sparse_resolve(tf_sparse *w, double omega, double complex *h, char *err);
+
+/* As tf_sparse_resolve, with flags 0 or TF_SPARSE_UNREFINED (the solve
+ * alone) and, unless dh is NULL, the derivatives dh[0..p) as
+ * tf_sparse_eval_deriv computes them, for the right-hand side and the
+ * derivative set since (refined unless TF_SPARSE_UNREFINED). */
+int tf_sparse_resolve_uncertified(tf_sparse *w, double omega, int flags, double complex *h,
+                                  double complex *dh, char *err);
 
 /* What a workspace has done, for benchmarks and tests. */
 typedef struct {

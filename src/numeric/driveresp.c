@@ -33,20 +33,24 @@ typedef struct {
 struct tf_driveresp {
     const tf_drive *d;
     tf_quantity q;
-    tf_freqresp *f;          /* the force model's rows (Hessenberg), for the slopes alone:
-                                allocated by the first tf_driveresp_eval_deriv */
-    double complex *r, *g;   /* p + 1: their values and their derivatives' solves */
-    double r_omega;          /* the frequency h holds (0: none): a gain function asked
-                                for each output in turn at one frequency solves once */
+    double r_omega;          /* the frequency h holds certified (0: none): a gain function
+                                asked for each output in turn at one frequency solves once */
+    double d_omega;          /* the frequency dl holds with the certified h (0: none) */
+    double g_omega;          /* the frequency h and dl hold from an uncertified estimate
+                                (tf_driveresp_grid_gain), or 0 */
     tf_sparse *sp;           /* the held body's sparse solve */
     size_t ns;               /* its outputs: the held masses the outputs read */
     term *t;                 /* the outputs' terms, t[start[k] .. start[k + 1]) */
     size_t *start;           /* p + 1 */
     double complex *fa, *fr; /* held->n_mass: the right-hand sides (absolute, relative) */
+    double complex *dfa;     /* held->n_mass: their derivatives d/dw (dfr in dfa + nh) */
     double *gk, *gc;         /* held->n_mass: the undriven links to the frame */
     double complex *hs;      /* ns: the sparse outputs */
+    double complex *dhs;     /* ns: their derivatives d/dw */
     double complex *wt;      /* ns: one functional's weights */
-    double complex *h;       /* p: the latest certified values */
+    double complex *h;       /* np: the latest certified values */
+    double complex *dl;      /* np: their logarithmic derivatives d ln / dw, then (p of
+                                them) d ln h_k / d ln w of the outputs */
     double *bound;           /* p: their error bounds, relative */
     /* The held body: the drive's for a motion; for a force, the body held
      * at the force's mass, whose motion z_f = 1 / D_f then scales every
@@ -166,12 +170,14 @@ static int sparse_setup(tf_driveresp *w, char *err)
     w->start = malloc((np + 1) * sizeof *w->start);
     w->fa = malloc((nh ? nh : 1) * sizeof *w->fa);
     w->fr = malloc((nh ? nh : 1) * sizeof *w->fr);
+    w->dfa = malloc(2 * (nh ? nh : 1) * sizeof *w->dfa);
     w->gk = calloc(nh ? nh : 1, sizeof *w->gk);
     w->gc = calloc(nh ? nh : 1, sizeof *w->gc);
     w->h = malloc((np ? np : 1) * sizeof *w->h);
+    w->dl = malloc((np ? np : 1) * sizeof *w->dl);
     w->bound = malloc((np ? np : 1) * sizeof *w->bound);
-    if (!smap || !sout || !w->t || !w->start || !w->fa || !w->fr || !w->gk || !w->gc || !w->h ||
-        !w->bound) {
+    if (!smap || !sout || !w->t || !w->start || !w->fa || !w->fr || !w->dfa || !w->gk || !w->gc ||
+        !w->h || !w->dl || !w->bound) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass drive", nh);
         goto done;
     }
@@ -190,8 +196,9 @@ static int sparse_setup(tf_driveresp *w, char *err)
     if (w->ns == 0)
         sout[w->ns++] = 0; /* every output a constant: one output for the workspace */
     w->hs = malloc(w->ns * sizeof *w->hs);
+    w->dhs = malloc(w->ns * sizeof *w->dhs);
     w->wt = malloc(w->ns * sizeof *w->wt);
-    if (w->hs == NULL || w->wt == NULL) {
+    if (w->hs == NULL || w->dhs == NULL || w->wt == NULL) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass drive", nh);
         goto done;
     }
@@ -201,8 +208,6 @@ done:
     free(sout);
     return rc;
 }
-
-static int hess_setup(tf_driveresp *w, char *err);
 
 int tf_driveresp_alloc(const tf_drive *d, tf_quantity q, tf_driveresp **out, char *err)
 {
@@ -256,20 +261,20 @@ void tf_driveresp_free(tf_driveresp *w)
 {
     if (w == NULL)
         return;
-    tf_freqresp_free(w->f);
     tf_sparse_free(w->sp);
     tf_drive_held_free(&w->own);
-    free(w->r);
-    free(w->g);
     free(w->t);
     free(w->start);
     free(w->fa);
     free(w->fr);
+    free(w->dfa);
     free(w->gk);
     free(w->gc);
     free(w->hs);
+    free(w->dhs);
     free(w->wt);
     free(w->h);
+    free(w->dl);
     free(w->bound);
     free(w);
 }
@@ -289,6 +294,15 @@ static double complex factor_of(const tf_driveresp *w, size_t k, double omega)
     const tf_drive *d = w->d;
 
     return jw_power(omega, tf_drive_power(d, k, w->q)) * CMPLX(d->fk[k], omega * d->fc[k]);
+}
+
+/* d ln (factor of output k) / d ln w: e + jw fc / (fk + jw fc). */
+static double complex factor_dlog(const tf_driveresp *w, size_t k, double omega)
+{
+    const tf_drive *d = w->d;
+
+    return tf_drive_power(d, k, w->q) +
+           CMPLX(0.0, omega * d->fc[k]) / CMPLX(d->fk[k], omega * d->fc[k]);
 }
 
 /*
@@ -325,6 +339,43 @@ static int coordinate_value(tf_driveresp *w, size_t k, double omega, int rel, do
     return TF_OK;
 }
 
+/*
+ * Output k from the sparse outputs hs of the latest solve and their
+ * derivatives dhs (rel: relative coordinates), uncertified: its value *v,
+ * its derivative *dv = d/dw of the sum of the terms (ck + jw cc) z, z' = 0
+ * at the driven node and z = r + 1 at a held mass in relative coordinates,
+ * and *mag, the sum of the terms' moduli (|v| much below it is a
+ * cancellation).
+ */
+static void coordinate_plain(const tf_driveresp *w, size_t k, double omega, int rel,
+                             double complex *v, double complex *dv, double *mag)
+{
+    double complex s = 0.0, ds = 0.0;
+    double a = 0.0;
+    size_t i;
+
+    for (i = w->start[k]; i < w->start[k + 1]; i++) {
+        const term *t = &w->t[i];
+        double complex ct = CMPLX(t->ck, omega * t->cc), dct = CMPLX(0.0, t->cc);
+
+        if (t->kind == NODE_DRIVEN || (rel && t->kind == NODE_HELD)) {
+            s += ct;
+            ds += dct;
+            a += cabs(ct);
+        }
+        if (t->kind == NODE_HELD) {
+            double complex z = w->hs[t->s];
+
+            s += ct * z;
+            ds += dct * z + ct * w->dhs[t->s];
+            a += cabs(ct * z);
+        }
+    }
+    *v = s;
+    *dv = ds;
+    *mag = a;
+}
+
 /* Relative error of value v with absolute bound e (DBL_MIN as floor, as
  * the sparse certificate measures). */
 static double relative(double complex v, double e)
@@ -337,15 +388,18 @@ static double relative(double complex v, double e)
 /* The right-hand sides at omega: the driven links' forces on the held
  * body per unit support motion, (k_d + jw c_d) 1 (a force input: its unit
  * force), and those of the relative coordinates, w^2 M 1 less the undriven
- * links to the frame, which no support motion moves. */
+ * links to the frame, which no support motion moves; with their
+ * derivatives d/dw, j c_d and 2 w M 1 - j c_g, into dfa and dfa + n. */
 static void rhs(tf_driveresp *w, double omega)
 {
     const tf_model *h = w->hm;
-    size_t i;
+    size_t i, n = h->n_mass;
 
-    for (i = 0; i < h->n_mass; i++) {
+    for (i = 0; i < n; i++) {
         w->fa[i] = CMPLX(w->kd[i], omega * w->cd[i]);
         w->fr[i] = CMPLX(omega * omega * h->mass[i].m - w->gk[i], -omega * w->gc[i]);
+        w->dfa[i] = CMPLX(0.0, w->cd[i]);
+        w->dfa[n + i] = CMPLX(2.0 * omega * h->mass[i].m, -w->gc[i]);
     }
 }
 
@@ -355,39 +409,81 @@ static int is_unit(const tf_driveresp *w, size_t k)
     return k < w->d->p && w->d->unit[k];
 }
 
+/* The right-hand side of the coordinates rel (and its derivative with
+ * deriv), then its solve at omega: a fresh factorisation (flags as
+ * tf_sparse_eval_uncertified) for the absolute coordinates, the same
+ * factors for the relative ones. */
+static int coordinate_solve(tf_driveresp *w, double omega, int rel, int flags, int deriv, char *err)
+{
+    size_t nh = w->hm->n_mass;
+    double complex *dh = deriv ? w->dhs : NULL;
+    int rc;
+
+    if ((rc = tf_sparse_set_rhs(w->sp, rel ? w->fr : w->fa, err)) != TF_OK ||
+        (deriv && (rc = tf_sparse_set_drhs(w->sp, w->dfa + (rel ? nh : 0), err)) != TF_OK))
+        return rc;
+    if (!rel)
+        return tf_sparse_eval_uncertified(w->sp, omega, flags, w->hs, dh, err);
+    return tf_sparse_resolve_uncertified(w->sp, omega, flags & TF_SPARSE_UNREFINED, w->hs, dh, err);
+}
+
+/* For a force: every output divided by D_f = -w^2 m_f + (k_f + jw c_f) +
+ * the body's reaction h[p] (a force F moves its mass by F / D_f and the
+ * body with it), their d ln / dw less D_f's; D_f's relative error bound
+ * (from h[p]'s, bp) into *ed. */
+static void by_driving_point(tf_driveresp *w, double omega, double bp, double *ed)
+{
+    size_t p = w->d->p, k;
+    double mf = w->d->model->mass[w->d->model->force].m;
+    double complex c = CMPLX(w->gkf - omega * omega * mf, omega * w->gcf), dv = c + w->h[p];
+    double complex ddv = CMPLX(-2.0 * omega * mf, w->gcf) + w->dl[p] * w->h[p];
+
+    *ed = relative(dv, bp * cabs(w->h[p]) + DBL_EPSILON * (cabs(c) + cabs(dv)));
+    for (k = 0; k < p; k++)
+        if (!is_unit(w, k)) {
+            w->h[k] /= dv;
+            w->dl[k] -= ddv / dv;
+        }
+}
+
 /*
  * One attempt at omega (flags: TF_SPARSE_REPIVOT or 0): each output per
  * unit motion of the held node, in absolute and in relative coordinates,
- * the one of smaller error bound kept; for a force, each divided by D_f.
- * TF_OK when every output's bound is within TF_SPARSE_ACCEPT, TF_ENUMERIC
- * (no message; w->worst the output) when one is not.
+ * the one of smaller error bound kept (with deriv, its d ln / dw too);
+ * for a force, each divided by D_f.  TF_OK when every output's bound is
+ * within TF_SPARSE_ACCEPT, TF_ENUMERIC (no message; w->worst the output)
+ * when one is not.
  */
-static int attempt(tf_driveresp *w, double omega, int flags, char *err)
+static int attempt(tf_driveresp *w, double omega, int flags, int deriv, char *err)
 {
     double *b = w->bound;
     size_t k;
     int rc;
 
-    if ((rc = tf_sparse_set_rhs(w->sp, w->fa, err)) != TF_OK ||
-        (rc = tf_sparse_eval_uncertified(w->sp, omega, flags, w->hs, NULL, err)) != TF_OK)
+    if ((rc = coordinate_solve(w, omega, 0, flags, deriv, err)) != TF_OK)
         return rc;
     for (k = 0; k < w->np; k++) {
-        double e;
+        double complex pv, dv;
+        double e, mag;
 
         w->h[k] = 1.0;
+        w->dl[k] = 0.0;
         b[k] = 0.0;
         if (is_unit(w, k))
             continue;
         if ((rc = coordinate_value(w, k, omega, 0, &w->h[k], &e, err)) != TF_OK)
             return rc;
         b[k] = relative(w->h[k], e);
+        if (deriv) {
+            coordinate_plain(w, k, omega, 0, &pv, &dv, &mag);
+            w->dl[k] = dv / w->h[k];
+        }
     }
-    if ((rc = tf_sparse_set_rhs(w->sp, w->fr, err)) != TF_OK ||
-        (rc = tf_sparse_resolve(w->sp, omega, w->hs, err)) != TF_OK)
+    if ((rc = coordinate_solve(w, omega, 1, 0, deriv, err)) != TF_OK)
         return rc;
     for (k = 0; k < w->np; k++) {
-        double complex v;
-        double e, br;
+        double complex v, pv, dv;
+        double e, br, mag;
 
         if (is_unit(w, k))
             continue;
@@ -397,21 +493,19 @@ static int attempt(tf_driveresp *w, double omega, int flags, char *err)
         if (br < b[k] || !(b[k] <= b[k])) { /* NaN: the other one */
             w->h[k] = v;
             b[k] = br;
+            if (deriv) {
+                coordinate_plain(w, k, omega, 1, &pv, &dv, &mag);
+                w->dl[k] = dv / v;
+            }
         }
     }
     if (w->via_force) {
-        /* D_f = -w^2 m_f + (k_f + jw c_f) + the body's reaction: a force
-         * F moves its mass by F / D_f and the body with it. */
-        size_t p = w->d->p;
-        double mf = w->d->model->mass[w->d->model->force].m;
-        double complex c = CMPLX(w->gkf - omega * omega * mf, omega * w->gcf), dv = c + w->h[p];
-        double ed = relative(dv, b[p] * cabs(w->h[p]) + DBL_EPSILON * (cabs(c) + cabs(dv)));
+        double ed;
 
-        for (k = 0; k < p; k++)
-            if (!is_unit(w, k)) {
-                w->h[k] /= dv;
+        by_driving_point(w, omega, b[w->d->p], &ed);
+        for (k = 0; k < w->d->p; k++)
+            if (!is_unit(w, k))
                 b[k] += ed + DBL_EPSILON;
-            }
     }
     w->worst = 0;
     for (k = 0; k < w->d->p; k++)
@@ -420,18 +514,33 @@ static int attempt(tf_driveresp *w, double omega, int flags, char *err)
     return w->d->p > 0 && !(b[w->worst] <= TF_SPARSE_ACCEPT) ? TF_ENUMERIC : TF_OK;
 }
 
-/* The certified values at omega into w->h (see driveresp.h). */
-static int certified(tf_driveresp *w, double omega, char *err)
+/* The outputs' factors s^e (fk + s fc) into h and, with deriv, dl made
+ * d ln h_k / d ln w. */
+static void apply_factors(tf_driveresp *w, double omega, int deriv)
+{
+    size_t k;
+
+    for (k = 0; k < w->d->p; k++) {
+        if (w->d->unit[k])
+            continue;
+        w->h[k] *= factor_of(w, k, omega);
+        if (deriv)
+            w->dl[k] = omega * w->dl[k] + factor_dlog(w, k, omega);
+    }
+}
+
+/* The certified values at omega into w->h (see driveresp.h), with deriv
+ * their d ln h_k / d ln w into w->dl. */
+static int certified(tf_driveresp *w, double omega, int deriv, char *err)
 {
     char name[TF_OUTLEN];
-    size_t k;
     int rc;
 
-    w->r_omega = 0.0;
+    w->r_omega = w->d_omega = w->g_omega = 0.0;
     rhs(w, omega);
-    rc = attempt(w, omega, 0, err);
+    rc = attempt(w, omega, 0, deriv, err);
     if (rc == TF_ENUMERIC) /* the kept pivot order may be what failed */
-        rc = attempt(w, omega, TF_SPARSE_REPIVOT, err);
+        rc = attempt(w, omega, TF_SPARSE_REPIVOT, deriv, err);
     if (rc == TF_ENUMERIC) {
         char bound[64];
 
@@ -450,10 +559,9 @@ static int certified(tf_driveresp *w, double omega, char *err)
     }
     if (rc != TF_OK)
         return rc;
-    for (k = 0; k < w->d->p; k++)
-        if (!w->d->unit[k])
-            w->h[k] *= factor_of(w, k, omega);
+    apply_factors(w, omega, deriv);
     w->r_omega = omega;
+    w->d_omega = deriv ? omega : 0.0;
     return TF_OK;
 }
 
@@ -461,96 +569,127 @@ int tf_driveresp_eval(tf_driveresp *w, double omega, double complex *h, char *er
 {
     int rc;
 
-    if ((rc = certified(w, omega, err)) != TF_OK)
+    if ((rc = certified(w, omega, 0, err)) != TF_OK)
         return rc;
     memcpy(h, w->h, w->d->p * sizeof *h);
     return TF_OK;
 }
 
-/* The Hessenberg solve of the force model, for the slopes. */
-static int hess_setup(tf_driveresp *w, char *err)
-{
-    size_t nr;
-
-    if (w->f != NULL)
-        return TF_OK;
-    if (w->d->fss == NULL)
-        return tf_status_set(err, TF_EINPUT,
-                             "the slope of a drive's gain needs its dense state space, which a "
-                             "model of %zu masses does not have",
-                             w->d->model->n_mass);
-    nr = w->d->fss->p;
-    w->r = malloc(nr * sizeof *w->r);
-    w->g = malloc(nr * sizeof *w->g);
-    if (w->h == NULL)
-        w->h = malloc((w->d->p ? w->d->p : 1) * sizeof *w->h);
-    if (w->r == NULL || w->g == NULL || w->h == NULL)
-        return tf_status_set(err, TF_ENOMEM, "out of memory");
-    return tf_freqresp_alloc(w->d->fss, TF_FREQ_HESS, &w->f, err);
-}
-
 int tf_driveresp_eval_deriv(tf_driveresp *w, double omega, double complex *h, double complex *dlog,
                             char *err)
 {
-    const tf_drive *d = w->d;
-    size_t k;
     int rc;
 
     /* The values are the certified ones; the slopes, which only steer a
-     * search whose roots the values then check, are the Hessenberg
-     * solve's logarithmic derivatives. */
-    if ((rc = hess_setup(w, err)) != TF_OK || (rc = certified(w, omega, err)) != TF_OK)
+     * search whose roots the values then check, are those of the same
+     * solves' derivatives (not certified). */
+    if (omega != w->d_omega && (rc = certified(w, omega, 1, err)) != TF_OK)
         return rc;
-    memcpy(h, w->h, d->p * sizeof *h);
-    if ((rc = tf_freqresp_eval_deriv(w->f, omega, w->r, w->g, err)) != TF_OK)
-        return rc;
-    for (k = 0; k < d->p; k++) {
-        /* d ln R / d ln w = w R' / R with R' = -j g (freqresp.h). */
-        double complex lk = omega * (-I * w->g[k]) / w->r[k];
-        double complex fac = CMPLX(d->fk[k], omega * d->fc[k]);
+    memcpy(h, w->h, w->d->p * sizeof *h);
+    memcpy(dlog, w->dl, w->d->p * sizeof *dlog);
+    return TF_OK;
+}
 
-        if (d->unit[k]) {
-            dlog[k] = 0.0;
-            continue;
+/*
+ * The uncertified values and d ln h_k / d ln w at omega into w->h and
+ * w->dl (flags: TF_SPARSE_UNREFINED or 0), for a search's grid and steps:
+ * each output in the coordinates where its terms cancel less (the sum of
+ * their moduli over the value's: a bound needs a solve per output, and
+ * these values only steer a search whose kept values are certified).
+ */
+static int estimate(tf_driveresp *w, double omega, int flags, char *err)
+{
+    double *ratio = w->bound;
+    size_t k;
+    int rc, rel;
+
+    w->r_omega = w->d_omega = w->g_omega = 0.0;
+    rhs(w, omega);
+    for (rel = 0; rel < 2; rel++) {
+        if ((rc = coordinate_solve(w, omega, rel, flags, 1, err)) != TF_OK)
+            return rc;
+        for (k = 0; k < w->np; k++) {
+            double complex v, dv;
+            double mag, r;
+
+            if (is_unit(w, k)) {
+                w->h[k] = 1.0;
+                w->dl[k] = 0.0;
+                continue;
+            }
+            coordinate_plain(w, k, omega, rel, &v, &dv, &mag);
+            r = mag / cabs(v);
+            if (rel == 0 || r < ratio[k] || !(ratio[k] <= ratio[k])) {
+                w->h[k] = v;
+                w->dl[k] = dv / v;
+                ratio[k] = r;
+            }
         }
-        dlog[k] = tf_drive_power(d, k, w->q) + CMPLX(0.0, omega * d->fc[k]) / fac + lk;
-        if (d->motion)
-            dlog[k] -= omega * (-I * w->g[d->p]) / w->r[d->p];
     }
+    if (w->via_force) {
+        double ed;
+
+        by_driving_point(w, omega, 0.0, &ed);
+    }
+    apply_factors(w, omega, 1);
+    return TF_OK;
+}
+
+/* The gain of h (and its slope, the real part of dlog) as a tf_gain_fn
+ * answers it; TF_ENUMERIC for a gain that is not a finite number of dB. */
+static int gain_of(double complex h, double complex dlog, double omega, double *db, double *slope,
+                   char *err)
+{
+    double a = cabs(h);
+
+    if (!(a > 0.0) || !isfinite(a))
+        return tf_status_set(err, TF_ENUMERIC,
+                             "the response is %s at %.17g rad/s: its gain in dB is not finite",
+                             a == 0.0 ? "exactly 0" : "not finite", omega);
+    *db = 20.0 * log10(a);
+    if (slope != NULL)
+        *slope = creal(dlog);
     return TF_OK;
 }
 
 int tf_driveresp_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err)
 {
     tf_driveresp *w = ctx;
-    double complex h[1];
     int rc;
 
     /* One output is asked for, but the solve gives them all: the cost is
      * the same. */
-    if (slope == NULL) {
-        if (omega != w->r_omega && (rc = certified(w, omega, err)) != TF_OK)
-            return rc;
-        h[0] = w->h[k];
-    } else {
-        double complex *hv = malloc(w->d->p * sizeof *hv), *dl = malloc(w->d->p * sizeof *dl);
-
-        if (hv == NULL || dl == NULL) {
-            free(hv);
-            free(dl);
-            return tf_status_set(err, TF_ENOMEM, "out of memory");
-        }
-        rc = tf_driveresp_eval_deriv(w, omega, hv, dl, err);
-        h[0] = hv[k];
-        if (rc == TF_OK)
-            *slope = creal(dl[k]);
-        free(hv);
-        free(dl);
-        if (rc != TF_OK)
-            return rc;
-    }
-    *db = 20.0 * log10(cabs(h[0]));
+    if (slope == NULL && omega != w->r_omega && (rc = certified(w, omega, 0, err)) != TF_OK)
+        return rc;
+    if (slope != NULL && omega != w->d_omega && (rc = certified(w, omega, 1, err)) != TF_OK)
+        return rc;
+    *db = 20.0 * log10(cabs(w->h[k]));
+    if (slope != NULL)
+        *slope = creal(w->dl[k]);
     return TF_OK;
+}
+
+int tf_driveresp_grid_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err)
+{
+    tf_driveresp *w = ctx;
+    int rc;
+
+    if (omega != w->g_omega) {
+        if ((rc = estimate(w, omega, TF_SPARSE_UNREFINED, err)) != TF_OK)
+            return rc;
+        w->g_omega = omega;
+    }
+    return gain_of(w->h[k], w->dl[k], omega, db, slope, err);
+}
+
+int tf_driveresp_step_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err)
+{
+    tf_driveresp *w = ctx;
+    int rc;
+
+    if ((rc = estimate(w, omega, 0, err)) != TF_OK)
+        return rc;
+    return gain_of(w->h[k], w->dl[k], omega, db, slope, err);
 }
 
 /* The exact zeros at 0 among z[0..n) (set exactly by tf_zpk_build). */

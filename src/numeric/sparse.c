@@ -71,6 +71,8 @@ struct tf_sparse {
                                   allocated by the first tf_sparse_eval_deriv */
     double *f;                 /* a right-hand side of tf_sparse_set_rhs, renumbered (re, im)
                                   pairs; NULL: the unit force */
+    double *df;                /* its derivative df/dw (tf_sparse_set_drhs), as f; NULL: none,
+                                  a right-hand side that does not depend on w */
     size_t *pinv;              /* the renumbered index of each mass (see renumber) */
     double f_omega;            /* the frequency num is factored at (0: none) */
     size_t *output;            /* p unknowns, renumbered (see renumber) */
@@ -486,6 +488,7 @@ void tf_sparse_free(tf_sparse *w)
     free(w->output);
     free(w->oname);
     free(w->f);
+    free(w->df);
     free(w->pinv);
     free(w);
 }
@@ -801,26 +804,31 @@ static int solve_deriv(tf_sparse *w, int refined, char *err)
     return TF_OK;
 }
 
-/* tf_sparse_eval_deriv, certified or not (how: EVAL_* flags). */
-static int eval_deriv(tf_sparse *w, double omega, int how, double complex *h, double complex *dh,
-                      char *err)
+/* The derivative's vectors, allocated by the first derivative asked for. */
+static int deriv_alloc(tf_sparse *w, char *err)
+{
+    if (w->rhs == NULL) {
+        w->rhs = malloc(2 * w->n * sizeof *w->rhs);
+        w->dz = malloc(2 * w->n * sizeof *w->dz);
+    }
+    if (w->rhs == NULL || w->dz == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass sparse workspace", w->n);
+    return TF_OK;
+}
+
+/*
+ * dz/dw of the solution x at omega into dh (refined unless how has
+ * TF_SPARSE_UNREFINED): A(w) z = f with A = K - w^2 M + jw B gives
+ * A dz/dw = f'(w) - A'(w) z = f'(w) + (2 w M - j B) z, one more solve with
+ * the factors that gave z; f' is 0 unless tf_sparse_set_drhs gave it.
+ */
+static int deriv(tf_sparse *w, double omega, int how, double complex *dh, char *err)
 {
     const size_t n = w->n;
     size_t i, k;
     sidx q;
     int rc;
 
-    if (w->rhs == NULL) {
-        w->rhs = malloc(2 * n * sizeof *w->rhs);
-        w->dz = malloc(2 * n * sizeof *w->dz);
-        if (w->rhs == NULL || w->dz == NULL)
-            return tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass sparse workspace",
-                                 n);
-    }
-    if ((rc = eval(w, omega, how, h, err)) != TF_OK)
-        return rc;
-    /* A(w) z = f with A = K - w^2 M + jw B gives A dz/dw = -A'(w) z =
-     * (2 w M - j B) z: one more solve with the factors that gave z. */
     for (i = 0; i < n; i++) {
         double br = 0.0, bi = 0.0;
 
@@ -833,11 +841,25 @@ static int eval_deriv(tf_sparse *w, double omega, int how, double complex *h, do
         w->rhs[2 * i] = 2.0 * omega * w->mass[i] * w->x[2 * i] + bi;
         w->rhs[2 * i + 1] = 2.0 * omega * w->mass[i] * w->x[2 * i + 1] - br;
     }
+    if (w->df != NULL)
+        for (i = 0; i < 2 * n; i++)
+            w->rhs[i] += w->df[i];
     if ((rc = solve_deriv(w, !(how & TF_SPARSE_UNREFINED), err)) != TF_OK)
         return rc;
     for (k = 0; k < w->p; k++)
         dh[k] = CMPLX(w->dz[2 * w->output[k]], w->dz[2 * w->output[k] + 1]);
     return TF_OK;
+}
+
+/* tf_sparse_eval_deriv, certified or not (how: EVAL_* flags). */
+static int eval_deriv(tf_sparse *w, double omega, int how, double complex *h, double complex *dh,
+                      char *err)
+{
+    int rc;
+
+    if ((rc = deriv_alloc(w, err)) != TF_OK || (rc = eval(w, omega, how, h, err)) != TF_OK)
+        return rc;
+    return deriv(w, omega, how, dh, err);
 }
 
 int tf_sparse_eval_deriv(tf_sparse *w, double omega, double complex *h, double complex *dh,
@@ -887,6 +909,8 @@ int tf_sparse_set_rhs(tf_sparse *w, const double complex *f, char *err)
 {
     size_t i;
 
+    free(w->df); /* a new right-hand side has no derivative until told */
+    w->df = NULL;
     if (f == NULL) {
         free(w->f);
         w->f = NULL;
@@ -904,8 +928,34 @@ int tf_sparse_set_rhs(tf_sparse *w, const double complex *f, char *err)
     return TF_OK;
 }
 
-int tf_sparse_resolve(tf_sparse *w, double omega, double complex *h, char *err)
+int tf_sparse_set_drhs(tf_sparse *w, const double complex *df, char *err)
 {
+    size_t i;
+
+    if (df == NULL) {
+        free(w->df);
+        w->df = NULL;
+        return TF_OK;
+    }
+    if (w->df == NULL && (w->df = malloc(2 * w->n * sizeof *w->df)) == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass sparse workspace", w->n);
+    for (i = 0; i < w->n; i++) {
+        if (!isfinite(creal(df[i])) || !isfinite(cimag(df[i]))) {
+            free(w->df);
+            w->df = NULL;
+            return tf_status_set(err, TF_EINPUT, "derivative of right-hand side %zu is not finite",
+                                 i + 1);
+        }
+        w->df[2 * w->pinv[i]] = creal(df[i]);
+        w->df[2 * w->pinv[i] + 1] = cimag(df[i]);
+    }
+    return TF_OK;
+}
+
+int tf_sparse_resolve_uncertified(tf_sparse *w, double omega, int flags, double complex *h,
+                                  double complex *dh, char *err)
+{
+    int how = flags & TF_SPARSE_UNREFINED;
     size_t worst;
     double bound;
     int rc;
@@ -915,10 +965,17 @@ int tf_sparse_resolve(tf_sparse *w, double omega, double complex *h, char *err)
                              "no factors at %.17g rad/s to solve with (the latest are at %.17g)",
                              omega, w->f_omega);
     w->x_omega = 0.0;
-    if ((rc = solve(w, omega, 0, h, &worst, &bound, err)) != TF_OK)
+    if (dh != NULL && (rc = deriv_alloc(w, err)) != TF_OK)
+        return rc;
+    if ((rc = solve(w, omega, how, h, &worst, &bound, err)) != TF_OK)
         return rc;
     w->x_omega = omega;
-    return TF_OK;
+    return dh != NULL ? deriv(w, omega, how, dh, err) : TF_OK;
+}
+
+int tf_sparse_resolve(tf_sparse *w, double omega, double complex *h, char *err)
+{
+    return tf_sparse_resolve_uncertified(w, omega, 0, h, NULL, err);
 }
 
 void tf_sparse_stats(const tf_sparse *w, tf_sparse_info *info)
