@@ -2,9 +2,10 @@
 # cli_drivepeaks.sh: the --peaks of drives (random branched chains of 30 to
 # 100 masses on a moving frame or driven at a mass, with outputs of every
 # kind, an acceleration and an ISO weighting) against reference tables made
-# by an earlier search (tests/drivepeaks/make_ref.sh, whose grid had detail
-# around every pole and every zero): the same peaks, to 1e-9 relative in
-# frequency and magnitude.
+# by an earlier search (tests/drivepeaks/make_ref.sh: detail around every
+# pole and every zero, the Hessenberg slopes, a grid eight times as dense):
+# the same peaks, to 1e-9 relative in frequency and magnitude.  Above all
+# it checks the shoulders' bumps that the default grid's gains do not show.
 . "$(dirname "$0")/clilib.sh"
 
 if ! command -v python3 >/dev/null 2>&1; then
@@ -19,5 +20,19 @@ for ref in tests/drivepeaks/*.tsv; do
     name=$(basename "$ref")
     why=$(awk -v n="$name" '$1 == n { $1 = ""; sub(/^ /, ""); print }' "$tmp/cmp")
     check "$name: the same peaks as the reference: $why" [ "$why" = ok ]
+done
+# The automatic range of two chains whose poles lie between 0.1 and 1000
+# rad/s is the tables' 0.01 to 10^4 rad/s: the same peaks without
+# --fmin/--fmax.
+mkdir "$tmp/auto"
+for c in g100-1:100:1:ground m100-2:100:2:m10; do
+    name=${c%%:*}
+    set -- $(echo "$c" | tr : ' ')
+    python3 bench/branched.py "$2" "$3" | sed "s/^force m0/motion $4/" >"$tmp/auto.model"
+    "$TFGEN" --model "$tmp/auto.model" --peaks --format tsv >"$tmp/auto/$name.tsv" 2>"$tmp/err"
+    why=$(python3 tests/cmp_peaks.py "$tmp/auto" output f_hz,mag_db "tests/drivepeaks/$name.tsv" |
+        cut -d' ' -f2-)
+    check "$name over the automatic range: the same peaks: $why $(head -c 200 "$tmp/err")" \
+        [ "$why" = ok ]
 done
 exit 0

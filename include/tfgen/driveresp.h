@@ -6,6 +6,8 @@
 #include <stddef.h>
 
 #include "tfgen/drive.h"
+#include "tfgen/peaks.h"
+#include "tfgen/weighting.h"
 #include "tfgen/zpk.h"
 
 /* A workspace for one drive and one quantity; it holds a pointer to d,
@@ -65,6 +67,20 @@ int tf_driveresp_gain(void *ctx, size_t k, double omega, double *db, double *slo
  */
 int tf_driveresp_grid_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err);
 int tf_driveresp_step_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err);
+
+/*
+ * The peaks of every output of drive d for quantity q, through the ISO
+ * 2631-1 weighting wt (TF_WEIGHT_NONE: none), by the sloped search of
+ * peaks.h (tf_peaks_search_sloped) on the held body's sparse solves: the
+ * range, the grid's detail and each peak's nearest pole from the poles
+ * alone (eig of the held body's state space for a motion, of the model's
+ * for a force; no zero is computed), the grid's gains and slopes from
+ * tf_driveresp_grid_gain, every kept value certified (tf_driveresp_gain).
+ * g and names as tf_peaks_search.  Needs d's dense state spaces (for the
+ * poles).  *out is new (sparse = 2); free with tf_peaks_set_free.
+ */
+int tf_driveresp_peaks(const tf_drive *d, tf_quantity q, tf_weighting wt, const tf_grid *g,
+                       const char *const *names, tf_peaks_set **out, char *err);
 
 /*
  * The factored form of every output for quantity q: the poles are the held

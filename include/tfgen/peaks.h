@@ -212,7 +212,8 @@ typedef struct {
     tf_peak_pole **pole;
     size_t *npeak;
     tf_peaks_skip *skip; /* per output: what was left out */
-    int sparse;          /* 1: the sparse solve, range and detail from the poles alone */
+    int sparse;          /* 1: the sparse solve, range and detail from the poles alone;
+                            2: the same by a drive's held body (driveresp.h) */
 } tf_peaks_set;
 
 /*
@@ -252,6 +253,34 @@ int tf_peaks_search_sparse(const tf_model *m, const size_t *out, size_t p, const
  * nearest poles. */
 int tf_peaks_search_fn(tf_gain_fn fn, void *ctx, size_t p, const tf_zpk *z, const tf_grid *g,
                        const char *const *names, tf_peaks_set **out, char *err);
+
+/*
+ * The gain functions of a sloped search, all for one workspace: gain
+ * certifies the values a search keeps (a bracket's ends with their slopes,
+ * a peak); grid gives a grid point's gain and slope from a cheaper,
+ * uncertified solve (one solve answering every output at a frequency:
+ * it is called for each output in turn); step gives a refinement step's
+ * slope, uncertified, which only leads to the root that gain evaluates.
+ */
+typedef struct {
+    tf_gain_fn gain, grid, step;
+} tf_peaks_sloped_fns;
+
+/*
+ * The peaks of p outputs as tf_peaks_search_sparse finds them, for any
+ * sloped search's functions fn on the workspace ctx: the range (an end
+ * given as 0: a decade beyond the poles, rounded out to decades) and the
+ * detail (tf_peaks_grid_detail_sloped) from the poles pole[0..npole)
+ * alone, which also give each peak's nearest pole; candidates from the
+ * grid's gains and slopes (tf_peaks_find_sloped); a grid frequency where
+ * fn->grid fails (TF_ENUMERIC), or a bracket's end where fn->gain does,
+ * is left out and noted in the set's skip counts.  ctx2, unless NULL, is a
+ * second workspace for the same functions: the grid's halves and the odd
+ * outputs then go to a second thread.  *set is new (s->sparse = 1).
+ */
+int tf_peaks_search_sloped(const tf_peaks_sloped_fns *fn, void *ctx, void *ctx2, size_t p,
+                           const double complex *pole, size_t npole, const tf_grid *g,
+                           const char *const *names, tf_peaks_set **set, char *err);
 
 /* Frees a peak set; NULL is a no-op. */
 void tf_peaks_set_free(tf_peaks_set *s);

@@ -293,7 +293,8 @@ done:
     return rc;
 }
 
-/* --peaks of a drive: its gains on the grid of its factored form. */
+/* --peaks of a drive: its gains on the grid of its factored form, or of its
+ * poles alone from TF_PEAKS_SPARSE_MIN held masses. */
 int cli_drive_peaks(const struct opts *o, const struct job *j, FILE *fp, char *err)
 {
     tf_grid g = cli_auto_grid(o);
@@ -312,8 +313,12 @@ int cli_drive_peaks(const struct opts *o, const struct job *j, FILE *fp, char *e
     if (o->weighting != TF_WEIGHT_NONE)
         snprintf(what + used, sizeof what - used, "; through the ISO 2631-1 weighting %s",
                  tf_weighting_name(o->weighting));
-    if ((rc = tf_drive_zpk(j->drive, o->quantity, &z, err)) == TF_OK &&
-        (rc = tf_driveresp_alloc(j->drive, o->quantity, &r, err)) == TF_OK) {
+    /* A large drive, as a large force model (run.c): the sloped search
+     * on the held body's sparse solves, which needs no zeros. */
+    if (j->drive->held->n_mass >= TF_PEAKS_SPARSE_MIN)
+        rc = tf_driveresp_peaks(j->drive, o->quantity, o->weighting, &g, j->names, &s, err);
+    else if ((rc = tf_drive_zpk(j->drive, o->quantity, &z, err)) == TF_OK &&
+             (rc = tf_driveresp_alloc(j->drive, o->quantity, &r, err)) == TF_OK) {
         /* Weighted: the drive's gain and the filter's, in series. */
         wg.fn = tf_driveresp_gain;
         wg.ctx = r;

@@ -1212,11 +1212,32 @@ static int pole_grid(tf_peaks_set *s, const double complex *pole, size_t n, cons
                        TF_DETAIL_SPARSE_HALFWIDTHS, &s->w, &s->nw, err);
 }
 
+int tf_peaks_search_sloped(const tf_peaks_sloped_fns *fn, void *ctx, void *ctx2, size_t p,
+                           const double complex *pole, size_t npole, const tf_grid *g,
+                           const char *const *names, tf_peaks_set **set, char *err)
+{
+    tf_peaks_set *s = NULL;
+    int rc;
+
+    *set = NULL;
+    if ((rc = set_alloc(p, g, &s, err)) != TF_OK)
+        return rc;
+    s->sparse = 1;
+    if ((rc = pole_grid(s, pole, npole, g, err)) == TF_OK)
+        rc = search_outputs(s, fn->gain, fn->grid, fn->step, 1, ctx, ctx2, pole, npole, names, err);
+    if (rc != TF_OK)
+        tf_peaks_set_free(s);
+    else
+        *set = s;
+    return rc;
+}
+
 int tf_peaks_search_sparse(const tf_model *m, const size_t *out, size_t p, const tf_ss *ss,
                            tf_quantity q, const tf_grid *g, const char *const *names,
                            tf_peaks_set **set, char *err)
 {
-    tf_peaks_set *s = NULL;
+    static const tf_peaks_sloped_fns fns = {tf_peaks_sparse_gain, sparse_grid_gain,
+                                            sparse_step_gain};
     tf_peaks_sparse *gain = NULL, *gain2 = NULL;
     double complex *pole = malloc((ss->n ? ss->n : 1) * sizeof *pole);
     int rc;
@@ -1224,23 +1245,12 @@ int tf_peaks_search_sparse(const tf_model *m, const size_t *out, size_t p, const
     *set = NULL;
     if (pole == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory for %zu poles", ss->n);
-    if ((rc = set_alloc(p, g, &s, err)) != TF_OK)
-        goto done;
-    s->sparse = 1;
-    if ((rc = tf_zpk_poles(ss, pole, err)) != TF_OK ||
-        (rc = pole_grid(s, pole, ss->n, g, err)) != TF_OK ||
-        (rc = tf_peaks_sparse_alloc(m, out, p, q, &gain, err)) != TF_OK ||
-        (rc = tf_peaks_sparse_alloc(m, out, p, q, &gain2, err)) != TF_OK)
-        goto done;
-    rc = search_outputs(s, tf_peaks_sparse_gain, sparse_grid_gain, sparse_step_gain, 1, gain, gain2,
-                        pole, ss->n, names, err);
-done:
+    if ((rc = tf_zpk_poles(ss, pole, err)) == TF_OK &&
+        (rc = tf_peaks_sparse_alloc(m, out, p, q, &gain, err)) == TF_OK &&
+        (rc = tf_peaks_sparse_alloc(m, out, p, q, &gain2, err)) == TF_OK)
+        rc = tf_peaks_search_sloped(&fns, gain, gain2, p, pole, ss->n, g, names, set, err);
     free(pole);
     tf_peaks_sparse_free(gain);
     tf_peaks_sparse_free(gain2);
-    if (rc != TF_OK)
-        tf_peaks_set_free(s);
-    else
-        *set = s;
     return rc;
 }

@@ -1,23 +1,29 @@
 #!/bin/sh
 # make_ref.sh TFGEN [DIR]: writes the reference --peaks tables (tsv, 17
-# digits) of tests/cli_drivepeaks.sh into DIR (default: this folder).  The
-# tables were made by the tfgen whose drive peak search put detail points
-# around every pole and every zero of each output and steered its
-# refinement by the dense model's Hessenberg slopes; cli_drivepeaks.sh
-# checks that any later search finds the same peaks.  Run from the top of
-# the source tree.
+# digits) of tests/cli_drivepeaks.sh into DIR (default: this folder), every
+# one over 0.01 to 10^4 rad/s, a decade beyond every chain's poles.  The
+# tables were made with REF_OPTS="--points 4000" by the tfgen whose drive
+# peak search put detail points around every pole and every zero of each
+# output and steered its refinement by the dense model's Hessenberg slopes,
+# on a grid eight times as dense as the default (at the default 500 points
+# that search missed a shoulder's bump on 3 of the 16 tables, which a
+# 4001-point Bode between the neighbouring peaks confirms);
+# cli_drivepeaks.sh checks that any later search finds the same peaks on
+# the default grid.  Run from the top of the source tree.
 set -e
 tfgen=${1:-./tfgen}
 dir=${2:-tests/drivepeaks}
 outs=m0,rel:m3:m20,link:l5,reaction
 # run NAME N SEED INPUT [OPTION...]: the peaks of bench/branched.py N SEED
 # with its force on m0 replaced by INPUT (ground: a moving frame; m10: a
-# prescribed motion of m10) into DIR/NAME.tsv.
+# prescribed motion of m10) into DIR/NAME.tsv, with REF_OPTS (unset in the
+# test) after the options.
 run() {
     name=$1 n=$2 s=$3 in=$4
     shift 4
     python3 bench/branched.py $n $s | sed "s/^force m0/motion $in/" >$dir/tmp.model
-    "$tfgen" --model $dir/tmp.model --peaks --format tsv "$@" >$dir/$name.tsv
+    "$tfgen" --model $dir/tmp.model --peaks --fmin 0.0015915494309189535 \
+        --fmax 1591.5494309189535 --format tsv $REF_OPTS "$@" >$dir/$name.tsv
 }
 # Random branched chains from 30 to 100 masses, all above the sparse
 # search's threshold, on a moving frame and driven at m10, with the
