@@ -1,10 +1,10 @@
 #!/bin/sh
 # cli_drivepeaks.sh: the --peaks of drives (random branched chains of 30 to
-# 100 masses on a moving frame or driven at a mass, with outputs of every
-# kind, an acceleration and an ISO weighting) against reference tables made
-# by an earlier search (tests/drivepeaks/make_ref.sh: detail around every
-# pole and every zero, the Hessenberg slopes, a grid eight times as dense):
-# the same peaks, to 1e-9 relative in frequency and magnitude.  Above all
+# 100 masses on a moving frame, driven at a mass, or under a force with
+# relative and link outputs; outputs of every kind, an acceleration and an
+# ISO weighting) against reference tables made by an earlier search
+# (tests/drivepeaks/make_ref.sh: detail around every pole and every zero,
+# the Hessenberg slopes, a grid eight times as dense): the same peaks, to 1e-9 relative in frequency and magnitude.  Above all
 # it checks the shoulders' bumps that the default grid's gains do not show.
 . "$(dirname "$0")/clilib.sh"
 

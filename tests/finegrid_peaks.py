@@ -61,7 +61,8 @@ def main():
     found, bad = 0, []
     for out, tab in zip(outs, bode_all(tfgen, model, outs, fmin, fmax, points)):
         oracle = [zoom(tfgen, model, out, tab, i) for i in local_max(tab) if tab[i][1] > floor]
-        rep = [p for p in peaks.get(out, []) if p[1] > floor]
+        # The table names rel:A:B rel_A_B and link:NAME link_NAME.
+        rep = [p for p in peaks.get(out.replace(":", "_"), []) if p[1] > floor]
         found += len(oracle)
         for f, db in oracle:
             if not any(abs(p[0] - f) <= REL * f for p in rep):

@@ -68,7 +68,7 @@ struct tf_sparse {
     double *y;                 /* A^-1 e_(output k), n x p (re, im) pairs */
     double complex *last;      /* outputs before the latest correction */
     double *rhs, *dz;          /* dz/dw's right-hand side and solution, (re, im) pairs,
-                                  allocated by the first tf_sparse_eval_deriv */
+                                  allocated by the first derivative asked for */
     double *f;                 /* a right-hand side of tf_sparse_set_rhs, renumbered (re, im)
                                   pairs; NULL: the unit force */
     double *df;                /* its derivative df/dw (tf_sparse_set_drhs), as f; NULL: none,

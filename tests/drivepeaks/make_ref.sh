@@ -6,7 +6,7 @@
 # peak search put detail points around every pole and every zero of each
 # output and steered its refinement by the dense model's Hessenberg slopes,
 # on a grid eight times as dense as the default (at the default 500 points
-# that search missed a shoulder's bump on 3 of the 16 tables, which a
+# that search missed a shoulder's bump on 3 of the 18 tables, which a
 # 4001-point Bode between the neighbouring peaks confirms);
 # cli_drivepeaks.sh checks that any later search finds the same peaks on
 # the default grid.  Run from the top of the source tree.
@@ -16,12 +16,16 @@ dir=${2:-tests/drivepeaks}
 outs=m0,rel:m3:m20,link:l5,reaction
 # run NAME N SEED INPUT [OPTION...]: the peaks of bench/branched.py N SEED
 # with its force on m0 replaced by INPUT (ground: a moving frame; m10: a
-# prescribed motion of m10) into DIR/NAME.tsv, with REF_OPTS (unset in the
-# test) after the options.
+# prescribed motion of m10; force: the force kept) into DIR/NAME.tsv, with
+# REF_OPTS (unset in the test) after the options.
 run() {
     name=$1 n=$2 s=$3 in=$4
     shift 4
-    python3 bench/branched.py $n $s | sed "s/^force m0/motion $in/" >$dir/tmp.model
+    case $in in
+    force) line="force m0" ;;
+    *) line="motion $in" ;;
+    esac
+    python3 bench/branched.py $n $s | sed "s/^force m0/$line/" >$dir/tmp.model
     "$tfgen" --model $dir/tmp.model --peaks --fmin 0.0015915494309189535 \
         --fmax 1591.5494309189535 --format tsv $REF_OPTS "$@" >$dir/$name.tsv
 }
@@ -44,4 +48,7 @@ run g100-1 100 1 ground
 run m100-2 100 2 m10
 run g100-3-kinds 100 3 ground --output $outs
 run m100-4-kinds 100 4 m10 --output $outs
+# A force with relative motions and link forces: a drive too.
+run f30-2-kinds 30 2 force --output rel:m3:m20,link:l5,m7,reaction
+run f60-3-kinds 60 3 force --output rel:m3:m20,link:l5,m7,reaction
 rm -f $dir/tmp.model
