@@ -4,8 +4,9 @@
 # relative and link outputs; outputs of every kind, an acceleration and an
 # ISO weighting) against reference tables made by an earlier search
 # (tests/drivepeaks/make_ref.sh: detail around every pole and every zero,
-# the Hessenberg slopes, a grid eight times as dense): the same peaks, to 1e-9 relative in frequency and magnitude.  Above all
-# it checks the shoulders' bumps that the default grid's gains do not show.
+# the Hessenberg slopes, a grid eight times as dense): the same peaks, to
+# 1e-9 relative in frequency and magnitude.  Above all it checks the
+# shoulders' bumps that the default grid's gains do not show.
 . "$(dirname "$0")/clilib.sh"
 
 if ! command -v python3 >/dev/null 2>&1; then
