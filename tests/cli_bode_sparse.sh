@@ -88,4 +88,12 @@ check "500 masses at 80 Hz: m499 at -6114.6 dB within 1e-9 of 60 digits $out" [ 
 status=$?
 check "500 masses at 96 Hz: the transmissibility to m499 below 1e-308 is refused" \
     [ "$status" -eq 2 ] && [ ! -s "$tmp/t96.tsv" ] && grep -q "transmissibility to 'm499' at 96 Hz: it or its response is below 1e-308" "$tmp/t96.err"
+# A peak search over that range leaves out the frequencies without a value
+# and says so, instead of failing the report.
+"$TFGEN" --model "$tmp/b500.model" --response-peaks transmissibility --format text \
+    >"$tmp/rp500.txt" 2>&1
+status=$?
+check "500 masses: --response-peaks transmissibility runs, the frequencies below 1e-308 left out with a note" \
+    [ "$status" -eq 0 ] && grep -q "transmissibility_m499: [0-9]* search frequencies from .* Hz without a value (below 1e-308" "$tmp/rp500.txt" &&
+    [ "$(grep -c "transmissibility.*m499" "$tmp/rp500.txt")" -gt 10 ]
 exit 0

@@ -106,6 +106,12 @@ int tf_peaks_find_noted(tf_gain_fn fn, void *ctx, size_t k, const double *w, siz
  */
 int tf_peaks_find_sloped(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw,
                          const double *gs, tf_peak **out, size_t *npeak, char *err);
+/* tf_peaks_find_sloped, tolerant as tf_peaks_find_noted (skip as there): a
+ * grid gain that fails numerically is left out, and so is a peak whose
+ * bracket's certified gain fails. */
+int tf_peaks_find_sloped_noted(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw,
+                               const double *gs, tf_peak **out, size_t *npeak, tf_peaks_skip *skip,
+                               char *err);
 
 /*
  * The exact gain of a state space for a quantity, by the Hessenberg path of

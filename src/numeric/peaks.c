@@ -644,9 +644,16 @@ int tf_peaks_find_noted(tf_gain_fn fn, void *ctx, size_t k, const double *w, siz
 int tf_peaks_find_sloped(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw,
                          const double *gs, tf_peak **out, size_t *npeak, char *err)
 {
+    return tf_peaks_find_sloped_noted(fn, ctx, k, w, nw, gs, out, npeak, NULL, err);
+}
+
+int tf_peaks_find_sloped_noted(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw,
+                               const double *gs, tf_peak **out, size_t *npeak, tf_peaks_skip *skip,
+                               char *err)
+{
     gain_call c = {fn, fn, ctx, k};
 
-    return find_peaks(&c, w, nw, gs, 1, out, npeak, NULL, err);
+    return find_peaks(&c, w, nw, gs, 1, out, npeak, skip, err);
 }
 
 int tf_peaks_find(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw, tf_peak **out,

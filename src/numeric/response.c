@@ -868,16 +868,25 @@ typedef struct {
     size_t next;      /* the point after the last one served: the search asks in order */
 } cached_gain;
 
+/* A grid gain of the cache, or TF_ENUMERIC where grid_table left none. */
+static int cached_db(const cached_gain *c, size_t i, double *db, char *err)
+{
+    if (isnan(c->db[i]))
+        return tf_status_set(err, TF_ENUMERIC,
+                             "the %s is below 1e-308 at %.17g Hz, beyond the digits of a double",
+                             kind_names[c->g.kind], c->w[i] / (2.0 * M_PI));
+    *db = c->db[i];
+    return TF_OK;
+}
+
 static int cached_gain_fn(void *ctx, size_t k, double omega, double *db, double *slope, char *err)
 {
     cached_gain *c = ctx;
     size_t lo = 0, hi = c->nw;
 
     if (slope == NULL) {
-        if (c->next < c->nw && c->w[c->next] == omega) {
-            *db = c->db[c->next++];
-            return TF_OK;
-        }
+        if (c->next < c->nw && c->w[c->next] == omega)
+            return cached_db(c, c->next++, db, err);
         while (lo < hi) {
             size_t mid = lo + (hi - lo) / 2;
 
@@ -888,8 +897,7 @@ static int cached_gain_fn(void *ctx, size_t k, double omega, double *db, double 
         }
         if (lo < c->nw && c->w[lo] == omega) {
             c->next = lo + 1;
-            *db = c->db[lo];
-            return TF_OK;
+            return cached_db(c, lo, db, err);
         }
     }
     return gain((void *)&c->g, k, omega, db, slope, CERT_NONE, err);
@@ -951,6 +959,15 @@ static int grid_table(tf_response *r, const tf_response_set *s, const double *wd
             if ((rc = compute(r, wd[i], vc[c].kind, tmp, gs ? dtmp : NULL, mode, 0, err)) != TF_OK)
                 return rc;
             for (kk = 0; kk < tf_response_count(r, vc[c].kind); kk++) {
+                /* The sparse solve's grid: a value below a double's normal
+                 * range (a far mass at high frequency) is no gain, and the
+                 * search leaves that frequency out (cached_gain_fn). */
+                if (r->sp != NULL && !(cabs(tmp[kk]) >= DBL_MIN)) {
+                    db[(c + kk) * nwd + i] = NAN;
+                    if (gs != NULL)
+                        gs[(c + kk) * nwd + i] = NAN;
+                    continue;
+                }
                 if (tmp[kk] == 0.0)
                     return tf_status_set(err, TF_ENUMERIC, "the %s is exactly 0 at %.17g Hz",
                                          kind_names[vc[c].kind], wd[i] / (2.0 * M_PI));
@@ -977,6 +994,26 @@ static int grid_table(tf_response *r, const tf_response_set *s, const double *wd
  * undamped zero of the driving point) gets its message in s->why[c]
  * instead of failing the call.
  */
+/* Adds to a column's note (why: empty, or keep_certified's) what the
+ * search left out: grid frequencies without a value, peaks whose
+ * bracket could not be evaluated. */
+static void note_skipped(const tf_peaks_skip *skip, char *why)
+{
+    size_t len = strlen(why);
+
+    if (skip->unevaluated > 0)
+        snprintf(why + len, TF_ERRLEN - len,
+                 "%s%zu search frequenc%s from %.6g to %.6g Hz without a value (below 1e-308, "
+                 "beyond the digits of a double, or at a pole): no peak is searched there",
+                 len ? "; " : "", skip->unevaluated, skip->unevaluated > 1 ? "ies" : "y",
+                 skip->uneval_lo / (2.0 * M_PI), skip->uneval_hi / (2.0 * M_PI));
+    len = strlen(why);
+    if (skip->dropped > 0)
+        snprintf(why + len, TF_ERRLEN - len, "%s%zu peak%s left out near %.6g Hz: %s",
+                 len ? "; " : "", skip->dropped, skip->dropped > 1 ? "s" : "",
+                 skip->drop_omega / (2.0 * M_PI), skip->why);
+}
+
 static int all_peaks(tf_response *r, tf_response_set *s, int tolerant, char *err)
 {
     const tf_response_col *vc = s->col;
@@ -1009,6 +1046,7 @@ static int all_peaks(tf_response *r, tf_response_set *s, int tolerant, char *err
     if (rc != TF_OK)
         goto done;
     for (c = 0; c < nval; c++) {
+        tf_peaks_skip skip;
         cached_gain cg;
 
         cg.g.r = r;
@@ -1019,8 +1057,10 @@ static int all_peaks(tf_response *r, tf_response_set *s, int tolerant, char *err
         cg.next = 0;
         rc = nw > 0 ? undamped_zero(r, vc[c].kind, w[0], w[nw - 1], err) : TF_OK;
         if (rc == TF_OK) {
-            rc = gs != NULL ? tf_peaks_find_sloped(cached_gain_fn, &cg, vc[c].k, wd, nwd,
-                                                   gs + c * nwd, &s->peak[c], &s->npeak[c], err)
+            memset(&skip, 0, sizeof skip);
+            rc = gs != NULL ? tf_peaks_find_sloped_noted(cached_gain_fn, &cg, vc[c].k, wd, nwd,
+                                                         gs + c * nwd, &s->peak[c], &s->npeak[c],
+                                                         &skip, err)
                             : tf_peaks_find(cached_gain_fn, &cg, vc[c].k, wd, nwd, &s->peak[c],
                                             &s->npeak[c], err);
             if (rc == TF_ENUMERIC && !refined) {
@@ -1040,15 +1080,16 @@ static int all_peaks(tf_response *r, tf_response_set *s, int tolerant, char *err
         }
         if (rc != TF_OK)
             goto done;
-        if (s->npeak[c] == 0)
-            continue;
-        if ((s->peak_val[c] = malloc(s->npeak[c] * sizeof *s->peak_val[c])) == NULL) {
-            rc = tf_status_set(err, TF_ENOMEM, "out of memory");
-            goto done;
+        if (s->npeak[c] > 0) {
+            if ((s->peak_val[c] = malloc(s->npeak[c] * sizeof *s->peak_val[c])) == NULL) {
+                rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+                goto done;
+            }
+            if ((rc = keep_certified(r, &vc[c], s->peak[c], &s->npeak[c], s->peak_val[c], tmp,
+                                     s->why[c], err)) != TF_OK)
+                goto done;
         }
-        if ((rc = keep_certified(r, &vc[c], s->peak[c], &s->npeak[c], s->peak_val[c], tmp,
-                                 s->why[c], err)) != TF_OK)
-            goto done;
+        note_skipped(&skip, s->why[c]);
     }
 done:
     free(wd);
