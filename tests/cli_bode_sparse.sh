@@ -56,12 +56,15 @@ check "50 masses: the phase anchored by the factored form's roots" \
 # smallest subnormal, 4.9e-324.  Such a cell is left empty and said so;
 # the other outputs and the normal values are printed (at 80 Hz, within
 # 1e-9 of a 60-digit solve: tests/mp_chain.py, -6114.58137906 dB and
-# -129.522508606 degrees), and a transmissibility there is refused.
+# -129.522508606 degrees); so in a transmissibility table.
 python3 bench/branched.py 500 1 >"$tmp/b500.model"
 "$TFGEN" --model "$tmp/b500.model" --bode --format tsv -o "$tmp/b500.tsv" 2>"$tmp/e500"
 status=$?
-check "500 masses: the default Bode is written, m499 empty where below 1e-308, with a note" \
-    [ "$status" -eq 0 ] && grep -q "'m499' is below 1e-308 m/N (-6150 dB), beyond the digits of a double, at [0-9]* of 500 frequencies from 82.3819 Hz: those cells are empty" "$tmp/e500"
+if [ "$status" -eq 0 ] && grep -q "'m499' is below 1e-308 m/N (-6150 dB), beyond the digits of a double, at [0-9]* of 500 frequencies from 82.3819 Hz: those cells are empty" "$tmp/e500"; then
+    ok "500 masses: the default Bode is written, m499 empty where below 1e-308, with a note"
+else
+    notok "500 masses: the default Bode is written, m499 empty where below 1e-308, with a note"
+fi
 out=$(awk -F'\t' 'NR == 1 { for (c = 2; c <= NF; c++) col[$c] = c; next }
     { g = $col["m499_mag_db"]; p = $col["m499_phase_deg"]
       if ((g == "") != (p == "")) print "half-empty", $1
@@ -74,26 +77,41 @@ for f in 90 96; do
     "$TFGEN" --model "$tmp/b500.model" --bode --fmin $f --fmax $f --points 1 --format tsv \
         >"$tmp/s$f.tsv" 2>"$tmp/s$f.err"
     status=$?
-    check "500 masses at $f Hz: m499 below 1e-308 is an empty cell, not a subnormal's gain" \
-        [ "$status" -eq 0 ] && [ "$(tail -1 "$tmp/s$f.tsv" | cut -f6,7)" = "	" ] &&
-        grep -q "'m499' is below 1e-308" "$tmp/s$f.err"
+    if [ "$status" -eq 0 ] && [ "$(tail -1 "$tmp/s$f.tsv" | cut -f6,7)" = "	" ] &&
+        grep -q "'m499' is below 1e-308" "$tmp/s$f.err"; then
+        ok "500 masses at $f Hz: m499 below 1e-308 is an empty cell, not a subnormal's gain"
+    else
+        notok "500 masses at $f Hz: m499 below 1e-308 is an empty cell, not a subnormal's gain"
+    fi
 done
 "$TFGEN" --model "$tmp/b500.model" --bode --fmin 80 --fmax 80 --points 1 --format tsv >"$tmp/s80.tsv" 2>/dev/null
 printf 'freq_hz\tm499_mag_db\tm499_phase_deg\n' >"$tmp/s80c.tsv"
 tail -1 "$tmp/s80.tsv" | cut -f1,6,7 >>"$tmp/s80c.tsv"
 out=$(compare "$tmp/s80c.tsv" "m499 -6114.58137906 -129.522508606")
 check "500 masses at 80 Hz: m499 at -6114.6 dB within 1e-9 of 60 digits $out" [ -z "$out" ]
-"$TFGEN" --model "$tmp/b500.model" --response transmissibility --fmin 96 --fmax 96 --points 1 \
-    --format tsv >"$tmp/t96.tsv" 2>"$tmp/t96.err"
+"$TFGEN" --model "$tmp/b500.model" --response transmissibility --format tsv >"$tmp/t500.tsv" \
+    2>"$tmp/t500.err"
 status=$?
-check "500 masses at 96 Hz: the transmissibility to m499 below 1e-308 is refused" \
-    [ "$status" -eq 2 ] && [ ! -s "$tmp/t96.tsv" ] && grep -q "transmissibility to 'm499' at 96 Hz: it or its response is below 1e-308" "$tmp/t96.err"
+out=$(awk -F'\t' 'NR == 1 { for (c = 2; c <= NF; c++) col[$c] = c; next }
+    { m = $col["transmissibility_m499_mag"]
+      if (m == "") { if ($1 < 81.5) print "empty below 81.5 Hz", $1; e++ }
+      else if (m + 0 < 2.2250738585072014e-308) print "below DBL_MIN printed", $1, m }
+    END { if (e < 10) print "only", e, "empty" }' "$tmp/t500.tsv")
+if [ "$status" -eq 0 ] && [ -z "$out" ] &&
+    grep -q "transmissibility_m499: below 1e-308 (-6150 dB), beyond the digits of a double, at [0-9]* of 500 frequencies from 82.3819 Hz: those cells are empty" "$tmp/t500.err"; then
+    ok "500 masses: the transmissibility table is written, m499 empty where below 1e-308 $out"
+else
+    notok "500 masses: the transmissibility table is written, m499 empty where below 1e-308 $out"
+fi
 # A peak search over that range leaves out the frequencies without a value
 # and says so, instead of failing the report.
 "$TFGEN" --model "$tmp/b500.model" --response-peaks transmissibility --format text \
     >"$tmp/rp500.txt" 2>&1
 status=$?
-check "500 masses: --response-peaks transmissibility runs, the frequencies below 1e-308 left out with a note" \
-    [ "$status" -eq 0 ] && grep -q "transmissibility_m499: [0-9]* search frequencies from .* Hz without a value (below 1e-308" "$tmp/rp500.txt" &&
-    [ "$(grep -c "transmissibility.*m499" "$tmp/rp500.txt")" -gt 10 ]
+if [ "$status" -eq 0 ] && grep -q "transmissibility_m499: [0-9]* search frequencies from .* Hz without a value (below 1e-308" "$tmp/rp500.txt" &&
+    [ "$(grep -c "transmissibility.*m499" "$tmp/rp500.txt")" -gt 10 ]; then
+    ok "500 masses: --response-peaks transmissibility runs, the frequencies below 1e-308 left out with a note"
+else
+    notok "500 masses: --response-peaks transmissibility runs, the frequencies below 1e-308 left out with a note"
+fi
 exit 0

@@ -30,8 +30,11 @@ check "--model - reads the model from standard input" cmp -s "$tmp/plain.tsv" "$
 check "--model -: the report names the model stdin" grep -q '^# model stdin: 4 poles' "$tmp/stdin.txt"
 printf 'mass a 1\nforce b\n' | "$TFGEN" --model - >"$tmp/stdout" 2>"$tmp/stderr"
 status=$?
-check "--model -: a message names stdin and its line" \
-    [ "$status" -eq 2 ] && [ "$(cat "$tmp/stderr")" = "tfgen: stdin:2: force: unknown mass 'b' (masses: a)" ]
+if [ "$status" -eq 2 ] && [ "$(cat "$tmp/stderr")" = "tfgen: stdin:2: force: unknown mass 'b' (masses: a)" ]; then
+    ok "--model -: a message names stdin and its line"
+else
+    notok "--model -: a message names stdin and its line"
+fi
 
 # --- the same model as editors save it ------------------------------------
 printf '\357\273\277%b' "$plain" >"$tmp/bom.model"
@@ -60,7 +63,10 @@ refused "a non-ASCII mass name says names are ASCII" \
 # --- --set names the valid links ------------------------------------------
 "$TFGEN" --model "$tmp/plain.model" --set link.Q.k=1 >"$tmp/stdout" 2>"$tmp/stderr"
 status=$?
-check "an unknown --set link lists the links" \
-    [ "$status" -eq 2 ] && grep -qF "unknown link 'Q' (links: L, cushion)" "$tmp/stderr"
+if [ "$status" -eq 2 ] && grep -qF "unknown link 'Q' (links: L, cushion)" "$tmp/stderr"; then
+    ok "an unknown --set link lists the links"
+else
+    notok "an unknown --set link lists the links"
+fi
 
 echo "# $n tests"

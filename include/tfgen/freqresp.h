@@ -90,6 +90,8 @@ double tf_freqresp_db(double complex h);
  * how the low-frequency asymptote anchors the curve and how coarse grids
  * across sharp resonances stay continuous.  Without ref, consecutive points
  * are joined on the nearest branch and the first stays in (-180, 180].
+ * A NaN (a table's empty cell) stays NaN and is passed over: the points on
+ * either side of it are joined as consecutive ones.
  */
 void tf_freqresp_unwrap(double *phase, const double *ref, size_t n);
 

@@ -199,6 +199,9 @@ typedef struct {
 /* Fills *info with the workspace's counters. */
 void tf_sparse_stats(const tf_sparse *w, tf_sparse_info *info);
 
+/* 1 when some path of links joins output k to the force, 0 when none does
+ * (its response is then exactly 0, the only 0 an answer can be). */
+int tf_sparse_reaches(const tf_sparse *w, size_t k);
 /* Number of outputs p and of masses of the workspace's model. */
 size_t tf_sparse_outputs(const tf_sparse *w);
 size_t tf_sparse_masses(const tf_sparse *w);

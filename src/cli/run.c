@@ -395,6 +395,16 @@ static int run_response(const struct opts *o, struct job *j, FILE *fp, char *err
     if ((rc = tf_response_tabulate(j->model, j->out, j->p, kind, nkind, &o->grid, table, &s,
                                    err)) != TF_OK)
         return rc;
+    /* Cells left empty below a double's range: the table's notes say so,
+     * and standard error too, which a tsv or csv table has no room for. */
+    for (size_t c = 0; table && c < s->nval; c++) {
+        size_t i, n = 0;
+
+        for (i = 0; i < s->nf; i++)
+            n += isnan(creal(s->val[i * s->nval + c])) != 0;
+        if (n > 0)
+            fprintf(stderr, "tfgen: note: %s: %s\n", s->col[c].stem, s->why[c]);
+    }
     if (table && o->plot_dir != NULL)
         rc = tf_studyplot_responses(o->plot_dir, j->model, s, err);
     if (rc == TF_OK)

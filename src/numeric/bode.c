@@ -282,22 +282,6 @@ static int chunk_source(tf_bode *b, const double *w, size_t n, double complex *h
     return TF_OK;
 }
 
-/* tf_freqresp_unwrap over the entries that are not NaN (the empty cells
- * of tf_bode_allow_tiny), each taken next to the one before it: the same
- * arithmetic where there is none. */
-static void unwrap_present(double *phase, const double *ref, size_t n)
-{
-    double last = 0.0;
-    size_t i;
-
-    for (i = 0; i < n; i++) {
-        if (isnan(phase[i]))
-            continue;
-        phase[i] += 360.0 * round(((ref ? ref[i] : last) - phase[i]) / 360.0);
-        last = phase[i];
-    }
-}
-
 /* Evaluates w[0..n) into rows (ld apart): the phase unwrapped and, with a
  * reference, on its branch; without one, the chunk continues from
  * s->prev, the last phases of the chunk before (first: the first chunk). */
@@ -356,7 +340,7 @@ static int chunk(share *s, const double *w, size_t n, int first, double *rows)
                 s->rcol[r] = s->ref[r * p + k];
         }
         if (!exact_ref)
-            unwrap_present(s->col, have_ref ? s->rcol : NULL, n);
+            tf_freqresp_unwrap(s->col, have_ref ? s->rcol : NULL, n);
         /* The first and last phases present (all but empty cells). */
         for (i0 = 0; i0 < n && isnan(s->col[i0]); i0++)
             ;

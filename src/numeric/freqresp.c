@@ -1277,11 +1277,13 @@ double tf_freqresp_db(double complex h)
 
 void tf_freqresp_unwrap(double *phase, const double *ref, size_t n)
 {
+    double last = 0.0; /* the latest phase that is not NaN (0: none yet) */
     size_t i;
 
     for (i = 0; i < n; i++) {
-        double target = ref ? ref[i] : (i ? phase[i - 1] : 0.0);
-
-        phase[i] += 360.0 * round((target - phase[i]) / 360.0);
+        if (isnan(phase[i]))
+            continue;
+        phase[i] += 360.0 * round(((ref ? ref[i] : last) - phase[i]) / 360.0);
+        last = phase[i];
     }
 }

@@ -513,7 +513,7 @@ static int motion_compute(tf_response *r, double omega, tf_response_kind kind, d
  * finder's, which only needs the slope's sign; CERT_GRID: a search grid's,
  * which only picks where to refine, from one unrefined solve), value ck
  * alone, or all. */
-typedef enum { CERT_GRID, CERT_NONE, CERT_ONE, CERT_ALL } cert_mode;
+typedef enum { CERT_GRID, CERT_NONE, CERT_ONE, CERT_ALL, CERT_TABLE } cert_mode;
 
 /* A certified functional of the latest sparse solve: the output slot q
  * alone (q < p), or with q = p the body's sum S of apparent(). */
@@ -541,7 +541,7 @@ static int functional(tf_response *r, double omega, size_t q, double complex *va
  * has that of S / H_f scaled by |S / H_f| / |M|.  TF_ENUMERIC when a bound
  * is above TF_SPARSE_ACCEPT, as for a response the solve cannot guarantee.
  */
-static int certify(tf_response *r, double omega, tf_response_kind kind, const double complex *v,
+static int certify(tf_response *r, double omega, tf_response_kind kind, double complex *v,
                    cert_mode mode, size_t ck, int *uncertain, char *err)
 {
     size_t k, lo = mode == CERT_ONE ? ck : 0;
@@ -567,9 +567,15 @@ static int certify(tf_response *r, double omega, tf_response_kind kind, const do
         if (rc != TF_OK)
             return rc;
         /* A response below a double's normal range has lost significant
-         * bits (sparse.c): the ratio made of it is refused. */
-        if (kind == TF_RESP_TRANSMISSIBILITY && !(val == 0.0 && b == 0.0) &&
+         * bits (sparse.c): the ratio made of it is refused, or in a
+         * table (CERT_TABLE) left as an empty cell, NaN. */
+        if (kind == TF_RESP_TRANSMISSIBILITY &&
+            !(val == 0.0 && !tf_sparse_reaches(r->sp, r->slot[k])) &&
             (cabs(val) < DBL_MIN || cabs(v[k]) < DBL_MIN)) {
+            if (mode == CERT_TABLE) {
+                v[k] = NAN;
+                continue;
+            }
             *uncertain = 1;
             return tf_status_set(err, TF_ENUMERIC,
                                  "the transmissibility to '%s' at %.17g Hz: it or its response is "
@@ -936,9 +942,12 @@ static int keep_certified(tf_response *r, const tf_response_col *vc, tf_peak *pk
         val[kept++] = tmp[vc->k];
     }
     *np = kept;
-    if (dropped > 0)
-        tf_status_set(why, TF_ENUMERIC, "%zu peak%s left out, the first near %.6g Hz: %s", dropped,
-                      dropped > 1 ? "s" : "", drop_hz, first);
+    if (dropped > 0) {
+        size_t len = strlen(why);
+
+        snprintf(why + len, TF_ERRLEN - len, "%s%zu peak%s left out, the first near %.6g Hz: %s",
+                 len ? "; " : "", dropped, dropped > 1 ? "s" : "", drop_hz, first);
+    }
     return TF_OK;
 }
 
@@ -1166,17 +1175,28 @@ static int set_values(tf_response *r, tf_response_set *s, char *err)
     }
     for (i = 0; i < nf; i++)
         for (c = 0; c < nval; c += tf_response_count(r, s->col[c].kind)) {
-            if ((rc = tf_response_eval(r, s->w[i], s->col[c].kind, tmp, err)) != TF_OK)
+            if ((rc = compute(r, s->w[i], s->col[c].kind, tmp, NULL, CERT_TABLE, 0, err)) != TF_OK)
                 goto done;
             for (kk = 0; kk < tf_response_count(r, s->col[c].kind); kk++)
                 s->val[i * nval + c + kk] = tmp[kk];
         }
     for (c = 0; c < nval; c++) {
-        for (i = 0; i < nf; i++)
+        size_t empty = 0;
+        double from = 0.0;
+
+        for (i = 0; i < nf; i++) {
             col[i] = carg(s->val[i * nval + c]) * (180.0 / M_PI);
+            if (isnan(creal(s->val[i * nval + c])) && empty++ == 0)
+                from = s->f[i];
+        }
         tf_freqresp_unwrap(col, NULL, nf);
         for (i = 0; i < nf; i++)
             s->phase[i * nval + c] = col[i];
+        if (empty > 0)
+            snprintf(s->why[c], TF_ERRLEN,
+                     "below 1e-308 (-6150 dB), beyond the digits of a double, at %zu of %zu "
+                     "frequencies from %.6g Hz: those cells are empty",
+                     empty, nf, from);
     }
 done:
     free(tmp);

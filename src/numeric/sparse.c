@@ -795,6 +795,11 @@ static int eval(tf_sparse *w, double omega, int how, double complex *h, char *er
     return rc;
 }
 
+int tf_sparse_reaches(const tf_sparse *w, size_t k)
+{
+    return k < w->p && !w->apart[k];
+}
+
 void tf_sparse_mark_tiny(tf_sparse *w, int on)
 {
     w->mark_tiny = on != 0;
