@@ -89,29 +89,35 @@ printf 'freq_hz\tm499_mag_db\tm499_phase_deg\n' >"$tmp/s80c.tsv"
 tail -1 "$tmp/s80.tsv" | cut -f1,6,7 >>"$tmp/s80c.tsv"
 out=$(compare "$tmp/s80c.tsv" "m499 -6114.58137906 -129.522508606")
 check "500 masses at 80 Hz: m499 at -6114.6 dB within 1e-9 of 60 digits $out" [ -z "$out" ]
-"$TFGEN" --model "$tmp/b500.model" --response transmissibility --format tsv >"$tmp/t500.tsv" \
-    2>"$tmp/t500.err"
-status=$?
-out=$(awk -F'\t' 'NR == 1 { for (c = 2; c <= NF; c++) col[$c] = c; next }
-    { m = $col["transmissibility_m499_mag"]
-      if (m == "") { if ($1 < 81.5) print "empty below 81.5 Hz", $1; e++ }
-      else if (m + 0 < 2.2250738585072014e-308) print "below DBL_MIN printed", $1, m }
-    END { if (e < 10) print "only", e, "empty" }' "$tmp/t500.tsv")
-if [ "$status" -eq 0 ] && [ -z "$out" ] &&
-    grep -q "transmissibility_m499: below 1e-308 (-6150 dB), beyond the digits of a double, at [0-9]* of 500 frequencies from 82.3819 Hz: those cells are empty" "$tmp/t500.err"; then
-    ok "500 masses: the transmissibility table is written, m499 empty where below 1e-308 $out"
+# Under valgrind (tests/memcheck.sh) the 500-frequency --response and its
+# peak search are left out: minutes there.
+if [ "${TFGEN_MEMCHECK:-0}" = 1 ]; then
+    ok "500 masses: the transmissibility table and its peaks # skip under valgrind"
 else
-    notok "500 masses: the transmissibility table is written, m499 empty where below 1e-308 $out"
-fi
-# A peak search over that range leaves out the frequencies without a value
-# and says so, instead of failing the report.
-"$TFGEN" --model "$tmp/b500.model" --response-peaks transmissibility --format text \
-    >"$tmp/rp500.txt" 2>&1
-status=$?
-if [ "$status" -eq 0 ] && grep -q "transmissibility_m499: [0-9]* search frequencies from .* Hz without a value (below 1e-308" "$tmp/rp500.txt" &&
-    [ "$(grep -c "transmissibility.*m499" "$tmp/rp500.txt")" -gt 10 ]; then
-    ok "500 masses: --response-peaks transmissibility runs, the frequencies below 1e-308 left out with a note"
-else
-    notok "500 masses: --response-peaks transmissibility runs, the frequencies below 1e-308 left out with a note"
+    "$TFGEN" --model "$tmp/b500.model" --response transmissibility --format tsv >"$tmp/t500.tsv" \
+        2>"$tmp/t500.err"
+    status=$?
+    out=$(awk -F'\t' 'NR == 1 { for (c = 2; c <= NF; c++) col[$c] = c; next }
+        { m = $col["transmissibility_m499_mag"]
+          if (m == "") { if ($1 < 81.5) print "empty below 81.5 Hz", $1; e++ }
+          else if (m + 0 < 2.2250738585072014e-308) print "below DBL_MIN printed", $1, m }
+        END { if (e < 10) print "only", e, "empty" }' "$tmp/t500.tsv")
+    if [ "$status" -eq 0 ] && [ -z "$out" ] &&
+        grep -q "transmissibility_m499: below 1e-308 (-6150 dB), beyond the digits of a double, at [0-9]* of 500 frequencies from 82.3819 Hz: those cells are empty" "$tmp/t500.err"; then
+        ok "500 masses: the transmissibility table is written, m499 empty where below 1e-308 $out"
+    else
+        notok "500 masses: the transmissibility table is written, m499 empty where below 1e-308 $out"
+    fi
+    # A peak search over that range leaves out the frequencies without a value
+    # and says so, instead of failing the report.
+    "$TFGEN" --model "$tmp/b500.model" --response-peaks transmissibility --format text \
+        >"$tmp/rp500.txt" 2>&1
+    status=$?
+    if [ "$status" -eq 0 ] && grep -q "transmissibility_m499: [0-9]* search frequencies from .* Hz without a value (below 1e-308" "$tmp/rp500.txt" &&
+        [ "$(grep -c "transmissibility.*m499" "$tmp/rp500.txt")" -gt 10 ]; then
+        ok "500 masses: --response-peaks transmissibility runs, the frequencies below 1e-308 left out with a note"
+    else
+        notok "500 masses: --response-peaks transmissibility runs, the frequencies below 1e-308 left out with a note"
+    fi
 fi
 exit 0

@@ -13,11 +13,18 @@ if ! command -v python3 >/dev/null 2>&1; then
     ok "drive --peaks # skip python3 (bench/branched.py) not installed"
     exit 0
 fi
+# Under valgrind (tests/memcheck.sh) four tables of every kind of drive
+# and option, and not the automatic ranges: the whole set takes minutes.
+refs=tests/drivepeaks/*.tsv
+if [ "${TFGEN_MEMCHECK:-0}" = 1 ]; then
+    export ONLY="m30-2 g30-3-kinds m40-2-acc g60-1-wk"
+    refs=$(for n in $ONLY; do echo "tests/drivepeaks/$n.tsv"; done)
+fi
 sh tests/drivepeaks/make_ref.sh "$TFGEN" "$tmp" 2>"$tmp/err"
 check "the reference runs succeed: $(head -c 300 "$tmp/err")" [ $? -eq 0 ]
-python3 tests/cmp_peaks.py "$tmp" output f_hz,mag_db tests/drivepeaks/*.tsv >"$tmp/cmp" 2>&1
+python3 tests/cmp_peaks.py "$tmp" output f_hz,mag_db $refs >"$tmp/cmp" 2>&1
 check "the comparison runs: $(tail -c 300 "$tmp/cmp" | tr "\n" " ")" [ $? -eq 0 ]
-for ref in tests/drivepeaks/*.tsv; do
+for ref in $refs; do
     name=$(basename "$ref")
     why=$(awk -v n="$name" '$1 == n { $1 = ""; sub(/^ /, ""); print }' "$tmp/cmp")
     check "$name: the same peaks as the reference: $why" [ "$why" = ok ]
@@ -26,7 +33,9 @@ done
 # rad/s is the tables' 0.01 to 10^4 rad/s: the same peaks without
 # --fmin/--fmax.
 mkdir "$tmp/auto"
-for c in g100-1:100:1:ground m100-2:100:2:m10; do
+autos="g100-1:100:1:ground m100-2:100:2:m10"
+[ "${TFGEN_MEMCHECK:-0}" = 1 ] && autos=
+for c in $autos; do
     name=${c%%:*}
     set -- $(echo "$c" | tr : ' ')
     python3 bench/branched.py "$2" "$3" | sed "s/^force m0/motion $4/" >"$tmp/auto.model"

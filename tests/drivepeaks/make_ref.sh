@@ -18,9 +18,11 @@ outs=m0,rel:m3:m20,link:l5,reaction
 # with its force on m0 replaced by INPUT (ground: a moving frame; m10: a
 # prescribed motion of m10; force: the force kept) into DIR/NAME.tsv, with
 # REF_OPTS (unset in the test) after the options.
+# With ONLY set (a list of names), the other tables are not made.
 run() {
     name=$1 n=$2 s=$3 in=$4
     shift 4
+    case " ${ONLY:-$name} " in *" $name "*) ;; *) return 0 ;; esac
     case $in in
     force) line="force m0" ;;
     *) line="motion $in" ;;
