@@ -11,6 +11,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -909,6 +910,37 @@ static int cached_gain_fn(void *ctx, size_t k, double omega, double *db, double 
     return gain((void *)&c->g, k, omega, db, slope, CERT_NONE, err);
 }
 
+/* Appends a sentence to a column's note why (TF_ERRLEN long), after "; "
+ * when it holds one already. */
+static void __attribute__((format(printf, 2, 3))) note_add(char *why, const char *fmt, ...)
+{
+    size_t len = strlen(why);
+    va_list ap;
+
+    if (len > 0 && len + 2 < TF_ERRLEN) {
+        memcpy(why + len, "; ", 3);
+        len += 2;
+    }
+    va_start(ap, fmt);
+    vsnprintf(why + len, TF_ERRLEN - len, fmt, ap);
+    va_end(ap);
+}
+
+/* Adds to a column's note what the search left out: grid frequencies
+ * without a value, peaks whose bracket could not be evaluated. */
+static void note_skipped(const tf_peaks_skip *skip, char *why)
+{
+    if (skip->unevaluated > 0)
+        note_add(why,
+                 "%zu search frequenc%s from %.6g to %.6g Hz without a value (below 1e-308, "
+                 "beyond the digits of a double, or at a pole): no peak is searched there",
+                 skip->unevaluated, skip->unevaluated > 1 ? "ies" : "y",
+                 skip->uneval_lo / (2.0 * M_PI), skip->uneval_hi / (2.0 * M_PI));
+    if (skip->dropped > 0)
+        note_add(why, "%zu peak%s left out near %.6g Hz: %s", skip->dropped,
+                 skip->dropped > 1 ? "s" : "", skip->drop_omega / (2.0 * M_PI), skip->why);
+}
+
 /*
  * Certifies each peak pk[0..*np) of column vc (its value's sparse
  * solve, certify()) and keeps its certified value in val[q] and gain in
@@ -942,12 +974,9 @@ static int keep_certified(tf_response *r, const tf_response_col *vc, tf_peak *pk
         val[kept++] = tmp[vc->k];
     }
     *np = kept;
-    if (dropped > 0) {
-        size_t len = strlen(why);
-
-        snprintf(why + len, TF_ERRLEN - len, "%s%zu peak%s left out, the first near %.6g Hz: %s",
-                 len ? "; " : "", dropped, dropped > 1 ? "s" : "", drop_hz, first);
-    }
+    if (dropped > 0)
+        note_add(why, "%zu peak%s left out, the first near %.6g Hz: %s", dropped,
+                 dropped > 1 ? "s" : "", drop_hz, first);
     return TF_OK;
 }
 
@@ -1003,26 +1032,6 @@ static int grid_table(tf_response *r, const tf_response_set *s, const double *wd
  * undamped zero of the driving point) gets its message in s->why[c]
  * instead of failing the call.
  */
-/* Adds to a column's note (why: empty, or keep_certified's) what the
- * search left out: grid frequencies without a value, peaks whose
- * bracket could not be evaluated. */
-static void note_skipped(const tf_peaks_skip *skip, char *why)
-{
-    size_t len = strlen(why);
-
-    if (skip->unevaluated > 0)
-        snprintf(why + len, TF_ERRLEN - len,
-                 "%s%zu search frequenc%s from %.6g to %.6g Hz without a value (below 1e-308, "
-                 "beyond the digits of a double, or at a pole): no peak is searched there",
-                 len ? "; " : "", skip->unevaluated, skip->unevaluated > 1 ? "ies" : "y",
-                 skip->uneval_lo / (2.0 * M_PI), skip->uneval_hi / (2.0 * M_PI));
-    len = strlen(why);
-    if (skip->dropped > 0)
-        snprintf(why + len, TF_ERRLEN - len, "%s%zu peak%s left out near %.6g Hz: %s",
-                 len ? "; " : "", skip->dropped, skip->dropped > 1 ? "s" : "",
-                 skip->drop_omega / (2.0 * M_PI), skip->why);
-}
-
 static int all_peaks(tf_response *r, tf_response_set *s, int tolerant, char *err)
 {
     const tf_response_col *vc = s->col;
