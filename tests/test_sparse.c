@@ -536,6 +536,52 @@ static void test_refactor_reused(void **state)
     free(text);
 }
 
+/*
+ * A pivot order kept from another frequency that no longer serves: two
+ * masses, the first grounded, with light damping.  At w^2 = (k1 + k12) / m1
+ * the first diagonal entry is only jw (c1 + c12) against a coupling of k12,
+ * so elimination in the order a low frequency chose grows U by about
+ * k12 / (w (c1 + c12)); the solve's backward error shows it and the
+ * frequency is solved again after pivoting afresh.  Each side's first
+ * pivot is made small in turn, and every answer checked against Cramer's
+ * rule on the 2 x 2 system in long double.  At the second resonance a's
+ * response is k12 - w^2 m2 + jw c12 over the determinant, 2000 less 2000
+ * plus 0.11j: a relative change of eps in m2 moves it by 2000 eps / 0.11,
+ * so no double solve can promise it beyond about 4e-12 (it comes out
+ * 2.3e-12 off, in the kept order or not).
+ */
+static void test_stale_pivot_order(void **state)
+{
+    const double m1 = 1.3, m2 = 0.7, k1 = 1000.0, c1 = 1e-3, k12 = 2000.0, c12 = 2e-3;
+    tf_model *m = parse_model("mass a 1.3\nmass b 0.7\nlink g a ground 1000 1e-3\n"
+                              "link ab a b 2000 2e-3\nforce a\noutput a b\n");
+    tf_sparse *w = sparse(m);
+    tf_sparse_info info;
+    const double om[4] = {1.0, sqrt((k1 + k12) / m1), 2.0, sqrt(k12 / m2)};
+    double complex h[2];
+    char err[TF_ERRLEN];
+    size_t i;
+
+    (void)state;
+    for (i = 0; i < 4; i++) {
+        /* in long double: near the resonances the diagonal cancels */
+        const long double lw = om[i];
+        long double complex a11 = k1 + k12 - lw * lw * m1 + I * lw * (c1 + c12);
+        long double complex a22 = k12 - lw * lw * m2 + I * lw * c12;
+        long double complex a12 = -(k12 + I * lw * c12), det = a11 * a22 - a12 * a12;
+
+        assert_int_equal(tf_sparse_eval(w, om[i], h, err), TF_OK);
+        assert_crel(h[0], (double complex)(a22 / det), 1e-11);
+        assert_crel(h[1], (double complex)(-a12 / det), 1e-13);
+    }
+    tf_sparse_stats(w, &info);
+    assert_int_equal(info.evals, 4);
+    assert_true(info.stale_orders >= 1);
+    assert_true(info.factors == 1 + info.stale_orders);
+    tf_sparse_free(w);
+    tf_model_free(m);
+}
+
 /* Frequencies that are not > 0 and finite, or so high that w^2 m overflows. */
 static void test_bad_frequency(void **state)
 {
@@ -814,6 +860,7 @@ int main(void)
         cmocka_unit_test(test_floating_low_frequency),
         cmocka_unit_test(test_disconnected_parts),
         cmocka_unit_test(test_refactor_reused),
+        cmocka_unit_test(test_stale_pivot_order),
         cmocka_unit_test(test_bad_frequency),
         cmocka_unit_test(test_undamped_pole),
         cmocka_unit_test(test_certify),

@@ -191,6 +191,7 @@ typedef struct {
     size_t evals;        /* frequencies evaluated (successfully or not) */
     size_t factors;      /* factorisations with pivoting (klu_zl_factor) */
     size_t refactors;    /* refactorisations in the kept pivot order */
+    size_t stale_orders; /* of them, solved again after pivoting afresh (too inaccurate) */
     size_t refine_steps; /* corrections solved, over all frequencies */
     size_t klu_mempeak;  /* KLU's own peak memory, bytes */
     double max_bound;    /* largest relative error bound of an answered output */

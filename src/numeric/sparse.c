@@ -51,14 +51,26 @@ typedef SuiteSparse_long sidx; /* KLU's 64-bit index (klu_zl_*): see sparse.h */
 
 /*
  * klu_refactor keeps the pivot order of the last klu_factor, chosen for
- * another frequency.  Its reciprocal pivot growth (klu_rgrowth: near 1 is
- * stable, small means elements of U grew) is compared with that of the
- * factorisation that chose the order; a drop by more than
- * TF_SPARSE_GROWTH_KEEP costs more than two digits of backward error, which
- * the refinement would have to win back in extra steps, so KLU factors
- * afresh with pivoting instead.
+ * another frequency.  Whether that order still serves is judged on the
+ * solve itself, by its normwise backward error
+ *
+ *   ||f - A x|| / (||f|| + max_i sum_j |A_ij| |x_j|)     (inf-norms),
+ *
+ * which a stable LU keeps at a small multiple of eps and element growth
+ * in U raises in proportion.  A refactored solve whose backward error
+ * exceeds both TF_SPARSE_BACKWARD_KEEP and 1 / TF_SPARSE_GROWTH_KEEP
+ * times that of the latest factorisation with pivoting (more than two
+ * digits lost to the kept order, which the refinement would have to win
+ * back in extra steps, and which an unrefined grid solve keeps) is solved
+ * again after a factorisation with pivoting.  The residual is the first
+ * refinement step's, so a refined solve gets the test for free, and it
+ * costs a fraction of klu_rgrowth (which scans A and U with a complex
+ * modulus an entry).  Refactorisations are unscaled: with the pivots
+ * fixed, row scaling changes only rounding, and klu_scale's pass over A
+ * would be a quarter of a refactorisation's cost.
  */
-#define TF_SPARSE_GROWTH_KEEP 1e-2
+#define TF_SPARSE_GROWTH_KEEP   1e-2
+#define TF_SPARSE_BACKWARD_KEEP (64.0 * DBL_EPSILON)
 
 struct tf_sparse {
     size_t n, nnz, p, force, n_floating;
@@ -87,9 +99,9 @@ struct tf_sparse {
     klu_l_common common;       /* KLU's settings and statistics */
     klu_l_symbolic *sym;       /* of the renumbered matrix, natural order */
     klu_l_numeric *num;        /* the latest factors */
-    double growth0;            /* reciprocal pivot growth of the latest klu_zl_factor */
-    double x_omega;            /* the frequency x solves at (0: none) */
-    int fresh;                 /* num was factored with pivoting at this frequency */
+    double backward0; /* backward error of the first solve after the latest klu_zl_factor */
+    double x_omega;   /* the frequency x solves at (0: none) */
+    int fresh;        /* num was factored with pivoting at this frequency */
     tf_sparse_info info;
 };
 
@@ -556,19 +568,23 @@ static void fill(tf_sparse *w, double omega)
 }
 
 /*
- * Factors ax: by klu_zl_refactor in the kept pivot order when allowed and
- * its pivot growth stays within TF_SPARSE_GROWTH_KEEP of the order's own,
- * otherwise by klu_zl_factor with pivoting (which allocates new factors).
+ * Factors ax: by klu_zl_refactor in the kept pivot order when allowed
+ * (unscaled, see TF_SPARSE_BACKWARD_KEEP; solve() then judges the order),
+ * otherwise by klu_zl_factor with pivoting on the scaled rows (which
+ * allocates new factors).
  */
 static int factor(tf_sparse *w, double omega, int allow_refactor, char *err)
 {
     klu_l_common *cm = &w->common;
 
     if (w->num != NULL && allow_refactor) {
+        sidx scale = cm->scale, ok;
+
         w->info.refactors++;
-        if (klu_zl_refactor(w->ap, w->ai, w->ax, w->sym, w->num, cm) &&
-            klu_zl_rgrowth(w->ap, w->ai, w->ax, w->sym, w->num, cm) &&
-            cm->rgrowth >= TF_SPARSE_GROWTH_KEEP * w->growth0) {
+        cm->scale = -1;
+        ok = klu_zl_refactor(w->ap, w->ai, w->ax, w->sym, w->num, cm);
+        cm->scale = scale;
+        if (ok) {
             w->fresh = 0;
             return TF_OK;
         }
@@ -582,7 +598,6 @@ static int factor(tf_sparse *w, double omega, int allow_refactor, char *err)
             return at_pole(w, omega, err);
         return klu_failed(w, "klu_zl_factor", err);
     }
-    w->growth0 = klu_zl_rgrowth(w->ap, w->ai, w->ax, w->sym, w->num, cm) ? cm->rgrowth : 0.0;
     w->info.lu_nnz = (size_t)(w->num->lnz + w->num->unz);
     w->fresh = 1;
     return TF_OK;
@@ -598,25 +613,28 @@ static int factor(tf_sparse *w, double omega, int allow_refactor, char *err)
  * linked masses (a floating part at low frequency) cancels in x_i - x_j
  * exactly, which the assembled diagonal would turn into rounding error of
  * the size of the whole motion.  When u is not NULL it also receives the
- * bound on each row's rounding (see TF_SPARSE_ACCEPT).
+ * bound on each row's rounding (see TF_SPARSE_ACCEPT).  Returns the
+ * normwise backward error of x (see TF_SPARSE_BACKWARD_KEEP), moduli taken
+ * as |re| + |im| and |A_ii| bounded by |g_i| + sum_j |A_ij|.
  */
-static void residual(tf_sparse *w, double omega, double *u)
+static double residual(tf_sparse *w, double omega, double *u)
 {
     const double w2 = omega * omega;
     const double *x = w->x;
+    double rmax = 0.0, amax = 0.0;
     size_t i;
     sidx q;
 
     for (i = 0; i < w->n; i++) {
-        double xr = x[2 * i], xi = x[2 * i + 1];
+        double xr = x[2 * i], xi = x[2 * i + 1], xabs = fabs(xr) + fabs(xi);
         double gr = w->gk[i] - w2 * w->mass[i], gi = omega * w->gc[i];
         double sr = w->f ? w->f[2 * i] : (i == w->force) ? 1.0 : 0.0;
         double si = w->f ? w->f[2 * i + 1] : 0.0;
-        double mag = fabs(sr) + fabs(si) + (fabs(gr) + fabs(gi)) * (fabs(xr) + fabs(xi));
+        double assembled = fabs(sr) + fabs(si) + (fabs(gr) + fabs(gi)) * xabs, mag = assembled;
 
         for (q = w->ap[i]; q < w->ap[i + 1]; q++) {
             size_t j = (size_t)w->ai[q];
-            double ar = w->kx[q], ai = omega * w->cx[q], dr, di;
+            double ar = w->kx[q], ai = omega * w->cx[q], aabs, dr, di;
 
             if (j == i)
                 continue;
@@ -624,7 +642,10 @@ static void residual(tf_sparse *w, double omega, double *u)
             di = xi - x[2 * j + 1];
             sr += ar * dr - ai * di;
             si += ar * di + ai * dr;
-            mag += (fabs(ar) + fabs(ai)) * (fabs(dr) + fabs(di));
+            aabs = fabs(ar) + fabs(ai);
+            assembled += aabs * (xabs + fabs(x[2 * j]) + fabs(x[2 * j + 1]));
+            if (u != NULL)
+                mag += aabs * (fabs(dr) + fabs(di));
         }
         sr -= gr * xr - gi * xi;
         si -= gr * xi + gi * xr;
@@ -632,7 +653,12 @@ static void residual(tf_sparse *w, double omega, double *u)
         w->d[2 * i + 1] = si;
         if (u != NULL)
             u[i] = (double)(w->ap[i + 1] - w->ap[i] + 2) * DBL_EPSILON * mag;
+        if (!(fabs(sr) + fabs(si) <= rmax)) /* NaN counts as the largest, for good */
+            rmax = isnan(sr + si) ? HUGE_VAL : fabs(sr) + fabs(si);
+        if (assembled > amax)
+            amax = assembled;
     }
+    return amax > 0.0 ? rmax / amax : rmax > 0.0 ? HUGE_VAL : 0.0;
 }
 
 static void outputs(const tf_sparse *w, double complex *h)
@@ -673,14 +699,16 @@ static double functional_bound(const tf_sparse *w, const double *y, double compl
  * too (see TF_SPARSE_ACCEPT).  Returns TF_OK when every output's error
  * bound is at most TF_SPARSE_ACCEPT relative (or without the certificate);
  * otherwise TF_ENUMERIC, with the output of the largest bound in *worst
- * and that bound in *bound.  TF_ELAPACK when klu_zl_solve itself fails.
+ * and that bound in *bound, or with *bound 0 and no message when the
+ * refactorised factors fail TF_SPARSE_BACKWARD_KEEP (the caller pivots
+ * afresh).  TF_ELAPACK when klu_zl_solve itself fails.
  */
 static int solve(tf_sparse *w, double omega, int how, double complex *h, size_t *worst,
                  double *bound, char *err)
 {
     klu_l_common *cm = &w->common;
     const size_t n = w->n, p = w->p;
-    double prev = HUGE_VAL, big;
+    double prev = HUGE_VAL, big, backward;
     size_t i, k, it;
 
     if (w->f != NULL) {
@@ -692,8 +720,21 @@ static int solve(tf_sparse *w, double omega, int how, double complex *h, size_t 
     if (!klu_zl_solve(w->sym, w->num, (sidx)n, 1, w->x, cm))
         return tf_status_set(err, TF_ELAPACK, "klu_zl_solve failed (status %d)", (int)cm->status);
     outputs(w, h);
+    *worst = 0;
+    *bound = 0.0;
+    /* The kept pivot order's test (TF_SPARSE_BACKWARD_KEEP), on the
+     * residual the first correction solves. */
+    backward = residual(w, omega, NULL);
+    if (w->fresh) {
+        w->backward0 = backward;
+    } else if (!(backward <= TF_SPARSE_BACKWARD_KEEP ||
+                 backward <= w->backward0 / TF_SPARSE_GROWTH_KEEP)) {
+        w->info.stale_orders++;
+        return TF_ENUMERIC; /* eval pivots afresh */
+    }
     for (it = 0; it < TF_SPARSE_REFINE_MAX && !(how & TF_SPARSE_UNREFINED); it++) {
-        residual(w, omega, NULL);
+        if (it > 0)
+            residual(w, omega, NULL);
         if (!klu_zl_solve(w->sym, w->num, (sidx)n, 1, w->d, cm))
             return tf_status_set(err, TF_ELAPACK, "klu_zl_solve failed (status %d)",
                                  (int)cm->status);
@@ -715,8 +756,6 @@ static int solve(tf_sparse *w, double omega, int how, double complex *h, size_t 
             break; /* settled, or at the noise floor (or diverging) */
         prev = big;
     }
-    *worst = 0;
-    *bound = 0.0;
     if (!(how & EVAL_CERTIFY))
         return TF_OK;
     /* The certificate: |y_k|' u for each output. */
@@ -1022,7 +1061,15 @@ int tf_sparse_resolve_uncertified(tf_sparse *w, double omega, int flags, double 
     w->x_omega = 0.0;
     if (dh != NULL && (rc = deriv_alloc(w, err)) != TF_OK)
         return rc;
-    if ((rc = solve(w, omega, how, h, &worst, &bound, err)) != TF_OK)
+    rc = solve(w, omega, how, h, &worst, &bound, err);
+    if (rc == TF_ENUMERIC && !w->fresh) {
+        /* The kept pivot order does not serve this right-hand side: ax
+         * still holds the matrix at omega, so pivot afresh. */
+        if ((rc = factor(w, omega, 0, err)) != TF_OK)
+            return rc;
+        rc = solve(w, omega, how, h, &worst, &bound, err);
+    }
+    if (rc != TF_OK)
         return rc;
     w->x_omega = omega;
     return dh != NULL ? deriv(w, omega, how, dh, err) : TF_OK;
