@@ -2,11 +2,12 @@
 # cli_drivepeaks.sh: the --peaks of drives (random branched chains of 30 to
 # 100 masses on a moving frame, driven at a mass, or under a force with
 # relative and link outputs; outputs of every kind, an acceleration and an
-# ISO weighting) against reference tables made by an earlier search
-# (tests/drivepeaks/make_ref.sh: detail around every pole and every zero,
-# the Hessenberg slopes, a grid eight times as dense): the same peaks, to
-# 1e-9 relative in frequency and magnitude.  Above all it checks the
-# shoulders' bumps that the default grid's gains do not show.
+# ISO weighting), and the --sweep of three of them, against reference
+# tables made by an earlier search (tests/drivepeaks/make_ref.sh: detail
+# around every pole and every zero, the Hessenberg slopes, a grid eight
+# times as dense): the same peaks, to 1e-9 relative in frequency and
+# magnitude.  Above all it checks the shoulders' bumps that the default
+# grid's gains do not show.
 . "$(dirname "$0")/clilib.sh"
 
 if ! command -v python3 >/dev/null 2>&1; then
@@ -22,7 +23,7 @@ if [ "${TFGEN_MEMCHECK:-0}" = 1 ]; then
 fi
 sh tests/drivepeaks/make_ref.sh "$TFGEN" "$tmp" 2>"$tmp/err"
 check "the reference runs succeed: $(head -c 300 "$tmp/err")" [ $? -eq 0 ]
-python3 tests/cmp_peaks.py "$tmp" output f_hz,mag_db $refs >"$tmp/cmp" 2>&1
+python3 tests/cmp_peaks.py "$tmp" value,output,peak f_hz,mag_db $refs >"$tmp/cmp" 2>&1
 check "the comparison runs: $(tail -c 300 "$tmp/cmp" | tr "\n" " ")" [ $? -eq 0 ]
 for ref in $refs; do
     name=$(basename "$ref")

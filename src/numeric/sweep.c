@@ -167,12 +167,11 @@ static int append_rows(const tf_peaks_set *s, double value, tf_sweep_row **row, 
     return TF_OK;
 }
 
-/* The peaks of every output at one value: appended to *row (grown).  A
- * model of TF_PEAKS_SPARSE_MIN masses or more is searched by the sparse
- * solve (no zeros), a smaller one by the Hessenberg search on the detail
- * of the quantity's poles and zeros. */
 /* The search of a drive (any input and outputs, drive.h), through the
- * weighting when o has one. */
+ * weighting when o has one: as --peaks searches it, from
+ * TF_PEAKS_SPARSE_MIN held masses by the sloped search on the held body's
+ * sparse solves (no zeros), below that on the detail of the drive's poles
+ * and zeros. */
 static int drive_peaks(const tf_model *mv, const tf_out *out, size_t p, const tf_sweep_opts *o,
                        tf_peaks_set **s, char *err)
 {
@@ -182,8 +181,11 @@ static int drive_peaks(const tf_model *mv, const tf_out *out, size_t p, const tf
     tf_wgain wg;
     int rc;
 
-    if ((rc = tf_drive_build(mv, out, p, &d, err)) == TF_OK &&
-        (rc = tf_drive_zpk(d, o->quantity, &z, err)) == TF_OK &&
+    if ((rc = tf_drive_build(mv, out, p, &d, err)) != TF_OK)
+        goto done;
+    if (d->held->n_mass >= TF_PEAKS_SPARSE_MIN)
+        rc = tf_driveresp_peaks(d, o->quantity, o->weighting, &o->grid, NULL, s, err);
+    else if ((rc = tf_drive_zpk(d, o->quantity, &z, err)) == TF_OK &&
         (rc = tf_driveresp_alloc(d, o->quantity, &r, err)) == TF_OK) {
         wg.fn = tf_driveresp_gain;
         wg.ctx = r;
@@ -192,12 +194,17 @@ static int drive_peaks(const tf_model *mv, const tf_out *out, size_t p, const tf
                  ? tf_peaks_search_fn(tf_wgain_fn, &wg, p, z, &o->grid, NULL, s, err)
                  : tf_peaks_search_fn(tf_driveresp_gain, r, p, z, &o->grid, NULL, s, err);
     }
+done:
     tf_driveresp_free(r);
     tf_zpk_free(z);
     tf_drive_free(d);
     return rc;
 }
 
+/* The peaks of every output at one value: appended to *row (grown).  A
+ * model of TF_PEAKS_SPARSE_MIN masses or more is searched by the sparse
+ * solve (no zeros), a smaller one by the Hessenberg search on the detail
+ * of the quantity's poles and zeros. */
 static int value_peaks(const tf_model *m, const tf_out *outs, size_t p, const tf_sweep_opts *o,
                        size_t vi, tf_sweep_row **row, size_t *nrow, size_t *cap, tf_sweep_skips *sk,
                        char *err)
