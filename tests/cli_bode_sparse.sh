@@ -60,11 +60,8 @@ check "50 masses: the phase anchored by the factored form's roots" \
 python3 bench/branched.py 500 1 >"$tmp/b500.model"
 "$TFGEN" --model "$tmp/b500.model" --bode --format tsv -o "$tmp/b500.tsv" 2>"$tmp/e500"
 status=$?
-if [ "$status" -eq 0 ] && grep -q "'m499' is below 1e-308 m/N (-6150 dB), beyond the digits of a double, at [0-9]* of 500 frequencies from 82.3819 Hz: those cells are empty" "$tmp/e500"; then
-    ok "500 masses: the default Bode is written, m499 empty where below 1e-308, with a note"
-else
-    notok "500 masses: the default Bode is written, m499 empty where below 1e-308, with a note"
-fi
+[ "$status" -eq 0 ] && grep -q "'m499' is below 1e-308 m/N (-6150 dB), beyond the digits of a double, at [0-9]* of 500 frequencies from 82.3819 Hz: those cells are empty" "$tmp/e500"
+checked "500 masses: the default Bode is written, m499 empty where below 1e-308, with a note"
 out=$(awk -F'\t' 'NR == 1 { for (c = 2; c <= NF; c++) col[$c] = c; next }
     { g = $col["m499_mag_db"]; p = $col["m499_phase_deg"]
       if ((g == "") != (p == "")) print "half-empty", $1
@@ -77,12 +74,9 @@ for f in 90 96; do
     "$TFGEN" --model "$tmp/b500.model" --bode --fmin $f --fmax $f --points 1 --format tsv \
         >"$tmp/s$f.tsv" 2>"$tmp/s$f.err"
     status=$?
-    if [ "$status" -eq 0 ] && [ "$(tail -1 "$tmp/s$f.tsv" | cut -f6,7)" = "	" ] &&
-        grep -q "'m499' is below 1e-308" "$tmp/s$f.err"; then
-        ok "500 masses at $f Hz: m499 below 1e-308 is an empty cell, not a subnormal's gain"
-    else
-        notok "500 masses at $f Hz: m499 below 1e-308 is an empty cell, not a subnormal's gain"
-    fi
+    [ "$status" -eq 0 ] && [ "$(tail -1 "$tmp/s$f.tsv" | cut -f6,7)" = "	" ] &&
+        grep -q "'m499' is below 1e-308" "$tmp/s$f.err"
+    checked "500 masses at $f Hz: m499 below 1e-308 is an empty cell, not a subnormal's gain"
 done
 "$TFGEN" --model "$tmp/b500.model" --bode --fmin 80 --fmax 80 --points 1 --format tsv >"$tmp/s80.tsv" 2>/dev/null
 printf 'freq_hz\tm499_mag_db\tm499_phase_deg\n' >"$tmp/s80c.tsv"
@@ -102,22 +96,16 @@ else
           if (m == "") { if ($1 < 81.5) print "empty below 81.5 Hz", $1; e++ }
           else if (m + 0 < 2.2250738585072014e-308) print "below DBL_MIN printed", $1, m }
         END { if (e < 10) print "only", e, "empty" }' "$tmp/t500.tsv")
-    if [ "$status" -eq 0 ] && [ -z "$out" ] &&
-        grep -q "transmissibility_m499: below 1e-308 (-6150 dB), beyond the digits of a double, at [0-9]* of 500 frequencies from 82.3819 Hz: those cells are empty" "$tmp/t500.err"; then
-        ok "500 masses: the transmissibility table is written, m499 empty where below 1e-308 $out"
-    else
-        notok "500 masses: the transmissibility table is written, m499 empty where below 1e-308 $out"
-    fi
+    [ "$status" -eq 0 ] && [ -z "$out" ] &&
+        grep -q "transmissibility_m499: below 1e-308 (-6150 dB), beyond the digits of a double, at [0-9]* of 500 frequencies from 82.3819 Hz: those cells are empty" "$tmp/t500.err"
+    checked "500 masses: the transmissibility table is written, m499 empty where below 1e-308 $out"
     # A peak search over that range leaves out the frequencies without a value
     # and says so, instead of failing the report.
     "$TFGEN" --model "$tmp/b500.model" --response-peaks transmissibility --format text \
         >"$tmp/rp500.txt" 2>&1
     status=$?
-    if [ "$status" -eq 0 ] && grep -q "transmissibility_m499: [0-9]* search frequencies from .* Hz without a value (below 1e-308" "$tmp/rp500.txt" &&
-        [ "$(grep -c "transmissibility.*m499" "$tmp/rp500.txt")" -gt 10 ]; then
-        ok "500 masses: --response-peaks transmissibility runs, the frequencies below 1e-308 left out with a note"
-    else
-        notok "500 masses: --response-peaks transmissibility runs, the frequencies below 1e-308 left out with a note"
-    fi
+    [ "$status" -eq 0 ] && grep -q "transmissibility_m499: [0-9]* search frequencies from .* Hz without a value (below 1e-308" "$tmp/rp500.txt" &&
+        [ "$(grep -c "transmissibility.*m499" "$tmp/rp500.txt")" -gt 10 ]
+    checked "500 masses: --response-peaks transmissibility runs, the frequencies below 1e-308 left out with a note"
 fi
 exit 0

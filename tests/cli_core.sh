@@ -98,11 +98,8 @@ done
 
 # --- the Bode report -----------------------------------------------------------
 "$TFGEN" --output head --bode >"$tmp/head.txt" 2>"$tmp/e"
-if [ $? -eq 0 ] && [ ! -s "$tmp/e" ]; then
-    ok "main job exits 0 and is quiet"
-else
-    notok "main job exits 0 and is quiet"
-fi
+[ $? -eq 0 ] && [ ! -s "$tmp/e" ]
+checked "main job exits 0 and is quiet"
 rows=$(grep -vc '^#' "$tmp/head.txt")
 check "main job prints 500 rows" [ "$rows" -eq 500 ]
 check "text header names the columns" grep -Eq '^# +freq_hz +head_mag_db +head_phase_deg$' "$tmp/head.txt"
@@ -130,17 +127,11 @@ check "standard output to a file streams the same table" cmp -s "$tmp/long.tsv" 
 check "the long table has every row" [ "$(wc -l <"$tmp/long.tsv")" -eq 60002 ]
 printf 'kept\n' >"$tmp/append.txt"
 "$TFGEN" --format tsv --points 60001 --output nosuch >>"$tmp/append.txt" 2>/dev/null
-if [ $? -eq 2 ] && [ "$(cat "$tmp/append.txt")" = kept ]; then
-    ok "a failed run leaves the file stdout appends to as it was"
-else
-    notok "a failed run leaves the file stdout appends to as it was"
-fi
+[ $? -eq 2 ] && [ "$(cat "$tmp/append.txt")" = kept ]
+checked "a failed run leaves the file stdout appends to as it was"
 "$TFGEN" --format tsv --points 3 >>"$tmp/append.txt"
-if [ "$(wc -l <"$tmp/append.txt")" -eq 5 ] && [ "$(head -n 1 "$tmp/append.txt")" = kept ]; then
-    ok "a run appending to a file adds its table after the old text"
-else
-    notok "a run appending to a file adds its table after the old text"
-fi
+[ "$(wc -l <"$tmp/append.txt")" -eq 5 ] && [ "$(head -n 1 "$tmp/append.txt")" = kept ]
+checked "a run appending to a file adds its table after the old text"
 "$TFGEN" --format csv --points 3 --rad --output lumbar >"$tmp/x.csv"
 check "csv with --rad" [ "$(head -n 1 "$tmp/x.csv")" = "freq_rad_s,lumbar_mag_db,lumbar_phase_deg" ]
 check "csv rad column" grep -q '^628.31853071795' "$tmp/x.csv"
@@ -157,11 +148,8 @@ paste "$tmp/acc.tsv" "$tmp/disp.tsv" | awk -F'\t' 'NR > 1 { w = 2 * 3.1415926535
     d = $2 - $5 - 40 * log(w) / log(10); if (d < 0) d = -d; if (d > 1e-9) bad = 1 } END { exit bad }'
 check "--quantity acc is -w^2 times disp" [ $? -eq 0 ]
 "$TFGEN" --points 5 -o "$tmp/o.txt" >"$tmp/stdout"
-if [ -s "$tmp/o.txt" ] && [ ! -s "$tmp/stdout" ]; then
-    ok "-o writes the file, not stdout"
-else
-    notok "-o writes the file, not stdout"
-fi
+[ -s "$tmp/o.txt" ] && [ ! -s "$tmp/stdout" ]
+checked "-o writes the file, not stdout"
 check "-o leaves no temporary" [ -z "$(ls "$tmp" | grep tmp)" ]
 "$TFGEN" --model data/seated12.model --points 5 --format tsv >"$tmp/file.tsv"
 "$TFGEN" --points 5 --format tsv >"$tmp/builtin.tsv"

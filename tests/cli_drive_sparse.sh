@@ -72,21 +72,15 @@ for c in ground20 ground50 ground100 ground200 mass20 mass50 mass100; do
         done <"$tmp/got"
     done
 done
-if [ "$bad" -eq 0 ] && [ "$runs" -eq 42 ]; then
-    ok "branched chains of 20-200 masses, moving frame and driven mass, 1e-9 Hz to 1e9 Hz: every gain within 1e-9 and phase within 1e-6 degrees of 50 digits ($runs runs)"
-else
-    notok "branched chains of 20-200 masses, moving frame and driven mass, 1e-9 Hz to 1e9 Hz: every gain within 1e-9 and phase within 1e-6 degrees of 50 digits ($runs runs)"
-fi
+[ "$bad" -eq 0 ] && [ "$runs" -eq 42 ]
+checked "branched chains of 20-200 masses, moving frame and driven mass, 1e-9 Hz to 1e9 Hz: every gain within 1e-9 and phase within 1e-6 degrees of 50 digits ($runs runs)"
 set -- $refused
 "$TFGEN" --model "$tmp/$1.model" --bode --fmin "$3" --fmax "$3" --points 1 --output "$2" \
     >"$tmp/r.txt" 2>"$tmp/e"
 status=$?
-if [ "$status" -eq 2 ] &&
-    [ ! -s "$tmp/r.txt" ] && [ "$(wc -l <"$tmp/e")" -eq 1 ] && grep -q "cannot guarantee output '$2'" "$tmp/e"; then
-    ok "$1 $2 at $3 Hz: refused with one line, nothing printed"
-else
-    notok "$1 $2 at $3 Hz: refused with one line, nothing printed"
-fi
+[ "$status" -eq 2 ] &&
+    [ ! -s "$tmp/r.txt" ] && [ "$(wc -l <"$tmp/e")" -eq 1 ] && grep -q "cannot guarantee output '$2'" "$tmp/e"
+checked "$1 $2 at $3 Hz: refused with one line, nothing printed"
 
 # The old -799 dB case: the far mass of the 200-mass chain at 100 Hz.
 "$TFGEN" --model "$tmp/ground200.model" --bode --fmin 100 --fmax 100 --points 1 --output m199 \

@@ -63,10 +63,7 @@ refused "a non-ASCII mass name says names are ASCII" \
 # --- --set names the valid links ------------------------------------------
 "$TFGEN" --model "$tmp/plain.model" --set link.Q.k=1 >"$tmp/stdout" 2>"$tmp/stderr"
 status=$?
-if [ "$status" -eq 2 ] && grep -qF "unknown link 'Q' (links: L, cushion)" "$tmp/stderr"; then
-    ok "an unknown --set link lists the links"
-else
-    notok "an unknown --set link lists the links"
-fi
+[ "$status" -eq 2 ] && grep -qF "unknown link 'Q' (links: L, cushion)" "$tmp/stderr"
+checked "an unknown --set link lists the links"
 
 echo "# $n tests"

@@ -82,11 +82,8 @@ else
     notok "no peak in range note"
 fi
 # --fmin/--fmax bound the search: the seat's 5.44 Hz peak is outside 6-100 Hz.
-if [ "$("$TFGEN" --peaks --output seat --fmin 6 --fmax 100 --format tsv | wc -l)" -eq 1 ]; then
-    ok "--fmin/--fmax bound the peak search"
-else
-    notok "--fmin/--fmax bound the peak search"
-fi
+[ "$("$TFGEN" --peaks --output seat --fmin 6 --fmax 100 --format tsv | wc -l)" -eq 1 ]
+checked "--fmin/--fmax bound the peak search"
 "$TFGEN" --peaks --points 1 >/dev/null 2>"$tmp/err"
 if [ $? -eq 2 ] && grep -q "at least 2" "$tmp/err"; then
     ok "--peaks --points 1 is refused"
@@ -96,11 +93,8 @@ fi
 
 # --- --paper-peaks ------------------------------------------------------------
 "$TFGEN" --paper-peaks --format tsv >"$tmp/pp.tsv" 2>"$tmp/err"
-if [ $? -eq 0 ] && head -n 1 "$tmp/pp.tsv" | grep -qx "$(printf 'output\tsource\tf_hz\tmag_db\tw_rad_s\tmax_dev_db\tmax_dev_f_hz\tden_rhp_roots\tden_max_re')"; then
-    ok "--paper-peaks columns"
-else
-    notok "--paper-peaks columns"
-fi
+[ $? -eq 0 ] && head -n 1 "$tmp/pp.tsv" | grep -qx "$(printf 'output\tsource\tf_hz\tmag_db\tw_rad_s\tmax_dev_db\tmax_dev_f_hz\tden_rhp_roots\tden_max_re')"
+checked "--paper-peaks columns"
 # The printed seat form's peaks: 50-digit values (see tests/test_printed.c).
 if awk -F'\t' '
     $1 == "seat" && $2 == "printed" { n++; f[n] = $3; db[n] = $4; rhp = $8; re = $9 }

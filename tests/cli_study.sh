@@ -87,11 +87,8 @@ check "--response on one frequency: a table without a peak search" sh -c "[ \$(w
 s1=$?
 "$TFGEN" --model data/seated12-table1.model --check-paper >"$tmp/cp2" 2>"$tmp/cp2.err"
 s2=$?
-if [ "$s1" -eq 1 ] && [ "$s2" -eq 1 ]; then
-    ok "--set mass.seat=12 --check-paper exits 1 as the Table 1 model"
-else
-    notok "--set mass.seat=12 --check-paper exits 1 as the Table 1 model"
-fi
+[ "$s1" -eq 1 ] && [ "$s2" -eq 1 ]
+checked "--set mass.seat=12 --check-paper exits 1 as the Table 1 model"
 grep -v '^# model ' "$tmp/cp1" >"$tmp/cp1.body"
 grep -v '^# model ' "$tmp/cp2" >"$tmp/cp2.body"
 check "--set mass.seat=12 --check-paper: same report" cmp -s "$tmp/cp1.body" "$tmp/cp2.body"
