@@ -144,4 +144,45 @@ check "2000 masses, a force on c0: mass, rel and link within 1e-9 of the 60-digi
 "$TFGEN" --model "$tmp/c2000.model" --poles >/dev/null 2>"$tmp/e"
 check "2000 masses: --poles keeps the dense limit's message" \
     grep -q "is limited to 1000 masses" "$tmp/e"
+# A 30-mass chain on a moving frame from 1e8 to 1e12 Hz: its far end and
+# the far link's stretch fall below 1e-308 (-6153 dB), where a double
+# keeps too few bits; those cells are empty, with a note naming the output,
+# and the rest of the table is written.  Every cell against the 50-digit
+# solve of tests/mp_drive.py: empty exactly where its modulus is below
+# DBL_MIN (20 log10 DBL_MIN = -6153.0531 dB), and every printed value
+# within 1e-9 of it.
+if python3 -c 'import mpmath' 2>/dev/null; then
+    awk 'BEGIN { print "units si"
+        for (i = 0; i < 30; i++) printf "mass c%d %.4g\n", i, 1 + 0.37 * (i % 5)
+        print "link g0 c0 ground 12000 8.5"
+        for (i = 1; i < 30; i++) printf "link l%d c%d c%d %d %.3g\n", i, i - 1, i, 9000 + 731 * (i % 7), 4 + 0.9 * (i % 3)
+        print "motion ground"; print "output c0 c29 rel:c29:c28 reaction" }' >"$tmp/c30.model"
+    "$TFGEN" --model "$tmp/c30.model" --bode --fmin 1e8 --fmax 1e12 --points 9 --format tsv \
+        >"$tmp/c30.tsv" 2>"$tmp/c30.err"
+    status=$?
+    [ "$status" -eq 0 ] &&
+        grep -q "'c29' is below 1e-308 m per m/s^2 (-6150 dB), beyond the digits of a double, at 6 of 9 frequencies from 3.16228e+09 Hz: those cells are empty" "$tmp/c30.err" &&
+        grep -q "'rel_c29_c28' is below 1e-308 .* at 5 of 9 frequencies from 1e+10 Hz" "$tmp/c30.err"
+    checked "a drive's Bode leaves the cells below 1e-308 empty, with a note naming the output"
+    python3 "$here/mp_drive.py" "$tmp/c30.model" - - disp \
+        $(awk -F'\t' 'NR > 1 { print $1 }' "$tmp/c30.tsv") >"$tmp/c30.mp"
+    out=$(awk -F'\t' 'NR == FNR { v[$1 " " $2] = $0; next }
+        FNR == 1 { for (c = 2; c <= NF; c += 2) { o = $c; sub(/_mag_db$/, "", o); gsub(/_/, ":", o); name[c] = o }; next }
+        { for (c = 2; c <= NF; c += 2) {
+            split(v[name[c] " " $1], w, " ")
+            if (w[1] == "") { print "no oracle", name[c], $1; continue }
+            tiny = w[3] < -6153.0531; cells++
+            if (($c == "") != tiny) { print "empty", ($c == ""), "but oracle", w[3], name[c], $1; continue }
+            if ($c == "") continue
+            d = $c - w[3]; if (d < 0) d = -d
+            e = $(c + 1) - w[4]; e -= 360 * int(e / 360); if (e > 180) e -= 360; if (e < -180) e += 360
+            if (e < 0) e = -e
+            if (d > 8.7e-9 || e > 1e-6) print name[c], $1, $c, $(c + 1), "want", w[3], w[4] } }
+        END { if (cells != 36) print "only", cells + 0, "of 36 cells" }' \
+        FS=' ' "$tmp/c30.mp" FS='\t' "$tmp/c30.tsv")
+    check "that drive's Bode: empty exactly below DBL_MIN, every value within 1e-9 of 50 digits $out" \
+        [ -z "$out" ]
+else
+    ok "a drive's cells below 1e-308 # skip python3-mpmath not installed"
+fi
 exit 0

@@ -103,9 +103,10 @@ int tf_bode_factored(const tf_bode *b);
 int tf_bode_blockwise(const tf_bode *b);
 
 /*
- * On the sparse path (TF_BODE_SPARSE; elsewhere a no-op), lets tf_bode_eval
- * leave an output's cell empty (gain and phase NaN) where its response is
- * below 1e-308 (DBL_MIN: the far end of a long chain at high frequency,
+ * On the sparse paths (TF_BODE_SPARSE, and TF_BODE_DRIVE: the held
+ * body's sparse solve; elsewhere a no-op), lets tf_bode_eval leave an
+ * output's cell empty (gain and phase NaN) where its response is below
+ * 1e-308 (DBL_MIN: the far end of a long chain at high frequency,
  * where a double keeps fewer significant bits the smaller it is) instead
  * of failing the grid; the other outputs' values are certified as ever,
  * and a phase is unwrapped across the empty cells.  TF_ENOMEM.

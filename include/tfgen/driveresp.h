@@ -37,6 +37,12 @@ void tf_driveresp_free(tf_driveresp *w);
  */
 int tf_driveresp_eval(tf_driveresp *w, double omega, double complex *h, char *err);
 
+/* With on, an output below DBL_MIN (1e-308, about -6150 dB: the far end of
+ * a long chain at high frequency) comes out of tf_driveresp_eval as NaN
+ * and the others are answered, instead of TF_ENUMERIC for the whole
+ * frequency; the default is off.  As tf_sparse_mark_tiny. */
+void tf_driveresp_mark_tiny(tf_driveresp *w, int on);
+
 /*
  * As tf_driveresp_eval, and also dlog[k] = d ln y_k / d ln w (complex; its
  * real part is the slope of the gain in ln|y| per ln w) from the same

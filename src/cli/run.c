@@ -213,15 +213,18 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
     for (k = 0; k < p; k++) {
         double wt;
         size_t nt = tf_bode_tiny(bd, k, &wt);
-        char line[TF_ERRLEN];
+        char line[TF_ERRLEN], unit[64];
 
         if (nt == 0)
             continue;
+        if (j->drive != NULL)
+            cli_drive_unit(j, k, o->quantity, unit, sizeof unit);
+        else
+            snprintf(unit, sizeof unit, "%s", tf_quantity_per_force(o->quantity));
         snprintf(line, sizeof line,
                  "'%s' is below 1e-308 %s (-6150 dB), beyond the digits of a double, at %zu of "
                  "%zu frequencies from %.6g Hz: those cells are empty",
-                 cli_out_name(j, k), tf_quantity_per_force(o->quantity), nt, nf,
-                 wt / (2.0 * M_PI));
+                 cli_out_name(j, k), unit, nt, nf, wt / (2.0 * M_PI));
         tf_table_note(t, "%s", line);
         fprintf(stderr, "tfgen: note: %s\n", line);
     }

@@ -184,7 +184,7 @@ int tf_bode_allow_tiny(tf_bode *b, char *err)
 {
     size_t k;
 
-    if (b->path != TF_BODE_SPARSE || b->tiny != NULL)
+    if ((b->path != TF_BODE_SPARSE && b->path != TF_BODE_DRIVE) || b->tiny != NULL)
         return TF_OK;
     b->tiny = calloc(b->p ? b->p : 1, sizeof *b->tiny);
     b->tiny_w = malloc((b->p ? b->p : 1) * sizeof *b->tiny_w);
@@ -197,7 +197,10 @@ int tf_bode_allow_tiny(tf_bode *b, char *err)
     }
     for (k = 0; k < b->p; k++)
         b->tiny_w[k] = HUGE_VAL;
-    tf_sparse_mark_tiny(b->sparse, 1);
+    if (b->path == TF_BODE_SPARSE)
+        tf_sparse_mark_tiny(b->sparse, 1);
+    else
+        tf_driveresp_mark_tiny(b->drive, 1);
     return TF_OK;
 }
 

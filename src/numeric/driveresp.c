@@ -52,6 +52,7 @@ struct tf_driveresp {
     double complex *dl;      /* np: their logarithmic derivatives d ln / dw, then (p of
                                 them) d ln h_k / d ln w of the outputs */
     double *bound;           /* p: their error bounds, relative */
+    int mark_tiny;           /* an output below DBL_MIN comes out NaN (tf_driveresp_mark_tiny) */
     /* The held body: the drive's for a motion; for a force, the body held
      * at the force's mass, whose motion z_f = 1 / D_f then scales every
      * output (D_f the driving point's dynamic stiffness: see driveresp.h). */
@@ -563,8 +564,13 @@ static int certified(tf_driveresp *w, double omega, int deriv, char *err)
     apply_factors(w, omega, deriv);
     for (k = 0; k < w->d->p; k++) {
         /* Below a double's normal range a value has fewer significant
-         * bits the smaller it is (sparse.c): refused, never printed. */
+         * bits the smaller it is (sparse.c): refused, never printed, or
+         * NaN when marked. */
         if (!w->d->unit[k] && cabs(w->h[k]) < DBL_MIN) {
+            if (w->mark_tiny) {
+                w->h[k] = NAN;
+                continue;
+            }
             tf_model_out_name(w->d->model, &w->d->out[k], name, sizeof name);
             return tf_status_set(err, TF_ENUMERIC,
                                  "frequency %.17g rad/s (%.17g Hz): output '%s' is below 1e-308 "
@@ -576,6 +582,11 @@ static int certified(tf_driveresp *w, double omega, int deriv, char *err)
     w->r_omega = omega;
     w->d_omega = deriv ? omega : 0.0;
     return TF_OK;
+}
+
+void tf_driveresp_mark_tiny(tf_driveresp *w, int on)
+{
+    w->mark_tiny = on != 0;
 }
 
 int tf_driveresp_eval(tf_driveresp *w, double omega, double complex *h, char *err)
