@@ -182,6 +182,36 @@ if python3 -c 'import mpmath' 2>/dev/null; then
         FS=' ' "$tmp/c30.mp" FS='\t' "$tmp/c30.tsv")
     check "that drive's Bode: empty exactly below DBL_MIN, every value within 1e-9 of 50 digits $out" \
         [ -z "$out" ]
+    # Its transmissibility to c29 from 1e9 to 1e11 Hz (the acceleration
+    # per input acceleration), as a table and as a peak search.
+    "$TFGEN" --model "$tmp/c30.model" --output c0,c29 --response transmissibility --fmin 1e9 \
+        --fmax 1e11 --points 9 --format tsv >"$tmp/t30.tsv" 2>"$tmp/t30.err"
+    status=$?
+    [ "$status" -eq 0 ] &&
+        grep -q "transmissibility_c29: below 1e-308 (-6150 dB), beyond the digits of a double, at 5 of 9 frequencies from 1e+10 Hz: those cells are empty" "$tmp/t30.err"
+    checked "a motion input's transmissibility table leaves the cells below 1e-308 empty, with a note"
+    python3 "$here/mp_drive.py" "$tmp/c30.model" - c29 acc \
+        $(awk -F'\t' 'NR > 1 { print $1 }' "$tmp/t30.tsv") >"$tmp/t30.mp"
+    out=$(awk -F'\t' 'NR == FNR { v[$2] = $3 " " $4; next }
+        FNR == 1 { for (c = 2; c <= NF; c++) col[$c] = c; next }
+        { split(v[$1], w, " "); g = $col["transmissibility_c29_mag"]; cells++
+          tiny = w[1] < -6153.0531
+          if ((g == "") != tiny) { print "empty", (g == ""), "but oracle", w[1], "dB at", $1; next }
+          if (g == "") next
+          d = 20 * log(g) / log(10) - w[1]; if (d < 0) d = -d
+          e = $col["transmissibility_c29_phase_deg"] - w[2]; e -= 360 * int(e / 360)
+          if (e > 180) e -= 360; if (e < -180) e += 360; if (e < 0) e = -e
+          if (d > 8.7e-9 || e > 1e-6) print $1, g, "want", w[1], "dB", w[2] }
+        END { if (cells != 9) print "only", cells + 0, "of 9 rows" }' \
+        FS=' ' "$tmp/t30.mp" FS='\t' "$tmp/t30.tsv")
+    check "that transmissibility: empty exactly below DBL_MIN, every value within 1e-9 of 50 digits $out" \
+        [ -z "$out" ]
+    "$TFGEN" --model "$tmp/c30.model" --output c0,c29 --response-peaks transmissibility \
+        --fmin 1e9 --fmax 1e11 --points 9 >"$tmp/p30.txt" 2>"$tmp/p30.err"
+    status=$?
+    [ "$status" -eq 0 ] &&
+        grep -q "transmissibility_c29: 5 search frequencies from 1e+10 to 1e+11 Hz without a value (below 1e-308" "$tmp/p30.txt"
+    checked "its --response-peaks leaves the frequencies below 1e-308 out, with a note"
 else
     ok "a drive's cells below 1e-308 # skip python3-mpmath not installed"
 fi

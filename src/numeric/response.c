@@ -227,7 +227,10 @@ static int motion_alloc(const tf_model *m, const size_t *target, size_t nt, tf_r
     r->mdl = malloc((nt + 1) * sizeof *r->mdl);
     r->gv = malloc((nt > 1 ? nt : 1) * sizeof *r->gv);
     r->gdv = malloc((nt > 1 ? nt : 1) * sizeof *r->gdv);
-    if (r->mv == NULL || r->mdl == NULL || r->gv == NULL || r->gdv == NULL)
+    r->tname = calloc(nt ? nt : 1, sizeof *r->tname);
+    for (k = 0; r->tname != NULL && k < nt; k++)
+        snprintf(r->tname[k], sizeof r->tname[k], "%s", m->mass[target[k]].name);
+    if (r->mv == NULL || r->mdl == NULL || r->gv == NULL || r->gdv == NULL || r->tname == NULL)
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
     else if ((rc = tf_drive_build(m, out, nt + 1, &r->drv, err)) == TF_OK &&
              (rc = tf_driveresp_alloc(r->drv, TF_ACC, &r->dr, err)) == TF_OK &&
@@ -236,6 +239,10 @@ static int motion_alloc(const tf_model *m, const size_t *target, size_t nt, tf_r
         memcpy(r->dz, z->pole, z->n * sizeof *r->dz);
         r->n_dz = z->n;
     }
+    /* Values below 1e-308 come back NaN, for a table's empty cells and
+     * for the outputs a kind does not read (motion_compute). */
+    if (r->dr != NULL)
+        tf_driveresp_mark_tiny(r->dr, 1);
     for (k = 0; r->drv != NULL && k < r->drv->held->n_mass; k++)
         r->total += r->drv->held->mass[k].m;
     tf_zpk_free(z);
@@ -484,9 +491,13 @@ static void apparent(const tf_response *r, double omega, tf_response_kind kind,
 }
 
 /* compute() for a motion input: the drive's values, dR/dw = R (d ln R /
- * d ln w) / w. */
+ * d ln w) / w.  A value below 1e-308 (the drive marks it NaN, see
+ * tf_driveresp_mark_tiny) is refused where it would be certified
+ * (certified: CERT_ONE, CERT_ALL), as certify() does for a force, and
+ * otherwise left NaN: a table's empty cell, a search frequency without a
+ * gain (grid_table). */
 static int motion_compute(tf_response *r, double omega, tf_response_kind kind, double complex *v,
-                          double complex *dv, char *err)
+                          double complex *dv, int certified, char *err)
 {
     size_t k, n = tf_response_count(r, kind), at = kind == TF_RESP_TRANSMISSIBILITY ? 1 : 0;
     int rc;
@@ -503,6 +514,13 @@ static int motion_compute(tf_response *r, double omega, tf_response_kind kind, d
     for (k = 0; k < n; k++) {
         double complex f = kind == TF_RESP_IMPEDANCE ? CMPLX(0.0, omega) : 1.0;
 
+        if (isnan(creal(r->mv[at + k])) && certified)
+            return tf_status_set(err, TF_ENUMERIC,
+                                 "the %s%s%s%s at %.17g Hz is below 1e-308 (-6150 dB), beyond "
+                                 "the digits of a double: no value is printed",
+                                 kind_names[kind], kind == TF_RESP_TRANSMISSIBILITY ? " to '" : "",
+                                 kind == TF_RESP_TRANSMISSIBILITY ? r->tname[k] : "",
+                                 kind == TF_RESP_TRANSMISSIBILITY ? "'" : "", omega / (2.0 * M_PI));
         v[k] = f * r->mv[at + k];
         if (dv)
             dv[k] = v[k] * (r->mdl[at + k] + (kind == TF_RESP_IMPEDANCE ? 1.0 : 0.0)) / omega;
@@ -613,7 +631,7 @@ static int compute_pass(tf_response *r, double omega, tf_response_kind kind, dou
     if (!(omega > 0.0) || !isfinite(omega))
         return tf_status_set(err, TF_EINPUT, "frequency %g rad/s: frequencies must be > 0", omega);
     if (r->drv != NULL)
-        return motion_compute(r, omega, kind, v, dv, err);
+        return motion_compute(r, omega, kind, v, dv, mode == CERT_ONE || mode == CERT_ALL, err);
     if (kind == TF_RESP_BODY_APPARENT_MASS && p == 1)
         return tf_status_set(err, TF_EINPUT,
                              "the force mass '%s' has no link to another mass: the body's "
@@ -1000,7 +1018,7 @@ static int grid_table(tf_response *r, const tf_response_set *s, const double *wd
                 /* The sparse solve's grid: a value below a double's normal
                  * range (a far mass at high frequency) is no gain, and the
                  * search leaves that frequency out (cached_gain_fn). */
-                if (r->sp != NULL && !(cabs(tmp[kk]) >= DBL_MIN)) {
+                if ((r->sp != NULL || r->dr != NULL) && !(cabs(tmp[kk]) >= DBL_MIN)) {
                     db[(c + kk) * nwd + i] = NAN;
                     if (gs != NULL)
                         gs[(c + kk) * nwd + i] = NAN;
@@ -1079,8 +1097,8 @@ static int all_peaks(tf_response *r, tf_response_set *s, int tolerant, char *err
             rc = gs != NULL ? tf_peaks_find_sloped_noted(cached_gain_fn, &cg, vc[c].k, wd, nwd,
                                                          gs + c * nwd, &s->peak[c], &s->npeak[c],
                                                          &skip, err)
-                            : tf_peaks_find(cached_gain_fn, &cg, vc[c].k, wd, nwd, &s->peak[c],
-                                            &s->npeak[c], err);
+                            : tf_peaks_find_noted(cached_gain_fn, &cg, vc[c].k, wd, nwd,
+                                                  &s->peak[c], &s->npeak[c], &skip, err);
             if (rc == TF_ENUMERIC && !refined) {
                 /* Once: the refined grid for every column, then column c
                  * again (c - 1 wraps at 0; the loop's c++ undoes it). */
