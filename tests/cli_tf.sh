@@ -90,6 +90,56 @@ cond "--tf warns when the coefficient form is ill-conditioned (text and stderr)"
     'grep -q "^# m39: warning: self-check error .* ill-conditioned for this model; use --zpk" "$tmp/out" &&
     grep -q "^tfgen: warning: the coefficient form is ill-conditioned" "$tmp/err"'
 
+# The coefficient form's limit, 120 states (TF_COEFF_MAX_STATES): a chain
+# of 60 masses is expanded (with the warning), one of 61 is refused before
+# its zeros are computed, as a motion input of the same body is.
+chain() {
+    echo "units si"
+    i=0
+    while [ $i -lt "$1" ]; do echo "mass m$i 1.$i"; i=$((i + 1)); done
+    echo "link g m0 ground 1000 0.5"
+    i=1
+    while [ $i -lt "$1" ]; do echo "link l$i m$((i - 1)) m$i 1000 0.5"; i=$((i + 1)); done
+    echo "force m0"
+}
+chain 60 >"$tmp/c60.model"
+chain 61 >"$tmp/c61.model"
+"$TFGEN" --model "$tmp/c60.model" --tf --output m0 --format tsv >"$tmp/out" 2>"$tmp/err"
+status=$?
+cond "--tf of 60 masses (120 states, the limit): exit 0, 121 denominator coefficients" \
+    '[ "$status" -eq 0 ] && [ "$(awk -F "\t" "\$2 == \"den\"" "$tmp/out" | wc -l)" -eq 121 ]'
+limit="--tf: model '$tmp/c61.model' has 61 masses, 122 states: the coefficient form is limited to 120 states (degree 120)"
+"$TFGEN" --model "$tmp/c61.model" --tf >"$tmp/out" 2>"$tmp/err"
+status=$?
+cond "--tf of 61 masses: one line naming the size and the limit, exit 2, no output" \
+    '[ "$status" -eq 2 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && [ ! -s "$tmp/out" ] &&
+    grep -qF "tfgen: $limit, beyond which a double does not hold its coefficients meaningfully" "$tmp/err"'
+sed 's/^force m0$/motion ground/' "$tmp/c61.model" >"$tmp/c61m.model"
+"$TFGEN" --model "$tmp/c61m.model" --tf --format tsv >"$tmp/out" 2>"$tmp/err"
+status=$?
+cond "--tf of 61 masses on a moving frame: refused alike, exit 2" \
+    '[ "$status" -eq 2 ] && [ ! -s "$tmp/out" ] && grep -qF "has 61 masses, 122 states: the coefficient form is limited to 120 states" "$tmp/err"'
+# Within the limit, a coefficient beyond a double is refused, never written
+# as inf: 30 masses of 1 to 9 g on 10^12 N/m springs, whose denominator's
+# low coefficients pass 1e308 (the text form used to crash on them).
+{
+    echo "units si"
+    i=0
+    while [ $i -lt 30 ]; do echo "mass m$i 0.00$((i % 9 + 1))"; i=$((i + 1)); done
+    echo "link g m0 ground 1e12 50"
+    i=1
+    while [ $i -lt 30 ]; do echo "link l$i m$((i - 1)) m$i 1e12 50"; i=$((i + 1)); done
+    echo "force m0"
+    echo "output m29"
+} >"$tmp/stiff.model"
+for fmt in text tsv; do
+    "$TFGEN" --model "$tmp/stiff.model" --tf --format $fmt >"$tmp/out" 2>"$tmp/err"
+    status=$?
+    cond "--tf --format $fmt: a coefficient beyond 1.8e308 is refused (exit 2, no output)" \
+        '[ "$status" -eq 2 ] && [ ! -s "$tmp/out" ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] &&
+        grep -q "^tfgen: --tf: the denominator: the coefficient of s^[0-9]* of a degree-60 polynomial is beyond the range of a double" "$tmp/err"'
+done
+
 # --- --poles, --zeros, --zpk ------------------------------------------------
 "$TFGEN" --poles >"$tmp/poles.txt"
 check "--poles: the rigid-body note" grep -qx "# 2 poles at s = 0: free-floating body (no link to ground)" "$tmp/poles.txt"

@@ -57,6 +57,34 @@ static void test_unpaired_root(void **state)
     assert_int_equal(tf_poly_from_roots(far, 2, 1.0, coef, err), TF_EINPUT);
 }
 
+/* A coefficient beyond a double's range is refused, not written as inf:
+ * (s + 1.3e160)(s + 2.7e160) ends in 3.51e320; the same roots 1e-10 as
+ * large end in 3.51e300, inside.  A nonzero coefficient below DBL_MIN has
+ * lost digits: 3.7e-300 (s + 4.1e-11) ends in 1.517e-310.  Exact zero
+ * roots still give exact zeros beside a tiny leading coefficient. */
+static void test_range(void **state)
+{
+    const double complex big[2] = {-1.3e160, -2.7e160}, inside[2] = {-1.3e150, -2.7e150};
+    const double complex pair[2] = {CMPLX(-2.1e159, 1.9e160), CMPLX(-2.1e159, -1.9e160)};
+    const double complex small[1] = {-4.1e-11}, zeros[2] = {0.0, 0.0};
+    double coef[3];
+    char err[TF_ERRLEN] = "";
+
+    (void)state;
+    assert_int_equal(tf_poly_from_roots(big, 2, 1.0, coef, err), TF_ENUMERIC);
+    assert_non_null(strstr(err, "coefficient of s^0 of a degree-2 polynomial is beyond"));
+    assert_int_equal(tf_poly_from_roots(pair, 2, 1.0, coef, err), TF_ENUMERIC);
+    assert_int_equal(tf_poly_from_roots(inside, 2, 1.0, coef, err), TF_OK);
+    assert_rel(coef[1], 4.0e150, 4 * DBL_EPSILON);
+    assert_rel(coef[2], 3.51e300, 4 * DBL_EPSILON);
+    assert_int_equal(tf_poly_from_roots(small, 1, 3.7e-300, coef, err), TF_ENUMERIC);
+    assert_non_null(strstr(err, "coefficient of s^0 of a degree-1 polynomial is below"));
+    assert_int_equal(tf_poly_from_roots(small, 1, 1.1e-320, coef, err), TF_ENUMERIC);
+    assert_non_null(strstr(err, "coefficient of s^1 of a degree-1"));
+    assert_int_equal(tf_poly_from_roots(zeros, 2, 3.7e-300, coef, err), TF_OK);
+    assert_true(coef[0] == 3.7e-300 && coef[1] == 0.0 && coef[2] == 0.0);
+}
+
 /* Horner's rule against the product form at a complex point. */
 static void test_eval(void **state)
 {
@@ -128,7 +156,7 @@ int main(void)
         cmocka_unit_test(test_from_roots),    cmocka_unit_test(test_exact_zero_roots),
         cmocka_unit_test(test_unpaired_root), cmocka_unit_test(test_eval),
         cmocka_unit_test(test_format_coef),   cmocka_unit_test(test_format_coef_edges),
-        cmocka_unit_test(test_format),
+        cmocka_unit_test(test_format),        cmocka_unit_test(test_range),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);

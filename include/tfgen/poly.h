@@ -21,8 +21,10 @@
  * exactly +0.0 (the form ends in exactly s^k).  A root with a nonzero
  * imaginary part is paired with the unpaired root nearest its conjugate;
  * TF_EINPUT (with a message in err, which may be NULL) when that partner is
- * missing or farther than TF_POLY_CONJ_TOL relative to |r|.  coef is
- * caller-owned, n + 1 doubles.
+ * missing or farther than TF_POLY_CONJ_TOL relative to |r|; TF_ENUMERIC
+ * when a coefficient (or one it is made from) is not a normal double:
+ * beyond 1.8e308, or nonzero below 2.2e-308, where its digits are gone
+ * (exact zeros are kept).  coef is caller-owned, n + 1 doubles.
  */
 int tf_poly_from_roots(const double complex *roots, size_t n, double lead, double *coef, char *err);
 

@@ -112,4 +112,24 @@ int tf_zpk_coeff_error(const tf_ss *ss, const tf_zpk *z, const double *const *nu
  * ill-conditioned: its printed digits no longer reproduce the model. */
 #define TF_COEFF_WARN 1e-6
 
+/*
+ * The coefficient form's limit: transfer functions of more states (the
+ * denominator's degree) are not expanded into coefficients.  Beyond it a
+ * double cannot hold the form meaningfully: on the lightly damped branched
+ * chains of bench/branched.py the self-check error passes 1 (no digit
+ * left) from 80 to 100 states, and beyond 120 the Horner evaluation itself
+ * overflows (terms beyond 1e308 at the model's own frequencies); even a
+ * heavily overdamped uniform chain keeps 2 digits at 140.  The factored
+ * form (poles, zeros, gain) has no such limit.
+ */
+#define TF_COEFF_MAX_STATES 120
+
+/*
+ * TF_OK when a model of n_mass masses whose transfer functions have
+ * `states` poles may be expanded into coefficients (states at most
+ * TF_COEFF_MAX_STATES); else TF_EINPUT with a message naming the model
+ * (its source), its size and the limit.
+ */
+int tf_zpk_coeffs_allowed(const char *source, size_t n_mass, size_t states, char *err);
+
 #endif

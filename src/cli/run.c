@@ -220,8 +220,7 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
         snprintf(line, sizeof line,
                  "'%s' is below 1e-308 %s (-6150 dB), beyond the digits of a double, at %zu of "
                  "%zu frequencies from %.6g Hz: those cells are empty",
-                 cli_out_name(j, k), tf_quantity_per_force(o->quantity), nt, nf,
-                 wt / (2.0 * M_PI));
+                 cli_out_name(j, k), tf_quantity_per_force(o->quantity), nt, nf, wt / (2.0 * M_PI));
         tf_table_note(t, "%s", line);
         fprintf(stderr, "tfgen: note: %s\n", line);
     }
@@ -286,11 +285,16 @@ static int run_coeffs(const struct opts *o, const struct job *j, const tf_zpk *z
         for (i = 0; i < nf; i++)
             w[i] = 2.0 * M_PI * f[i];
     if (rc == TF_OK && j->drive != NULL) {
-        rc = cli_drive_coeffs(o, j, z, w, nf, num, den, maxrel, err);
+        rc = prefixed(cli_drive_coeffs(o, j, z, w, nf, num, den, maxrel, err), "--tf", ": ", err);
     } else if (rc == TF_OK) {
-        rc = tf_poly_from_roots(z->pole, n, 1.0, den, err);
-        for (k = 0; k < p && rc == TF_OK; k++)
-            rc = tf_zpk_coeffs(z, k, num[k], den, err);
+        char what[TF_OUTLEN + 32];
+
+        rc = prefixed(tf_poly_from_roots(z->pole, n, 1.0, den, err), "--tf: the denominator", ": ",
+                      err);
+        for (k = 0; k < p && rc == TF_OK; k++) {
+            snprintf(what, sizeof what, "--tf: the numerator of '%s'", j->names[k]);
+            rc = prefixed(tf_zpk_coeffs(z, k, num[k], den, err), what, ": ", err);
+        }
         if (rc == TF_OK)
             rc = tf_zpk_coeff_error(j->ss, z, (const double *const *)num, den, w, nf, maxrel, err);
     }
@@ -331,6 +335,12 @@ static int run_tf(const struct opts *o, struct job *j, FILE *fp, char *err)
     tf_zpk *z = NULL;
     int rc;
 
+    /* A coefficient form beyond its limit is refused before the zeros,
+     * which take seconds to minutes at that size. */
+    if (o->report == R_TF &&
+        (rc = tf_zpk_coeffs_allowed(src, j->model->n_mass,
+                                    j->drive != NULL ? j->drive->hss->n : j->ss->n, err)) != TF_OK)
+        return prefixed(rc, "--tf", ": ", err);
     rc =
         j->drive != NULL ? cli_drive_zpk(o, j, &z, err) : tf_zpk_build(j->ss, o->quantity, &z, err);
     if (rc != TF_OK)

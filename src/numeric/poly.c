@@ -3,6 +3,7 @@
 #include "tfgen/poly.h"
 #include "tfgen/status.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -30,6 +31,32 @@ static void mul_lin(double *coef, size_t d, double r)
         coef[i] -= r * coef[i - 1];
 }
 
+/* TF_ENUMERIC when a coefficient of coef[0..d] (a partial product of a
+ * degree-n polynomial) is not a normal double: beyond 1.8e308 (or
+ * infinite, or NaN) it cannot be written, and a nonzero one below 2.2e-308
+ * (DBL_MIN) has lost its last digits, and so would every coefficient made
+ * from it.  An exact 0 is kept. */
+static int check_range(const double *coef, size_t d, size_t n, char *err)
+{
+    size_t i;
+
+    for (i = 0; i <= d; i++) {
+        double a = fabs(coef[i]);
+
+        if (!(a <= DBL_MAX))
+            return tf_status_set(err, TF_ENUMERIC,
+                                 "the coefficient of s^%zu of a degree-%zu polynomial is beyond "
+                                 "the range of a double (1.8e308)",
+                                 n - i, n);
+        if (a != 0.0 && a < DBL_MIN)
+            return tf_status_set(err, TF_ENUMERIC,
+                                 "the coefficient of s^%zu of a degree-%zu polynomial is below "
+                                 "the range of a double (2.2e-308), its digits lost",
+                                 n - i, n);
+    }
+    return TF_OK;
+}
+
 int tf_poly_from_roots(const double complex *roots, size_t n, double lead, double *coef, char *err)
 {
     unsigned char *used = calloc(n ? n : 1, 1);
@@ -39,6 +66,8 @@ int tf_poly_from_roots(const double complex *roots, size_t n, double lead, doubl
     if (used == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
     coef[0] = lead;
+    if ((rc = check_range(coef, 0, n, err)) != TF_OK)
+        goto done;
     for (i = 0; i < n; i++) {
         double complex r = roots[i];
 
@@ -75,6 +104,10 @@ int tf_poly_from_roots(const double complex *roots, size_t n, double lead, doubl
             mul_quad(coef, d, -2.0 * creal(r), creal(r) * creal(r) + cimag(r) * cimag(r));
             d += 2;
         }
+        /* Every partial product, so that no coefficient is made from one
+         * that over- or underflowed. */
+        if ((rc = check_range(coef, d, n, err)) != TF_OK)
+            goto done;
     }
     /* Exact zero roots shift the polynomial: the low coefficients are +0.0. */
     for (i = 0; i < nzero; i++)

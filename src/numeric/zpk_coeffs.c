@@ -15,6 +15,18 @@ int tf_zpk_coeffs(const tf_zpk *z, size_t k, double *num, double *den, char *err
     return rc;
 }
 
+int tf_zpk_coeffs_allowed(const char *source, size_t n_mass, size_t states, char *err)
+{
+    if (states <= TF_COEFF_MAX_STATES)
+        return TF_OK;
+    return tf_status_set(err, TF_EINPUT,
+                         "model '%s' has %zu masses, %zu states: the coefficient form is limited "
+                         "to %d states (degree %d), beyond which a double does not hold its "
+                         "coefficients meaningfully; the factored form (poles, zeros, gain) has "
+                         "no such limit",
+                         source, n_mass, states, TF_COEFF_MAX_STATES, TF_COEFF_MAX_STATES);
+}
+
 int tf_zpk_coeff_error(const tf_ss *ss, const tf_zpk *z, const double *const *num,
                        const double *den, const double *omega, size_t nf, double *maxrel, char *err)
 {
