@@ -26,7 +26,8 @@
  *       printed form has the model's degrees (the paper's model), else to 4
  *       (MATLAB's short format), exact zeros left out, a leading 1 unwritten.
  *       Printed forms (fig20_printed.dat) are likewise only the paper's
- *       model's.
+ *       model's.  Not written when d->tf_skip says why (fig20_bode.gp then
+ *       says it too).
  *
  * Every script starts with `term` (pngcairo, pdfcairo or svg) and writes
  * <script name>.png/.pdf/.svg beside itself; data are read by relative path,
@@ -52,6 +53,12 @@ typedef struct {
     const size_t *nzero;
     const double *den; /* the common denominator, monic, of degree n */
     size_t n;
+    /* Why the typeset transfer functions are left out (a model beyond the
+     * coefficient form's limit, TF_COEFF_MAX_STATES of tfgen/zpk.h, or a
+     * coefficient beyond a double), or NULL when they are written; then
+     * num, nzero, den and n are not read. */
+    const char *tf_skip;
+    int poles_only; /* the grid's detail is around the poles alone (sparse search) */
     /* A drive's words (drive.h), all NULL for a force at masses: the
      * outputs' labels ("rel:pelvis:lumbar"), what drives them ("motion of
      * seat") and the gain's unit ("m s^{-2} per m s^{-2}"). */

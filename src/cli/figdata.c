@@ -38,6 +38,8 @@ struct fig20 {
     char (*labels)[TF_OUTLEN];
     char **label;
     char input[TF_NAMELEN + 64], unit[64];
+    /* Why the typeset transfer functions are left out ("" when written). */
+    char tf_skip[TF_ERRLEN];
 };
 
 static void fig20_free(struct fig20 *f, size_t p)
@@ -100,8 +102,11 @@ static int printed_bode(struct fig20 *f, size_t p, tf_quantity q, char *err)
     return TF_OK;
 }
 
-/* Each output's numerator and the common denominator, from the roots. */
-static int coefficients(struct fig20 *f, size_t p, char *err)
+/* Each output's numerator and the common denominator, from the roots.  A
+ * coefficient beyond a double's range (TF_ENUMERIC) leaves the typeset
+ * transfer functions out, with the reason in f->tf_skip, rather than fail
+ * the other figures. */
+static int coefficients(struct fig20 *f, size_t p, const char *const *names, char *err)
 {
     const tf_zpk *z = f->z;
     size_t n = z->n, k;
@@ -112,41 +117,85 @@ static int coefficients(struct fig20 *f, size_t p, char *err)
     f->den = malloc((n + 1) * sizeof *f->den);
     if (f->num == NULL || f->nzero == NULL || f->den == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
-    if ((rc = tf_poly_from_roots(z->pole, n, 1.0, f->den, err)) != TF_OK)
+    if ((rc = tf_poly_from_roots(z->pole, n, 1.0, f->den, err)) == TF_ENUMERIC) {
+        snprintf(f->tf_skip, sizeof f->tf_skip, "the denominator: %s", err);
+        return TF_OK;
+    }
+    if (rc != TF_OK)
         return rc;
     for (k = 0; k < p; k++) {
         f->nzero[k] = z->n_zero[k];
         if ((f->num[k] = malloc((z->n_zero[k] + 1) * sizeof *f->num[k])) == NULL)
             return tf_status_set(err, TF_ENOMEM, "out of memory");
-        if ((rc = tf_poly_from_roots(z->zero + k * n, z->n_zero[k], z->gain[k], f->num[k], err)) !=
-            TF_OK)
+        rc = tf_poly_from_roots(z->zero + k * n, z->n_zero[k], z->gain[k], f->num[k], err);
+        if (rc == TF_ENUMERIC) {
+            snprintf(f->tf_skip, sizeof f->tf_skip, "the numerator of '%s': %s", names[k], err);
+            return TF_OK;
+        }
+        if (rc != TF_OK)
             return rc;
     }
     return TF_OK;
 }
 
+/* 1 when the model is large enough for the sparse peak search that
+ * --peaks uses (run.c, driverun.c): range and detail from the poles
+ * alone, no zero computed. */
+static int big_model(const struct job *j)
+{
+    const tf_model *m = j->drive != NULL ? j->drive->held : j->model;
+
+    return m->n_mass >= TF_PEAKS_SPARSE_MIN;
+}
+
+/* The cells of a sparse Bode left empty below 1e-308, on stderr as
+ * --bode says them: the figure leaves those points out. */
+static void tiny_notes(const tf_bode *bd, const struct job *j, tf_quantity q, size_t nw)
+{
+    size_t k, nt;
+    double wt;
+
+    for (k = 0; k < j->p; k++)
+        if ((nt = tf_bode_tiny(bd, k, &wt)) > 0)
+            fprintf(stderr,
+                    "tfgen: note: --figures: '%s' is below 1e-308 %s (-6150 dB), beyond the "
+                    "digits of a double, at %zu of %zu frequencies from %.6g Hz: the Bode "
+                    "figure leaves them out\n",
+                    j->names[k], tf_quantity_per_force(q), nt, nw, wt / (2.0 * M_PI));
+}
+
 /* The Bode of every output on the peaks' grid, by the Bode engine (bode.h),
- * with the printed forms beside it: a drive's certified sparse solve; a
- * force model's Hessenberg path, or above the states --bode keeps the
- * factored form at (run.c) the certified sparse solve, whose values do not
- * settle on the Hessenberg refinement's floor, the phase on the roots'
- * branch alike. */
+ * with the printed forms beside it: a drive's certified sparse solve; for
+ * a force model the path --bode takes (run.c): above the states it keeps
+ * the factored form at, the certified sparse solve with its phase
+ * unwrapped along the grid (anchoring it would take the zeros, minutes at
+ * 500 masses); from TF_PEAKS_SPARSE_MIN masses the sparse solve too, whose
+ * values do not settle on the Hessenberg refinement's floor, the phase on
+ * the roots' branch; below, the Hessenberg path.  A sparse solve leaves a
+ * far mass's cells below 1e-308 empty, as --bode does, instead of failing
+ * the figures. */
 static int fig20_bode(struct fig20 *f, const struct job *j, tf_quantity q, size_t npr, char *err)
 {
     const tf_peaks_set *ps = f->ps;
     tf_bode *bd = NULL;
-    int rc;
+    int rc, sparse = j->drive == NULL && big_model(j);
 
     if ((f->bode = malloc(ps->nw * 2 * j->p * sizeof *f->bode)) == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", ps->nw);
     if (j->drive != NULL)
         rc = tf_bode_alloc_drive(j->drive, q, j->names, &bd, err);
     else if (j->ss->n > TF_FAST_MAX_STATES)
+        rc = tf_bode_alloc_sparse(j->model, j->out, j->p, q, j->names, &bd, err);
+    else if (sparse)
         rc = tf_bode_alloc_sparse_anchored(j->model, j->out, j->p, j->ss, q, j->names, &bd, err);
     else
         rc = tf_bode_alloc(j->ss, q, ps->w[0], ps->w[ps->nw - 1], TF_BODE_HESS, j->names, &bd, err);
+    if (rc == TF_OK && sparse)
+        rc = tf_bode_allow_tiny(bd, err);
     if (rc == TF_OK)
         rc = tf_bode_eval(bd, ps->w, ps->nw, f->bode, 2 * j->p, err);
+    if (rc == TF_OK && sparse)
+        tiny_notes(bd, j, q, ps->nw);
     tf_bode_free(bd);
     if (rc == TF_OK && npr > 0)
         rc = printed_bode(f, j->p, q, err);
@@ -171,7 +220,19 @@ static void fig20_data(const struct opts *o, const tf_grid *g, struct fig20 *f)
     f->d.num = (const double *const *)f->num;
     f->d.nzero = f->nzero;
     f->d.den = f->den;
-    f->d.n = f->z->n;
+    f->d.n = f->z != NULL ? f->z->n : 0;
+    f->d.poles_only = f->ps->sparse != 0;
+    f->d.tf_skip = f->tf_skip[0] != '\0' ? f->tf_skip : NULL;
+}
+
+/* Whether the typeset transfer functions can be written (the model's
+ * states within the coefficient form's limit), the reason into f->tf_skip
+ * when not; then no zero need be computed for them. */
+static int coeffs_wanted(const struct job *j, struct fig20 *f)
+{
+    size_t states = j->drive != NULL ? j->drive->hss->n : j->ss->n;
+
+    return tf_zpk_coeffs_allowed(j->model->source, j->model->n_mass, states, f->tf_skip) == TF_OK;
 }
 
 /* The unit of a drive's gains: one for all outputs, or a generic one. */
@@ -219,7 +280,7 @@ static int drive_build(const struct opts *o, const struct job *j, struct fig20 *
     tf_grid g = cli_auto_grid(o);
     tf_driveresp *r = NULL;
     size_t k;
-    int rc;
+    int rc, coeffs;
 
     f->label = malloc(j->p * sizeof *f->label);
     f->labels = malloc(j->p * sizeof *f->labels);
@@ -239,8 +300,15 @@ static int drive_build(const struct opts *o, const struct job *j, struct fig20 *
                  tf_weighting_name(o->weighting));
     }
     drive_unit(o, j, f);
-    if ((rc = tf_drive_zpk(j->drive, o->quantity, &f->z, err)) == TF_OK &&
-        (rc = tf_driveresp_alloc(j->drive, o->quantity, &r, err)) == TF_OK) {
+    coeffs = coeffs_wanted(j, f);
+    /* A large drive's peaks as --peaks finds them (driverun.c), from the
+     * poles alone; its zeros only for the typeset transfer functions. */
+    if (big_model(j)) {
+        rc = coeffs ? tf_drive_zpk(j->drive, o->quantity, &f->z, err) : TF_OK;
+        if (rc == TF_OK)
+            rc = tf_driveresp_peaks(j->drive, o->quantity, o->weighting, &g, j->names, &f->ps, err);
+    } else if ((rc = tf_drive_zpk(j->drive, o->quantity, &f->z, err)) == TF_OK &&
+               (rc = tf_driveresp_alloc(j->drive, o->quantity, &r, err)) == TF_OK) {
         tf_wgain wg = {tf_driveresp_gain, r, o->weighting};
 
         rc = o->weighting != TF_WEIGHT_NONE
@@ -249,7 +317,7 @@ static int drive_build(const struct opts *o, const struct job *j, struct fig20 *
     }
     tf_driveresp_free(r);
     if (rc != TF_OK || (rc = fig20_bode(f, j, o->quantity, 0, err)) != TF_OK ||
-        (rc = coefficients(f, j->p, err)) != TF_OK)
+        (coeffs && (rc = coefficients(f, j->p, j->names, err)) != TF_OK))
         return rc;
     if (o->weighting != TF_WEIGHT_NONE)
         weight_bode(f, j->p, o->weighting);
@@ -266,7 +334,7 @@ static int fig20_build(const struct opts *o, const struct job *j, const tf_paper
 {
     tf_grid g = cli_auto_grid(o);
     size_t p = j->p, k, npr = 0;
-    int rc;
+    int rc, coeffs;
 
     memset(f, 0, sizeof *f);
     f->pt = calloc(p, sizeof *f->pt);
@@ -275,9 +343,13 @@ static int fig20_build(const struct opts *o, const struct job *j, const tf_paper
         return tf_status_set(err, TF_ENOMEM, "out of memory");
     if (j->drive != NULL)
         return drive_build(o, j, f, err);
-    if ((rc = tf_zpk_build(j->ss, o->quantity, &f->z, err)) != TF_OK)
+    /* The zeros are for the typeset transfer functions and the small
+     * model's peak search (its range and detail); a large model's peaks
+     * come from the poles alone, as --peaks finds them (run.c). */
+    coeffs = coeffs_wanted(j, f);
+    if (coeffs && (rc = tf_zpk_build(j->ss, o->quantity, &f->z, err)) != TF_OK)
         return rc;
-    for (k = 0; k < p; k++) {
+    for (k = 0; k < p && f->z != NULL; k++) {
         if ((rc = tf_printed_from_paper(pp, j->names[k], &f->pt[k], err)) != TF_OK)
             return rc;
         /* The paper's form is this output's only where its degrees are the
@@ -290,9 +362,11 @@ static int fig20_build(const struct opts *o, const struct job *j, const tf_paper
         f->figure[k] = f->pt[k] != NULL ? tf_printed_figure(f->pt[k]) : 0;
         npr += f->pt[k] != NULL;
     }
-    if ((rc = tf_peaks_search(j->ss, f->z, o->quantity, &g, j->names, &f->ps, err)) != TF_OK ||
-        (rc = fig20_bode(f, j, o->quantity, npr, err)) != TF_OK ||
-        (rc = coefficients(f, p, err)) != TF_OK)
+    rc = big_model(j) ? tf_peaks_search_sparse(j->model, j->out, p, j->ss, o->quantity, &g,
+                                               j->names, &f->ps, err)
+                      : tf_peaks_search(j->ss, f->z, o->quantity, &g, j->names, &f->ps, err);
+    if (rc != TF_OK || (rc = fig20_bode(f, j, o->quantity, npr, err)) != TF_OK ||
+        (coeffs && (rc = coefficients(f, p, j->names, err)) != TF_OK))
         return rc;
     fig20_data(o, &g, f);
     f->d.paper = pp;
@@ -420,6 +494,8 @@ int cli_run_figures(const struct opts *o, struct job *j, FILE *fp, char *err)
     fig20_free(&f, j->p);
     timefig_free(&tm);
     tf_paper_free(pp);
+    if (rc == TF_OK && f.tf_skip[0] != '\0')
+        fprintf(stderr, "tfgen: note: --figures: no typeset transfer functions: %s\n", f.tf_skip);
     if (rc == TF_OK)
         fprintf(fp,
                 "tfgen: %zu files written to %s/; render with: cd %s && gnuplot "

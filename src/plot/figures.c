@@ -232,11 +232,11 @@ static int write_bode_data(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss,
     drive_words(d, m, words, sizeof words);
     fprintf(fp, "# fig20_bode.dat: tfgen --figures; model %s; %s response per %s\n", m->source,
             tf_quantity_word(d->quantity), words);
-    fprintf(
-        fp,
-        "# %zu frequencies (%zu log-spaced plus detail around the poles and zeros); gain in dB re "
-        "1 %s, phase in degrees\n# w_rad_s",
-        d->nw, d->points, d->unit != NULL ? d->unit : tf_quantity_per_force(d->quantity));
+    fprintf(fp,
+            "# %zu frequencies (%zu log-spaced plus detail around the poles%s); gain in dB re "
+            "1 %s, phase in degrees\n# w_rad_s",
+            d->nw, d->points, d->poles_only ? "" : " and zeros",
+            d->unit != NULL ? d->unit : tf_quantity_per_force(d->quantity));
     for (k = 0; k < p; k++)
         fprintf(fp, " %s_mag_db %s_phase_deg", out_name(d, m, ss, k), out_name(d, m, ss, k));
     fputc('\n', fp);
@@ -364,6 +364,14 @@ static int write_bode_script(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss,
                       "functions, dashed (output fig20_bode_printed.*)\n"
                     : "if (!exists(\"printed\")) printed = 0   # (no printed forms for this "
                       "model's outputs)\n");
+    if (d->tf_skip != NULL) {
+        /* The directory has no index: the figure that is always written
+         * says why the typeset transfer functions are not. */
+        fprintf(fp, "# No typeset transfer functions (figNN_*_tf.gp) were written: ");
+        for (const char *c = d->tf_skip; *c; c++)
+            fputc(*c == '\n' ? ' ' : *c, fp);
+        fprintf(fp, "\n\n");
+    }
     bode_title(fp, m, ss, d);
     fprintf(fp, "set logscale x 10\nset xrange [");
     tf_gp_num(fp, wmin);
@@ -616,7 +624,7 @@ int tf_figures_write(tf_gpfiles *fs, const tf_model *m, const tf_ss *ss, const t
     if ((rc = write_bode_data(fs, m, ss, d, err)) != TF_OK ||
         (rc = write_bode_script(fs, m, ss, d, err)) != TF_OK)
         return rc;
-    for (k = 0; k < nout(d, ss); k++)
+    for (k = 0; k < nout(d, ss) && d->tf_skip == NULL; k++)
         if ((rc = write_tf(fs, m, ss, d, k, figure_number(d->figure, nout(d, ss), k), err)) !=
             TF_OK)
             return rc;
