@@ -118,3 +118,24 @@ if bode_agrees "$tmp/f40" "$tmp/b40.model"; then
 else
     notok "40 masses: fig20_bode.dat differs from --bode --format tsv"
 fi
+
+# Within the limit, a coefficient beyond a double's range leaves just the
+# typeset transfer functions out: 30 masses of 1 to 9 g on 10^12 N/m springs.
+{
+    echo "units si"
+    i=0
+    while [ $i -lt 30 ]; do echo "mass m$i 0.00$((i % 9 + 1))"; i=$((i + 1)); done
+    echo "link g m0 ground 1e12 50"
+    i=1
+    while [ $i -lt 30 ]; do echo "link l$i m$((i - 1)) m$i 1e12 50"; i=$((i + 1)); done
+    echo "force m0"
+    echo "output m29"
+} >"$tmp/stiff.model"
+"$TFGEN" --model "$tmp/stiff.model" --figures "$tmp/fs" --tmax 0.01 >/dev/null 2>"$tmp/stderr"
+status=$?
+if [ "$status" -eq 0 ] && [ -s "$tmp/fs/fig20_bode.dat" ] && [ -z "$(ls "$tmp/fs" | grep '_tf\.gp$')" ] &&
+    grep -q "^tfgen: note: --figures: no typeset transfer functions: the denominator: the coefficient of s^[0-9]* of a degree-60 polynomial is beyond the range of a double" "$tmp/stderr"; then
+    ok "a coefficient beyond 1.8e308: the other figures written, the transfer functions left out with a note"
+else
+    notok "stiff model's figures (status $status: $(head -c 300 "$tmp/stderr"))"
+fi
