@@ -289,11 +289,16 @@ static int run_coeffs(const struct opts *o, const struct job *j, const tf_zpk *z
         for (i = 0; i < nf; i++)
             w[i] = 2.0 * M_PI * f[i];
     if (rc == TF_OK && j->drive != NULL) {
-        rc = cli_drive_coeffs(o, j, z, w, nf, num, den, maxrel, err);
+        rc = prefixed(cli_drive_coeffs(o, j, z, w, nf, num, den, maxrel, err), "--tf", ": ", err);
     } else if (rc == TF_OK) {
-        rc = tf_poly_from_roots(z->pole, n, 1.0, den, err);
-        for (k = 0; k < p && rc == TF_OK; k++)
-            rc = tf_zpk_coeffs(z, k, num[k], den, err);
+        char what[TF_OUTLEN + 32];
+
+        rc = prefixed(tf_poly_from_roots(z->pole, n, 1.0, den, err), "--tf: the denominator", ": ",
+                      err);
+        for (k = 0; k < p && rc == TF_OK; k++) {
+            snprintf(what, sizeof what, "--tf: the numerator of '%s'", j->names[k]);
+            rc = prefixed(tf_zpk_coeffs(z, k, num[k], den, err), what, ": ", err);
+        }
         if (rc == TF_OK)
             rc = tf_zpk_coeff_error(j->ss, z, (const double *const *)num, den, w, nf, maxrel, err);
     }
@@ -334,6 +339,12 @@ static int run_tf(const struct opts *o, struct job *j, FILE *fp, char *err)
     tf_zpk *z = NULL;
     int rc;
 
+    /* A coefficient form beyond its limit is refused before the zeros,
+     * which take seconds to minutes at that size. */
+    if (o->report == R_TF &&
+        (rc = tf_zpk_coeffs_allowed(src, j->model->n_mass,
+                                    j->drive != NULL ? j->drive->hss->n : j->ss->n, err)) != TF_OK)
+        return prefixed(rc, "--tf", ": ", err);
     rc =
         j->drive != NULL ? cli_drive_zpk(o, j, &z, err) : tf_zpk_build(j->ss, o->quantity, &z, err);
     if (rc != TF_OK)
