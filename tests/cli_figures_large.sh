@@ -102,6 +102,19 @@ if [ "${TFGEN_MEMCHECK:-0}" != 1 ] && command -v gnuplot >/dev/null 2>&1; then
     fi
 fi
 
+# The same chain on a moving frame: a drive's figure leaves its far end
+# below 1e-308 out too, and agrees with its --bode.
+if [ "${TFGEN_MEMCHECK:-0}" != 1 ]; then
+    sed 's/^force m0/motion ground/' "$tmp/b.model" >"$tmp/d.model"
+    timeout 120 "$TFGEN" --model "$tmp/d.model" --figures "$tmp/fd" --tmax 0.01 \
+        >"$tmp/stdout" 2>"$tmp/stderr"
+    status=$?
+    [ "$status" -eq 0 ] &&
+        grep -q "'m$((nm - 1))' is below 1e-308 m per m/s^2 (-6150 dB), .*: the Bode figure leaves them out" "$tmp/stderr" &&
+        grep -q NaN "$tmp/fd/fig20_bode.dat" && bode_agrees "$tmp/fd" "$tmp/d.model"
+    checked "$nm masses on a moving frame: the figure leaves the far end below 1e-308 out, and is --bode's elsewhere"
+fi
+
 # 40 masses (80 states): the sparse path for the Bode figure, anchored on
 # the roots' branch, and the typeset transfer functions still written.
 python3 "$here/../bench/branched.py" 40 1 >"$tmp/b40.model"

@@ -155,13 +155,21 @@ static void tiny_notes(const tf_bode *bd, const struct job *j, tf_quantity q, si
     size_t k, nt;
     double wt;
 
-    for (k = 0; k < j->p; k++)
-        if ((nt = tf_bode_tiny(bd, k, &wt)) > 0)
-            fprintf(stderr,
-                    "tfgen: note: --figures: '%s' is below 1e-308 %s (-6150 dB), beyond the "
-                    "digits of a double, at %zu of %zu frequencies from %.6g Hz: the Bode "
-                    "figure leaves them out\n",
-                    j->names[k], tf_quantity_per_force(q), nt, nw, wt / (2.0 * M_PI));
+    char unit[64];
+
+    for (k = 0; k < j->p; k++) {
+        if ((nt = tf_bode_tiny(bd, k, &wt)) == 0)
+            continue;
+        if (j->drive != NULL)
+            cli_drive_unit(j, k, q, unit, sizeof unit);
+        else
+            snprintf(unit, sizeof unit, "%s", tf_quantity_per_force(q));
+        fprintf(stderr,
+                "tfgen: note: --figures: '%s' is below 1e-308 %s (-6150 dB), beyond the "
+                "digits of a double, at %zu of %zu frequencies from %.6g Hz: the Bode "
+                "figure leaves them out\n",
+                j->names[k], unit, nt, nw, wt / (2.0 * M_PI));
+    }
 }
 
 /* The Bode of every output on the peaks' grid, by the Bode engine (bode.h),
@@ -171,9 +179,9 @@ static void tiny_notes(const tf_bode *bd, const struct job *j, tf_quantity q, si
  * unwrapped along the grid (anchoring it would take the zeros, minutes at
  * 500 masses); from TF_PEAKS_SPARSE_MIN masses the sparse solve too, whose
  * values do not settle on the Hessenberg refinement's floor, the phase on
- * the roots' branch; below, the Hessenberg path.  A sparse solve leaves a
- * far mass's cells below 1e-308 empty, as --bode does, instead of failing
- * the figures. */
+ * the roots' branch; below, the Hessenberg path.  A sparse solve (a
+ * drive's too) leaves a far output's cells below 1e-308 empty, as --bode
+ * does, instead of failing the figures. */
 static int fig20_bode(struct fig20 *f, const struct job *j, tf_quantity q, size_t npr, char *err)
 {
     const tf_peaks_set *ps = f->ps;
@@ -190,11 +198,11 @@ static int fig20_bode(struct fig20 *f, const struct job *j, tf_quantity q, size_
         rc = tf_bode_alloc_sparse_anchored(j->model, j->out, j->p, j->ss, q, j->names, &bd, err);
     else
         rc = tf_bode_alloc(j->ss, q, ps->w[0], ps->w[ps->nw - 1], TF_BODE_HESS, j->names, &bd, err);
-    if (rc == TF_OK && sparse)
+    if (rc == TF_OK && (sparse || j->drive != NULL))
         rc = tf_bode_allow_tiny(bd, err);
     if (rc == TF_OK)
         rc = tf_bode_eval(bd, ps->w, ps->nw, f->bode, 2 * j->p, err);
-    if (rc == TF_OK && sparse)
+    if (rc == TF_OK && (sparse || j->drive != NULL))
         tiny_notes(bd, j, q, ps->nw);
     tf_bode_free(bd);
     if (rc == TF_OK && npr > 0)
