@@ -49,6 +49,13 @@ int tf_spectrum_response(const tf_psd *psd, tf_resp_fn fn, void *ctx, size_t p, 
 /* Intervals the adaptive integration may use before it gives up. */
 #define TF_SPECTRUM_MAX_INTERVALS 20000
 
+/* The largest system tf_spectrum_lti_ms is asked to integrate from the
+ * command line (--psd): its response is a dense complex LU a frequency,
+ * O(n^3), at every Gauss-Kronrod node; a 200-mass branched chain (400
+ * states, 424 with the weighting --evaluate adds) took 67 s, 100
+ * masses 5.4 s, and 500 masses would take hours. */
+#define TF_SPECTRUM_MAX_STATES 440
+
 /*
  * The mean squares ms[k] = integral of |H_k(j 2 pi f)|^2 S(f) df over the
  * PSD's range for the p outputs (r.m.s. = sqrt).  Globally adaptive

@@ -745,6 +745,13 @@ int cli_run_psd(const struct opts *o, struct job *j, FILE *fp, char *err)
 
     memset(&fig, 0, sizeof fig);
     rc = cli_signal_system(o, j, o->evaluate ? eval_weighting(o) : o->weighting, &s, err);
+    if (rc == TF_OK && s.sys->n > TF_SPECTRUM_MAX_STATES)
+        rc = tf_status_set(err, TF_EINPUT,
+                           "--psd: model '%s' has %zu masses, %zu states with the weighting: the "
+                           "response spectra are limited to %d states (about 200 masses), their "
+                           "cost growing as the cube of the states (--signal, --bode and "
+                           "--response have no such limit)",
+                           j->model->source, j->model->n_mass, s.sys->n, TF_SPECTRUM_MAX_STATES);
     if (rc == TF_OK)
         rc = read_psd(o->psd_path, &psd, err);
     if (rc != TF_OK)
