@@ -134,16 +134,7 @@ fi
 
 # Within the limit, a coefficient beyond a double's range leaves just the
 # typeset transfer functions out: 30 masses of 1 to 9 g on 10^12 N/m springs.
-{
-    echo "units si"
-    i=0
-    while [ $i -lt 30 ]; do echo "mass m$i 0.00$((i % 9 + 1))"; i=$((i + 1)); done
-    echo "link g m0 ground 1e12 50"
-    i=1
-    while [ $i -lt 30 ]; do echo "link l$i m$((i - 1)) m$i 1e12 50"; i=$((i + 1)); done
-    echo "force m0"
-    echo "output m29"
-} >"$tmp/stiff.model"
+chain_model 30 1e12 50 grams "output m29" >"$tmp/stiff.model"
 "$TFGEN" --model "$tmp/stiff.model" --figures "$tmp/fs" --tmax 0.01 >/dev/null 2>"$tmp/stderr"
 status=$?
 if [ "$status" -eq 0 ] && [ -s "$tmp/fs/fig20_bode.dat" ] && [ -z "$(ls "$tmp/fs" | grep '_tf\.gp$')" ] &&

@@ -75,16 +75,7 @@ status=$?
 cond "--digits 0: exit 2" '[ $status -eq 2 ] && grep -q -- "--digits: expected 1 to 17, got .0." "$tmp/err"'
 
 # An ill-conditioned coefficient form: a long, lightly damped chain.
-{
-    echo "units si"
-    i=0
-    while [ $i -lt 40 ]; do echo "mass m$i 1.$i"; i=$((i + 1)); done
-    echo "link g m0 ground 1000 0.5"
-    i=1
-    while [ $i -lt 40 ]; do echo "link l$i m$((i - 1)) m$i 1000 0.5"; i=$((i + 1)); done
-    echo "force m0"
-    echo "output m39"
-} >"$tmp/chain.model"
+chain_model 40 1000 0.5 1.i "output m39" >"$tmp/chain.model"
 "$TFGEN" --model "$tmp/chain.model" --tf >"$tmp/out" 2>"$tmp/err"
 cond "--tf warns when the coefficient form is ill-conditioned (text and stderr)" \
     'grep -q "^# m39: warning: self-check error .* ill-conditioned for this model; use --zpk" "$tmp/out" &&
@@ -93,17 +84,8 @@ cond "--tf warns when the coefficient form is ill-conditioned (text and stderr)"
 # The coefficient form's limit, 120 states (TF_COEFF_MAX_STATES): a chain
 # of 60 masses is expanded (with the warning), one of 61 is refused before
 # its zeros are computed, as a motion input of the same body is.
-chain() {
-    echo "units si"
-    i=0
-    while [ $i -lt "$1" ]; do echo "mass m$i 1.$i"; i=$((i + 1)); done
-    echo "link g m0 ground 1000 0.5"
-    i=1
-    while [ $i -lt "$1" ]; do echo "link l$i m$((i - 1)) m$i 1000 0.5"; i=$((i + 1)); done
-    echo "force m0"
-}
-chain 60 >"$tmp/c60.model"
-chain 61 >"$tmp/c61.model"
+chain_model 60 1000 0.5 1.i >"$tmp/c60.model"
+chain_model 61 1000 0.5 1.i >"$tmp/c61.model"
 "$TFGEN" --model "$tmp/c60.model" --tf --output m0 --format tsv >"$tmp/out" 2>"$tmp/err"
 status=$?
 cond "--tf of 60 masses (120 states, the limit): exit 0, 121 denominator coefficients" \
@@ -122,16 +104,7 @@ cond "--tf of 61 masses on a moving frame: refused alike, exit 2" \
 # Within the limit, a coefficient beyond a double is refused, never written
 # as inf: 30 masses of 1 to 9 g on 10^12 N/m springs, whose denominator's
 # low coefficients pass 1e308 (the text form used to crash on them).
-{
-    echo "units si"
-    i=0
-    while [ $i -lt 30 ]; do echo "mass m$i 0.00$((i % 9 + 1))"; i=$((i + 1)); done
-    echo "link g m0 ground 1e12 50"
-    i=1
-    while [ $i -lt 30 ]; do echo "link l$i m$((i - 1)) m$i 1e12 50"; i=$((i + 1)); done
-    echo "force m0"
-    echo "output m29"
-} >"$tmp/stiff.model"
+chain_model 30 1e12 50 grams "output m29" >"$tmp/stiff.model"
 for fmt in text tsv; do
     "$TFGEN" --model "$tmp/stiff.model" --tf --format $fmt >"$tmp/out" 2>"$tmp/err"
     status=$?

@@ -17,6 +17,26 @@ checked() {
     if [ $? -eq 0 ]; then ok "$1"; else notok "$1"; fi
 }
 
+# chain_model N K C MASSES [LINE...]: on standard output, a chain of N
+# masses m0 ... m(N-1), m0 linked to ground, every link k = K and c = C, the
+# force on m0, then each LINE.  MASSES is 1.i (mass mi of "1.i" kg) or
+# grams (1 to 9 g, repeating).
+chain_model() {
+    cn=$1 ck=$2 cc=$3 cm=$4
+    shift 4
+    echo "units si"
+    i=0
+    while [ $i -lt "$cn" ]; do
+        if [ "$cm" = grams ]; then echo "mass m$i 0.00$((i % 9 + 1))"; else echo "mass m$i 1.$i"; fi
+        i=$((i + 1))
+    done
+    echo "link g m0 ground $ck $cc"
+    i=1
+    while [ $i -lt "$cn" ]; do echo "link l$i m$((i - 1)) m$i $ck $cc"; i=$((i + 1)); done
+    echo "force m0"
+    for line in "$@"; do echo "$line"; done
+}
+
 # check NAME COMMAND...: passes when the command exits 0.
 check() {
     name=$1
