@@ -490,6 +490,17 @@ static void apparent(const tf_response *r, double omega, tf_response_kind kind,
     }
 }
 
+/* "transmissibility to 'NAME'" for target k of kind, or the kind's name,
+ * into buf: what a message says the value is. */
+static const char *value_name(const tf_response *r, tf_response_kind kind, size_t k, char *buf,
+                              size_t len)
+{
+    if (kind != TF_RESP_TRANSMISSIBILITY)
+        return kind_names[kind];
+    snprintf(buf, len, "%s to '%s'", kind_names[kind], r->tname[k]);
+    return buf;
+}
+
 /* compute() for a motion input: the drive's values, dR/dw = R (d ln R /
  * d ln w) / w.  A value below 1e-308 (the drive marks it NaN, see
  * tf_driveresp_mark_tiny) is refused where it would be certified
@@ -500,6 +511,7 @@ static int motion_compute(tf_response *r, double omega, tf_response_kind kind, d
                           double complex *dv, int certified, char *err)
 {
     size_t k, n = tf_response_count(r, kind), at = kind == TF_RESP_TRANSMISSIBILITY ? 1 : 0;
+    char what[TF_NAMELEN + 40];
     int rc;
 
     if (kind == TF_RESP_BODY_APPARENT_MASS)
@@ -516,11 +528,9 @@ static int motion_compute(tf_response *r, double omega, tf_response_kind kind, d
 
         if (isnan(creal(r->mv[at + k])) && certified)
             return tf_status_set(err, TF_ENUMERIC,
-                                 "the %s%s%s%s at %.17g Hz is below 1e-308 (-6150 dB), beyond "
-                                 "the digits of a double: no value is printed",
-                                 kind_names[kind], kind == TF_RESP_TRANSMISSIBILITY ? " to '" : "",
-                                 kind == TF_RESP_TRANSMISSIBILITY ? r->tname[k] : "",
-                                 kind == TF_RESP_TRANSMISSIBILITY ? "'" : "", omega / (2.0 * M_PI));
+                                 "the %s at %.17g Hz is below 1e-308 (-6150 dB), beyond the "
+                                 "digits of a double: no value is printed",
+                                 value_name(r, kind, k, what, sizeof what), omega / (2.0 * M_PI));
         v[k] = f * r->mv[at + k];
         if (dv)
             dv[k] = v[k] * (r->mdl[at + k] + (kind == TF_RESP_IMPEDANCE ? 1.0 : 0.0)) / omega;
@@ -567,6 +577,7 @@ static int certify(tf_response *r, double omega, tf_response_kind kind, double c
     size_t hi = mode == CERT_ONE ? ck + 1 : tf_response_count(r, kind);
     double complex hf, val;
     double bf, b = 0.0, bound;
+    char what[TF_NAMELEN + 40];
     int rc;
 
     if ((rc = functional(r, omega, 0, &hf, &bf, err)) != TF_OK)
@@ -605,11 +616,9 @@ static int certify(tf_response *r, double omega, tf_response_kind kind, double c
         if (!(bound <= TF_SPARSE_ACCEPT)) {
             *uncertain = 1;
             return tf_status_set(err, TF_ENUMERIC,
-                                 "the sparse solve cannot guarantee the %s%s%s%s at %.17g Hz "
-                                 "(error bound %.2g relative): too close to a pole of the model",
-                                 kind_names[kind], kind == TF_RESP_TRANSMISSIBILITY ? " to '" : "",
-                                 kind == TF_RESP_TRANSMISSIBILITY ? r->tname[k] : "",
-                                 kind == TF_RESP_TRANSMISSIBILITY ? "'" : "", omega / (2.0 * M_PI),
+                                 "the sparse solve cannot guarantee the %s at %.17g Hz (error "
+                                 "bound %.2g relative): too close to a pole of the model",
+                                 value_name(r, kind, k, what, sizeof what), omega / (2.0 * M_PI),
                                  bound);
         }
     }
