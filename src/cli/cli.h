@@ -127,8 +127,9 @@ int cli_run(const struct opts *o, struct job *j, FILE *fp, char *err);
  * tables, the factored and coefficient forms with their self-check, the
  * held body's modes and the time responses. */
 void cli_drive_note(const struct job *j, tf_quantity q, char *buf, size_t len);
-/* The unit of a drive's output k per unit input, for quantity q. */
-void cli_drive_unit(const struct job *j, size_t k, tf_quantity q, char *buf, size_t len);
+/* The unit of output k per unit input, for quantity q: a drive's, or a
+ * mass's per newton. */
+void cli_out_unit(const struct job *j, size_t k, tf_quantity q, char *buf, size_t len);
 int cli_drive_zpk(const struct opts *o, const struct job *j, tf_zpk **z, char *err);
 int cli_drive_coeffs(const struct opts *o, const struct job *j, const tf_zpk *z, const double *w,
                      size_t nf, double *const *num, double *den, double *maxrel, char *err);

@@ -18,10 +18,15 @@
 #include <stdlib.h>
 #include <string.h>
 
-void cli_drive_unit(const struct job *j, size_t k, tf_quantity q, char *buf, size_t len)
+void cli_out_unit(const struct job *j, size_t k, tf_quantity q, char *buf, size_t len)
 {
-    const char *num = j->drive->is_force[k] ? "N" : tf_quantity_unit(q);
+    const char *num;
 
+    if (j->drive == NULL) { /* a mass under the force */
+        snprintf(buf, len, "%s", tf_quantity_per_force(q));
+        return;
+    }
+    num = j->drive->is_force[k] ? "N" : tf_quantity_unit(q);
     if (j->drive->unit[k])
         snprintf(buf, len, "N/N (the force itself)");
     else if (j->model->input == TF_INPUT_FORCE)
@@ -39,7 +44,7 @@ void cli_drive_note(const struct job *j, tf_quantity q, char *buf, size_t len)
     used = (size_t)snprintf(buf, len, "model %s; input: %s (%s); per unit input:", j->model->source,
                             input, j->model->input == TF_INPUT_FORCE ? "N" : "m/s^2");
     for (k = 0; k < j->p && used < len; k++) {
-        cli_drive_unit(j, k, q, unit, sizeof unit);
+        cli_out_unit(j, k, q, unit, sizeof unit);
         used += (size_t)snprintf(buf + used, len - used, "%s %s in %s", k ? "," : "", j->names[k],
                                  unit);
     }
@@ -111,7 +116,7 @@ static int zpk_words(const struct opts *o, const struct job *j, tf_zpk *z, char 
 
         snprintf(z->what[k], sizeof z->what[k], "%s / %s (%s)", word,
                  motion ? "input acceleration" : "input force", input);
-        cli_drive_unit(j, k, o->quantity, z->unit[k], sizeof z->unit[k]);
+        cli_out_unit(j, k, o->quantity, z->unit[k], sizeof z->unit[k]);
     }
     if (motion && extra > 0)
         snprintf(z->origin_note, sizeof z->origin_note,

@@ -160,10 +160,7 @@ static void tiny_notes(const tf_bode *bd, const struct job *j, tf_quantity q, si
     for (k = 0; k < j->p; k++) {
         if ((nt = tf_bode_tiny(bd, k, &wt)) == 0)
             continue;
-        if (j->drive != NULL)
-            cli_drive_unit(j, k, q, unit, sizeof unit);
-        else
-            snprintf(unit, sizeof unit, "%s", tf_quantity_per_force(q));
+        cli_out_unit(j, k, q, unit, sizeof unit);
         fprintf(stderr,
                 "tfgen: note: --figures: '%s' is below 1e-308 %s (-6150 dB), beyond the "
                 "digits of a double, at %zu of %zu frequencies from %.6g Hz: the Bode "

@@ -217,10 +217,7 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
 
         if (nt == 0)
             continue;
-        if (j->drive != NULL)
-            cli_drive_unit(j, k, o->quantity, unit, sizeof unit);
-        else
-            snprintf(unit, sizeof unit, "%s", tf_quantity_per_force(o->quantity));
+        cli_out_unit(j, k, o->quantity, unit, sizeof unit);
         snprintf(line, sizeof line,
                  "'%s' is below 1e-308 %s (-6150 dB), beyond the digits of a double, at %zu of "
                  "%zu frequencies from %.6g Hz: those cells are empty",
