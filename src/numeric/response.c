@@ -210,7 +210,6 @@ static int motion_alloc(const tf_model *m, const size_t *target, size_t nt, tf_r
                         char *err)
 {
     tf_out *out = calloc(nt + 1, sizeof *out);
-    tf_zpk *z = NULL;
     size_t k;
     int rc;
 
@@ -234,10 +233,17 @@ static int motion_alloc(const tf_model *m, const size_t *target, size_t nt, tf_r
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
     else if ((rc = tf_drive_build(m, out, nt + 1, &r->drv, err)) == TF_OK &&
              (rc = tf_driveresp_alloc(r->drv, TF_ACC, &r->dr, err)) == TF_OK &&
-             tf_zpk_build(r->drv->hss, TF_DISP, &z, err) == TF_OK &&
-             (r->dz = malloc(z->n * sizeof *r->dz)) != NULL) {
-        memcpy(r->dz, z->pole, z->n * sizeof *r->dz);
-        r->n_dz = z->n;
+             (r->dz = malloc(r->drv->hss->n * sizeof *r->dz)) != NULL) {
+        /* The poles alone: tf_zpk_build would also find the zeros, the
+         * most of its cost on a large body, for nothing read here. */
+        char perr[TF_ERRLEN];
+
+        if (tf_zpk_poles(r->drv->hss, r->dz, perr) == TF_OK) {
+            r->n_dz = r->drv->hss->n;
+        } else {
+            free(r->dz);
+            r->dz = NULL;
+        }
     }
     /* Values below 1e-308 come back NaN, for a table's empty cells and
      * for the outputs a kind does not read (motion_compute). */
@@ -245,7 +251,6 @@ static int motion_alloc(const tf_model *m, const size_t *target, size_t nt, tf_r
         tf_driveresp_mark_tiny(r->dr, 1);
     for (k = 0; r->drv != NULL && k < r->drv->held->n_mass; k++)
         r->total += r->drv->held->mass[k].m;
-    tf_zpk_free(z);
     free(out);
     return rc;
 }
