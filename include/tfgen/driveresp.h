@@ -74,6 +74,13 @@ int tf_driveresp_gain(void *ctx, size_t k, double omega, double *db, double *slo
 int tf_driveresp_grid_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err);
 int tf_driveresp_step_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err);
 
+/* Those uncertified values of every output into h[0..p) and their
+ * d ln y_k / d ln w into dlog[0..p): from one unrefined solve
+ * (TF_SPARSE_UNREFINED) with rough, else refined, for a search of
+ * functions made of several outputs (response.h's motion input). */
+int tf_driveresp_estimate(tf_driveresp *w, double omega, int rough, double complex *h,
+                          double complex *dlog, char *err);
+
 /*
  * The peaks of every output of drive d for quantity q, through the ISO
  * 2631-1 weighting wt (TF_WEIGHT_NONE: none), by the sloped search of

@@ -716,6 +716,18 @@ int tf_driveresp_step_gain(void *ctx, size_t k, double omega, double *db, double
     return gain_of(w->h[k], w->dl[k], omega, db, slope, err);
 }
 
+int tf_driveresp_estimate(tf_driveresp *w, double omega, int rough, double complex *h,
+                          double complex *dlog, char *err)
+{
+    int rc;
+
+    if ((rc = estimate(w, omega, rough ? TF_SPARSE_UNREFINED : 0, err)) != TF_OK)
+        return rc;
+    memcpy(h, w->h, w->d->p * sizeof *h);
+    memcpy(dlog, w->dl, w->d->p * sizeof *dlog);
+    return TF_OK;
+}
+
 /* The exact zeros at 0 among z[0..n) (set exactly by tf_zpk_build). */
 static size_t count_origin(const double complex *z, size_t n)
 {

@@ -48,6 +48,12 @@ struct tf_response {
     tf_drive *drv;
     tf_driveresp *dr;
     double complex *mv, *mdl; /* 1 + nt values and d ln / d ln w */
+    /* The peak search takes uncertified gains and slopes on a grid with
+     * detail from the poles (tf_peaks_find_sloped_noted) and certifies
+     * the peaks it keeps: a large model's sparse solve (sp, or dr from
+     * TF_PEAKS_SPARSE_MIN held masses), where a certificate at every
+     * search frequency would cost more than the search. */
+    int sloped;
 };
 
 static const char *const kind_names[TF_RESP_KINDS] = {"apparent-mass", "body-apparent-mass",
@@ -251,6 +257,7 @@ static int motion_alloc(const tf_model *m, const size_t *target, size_t nt, tf_r
         tf_driveresp_mark_tiny(r->dr, 1);
     for (k = 0; r->drv != NULL && k < r->drv->held->n_mass; k++)
         r->total += r->drv->held->mass[k].m;
+    r->sloped = r->drv != NULL && r->drv->held->n_mass >= TF_PEAKS_SPARSE_MIN;
     free(out);
     return rc;
 }
@@ -300,6 +307,7 @@ int tf_response_alloc(const tf_model *m, const size_t *target, size_t nt, int sl
     if (m->n_mass >= TF_PEAKS_SPARSE_MIN) {
         if ((rc = tf_sparse_alloc(m, r->mass, r->p, &r->sp, err)) != TF_OK)
             goto done;
+        r->sloped = 1;
         r->dh = malloc(r->p * sizeof *r->dh);
         r->wt = malloc(r->p * sizeof *r->wt);
         if (r->dh == NULL || r->wt == NULL) {
@@ -506,16 +514,25 @@ static const char *value_name(const tf_response *r, tf_response_kind kind, size_
     return buf;
 }
 
+/* Which of compute()'s values the sparse solve certifies: none (a root
+ * finder's, which only needs the slope's sign; CERT_GRID: a search grid's,
+ * which only picks where to refine, from one unrefined solve), value ck
+ * alone, or all. */
+typedef enum { CERT_GRID, CERT_NONE, CERT_ONE, CERT_ALL, CERT_TABLE } cert_mode;
+
 /* compute() for a motion input: the drive's values, dR/dw = R (d ln R /
  * d ln w) / w.  A value below 1e-308 (the drive marks it NaN, see
  * tf_driveresp_mark_tiny) is refused where it would be certified
- * (certified: CERT_ONE, CERT_ALL), as certify() does for a force, and
- * otherwise left NaN: a table's empty cell, a search frequency without a
- * gain (grid_table). */
+ * (CERT_ONE, CERT_ALL), as certify() does for a force, and otherwise left
+ * NaN: a table's empty cell.  A sloped search's values (CERT_GRID,
+ * CERT_NONE) are the drive's uncertified estimates with their slopes, as a
+ * force's sparse search takes them; the search grid leaves out what is
+ * below 1e-308 (grid_table). */
 static int motion_compute(tf_response *r, double omega, tf_response_kind kind, double complex *v,
-                          double complex *dv, int certified, char *err)
+                          double complex *dv, cert_mode mode, char *err)
 {
     size_t k, n = tf_response_count(r, kind), at = kind == TF_RESP_TRANSMISSIBILITY ? 1 : 0;
+    int certified = mode == CERT_ONE || mode == CERT_ALL;
     char what[TF_NAMELEN + 40];
     int rc;
 
@@ -524,8 +541,12 @@ static int motion_compute(tf_response *r, double omega, tf_response_kind kind, d
                              "with a motion input (%s) the driven node is no degree of freedom: "
                              "the apparent mass is the body's",
                              r->force_name);
-    rc = dv ? tf_driveresp_eval_deriv(r->dr, omega, r->mv, r->mdl, err)
-            : tf_driveresp_eval(r->dr, omega, r->mv, err);
+    if (r->sloped && (mode == CERT_GRID || mode == CERT_NONE))
+        rc = tf_driveresp_estimate(r->dr, omega, mode == CERT_GRID, r->mv, r->mdl, err);
+    else if (dv != NULL)
+        rc = tf_driveresp_eval_deriv(r->dr, omega, r->mv, r->mdl, err);
+    else
+        rc = tf_driveresp_eval(r->dr, omega, r->mv, err);
     if (rc != TF_OK)
         return rc;
     for (k = 0; k < n; k++) {
@@ -542,12 +563,6 @@ static int motion_compute(tf_response *r, double omega, tf_response_kind kind, d
     }
     return TF_OK;
 }
-
-/* Which of compute()'s values the sparse solve certifies: none (a root
- * finder's, which only needs the slope's sign; CERT_GRID: a search grid's,
- * which only picks where to refine, from one unrefined solve), value ck
- * alone, or all. */
-typedef enum { CERT_GRID, CERT_NONE, CERT_ONE, CERT_ALL, CERT_TABLE } cert_mode;
 
 /* A certified functional of the latest sparse solve: the output slot q
  * alone (q < p), or with q = p the body's sum S of apparent(). */
@@ -645,7 +660,7 @@ static int compute_pass(tf_response *r, double omega, tf_response_kind kind, dou
     if (!(omega > 0.0) || !isfinite(omega))
         return tf_status_set(err, TF_EINPUT, "frequency %g rad/s: frequencies must be > 0", omega);
     if (r->drv != NULL)
-        return motion_compute(r, omega, kind, v, dv, mode == CERT_ONE || mode == CERT_ALL, err);
+        return motion_compute(r, omega, kind, v, dv, mode, err);
     if (kind == TF_RESP_BODY_APPARENT_MASS && p == 1)
         return tf_status_set(err, TF_EINPUT,
                              "the force mass '%s' has no link to another mass: the body's "
@@ -828,7 +843,7 @@ static int search_grid(const tf_response *r, const double *w, size_t nw, double 
 {
     /* The sparse search has the grid's slopes (all_peaks): its detail
      * may be the coarser one they make safe. */
-    if (r->n_dz > 0 && r->sp != NULL)
+    if (r->n_dz > 0 && r->sloped)
         return tf_peaks_grid_detail_sloped(r->dz, r->n_dz, w, nw, wd, nwd, err);
     if (r->n_dz > 0)
         return tf_peaks_grid_detail(r->dz, r->n_dz, w, nw, wd, nwd, err);
@@ -1072,19 +1087,19 @@ static int all_peaks(tf_response *r, tf_response_set *s, int tolerant, char *err
     double *wd = NULL, *db = NULL, *gs = NULL;
     double complex *tmp = NULL, *dtmp = NULL;
     size_t size;
-    int rc, refined = r->sp == NULL;
+    int rc, refined = !r->sloped;
 
     if ((rc = search_grid(r, w, nw, &wd, &nwd, err)) != TF_OK)
         return rc;
     size = (nwd ? nwd : 1) * (nval ? nval : 1) * sizeof *db;
     db = malloc(size);
     tmp = malloc((r->nt > 1 ? r->nt : 1) * sizeof *tmp);
-    /* The sparse search takes the grid's slopes too (search_grid). */
-    if (r->sp != NULL) {
+    /* The sloped search takes the grid's slopes too (search_grid). */
+    if (r->sloped) {
         gs = malloc(size);
         dtmp = malloc((r->nt > 1 ? r->nt : 1) * sizeof *dtmp);
     }
-    if (db == NULL || tmp == NULL || (r->sp != NULL && (gs == NULL || dtmp == NULL))) {
+    if (db == NULL || tmp == NULL || (r->sloped && (gs == NULL || dtmp == NULL))) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nwd);
         goto done;
     }

@@ -30,4 +30,13 @@ python3 bench/branched.py 40 4 >$dir/tmp.model
 outs=$(awk '$1 == "mass" { printf "%s%s", s, $2; s = "," }' $dir/tmp.model)
 "$tfgen" --model $dir/tmp.model --output "$outs" --response-peaks transmissibility --format tsv \
     >$dir/b40-4-all.tsv
+# Motion inputs (the frame moves) of held bodies beyond the sparse solve's
+# threshold, the far end and a middle mass as targets.
+for ns in 40:1 100:2; do
+    n=${ns%:*}
+    s=${ns#*:}
+    python3 bench/branched.py $n $s | sed 's/^force m0/motion ground/' >$dir/tmp.model
+    "$tfgen" --model $dir/tmp.model --output m$((n - 1)),m$((n / 2)) --response-peaks $motion \
+        --format tsv >$dir/m$n-$s.tsv
+done
 rm -f $dir/tmp.model
