@@ -616,12 +616,17 @@ bad "--input of an unknown mass" "--input 'motion:zz': unknown mass 'zz'" "${m2}
     "--input motion:zz"
 bad "--input of an unknown kind" "expected force:MASS, motion:MASS or motion:ground" \
     "${m2}force a\n" "--input push:a"
-bad "the driven mass as an output" "output 'a' is the input's own motion (its transmissibility is 1)" \
+bad "the driven mass as an output, at its line" \
+    "bad.model:5: output 'a' is the input's own motion (its transmissibility is 1)" \
     "${m2}motion a\noutput a\n"
-bad "the driven mass against the fixed frame" "output 'rel:a:ground' is the input's own motion" \
+bad "the driven mass against the fixed frame" \
+    "bad.model:6: output 'rel:a:ground' is the input's own motion" \
     "${m2}link g b ground 1 1\nmotion a\noutput rel:a:ground\n"
-bad "an output the motion cannot move" "output 'c': no link path joins it to the input" \
+bad "an output the motion cannot move" "bad.model:7: output 'c': no link path joins it to the input" \
     "${m2}mass c 1\nlink g c ground 1 1\nmotion a\noutput c\n"
+bad "an output the motion cannot move, named by --output" \
+    "--output: output 'c': no link path joins it to the input" \
+    "${m2}mass c 1\nlink g c ground 1 1\nmotion a\noutput b\n" "--output c"
 bad "the paper's check of a motion input" "--check-paper: the paper prints the responses of a force to masses, not of a motion input" \
     "${m2}motion a\noutput b\n" "--check-paper"
 

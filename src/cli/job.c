@@ -161,6 +161,31 @@ static int plain_job(const struct job *j)
     return 1;
 }
 
+/* Where the outputs were asked for, for a message about one of them:
+ * --output, or the model's output line. */
+static void outputs_where(const struct opts *o, const tf_model *m, char *where, size_t len)
+{
+    if (o->outputs)
+        snprintf(where, len, "--output");
+    else
+        snprintf(where, len, "%s:%u", m->source, m->output_line);
+}
+
+/* A drive of the job's outputs (dense state spaces unless sparse).  The
+ * drive refuses an output that cannot be a response (TF_EINPUT, its
+ * message naming the output): where says where it was asked for. */
+static int build_drive(struct job *j, const char *where, int sparse, char *err)
+{
+    char inner[TF_ERRLEN];
+    int rc = sparse ? tf_drive_build_sparse(j->model, j->outs, j->p, &j->drive, err)
+                    : tf_drive_build(j->model, j->outs, j->p, &j->drive, err);
+
+    if (rc != TF_EINPUT)
+        return rc;
+    memcpy(inner, err, sizeof inner);
+    return tf_status_set(err, rc, "%s: %s", where, inner);
+}
+
 /* Selects the outputs; for a plain job their masses, refusing those that
  * no link path joins to the force mass (the drive checks the others). */
 static int select_outputs(const struct opts *o, struct job *j, char *err)
@@ -184,14 +209,11 @@ static int select_outputs(const struct opts *o, struct job *j, char *err)
     if (j->plain) {
         tf_model_reach(m, m->force, reach);
         for (i = 0; i < j->p; i++) {
-            char where[300];
+            char where[TF_ERRLEN];
 
             if (reach[j->out[i]])
                 continue;
-            if (o->outputs)
-                snprintf(where, sizeof where, "--output");
-            else
-                snprintf(where, sizeof where, "%s:%u", m->source, m->output_line);
+            outputs_where(o, m, where, sizeof where);
             rc = tf_status_set(err, TF_EINPUT,
                                "%s: output '%s' is not joined to the force mass '%s' by any "
                                "link: its response is identically zero",
@@ -240,6 +262,7 @@ static int set_error(int rc, char *err)
 
 int cli_load_job(const struct opts *o, struct job *j, char *err)
 {
+    char where[TF_ERRLEN];
     size_t i;
     int rc;
 
@@ -272,6 +295,7 @@ int cli_load_job(const struct opts *o, struct job *j, char *err)
     }
     /* Reports name their model by its source: say what --set changed, now
      * that no message needs the bare file name for FILE:LINE any more. */
+    outputs_where(o, j->model, where, sizeof where);
     for (i = 0; i < o->n_sets; i++) {
         char *src = j->model->source;
         size_t used = strlen(src), room = sizeof j->model->source - used;
@@ -288,12 +312,12 @@ int cli_load_job(const struct opts *o, struct job *j, char *err)
     /* A drive's Bode needs no state space either (the held body's sparse
      * solve); its other reports keep the dense limit. */
     if (o->report == R_BODE && j->model->n_mass > TF_DENSE_MAX_MASSES)
-        return tf_drive_build_sparse(j->model, j->outs, j->p, &j->drive, err);
+        return build_drive(j, where, 1, err);
     /* A step, and weighted peaks, are a drive's reports for every input
      * (driverun.c). */
     if (!j->plain || o->report == R_STEP ||
         ((o->report == R_PEAKS || o->report == R_FIGURES) && o->weighting != TF_WEIGHT_NONE))
-        return tf_drive_build(j->model, j->outs, j->p, &j->drive, err);
+        return build_drive(j, where, 0, err);
     return tf_ss_build(j->model, j->out, j->p, &j->ss, err);
 }
 
