@@ -38,6 +38,18 @@ refused "a 20,000-mass chain parses; --poles names the dense limit" \
     "model '$tmp/chain.model' has 20000 masses; $dense" --model "$tmp/chain.model" --poles
 refused "--peaks on it too (only --bode has a sparse path)" \
     "model 'stdin' has 20000 masses; $dense" --model - --peaks <"$tmp/chain.model"
+# On a moving frame the frame is one more mass of the dense state space: a
+# 1000-mass body is refused with its own count and why.
+awk 'BEGIN { for (i = 0; i < 1000; i++) printf "mass m%d 1.5\n", i;
+             print "link g m0 ground 1000 2";
+             for (i = 1; i < 1000; i++) printf "link l%d m%d m%d 800 1.5\n", i, i - 1, i;
+             print "motion ground"; print "output m999" }' >"$tmp/frame.model"
+refused "a 1000-mass body on a moving frame: --poles names the frame's extra mass" \
+    "model '$tmp/frame.model' has 1000 masses on a moving frame, which its dense state space counts as one more; $dense" \
+    --model "$tmp/frame.model" --poles
+"$TFGEN" --model "$tmp/frame.model" --bode --points 3 --format tsv >"$tmp/stdout" 2>"$tmp/stderr"
+[ $? -eq 0 ] && [ "$(wc -l <"$tmp/stdout")" -eq 4 ]
+checked "its --bode is answered (the sparse solve has no dense limit)"
 cp "$tmp/chain.model" "$tmp/dup.model"
 echo "link l17 m3 m4 1 1" >>"$tmp/dup.model"
 refused "a duplicate link at the end of it names both lines" \

@@ -53,11 +53,12 @@ typedef struct tf_drive {
 
 /*
  * Builds the drive of model m's input for the p outputs out[0..p).  The
- * state spaces are dense (TF_DENSE_MAX_MASSES).  TF_EINPUT with a message
- * naming the output when an output cannot be a response: a driven mass
- * (or its motion against a fixed frame) is the input's own motion, whose
- * transmissibility is 1; an output the input cannot move is identically 0.
- * m must outlive the drive.  Free with tf_drive_free.
+ * state spaces are dense (TF_DENSE_MAX_MASSES; a moving frame counts as
+ * one more mass).  TF_EINPUT with a message that begins "output 'NAME'"
+ * when an output cannot be a response: a driven mass (or its motion
+ * against a fixed frame) is the input's own motion, whose transmissibility
+ * is 1; an output the input cannot move is identically 0.  m must outlive
+ * the drive.  Free with tf_drive_free.
  */
 int tf_drive_build(const tf_model *m, const tf_out *out, size_t p, tf_drive **d, char *err);
 

@@ -172,15 +172,16 @@ static void outputs_where(const struct opts *o, const tf_model *m, char *where, 
 }
 
 /* A drive of the job's outputs (dense state spaces unless sparse).  The
- * drive refuses an output that cannot be a response (TF_EINPUT, its
- * message naming the output): where says where it was asked for. */
+ * drive refuses an output that cannot be a response (TF_EINPUT, the
+ * message beginning "output 'NAME'", drive.h): where says where it was
+ * asked for. */
 static int build_drive(struct job *j, const char *where, int sparse, char *err)
 {
     char inner[TF_ERRLEN];
     int rc = sparse ? tf_drive_build_sparse(j->model, j->outs, j->p, &j->drive, err)
                     : tf_drive_build(j->model, j->outs, j->p, &j->drive, err);
 
-    if (rc != TF_EINPUT)
+    if (rc != TF_EINPUT || strncmp(err, "output '", 8) != 0)
         return rc;
     memcpy(inner, err, sizeof inner);
     return tf_status_set(err, rc, "%s: %s", where, inner);
@@ -310,8 +311,11 @@ int cli_load_job(const struct opts *o, struct job *j, char *err)
     if (o->report == R_BODE && j->model->n_mass > TF_DENSE_MAX_MASSES && j->plain)
         return TF_OK;
     /* A drive's Bode needs no state space either (the held body's sparse
-     * solve); its other reports keep the dense limit. */
-    if (o->report == R_BODE && j->model->n_mass > TF_DENSE_MAX_MASSES)
+     * solve); its other reports keep the dense limit, where a moving frame
+     * counts as one more mass (drive.h). */
+    if (o->report == R_BODE &&
+        j->model->n_mass + (j->model->input == TF_INPUT_MOTION && j->model->force == TF_GROUND) >
+            TF_DENSE_MAX_MASSES)
         return build_drive(j, where, 1, err);
     /* A step, and weighted peaks, are a drive's reports for every input
      * (driverun.c). */

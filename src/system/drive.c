@@ -268,6 +268,19 @@ static int build(const tf_model *m, const tf_out *out, size_t p, int dense, tf_d
     *dp = NULL;
     if (d == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
+    /* A moving frame is one more mass of the force model (make_fmodel):
+     * refused here by the model's own count, which tf_ss_build's message
+     * would give one too high. */
+    if (dense && m->input == TF_INPUT_MOTION && m->force == TF_GROUND &&
+        m->n_mass + 1 > TF_DENSE_MAX_MASSES) {
+        free(d);
+        return tf_status_set(err, TF_EINPUT,
+                             "model '%s' has %zu masses on a moving frame, which its dense state "
+                             "space counts as one more; the dense state space (poles, zeros, "
+                             "modes, time responses, the Hessenberg response) is limited to %d "
+                             "masses",
+                             m->source, m->n_mass, TF_DENSE_MAX_MASSES);
+    }
     d->model = m;
     d->motion = m->input == TF_INPUT_MOTION;
     d->p = p;
