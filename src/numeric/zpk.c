@@ -176,6 +176,16 @@ int tf_zpk_build(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err)
             zk[i] = 0.0;
         if ((rc = output_zeros(ss, k, r, z->undamped, zk + extra, err)) != TF_OK)
             goto fail;
+        /* A picked mass's zeros are the roots of the minor of Q(s) its
+         * cofactor is: the slow ones of stiff dampers are refined there
+         * (zpk_refine.c); an undamped model's come exact from the
+         * symmetric problems. */
+        if (ss->output[k] != TF_NO_PICK && !z->undamped &&
+            (rc = tf_zpk_refine_roots(ss, ss->output[k], ss->force, zk + extra, n - r, 0,
+                                      tf_ss_norm1(ss), "zero", msg)) != TF_OK) {
+            tf_status_set(err, rc, "output %zu: %s", k + 1, msg);
+            goto fail;
+        }
         if (ss->output[k] == TF_NO_PICK &&
             (rc = origin_zeros(ss, k, order[k], zk + extra, n - r, err)) != TF_OK)
             goto fail;

@@ -72,4 +72,17 @@ int tf_zpk_ss_graph(const tf_ss *ss, tf_graph **out);
 int tf_zpk_split_zeros(const tf_ss *ss, tf_graph *g, size_t f, size_t j, double complex *zero,
                        size_t *nz, size_t cap, char *err);
 
+/*
+ * Refines the roots root[from..n) that an eigensolver with error eps |A|
+ * (norm = |A|) cannot give to 1e-10 relative, on det of s^2 M + s B + K
+ * without row dr and column dc (TF_NO_PICK: none; the poles are the roots
+ * of the whole, the zeros from the force's mass dc to the output mass dr
+ * those of that minor), by Aberth's iteration over all n roots of that
+ * determinant (the others held), then sorts root[0..n).  what ("pole",
+ * "zero") names them in TF_ENUMERIC when the refinement does not converge
+ * or would exceed its work limit (zpk_refine.c).
+ */
+int tf_zpk_refine_roots(const tf_ss *ss, size_t dr, size_t dc, double complex *root, size_t n,
+                        size_t from, double norm, const char *what, char *err);
+
 #endif

@@ -8,7 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-int tf_zpk_eig(double *a, size_t n, double complex *w, char *err)
+/* tf_zpk_eig, and *norm the 1-norm of the balanced matrix (abnrm). */
+static int eig_norm(double *a, size_t n, double complex *w, double *norm, char *err)
 {
     lapack_int ln = (lapack_int)n, ilo, ihi, info;
     double *wr = malloc(n * sizeof *wr), *wi = malloc(n * sizeof *wi);
@@ -29,6 +30,7 @@ int tf_zpk_eig(double *a, size_t n, double complex *w, char *err)
     }
     for (i = 0; i < n; i++)
         w[i] = CMPLX(wr[i], wi[i]);
+    *norm = abnrm;
 done:
     free(wr);
     free(wi);
@@ -36,6 +38,13 @@ done:
     free(rce);
     free(rcv);
     return rc;
+}
+
+int tf_zpk_eig(double *a, size_t n, double complex *w, char *err)
+{
+    double norm;
+
+    return eig_norm(a, n, w, &norm, err);
 }
 
 /* Whether the model has no damper at all (every damping coefficient 0). */
@@ -91,7 +100,7 @@ int tf_zpk_poles(const tf_ss *ss, double complex *pole, char *err)
 {
     size_t n = ss->n, i, nz = ss->n_zero_poles;
     double *a = NULL; /* eig overwrites its matrix: a copy of A */
-    double tol;
+    double tol, norm = 0.0;
     int rc;
 
     if (tf_zpk_undamped(ss)) {
@@ -100,7 +109,7 @@ int tf_zpk_poles(const tf_ss *ss, double complex *pole, char *err)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
     } else {
         memcpy(a, ss->a, n * n * sizeof *a);
-        rc = tf_zpk_eig(a, n, pole, err);
+        rc = eig_norm(a, n, pole, &norm, err);
     }
     if (rc != TF_OK)
         goto done;
@@ -118,6 +127,9 @@ int tf_zpk_poles(const tf_ss *ss, double complex *pole, char *err)
         }
         pole[i] = 0.0;
     }
+    /* An undamped model's poles come from the symmetric problem, accurate
+     * to its own norm; norm stays 0 and nothing is refined. */
+    rc = tf_zpk_refine_roots(ss, TF_NO_PICK, TF_NO_PICK, pole, n, nz, norm, "pole", err);
 done:
     free(a);
     return rc;
