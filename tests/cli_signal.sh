@@ -288,14 +288,15 @@ else
     ok "skipped: gnuplot not installed, figures not rendered"
 fi
 
-# Response spectra are a dense solve a frequency: beyond 440 states (a
-# 230-mass chain with the weighting) refused at once, with the limit.
+# Response spectra run on the sparse solve at any size (tests/cli_psd_sparse.sh),
+# but their integration starts at the poles, the dense state space's
+# eigenvalues: beyond 1000 masses refused at once, with the limit.
 if command -v python3 >/dev/null 2>&1; then
-    python3 bench/branched.py 230 1 >"$tmp/b230.model"
+    python3 bench/branched.py 1001 1 >"$tmp/b1001.model"
     printf '0.5 0.01\n5 0.1\n80 0.001\n' >"$tmp/band.psd"
-    "$TFGEN" --model "$tmp/b230.model" --psd "$tmp/band.psd" --evaluate >"$tmp/out" 2>"$tmp/err"
+    "$TFGEN" --model "$tmp/b1001.model" --psd "$tmp/band.psd" --evaluate >"$tmp/out" 2>"$tmp/err"
     status=$?
     [ "$status" -eq 2 ] && [ ! -s "$tmp/out" ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] &&
-        grep -q "^tfgen: --psd: model '.*b230.model' has 230 masses, 484 states with the weighting: the response spectra are limited to 440 states" "$tmp/err"
-    checked "--psd beyond 440 states: refused at once with the limit, nothing written"
+        grep -q "^tfgen: --psd: model '.*b1001.model' has 1001 masses: the response spectra's integration starts at the poles, the eigenvalues of the dense state space, limited to 1000 masses\$" "$tmp/err"
+    checked "--psd beyond 1000 masses: refused at once with the poles' limit, nothing written"
 fi

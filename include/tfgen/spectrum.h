@@ -5,7 +5,12 @@
 #include <complex.h>
 #include <stddef.h>
 
+#include "tfgen/drive.h"
 #include "tfgen/lti.h"
+#include "tfgen/model.h"
+#include "tfgen/quantity.h"
+#include "tfgen/ss.h"
+#include "tfgen/weighting.h"
 
 /*
  * An input power spectral density S(f) (unit^2/Hz) given at points
@@ -49,13 +54,6 @@ int tf_spectrum_response(const tf_psd *psd, tf_resp_fn fn, void *ctx, size_t p, 
 /* Intervals the adaptive integration may use before it gives up. */
 #define TF_SPECTRUM_MAX_INTERVALS 20000
 
-/* The largest system tf_spectrum_lti_ms is asked to integrate from the
- * command line (--psd): its response is a dense complex LU a frequency,
- * O(n^3), at every Gauss-Kronrod node; a 200-mass branched chain (400
- * states, 424 with the weighting --evaluate adds) took 67 s, 100
- * masses 5.4 s, and 500 masses would take hours. */
-#define TF_SPECTRUM_MAX_STATES 440
-
 /*
  * The mean squares ms[k] = integral of |H_k(j 2 pi f)|^2 S(f) df over the
  * PSD's range for the p outputs (r.m.s. = sqrt).  Globally adaptive
@@ -74,5 +72,57 @@ int tf_spectrum_ms(const tf_psd *psd, tf_resp_fn fn, void *ctx, size_t p,
 /* The same for the outputs of a system: its poles from tf_lti_poles and its
  * response from a dense LU (tf_lti_freq). */
 int tf_spectrum_lti_ms(const tf_psd *psd, const tf_lti *s, double *ms, char *err);
+
+/*
+ * The channels of a spectrum (channels.h) through the sparse second-order
+ * solves, for models whose dense response, a complex LU of the cascaded
+ * state space at every integration node, costs O(n^3) a frequency: the
+ * input first when it is a motion (its acceleration, 1 per m/s^2), then
+ * the p outputs in quantity q, and, when w is not TF_WEIGHT_NONE, the same
+ * channels again times the weighting's exact value (tf_weighting_eval).
+ * Every value is certified as the Bode's are (tf_sparse_eval,
+ * tf_driveresp_eval: within TF_SPARSE_ACCEPT) or the frequency is refused
+ * with TF_ENUMERIC.  A response whose solve is below 1e-308 (DBL_MIN, the
+ * displacement of a force model or the drive's output: the far end of a
+ * long chain at high frequency, where a double keeps fewer bits the smaller
+ * it is) is taken as exactly 0: its square, the PSD's factor, is below a
+ * double's range (under 1e-580 even times w^4 up to 10^6 Hz), so it adds
+ * nothing a mean square could show; such values are counted
+ * (tf_spectrum_sparse_tiny).  The workspace keeps the poles that
+ * start the integration (tf_spectrum_ms): the model's (force) or the held
+ * body's (motion), from the dense eig of tf_zpk_poles, which stays the one
+ * dense step (TF_DENSE_MAX_MASSES), and the weighting's.  Free with
+ * tf_spectrum_sparse_free.
+ */
+typedef struct tf_spectrum_sparse tf_spectrum_sparse;
+
+/* For a force on model m measured at the p masses out[0..p) (no input
+ * channel); ss, the same model's state space, gives the poles and is not
+ * kept.  Errors of tf_sparse_alloc and tf_zpk_poles. */
+int tf_spectrum_sparse_alloc(const tf_model *m, const size_t *out, size_t p, const tf_ss *ss,
+                             tf_quantity q, tf_weighting w, tf_spectrum_sparse **ws, char *err);
+
+/* For a drive's outputs (drive.h: any input, any outputs), which d must
+ * outlive the workspace; d's dense state spaces give the poles (TF_EINPUT
+ * without them). */
+int tf_spectrum_sparse_alloc_drive(const tf_drive *d, tf_quantity q, tf_weighting w,
+                                   tf_spectrum_sparse **ws, char *err);
+void tf_spectrum_sparse_free(tf_spectrum_sparse *ws);
+
+/* The tf_resp_fn of a workspace (ctx): every channel at f_hz into
+ * h[0..tf_spectrum_sparse_channels). */
+int tf_spectrum_sparse_fn(void *ctx, double f_hz, double complex *h, char *err);
+
+/* The number of channels (outputs of the tf_resp_fn), with the weighted
+ * ones. */
+size_t tf_spectrum_sparse_channels(const tf_spectrum_sparse *ws);
+
+/* Values of channel k taken as 0 below 1e-308 so far, and the lowest
+ * frequency (Hz) of them into *f_hz when there is one. */
+size_t tf_spectrum_sparse_tiny(const tf_spectrum_sparse *ws, size_t k, double *f_hz);
+
+/* The mean squares of every channel into ms[0..channels): tf_spectrum_ms
+ * with the workspace's poles, to TF_SPECTRUM_RTOL. */
+int tf_spectrum_sparse_ms(const tf_psd *psd, tf_spectrum_sparse *ws, double *ms, char *err);
 
 #endif

@@ -280,6 +280,14 @@ int cli_load_job(const struct opts *o, struct job *j, char *err)
             room)
             strcpy(src + sizeof j->model->source - 4, "...");
     }
+    /* The response spectra are the sparse solve's at any size, but their
+     * integration starts at the poles, the dense eig (18 s at 1000 masses). */
+    if (o->report == R_PSD && j->model->n_mass > TF_DENSE_MAX_MASSES)
+        return tf_status_set(err, TF_EINPUT,
+                             "--psd: model '%s' has %zu masses: the response spectra's integration "
+                             "starts at the poles, the eigenvalues of the dense state space, "
+                             "limited to %d masses",
+                             j->model->source, j->model->n_mass, TF_DENSE_MAX_MASSES);
     /* A model beyond the dense limit has no state space: the Bode table
      * is then the sparse solve's, and every other report refuses it with
      * the dense limit's message. */

@@ -3,12 +3,14 @@
 #include "signal.h"
 #include "tfgen/channels.h"
 #include "tfgen/evalreport.h"
+#include "tfgen/fastresp.h"
 #include "tfgen/foh.h"
 #include "tfgen/freqresp.h"
 #include "tfgen/iso2631.h"
 #include "tfgen/quantity.h"
 #include "tfgen/series.h"
 #include "tfgen/sigfig.h"
+#include "tfgen/sparse.h"
 #include "tfgen/spectrum.h"
 #include "tfgen/status.h"
 
@@ -702,7 +704,8 @@ done:
 /* The notes of a spectrum run: the model and input, then each channel's
  * r.m.s. values (into lines[0..), *nlines of them). */
 static void psd_notes(const struct opts *o, const struct job *j, const struct sigsys *s,
-                      const tf_psd *psd, const double *ms, char **lines, size_t len, size_t *nlines)
+                      const tf_psd *psd, const double *ms, const tf_spectrum_sparse *ws,
+                      char **lines, size_t len, size_t *nlines)
 {
     char a[32], b[32];
     size_t c, k = 0;
@@ -719,6 +722,22 @@ static void psd_notes(const struct opts *o, const struct job *j, const struct si
              "over the whole spectrum to %g relative (adaptive Gauss-Kronrod, detail at every "
              "resonance)",
              tf_quantity_word(s->q), tf_quantity_unit(s->q), TF_SPECTRUM_RTOL);
+    if (ws != NULL)
+        snprintf(lines[k++], len,
+                 "responses from the sparse second-order solve (a model above %d states), each "
+                 "certified to %g relative; the integration's first nodes at the poles of the "
+                 "dense eig",
+                 TF_FAST_MAX_STATES, TF_SPARSE_ACCEPT);
+    for (c = 0; c < s->nch && ws != NULL; c++) {
+        double f0 = 0.0;
+
+        if (tf_spectrum_sparse_tiny(ws, c, &f0) > 0)
+            snprintf(lines[k++], len,
+                     "%s: response below 1e-308 in the solve (beyond a double's digits) from %.6g "
+                     "Hz, taken as 0 there: its square, the PSD's factor, is below a double's "
+                     "range, nothing an r.m.s. could show",
+                     s->stem[c], f0);
+    }
     for (c = 0; c < s->nch; c++) {
         if (s->weighted)
             snprintf(lines[k++], len, "%s: r.m.s. %.10g %s, weighted (%s) %.10g %s", s->stem[c],
@@ -731,11 +750,44 @@ static void psd_notes(const struct opts *o, const struct job *j, const struct si
     *nlines = k;
 }
 
+/* The spectra of a model above TF_FAST_MAX_STATES states (60 masses),
+ * where the Bode goes to the sparse solve too, come from the sparse
+ * solves: the dense path's complex LU of the cascaded state space at every
+ * integration node costs O(n^3) (5.4 s at 100 masses, 67 s at 200, hours
+ * at 500). */
+static int sparse_spectra(const struct job *j)
+{
+    return 2 * j->model->n_mass > TF_FAST_MAX_STATES;
+}
+
+/* The response PSDs on the grid f[0..nf) into out and the mean squares into
+ * ms through the sparse solves (*ws, which the caller frees), for the
+ * channels of s. */
+static int sparse_psd(const struct job *j, const struct sigsys *s, const tf_psd *psd,
+                      const double *f, size_t nf, double *out, double *ms, tf_spectrum_sparse **ws,
+                      char *err)
+{
+    int rc = j->drive != NULL
+                 ? tf_spectrum_sparse_alloc_drive(j->drive, s->q, s->w, ws, err)
+                 : tf_spectrum_sparse_alloc(j->model, j->out, j->p, j->ss, s->q, s->w, ws, err);
+
+    if (rc != TF_OK)
+        return rc;
+    if (tf_spectrum_sparse_channels(*ws) != s->sys->p)
+        return tf_status_set(err, TF_EINPUT, "the sparse spectra have %zu channels, not %zu",
+                             tf_spectrum_sparse_channels(*ws), s->sys->p);
+    if ((rc = tf_spectrum_response(psd, tf_spectrum_sparse_fn, *ws, s->sys->p, f, nf, out, err)) !=
+        TF_OK)
+        return rc;
+    return tf_spectrum_sparse_ms(psd, *ws, ms, err);
+}
+
 int cli_run_psd(const struct opts *o, struct job *j, FILE *fp, char *err)
 {
     struct sigsys s;
     tf_psd *psd = NULL;
     tf_lti_freq *fw = NULL;
+    tf_spectrum_sparse *ws = NULL;
     tf_iso2631_row *rows = NULL;
     tf_sigfig fig;
     size_t nf = o->grid.points, P = 0, c, i, nlines = 0;
@@ -745,13 +797,6 @@ int cli_run_psd(const struct opts *o, struct job *j, FILE *fp, char *err)
 
     memset(&fig, 0, sizeof fig);
     rc = cli_signal_system(o, j, o->evaluate ? eval_weighting(o) : o->weighting, &s, err);
-    if (rc == TF_OK && s.sys->n > TF_SPECTRUM_MAX_STATES)
-        rc = tf_status_set(err, TF_EINPUT,
-                           "--psd: model '%s' has %zu masses, %zu states with the weighting: the "
-                           "response spectra are limited to %d states (about 200 masses), their "
-                           "cost growing as the cube of the states (--signal, --bode and "
-                           "--response have no such limit)",
-                           j->model->source, j->model->n_mass, s.sys->n, TF_SPECTRUM_MAX_STATES);
     if (rc == TF_OK)
         rc = read_psd(o->psd_path, &psd, err);
     if (rc != TF_OK)
@@ -760,22 +805,26 @@ int cli_run_psd(const struct opts *o, struct job *j, FILE *fp, char *err)
     out = malloc(nf * P * sizeof *out);
     ms = malloc(P * sizeof *ms);
     sin_ = malloc(nf * sizeof *sin_);
-    line = malloc((2 + s.nch) * sizeof *line);
-    lines = malloc((2 + s.nch) * sizeof *lines);
+    line = malloc((3 + 2 * s.nch) * sizeof *line);
+    lines = malloc((3 + 2 * s.nch) * sizeof *lines);
     rows = calloc(s.nch, sizeof *rows);
     if (f == NULL || out == NULL || ms == NULL || sin_ == NULL || line == NULL || lines == NULL ||
         rows == NULL) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nf);
         goto done;
     }
-    for (i = 0; i < 2 + s.nch; i++)
+    for (i = 0; i < 3 + 2 * s.nch; i++)
         lines[i] = line[i];
-    if ((rc = tf_freqresp_grid(o->grid.fmin_hz, o->grid.fmax_hz, nf, f, err)) != TF_OK ||
-        (rc = tf_lti_freq_alloc(s.sys, &fw, err)) != TF_OK ||
-        (rc = tf_spectrum_response(psd, tf_lti_freq_fn, fw, P, f, nf, out, err)) != TF_OK ||
-        (rc = tf_spectrum_lti_ms(psd, s.sys, ms, err)) != TF_OK)
+    if ((rc = tf_freqresp_grid(o->grid.fmin_hz, o->grid.fmax_hz, nf, f, err)) != TF_OK)
         goto done;
-    psd_notes(o, j, &s, psd, ms, lines, sizeof line[0], &nlines);
+    if (sparse_spectra(j))
+        rc = sparse_psd(j, &s, psd, f, nf, out, ms, &ws, err);
+    else if ((rc = tf_lti_freq_alloc(s.sys, &fw, err)) == TF_OK &&
+             (rc = tf_spectrum_response(psd, tf_lti_freq_fn, fw, P, f, nf, out, err)) == TF_OK)
+        rc = tf_spectrum_lti_ms(psd, s.sys, ms, err);
+    if (rc != TF_OK)
+        goto done;
+    psd_notes(o, j, &s, psd, ms, ws, lines, sizeof line[0], &nlines);
     for (c = 0; c < s.nch && o->evaluate && rc == TF_OK; c++)
         rc = tf_iso2631_from_rms(sqrt(ms[c]), sqrt(ms[s.weighted ? s.nch + c : c]), o->exposure_h,
                                  o->axis_k, &rows[c], err);
@@ -799,6 +848,7 @@ int cli_run_psd(const struct opts *o, struct job *j, FILE *fp, char *err)
                      : write_psd(o, &s, f, out, nf, lines, nlines, fp, err);
 done:
     tf_lti_freq_free(fw);
+    tf_spectrum_sparse_free(ws);
     tf_psd_free(psd);
     cli_signal_system_free(&s);
     free(f);
