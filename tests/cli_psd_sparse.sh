@@ -133,3 +133,17 @@ checked "soft chain: the far end's values below 1e-308 said so, the driving poin
     --fmin 0.1 --fmax 1000 --points 4 --format tsv >"$tmp/soft.tsv" 2>/dev/null
 awk -F'\t' 'NR == 4 || NR == 5 { if ($3 != 0 || !($2 > 0)) bad = 1 } NR == 2 { if (!($3 > 0)) bad = 1 } END { exit bad || NR != 5 }' "$tmp/soft.tsv"
 checked "soft chain: m63's PSD is 0 at 46 and 1000 Hz, m0's and m63's at 0.1 Hz are not"
+
+# --- undamped: an infinite r.m.s. is refused ---------------------------------------
+# Without dampers every mode's |H|^2 grows as 1/(f - f_n)^2, not
+# integrable; the rule's nodes never land on f_n, and the dense path printed
+# a finite r.m.s. (2587 m for the 30-mass chain).  Refused on both paths
+# (64 masses: the sparse solve; 30: the dense LU), nothing written.
+for nm in 64 30; do
+    chain_model $nm 3170 0 1.i >"$tmp/und$nm.model"
+    "$TFGEN" --model "$tmp/und$nm.model" --psd data/floor-test.psd --points 5 >"$tmp/out" 2>"$tmp/err"
+    status=$?
+    [ "$status" -eq 2 ] && [ ! -s "$tmp/out" ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] &&
+        grep -q "^tfgen: an undamped mode at [0-9.]* Hz, inside the spectrum's 0.5 to 80 Hz: its response PSD is not integrable, the r.m.s. infinite (a damper in the mode's links makes it finite)\$" "$tmp/err"
+    checked "undamped $nm-mass chain: --psd refused, the r.m.s. infinite: $(cat "$tmp/err")"
+done

@@ -340,8 +340,8 @@ static void test_tiny_far_end(void **state)
 }
 
 /* The error paths: an undamped mass at its resonance cannot be certified
- * (a pole on the axis), a drive without its dense state space has no
- * poles, and an unknown weighting. */
+ * (a pole on the axis) and its mean square is infinite, a drive without its dense state space has
+ * no poles, and an unknown weighting. */
 static void test_errors(void **state)
 {
     static const char text[] = "mass a 2.71\nlink s a ground 1830 0\nforce a\noutput a\n";
@@ -368,6 +368,30 @@ static void test_errors(void **state)
     assert_non_null(strstr(err, "rad/s"));
     assert_int_equal(tf_spectrum_sparse_fn(ws, 1.0, h, err), TF_OK);
     assert_rel(cabs(h[0]), 1.0 / fabs(1830.0 - 2.71 * 4.0 * M_PI * M_PI), 1e-14);
+    /* Its mean square over a band holding the resonance (4.136 Hz) is
+     * infinite: refused before any evaluation, on both paths; a band
+     * beside it is finite. */
+    {
+        const double fb[2] = {1.3, 7.9}, sb[2] = {0.61, 0.61}, fc[2] = {5.2, 7.9};
+        tf_psd *p = NULL;
+        tf_lti *sys = NULL;
+        double ms = 0.0;
+
+        assert_int_equal(tf_psd_alloc(fb, sb, 2, &p, err), TF_OK);
+        assert_int_equal(tf_spectrum_sparse_ms(p, ws, &ms, err), TF_EINPUT);
+        assert_string_equal(err, "an undamped mode at 4.13581 Hz, inside the spectrum's 1.3 to 7.9 "
+                                 "Hz: its response PSD is not integrable, the r.m.s. infinite (a "
+                                 "damper in the mode's links makes it finite)");
+        assert_int_equal(tf_lti_from_ss(ss, TF_DISP, &sys, err), TF_OK);
+        assert_int_equal(tf_spectrum_lti_ms(p, sys, &ms, err), TF_EINPUT);
+        assert_non_null(strstr(err, "an undamped mode at 4.13581 Hz"));
+        tf_psd_free(p);
+        assert_int_equal(tf_psd_alloc(fc, sb, 2, &p, err), TF_OK);
+        assert_int_equal(tf_spectrum_sparse_ms(p, ws, &ms, err), TF_OK);
+        assert_true(ms > 0.0);
+        tf_psd_free(p);
+        tf_lti_free(sys);
+    }
     tf_spectrum_sparse_free(ws);
     assert_int_equal(tf_drive_build_sparse(mc, mc->output, mc->n_output, &d, err), TF_OK);
     assert_int_equal(tf_spectrum_sparse_alloc_drive(d, TF_ACC, TF_WEIGHT_K, &ws, err), TF_EINPUT);

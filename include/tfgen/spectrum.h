@@ -51,6 +51,13 @@ int tf_spectrum_response(const tf_psd *psd, tf_resp_fn fn, void *ctx, size_t p, 
 /* The relative accuracy the mean squares are integrated to. */
 #define TF_SPECTRUM_RTOL 1e-10
 
+/* A pole with |Re p| at most this much of |p| is undamped (on the
+ * frequency axis): eig's rounding leaves an undamped pole's real part
+ * about 1e-16 |A| off the axis, some 1e-13 of |p| for the lowest mode of a
+ * chain of 1 kg and 3000 N/m, and a damping ratio of 1e-9 (a peak 5e8
+ * times the static response) is no physical model's. */
+#define TF_SPECTRUM_UNDAMPED 1e-9
+
 /* Intervals the adaptive integration may use before it gives up. */
 #define TF_SPECTRUM_MAX_INTERVALS 20000
 
@@ -64,7 +71,10 @@ int tf_spectrum_response(const tf_psd *psd, tf_resp_fn fn, void *ctx, size_t p, 
  * can fall between the first nodes.  The interval with the largest error
  * relative to its output's total is bisected until every output's
  * Kronrod-minus-Gauss estimate is below rtol (TF_SPECTRUM_RTOL when 0) of
- * its total; TF_ENUMERIC after TF_SPECTRUM_MAX_INTERVALS.
+ * its total; TF_ENUMERIC after TF_SPECTRUM_MAX_INTERVALS.  TF_EINPUT, before
+ * any evaluation, for a pole inside the range on the frequency axis
+ * (TF_SPECTRUM_UNDAMPED): the mean square is then infinite, unless the
+ * input does not excite that mode, which the poles alone cannot tell.
  */
 int tf_spectrum_ms(const tf_psd *psd, tf_resp_fn fn, void *ctx, size_t p,
                    const double complex *poles, size_t npoles, double rtol, double *ms, char *err);

@@ -343,6 +343,31 @@ static int bisect(integrand *q, interval *iv, double *pool, size_t worst, size_t
     return rc;
 }
 
+/* TF_EINPUT when a pole inside the PSD's range is on the frequency axis
+ * (|Re p| <= TF_SPECTRUM_UNDAMPED |p|): near it |H|^2 grows as
+ * 1/(w - w_n)^2, whose integral is infinite, and an adaptive rule whose
+ * nodes never land on w_n would return a finite number. */
+static int undamped(const tf_psd *psd, const double complex *poles, size_t npoles, char *err)
+{
+    double flo = psd->f[0], fhi = psd->f[psd->n - 1], low = HUGE_VAL;
+    size_t i;
+
+    for (i = 0; i < npoles; i++) {
+        double fn0 = cabs(poles[i]) / TWO_PI;
+
+        if (fn0 > flo && fn0 < fhi &&
+            fabs(creal(poles[i])) <= TF_SPECTRUM_UNDAMPED * cabs(poles[i]))
+            low = fmin(low, fn0);
+    }
+    if (low < HUGE_VAL)
+        return tf_status_set(err, TF_EINPUT,
+                             "an undamped mode at %.6g Hz, inside the spectrum's %g to %g Hz: its "
+                             "response PSD is not integrable, the r.m.s. infinite (a damper in the "
+                             "mode's links makes it finite)",
+                             low, flo, fhi);
+    return TF_OK;
+}
+
 int tf_spectrum_ms(const tf_psd *psd, tf_resp_fn fn, void *ctx, size_t p,
                    const double complex *poles, size_t npoles, double rtol, double *ms, char *err)
 {
@@ -365,6 +390,8 @@ int tf_spectrum_ms(const tf_psd *psd, tf_resp_fn fn, void *ctx, size_t p,
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
     }
+    if ((rc = undamped(psd, poles, npoles, err)) != TF_OK)
+        goto done;
     nbp = breakpoints(psd, poles, npoles, bp);
     if ((rc = first_intervals(&q, bp, nbp, iv, pool, &niv, err)) != TF_OK)
         goto done;
