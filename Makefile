@@ -122,10 +122,23 @@ endef
 # the libgfortran.so link in a compiler package this build does not need.
 # Where the static link fails (no archives, another BLAS), the shared
 # libraries are linked instead; make STATIC_DEPS=0 asks for them.
+# Without the sanitizers (which need the dynamic loader) tfgen is first
+# linked wholly static, libc and libgfortran included: on the virtual
+# machine of doc/performance.md the dynamic loader's relocations and the
+# copy-on-write faults of six shared libraries' data (20-30 us a page fault
+# there) cost about 4 ms of CPU at every start, a tenth of a 10^5-point
+# Bode.  Valgrind's memcheck cannot replace malloc in a static program, so
+# make memcheck runs a dynamically linked copy.
 STATIC_DEPS ?= 1
 STATIC_LIBS  = -Wl,-Bstatic $(SUITESPARSE_LIBS) $(LAPACK_LIBS) -Wl,-Bdynamic \
                -l:libgfortran.so.5 -lm -pthread
-ifeq ($(STATIC_DEPS),1)
+ALL_STATIC_LIBS = -static $(SUITESPARSE_LIBS) $(LAPACK_LIBS) -lgfortran -lquadmath -lm -pthread
+ifeq ($(STATIC_DEPS)$(SANITIZE),1)
+link_tool = $(CC) $(ALL_CFLAGS) $^ $(ALL_STATIC_LIBS) -o $@ 2>/dev/null || \
+            $(CC) $(ALL_CFLAGS) $^ $(STATIC_LIBS) -o $@ 2>/dev/null || \
+            { echo "tfgen: static KLU/LAPACKE/OpenBLAS did not link; linking the shared ones"; \
+              $(CC) $(ALL_CFLAGS) $^ $(LDLIBS) -o $@; }
+else ifeq ($(STATIC_DEPS),1)
 link_tool = $(CC) $(ALL_CFLAGS) $^ $(STATIC_LIBS) -o $@ 2>/dev/null || \
             { echo "tfgen: static KLU/LAPACKE/OpenBLAS did not link; linking the shared ones"; \
               $(CC) $(ALL_CFLAGS) $^ $(LDLIBS) -o $@; }
@@ -210,8 +223,11 @@ install: $(BUILD)/tfgen $(BUILD)/libtfgen.a $(BUILD)/libtfgen.so
 
 # make memcheck: the CLI tests with every tfgen run under valgrind memcheck
 # (no errors, no leaks; tests/memcheck.sh, suppressions in tests/valgrind.supp).
-memcheck: $(BUILD)/tfgen $(BUILD)/bode_head
-	sh tests/memcheck.sh $(BUILD)/tfgen
+memcheck: $(BUILD)/tfgen-memcheck $(BUILD)/bode_head
+	sh tests/memcheck.sh $(BUILD)/tfgen-memcheck
+
+$(BUILD)/tfgen-memcheck: $(CLI_OBJ) $(BUILD)/libtfgen.a
+	$(CC) $(ALL_CFLAGS) $^ $(STATIC_LIBS) -o $@ 2>/dev/null || $(CC) $(ALL_CFLAGS) $^ $(LDLIBS) -o $@
 
 # ---- benchmark -------------------------------------------------------------
 # make bench: setup and per-frequency cost, accuracy against zgesv, growth
