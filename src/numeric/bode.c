@@ -302,10 +302,16 @@ static int chunk(share *s, const double *w, size_t n, int first, double *rows)
     for (k = 0; k < p; k++) {
         for (r = 0; r < n; r++) {
             double complex v = tf_freqresp_quantity(s->h[r * p + k], w[r], b->q);
+            /* |v| >= max(|re|, |im|), and so is cabs(v), rounded as it is
+             * within an ulp: where a part is normal and neither is nan, so
+             * is |v|, and the two hypot calls below are not needed. */
+            double are = fabs(creal(v)), aim = fabs(cimag(v));
+            int normal = (are >= DBL_MIN || aim >= DBL_MIN) && !isnan(are + aim);
 
             /* Below a double's normal range: an empty cell, counted, when
              * allowed (tf_bode_allow_tiny); an exact 0 is refused. */
-            if (b->tiny != NULL && (isnan(creal(v)) || (v != 0.0 && cabs(v) < DBL_MIN))) {
+            if (!normal && b->tiny != NULL &&
+                (isnan(creal(v)) || (v != 0.0 && cabs(v) < DBL_MIN))) {
                 rows[r * s->ld + 2 * k] = NAN;
                 s->col[r] = NAN;
                 b->tiny[k]++;
@@ -313,7 +319,7 @@ static int chunk(share *s, const double *w, size_t n, int first, double *rows)
                     b->tiny_w[k] = w[r];
                 continue;
             }
-            if (!(cabs(v) >= DBL_MIN)) {
+            if (!normal && !(cabs(v) >= DBL_MIN)) {
                 char name[32];
 
                 if (b->names == NULL)

@@ -589,7 +589,13 @@ int tf_table_close(tf_table *t, int rc, char *err)
  * function each formatter calls for its block into a buffer of its own:
  * then no table of the whole grid is ever touched, which on a virtual
  * machine, where each fresh megabyte costs milliseconds of page faults, is
- * much of the time of a long table.  Small blocks keep the slots small.
+ * much of the time of a long table.  Small blocks keep the slots small,
+ * and the slots and the formatters' row buffers share one buffer from
+ * tf_bigmem_alloc, at least TF_BIGMEM_MIN long so that it is advised onto
+ * a huge page: the 0.7 MB a 3-output Bode touches there took about 170
+ * page faults of 20-30 us each on the machine of doc/performance.md, now
+ * one.  (Smaller blocks touch fewer pages but write less at a time, and
+ * 256-row blocks made the 10^5-point table slower as a whole.)
  */
 #define BLOCK_ROWS     TF_TABLE_FILL_ROWS
 #define SLOTS          4
@@ -614,6 +620,8 @@ typedef struct {
     size_t fill_block; /* and its number */
     char fill_err[TF_ERRLEN];
     char *buf[SLOTS];
+    double *rows[FORMAT_THREADS + 1]; /* each formatter's fill buffer (NULL with v) */
+    size_t started;                   /* formatters started, each taking rows[started] */
     size_t len[SLOTS];
     int ready[SLOTS]; /* the slot holds a formatted block not yet written */
 } pipeline;
@@ -675,16 +683,10 @@ static const double *block_source(pipeline *pl, size_t b, double *rows)
 static void *format_blocks(void *arg)
 {
     pipeline *pl = arg;
-    double *rows = pl->v ? NULL : malloc(BLOCK_ROWS * pl->t->ncol * sizeof *rows);
+    double *rows;
 
     pthread_mutex_lock(&pl->lock);
-    if (pl->v == NULL && rows == NULL && pl->fill_rc == TF_OK) {
-        pl->fill_rc = TF_ENOMEM;
-        pl->fill_block = 0;
-        snprintf(pl->fill_err, sizeof pl->fill_err, "out of memory");
-        pl->stop = 1;
-        pthread_cond_broadcast(&pl->changed);
-    }
+    rows = pl->rows[pl->started++];
     for (;;) {
         const double *v;
         size_t b, len;
@@ -706,7 +708,6 @@ static void *format_blocks(void *arg)
         pthread_cond_broadcast(&pl->changed);
     }
     pthread_mutex_unlock(&pl->lock);
-    free(rows);
     return NULL;
 }
 
@@ -775,30 +776,29 @@ static int write_blocks(pipeline *pl, int nthread, double *rows)
 static int run_pipeline(tf_table *t, pipeline *pl, char *err)
 {
     pthread_t th[FORMAT_THREADS];
-    size_t slot_bytes, i;
-    double *rows = NULL;
+    /* the row buffers first (doubles), then the slots */
+    size_t slot_bytes, rows_bytes, total, i;
+    char *mem;
     int nthread = 0, rc;
 
     pl->t = t;
     pl->nblock = (pl->nrow + BLOCK_ROWS - 1) / BLOCK_ROWS;
     slot_bytes = BLOCK_ROWS * t->ncol * CELL_MAX + NUM17_BUF;
-    pl->buf[0] = malloc(SLOTS * slot_bytes);
-    if (pl->buf[0] == NULL)
+    rows_bytes = pl->v ? 0 : BLOCK_ROWS * t->ncol * sizeof(double);
+    total = (FORMAT_THREADS + 1) * rows_bytes + SLOTS * slot_bytes;
+    mem = tf_bigmem_alloc(total < TF_BIGMEM_MIN ? TF_BIGMEM_MIN : total);
+    if (mem == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
-    for (i = 1; i < SLOTS; i++)
-        pl->buf[i] = pl->buf[0] + i * slot_bytes;
+    for (i = 0; i <= FORMAT_THREADS; i++)
+        pl->rows[i] = pl->v ? NULL : (double *)(void *)(mem + i * rows_bytes);
+    for (i = 0; i < SLOTS; i++)
+        pl->buf[i] = mem + (FORMAT_THREADS + 1) * rows_bytes + i * slot_bytes;
     pthread_mutex_init(&pl->lock, NULL);
     pthread_cond_init(&pl->changed, NULL);
     while (nthread < FORMAT_THREADS && pthread_create(&th[nthread], NULL, format_blocks, pl) == 0)
         nthread++;
-    if (nthread == 0 && pl->v == NULL &&
-        (rows = malloc(BLOCK_ROWS * t->ncol * sizeof *rows)) == NULL) {
-        rc = TF_ENOMEM;
-        pl->fill_rc = TF_ENOMEM;
-        snprintf(pl->fill_err, sizeof pl->fill_err, "out of memory");
-    } else {
-        rc = write_blocks(pl, nthread, rows);
-    }
+    /* without a formatter, the calling thread fills into the last buffer */
+    rc = write_blocks(pl, nthread, pl->rows[FORMAT_THREADS]);
     if (rc != TF_OK) { /* let the formatters see it and quit */
         pthread_mutex_lock(&pl->lock);
         pl->stop = 1;
@@ -809,8 +809,7 @@ static int run_pipeline(tf_table *t, pipeline *pl, char *err)
         pthread_join(th[i], NULL);
     pthread_cond_destroy(&pl->changed);
     pthread_mutex_destroy(&pl->lock);
-    free(pl->buf[0]);
-    free(rows);
+    tf_bigmem_free(mem);
     if (pl->fill_rc != TF_OK)
         return tf_status_set(err, pl->fill_rc, "%s", pl->fill_err);
     t->nrow += pl->nrow;
