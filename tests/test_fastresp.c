@@ -339,6 +339,78 @@ static void test_random_models(void **state)
     assert_true(nfast >= 30);
 }
 
+/*
+ * A sweep takes four frequencies at a time where the processor has AVX2,
+ * two at a time otherwise, one at its end: every lane must give bit for
+ * bit the values and phases of the same frequency alone.  Random trees,
+ * damped, undamped and partly undamped (so that real products, the
+ * undamped factors' second turn and the near-pole fallback occur in some
+ * lanes), at grids of lengths that leave
+ * each remainder, with pole frequencies (times 1 + 1e-9) and frequencies
+ * outside the fast range (1e-50 rad/s) put in among them.
+ */
+static void test_lanes_bitwise(void **state)
+{
+    char text[4096];
+    unsigned seed = 4242;
+    int trial;
+
+    (void)state;
+    for (trial = 0; trial < 24; trial++) {
+        size_t nm = 2 + (size_t)(trial % 7), nf = 97 + (size_t)(trial % 4), i, j, pos = 0;
+        int undamped = trial % 2;
+        tf_model *m;
+        tf_ss *ss;
+        tf_fastresp *f;
+        tf_zpk *z = NULL;
+        char err[TF_ERRLEN];
+        double w[100], ph[200], one_ph[2];
+        double complex h[200], one[2];
+
+        for (i = 0; i < nm; i++) {
+            seed = seed * 1103515245u + 12345u;
+            pos += (size_t)snprintf(text + pos, sizeof text - pos, "mass m%zu %.6g\n", i,
+                                    0.4 + (double)(seed % 1000) / 89.0);
+        }
+        for (i = 1; i < nm; i++) {
+            seed = seed * 1103515245u + 12345u;
+            pos +=
+                (size_t)snprintf(text + pos, sizeof text - pos, "link l%zu m%zu m%zu %.6g %.6g\n",
+                                 i, (size_t)((seed >> 8) % i), i, 60.0 + (double)(seed % 4000),
+                                 undamped && (trial % 4 == 3 || i % 2 == 0)
+                                     ? 0.0
+                                     : 0.3 + (double)((seed >> 4) % 200) / 9.0);
+        }
+        pos += (size_t)snprintf(text + pos, sizeof text - pos, "link g m0 ground %.6g %s\n", 512.0,
+                                undamped ? "0" : "1.25");
+        snprintf(text + pos, sizeof text - pos, "force m0\noutput m0 m%zu\n", nm - 1);
+        m = parse_model(text);
+        ss = build(m);
+        f = fast(ss, 2 * M_PI * 0.05, 2 * M_PI * 150.0);
+        assert_int_equal(tf_zpk_build(ss, TF_DISP, &z, err), TF_OK);
+        assert_int_equal(tf_freqresp_grid(0.05, 150.0, nf, w, err), TF_OK);
+        for (j = 0; j < nf; j++)
+            w[j] *= 2 * M_PI;
+        for (i = 0, j = 5; i < z->n && j < nf; i++)
+            if (cimag(z->pole[i]) > 0.0) {
+                w[j] = cimag(z->pole[i]) * (1.0 + 1e-9);
+                j += 7;
+            }
+        w[nf - 9] = 1e-50;
+        w[2] = 1e-50;
+        assert_int_equal(tf_fastresp_sweep(f, w, nf, h, ph, err), TF_OK);
+        for (j = 0; j < nf; j++) {
+            assert_int_equal(tf_fastresp_sweep(f, &w[j], 1, one, one_ph, err), TF_OK);
+            assert_memory_equal(one, h + 2 * j, sizeof one);
+            assert_memory_equal(one_ph, ph + 2 * j, sizeof one_ph);
+        }
+        tf_zpk_free(z);
+        tf_fastresp_free(f);
+        tf_ss_free(ss);
+        tf_model_free(m);
+    }
+}
+
 /* A model above the size limit stays on the Hessenberg solve and says so. */
 static void test_large_model_hessenberg(void **state)
 {
@@ -385,6 +457,7 @@ int main(void)
         cmocka_unit_test(test_threaded_sweep),       cmocka_unit_test(test_undamped_pole),
         cmocka_unit_test(test_random_models),        cmocka_unit_test(test_large_model_hessenberg),
         cmocka_unit_test(test_undamped_phase),       cmocka_unit_test(test_rhp_zero_phase),
+        cmocka_unit_test(test_lanes_bitwise),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);

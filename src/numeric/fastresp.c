@@ -750,6 +750,220 @@ static void fast_pair(const tf_fastresp *f, const double *w, double complex **h,
 #endif
 }
 
+/*
+ * Four frequencies at once in the four lanes of AVX2 registers, the same
+ * operations lane by lane as fast_pair's two (and so fast_point's one):
+ * the values are bit for bit the same, with half the instructions again.
+ * The processor is asked at run time (__builtin_cpu_supports, which also
+ * checks that the system saves the AVX registers); without AVX2 the
+ * pairs do the work.  AVX2 rather than AVX for the turn counts' 64-bit
+ * integer lanes.  Contraction into fused multiply-adds, which would change
+ * the roundings, cannot happen: the target has no FMA and ISO C mode
+ * does not contract.
+ */
+#if HAVE_PAIR && defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define HAVE_QUAD   1
+#define QUAD_TARGET __attribute__((target("avx2")))
+
+typedef struct {
+    __m256d re, im;
+    __m256i turns;
+    int exp[4];
+} prod4;
+
+static inline QUAD_TARGET __m256d v4_abs(__m256d x)
+{
+    return _mm256_andnot_pd(_mm256_set1_pd(-0.0), x);
+}
+
+static inline QUAD_TARGET void prod4_init(prod4 *p)
+{
+    p->re = _mm256_set1_pd(1.0);
+    p->im = _mm256_setzero_pd();
+    p->turns = _mm256_setzero_si256();
+    p->exp[0] = p->exp[1] = p->exp[2] = p->exp[3] = 0;
+}
+
+/* prod2_renorm in four lanes. */
+static QUAD_TARGET __attribute__((noinline)) void prod4_renorm(prod4 *p, __m256d s, int out)
+{
+    double re[4], im[4], sv[4];
+    int l;
+
+    _mm256_storeu_pd(re, p->re);
+    _mm256_storeu_pd(im, p->im);
+    _mm256_storeu_pd(sv, s);
+    for (l = 0; l < 4; l++) {
+        int e;
+
+        if (!(out >> l & 1))
+            continue;
+        (void)frexp(sv[l], &e);
+        re[l] = ldexp(re[l], -e);
+        im[l] = ldexp(im[l], -e);
+        p->exp[l] += e;
+    }
+    p->re = _mm256_loadu_pd(re);
+    p->im = _mm256_loadu_pd(im);
+}
+
+/* prod2_mul in four lanes; the comparisons are SSE2's (ordered: false
+ * where a lane is nan). */
+static inline QUAD_TARGET __attribute__((always_inline)) void prod4_mul(prod4 *p, __m256d fr,
+                                                                        __m256d fi, int may_pi)
+{
+    const __m256d zero = _mm256_setzero_pd();
+    __m256d r = _mm256_sub_pd(_mm256_mul_pd(p->re, fr), _mm256_mul_pd(p->im, fi));
+    __m256d i = _mm256_add_pd(_mm256_mul_pd(p->re, fi), _mm256_mul_pd(p->im, fr));
+    __m256d turn = _mm256_and_pd(_mm256_cmp_pd(p->im, zero, _CMP_GE_OS),
+                                 _mm256_cmp_pd(i, zero, _CMP_LT_OS)),
+            s;
+    int out;
+
+    if (may_pi) {
+        __m256d pi2 = _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(i, zero, _CMP_EQ_OQ),
+                                                  _mm256_cmp_pd(p->im, zero, _CMP_EQ_OQ)),
+                                    _mm256_cmp_pd(fi, zero, _CMP_EQ_OQ));
+
+        pi2 = _mm256_and_pd(pi2, _mm256_and_pd(_mm256_cmp_pd(p->re, zero, _CMP_LT_OS),
+                                               _mm256_cmp_pd(fr, zero, _CMP_LT_OS)));
+        p->turns = _mm256_sub_epi64(p->turns, _mm256_castpd_si256(pi2));
+    }
+    p->turns = _mm256_sub_epi64(p->turns, _mm256_castpd_si256(turn));
+    p->re = r;
+    p->im = i;
+    s = _mm256_add_pd(v4_abs(r), v4_abs(i));
+    out = _mm256_movemask_pd(
+        _mm256_and_pd(_mm256_or_pd(_mm256_cmp_pd(s, _mm256_set1_pd(0x1p400), _CMP_GT_OS),
+                                   _mm256_cmp_pd(s, _mm256_set1_pd(0x1p-400), _CMP_LT_OS)),
+                      _mm256_cmp_pd(s, zero, _CMP_GT_OS)));
+    if (out)
+        prod4_renorm(p, s, out);
+}
+
+/* quad_step2 in four lanes. */
+static inline QUAD_TARGET __attribute__((always_inline)) void
+quad_step4(double q0, double q1, __m256d w, __m256d w2, __m256d near_tol, prod4 *c, __m256d *near,
+           __m256d *tiny, int near_on, int may_pi)
+{
+    __m256d q0v = _mm256_set1_pd(q0);
+    __m256d a = _mm256_sub_pd(q0v, w2), b = _mm256_mul_pd(_mm256_set1_pd(q1), w);
+    __m256d s = _mm256_add_pd(v4_abs(a), b);
+
+    if (near_on)
+        *near = _mm256_or_pd(
+            *near, _mm256_cmp_pd(s, _mm256_mul_pd(near_tol, _mm256_add_pd(q0v, w2)), _CMP_LT_OS));
+    *tiny = _mm256_or_pd(*tiny, _mm256_cmp_pd(s, _mm256_set1_pd(TINY_FACTOR), _CMP_LT_OS));
+    prod4_mul(c, a, b, may_pi);
+}
+
+/* Lane l of p as a prod. */
+static QUAD_TARGET prod prod4_lane(const prod4 *p, int l)
+{
+    double re[4], im[4];
+    long long turns[4];
+    prod q;
+
+    _mm256_storeu_pd(re, p->re);
+    _mm256_storeu_pd(im, p->im);
+    _mm256_storeu_si256((__m256i *)(void *)turns, p->turns);
+    q.re = re[l];
+    q.im = im[l];
+    q.exp = p->exp[l];
+    q.turns = (long)turns[l];
+    return q;
+}
+
+/* flist_eval2_body in four lanes. */
+static inline QUAD_TARGET __attribute__((always_inline)) void
+flist_eval4_body(const flist *l, __m256d w, __m256d w2, double near_tol, prod (*up)[NCHAIN],
+                 prod *down, int *ok, int near_on, int may_pi)
+{
+    const __m256d tol = _mm256_set1_pd(near_tol);
+    prod4 c0, c1, d;
+    __m256d near = _mm256_setzero_pd(), tiny = _mm256_setzero_pd();
+    size_t i = 0, n = l->nup;
+    int k, bad;
+
+    prod4_init(&c0);
+    prod4_init(&c1);
+    prod4_init(&d);
+    for (; i + 2 <= n; i += 2) {
+        quad_step4(l->uq0[i], l->uq1[i], w, w2, tol, &c0, &near, &tiny, near_on, may_pi);
+        quad_step4(l->uq0[i + 1], l->uq1[i + 1], w, w2, tol, &c1, &near, &tiny, near_on, may_pi);
+    }
+    if (i < n)
+        quad_step4(l->uq0[i], l->uq1[i], w, w2, tol, &c0, &near, &tiny, near_on, may_pi);
+    for (i = 0; i < l->nlin; i++)
+        prod4_mul(&c1, _mm256_set1_pd(-l->lin[i]), w, 0);
+    for (i = 0; i < l->ndown; i++)
+        quad_step4(l->dq0[i], l->dq1[i], w, w2, tol, &d, &near, &tiny, near_on, may_pi);
+    bad = _mm256_movemask_pd(_mm256_or_pd(near, tiny));
+    for (k = 0; k < 4; k++) {
+        up[k][0] = prod4_lane(&c0, k);
+        up[k][1] = prod4_lane(&c1, k);
+        down[k] = prod4_lane(&d, k);
+        ok[k] = !(bad >> k & 1);
+    }
+}
+
+static QUAD_TARGET void flist_eval4(const flist *l, __m256d w, __m256d w2, double near_tol,
+                                    prod (*up)[NCHAIN], prod *down, int *ok)
+{
+    if (near_tol > 0.0) {
+        if (l->undamped)
+            flist_eval4_body(l, w, w2, near_tol, up, down, ok, 1, 1);
+        else
+            flist_eval4_body(l, w, w2, near_tol, up, down, ok, 1, 0);
+    } else {
+        if (l->undamped)
+            flist_eval4_body(l, w, w2, 0.0, up, down, ok, 0, 1);
+        else
+            flist_eval4_body(l, w, w2, 0.0, up, down, ok, 0, 0);
+    }
+}
+
+/* fast_pair at w[0..4) (h[l], phase[l] likewise); the caller has made sure
+ * that the processor has AVX2. */
+static QUAD_TARGET void fast_quad(const tf_fastresp *f, const double *w, double complex **h,
+                                  double **phase, int *ok)
+{
+    __m256d wv, w2;
+    prod up[4][NCHAIN], down[4];
+    den_at d[4];
+    int nok[4], l;
+    size_t k;
+
+    for (l = 0; l < 4; l++)
+        if (!(w[l] >= W_MIN && w[l] <= W_MAX))
+            break;
+    if (f->wide || l < 4) {
+        fast_pair(f, w, h, phase, ok);
+        fast_pair(f, w + 2, h + 2, phase + 2, ok + 2);
+        return;
+    }
+    wv = _mm256_set_pd(w[3], w[2], w[1], w[0]);
+    w2 = _mm256_mul_pd(wv, wv);
+    flist_eval4(&f->den, wv, w2, TF_FAST_NEAR_POLE, up, down, ok);
+    for (l = 0; l < 4; l++)
+        den_finish(f, up[l], &down[l], phase[l] != NULL, &d[l]);
+    for (k = 0; k < f->p; k++) {
+        flist_eval4(&f->num[k], wv, w2, 0.0, up, down, nok);
+        for (l = 0; l < 4; l++)
+            ok[l] = output_value(f, k, &d[l], up[l], &down[l], ok[l] && nok[l], h[l], phase[l]);
+    }
+}
+
+/* 1 when fast_quad may run here. */
+static int have_avx2(void)
+{
+    return __builtin_cpu_supports("avx2") != 0;
+}
+#else
+#define HAVE_QUAD 0
+#endif
+
 static int hess_point(tf_fastresp *f, double w, double complex *h, char *err)
 {
     int rc;
@@ -789,6 +1003,30 @@ static int eval_pair(tf_fastresp *f, const double *w, double complex **h, double
             return rc;
     return TF_OK;
 }
+
+#if HAVE_QUAD
+/* eval_pair at w[0..4): the factored form of all four in one pass (the
+ * caller has checked for AVX2); the first failure is the lowest index's. */
+static int eval_quad(tf_fastresp *f, const double *w, double complex **h, double **phase, char *err)
+{
+    int ok[4] = {0, 0, 0, 0}, l, rc;
+
+    for (l = 0; l < 4; l++)
+        if (!(w[l] > 0.0) || !isfinite(w[l]))
+            break;
+    if (l < 4) {
+        if ((rc = eval_pair(f, w, h, phase, err)) != TF_OK)
+            return rc;
+        return eval_pair(f, w + 2, h + 2, phase + 2, err);
+    }
+    if (f->fast || (phase[0] && f->have_phase))
+        fast_quad(f, w, h, phase, ok);
+    for (l = 0; l < 4; l++)
+        if (!(ok[l] && f->fast) && (rc = hess_point(f, w[l], h[l], err)) != TF_OK)
+            return rc;
+    return TF_OK;
+}
+#endif
 
 /* Adds w to the check list when it lies in [wmin, wmax]. */
 static void add_check(double *list, size_t *n, double w, double wmin, double wmax)
@@ -844,14 +1082,14 @@ static void *check_run(void *arg)
 #define CHECK_THREAD_MIN 64
 
 /* Compares the factored form with the Hessenberg solve at the check
- * frequencies; sets f->fast and the note. */
+ * frequencies; sets f->fast and the note.  hess2 is the second thread's
+ * Hessenberg workspace, or NULL to build one here; it is freed here. */
 static int check(tf_fastresp *f, const tf_ss *ss, const tf_zpk *z, double wmin, double wmax,
-                 char *err)
+                 tf_freqresp *hess2, char *err)
 {
     size_t cap = TF_FAST_CHECK_POINTS + 1 + 2 * z->n * (1 + z->p), nc = 0, i, k;
     double *wc = malloc(cap * sizeof *wc), worst_w = 0.0;
     check_part part[2];
-    tf_freqresp *hess2 = NULL;
     pthread_t tid;
     int rc = TF_OK, threaded = 0;
     char herr[TF_ERRLEN];
@@ -895,7 +1133,8 @@ static int check(tf_fastresp *f, const tf_ss *ss, const tf_zpk *z, double wmin, 
     part[0].hess = f->hess;
     part[0].wc = wc;
     part[0].nc = nc;
-    if (nc >= CHECK_THREAD_MIN && tf_freqresp_alloc(ss, TF_FREQ_HESS, &hess2, herr) == TF_OK) {
+    if (nc >= CHECK_THREAD_MIN &&
+        (hess2 != NULL || tf_freqresp_alloc(ss, TF_FREQ_HESS, &hess2, herr) == TF_OK)) {
         part[0].nc = nc / 2;
         part[1].hess = hess2;
         part[1].wc = wc + nc / 2;
@@ -915,7 +1154,6 @@ static int check(tf_fastresp *f, const tf_ss *ss, const tf_zpk *z, double wmin, 
             part[0].worst_w = part[1].worst_w;
         }
     }
-    tf_freqresp_free(hess2);
     if (part[0].nomem) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
@@ -942,6 +1180,7 @@ static int check(tf_fastresp *f, const tf_ss *ss, const tf_zpk *z, double wmin, 
                  f->check_count, f->check_err);
     }
 done:
+    tf_freqresp_free(hess2);
     free(wc);
     return rc;
 }
@@ -997,12 +1236,41 @@ static int build_lists(tf_fastresp *f, const tf_zpk *z, int *nomem)
     return 1;
 }
 
+/* The Hessenberg workspaces of tf_fastresp_alloc: its own and, where the
+ * factored form will be checked, the check's second one.  Neither needs the
+ * roots, so they are built on a thread of their own while the calling
+ * thread finds the roots (for the paper's 24 states about 1.5 ms of the
+ * 5 ms before the first row, the roots taking as long). */
+typedef struct {
+    const tf_ss *ss;
+    int want2;
+    tf_freqresp *hess, *hess2;
+    int rc;
+    char err[TF_ERRLEN];
+} hess_job;
+
+static void *hess_build(void *arg)
+{
+    hess_job *j = arg;
+    char herr[TF_ERRLEN];
+
+    j->rc = tf_freqresp_alloc(j->ss, TF_FREQ_HESS, &j->hess, j->err);
+    /* a second workspace that cannot be built leaves the check to build
+     * its own, as it did before */
+    if (j->rc == TF_OK && j->want2 &&
+        tf_freqresp_alloc(j->ss, TF_FREQ_HESS, &j->hess2, herr) != TF_OK)
+        j->hess2 = NULL;
+    return NULL;
+}
+
 int tf_fastresp_alloc(const tf_ss *ss, double wmin, double wmax, tf_fastresp **out, char *err)
 {
     tf_fastresp *f;
     tf_zpk *z = NULL;
     char zerr[TF_ERRLEN];
-    int rc, nomem;
+    int rc, nomem, zrc, threaded;
+    hess_job hj;
+    pthread_t tid;
 
     *out = NULL;
     if (!(wmin > 0.0) || !(wmax >= wmin) || !isfinite(wmax))
@@ -1013,15 +1281,30 @@ int tf_fastresp_alloc(const tf_ss *ss, double wmin, double wmax, tf_fastresp **o
     f->n = ss->n;
     f->p = ss->p;
     pthread_mutex_init(&f->lock, NULL);
-    if ((rc = tf_freqresp_alloc(ss, TF_FREQ_HESS, &f->hess, err)) != TF_OK)
+    memset(&hj, 0, sizeof hj);
+    hj.ss = ss;
+    hj.want2 = ss->n <= TF_FAST_MAX_STATES;
+    threaded = pthread_create(&tid, NULL, hess_build, &hj) == 0;
+    if (!threaded)
+        hess_build(&hj);
+    zrc = tf_zpk_build(ss, TF_DISP, &z, zerr);
+    if (threaded)
+        pthread_join(tid, NULL);
+    f->hess = hj.hess;
+    if ((rc = hj.rc) != TF_OK) {
+        tf_freqresp_free(hj.hess2);
+        memcpy(err, hj.err, TF_ERRLEN);
         goto fail;
-    if (tf_zpk_build(ss, TF_DISP, &z, zerr) != TF_OK) {
+    }
+    if (zrc != TF_OK) {
+        tf_freqresp_free(hj.hess2);
         snprintf(f->note, sizeof f->note,
                  "response by the Hessenberg solve (no factored form: %.400s)", zerr);
         *out = f;
         return TF_OK;
     }
     if (!build_lists(f, z, &nomem)) {
+        tf_freqresp_free(hj.hess2);
         if (nomem) {
             rc = tf_status_set(err, TF_ENOMEM, "out of memory");
             goto fail;
@@ -1033,6 +1316,10 @@ int tf_fastresp_alloc(const tf_ss *ss, double wmin, double wmax, tf_fastresp **o
         return TF_OK;
     }
     f->have_phase = 1;
+    if (f->wide || ss->n > TF_FAST_MAX_STATES) {
+        tf_freqresp_free(hj.hess2);
+        hj.hess2 = NULL;
+    }
     if (f->wide) {
         snprintf(f->note, sizeof f->note,
                  "response by the Hessenberg solve (roots beyond 1e45 rad/s: the factored form "
@@ -1042,7 +1329,7 @@ int tf_fastresp_alloc(const tf_ss *ss, double wmin, double wmax, tf_fastresp **o
                  "response by the Hessenberg solve (%zu states: the factored form is tried up to "
                  "%d)",
                  ss->n, TF_FAST_MAX_STATES);
-    } else if ((rc = check(f, ss, z, wmin, wmax, err)) != TF_OK) {
+    } else if ((rc = check(f, ss, z, wmin, wmax, hj.hess2, err)) != TF_OK) {
         goto fail;
     }
     /* Kept: a caller whose check failed needs the roots for its phase. */
@@ -1127,7 +1414,22 @@ static void *sweep_share(void *arg)
     size_t i, p = s->f->p;
 
     s->rc = TF_OK;
-    for (i = 0; i + 1 < s->nf && s->rc == TF_OK; i += 2) {
+    i = 0;
+#if HAVE_QUAD
+    if (have_avx2())
+        for (; i + 3 < s->nf && s->rc == TF_OK; i += 4) {
+            double complex *h[4];
+            double *ph[4];
+            int l;
+
+            for (l = 0; l < 4; l++) {
+                h[l] = s->h + (i + (size_t)l) * p;
+                ph[l] = s->phase ? s->phase + (i + (size_t)l) * p : NULL;
+            }
+            s->rc = eval_quad(s->f, s->omega + i, h, ph, s->err);
+        }
+#endif
+    for (; i + 1 < s->nf && s->rc == TF_OK; i += 2) {
         double complex *h[2] = {s->h + i * p, s->h + (i + 1) * p};
         double *ph[2] = {s->phase ? s->phase + i * p : NULL,
                          s->phase ? s->phase + (i + 1) * p : NULL};

@@ -185,6 +185,45 @@ static void store16(char *p, unsigned __int128 s)
     store8(p + 8, (uint64_t)(s >> 64));
 }
 
+#if defined(__SSE2__) && defined(__x86_64__)
+#include <emmintrin.h>
+#define HAVE_SIXTEEN 1
+
+/*
+ * eight_digits of a and of b at once in the 16-bit lanes of SSE2
+ * registers: a's characters in bytes 0-7, b's in bytes 8-15.  Each number
+ * is split into two 4-digit halves v (dividing by 10^4 as a multiply by
+ * 0xd1b71759 / 2^45, exact below 2^32); each half fills four lanes, which
+ * give v / 1000, v / 100, v / 10 and v by two high-half multiplies (4v
+ * times 8389, 5243, 6554, 32768 over 2^16, then a lane's own power of two:
+ * floor(v c / 2^(14 + k)), exact for v < 10^4), and subtracting ten times
+ * the lane below leaves one digit a lane.  Compared with eight_digits on
+ * every a and b below 10^8 when it was written; eight_digits below is the
+ * same without SSE2.
+ */
+static __m128i sixteen_digits(uint32_t a, uint32_t b)
+{
+    const __m128i x = _mm_set_epi64x((long long)b, (long long)a);
+    const __m128i div = _mm_set_epi16(-32768, 6554, 5243, 8389, -32768, 6554, 5243, 8389);
+    const __m128i shift = _mm_set_epi16(-32768, 16384, 2048, 128, -32768, 16384, 2048, 128);
+    __m128i q = _mm_srli_epi64(_mm_mul_epu32(x, _mm_set1_epi32((int)0xd1b71759u)), 45);
+    __m128i r = _mm_sub_epi32(x, _mm_mul_epu32(q, _mm_set1_epi32(10000)));
+    /* halves as 16-bit lanes (below 10^4, so the signed pack keeps them),
+     * times 4 */
+    __m128i qr = _mm_or_si128(q, _mm_slli_epi64(r, 32));
+    __m128i h = _mm_slli_epi16(_mm_packs_epi32(qr, qr), 2);
+    __m128i va, vb;
+
+    h = _mm_unpacklo_epi16(h, h);
+    va = _mm_mulhi_epu16(_mm_mulhi_epu16(_mm_unpacklo_epi32(h, h), div), shift);
+    vb = _mm_mulhi_epu16(_mm_mulhi_epu16(_mm_unpackhi_epi32(h, h), div), shift);
+    va = _mm_sub_epi16(va, _mm_slli_epi64(_mm_mullo_epi16(va, _mm_set1_epi16(10)), 16));
+    vb = _mm_sub_epi16(vb, _mm_slli_epi64(_mm_mullo_epi16(vb, _mm_set1_epi16(10)), 16));
+    return _mm_add_epi8(_mm_packus_epi16(va, vb), _mm_set1_epi8('0'));
+}
+#else
+#define HAVE_SIXTEEN 0
+
 /* The 8 digits of n < 10^8 as characters, first digit in the low byte:
  * split into two 4-digit lanes, then 2-digit and 1-digit lanes, dividing
  * every lane at once by multiplying with a rounded-up reciprocal (5243 /
@@ -200,6 +239,7 @@ static uint64_t eight_digits(uint32_t n)
     y = hi | ((y - hi * 10u) << 8);
     return y | ASCII_ZEROS;
 }
+#endif
 
 /*
  * Writes D (10^16 <= D < 10^17) with decimal exponent x at p as printf's
@@ -211,7 +251,13 @@ static char *num17_layout(char *p, uint64_t d, int x)
 {
     uint32_t hi8 = (uint32_t)(d / 100000000u), lo8 = (uint32_t)(d % 100000000u);
     char first = (char)('0' + hi8 / 100000000u);
+#if HAVE_SIXTEEN
+    __m128i v = sixteen_digits(hi8 % 100000000u, lo8);
+    uint64_t w1 = (uint64_t)_mm_cvtsi128_si64(v),
+             w2 = (uint64_t)_mm_cvtsi128_si64(_mm_unpackhi_epi64(v, v));
+#else
     uint64_t w1 = eight_digits(hi8 % 100000000u), w2 = eight_digits(lo8);
+#endif
     /* digits 1..16, and the index of the last nonzero digit (0 to 16):
      * trailing '0' characters are the high zero bytes of w ^ ASCII_ZEROS */
     unsigned __int128 rest = (unsigned __int128)w2 << 64 | w1;
