@@ -794,6 +794,7 @@ static QUAD_TARGET __attribute__((noinline)) void prod4_renorm(prod4 *p, __m256d
     _mm256_storeu_pd(re, p->re);
     _mm256_storeu_pd(im, p->im);
     _mm256_storeu_pd(sv, s);
+    _mm256_zeroupper(); /* frexp and ldexp may be SSE code: see flist_eval4 */
     for (l = 0; l < 4; l++) {
         int e;
 
@@ -908,9 +909,11 @@ flist_eval4_body(const flist *l, __m256d w, __m256d w2, double near_tol, prod (*
     }
 }
 
-static QUAD_TARGET void flist_eval4(const flist *l, __m256d w, __m256d w2, double near_tol,
+static QUAD_TARGET void flist_eval4(const flist *l, const double *wl, double near_tol,
                                     prod (*up)[NCHAIN], prod *down, int *ok)
 {
+    __m256d w = _mm256_loadu_pd(wl), w2 = _mm256_mul_pd(w, w);
+
     if (near_tol > 0.0) {
         if (l->undamped)
             flist_eval4_body(l, w, w2, near_tol, up, down, ok, 1, 1);
@@ -922,6 +925,11 @@ static QUAD_TARGET void flist_eval4(const flist *l, __m256d w, __m256d w2, doubl
         else
             flist_eval4_body(l, w, w2, 0.0, up, down, ok, 0, 0);
     }
+    /* The upper halves of the registers zeroed: SSE code run with them in
+     * use (the callers', libm's) took half as long again as the whole
+     * sweep, by a penalty on every legacy SSE instruction, and GCC did not
+     * add this itself for a target("avx2") function. */
+    _mm256_zeroupper();
 }
 
 /* fast_pair at w[0..4) (h[l], phase[l] likewise); the caller has made sure
@@ -929,7 +937,6 @@ static QUAD_TARGET void flist_eval4(const flist *l, __m256d w, __m256d w2, doubl
 static QUAD_TARGET void fast_quad(const tf_fastresp *f, const double *w, double complex **h,
                                   double **phase, int *ok)
 {
-    __m256d wv, w2;
     prod up[4][NCHAIN], down[4];
     den_at d[4];
     int nok[4], l;
@@ -943,13 +950,11 @@ static QUAD_TARGET void fast_quad(const tf_fastresp *f, const double *w, double 
         fast_pair(f, w + 2, h + 2, phase + 2, ok + 2);
         return;
     }
-    wv = _mm256_set_pd(w[3], w[2], w[1], w[0]);
-    w2 = _mm256_mul_pd(wv, wv);
-    flist_eval4(&f->den, wv, w2, TF_FAST_NEAR_POLE, up, down, ok);
+    flist_eval4(&f->den, w, TF_FAST_NEAR_POLE, up, down, ok);
     for (l = 0; l < 4; l++)
         den_finish(f, up[l], &down[l], phase[l] != NULL, &d[l]);
     for (k = 0; k < f->p; k++) {
-        flist_eval4(&f->num[k], wv, w2, 0.0, up, down, nok);
+        flist_eval4(&f->num[k], w, 0.0, up, down, nok);
         for (l = 0; l < 4; l++)
             ok[l] = output_value(f, k, &d[l], up[l], &down[l], ok[l] && nok[l], h[l], phase[l]);
     }
