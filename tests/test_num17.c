@@ -127,6 +127,48 @@ static void test_ties(void **state)
     }
 }
 
+/*
+ * The 16 digits after the first are made eight at a time (SSE2 lanes or
+ * the scalar fallback), each 8-digit half split into two of 4 digits: the
+ * decimals whose 17 digits put every digit at every place, and whose
+ * halves and quarters sit at their ends (0, 1, 9999, 10^4, 10^k - 1,
+ * 10^k, 99999999), written as a user would and read with strtod, at
+ * exponents from 1e-30 to 1e30 (both layouts of printf's %g).
+ */
+static void test_digit_places(void **state)
+{
+    static const unsigned long long ends[] = {
+        0ull,       1ull,       9ull,        10ull,       99ull,       100ull,     999ull,
+        1000ull,    9999ull,    10000ull,    10001ull,    99999ull,    100000ull,  999999ull,
+        1000000ull, 9999999ull, 10000000ull, 99999999ull, 12345678ull, 87654321ull};
+    const size_t nends = sizeof ends / sizeof ends[0];
+    char text[64], digits[18];
+    size_t i, j;
+    int place, dig, x;
+
+    (void)state;
+    for (place = 0; place < 17; place++)
+        for (dig = 0; dig <= 9; dig++)
+            for (x = -30; x <= 30; x += 3) {
+                for (i = 0; i < 17; i++)
+                    digits[i] = (char)('0' + rng() % 10);
+                if (digits[0] == '0')
+                    digits[0] = '1';
+                digits[place] = (char)('0' + (place == 0 && dig == 0 ? 1 : dig));
+                digits[17] = '\0';
+                snprintf(text, sizeof text, "%c.%se%d", digits[0], digits + 1, x);
+                check(strtod(text, NULL));
+                check(-strtod(text, NULL));
+            }
+    for (i = 0; i < nends; i++)
+        for (j = 0; j < nends; j++)
+            for (x = -30; x <= 30; x++) {
+                snprintf(text, sizeof text, "%zu.%08llu%08llue%d", 1 + (i + j + (size_t)x + 30) % 9,
+                         ends[i], ends[j], x);
+                check(strtod(text, NULL));
+            }
+}
+
 /* Short decimals as users write them (0.1, 2.5e-3, 17250). */
 static void test_decimals(void **state)
 {
@@ -147,7 +189,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_random_bits), cmocka_unit_test(test_random_ranges),
         cmocka_unit_test(test_powers),      cmocka_unit_test(test_integers),
-        cmocka_unit_test(test_ties),        cmocka_unit_test(test_decimals),
+        cmocka_unit_test(test_ties),        cmocka_unit_test(test_digit_places),
+        cmocka_unit_test(test_decimals),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);

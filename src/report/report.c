@@ -101,7 +101,8 @@ static const double pow10_tab[71] = {
 
 /* D for the decimal exponent x, into *d, and whether rounding went up
  * into *up; returns 0 when out of the exact range. */
-static int num17_digits(uint64_t m, int e, int x, uint64_t *d, int *up)
+static inline __attribute__((always_inline)) int num17_digits(uint64_t m, int e, int x, uint64_t *d,
+                                                              int *up)
 {
     unsigned __int128 big, q, r;
     int s = 16 - x;
