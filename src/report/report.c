@@ -101,7 +101,8 @@ static const double pow10_tab[71] = {
 
 /* D for the decimal exponent x, into *d, and whether rounding went up
  * into *up; returns 0 when out of the exact range. */
-static int num17_digits(uint64_t m, int e, int x, uint64_t *d, int *up)
+static inline __attribute__((always_inline)) int num17_digits(uint64_t m, int e, int x, uint64_t *d,
+                                                              int *up)
 {
     unsigned __int128 big, q, r;
     int s = 16 - x;
@@ -185,6 +186,45 @@ static void store16(char *p, unsigned __int128 s)
     store8(p + 8, (uint64_t)(s >> 64));
 }
 
+#if defined(__SSE2__) && defined(__x86_64__)
+#include <emmintrin.h>
+#define HAVE_SIXTEEN 1
+
+/*
+ * eight_digits of a and of b at once in the 16-bit lanes of SSE2
+ * registers: a's characters in bytes 0-7, b's in bytes 8-15.  Each number
+ * is split into two 4-digit halves v (dividing by 10^4 as a multiply by
+ * 0xd1b71759 / 2^45, exact below 2^32); each half fills four lanes, which
+ * give v / 1000, v / 100, v / 10 and v by two high-half multiplies (4v
+ * times 8389, 5243, 6554, 32768 over 2^16, then a lane's own power of two:
+ * floor(v c / 2^(14 + k)), exact for v < 10^4), and subtracting ten times
+ * the lane below leaves one digit a lane.  Compared with eight_digits on
+ * every a and b below 10^8 when it was written; eight_digits below is the
+ * same without SSE2.
+ */
+static __m128i sixteen_digits(uint32_t a, uint32_t b)
+{
+    const __m128i x = _mm_set_epi64x((long long)b, (long long)a);
+    const __m128i div = _mm_set_epi16(-32768, 6554, 5243, 8389, -32768, 6554, 5243, 8389);
+    const __m128i shift = _mm_set_epi16(-32768, 16384, 2048, 128, -32768, 16384, 2048, 128);
+    __m128i q = _mm_srli_epi64(_mm_mul_epu32(x, _mm_set1_epi32((int)0xd1b71759u)), 45);
+    __m128i r = _mm_sub_epi32(x, _mm_mul_epu32(q, _mm_set1_epi32(10000)));
+    /* halves as 16-bit lanes (below 10^4, so the signed pack keeps them),
+     * times 4 */
+    __m128i qr = _mm_or_si128(q, _mm_slli_epi64(r, 32));
+    __m128i h = _mm_slli_epi16(_mm_packs_epi32(qr, qr), 2);
+    __m128i va, vb;
+
+    h = _mm_unpacklo_epi16(h, h);
+    va = _mm_mulhi_epu16(_mm_mulhi_epu16(_mm_unpacklo_epi32(h, h), div), shift);
+    vb = _mm_mulhi_epu16(_mm_mulhi_epu16(_mm_unpackhi_epi32(h, h), div), shift);
+    va = _mm_sub_epi16(va, _mm_slli_epi64(_mm_mullo_epi16(va, _mm_set1_epi16(10)), 16));
+    vb = _mm_sub_epi16(vb, _mm_slli_epi64(_mm_mullo_epi16(vb, _mm_set1_epi16(10)), 16));
+    return _mm_add_epi8(_mm_packus_epi16(va, vb), _mm_set1_epi8('0'));
+}
+#else
+#define HAVE_SIXTEEN 0
+
 /* The 8 digits of n < 10^8 as characters, first digit in the low byte:
  * split into two 4-digit lanes, then 2-digit and 1-digit lanes, dividing
  * every lane at once by multiplying with a rounded-up reciprocal (5243 /
@@ -200,6 +240,7 @@ static uint64_t eight_digits(uint32_t n)
     y = hi | ((y - hi * 10u) << 8);
     return y | ASCII_ZEROS;
 }
+#endif
 
 /*
  * Writes D (10^16 <= D < 10^17) with decimal exponent x at p as printf's
@@ -211,7 +252,13 @@ static char *num17_layout(char *p, uint64_t d, int x)
 {
     uint32_t hi8 = (uint32_t)(d / 100000000u), lo8 = (uint32_t)(d % 100000000u);
     char first = (char)('0' + hi8 / 100000000u);
+#if HAVE_SIXTEEN
+    __m128i v = sixteen_digits(hi8 % 100000000u, lo8);
+    uint64_t w1 = (uint64_t)_mm_cvtsi128_si64(v),
+             w2 = (uint64_t)_mm_cvtsi128_si64(_mm_unpackhi_epi64(v, v));
+#else
     uint64_t w1 = eight_digits(hi8 % 100000000u), w2 = eight_digits(lo8);
+#endif
     /* digits 1..16, and the index of the last nonzero digit (0 to 16):
      * trailing '0' characters are the high zero bytes of w ^ ASCII_ZEROS */
     unsigned __int128 rest = (unsigned __int128)w2 << 64 | w1;
@@ -589,7 +636,13 @@ int tf_table_close(tf_table *t, int rc, char *err)
  * function each formatter calls for its block into a buffer of its own:
  * then no table of the whole grid is ever touched, which on a virtual
  * machine, where each fresh megabyte costs milliseconds of page faults, is
- * much of the time of a long table.  Small blocks keep the slots small.
+ * much of the time of a long table.  Small blocks keep the slots small,
+ * and the slots and the formatters' row buffers share one buffer from
+ * tf_bigmem_alloc, at least TF_BIGMEM_MIN long so that it is advised onto
+ * a huge page: the 0.7 MB a 3-output Bode touches there took about 170
+ * page faults of 20-30 us each on the machine of doc/performance.md, now
+ * one.  (Smaller blocks touch fewer pages but write less at a time, and
+ * 256-row blocks made the 10^5-point table slower as a whole.)
  */
 #define BLOCK_ROWS     TF_TABLE_FILL_ROWS
 #define SLOTS          4
@@ -614,6 +667,8 @@ typedef struct {
     size_t fill_block; /* and its number */
     char fill_err[TF_ERRLEN];
     char *buf[SLOTS];
+    double *rows[FORMAT_THREADS + 1]; /* each formatter's fill buffer (NULL with v) */
+    size_t started;                   /* formatters started, each taking rows[started] */
     size_t len[SLOTS];
     int ready[SLOTS]; /* the slot holds a formatted block not yet written */
 } pipeline;
@@ -675,16 +730,10 @@ static const double *block_source(pipeline *pl, size_t b, double *rows)
 static void *format_blocks(void *arg)
 {
     pipeline *pl = arg;
-    double *rows = pl->v ? NULL : malloc(BLOCK_ROWS * pl->t->ncol * sizeof *rows);
+    double *rows;
 
     pthread_mutex_lock(&pl->lock);
-    if (pl->v == NULL && rows == NULL && pl->fill_rc == TF_OK) {
-        pl->fill_rc = TF_ENOMEM;
-        pl->fill_block = 0;
-        snprintf(pl->fill_err, sizeof pl->fill_err, "out of memory");
-        pl->stop = 1;
-        pthread_cond_broadcast(&pl->changed);
-    }
+    rows = pl->rows[pl->started++];
     for (;;) {
         const double *v;
         size_t b, len;
@@ -706,7 +755,6 @@ static void *format_blocks(void *arg)
         pthread_cond_broadcast(&pl->changed);
     }
     pthread_mutex_unlock(&pl->lock);
-    free(rows);
     return NULL;
 }
 
@@ -775,30 +823,29 @@ static int write_blocks(pipeline *pl, int nthread, double *rows)
 static int run_pipeline(tf_table *t, pipeline *pl, char *err)
 {
     pthread_t th[FORMAT_THREADS];
-    size_t slot_bytes, i;
-    double *rows = NULL;
+    /* the row buffers first (doubles), then the slots */
+    size_t slot_bytes, rows_bytes, total, i;
+    char *mem;
     int nthread = 0, rc;
 
     pl->t = t;
     pl->nblock = (pl->nrow + BLOCK_ROWS - 1) / BLOCK_ROWS;
     slot_bytes = BLOCK_ROWS * t->ncol * CELL_MAX + NUM17_BUF;
-    pl->buf[0] = malloc(SLOTS * slot_bytes);
-    if (pl->buf[0] == NULL)
+    rows_bytes = pl->v ? 0 : BLOCK_ROWS * t->ncol * sizeof(double);
+    total = (FORMAT_THREADS + 1) * rows_bytes + SLOTS * slot_bytes;
+    mem = tf_bigmem_alloc(total < TF_BIGMEM_MIN ? TF_BIGMEM_MIN : total);
+    if (mem == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
-    for (i = 1; i < SLOTS; i++)
-        pl->buf[i] = pl->buf[0] + i * slot_bytes;
+    for (i = 0; i <= FORMAT_THREADS; i++)
+        pl->rows[i] = pl->v ? NULL : (double *)(void *)(mem + i * rows_bytes);
+    for (i = 0; i < SLOTS; i++)
+        pl->buf[i] = mem + (FORMAT_THREADS + 1) * rows_bytes + i * slot_bytes;
     pthread_mutex_init(&pl->lock, NULL);
     pthread_cond_init(&pl->changed, NULL);
     while (nthread < FORMAT_THREADS && pthread_create(&th[nthread], NULL, format_blocks, pl) == 0)
         nthread++;
-    if (nthread == 0 && pl->v == NULL &&
-        (rows = malloc(BLOCK_ROWS * t->ncol * sizeof *rows)) == NULL) {
-        rc = TF_ENOMEM;
-        pl->fill_rc = TF_ENOMEM;
-        snprintf(pl->fill_err, sizeof pl->fill_err, "out of memory");
-    } else {
-        rc = write_blocks(pl, nthread, rows);
-    }
+    /* without a formatter, the calling thread fills into the last buffer */
+    rc = write_blocks(pl, nthread, pl->rows[FORMAT_THREADS]);
     if (rc != TF_OK) { /* let the formatters see it and quit */
         pthread_mutex_lock(&pl->lock);
         pl->stop = 1;
@@ -809,8 +856,7 @@ static int run_pipeline(tf_table *t, pipeline *pl, char *err)
         pthread_join(th[i], NULL);
     pthread_cond_destroy(&pl->changed);
     pthread_mutex_destroy(&pl->lock);
-    free(pl->buf[0]);
-    free(rows);
+    tf_bigmem_free(mem);
     if (pl->fill_rc != TF_OK)
         return tf_status_set(err, pl->fill_rc, "%s", pl->fill_err);
     t->nrow += pl->nrow;
