@@ -80,8 +80,8 @@ if command -v python3 >/dev/null 2>&1; then
         got=$(rms_col "$tmp/g70.tsv" "$ch")
         within "$got" "$want" 1e-6 || bad="$bad $ch $got (want $want)"
     done <"$tmp/g70.want"
-    check "70-mass motion: r.m.s. within 1e-6 of the Bode's quadrature:$bad" \
-        [ -z "$bad" ] && [ -s "$tmp/g70.want" ]
+    [ -z "$bad" ] && [ -s "$tmp/g70.want" ]
+    checked "70-mass motion: r.m.s. within 1e-6 of the Bode's quadrature:$bad"
     # The input channel: the PSD's own r.m.s., the closed-form integral of
     # its power laws, S_i f_i (r^(a+1) - 1)/(a + 1) a segment.
     want=$(awk '$1 ~ /^[0-9.eE+-]+$/ { n++; f[n] = $1; s[n] = $2 }
@@ -112,8 +112,8 @@ if command -v python3 >/dev/null 2>&1 && [ "${TFGEN_MEMCHECK:-0}" != 1 ]; then
         got=$(rms_col "$tmp/b500.tsv" "$ch")
         within "$got" "$want" 1e-5 || bad="$bad $ch $got (want $want)"
     done <"$tmp/b500.want"
-    check "500 masses: r.m.s. within 1e-5 of the Bode's quadrature:$bad" \
-        [ -z "$bad" ] && [ "$(wc -l <"$tmp/b500.want")" -eq 3 ]
+    [ -z "$bad" ] && [ "$(wc -l <"$tmp/b500.want")" -eq 3 ]
+    checked "500 masses: r.m.s. within 1e-5 of the Bode's quadrature:$bad"
 fi
 
 # --- a far end below 1e-308 ----------------------------------------------------
