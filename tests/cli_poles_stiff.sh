@@ -76,6 +76,7 @@ link l1 a ground 1.7 3.1e300
 link l2 a ground 2.3 0.11
 link l3 c ground 0.9 0.05
 link l4 c ground 1.1 4.3e8
+force a
 M
 against "its driving point's zeros, 1.3e-300 and 4.7e-9 among them (the solver gave exactly 0 for both)" \
     "$tmp/three.model" 1e-13 b "$tmp/held.model"
