@@ -48,13 +48,17 @@ struct tf_response {
     tf_drive *drv;
     tf_driveresp *dr;
     double complex *mv, *mdl; /* 1 + nt values and d ln / d ln w */
-    /* The peak search takes uncertified gains and slopes on a grid with
-     * detail from the poles (tf_peaks_find_sloped_noted) and certifies
-     * the peaks it keeps: a large model's sparse solve (sp, or dr from
-     * TF_PEAKS_SPARSE_MIN held masses), where a certificate at every
-     * search frequency would cost more than the search. */
-    int sloped;
 };
+
+/* Whether the peak search takes uncertified gains and slopes on a grid
+ * with detail from the poles (tf_peaks_find_sloped_noted) and certifies
+ * the peaks it keeps: a large model's sparse solve (sp, or dr from
+ * TF_PEAKS_SPARSE_MIN held masses), where a certificate at every search
+ * frequency would cost more than the search. */
+static int sloped(const tf_response *r)
+{
+    return r->sp != NULL || (r->drv != NULL && r->drv->held->n_mass >= TF_PEAKS_SPARSE_MIN);
+}
 
 static const char *const kind_names[TF_RESP_KINDS] = {"apparent-mass", "body-apparent-mass",
                                                       "impedance", "transmissibility"};
@@ -257,7 +261,6 @@ static int motion_alloc(const tf_model *m, const size_t *target, size_t nt, tf_r
         tf_driveresp_mark_tiny(r->dr, 1);
     for (k = 0; r->drv != NULL && k < r->drv->held->n_mass; k++)
         r->total += r->drv->held->mass[k].m;
-    r->sloped = r->drv != NULL && r->drv->held->n_mass >= TF_PEAKS_SPARSE_MIN;
     free(out);
     return rc;
 }
@@ -307,7 +310,6 @@ int tf_response_alloc(const tf_model *m, const size_t *target, size_t nt, int sl
     if (m->n_mass >= TF_PEAKS_SPARSE_MIN) {
         if ((rc = tf_sparse_alloc(m, r->mass, r->p, &r->sp, err)) != TF_OK)
             goto done;
-        r->sloped = 1;
         r->dh = malloc(r->p * sizeof *r->dh);
         r->wt = malloc(r->p * sizeof *r->wt);
         if (r->dh == NULL || r->wt == NULL) {
@@ -541,7 +543,7 @@ static int motion_compute(tf_response *r, double omega, tf_response_kind kind, d
                              "with a motion input (%s) the driven node is no degree of freedom: "
                              "the apparent mass is the body's",
                              r->force_name);
-    if (r->sloped && (mode == CERT_GRID || mode == CERT_NONE))
+    if (sloped(r) && (mode == CERT_GRID || mode == CERT_NONE))
         rc = tf_driveresp_estimate(r->dr, omega, mode == CERT_GRID, r->mv, r->mdl, err);
     else if (dv != NULL)
         rc = tf_driveresp_eval_deriv(r->dr, omega, r->mv, r->mdl, err);
@@ -843,7 +845,7 @@ static int search_grid(const tf_response *r, const double *w, size_t nw, double 
 {
     /* The sparse search has the grid's slopes (all_peaks): its detail
      * may be the coarser one they make safe. */
-    if (r->n_dz > 0 && r->sloped)
+    if (r->n_dz > 0 && sloped(r))
         return tf_peaks_grid_detail_sloped(r->dz, r->n_dz, w, nw, wd, nwd, err);
     if (r->n_dz > 0)
         return tf_peaks_grid_detail(r->dz, r->n_dz, w, nw, wd, nwd, err);
@@ -1087,7 +1089,7 @@ static int all_peaks(tf_response *r, tf_response_set *s, int tolerant, char *err
     double *wd = NULL, *db = NULL, *gs = NULL;
     double complex *tmp = NULL, *dtmp = NULL;
     size_t size;
-    int rc, refined = !r->sloped;
+    int rc, refined = !sloped(r);
 
     if ((rc = search_grid(r, w, nw, &wd, &nwd, err)) != TF_OK)
         return rc;
@@ -1095,11 +1097,11 @@ static int all_peaks(tf_response *r, tf_response_set *s, int tolerant, char *err
     db = malloc(size);
     tmp = malloc((r->nt > 1 ? r->nt : 1) * sizeof *tmp);
     /* The sloped search takes the grid's slopes too (search_grid). */
-    if (r->sloped) {
+    if (sloped(r)) {
         gs = malloc(size);
         dtmp = malloc((r->nt > 1 ? r->nt : 1) * sizeof *dtmp);
     }
-    if (db == NULL || tmp == NULL || (r->sloped && (gs == NULL || dtmp == NULL))) {
+    if (db == NULL || tmp == NULL || (sloped(r) && (gs == NULL || dtmp == NULL))) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nwd);
         goto done;
     }
