@@ -62,6 +62,11 @@ typedef struct tf_drive {
  */
 int tf_drive_build(const tf_model *m, const tf_out *out, size_t p, tf_drive **d, char *err);
 
+/* The masses of the dense force model a drive of m builds: m's own, and
+ * one more for a moving frame (motion of the ground), which becomes a
+ * mass taking every link to ground.  Against TF_DENSE_MAX_MASSES. */
+size_t tf_drive_dense_masses(const tf_model *m);
+
 /* A body held at one node: the model without that mass (or with the frame
  * fixed), the links to it made links to ground. */
 typedef struct {

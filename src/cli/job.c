@@ -321,9 +321,7 @@ int cli_load_job(const struct opts *o, struct job *j, char *err)
     /* A drive's Bode needs no state space either (the held body's sparse
      * solve); its other reports keep the dense limit, where a moving frame
      * counts as one more mass (drive.h). */
-    if (o->report == R_BODE &&
-        j->model->n_mass + (j->model->input == TF_INPUT_MOTION && j->model->force == TF_GROUND) >
-            TF_DENSE_MAX_MASSES)
+    if (o->report == R_BODE && tf_drive_dense_masses(j->model) > TF_DENSE_MAX_MASSES)
         return build_drive(j, where, 1, err);
     /* A step, and weighted peaks, are a drive's reports for every input
      * (driverun.c). */

@@ -257,30 +257,32 @@ static int build_rows(tf_drive *d, int dense, char *err)
     return TF_OK;
 }
 
+size_t tf_drive_dense_masses(const tf_model *m)
+{
+    return m->n_mass + (m->input == TF_INPUT_MOTION && m->force == TF_GROUND ? 1 : 0);
+}
+
 /* tf_drive_build, with the dense state spaces or (dense 0) without. */
 static int build(const tf_model *m, const tf_out *out, size_t p, int dense, tf_drive **dp,
                  char *err)
 {
-    tf_drive *d = calloc(1, sizeof *d);
-    size_t zero = 0;
+    tf_drive *d;
+    size_t zero = 0, dm = tf_drive_dense_masses(m);
     int rc;
 
     *dp = NULL;
-    if (d == NULL)
-        return tf_status_set(err, TF_ENOMEM, "out of memory");
     /* A moving frame is one more mass of the force model (make_fmodel):
      * refused here by the model's own count, which tf_ss_build's message
      * would give one too high. */
-    if (dense && m->input == TF_INPUT_MOTION && m->force == TF_GROUND &&
-        m->n_mass + 1 > TF_DENSE_MAX_MASSES) {
-        free(d);
+    if (dense && dm > m->n_mass && dm > TF_DENSE_MAX_MASSES)
         return tf_status_set(err, TF_EINPUT,
                              "model '%s' has %zu masses on a moving frame, which its dense state "
                              "space counts as one more; the dense state space (poles, zeros, "
                              "modes, time responses, the Hessenberg response) is limited to %d "
                              "masses",
                              m->source, m->n_mass, TF_DENSE_MAX_MASSES);
-    }
+    if ((d = calloc(1, sizeof *d)) == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
     d->model = m;
     d->motion = m->input == TF_INPUT_MOTION;
     d->p = p;
