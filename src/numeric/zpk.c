@@ -71,13 +71,13 @@ done:
  * has exact zeros at 0 that cancel those poles: n_zero_poles - order of
  * them.  The pencil puts them at about sqrt(eps) |A| from 0; the count is
  * structural, so the nearest are set to exactly 0, as the poles are
- * (TF_ZERO_POLE_TOL).
+ * (TF_ZERO_POLE_TOL of anorm = |A|, tf_ss_norm1).
  */
-static int origin_zeros(const tf_ss *ss, size_t k, int order, double complex *zero, size_t nz,
-                        char *err)
+static int origin_zeros(const tf_ss *ss, double anorm, size_t k, int order, double complex *zero,
+                        size_t nz, char *err)
 {
     size_t want = ss->n_zero_poles - (size_t)order, i, j;
-    double lim = TF_ZERO_POLE_TOL * tf_ss_norm1(ss);
+    double lim = TF_ZERO_POLE_TOL * anorm;
 
     if (want > nz)
         return tf_status_set(err, TF_ENUMERIC, "output %zu: %zu zeros at 0 expected, %zu found",
@@ -124,6 +124,7 @@ int tf_zpk_build(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err)
 {
     tf_zpk *z = calloc(1, sizeof *z);
     size_t n = ss->n, k, i, extra = q == TF_ACC ? 2 : q == TF_VEL ? 1 : 0;
+    double anorm = tf_ss_norm1(ss); /* |A|, the scale of the zeros' rounding */
     char msg[TF_ERRLEN];
     int rc, *order = NULL;
 
@@ -181,13 +182,13 @@ int tf_zpk_build(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err)
          * (zpk_refine.c); an undamped model's come exact from the
          * symmetric problems. */
         if (ss->output[k] != TF_NO_PICK && !z->undamped &&
-            (rc = tf_zpk_refine_roots(ss, ss->output[k], ss->force, zk + extra, n - r, 0,
-                                      tf_ss_norm1(ss), "zero", msg)) != TF_OK) {
+            (rc = tf_zpk_refine_roots(ss, ss->output[k], ss->force, zk + extra, n - r, 0, anorm,
+                                      "zero", msg)) != TF_OK) {
             tf_status_set(err, rc, "output %zu: %s", k + 1, msg);
             goto fail;
         }
         if (ss->output[k] == TF_NO_PICK &&
-            (rc = origin_zeros(ss, k, order[k], zk + extra, n - r, err)) != TF_OK)
+            (rc = origin_zeros(ss, anorm, k, order[k], zk + extra, n - r, err)) != TF_OK)
             goto fail;
         if (ss->output[k] == TF_NO_PICK)
             tf_zpk_sort_roots(zk + extra, n - r);
