@@ -8,7 +8,8 @@ mass, damping and stiffness matrices from the model file's `units`, `mass`,
 
     (K - w^2 M + j w B) z = f
 
-with mpmath at 50 significant digits for each frequency, so the result is
+with mpmath at 50 significant digits (MPDPS in the environment sets
+another number) for each frequency, so the result is
 exact to far beyond the 1e-9 that the tests ask of tfgen, at any frequency
 (no state space, no roots, no rigid-body special case).
 
@@ -36,11 +37,13 @@ root of d ln|H| / d ln w by the secant method on the 50-digit derivative)
 and prints
     OUTPUT FREQ_HZ PEAK_FREQ_HZ PEAK_MAG_DB
 """
+import os
 import sys
 
 import mpmath as mp
 
-mp.mp.dps = 50
+# MPDPS in the environment sets another number of digits.
+mp.mp.dps = int(os.environ.get("MPDPS", "50"))
 
 
 def parse(path):

@@ -295,6 +295,46 @@ static void test_frequency_at_pole(void **state)
     tf_model_free(m);
 }
 
+/*
+ * A damper of 3.7e15 N s/m from mass a to ground beside 1 N/m springs: -c/m
+ * on A's diagonal makes |A| 3e15 while the slow states' pivots are about
+ * 1, so the Hessenberg pivot test flags every frequency below a few Hz
+ * although the response is well conditioned; the graded fallback gives
+ * it to working precision.  Closed form from the 2 x 2 dynamic stiffness
+ * D = K - w^2 M + j w B (force on b): H_a = -D_ab / det, H_b = D_aa / det,
+ * where det = D_aa D_bb - D_ab^2 has no cancellation (D_aa ~ 2e16 j w).
+ */
+static void test_graded_damper(void **state)
+{
+    const double ma = 1.3, mb = 0.7, k1 = 1.7, c1 = 3.7e15, k2 = 2.3, c2 = 0.11;
+    const double fhz[] = {1e-9, 3.3e-4, 0.1, 0.34, 2.9, 41.0};
+    tf_model *m = parse_model("mass a 1.3\nmass b 0.7\nlink l1 a ground 1.7 3.7e15\n"
+                              "link l2 a b 2.3 0.11\nforce b\noutput a b\n");
+    tf_ss *ss = build(m);
+    tf_freqresp *hess = NULL;
+    double complex h[2];
+    char err[TF_ERRLEN];
+    size_t i;
+
+    (void)state;
+    assert_int_equal(tf_freqresp_alloc(ss, TF_FREQ_HESS, &hess, err), TF_OK);
+    for (i = 0; i < sizeof fhz / sizeof fhz[0]; i++) {
+        double w = 2.0 * M_PI * fhz[i];
+        double complex daa = k1 + k2 - w * w * ma + I * w * (c1 + c2);
+        double complex dab = -(k2 + I * w * c2), dbb = k2 - w * w * mb + I * w * c2;
+        double complex det = daa * dbb - dab * dab;
+
+        if (tf_freqresp_eval(hess, w, h, err) != TF_OK)
+            print_error("at %g Hz: %s\n", fhz[i], err);
+        assert_int_equal(tf_freqresp_eval(hess, w, h, err), TF_OK);
+        assert_crel(h[0], -dab / det, 1e-13);
+        assert_crel(h[1], daa / det, 1e-13);
+    }
+    tf_freqresp_free(hess);
+    tf_ss_free(ss);
+    tf_model_free(m);
+}
+
 /* The closed form of a free pair m1 -k,c- m2 with the force on m1:
  * H1 = (m2 s^2 + z) / (s^2 q), H2 = z / (s^2 q), z = c s + k,
  * q = m1 m2 s^2 + (m1 + m2) z, and their derivatives G = -dH/ds.  At
@@ -366,6 +406,7 @@ int main(void)
         cmocka_unit_test(test_unwrap_plain),
         cmocka_unit_test(test_grid),
         cmocka_unit_test(test_frequency_at_pole),
+        cmocka_unit_test(test_graded_damper),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);

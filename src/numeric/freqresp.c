@@ -50,6 +50,9 @@ struct tf_freqresp {
     lapack_complex_double *t, *rhs; /* LU: jwI - A and b */
     lapack_int *ipiv;
     unsigned char *szero; /* p: 1 where the output is structurally zero (see mark_zero) */
+    lapack_complex_double *gt, *gy, *gz; /* HESS: the graded fallback's LU, solution, adjoint */
+    double *gu;                          /* HESS: its residual's rounding bound */
+    lapack_int *gpiv;                    /* HESS: its pivots (all made on first use) */
 };
 
 static double norm1(const double *a, size_t n)
@@ -579,6 +582,11 @@ void tf_freqresp_free(tf_freqresp *w)
     free(w->t);
     free(w->rhs);
     free(w->ipiv);
+    free(w->gt);
+    free(w->gy);
+    free(w->gz);
+    free(w->gu);
+    free(w->gpiv);
     free(w);
 }
 
@@ -737,7 +745,6 @@ void tf_freqresp_hess_add_state(const tf_freqresp_hess *w)
 #define TF_REFINE_TOL (4.0 * DBL_EPSILON)
 #define TF_REFINE_MAX 4
 
-/* h[k] = c_k x for the state x in original coordinates. */
 static void outputs(const tf_freqresp *w, double complex *h)
 {
     size_t k, i;
@@ -772,6 +779,145 @@ void tf_freqresp_hess_project(const tf_freqresp_hess *w)
     }
 }
 
+/*
+ * The Hessenberg solve's pivot test (TF_POLE_TOL of |A|) is a normwise
+ * condition estimate, and a badly graded A fails it far from any pole: a
+ * damper of 1e15 N s/m on a 1.3 kg mass puts -c/m on A's diagonal, which
+ * no balancing moves, so |A| is 1e15 while the pivots of the slow states
+ * are about 1, and the response still has all its digits componentwise.
+ * At a frequency the test flags, graded_solve solves again in the
+ * balanced coordinates by a dense LU with partial pivoting (zgetrf,
+ * O(n^3), only there), refines as solve_hess does, and bounds every
+ * output's error as sparse.c's certificate does: with the adjoint
+ * z_k = (jwI - A_bal)^-T (D c_k') and r the balanced residual, |z_k' r|
+ * plus |z_k|' times r's rounding bound.  An output whose bound exceeds
+ * GRADED_ACCEPT of it is refused as at a pole.  Up to GRADED_MAX_STATES
+ * states, the sizes the Hessenberg path serves (larger models take the
+ * sparse solve), where one O(n^3) factorisation a flagged frequency stays
+ * affordable.
+ */
+#define GRADED_ACCEPT     1e-10
+#define GRADED_MAX_STATES 256
+
+static int graded_buffers(tf_freqresp *w)
+{
+    size_t n = w->n;
+
+    if (w->gt != NULL)
+        return 1;
+    w->gt = malloc(n * n * sizeof *w->gt);
+    w->gy = malloc(n * sizeof *w->gy);
+    w->gz = malloc(n * sizeof *w->gz);
+    w->gu = malloc(n * sizeof *w->gu);
+    w->gpiv = malloc(n * sizeof *w->gpiv);
+    if (w->gt && w->gy && w->gz && w->gu && w->gpiv)
+        return 1;
+    free(w->gt);
+    w->gt = NULL;
+    return 0;
+}
+
+/* The balanced residual D^-1 (b - (jwI - A) x) of x = D gy into gz (x in
+ * sr, si) and its rounding bound into gu. */
+static void graded_residual(tf_freqresp *w, double omega)
+{
+    size_t n = w->n, i, j;
+
+    for (i = 0; i < n; i++) {
+        double yr = creal(w->gy[i]), yi = cimag(w->gy[i]);
+
+        w->sr[i] = yr * w->scale[i];
+        w->si[i] = yi * w->scale[i];
+    }
+    for (i = 0; i < n; i++) {
+        double axr = 0.0, axi = 0.0,
+               mag = fabs(w->b[i]) + omega * (fabs(w->sr[i]) + fabs(w->si[i]));
+
+        for (j = w->arow[i]; j < w->arow[i + 1]; j++) {
+            axr += w->aval[j] * w->sr[w->acol[j]];
+            axi += w->aval[j] * w->si[w->acol[j]];
+            mag += fabs(w->aval[j]) * (fabs(w->sr[w->acol[j]]) + fabs(w->si[w->acol[j]]));
+        }
+        w->gz[i] = CMPLX((w->b[i] - (-omega * w->si[i] - axr)) / w->scale[i],
+                         (0.0 - (omega * w->sr[i] - axi)) / w->scale[i]);
+        w->gu[i] = (double)(w->arow[i + 1] - w->arow[i] + 4) * DBL_EPSILON * mag / w->scale[i];
+    }
+}
+
+static int graded_solve(tf_freqresp *w, double omega, double complex *h, char *err)
+{
+    const size_t n = w->n, p = w->p;
+    const lapack_int ln = (lapack_int)n;
+    double complex *last = w->last;
+    lapack_int info;
+    size_t i, j, k, it;
+
+    if (n > GRADED_MAX_STATES)
+        return at_pole(omega, err);
+    if (!graded_buffers(w))
+        return tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-state solve", n);
+    /* jwI - D^-1 A D, column-major. */
+    memset(w->gt, 0, n * n * sizeof *w->gt);
+    for (i = 0; i < n; i++) {
+        for (j = w->arow[i]; j < w->arow[i + 1]; j++) {
+            size_t c = w->acol[j];
+
+            w->gt[i + c * n] = -w->aval[j] * w->scale[c] / w->scale[i];
+        }
+        w->gt[i + i * n] += CMPLX(0.0, omega);
+        w->gy[i] = w->b[i] / w->scale[i];
+    }
+    info = LAPACKE_zgetrf(LAPACK_COL_MAJOR, ln, ln, w->gt, ln, w->gpiv);
+    if (info > 0)
+        return at_pole(omega, err);
+    if (info < 0 ||
+        LAPACKE_zgetrs(LAPACK_COL_MAJOR, 'N', ln, 1, w->gt, ln, w->gpiv, w->gy, ln) != 0)
+        return tf_status_set(err, TF_ELAPACK, "zgetrf/zgetrs failed (info = %d)", (int)info);
+    for (it = 0; it <= TF_REFINE_MAX; it++) {
+        int done = 1;
+
+        graded_residual(w, omega);
+        for (k = 0; k < p; k++)
+            last[k] = h[k];
+        outputs(w, h);
+        for (k = 0; k < p && it > 0; k++)
+            if (cabs(h[k] - last[k]) > TF_REFINE_TOL * cabs(h[k]))
+                done = 0;
+        if (it > 0 && done)
+            break;
+        if (LAPACKE_zgetrs(LAPACK_COL_MAJOR, 'N', ln, 1, w->gt, ln, w->gpiv, w->gz, ln) != 0)
+            return tf_status_set(err, TF_ELAPACK, "zgetrs failed");
+        for (i = 0; i < n; i++)
+            w->gy[i] += w->gz[i];
+    }
+    /* gz, gu: the residual of the final gy (its x in sr, si, as outputs read). */
+    graded_residual(w, omega);
+    outputs(w, h);
+    for (k = 0; k < p; k++) {
+        double complex e = 0.0, *z = w->gy; /* gy is free once x is in sr, si */
+        double bound = 0.0;
+
+        if ((w->szero != NULL && w->szero[k]) || !isfinite(cabs(h[k])))
+            continue;
+        for (i = 0; i < n; i++)
+            z[i] = w->cq[k * n + i] * w->scale[i];
+        if (LAPACKE_zgetrs(LAPACK_COL_MAJOR, 'T', ln, 1, w->gt, ln, w->gpiv, z, ln) != 0)
+            return tf_status_set(err, TF_ELAPACK, "zgetrs failed");
+        for (i = 0; i < n; i++) {
+            e += z[i] * w->gz[i];
+            bound += (fabs(creal(z[i])) + fabs(cimag(z[i]))) * w->gu[i];
+        }
+        bound = (cabs(e) + bound) / cabs(h[k]);
+        if (!(bound <= GRADED_ACCEPT))
+            return tf_status_set(err, TF_ENUMERIC,
+                                 "frequency %.17g rad/s (%.17g Hz) is at a pole of the model to "
+                                 "working precision: the response's error bound is %.2g relative",
+                                 omega, omega / (2.0 * M_PI), bound);
+    }
+    return TF_OK;
+}
+
+/* h[k] = c_k x for the state x in original coordinates. */
 static int solve_hess(tf_freqresp *w, double omega, double complex *h, char *err)
 {
     const size_t n = w->n;
@@ -787,7 +933,7 @@ static int solve_hess(tf_freqresp *w, double omega, double complex *h, char *err
         w->sr[i] = w->si[i] = 0.0;
     }
     if ((rc = tf_freqresp_hess_solve(&hk, omega, err)) != TF_OK)
-        return rc;
+        return rc == TF_ENUMERIC ? graded_solve(w, omega, h, err) : rc;
     tf_freqresp_hess_add_state(&hk);
     outputs(w, h);
     for (it = 0; it < TF_REFINE_MAX; it++) {
@@ -807,7 +953,7 @@ static int solve_hess(tf_freqresp *w, double omega, double complex *h, char *err
         /* Q' D^-1 r into the solver's right-hand side. */
         tf_freqresp_hess_project(&hk);
         if ((rc = tf_freqresp_hess_solve(&hk, omega, err)) != TF_OK)
-            return rc;
+            return rc == TF_ENUMERIC ? graded_solve(w, omega, h, err) : rc;
         tf_freqresp_hess_add_state(&hk);
         for (k = 0; k < w->p; k++)
             last[k] = h[k];
@@ -820,7 +966,7 @@ static int solve_hess(tf_freqresp *w, double omega, double complex *h, char *err
     }
     for (k = 0; k < w->p; k++)
         if (!isfinite(creal(h[k])) || !isfinite(cimag(h[k])))
-            return at_pole(omega, err);
+            return graded_solve(w, omega, h, err);
     return TF_OK;
 }
 

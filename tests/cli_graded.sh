@@ -1,0 +1,124 @@
+#!/bin/sh
+# cli_graded.sh: responses of models with a damper of 3.7e15 to 4.1e200
+# N s/m beside springs of about 1 N/m.  -c/m on the state matrix's
+# diagonal fails the Hessenberg solve's pivot test (a normwise condition
+# estimate) far from any pole, where the response is well conditioned
+# componentwise; the graded fallback (freqresp.c) gives it instead of
+# refusing it as "at a pole".  Against tests/mp_response.py at enough
+# digits to carry the damper's scale: --response, --peaks and --sweep.
+. "$(dirname "$0")/clilib.sh"
+
+oracle=$(dirname "$0")/mp_response.py
+if ! python3 -c 'import mpmath' 2>/dev/null; then
+    echo "# python3-mpmath is missing: skipping the high-precision comparisons"
+    ok "skipped: no python3-mpmath"
+    exit 0
+fi
+
+# graded C K2: three masses, a held to ground by a C N s/m damper, the
+# force on b; link l2's spring K2 N/m.
+graded() {
+    printf 'units si\nmass a 1.3\nmass b 0.7\nmass c 2.1\nlink l1 a ground 1.7 %s\n' "$1"
+    printf 'link l2 a b %s 0.11\nlink l3 b c 0.9 0.05\nlink l4 c ground 1.1 43\nforce b\n' "$2"
+    printf 'output a b c\n'
+}
+
+# responses NAME MODEL DIGITS FREQS: --response's four functions at each
+# of FREQS (Hz), magnitude and the real and imaginary parts, within 1e-13
+# of the function's magnitude of the oracle's.
+responses() {
+    freqs=$4
+    : >"$tmp/tf"
+    for f in $freqs; do
+        "$TFGEN" --model "$2" --response apparent-mass,body-apparent-mass,impedance,transmissibility \
+            --fmin "$f" --fmax "$f" --points 1 --format tsv 2>"$tmp/err" | tail -n +2 >>"$tmp/tf"
+    done
+    # shellcheck disable=SC2086
+    MPDPS=$3 python3 "$oracle" "$2" response $freqs >"$tmp/mp"
+    why=$(python3 - "$tmp/tf" "$tmp/mp" <<'PY'
+import sys
+rows = [list(map(float, l.split("\t"))) for l in open(sys.argv[1]) if l.strip()]
+want = [l.split() for l in open(sys.argv[2])]
+# tfgen's row: freq, then mag, phase, re, im per function in the order
+# apparent mass, body apparent mass, impedance, transmissibility a, b, c.
+names = ["apparent_mass", "body_apparent_mass", "impedance",
+         "transmissibility_a", "transmissibility_b", "transmissibility_c"]
+if not rows or len(want) != 6 * len(rows):
+    print("%d rows, the oracle %d" % (len(rows), len(want)))
+    sys.exit()
+worst = 0.0
+for i, row in enumerate(rows):
+    for j, name in enumerate(names):
+        w = want[i * 6 + j]
+        assert w[0] == name, (w[0], name)
+        mag, re, im = float(w[2]), float(w[4]), float(w[5])
+        got = row[1 + 4 * j: 5 + 4 * j]
+        for g, x in ((got[0], mag), (got[2], re), (got[3], im)):
+            worst = max(worst, abs(g - x) / mag)
+print("ok" if worst <= 1e-13 else "largest difference %.3g of the magnitude" % worst)
+PY
+)
+    check "$1: $why $(head -c 200 "$tmp/err")" [ "$why" = ok ]
+}
+
+graded 3.7e15 2.3 >"$tmp/c15.model"
+responses "a 3.7e15 N s/m damper: --response (all five were refused as at a pole)" \
+    "$tmp/c15.model" 80 "1e-7 0.1 0.34 2.9 41"
+# From 1e50 N s/m the fallback's own bound refuses below about 0.1 Hz.
+graded 2.9e50 2.3 >"$tmp/c50.model"
+responses "a 2.9e50 N s/m damper: --response from 0.2 Hz" "$tmp/c50.model" 160 "0.2 0.34 2.9 41"
+graded 4.1e200 2.3 >"$tmp/c200.model"
+responses "a 4.1e200 N s/m damper: --response from 0.2 Hz" "$tmp/c200.model" 500 "0.2 0.34 2.9 41"
+
+# peaks MODEL: every output's --peaks row against the oracle's maximum
+# near it: frequency within 1e-9 relative, gain within 1e-9 dB.
+peaks_match() {
+    "$TFGEN" --model "$1" $2 --format tsv 2>"$tmp/err" >"$tmp/pk"
+    awk -F '\t' 'NR > 1 && $1 !~ /^#/ { print }' "$tmp/pk" >"$tmp/rows"
+    python3 - "$tmp/rows" "$oracle" "$1" "$3" <<'PY'
+import subprocess, sys
+rows = [l.rstrip("\n").split("\t") for l in open(sys.argv[1]) if l.strip()]
+col = int(sys.argv[4])  # the output's column; f_hz and mag_db follow it
+args = []
+for r in rows:
+    args += [r[col], r[col + 1]]
+if len(rows) < 3:
+    print("%d peaks, want one per output" % len(rows))
+    sys.exit()
+out = subprocess.run(["python3", sys.argv[2], sys.argv[3], "disp", "--peak"] + args,
+                     capture_output=True, text=True, env={"MPDPS": "60"}).stdout.split("\n")
+worst_f = worst_db = 0.0
+for r, o in zip(rows, out):
+    name, _, f, db = o.split()
+    worst_f = max(worst_f, abs(float(r[col + 1]) - float(f)) / float(f))
+    worst_db = max(worst_db, abs(float(r[col + 2]) - float(db)))
+print("ok" if worst_f <= 1e-9 and worst_db <= 1e-9 else
+      "frequency off by %.3g relative, gain by %.3g dB" % (worst_f, worst_db))
+PY
+}
+why=$(peaks_match "$tmp/c15.model" --peaks 0)
+check "a 3.7e15 N s/m damper: --peaks, one per output, as the oracle's maxima: $why \
+$(head -c 200 "$tmp/err")" [ "$why" = ok ]
+# --sweep of l2's spring: the peaks at k2 = 1 against the model with k2 = 1.
+"$TFGEN" --model "$tmp/c15.model" --sweep link.l2.k=1:3:2 --fmin 0.1 --fmax 10 --format tsv \
+    2>"$tmp/err" | awk -F '\t' 'NR == 1 || $1 == 1' | cut -f2- >"$tmp/sweep"
+graded 3.7e15 1 >"$tmp/k1.model"
+why=$(python3 - "$tmp/sweep" "$oracle" "$tmp/k1.model" <<'PY'
+import subprocess, sys
+rows = [l.rstrip("\n").split("\t") for l in open(sys.argv[1])][1:]
+# columns: output, peak, f_hz, mag_db
+args = []
+for r in rows:
+    args += [r[0], r[2]]
+if len(rows) != 3:
+    print("%d peaks at k2 = 1, want 3" % len(rows))
+    sys.exit()
+out = subprocess.run(["python3", sys.argv[2], sys.argv[3], "disp", "--peak"] + args,
+                     capture_output=True, text=True, env={"MPDPS": "60"}).stdout.split("\n")
+worst = max(abs(float(r[2]) - float(o.split()[2])) / float(o.split()[2]) for r, o in zip(rows, out))
+print("ok" if worst <= 1e-9 else "frequency off by %.3g relative" % worst)
+PY
+)
+check "a 3.7e15 N s/m damper: --sweep's peaks at k2 = 1 (it had no gain at 629 frequencies): $why \
+$(head -c 200 "$tmp/err")" [ "$why" = ok ]
+echo "# $n tests"
