@@ -121,4 +121,119 @@ PY
 )
 check "a 3.7e15 N s/m damper: --sweep's peaks at k2 = 1 (it had no gain at 629 frequencies): $why \
 $(head -c 200 "$tmp/err")" [ "$why" = ok ]
+# A motion of the frame with a 1e12 N s/m damper from a to it: the drive's
+# force model (the frame a free mass) has a double pole at 0 beside the
+# damper's slow pole at -2.1e-12, which det Q cannot resolve; the drive
+# needs only its zeros (its poles are the held body's), so --bode, --zpk
+# and --peaks are answered (all three were refused).  With 1e50 N s/m the
+# factored form has too few zeros in floating point: the Bode's values
+# never came from it (its phase is then unwrapped), and the peaks take the
+# sloped search on the held body's poles.  Against tests/mp_drive.py.
+drive_oracle=$(dirname "$0")/mp_drive.py
+
+# drive_bode NAME MODEL: --bode at five frequencies, within 1e-11 dB and
+# 1e-9 degrees (modulo 360) of the oracle's.
+drive_bode() {
+    "$TFGEN" --model "$2" --bode --fmin 0.1 --fmax 10 --points 5 --format tsv >"$tmp/bode" \
+        2>"$tmp/err"
+    # shellcheck disable=SC2046
+    python3 "$drive_oracle" "$2" - - disp $(tail -n +2 "$tmp/bode" | cut -f1) >"$tmp/mp"
+    why=$(python3 - "$tmp/bode" "$tmp/mp" <<'PY'
+import sys
+rows = [l.split("\t") for l in open(sys.argv[1])][1:]
+want = [l.split() for l in open(sys.argv[2])]
+if len(rows) != 5 or len(want) != 15:
+    print("%d rows, the oracle %d lines" % (len(rows), len(want)))
+    sys.exit()
+worst_db = worst_ph = 0.0
+for i, r in enumerate(rows):
+    for k in range(3):
+        w = want[i * 3 + k]
+        worst_db = max(worst_db, abs(float(r[1 + 2 * k]) - float(w[2])))
+        d = (float(r[2 + 2 * k]) - float(w[3])) % 360.0
+        worst_ph = max(worst_ph, min(d, 360.0 - d))
+print("ok" if worst_db <= 1e-11 and worst_ph <= 1e-9 else
+      "off by %.3g dB, %.3g degrees" % (worst_db, worst_ph))
+PY
+)
+    check "$1: --bode: $why $(head -c 200 "$tmp/err")" [ "$why" = ok ]
+}
+
+# drive_peak NAME MODEL: --peaks' row of b at the oracle's maximum: its
+# |H_b| at f (1 - d), f, f (1 + d), d = 1e-4, has its parabola's vertex
+# (in ln f) within 1e-7 of f, about d^2 from the maximum.
+drive_peak() {
+    "$TFGEN" --model "$2" --peaks --format tsv >"$tmp/pk" 2>"$tmp/err"
+    why=$(python3 - "$(awk -F '\t' '$1 == "b" { print $2 }' "$tmp/pk")" "$drive_oracle" "$2" <<'PY'
+import math, subprocess, sys
+if not sys.argv[1]:
+    print("no peak of b")
+    sys.exit()
+f, d = float(sys.argv[1]), 1e-4
+fs = [f * (1 - d), f, f * (1 + d)]
+out = subprocess.run(["python3", sys.argv[2], sys.argv[3], "-", "b", "disp"] +
+                     ["%.17g" % x for x in fs], capture_output=True, text=True).stdout
+y = [float(l.split()[2]) for l in out.split("\n") if l]
+u = [math.log(x) for x in fs]
+den = (u[0] - u[1]) * (u[0] - u[2]) * (u[1] - u[2])
+a = (u[2] * (y[1] - y[0]) + u[1] * (y[0] - y[2]) + u[0] * (y[2] - y[1])) / den
+b = (u[2] ** 2 * (y[0] - y[1]) + u[1] ** 2 * (y[2] - y[0]) + u[0] ** 2 * (y[1] - y[2])) / den
+peak = math.exp(-b / (2 * a))
+print("ok" if a < 0 and abs(peak - f) / f <= 1e-7 else
+      "the oracle's maximum is at %.12g Hz, tfgen's at %.12g" % (peak, f))
+PY
+)
+    check "$1: --peaks of b at the oracle's maximum: $why $(head -c 200 "$tmp/err")" [ "$why" = ok ]
+}
+
+graded 1e12 2.3 | sed 's/^force b/motion ground/' >"$tmp/m12.model"
+drive_bode "a moving frame with a 1e12 N s/m damper" "$tmp/m12.model"
+drive_peak "a moving frame with a 1e12 N s/m damper" "$tmp/m12.model"
+"$TFGEN" --model "$tmp/m12.model" --zpk --format tsv >"$tmp/zpk" 2>"$tmp/err"
+python3 "$drive_oracle" "$tmp/m12.model" - - disp 0.03 0.3 2.9 >"$tmp/mp"
+why=$(python3 - "$tmp/zpk" "$tmp/mp" <<'PY'
+import math, sys
+rows = [l.rstrip("\n").split("\t") for l in open(sys.argv[1])][1:]
+forms = {}
+for r in rows:
+    f = forms.setdefault(r[0], {"gain": None, "zero": [], "pole": []})
+    if r[1] == "gain":
+        f["gain"] = float(r[2])
+    else:
+        f[r[1]].append(complex(float(r[2]), float(r[3])))
+lines = [l.split() for l in open(sys.argv[2])]
+if len(forms) != 3 or len(lines) != 9:
+    print("%d outputs, the oracle %d lines" % (len(forms), len(lines)))
+    sys.exit()
+worst = 0.0
+for name, f_hz, _, _, re, im in lines:
+    s, form = 2j * math.pi * float(f_hz), forms[name]
+    h = form["gain"]
+    for z in form["zero"]:
+        h *= s - z
+    for p in form["pole"]:
+        h /= s - p
+    want = complex(float(re), float(im))
+    worst = max(worst, abs(h - want) / abs(want))
+print("ok" if worst <= 1e-12 else "the factored form off by %.3g relative" % worst)
+PY
+)
+check "a moving frame with a 1e12 N s/m damper: --zpk evaluated: $why $(head -c 200 "$tmp/err")" \
+    [ "$why" = ok ]
+graded 1e50 2.3 | sed 's/^force b/motion ground/' >"$tmp/m50.model"
+drive_bode "a moving frame with a 1e50 N s/m damper (no factored form)" "$tmp/m50.model"
+grep -q "no factored form for the phase's branch" "$tmp/err"
+checked "and the note says why the phase is unwrapped"
+drive_peak "a moving frame with a 1e50 N s/m damper (no factored form)" "$tmp/m50.model"
+# --sweep of l2's spring on that frame: its peak of b at k2 = 1 is --peaks'
+# of the model with k2 = 1 (both by the search without a factored form).
+"$TFGEN" --model "$tmp/m50.model" --sweep link.l2.k=1:3:2 --fmin 0.1 --fmax 10 --format tsv \
+    2>"$tmp/err" | awk -F '\t' '$1 == 1 && $2 == "b" { print $4 }' >"$tmp/sw"
+graded 1e50 1 | sed 's/^force b/motion ground/' >"$tmp/m50k1.model"
+"$TFGEN" --model "$tmp/m50k1.model" --peaks --fmin 0.1 --fmax 10 --format tsv 2>>"$tmp/err" |
+    awk -F '\t' '$1 == "b" { print $2 }' >"$tmp/pk1"
+[ -s "$tmp/sw" ] && awk -v a="$(cat "$tmp/sw")" -v b="$(cat "$tmp/pk1")" \
+    'BEGIN { d = (a - b) / b; exit !(b > 0 && d < 1e-9 && d > -1e-9) }'
+checked "and --sweep's peak of b at k2 = 1 is --peaks' of that model ($(cat "$tmp/sw") Hz) \
+$(head -c 200 "$tmp/err")"
 echo "# $n tests"

@@ -96,6 +96,17 @@ int tf_driveresp_peaks(const tf_drive *d, tf_quantity q, tf_weighting wt, const 
                        const char *const *names, tf_peaks_set **out, char *err);
 
 /*
+ * The peaks of drive d as --peaks and --sweep search them (arguments as
+ * tf_driveresp_peaks): below TF_PEAKS_SPARSE_MIN held masses on the grid
+ * of the factored form's poles and zeros (tf_drive_zpk,
+ * tf_peaks_search_fn), from there by tf_driveresp_peaks, which needs no
+ * zeros; so does a small drive whose factored form cannot be had to
+ * working precision (TF_ENUMERIC: a stiff damper's slow roots).
+ */
+int tf_driveresp_search(const tf_drive *d, tf_quantity q, tf_weighting wt, const tf_grid *g,
+                        const char *const *names, tf_peaks_set **out, char *err);
+
+/*
  * The factored form of every output for quantity q: the poles are the held
  * body's (eig of its state space, its rigid-body poles exactly 0) and, for
  * a motion input, as many more exact poles at 0 as the outputs' largest

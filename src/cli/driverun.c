@@ -8,7 +8,6 @@
 #include "tfgen/modesreport.h"
 #include "tfgen/peaks.h"
 #include "tfgen/peaksreport.h"
-#include "tfgen/wgain.h"
 #include "tfgen/poly.h"
 #include "tfgen/quantity.h"
 #include "tfgen/status.h"
@@ -297,15 +296,11 @@ done:
     return rc;
 }
 
-/* --peaks of a drive: its gains on the grid of its factored form, or of its
- * poles alone from TF_PEAKS_SPARSE_MIN held masses. */
+/* --peaks of a drive (tf_driveresp_search). */
 int cli_drive_peaks(const struct opts *o, const struct job *j, FILE *fp, char *err)
 {
     tf_grid g = cli_auto_grid(o);
-    tf_driveresp *r = NULL;
     tf_peaks_set *s = NULL;
-    tf_zpk *z = NULL;
-    tf_wgain wg;
     char what[TF_ERRLEN];
     size_t used;
     int rc;
@@ -317,24 +312,9 @@ int cli_drive_peaks(const struct opts *o, const struct job *j, FILE *fp, char *e
     if (o->weighting != TF_WEIGHT_NONE)
         snprintf(what + used, sizeof what - used, "; through the ISO 2631-1 weighting %s",
                  tf_weighting_name(o->weighting));
-    /* A large drive, as a large force model (run.c): the sloped search
-     * on the held body's sparse solves, which needs no zeros. */
-    if (j->drive->held->n_mass >= TF_PEAKS_SPARSE_MIN)
-        rc = tf_driveresp_peaks(j->drive, o->quantity, o->weighting, &g, j->names, &s, err);
-    else if ((rc = tf_drive_zpk(j->drive, o->quantity, &z, err)) == TF_OK &&
-             (rc = tf_driveresp_alloc(j->drive, o->quantity, &r, err)) == TF_OK) {
-        /* Weighted: the drive's gain and the filter's, in series. */
-        wg.fn = tf_driveresp_gain;
-        wg.ctx = r;
-        wg.w = o->weighting;
-        rc = o->weighting != TF_WEIGHT_NONE
-                 ? tf_peaks_search_fn(tf_wgain_fn, &wg, j->p, z, &g, j->names, &s, err)
-                 : tf_peaks_search_fn(tf_driveresp_gain, r, j->p, z, &g, j->names, &s, err);
-    }
+    rc = tf_driveresp_search(j->drive, o->quantity, o->weighting, &g, j->names, &s, err);
     if (rc == TF_OK)
         rc = tf_peaksreport_table(fp, o->format, what, j->names, &g, s, err);
     tf_peaks_set_free(s);
-    tf_driveresp_free(r);
-    tf_zpk_free(z);
     return rc;
 }

@@ -13,6 +13,7 @@
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 /* Frequencies evaluated at a time by one thread: the per-frequency buffers
  * (w, h, reference phases) stay in cache however long the grid. */
@@ -151,16 +152,29 @@ int tf_bode_alloc_drive(const tf_drive *d, tf_quantity q, const char *const *nam
         return rc;
     }
     /* The factored form's phase reference up to the states the force path
-     * keeps it at (run.c): beyond, its roots cost more than the Bode. */
+     * keeps it at (run.c): beyond, its roots cost more than the Bode.  The
+     * values never come from it, so roots it cannot have to working
+     * precision (slow poles of a stiff damper beside a moving frame's
+     * double pole at 0) leave the phase unwrapped instead. */
     if (d->hss != NULL && d->hss->n <= TF_FAST_MAX_STATES) {
-        if ((rc = tf_drive_zpk(d, q, &e->zpk, err)) != TF_OK) {
+        char why[TF_ERRLEN];
+
+        if ((rc = tf_drive_zpk(d, q, &e->zpk, why)) == TF_ENUMERIC) {
+            snprintf(e->note, sizeof e->note,
+                     "sparse second-order solve (KLU) of the held body at every frequency, each "
+                     "output certified by its error bound; no factored form for the phase's "
+                     "branch (%.300s)",
+                     why);
+        } else if (rc != TF_OK) {
+            memcpy(err, why, TF_ERRLEN);
             tf_bode_free(e);
             return rc;
+        } else {
+            snprintf(e->note, sizeof e->note,
+                     "sparse second-order solve (KLU) of the held body at every frequency, each "
+                     "output certified by its error bound; phase on the branch of the factored "
+                     "form's continuous phase");
         }
-        snprintf(e->note, sizeof e->note,
-                 "sparse second-order solve (KLU) of the held body at every frequency, each "
-                 "output certified by its error bound; phase on the branch of the factored "
-                 "form's continuous phase");
     }
     *b = e;
     return TF_OK;

@@ -1,4 +1,4 @@
-/* drivepeaks.c: a large drive's peaks by the sloped search on its held body's sparse solves. */
+/* drivepeaks.c: a drive's peaks: a large one's by the sloped search on its held body's solves. */
 #include "tfgen/driveresp.h"
 #include "tfgen/status.h"
 #include "tfgen/wgain.h"
@@ -73,5 +73,33 @@ int tf_driveresp_peaks(const tf_drive *d, tf_quantity q, tf_weighting wt, const 
     tf_driveresp_free(c[0].r);
     tf_driveresp_free(c[1].r);
     free(pole);
+    return rc;
+}
+
+int tf_driveresp_search(const tf_drive *d, tf_quantity q, tf_weighting wt, const tf_grid *g,
+                        const char *const *names, tf_peaks_set **out, char *err)
+{
+    tf_driveresp *r = NULL;
+    tf_zpk *z = NULL;
+    tf_wgain wg;
+    int rc;
+
+    *out = NULL;
+    if (d->held->n_mass < TF_PEAKS_SPARSE_MIN && (rc = tf_drive_zpk(d, q, &z, err)) != TF_OK &&
+        rc != TF_ENUMERIC)
+        return rc;
+    if (z == NULL)
+        return tf_driveresp_peaks(d, q, wt, g, names, out, err);
+    if ((rc = tf_driveresp_alloc(d, q, &r, err)) == TF_OK) {
+        /* Weighted: the drive's gain and the filter's, in series. */
+        wg.fn = tf_driveresp_gain;
+        wg.ctx = r;
+        wg.w = wt;
+        rc = wt != TF_WEIGHT_NONE
+                 ? tf_peaks_search_fn(tf_wgain_fn, &wg, d->p, z, g, names, out, err)
+                 : tf_peaks_search_fn(tf_driveresp_gain, r, d->p, z, g, names, out, err);
+    }
+    tf_driveresp_free(r);
+    tf_zpk_free(z);
     return rc;
 }

@@ -824,7 +824,11 @@ int tf_drive_zpk(const tf_drive *d, tf_quantity q, tf_zpk **out, char *err)
     *out = NULL;
     if (z == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory");
-    if ((rc = tf_zpk_build(d->fss, TF_DISP, &f, err)) != TF_OK)
+    /* A motion's poles are the held body's (drive_poles): the force
+     * model's own, those of a free frame, are not needed. */
+    rc = d->motion ? tf_zpk_build_zeros(d->fss, TF_DISP, &f, err)
+                   : tf_zpk_build(d->fss, TF_DISP, &f, err);
+    if (rc != TF_OK)
         goto fail;
     /* Enough shared poles at 0 for the output that needs most. */
     for (k = 0; k < d->p; k++) {

@@ -2,7 +2,6 @@
 #include "tfgen/sweep.h"
 #include "tfgen/drive.h"
 #include "tfgen/driveresp.h"
-#include "tfgen/wgain.h"
 #include "tfgen/peaks.h"
 #include "tfgen/ss.h"
 #include "tfgen/status.h"
@@ -168,35 +167,15 @@ static int append_rows(const tf_peaks_set *s, double value, tf_sweep_row **row, 
 }
 
 /* The search of a drive (any input and outputs, drive.h), through the
- * weighting when o has one: as --peaks searches it, from
- * TF_PEAKS_SPARSE_MIN held masses by the sloped search on the held body's
- * sparse solves (no zeros), below that on the detail of the drive's poles
- * and zeros. */
+ * weighting when o has one, as --peaks searches it (tf_driveresp_search). */
 static int drive_peaks(const tf_model *mv, const tf_out *out, size_t p, const tf_sweep_opts *o,
                        tf_peaks_set **s, char *err)
 {
     tf_drive *d = NULL;
-    tf_driveresp *r = NULL;
-    tf_zpk *z = NULL;
-    tf_wgain wg;
     int rc;
 
-    if ((rc = tf_drive_build(mv, out, p, &d, err)) != TF_OK)
-        goto done;
-    if (d->held->n_mass >= TF_PEAKS_SPARSE_MIN)
-        rc = tf_driveresp_peaks(d, o->quantity, o->weighting, &o->grid, NULL, s, err);
-    else if ((rc = tf_drive_zpk(d, o->quantity, &z, err)) == TF_OK &&
-        (rc = tf_driveresp_alloc(d, o->quantity, &r, err)) == TF_OK) {
-        wg.fn = tf_driveresp_gain;
-        wg.ctx = r;
-        wg.w = o->weighting;
-        rc = o->weighting != TF_WEIGHT_NONE
-                 ? tf_peaks_search_fn(tf_wgain_fn, &wg, p, z, &o->grid, NULL, s, err)
-                 : tf_peaks_search_fn(tf_driveresp_gain, r, p, z, &o->grid, NULL, s, err);
-    }
-done:
-    tf_driveresp_free(r);
-    tf_zpk_free(z);
+    if ((rc = tf_drive_build(mv, out, p, &d, err)) == TF_OK)
+        rc = tf_driveresp_search(d, o->quantity, o->weighting, &o->grid, NULL, s, err);
     tf_drive_free(d);
     return rc;
 }

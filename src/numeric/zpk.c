@@ -120,7 +120,8 @@ static int row_orders(const tf_ss *ss, int *order, char *err)
     return TF_OK;
 }
 
-int tf_zpk_build(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err)
+/* tf_zpk_build, or without poles (each left NAN) tf_zpk_build_zeros. */
+static int build(const tf_ss *ss, tf_quantity q, int poles, tf_zpk **out, char *err)
 {
     tf_zpk *z = calloc(1, sizeof *z);
     size_t n = ss->n, k, i, extra = q == TF_ACC ? 2 : q == TF_VEL ? 1 : 0;
@@ -150,7 +151,9 @@ int tf_zpk_build(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err)
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto fail;
     }
-    if ((rc = tf_zpk_poles(ss, z->pole, err)) != TF_OK ||
+    for (i = 0; i < n && !poles; i++)
+        z->pole[i] = NAN;
+    if ((poles && (rc = tf_zpk_poles(ss, z->pole, err)) != TF_OK) ||
         (rc = row_orders(ss, order, err)) != TF_OK)
         goto fail;
     for (k = 0; k < ss->p; k++) {
@@ -202,6 +205,16 @@ fail:
     free(order);
     tf_zpk_free(z);
     return rc;
+}
+
+int tf_zpk_build(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err)
+{
+    return build(ss, q, 1, out, err);
+}
+
+int tf_zpk_build_zeros(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err)
+{
+    return build(ss, q, 0, out, err);
 }
 
 int tf_zpk_for_quantity(const tf_zpk *z, tf_quantity q, tf_zpk **out, char *err)

@@ -8,6 +8,7 @@
 
 #include "tfgen/graph.h"
 #include "tfgen/ss.h"
+#include "tfgen/zpk.h"
 
 /*
  * zpk.c        tf_zpk_build: poles, then per output gain and zeros
@@ -71,6 +72,12 @@ int tf_zpk_ss_graph(const tf_ss *ss, tf_graph **out);
  * in all); TF_EINPUT when a mass is not joined to f. */
 int tf_zpk_split_zeros(const tf_ss *ss, tf_graph *g, size_t f, size_t j, double complex *zero,
                        size_t *nz, size_t cap, char *err);
+
+/* tf_zpk_build without the poles (each NAN): the gains and zeros alone,
+ * for a motion input's drive (driveresp.c), whose poles are the held
+ * body's and not its force model's (whose free frame's double pole at 0
+ * beside a stiff damper's slow poles may not be resolvable). */
+int tf_zpk_build_zeros(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err);
 
 /*
  * Refines the roots root[from..n) that an eigensolver with error eps |A|
