@@ -86,10 +86,24 @@ fi
 printf 'units si\nmass m 1\nlink s m ground 100 0\nforce m\n' >"$tmp/undamped.model"
 "$TFGEN" --model "$tmp/undamped.model" --figures "$tmp/u" >/dev/null 2>"$tmp/stderr"
 status=$?
-if [ "$status" -eq 2 ] && grep -q "undamped mode" "$tmp/stderr" && [ ! -e "$tmp/u" ]; then
-    ok "a model that cannot be drawn (undamped): message, exit 2, no directory left"
+if [ "$status" -eq 0 ] && [ -s "$tmp/u/fig20_bode.gp" ] &&
+    grep -q "^tfgen: note: --figures: output 'm': 1 peak not marked, the first near 1.58422 Hz: .*(an undamped mode)" \
+        "$tmp/stderr"; then
+    ok "an undamped model is drawn, its unbounded peak unmarked with a note"
 else
     notok "undamped model figures (status $status, stderr: $(cat "$tmp/stderr"))"
+fi
+# A model whose figures cannot be made (the poles of the typeset transfer
+# functions cannot be settled: a chain on a damper alone beside stiff
+# springs): one message, exit 2, no directory left.
+printf 'units si\nmass m0 2.6015\nmass m1 65.1014\nmass m2 0.00239134\nmass m3 0.00509932\nlink l0 m0 m1 0.0205032 0\nlink l1 m1 m2 2.42706e+06 61.6643\nlink l2 m2 m3 3.28386 0\nlink l3 m3 ground 0 0.000214189\nforce m0\n' \
+    >"$tmp/rough.model"
+"$TFGEN" --model "$tmp/rough.model" --figures "$tmp/u2" >/dev/null 2>"$tmp/stderr"
+status=$?
+if [ "$status" -eq 2 ] && [ "$(wc -l <"$tmp/stderr")" -eq 1 ] && [ ! -e "$tmp/u2" ]; then
+    ok "a model that cannot be drawn: one message, exit 2, no directory left"
+else
+    notok "unsettled model figures (status $status, stderr: $(cat "$tmp/stderr"))"
 fi
 "$TFGEN" --figures "$tmp/c" -o "$tmp/x" >/dev/null 2>"$tmp/stderr"
 status=$?

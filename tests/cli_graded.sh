@@ -236,4 +236,62 @@ graded 1e50 1 | sed 's/^force b/motion ground/' >"$tmp/m50k1.model"
     'BEGIN { d = (a - b) / b; exit !(b > 0 && d < 1e-9 && d > -1e-9) }'
 checked "and --sweep's peak of b at k2 = 1 is --peaks' of that model ($(cat "$tmp/sw") Hz) \
 $(head -c 200 "$tmp/err")"
+# A chain held to ground by a 2.1e-4 N s/m damper alone: its slow pole
+# (-3.2e-6) and its lightest pair (-6.3e-8 +- 0.0905j) are at the rounding of
+# the assembled K (row sums of 2.4e6 N/m springs), where det Q cannot settle
+# them, so --poles is refused; --peaks places its grid with the solvers'
+# values and prints every peak, certified, without the nearest-pole
+# columns (it was refused).  Each peak at the oracle's maximum: the vertex
+# of a 60-digit parabola through f (1 +- d), d = 1e-9, within 1e-9 of f.
+cat >"$tmp/rough.model" <<'M'
+units si
+mass m0 2.6015
+mass m1 65.1014
+mass m2 0.00239134
+mass m3 0.00509932
+link l0 m0 m1 0.0205032 0
+link l1 m1 m2 2.42706e+06 61.6643
+link l2 m2 m3 3.28386 0
+link l3 m3 ground 0 0.000214189
+force m0
+output m3 m2 m0
+M
+"$TFGEN" --model "$tmp/rough.model" --peaks --format tsv >"$tmp/pk" 2>"$tmp/err"
+why=$(python3 - "$tmp/pk" "$tmp/rough.model" "$(dirname "$0")" <<'PY'
+import sys
+sys.path.insert(0, sys.argv[3])
+import mpmath as mp
+import mp_response as oracle
+mp.mp.dps = 60
+rows = [l.rstrip("\n").split("\t") for l in open(sys.argv[1])][1:]
+model = oracle.parse(sys.argv[2])
+if len(rows) != 5 or any(r[4:] != [""] * 4 for r in rows):
+    print("%d peaks (want 5), or a nearest pole given" % len(rows))
+    sys.exit()
+def db(name, f):
+    return 20 * mp.log10(abs(oracle.response(model, f, "disp")[name]))
+worst = 0.0
+for name, f_hz, mag, _ in (r[:4] for r in rows):
+    f, d = mp.mpf(f_hz), mp.mpf("1e-9")
+    fs = [f * (1 - d), f, f * (1 + d)]
+    y = [db(name, x) for x in fs]
+    u = [mp.log(x) for x in fs]
+    den = (u[0] - u[1]) * (u[0] - u[2]) * (u[1] - u[2])
+    a = (u[2] * (y[1] - y[0]) + u[1] * (y[0] - y[2]) + u[0] * (y[2] - y[1])) / den
+    b = (u[2] ** 2 * (y[0] - y[1]) + u[1] ** 2 * (y[2] - y[0]) + u[0] ** 2 * (y[1] - y[2])) / den
+    if not a < 0:
+        print("%s at %s Hz: not a maximum of the oracle's gain" % (name, f_hz))
+        sys.exit()
+    worst = max(worst, float(abs(mp.exp(-b / (2 * a)) - f) / f))
+print("ok" if worst <= 1e-9 else "a peak %.3g off the oracle's maximum" % worst)
+PY
+)
+check "a chain on a damper alone: --peaks without nearest poles, at the oracle's maxima: $why \
+$(head -c 200 "$tmp/err")" [ "$why" = ok ]
+"$TFGEN" --model "$tmp/rough.model" --peaks 2>/dev/null |
+    grep -q "^# no nearest pole is given: the grid's poles and zeros keep the solvers' values where"
+checked "and the report says why no nearest pole is given"
+"$TFGEN" --model "$tmp/rough.model" --poles >"$tmp/out" 2>"$tmp/err"
+[ $? -eq 2 ] && [ ! -s "$tmp/out" ] && grep -q "could not be refined" "$tmp/err"
+checked "and its --poles is refused (eig alone: the slow pole 3.7 times too fast)"
 echo "# $n tests"

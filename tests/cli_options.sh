@@ -75,12 +75,15 @@ usage "--equations with two arguments" "unexpected argument 'latex'" --equations
 "$TFGEN" --figures "$tmp/a/b/c" >"$tmp/stdout" 2>"$tmp/e"
 st=$?
 cond "--figures a/b/c creates the parents" '[ $st -eq 0 ] && [ -s "$tmp/a/b/c/fig20_bode.gp" ]'
-printf 'units si\nmass m 1\nlink s m ground 100 0\nforce m\n' >"$tmp/undamped.model"
-"$TFGEN" --model "$tmp/undamped.model" --figures "$tmp/x/y/z" >/dev/null 2>"$tmp/e"
+# A model whose figures fail late (the typeset transfer functions' poles
+# cannot be settled: a chain on a damper alone beside stiff springs).
+printf 'units si\nmass m0 2.6015\nmass m1 65.1014\nmass m2 0.00239134\nmass m3 0.00509932\nlink l0 m0 m1 0.0205032 0\nlink l1 m1 m2 2.42706e+06 61.6643\nlink l2 m2 m3 3.28386 0\nlink l3 m3 ground 0 0.000214189\nforce m0\n' \
+    >"$tmp/unsettled.model"
+"$TFGEN" --model "$tmp/unsettled.model" --figures "$tmp/x/y/z" >/dev/null 2>"$tmp/e"
 st=$?
 cond "a failed --figures x/y/z leaves none of x, y, z" '[ $st -eq 2 ] && [ ! -e "$tmp/x" ]'
 mkdir "$tmp/keep"
-"$TFGEN" --model "$tmp/undamped.model" --figures "$tmp/keep/y/z" >/dev/null 2>"$tmp/e"
+"$TFGEN" --model "$tmp/unsettled.model" --figures "$tmp/keep/y/z" >/dev/null 2>"$tmp/e"
 st=$?
 cond "a failed run keeps the parents that were there" \
     '[ $st -eq 2 ] && [ -d "$tmp/keep" ] && [ ! -e "$tmp/keep/y" ]'

@@ -121,3 +121,22 @@ if [ $? -eq 2 ] && grep -q "prints no transfer function" "$tmp/err"; then
 else
     notok "--paper-peaks --output pelvis"
 fi
+# An undamped mode beside damped ones: two equal masses on springs alone
+# from a damped one, whose antisymmetric mode (8.94 rad/s) moves no
+# damper.  Its infinite peak is left out with a note; the report keeps
+# the finite peaks (it was refused), each at the 50-digit maximum.
+printf 'units si\nmass c 1\nmass a 0.5\nmass b 0.5\nlink g c ground 100 2\nlink la c a 40 0\nlink lb c b 40 0\nforce a\noutput a b c\n' \
+    >"$tmp/sym.model"
+"$TFGEN" --model "$tmp/sym.model" --peaks >"$tmp/sym.txt" 2>"$tmp/err"
+[ $? -eq 0 ] && [ "$(grep -c "peak left out, the first near 1.42712 Hz .*(an undamped mode)" \
+    "$tmp/sym.txt")" -eq 2 ] && [ "$(grep -vc '^#' "$tmp/sym.txt")" -eq 6 ]
+checked "an undamped mode's peak is left out with a note, the six finite peaks kept"
+if python3 -c 'import mpmath' 2>/dev/null; then
+    grep -v '^#' "$tmp/sym.txt" | awk '{ printf "%s %s ", $1, $2 }' >"$tmp/args"
+    # shellcheck disable=SC2046
+    python3 "$(dirname "$0")/mp_response.py" "$tmp/sym.model" disp --peak $(cat "$tmp/args") \
+        >"$tmp/mp"
+    awk '{ d = ($3 - $2) / $3; if (d < 0) d = -d; if (d > 1e-9) bad = 1 } END { exit bad || NR != 6 }' \
+        "$tmp/mp"
+    checked "and each at the oracle's maximum to 1e-9"
+fi

@@ -267,6 +267,41 @@ static void test_undamped_is_reported(void **state)
     tf_model_free(m);
 }
 
+/* With a tally (tf_peaks_find_noted), an undamped mode's infinite peak is
+ * left out and counted with why instead of failing the search. */
+static void test_undamped_is_left_out(void **state)
+{
+    tf_model *m = parse_model("units si\nmass m 1\nmass n 2\nlink s m ground 100 0\n"
+                              "link t m n 50 0\nforce m\noutput m n\n");
+    tf_ss *ss = build(m);
+    tf_zpk *z = NULL;
+    tf_peaks_ss *g = NULL;
+    tf_peak *pk = NULL;
+    tf_peaks_skip skip;
+    double *w = NULL;
+    size_t nw = 0, np = 0;
+    char err[TF_ERRLEN] = "";
+
+    (void)state;
+    memset(&skip, 0, sizeof skip);
+    assert_int_equal(tf_zpk_build(ss, TF_DISP, &z, err), TF_OK);
+    assert_int_equal(tf_peaks_grid(z, 0.1, 100.0, 500, &w, &nw, err), TF_OK);
+    assert_int_equal(tf_peaks_ss_alloc(ss, TF_DISP, &g, err), TF_OK);
+    assert_int_equal(tf_peaks_find_noted(tf_peaks_ss_gain, g, 0, w, nw, &pk, &np, &skip, err),
+                     TF_OK);
+    /* Both modes, 3.96 and 12.6 rad/s (the roots of 2 w^4 - 350 w^2 + 5000), are undamped. */
+    assert_int_equal(np, 0);
+    assert_int_equal(skip.dropped, 2);
+    assert_non_null(strstr(skip.why, "undamped mode"));
+    assert_true(skip.drop_omega > 3.8 && skip.drop_omega < 4.1);
+    tf_peaks_ss_free(g);
+    tf_zpk_free(z);
+    free(w);
+    free(pk);
+    tf_ss_free(ss);
+    tf_model_free(m);
+}
+
 /* The detailed grid keeps every core point, increases strictly, and puts
  * points within a half-width of a light pole; a heavily damped pole wider
  * than the grid spacing adds nothing. */
@@ -573,6 +608,7 @@ int main(void)
         cmocka_unit_test(test_light_chain_against_dense_lu),
         cmocka_unit_test(test_very_light_one_mass),
         cmocka_unit_test(test_undamped_is_reported),
+        cmocka_unit_test(test_undamped_is_left_out),
         cmocka_unit_test(test_grid_detail),
         cmocka_unit_test(test_grid_detail_at_zeros),
         cmocka_unit_test(test_auto_range),

@@ -217,10 +217,18 @@ typedef struct {
     tf_peak **peak;
     tf_peak_pole **pole;
     size_t *npeak;
-    tf_peaks_skip *skip; /* per output: what was left out */
-    int sparse;          /* 1: the sparse solve, range and detail from the poles alone;
-                            2: the same by a drive's held body (driveresp.h) */
+    tf_peaks_skip *skip;   /* per output: what was left out */
+    int sparse;            /* 1: the sparse solve, range and detail from the poles alone;
+                              2: the same by a drive's held body (driveresp.h) */
+    char rough[TF_ERRLEN]; /* "", or why the poles placed the grid with the solvers'
+                              values (tf_zpk_build_rough) and no nearest pole is given */
 } tf_peaks_set;
+
+/* For a search whose grid came from rough poles (why, as from
+ * tf_zpk_poles_rough; "" : none): a peak's nearest pole could be one the
+ * refinement did not settle, so none is given (found 0), and s->rough
+ * keeps why for the report. */
+void tf_peaks_drop_poles(tf_peaks_set *s, const char *why);
 
 /*
  * Finds the peaks of every output of ss for quantity q on the grid of g

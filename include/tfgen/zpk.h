@@ -7,6 +7,7 @@
 
 #include "tfgen/freqresp.h"
 #include "tfgen/ss.h"
+#include "tfgen/status.h"
 
 /*
  * H_k(s) = gain_k * prod_i (s - zero_k,i) / prod_j (s - pole_j), for the
@@ -34,6 +35,8 @@ typedef struct tf_zpk {
     char (*unit)[TF_ZPK_WHATLEN]; /* p: "(m/s^2)/(m/s^2)", or NULL */
     char in_symbol[8];            /* the input in formulas: "F", "A" ("" is F) */
     char origin_note[200];        /* why the shared poles at 0 are there ("" : the topology) */
+    char rough[TF_ERRLEN];        /* tf_zpk_build_rough: why some roots keep the solvers'
+                                     values ("" : every one is as tf_zpk_build gives it) */
 } tf_zpk;
 
 /* Largest |eigenvalue|, relative to the 1-norm of A, that the topology may
@@ -56,6 +59,15 @@ typedef struct tf_zpk {
  */
 int tf_zpk_build(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err);
 
+/*
+ * tf_zpk_build for where the roots only place a search's grid: a root the
+ * refinement on s^2 M + s B + K cannot settle (zpk_refine.c: slow roots
+ * the model's assembled K and B do not resolve) keeps the solver's value,
+ * within its error bound eps |A| absolute, instead of failing the build;
+ * z->rough then says why.  Such roots are not to be printed.
+ */
+int tf_zpk_build_rough(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err);
+
 /* Frees a zpk; NULL is a no-op. */
 void tf_zpk_free(tf_zpk *z);
 
@@ -73,6 +85,10 @@ int tf_zpk_eig(double *a, size_t n, double complex *w, char *err);
 
 /* The poles alone, into pole[0..ss->n), as in tf_zpk_build. */
 int tf_zpk_poles(const tf_ss *ss, double complex *pole, char *err);
+
+/* The poles as in tf_zpk_build_rough: why[TF_ERRLEN] is "" or says why
+ * some keep eig's values. */
+int tf_zpk_poles_rough(const tf_ss *ss, double complex *pole, char *why, char *err);
 
 /* H_k(jw) evaluated from the factored form (zeros and poles interleaved, so
  * the partial products stay in range). */

@@ -478,7 +478,7 @@ int cli_run_figures(const struct opts *o, struct job *j, FILE *fp, char *err)
     struct timefig tm;
     tf_gpfiles *fs = NULL;
     tf_paper *pp = NULL;
-    size_t n = 0;
+    size_t n = 0, k;
     int rc;
 
     memset(&f, 0, sizeof f);
@@ -496,6 +496,15 @@ int cli_run_figures(const struct opts *o, struct job *j, FILE *fp, char *err)
         fs = NULL;
     }
     tf_gpfiles_abort(fs);
+    /* A peak the figures leave unmarked (an undamped mode's, unbounded, or
+     * one whose refinement lost accuracy) is said, as --peaks notes it. */
+    for (k = 0; rc == TF_OK && f.ps != NULL && k < f.ps->p; k++)
+        if (f.ps->skip[k].dropped > 0)
+            fprintf(stderr,
+                    "tfgen: note: --figures: output '%s': %zu peak%s not marked, the first near "
+                    "%.6g Hz: %s\n",
+                    j->names[k], f.ps->skip[k].dropped, f.ps->skip[k].dropped == 1 ? "" : "s",
+                    f.ps->skip[k].drop_omega / (2.0 * M_PI), f.ps->skip[k].why);
     fig20_free(&f, j->p);
     timefig_free(&tm);
     tf_paper_free(pp);

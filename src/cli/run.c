@@ -250,11 +250,13 @@ static int run_peaks(const struct opts *o, struct job *j, FILE *fp, char *err)
 
     if (j->drive != NULL)
         return cli_drive_peaks(o, j, fp, err);
-    /* A large model's peaks by the sparse solve, which needs no zeros. */
+    /* A large model's peaks by the sparse solve, which needs no zeros; a
+     * small one's grid from roots the refinement may leave rough (the
+     * peaks are then given without their nearest poles). */
     if (j->model->n_mass >= TF_PEAKS_SPARSE_MIN)
         rc = tf_peaks_search_sparse(j->model, j->out, j->p, j->ss, o->quantity, &g, j->names, &s,
                                     err);
-    else if ((rc = tf_zpk_build(j->ss, TF_DISP, &z, err)) == TF_OK)
+    else if ((rc = tf_zpk_build_rough(j->ss, TF_DISP, &z, err)) == TF_OK)
         rc = tf_peaks_search(j->ss, z, o->quantity, &g, j->names, &s, err);
     if (rc == TF_OK)
         rc = tf_peaksreport_write(fp, o->format, j->model, j->names, o->quantity, &g, s, err);

@@ -54,6 +54,7 @@ int tf_driveresp_peaks(const tf_drive *d, tf_quantity q, tf_weighting wt, const 
     const tf_ss *ss = d->motion ? d->hss : d->fss;
     weighted c[2] = {{NULL, wt}, {NULL, wt}};
     double complex *pole = NULL;
+    char why[TF_ERRLEN];
     int rc;
 
     *out = NULL;
@@ -64,12 +65,14 @@ int tf_driveresp_peaks(const tf_drive *d, tf_quantity q, tf_weighting wt, const 
                              d->model->n_mass);
     if ((pole = malloc((ss->n ? ss->n : 1) * sizeof *pole)) == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory for %zu poles", ss->n);
-    if ((rc = tf_zpk_poles(ss, pole, err)) == TF_OK &&
+    if ((rc = tf_zpk_poles_rough(ss, pole, why, err)) == TF_OK &&
         (rc = tf_driveresp_alloc(d, q, &c[0].r, err)) == TF_OK &&
         (rc = tf_driveresp_alloc(d, q, &c[1].r, err)) == TF_OK &&
         (rc = tf_peaks_search_sloped(&fns, &c[0], &c[1], d->p, pole, ss->n, g, names, out, err)) ==
-            TF_OK)
+            TF_OK) {
         (*out)->sparse = 2;
+        tf_peaks_drop_poles(*out, why);
+    }
     tf_driveresp_free(c[0].r);
     tf_driveresp_free(c[1].r);
     free(pole);

@@ -796,7 +796,7 @@ void tf_freqresp_hess_project(const tf_freqresp_hess *w)
  * sparse solve), where one O(n^3) factorisation a flagged frequency stays
  * affordable.
  */
-#define GRADED_ACCEPT     1e-10
+#define GRADED_ACCEPT     1e-8
 #define GRADED_MAX_STATES 256
 
 static int graded_buffers(tf_freqresp *w)

@@ -347,8 +347,9 @@ static int bracket(const gain_call *c, const double *w, double *s, double *db, s
 
 /* The maximum inside the bracket [ua, ub] (ln w; slopes sa > 0 > sb
  * there): the root *u of the slope and the gain *dbu there.  *lost is set
- * (and TF_OK returned) when the root's gain is below dbend, the higher of
- * the bracket's ends, if lost is not NULL; otherwise that is an error. */
+ * (and TF_OK returned, err saying why) when the root's gain is below
+ * dbend, the higher of the bracket's ends, or unbounded, if lost is not
+ * NULL; otherwise that is an error. */
 static int refine(const gain_call *c, double ua, double ub, double sa, double sb, double dbend,
                   double *u, double *dbu, int *lost, char *err)
 {
@@ -359,13 +360,19 @@ static int refine(const gain_call *c, double ua, double ub, double sa, double sb
         rc = c->fn(c->ctx, c->k, exp(*u), dbu, &su, err);
     if (rc != TF_OK) {
         /* The slope runs to +inf and back from -inf only across a
-         * pole on the axis: an undamped mode, whose peak is infinite. */
-        if (rc == TF_ENUMERIC)
+         * pole on the axis: an undamped mode, whose peak is infinite,
+         * left out like a lost refinement where lost is given. */
+        if (rc == TF_ENUMERIC) {
             tf_status_set(err, rc,
                           "the gain is unbounded between %.9g and %.9g Hz: a "
                           "pole on the frequency axis (an undamped mode) has no finite "
                           "peak",
                           exp(ua) / (2.0 * M_PI), exp(ub) / (2.0 * M_PI));
+            if (lost != NULL) {
+                *lost = 1;
+                return TF_OK;
+            }
+        }
         return rc;
     }
     /* The slope's root is the maximum: the gain there is at least that
@@ -1167,6 +1174,18 @@ done:
     return rc;
 }
 
+void tf_peaks_drop_poles(tf_peaks_set *s, const char *why)
+{
+    size_t k, i;
+
+    if (why[0] == '\0')
+        return;
+    memcpy(s->rough, why, TF_ERRLEN);
+    for (k = 0; k < s->p; k++)
+        for (i = 0; i < s->npeak[k]; i++)
+            s->pole[k][i].found = 0;
+}
+
 int tf_peaks_search_fn(tf_gain_fn fn, void *ctx, size_t p, const tf_zpk *z, const tf_grid *g,
                        const char *const *names, tf_peaks_set **out, char *err)
 {
@@ -1179,11 +1198,13 @@ int tf_peaks_search_fn(tf_gain_fn fn, void *ctx, size_t p, const tf_zpk *z, cons
     if ((rc = tf_peaks_range(z, g->fmin_hz, g->fmax_hz, &s->wmin, &s->wmax, err)) == TF_OK &&
         (rc = tf_peaks_grid(z, s->wmin, s->wmax, g->points, &s->w, &s->nw, err)) == TF_OK)
         rc = search_outputs(s, fn, fn, fn, 0, ctx, NULL, z->pole, z->n, names, err);
-    if (rc != TF_OK)
+    if (rc != TF_OK) {
         tf_peaks_set_free(s);
-    else
-        *out = s;
-    return rc;
+        return rc;
+    }
+    tf_peaks_drop_poles(s, z->rough);
+    *out = s;
+    return TF_OK;
 }
 
 int tf_peaks_search(const tf_ss *ss, const tf_zpk *z, tf_quantity q, const tf_grid *g,
@@ -1247,15 +1268,18 @@ int tf_peaks_search_sparse(const tf_model *m, const size_t *out, size_t p, const
                                             sparse_step_gain};
     tf_peaks_sparse *gain = NULL, *gain2 = NULL;
     double complex *pole = malloc((ss->n ? ss->n : 1) * sizeof *pole);
+    char why[TF_ERRLEN];
     int rc;
 
     *set = NULL;
     if (pole == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory for %zu poles", ss->n);
-    if ((rc = tf_zpk_poles(ss, pole, err)) == TF_OK &&
+    if ((rc = tf_zpk_poles_rough(ss, pole, why, err)) == TF_OK &&
         (rc = tf_peaks_sparse_alloc(m, out, p, q, &gain, err)) == TF_OK &&
-        (rc = tf_peaks_sparse_alloc(m, out, p, q, &gain2, err)) == TF_OK)
-        rc = tf_peaks_search_sloped(&fns, gain, gain2, p, pole, ss->n, g, names, set, err);
+        (rc = tf_peaks_sparse_alloc(m, out, p, q, &gain2, err)) == TF_OK &&
+        (rc = tf_peaks_search_sloped(&fns, gain, gain2, p, pole, ss->n, g, names, set, err)) ==
+            TF_OK)
+        tf_peaks_drop_poles(*set, why);
     free(pole);
     tf_peaks_sparse_free(gain);
     tf_peaks_sparse_free(gain2);

@@ -209,7 +209,7 @@ static int value_peaks(const tf_model *m, const tf_out *outs, size_t p, const tf
         goto done;
     else if (mv->n_mass >= TF_PEAKS_SPARSE_MIN)
         rc = tf_peaks_search_sparse(mv, out, p, ss, o->quantity, &o->grid, NULL, &s, err);
-    else if ((rc = tf_zpk_build(ss, o->quantity, &z, err)) == TF_OK)
+    else if ((rc = tf_zpk_build_rough(ss, o->quantity, &z, err)) == TF_OK)
         rc = tf_peaks_search(ss, z, o->quantity, &o->grid, NULL, &s, err);
     if (rc != TF_OK)
         goto done;

@@ -120,14 +120,19 @@ static int row_orders(const tf_ss *ss, int *order, char *err)
     return TF_OK;
 }
 
-/* tf_zpk_build, or without poles (each left NAN) tf_zpk_build_zeros. */
-static int build(const tf_ss *ss, tf_quantity q, int poles, tf_zpk **out, char *err)
+/* What build() makes: every root (tf_zpk_build), the zeros alone (the
+ * poles NAN, tf_zpk_build_zeros), or every root with the refinement's
+ * failures kept rough (tf_zpk_build_rough). */
+enum { BUILD_ALL, BUILD_ZEROS, BUILD_ROUGH };
+
+static int build(const tf_ss *ss, tf_quantity q, int what, tf_zpk **out, char *err)
 {
     tf_zpk *z = calloc(1, sizeof *z);
     size_t n = ss->n, k, i, extra = q == TF_ACC ? 2 : q == TF_VEL ? 1 : 0;
     double anorm = tf_ss_norm1(ss); /* |A|, the scale of the zeros' rounding */
+    double complex *keep = NULL;    /* rough: one output's zeros before their refinement */
     char msg[TF_ERRLEN];
-    int rc, *order = NULL;
+    int rc = TF_OK, *order = NULL;
 
     *out = NULL;
     if (z == NULL)
@@ -147,14 +152,18 @@ static int build(const tf_ss *ss, tf_quantity q, int poles, tf_zpk **out, char *
         goto fail;
     }
     z->undamped = tf_zpk_undamped(ss);
-    if ((order = malloc((ss->p ? ss->p : 1) * sizeof *order)) == NULL) {
+    if ((order = malloc((ss->p ? ss->p : 1) * sizeof *order)) == NULL ||
+        (what == BUILD_ROUGH && (keep = malloc((n ? n : 1) * sizeof *keep)) == NULL)) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto fail;
     }
-    for (i = 0; i < n && !poles; i++)
+    for (i = 0; i < n && what == BUILD_ZEROS; i++)
         z->pole[i] = NAN;
-    if ((poles && (rc = tf_zpk_poles(ss, z->pole, err)) != TF_OK) ||
-        (rc = row_orders(ss, order, err)) != TF_OK)
+    if (what == BUILD_ALL)
+        rc = tf_zpk_poles(ss, z->pole, err);
+    else if (what == BUILD_ROUGH)
+        rc = tf_zpk_poles_rough(ss, z->pole, z->rough, err);
+    if (rc != TF_OK || (rc = row_orders(ss, order, err)) != TF_OK)
         goto fail;
     for (k = 0; k < ss->p; k++) {
         double complex *zk = z->zero + k * n;
@@ -184,11 +193,22 @@ static int build(const tf_ss *ss, tf_quantity q, int poles, tf_zpk **out, char *
          * cofactor is: the slow ones of stiff dampers are refined there
          * (zpk_refine.c); an undamped model's come exact from the
          * symmetric problems. */
-        if (ss->output[k] != TF_NO_PICK && !z->undamped &&
-            (rc = tf_zpk_refine_roots(ss, ss->output[k], ss->force, zk + extra, n - r, 0, anorm,
-                                      "zero", msg)) != TF_OK) {
-            tf_status_set(err, rc, "output %zu: %s", k + 1, msg);
-            goto fail;
+        if (ss->output[k] != TF_NO_PICK && !z->undamped) {
+            /* Rough: the solver's zeros back where the refinement fails. */
+            if (keep != NULL)
+                memcpy(keep, zk + extra, (n - r) * sizeof *keep);
+            rc = tf_zpk_refine_roots(ss, ss->output[k], ss->force, zk + extra, n - r, 0, anorm,
+                                     "zero", msg);
+            if (rc == TF_ENUMERIC && keep != NULL) {
+                memcpy(zk + extra, keep, (n - r) * sizeof *keep);
+                if (z->rough[0] == '\0')
+                    tf_status_set(z->rough, rc, "output %zu: %s", k + 1, msg);
+                rc = TF_OK;
+            }
+            if (rc != TF_OK) {
+                tf_status_set(err, rc, "output %zu: %s", k + 1, msg);
+                goto fail;
+            }
         }
         if (ss->output[k] == TF_NO_PICK &&
             (rc = origin_zeros(ss, anorm, k, order[k], zk + extra, n - r, err)) != TF_OK)
@@ -199,22 +219,29 @@ static int build(const tf_ss *ss, tf_quantity q, int poles, tf_zpk **out, char *
         z->reldeg[k] = r - extra;
     }
     free(order);
+    free(keep);
     *out = z;
     return TF_OK;
 fail:
     free(order);
+    free(keep);
     tf_zpk_free(z);
     return rc;
 }
 
 int tf_zpk_build(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err)
 {
-    return build(ss, q, 1, out, err);
+    return build(ss, q, BUILD_ALL, out, err);
 }
 
 int tf_zpk_build_zeros(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err)
 {
-    return build(ss, q, 0, out, err);
+    return build(ss, q, BUILD_ZEROS, out, err);
+}
+
+int tf_zpk_build_rough(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err)
+{
+    return build(ss, q, BUILD_ROUGH, out, err);
 }
 
 int tf_zpk_for_quantity(const tf_zpk *z, tf_quantity q, tf_zpk **out, char *err)

@@ -96,10 +96,12 @@ done:
     return rc;
 }
 
-int tf_zpk_poles(const tf_ss *ss, double complex *pole, char *err)
+/* tf_zpk_poles, or with why (TF_ERRLEN) tf_zpk_poles_rough. */
+static int poles(const tf_ss *ss, double complex *pole, char *why, char *err)
 {
     size_t n = ss->n, i, nz = ss->n_zero_poles;
     double *a = NULL; /* eig overwrites its matrix: a copy of A */
+    double complex *keep = NULL;
     double tol, norm = 0.0;
     int rc;
 
@@ -128,9 +130,33 @@ int tf_zpk_poles(const tf_ss *ss, double complex *pole, char *err)
         pole[i] = 0.0;
     }
     /* An undamped model's poles come from the symmetric problem, accurate
-     * to its own norm; norm stays 0 and nothing is refined. */
+     * to its own norm; norm stays 0 and nothing is refined.  Rough: a
+     * refinement that fails leaves the solver's values, kept meanwhile. */
+    if (why != NULL && (keep = malloc((n ? n : 1) * sizeof *keep)) == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory");
+        goto done;
+    }
+    if (keep != NULL)
+        memcpy(keep, pole, n * sizeof *pole);
     rc = tf_zpk_refine_roots(ss, TF_NO_PICK, TF_NO_PICK, pole, n, nz, norm, "pole", err);
+    if (keep != NULL && rc == TF_ENUMERIC) {
+        memcpy(why, err, TF_ERRLEN);
+        memcpy(pole, keep, n * sizeof *pole);
+        rc = TF_OK;
+    }
 done:
     free(a);
+    free(keep);
     return rc;
+}
+
+int tf_zpk_poles(const tf_ss *ss, double complex *pole, char *err)
+{
+    return poles(ss, pole, NULL, err);
+}
+
+int tf_zpk_poles_rough(const tf_ss *ss, double complex *pole, char *why, char *err)
+{
+    why[0] = '\0';
+    return poles(ss, pole, why, err);
 }

@@ -58,10 +58,15 @@ int tf_peaksreport_table(FILE *fp, tf_format fmt, const char *what, const char *
     else if (s->sparse)
         tf_table_note(t, "gain and slope by the sparse second-order solve (KLU): on the grid "
                          "from one solve each, each peak's gain certified by its error bound");
+    if (s->rough[0] != '\0')
+        tf_table_note(t,
+                      "no nearest pole is given: the grid's poles and zeros keep the solvers' "
+                      "values where %s",
+                      s->rough);
     for (k = 0; k < s->p; k++) {
         const tf_peaks_skip *sk = s->skip != NULL ? &s->skip[k] : NULL;
 
-        if (s->npeak[k] == 0)
+        if (s->npeak[k] == 0 && (sk == NULL || sk->dropped == 0))
             tf_table_note(t, "output '%s': no local maximum of the gain in range", names[k]);
         if (sk == NULL)
             continue;
