@@ -796,6 +796,7 @@ void tf_freqresp_hess_project(const tf_freqresp_hess *w)
  * sparse solve), where one O(n^3) factorisation a flagged frequency stays
  * affordable.
  */
+/* As the sparse solve's certificate (TF_SPARSE_ACCEPT). */
 #define GRADED_ACCEPT     1e-8
 #define GRADED_MAX_STATES 256
 
