@@ -327,6 +327,54 @@ static void test_step(void **state)
     tf_lti_free(sa);
 }
 
+/* A 2 kg mass on a support of 3e-18 N/m and 1e-9 N s/m: its modes, at
+ * 1.2e-9 rad/s, do not move within a 0.01 s step, so the first-order hold
+ * must take the dense path (foh.h, TF_FOH_SLOW_MODE); the modal one was
+ * 3e-7 of the peak off.  The oracle is the ODE's Taylor series, x = sum
+ * a_n t^n with a_2 = 1/2m and (n+2)(n+1) a_(n+2) = -(c/m)(n+1) a_(n+1) -
+ * (k/m) a_n, whose terms fall by 5e-10 each: exact in double. */
+static void test_slow_modes(void **state)
+{
+    static const char text[] = "units si\nmass m 2\nlink L m ground 3e-18 1e-9\nforce m\n";
+    const double mm = 2.0, kk = 3e-18, cc = 1e-9;
+    tf_model *m = parse_model(text);
+    size_t out = 0, ns = 101, k;
+    tf_ss *ss = NULL;
+    tf_lti *s = NULL;
+    tf_foh *w = NULL;
+    char err[TF_ERRLEN] = "";
+    double t[101], u[101], y[101], e = 0.0;
+
+    (void)state;
+    assert_int_equal(tf_ss_build(m, &out, 1, &ss, err), TF_OK);
+    assert_int_equal(tf_lti_from_ss(ss, TF_DISP, &s, err), TF_OK);
+    for (k = 0; k < ns; k++) {
+        t[k] = 0.01 * (double)k;
+        u[k] = 1.0;
+    }
+    assert_int_equal(tf_foh_alloc(s, &w, err), TF_OK);
+    assert_int_equal(tf_foh_run(w, t, u, ns, y, err), TF_OK);
+    assert_string_equal(tf_foh_method_name(w), "dense");
+    for (k = 0; k < ns; k++) {
+        double an[24] = {0.0, 0.0, 0.5 / mm}, x = 0.0, tn = 1.0;
+        int n;
+
+        for (n = 1; n + 2 < 24; n++)
+            an[n + 2] =
+                (-(cc / mm) * (n + 1) * an[n + 1] - (kk / mm) * an[n]) / ((n + 2) * (n + 1));
+        for (n = 0; n < 24; n++, tn *= t[k])
+            x += an[n] * tn;
+        e = fmax(e, fabs(y[k] - x));
+    }
+    /* The peak is x(1 s) = 0.25 m; the dense recursion's rounding over
+     * 100 steps leaves 7e-14 of it. */
+    assert_true(e <= 1e-12 * 0.25);
+    tf_foh_free(w);
+    tf_lti_free(s);
+    tf_ss_free(ss);
+    tf_model_free(m);
+}
+
 /* A scalar system x' = a x + b u, y = x, at uneven times with a
  * piecewise-linear input, against the exact solution assembled step by
  * step with expm1: x+ = e^(ah) x + b [u (e^(ah) - 1)/a + s (e^(ah) - 1 - ah)/a^2]. */
@@ -675,6 +723,7 @@ int main(void)
         cmocka_unit_test(test_scalar_exact), cmocka_unit_test(test_two_mass_rk4),
         cmocka_unit_test(test_cache),        cmocka_unit_test(test_shipped_signal),
         cmocka_unit_test(test_paths),        cmocka_unit_test(test_stiff),
+        cmocka_unit_test(test_slow_modes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -50,6 +50,17 @@
  * coordinates); otherwise (a defective or nearly defective A, such as a
  * floating body's double eigenvalue at 0) the dense path is used.
  *
+ * The modal path also needs every mode to move within the first step:
+ * |lambda| h >= TF_FOH_SLOW_MODE.  Over times short beside 1/|lambda| the
+ * modal states grow as beta t while the output they make up (a quasi-static
+ * displacement, t^2/2m) is of order lambda t smaller, so each state's
+ * rounding reaches the output amplified by about 1/(|lambda| h): a 2 kg
+ * mass on 3e-18 N/m and 1e-9 N s/m (modes at 1.2e-9 rad/s) stepped at
+ * 0.01 s came out 3e-7 of its peak off on the modal path, 1e-15 on the
+ * dense one.  Below 1e-4 that amplification would exceed 1e-12 of the
+ * peaks; such a model, or a first step that short (1e-6 s beside a
+ * weighting's 0.4 Hz band limit), takes the dense path.
+ *
  * A floating model (no link to ground) carries undamped rigid-body modes
  * that rounding excites as it does in any propagation by Phi; timeresp.h
  * separates them for the impulse and sine reports, this module does not.
@@ -58,6 +69,7 @@
 #define TF_FOH_STEP_TOL    1e-8
 #define TF_FOH_MODAL_RCOND 1e-6
 #define TF_FOH_MODAL_TOL   1e-12
+#define TF_FOH_SLOW_MODE   1e-4
 
 typedef struct tf_foh tf_foh;
 

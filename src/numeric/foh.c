@@ -538,6 +538,18 @@ done:
     return ok;
 }
 
+/* Whether a mode is slow on the step h: |lambda| h below TF_FOH_SLOW_MODE
+ * (foh.h says why the modal path cannot take it). */
+static int has_slow_mode(const tf_foh *w, double h)
+{
+    size_t j;
+
+    for (j = 0; j < w->n; j++)
+        if (cabs(w->lam[j]) * h < TF_FOH_SLOW_MODE)
+            return 1;
+    return 0;
+}
+
 /* The cached step for h, computing it when none is close enough.  The
  * modal path is confirmed (or abandoned for the dense one) at its first
  * step. */
@@ -565,7 +577,7 @@ static int lookup(tf_foh *w, double h, const step_entry **out, char *err)
     }
     if (w->modal) {
         if (!w->verified) {
-            if (verify(w, h, c))
+            if (!has_slow_mode(w, h) && verify(w, h, c))
                 w->verified = 1;
             else
                 w->modal = 0;
