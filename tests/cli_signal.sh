@@ -255,6 +255,22 @@ if [ $mp -eq 1 ]; then
             "$tmp/wj.txt" >"$tmp/d" && ok "--weighting-curve $w: |W|, dB and phase as the exact filter ($(cat "$tmp/d"))" ||
             notok "--weighting-curve $w: $(cat "$tmp/d")"
     done
+    # Far outside the band |W| leaves a double's range (1e-300 Hz: 3e-600
+    # for Wk): mag_db is still exact (1e-13 of 1 + |dB|), the sum of the
+    # factors' gains, and a magnitude below 1e-308 (mag_db < -6160) is left
+    # empty, never printed as 0 with -inf dB or as an overflow's NaN.
+    for w in Wb Wc Wd We Wf Wj Wk; do
+        "$TFGEN" --weighting-curve $w --fmin 1e-300 --fmax 1e300 --points 61 --format tsv | sed 1d >"$tmp/wx.tsv"
+        $oracle curve $w $(cut -f1 "$tmp/wx.tsv") | tr ' ' '\t' | paste - "$tmp/wx.tsv" >"$tmp/wx.txt"
+        awk -F '\t' '{ g = $8 - $3; if (g < 0) g = -g; g /= 1 + ($3 < 0 ? -$3 : $3); if (g > gm) gm = g
+               if ($3 < -6160) { if ($7 != "") bad = 1 } else { e = ($7 - $2) / $2; if (e < 0) e = -e; if (e > em) em = e }
+               if ($3 > -6000) { pi = 3.14159265358979324; p = $9 - atan2($5, $4) * 180 / pi
+                   p -= 360 * int(p / 360); if (p > 180) p -= 360; if (p < -180) p += 360
+                   if (p < 0) p = -p; if (p > pm) pm = p } }
+             END { printf "%.2g %.2g %.2g", gm, em, pm; exit !(NR == 61 && gm <= 1e-13 && em <= 1e-12 && pm <= 1e-9 && !bad) }' \
+            "$tmp/wx.txt" >"$tmp/d" && ok "--weighting-curve $w, 1e-300 to 1e300 Hz: dB, |W| (empty below 1e-308) and phase as the exact filter ($(cat "$tmp/d"))" ||
+            notok "--weighting-curve $w, 1e-300 to 1e300 Hz: $(cat "$tmp/d")"
+    done
 fi
 "$TFGEN" --weighting-curve wk --points 3 --format tsv | head -n 1 >"$tmp/h"
 [ "$(cat "$tmp/h")" = "$(printf 'freq_hz\tmag\tmag_db\tphase_deg')" ] && ok "--weighting-curve: columns (names case-insensitive)" ||

@@ -342,6 +342,32 @@ static void test_lti(void **state)
 /* d ln W / d ln s against a central difference of ln W in ln f (step
  * 1e-5: truncation 1e-10 relative, rounding 1e-11), for every weighting
  * from 0.01 Hz to 1 kHz. */
+/* The gain in dB beyond a double's range of |W| (below 1e-308, or the
+ * factored product overflowing on the way), against 40-digit values of
+ * tests/mp_signal.py ("curve"); 20 log10 cabs gave -inf or NaN there. */
+static void test_db_extreme(void **state)
+{
+    static const struct {
+        tf_weighting w;
+        double f, db;
+    } cases[] = {
+        {TF_WEIGHT_K, 1e-200, -7990.09425809418815056},
+        {TF_WEIGHT_K, 3.7e-160, -6367.36618913150835069},
+        {TF_WEIGHT_K, 2.9e170, -10125.8056796137762370},
+        {TF_WEIGHT_K, 1e300, -17898.0617997398388717},
+        {TF_WEIGHT_F, 1e100, -8032.10877767497522741},
+    };
+    size_t i;
+
+    (void)state;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++)
+        assert_rel(tf_weighting_db(cases[i].w, cases[i].f), cases[i].db, 1e-15);
+    /* In the normal range it is the logarithm of the magnitude itself. */
+    assert_true(tf_weighting_db(TF_WEIGHT_K, 5.3) ==
+                20.0 * log10(cabs(tf_weighting_eval(TF_WEIGHT_K, 5.3))));
+    assert_true(tf_weighting_db(TF_WEIGHT_NONE, 1e-300) == 0.0);
+}
+
 static void test_dlog(void **state)
 {
     tf_weighting w;
@@ -370,6 +396,7 @@ int main(void)
         cmocka_unit_test(test_state_space), cmocka_unit_test(test_asymptotes),
         cmocka_unit_test(test_parse),       cmocka_unit_test(test_series),
         cmocka_unit_test(test_lti),         cmocka_unit_test(test_dlog),
+        cmocka_unit_test(test_db_extreme),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

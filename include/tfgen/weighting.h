@@ -73,6 +73,13 @@ int tf_weighting_parse(const char *name, tf_weighting *w, char *err);
  * TF_WEIGHT_NONE gives 1. */
 double complex tf_weighting_eval(tf_weighting w, double f_hz);
 
+/* The gain 20 log10 |W| in dB at f_hz (> 0), finite at every such f: where
+ * |tf_weighting_eval| is a normal double it is its logarithm; beyond (below
+ * 1e-308, or the factored product overflowing in between, which happens
+ * past about 1e-154 Hz and 1e154 Hz) the sum of the factors' gains, each
+ * taken in logarithms.  0 for TF_WEIGHT_NONE. */
+double tf_weighting_db(tf_weighting w, double f_hz);
+
 /* d ln W / d ln s at s = j 2 pi f_hz, from the same factored form: its real
  * part is the slope d ln|W| / d ln w of the gain (what a peak search on a
  * weighted response adds), its imaginary part that of the phase in

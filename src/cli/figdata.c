@@ -268,8 +268,7 @@ static void weight_bode(struct fig20 *f, size_t p, tf_weighting w)
 
     for (i = 0; i < f->ps->nw; i++) {
         double hz = f->ps->w[i] / (2.0 * M_PI);
-        double db = 20.0 * log10(cabs(tf_weighting_eval(w, hz))),
-               ph = tf_weighting_phase_deg(w, hz);
+        double db = tf_weighting_db(w, hz), ph = tf_weighting_phase_deg(w, hz);
 
         for (k = 0; k < p; k++) {
             f->bode[i * 2 * p + 2 * k] += db;

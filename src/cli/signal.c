@@ -15,6 +15,7 @@
 #include "tfgen/status.h"
 
 #include <complex.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -863,8 +864,11 @@ done:
 }
 
 /* The largest relative difference between the state-space filter and the
- * factored form on the grid: the note's self-check. */
-static int curve_check(tf_weighting w, const double *f, size_t nf, double *worst, char *err)
+ * factored form on the grid: the note's self-check, at the *checked
+ * frequencies where |W| is a normal double (elsewhere neither form holds
+ * its digits). */
+static int curve_check(tf_weighting w, const double *f, size_t nf, double *worst, size_t *checked,
+                       char *err)
 {
     tf_lti *ss = NULL;
     tf_lti_freq *fw = NULL;
@@ -873,13 +877,18 @@ static int curve_check(tf_weighting w, const double *f, size_t nf, double *worst
     int rc;
 
     *worst = 0.0;
+    *checked = 0;
     if ((rc = tf_weighting_ss(w, &ss, err)) == TF_OK && ss->n > 0 &&
         (rc = tf_lti_freq_alloc(ss, &fw, err)) == TF_OK)
         for (i = 0; i < nf && rc == TF_OK; i++) {
             double complex want = tf_weighting_eval(w, f[i]);
 
-            if ((rc = tf_lti_freq_eval(fw, CMPLX(0.0, 2.0 * M_PI * f[i]), &h, err)) == TF_OK)
+            if (!isnormal(cabs(want)))
+                continue;
+            if ((rc = tf_lti_freq_eval(fw, CMPLX(0.0, 2.0 * M_PI * f[i]), &h, err)) == TF_OK) {
                 *worst = fmax(*worst, cabs(h - want) / cabs(want));
+                ++*checked;
+            }
         }
     tf_lti_freq_free(fw);
     tf_lti_free(ss);
@@ -893,8 +902,9 @@ int cli_run_weighting_curve(const struct opts *o, struct job *j, FILE *fp, char 
                                      {"mag_db", TF_COL_NUM},
                                      {"phase_deg", TF_COL_NUM}};
     const tf_weighting_params *q = tf_weighting_get(o->curve);
-    size_t nf = o->grid.points, i;
+    size_t nf = o->grid.points, i, n_tiny = 0, checked = 0;
     double *f = malloc(nf * sizeof *f), *rows = malloc(4 * nf * sizeof *rows), worst = 0.0;
+    double tiny_hz = 0.0;
     tf_table *t = NULL;
     int rc;
 
@@ -904,14 +914,25 @@ int cli_run_weighting_curve(const struct opts *o, struct job *j, FILE *fp, char 
         goto done;
     }
     if ((rc = tf_freqresp_grid(o->grid.fmin_hz, o->grid.fmax_hz, nf, f, err)) != TF_OK ||
-        (rc = curve_check(o->curve, f, nf, &worst, err)) != TF_OK)
+        (rc = curve_check(o->curve, f, nf, &worst, &checked, err)) != TF_OK)
         goto done;
     for (i = 0; i < nf; i++) {
-        double m = cabs(tf_weighting_eval(o->curve, f[i]));
+        double db = tf_weighting_db(o->curve, f[i]), m = pow(10.0, db / 20.0);
 
+        /* Far outside the band |W| leaves a double's normal range (below
+         * 1e-308 from about 1e-154 Hz and 1e154 Hz): its dB, the sum of
+         * the factors' gains, stays exact, but a subnormal or 0 magnitude
+         * would not carry its digits, so that cell is left empty. */
+        if (isnormal(cabs(tf_weighting_eval(o->curve, f[i]))))
+            m = cabs(tf_weighting_eval(o->curve, f[i]));
+        else if (!(m >= DBL_MIN)) {
+            m = NAN;
+            if (n_tiny++ == 0)
+                tiny_hz = f[i];
+        }
         rows[4 * i] = f[i];
         rows[4 * i + 1] = m;
-        rows[4 * i + 2] = 20.0 * log10(m);
+        rows[4 * i + 2] = db;
         rows[4 * i + 3] = tf_weighting_phase_deg(o->curve, f[i]);
     }
     if ((rc = tf_table_begin(fp, o->format, "weighting-curve", cols, 4, &t, err)) != TF_OK)
@@ -924,10 +945,21 @@ int cli_run_weighting_curve(const struct opts *o, struct job *j, FILE *fp, char 
                   "%zu frequencies from %g Hz to %g Hz, log-spaced; magnitude, dB, phase in "
                   "degrees (continuous: the sum of the factors' phases)",
                   nf, o->grid.fmin_hz, o->grid.fmax_hz);
-    tf_table_note(t,
-                  "values from the factored form; the %zu-state state space used in series agrees "
-                  "to %.2g relative on this grid",
-                  tf_weighting_order(o->curve), worst);
+    if (checked > 0 || o->curve == TF_WEIGHT_NONE)
+        tf_table_note(t,
+                      "values from the factored form; the %zu-state state space used in series "
+                      "agrees to %.2g relative on this grid",
+                      tf_weighting_order(o->curve), worst);
+    else
+        tf_table_note(t,
+                      "values from the factored form; not compared with the %zu-state state "
+                      "space used in series, |W| being below 1e-308 on the whole grid",
+                      tf_weighting_order(o->curve));
+    if (n_tiny > 0)
+        tf_table_note(t,
+                      "%zu frequencies (the first %.17g Hz) with |W| below 1e-308, beyond a "
+                      "double's normal range: mag empty, mag_db the sum of the factors' gains",
+                      n_tiny, tiny_hz);
     rc = tf_table_numeric_rows(t, rows, nf, err);
     rc = tf_table_close(t, rc, err);
 done:
@@ -944,7 +976,7 @@ void cli_weight_bode(tf_weighting w, const double *f, double *table, size_t nf, 
     if (w == TF_WEIGHT_NONE)
         return;
     for (i = 0; i < nf; i++) {
-        double db = 20.0 * log10(cabs(tf_weighting_eval(w, f[i])));
+        double db = tf_weighting_db(w, f[i]);
         double ph = tf_weighting_phase_deg(w, f[i]);
 
         for (k = 0; k < p; k++) {

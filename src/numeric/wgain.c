@@ -13,7 +13,7 @@ int tf_wgain_fn(void *ctx, size_t k, double omega, double *db, double *slope, ch
     if ((rc = g->fn(g->ctx, k, omega, db, slope, err)) != 0)
         return rc;
     /* The product's gain in dB is the sum; its log slope the sum of slopes. */
-    *db += 20.0 * log10(cabs(tf_weighting_eval(g->w, f)));
+    *db += tf_weighting_db(g->w, f);
     if (slope != NULL)
         *slope += creal(tf_weighting_dlog(g->w, f));
     return 0;

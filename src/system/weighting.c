@@ -114,6 +114,43 @@ double complex tf_weighting_eval(tf_weighting w, double f_hz)
     return h;
 }
 
+/* 20 log10 |1 - r^2 + j r/q|, the gain of a quadratic factor at r = w/w0
+ * (or w0/w), without forming r^2 where it would overflow: above r = 1 it
+ * is 40 log10 r plus the gain of 1/r^2 - 1 + j/(r q). */
+static double quad_db(double r, double q)
+{
+    if (r <= 1.0)
+        return 20.0 * log10(hypot((1.0 - r) * (1.0 + r), r / q));
+    return 40.0 * log10(r) + 20.0 * log10(hypot((1.0 / r - 1.0) * (1.0 / r + 1.0), 1.0 / (r * q)));
+}
+
+double tf_weighting_db(tf_weighting w, double f_hz)
+{
+    const tf_weighting_params *q = tf_weighting_get(w);
+    double m = cabs(tf_weighting_eval(w, f_hz)), om = TWO_PI * f_hz, db;
+
+    if (q == NULL || w == TF_WEIGHT_NONE)
+        return 0.0;
+    if (isnormal(m))
+        return 20.0 * log10(m);
+    /* The factors of tf_weighting_eval, each in dB. */
+    db = -quad_db(TWO_PI * q->f1 / om, Q_BUTTERWORTH) -
+         quad_db(om / (TWO_PI * q->f2), Q_BUTTERWORTH);
+    db += 20.0 * log10(q->k);
+    if (isfinite(q->f3)) {
+        double r = om / (TWO_PI * q->f3);
+
+        db += r <= 1.0 ? 10.0 * log10(1.0 + r * r)
+                       : 20.0 * log10(r) + 10.0 * log10(1.0 + 1.0 / (r * r));
+    }
+    if (isfinite(q->f4))
+        db -= quad_db(om / (TWO_PI * q->f4), q->q4);
+    if (isfinite(q->f5) && isfinite(q->f6))
+        db += 40.0 * log10(q->f5 / q->f6) + quad_db(om / (TWO_PI * q->f5), q->q5) -
+              quad_db(om / (TWO_PI * q->f6), q->q6);
+    return db;
+}
+
 /* The phase of the quadratic w0^2 - w^2 + j w w0/Q, in degrees: it rises
  * from 0 to 180 continuously as w goes from 0 to infinity. */
 static double quad_phase_deg(double w, double w0, double q)
