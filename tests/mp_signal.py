@@ -41,7 +41,8 @@ usage:
   mp_signal.py metrics TSV T_EXP_H K COL...
       from a time table (tsv with a header line, t_s first): for each named
       column, the ISO 2631-1 values by the trapezoidal rule (rms, peak,
-      crest, MTVV over 1 s windows, VDV, a8, vdv8), in double precision:
+      crest, MTVV: the largest 1 s running r.m.s. over every window end,
+      VDV, a8, vdv8), in double precision:
       COL rms peak crest mtvv vdv a8 vdv8
 """
 import sys
@@ -284,6 +285,7 @@ def curve(w, freqs):
 
 
 def metrics(path, texp, axis, cols):
+    import bisect
     import math
 
     with open(path) as fp:
@@ -298,29 +300,41 @@ def metrics(path, texp, axis, cols):
         n = len(a)
         ms = sum((a2[i] + a2[i + 1]) * (t[i + 1] - t[i]) / 2 for i in range(n - 1)) / T
         q = sum((a2[i] ** 2 + a2[i + 1] ** 2) * (t[i + 1] - t[i]) / 2 for i in range(n - 1))
-        # The running r.m.s. over 1 s ending at each sample with a whole
-        # window; a^2 linear between samples, also at the window's start.
+        # The running r.m.s. over 1 s, the largest over every window end
+        # t0 with a whole window, a^2 linear between samples: the window
+        # integral is piecewise quadratic in t0 with breakpoints at the
+        # samples and the samples + 1 s, so its maximum is at a breakpoint
+        # or where its slope a^2(t0) - a^2(t0 - 1) changes sign between two.
         cum = [0.0]
         for i in range(n - 1):
             cum.append(cum[-1] + (a2[i] + a2[i + 1]) * (t[i + 1] - t[i]) / 2)
+
+        def seg(x):
+            i = min(max(bisect.bisect_right(t, x) - 1, 0), n - 2)
+            return i, x - t[i], t[i + 1] - t[i]
+
+        def q_at(x):
+            i, d, h = seg(x)
+            return a2[i] + (a2[i + 1] - a2[i]) * d / h
+
+        def integral(x):  # from t[0] to x
+            i, d, h = seg(x)
+            return cum[i] + d * (a2[i] + 0.5 * (a2[i + 1] - a2[i]) * d / h)
+
         mtvv = float("nan")
-        js = 0
         best = -1.0
-        for i in range(n):
-            ts = t[i] - 1.0
-            if ts < t[0] - 1e-12 * max(1.0, abs(t[0])):
-                continue
-            while js + 1 < n and t[js + 1] <= ts:
-                js += 1
-            # window from ts (in [t[js], t[js+1]]) to t[i]
-            if js + 1 < n and t[js + 1] > ts:
-                fr = (ts - t[js]) / (t[js + 1] - t[js])
-                a2s = a2[js] + fr * (a2[js + 1] - a2[js])
-                part = (a2s + a2[js + 1]) * (t[js + 1] - ts) / 2
-                integ = part + cum[i] - cum[js + 1]
-            else:
-                integ = cum[i] - cum[js]
-            best = max(best, integ)
+        lo0 = t[0] + 1.0
+        bps = sorted(set([x for x in t if x >= lo0] + [x + 1.0 for x in t if lo0 <= x + 1.0 <= t[-1]]))
+        for k, x in enumerate(bps):
+            best = max(best, integral(x) - integral(x - 1.0))
+            if k + 1 < len(bps):
+                x0, x1 = x, bps[k + 1]
+                e = 1e-9 * (x1 - x0)  # inside the piece: its own linear slope
+                g0 = q_at(x0 + e) - q_at(x0 + e - 1.0)
+                g1 = q_at(x1 - e) - q_at(x1 - e - 1.0)
+                if g0 > 0 > g1:
+                    xs = x0 + e + (x1 - x0 - 2 * e) * g0 / (g0 - g1)
+                    best = max(best, integral(xs) - integral(xs - 1.0))
         if best >= 0:
             mtvv = math.sqrt(best / 1.0)
         rms = math.sqrt(ms)

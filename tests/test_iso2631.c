@@ -60,13 +60,34 @@ static void test_sine(void **state)
     free(a);
 }
 
-/* The running r.m.s. at uneven times against a direct computation of the
- * same definition: for each sample, the trapezoids inside the window plus
- * the part of the segment the window starts in (a^2 linear there). */
+/* The integral of a^2 over [t0 - 1, t0], a^2 linear between the samples:
+ * each segment's overlap with the window by the trapezoid of a^2's
+ * interpolated ends (exact for a linear a^2). */
+static double ms_direct(const double *t, const double *a, size_t n, double t0)
+{
+    double lo = t0 - 1.0, s = 0.0;
+    size_t j;
+
+    for (j = 1; j < n; j++) {
+        double x0 = fmax(t[j - 1], lo), x1 = fmin(t[j], t0), h = t[j] - t[j - 1];
+        double q0 = a[j - 1] * a[j - 1], q1 = a[j] * a[j];
+
+        if (x1 > x0)
+            s += 0.5 * (x1 - x0) *
+                 (q0 + (q1 - q0) * (x0 - t[j - 1]) / h + q0 + (q1 - q0) * (x1 - t[j - 1]) / h);
+    }
+    return s;
+}
+
+/* MTVV at uneven times against a direct maximization of the same
+ * definition over every window end t0, not only the samples: the window
+ * integral (ms_direct) on 16 points a sample interval, then a ternary
+ * search around the best (the mean square is concave there, piecewise
+ * quadratic). */
 static void test_mtvv_direct(void **state)
 {
     size_t n = 2600, k, j;
-    double *t = malloc(n * sizeof *t), *a = malloc(n * sizeof *a), best = -1.0;
+    double *t = malloc(n * sizeof *t), *a = malloc(n * sizeof *a), best = -1.0, tb = 0.0;
     tf_iso2631 *w;
     tf_iso2631_row r;
     char err[TF_ERRLEN] = "";
@@ -78,21 +99,30 @@ static void test_mtvv_direct(void **state)
     for (k = 0; k < n; k++)
         a[k] = sin(7.3 * t[k]) * (1.0 + 2.0 * exp(-(t[k] - 3.1) * (t[k] - 3.1) * 4.0)) +
                0.2 * cos(41.0 * t[k]);
-    for (k = 0; k < n; k++) {
-        double ts = t[k] - 1.0, s = 0.0;
+    for (k = 1; k < n; k++)
+        for (j = 0; j <= 16; j++) {
+            double t0 = t[k - 1] + (t[k] - t[k - 1]) * (double)j / 16.0, s;
 
-        if (ts < t[0])
-            continue;
-        for (j = k; j > 0 && t[j - 1] >= ts; j--)
-            s += 0.5 * (t[j] - t[j - 1]) * (a[j] * a[j] + a[j - 1] * a[j - 1]);
-        if (j > 0) {
-            /* The segment [t[j-1], t[j]] holds ts: the part from ts to t[j]. */
-            double h = t[j] - t[j - 1], q0 = a[j - 1] * a[j - 1], q1 = a[j] * a[j];
-            double qs = q0 + (q1 - q0) * (ts - t[j - 1]) / h;
-
-            s += 0.5 * (t[j] - ts) * (qs + q1);
+            if (t0 - 1.0 < t[0])
+                continue;
+            s = ms_direct(t, a, n, t0);
+            if (s > best) {
+                best = s;
+                tb = t0;
+            }
         }
-        best = fmax(best, s);
+    {
+        double lo = fmax(tb - 4e-3, t[0] + 1.0), hi = fmin(tb + 4e-3, t[n - 1]);
+
+        for (k = 0; k < 200; k++) {
+            double m1 = lo + (hi - lo) / 3.0, m2 = hi - (hi - lo) / 3.0;
+
+            if (ms_direct(t, a, n, m1) < ms_direct(t, a, n, m2))
+                lo = m1;
+            else
+                hi = m2;
+        }
+        best = fmax(best, ms_direct(t, a, n, 0.5 * (lo + hi)));
     }
     w = accumulate(t, a, n, 1, 37);
     assert_int_equal(tf_iso2631_eval(w, (size_t)-1, 0, 8.0, 1.0, &r, err), TF_OK);
@@ -158,10 +188,17 @@ static void test_exposure(void **state)
     assert_int_equal(tf_iso2631_eval(w, 0, 0, 5.5, 1.4, &r, err), TF_OK);
     assert_rel(r.rms_w, sqrt(ms), 1e-15);
     assert_rel(r.vdv, pow(s4, 0.25), 1e-15);
-    /* Windows end at samples at least 1 s in: only t0 = 2, window [1, 2] in
-     * the segment from 0.75 s, where a^2 runs linearly from 0.81 to 0.36:
-     * a^2(1) = 0.72, mean square (0.72 + 0.36) / 2. */
-    assert_rel(r.mtvv, sqrt(0.54), 1e-15);
+    /* Windows [t0 - 1, t0] for t0 from 1 to 2 s: a^2 is 0.09 + 0.96 s before
+     * 0.75 s and 0.81 - 0.36 (s - 0.75) after, so the mean square's slope
+     * a^2(t0) - a^2(t0 - 1) = 1.95 - 1.32 t0 vanishes at t0 = 1.95/1.32,
+     * its maximum (0.679: above the sample t0 = 2's 0.54). */
+    {
+        double t0 = 1.95 / 1.32, q1 = 0.09 + 0.96 * (t0 - 1.0), q2 = 0.81 - 0.36 * (t0 - 0.75);
+
+        assert_rel(r.mtvv,
+                   sqrt(0.5 * (0.75 - (t0 - 1.0)) * (q1 + 0.81) + 0.5 * (t0 - 0.75) * (0.81 + q2)),
+                   1e-15);
+    }
     assert_rel(r.a8, 1.4 * sqrt(ms) * sqrt(5.5 / 8.0), 1e-15);
     assert_rel(r.vdv8, 1.4 * pow(s4, 0.25) * pow(5.5 * 3600.0 / 2.0, 0.25), 1e-15);
     assert_rel(r.a8_action, r.a8 / 0.5, 1e-15);

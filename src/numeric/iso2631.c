@@ -173,6 +173,70 @@ static void window(tf_iso2631 *w, double t)
     }
 }
 
+/* The integral from ta to x of a^2 taken linear from qa at ta to qb at tb. */
+static double partial(double x, double ta, double qa, double tb, double qb)
+{
+    double d = x - ta;
+
+    return d * (qa + 0.5 * (qb - qa) * d / (tb - ta));
+}
+
+/*
+ * The window mean squares ending between the newest ring sample (t0, q0)
+ * and the next sample (t1, q1), before it is pushed.  With a^2 linear
+ * between samples the mean square over [t - tau, t] is piecewise
+ * quadratic in t: its derivative (a^2(t) - a^2(t - tau)) / tau is linear
+ * while t stays in (t0, t1) and t - tau in one ring interval, so on each
+ * such piece the maximum is at an end or where a^2(t) = a^2(t - tau).
+ * Both are checked, so that MTVV is the running r.m.s.'s maximum over every
+ * t, not only over the samples (2% higher on a record sampled at 0.3 s).
+ */
+static void window_between(tf_iso2631 *w, double t1, const double *a)
+{
+    size_t ns = w->nsig, in, k, j;
+    double t0, lo0 = w->t_first + TF_ISO_TAU_S;
+
+    if (w->len < 2)
+        return;
+    in = (w->head + w->len - 1) & (w->cap - 1);
+    t0 = w->rt[in];
+    if (!(t1 > lo0))
+        return;
+    for (k = 0; k + 1 < w->len; k++) {
+        size_t ia = (w->head + k) & (w->cap - 1), ib = (w->head + k + 1) & (w->cap - 1);
+        /* The ends t of this piece: t0 < t < t1 and ra <= t - tau <= rb. */
+        double ra = w->rt[ia], rb = w->rt[ib];
+        double lo = fmax(fmax(t0, ra + TF_ISO_TAU_S), lo0), hi = fmin(t1, rb + TF_ISO_TAU_S);
+
+        if (!(lo < hi))
+            continue;
+        for (j = 0; j < ns; j++) {
+            double qe0 = w->rq[in * ns + j], qe1 = a[j] * a[j];
+            double qa = w->rq[ia * ns + j], qb = w->rq[ib * ns + j];
+            double se = w->rs[in * ns + j], sa = w->rs[ia * ns + j];
+            double x[3], g0, g1;
+            int m = 2, i;
+
+            x[0] = lo;
+            x[1] = hi;
+            g0 = qe0 + (qe1 - qe0) * (lo - t0) / (t1 - t0) -
+                 (qa + (qb - qa) * (lo - TF_ISO_TAU_S - ra) / (rb - ra));
+            g1 = qe0 + (qe1 - qe0) * (hi - t0) / (t1 - t0) -
+                 (qa + (qb - qa) * (hi - TF_ISO_TAU_S - ra) / (rb - ra));
+            if (g0 > 0.0 && g1 < 0.0)
+                x[m++] = lo + (hi - lo) * (g0 / (g0 - g1));
+            for (i = 0; i < m; i++) {
+                double ms = (se + partial(x[i], t0, qe0, t1, qe1) -
+                             (sa + partial(x[i] - TF_ISO_TAU_S, ra, qa, rb, qb))) /
+                            TF_ISO_TAU_S;
+
+                if (ms > w->best[j])
+                    w->best[j] = ms;
+            }
+        }
+    }
+}
+
 int tf_iso2631_add(tf_iso2631 *w, const double *t, const double *a, size_t n, char *err)
 {
     size_t ns = w->nsig, i, j;
@@ -208,6 +272,8 @@ int tf_iso2631_add(tf_iso2631 *w, const double *t, const double *a, size_t n, ch
             if (fabs(ai[j]) > w->peak[j])
                 w->peak[j] = fabs(ai[j]);
         }
+        if (w->count > 0)
+            window_between(w, t[i], ai);
         w->t_last = t[i];
         w->count++;
         rc = ring_push(w, t[i], ai, err);
