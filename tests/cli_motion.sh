@@ -383,6 +383,28 @@ for mq in "cushion - seat,head,rel:seat:ground,link:cushion,reaction acc" \
     fi
 done
 
+# An absolute displacement beside relative motions and forces: under a floor
+# acceleration of mean 0.3 m/s^2 the masses drift 60 m in 20 s while the
+# spring between two moves by millimetres.  Those outputs must not be the
+# small differences of drifting states (a three-mass chain's reaction was
+# 1.4e-10 of its peak off that way, 7e-14 now): to 1e-12 of each peak.
+printf 'units si\nmass a 3.7\nmass b 1.3\nmass c 0.61\nlink La a ground 52000 310\nlink Lab a b 8300 41\nlink Lbc b c 2900 7.3\nmotion ground\n' \
+    >"$tmp/drift.model"
+awk 'BEGIN { pi = 3.14159265358979324; print "t_s\tacc"
+    for (k = 0; k <= 2000; k++) { t = k / 100
+        printf "%.2f\t%.17g\n", t, 0.3 + sin(2 * pi * 3.1 * t) + 0.4 * sin(2 * pi * 17 * t) } }' \
+    >"$tmp/drift.tsv"
+for q in disp vel; do
+    if "$TFGEN" --model "$tmp/drift.model" --signal "$tmp/drift.tsv" --output a,rel:c:a,link:Lbc,reaction \
+        --quantity $q --format tsv >"$tmp/dr.tsv" &&
+        python3 "$(dirname "$0")/mp_time.py" "$tmp/drift.model" - a,rel:c:a,link:Lbc,reaction \
+            "signal:$tmp/drift.tsv" "$tmp/dr.tsv" 40 1e-12 >"$tmp/dr.txt"; then
+        ok "--signal of a drifting floor ($q): relative motions and forces beside an absolute one to 1e-12 of their peaks"
+    else
+        notok "--signal of a drifting floor ($q): $(cat "$tmp/dr.txt")"
+    fi
+done
+
 # --evaluate of the shipped floor record through the cushion: the input row
 # and every output as an independent evaluation of the printed history
 # (tests/mp_signal.py), and the SEAT value as the ratio of those a_w.

@@ -10,7 +10,7 @@ z_d' = v).  The test input is a state too (a step: a constant; a sine:
 sin and cos), so the response from rest is exp(F t) x0 at every sample,
 computed with mpmath's expm for each time checked.
 
-usage: mp_time.py MODEL INPUT OUTPUTS impulse|step|sine:AMP,HZ|signal:FILE TSV [EVERY]
+usage: mp_time.py MODEL INPUT OUTPUTS impulse|step|sine:AMP,HZ|signal:FILE TSV [EVERY [TOL]]
     INPUT: force:MASS, motion:MASS, motion:ground, or - for the model's line
     OUTPUTS: comma-separated as tfgen's --output, or -
     signal:FILE: the two-column input history of --signal, linear between
@@ -18,7 +18,9 @@ usage: mp_time.py MODEL INPUT OUTPUTS impulse|step|sine:AMP,HZ|signal:FILE TSV [
         samples must be equally spaced (one exponential)
     TSV: tfgen's table (--format tsv); every quantity column it has is checked
     EVERY: check every EVERY-th sample (default 10)
-Prints the worst error relative to each column's peak; exits 1 above 1e-8.
+    TOL: the largest error allowed, relative to each column's peak
+        (default 1e-8; 1e-9 for a signal)
+Prints the worst error relative to each column's peak; exits 1 above TOL.
 """
 import sys
 
@@ -49,7 +51,7 @@ def read_signal(path):
     return t, u
 
 
-def signal(path, A, b, n, table, outputs, value, every):
+def signal(path, A, b, n, table, outputs, value, every, tol):
     """The first-order hold: x' = A x + b u, u linear between samples."""
     head, rows = table
     t, u = read_signal(path)
@@ -91,7 +93,7 @@ def signal(path, A, b, n, table, outputs, value, every):
                 x[i] = z[i]
     worst = max(e / p if p > 0 else e for e, p in zip(err, peak))
     print("# worst error relative to each curve's peak: %s" % mp.nstr(worst, 3))
-    sys.exit(0 if worst < 1e-9 else 1)
+    sys.exit(0 if worst < tol else 1)
 
 
 def main():
@@ -102,6 +104,7 @@ def main():
         outputs = sys.argv[3].split(",")
     test = sys.argv[4]
     every = int(sys.argv[6]) if len(sys.argv) > 6 else 10
+    tol = mp.mpf(sys.argv[7]) if len(sys.argv) > 7 else None
     kind, node = inp
     free = [n for n in order if not (kind == "motion" and n == node)]
     # state index of each node's velocity and displacement; None: fixed
@@ -162,7 +165,8 @@ def main():
         return motion(x, xdot, name, q)
 
     if test.startswith("signal:"):
-        return signal(test[7:], A, b, n, rows_reader(sys.argv[5]), outputs, value, every)
+        return signal(test[7:], A, b, n, rows_reader(sys.argv[5]), outputs, value, every,
+                      tol if tol is not None else mp.mpf("1e-9"))
     # the test input as states
     amp, hz = mp.mpf(1), mp.mpf(0)
     extra = 0 if test == "impulse" else 1 if test == "step" else 2
@@ -215,7 +219,7 @@ def main():
             err[i] = max(err[i], abs(v - r[c]))
     worst = max(e / p if p > 0 else e for e, p in zip(err, peak))
     print("# worst error relative to each curve's peak: %s" % mp.nstr(worst, 3))
-    sys.exit(0 if worst < 1e-8 else 1)
+    sys.exit(0 if worst < (tol if tol is not None else mp.mpf("1e-8")) else 1)
 
 
 if __name__ == "__main__":

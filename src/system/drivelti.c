@@ -17,6 +17,14 @@
  *   first-order hold's fast modal path) and well scaled.  It serves every
  *   output whose driven node's part cancels: accelerations, relative
  *   motions, forces;
+ * - hybrid: the relative form's pairs and two more, v and z_d (the
+ *   absolute form's, below), for absolute displacements and velocities
+ *   of a body whose every link to a fixed frame is driven: an absolute
+ *   motion is then z_d plus a state, and a relative motion or a force
+ *   stays a combination of the relative states alone, where in absolute
+ *   coordinates it is the small difference of two large drifting motions
+ *   (a three-mass chain's reaction 2.3e-11 of its peak off after 18 s of
+ *   a floor record, 4e-15 this way);
  * - absolute: the held body's pairs in absolute coordinates and two more,
  *   v, the driven node's velocity (v' = a, the input), and z_d, its
  *   displacement (z_d' = v); the driven links pull each held mass by
@@ -31,6 +39,7 @@
 typedef struct {
     const tf_drive *d;
     int relative;    /* the relative form (motion inputs only) */
+    int hybrid;      /* with relative: v and z_d as the last two states */
     size_t n;        /* states */
     const double *a; /* n x n */
     const double *b; /* n */
@@ -52,7 +61,7 @@ static int node_states(const layout *L, size_t i, size_t *vel, size_t *disp)
         return 1;
     }
     if (i == m->force || (i == TF_GROUND && m->force == TF_GROUND)) {
-        if (L->relative)
+        if (L->relative) /* its motion is z_d's, added by add_motion */
             return 0;
         *vel = L->n - 2;
         *disp = L->n - 1;
@@ -82,6 +91,8 @@ static void add_motion(layout *L, size_t i, int q, double w, double *c, double *
     if (L->relative && (is_driven(L->d, i) || i != TF_GROUND)) {
         if (q == 2)
             *dd += w;
+        else if (L->hybrid)
+            c[q == 0 ? L->n - 1 : L->n - 2] += w; /* z_d or v */
         else
             L->sup[q] += w;
     }
@@ -155,9 +166,11 @@ static void output_row(layout *L, size_t k, tf_quantity q, double *c, double *dd
 static void relative_system(const tf_drive *d, tf_lti *s)
 {
     const tf_ss *h = d->hss;
-    size_t n = s->n, i;
+    size_t nh = h->n, n = s->n, i, j;
 
-    memcpy(s->a, h->a, n * n * sizeof *s->a);
+    for (j = 0; j < nh; j++)
+        for (i = 0; i < nh; i++)
+            s->a[i + j * n] = h->a[i + j * nh];
     for (i = 0; i < h->n_dof; i++)
         s->b[2 * i] = -1.0;
 }
@@ -191,11 +204,12 @@ static void motion_system(const tf_drive *d, tf_lti *s)
     s->b[v] = 1.0;
 }
 
-/* The system in the form L asks for; TF_EINPUT (no message) when an
- * output of the relative form keeps a part of the driven node's motion. */
+/* The system in the form L asks for (relative 2: the hybrid form);
+ * TF_EINPUT (no message) when an output of the relative form keeps a part
+ * of the driven node's motion. */
 static int build(const tf_drive *d, tf_quantity q, int relative, tf_lti **out, char *err)
 {
-    size_t n = !d->motion ? d->fss->n : d->hss->n + (relative ? 0 : 2), k, j;
+    size_t n = !d->motion ? d->fss->n : d->hss->n + (relative == 1 ? 0 : 2), k, j;
     double *row;
     layout L;
     tf_lti *s;
@@ -209,6 +223,11 @@ static int build(const tf_drive *d, tf_quantity q, int relative, tf_lti **out, c
         memcpy(s->b, d->fss->b, n * sizeof *s->b);
     } else if (relative) {
         relative_system(d, s);
+        if (relative == 2) {
+            /* v' = a, z_d' = v beside the relative states, uncoupled. */
+            s->a[(n - 1) + (n - 2) * n] = 1.0;
+            s->b[n - 2] = 1.0;
+        }
     } else {
         motion_system(d, s);
     }
@@ -218,7 +237,8 @@ static int build(const tf_drive *d, tf_quantity q, int relative, tf_lti **out, c
     }
     memset(&L, 0, sizeof L);
     L.d = d;
-    L.relative = relative;
+    L.relative = relative != 0;
+    L.hybrid = relative == 2;
     L.n = n;
     L.a = s->a;
     L.b = s->b;
@@ -249,7 +269,7 @@ int tf_drive_lti(const tf_drive *d, tf_quantity q, tf_lti **out, char *err)
 
     /* The relative form where every output allows it; the sums of its
      * rows' driven parts are exact (+-1 and +-k, c), so the test is exact. */
-    if (d->motion && all_held_driven(d) && build(d, q, 1, out, quiet) == TF_OK)
-        return TF_OK;
+    if (d->motion && all_held_driven(d))
+        return build(d, q, 1, out, quiet) == TF_OK ? TF_OK : build(d, q, 2, out, err);
     return build(d, q, 0, out, err);
 }
