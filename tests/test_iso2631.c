@@ -4,6 +4,7 @@
 #include "tfgen/iso2631.h"
 
 #include <stdlib.h>
+#include <string.h>
 
 /* Sums of a few thousand terms: rounding only. */
 #define SUM_TOL 1e-12
@@ -56,6 +57,49 @@ static void test_sine(void **state)
     assert_rel(r.vdv8, r.vdv * pow(8.0 * 3600.0 / T, 0.25), 1e-15);
     assert_false(r.crest_high || r.mtvv_high || r.vdv_high);
     tf_iso2631_free(w);
+    free(t);
+    free(a);
+}
+
+/* The sine of test_sine at amplitudes whose squares or fourth powers leave
+ * a double's range (1e-100: a^4 1e-400; 1e100 and 1e200: a^4 and a^2
+ * overflow), where the VDV printed 0 or nothing and the r.m.s. nothing:
+ * the same closed forms.  A subnormal amplitude and daily values beyond
+ * 1e308 (a VDV of 1.9e308) are refused. */
+static void test_range(void **state)
+{
+    const double amp[4] = {1e-100, 3.7e-170, 1e100, 1e200}, f = 4.0, fs = 256.0, T = 7.0;
+    size_t n = (size_t)(T * fs) + 1, k, i;
+    double *t = malloc(n * sizeof *t), *a = malloc(n * sizeof *a);
+    tf_iso2631 *w;
+    tf_iso2631_row r;
+    char err[TF_ERRLEN] = "";
+
+    (void)state;
+    for (k = 0; k < n; k++)
+        t[k] = (double)k / fs;
+    for (i = 0; i < 4; i++) {
+        for (k = 0; k < n; k++)
+            a[k] = amp[i] * sin(2.0 * M_PI * f * t[k]);
+        w = accumulate(t, a, n, 1, 1000);
+        assert_int_equal(tf_iso2631_eval(w, 0, 0, 8.0, 1.0, &r, err), TF_OK);
+        assert_rel(r.rms, amp[i] / sqrt(2.0), SUM_TOL);
+        assert_rel(r.mtvv, amp[i] / sqrt(2.0), SUM_TOL);
+        assert_rel(r.vdv, amp[i] * pow(3.0 * T / 8.0, 0.25), SUM_TOL);
+        assert_rel(r.vdv8, r.vdv * pow(8.0 * 3600.0 / T, 0.25), 1e-15);
+        tf_iso2631_free(w);
+    }
+    for (i = 0; i < 2; i++) {
+        double big = i == 0 ? 1e-310 : 1.5e308;
+
+        for (k = 0; k < n; k++)
+            a[k] = big * sin(2.0 * M_PI * f * t[k]);
+        w = accumulate(t, a, n, 1, 1000);
+        assert_int_equal(tf_iso2631_eval(w, 0, 0, 8.0, 1.0, &r, err), TF_ENUMERIC);
+        assert_non_null(strstr(err, "leaves the range of a double"));
+        assert_true(isnan(r.rms_w) && isnan(r.vdv));
+        tf_iso2631_free(w);
+    }
     free(t);
     free(a);
 }
@@ -266,7 +310,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sine),        cmocka_unit_test(test_mtvv_direct),
         cmocka_unit_test(test_shock_flags), cmocka_unit_test(test_exposure),
-        cmocka_unit_test(test_blocks),
+        cmocka_unit_test(test_blocks),      cmocka_unit_test(test_range),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

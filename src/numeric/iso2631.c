@@ -2,28 +2,37 @@
 #include "tfgen/iso2631.h"
 #include "tfgen/status.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+/* The squares and fourth powers of the accelerations, their integrals and
+ * the window mean squares are kept in long double: its exponent range
+ * (1e-4951 to 1e4932 on x86-64) holds a^4 for every double a, where a
+ * double's underflowed a VDV of 1e-100 m/s^2 samples to 0 and overflowed
+ * one of 1e100 to infinity (a^2 from 1e155). tf_iso2631_eval refuses what
+ * still leaves the range of a double when printed. */
+typedef long double wide;
+
 /* A compensated (Neumaier) running sum: an hour at 1 kHz is 3.6e6 terms,
  * whose plain sum could lose 4e-10 relative in the worst case. */
 typedef struct {
-    double s, c;
+    wide s, c;
 } ksum;
 
-static void kadd(ksum *k, double v)
+static void kadd(ksum *k, wide v)
 {
-    double t = k->s + v;
+    wide t = k->s + v;
 
-    if (fabs(k->s) >= fabs(v))
+    if (fabsl(k->s) >= fabsl(v))
         k->c += (k->s - t) + v;
     else
         k->c += (v - t) + k->s;
     k->s = t;
 }
 
-static double kval(const ksum *k)
+static wide kval(const ksum *k)
 {
     return k->s + k->c;
 }
@@ -35,12 +44,12 @@ struct tf_iso2631 {
     double *last;  /* nsig: previous values */
     ksum *s2, *s4; /* nsig: integrals of a^2 and a^4 so far */
     double *peak;  /* nsig */
-    double *best;  /* nsig: largest window mean square so far (-1: none) */
+    wide *best;    /* nsig: largest window mean square so far (-1: none) */
     /* The ring of the samples within tau of the newest: times, and per
      * signal a^2 and the integral of a^2 up to that sample. */
     size_t cap, head, len; /* cap a power of 2, so that & (cap - 1) wraps */
     double *rt;            /* cap */
-    double *rq, *rs;       /* cap x nsig */
+    wide *rq, *rs;         /* cap x nsig */
 };
 
 int tf_iso2631_alloc(size_t nsig, tf_iso2631 **out, char *err)
@@ -93,8 +102,8 @@ void tf_iso2631_free(tf_iso2631 *w)
 static int grow(tf_iso2631 *w, char *err)
 {
     size_t nc = 2 * w->cap, ns = w->nsig, i, j;
-    double *rt = malloc(nc * sizeof *rt), *rq = malloc(nc * ns * sizeof *rq),
-           *rs = malloc(nc * ns * sizeof *rs);
+    double *rt = malloc(nc * sizeof *rt);
+    wide *rq = malloc(nc * ns * sizeof *rq), *rs = malloc(nc * ns * sizeof *rs);
 
     if (!rt || !rq || !rs) {
         free(rt);
@@ -137,7 +146,7 @@ static int ring_push(tf_iso2631 *w, double t, const double *a, char *err)
     slot = (w->head + w->len) & (w->cap - 1);
     w->rt[slot] = t;
     for (j = 0; j < ns; j++) {
-        w->rq[slot * ns + j] = a[j] * a[j];
+        w->rq[slot * ns + j] = (wide)a[j] * a[j];
         w->rs[slot * ns + j] = kval(&w->s2[j]);
     }
     w->len++;
@@ -163,10 +172,10 @@ static void window(tf_iso2631 *w, double t)
     d = ts - w->rt[i0];
     h = w->rt[i1] - w->rt[i0];
     for (j = 0; j < ns; j++) {
-        double q0 = w->rq[i0 * ns + j], q1 = w->rq[i1 * ns + j];
+        wide q0 = w->rq[i0 * ns + j], q1 = w->rq[i1 * ns + j];
         /* The integral from t_0 to ts of a^2 interpolated linearly. */
-        double part = d * (q0 + 0.5 * (q1 - q0) * d / h);
-        double ms = (w->rs[in * ns + j] - (w->rs[i0 * ns + j] + part)) / TF_ISO_TAU_S;
+        wide part = d * (q0 + 0.5L * (q1 - q0) * d / h);
+        wide ms = (w->rs[in * ns + j] - (w->rs[i0 * ns + j] + part)) / TF_ISO_TAU_S;
 
         if (ms > w->best[j])
             w->best[j] = ms;
@@ -174,11 +183,11 @@ static void window(tf_iso2631 *w, double t)
 }
 
 /* The integral from ta to x of a^2 taken linear from qa at ta to qb at tb. */
-static double partial(double x, double ta, double qa, double tb, double qb)
+static wide partial(double x, double ta, wide qa, double tb, wide qb)
 {
     double d = x - ta;
 
-    return d * (qa + 0.5 * (qb - qa) * d / (tb - ta));
+    return d * (qa + 0.5L * (qb - qa) * d / (tb - ta));
 }
 
 /*
@@ -208,13 +217,16 @@ static void window_between(tf_iso2631 *w, double t1, const double *a)
         double ra = w->rt[ia], rb = w->rt[ib];
         double lo = fmax(fmax(t0, ra + TF_ISO_TAU_S), lo0), hi = fmin(t1, rb + TF_ISO_TAU_S);
 
+        if (!(ra + TF_ISO_TAU_S < t1))
+            break; /* this and every later start is past the step: O(1) a sample */
         if (!(lo < hi))
             continue;
         for (j = 0; j < ns; j++) {
-            double qe0 = w->rq[in * ns + j], qe1 = a[j] * a[j];
-            double qa = w->rq[ia * ns + j], qb = w->rq[ib * ns + j];
-            double se = w->rs[in * ns + j], sa = w->rs[ia * ns + j];
-            double x[3], g0, g1;
+            wide qe0 = w->rq[in * ns + j], qe1 = (wide)a[j] * a[j];
+            wide qa = w->rq[ia * ns + j], qb = w->rq[ib * ns + j];
+            wide se = w->rs[in * ns + j], sa = w->rs[ia * ns + j];
+            wide g0, g1;
+            double x[3];
             int m = 2, i;
 
             x[0] = lo;
@@ -223,12 +235,12 @@ static void window_between(tf_iso2631 *w, double t1, const double *a)
                  (qa + (qb - qa) * (lo - TF_ISO_TAU_S - ra) / (rb - ra));
             g1 = qe0 + (qe1 - qe0) * (hi - t0) / (t1 - t0) -
                  (qa + (qb - qa) * (hi - TF_ISO_TAU_S - ra) / (rb - ra));
-            if (g0 > 0.0 && g1 < 0.0)
-                x[m++] = lo + (hi - lo) * (g0 / (g0 - g1));
+            if (g0 > 0.0L && g1 < 0.0L)
+                x[m++] = lo + (hi - lo) * (double)(g0 / (g0 - g1));
             for (i = 0; i < m; i++) {
-                double ms = (se + partial(x[i], t0, qe0, t1, qe1) -
-                             (sa + partial(x[i] - TF_ISO_TAU_S, ra, qa, rb, qb))) /
-                            TF_ISO_TAU_S;
+                wide ms = (se + partial(x[i], t0, qe0, t1, qe1) -
+                           (sa + partial(x[i] - TF_ISO_TAU_S, ra, qa, rb, qb))) /
+                          TF_ISO_TAU_S;
 
                 if (ms > w->best[j])
                     w->best[j] = ms;
@@ -261,10 +273,10 @@ int tf_iso2631_add(tf_iso2631 *w, const double *t, const double *a, size_t n, ch
                                      "time %.17g s is not after the previous %.17g s", t[i],
                                      w->t_last);
             for (j = 0; j < ns; j++) {
-                double a0 = w->last[j], a1 = ai[j], q0 = a0 * a0, q1 = a1 * a1;
+                wide a0 = w->last[j], a1 = ai[j], q0 = a0 * a0, q1 = a1 * a1;
 
-                kadd(&w->s2[j], 0.5 * h * (q0 + q1));
-                kadd(&w->s4[j], 0.5 * h * (q0 * q0 + q1 * q1));
+                kadd(&w->s2[j], 0.5L * h * (q0 + q1));
+                kadd(&w->s4[j], 0.5L * h * (q0 * q0 + q1 * q1));
             }
         }
         for (j = 0; j < ns; j++) {
@@ -282,6 +294,13 @@ int tf_iso2631_add(tf_iso2631 *w, const double *t, const double *a, size_t n, ch
         window(w, t[i]);
     }
     return TF_OK;
+}
+
+/* TF_OK when v is 0 (with a zero signal, peak 0), or a normal positive
+ * double; NaN (no window) passes too. */
+static int in_range(double v, double peak)
+{
+    return isnan(v) || (v == 0.0 && peak == 0.0) || (isfinite(v) && v >= DBL_MIN);
 }
 
 static int check_exposure(double exposure_h, double axis_k, char *err)
@@ -321,12 +340,12 @@ int tf_iso2631_eval(const tf_iso2631 *w, size_t raw, size_t weighted, double exp
     texp = 3600.0 * exposure_h;
     row->duration_s = T;
     if (raw != (size_t)-1)
-        row->rms = sqrt(kval(&w->s2[raw]) / T);
-    row->rms_w = sqrt(kval(&w->s2[weighted]) / T);
+        row->rms = (double)sqrtl(kval(&w->s2[raw]) / T);
+    row->rms_w = (double)sqrtl(kval(&w->s2[weighted]) / T);
     row->peak_w = w->peak[weighted];
     row->crest = row->rms_w > 0.0 ? row->peak_w / row->rms_w : NAN;
-    row->mtvv = w->best[weighted] >= 0.0 ? sqrt(w->best[weighted]) : NAN;
-    row->vdv = pow(kval(&w->s4[weighted]), 0.25);
+    row->mtvv = w->best[weighted] >= 0.0L ? (double)sqrtl(w->best[weighted]) : NAN;
+    row->vdv = (double)powl(kval(&w->s4[weighted]), 0.25L);
     row->a8 = axis_k * row->rms_w * sqrt(exposure_h / 8.0);
     row->vdv8 = axis_k * row->vdv * pow(texp / T, 0.25);
     row->a8_action = row->a8 / TF_EU_A8_ACTION;
@@ -336,6 +355,29 @@ int tf_iso2631_eval(const tf_iso2631 *w, size_t raw, size_t weighted, double exp
     row->crest_high = row->crest > TF_ISO_CREST_LIMIT;
     row->mtvv_high = row->rms_w > 0.0 && row->mtvv / row->rms_w > TF_ISO_MTVV_RATIO;
     row->vdv_high = row->rms_w > 0.0 && row->vdv / (row->rms_w * pow(T, 0.25)) > TF_ISO_VDV_RATIO;
+    {
+        const double v[6] = {row->rms_w, row->mtvv, row->vdv, row->a8, row->vdv8, row->crest};
+        size_t i;
+
+        for (i = 0; i < 6; i++)
+            if (!in_range(v[i], row->peak_w)) {
+                double peak = row->peak_w;
+
+                clear_row(row);
+                return tf_status_set(err, TF_ENUMERIC,
+                                     "the evaluation of a signal of peak %g leaves the range of "
+                                     "a double (r.m.s., MTVV, VDV or their daily values beyond "
+                                     "1e-308 to 1e308)",
+                                     peak);
+            }
+        if (raw != (size_t)-1 && !in_range(row->rms, w->peak[raw])) {
+            clear_row(row);
+            return tf_status_set(err, TF_ENUMERIC,
+                                 "the r.m.s. %g of the unweighted signal leaves the range of a "
+                                 "double",
+                                 row->rms);
+        }
+    }
     return TF_OK;
 }
 
