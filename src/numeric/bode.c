@@ -151,12 +151,22 @@ int tf_bode_alloc_drive(const tf_drive *d, tf_quantity q, const char *const *nam
         return rc;
     }
     /* The factored form's phase reference up to the states the force path
-     * keeps it at (run.c): beyond, its roots cost more than the Bode. */
+     * keeps it at (run.c): beyond, its roots cost more than the Bode.  The
+     * values never depend on it, so roots a double cannot resolve (slow
+     * poles or zeros past their refinement) leave the phase unwrapped
+     * along the grid, as the force path's sparse solve does, instead of
+     * refusing a table the certified solve can give. */
     if (d->hss != NULL && d->hss->n <= TF_FAST_MAX_STATES) {
-        if ((rc = tf_drive_zpk(d, q, &e->zpk, err)) != TF_OK) {
+        char zerr[TF_ERRLEN];
+
+        rc = tf_drive_zpk(d, q, &e->zpk, zerr);
+        if (rc == TF_ENOMEM) {
+            tf_status_set(err, rc, "%s", zerr);
             tf_bode_free(e);
             return rc;
         }
+    }
+    if (e->zpk != NULL) {
         snprintf(e->note, sizeof e->note,
                  "sparse second-order solve (KLU) of the held body at every frequency, each "
                  "output certified by its error bound; phase on the branch of the factored "
