@@ -43,10 +43,11 @@ force m0
 output m0 m4 m8
 EOF2
 
-# compare LABEL EXACT TSV: every gain within 8.7e-9 dB (1e-9 relative) and
-# every phase within 1e-6 degrees (modulo 360) of the oracle's.
+# compare LABEL EXACT TSV [DB DEG]: every gain within DB dB (default 8.7e-9,
+# 1e-9 relative) and every phase within DEG degrees (default 1e-6, modulo
+# 360) of the oracle's.
 compare() {
-    awk -v label="$1" '
+    awk -v label="$1" -v tdb="${4:-8.7e-9}" -v tdeg="${5:-1e-6}" '
         function wrap(d) { d = d % 360; if (d > 180) d -= 360; if (d <= -180) d += 360; return d }
         function abs(x) { return x < 0 ? -x : x }
         FNR == NR { key = $1 " " sprintf("%.6e", $2); db[key] = $3; ph[key] = $4; next }
@@ -56,19 +57,20 @@ compare() {
             for (i = 2; i <= NF; i += 2) {
                 key = name[i] " " f
                 if (!(key in db)) { printf "%s: %s at %s Hz: no exact value\n", label, name[i], $1; bad++; continue }
-                if (abs($i - db[key]) > 8.7e-9) { printf "%s: %s at %s Hz: %.12g dB, exact %.12g dB\n", label, name[i], $1, $i, db[key]; bad++ }
-                if (abs(wrap($(i + 1) - ph[key])) > 1e-6) { printf "%s: %s at %s Hz: phase %.12g, exact %.12g\n", label, name[i], $1, $(i + 1), ph[key]; bad++ }
+                if (abs($i - db[key]) > tdb) { printf "%s: %s at %s Hz: %.12g dB, exact %.12g dB\n", label, name[i], $1, $i, db[key]; bad++ }
+                if (abs(wrap($(i + 1) - ph[key])) > tdeg) { printf "%s: %s at %s Hz: phase %.12g, exact %.12g\n", label, name[i], $1, $(i + 1), ph[key]; bad++ }
                 rows++
             }
         }
         END { if (rows == 0) { printf "%s: no values\n", label; bad++ } exit bad > 0 }' "$2" "$3"
 }
 
-# spread_bode LABEL MODEL INPUT OUTPUTS Q: the Bode over 1e-9 Hz to 1e15 Hz
-# (one point a decade) exits 0 and agrees with the oracle; the oracle's
-# column stems are the output names with ':' as '_'.
+# spread_bode LABEL MODEL INPUT OUTPUTS Q [DB DEG]: the Bode over 1e-9 Hz to
+# 1e15 Hz (one point a decade) exits 0 and agrees with the oracle (to DB dB
+# and DEG degrees, as compare); the oracle's column stems are the output
+# names with ':' as '_'.
 spread_bode() {
-    label=$1 model=$2 input=$3 outs=$4 q=$5
+    label=$1 model=$2 input=$3 outs=$4 q=$5 tdb=${6:-8.7e-9} tdeg=${7:-1e-6}
     iarg=""
     [ "$input" = "-" ] || iarg="--input $input"
     # shellcheck disable=SC2086
@@ -80,8 +82,8 @@ spread_bode() {
     freqs=$(awk 'NR > 1 { printf "%s ", $1 }' "$tmp/$label.tsv")
     # shellcheck disable=SC2086
     python3 "$oracle" "$model" "$input" "$outs" "$q" $freqs | tr ':' '_' >"$tmp/$label.exact" &&
-        compare "$label" "$tmp/$label.exact" "$tmp/$label.tsv"
-    checked "$label: --bode $iarg --output $outs --quantity $q, 1e-9 Hz to 1e15 Hz, within 1e-9 of 50 digits"
+        compare "$label" "$tmp/$label.exact" "$tmp/$label.tsv" "$tdb" "$tdeg"
+    checked "$label: --bode $iarg --output $outs --quantity $q, 1e-9 Hz to 1e15 Hz, within $tdb dB of 50 digits"
 }
 
 "$TFGEN" --model "$tmp/slow.model" --poles >/dev/null 2>"$tmp/poles.err"
@@ -92,3 +94,62 @@ grep -q 'phase unwrapped from the lowest frequency' "$tmp/slow-force.err"
 checked "slow-force: without the roots, the note says the phase is unwrapped along the grid"
 spread_bode slow-ground "$tmp/slow.model" motion:ground m0,m8,rel:m8:ground,link:l8,reaction acc
 spread_bode slow-held "$tmp/slow.model" motion:m1 m0,m8,rel:m0:m1,link:l1,reaction vel
+
+# A 21-mass branched chain the factored form fails its check on, so the
+# sparse solve answers: at 1e8 Hz (m20 at -843 dB) the pivot order kept
+# from 1e7 Hz left refinement at a noise floor of 1.6e-9 and a printed
+# gain 8.4e-10 relative off, inside the certificate; with fresh pivots the
+# table is within 2e-14 (asked: 1e-12, 8.7e-12 dB).
+cat >"$tmp/kept.model" <<'EOF2'
+units si
+mass m0 0.517937
+mass m1 2.28368
+mass m2 350.965
+mass m3 0.622158
+mass m4 1.11442
+mass m5 3.34433
+mass m6 0.0128222
+mass m7 1.17883
+mass m8 6.01584
+mass m9 57.2613
+mass m10 0.00367063
+mass m11 0.0661314
+mass m12 0.00349964
+mass m13 72.0887
+mass m14 14.4754
+mass m15 0.00178354
+mass m16 781.917
+mass m17 614.535
+mass m18 8.38562
+mass m19 4.93601
+mass m20 0.00880977
+link g0 m0 ground 0 19.2226
+link g1 m6 ground 4.73385e+07 99.1245
+link g2 m10 ground 701.201 26562.6
+link l1 m0 m1 3144.16 421.207
+link l2 m0 m2 298.24 32.5595
+link l3 m2 m3 610810 0.142158
+link l4 m1 m4 0.0212457 0
+link l5 m4 m5 2.05315e+07 0.733053
+link l6 m5 m6 0 186390
+link l7 m3 m7 0 0.942419
+link l8 m6 m8 3.66117e+06 0
+link l9 m6 m9 0.0146772 1.2604
+link l10 m8 m10 0 0.00102438
+link l11 m7 m11 0.90045 39.1698
+link l12 m10 m12 6.88804e+08 4957.01
+link l13 m9 m13 0.191244 1.61271
+link l14 m11 m14 3.21865e+07 560494
+link l15 m14 m15 2.0788 0.876489
+link l16 m15 m16 0.0290527 0.00290794
+link l17 m16 m17 3.15927e+06 0.194784
+link l18 m17 m18 0.0656283 0.0122274
+link l19 m18 m19 41126.6 0.521243
+link l20 m16 m20 1.43203e+07 0.00227709
+link x0 m0 m5 9.83243e+07 15066.7
+link x1 m0 m7 1.36041e+06 253541
+link x2 m0 m13 43538.8 0
+force m0
+output m0 m10 m20
+EOF2
+spread_bode kept-order "$tmp/kept.model" - m0,m10,m20 acc 8.7e-12 1e-9

@@ -700,15 +700,15 @@ static double functional_bound(const tf_sparse *w, const double *y, double compl
  * bound is at most TF_SPARSE_ACCEPT relative (or without the certificate);
  * otherwise TF_ENUMERIC, with the output of the largest bound in *worst
  * and that bound in *bound, or with *bound 0 and no message when the
- * refactorised factors fail TF_SPARSE_BACKWARD_KEEP (the caller pivots
- * afresh).  TF_ELAPACK when klu_zl_solve itself fails.
+ * refactorised factors fail TF_SPARSE_BACKWARD_KEEP or their refinement
+ * does not settle (the caller pivots afresh).  TF_ELAPACK when klu_zl_solve itself fails.
  */
 static int solve(tf_sparse *w, double omega, int how, double complex *h, size_t *worst,
                  double *bound, char *err)
 {
     klu_l_common *cm = &w->common;
     const size_t n = w->n, p = w->p;
-    double prev = HUGE_VAL, big, backward;
+    double prev = HUGE_VAL, big = 0.0, backward;
     size_t i, k, it;
 
     if (w->f != NULL) {
@@ -755,6 +755,15 @@ static int solve(tf_sparse *w, double omega, int how, double complex *h, size_t 
         if (big <= TF_SPARSE_SETTLED || !(big <= TF_SPARSE_CONTRACT * prev))
             break; /* settled, or at the noise floor (or diverging) */
         prev = big;
+    }
+    /* A noise floor of the kept pivot order is not the frequency's own: a
+     * 50-mass chain whose order was chosen a decade below stopped at 1.6e-9
+     * corrections, and its certificate of 8.4e-10 passed TF_SPARSE_ACCEPT,
+     * where fresh pivots settle to 2e-14.  Unsettled on kept factors, the
+     * solve is repeated with pivoting, as for a stale order above. */
+    if (!(how & TF_SPARSE_UNREFINED) && !w->fresh && !(big <= TF_SPARSE_SETTLED)) {
+        w->info.stale_orders++;
+        return TF_ENUMERIC; /* eval pivots afresh */
     }
     if (!(how & EVAL_CERTIFY))
         return TF_OK;
