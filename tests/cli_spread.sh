@@ -153,3 +153,31 @@ force m0
 output m0 m10 m20
 EOF2
 spread_bode kept-order "$tmp/kept.model" - m0,m10,m20 acc 8.7e-12 1e-9
+
+# A 14.5 kg body (m1, m3 joined by a 1.4e8 N/m spring) hung by a 0.023 N s/m
+# damper from m0, which a 8440 N s/m damper holds: its pole -c/m =
+# -1.58100e-3 came out of det(s^2 M + s B + K) = 0 as -1.58057e-3 (2.8e-4
+# relative), the root of Q as rounded, the soft damper lost in the stiff
+# spring's entries.  Refused with the bound that says so; its Bode, by the
+# sparse solve's link-wise residual, is right.
+cat >"$tmp/rounded.model" <<'EOF2'
+units si
+mass m0 0.00976555
+mass m1 13.7595
+mass m2 6.45654
+mass m3 0.749209
+link g0 m0 ground 2.3777 8439.83
+link l1 m0 m1 0 0.0229384
+link l2 m0 m2 1.82205e+08 0
+link l3 m1 m3 1.36913e+08 869.331
+force m0
+output m0 m2 m3
+EOF2
+for report in --poles --zpk; do
+    "$TFGEN" --model "$tmp/rounded.model" $report >"$tmp/out" 2>"$tmp/err"
+    [ $? -eq 2 ] && [ ! -s "$tmp/out" ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] &&
+        grep -q 'pole -0.00158057+0j is resolved only to [0-9.e+-]* relative by s^2 M + s B + K' \
+            "$tmp/err"
+    checked "a slow pole its Q's rounding leaves 2.8e-4 off: $report refused, with the bound"
+done
+spread_bode rounded "$tmp/rounded.model" - m0,m2,m3 acc

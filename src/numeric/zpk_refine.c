@@ -5,6 +5,7 @@
 #include <float.h>
 #include <lapacke.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -61,6 +62,28 @@
  * may refine 2000 roots, a 1000-mass one 2. */
 #define REFINE_WORK 2e9
 
+/*
+ * A refined root is only as good as det Q resolves it: Q is assembled, so
+ * each entry carries a rounding of eps times its terms, and where a stiff
+ * link joins two masses the soft term that sets a slow root is rounded
+ * away in the entries it shares with the stiff one (a 14.5 kg body hung
+ * from a held mass by a 0.023 N s/m damper, its two masses joined by a
+ * 1.4e8 N/m spring: the pole -c/m came out 2.8e-4 relative off, converged
+ * to the root of the rounded Q).  To first order an entrywise change dQ
+ * moves a simple root by -(u' dQ v) / (u' Q' v), u and v its left and
+ * right null vectors, so eps (|u|' |Q| |v|) / |u' Q' v| bounds what the
+ * assembly's rounding leaves of it, |Q| the moduli of the entries' terms.
+ * A pole whose bound exceeds TRUST_REL of its modulus is refused, not
+ * printed: on random models the bound was 4 to 25 times the error seen,
+ * so this keeps the poles right to about 1e-7 and better.
+ */
+#define TRUST_REL 1e-6
+
+/* Where root_bound takes Q's null vectors, relative to the root: near
+ * enough that the vectors are the root's to about that many digits, and
+ * off the root, where the rounded Q can be singular to the last bit. */
+#define NULL_OFFSET 1e-8
+
 /* The scale 2^-e of minor_at stays within 2^+-SCALE_EXP_MAX. */
 #define SCALE_EXP_MAX 900
 
@@ -81,6 +104,22 @@ static int exp2_of(double x)
     return x > 0.0 ? ilogb(x) : -4 * DBL_MAX_EXP;
 }
 
+/* The power of two 2^-e that minor_at scales Q(s) and Q'(s) by. */
+static double minor_scale(const tf_ss *ss, double complex s)
+{
+    size_t nd = ss->n_dof;
+    int es = exp2_of(cabs(s)), em = exp2_of(max_abs(ss->mvec, nd));
+    int eb = exp2_of(max_abs(ss->bmat, nd * nd)), ek = exp2_of(max_abs(ss->kmat, nd * nd));
+    int e = 2 * es + em;
+
+    e = es + eb > e ? es + eb : e;
+    e = ek > e ? ek : e;
+    /* s = 0 with K = 0 (a damper-only model's root at 0) has no term at
+     * all: any scale in range will do. */
+    e = e < -SCALE_EXP_MAX ? -SCALE_EXP_MAX : e > SCALE_EXP_MAX ? SCALE_EXP_MAX : e;
+    return ldexp(1.0, -e);
+}
+
 /*
  * Q(s) = s^2 M + s B + K without row dr and column dc (TF_NO_PICK: none)
  * into q and Q'(s) = 2 s M + B likewise into x, m x m (m = n_dof, or one
@@ -92,17 +131,8 @@ static void minor_at(const tf_ss *ss, size_t dr, size_t dc, double complex s, do
                      double complex *x, size_t m)
 {
     size_t nd = ss->n_dof, i, j, ii, jj;
-    int es = exp2_of(cabs(s)), em = exp2_of(max_abs(ss->mvec, nd));
-    int eb = exp2_of(max_abs(ss->bmat, nd * nd)), ek = exp2_of(max_abs(ss->kmat, nd * nd));
-    int e = 2 * es + em;
-    double sc;
+    double sc = minor_scale(ss, s);
 
-    e = es + eb > e ? es + eb : e;
-    e = ek > e ? ek : e;
-    /* s = 0 with K = 0 (a damper-only model's root at 0) has no term at
-     * all: any scale in range will do. */
-    e = e < -SCALE_EXP_MAX ? -SCALE_EXP_MAX : e > SCALE_EXP_MAX ? SCALE_EXP_MAX : e;
-    sc = ldexp(1.0, -e);
     for (j = jj = 0; j < nd; j++) {
         if (j == dc)
             continue;
@@ -155,6 +185,74 @@ static int logdet_slope(const tf_ss *ss, size_t dr, size_t dc, size_t m, double 
     return TF_OK;
 }
 
+/* The first-order bound of TRUST_REL on the root s of the minor, relative
+ * to |s|, into *bound: q, x (m^2) and piv (m) are workspaces, u and v 2m. */
+static int root_bound(const tf_ss *ss, size_t dr, size_t dc, size_t m, double complex s,
+                      double complex *q, double complex *x, lapack_int *piv, double complex *u,
+                      double *bound, char *err)
+{
+    lapack_int lm = (lapack_int)m, info;
+    size_t nd = ss->n_dof, i, j, ii, jj;
+    double complex *v = u + m, uqv = 0.0;
+    double sc, as = cabs(s), num = 0.0, umax = 0.0, vmax = 0.0;
+
+    *bound = 0.0;
+    /* The null vectors come from Q a little off the root (NULL_OFFSET). */
+    minor_at(ss, dr, dc, s * (1.0 + NULL_OFFSET), q, x, m);
+    sc = minor_scale(ss, s * (1.0 + NULL_OFFSET));
+    if (as == 0.0)
+        return TF_OK; /* the structural root at 0 */
+    info = LAPACKE_zgetrf(LAPACK_COL_MAJOR, lm, lm, q, lm, piv);
+    if (info > 0) {
+        /* Singular to the last bit there too: a zero pivot made a rounding
+         * of the largest stands for it, so that the solves below still
+         * return the null directions (what inverse iteration converges to). */
+        double umx = 0.0;
+
+        for (i = 0; i < m; i++)
+            umx = fmax(umx, cabs(q[i + i * m]));
+        for (i = 0; i < m; i++)
+            if (q[i + i * m] == 0.0)
+                q[i + i * m] = umx > 0.0 ? DBL_EPSILON * umx : 1.0;
+        info = 0;
+    }
+    for (i = 0; i < m; i++)
+        u[i] = v[i] = 1.0;
+    /* One step of inverse iteration each way from Q's LU at the root. */
+    if (info < 0 || LAPACKE_zgetrs(LAPACK_COL_MAJOR, 'N', lm, 1, q, lm, piv, v, lm) != 0 ||
+        LAPACKE_zgetrs(LAPACK_COL_MAJOR, 'T', lm, 1, q, lm, piv, u, lm) != 0)
+        return tf_status_set(err, TF_ELAPACK, "zgetrf/zgetrs failed bounding a root");
+    for (i = 0; i < m; i++) {
+        umax = fmax(umax, cabs(u[i]));
+        vmax = fmax(vmax, cabs(v[i]));
+    }
+    if (!(umax > 0.0 && vmax > 0.0 && isfinite(umax) && isfinite(vmax)))
+        return TF_OK;
+    for (i = 0; i < m; i++) {
+        u[i] /= umax;
+        v[i] /= vmax;
+    }
+    for (j = jj = 0; j < nd; j++) {
+        if (j == dc)
+            continue;
+        for (i = ii = 0; i < nd; i++) {
+            double aq;
+
+            if (i == dr)
+                continue;
+            /* Scaled term by term: s B alone can overflow (a 1e300 damper). */
+            aq = sc * fabs(ss->kmat[i + j * nd]) + as * (sc * fabs(ss->bmat[i + j * nd])) +
+                 (i == j ? as * (as * (sc * ss->mvec[i])) : 0.0);
+            num += cabs(u[ii]) * aq * cabs(v[jj]);
+            uqv += u[ii] * x[ii + jj * m] * v[jj];
+            ii++;
+        }
+        jj++;
+    }
+    *bound = cabs(uqv) > 0.0 ? DBL_EPSILON * num / (cabs(uqv) * as) : HUGE_VAL;
+    return TF_OK;
+}
+
 /* The index of root[i]'s conjugate partner (the solvers give exact
  * conjugates), or i for a real root. */
 static size_t partner(const double complex *root, size_t n, size_t i)
@@ -180,8 +278,8 @@ static int refine(const tf_ss *ss, size_t dr, size_t dc, size_t m, double comple
                   size_t from, double norm, int all, const char *what, char *err)
 {
     size_t i, j, count = 0, *idx = NULL, *mate = NULL, sweep;
-    double complex *q = NULL, *x = NULL;
-    double *last = NULL; /* each refined root's last step, or -1 */
+    double complex *q = NULL, *x = NULL, *uv = NULL; /* uv: root_bound's null vectors */
+    double *last = NULL;                             /* each refined root's last step, or -1 */
     lapack_int *piv = NULL;
     int rc = TF_OK, done = 0;
 
@@ -199,10 +297,12 @@ static int refine(const tf_ss *ss, size_t dr, size_t dc, size_t m, double comple
     q = malloc(m * m * sizeof *q);
     x = malloc(m * m * sizeof *x);
     piv = malloc(m * sizeof *piv);
+    uv = malloc(2 * m * sizeof *uv);
     idx = malloc(count * sizeof *idx);
     mate = malloc(count * sizeof *mate);
     last = malloc(count * sizeof *last);
-    if (q == NULL || x == NULL || piv == NULL || idx == NULL || mate == NULL || last == NULL) {
+    if (q == NULL || x == NULL || piv == NULL || uv == NULL || idx == NULL || mate == NULL ||
+        last == NULL) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory");
         goto done;
     }
@@ -267,6 +367,32 @@ static int refine(const tf_ss *ss, size_t dr, size_t dc, size_t m, double comple
             if (i != idx[j] && root[idx[j]] != 0.0 &&
                 cabs(root[i] - root[idx[j]]) <= 8.0 * DBL_EPSILON * cabs(root[i]))
                 done = 0;
+    /* What the assembly's rounding leaves of each refined pole (TRUST_REL).
+     * Not of the zeros: a minor's structural zero at 0 (a damper-only part
+     * of the clamped body) comes out as rounding, about 1e-15, whose bound
+     * relative to itself is above 1 while the response it shapes is
+     * right. */
+    for (j = 0; done && dr == TF_NO_PICK && j < count; j++) {
+        double bound;
+
+        if ((rc = root_bound(ss, dr, dc, m, root[idx[j]], q, x, piv, uv, &bound, err)) != TF_OK)
+            goto done;
+        if (!(bound <= TRUST_REL)) {
+            char how[48];
+
+            if (isfinite(bound))
+                snprintf(how, sizeof how, "resolved only to %.1e relative", bound);
+            else
+                snprintf(how, sizeof how, "not resolved at all");
+            rc = tf_status_set(err, TF_ENUMERIC,
+                               "the %s %.6g%+.6gj is %s by s^2 M + s B + K as a double "
+                               "holds it (stiff links beside the soft terms that set it): the "
+                               "model's time scales span more orders than double precision "
+                               "resolves",
+                               what, creal(root[idx[j]]), cimag(root[idx[j]]), how);
+            goto done;
+        }
+    }
     if (!done)
         rc = tf_status_set(err, TF_ENUMERIC,
                            "%zu %s%s near 0 below the rounding of the state matrix (|A| = %.3g) "
@@ -278,6 +404,7 @@ static int refine(const tf_ss *ss, size_t dr, size_t dc, size_t m, double comple
 done:
     free(q);
     free(x);
+    free(uv);
     free(piv);
     free(idx);
     free(mate);
