@@ -181,3 +181,30 @@ for report in --poles --zpk; do
     checked "a slow pole its Q's rounding leaves 2.8e-4 off: $report refused, with the bound"
 done
 spread_bode rounded "$tmp/rounded.model" - m0,m2,m3 acc
+# Its response functions, by the sparse solve with every value certified
+# (the Hessenberg solve gave the transmissibility to m3 9.5e-4 relative off
+# at 1e-6 Hz), against the 50-digit definitions (tests/mp_response.py):
+# each value within 1e-9 of its modulus.
+"$TFGEN" --model "$tmp/rounded.model" --response apparent-mass,body-apparent-mass,transmissibility \
+    --fmin 1e-9 --fmax 1e15 --points 9 --format tsv >"$tmp/resp.tsv" 2>"$tmp/resp.err" &&
+    python3 "$(dirname "$0")/mp_response.py" "$tmp/rounded.model" response \
+        $(awk 'NR > 1 { printf "%s ", $1 }' "$tmp/resp.tsv") >"$tmp/resp.exact" &&
+    awk '
+        function abs(x) { return x < 0 ? -x : x }
+        FNR == NR { key = $1 " " sprintf("%.6e", $2); re[key] = $5; im[key] = $6; mag[key] = $3; next }
+        FNR == 1 { for (i = 2; i <= NF; i++) col[i] = $i; next }
+        {
+            f = sprintf("%.6e", $1)
+            for (i = 2; i <= NF; i++) {
+                if (col[i] !~ /_re$/) continue
+                name = col[i]; sub(/_re$/, "", name)
+                key = name " " f
+                if (!(key in re)) { printf "%s at %s Hz: no exact value\n", name, $1; bad++; continue }
+                d = sqrt(($i - re[key]) ^ 2 + ($(i + 1) - im[key]) ^ 2) / mag[key]
+                if (d > 1e-9) { printf "%s at %s Hz: %.17g %+.17gj, exact %s %+sj (%.2g)\n", name, $1, $i, $(i + 1), re[key], im[key], d; bad++ }
+                cells++
+            }
+        }
+        END { if (cells < 40) { printf "only %d values\n", cells; bad++ } exit bad > 0 }' \
+        "$tmp/resp.exact" "$tmp/resp.tsv"
+checked "rounded: --response from 1e-9 Hz to 1e15 Hz within 1e-9 of 50 digits"

@@ -18,7 +18,8 @@
 
 struct tf_response {
     tf_freqresp *fr;           /* outputs: the force mass first, then every other reached mass */
-    tf_sparse *sp;             /* instead of fr from TF_PEAKS_SPARSE_MIN masses: the same outputs */
+    tf_sparse *sp;             /* instead of fr (see tf_response_alloc): the same outputs */
+    int large;                 /* TF_PEAKS_SPARSE_MIN masses or more (sloped()) */
     double complex *dh;        /* with sp: dH/dw of every output */
     size_t p;                  /* outputs of fr: the masses the force reaches */
     size_t *mass;              /* p mass indices, mass[0] = the force mass */
@@ -57,7 +58,8 @@ struct tf_response {
  * frequency would cost more than the search. */
 static int sloped(const tf_response *r)
 {
-    return r->sp != NULL || (r->drv != NULL && r->drv->held->n_mass >= TF_PEAKS_SPARSE_MIN);
+    return (r->sp != NULL && r->large) ||
+           (r->drv != NULL && r->drv->held->n_mass >= TF_PEAKS_SPARSE_MIN);
 }
 
 static const char *const kind_names[TF_RESP_KINDS] = {"apparent-mass", "body-apparent-mass",
@@ -305,9 +307,17 @@ int tf_response_alloc(const tf_model *m, const size_t *target, size_t nt, int sl
         goto done;
     }
     masses_to_ground(m, slot_of, r);
-    /* A large model by the sparse solve, as --peaks: O(links) a solve
-     * against the Hessenberg path's O(n^2) and its O(n^3) setup. */
-    if (m->n_mass >= TF_PEAKS_SPARSE_MIN) {
+    /* The sparse solve, whose values are certified, but for a small
+     * floating model: the Hessenberg solve's refinement forms its residual
+     * from A's assembled entries, where a stiff link rounds away a soft
+     * one beside it (a 4-mass model's transmissibility came out 9.5e-4
+     * relative off at 1e-6 Hz), while on a floating body it deflates the
+     * rigid-body modes exactly, where the sparse solve refuses frequencies
+     * far below the lowest elastic mode (the paper's model at 1e-9 Hz).  A
+     * large model's solve is also O(links) against O(n^2) and an O(n^3)
+     * setup. */
+    r->large = m->n_mass >= TF_PEAKS_SPARSE_MIN;
+    if (r->large || tf_model_floating_parts(m) == 0) {
         if ((rc = tf_sparse_alloc(m, r->mass, r->p, &r->sp, err)) != TF_OK)
             goto done;
         r->dh = malloc(r->p * sizeof *r->dh);
@@ -317,8 +327,9 @@ int tf_response_alloc(const tf_model *m, const size_t *target, size_t nt, int sl
             goto done;
         }
     } else if ((rc = tf_ss_build(m, r->mass, r->p, &ss, err)) != TF_OK ||
-               (rc = tf_freqresp_alloc(ss, TF_FREQ_HESS, &r->fr, err)) != TF_OK)
+               (rc = tf_freqresp_alloc(ss, TF_FREQ_HESS, &r->fr, err)) != TF_OK) {
         goto done;
+    }
     if (slopes) {
         r->h2 = malloc(2 * r->p * sizeof *r->h2);
         r->gv = malloc((nt > 1 ? nt : 1) * sizeof *r->gv);
@@ -668,8 +679,11 @@ static int compute_pass(tf_response *r, double omega, tf_response_kind kind, dou
                              "the force mass '%s' has no link to another mass: the body's "
                              "apparent mass is identically 0",
                              r->force_name);
-    if ((rc = displacements(r, omega, dv != NULL, mode > CERT_NONE, repivot, mode == CERT_GRID, &h,
-                            &dhf, err)) != TF_OK)
+    /* One unrefined solve for a grid value of the sloped search alone: the
+     * other search takes refined gains on its grid, as it did from the
+     * Hessenberg solve. */
+    if ((rc = displacements(r, omega, dv != NULL, mode > CERT_NONE, repivot,
+                            mode == CERT_GRID && sloped(r), &h, &dhf, err)) != TF_OK)
         return rc;
     hf = h[0];
     if (hf == 0.0)
