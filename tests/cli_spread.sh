@@ -208,3 +208,74 @@ spread_bode rounded "$tmp/rounded.model" - m0,m2,m3 acc
         END { if (cells < 40) { printf "only %d values\n", cells; bad++ } exit bad > 0 }' \
         "$tmp/resp.exact" "$tmp/resp.tsv"
 checked "rounded: --response from 1e-9 Hz to 1e15 Hz within 1e-9 of 50 digits"
+
+# A 19-mass chain whose driving point's slow zeros are past their
+# refinement (--zeros is refused) while its poles are resolved: --poles
+# gives them, within 1e-10 of 60-digit eigenvalues (tests/mp_poles.py),
+# the exact zeros at s = 0 exactly 0.
+cat >"$tmp/zeros.model" <<'EOF2'
+units si
+mass m0 11.5546
+mass m1 51.2234
+mass m2 1.32677
+mass m3 1.17206
+mass m4 0.229725
+mass m5 956.977
+mass m6 0.0544741
+mass m7 0.00775459
+mass m8 0.0368529
+mass m9 0.0365278
+mass m10 0.0920878
+mass m11 0.0405009
+mass m12 0.00442449
+mass m13 0.0897426
+mass m14 0.0735174
+mass m15 2.6028
+mass m16 0.0162101
+mass m17 0.00265905
+mass m18 0.0164177
+link g0 m0 ground 9265.49 0.768454
+link g1 m3 ground 362.087 0.000985336
+link l1 m0 m1 697.132 780049
+link l2 m0 m2 5.14746e+06 346059
+link l3 m2 m3 6.54963e+06 0
+link l4 m0 m4 0 1131.35
+link l5 m1 m5 9.22581e+07 87.363
+link l6 m2 m6 114.759 91776.5
+link l7 m6 m7 4.93991 0.000181478
+link l8 m7 m8 271553 334.445
+link l9 m5 m9 13.2065 1.08201
+link l10 m6 m10 669.65 0.121093
+link l11 m10 m11 2.00109 749.378
+link l12 m11 m12 1237.89 4.86607
+link l13 m12 m13 0 308.714
+link l14 m12 m14 0.76301 0.0721782
+link l15 m14 m15 1.70084 4.97379
+link l16 m15 m16 521.567 0
+link l17 m13 m17 67384.7 0.0790164
+link l18 m17 m18 18401.2 77.3592
+link x0 m0 m7 3986.32 0.000412513
+link x1 m3 m7 1.47202 17.2678
+link x2 m0 m5 7.00907e+06 10834.5
+force m0
+output m0 m9 m18
+EOF2
+"$TFGEN" --model "$tmp/zeros.model" --zeros >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q 'zeros near 0 below the rounding' "$tmp/err"
+checked "slow zeros past their refinement: --zeros refused"
+"$TFGEN" --model "$tmp/zeros.model" --poles --format tsv >"$tmp/poles.tsv" 2>"$tmp/err" &&
+    MPDPS=60 python3 "$(dirname "$0")/mp_poles.py" "$tmp/zeros.model" >"$tmp/poles.exact" &&
+    python3 - "$tmp/poles.tsv" "$tmp/poles.exact" <<'PY'
+import sys
+got = [complex(float(r.split("\t")[0]), float(r.split("\t")[1]))
+       for r in open(sys.argv[1]).read().split("\n")[1:] if r]
+exact = [complex(*map(float, l.split())) for l in open(sys.argv[2]) if l.strip()]
+assert len(got) == len(exact) == 38, (len(got), len(exact))
+left = list(exact)
+for p in got:
+    q = min(left, key=lambda e: abs(e - p))
+    left.remove(q)
+    # An exact 0 of tfgen is 60 digits' rounding in the oracle.
+    assert abs(q) < 1e-40 if p == 0 else abs(p - q) <= 1e-10 * abs(q), (p, q)
+PY
+checked "its --poles printed all the same, within 1e-10 of 60 digits"

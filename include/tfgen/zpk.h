@@ -56,6 +56,12 @@ typedef struct tf_zpk {
  */
 int tf_zpk_build(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err);
 
+/* The poles alone, as tf_zpk_build computes them, in a form without
+ * outputs (p = 0): what the poles report needs, without the zeros, whose
+ * failure (slow zeros past their refinement) says nothing of the poles.
+ * *out is new; free it with tf_zpk_free. */
+int tf_zpk_build_poles(const tf_ss *ss, tf_zpk **out, char *err);
+
 /* Frees a zpk; NULL is a no-op. */
 void tf_zpk_free(tf_zpk *z);
 

@@ -342,8 +342,13 @@ static int run_tf(const struct opts *o, struct job *j, FILE *fp, char *err)
         (rc = tf_zpk_coeffs_allowed(src, j->model->n_mass,
                                     j->drive != NULL ? j->drive->hss->n : j->ss->n, err)) != TF_OK)
         return prefixed(rc, "--tf", ": ", err);
-    rc =
-        j->drive != NULL ? cli_drive_zpk(o, j, &z, err) : tf_zpk_build(j->ss, o->quantity, &z, err);
+    /* A force's poles need no zeros (which can fail alone). */
+    if (j->drive != NULL)
+        rc = cli_drive_zpk(o, j, &z, err);
+    else if (o->report == R_POLES)
+        rc = tf_zpk_build_poles(j->ss, &z, err);
+    else
+        rc = tf_zpk_build(j->ss, o->quantity, &z, err);
     if (rc != TF_OK)
         return rc;
     if (o->report == R_POLES)

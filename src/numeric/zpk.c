@@ -120,6 +120,28 @@ static int row_orders(const tf_ss *ss, int *order, char *err)
     return TF_OK;
 }
 
+int tf_zpk_build_poles(const tf_ss *ss, tf_zpk **out, char *err)
+{
+    tf_zpk *z = calloc(1, sizeof *z);
+    int rc;
+
+    *out = NULL;
+    if (z == NULL || (z->pole = malloc((ss->n ? ss->n : 1) * sizeof *z->pole)) == NULL) {
+        free(z);
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    }
+    z->n = ss->n;
+    z->n_zero_poles = ss->n_zero_poles;
+    z->n_floating = ss->n_floating;
+    z->undamped = tf_zpk_undamped(ss);
+    if ((rc = tf_zpk_poles(ss, z->pole, err)) != TF_OK) {
+        tf_zpk_free(z);
+        return rc;
+    }
+    *out = z;
+    return TF_OK;
+}
+
 int tf_zpk_build(const tf_ss *ss, tf_quantity q, tf_zpk **out, char *err)
 {
     tf_zpk *z = calloc(1, sizeof *z);
