@@ -203,7 +203,10 @@ static int sparse_setup(tf_driveresp *w, char *err)
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass drive", nh);
         goto done;
     }
-    rc = tf_sparse_alloc(h, sout, w->ns, &w->sp, err);
+    /* A force on a model's only mass holds no body: every output is a
+     * constant or the driving point's own term, and there is nothing to
+     * solve (tf_sparse_alloc refuses a model without masses). */
+    rc = nh > 0 ? tf_sparse_alloc(h, sout, w->ns, &w->sp, err) : TF_OK;
 done:
     free(smap);
     free(sout);
@@ -420,6 +423,8 @@ static int coordinate_solve(tf_driveresp *w, double omega, int rel, int flags, i
     double complex *dh = deriv ? w->dhs : NULL;
     int rc;
 
+    if (w->sp == NULL)
+        return TF_OK; /* no held body (sparse_setup): no held term reads hs */
     if ((rc = tf_sparse_set_rhs(w->sp, rel ? w->fr : w->fa, err)) != TF_OK ||
         (deriv && (rc = tf_sparse_set_drhs(w->sp, w->dfa + (rel ? nh : 0), err)) != TF_OK))
         return rc;

@@ -1,0 +1,55 @@
+#!/bin/sh
+# cli_hostile.sh: inputs that once got a wrong answer or a wrong message
+# (found by mutating the models under data/ and examples/ and the command
+# line), each refused with one line naming the cause, or answered right.
+. "$(dirname "$0")/clilib.sh"
+
+# stderr_is NAME FILE TEXT: passes when FILE holds exactly the line TEXT.
+stderr_is() {
+    if [ "$(cat "$2")" = "$3" ] && [ "$(wc -l <"$2")" -eq 1 ]; then
+        ok "$1"
+    else
+        notok "$1"
+        sed 's/^/# got: /' "$2"
+    fi
+}
+
+# A force on a model's only mass holds no body: its link force and its
+# reaction are (k + jwc) / (k - w^2 m + jwc) and 1.  The drive refused
+# them as "the model has no mass".  Oracle: 30-digit mpmath of that closed
+# form at the grid's frequencies.
+cat >"$tmp/one.model" <<'EOF2'
+mass a 2.5
+link l a ground 3.7e3 12.3
+force a
+output link:l reaction a
+EOF2
+"$TFGEN" --model "$tmp/one.model" --bode --points 4 --fmin 0.37 --fmax 53 --format tsv \
+    >"$tmp/one.tsv" 2>"$tmp/one.err"
+checked "one mass, force outputs: --bode runs"
+if python3 -c 'import mpmath' 2>/dev/null; then
+    python3 - "$tmp/one.tsv" <<'EOF2'
+import sys
+from mpmath import mp, mpf, mpc, log10, arg, pi
+mp.dps = 30
+m, k, c = mpf('2.5'), mpf('3.7e3'), mpf('12.3')
+bad = 0
+rows = [l.split('\t') for l in open(sys.argv[1]) if l[0] != '#' and not l.startswith('freq')]
+assert len(rows) == 4, rows
+for r in rows:
+    f = mpf(r[0]); s = mpc(0, 2 * pi * f)
+    z = 1 / (m * s * s + c * s + k)
+    want = [20 * log10(abs((k + c * s) * z)), arg((k + c * s) * z) * 180 / pi, 0, 0,
+            20 * log10(abs(z)), arg(z) * 180 / pi]
+    for got, w in zip(r[1:], want):
+        if abs(mpf(got) - w) > mpf('1e-9') * (1 + abs(w)):
+            print('# f', r[0], 'got', got, 'want', w); bad = 1
+sys.exit(bad)
+EOF2
+    checked "one mass, force outputs: link force, reaction and motion against 30 digits"
+else
+    ok "skipped: no python3-mpmath"
+fi
+"$TFGEN" --model "$tmp/one.model" --tf >"$tmp/one.tf" 2>"$tmp/one.err" &&
+    grep -q '^  num: 4.92 s + 1480$' "$tmp/one.tf"
+checked "one mass, force outputs: --tf gives the link's numerator c/m s + k/m"
