@@ -53,3 +53,24 @@ fi
 "$TFGEN" --model "$tmp/one.model" --tf >"$tmp/one.tf" 2>"$tmp/one.err" &&
     grep -q '^  num: 4.92 s + 1480$' "$tmp/one.tf"
 checked "one mass, force outputs: --tf gives the link's numerator c/m s + k/m"
+
+# -o naming an input of the run (by any path to it) would rename the report
+# over it: the model file was replaced by its own poles.  Refused, the
+# input left as it was.
+cp examples/seat.model "$tmp/in.model"
+cp data/floor-test.psd "$tmp/in.psd"
+ln -s in.model "$tmp/link.model"
+"$TFGEN" --model "$tmp/in.model" --poles -o "$tmp/in.model" 2>"$tmp/err"
+[ $? -eq 2 ] && cmp -s examples/seat.model "$tmp/in.model"
+checked "-o the model file: exit 2, the model intact"
+stderr_is "-o the model file: one line" "$tmp/err" \
+    "tfgen: -o '$tmp/in.model' is the --model file '$tmp/in.model': the report would replace it"
+"$TFGEN" --model "$tmp/in.model" --poles -o "$tmp/link.model" 2>"$tmp/err"
+[ $? -eq 2 ] && cmp -s examples/seat.model "$tmp/in.model" && [ -L "$tmp/link.model" ]
+checked "-o a symbolic link to the model file: exit 2, both intact"
+"$TFGEN" --model "$tmp/in.model" --psd "$tmp/in.psd" -o "$tmp/../$(basename "$tmp")/in.psd" \
+    2>"$tmp/err"
+[ $? -eq 2 ] && cmp -s data/floor-test.psd "$tmp/in.psd" && grep -q "is the --psd file" "$tmp/err"
+checked "-o the --psd file by another spelling: exit 2, the spectrum intact"
+"$TFGEN" --model "$tmp/in.model" --poles -o "$tmp/poles.txt" && [ -s "$tmp/poles.txt" ]
+checked "-o another file still works"

@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 /* OpenBLAS (cblas.h declares it; the prototype is repeated here so that
  * main.c needs no BLAS header): tfgen's matrices are at most 2000 x 2000
@@ -28,6 +29,34 @@ void openblas_set_num_threads(int num_threads);
  * BLAS call on one thread starts none.
  */
 extern int blas_thread_shutdown_(void) __attribute__((weak));
+
+/* Whether path a and path b name one regular file (through any spelling,
+ * link or symbolic link). */
+static int same_file(const char *a, const char *b)
+{
+    struct stat sa, sb;
+
+    return a != NULL && b != NULL && strcmp(b, "-") != 0 && stat(a, &sa) == 0 &&
+           stat(b, &sb) == 0 && S_ISREG(sa.st_mode) && sa.st_dev == sb.st_dev &&
+           sa.st_ino == sb.st_ino;
+}
+
+/* -o FILE renames the finished report over FILE: an input of the run given
+ * there would be replaced by the report, and is refused first. */
+static int check_out_path(const struct opts *o, char *err)
+{
+    const struct {
+        const char *path, *opt;
+    } in[] = {{o->model_path, "--model"}, {o->signal_path, "--signal"}, {o->psd_path, "--psd"}};
+    size_t i;
+
+    for (i = 0; i < sizeof in / sizeof *in; i++)
+        if (same_file(o->out_path, in[i].path))
+            return tf_status_set(err, TF_EINPUT,
+                                 "-o '%s' is the %s file '%s': the report would replace it",
+                                 o->out_path, in[i].opt, in[i].path);
+    return TF_OK;
+}
 
 int main(int argc, char **argv)
 {
@@ -52,6 +81,8 @@ int main(int argc, char **argv)
         return fflush(stdout) == 0 ? EXIT_SUCCESS : EXIT_INPUT;
     }
     rc = cli_load_job(&o, &j, err);
+    if (rc == TF_OK)
+        rc = check_out_path(&o, err);
     if (rc == TF_OK)
         rc = o.out_path != NULL ? tf_outfile_open(o.out_path, &of, err)
                                 : tf_outfile_stdout(&of, err);
