@@ -74,3 +74,18 @@ checked "-o a symbolic link to the model file: exit 2, both intact"
 checked "-o the --psd file by another spelling: exit 2, the spectrum intact"
 "$TFGEN" --model "$tmp/in.model" --poles -o "$tmp/poles.txt" && [ -s "$tmp/poles.txt" ]
 checked "-o another file still works"
+
+# --response --plot on a motion input titled its figure "force at mass"
+# with m->force as a mass index: the rigid seat's was called a force, the
+# moving frame's (m->force is ground) read before the masses (an
+# AddressSanitizer report; garbage or nothing in the title otherwise).
+"$TFGEN" --model data/seat-cushion.model --response transmissibility --plot "$tmp/pc" \
+    >/dev/null 2>&1 &&
+    grep -q '^set multiplot title "Transmissibility (acceleration over the input'"'"'s), motion of the ground" ' \
+        "$tmp/pc/response_transmissibility.gp"
+checked "--response --plot on motion ground: the title names the moving frame"
+"$TFGEN" --model data/seated12-rigid-seat.model --output head --response apparent-mass --plot "$tmp/pr" \
+    >/dev/null 2>&1 &&
+    grep -q '^set multiplot title "Apparent mass F/a, motion of seat" ' \
+        "$tmp/pr/response_apparent_mass.gp"
+checked "--response --plot on a rigid seat: the title names its motion"

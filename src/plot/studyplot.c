@@ -607,7 +607,7 @@ int tf_studyplot_responses(const char *dir, const tf_model *m, const tf_response
         size_t cnt = 1, c;
         double *mag, *phase;
         const char **names;
-        char base[TF_NAMELEN + 48], title[256];
+        char base[TF_NAMELEN + 48], title[256], input[TF_NAMELEN + 32];
         tf_studyplot_curves sc;
 
         while (c0 + cnt < nval && vc[c0 + cnt].kind == vc[c0].kind)
@@ -633,8 +633,19 @@ int tf_studyplot_responses(const char *dir, const tf_model *m, const tf_response
          * name their targets too, and share one figure. */
         snprintf(base, sizeof base, "response_%s",
                  vc[c0].kind == TF_RESP_TRANSMISSIBILITY ? "transmissibility" : vc[c0].stem);
-        snprintf(title, sizeof title, "%s, force at mass %s", titles[vc[c0].kind],
-                 m->mass[m->force].name);
+        /* A motion input has no force mass (motion ground: no mass at
+         * all, m->force is TF_GROUND): the title names the input. */
+        if (m->input == TF_INPUT_MOTION) {
+            tf_model_input_name(m, input, sizeof input);
+            snprintf(title, sizeof title, "%s, %s",
+                     vc[c0].kind == TF_RESP_TRANSMISSIBILITY
+                         ? "Transmissibility (acceleration over the input's)"
+                         : titles[vc[c0].kind],
+                     input);
+        } else {
+            snprintf(title, sizeof title, "%s, force at mass %s", titles[vc[c0].kind],
+                     m->mass[m->force].name);
+        }
         sc.base = base;
         sc.title = title;
         sc.ylabel = ylabels[vc[c0].kind];
