@@ -89,3 +89,21 @@ checked "--response --plot on motion ground: the title names the moving frame"
     grep -q '^set multiplot title "Apparent mass F/a, motion of seat" ' \
         "$tmp/pr/response_apparent_mass.gp"
 checked "--response --plot on a rigid seat: the title names its motion"
+
+# The outputs are the transmissibilities' targets alone: --response
+# apparent-mass on a model whose output line has rel:A:B was refused as
+# "the transmissibility targets are masses".  Its table must be the one
+# the mass outputs give, and its low-frequency limit the held body's mass.
+"$TFGEN" --model data/seated12-rigid-seat.model --response apparent-mass,impedance --format tsv \
+    >"$tmp/am_rel.tsv" 2>"$tmp/err" &&
+    "$TFGEN" --model data/seated12-rigid-seat.model --output head --response apparent-mass,impedance \
+        --format tsv >"$tmp/am_head.tsv" 2>>"$tmp/err" &&
+    grep -v '^#' "$tmp/am_rel.tsv" >"$tmp/am_rel.rows" && grep -v '^#' "$tmp/am_head.tsv" >"$tmp/am_head.rows" &&
+    cmp -s "$tmp/am_rel.rows" "$tmp/am_head.rows" && [ "$(wc -l <"$tmp/am_rel.rows")" -eq 501 ]
+checked "--response apparent-mass with a rel output: the table of the mass outputs"
+"$TFGEN" --model data/seated12-rigid-seat.model --response apparent-mass --fmin 1e-4 --fmax 1e-4 \
+    --points 1 --format tsv 2>"$tmp/err" |
+    awk -F'\t' -v m="$(awk '$1 == "mass" && $2 != "seat" { s += $3 } END { printf "%.17g", s }' \
+        data/seated12-rigid-seat.model)" \
+        '$1 !~ /^#|^freq/ { d = $2 - m; if (d < 0) d = -d; bad = d > 1e-6 * m } END { exit bad }'
+checked "--response apparent-mass with a rel output: 1e-4 Hz gives the held body's mass"

@@ -393,18 +393,22 @@ static int run_response(const struct opts *o, struct job *j, FILE *fp, char *err
 {
     tf_response_kind kind[TF_RESP_KINDS];
     tf_response_set *s = NULL;
-    int table = o->report == R_RESPONSE, rc;
+    int table = o->report == R_RESPONSE, trans = 0, rc;
     size_t nkind = 0;
 
     if ((rc = tf_response_parse_list(o->response, kind, &nkind, err)) != TF_OK)
         return prefixed(rc, cli_report_name(o->report), ": ", err);
-    for (size_t k = 0; k < j->p; k++)
+    /* The outputs are the transmissibilities' targets, and only theirs: the
+     * other functions are the input's, whatever the model's output line. */
+    for (size_t k = 0; k < nkind; k++)
+        trans |= kind[k] == TF_RESP_TRANSMISSIBILITY;
+    for (size_t k = 0; trans && k < j->p; k++)
         if (j->outs[k].kind != TF_OUT_MASS)
             return tf_status_set(err, TF_EINPUT,
                                  "%s: output '%s': the transmissibility targets are masses",
                                  cli_report_name(o->report), j->names[k]);
-    if ((rc = tf_response_tabulate(j->model, j->out, j->p, kind, nkind, &o->grid, table, &s,
-                                   err)) != TF_OK)
+    if ((rc = tf_response_tabulate(j->model, j->out, trans ? j->p : 0, kind, nkind, &o->grid, table,
+                                   &s, err)) != TF_OK)
         return rc;
     /* Cells left empty below a double's range: the table's notes say so,
      * and standard error too, which a tsv or csv table has no room for. */
