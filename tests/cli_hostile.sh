@@ -107,3 +107,32 @@ checked "--response apparent-mass with a rel output: the table of the mass outpu
         data/seated12-rigid-seat.model)" \
         '$1 !~ /^#|^freq/ { d = $2 - m; if (d < 0) d = -d; bad = d > 1e-6 * m } END { exit bad }'
 checked "--response apparent-mass with a rel output: 1e-4 Hz gives the held body's mass"
+
+# A spectrum whose neighbouring values are far apart (1e-320 between 0.02
+# and 5e-5): the slope's ratio and the power of the log-log line
+# overflowed, and the r.m.s. printed as -nan with exit status 0.  Oracle:
+# the input's mean square in closed form, sum S_i f_i (r^(a+1) - 1)/(a+1),
+# in 50-digit mpmath; the responses must be finite.
+printf '0.5 2e-4\n1 0.002\n2 0.02\n5 0.02\n20 1e-320\n80 5e-5\n' >"$tmp/far.psd"
+"$TFGEN" --model data/seated12-rigid-seat.model --psd "$tmp/far.psd" >"$tmp/far.txt" 2>"$tmp/err" &&
+    ! grep -Eqi '(^|[^a-z])(nan|inf)([^a-z]|$)' "$tmp/far.txt"
+checked "--psd with a 1e-320 point: every r.m.s. finite"
+if python3 -c 'import mpmath' 2>/dev/null; then
+    python3 - "$tmp/far.txt" <<'EOF2'
+import re, sys
+from mpmath import mp, mpf, log, sqrt
+mp.dps = 50
+pts = [('0.5', '2e-4'), ('1', '0.002'), ('2', '0.02'), ('5', '0.02'), ('20', '1e-320'),
+       ('80', '5e-5')]
+f = [mpf(a) for a, _ in pts]; s = [mpf(b) for _, b in pts]
+ms = 0
+for i in range(len(f) - 1):
+    a1 = log(s[i + 1] / s[i]) / log(f[i + 1] / f[i]) + 1
+    ms += s[i] * f[i] * ((f[i + 1] / f[i]) ** a1 - 1) / a1
+got = re.search(r'r\.m\.s\. ([0-9.e+-]+) m/s\^2', open(sys.argv[1]).read()).group(1)
+sys.exit(0 if abs(mpf(got) / sqrt(ms) - 1) < mpf('1e-9') else 1)
+EOF2
+    checked "--psd with a 1e-320 point: the input r.m.s. against 50 digits"
+else
+    ok "skipped: no python3-mpmath"
+fi

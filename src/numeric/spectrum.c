@@ -41,8 +41,11 @@ int tf_psd_alloc(const double *f, const double *s, size_t n, tf_psd **out, char 
     }
     memcpy(p->f, f, n * sizeof *f);
     memcpy(p->s, s, n * sizeof *s);
+    /* The slopes from differences of logarithms: the ratio of two PSD
+     * values, 5e-5 after 1e-320 say, can overflow a double, their logs'
+     * difference cannot. */
     for (i = 0; i + 1 < n; i++)
-        p->alpha[i] = log(s[i + 1] / s[i]) / log(f[i + 1] / f[i]);
+        p->alpha[i] = (log(s[i + 1]) - log(s[i])) / (log(f[i + 1]) - log(f[i]));
     *out = p;
     return TF_OK;
 }
@@ -76,11 +79,17 @@ static size_t segment(const tf_psd *p, double f)
 double tf_psd_eval(const tf_psd *p, double f_hz)
 {
     size_t i;
+    double v;
 
     if (!(f_hz >= p->f[0] && f_hz <= p->f[p->n - 1]))
         return 0.0;
     i = segment(p, f_hz);
-    return p->s[i] * pow(f_hz / p->f[i], p->alpha[i]);
+    v = p->s[i] * pow(f_hz / p->f[i], p->alpha[i]);
+    /* Between values of far apart magnitudes (1e-320 and 5e-5) the power
+     * alone overflows or underflows where the product does not. */
+    if (!isfinite(v) || v == 0.0)
+        v = exp(log(p->s[i]) + p->alpha[i] * log(f_hz / p->f[i]));
+    return v;
 }
 
 double tf_psd_mean_square(const tf_psd *p)
@@ -92,10 +101,14 @@ double tf_psd_mean_square(const tf_psd *p)
         double a1 = p->alpha[i] + 1.0, r = p->f[i + 1] / p->f[i];
 
         /* integral of S_i (f/f_i)^a df = S_i f_i (r^(a+1) - 1)/(a+1); a = -1 is the log. */
+        /* S_i r^(a+1) = S_(i+1) r: past |(a+1) ln r| = 1 the difference of
+         * the ends loses nothing, and r^(a+1) alone may overflow. */
         if (fabs(a1) < 1e-12)
             sum += p->s[i] * p->f[i] * log(r);
-        else
+        else if (fabs(a1 * log(r)) <= 1.0)
             sum += p->s[i] * p->f[i] * expm1(a1 * log(r)) / a1;
+        else
+            sum += (p->s[i + 1] * p->f[i + 1] - p->s[i] * p->f[i]) / a1;
     }
     return sum;
 }
