@@ -136,3 +136,14 @@ EOF2
 else
     ok "skipped: no python3-mpmath"
 fi
+
+# A spectrum whose mean square overflows (1e308 (m/s^2)^2/Hz up to 1e300
+# Hz): the r.m.s. printed as inf and the responses' as -nan, exit 0.
+printf '0.5 2e-4\n1 2e-3\n5 0.02\n1e300 1e308\n' >"$tmp/huge.psd"
+for e in "" --evaluate; do
+    "$TFGEN" --model data/seat-cushion.model --psd "$tmp/huge.psd" $e -o "$tmp/huge.out" 2>"$tmp/err"
+    [ $? -eq 2 ] && [ ! -e "$tmp/huge.out" ]
+    checked "--psd ${e:-alone} overflowing its mean square: exit 2, no output"
+    stderr_is "--psd ${e:-alone} overflowing its mean square: one line" "$tmp/err" \
+        "tfgen: $tmp/huge.psd: the input's mean square (the PSD integrated over 0.5 to 1e+300 Hz) overflows a double; rescale the spectrum"
+done

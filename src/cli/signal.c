@@ -15,6 +15,7 @@
 #include "tfgen/status.h"
 
 #include <complex.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -824,6 +825,24 @@ int cli_run_psd(const struct opts *o, struct job *j, FILE *fp, char *err)
         rc = tf_spectrum_lti_ms(psd, s.sys, ms, err);
     if (rc != TF_OK)
         goto done;
+    /* A spectrum near a double's range integrates past it: an r.m.s. of
+     * inf (nan in the responses after it) is refused, not printed. */
+    if (!isfinite(tf_psd_mean_square(psd))) {
+        rc = tf_status_set(err, TF_EINPUT,
+                           "%s: the input's mean square (the PSD integrated over %.6g to %.6g Hz) "
+                           "overflows a double; rescale the spectrum",
+                           o->psd_path, psd->f[0], psd->f[psd->n - 1]);
+        goto done;
+    }
+    for (c = 0; c < P; c++)
+        if (!(ms[c] >= 0.0 && ms[c] <= DBL_MAX)) {
+            rc =
+                tf_status_set(err, TF_ENUMERIC,
+                              "%s: the mean square of %s's %sresponse is %g, beyond a double; "
+                              "rescale the spectrum",
+                              o->psd_path, s.stem[c % s.nch], c >= s.nch ? "weighted " : "", ms[c]);
+            goto done;
+        }
     psd_notes(o, j, &s, psd, ms, ws, lines, sizeof line[0], &nlines);
     for (c = 0; c < s.nch && o->evaluate && rc == TF_OK; c++)
         rc = tf_iso2631_from_rms(sqrt(ms[c]), sqrt(ms[s.weighted ? s.nch + c : c]), o->exposure_h,
