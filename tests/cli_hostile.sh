@@ -147,3 +147,16 @@ for e in "" --evaluate; do
     stderr_is "--psd ${e:-alone} overflowing its mean square: one line" "$tmp/err" \
         "tfgen: $tmp/huge.psd: the input's mean square (the PSD integrated over 0.5 to 1e+300 Hz) overflows a double; rescale the spectrum"
 done
+
+# A first line whose first field starts like a number but is none (a
+# mistyped first sample) was taken for the header and dropped unseen.
+printf '1.0x 2\n0.001 3\n0.002 1\n' >"$tmp/typo.tsv"
+"$TFGEN" --signal "$tmp/typo.tsv" --evaluate -o "$tmp/typo.out" 2>"$tmp/err"
+[ $? -eq 2 ] && [ ! -e "$tmp/typo.out" ]
+checked "--signal with a mistyped first sample: exit 2, no output"
+stderr_is "--signal with a mistyped first sample: its line" "$tmp/err" \
+    "tfgen: $tmp/typo.tsv:1: time '1.0x' is not a number"
+printf 't_s acc\n0 1\n0.001 3\n0.002 1\n' >"$tmp/head.tsv"
+"$TFGEN" --signal "$tmp/head.tsv" >"$tmp/head.out" 2>"$tmp/err" &&
+    grep -q '3 samples' "$tmp/head.out"
+checked "--signal with a header line: still skipped, 3 samples"

@@ -8,7 +8,8 @@
  * A data file has two numeric columns a line, separated by tabs, spaces or
  * a comma (tsv, csv or whitespace); blank lines are skipped, and the first
  * non-blank line may be a header (it is one when its first field is not a
- * number).  Numbers are read with strtod.  The rules of the kinds:
+ * number and does not start with a digit, or a sign or '.' before one).
+ * Numbers are read with strtod.  The rules of the kinds:
  *
  *   TF_SERIES_SIGNAL  time in s, value in the input's unit: finite values,
  *                     times strictly increasing (spacing may vary), at

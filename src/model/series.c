@@ -251,6 +251,17 @@ static int number(const char *s, double *v)
     return end != s && *end == '\0';
 }
 
+/* Whether s begins as a decimal number does: a digit, or a sign or point
+ * before one. */
+static int starts_number(const char *s)
+{
+    if (*s == '+' || *s == '-')
+        s++;
+    if (*s == '.')
+        s++;
+    return *s >= '0' && *s <= '9';
+}
+
 /* The message for a file that ended with fewer than two rows. */
 static int too_few(const tf_series_reader *r, char *err)
 {
@@ -347,8 +358,11 @@ int tf_series_next(tf_series_reader *r, double *x, double *y, size_t cap, size_t
             continue; /* blank */
         if (!r->seen_data) {
             r->seen_data = 1;
-            if (!number(field[0], &v[0]))
-                continue; /* the header */
+            /* The header: a first field that is no number and does not
+             * start like one; "1.0x 2" is a first sample mistyped, which
+             * check_row refuses, not a header to drop it with. */
+            if (!number(field[0], &v[0]) && !starts_number(field[0]))
+                continue;
         }
         if ((code = check_row(r, field, nf, v, err)) != TF_OK)
             goto fail;
