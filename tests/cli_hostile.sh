@@ -160,3 +160,18 @@ printf 't_s acc\n0 1\n0.001 3\n0.002 1\n' >"$tmp/head.tsv"
 "$TFGEN" --signal "$tmp/head.tsv" >"$tmp/head.out" 2>"$tmp/err" &&
     grep -q '3 samples' "$tmp/head.out"
 checked "--signal with a header line: still skipped, 3 samples"
+
+# The undamped poles scale K by 1/sqrt(m_i m_j): with masses of 1e-300 kg
+# the product underflowed to 0, and the poles came out all 0 (a silently
+# wrong table), or dsyev refused a NaN ("dsyev failed (info = -5)").
+# Closed form: a free pair m1, m2 on a spring k has w^2 = k (1/m1 + 1/m2),
+# here 1e-300 (1e300 + 1e300/3) = 4/3.
+printf 'mass a 1e-300\nmass b 3e-300\nlink l a b 1e-300 0\nforce a\n' >"$tmp/tiny.model"
+"$TFGEN" --model "$tmp/tiny.model" --poles --format tsv 2>"$tmp/err" |
+    awk -F'\t' '$1 !~ /^#|^re/ { n++; if ($3 + 0 != 0) { d = $3 - sqrt(4 / 3); if (d < 0) d = -d; if (d < 1e-13) w++ } }
+        END { exit !(n == 4 && w == 2) }'
+checked "--poles with 1e-300 kg masses: the spring's pair at sqrt(4/3) rad/s"
+printf 'mass a 1e-300\nmass b 1e300\nforce a\n' >"$tmp/free.model"
+"$TFGEN" --model "$tmp/free.model" --modes --damped >"$tmp/free.out" 2>"$tmp/err" &&
+    [ "$(grep -c '^ *[12]  *0  *0  *-' "$tmp/free.out")" -eq 2 ]
+checked "--modes --damped with 1e-300 and 1e300 kg masses, no links: two rigid-body modes"

@@ -78,7 +78,7 @@ static int undamped_poles(const tf_ss *ss, double complex *pole, char *err)
     }
     for (j = 0; j < nd; j++)
         for (i = 0; i < nd; i++)
-            s[i + j * nd] = ss->kmat[i + j * nd] / sqrt(ss->mvec[i] * ss->mvec[j]);
+            s[i + j * nd] = ss->kmat[i + j * nd] / (sqrt(ss->mvec[i]) * sqrt(ss->mvec[j]));
     info = LAPACKE_dsyev(LAPACK_COL_MAJOR, 'N', 'U', (lapack_int)nd, s, (lapack_int)nd, lambda);
     if (info != 0) {
         rc = tf_status_set(err, TF_ELAPACK, "dsyev failed (info = %d)", (int)info);
