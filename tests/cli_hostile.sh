@@ -175,3 +175,22 @@ printf 'mass a 1e-300\nmass b 1e300\nforce a\n' >"$tmp/free.model"
 "$TFGEN" --model "$tmp/free.model" --modes --damped >"$tmp/free.out" 2>"$tmp/err" &&
     [ "$(grep -c '^ *[12]  *0  *0  *-' "$tmp/free.out")" -eq 2 ]
 checked "--modes --damped with 1e-300 and 1e300 kg masses, no links: two rigid-body modes"
+
+# An input named as a figure file in the figure directory was replaced by
+# the figure (--psd d/psd.dat --plot d: the spectrum became the plot's
+# data; --model d/fig20_bode.gp --figures=d likewise).  Refused first.
+mkdir -p "$tmp/fd"
+cp data/floor-test.psd "$tmp/fd/psd.dat"
+"$TFGEN" --psd "$tmp/fd/psd.dat" --plot "$tmp/fd/" >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && cmp -s data/floor-test.psd "$tmp/fd/psd.dat" && [ "$(ls "$tmp/fd")" = psd.dat ]
+checked "--psd d/psd.dat --plot d: exit 2, the spectrum intact, nothing written"
+stderr_is "--psd d/psd.dat --plot d: one line" "$tmp/err" \
+    "tfgen: the --psd file '$tmp/fd/psd.dat' has a figure file's name in the figure directory '$tmp/fd/', where a figure would replace it"
+cp examples/seat.model "$tmp/fd/fig20_bode.gp"
+(cd "$tmp/fd" && "$TFGEN" --model fig20_bode.gp --figures=. >/dev/null 2>&1)
+[ $? -eq 2 ] && cmp -s examples/seat.model "$tmp/fd/fig20_bode.gp"
+checked "--model fig20_bode.gp --figures=.: exit 2, the model intact"
+cp data/floor-test.psd "$tmp/fd/floor.dat"
+"$TFGEN" --psd "$tmp/fd/floor.dat" --plot "$tmp/fd" >/dev/null 2>&1 && [ -s "$tmp/fd/psd.gp" ] &&
+    cmp -s data/floor-test.psd "$tmp/fd/floor.dat"
+checked "--psd d/floor.dat --plot d (no figure's name): runs"

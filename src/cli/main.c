@@ -41,20 +41,59 @@ static int same_file(const char *a, const char *b)
            sa.st_ino == sb.st_ino;
 }
 
-/* -o FILE renames the finished report over FILE: an input of the run given
- * there would be replaced by the report, and is refused first. */
+/* Whether the file path lies in directory dir (compared as directories,
+ * through any spelling) with a name the figures use: one of their
+ * prefixes, and .gp or .dat (src/plot). */
+static int figure_name_in(const char *path, const char *dir)
+{
+    static const char *const prefix[] = {"evaluate.", "fig",     "modes.", "psd.",
+                                         "response_", "signal.", "sweep.", "time_"};
+    const char *base = strrchr(path, '/');
+    char parent[4096];
+    struct stat sd, sp;
+    size_t i, n;
+
+    base = base != NULL ? base + 1 : path;
+    n = strlen(base);
+    if (!(n > 3 && strcmp(base + n - 3, ".gp") == 0) &&
+        !(n > 4 && strcmp(base + n - 4, ".dat") == 0))
+        return 0;
+    for (i = 0; i < sizeof prefix / sizeof *prefix; i++)
+        if (strncmp(base, prefix[i], strlen(prefix[i])) == 0)
+            break;
+    if (i == sizeof prefix / sizeof *prefix || (size_t)(base - path) >= sizeof parent)
+        return 0;
+    if (base == path)
+        snprintf(parent, sizeof parent, ".");
+    else
+        snprintf(parent, sizeof parent, "%.*s", (int)(base - path), path);
+    return stat(dir, &sd) == 0 && stat(parent, &sp) == 0 && S_ISDIR(sd.st_mode) &&
+           sd.st_dev == sp.st_dev && sd.st_ino == sp.st_ino;
+}
+
+/* -o FILE renames the finished report over FILE, and the figures their
+ * files over those of their names in their directory: an input of the run
+ * given there would be replaced, and is refused first. */
 static int check_out_path(const struct opts *o, char *err)
 {
     const struct {
         const char *path, *opt;
     } in[] = {{o->model_path, "--model"}, {o->signal_path, "--signal"}, {o->psd_path, "--psd"}};
+    const char *dir =
+        o->report == R_FIGURES ? (o->figures_dir ? o->figures_dir : "plots") : o->plot_dir;
     size_t i;
 
-    for (i = 0; i < sizeof in / sizeof *in; i++)
+    for (i = 0; i < sizeof in / sizeof *in; i++) {
         if (same_file(o->out_path, in[i].path))
             return tf_status_set(err, TF_EINPUT,
                                  "-o '%s' is the %s file '%s': the report would replace it",
                                  o->out_path, in[i].opt, in[i].path);
+        if (in[i].path != NULL && dir != NULL && figure_name_in(in[i].path, dir))
+            return tf_status_set(err, TF_EINPUT,
+                                 "the %s file '%s' has a figure file's name in the figure "
+                                 "directory '%s', where a figure would replace it",
+                                 in[i].opt, in[i].path, dir);
+    }
     return TF_OK;
 }
 
