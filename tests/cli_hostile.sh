@@ -194,3 +194,15 @@ cp data/floor-test.psd "$tmp/fd/floor.dat"
 "$TFGEN" --psd "$tmp/fd/floor.dat" --plot "$tmp/fd" >/dev/null 2>&1 && [ -s "$tmp/fd/psd.gp" ] &&
     cmp -s data/floor-test.psd "$tmp/fd/floor.dat"
 checked "--psd d/floor.dat --plot d (no figure's name): runs"
+
+# One parameter given two values: the --sweep overwrote a --set of the
+# same parameter silently (the header listed both), and of two --set of
+# one parameter the last won.  Refused, with both.
+"$TFGEN" --sweep mass.seat=1:2:3 --set mass.seat=4 >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && [ "$(head -n 1 "$tmp/err")" = "tfgen: --set mass.seat=4 and --sweep mass.seat=1:2:3: the sweep sets mass.seat at each of its values" ]
+checked "--set and --sweep of one parameter: refused"
+"$TFGEN" --set link.L.k=2000 --set link.L.k=3000 >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && [ "$(head -n 1 "$tmp/err")" = "tfgen: --set link.L.k given twice ('link.L.k=2000' and 'link.L.k=3000')" ]
+checked "--set of one parameter twice: refused"
+"$TFGEN" --set link.L.k=2000 --set link.L.c=30 --points 3 >/dev/null 2>&1
+checked "--set of a link's k and its c: both taken"

@@ -591,6 +591,35 @@ static int signal_settings(struct opts *o, char *err)
     return TF_OK;
 }
 
+/* The length of an assignment's NAME, before its '=' (all of it without). */
+static size_t key_len(const char *a)
+{
+    const char *eq = strchr(a, '=');
+
+    return eq != NULL ? (size_t)(eq - a) : strlen(a);
+}
+
+/* One parameter given two values: by --set twice, or by --set and the
+ * --sweep that varies it (which would overwrite the --set silently). */
+static int set_conflicts(const struct opts *o, char *err)
+{
+    size_t i, k, n;
+
+    for (i = 0; i < o->n_sets; i++) {
+        n = key_len(o->sets[i]);
+        for (k = 0; k < i; k++)
+            if (key_len(o->sets[k]) == n && strncmp(o->sets[k], o->sets[i], n) == 0)
+                return tf_status_set(err, TF_EINPUT, "--set %.*s given twice ('%s' and '%s')",
+                                     (int)n, o->sets[i], o->sets[k], o->sets[i]);
+        if (o->sweep != NULL && key_len(o->sweep) == n && strncmp(o->sweep, o->sets[i], n) == 0)
+            return tf_status_set(err, TF_EINPUT,
+                                 "--set %s and --sweep %s: the sweep sets %.*s at each of its "
+                                 "values",
+                                 o->sets[i], o->sweep, (int)n, o->sets[i]);
+    }
+    return TF_OK;
+}
+
 /* After the options: the one argument --figures DIR and --equations STYLE
  * may take (getopt's optional arguments only take --figures=DIR), then the
  * settings that the chosen report does not use. */
@@ -615,6 +644,8 @@ static int finish(int argc, char **argv, struct opts *o, const unsigned char *co
     if (o->quantity_all && o->report != R_IMPULSE && o->report != R_SINE && o->report != R_STEP)
         return tf_status_set(err, TF_EINPUT,
                              "--quantity all: only with --impulse, --step or --sine");
+    if ((rc = set_conflicts(o, err)) != TF_OK)
+        return rc;
     return signal_settings(o, err);
 }
 
