@@ -206,3 +206,12 @@ checked "--set and --sweep of one parameter: refused"
 checked "--set of one parameter twice: refused"
 "$TFGEN" --set link.L.k=2000 --set link.L.c=30 --points 3 >/dev/null 2>&1
 checked "--set of a link's k and its c: both taken"
+
+# A control byte in a data file (an escape sequence) was quoted raw to the
+# terminal in the message about its field; it is refused as in a model.
+printf 't acc\n0 1\n0.001 \0333\n' >"$tmp/esc.tsv"
+"$TFGEN" --signal "$tmp/esc.tsv" >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ]
+checked "--signal with an ESC byte: exit 2"
+stderr_is "--signal with an ESC byte: its line and column, the byte in hex" "$tmp/err" \
+    "tfgen: $tmp/esc.tsv:3: not a text file (byte 0x1b at column 7)"

@@ -83,9 +83,25 @@ void tf_series_close(tf_series_reader *r)
     free(r);
 }
 
+/* A control character no text file holds (tab, CR, FF and VT are blanks,
+ * NUL has its own message): refused, as in a model, rather than quoted
+ * raw to the terminal in a message (an escape sequence, say). */
+static int is_control(int c)
+{
+    return (c > 0 && c < 0x20 && c != '\t' && c != '\r' && c != '\f' && c != '\v' && c != '\n') ||
+           c == 0x7f;
+}
+
+static int control_byte(tf_series_reader *r, int c, size_t n, char *err)
+{
+    r->lineno++;
+    return tf_status_set(err, TF_EPARSE, "%s:%u: not a text file (byte 0x%02x at column %zu)",
+                         r->name, r->lineno, (unsigned)c, n + 1);
+}
+
 /* Reads the next line into r->line without its newline: 1 for a line, 0 at
  * the end, minus a status code (message in err) for a read error, or a line
- * longer than TF_MAX_LINE or a NUL byte, which mean this is not a text data
+ * longer than TF_MAX_LINE, a NUL or a control byte, which mean this is not a text data
  * file. */
 static int next_line(tf_series_reader *r, char *err)
 {
@@ -112,6 +128,8 @@ static int next_line(tf_series_reader *r, char *err)
                 return -tf_status_set(err, TF_EPARSE, "%s:%u: %s", r->name, r->lineno,
                                       c == '\0' ? "NUL byte: not a text file" : "line too long");
             }
+            if (is_control(c))
+                return -control_byte(r, c, n, err);
             r->line[n++] = (char)c;
         }
     } else {
@@ -125,6 +143,8 @@ static int next_line(tf_series_reader *r, char *err)
                 return -tf_status_set(err, TF_EPARSE, "%s:%u: %s", r->name, r->lineno,
                                       c == '\0' ? "NUL byte: not a text file" : "line too long");
             }
+            if (is_control((unsigned char)c))
+                return -control_byte(r, (unsigned char)c, n, err);
             r->line[n++] = c;
         }
         if (r->pos < r->len)
