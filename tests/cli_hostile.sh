@@ -215,3 +215,15 @@ printf 't acc\n0 1\n0.001 \0333\n' >"$tmp/esc.tsv"
 checked "--signal with an ESC byte: exit 2"
 stderr_is "--signal with an ESC byte: its line and column, the byte in hex" "$tmp/err" \
     "tfgen: $tmp/esc.tsv:3: not a text file (byte 0x1b at column 7)"
+
+# Option values are decimal, as model numbers are: strtod took a leading
+# blank and hexadecimal (--fmin 0x1p3 ran at 8 Hz), and strtoull negated
+# " -5" to 18446744073709551611 points.
+for a in "--fmin 0x1p3" "--fmax  50" "--dt 0x1p-10" "--points  5" "--points  -5" "--digits 0x4"; do
+    set -- $a
+    "$TFGEN" "$1" "$(printf '%s' "$a" | sed 's/^[^ ]* //')" >/dev/null 2>"$tmp/err"
+    [ $? -eq 2 ] && grep -q "^tfgen: $1: expected a" "$tmp/err"
+    checked "$1 '$(printf '%s' "$a" | sed 's/^[^ ]* //')': refused as no decimal number"
+done
+"$TFGEN" --fmin .5 --fmax 5e1 --points 3 >/dev/null 2>&1
+checked "--fmin .5 --fmax 5e1 --points 3: decimal forms still taken"

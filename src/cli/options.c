@@ -129,6 +129,10 @@ static int parse_double(const char *opt, const char *text, double *v, char *err)
 {
     char *end;
 
+    /* Decimal only, as in a model file: strtod alone would take a leading
+     * blank, hexadecimal (0x1p3) and "infinity". */
+    if (strspn(text, "0123456789+-.eE") != strlen(text))
+        return tf_status_set(err, TF_EINPUT, "%s: expected a finite number, got '%s'", opt, text);
     errno = 0;
     *v = strtod(text, &end);
     if (end == text || *end != '\0' || errno == ERANGE || !isfinite(*v))
@@ -142,7 +146,8 @@ static int parse_size(const char *opt, const char *text, size_t *v, char *err)
     unsigned long long u;
 
     errno = 0;
-    if (text[0] == '-' || text[0] == '+')
+    /* Digits only: strtoull would take a leading blank, and negate " -5". */
+    if (text[0] == '\0' || strspn(text, "0123456789") != strlen(text))
         return tf_status_set(err, TF_EINPUT, "%s: expected a positive integer, got '%s'", opt,
                              text);
     u = strtoull(text, &end, 10);
