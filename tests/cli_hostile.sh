@@ -227,3 +227,9 @@ for a in "--fmin 0x1p3" "--fmax  50" "--dt 0x1p-10" "--points  5" "--points  -5"
 done
 "$TFGEN" --fmin .5 --fmax 5e1 --points 3 >/dev/null 2>&1
 checked "--fmin .5 --fmax 5e1 --points 3: decimal forms still taken"
+"$TFGEN" --sine 0x1,3 >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q "^tfgen: --sine: expected AMP\[,HZ\], got '0x1,3'" "$tmp/err"
+checked "--sine 0x1,3: refused as no decimal number"
+"$TFGEN" --sweep 'mass.seat=0x1:2:3' >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ] && grep -q "FROM and TO must be finite numbers" "$tmp/err"
+checked "--sweep mass.seat=0x1:2:3: refused as no decimal number"

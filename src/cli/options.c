@@ -255,6 +255,9 @@ static int set_sine(struct opts *o, const char *opt, const char *v, char *err)
     tf_input *in = &o->sine;
     char *end;
 
+    /* Decimal only, as parse_double: no blank, no hexadecimal. */
+    if (strspn(v, "0123456789+-.eE,") != strlen(v))
+        return tf_status_set(err, TF_EINPUT, "%s: expected AMP[,HZ], got '%s'", opt, v);
     errno = 0;
     in->kind = TF_INPUT_SINE;
     in->amp = strtod(v, &end);

@@ -14,7 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Parses a finite number that fills text[0..len) exactly. */
+/* Parses a finite decimal number that fills text[0..len) exactly. */
 static int number(const char *text, size_t len, double *v)
 {
     char buf[64], *end;
@@ -23,6 +23,9 @@ static int number(const char *text, size_t len, double *v)
         return 0;
     memcpy(buf, text, len);
     buf[len] = '\0';
+    /* Decimal only, as --set and a model file read it. */
+    if (strspn(buf, "0123456789+-.eE") != len)
+        return 0;
     errno = 0;
     *v = strtod(buf, &end);
     return *end == '\0' && errno != ERANGE && isfinite(*v);
@@ -186,7 +189,7 @@ static int drive_peaks(const tf_model *mv, const tf_out *out, size_t p, const tf
     if (d->held->n_mass >= TF_PEAKS_SPARSE_MIN)
         rc = tf_driveresp_peaks(d, o->quantity, o->weighting, &o->grid, NULL, s, err);
     else if ((rc = tf_drive_zpk(d, o->quantity, &z, err)) == TF_OK &&
-        (rc = tf_driveresp_alloc(d, o->quantity, &r, err)) == TF_OK) {
+             (rc = tf_driveresp_alloc(d, o->quantity, &r, err)) == TF_OK) {
         wg.fn = tf_driveresp_gain;
         wg.ctx = r;
         wg.w = o->weighting;
