@@ -124,6 +124,9 @@ static void usage(FILE *fp)
             "numerical error.\n");
 }
 
+/* The characters of a decimal number. */
+#define DECIMAL "0123456789+-.eE"
+
 /* Parses a number option with an end-pointer check that quotes the bad text. */
 static int parse_double(const char *opt, const char *text, double *v, char *err)
 {
@@ -131,7 +134,7 @@ static int parse_double(const char *opt, const char *text, double *v, char *err)
 
     /* Decimal only, as in a model file: strtod alone would take a leading
      * blank, hexadecimal (0x1p3) and "infinity". */
-    if (strspn(text, "0123456789+-.eE") != strlen(text))
+    if (strspn(text, DECIMAL) != strlen(text))
         return tf_status_set(err, TF_EINPUT, "%s: expected a finite number, got '%s'", opt, text);
     errno = 0;
     *v = strtod(text, &end);
@@ -256,7 +259,7 @@ static int set_sine(struct opts *o, const char *opt, const char *v, char *err)
     char *end;
 
     /* Decimal only, as parse_double: no blank, no hexadecimal. */
-    if (strspn(v, "0123456789+-.eE,") != strlen(v))
+    if (strspn(v, DECIMAL) < strcspn(v, ","))
         return tf_status_set(err, TF_EINPUT, "%s: expected AMP[,HZ], got '%s'", opt, v);
     errno = 0;
     in->kind = TF_INPUT_SINE;
@@ -268,7 +271,7 @@ static int set_sine(struct opts *o, const char *opt, const char *v, char *err)
         const char *f = end + 1;
 
         in->freq_hz = strtod(f, &end);
-        if (end == f || *end != '\0' || errno == ERANGE ||
+        if (end == f || *end != '\0' || errno == ERANGE || strspn(f, DECIMAL) != strlen(f) ||
             !(isfinite(in->freq_hz) && in->freq_hz > 0.0))
             return tf_status_set(err, TF_EINPUT, "%s: expected AMP,HZ with HZ > 0, got '%s'", opt,
                                  v);
