@@ -233,3 +233,15 @@ checked "--sine 0x1,3: refused as no decimal number"
 "$TFGEN" --sweep 'mass.seat=0x1:2:3' >/dev/null 2>"$tmp/err"
 [ $? -eq 2 ] && grep -q "FROM and TO must be finite numbers" "$tmp/err"
 checked "--sweep mass.seat=0x1:2:3: refused as no decimal number"
+
+# A --set whose values overflow the state space was reported at
+# "m.model with --set link.L.k=1e308:18:", the suffix the reports name
+# the model by set before the line number: FILE:LINE is now the file's.
+"$TFGEN" --model data/seated12.model --set link.L.k=1e308 --poles >/dev/null 2>"$tmp/err"
+[ $? -eq 2 ]
+checked "--set link.L.k=1e308: exit 2"
+stderr_is "--set link.L.k=1e308: FILE:LINE of the seat's mass line" "$tmp/err" \
+    "tfgen: data/seated12.model:18: mass 'seat': its links' k/m or c/m overflows a double; rescale the model's units"
+"$TFGEN" --model data/seat-cushion.model --set mass.head=5.5 --modes 2>/dev/null | sed -n 2p |
+    grep -q '^# model data/seat-cushion.model with --set mass.head=5.5: '
+checked "--set on a moving frame: --modes still names the model with its --set"

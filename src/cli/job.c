@@ -261,6 +261,23 @@ static int set_error(int rc, char *err)
     return tf_status_set(err, rc, "--set %s", inner);
 }
 
+static int build_system(const struct opts *o, struct job *j, const char *where, char *err);
+
+/* Appends " with --set A, --set B" to a model's source (tf_model's
+ * source[]), cut with "..." where it does not fit. */
+static void append_sets(const struct opts *o, char *src)
+{
+    size_t i, size = sizeof((tf_model *)NULL)->source;
+
+    for (i = 0; i < o->n_sets; i++) {
+        size_t used = strlen(src), room = size - used;
+
+        if ((size_t)snprintf(src + used, room, "%s--set %s", i ? ", " : " with ", o->sets[i]) >=
+            room)
+            strcpy(src + size - 4, "...");
+    }
+}
+
 int cli_load_job(const struct opts *o, struct job *j, char *err)
 {
     char where[TF_ERRLEN];
@@ -294,17 +311,24 @@ int cli_load_job(const struct opts *o, struct job *j, char *err)
         tf_model_out_stem(j->model, &j->outs[i], j->stems[i], sizeof j->stems[i]);
         j->names[i] = j->stems[i];
     }
-    /* Reports name their model by its source: say what --set changed, now
-     * that no message needs the bare file name for FILE:LINE any more. */
     outputs_where(o, j->model, where, sizeof where);
-    for (i = 0; i < o->n_sets; i++) {
-        char *src = j->model->source;
-        size_t used = strlen(src), room = sizeof j->model->source - used;
+    rc = build_system(o, j, where, err);
+    /* Reports name their model by its source: say what --set changed, now
+     * that no message needs the bare file name for FILE:LINE any more (the
+     * state space's refusals name a mass's line: "m.model:15: mass 'seat':
+     * its links' k/m ... overflows", which " with --set ..." before the
+     * line number would garble). */
+    append_sets(o, j->model->source);
+    if (j->drive != NULL && j->drive->fmodel != NULL)
+        append_sets(o, j->drive->fmodel->source);
+    if (j->drive != NULL && j->drive->held != NULL)
+        append_sets(o, j->drive->held->source);
+    return rc;
+}
 
-        if ((size_t)snprintf(src + used, room, "%s--set %s", i ? ", " : " with ", o->sets[i]) >=
-            room)
-            strcpy(src + sizeof j->model->source - 4, "...");
-    }
+/* The job's state space or drive (or neither, for a sparse Bode). */
+static int build_system(const struct opts *o, struct job *j, const char *where, char *err)
+{
     /* The response spectra are the sparse solve's at any size, but their
      * integration starts at the poles, the dense eig (18 s at 1000 masses). */
     if (o->report == R_PSD && j->model->n_mass > TF_DENSE_MAX_MASSES)
