@@ -245,3 +245,16 @@ stderr_is "--set link.L.k=1e308: FILE:LINE of the seat's mass line" "$tmp/err" \
 "$TFGEN" --model data/seat-cushion.model --set mass.head=5.5 --modes 2>/dev/null | sed -n 2p |
     grep -q '^# model data/seat-cushion.model with --set mass.head=5.5: '
 checked "--set on a moving frame: --modes still names the model with its --set"
+
+# A data file whose first line has an empty field (",,", a leading comma)
+# had its header test read field[0], which split() never set: a crash
+# (SIGSEGV, under AddressSanitizer and without).  Refused at its line.
+for t in ',,' ',1 2\n3 4\n'; do
+    printf "$t" >"$tmp/comma.psd"
+    what=$(head -n 1 "$tmp/comma.psd")
+    "$TFGEN" --psd "$tmp/comma.psd" -o "$tmp/comma.out" 2>"$tmp/err"
+    [ $? -eq 2 ] && [ ! -e "$tmp/comma.out" ]
+    checked "--psd, first line '$what': exit 2, no output"
+    stderr_is "--psd, first line '$what': the empty field at line 1" "$tmp/err" \
+        "tfgen: $tmp/comma.psd:1: expected 2 columns (frequency, PSD), found an empty field"
+done

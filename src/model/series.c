@@ -380,8 +380,10 @@ int tf_series_next(tf_series_reader *r, double *x, double *y, size_t cap, size_t
             r->seen_data = 1;
             /* The header: a first field that is no number and does not
              * start like one; "1.0x 2" is a first sample mistyped, which
-             * check_row refuses, not a header to drop it with. */
-            if (!number(field[0], &v[0]) && !starts_number(field[0]))
+             * check_row refuses, not a header to drop it with.  A line
+             * with an empty field (nf < 0: ",,") has no field[0] to look
+             * at: check_row refuses it. */
+            if (nf > 0 && !number(field[0], &v[0]) && !starts_number(field[0]))
                 continue;
         }
         if ((code = check_row(r, field, nf, v, err)) != TF_OK)
