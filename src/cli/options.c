@@ -124,11 +124,18 @@ static void usage(FILE *fp)
             "numerical error.\n");
 }
 
+/* The characters of a decimal number. */
+#define DECIMAL "0123456789+-.eE"
+
 /* Parses a number option with an end-pointer check that quotes the bad text. */
 static int parse_double(const char *opt, const char *text, double *v, char *err)
 {
     char *end;
 
+    /* Decimal only, as in a model file: strtod alone would take a leading
+     * blank, hexadecimal (0x1p3) and "infinity". */
+    if (strspn(text, DECIMAL) != strlen(text))
+        return tf_status_set(err, TF_EINPUT, "%s: expected a finite number, got '%s'", opt, text);
     errno = 0;
     *v = strtod(text, &end);
     if (end == text || *end != '\0' || errno == ERANGE || !isfinite(*v))
@@ -142,7 +149,8 @@ static int parse_size(const char *opt, const char *text, size_t *v, char *err)
     unsigned long long u;
 
     errno = 0;
-    if (text[0] == '-' || text[0] == '+')
+    /* Digits only: strtoull would take a leading blank, and negate " -5". */
+    if (text[0] == '\0' || strspn(text, "0123456789") != strlen(text))
         return tf_status_set(err, TF_EINPUT, "%s: expected a positive integer, got '%s'", opt,
                              text);
     u = strtoull(text, &end, 10);
@@ -250,6 +258,9 @@ static int set_sine(struct opts *o, const char *opt, const char *v, char *err)
     tf_input *in = &o->sine;
     char *end;
 
+    /* Decimal only, as parse_double: no blank, no hexadecimal. */
+    if (strspn(v, DECIMAL) < strcspn(v, ","))
+        return tf_status_set(err, TF_EINPUT, "%s: expected AMP[,HZ], got '%s'", opt, v);
     errno = 0;
     in->kind = TF_INPUT_SINE;
     in->amp = strtod(v, &end);
@@ -260,7 +271,7 @@ static int set_sine(struct opts *o, const char *opt, const char *v, char *err)
         const char *f = end + 1;
 
         in->freq_hz = strtod(f, &end);
-        if (end == f || *end != '\0' || errno == ERANGE ||
+        if (end == f || *end != '\0' || errno == ERANGE || strspn(f, DECIMAL) != strlen(f) ||
             !(isfinite(in->freq_hz) && in->freq_hz > 0.0))
             return tf_status_set(err, TF_EINPUT, "%s: expected AMP,HZ with HZ > 0, got '%s'", opt,
                                  v);
@@ -591,6 +602,35 @@ static int signal_settings(struct opts *o, char *err)
     return TF_OK;
 }
 
+/* The length of an assignment's NAME, before its '=' (all of it without). */
+static size_t key_len(const char *a)
+{
+    const char *eq = strchr(a, '=');
+
+    return eq != NULL ? (size_t)(eq - a) : strlen(a);
+}
+
+/* One parameter given two values: by --set twice, or by --set and the
+ * --sweep that varies it (which would overwrite the --set silently). */
+static int set_conflicts(const struct opts *o, char *err)
+{
+    size_t i, k, n;
+
+    for (i = 0; i < o->n_sets; i++) {
+        n = key_len(o->sets[i]);
+        for (k = 0; k < i; k++)
+            if (key_len(o->sets[k]) == n && strncmp(o->sets[k], o->sets[i], n) == 0)
+                return tf_status_set(err, TF_EINPUT, "--set %.*s given twice ('%s' and '%s')",
+                                     (int)n, o->sets[i], o->sets[k], o->sets[i]);
+        if (o->sweep != NULL && key_len(o->sweep) == n && strncmp(o->sweep, o->sets[i], n) == 0)
+            return tf_status_set(err, TF_EINPUT,
+                                 "--set %s and --sweep %s: the sweep sets %.*s at each of its "
+                                 "values",
+                                 o->sets[i], o->sweep, (int)n, o->sets[i]);
+    }
+    return TF_OK;
+}
+
 /* After the options: the one argument --figures DIR and --equations STYLE
  * may take (getopt's optional arguments only take --figures=DIR), then the
  * settings that the chosen report does not use. */
@@ -615,6 +655,8 @@ static int finish(int argc, char **argv, struct opts *o, const unsigned char *co
     if (o->quantity_all && o->report != R_IMPULSE && o->report != R_SINE && o->report != R_STEP)
         return tf_status_set(err, TF_EINPUT,
                              "--quantity all: only with --impulse, --step or --sine");
+    if ((rc = set_conflicts(o, err)) != TF_OK)
+        return rc;
     return signal_settings(o, err);
 }
 

@@ -13,7 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Parses a finite number that fills text[0..len) exactly. */
+/* Parses a finite decimal number that fills text[0..len) exactly. */
 static int number(const char *text, size_t len, double *v)
 {
     char buf[64], *end;
@@ -22,6 +22,9 @@ static int number(const char *text, size_t len, double *v)
         return 0;
     memcpy(buf, text, len);
     buf[len] = '\0';
+    /* Decimal only, as --set and a model file read it. */
+    if (strspn(buf, "0123456789+-.eE") != len)
+        return 0;
     errno = 0;
     *v = strtod(buf, &end);
     return *end == '\0' && errno != ERANGE && isfinite(*v);
