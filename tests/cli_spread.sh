@@ -86,9 +86,31 @@ spread_bode() {
     checked "$label: --bode $iarg --output $outs --quantity $q, 1e-9 Hz to 1e15 Hz, within $tdb dB of 50 digits"
 }
 
-"$TFGEN" --model "$tmp/slow.model" --poles >/dev/null 2>"$tmp/poles.err"
-[ $? -eq 2 ] && grep -q 'could not be refined' "$tmp/poles.err"
-checked "slow poles beyond their refinement: --poles refused"
+# Whether the refinement settles these poles is decided at the last bits
+# (natively it does not; under valgrind's arithmetic it does): refused,
+# or printed within the 1e-6 of their modulus the refinement's bound
+# guarantees (zpk_refine.c, TRUST_REL), against 60-digit eigenvalues.
+"$TFGEN" --model "$tmp/slow.model" --poles --format tsv >"$tmp/slow.tsv" 2>"$tmp/poles.err"
+st=$?
+if [ $st -eq 2 ]; then
+    grep -q 'could not be refined' "$tmp/poles.err"
+    checked "slow poles beyond their refinement: --poles refused"
+else
+    [ $st -eq 0 ] && MPDPS=60 python3 "$(dirname "$0")/mp_poles.py" "$tmp/slow.model" \
+        >"$tmp/slow.exact" && python3 - "$tmp/slow.tsv" "$tmp/slow.exact" <<'PY'
+import sys
+got = [complex(float(r.split("\t")[0]), float(r.split("\t")[1]))
+       for r in open(sys.argv[1]).read().split("\n")[1:] if r]
+exact = [complex(*map(float, l.split())) for l in open(sys.argv[2]) if l.strip()]
+assert got and len(got) == len(exact), (len(got), len(exact))
+left = list(exact)
+for p in got:
+    q = min(left, key=lambda e: abs(e - p))
+    left.remove(q)
+    assert abs(q) < 1e-40 if p == 0 else abs(p - q) <= 1e-6 * abs(q), (p, q)
+PY
+    checked "slow poles at their refinement's edge: --poles printed within its bound of 1e-6"
+fi
 spread_bode slow-force "$tmp/slow.model" - reaction,rel:m4:m0,link:l1,m8 disp
 grep -q 'phase unwrapped from the lowest frequency' "$tmp/slow-force.err"
 checked "slow-force: without the roots, the note says the phase is unwrapped along the grid"
