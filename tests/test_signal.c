@@ -15,7 +15,7 @@
  * ulp of the curve's peak after thousands of steps. */
 #define EXACT_TOL 1e-11
 
-/* The criterion for two methods. */
+/* Two independent methods agree to this, relative to the peak. */
 #define TWO_METHOD_TOL 1e-9
 
 /* ---- the reader --------------------------------------------------------- */
