@@ -15,6 +15,27 @@ if ! python3 -c 'import mpmath' 2>/dev/null; then
     exit 0
 fi
 
+# poles_within MODEL TSV TOL [COUNT]: tfgen's --poles table TSV against
+# MODEL's 60-digit eigenvalues (tests/mp_poles.py), each pole against its
+# nearest, within TOL of its modulus (tfgen's exact 0 is the oracle's
+# rounding there); with COUNT, exactly that many poles.
+poles_within() {
+    MPDPS=60 python3 "$(dirname "$0")/mp_poles.py" "$1" >"$tmp/poles.exact" &&
+        python3 - "$2" "$tmp/poles.exact" "$3" "${4:-0}" <<'PY'
+import sys
+got = [complex(float(r.split("\t")[0]), float(r.split("\t")[1]))
+       for r in open(sys.argv[1]).read().split("\n")[1:] if r]
+exact = [complex(*map(float, l.split())) for l in open(sys.argv[2]) if l.strip()]
+tol, count = float(sys.argv[3]), int(sys.argv[4])
+assert got and len(got) == len(exact) and count in (0, len(got)), (len(got), len(exact))
+left = list(exact)
+for p in got:
+    q = min(left, key=lambda e: abs(e - p))
+    left.remove(q)
+    assert abs(q) < 1e-40 if p == 0 else abs(p - q) <= tol * abs(q), (p, q)
+PY
+}
+
 # Slow poles below the state matrix's rounding (|A| = 1.9e6 beside a
 # 0.17 N/m spring and a 12448 N s/m damper): their refinement on
 # s^2 M + s B + K fails, so the poles and zeros are refused.
@@ -96,19 +117,7 @@ if [ $st -eq 2 ]; then
     grep -q 'could not be refined' "$tmp/poles.err"
     checked "slow poles beyond their refinement: --poles refused"
 else
-    [ $st -eq 0 ] && MPDPS=60 python3 "$(dirname "$0")/mp_poles.py" "$tmp/slow.model" \
-        >"$tmp/slow.exact" && python3 - "$tmp/slow.tsv" "$tmp/slow.exact" <<'PY'
-import sys
-got = [complex(float(r.split("\t")[0]), float(r.split("\t")[1]))
-       for r in open(sys.argv[1]).read().split("\n")[1:] if r]
-exact = [complex(*map(float, l.split())) for l in open(sys.argv[2]) if l.strip()]
-assert got and len(got) == len(exact), (len(got), len(exact))
-left = list(exact)
-for p in got:
-    q = min(left, key=lambda e: abs(e - p))
-    left.remove(q)
-    assert abs(q) < 1e-40 if p == 0 else abs(p - q) <= 1e-6 * abs(q), (p, q)
-PY
+    [ $st -eq 0 ] && poles_within "$tmp/slow.model" "$tmp/slow.tsv" 1e-6
     checked "slow poles at their refinement's edge: --poles printed within its bound of 1e-6"
 fi
 spread_bode slow-force "$tmp/slow.model" - reaction,rel:m4:m0,link:l1,m8 disp
@@ -286,18 +295,5 @@ EOF2
 [ $? -eq 2 ] && grep -q 'zeros near 0 below the rounding' "$tmp/err"
 checked "slow zeros past their refinement: --zeros refused"
 "$TFGEN" --model "$tmp/zeros.model" --poles --format tsv >"$tmp/poles.tsv" 2>"$tmp/err" &&
-    MPDPS=60 python3 "$(dirname "$0")/mp_poles.py" "$tmp/zeros.model" >"$tmp/poles.exact" &&
-    python3 - "$tmp/poles.tsv" "$tmp/poles.exact" <<'PY'
-import sys
-got = [complex(float(r.split("\t")[0]), float(r.split("\t")[1]))
-       for r in open(sys.argv[1]).read().split("\n")[1:] if r]
-exact = [complex(*map(float, l.split())) for l in open(sys.argv[2]) if l.strip()]
-assert len(got) == len(exact) == 38, (len(got), len(exact))
-left = list(exact)
-for p in got:
-    q = min(left, key=lambda e: abs(e - p))
-    left.remove(q)
-    # An exact 0 of tfgen is 60 digits' rounding in the oracle.
-    assert abs(q) < 1e-40 if p == 0 else abs(p - q) <= 1e-10 * abs(q), (p, q)
-PY
+    poles_within "$tmp/zeros.model" "$tmp/poles.tsv" 1e-10 38
 checked "its --poles printed all the same, within 1e-10 of 60 digits"
