@@ -745,6 +745,7 @@ void tf_freqresp_hess_add_state(const tf_freqresp_hess *w)
 #define TF_REFINE_TOL (4.0 * DBL_EPSILON)
 #define TF_REFINE_MAX 4
 
+/* h[k] = c_k x for the state x in original coordinates. */
 static void outputs(const tf_freqresp *w, double complex *h)
 {
     size_t k, i;
@@ -777,6 +778,28 @@ void tf_freqresp_hess_project(const tf_freqresp_hess *w)
         w->xr[j] = yr;
         w->xi[j] = yi;
     }
+}
+
+/* Row i of the balanced residual D^-1 (b - (jwI - A) x) of the state x
+ * in (sr, si), into (*rr, *ri); unless mag is NULL, the sum of its terms'
+ * moduli (unscaled) into *mag, the scale of its rounding. */
+static inline void residual_row(const tf_freqresp *w, double omega, size_t i, double *rr,
+                                double *ri, double *mag)
+{
+    double axr = 0.0, axi = 0.0;
+    double m = mag != NULL ? fabs(w->b[i]) + omega * (fabs(w->sr[i]) + fabs(w->si[i])) : 0.0;
+    size_t j;
+
+    for (j = w->arow[i]; j < w->arow[i + 1]; j++) {
+        axr += w->aval[j] * w->sr[w->acol[j]];
+        axi += w->aval[j] * w->si[w->acol[j]];
+        if (mag != NULL)
+            m += fabs(w->aval[j]) * (fabs(w->sr[w->acol[j]]) + fabs(w->si[w->acol[j]]));
+    }
+    *rr = (w->b[i] - (-omega * w->si[i] - axr)) / w->scale[i];
+    *ri = (0.0 - (omega * w->sr[i] - axi)) / w->scale[i];
+    if (mag != NULL)
+        *mag = m;
 }
 
 /*
@@ -822,7 +845,7 @@ static int graded_buffers(tf_freqresp *w)
  * sr, si) and its rounding bound into gu. */
 static void graded_residual(tf_freqresp *w, double omega)
 {
-    size_t n = w->n, i, j;
+    size_t n = w->n, i;
 
     for (i = 0; i < n; i++) {
         double yr = creal(w->gy[i]), yi = cimag(w->gy[i]);
@@ -831,16 +854,10 @@ static void graded_residual(tf_freqresp *w, double omega)
         w->si[i] = yi * w->scale[i];
     }
     for (i = 0; i < n; i++) {
-        double axr = 0.0, axi = 0.0,
-               mag = fabs(w->b[i]) + omega * (fabs(w->sr[i]) + fabs(w->si[i]));
+        double rr, ri, mag;
 
-        for (j = w->arow[i]; j < w->arow[i + 1]; j++) {
-            axr += w->aval[j] * w->sr[w->acol[j]];
-            axi += w->aval[j] * w->si[w->acol[j]];
-            mag += fabs(w->aval[j]) * (fabs(w->sr[w->acol[j]]) + fabs(w->si[w->acol[j]]));
-        }
-        w->gz[i] = CMPLX((w->b[i] - (-omega * w->si[i] - axr)) / w->scale[i],
-                         (0.0 - (omega * w->sr[i] - axi)) / w->scale[i]);
+        residual_row(w, omega, i, &rr, &ri, &mag);
+        w->gz[i] = CMPLX(rr, ri);
         w->gu[i] = (double)(w->arow[i + 1] - w->arow[i] + 4) * DBL_EPSILON * mag / w->scale[i];
     }
 }
@@ -918,14 +935,13 @@ static int graded_solve(tf_freqresp *w, double omega, double complex *h, char *e
     return TF_OK;
 }
 
-/* h[k] = c_k x for the state x in original coordinates. */
 static int solve_hess(tf_freqresp *w, double omega, double complex *h, char *err)
 {
     const size_t n = w->n;
     const tf_freqresp_hess hk = {n,     w->norm, w->negh, w->q,  w->scale, w->ur, w->ui, w->cr,
                                  w->ci, w->xr,   w->xi,   w->rr, w->ri,    w->sr, w->si};
     double complex *last = w->last;
-    size_t i, j, k, it;
+    size_t i, k, it;
     int rc;
 
     for (i = 0; i < n; i++) {
@@ -940,17 +956,8 @@ static int solve_hess(tf_freqresp *w, double omega, double complex *h, char *err
     for (it = 0; it < TF_REFINE_MAX; it++) {
         int done = 1;
 
-        /* r = b - (jw x - A x), then D^-1 r. */
-        for (i = 0; i < n; i++) {
-            double axr = 0.0, axi = 0.0;
-
-            for (j = w->arow[i]; j < w->arow[i + 1]; j++) {
-                axr += w->aval[j] * w->sr[w->acol[j]];
-                axi += w->aval[j] * w->si[w->acol[j]];
-            }
-            w->rr[i] = (w->b[i] - (-omega * w->si[i] - axr)) / w->scale[i];
-            w->ri[i] = (0.0 - (omega * w->sr[i] - axi)) / w->scale[i];
-        }
+        for (i = 0; i < n; i++)
+            residual_row(w, omega, i, &w->rr[i], &w->ri[i], NULL);
         /* Q' D^-1 r into the solver's right-hand side. */
         tf_freqresp_hess_project(&hk);
         if ((rc = tf_freqresp_hess_solve(&hk, omega, err)) != TF_OK)
