@@ -157,24 +157,21 @@ int tf_bode_alloc_drive(const tf_drive *d, tf_quantity q, const char *const *nam
      * precision (slow poles of a stiff damper beside a moving frame's
      * double pole at 0) leave the phase unwrapped instead. */
     if (d->hss != NULL && d->hss->n <= TF_FAST_MAX_STATES) {
+        size_t used = strlen(e->note);
         char why[TF_ERRLEN];
 
-        if ((rc = tf_drive_zpk(d, q, &e->zpk, why)) == TF_ENUMERIC) {
-            snprintf(e->note, sizeof e->note,
-                     "sparse second-order solve (KLU) of the held body at every frequency, each "
-                     "output certified by its error bound; no factored form for the phase's "
-                     "branch (%.300s)",
-                     why);
-        } else if (rc != TF_OK) {
+        rc = tf_drive_zpk(d, q, &e->zpk, why);
+        if (rc != TF_OK && rc != TF_ENUMERIC) {
             memcpy(err, why, TF_ERRLEN);
             tf_bode_free(e);
             return rc;
-        } else {
-            snprintf(e->note, sizeof e->note,
-                     "sparse second-order solve (KLU) of the held body at every frequency, each "
-                     "output certified by its error bound; phase on the branch of the factored "
-                     "form's continuous phase");
         }
+        if (rc == TF_ENUMERIC)
+            snprintf(e->note + used, sizeof e->note - used,
+                     "; no factored form for the phase's branch (%.300s)", why);
+        else
+            snprintf(e->note + used, sizeof e->note - used,
+                     "; phase on the branch of the factored form's continuous phase");
     }
     *b = e;
     return TF_OK;
