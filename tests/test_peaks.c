@@ -239,37 +239,10 @@ static void test_very_light_one_mass(void **state)
 }
 
 /* An undamped mode (c = 0: poles on the axis, up to eig's rounding) has no
- * finite peak: the search says so instead of printing the rounding. */
+ * finite peak: the search says so instead of printing the rounding, and
+ * with a tally (tf_peaks_find_noted) leaves each such peak out, counted
+ * with why, instead of failing. */
 static void test_undamped_is_reported(void **state)
-{
-    tf_model *m = parse_model("units si\nmass m 1\nmass n 2\nlink s m ground 100 0\n"
-                              "link t m n 50 0\nforce m\noutput m n\n");
-    tf_ss *ss = build(m);
-    tf_zpk *z = NULL;
-    tf_peaks_ss *g = NULL;
-    tf_peak *pk = NULL;
-    double *w = NULL;
-    size_t nw = 0, np = 0;
-    char err[TF_ERRLEN] = "";
-
-    (void)state;
-    assert_int_equal(tf_zpk_build(ss, TF_DISP, &z, err), TF_OK);
-    assert_int_equal(tf_peaks_grid(z, 0.1, 100.0, 500, &w, &nw, err), TF_OK);
-    assert_int_equal(nw, 500);
-    assert_int_equal(tf_peaks_ss_alloc(ss, TF_DISP, &g, err), TF_OK);
-    assert_int_equal(tf_peaks_find(tf_peaks_ss_gain, g, 0, w, nw, &pk, &np, err), TF_ENUMERIC);
-    assert_non_null(strstr(err, "undamped mode"));
-    assert_null(pk);
-    tf_peaks_ss_free(g);
-    tf_zpk_free(z);
-    free(w);
-    tf_ss_free(ss);
-    tf_model_free(m);
-}
-
-/* With a tally (tf_peaks_find_noted), an undamped mode's infinite peak is
- * left out and counted with why instead of failing the search. */
-static void test_undamped_is_left_out(void **state)
 {
     tf_model *m = parse_model("units si\nmass m 1\nmass n 2\nlink s m ground 100 0\n"
                               "link t m n 50 0\nforce m\noutput m n\n");
@@ -286,7 +259,11 @@ static void test_undamped_is_left_out(void **state)
     memset(&skip, 0, sizeof skip);
     assert_int_equal(tf_zpk_build(ss, TF_DISP, &z, err), TF_OK);
     assert_int_equal(tf_peaks_grid(z, 0.1, 100.0, 500, &w, &nw, err), TF_OK);
+    assert_int_equal(nw, 500);
     assert_int_equal(tf_peaks_ss_alloc(ss, TF_DISP, &g, err), TF_OK);
+    assert_int_equal(tf_peaks_find(tf_peaks_ss_gain, g, 0, w, nw, &pk, &np, err), TF_ENUMERIC);
+    assert_non_null(strstr(err, "undamped mode"));
+    assert_null(pk);
     assert_int_equal(tf_peaks_find_noted(tf_peaks_ss_gain, g, 0, w, nw, &pk, &np, &skip, err),
                      TF_OK);
     /* Both modes, 3.96 and 12.6 rad/s (the roots of 2 w^4 - 350 w^2 + 5000), are undamped. */
@@ -608,7 +585,6 @@ int main(void)
         cmocka_unit_test(test_light_chain_against_dense_lu),
         cmocka_unit_test(test_very_light_one_mass),
         cmocka_unit_test(test_undamped_is_reported),
-        cmocka_unit_test(test_undamped_is_left_out),
         cmocka_unit_test(test_grid_detail),
         cmocka_unit_test(test_grid_detail_at_zeros),
         cmocka_unit_test(test_auto_range),
