@@ -1,9 +1,10 @@
 #!/bin/sh
 # cli_figures.sh: tfgen --figures regenerates the committed plots/ scripts and
-# data byte for byte, and (where gnuplot is installed) every script renders to
-# PNG, PDF and SVG without one line of warning or error.  Only under valgrind
-# (TFGEN_MEMCHECK=1, set by tests/memcheck.sh), whose emulated CPU makes libm
-# and OpenBLAS round differently, may the data differ, in the 16th-17th digit.
+# scripts byte for byte and their data to 1e-9, and (where gnuplot is
+# installed) every script renders to PNG, PDF and SVG without one line of
+# warning or error.  The data are byte for byte on a CPU whose OpenBLAS
+# kernels are the ones they were written with; another kernel (AVX-512's,
+# say) or valgrind's emulated CPU rounds the 16th-17th digits differently.
 . "$(dirname "$0")/clilib.sh"
 
 # --- reproducibility: the committed plots/ are what tfgen writes -----------
@@ -40,9 +41,8 @@ for f in plots/*.gp plots/*.dat; do
     b=$(basename "$f")
     if cmp -s "$f" "$tmp/plots/$b"; then
         ok "plots/$b reproduced byte for byte"
-    elif [ "${TFGEN_MEMCHECK:-0}" = 1 ] && [ "${f%.dat}" != "$f" ] &&
-        same_numbers "$f" "$tmp/plots/$b"; then
-        ok "plots/$b reproduced to 1e-9 under valgrind"
+    elif [ "${f%.dat}" != "$f" ] && same_numbers "$f" "$tmp/plots/$b"; then
+        ok "plots/$b reproduced to 1e-9 (this CPU's kernels round the last digits differently)"
     else
         notok "plots/$b differs from what tfgen --figures writes now (rerun make figures)"
     fi

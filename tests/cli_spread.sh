@@ -121,8 +121,17 @@ else
     checked "slow poles at their refinement's edge: --poles printed within its bound of 1e-6"
 fi
 spread_bode slow-force "$tmp/slow.model" - reaction,rel:m4:m0,link:l1,m8 disp
-grep -q 'phase unwrapped from the lowest frequency' "$tmp/slow-force.err"
-checked "slow-force: without the roots, the note says the phase is unwrapped along the grid"
+# Whether those poles settle is again decided at the last bits (AVX-512's
+# BLAS kernels settle them): without the roots the note says the phase is
+# unwrapped along the grid; with them the factored form gave the phase,
+# which the comparison above checked.
+if grep -q 'no factored form' "$tmp/slow-force.err"; then
+    grep -q 'phase unwrapped from the lowest frequency' "$tmp/slow-force.err"
+    checked "slow-force: without the roots, the note says the phase is unwrapped along the grid"
+else
+    ! grep -q 'phase unwrapped from the lowest frequency' "$tmp/slow-force.err"
+    checked "slow-force: with the roots refined, the phase is the factored form's"
+fi
 spread_bode slow-ground "$tmp/slow.model" motion:ground m0,m8,rel:m8:ground,link:l8,reaction acc
 spread_bode slow-held "$tmp/slow.model" motion:m1 m0,m8,rel:m0:m1,link:l1,reaction vel
 
@@ -188,8 +197,9 @@ spread_bode kept-order "$tmp/kept.model" - m0,m10,m20 acc 8.7e-12 1e-9
 # A 14.5 kg body (m1, m3 joined by a 1.4e8 N/m spring) hung by a 0.023 N s/m
 # damper from m0, which a 8440 N s/m damper holds: its pole -c/m =
 # -1.58100e-3 came out of det(s^2 M + s B + K) = 0 as -1.58057e-3 (2.8e-4
-# relative), the root of Q as rounded, the soft damper lost in the stiff
-# spring's entries.  Refused with the bound that says so; its Bode, by the
+# relative; its last digits move with the BLAS kernel), the root of Q as
+# rounded, the soft damper lost in the stiff spring's entries.  Refused
+# with the bound that says so; its Bode, by the
 # sparse solve's link-wise residual, is right.
 cat >"$tmp/rounded.model" <<'EOF2'
 units si
@@ -207,7 +217,7 @@ EOF2
 for report in --poles --zpk; do
     "$TFGEN" --model "$tmp/rounded.model" $report >"$tmp/out" 2>"$tmp/err"
     [ $? -eq 2 ] && [ ! -s "$tmp/out" ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] &&
-        grep -q 'pole -0.00158057+0j is resolved only to [0-9.e+-]* relative by s^2 M + s B + K' \
+        grep -q 'pole -0.00158[0-9]*+0j is resolved only to [0-9.e+-]* relative by s^2 M + s B + K' \
             "$tmp/err"
     checked "a slow pole its Q's rounding leaves 2.8e-4 off: $report refused, with the bound"
 done
