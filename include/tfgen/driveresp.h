@@ -107,6 +107,15 @@ int tf_driveresp_search(const tf_drive *d, tf_quantity q, tf_weighting wt, const
                         const char *const *names, tf_peaks_set **out, char *err);
 
 /*
+ * tf_driveresp_search with the factored form z already built (the figures
+ * also typeset it): on z's grid (tf_peaks_search_fn) when z is not NULL,
+ * by tf_driveresp_peaks when it is.
+ */
+int tf_driveresp_search_zpk(const tf_drive *d, tf_quantity q, tf_weighting wt, const tf_zpk *z,
+                            const tf_grid *g, const char *const *names, tf_peaks_set **out,
+                            char *err);
+
+/*
  * The factored form of every output for quantity q: the poles are the held
  * body's (eig of its state space, its rigid-body poles exactly 0) and, for
  * a motion input, as many more exact poles at 0 as the outputs' largest

@@ -4,7 +4,6 @@
 #include "tfgen/bode.h"
 #include "tfgen/driveresp.h"
 #include "tfgen/fastresp.h"
-#include "tfgen/wgain.h"
 #include "tfgen/figures.h"
 #include "tfgen/freqresp.h"
 #include "tfgen/gpscript.h"
@@ -282,7 +281,6 @@ static void weight_bode(struct fig20 *f, size_t p, tf_weighting w)
 static int drive_build(const struct opts *o, const struct job *j, struct fig20 *f, char *err)
 {
     tf_grid g = cli_auto_grid(o);
-    tf_driveresp *r = NULL;
     size_t k;
     int rc, coeffs;
 
@@ -311,15 +309,10 @@ static int drive_build(const struct opts *o, const struct job *j, struct fig20 *
         rc = coeffs ? tf_drive_zpk(j->drive, o->quantity, &f->z, err) : TF_OK;
         if (rc == TF_OK)
             rc = tf_driveresp_peaks(j->drive, o->quantity, o->weighting, &g, j->names, &f->ps, err);
-    } else if ((rc = tf_drive_zpk(j->drive, o->quantity, &f->z, err)) == TF_OK &&
-               (rc = tf_driveresp_alloc(j->drive, o->quantity, &r, err)) == TF_OK) {
-        tf_wgain wg = {tf_driveresp_gain, r, o->weighting};
-
-        rc = o->weighting != TF_WEIGHT_NONE
-                 ? tf_peaks_search_fn(tf_wgain_fn, &wg, j->p, f->z, &g, j->names, &f->ps, err)
-                 : tf_peaks_search_fn(tf_driveresp_gain, r, j->p, f->z, &g, j->names, &f->ps, err);
+    } else if ((rc = tf_drive_zpk(j->drive, o->quantity, &f->z, err)) == TF_OK) {
+        rc = tf_driveresp_search_zpk(j->drive, o->quantity, o->weighting, f->z, &g, j->names,
+                                     &f->ps, err);
     }
-    tf_driveresp_free(r);
     if (rc != TF_OK || (rc = fig20_bode(f, j, o->quantity, 0, err)) != TF_OK ||
         (coeffs && (rc = coefficients(f, j->p, j->names, err)) != TF_OK))
         return rc;

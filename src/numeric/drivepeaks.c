@@ -79,18 +79,15 @@ int tf_driveresp_peaks(const tf_drive *d, tf_quantity q, tf_weighting wt, const 
     return rc;
 }
 
-int tf_driveresp_search(const tf_drive *d, tf_quantity q, tf_weighting wt, const tf_grid *g,
-                        const char *const *names, tf_peaks_set **out, char *err)
+int tf_driveresp_search_zpk(const tf_drive *d, tf_quantity q, tf_weighting wt, const tf_zpk *z,
+                            const tf_grid *g, const char *const *names, tf_peaks_set **out,
+                            char *err)
 {
     tf_driveresp *r = NULL;
-    tf_zpk *z = NULL;
     tf_wgain wg;
     int rc;
 
     *out = NULL;
-    if (d->held->n_mass < TF_PEAKS_SPARSE_MIN && (rc = tf_drive_zpk(d, q, &z, err)) != TF_OK &&
-        rc != TF_ENUMERIC)
-        return rc;
     if (z == NULL)
         return tf_driveresp_peaks(d, q, wt, g, names, out, err);
     if ((rc = tf_driveresp_alloc(d, q, &r, err)) == TF_OK) {
@@ -103,6 +100,20 @@ int tf_driveresp_search(const tf_drive *d, tf_quantity q, tf_weighting wt, const
                  : tf_peaks_search_fn(tf_driveresp_gain, r, d->p, z, g, names, out, err);
     }
     tf_driveresp_free(r);
+    return rc;
+}
+
+int tf_driveresp_search(const tf_drive *d, tf_quantity q, tf_weighting wt, const tf_grid *g,
+                        const char *const *names, tf_peaks_set **out, char *err)
+{
+    tf_zpk *z = NULL;
+    int rc;
+
+    *out = NULL;
+    if (d->held->n_mass < TF_PEAKS_SPARSE_MIN && (rc = tf_drive_zpk(d, q, &z, err)) != TF_OK &&
+        rc != TF_ENUMERIC)
+        return rc;
+    rc = tf_driveresp_search_zpk(d, q, wt, z, g, names, out, err);
     tf_zpk_free(z);
     return rc;
 }
