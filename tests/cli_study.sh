@@ -71,11 +71,11 @@ bad "--plot without a study" "--plot: only with --response, --sweep, --step, --s
 check "--plot creates missing parents, as --figures does" \
     sh -c "[ $? -eq 0 ] && [ -s '$tmp/no/such/response_impedance.gp' ]"
 printf 'mass a 1.5\nmass b 2.5\nlink l a b 100 0\nforce a\n' >"$tmp/undamped.model"
-bad "--response-peaks: unbounded peak of an undamped body" \
-    "the apparent-mass is unbounded at 1.00658424 Hz" --model "$tmp/undamped.model" \
-    --response-peaks apparent-mass --fmax 10
+"$TFGEN" --model "$tmp/undamped.model" --response-peaks apparent-mass --fmax 10 >"$tmp/undp.txt"
+[ $? -eq 0 ] && grep -q "^# apparent_mass: unbounded at 1.00658424 Hz, an undamped zero" "$tmp/undp.txt"
+checked "--response-peaks: an undamped body's unbounded peak is a note, not a refusal"
 "$TFGEN" --model "$tmp/undamped.model" --response apparent-mass --fmax 10 >"$tmp/und.txt"
-check "--response: an unbounded peak is a note" grep -q "^# apparent_mass: the apparent-mass is unbounded at 1.00658424 Hz" "$tmp/und.txt"
+check "--response: an unbounded peak is a note" grep -q "^# apparent_mass: unbounded at 1.00658424 Hz" "$tmp/und.txt"
 bad "--response-peaks on one frequency" "at least 2 frequencies" --response-peaks impedance --points 1
 "$TFGEN" --response impedance --points 1 --fmax 2 --format tsv >"$tmp/one.tsv"
 check "--response on one frequency: a table without a peak search" sh -c "[ \$(wc -l <'$tmp/one.tsv') -eq 2 ]"

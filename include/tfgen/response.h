@@ -148,10 +148,10 @@ typedef struct {
  *
  * With values set, every value val[i * nval + c] (complex, the kind's
  * unit) and its phase phase[i * nval + c] (degrees, unwrapped from the
- * lowest frequency) are computed, the peaks only when nf >= 2, and a column
- * whose peak is unbounded (an undamped zero of the driving point) gets the
- * reason in why[c] instead of failing.  Without values (the peaks alone),
- * such a column fails the call.  peak_val[c][q] holds the value at each
+ * lowest frequency) are computed, and the peaks only when nf >= 2.  A
+ * peak that is unbounded (at an undamped zero of the driving point) is
+ * left out and why[c] says where; a column whose search fails numerically
+ * has no peaks and why[c] says why.  peak_val[c][q] holds the value at each
  * peak, from the certified solve that gave its mag_db; a peak the sparse
  * solve cannot certify is left out, and why[c] says how many and why.
  * *out is new; free it with tf_response_set_free.

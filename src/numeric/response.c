@@ -831,6 +831,15 @@ bad:
  * would converge to. */
 #define UNDAMPED_ZERO_TOL 1e-10
 
+/* The frequency (rad/s) of undamped zero i of H_f (UNDAMPED_ZERO_TOL),
+ * or 0 when zero i is damped or of negative frequency. */
+static double undamped_at(const tf_response *r, size_t i)
+{
+    double complex z = r->dz[i];
+
+    return cimag(z) > 0.0 && -creal(z) <= UNDAMPED_ZERO_TOL * cimag(z) ? cimag(z) : 0.0;
+}
+
 /* TF_ENUMERIC when an undamped zero of H_f lies in [w0, w1]: kind is
  * unbounded there. */
 static int undamped_zero(const tf_response *r, tf_response_kind kind, double w0, double w1,
@@ -839,15 +848,14 @@ static int undamped_zero(const tf_response *r, tf_response_kind kind, double w0,
     size_t i;
 
     for (i = 0; i < r->n_dz; i++) {
-        double complex z = r->dz[i];
+        double wz = undamped_at(r, i);
 
-        if (cimag(z) > 0.0 && -creal(z) <= UNDAMPED_ZERO_TOL * cimag(z) && cimag(z) >= w0 &&
-            cimag(z) <= w1)
+        if (wz >= w0 && wz <= w1)
             return tf_status_set(err, TF_ENUMERIC,
                                  "the %s is unbounded at %.9g Hz: the driving-point response of "
                                  "'%s' has an undamped zero there (a mode of the rest of the "
                                  "model, with '%s' held fixed, without damping)",
-                                 kind_names[kind], cimag(z) / (2.0 * M_PI), r->force_name,
+                                 kind_names[kind], wz / (2.0 * M_PI), r->force_name,
                                  r->force_name);
     }
     return TF_OK;
@@ -1004,6 +1012,73 @@ static void note_skipped(const tf_peaks_skip *skip, char *why)
                  skip->dropped > 1 ? "s" : "", skip->drop_omega / (2.0 * M_PI), skip->why);
 }
 
+/* A peak within this relative distance of an undamped zero of H_f is the
+ * zero's own, unbounded one, to which the search's refinement converges
+ * (eig gives such a zero far better than this): it is no finite peak. */
+#define UNDAMPED_PEAK_BAND 1e-6
+
+/*
+ * Whether value vc, at an undamped zero wz (rad/s) of H_f, is unbounded
+ * there.  Every function but a transmissibility is H_f's reciprocal times
+ * powers of jw; a transmissibility H_t / H_f stays finite where the
+ * target's response shares the zero (a branch that the force mass's motion
+ * alone drives).  Its gain is sampled 1e-4 and 1e-6 beyond wz: a pole on
+ * the axis rises 40 dB between them, a shared zero not at all.
+ */
+static int unbounded_at(tf_response *r, const tf_response_col *vc, double wz)
+{
+    tf_response_gain_ctx g = {r, vc->kind};
+    double far, near;
+    char err[TF_ERRLEN];
+
+    if (vc->kind != TF_RESP_TRANSMISSIBILITY)
+        return 1;
+    if (r->slot[vc->k] == 0) /* to the force mass: H_f / H_f = 1 */
+        return 0;
+    if (gain(&g, vc->k, wz * (1.0 + 1e-4), &far, NULL, CERT_NONE, err) != TF_OK ||
+        gain(&g, vc->k, wz * (1.0 + 1e-6), &near, NULL, CERT_NONE, err) != TF_OK)
+        return 1; /* at the pole's own rounding: unbounded */
+    return near - far > 20.0;
+}
+
+/*
+ * Where H_f has undamped zeros in [w0, w1] at which value vc is unbounded,
+ * the peaks pk[0..*np) at those zeros (the search's refinement converges
+ * to them) are left out and why says where; the finite peaks stay.
+ */
+static void drop_unbounded(tf_response *r, const tf_response_col *vc, double w0, double w1,
+                           tf_peak *pk, size_t *np, char *why)
+{
+    size_t i, q, kept, zeros = 0;
+    double lo = 0.0, hi = 0.0;
+
+    for (i = 0; i < r->n_dz; i++) {
+        double wz = undamped_at(r, i);
+
+        if (!(wz >= w0 && wz <= w1) || !unbounded_at(r, vc, wz))
+            continue;
+        lo = zeros == 0 ? wz : fmin(lo, wz);
+        hi = zeros == 0 ? wz : fmax(hi, wz);
+        zeros++;
+        for (q = 0, kept = 0; q < *np; q++)
+            if (!(fabs(pk[q].omega - wz) <= UNDAMPED_PEAK_BAND * wz))
+                pk[kept++] = pk[q];
+        *np = kept;
+    }
+    if (zeros == 1)
+        note_add(why,
+                 "unbounded at %.9g Hz, an undamped zero of the driving-point response of '%s' "
+                 "(a mode of the rest of the model, with '%s' held fixed, without damping): no "
+                 "finite peak there",
+                 lo / (2.0 * M_PI), r->force_name, r->force_name);
+    else if (zeros > 1)
+        note_add(why,
+                 "unbounded at %zu frequencies from %.9g to %.9g Hz, undamped zeros of the "
+                 "driving-point response of '%s' (modes of the rest of the model, with '%s' held "
+                 "fixed, without damping): no finite peak there",
+                 zeros, lo / (2.0 * M_PI), hi / (2.0 * M_PI), r->force_name, r->force_name);
+}
+
 /*
  * Certifies each peak pk[0..*np) of column vc (its value's sparse
  * solve, certify()) and keeps its certified value in val[q] and gain in
@@ -1091,11 +1166,12 @@ static int grid_table(tf_response *r, const tf_response_set *s, const double *wd
  * fail on those grid gains (a refined peak below its grid neighbours:
  * near an ill-conditioned frequency, the unrefined gain can be off by more
  * than the search allows), the grid is evaluated again, refined, and the
- * search repeated.  With tolerant, a column without finite peaks (an
- * undamped zero of the driving point) gets its message in s->why[c]
- * instead of failing the call.
+ * search repeated.  A peak that cannot be had is left out, not a reason
+ * to fail the report: the unbounded ones at an undamped zero of the
+ * driving point (drop_unbounded), and a column whose search still fails
+ * numerically gets its message in s->why[c] instead of its peaks.
  */
-static int all_peaks(tf_response *r, tf_response_set *s, int tolerant, char *err)
+static int all_peaks(tf_response *r, tf_response_set *s, char *err)
 {
     const tf_response_col *vc = s->col;
     const double *w = s->w;
@@ -1136,31 +1212,30 @@ static int all_peaks(tf_response *r, tf_response_set *s, int tolerant, char *err
         cg.nw = nwd;
         cg.db = db + c * nwd;
         cg.next = 0;
-        rc = nw > 0 ? undamped_zero(r, vc[c].kind, w[0], w[nw - 1], err) : TF_OK;
-        if (rc == TF_OK) {
-            memset(&skip, 0, sizeof skip);
-            rc = gs != NULL ? tf_peaks_find_sloped_noted(cached_gain_fn, &cg, vc[c].k, wd, nwd,
-                                                         gs + c * nwd, &s->peak[c], &s->npeak[c],
-                                                         &skip, err)
-                            : tf_peaks_find_noted(cached_gain_fn, &cg, vc[c].k, wd, nwd,
-                                                  &s->peak[c], &s->npeak[c], &skip, err);
-            if (rc == TF_ENUMERIC && !refined) {
-                /* Once: the refined grid for every column, then column c
-                 * again (c - 1 wraps at 0; the loop's c++ undoes it). */
-                refined = 1;
-                if ((rc = grid_table(r, s, wd, nwd, CERT_NONE, db, gs, tmp, dtmp, err)) != TF_OK)
-                    goto done;
-                c--;
-                continue;
-            }
+        memset(&skip, 0, sizeof skip);
+        rc = gs != NULL ? tf_peaks_find_sloped_noted(cached_gain_fn, &cg, vc[c].k, wd, nwd,
+                                                     gs + c * nwd, &s->peak[c], &s->npeak[c],
+                                                     &skip, err)
+                        : tf_peaks_find_noted(cached_gain_fn, &cg, vc[c].k, wd, nwd, &s->peak[c],
+                                              &s->npeak[c], &skip, err);
+        if (rc == TF_ENUMERIC && !refined) {
+            /* Once: the refined grid for every column, then column c
+             * again (c - 1 wraps at 0; the loop's c++ undoes it). */
+            refined = 1;
+            if ((rc = grid_table(r, s, wd, nwd, CERT_NONE, db, gs, tmp, dtmp, err)) != TF_OK)
+                goto done;
+            c--;
+            continue;
         }
-        if (rc == TF_ENUMERIC && tolerant) {
+        if (rc == TF_ENUMERIC) {
             memcpy(s->why[c], err, TF_ERRLEN);
             rc = TF_OK;
             continue;
         }
         if (rc != TF_OK)
             goto done;
+        if (nw > 0)
+            drop_unbounded(r, &vc[c], w[0], w[nw - 1], s->peak[c], &s->npeak[c], s->why[c]);
         if (s->npeak[c] > 0) {
             if ((s->peak_val[c] = malloc(s->npeak[c] * sizeof *s->peak_val[c])) == NULL) {
                 rc = tf_status_set(err, TF_ENOMEM, "out of memory");
@@ -1291,12 +1366,11 @@ int tf_response_tabulate(const tf_model *m, const size_t *target, size_t nt,
         (rc = tf_response_alloc(m, target, nt, 1, &r, err)) != TF_OK)
         goto done;
     if (values) {
-        /* A single frequency is a table, but no peak search; a column
-         * without a finite peak says why instead of failing. */
+        /* A single frequency is a table, but no peak search. */
         if ((rc = set_values(r, s, err)) == TF_OK && s->nf >= 2)
-            rc = all_peaks(r, s, 1, err);
+            rc = all_peaks(r, s, err);
     } else {
-        rc = all_peaks(r, s, 0, err);
+        rc = all_peaks(r, s, err);
     }
 done:
     tf_response_free(r);
