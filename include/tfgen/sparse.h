@@ -207,4 +207,33 @@ int tf_sparse_reaches(const tf_sparse *w, size_t k);
 size_t tf_sparse_outputs(const tf_sparse *w);
 size_t tf_sparse_masses(const tf_sparse *w);
 
+/*
+ * The quadratic pencil Q(s) = s^2 M + s B + K at a complex s, for poles
+ * found by iteration on it (tf_zpk_poles_modal).  Its vectors have one
+ * (re, im) pair per unknown in the workspace's own order, mass i at
+ * unknown tf_sparse_unknown(w, i).  tf_sparse_pencil_solve factors Q(s),
+ * with pivoting when repivot is set or no factors exist, otherwise in the
+ * kept pivot order (an inverse iteration's steps near one pole), and
+ * overwrites x with Q(s)^-1 x: TF_ENUMERIC when Q(s) is singular to a zero
+ * pivot (s is a pole to working precision), TF_ELAPACK when KLU fails
+ * otherwise.  It uses the factors the frequency response uses: the next
+ * tf_sparse_eval judges their order afresh.
+ */
+int tf_sparse_pencil_solve(tf_sparse *w, double complex s, int repivot, double *x, char *err);
+
+/*
+ * For the pencil's vector x: the plain (not conjugated) forms x' M x,
+ * x' B x and x' K x into f[0..3), Q being complex symmetric; unless scale
+ * is NULL, into *scale the form of the entries' moduli, |x|' (|s|^2 M +
+ * |s| |B| + |K|) |x| with each entry's modulus the sum of its links' and
+ * |z| taken as |re z| + |im z| (what the assembly's rounding is relative
+ * to, within a factor 2); and, unless bx is NULL, the vectors bx = B x
+ * and mx = M x, as x (Q'(s) x = 2 s M x + B x).
+ */
+void tf_sparse_pencil_forms(const tf_sparse *w, double complex s, const double *x,
+                            double complex *f, double *scale, double *bx, double *mx);
+
+/* The unknown of mass i in the workspace's order (see tf_sparse_pencil_solve). */
+size_t tf_sparse_unknown(const tf_sparse *w, size_t i);
+
 #endif

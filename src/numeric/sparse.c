@@ -1104,3 +1104,104 @@ size_t tf_sparse_masses(const tf_sparse *w)
 {
     return w->n;
 }
+
+size_t tf_sparse_unknown(const tf_sparse *w, size_t i)
+{
+    return w->pinv[i];
+}
+
+int tf_sparse_pencil_solve(tf_sparse *w, double complex s, int repivot, double *x, char *err)
+{
+    klu_l_common *cm = &w->common;
+    const double complex s2 = s * s;
+    size_t i, q;
+
+    w->x_omega = w->f_omega = 0.0;
+    for (q = 0; q < w->nnz; q++) {
+        double complex a = w->kx[q] + s * w->cx[q];
+
+        w->ax[2 * q] = creal(a);
+        w->ax[2 * q + 1] = cimag(a);
+    }
+    for (i = 0; i < w->n; i++) {
+        w->ax[2 * w->dpos[i]] += creal(s2) * w->mass[i];
+        w->ax[2 * w->dpos[i] + 1] += cimag(s2) * w->mass[i];
+    }
+    /* The kept order was chosen at another s (or on the frequency axis):
+     * an inverse iteration's solve near a pole needs no accuracy in the
+     * direction it amplifies, only no breakdown. */
+    if (!repivot && w->num != NULL) {
+        sidx scale = cm->scale, ok;
+
+        w->info.refactors++;
+        cm->scale = -1; /* unscaled, as factor() refactors */
+        ok = klu_zl_refactor(w->ap, w->ai, w->ax, w->sym, w->num, cm);
+        cm->scale = scale;
+        if (ok)
+            goto solve;
+    }
+    if (w->num != NULL)
+        klu_zl_free_numeric(&w->num, cm);
+    w->info.factors++;
+    w->num = klu_zl_factor(w->ap, w->ai, w->ax, w->sym, cm);
+    if (w->num == NULL) {
+        if (cm->status == KLU_SINGULAR)
+            return tf_status_set(err, TF_ENUMERIC,
+                                 "s^2 M + s B + K is singular at s = %.17g%+.17gj", creal(s),
+                                 cimag(s));
+        return klu_failed(w, "klu_zl_factor", err);
+    }
+solve:
+    /* The factors now belong to s: an evaluation that follows pivots afresh. */
+    w->fresh = 0;
+    if (!klu_zl_solve(w->sym, w->num, (sidx)w->n, 1, x, cm))
+        return tf_status_set(err, TF_ELAPACK, "klu_zl_solve failed (status %d)", (int)cm->status);
+    return TF_OK;
+}
+
+void tf_sparse_pencil_forms(const tf_sparse *w, double complex s, const double *x,
+                            double complex *f, double *scale, double *bx_out, double *mx_out)
+{
+    double complex fm = 0.0, fb = 0.0, fk = 0.0;
+    double as = fabs(creal(s)) + fabs(cimag(s)), g = 0.0;
+    size_t i;
+    sidx q;
+
+    for (i = 0; i < w->n; i++) {
+        double complex xi = CMPLX(x[2 * i], x[2 * i + 1]), bx = w->gc[i] * xi;
+        double complex kx = w->gk[i] * xi;
+        double ax = fabs(x[2 * i]) + fabs(x[2 * i + 1]);
+        double mod = (w->gk[i] + as * w->gc[i] + as * as * w->mass[i]) * ax;
+
+        /* Row i in difference form, as residual(): the diagonal's sums of
+         * the links' terms are never formed, and the moduli (as |re| +
+         * |im|, as there) are the links'. */
+        for (q = w->ap[i]; q < w->ap[i + 1]; q++) {
+            size_t j = (size_t)w->ai[q];
+            double complex xj = CMPLX(x[2 * j], x[2 * j + 1]);
+
+            if (j == i)
+                continue;
+            kx -= w->kx[q] * (xi - xj);
+            bx -= w->cx[q] * (xi - xj);
+            if (scale != NULL)
+                mod += (fabs(w->kx[q]) + as * fabs(w->cx[q])) *
+                       (ax + fabs(x[2 * j]) + fabs(x[2 * j + 1]));
+        }
+        fm += xi * w->mass[i] * xi;
+        fb += xi * bx;
+        fk += xi * kx;
+        g += ax * mod;
+        if (bx_out != NULL) {
+            bx_out[2 * i] = creal(bx);
+            bx_out[2 * i + 1] = cimag(bx);
+            mx_out[2 * i] = w->mass[i] * x[2 * i];
+            mx_out[2 * i + 1] = w->mass[i] * x[2 * i + 1];
+        }
+    }
+    f[0] = fm;
+    f[1] = fb;
+    f[2] = fk;
+    if (scale != NULL)
+        *scale = g;
+}
