@@ -96,6 +96,23 @@ int tf_zpk_poles(const tf_ss *ss, double complex *pole, char *err);
  * some keep eig's values. */
 int tf_zpk_poles_rough(const tf_ss *ss, double complex *pole, char *why, char *err);
 
+/*
+ * The poles of model m (ss = tf_ss_build of its force input) as
+ * tf_zpk_poles_rough gives them, at a fraction of the cost for a large
+ * model: from the undamped modes (the symmetric M^-1/2 K M^-1/2, dsyevd)
+ * each damped pole by Rayleigh-quotient iteration on the sparse pencil
+ * s^2 M + s B + K, started from the mode's own frequency and damping.
+ * The set is kept only when every iteration converged to a pole the
+ * assembly resolves, no two coincide, and their sum and product are
+ * -trace(M^-1 B) and det K / det M; otherwise (and for a model with a
+ * pole at 0, without dampers, or with a mode the modal estimate finds
+ * overdamped) the poles are tf_zpk_poles_rough's.  *modal is 1 when the
+ * modal poles are given, 0 when the dense path's are; why as in
+ * tf_zpk_poles_rough ("" for the modal poles).
+ */
+int tf_zpk_poles_modal(const tf_model *m, const tf_ss *ss, double complex *pole, int *modal,
+                       char *why, char *err);
+
 /* H_k(jw) evaluated from the factored form (zeros and poles interleaved, so
  * the partial products stay in range). */
 double complex tf_zpk_eval(const tf_zpk *z, size_t k, double omega);
