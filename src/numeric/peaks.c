@@ -1269,12 +1269,12 @@ int tf_peaks_search_sparse(const tf_model *m, const size_t *out, size_t p, const
     tf_peaks_sparse *gain = NULL, *gain2 = NULL;
     double complex *pole = malloc((ss->n ? ss->n : 1) * sizeof *pole);
     char why[TF_ERRLEN];
-    int rc;
+    int rc, modal;
 
     *set = NULL;
     if (pole == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory for %zu poles", ss->n);
-    if ((rc = tf_zpk_poles_rough(ss, pole, why, err)) == TF_OK &&
+    if ((rc = tf_zpk_poles_modal(m, ss, pole, &modal, why, err)) == TF_OK &&
         (rc = tf_peaks_sparse_alloc(m, out, p, q, &gain, err)) == TF_OK &&
         (rc = tf_peaks_sparse_alloc(m, out, p, q, &gain2, err)) == TF_OK &&
         (rc = tf_peaks_search_sloped(&fns, gain, gain2, p, pole, ss->n, g, names, set, err)) ==
