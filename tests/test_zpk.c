@@ -9,6 +9,7 @@
 
 #include <lapacke.h>
 #include <stdlib.h>
+#include <string.h>
 
 static tf_zpk *zpk_of(const tf_ss *ss, tf_quantity q)
 {
@@ -370,6 +371,85 @@ static void test_big_models(void **state)
     }
 }
 
+/* The modal poles (tf_zpk_poles_modal) of the grounded 30-mass models
+ * are taken (no check fails), and agree with the quadratic pencil's
+ * dggev (check_poles_qep) and, pole by pole in the same order, with the
+ * dense path's (dgeevx and the refinement) to 1e-9. */
+static void test_modal_poles(void **state)
+{
+    static char text[30000];
+    char why[TF_ERRLEN], err[TF_ERRLEN];
+    unsigned seed;
+
+    (void)state;
+    for (seed = 1; seed <= 7; seed += 2) {
+        tf_model *m = big_model(seed, 1, text);
+        tf_ss *ss = build(m);
+        double complex *dense = malloc(ss->n * sizeof *dense), *pole = malloc(ss->n * sizeof *pole);
+        tf_zpk z;
+        size_t i;
+        int modal = -1;
+
+        assert_int_equal(tf_zpk_poles_modal(m, ss, pole, &modal, why, err), TF_OK);
+        assert_int_equal(modal, 1);
+        assert_string_equal(why, "");
+        memset(&z, 0, sizeof z);
+        z.n = ss->n;
+        z.pole = pole;
+        check_poles_qep(ss, &z);
+        assert_int_equal(tf_zpk_poles_rough(ss, dense, why, err), TF_OK);
+        for (i = 0; i < ss->n; i++)
+            assert_crel(pole[i], dense[i], 1e-9);
+        free(dense);
+        free(pole);
+        tf_ss_free(ss);
+        tf_model_free(m);
+    }
+}
+
+/* Where the modal poles cannot be trusted they are the dense path's,
+ * bit for bit: a hub with three identical branches has a double pole
+ * pair (the branches' two independent antisymmetric motions), which two
+ * modes' iterations both find, a pole found twice; a floating model has
+ * poles at 0 and no mode to start them from; an undamped one has its
+ * modes for poles. */
+static void test_modal_fallback(void **state)
+{
+    static char text[30000];
+    static const char *star = "units si\nmass hub 5\nmass a1 1.25\nmass a2 0.75\n"
+                              "mass b1 1.25\nmass b2 0.75\nmass c1 1.25\nmass c2 0.75\n"
+                              "link g hub ground 4000 3.5\n"
+                              "link la hub a1 2500 1.5\nlink lb hub b1 2500 1.5\n"
+                              "link lc hub c1 2500 1.5\nlink ma a1 a2 900 0.25\n"
+                              "link mb b1 b2 900 0.25\nlink mc c1 c2 900 0.25\n"
+                              "force hub\noutput hub a2\n";
+    static const char *bare = "units si\nmass a 2\nmass b 3\nlink g a ground 1000 0\n"
+                              "link l a b 500 0\nforce a\noutput b\n";
+    char why[TF_ERRLEN], why2[TF_ERRLEN], err[TF_ERRLEN];
+    tf_model *models[3];
+    size_t k;
+
+    (void)state;
+    models[0] = parse_model(star);
+    models[1] = big_model(2, 0, text);
+    models[2] = parse_model(bare);
+    for (k = 0; k < 3; k++) {
+        tf_ss *ss = build(models[k]);
+        double complex *dense = malloc(ss->n * sizeof *dense), *pole = malloc(ss->n * sizeof *pole);
+        int modal = -1;
+
+        assert_int_equal(tf_zpk_poles_modal(models[k], ss, pole, &modal, why, err), TF_OK);
+        assert_int_equal(modal, 0);
+        assert_int_equal(tf_zpk_poles_rough(ss, dense, why2, err), TF_OK);
+        assert_memory_equal(pole, dense, ss->n * sizeof *pole);
+        assert_string_equal(why, why2);
+        free(dense);
+        free(pole);
+        tf_ss_free(ss);
+        tf_model_free(models[k]);
+    }
+}
+
 static void test_paper_rosenbrock(void **state)
 {
     tf_model *m = paper_model();
@@ -518,6 +598,7 @@ int main(void)
         cmocka_unit_test(test_paper_model),      cmocka_unit_test(test_big_models),
         cmocka_unit_test(test_paper_rosenbrock), cmocka_unit_test(test_poly),
         cmocka_unit_test(test_paper_rule),       cmocka_unit_test(test_for_quantity),
+        cmocka_unit_test(test_modal_poles),      cmocka_unit_test(test_modal_fallback),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);
