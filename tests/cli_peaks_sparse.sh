@@ -32,6 +32,32 @@ check "and says the sparse solve answered" grep -q '^# gain and slope by the spa
 check "its range and detail come from the poles alone" \
     grep -q 'automatic: a decade beyond the poles)' "$tmp/p30.txt"
 
+# The nearest poles the report prints come from the undamped modes,
+# iterated on s^2 M + s B + K (zpk_modal.c): each within 1e-14 of its
+# modulus of the 30-digit eigenvalues of the state matrix (tests/mp_poles.py;
+# dgeevx of A gave 1.7e-13 here).
+if python3 -c 'import mpmath' 2>/dev/null; then
+    "$TFGEN" --model "$tmp/b30.model" --peaks --format tsv >"$tmp/p30.tsv" 2>/dev/null &&
+        MPDPS=30 python3 tests/mp_poles.py "$tmp/b30.model" >"$tmp/p30.exact"
+    check "--peaks of the 30-mass chain and its 30-digit poles" [ $? -eq 0 ]
+    python3 - "$tmp/p30.tsv" "$tmp/p30.exact" >"$tmp/p30.cmp" 2>&1 <<'PY'
+import sys
+rows = [r.split("\t") for r in open(sys.argv[1]).read().split("\n") if r]
+col = {c: i for i, c in enumerate(rows[0])}
+exact = [complex(*map(float, l.split())) for l in open(sys.argv[2]) if l.strip()]
+worst = 0.0
+for r in rows[1:]:
+    p = complex(float(r[col["pole_re"]]), float(r[col["pole_im"]]))
+    q = min(exact, key=lambda e: abs(e - p))
+    worst = max(worst, abs(p - q) / abs(q))
+print("%d poles, worst %.2g" % (len(rows) - 1, worst))
+sys.exit(0 if len(rows) > 10 and worst <= 1e-14 else 1)
+PY
+    check "its printed poles are the exact ones to 1e-14: $(cat "$tmp/p30.cmp")" [ $? -eq 0 ]
+else
+    ok "printed poles against 30-digit eigenvalues # skip python3-mpmath not installed"
+fi
+
 if [ "${TFGEN_MEMCHECK:-0}" = 1 ]; then
     ok "fine-grid search of 30 masses # skip under valgrind (a 30000-point Bode)"
 else
