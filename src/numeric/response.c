@@ -116,13 +116,18 @@ static int clamped_poles(const tf_model *m, tf_response *r)
     tf_model *h = clamped_body(m);
     tf_ss *ss = NULL;
     size_t zero = 0;
-    char err[TF_ERRLEN];
-    int rc = TF_ENOMEM;
+    char err[TF_ERRLEN], why[TF_ERRLEN];
+    int rc = TF_ENOMEM, modal;
 
     if (h != NULL && (rc = tf_ss_build(h, &zero, 1, &ss, err)) == TF_OK) {
+        /* The modal poles, or the dense path's as tf_zpk_poles gives them:
+         * refined, none left rough. */
         if ((r->dz = malloc(ss->n * sizeof *r->dz)) == NULL)
             rc = TF_ENOMEM;
-        else if ((rc = tf_zpk_poles(ss, r->dz, err)) == TF_OK)
+        else if ((rc = tf_zpk_poles_modal(h, ss, r->dz, &modal, why, err)) == TF_OK &&
+                 why[0] != '\0')
+            rc = TF_ENUMERIC;
+        if (rc == TF_OK)
             r->n_dz = ss->n;
         if (rc != TF_OK) {
             free(r->dz);
