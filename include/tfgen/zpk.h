@@ -102,13 +102,14 @@ int tf_zpk_poles_rough(const tf_ss *ss, double complex *pole, char *why, char *e
  * model: from the undamped modes (the symmetric M^-1/2 K M^-1/2, dsyevd)
  * each damped pole by Rayleigh-quotient iteration on the sparse pencil
  * s^2 M + s B + K, started from the mode's own frequency and damping.
- * The set is kept only when every iteration converged to a pole the
- * assembly resolves, no two coincide, and their sum and product are
- * -trace(M^-1 B) and det K / det M; otherwise (and for a model with a
- * pole at 0, without dampers, or with a mode the modal estimate finds
- * overdamped) the poles are tf_zpk_poles_rough's.  *modal is 1 when the
- * modal poles are given, 0 when the dense path's are; why as in
- * tf_zpk_poles_rough ("" for the modal poles).
+ * Modes whose iteration fails or reaches another's pole are computed
+ * again together, from the pencil projected on them and their
+ * neighbours.  The set is kept only when every iteration converged to a
+ * pole the assembly resolves, no two coincide, and their sum and product
+ * are -trace(M^-1 B) and det K / det M; otherwise (and for a model with a
+ * pole at 0 or without dampers) the poles are tf_zpk_poles_rough's, bit
+ * for bit.  *modal is 1 when the modal poles are given, 0 when the dense
+ * path's are; why as in tf_zpk_poles_rough ("" for the modal poles).
  */
 int tf_zpk_poles_modal(const tf_model *m, const tf_ss *ss, double complex *pole, int *modal,
                        char *why, char *err);
