@@ -29,6 +29,13 @@
  * path taken): from the modal estimate it settles in 3 to 6. */
 #define ITER_MAX 40
 
+/* Steps (sparse factorisations) of all the iterations together, per mode:
+ * the modal poles take 3 to 5 a mode where they succeed; a model that
+ * needs more (heavy dampers coupling many modes: 16 a mode on an 80-mass
+ * chain with three 1000-fold dampers, which then failed) is left to the
+ * dense path before the attempt costs more than the dense eig itself. */
+#define STEP_BUDGET 8
+
 /* A pole has converged when its step is below 4 eps of its modulus, or
  * when the steps stop shrinking (to at most half the one before) while
  * below SETTLED_REL of it: Q(s) is resolved no finer there. */
@@ -135,8 +142,8 @@ static void pencil_deriv(double complex s, const double *mx, double *bx, size_t 
  * is a failure of the solver itself; a singular Q(s) is no convergence
  * here (the dense path then decides).
  */
-static int iterate(tf_sparse *sp, size_t n, double *x, double *bx, double *mx, double complex *s,
-                   int *ok, char *err)
+static int iterate(tf_sparse *sp, size_t n, double *x, double *bx, double *mx, size_t *left,
+                   double complex *s, int *ok, char *err)
 {
     double complex f[3], d, newton;
     double scale, prev = HUGE_VAL, step;
@@ -148,6 +155,9 @@ static int iterate(tf_sparse *sp, size_t n, double *x, double *bx, double *mx, d
     for (it = 0; it < ITER_MAX; it++) {
         double complex next;
 
+        if (*left == 0)
+            return TF_OK;
+        (*left)--;
         pencil_deriv(*s, mx, bx, n);
         memcpy(mx, x, 2 * n * sizeof *x); /* x before the step, for newton */
         memcpy(x, bx, 2 * n * sizeof *x);
@@ -227,6 +237,7 @@ typedef struct {
     unsigned char *pair;    /* mode j's poles are a conjugate pair (else two real poles) */
     unsigned char *bad;     /* mode j's poles are not (yet) trusted */
     ranked *rank;           /* 2 nd: the poles by modulus (twins) */
+    size_t left;            /* iteration steps left (STEP_BUDGET) */
 } modal_ws;
 
 /* x = the mass-order complex vector z (re, im at z[2i], z[2i + 1], or
@@ -269,7 +280,7 @@ static int mode_poles(modal_ws *ws, size_t j, char *err)
     s[1] = real && s[0] != 0.0 ? c / s[0] : 0.0;
     for (t = 0; t < (real ? 2 : 1) && ok; t++) {
         memcpy(ws->x, ws->t, 2 * nd * sizeof *ws->x);
-        if ((rc = iterate(ws->sp, nd, ws->x, ws->y, ws->mx, &s[t], &ok, err)) != TF_OK)
+        if ((rc = iterate(ws->sp, nd, ws->x, ws->y, ws->mx, &ws->left, &s[t], &ok, err)) != TF_OK)
             return rc;
         if (!real && ok && fabs(cimag(s[t])) <= REAL_REL * cabs(s[t])) {
             /* An underdamped estimate whose pole is real (B's coupling
@@ -401,7 +412,7 @@ static int cluster_poles(modal_ws *ws, size_t a, size_t b, int *ok, char *err)
         start_vector(ws, ws->t, ws->t + 1, 2);
         if (real)
             s = creal(s);
-        if ((rc = iterate(ws->sp, nd, ws->x, ws->y, ws->mx, &s, &conv, err)) != TF_OK)
+        if ((rc = iterate(ws->sp, nd, ws->x, ws->y, ws->mx, &ws->left, &s, &conv, err)) != TF_OK)
             goto done;
         if (!conv || (real ? cimag(s) != 0.0 : !(cimag(s) > 0.0)))
             goto done;
@@ -443,7 +454,8 @@ static int modal_poles(const tf_model *m, const tf_ss *ss, double complex *pole,
                        char *err)
 {
     const size_t nd = ss->n_dof;
-    modal_ws ws = {ss, NULL, nd, NULL, NULL, NULL, NULL, NULL, NULL, pole, NULL, NULL, NULL};
+    modal_ws ws = {ss,   NULL, nd,   NULL, NULL, NULL, NULL,
+                   NULL, NULL, pole, NULL, NULL, NULL, STEP_BUDGET * nd};
     size_t i, j, a, pad;
     lapack_int info;
     int rc = TF_OK, ok;
@@ -505,7 +517,7 @@ static int modal_poles(const tf_model *m, const tf_ss *ss, double complex *pole,
                 break;
             if (j - a > CLUSTER_MAX)
                 goto done;
-            if ((rc = cluster_poles(&ws, a, j, &ok, err)) != TF_OK)
+            if ((rc = cluster_poles(&ws, a, j, &ok, err)) != TF_OK || ws.left == 0)
                 goto done;
             memset(ws.bad + a, ok ? 0 : 1, j - a);
         }
