@@ -64,6 +64,8 @@ struct tf_driveresp {
     tf_drive_held own; /* a force's held body */
     size_t np;         /* the outputs and, for a force, D_f's reaction term (output p) */
     double gkf, gcf;   /* a force: the force mass's links to the frame */
+    double complex dpoint; /* a force: D_f at the latest solve, which apply_factors divides
+                              by (see by_driving_point); a motion: 1 */
     size_t worst;      /* the output of a refusal */
 };
 
@@ -223,6 +225,7 @@ int tf_driveresp_alloc(const tf_drive *d, tf_quantity q, tf_driveresp **out, cha
         return tf_status_set(err, TF_ENOMEM, "out of memory");
     w->d = d;
     w->q = q;
+    w->dpoint = 1.0;
     /* A force on a floating model: its rigid-body motion, which the
      * Hessenberg path deflates exactly, swamps a relative motion or a link
      * force at low frequency in any formulation that keeps it, and the
@@ -433,10 +436,14 @@ static int coordinate_solve(tf_driveresp *w, double omega, int rel, int flags, i
     return tf_sparse_resolve_uncertified(w->sp, omega, flags & TF_SPARSE_UNREFINED, w->hs, dh, err);
 }
 
-/* For a force: every output divided by D_f = -w^2 m_f + (k_f + jw c_f) +
- * the body's reaction h[p] (a force F moves its mass by F / D_f and the
- * body with it), their d ln / dw less D_f's; D_f's relative error bound
- * (from h[p]'s, bp) into *ed. */
+/* For a force: D_f = -w^2 m_f + (k_f + jw c_f) + the body's reaction h[p]
+ * into w->dpoint (a force F moves its mass by F / D_f and the body with
+ * it: apply_factors divides every output by it), the outputs' d ln / dw
+ * less D_f's; D_f's relative error bound (from h[p]'s, bp) into *ed.  The
+ * division waits for the factor: at high frequency an output per unit
+ * force can be far below DBL_MIN where its acceleration or link force is
+ * not (|D_f| ~ w^2 m_f), and a quotient rounded to a subnormal double
+ * keeps too few bits for the factor to bring back. */
 static void by_driving_point(tf_driveresp *w, double omega, double bp, double *ed)
 {
     size_t p = w->d->p, k;
@@ -445,11 +452,10 @@ static void by_driving_point(tf_driveresp *w, double omega, double bp, double *e
     double complex ddv = CMPLX(-2.0 * omega * mf, w->gcf) + w->dl[p] * w->h[p];
 
     *ed = relative(dv, bp * cabs(w->h[p]) + DBL_EPSILON * (cabs(c) + cabs(dv)));
+    w->dpoint = dv;
     for (k = 0; k < p; k++)
-        if (!is_unit(w, k)) {
-            w->h[k] /= dv;
+        if (!is_unit(w, k))
             w->dl[k] -= ddv / dv;
-        }
 }
 
 /*
@@ -520,8 +526,9 @@ static int attempt(tf_driveresp *w, double omega, int flags, int deriv, char *er
     return w->d->p > 0 && !(b[w->worst] <= TF_SPARSE_ACCEPT) ? TF_ENUMERIC : TF_OK;
 }
 
-/* The outputs' factors s^e (fk + s fc) into h and, with deriv, dl made
- * d ln h_k / d ln w. */
+/* The outputs' factors s^e (fk + s fc) over the driving point's D_f (1
+ * for a motion) into h, as one quotient, and, with deriv, dl made d ln h_k
+ * / d ln w. */
 static void apply_factors(tf_driveresp *w, double omega, int deriv)
 {
     size_t k;
@@ -529,7 +536,7 @@ static void apply_factors(tf_driveresp *w, double omega, int deriv)
     for (k = 0; k < w->d->p; k++) {
         if (w->d->unit[k])
             continue;
-        w->h[k] *= factor_of(w, k, omega);
+        w->h[k] *= factor_of(w, k, omega) / w->dpoint;
         if (deriv)
             w->dl[k] = omega * w->dl[k] + factor_dlog(w, k, omega);
     }
@@ -566,21 +573,29 @@ static int certified(tf_driveresp *w, double omega, int deriv, char *err)
     }
     if (rc != TF_OK)
         return rc;
+    /* Below a double's normal range a value has fewer significant bits
+     * the smaller it is (sparse.c), and its certificate, measured against
+     * DBL_MIN, says nothing of them: a solve's value there is NaN, for a
+     * factor above 1 would print its few bits as a normal number's
+     * seventeen (a link's k + jw c at 1e15 Hz is 1e16 N/m and more). */
+    for (k = 0; k < w->d->p; k++)
+        if (!w->d->unit[k] && cabs(w->h[k]) < DBL_MIN)
+            w->h[k] = NAN;
     apply_factors(w, omega, deriv);
     for (k = 0; k < w->d->p; k++) {
-        /* Below a double's normal range a value has fewer significant
-         * bits the smaller it is (sparse.c): refused, never printed, or
-         * NaN when marked. */
-        if (!w->d->unit[k] && cabs(w->h[k]) < DBL_MIN) {
+        /* Below a double's normal range: refused, never printed, or NaN
+         * when marked. */
+        if (!w->d->unit[k] && !(cabs(w->h[k]) >= DBL_MIN)) {
             if (w->mark_tiny) {
                 w->h[k] = NAN;
                 continue;
             }
             tf_model_out_name(w->d->model, &w->d->out[k], name, sizeof name);
             return tf_status_set(err, TF_ENUMERIC,
-                                 "frequency %.17g rad/s (%.17g Hz): output '%s' is below 1e-308 "
-                                 "(-6150 dB), beyond the digits of a double (or a transmission "
-                                 "zero on the frequency axis): no gain is printed",
+                                 "frequency %.17g rad/s (%.17g Hz): output '%s', or the solve's "
+                                 "value it is made from, is below 1e-308 (-6150 dB), beyond the "
+                                 "digits of a double (or a transmission zero on the frequency "
+                                 "axis): no gain is printed",
                                  omega, omega / (2.0 * M_PI), name);
         }
     }
