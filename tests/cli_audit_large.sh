@@ -1,0 +1,81 @@
+#!/bin/sh
+# cli_audit_large.sh: --bode of chains and random branched models (bench/branched.py)
+# under a force and on a moving frame, with outputs of every kind, against
+# tests/mp_sparse.py (a sparse elimination in 30 to 45 digits with an
+# unbounded exponent, no code or method of tfgen's), 1e-9 relative, and
+# every empty cell a value below DBL_MIN (tests/cmp_bode.py).  The first
+# case is a 22-mass chain under a force at 1e11 to 1e15 Hz, where the far
+# mass's acceleration and the far link's force are 1e-290 to 1e-306: the
+# held body's value per unit force, below DBL_MIN, was multiplied back up
+# by w^2 or k + jw c and printed 0.29 dB (3.4 %) off, or left empty.
+. "$(dirname "$0")/clilib.sh"
+
+here=$(cd "$(dirname "$0")" && pwd)
+if ! command -v python3 >/dev/null 2>&1 || ! python3 -c 'import mpmath' 2>/dev/null; then
+    ok "audit of large models # skip python3 with mpmath not installed"
+    exit 0
+fi
+
+# against NAME MODEL MPDPS TFGEN_ARGS...: the --bode table (tsv) of MODEL
+# with TFGEN_ARGS against mp_sparse.py at its frequencies, the input and
+# outputs and quantity read back from the arguments (- for the model's).
+against() {
+    name=$1 file=$2 dps=$3
+    shift 3
+    inp=- outs=- q=disp
+    a=
+    for a in "$@"; do
+        case $prev in
+        --input) inp=$a ;;
+        --output) outs=$a ;;
+        --quantity) q=$a ;;
+        esac
+        prev=$a
+    done
+    prev=
+    if ! "$TFGEN" --model "$file" --bode --format tsv "$@" -o "$tmp/t.tsv" 2>"$tmp/t.err"; then
+        notok "$name (tfgen: $(cat "$tmp/t.err"))"
+        return
+    fi
+    freqs=$(awk 'NR > 1 { print $1 }' "$tmp/t.tsv")
+    # shellcheck disable=SC2086
+    MPDPS=$dps python3 "$here/mp_sparse.py" "$file" "$inp" "$outs" "$q" $freqs \
+        >"$tmp/r.txt" 2>/dev/null &&
+        python3 "$here/cmp_bode.py" "$tmp/t.tsv" "$tmp/r.txt" >"$tmp/c.txt"
+    st=$?
+    sed 's/^/# /' "$tmp/c.txt"
+    [ $st -eq 0 ] && ok "$name" || notok "$name"
+}
+
+# The 22-mass chain (k 5000 N/m, c 10 N s/m, masses 1.i kg) under a force
+# on m0: far values near DBL_MIN at high frequency.
+chain_model 22 5000 10 1.i "output m0 m21 link:l21 rel:m21:m0" >"$tmp/c22.model"
+against "22-mass chain, acceleration, 1e11 to 1e15 Hz" "$tmp/c22.model" 30 \
+    --quantity acc --fmin 1e11 --fmax 1e15 --points 13
+against "22-mass chain, displacement, 1e11 to 1e15 Hz" "$tmp/c22.model" 30 \
+    --fmin 1e11 --fmax 1e15 --points 13
+against "22-mass chain, velocity, 1e-9 to 1e15 Hz" "$tmp/c22.model" 45 \
+    --quantity vel --fmin 1e-9 --fmax 1e15 --points 25
+
+# A 61-mass branched chain (above the 120 states of the dense paths) under
+# a force and on a moving frame, every output kind, 1e-5 to 1e15 Hz.
+python3 "$here/../bench/branched.py" 61 2 >"$tmp/b61.model"
+against "61-mass branched chain, force, every output kind, acceleration" "$tmp/b61.model" 45 \
+    --output m0,m30,m60,rel:m60:m59,link:l60,reaction --quantity acc \
+    --fmin 1e-5 --fmax 1e15 --points 21
+against "61-mass branched chain, moving frame, every output kind" "$tmp/b61.model" 45 \
+    --input motion:ground --output m0,m30,m60,rel:m60:m0,link:l60,reaction \
+    --fmin 1e-9 --fmax 1e15 --points 25
+
+# 2000 masses: a few seconds of mpmath a frequency, too slow under valgrind.
+if [ "${TFGEN_MEMCHECK:-0}" = 1 ]; then
+    ok "2000-mass branched chain # skip under valgrind"
+else
+    python3 "$here/../bench/branched.py" 2000 3 >"$tmp/b2000.model"
+    against "2000-mass branched chain, force, velocity" "$tmp/b2000.model" 30 \
+        --output m0,m1000,m1999,link:l1999,reaction --quantity vel \
+        --fmin 1e-5 --fmax 1e15 --points 5
+    against "2000-mass branched chain, driven at m1000" "$tmp/b2000.model" 30 \
+        --input motion:m1000 --output m0,m1999,link:l1000 --quantity acc \
+        --fmin 1e-3 --fmax 1e15 --points 4
+fi
