@@ -18,7 +18,8 @@ fi
 
 # against NAME MODEL MPDPS TFGEN_ARGS...: the --bode table (tsv) of MODEL
 # with TFGEN_ARGS against mp_sparse.py at its frequencies, the input and
-# outputs and quantity read back from the arguments (- for the model's).
+# outputs and quantity read back from the arguments (- for the model's);
+# with cmp_mode=solve-tiny, empty cells pass (tests/cmp_bode.py).
 against() {
     name=$1 file=$2 dps=$3
     shift 3
@@ -41,7 +42,7 @@ against() {
     # shellcheck disable=SC2086
     MPDPS=$dps python3 "$here/mp_sparse.py" "$file" "$inp" "$outs" "$q" $freqs \
         >"$tmp/r.txt" 2>/dev/null &&
-        python3 "$here/cmp_bode.py" "$tmp/t.tsv" "$tmp/r.txt" >"$tmp/c.txt"
+        python3 "$here/cmp_bode.py" "$tmp/t.tsv" "$tmp/r.txt" 1e-9 ${cmp_mode:-} >"$tmp/c.txt"
     st=$?
     sed 's/^/# /' "$tmp/c.txt"
     [ $st -eq 0 ] && ok "$name" || notok "$name"
@@ -56,6 +57,16 @@ against "22-mass chain, displacement, 1e11 to 1e15 Hz" "$tmp/c22.model" 30 \
     --fmin 1e11 --fmax 1e15 --points 13
 against "22-mass chain, velocity, 1e-9 to 1e15 Hz" "$tmp/c22.model" 45 \
     --quantity vel --fmin 1e-9 --fmax 1e15 --points 25
+
+# The same chain's masses alone take the force's own solve, whose far
+# displacement is below DBL_MIN from 4.6e13 Hz where its acceleration
+# (1e-285 to 1e-306 m/s^2/N) is not: those cells are left empty, and the
+# note says it is the solve's value that is out of range.
+chain_model 22 5000 10 1.i "output m0 m21" >"$tmp/c22m.model"
+cmp_mode=solve-tiny against "22-mass chain, masses only, acceleration" "$tmp/c22m.model" 30 \
+    --quantity acc --fmin 1e11 --fmax 1e15 --points 13
+grep -q "'m21' is below 1e-308 m/s^2/N (-6150 dB), or the solve's value it is made of is, beyond the digits of a double, at 5 of 13 frequencies from 4.64159e+13 Hz: those cells are empty" "$tmp/t.err"
+checked "22-mass chain, masses only: the note names the solve's value"
 
 # A 61-mass branched chain (above the 120 states of the dense paths) under
 # a force and on a moving frame, every output kind, 1e-5 to 1e15 Hz.

@@ -60,7 +60,7 @@ check "50 masses: the phase anchored by the factored form's roots" \
 python3 bench/branched.py 500 1 >"$tmp/b500.model"
 "$TFGEN" --model "$tmp/b500.model" --bode --format tsv -o "$tmp/b500.tsv" 2>"$tmp/e500"
 status=$?
-[ "$status" -eq 0 ] && grep -q "'m499' is below 1e-308 m/N (-6150 dB), beyond the digits of a double, at [0-9]* of 500 frequencies from 82.3819 Hz: those cells are empty" "$tmp/e500"
+[ "$status" -eq 0 ] && grep -q "'m499' is below 1e-308 m/N (-6150 dB), or the solve's value it is made of is, beyond the digits of a double, at [0-9]* of 500 frequencies from 82.3819 Hz: those cells are empty" "$tmp/e500"
 checked "500 masses: the default Bode is written, m499 empty where below 1e-308, with a note"
 out=$(awk -F'\t' 'NR == 1 { for (c = 2; c <= NF; c++) col[$c] = c; next }
     { g = $col["m499_mag_db"]; p = $col["m499_phase_deg"]
@@ -97,7 +97,7 @@ else
           else if (m + 0 < 2.2250738585072014e-308) print "below DBL_MIN printed", $1, m }
         END { if (e < 10) print "only", e, "empty" }' "$tmp/t500.tsv")
     [ "$status" -eq 0 ] && [ -z "$out" ] &&
-        grep -q "transmissibility_m499: below 1e-308 (-6150 dB), beyond the digits of a double, at [0-9]* of 500 frequencies from 82.3819 Hz: those cells are empty" "$tmp/t500.err"
+        grep -q "transmissibility_m499: below 1e-308 (-6150 dB), or the response it is made of is, beyond the digits of a double, at [0-9]* of 500 frequencies from 82.3819 Hz: those cells are empty" "$tmp/t500.err"
     checked "500 masses: the transmissibility table is written, m499 empty where below 1e-308 $out"
     # A peak search over that range leaves out the frequencies without a value
     # and says so, instead of failing the report.

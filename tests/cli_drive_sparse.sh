@@ -161,7 +161,7 @@ if python3 -c 'import mpmath' 2>/dev/null; then
         >"$tmp/c30.tsv" 2>"$tmp/c30.err"
     status=$?
     [ "$status" -eq 0 ] &&
-        grep -q "'c29' is below 1e-308 m per m/s^2 (-6150 dB), beyond the digits of a double, at 6 of 9 frequencies from 3.16228e+09 Hz: those cells are empty" "$tmp/c30.err" &&
+        grep -q "'c29' is below 1e-308 m per m/s^2 (-6150 dB), or the solve's value it is made of is, beyond the digits of a double, at 6 of 9 frequencies from 3.16228e+09 Hz: those cells are empty" "$tmp/c30.err" &&
         grep -q "'rel_c29_c28' is below 1e-308 .* at 5 of 9 frequencies from 1e+10 Hz" "$tmp/c30.err"
     checked "a drive's Bode leaves the cells below 1e-308 empty, with a note naming the output"
     python3 "$here/mp_drive.py" "$tmp/c30.model" - - disp \
@@ -188,7 +188,7 @@ if python3 -c 'import mpmath' 2>/dev/null; then
         --fmax 1e11 --points 9 --format tsv >"$tmp/t30.tsv" 2>"$tmp/t30.err"
     status=$?
     [ "$status" -eq 0 ] &&
-        grep -q "transmissibility_c29: below 1e-308 (-6150 dB), beyond the digits of a double, at 5 of 9 frequencies from 1e+10 Hz: those cells are empty" "$tmp/t30.err"
+        grep -q "transmissibility_c29: below 1e-308 (-6150 dB), or the response it is made of is, beyond the digits of a double, at 5 of 9 frequencies from 1e+10 Hz: those cells are empty" "$tmp/t30.err"
     checked "a motion input's transmissibility table leaves the cells below 1e-308 empty, with a note"
     python3 "$here/mp_drive.py" "$tmp/c30.model" - c29 acc \
         $(awk -F'\t' 'NR > 1 { print $1 }' "$tmp/t30.tsv") >"$tmp/t30.mp"

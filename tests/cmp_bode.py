@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""cmp_bode.py TABLE REFERENCE [TOL]: a --bode table (--format tsv) against an oracle's values.
+"""cmp_bode.py TABLE REFERENCE [TOL [solve-tiny]]: a --bode table (tsv) against an oracle's values.
 
 TABLE is tfgen's table: a header line (freq_hz, then NAME_mag_db and
 NAME_phase_deg for each output, 'rel:' and 'link:' written 'rel_' and
@@ -10,7 +10,10 @@ TOL relative (default 1e-9), measured as |H - H_ref| / |H_ref| from the
 gain and the phase modulo 360 degrees; an empty cell passes only where the
 reference is below DBL_MIN (2.2250738585072014e-308, -6153.06 dB), the
 cells tfgen may leave empty, and a reference value below it must not be
-printed.  Prints 'compared N worst E' and one line per failure; exits 1 on
+printed.  With solve-tiny, an empty cell passes whatever its reference: a
+velocity or acceleration whose solved displacement is below DBL_MIN (the
+cells tfgen leaves out though their value is in range) is counted as
+'empty N'.  Prints 'compared N worst E' and one line per failure; exits 1 on
 any failure or when nothing was compared.
 """
 import math
@@ -22,6 +25,7 @@ DBL_MIN_DB = 20 * math.log10(2.2250738585072014e-308)
 def main():
     table, reference = sys.argv[1], sys.argv[2]
     tol = float(sys.argv[3]) if len(sys.argv) > 3 else 1e-9
+    solve_tiny = len(sys.argv) > 4 and sys.argv[4] == "solve-tiny"
     with open(table, encoding="utf-8") as fh:
         rows = [line.rstrip("\n").split("\t") for line in fh if not line.startswith("#")]
     header, rows = rows[0], rows[1:]
@@ -31,7 +35,7 @@ def main():
             p = line.split()
             if len(p) >= 4 and p[0] != "residual":
                 ref[(p[0].replace(":", "_"), float(p[1]))] = (float(p[2]), float(p[3]))
-    count, worst, bad = 0, 0.0, []
+    count, worst, bad, empty = 0, 0.0, [], 0
     for row in rows:
         f = float(row[0])
         for col in range(1, len(header), 2):
@@ -41,7 +45,8 @@ def main():
                 continue
             db, ph = ref[key]
             if row[col] == "":
-                if db >= DBL_MIN_DB:
+                empty += 1
+                if db >= DBL_MIN_DB and not solve_tiny:
                     bad.append("%s at %.17g Hz: empty, the reference %.17g dB" % (name, f, db))
                 continue
             if db < DBL_MIN_DB:
@@ -55,7 +60,7 @@ def main():
             if err > tol:
                 bad.append("%s at %.17g Hz: %s dB %s deg, the reference %.17g dB %.17g deg "
                            "(%.3g relative)" % (name, f, row[col], row[col + 1], db, ph, err))
-    print("compared %d worst %.3g" % (count, worst))
+    print("compared %d worst %.3g empty %d" % (count, worst, empty))
     for line in bad:
         print("  " + line)
     sys.exit(1 if bad or count == 0 else 0)

@@ -219,8 +219,9 @@ static int run_bode(const struct opts *o, struct job *j, FILE *fp, char *err)
             continue;
         cli_out_unit(j, k, o->quantity, unit, sizeof unit);
         snprintf(line, sizeof line,
-                 "'%s' is below 1e-308 %s (-6150 dB), beyond the digits of a double, at %zu of "
-                 "%zu frequencies from %.6g Hz: those cells are empty",
+                 "'%s' is below 1e-308 %s (-6150 dB), or the solve's value it is made of is, "
+                 "beyond the digits of a double, at %zu of %zu frequencies from %.6g Hz: those "
+                 "cells are empty",
                  cli_out_name(j, k), unit, nt, nf, wt / (2.0 * M_PI));
         tf_table_note(t, "%s", line);
         fprintf(stderr, "tfgen: note: %s\n", line);

@@ -1266,8 +1266,9 @@ static int set_values(tf_response *r, tf_response_set *s, char *err)
             s->phase[i * nval + c] = col[i];
         if (empty > 0)
             snprintf(s->why[c], TF_ERRLEN,
-                     "below 1e-308 (-6150 dB), beyond the digits of a double, at %zu of %zu "
-                     "frequencies from %.6g Hz: those cells are empty",
+                     "below 1e-308 (-6150 dB), or the response it is made of is, beyond the "
+                     "digits of a double, at %zu of %zu frequencies from %.6g Hz: those cells "
+                     "are empty",
                      empty, nf, from);
     }
 done:
