@@ -30,7 +30,13 @@ def main():
         out.append("link x%d m%d m%d %.6g %.6g" % (c, j, i, logu(200.0, 20000.0),
                                                  rng.uniform(0.1, 20.0)))
     out.append("force m0")
-    out.append("output m0 m%d m%d" % (n // 2, n - 1))
+    # For N = 2 (and 1) m(N/2) is m(N-1) (or m0): each output once, which
+    # the netlist requires.
+    outs = []
+    for i in (0, n // 2, n - 1):
+        if "m%d" % i not in outs:
+            outs.append("m%d" % i)
+    out.append("output " + " ".join(outs))
     print("\n".join(out))
 
 
