@@ -61,12 +61,12 @@ struct tf_driveresp {
     const double *kd, *cd;
     const unsigned char *hdriven;
     int via_force;
-    tf_drive_held own; /* a force's held body */
-    size_t np;         /* the outputs and, for a force, D_f's reaction term (output p) */
-    double gkf, gcf;   /* a force: the force mass's links to the frame */
+    tf_drive_held own;     /* a force's held body */
+    size_t np;             /* the outputs and, for a force, D_f's reaction term (output p) */
+    double gkf, gcf;       /* a force: the force mass's links to the frame */
     double complex dpoint; /* a force: D_f at the latest solve, which apply_factors divides
                               by (see by_driving_point); a motion: 1 */
-    size_t worst;      /* the output of a refusal */
+    size_t worst;          /* the output of a refusal */
 };
 
 /* The node of model node i (TF_GROUND: the frame). */
@@ -577,7 +577,7 @@ static int certified(tf_driveresp *w, double omega, int deriv, char *err)
      * the smaller it is (sparse.c), and its certificate, measured against
      * DBL_MIN, says nothing of them: a solve's value there is NaN, for a
      * factor above 1 would print its few bits as a normal number's
-     * seventeen (a link's k + jw c at 1e15 Hz is 1e16 N/m and more). */
+     * seventeen (jw c of a 2 N s/m damper at 1e15 Hz is 1.3e16 N/m). */
     for (k = 0; k < w->d->p; k++)
         if (!w->d->unit[k] && cabs(w->h[k]) < DBL_MIN)
             w->h[k] = NAN;
