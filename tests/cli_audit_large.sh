@@ -90,3 +90,35 @@ else
         --input motion:m1000 --output m0,m1999,link:l1000 --quantity acc \
         --fmin 1e-3 --fmax 1e15 --points 4
 fi
+
+# modes_against NAME MODEL: --modes' frequencies against the 50-digit
+# eigenvalues of tests/mp_drive.py, 1e-9 relative.  dsygv alone is off by
+# eps w^2_max / w^2 (modes.c): 2.9e-3 in both models' first mode.
+modes_against() {
+    "$TFGEN" --model "$2" --modes --format tsv 2>/dev/null | awk -F'\t' 'NR > 1 { print $2 }' >"$tmp/md.txt"
+    python3 "$here/mp_drive.py" "$2" - modes >"$tmp/mdref.txt" &&
+        [ -s "$tmp/md.txt" ] &&
+        [ "$(wc -l <"$tmp/md.txt")" -eq "$(wc -l <"$tmp/mdref.txt")" ] &&
+        paste "$tmp/md.txt" "$tmp/mdref.txt" | awk '{ d = ($1 - $2) / $2; if (d < 0) d = -d
+            if (d > w) w = d } END { printf "# %d modes, worst %.3g\n", NR, w; exit !(w <= 1e-9) }'
+    checked "$1"
+}
+
+# 10 t on 1 N/m to the frame, 1 g on 1e7 N/m to it, 1 kg on 1e3 N/m to
+# that: w^2 spreads over 1e14.
+cat >"$tmp/spread3.model" <<'EOM'
+units si
+mass a 10000
+mass b 0.001
+mass c 1
+link g a ground 1 0.1
+link l a b 1e7 1
+link l2 b c 1000 1
+force a
+EOM
+modes_against "--modes of a 3-mass model spread over 1e14 in w^2" "$tmp/spread3.model"
+# A 30-mass branched chain with masses and springs over 7 decades.
+python3 "$here/../bench/branched.py" 30 4 |
+    awk '$1 == "mass" { $3 = $3 * 10 ^ ((NR % 8) - 4) } $1 == "link" { $5 = $5 * 10 ^ (((NR * 3) % 8) - 4) } { print }' \
+        >"$tmp/spread30.model"
+modes_against "--modes of a 30-mass branched chain over 7 decades" "$tmp/spread30.model"
