@@ -117,6 +117,21 @@ link l2 b c 1000 1
 force a
 EOM
 modes_against "--modes of a 3-mass model spread over 1e14 in w^2" "$tmp/spread3.model"
+# 1e-6 kg on 1e9 N/m beside 1e4 kg on 0.01 N/m (1e21): dsygv's first w^2
+# comes out negative, and --modes was refused.
+cat >"$tmp/spread4.model" <<'EOM'
+units si
+mass a 10000
+mass b 0.000001
+mass c 1
+mass d 100
+link g a ground 0.01 0.1
+link l a b 1e9 1
+link l2 b c 1000 1
+link l3 c d 10 1
+force a
+EOM
+modes_against "--modes of a 4-mass model spread over 1e21 in w^2" "$tmp/spread4.model"
 # A 30-mass branched chain with masses and springs over 7 decades.
 python3 "$here/../bench/branched.py" 30 4 |
     awk '$1 == "mass" { $3 = $3 * 10 ^ ((NR % 8) - 4) } $1 == "link" { $5 = $5 * 10 ^ (((NR * 3) % 8) - 4) } { print }' \

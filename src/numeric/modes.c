@@ -219,15 +219,17 @@ static int flipped_modes(const double *mvec, double *a, double *g, size_t n, dou
 
 /* Where the modes spread over more than TF_MODES_FLIP_SPREAD, the modes
  * w^2 below sqrt(w^2_min w^2_max) in w2 and vec are replaced by the
- * flipped pencil's; nothing changes for a model with a spring-free part
- * or one whose K is not its links' (ground_springs). */
+ * flipped pencil's (w^2_min its own: dsygv's lowest can even come out
+ * negative, 1e-6 kg on 1e9 N/m beside 1e4 kg on 0.01 N/m); nothing changes
+ * for a model with a spring-free part or one whose K is not its links'
+ * (ground_springs). */
 static int refine_low_modes(const tf_model *m, const tf_ss *ss, double *w2, double *vec, char *err)
 {
     size_t n = ss->n_dof, i, j;
     double *a = NULL, *g = NULL, *x = NULL, *fw2 = NULL, *fvec = NULL, split;
     int rc = TF_OK;
 
-    if (n < 2 || !(w2[0] > 0.0) || !(w2[n - 1] > TF_MODES_FLIP_SPREAD * w2[0]))
+    if (n < 2 || !(w2[n - 1] > 0.0) || (w2[0] > 0.0 && w2[n - 1] <= TF_MODES_FLIP_SPREAD * w2[0]))
         return TF_OK;
     a = malloc(n * n * sizeof *a);
     g = malloc(n * sizeof *g);
@@ -245,7 +247,7 @@ static int refine_low_modes(const tf_model *m, const tf_ss *ss, double *w2, doub
             a[i + j * n] = i == j ? 0.0 : -ss->kmat[i + j * n];
     if ((rc = flipped_modes(ss->mvec, a, g, n, x, fw2, fvec, err)) != TF_OK)
         goto done;
-    split = sqrt(w2[0]) * sqrt(w2[n - 1]);
+    split = sqrt(fw2[0]) * sqrt(w2[n - 1]);
     for (j = 0; j < n && fw2[j] < split; j++) {
         w2[j] = fw2[j];
         memcpy(vec + j * n, fvec + j * n, n * sizeof *vec);
