@@ -570,10 +570,12 @@ static void fill(tf_sparse *w, double omega)
 /*
  * Factors ax: by klu_zl_refactor in the kept pivot order when allowed
  * (unscaled, see TF_SPARSE_BACKWARD_KEEP; solve() then judges the order),
- * otherwise by klu_zl_factor with pivoting on the scaled rows (which
- * allocates new factors).
+ * otherwise, or when that fails, by klu_zl_factor with pivoting on the
+ * scaled rows (which allocates new factors).  Returns 1 after a
+ * refactorisation, 0 after a new factorisation, and -1 when klu_zl_factor
+ * failed (w->num is NULL, w->common.status says why).
  */
-static int factor(tf_sparse *w, double omega, int allow_refactor, char *err)
+static int klu_factors(tf_sparse *w, int allow_refactor)
 {
     klu_l_common *cm = &w->common;
 
@@ -584,22 +586,28 @@ static int factor(tf_sparse *w, double omega, int allow_refactor, char *err)
         cm->scale = -1;
         ok = klu_zl_refactor(w->ap, w->ai, w->ax, w->sym, w->num, cm);
         cm->scale = scale;
-        if (ok) {
-            w->fresh = 0;
-            return TF_OK;
-        }
+        if (ok)
+            return 1;
     }
     if (w->num != NULL)
         klu_zl_free_numeric(&w->num, cm);
     w->info.factors++;
     w->num = klu_zl_factor(w->ap, w->ai, w->ax, w->sym, cm);
-    if (w->num == NULL) {
-        if (cm->status == KLU_SINGULAR)
-            return at_pole(w, omega, err);
-        return klu_failed(w, "klu_zl_factor", err);
-    }
-    w->info.lu_nnz = (size_t)(w->num->lnz + w->num->unz);
-    w->fresh = 1;
+    return w->num != NULL ? 0 : -1;
+}
+
+/* Factors ax at the frequency omega (klu_factors); a singular matrix is
+ * omega at a pole. */
+static int factor(tf_sparse *w, double omega, int allow_refactor, char *err)
+{
+    int how = klu_factors(w, allow_refactor);
+
+    if (how < 0)
+        return w->common.status == KLU_SINGULAR ? at_pole(w, omega, err)
+                                                : klu_failed(w, "klu_zl_factor", err);
+    if (how == 0)
+        w->info.lu_nnz = (size_t)(w->num->lnz + w->num->unz);
+    w->fresh = how == 0;
     return TF_OK;
 }
 
@@ -1130,28 +1138,13 @@ int tf_sparse_pencil_solve(tf_sparse *w, double complex s, int repivot, double *
     /* The kept order was chosen at another s (or on the frequency axis):
      * an inverse iteration's solve near a pole needs no accuracy in the
      * direction it amplifies, only no breakdown. */
-    if (!repivot && w->num != NULL) {
-        sidx scale = cm->scale, ok;
-
-        w->info.refactors++;
-        cm->scale = -1; /* unscaled, as factor() refactors */
-        ok = klu_zl_refactor(w->ap, w->ai, w->ax, w->sym, w->num, cm);
-        cm->scale = scale;
-        if (ok)
-            goto solve;
-    }
-    if (w->num != NULL)
-        klu_zl_free_numeric(&w->num, cm);
-    w->info.factors++;
-    w->num = klu_zl_factor(w->ap, w->ai, w->ax, w->sym, cm);
-    if (w->num == NULL) {
+    if (klu_factors(w, !repivot) < 0) {
         if (cm->status == KLU_SINGULAR)
             return tf_status_set(err, TF_ENUMERIC,
                                  "s^2 M + s B + K is singular at s = %.17g%+.17gj", creal(s),
                                  cimag(s));
         return klu_failed(w, "klu_zl_factor", err);
     }
-solve:
     /* The factors now belong to s: an evaluation that follows pivots afresh. */
     w->fresh = 0;
     if (!klu_zl_solve(w->sym, w->num, (sidx)w->n, 1, x, cm))
