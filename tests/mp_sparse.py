@@ -37,31 +37,9 @@ import sys
 
 import mpmath as mp
 
+from mp_drive import parse  # the netlist, read as the drive oracle reads it
+
 mp.mp.dps = int(os.environ.get("MPDPS", "30"))
-
-
-def parse(path):
-    scale = mp.mpf(1)
-    masses, order, links, inp, outputs = {}, [], [], None, []
-    with open(path, encoding="utf-8") as fh:
-        for raw in fh:
-            line = raw.split("#", 1)[0].split()
-            if not line:
-                continue
-            word, args = line[0], line[1:]
-            if word == "units":
-                scale = mp.mpf(1) if args[0] == "si" else mp.mpf(args[1])
-            elif word == "mass":
-                masses[args[0]] = mp.mpf(args[1])
-                order.append(args[0])
-            elif word == "link":
-                links.append((args[0], args[1], args[2], mp.mpf(args[3]), mp.mpf(args[4])))
-            elif word in ("force", "motion"):
-                inp = (word, args[0])
-            elif word == "output":
-                outputs = args
-    links = [(n, a, b, k * scale, c * scale) for (n, a, b, k, c) in links]
-    return masses, order, links, inp, outputs
 
 
 def assemble(masses, order, links, inp, s):
