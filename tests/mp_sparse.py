@@ -37,7 +37,9 @@ import sys
 
 import mpmath as mp
 
-from mp_drive import parse  # the netlist, read as the drive oracle reads it
+# The netlist, and an output's value from the node displacements, as the
+# drive oracle has them.
+from mp_drive import output_value, parse
 
 mp.mp.dps = int(os.environ.get("MPDPS", "30"))
 
@@ -110,29 +112,6 @@ def solve_sparse(rows, rhs):
         if size != 0:
             worst = max(worst, abs(res) / size)
     return z, worst
-
-
-def output_value(name, z, s, q, links, inp):
-    if name == "reaction":
-        if inp[0] == "force":
-            return mp.mpc(1)
-        total = mp.mpc(0)
-        for (_, p, r, k, c) in links:
-            if inp[1] in (p, r):
-                body = r if p == inp[1] else p
-                if body == "ground":
-                    continue
-                total += (k + s * c) * (z[inp[1]] - z[body])
-        return total
-    if name.startswith("link:"):
-        for (n, p, r, k, c) in links:
-            if n == name[5:]:
-                return (k + s * c) * (z[p] - z[r])
-        raise SystemExit("mp_sparse.py: unknown link " + name)
-    if name.startswith("rel:"):
-        _, p, r = name.split(":")
-        return s ** q * (z[p] - z[r])
-    return s ** q * z[name]
 
 
 def show(name, f, v):
