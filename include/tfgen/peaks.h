@@ -38,15 +38,14 @@
 #define TF_DETAIL_PER_HW     8
 #define TF_DETAIL_HALFWIDTHS 8
 
-/* The sparse search's detail (tf_peaks_search_sparse): half as dense and
- * half as wide, a quarter of the points.  Its grid carries slopes too, so
- * a maximum is a candidate wherever the slope turns from rising to
- * falling, and where the cubic through two neighbours' gains and slopes
- * bends up and down inside their interval (a shoulder's bump, a few
- * thousandths of a dB, narrower than the spacing); on the branched chains
- * of the tests it finds exactly the peaks of the denser grid. */
-#define TF_DETAIL_SPARSE_PER_HW     4
-#define TF_DETAIL_SPARSE_HALFWIDTHS 4
+/* The sparse search's detail (tf_peaks_grid_detail_sloped): a pole's damped
+ * frequency and the points 1 and 3 half-widths either side, five where the
+ * dense search lays 129.  Its grid carries slopes, and is deepened where
+ * its samples cannot show what lies between them (tf_peaks_deepen), so
+ * the detail only has to seed each narrow resonance: a maximum is then a
+ * candidate wherever the slope turns from rising to falling, and where the
+ * cubic through two neighbours' gains and slopes bends up and down inside
+ * their interval (a shoulder's bump, a few thousandths of a dB). */
 
 /*
  * A gain function: for output k at w rad/s (w > 0), *db = 20 log10 |H_k(jw)|
@@ -100,9 +99,9 @@ int tf_peaks_find_noted(tf_gain_fn fn, void *ctx, size_t k, const double *w, siz
  * As tf_peaks_find, with the grid's slopes gs[0..nw) (d ln|H| / d ln w,
  * uncertified, from the grid's own solves): an interval where the slope
  * turns from rising to falling, or whose ends' cubic hides a bump, is a
- * candidate too, as in the sparse search (TF_DETAIL_SPARSE_PER_HW), so
- * that a grid with tf_peaks_grid_detail_sloped's coarser detail finds the
- * peaks of tf_peaks_grid_detail's.
+ * candidate too, as in the sparse search, so
+ * that a grid with tf_peaks_grid_detail_sloped's coarser detail, deepened
+ * by tf_peaks_deepen, finds the peaks of tf_peaks_grid_detail's.
  */
 int tf_peaks_find_sloped(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw,
                          const double *gs, tf_peak **out, size_t *npeak, char *err);
@@ -157,11 +156,46 @@ int tf_peaks_sparse_gain(void *ctx, size_t k, double omega, double *db, double *
 int tf_peaks_grid_detail(const double complex *pole, size_t npole, const double *w, size_t nw,
                          double **out, size_t *nout, char *err);
 
-/* tf_peaks_grid_detail with the sparse search's coarser detail
- * (TF_DETAIL_SPARSE_PER_HW over +-TF_DETAIL_SPARSE_HALFWIDTHS), for a
- * search that has the grid's slopes (tf_peaks_find_sloped). */
+/* tf_peaks_grid_detail with the sparse search's coarser detail (see
+ * TF_DETAIL_PER_HW), for a search that has the grid's slopes
+ * (tf_peaks_find_sloped) and deepens its grid (tf_peaks_deepen). */
 int tf_peaks_grid_detail_sloped(const double complex *root, size_t nroot, const double *w,
                                 size_t nw, double **out, size_t *nout, char *err);
+
+/*
+ * Whether a sloped grid's interval [w0, w1] (rad/s) is unresolved: its
+ * ends' gains db0, db1 (dB) and slopes g0, g1 (d ln|H| / d ln w) cannot
+ * show what lies between them.  Either the slope changes by more than 1
+ * across the interval (in ln w: a pole or a zero nearer the axis than the
+ * interval is wide, a notch's walls or a resonance seen from its flanks),
+ * or the ends rise (or fall) alike while the cubic through their gains and
+ * slopes flattens inside to under half the smaller end slope (a flank that
+ * may turn between the samples).  NAN anywhere, or an interval under 1e-9
+ * relative, is resolved.
+ */
+int tf_peaks_unresolved(double w0, double w1, double db0, double db1, double g0, double g1);
+
+/*
+ * Gains and slopes of a sloped search at the frequencies w[0..nw) into db
+ * and gs, in the layout of tf_peaks_deepen's arrays for nw frequencies;
+ * NAN where a frequency has no gain.  Returns a status; err as usual.
+ */
+typedef int (*tf_peaks_fill_fn)(void *ctx, const double *w, size_t nw, double *db, double *gs,
+                                char *err);
+
+/*
+ * Deepens a sloped search's grid: *w (*nw frequencies, rad/s, increasing)
+ * with the gains *db and slopes *gs of ncol functions, db[i * ncol + c]
+ * (by_column 0) or db[c * nw + i] (by_column 1).  Every interval that is
+ * unresolved for some function (tf_peaks_unresolved) gets its log midpoint,
+ * evaluated by fill, until none is left, at most TF_DEEPEN_ROUNDS times
+ * and to at most TF_DEEPEN_GROWTH times the grid's length.  The three
+ * arrays are replaced (new, free()); on failure they are left as they were.
+ */
+#define TF_DEEPEN_ROUNDS 24
+#define TF_DEEPEN_GROWTH 4
+int tf_peaks_deepen(tf_peaks_fill_fn fill, void *ctx, size_t ncol, int by_column, double **w,
+                    size_t *nw, double **db, double **gs, char *err);
 
 /* The index of the pole nearest to jw among those with Im p > 0 (among all
  * nonzero poles when none has), or npole when there is no candidate. */

@@ -676,11 +676,22 @@ static int cmp_double(const void *pa, const void *pb)
     return a < b ? -1 : a > b ? 1 : 0;
 }
 
-/* tf_peaks_grid_detail with per_hw points a half-width over +-halfwidths. */
+/* The sparse detail's points around a pole, in half-widths either side of
+ * its damped frequency (tf_peaks_grid_detail_sloped), and how narrow a
+ * pole gets them: under SPARSE_DETAIL_BELOW of the grid's spacing, the
+ * poles the dense detail's quarter-half-width spacing would reach. */
+static const double sparse_offsets[] = {0.0, 1.0, 3.0};
+#define SPARSE_DETAIL_BELOW 4.0
+
+/* tf_peaks_grid_detail: TF_DETAIL_PER_HW points a half-width over
+ * +-TF_DETAIL_HALFWIDTHS around each narrow pole; with sparse, the points
+ * sparse_offsets. */
 static int grid_detail(const double complex *pole, size_t npole, const double *w, size_t nw,
-                       int per_hw, int halfwidths, double **out, size_t *nout, char *err)
+                       int sparse, double **out, size_t *nout, char *err)
 {
-    const size_t per = 2 * (size_t)per_hw * (size_t)halfwidths + 1;
+    const size_t noff = sizeof sparse_offsets / sizeof sparse_offsets[0];
+    const size_t per = sparse ? 2 * noff - 1
+                              : 2 * (size_t)TF_DETAIL_PER_HW * (size_t)TF_DETAIL_HALFWIDTHS + 1;
     double lo, hi, h, *all = NULL;
     size_t i, j, n = 0, kept = 0, cap;
 
@@ -700,16 +711,17 @@ static int grid_detail(const double complex *pole, size_t npole, const double *w
     memcpy(all, w, nw * sizeof *all);
     n = nw;
     for (i = 0; i < npole; i++) {
-        double wd = cimag(pole[i]), delta = -creal(pole[i]) / cimag(pole[i]), step, u0;
+        double wd = cimag(pole[i]), delta = -creal(pole[i]) / cimag(pole[i]), u0;
 
         if (!(wd > 0.0) || !(delta >= DETAIL_MIN_DELTA) || wd < lo || wd > hi)
             continue;
-        step = delta / per_hw;
-        if (!(step < h))
+        if (!((sparse ? delta / SPARSE_DETAIL_BELOW : delta / TF_DETAIL_PER_HW) < h))
             continue;
         u0 = log(wd);
         for (j = 0; j < per; j++) {
-            double t = (double)j - (double)(per / 2), v = exp(u0 + step * t);
+            double t = sparse ? (j < noff ? sparse_offsets[j] : -sparse_offsets[j - noff + 1])
+                              : ((double)j - (double)(per / 2)) / TF_DETAIL_PER_HW;
+            double v = exp(u0 + delta * t);
 
             if (v > lo && v < hi)
                 all[n++] = v;
@@ -734,14 +746,13 @@ static int grid_detail(const double complex *pole, size_t npole, const double *w
 int tf_peaks_grid_detail(const double complex *pole, size_t npole, const double *w, size_t nw,
                          double **out, size_t *nout, char *err)
 {
-    return grid_detail(pole, npole, w, nw, TF_DETAIL_PER_HW, TF_DETAIL_HALFWIDTHS, out, nout, err);
+    return grid_detail(pole, npole, w, nw, 0, out, nout, err);
 }
 
 int tf_peaks_grid_detail_sloped(const double complex *root, size_t nroot, const double *w,
                                 size_t nw, double **out, size_t *nout, char *err)
 {
-    return grid_detail(root, nroot, w, nw, TF_DETAIL_SPARSE_PER_HW, TF_DETAIL_SPARSE_HALFWIDTHS,
-                       out, nout, err);
+    return grid_detail(root, nroot, w, nw, 1, out, nout, err);
 }
 
 size_t tf_peaks_nearest_pole(const double complex *pole, size_t npole, double omega)
@@ -821,10 +832,11 @@ int tf_peaks_range(const tf_zpk *z, double fmin_hz, double fmax_hz, double *wmin
 }
 
 /* npts log-spaced frequencies from wmin to wmax with detail around the
- * roots root[0..nr) (tf_peaks_grid_detail): the grid of the dense and the
- * sparse search alike.  *w is new, *nw long. */
+ * roots root[0..nr) (tf_peaks_grid_detail, or with sparse
+ * tf_peaks_grid_detail_sloped): the grid of the dense and the sparse
+ * search alike.  *w is new, *nw long. */
 static int detail_grid(const double complex *root, size_t nr, double wmin, double wmax, size_t npts,
-                       int per_hw, int halfwidths, double **w, size_t *nw, char *err)
+                       int sparse, double **w, size_t *nw, char *err)
 {
     double *core;
     int rc;
@@ -841,7 +853,7 @@ static int detail_grid(const double complex *root, size_t nr, double wmin, doubl
     if ((core = malloc(npts * sizeof *core)) == NULL)
         return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", npts);
     if ((rc = tf_freqresp_grid(wmin, wmax, npts, core, err)) == TF_OK)
-        rc = grid_detail(root, nr, core, npts, per_hw, halfwidths, w, nw, err);
+        rc = grid_detail(root, nr, core, npts, sparse, w, nw, err);
     free(core);
     return rc;
 }
@@ -866,8 +878,7 @@ int tf_peaks_grid(const tf_zpk *z, double wmin, double wmax, size_t npts, double
     for (k = 0; k < z->p; k++)
         for (i = 0; i < z->n_zero[k]; i++)
             roots[nr++] = z->zero[k * z->n + i];
-    rc = detail_grid(roots, nr, wmin, wmax, npts, TF_DETAIL_PER_HW, TF_DETAIL_HALFWIDTHS, w, nw,
-                     err);
+    rc = detail_grid(roots, nr, wmin, wmax, npts, 0, w, nw, err);
     free(roots);
     return rc;
 }
@@ -973,16 +984,15 @@ static void *fill_thread(void *arg)
     return NULL;
 }
 
-static int cache_fill(grid_cache *c, char *err)
+/* c's grid_fn on c's grid into c->db and, with grid_slopes, c->gs, the
+ * grid's halves on two threads with a second workspace. */
+static int fill_grid(grid_cache *c, char *err)
 {
-    size_t size = (c->nw ? c->nw : 1) * c->p * sizeof *c->db;
     fill_part up = {c, c->nw, c->nw, TF_OK, ""};
     pthread_t th;
     int threaded = 0, rc;
 
     c->why[0] = '\0';
-    if ((c->db = malloc(size)) == NULL || (c->grid_slopes && (c->gs = malloc(size)) == NULL))
-        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", c->nw);
     /* Two contiguous halves keep each workspace's pivot order good along
      * its part of the increasing grid. */
     if (c->ctx2 != NULL && c->nw >= FILL_SPLIT_MIN) {
@@ -1006,6 +1016,167 @@ static int cache_fill(grid_cache *c, char *err)
     if (c->why[0] == '\0')
         memcpy(c->why, up.why, TF_ERRLEN);
     return TF_OK;
+}
+
+static int cache_fill(grid_cache *c, char *err)
+{
+    size_t size = (c->nw ? c->nw : 1) * c->p * sizeof *c->db;
+
+    if ((c->db = malloc(size)) == NULL || (c->grid_slopes && (c->gs = malloc(size)) == NULL))
+        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", c->nw);
+    return fill_grid(c, err);
+}
+
+/* A tf_peaks_fill_fn for ctx = a grid_cache: its grid_fn at the
+ * frequencies w, a failed point's message kept for cached_gain. */
+static int cache_fill_at(void *ctx, const double *w, size_t nw, double *db, double *gs, char *err)
+{
+    grid_cache *c = ctx, part = *c;
+    int rc;
+
+    part.w = w;
+    part.nw = nw;
+    part.db = db;
+    part.gs = gs;
+    rc = fill_grid(&part, err);
+    if (c->why[0] == '\0')
+        memcpy(c->why, part.why, TF_ERRLEN);
+    return rc;
+}
+
+/* An interval is resolved when the slope changes by at most this across
+ * it (in ln w): a pole's own detail, one half-width apart, changes it by
+ * 0.5 at most; a notch or a resonance narrower than the interval by 2 or
+ * more. */
+#define DEEPEN_SLOPE_CHANGE 1.0
+
+/* An interval whose ends rise (or fall) alike is unresolved where the
+ * cubic of its ends flattens inside to under this share of the smaller end
+ * slope. */
+#define DEEPEN_DIP 0.5
+
+/* Intervals under this (relative) are not halved again. */
+#define DEEPEN_MIN_REL 1e-9
+
+int tf_peaks_unresolved(double w0, double w1, double db0, double db1, double g0, double g1)
+{
+    double h = log(w1 / w0), f0 = db0 * (M_LN10 / 20.0), f1 = db1 * (M_LN10 / 20.0);
+    double d, a1, a2, t, q, gmin;
+
+    if (isnan(f0) || isnan(f1) || isnan(g0) || isnan(g1) || !(w1 - w0 > DEEPEN_MIN_REL * w1))
+        return 0;
+    if (fabs(g1 - g0) * h > DEEPEN_SLOPE_CHANGE)
+        return 1;
+    gmin = fmin(fabs(g0), fabs(g1));
+    if (!(g0 * g1 > 0.0) || !(gmin > TF_PEAK_SLOPE_TOL))
+        return 0;
+    /* The cubic's slope g0 + a1 t + a2 t^2 on t in [0, 1], as in
+     * search_inside, and its extreme. */
+    d = (f1 - f0) / h;
+    a1 = 2.0 * (3.0 * d - 2.0 * g0 - g1);
+    a2 = 3.0 * (g0 + g1 - 2.0 * d);
+    if (a2 == 0.0)
+        return 0;
+    t = -a1 / (2.0 * a2);
+    if (!(t > 0.0 && t < 1.0))
+        return 0;
+    q = g0 + t * (a1 + a2 * t);
+    return g0 > 0.0 ? q < DEEPEN_DIP * gmin : q > -DEEPEN_DIP * gmin;
+}
+
+/* Element (i, c) of a deepened array of nw frequencies and ncol columns. */
+static size_t at(int by_column, size_t nw, size_t ncol, size_t i, size_t c)
+{
+    return by_column ? c * nw + i : i * ncol + c;
+}
+
+/* One round of tf_peaks_deepen: the midpoints of the nmid intervals marked
+ * in mark, evaluated by fill and merged in. */
+static int deepen_round(tf_peaks_fill_fn fill, void *ctx, size_t ncol, int by_column, double **w,
+                        size_t *nw, double **db, double **gs, const unsigned char *mark,
+                        size_t nmid, char *err)
+{
+    const size_t n = *nw, n2 = n + nmid;
+    double *mw = malloc(nmid * sizeof *mw), *w2 = malloc(n2 * sizeof *w2);
+    double *mdb = malloc(nmid * ncol * sizeof *mdb), *mgs = malloc(nmid * ncol * sizeof *mgs);
+    double *db2 = malloc(n2 * ncol * sizeof *db2), *gs2 = malloc(n2 * ncol * sizeof *gs2);
+    size_t i, j, c;
+    int rc = TF_OK;
+
+    if (!mw || !w2 || !mdb || !mgs || !db2 || !gs2) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", n2);
+        goto done;
+    }
+    for (i = j = 0; i + 1 < n; i++)
+        if (mark[i])
+            mw[j++] = sqrt((*w)[i] * (*w)[i + 1]);
+    if ((rc = fill(ctx, mw, nmid, mdb, mgs, err)) != TF_OK)
+        goto done;
+    for (i = j = 0; i < n; i++) {
+        w2[i + j] = (*w)[i];
+        for (c = 0; c < ncol; c++) {
+            db2[at(by_column, n2, ncol, i + j, c)] = (*db)[at(by_column, n, ncol, i, c)];
+            gs2[at(by_column, n2, ncol, i + j, c)] = (*gs)[at(by_column, n, ncol, i, c)];
+        }
+        if (i + 1 < n && mark[i]) {
+            w2[i + j + 1] = mw[j];
+            for (c = 0; c < ncol; c++) {
+                db2[at(by_column, n2, ncol, i + j + 1, c)] = mdb[at(by_column, nmid, ncol, j, c)];
+                gs2[at(by_column, n2, ncol, i + j + 1, c)] = mgs[at(by_column, nmid, ncol, j, c)];
+            }
+            j++;
+        }
+    }
+    free(*w);
+    free(*db);
+    free(*gs);
+    *w = w2;
+    *db = db2;
+    *gs = gs2;
+    *nw = n2;
+    w2 = db2 = gs2 = NULL;
+done:
+    free(mw);
+    free(w2);
+    free(mdb);
+    free(mgs);
+    free(db2);
+    free(gs2);
+    return rc;
+}
+
+int tf_peaks_deepen(tf_peaks_fill_fn fill, void *ctx, size_t ncol, int by_column, double **w,
+                    size_t *nw, double **db, double **gs, char *err)
+{
+    const size_t limit = TF_DEEPEN_GROWTH * *nw;
+    unsigned char *mark = NULL;
+    size_t round, i, c, nmid;
+    int rc = TF_OK;
+
+    for (round = 0; round < TF_DEEPEN_ROUNDS && *nw < limit; round++) {
+        const size_t n = *nw;
+
+        free(mark);
+        if ((mark = calloc(n ? n : 1, 1)) == NULL)
+            return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", n);
+        for (i = nmid = 0; i + 1 < n && n + nmid < limit; i++)
+            for (c = 0; c < ncol && !mark[i]; c++) {
+                size_t a = at(by_column, n, ncol, i, c), b = at(by_column, n, ncol, i + 1, c);
+
+                if (tf_peaks_unresolved((*w)[i], (*w)[i + 1], (*db)[a], (*db)[b], (*gs)[a],
+                                        (*gs)[b])) {
+                    mark[i] = 1;
+                    nmid++;
+                }
+            }
+        if (nmid == 0)
+            break;
+        if ((rc = deepen_round(fill, ctx, ncol, by_column, w, nw, db, gs, mark, nmid, err)) !=
+            TF_OK)
+            break;
+    }
+    free(mark);
+    return rc;
 }
 
 /* A tf_gain_fn for ctx = a grid_cache: the cached gain at a grid point, the
@@ -1150,6 +1321,15 @@ static int search_outputs(tf_peaks_set *s, tf_gain_fn fn, tf_gain_fn grid_fn, tf
     part[0].c.p = s->p;
     if ((rc = cache_fill(&part[0].c, err)) != TF_OK)
         goto done;
+    /* A sloped grid is deepened where its samples cannot show what lies
+     * between them; the set keeps the grid searched. */
+    if (grid_slopes) {
+        if ((rc = tf_peaks_deepen(cache_fill_at, &part[0].c, s->p, 0, &s->w, &s->nw,
+                                  &part[0].c.db, &part[0].c.gs, err)) != TF_OK)
+            goto done;
+        part[0].c.w = s->w;
+        part[0].c.nw = s->nw;
+    }
     if (ctx2 == NULL || s->p < 2) {
         for (i = 0; i < s->p; i++)
             if ((rc = search_output(s, &part[0].c, i, pole, npole, names, err)) != TF_OK)
@@ -1236,8 +1416,7 @@ static int pole_grid(tf_peaks_set *s, const double complex *pole, size_t n, cons
     if (!(s->wmax > s->wmin))
         return tf_status_set(err, TF_EINPUT, "the frequency range %.6g to %.6g Hz is empty",
                              s->wmin / (2.0 * M_PI), s->wmax / (2.0 * M_PI));
-    return detail_grid(pole, n, s->wmin, s->wmax, g->points, TF_DETAIL_SPARSE_PER_HW,
-                       TF_DETAIL_SPARSE_HALFWIDTHS, &s->w, &s->nw, err);
+    return detail_grid(pole, n, s->wmin, s->wmax, g->points, 1, &s->w, &s->nw, err);
 }
 
 int tf_peaks_search_sloped(const tf_peaks_sloped_fns *fn, void *ctx, void *ctx2, size_t p,

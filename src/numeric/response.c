@@ -1160,6 +1160,43 @@ static int grid_table(tf_response *r, const tf_response_set *s, const double *wd
     return TF_OK;
 }
 
+/* A tf_peaks_fill_fn for ctx = a grid_fill: grid_table at new frequencies
+ * (a sloped search's deepening, tf_peaks_deepen). */
+typedef struct {
+    tf_response *r;
+    const tf_response_set *s;
+    cert_mode mode;
+    double complex *tmp, *dtmp;
+} grid_fill;
+
+static int grid_fill_at(void *ctx, const double *w, size_t nw, double *db, double *gs, char *err)
+{
+    grid_fill *f = ctx;
+
+    return grid_table(f->r, f->s, w, nw, f->mode, db, gs, f->tmp, f->dtmp, err);
+}
+
+/* The sloped search's grid gains and slopes (mode CERT_GRID, unless
+ * *refined: CERT_NONE), deepened (tf_peaks_deepen); evaluated again
+ * refined, once, where the unrefined solves fail. */
+static int sloped_grid(tf_response *r, const tf_response_set *s, double **wd, size_t *nwd,
+                       double **db, double **gs, double complex *tmp, double complex *dtmp,
+                       int *refined, char *err)
+{
+    grid_fill f = {r, s, *refined ? CERT_NONE : CERT_GRID, tmp, dtmp};
+    int rc = grid_table(r, s, *wd, *nwd, f.mode, *db, *gs, tmp, dtmp, err);
+
+    if (rc == TF_OK)
+        rc = tf_peaks_deepen(grid_fill_at, &f, s->nval, 1, wd, nwd, db, gs, err);
+    if (rc == TF_ENUMERIC && !*refined) {
+        *refined = 1;
+        f.mode = CERT_NONE;
+        if ((rc = grid_table(r, s, *wd, *nwd, CERT_NONE, *db, *gs, tmp, dtmp, err)) == TF_OK)
+            rc = tf_peaks_deepen(grid_fill_at, &f, s->nval, 1, wd, nwd, db, gs, err);
+    }
+    return rc;
+}
+
 /*
  * The peaks of every value column of s (see tf_response_peaks), found
  * before a table is begun so that a failure writes nothing: s->peak[c]
@@ -1200,10 +1237,14 @@ static int all_peaks(tf_response *r, tf_response_set *s, char *err)
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nwd);
         goto done;
     }
-    rc = grid_table(r, s, wd, nwd, CERT_GRID, db, gs, tmp, dtmp, err);
-    if (rc == TF_ENUMERIC && !refined) {
-        refined = 1;
-        rc = grid_table(r, s, wd, nwd, CERT_NONE, db, gs, tmp, dtmp, err);
+    if (gs != NULL) {
+        rc = sloped_grid(r, s, &wd, &nwd, &db, &gs, tmp, dtmp, &refined, err);
+    } else {
+        rc = grid_table(r, s, wd, nwd, CERT_GRID, db, gs, tmp, dtmp, err);
+        if (rc == TF_ENUMERIC && !refined) {
+            refined = 1;
+            rc = grid_table(r, s, wd, nwd, CERT_NONE, db, gs, tmp, dtmp, err);
+        }
     }
     if (rc != TF_OK)
         goto done;
