@@ -7,21 +7,7 @@
 
 if ! command -v python3 >/dev/null 2>&1; then
     ok "sparse --peaks against a fine-grid search # skip python3 not installed"
-    
-# --sweep searches each value as --peaks does: its rows at k = 2345.6 are
-# --peaks' of the model with that k, on the same range and grid.
-"$TFGEN" --model "$tmp/b30.model" --sweep link.l7.k=1234.5:2345.6:2 --fmin 0.05 --fmax 200 \
-    --format tsv >"$tmp/sweep.tsv" 2>"$tmp/esweep"
-check "--sweep of the 30-mass chain runs: $(head -c 200 "$tmp/esweep")" [ $? -eq 0 ]
-"$TFGEN" --model "$tmp/b30.model" --set link.l7.k=2345.6 --peaks --fmin 0.05 --fmax 200 \
-    --format tsv >"$tmp/at.tsv" 2>/dev/null
-awk -F'\t' 'NR > 1 { print $1, $2, $3 }' "$tmp/at.tsv" >"$tmp/want"
-awk -F'\t' 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
-             $1 == 2345.6 { print $c["output"], $c["f_hz"], $c["mag_db"] }' "$tmp/sweep.tsv" \
-    >"$tmp/got"
-check "and its peaks at one value are --peaks' there ($(wc -l <"$tmp/want") peaks)" \
-    cmp -s "$tmp/want" "$tmp/got"
-exit 0
+    exit 0
 fi
 python3 bench/branched.py 30 5 >"$tmp/b30.model"
 python3 bench/branched.py 200 1 >"$tmp/b200.model"
@@ -66,6 +52,23 @@ else
         [ $? -eq 0 ]
 fi
 
+# A 157-mass chain whose far end has a shoulder of 0.003 dB at 0.3178 Hz
+# (-119 dB), between a zero's notch and a resonance: 33 detail points a pole
+# missed it; the deepened grid (tf_peaks_deepen) halves the intervals whose
+# slope changes too fast to be resolved, and finds it.
+python3 bench/branched.py 157 1 >"$tmp/b157.model"
+if [ "${TFGEN_MEMCHECK:-0}" = 1 ]; then
+    ok "fine-grid search of 157 masses # skip under valgrind (a 30000-point Bode)"
+else
+    python3 tests/finegrid_peaks.py "$TFGEN" "$tmp/b157.model" 0.01 1000 30000 >"$tmp/fg157" 2>&1
+    check "157 masses: every fine-grid maximum above -300 dB is reported: $(cat "$tmp/fg157")" \
+        [ $? -eq 0 ]
+fi
+"$TFGEN" --model "$tmp/b157.model" --peaks --fmin 0.01 --fmax 1000 --format tsv \
+    >"$tmp/p157.tsv" 2>/dev/null
+check "with the shoulder at 0.31777 Hz among them" \
+    grep -q "^m156	0\.31777[0-9]*	-119\.278" "$tmp/p157.tsv"
+
 # The 200-mass chain's far end is below a double's range above about 220 Hz:
 # those frequencies are noted and the report succeeds.
 "$TFGEN" --model "$tmp/b200.model" --peaks --format json >"$tmp/p200.json" 2>"$tmp/e200"
@@ -89,47 +92,3 @@ awk -F'\t' 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
     >"$tmp/got"
 check "and its peaks at one value are --peaks' there ($(wc -l <"$tmp/want") peaks)" \
     cmp -s "$tmp/want" "$tmp/got"
-exit 0
-fi
-python3 bench/branched.py 30 5 >"$tmp/b30.model"
-python3 bench/branched.py 200 1 >"$tmp/b200.model"
-
-"$TFGEN" --model "$tmp/b30.model" --peaks >"$tmp/p30.txt" 2>&1
-check "--peaks of a 30-mass chain runs" [ $? -eq 0 ]
-check "and says the sparse solve answered" grep -q '^# gain and slope by the sparse' "$tmp/p30.txt"
-check "its range and detail come from the poles alone" \
-    grep -q 'automatic: a decade beyond the poles)' "$tmp/p30.txt"
-
-if [ "${TFGEN_MEMCHECK:-0}" = 1 ]; then
-    ok "fine-grid search of 30 masses # skip under valgrind (a 30000-point Bode)"
-else
-    python3 tests/finegrid_peaks.py "$TFGEN" "$tmp/b30.model" 0.01 1000 30000 >"$tmp/fg" 2>&1
-    check "every fine-grid maximum above -300 dB is a reported peak to 1e-7: $(cat "$tmp/fg")" \
-        [ $? -eq 0 ]
-fi
-
-# The 200-mass chain's far end is below a double's range above about 220 Hz:
-# those frequencies are noted and the report succeeds.
-"$TFGEN" --model "$tmp/b200.model" --peaks --format tsv >"$tmp/p200.tsv" 2>"$tmp/e200"
-check "--peaks of a 200-mass chain succeeds: $(head -c 200 "$tmp/e200")" [ $? -eq 0 ]
-check "with peaks of all three outputs" \
-    [ "$(awk -F'\t' 'NR > 1 { print $1 }' "$tmp/p200.tsv" | sort -u | wc -l)" -eq 3 ]
-"$TFGEN" --model "$tmp/b200.model" --peaks >"$tmp/p200.txt" 2>&1
-check "and a note for the frequencies without a gain" \
-    grep -q "^# output 'm199': the gain could not be evaluated at [0-9]* of the frequencies" \
-    "$tmp/p200.txt"
-
-# --sweep searches each value as --peaks does: its rows at k = 2345.6 are
-# --peaks' of the model with that k, on the same range and grid.
-"$TFGEN" --model "$tmp/b30.model" --sweep link.l7.k=1234.5:2345.6:2 --fmin 0.05 --fmax 200 \
-    --format tsv >"$tmp/sweep.tsv" 2>"$tmp/esweep"
-check "--sweep of the 30-mass chain runs: $(head -c 200 "$tmp/esweep")" [ $? -eq 0 ]
-"$TFGEN" --model "$tmp/b30.model" --set link.l7.k=2345.6 --peaks --fmin 0.05 --fmax 200 \
-    --format tsv >"$tmp/at.tsv" 2>/dev/null
-awk -F'\t' 'NR > 1 { print $1, $2, $3 }' "$tmp/at.tsv" >"$tmp/want"
-awk -F'\t' 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
-             $1 == 2345.6 { print $c["output"], $c["f_hz"], $c["mag_db"] }' "$tmp/sweep.tsv" \
-    >"$tmp/got"
-check "and its peaks at one value are --peaks' there ($(wc -l <"$tmp/want") peaks)" \
-    cmp -s "$tmp/want" "$tmp/got"
-exit 0

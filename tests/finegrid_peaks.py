@@ -24,7 +24,8 @@ def bode_all(tfgen, model, outs, fmin, fmax, points):
     cmd = [tfgen, "--model", model, "--output", ",".join(outs), "--bode", "--fmin", repr(fmin),
            "--fmax", repr(fmax), "--points", str(points), "--format", "tsv"]
     rows = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout.splitlines()
-    rows = [[float(v) for v in r.split("\t")] for r in rows[1:]]
+    # An empty cell (a gain below a double's range) is no maximum.
+    rows = [[float(v) if v else math.nan for v in r.split("\t")] for r in rows[1:]]
     return [[(r[0], r[1 + 2 * k]) for r in rows] for k in range(len(outs))]
 
 

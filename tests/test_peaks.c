@@ -312,6 +312,154 @@ static void test_grid_detail(void **state)
     free(w);
 }
 
+/* The sparse detail: a narrow pole's damped frequency and 1 and 3
+ * half-widths either side, every core point kept. */
+static void test_grid_detail_sloped(void **state)
+{
+    const double complex pole[] = {CMPLX(-0.0123, 45.6), CMPLX(-0.0123, -45.6),
+                                   CMPLX(-300.0, 400.0)};
+    const double delta = 0.0123 / 45.6, off[] = {-3.0, -1.0, 0.0, 1.0, 3.0};
+    double core[200], *w = NULL;
+    size_t nw = 0, i, j, hit;
+    char err[TF_ERRLEN];
+
+    (void)state;
+    assert_int_equal(tf_freqresp_grid(1.0, 1e4, 200, core, err), TF_OK);
+    assert_int_equal(tf_peaks_grid_detail_sloped(pole, 3, core, 200, &w, &nw, err), TF_OK);
+    assert_int_equal(nw, 205);
+    for (i = 1; i < nw; i++)
+        assert_true(w[i] > w[i - 1]);
+    for (j = 0; j < 5; j++) {
+        double want = 45.6 * exp(off[j] * delta);
+
+        for (i = hit = 0; i < nw; i++)
+            hit += fabs(w[i] - want) <= 1e-14 * want;
+        assert_int_equal(hit, 1);
+    }
+    free(w);
+}
+
+/* tf_peaks_unresolved on intervals whose answer is known. */
+static void test_unresolved(void **state)
+{
+    const double db_per_np = 20.0 / M_LN10;
+
+    (void)state;
+    /* A power law, slope -2 throughout: resolved however wide. */
+    assert_false(tf_peaks_unresolved(1.0, 10.0, 0.0, -40.0, -2.0, -2.0));
+    /* The slope changes by 3 across an interval of ln 2: unresolved;
+     * by 1 across 0.5: resolved. */
+    assert_true(tf_peaks_unresolved(1.0, 2.0, 0.0, 0.0, 1.0, -2.0));
+    assert_false(tf_peaks_unresolved(1.0, exp(0.5), 0.0, 0.25 * db_per_np, 1.0, 0.0));
+    /* Both ends rise with slope 1 over h = 1, but the gain rises by 0.1
+     * only: the cubic through them turns down inside (slope -0.35). */
+    assert_true(tf_peaks_unresolved(1.0, M_E, 0.0, 0.1 * db_per_np, 1.0, 1.0));
+    /* The same with the gain rising by 1: a straight line, resolved. */
+    assert_false(tf_peaks_unresolved(1.0, M_E, 0.0, db_per_np, 1.0, 1.0));
+    /* A flat range's rounding (slopes 1e-9 over 1e-3) is no dip. */
+    assert_false(tf_peaks_unresolved(1.0, exp(1e-3), 0.0, 1e-16, 1e-9, 1e-9));
+    /* No gain at an end; an interval under 1e-9 relative. */
+    assert_false(tf_peaks_unresolved(1.0, 2.0, NAN, 0.0, 1.0, -2.0));
+    assert_false(tf_peaks_unresolved(1.0, 1.0 + 1e-10, 0.0, 0.0, 1e6, -1e6));
+}
+
+/* The closed form of the deepening test: a resonance at 3 rad/s
+ * (zeta 0.05) and a notch at 1 rad/s (zeta 1e-4), |H| and d ln|H| / d ln w
+ * of H(s) = (s^2 + 2e-4 s + 1) / (s^2 + 0.3 s + 9), in column c of the
+ * layout by_column; column 1 is |H|^2 (twice the slopes). */
+typedef struct {
+    int by_column;
+    size_t calls, points;
+} closed_fill;
+
+static double complex closed_h(double w)
+{
+    double complex s = CMPLX(0.0, w);
+
+    return (s * s + 2e-4 * s + 1.0) / (s * s + 0.3 * s + 9.0);
+}
+
+static int closed_fill_fn(void *ctx, const double *w, size_t nw, double *db, double *gs, char *err)
+{
+    closed_fill *f = ctx;
+    size_t i, c;
+
+    (void)err;
+    f->calls++;
+    f->points += nw;
+    for (i = 0; i < nw; i++) {
+        double complex s = CMPLX(0.0, w[i]), h = closed_h(w[i]);
+        double complex dh = ((2.0 * s + 2e-4) * (s * s + 0.3 * s + 9.0) -
+                             (s * s + 2e-4 * s + 1.0) * (2.0 * s + 0.3)) /
+                            ((s * s + 0.3 * s + 9.0) * (s * s + 0.3 * s + 9.0));
+        double slope = creal(s * dh / h);
+
+        for (c = 0; c < 2; c++) {
+            size_t at = f->by_column ? c * nw + i : i * 2 + c;
+
+            db[at] = 20.0 * (double)(c + 1) * log10(cabs(h));
+            gs[at] = (double)(c + 1) * slope;
+        }
+    }
+    return TF_OK;
+}
+
+/* Deepening a 40-point grid from 0.1 to 100 rad/s: the notch at 1 rad/s
+ * (its half-width 1e-4, 40 times under the spacing) ends with points
+ * within 1e-3 of it either side; every point of the first grid is kept;
+ * afterwards no interval is unresolved; and both layouts give one grid. */
+static void test_deepen_closed_form(void **state)
+{
+    double *w[2], *db[2], *gs[2];
+    size_t nw[2], i, layout, below, above, j;
+    char err[TF_ERRLEN];
+
+    (void)state;
+    for (layout = 0; layout < 2; layout++) {
+        closed_fill f = {(int)layout, 0, 0};
+        double *core = malloc(40 * sizeof *core);
+
+        w[layout] = malloc(40 * sizeof **w);
+        db[layout] = malloc(80 * sizeof **db);
+        gs[layout] = malloc(80 * sizeof **gs);
+        assert_non_null(core);
+        assert_int_equal(tf_freqresp_grid(0.1, 100.0, 40, core, err), TF_OK);
+        memcpy(w[layout], core, 40 * sizeof *core);
+        nw[layout] = 40;
+        assert_int_equal(closed_fill_fn(&f, w[layout], 40, db[layout], gs[layout], err), TF_OK);
+        assert_int_equal(tf_peaks_deepen(closed_fill_fn, &f, 2, (int)layout, &w[layout],
+                                         &nw[layout], &db[layout], &gs[layout], err),
+                         TF_OK);
+        assert_int_equal(f.points, nw[layout]);
+        assert_true(nw[layout] > 40 && nw[layout] < 160);
+        for (i = 1; i < nw[layout]; i++)
+            assert_true(w[layout][i] > w[layout][i - 1]);
+        for (i = j = 0; i < nw[layout] && j < 40; i++)
+            if (w[layout][i] == core[j])
+                j++;
+        assert_int_equal(j, 40);
+        for (i = below = above = 0; i < nw[layout]; i++) {
+            below += w[layout][i] < 1.0 && w[layout][i] > 1.0 - 1e-3;
+            above += w[layout][i] > 1.0 && w[layout][i] < 1.0 + 1e-3;
+        }
+        assert_true(below >= 1 && above >= 1);
+        for (i = 0; i + 1 < nw[layout]; i++) {
+            size_t a = layout ? i : 2 * i, b = layout ? i + 1 : 2 * (i + 1);
+
+            assert_false(tf_peaks_unresolved(w[layout][i], w[layout][i + 1], db[layout][a],
+                                             db[layout][b], gs[layout][a], gs[layout][b]));
+        }
+        free(core);
+    }
+    assert_int_equal(nw[0], nw[1]);
+    assert_memory_equal(w[0], w[1], nw[0] * sizeof *w[0]);
+    for (layout = 0; layout < 2; layout++) {
+        free(w[layout]);
+        free(db[layout]);
+        free(gs[layout]);
+    }
+}
+
 /* tf_peaks_grid puts detail around every output's light zeros as well as
  * the poles: a maximum between two sharp antiresonances is a peak too. */
 static void test_grid_detail_at_zeros(void **state)
@@ -587,6 +735,9 @@ int main(void)
         cmocka_unit_test(test_undamped_is_reported),
         cmocka_unit_test(test_grid_detail),
         cmocka_unit_test(test_grid_detail_at_zeros),
+        cmocka_unit_test(test_grid_detail_sloped),
+        cmocka_unit_test(test_unresolved),
+        cmocka_unit_test(test_deepen_closed_form),
         cmocka_unit_test(test_auto_range),
         cmocka_unit_test(test_nearest_pole),
         cmocka_unit_test(test_sparse_search_against_hessenberg),

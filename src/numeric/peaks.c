@@ -204,9 +204,6 @@ static int sparse_grid_gain(void *ctx, size_t k, double omega, double *db, doubl
     return gain_of(g->h[k], g->dh[k], omega, g->q, db, slope, err);
 }
 
-/* The gain of output k: fn for the values a search keeps (a bracket's
- * ends, a peak), step for the slopes inside a refinement, which only lead
- * to the root that fn then evaluates (it may skip a certificate). */
 /*
  * A refinement step's gain and slope for ctx = a tf_peaks_sparse: refined
  * as the certified gain is, but not certified (tf_sparse_eval_uncertified),
@@ -224,6 +221,9 @@ static int sparse_step_gain(void *ctx, size_t k, double omega, double *db, doubl
     return gain_of(g->h[k], g->dh[k], omega, g->q, db, slope, err);
 }
 
+/* The gain of output k: fn for the values a search keeps (a bracket's
+ * ends, a peak), step for the slopes inside a refinement, which only lead
+ * to the root that fn then evaluates (it may skip a certificate). */
 typedef struct {
     tf_gain_fn fn, step;
     void *ctx;
@@ -1055,6 +1055,12 @@ static int cache_fill_at(void *ctx, const double *w, size_t nw, double *db, doub
  * slope. */
 #define DEEPEN_DIP 0.5
 
+/* ... and where the gain changes across it by at least this (in ln|H|,
+ * about 1e-8 dB): below, the cubic's bend is the rounding of flat gains
+ * (a range far below the first resonance), which halving never resolves,
+ * and no bump that small is a peak anyone can use. */
+#define DEEPEN_FLAT 1e-9
+
 /* Intervals under this (relative) are not halved again. */
 #define DEEPEN_MIN_REL 1e-9
 
@@ -1068,7 +1074,7 @@ int tf_peaks_unresolved(double w0, double w1, double db0, double db1, double g0,
     if (fabs(g1 - g0) * h > DEEPEN_SLOPE_CHANGE)
         return 1;
     gmin = fmin(fabs(g0), fabs(g1));
-    if (!(g0 * g1 > 0.0) || !(gmin > TF_PEAK_SLOPE_TOL))
+    if (!(g0 * g1 > 0.0) || !(gmin > TF_PEAK_SLOPE_TOL) || !(gmin * h > DEEPEN_FLAT))
         return 0;
     /* The cubic's slope g0 + a1 t + a2 t^2 on t in [0, 1], as in
      * search_inside, and its extreme. */
