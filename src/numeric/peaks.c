@@ -205,10 +205,13 @@ static int sparse_grid_gain(void *ctx, size_t k, double omega, double *db, doubl
 }
 
 /*
- * A refinement step's gain and slope for ctx = a tf_peaks_sparse: refined
- * as the certified gain is, but not certified (tf_sparse_eval_uncertified),
- * two thirds of its cost.  Each step only leads Brent's search to the
- * slope's root, where tf_peaks_sparse_gain then certifies the gain.
+ * A refinement step's gain and slope for ctx = a tf_peaks_sparse: one
+ * unrefined, uncertified solve and one for the derivative, as the grid's
+ * (sparse_grid_gain), under a third of a certified gain's cost.  Each
+ * step only leads Brent's search to the slope's root, where
+ * tf_peaks_sparse_gain then certifies the gain; the backward-stable
+ * solve's slope moves that root by about 1e-13 of its frequency (on the
+ * branched chains of the tests, 1.5e-12 at most against refined steps).
  */
 static int sparse_step_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err)
 {
@@ -216,7 +219,8 @@ static int sparse_step_gain(void *ctx, size_t k, double omega, double *db, doubl
     int rc;
 
     g->last_w = g->last_wd = g->last_grid = 0.0;
-    if ((rc = tf_sparse_eval_uncertified(g->sp, omega, 0, g->h, g->dh, err)) != TF_OK)
+    if ((rc = tf_sparse_eval_uncertified(g->sp, omega, TF_SPARSE_UNREFINED, g->h, g->dh, err)) !=
+        TF_OK)
         return rc;
     return gain_of(g->h[k], g->dh[k], omega, g->q, db, slope, err);
 }
