@@ -7,6 +7,7 @@
 #include <float.h>
 #include <lapacke.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -301,6 +302,88 @@ static int mode_poles(modal_ws *ws, size_t j, char *err)
     return TF_OK;
 }
 
+/* From this many modes on, the modes' own iterations are split between
+ * two threads, each with its own sparse workspace: below, a thread and a
+ * second symbolic analysis cost more than the half they would save. */
+#define SPLIT_MODES 48
+
+/* One thread's share of the modes' own iterations: modes [from, to) on ws
+ * (the shared modes and results, its own pencil, vectors and budget). */
+typedef struct {
+    modal_ws ws;
+    size_t from, to;
+    int rc;
+    char err[TF_ERRLEN];
+} mode_part;
+
+static void *modes_thread(void *arg)
+{
+    mode_part *mp = arg;
+    size_t j;
+
+    mp->rc = TF_OK;
+    for (j = mp->from; j < mp->to && mp->rc == TF_OK; j++)
+        mp->rc = mode_poles(&mp->ws, j, mp->err);
+    return NULL;
+}
+
+/*
+ * Every mode's poles from its own estimate (mode_poles), the upper half of
+ * the modes on a second thread with a second workspace on m when there are
+ * SPLIT_MODES or more (and the thread starts); each half spends at most
+ * its share of the budget, and ws->left is then what both left.  Which
+ * thread iterates a mode changes only the pivot order of its solves.
+ */
+static int all_mode_poles(modal_ws *ws, const tf_model *m, char *err)
+{
+    const size_t nd = ws->nd;
+    mode_part up;
+    pthread_t th;
+    size_t j, n2 = 2 * nd;
+    int rc = TF_OK, threaded = 0;
+
+    if (nd < SPLIT_MODES) {
+        for (j = 0; j < nd && rc == TF_OK; j++)
+            rc = mode_poles(ws, j, err);
+        return rc;
+    }
+    memset(&up, 0, sizeof up);
+    up.ws = *ws;
+    up.from = nd / 2;
+    up.to = nd;
+    up.ws.left = ws->left / 2;
+    up.ws.x = malloc(n2 * sizeof *up.ws.x);
+    up.ws.y = malloc(n2 * sizeof *up.ws.y);
+    up.ws.mx = malloc(n2 * sizeof *up.ws.mx);
+    up.ws.t = malloc(n2 * sizeof *up.ws.t);
+    up.ws.sp = NULL;
+    if (!up.ws.x || !up.ws.y || !up.ws.mx || !up.ws.t)
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu modes", nd);
+    else
+        rc = tf_sparse_alloc(m, &m->force, 1, &up.ws.sp, err);
+    if (rc == TF_OK) {
+        ws->left -= up.ws.left;
+        threaded = pthread_create(&th, NULL, modes_thread, &up) == 0;
+        for (j = 0; j < up.from && rc == TF_OK; j++)
+            rc = mode_poles(ws, j, err);
+        if (threaded)
+            pthread_join(th, NULL);
+        else
+            modes_thread(&up);
+        ws->left += up.ws.left;
+        if (rc == TF_OK && up.rc != TF_OK) {
+            memcpy(err, up.err, TF_ERRLEN);
+            rc = up.rc;
+        }
+    }
+    tf_sparse_free(up.ws.sp);
+    free(up.ws.x);
+    free(up.ws.y);
+    free(up.ws.mx);
+    free(up.ws.t);
+    return rc;
+}
+
 static int cmp_ranked(const void *pa, const void *pb)
 {
     double a = ((const ranked *)pa)->mod, b = ((const ranked *)pb)->mod;
@@ -490,9 +573,8 @@ static int modal_poles(const tf_model *m, const tf_ss *ss, double complex *pole,
         for (i = 0; i < nd; i++)
             ws.phi[i + j * nd] /= sqrt(ss->mvec[i]);
     }
-    for (j = 0; j < nd; j++)
-        if ((rc = mode_poles(&ws, j, err)) != TF_OK)
-            goto done;
+    if ((rc = all_mode_poles(&ws, m, err)) != TF_OK)
+        goto done;
     /* Each run of untrusted modes, pad more either side, again together;
      * what is still untrusted after, again with a wider pad. */
     for (pad = CLUSTER_PAD;; pad *= 4) {
