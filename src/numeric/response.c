@@ -39,7 +39,7 @@ struct tf_response {
     double complex *gv, *gdv; /* slopes: values and derivatives for tf_response_gain */
     double complex *wt;       /* with sp: p weights of a certified functional */
     int sp_src;               /* with sp: the cache whose solve sp holds (1 h, 2 h2, 0 none) */
-    int h_rough;              /* with sp: h is of one unrefined solve (TF_SPARSE_UNREFINED) */
+    int h_rough, h2_rough;    /* with sp: h (h2) is of one unrefined solve (TF_SPARSE_UNREFINED) */
     double total;             /* sum of m[0..p) */
     char force_name[TF_NAMELEN];
     /* A motion input: the functions come straight from a drive of the
@@ -398,9 +398,9 @@ double tf_response_total_mass(const tf_response *r)
  * when the cache holds another frequency or, with fresh, when the sparse
  * workspace holds another solve (a certificate is of its latest solve).
  * The sparse solve is not certified here (see certify()); repivot solves
- * afresh, with new pivots, and rough (without deriv) asks for one
- * unrefined solve (tf_sparse_eval_uncertified), which no other request
- * takes from the cache. */
+ * afresh, with new pivots, and rough asks for one unrefined solve (and
+ * with deriv one for the derivative, tf_sparse_eval_uncertified), which no
+ * other request takes from the cache. */
 static int displacements(tf_response *r, double omega, int deriv, int fresh, int repivot, int rough,
                          const double complex **h, double complex *dhf, char *err)
 {
@@ -414,16 +414,19 @@ static int displacements(tf_response *r, double omega, int deriv, int fresh, int
     if (deriv) {
         if (r->h2 == NULL)
             return tf_status_set(err, TF_EINPUT, "response workspace allocated without slopes");
-        if (omega != r->h2_omega || (fresh && r->sp != NULL && r->sp_src != 2)) {
+        if (omega != r->h2_omega || (r->h2_rough && !rough) ||
+            (fresh && r->sp != NULL && r->sp_src != 2)) {
             r->h2_omega = 0.0;
             if (r->sp != NULL) {
+                int flags = (repivot ? TF_SPARSE_REPIVOT : 0) | (rough ? TF_SPARSE_UNREFINED : 0);
                 size_t k;
 
                 r->sp_src = 0;
-                if ((rc = tf_sparse_eval_uncertified(r->sp, omega, repivot, r->h2 + p, r->dh,
+                if ((rc = tf_sparse_eval_uncertified(r->sp, omega, flags, r->h2 + p, r->dh,
                                                      err)) != TF_OK)
                     return rc;
                 r->sp_src = 2;
+                r->h2_rough = rough;
                 for (k = 0; k < p; k++) /* G = c (jwI - A)^-2 b = j dH/dw */
                     r->h2[k] = CMPLX(-cimag(r->dh[k]), creal(r->dh[k]));
             } else if ((rc = tf_freqresp_eval_deriv(r->fr, omega, r->h2 + p, r->h2, err)) !=
