@@ -407,6 +407,45 @@ static void test_modal_poles(void **state)
     }
 }
 
+/* A cluster of modes recomputed together whose projected eigenvalues
+ * include a complex pair where the model has two real poles (-35.96 and
+ * -47.73 rad/s on the body of a 100-mass chain held at its force mass,
+ * tests/modal/clamped100.model): the pair's iteration reaches one real
+ * pole, and the other is iterated from the pair's product, so that the
+ * modal poles are taken, and are the dense path's to 1e-9. */
+static void test_modal_real_pair_in_cluster(void **state)
+{
+    char why[TF_ERRLEN], err[TF_ERRLEN];
+    tf_model *m = NULL;
+    tf_ss *ss;
+    double complex *dense, *pole;
+    tf_zpk z;
+    size_t i, real = 0;
+    int modal = -1;
+
+    (void)state;
+    assert_int_equal(tf_model_read(TFGEN_SRCDIR "/tests/modal/clamped100.model", &m, err), TF_OK);
+    ss = build(m);
+    dense = malloc(ss->n * sizeof *dense);
+    pole = malloc(ss->n * sizeof *pole);
+    assert_int_equal(tf_zpk_poles_modal(m, ss, pole, &modal, why, err), TF_OK);
+    assert_int_equal(modal, 1);
+    memset(&z, 0, sizeof z);
+    z.n = ss->n;
+    z.pole = pole;
+    check_poles_qep(ss, &z);
+    assert_int_equal(tf_zpk_poles_rough(ss, dense, why, err), TF_OK);
+    for (i = 0; i < ss->n; i++) {
+        assert_crel(pole[i], dense[i], 1e-9);
+        real += cimag(pole[i]) == 0.0;
+    }
+    assert_int_equal(real, 2);
+    free(dense);
+    free(pole);
+    tf_ss_free(ss);
+    tf_model_free(m);
+}
+
 /* Where the modal poles cannot be trusted they are the dense path's,
  * bit for bit: a hub with three identical branches has a double pole
  * pair (the branches' two independent antisymmetric motions), which two
@@ -598,7 +637,9 @@ int main(void)
         cmocka_unit_test(test_paper_model),      cmocka_unit_test(test_big_models),
         cmocka_unit_test(test_paper_rosenbrock), cmocka_unit_test(test_poly),
         cmocka_unit_test(test_paper_rule),       cmocka_unit_test(test_for_quantity),
-        cmocka_unit_test(test_modal_poles),      cmocka_unit_test(test_modal_fallback),
+        cmocka_unit_test(test_modal_poles),
+        cmocka_unit_test(test_modal_real_pair_in_cluster),
+        cmocka_unit_test(test_modal_fallback),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);

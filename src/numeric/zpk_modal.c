@@ -497,6 +497,24 @@ static int cluster_poles(modal_ws *ws, size_t a, size_t b, int *ok, char *err)
             s = creal(s);
         if ((rc = iterate(ws->sp, nd, ws->x, ws->y, ws->mx, &ws->left, &s, &conv, err)) != TF_OK)
             goto done;
+        if (!real && conv && fabs(cimag(s)) <= REAL_REL * cabs(s) && nr + 2 <= k2 && s != 0.0) {
+            /* A complex estimate whose pole is real, as in mode_poles (B's
+             * coupling overdamps the pair): the pair's other real pole
+             * starts where the estimates' product |mu|^2 puts it, from the
+             * Ritz vector's real part.  Taken for a complex pole, the real
+             * one would count twice and its partner be missing. */
+            double complex s2 = creal(mu[e] * conj(mu[e])) / creal(s);
+
+            rl[nr++] = creal(s);
+            start_vector(ws, ws->t, NULL, 2);
+            if ((rc = iterate(ws->sp, nd, ws->x, ws->y, ws->mx, &ws->left, &s2, &conv, err)) !=
+                TF_OK)
+                goto done;
+            if (!conv || cimag(s2) != 0.0)
+                goto done;
+            rl[nr++] = creal(s2);
+            continue;
+        }
         if (!conv || (real ? cimag(s) != 0.0 : !(cimag(s) > 0.0)))
             goto done;
         if (real && nr < k2)
