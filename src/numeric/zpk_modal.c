@@ -136,6 +136,23 @@ static void pencil_deriv(double complex s, const double *mx, double *bx, size_t 
     }
 }
 
+/* Whether the pole s, just moved by step after a step prev, is already
+ * converged: the iteration converges at least quadratically near a simple
+ * pole (cubically where Q is complex symmetric), so with r = step / |s|
+ * and the observed rate c = r / r_prev^2, the next step would be about
+ * c r^2 of |s|; when that is under eps / 4 the step it would cost is
+ * skipped.  From a modal estimate 1e-3 off, a step of 1e-9 then ends the
+ * iteration, where waiting for a step below 4 eps took one more
+ * factorisation.  Only below EARLY_REL, and with a previous step. */
+#define EARLY_REL 1e-6
+
+static int settled(double step, double prev, double complex s)
+{
+    double r = step / cabs(s), rp = prev / cabs(s);
+
+    return isfinite(rp) && rp > 0.0 && r <= EARLY_REL && (r / (rp * rp)) * r * r <= 0.25 * DBL_EPSILON;
+}
+
 /*
  * Iterates the pole *s from its estimate and the mode's vector x (n
  * (re, im) pairs; bx, mx scratch as long); *ok says whether it converged
@@ -184,7 +201,7 @@ static int iterate(tf_sparse *sp, size_t n, double *x, double *bx, double *mx, s
         if (!isfinite(step))
             return TF_OK;
         if (step <= 4.0 * DBL_EPSILON * cabs(*s) ||
-            (step <= SETTLED_REL * cabs(*s) && step > 0.5 * prev))
+            (step <= SETTLED_REL * cabs(*s) && step > 0.5 * prev) || settled(step, prev, *s))
             break;
         prev = step;
     }
