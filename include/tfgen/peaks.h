@@ -111,6 +111,12 @@ int tf_peaks_find_sloped(tf_gain_fn fn, void *ctx, size_t k, const double *w, si
 int tf_peaks_find_sloped_noted(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw,
                                const double *gs, tf_peak **out, size_t *npeak, tf_peaks_skip *skip,
                                char *err);
+/* tf_peaks_find_sloped_noted with a refinement's steps by step (on the
+ * same ctx), which may be cheaper than fn: a step only leads to the
+ * slope's root, whose gain fn then gives. */
+int tf_peaks_find_sloped_stepped(tf_gain_fn fn, tf_gain_fn step, void *ctx, size_t k,
+                                 const double *w, size_t nw, const double *gs, tf_peak **out,
+                                 size_t *npeak, tf_peaks_skip *skip, char *err);
 
 /*
  * The exact gain of a state space for a quantity, by the Hessenberg path of

@@ -989,6 +989,16 @@ static int cached_gain_fn(void *ctx, size_t k, double omega, double *db, double 
     return gain((void *)&c->g, k, omega, db, slope, CERT_NONE, err);
 }
 
+/* A sloped search's refinement step for ctx = a cached_gain: the gain and
+ * slope from one unrefined solve each, as the grid's (CERT_GRID); the
+ * root they lead to is evaluated refined by cached_gain_fn. */
+static int cached_step_fn(void *ctx, size_t k, double omega, double *db, double *slope, char *err)
+{
+    cached_gain *c = ctx;
+
+    return gain((void *)&c->g, k, omega, db, slope, CERT_GRID, err);
+}
+
 /* Appends a sentence to a column's note why (TF_ERRLEN long), after "; "
  * when it holds one already. */
 static void __attribute__((format(printf, 2, 3))) note_add(char *why, const char *fmt, ...)
@@ -1262,9 +1272,9 @@ static int all_peaks(tf_response *r, tf_response_set *s, char *err)
         cg.db = db + c * nwd;
         cg.next = 0;
         memset(&skip, 0, sizeof skip);
-        rc = gs != NULL ? tf_peaks_find_sloped_noted(cached_gain_fn, &cg, vc[c].k, wd, nwd,
-                                                     gs + c * nwd, &s->peak[c], &s->npeak[c],
-                                                     &skip, err)
+        rc = gs != NULL ? tf_peaks_find_sloped_stepped(cached_gain_fn, cached_step_fn, &cg,
+                                                       vc[c].k, wd, nwd, gs + c * nwd,
+                                                       &s->peak[c], &s->npeak[c], &skip, err)
                         : tf_peaks_find_noted(cached_gain_fn, &cg, vc[c].k, wd, nwd, &s->peak[c],
                                               &s->npeak[c], &skip, err);
         if (rc == TF_ENUMERIC && !refined) {
