@@ -11,6 +11,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -1140,15 +1141,15 @@ static int keep_certified(tf_response *r, const tf_response_col *vc, tf_peak *pk
  * (column c at db + c * nwd), one solve per frequency and kind for all of
  * its columns; mode CERT_GRID or CERT_NONE.  With gs (laid out as db, and
  * dtmp as tmp), the slopes d ln|R| / d ln w from the same solves too. */
-static int grid_table(tf_response *r, const tf_response_set *s, const double *wd, size_t nwd,
-                      cert_mode mode, double *db, double *gs, double complex *tmp,
-                      double complex *dtmp, char *err)
+static int grid_rows(tf_response *r, const tf_response_set *s, const double *wd, size_t nwd,
+                     size_t from, size_t to, cert_mode mode, double *db, double *gs,
+                     double complex *tmp, double complex *dtmp, char *err)
 {
     const tf_response_col *vc = s->col;
     size_t i, c, kk;
     int rc;
 
-    for (i = 0; i < nwd; i++)
+    for (i = from; i < to; i++)
         for (c = 0; c < s->nval; c += tf_response_count(r, vc[c].kind)) {
             if ((rc = compute(r, wd[i], vc[c].kind, tmp, gs ? dtmp : NULL, mode, 0, err)) != TF_OK)
                 return rc;
@@ -1173,6 +1174,144 @@ static int grid_table(tf_response *r, const tf_response_set *s, const double *wd
     return TF_OK;
 }
 
+static int grid_table(tf_response *r, const tf_response_set *s, const double *wd, size_t nwd,
+                      cert_mode mode, double *db, double *gs, double complex *tmp,
+                      double complex *dtmp, char *err)
+{
+    return grid_rows(r, s, wd, nwd, 0, nwd, mode, db, gs, tmp, dtmp, err);
+}
+
+/*
+ * A second workspace for a sloped search's grid (twin_alloc): r's arrays
+ * shared (its masses, targets, zeros and drive, read only), its own solver
+ * (a sparse workspace, or a drive's) and caches.  The grid's upper half
+ * goes to a thread on it (split_table).
+ */
+static tf_response *twin_alloc(const tf_response *r, const tf_model *m, char *err)
+{
+    tf_response *t = malloc(sizeof *t);
+    size_t nv = r->nt > 1 ? r->nt : 1;
+
+    if (t == NULL)
+        return NULL;
+    *t = *r;
+    t->sp = NULL;
+    t->dr = NULL;
+    t->fr = NULL;
+    t->h_omega = t->h2_omega = 0.0;
+    t->sp_src = t->h_rough = t->h2_rough = 0;
+    t->h = malloc((r->p ? r->p : 1) * sizeof *t->h);
+    t->h2 = malloc((r->p ? 2 * r->p : 1) * sizeof *t->h2);
+    t->dh = malloc((r->p ? r->p : 1) * sizeof *t->dh);
+    t->wt = malloc((r->p ? r->p : 1) * sizeof *t->wt);
+    t->gv = malloc(nv * sizeof *t->gv);
+    t->gdv = malloc(nv * sizeof *t->gdv);
+    t->mv = malloc((r->nt + 1) * sizeof *t->mv);
+    t->mdl = malloc((r->nt + 1) * sizeof *t->mdl);
+    if (!t->h || !t->h2 || !t->dh || !t->wt || !t->gv || !t->gdv || !t->mv || !t->mdl ||
+        (r->sp != NULL && tf_sparse_alloc(m, r->mass, r->p, &t->sp, err) != TF_OK) ||
+        (r->dr != NULL && tf_driveresp_alloc(r->drv, TF_ACC, &t->dr, err) != TF_OK)) {
+        tf_sparse_free(t->sp);
+        tf_driveresp_free(t->dr);
+        free(t->h), free(t->h2), free(t->dh), free(t->wt);
+        free(t->gv), free(t->gdv), free(t->mv), free(t->mdl);
+        free(t);
+        return NULL;
+    }
+    if (t->dr != NULL)
+        tf_driveresp_mark_tiny(t->dr, 1);
+    return t;
+}
+
+/* Frees a twin_alloc workspace (not the arrays it shares); NULL is a no-op. */
+static void twin_free(tf_response *t)
+{
+    if (t == NULL)
+        return;
+    tf_sparse_free(t->sp);
+    tf_driveresp_free(t->dr);
+    free(t->h);
+    free(t->h2);
+    free(t->dh);
+    free(t->wt);
+    free(t->gv);
+    free(t->gdv);
+    free(t->mv);
+    free(t->mdl);
+    free(t);
+}
+
+/* Grids shorter than this are not split: a thread and a second workspace
+ * cost about as much as a few dozen solves of a small model. */
+#define TWIN_SPLIT_MIN 256
+
+/* The upper rows of a split grid_table, on a thread. */
+typedef struct {
+    tf_response *r;
+    const tf_response_set *s;
+    const double *wd;
+    size_t nwd, from;
+    cert_mode mode;
+    double *db, *gs;
+    double complex *tmp, *dtmp; /* the thread's own, as grid_table's */
+    int rc;
+    char err[TF_ERRLEN];
+} upper_rows;
+
+static void *upper_thread(void *arg)
+{
+    upper_rows *u = arg;
+
+    u->rc = grid_rows(u->r, u->s, u->wd, u->nwd, u->from, u->nwd, u->mode, u->db, u->gs, u->tmp,
+                      u->dtmp, u->err);
+    return NULL;
+}
+
+/* grid_table with the upper half of a long grid computed on the twin t
+ * (NULL: all on r); the lower half's failure speaks first. */
+static int split_table(tf_response *r, tf_response *t, const tf_response_set *s,
+                       const double *wd, size_t nwd, cert_mode mode, double *db, double *gs,
+                       double complex *tmp, double complex *dtmp, char *err)
+{
+    const size_t nv = r->nt > 1 ? r->nt : 1;
+    upper_rows *u;
+    pthread_t th;
+    int rc, threaded;
+
+    if (t == NULL || nwd < TWIN_SPLIT_MIN)
+        return grid_table(r, s, wd, nwd, mode, db, gs, tmp, dtmp, err);
+    if ((u = calloc(1, sizeof *u)) == NULL || (u->tmp = malloc(nv * sizeof *u->tmp)) == NULL ||
+        (u->dtmp = malloc(nv * sizeof *u->dtmp)) == NULL) {
+        if (u != NULL)
+            free(u->tmp);
+        free(u);
+        return tf_status_set(err, TF_ENOMEM, "out of memory");
+    }
+    u->r = t;
+    u->s = s;
+    u->wd = wd;
+    u->nwd = nwd;
+    u->from = nwd / 2;
+    u->mode = mode;
+    u->db = db;
+    u->gs = gs;
+    u->err[0] = '\0';
+    threaded = pthread_create(&th, NULL, upper_thread, u) == 0;
+    rc = grid_rows(r, s, wd, nwd, 0, u->from, mode, db, gs, tmp, dtmp, err);
+    if (threaded)
+        pthread_join(th, NULL);
+    else
+        upper_thread(u);
+    if (rc == TF_OK && u->rc != TF_OK) {
+        memcpy(err, u->err, TF_ERRLEN);
+        rc = u->rc;
+    }
+    free(u->tmp);
+    free(u->dtmp);
+    free(u);
+    return rc;
+}
+
 /* A tf_peaks_fill_fn for ctx = a grid_fill: grid_table at new frequencies
  * (a sloped search's deepening, tf_peaks_deepen). */
 typedef struct {
@@ -1190,21 +1329,23 @@ static int grid_fill_at(void *ctx, const double *w, size_t nw, double *db, doubl
 }
 
 /* The sloped search's grid gains and slopes (mode CERT_GRID, unless
- * *refined: CERT_NONE), deepened (tf_peaks_deepen); evaluated again
- * refined, once, where the unrefined solves fail. */
-static int sloped_grid(tf_response *r, const tf_response_set *s, double **wd, size_t *nwd,
-                       double **db, double **gs, double complex *tmp, double complex *dtmp,
-                       int *refined, char *err)
+ * *refined: CERT_NONE), its upper half on the twin unless that is NULL,
+ * deepened (tf_peaks_deepen); evaluated again refined, once, where the
+ * unrefined solves fail. */
+static int sloped_grid(tf_response *r, tf_response *twin, const tf_response_set *s, double **wd,
+                       size_t *nwd, double **db, double **gs, double complex *tmp,
+                       double complex *dtmp, int *refined, char *err)
 {
     grid_fill f = {r, s, *refined ? CERT_NONE : CERT_GRID, tmp, dtmp};
-    int rc = grid_table(r, s, *wd, *nwd, f.mode, *db, *gs, tmp, dtmp, err);
+    int rc = split_table(r, twin, s, *wd, *nwd, f.mode, *db, *gs, tmp, dtmp, err);
 
     if (rc == TF_OK)
         rc = tf_peaks_deepen(grid_fill_at, &f, s->nval, 1, wd, nwd, db, gs, err);
     if (rc == TF_ENUMERIC && !*refined) {
         *refined = 1;
         f.mode = CERT_NONE;
-        if ((rc = grid_table(r, s, *wd, *nwd, CERT_NONE, *db, *gs, tmp, dtmp, err)) == TF_OK)
+        if ((rc = split_table(r, twin, s, *wd, *nwd, CERT_NONE, *db, *gs, tmp, dtmp, err)) ==
+            TF_OK)
             rc = tf_peaks_deepen(grid_fill_at, &f, s->nval, 1, wd, nwd, db, gs, err);
     }
     return rc;
@@ -1226,13 +1367,14 @@ static int sloped_grid(tf_response *r, const tf_response_set *s, double **wd, si
  * driving point (drop_unbounded), and a column whose search still fails
  * numerically gets its message in s->why[c] instead of its peaks.
  */
-static int all_peaks(tf_response *r, tf_response_set *s, char *err)
+static int all_peaks(tf_response *r, const tf_model *m, tf_response_set *s, char *err)
 {
     const tf_response_col *vc = s->col;
     const double *w = s->w;
     size_t nval = s->nval, nw = s->nf, nwd = 0, c;
     double *wd = NULL, *db = NULL, *gs = NULL;
     double complex *tmp = NULL, *dtmp = NULL;
+    tf_response *twin = NULL;
     size_t size;
     int rc, refined = !sloped(r);
 
@@ -1251,7 +1393,11 @@ static int all_peaks(tf_response *r, tf_response_set *s, char *err)
         goto done;
     }
     if (gs != NULL) {
-        rc = sloped_grid(r, s, &wd, &nwd, &db, &gs, tmp, dtmp, &refined, err);
+        /* Without memory for the twin, the grid is all on r. */
+        char terr[TF_ERRLEN];
+
+        twin = nwd >= TWIN_SPLIT_MIN ? twin_alloc(r, m, terr) : NULL;
+        rc = sloped_grid(r, twin, s, &wd, &nwd, &db, &gs, tmp, dtmp, &refined, err);
     } else {
         rc = grid_table(r, s, wd, nwd, CERT_GRID, db, gs, tmp, dtmp, err);
         if (rc == TF_ENUMERIC && !refined) {
@@ -1281,7 +1427,8 @@ static int all_peaks(tf_response *r, tf_response_set *s, char *err)
             /* Once: the refined grid for every column, then column c
              * again (c - 1 wraps at 0; the loop's c++ undoes it). */
             refined = 1;
-            if ((rc = grid_table(r, s, wd, nwd, CERT_NONE, db, gs, tmp, dtmp, err)) != TF_OK)
+            if ((rc = split_table(r, twin, s, wd, nwd, CERT_NONE, db, gs, tmp, dtmp, err)) !=
+                TF_OK)
                 goto done;
             c--;
             continue;
@@ -1307,6 +1454,7 @@ static int all_peaks(tf_response *r, tf_response_set *s, char *err)
         note_skipped(&skip, s->why[c]);
     }
 done:
+    twin_free(twin);
     free(wd);
     free(db);
     free(gs);
@@ -1428,9 +1576,9 @@ int tf_response_tabulate(const tf_model *m, const size_t *target, size_t nt,
     if (values) {
         /* A single frequency is a table, but no peak search. */
         if ((rc = set_values(r, s, err)) == TF_OK && s->nf >= 2)
-            rc = all_peaks(r, s, err);
+            rc = all_peaks(r, m, s, err);
     } else {
-        rc = all_peaks(r, s, err);
+        rc = all_peaks(r, m, s, err);
     }
 done:
     tf_response_free(r);
