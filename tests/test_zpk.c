@@ -637,8 +637,7 @@ int main(void)
         cmocka_unit_test(test_paper_model),      cmocka_unit_test(test_big_models),
         cmocka_unit_test(test_paper_rosenbrock), cmocka_unit_test(test_poly),
         cmocka_unit_test(test_paper_rule),       cmocka_unit_test(test_for_quantity),
-        cmocka_unit_test(test_modal_poles),
-        cmocka_unit_test(test_modal_real_pair_in_cluster),
+        cmocka_unit_test(test_modal_poles),      cmocka_unit_test(test_modal_real_pair_in_cluster),
         cmocka_unit_test(test_modal_fallback),
     };
 

@@ -423,8 +423,8 @@ static int displacements(tf_response *r, double omega, int deriv, int fresh, int
                 size_t k;
 
                 r->sp_src = 0;
-                if ((rc = tf_sparse_eval_uncertified(r->sp, omega, flags, r->h2 + p, r->dh,
-                                                     err)) != TF_OK)
+                if ((rc = tf_sparse_eval_uncertified(r->sp, omega, flags, r->h2 + p, r->dh, err)) !=
+                    TF_OK)
                     return rc;
                 r->sp_src = 2;
                 r->h2_rough = rough;
@@ -864,8 +864,7 @@ static int undamped_zero(const tf_response *r, tf_response_kind kind, double w0,
                                  "the %s is unbounded at %.9g Hz: the driving-point response of "
                                  "'%s' has an undamped zero there (a mode of the rest of the "
                                  "model, with '%s' held fixed, without damping)",
-                                 kind_names[kind], wz / (2.0 * M_PI), r->force_name,
-                                 r->force_name);
+                                 kind_names[kind], wz / (2.0 * M_PI), r->force_name, r->force_name);
     }
     return TF_OK;
 }
@@ -1269,9 +1268,9 @@ static void *upper_thread(void *arg)
 
 /* grid_table with the upper half of a long grid computed on the twin t
  * (NULL: all on r); the lower half's failure speaks first. */
-static int split_table(tf_response *r, tf_response *t, const tf_response_set *s,
-                       const double *wd, size_t nwd, cert_mode mode, double *db, double *gs,
-                       double complex *tmp, double complex *dtmp, char *err)
+static int split_table(tf_response *r, tf_response *t, const tf_response_set *s, const double *wd,
+                       size_t nwd, cert_mode mode, double *db, double *gs, double complex *tmp,
+                       double complex *dtmp, char *err)
 {
     const size_t nv = r->nt > 1 ? r->nt : 1;
     upper_rows *u;
@@ -1344,8 +1343,7 @@ static int sloped_grid(tf_response *r, tf_response *twin, const tf_response_set 
     if (rc == TF_ENUMERIC && !*refined) {
         *refined = 1;
         f.mode = CERT_NONE;
-        if ((rc = split_table(r, twin, s, *wd, *nwd, CERT_NONE, *db, *gs, tmp, dtmp, err)) ==
-            TF_OK)
+        if ((rc = split_table(r, twin, s, *wd, *nwd, CERT_NONE, *db, *gs, tmp, dtmp, err)) == TF_OK)
             rc = tf_peaks_deepen(grid_fill_at, &f, s->nval, 1, wd, nwd, db, gs, err);
     }
     return rc;
@@ -1418,17 +1416,16 @@ static int all_peaks(tf_response *r, const tf_model *m, tf_response_set *s, char
         cg.db = db + c * nwd;
         cg.next = 0;
         memset(&skip, 0, sizeof skip);
-        rc = gs != NULL ? tf_peaks_find_sloped_stepped(cached_gain_fn, cached_step_fn, &cg,
-                                                       vc[c].k, wd, nwd, gs + c * nwd,
-                                                       &s->peak[c], &s->npeak[c], &skip, err)
+        rc = gs != NULL ? tf_peaks_find_sloped_stepped(cached_gain_fn, cached_step_fn, &cg, vc[c].k,
+                                                       wd, nwd, gs + c * nwd, &s->peak[c],
+                                                       &s->npeak[c], &skip, err)
                         : tf_peaks_find_noted(cached_gain_fn, &cg, vc[c].k, wd, nwd, &s->peak[c],
                                               &s->npeak[c], &skip, err);
         if (rc == TF_ENUMERIC && !refined) {
             /* Once: the refined grid for every column, then column c
              * again (c - 1 wraps at 0; the loop's c++ undoes it). */
             refined = 1;
-            if ((rc = split_table(r, twin, s, wd, nwd, CERT_NONE, db, gs, tmp, dtmp, err)) !=
-                TF_OK)
+            if ((rc = split_table(r, twin, s, wd, nwd, CERT_NONE, db, gs, tmp, dtmp, err)) != TF_OK)
                 goto done;
             c--;
             continue;

@@ -150,7 +150,8 @@ static int settled(double step, double prev, double complex s)
 {
     double r = step / cabs(s), rp = prev / cabs(s);
 
-    return isfinite(rp) && rp > 0.0 && r <= EARLY_REL && (r / (rp * rp)) * r * r <= 0.25 * DBL_EPSILON;
+    return isfinite(rp) && rp > 0.0 && r <= EARLY_REL &&
+           (r / (rp * rp)) * r * r <= 0.25 * DBL_EPSILON;
 }
 
 /*
