@@ -4,7 +4,8 @@
 # reached mass's response at every search frequency): the same peaks, to
 # 1e-9 relative in frequency and magnitude, on the paper's models, the
 # examples, motion inputs and random branched chains of 30 to 200 masses;
-# and a driving point with an undamped zero against closed forms.
+# a fine-grid search of a 111-mass chain's --response table; and a driving
+# point with an undamped zero against closed forms.
 . "$(dirname "$0")/clilib.sh"
 
 sh tests/respeaks/make_ref.sh "$TFGEN" "$tmp" 2>"$tmp/err"
@@ -18,6 +19,21 @@ for ref in tests/respeaks/*.tsv; do
     why=$(awk -v n="$name" '$1 == n { $1 = ""; sub(/^ /, ""); print }' "$tmp/cmp")
     check "$name: the same peaks as the reference: $why" [ "$why" = ok ]
 done
+
+# The transmissibility to the far end of a 111-mass chain has a 0.002 dB
+# bump at 1.8789 Hz (-102 dB) where, from 0.01 to 1000 Hz, one grid
+# interval's slope went from -16 to -0.3 and its cubic turned just beyond
+# the interval: the deepened grid halves an interval whose gain flattens
+# that much.  Every maximum of a fine-grid search of the --response table
+# above -300 dB is a reported peak (tests/finegrid_respeaks.py).
+python3 bench/branched.py 111 47 >"$tmp/b111.model"
+if [ "${TFGEN_MEMCHECK:-0}" = 1 ]; then
+    ok "fine-grid search of a 111-mass chain's transmissibility # skip under valgrind"
+else
+    python3 tests/finegrid_respeaks.py "$TFGEN" "$tmp/b111.model" 0.01 1000 30000 >"$tmp/fg111" 2>&1
+    check "111 masses: every fine-grid maximum above -300 dB is reported: $(cat "$tmp/fg111")" \
+        [ $? -eq 0 ]
+fi
 
 # A body whose driving point has an undamped zero (b on a spring alone)
 # beside a damped branch (c): the apparent mass and the transmissibility

@@ -356,6 +356,11 @@ static void test_unresolved(void **state)
     assert_true(tf_peaks_unresolved(1.0, M_E, 0.0, 0.1 * db_per_np, 1.0, 1.0));
     /* The same with the gain rising by 1: a straight line, resolved. */
     assert_false(tf_peaks_unresolved(1.0, M_E, 0.0, db_per_np, 1.0, 1.0));
+    /* Falling with slopes -16 and then -0.3 over h = 0.0275, the cubic
+     * monotone inside: the gain flattens towards a turn (the 111-mass
+     * chain of cli_respeaks.sh); -16 and -2 is resolved. */
+    assert_true(tf_peaks_unresolved(1.0, exp(0.0275), 0.0, -0.1662 * db_per_np, -16.2, -0.3));
+    assert_false(tf_peaks_unresolved(1.0, exp(0.0275), 0.0, -0.24 * db_per_np, -16.2, -2.0));
     /* A flat range's rounding (slopes 1e-9 over 1e-3) is no dip. */
     assert_false(tf_peaks_unresolved(1.0, exp(1e-3), 0.0, 1e-16, 1e-9, 1e-9));
     /* No gain at an end; an interval under 1e-9 relative. */

@@ -175,9 +175,10 @@ int tf_peaks_grid_detail_sloped(const double complex *root, size_t nroot, const 
  * across the interval (in ln w: a pole or a zero nearer the axis than the
  * interval is wide, a notch's walls or a resonance seen from its flanks),
  * or the ends rise (or fall) alike while the cubic through their gains and
- * slopes flattens inside to under half the smaller end slope (a flank that
- * may turn between the samples), where the gain changes across it by more
- * than 1e-9 in ln|H| (less is the rounding of a flat range).  NAN
+ * slopes flattens inside to under half the smaller end slope, or one end's
+ * slope is under a tenth of the other's (a flank that may turn between the
+ * samples), where the gain changes across it by more than 1e-9 in ln|H|
+ * (less is the rounding of a flat range).  NAN
  * anywhere, or an interval under 1e-9 relative, is resolved.
  */
 int tf_peaks_unresolved(double w0, double w1, double db0, double db1, double g0, double g1);

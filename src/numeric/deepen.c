@@ -25,10 +25,18 @@
  * slope. */
 #define DEEPEN_DIP 0.5
 
-/* ... and where the gain changes across it by at least this (in ln|H|,
- * about 1e-8 dB): below, the cubic's bend is the rounding of flat gains
- * (a range far below the first resonance), which halving never resolves,
- * and no bump that small is a peak anyone can use. */
+/* ... or where one end's slope is under this share of the other's: the
+ * gain flattens across it towards a turn that may lie just inside (a
+ * 0.002 dB bump at -102 dB, the transmissibility to the far end of
+ * bench/branched.py 111 47 from 0.01 to 1000 Hz, lay where the slope went
+ * from -16 to -0.3 across one interval, whose cubic turned just beyond
+ * its end). */
+#define DEEPEN_FLATTEN 0.1
+
+/* ... in both cases only where the gain changes across it by at least
+ * this (in ln|H|, about 1e-8 dB): below, the cubic's bend is the rounding
+ * of flat gains (a range far below the first resonance), which halving
+ * never resolves, and no bump that small is a peak anyone can use. */
 #define DEEPEN_FLAT 1e-9
 
 /* Intervals under this (relative) are not halved again. */
@@ -46,6 +54,8 @@ int tf_peaks_unresolved(double w0, double w1, double db0, double db1, double g0,
     gmin = fmin(fabs(g0), fabs(g1));
     if (!(g0 * g1 > 0.0) || !(gmin > TF_PEAK_SLOPE_TOL) || !(gmin * h > DEEPEN_FLAT))
         return 0;
+    if (gmin < DEEPEN_FLATTEN * fmax(fabs(g0), fabs(g1)))
+        return 1;
     /* The cubic's slope g0 + a1 t + a2 t^2 on t in [0, 1], as in
      * search_inside, and its extreme. */
     d = (f1 - f0) / h;
