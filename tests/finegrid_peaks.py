@@ -37,14 +37,37 @@ def local_max(tab):
     return [i for i in range(1, len(tab) - 1) if tab[i][1] > tab[i - 1][1] and tab[i][1] >= tab[i + 1][1]]
 
 
-def zoom(tfgen, model, out, tab, i):
+def zoom(table, tab, i):
+    """The maximum near tab[i], zoomed twice; table(lo, hi, n) gives the gain
+    [(f_hz, mag_db)] on n log-spaced frequencies from lo to hi Hz."""
     for _ in range(2):
         lo, hi = tab[i - 1][0], tab[i + 1][0]
-        tab = bode(tfgen, model, out, lo, hi, 201)
-        i = max(range(len(tab)), key=lambda r: tab[r][1])
+        tab = table(lo, hi, 201)
+        i = max(range(len(tab)), key=lambda r: -math.inf if math.isnan(tab[r][1]) else tab[r][1])
         if i == 0 or i == len(tab) - 1:
             break
     return tab[i]
+
+
+def mismatches(name, oracle, rep):
+    """What differs between the oracle's maxima and the reported peaks of one
+    function (each [(f_hz, mag_db)]), to REL in frequency."""
+    bad = []
+    for f, db in oracle:
+        if not any(abs(p[0] - f) <= REL * f for p in rep):
+            bad.append("%s: fine-grid maximum at %.10g Hz (%.6g dB) not reported" % (name, f, db))
+    for f, db in rep:
+        if not any(abs(o[0] - f) <= REL * f for o in oracle):
+            bad.append("%s: reported peak at %.10g Hz (%.6g dB) not on the fine grid" % (name, f, db))
+    return bad
+
+
+def finish(found, bad, floor):
+    """Prints the one line, and exits 1 on a mismatch."""
+    if bad:
+        print("%d mismatches: %s" % (len(bad), "; ".join(bad[:5])))
+        sys.exit(1)
+    print("%d fine-grid maxima above %g dB, every one reported to %g" % (found, floor, REL))
 
 
 def main():
@@ -61,20 +84,14 @@ def main():
     outs = [l.split()[1:] for l in open(model) if l.startswith("output")][0]
     found, bad = 0, []
     for out, tab in zip(outs, bode_all(tfgen, model, outs, fmin, fmax, points)):
-        oracle = [zoom(tfgen, model, out, tab, i) for i in local_max(tab) if tab[i][1] > floor]
+        table = lambda lo, hi, n, out=out: bode(tfgen, model, out, lo, hi, n)
+        oracle = [zoom(table, tab, i) for i in local_max(tab) if tab[i][1] > floor]
         # The table names rel:A:B rel_A_B and link:NAME link_NAME.
         rep = [p for p in peaks.get(out.replace(":", "_"), []) if p[1] > floor]
         found += len(oracle)
-        for f, db in oracle:
-            if not any(abs(p[0] - f) <= REL * f for p in rep):
-                bad.append("%s: fine-grid maximum at %.10g Hz (%.6g dB) not reported" % (out, f, db))
-        for f, db in rep:
-            if not any(abs(o[0] - f) <= REL * f for o in oracle):
-                bad.append("%s: reported peak at %.10g Hz (%.6g dB) not on the fine grid" % (out, f, db))
-    if bad:
-        print("%d mismatches: %s" % (len(bad), "; ".join(bad[:5])))
-        sys.exit(1)
-    print("%d fine-grid maxima above %g dB, every one reported to %g" % (found, floor, REL))
+        bad += mismatches(out, oracle, rep)
+    finish(found, bad, floor)
 
 
-main()
+if __name__ == "__main__":
+    main()

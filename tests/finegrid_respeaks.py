@@ -8,14 +8,15 @@ solve, certified, not the peak search's grid or refinement); every local
 maximum of a transmissibility's magnitude there above -300 dB is zoomed twice,
 each time by a 201-point table between its grid neighbours.  Every such
 maximum must be a reported peak to 1e-7 relative in frequency, and every
-reported peak above -300 dB one of them.  Prints one line; exit 1 on a
-mismatch.
+reported peak above -300 dB one of them (finegrid_peaks.py's zoom and
+comparison).  Prints one line; exit 1 on a mismatch.
 """
 import math
 import subprocess
 import sys
 
-REL = 1e-7
+from finegrid_peaks import finish, local_max, mismatches, zoom
+
 FLOOR = -300.0
 
 
@@ -33,20 +34,6 @@ def table(tfgen, model, fmin, fmax, points):
             for i, name in cols}
 
 
-def local_max(tab):
-    return [i for i in range(1, len(tab) - 1) if tab[i][1] > tab[i - 1][1] and tab[i][1] >= tab[i + 1][1]]
-
-
-def zoom(tfgen, model, name, tab, i):
-    for _ in range(2):
-        lo, hi = tab[i - 1][0], tab[i + 1][0]
-        tab = table(tfgen, model, lo, hi, 201)[name]
-        i = max(range(len(tab)), key=lambda r: -math.inf if math.isnan(tab[r][1]) else tab[r][1])
-        if i == 0 or i == len(tab) - 1:
-            break
-    return tab[i]
-
-
 def main():
     tfgen, model, fmin, fmax, points = sys.argv[1], sys.argv[2], float(sys.argv[3]), \
         float(sys.argv[4]), int(sys.argv[5])
@@ -61,20 +48,12 @@ def main():
                                                        float(f[col["mag_db"]])))
     found, bad = 0, []
     for name, tab in table(tfgen, model, fmin, fmax, points).items():
-        oracle = [zoom(tfgen, model, name, tab, i) for i in local_max(tab) if tab[i][1] > FLOOR]
+        zoomed = lambda lo, hi, n, name=name: table(tfgen, model, lo, hi, n)[name]
+        oracle = [zoom(zoomed, tab, i) for i in local_max(tab) if tab[i][1] > FLOOR]
         rep = [p for p in peaks.get(name, []) if p[1] > FLOOR]
         found += len(oracle)
-        for f, db in oracle:
-            if not any(abs(p[0] - f) <= REL * f for p in rep):
-                bad.append("%s: fine-grid maximum at %.10g Hz (%.6g dB) not reported" % (name, f, db))
-        for f, db in rep:
-            if not any(abs(o[0] - f) <= REL * f for o in oracle):
-                bad.append("%s: reported peak at %.10g Hz (%.6g dB) not on the fine grid"
-                           % (name, f, db))
-    if bad:
-        print("%d mismatches: %s" % (len(bad), "; ".join(bad[:5])))
-        sys.exit(1)
-    print("%d fine-grid maxima above %g dB, every one reported to %g" % (found, FLOOR, REL))
+        bad += mismatches(name, oracle, rep)
+    finish(found, bad, FLOOR)
 
 
 main()
