@@ -169,6 +169,16 @@ int tf_peaks_grid_detail_sloped(const double complex *root, size_t nroot, const 
                                 size_t nw, double **out, size_t *nout, char *err);
 
 /*
+ * The cubic in u = ln w through an interval's ends' ln|H| f0, f1 and
+ * slopes g0, g1 (h its width in ln w): returns 1, with the fraction *t of
+ * the interval where the cubic's slope is extreme and that slope *q, when
+ * the extreme lies inside (0 < *t < 1); otherwise 0, *t and *q unset.
+ * Both the sloped search's bump test and tf_peaks_unresolved take it.
+ */
+int tf_peaks_cubic_extreme(double h, double f0, double f1, double g0, double g1, double *t,
+                           double *q);
+
+/*
  * Whether a sloped grid's interval [w0, w1] (rad/s) is unresolved: its
  * ends' gains db0, db1 (dB) and slopes g0, g1 (d ln|H| / d ln w) cannot
  * show what lies between them.  Either the slope changes by more than 1

@@ -42,10 +42,25 @@
 /* Intervals under this (relative) are not halved again. */
 #define DEEPEN_MIN_REL 1e-9
 
+int tf_peaks_cubic_extreme(double h, double f0, double f1, double g0, double g1, double *t,
+                           double *q)
+{
+    double d = (f1 - f0) / h, a1 = 2.0 * (3.0 * d - 2.0 * g0 - g1), a2 = 3.0 * (g0 + g1 - 2.0 * d);
+
+    /* The cubic's slope is g0 + a1 t + a2 t^2 on t in [0, 1]. */
+    if (a2 == 0.0)
+        return 0;
+    *t = -a1 / (2.0 * a2);
+    if (!(*t > 0.0 && *t < 1.0))
+        return 0;
+    *q = g0 + *t * (a1 + a2 * *t);
+    return 1;
+}
+
 int tf_peaks_unresolved(double w0, double w1, double db0, double db1, double g0, double g1)
 {
     double h = log(w1 / w0), f0 = db0 * (M_LN10 / 20.0), f1 = db1 * (M_LN10 / 20.0);
-    double d, a1, a2, t, q, gmin;
+    double t, q, gmin;
 
     if (isnan(f0) || isnan(f1) || isnan(g0) || isnan(g1) || !(w1 - w0 > DEEPEN_MIN_REL * w1))
         return 0;
@@ -56,17 +71,8 @@ int tf_peaks_unresolved(double w0, double w1, double db0, double db1, double g0,
         return 0;
     if (gmin < DEEPEN_FLATTEN * fmax(fabs(g0), fabs(g1)))
         return 1;
-    /* The cubic's slope g0 + a1 t + a2 t^2 on t in [0, 1], as in
-     * search_inside, and its extreme. */
-    d = (f1 - f0) / h;
-    a1 = 2.0 * (3.0 * d - 2.0 * g0 - g1);
-    a2 = 3.0 * (g0 + g1 - 2.0 * d);
-    if (a2 == 0.0)
+    if (!tf_peaks_cubic_extreme(h, f0, f1, g0, g1, &t, &q))
         return 0;
-    t = -a1 / (2.0 * a2);
-    if (!(t > 0.0 && t < 1.0))
-        return 0;
-    q = g0 + t * (a1 + a2 * t);
     return g0 > 0.0 ? q < DEEPEN_DIP * gmin : q > -DEEPEN_DIP * gmin;
 }
 

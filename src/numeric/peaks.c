@@ -514,17 +514,14 @@ static int search_inside(const gain_call *c, const double *w, double *s, double 
                          char *err)
 {
     double u0 = log(w[i]), h = log(w[i + 1]) - u0;
-    double f0 = db[i] * (M_LN10 / 20.0), f1 = db[i + 1] * (M_LN10 / 20.0), d = (f1 - f0) / h;
-    double a1 = 2.0 * (3.0 * d - 2.0 * g0 - g1), a2 = 3.0 * (g0 + g1 - 2.0 * d);
+    double f0 = db[i] * (M_LN10 / 20.0), f1 = db[i + 1] * (M_LN10 / 20.0);
     double t, q, um, sm, dbm, u, dbu;
     int lost = 0, rc;
 
-    /* q(t) = g0 + a1 t + a2 t^2, the cubic's slope on t in [0, 1]. */
-    if (a2 == 0.0 || !((g0 < 0.0 && g1 < 0.0 && a2 < 0.0) || (g0 > 0.0 && g1 > 0.0 && a2 > 0.0)))
-        return TF_OK;
-    t = -a1 / (2.0 * a2);
-    q = g0 + t * (a1 + a2 * t);
-    if (!(t > 0.0 && t < 1.0) || (g0 < 0.0 ? !(q > 0.0) : !(q < 0.0)))
+    /* Ends of one sign, the cubic's slope of the other sign inside (an
+     * extreme beyond both ends' slopes, so of the right kind). */
+    if (!(g0 * g1 > 0.0) || !tf_peaks_cubic_extreme(h, f0, f1, g0, g1, &t, &q) ||
+        (g0 < 0.0 ? !(q > 0.0) : !(q < 0.0)))
         return TF_OK;
     um = u0 + t * h;
     rc = c->fn(c->ctx, c->k, exp(um), &dbm, &sm, err);
