@@ -1180,6 +1180,24 @@ static int grid_table(tf_response *r, const tf_response_set *s, const double *wd
     return grid_rows(r, s, wd, nwd, 0, nwd, mode, db, gs, tmp, dtmp, err);
 }
 
+/* Frees a twin_alloc workspace (not the arrays it shares); NULL is a no-op. */
+static void twin_free(tf_response *t)
+{
+    if (t == NULL)
+        return;
+    tf_sparse_free(t->sp);
+    tf_driveresp_free(t->dr);
+    free(t->h);
+    free(t->h2);
+    free(t->dh);
+    free(t->wt);
+    free(t->gv);
+    free(t->gdv);
+    free(t->mv);
+    free(t->mdl);
+    free(t);
+}
+
 /*
  * A second workspace for a sloped search's grid (twin_alloc): r's arrays
  * shared (its masses, targets, zeros and drive, read only), its own solver
@@ -1210,34 +1228,12 @@ static tf_response *twin_alloc(const tf_response *r, const tf_model *m, char *er
     if (!t->h || !t->h2 || !t->dh || !t->wt || !t->gv || !t->gdv || !t->mv || !t->mdl ||
         (r->sp != NULL && tf_sparse_alloc(m, r->mass, r->p, &t->sp, err) != TF_OK) ||
         (r->dr != NULL && tf_driveresp_alloc(r->drv, TF_ACC, &t->dr, err) != TF_OK)) {
-        tf_sparse_free(t->sp);
-        tf_driveresp_free(t->dr);
-        free(t->h), free(t->h2), free(t->dh), free(t->wt);
-        free(t->gv), free(t->gdv), free(t->mv), free(t->mdl);
-        free(t);
+        twin_free(t);
         return NULL;
     }
     if (t->dr != NULL)
         tf_driveresp_mark_tiny(t->dr, 1);
     return t;
-}
-
-/* Frees a twin_alloc workspace (not the arrays it shares); NULL is a no-op. */
-static void twin_free(tf_response *t)
-{
-    if (t == NULL)
-        return;
-    tf_sparse_free(t->sp);
-    tf_driveresp_free(t->dr);
-    free(t->h);
-    free(t->h2);
-    free(t->dh);
-    free(t->wt);
-    free(t->gv);
-    free(t->gdv);
-    free(t->mv);
-    free(t->mdl);
-    free(t);
 }
 
 /* Grids shorter than this are not split: a thread and a second workspace
