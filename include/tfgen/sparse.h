@@ -223,15 +223,17 @@ int tf_sparse_pencil_solve(tf_sparse *w, double complex s, int repivot, double *
 
 /*
  * For the pencil's vector x: the plain (not conjugated) forms x' M x,
- * x' B x and x' K x into f[0..3), Q being complex symmetric; unless scale
- * is NULL, into *scale the form of the entries' moduli, |x|' (|s|^2 M +
- * |s| |B| + |K|) |x| with each entry's modulus the sum of its links' and
- * |z| taken as |re z| + |im z| (what the assembly's rounding is relative
- * to, within a factor 2); and, unless bx is NULL, the vectors bx = B x
- * and mx = M x, as x (Q'(s) x = 2 s M x + B x).
+ * x' B x and x' K x into f[0..3), Q being complex symmetric; unless mod
+ * is NULL, into mod[0..3) the same forms of the entries' moduli, |x|' M
+ * |x|, |x|' |B| |x| and |x|' |K| |x|, with each entry's modulus the sum of
+ * its links' and |z| taken as |re z| + |im z|: at a pole s, what the
+ * assembly's rounding of Q(s) is relative to (within a factor 2) is
+ * |s|^2 mod[0] + |s| mod[1] + mod[2]; and, unless bx is NULL, the vectors
+ * bx = B x and mx = M x, as x (Q'(s) x = 2 s M x + B x).  One pass over
+ * the links.
  */
-void tf_sparse_pencil_forms(const tf_sparse *w, double complex s, const double *x,
-                            double complex *f, double *scale, double *bx, double *mx);
+void tf_sparse_pencil_forms(const tf_sparse *w, const double *x, double complex *f, double *mod,
+                            double *bx, double *mx);
 
 /* The unknown of mass i in the workspace's order (see tf_sparse_pencil_solve). */
 size_t tf_sparse_unknown(const tf_sparse *w, size_t i);

@@ -1152,49 +1152,63 @@ int tf_sparse_pencil_solve(tf_sparse *w, double complex s, int repivot, double *
     return TF_OK;
 }
 
-void tf_sparse_pencil_forms(const tf_sparse *w, double complex s, const double *x,
-                            double complex *f, double *scale, double *bx_out, double *mx_out)
+void tf_sparse_pencil_forms(const tf_sparse *w, const double *x, double complex *f, double *mod,
+                            double *bx_out, double *mx_out)
 {
-    double complex fm = 0.0, fb = 0.0, fk = 0.0;
-    double as = fabs(creal(s)) + fabs(cimag(s)), g = 0.0;
+    double fmr = 0.0, fmi = 0.0, fbr = 0.0, fbi = 0.0, fkr = 0.0, fki = 0.0;
+    double gm = 0.0, gb = 0.0, gk = 0.0;
     size_t i;
     sidx q;
 
+    /* Real arithmetic throughout: the complex operators' checks for
+     * infinities cost as much as the pass itself. */
     for (i = 0; i < w->n; i++) {
-        double complex xi = CMPLX(x[2 * i], x[2 * i + 1]), bx = w->gc[i] * xi;
-        double complex kx = w->gk[i] * xi;
-        double ax = fabs(x[2 * i]) + fabs(x[2 * i + 1]);
-        double mod = (w->gk[i] + as * w->gc[i] + as * as * w->mass[i]) * ax;
+        const double xr = x[2 * i], xi = x[2 * i + 1], ax = fabs(xr) + fabs(xi);
+        double bxr = w->gc[i] * xr, bxi = w->gc[i] * xi;
+        double kxr = w->gk[i] * xr, kxi = w->gk[i] * xi;
+        double mb = w->gc[i] * ax, mk = w->gk[i] * ax;
 
         /* Row i in difference form, as residual(): the diagonal's sums of
          * the links' terms are never formed, and the moduli (as |re| +
          * |im|, as there) are the links'. */
         for (q = w->ap[i]; q < w->ap[i + 1]; q++) {
-            size_t j = (size_t)w->ai[q];
-            double complex xj = CMPLX(x[2 * j], x[2 * j + 1]);
+            const size_t j = (size_t)w->ai[q];
+            double dr, di, t;
 
             if (j == i)
                 continue;
-            kx -= w->kx[q] * (xi - xj);
-            bx -= w->cx[q] * (xi - xj);
-            if (scale != NULL)
-                mod += (fabs(w->kx[q]) + as * fabs(w->cx[q])) *
-                       (ax + fabs(x[2 * j]) + fabs(x[2 * j + 1]));
+            dr = xr - x[2 * j];
+            di = xi - x[2 * j + 1];
+            kxr -= w->kx[q] * dr;
+            kxi -= w->kx[q] * di;
+            bxr -= w->cx[q] * dr;
+            bxi -= w->cx[q] * di;
+            t = ax + fabs(x[2 * j]) + fabs(x[2 * j + 1]);
+            mk += fabs(w->kx[q]) * t;
+            mb += fabs(w->cx[q]) * t;
         }
-        fm += xi * w->mass[i] * xi;
-        fb += xi * bx;
-        fk += xi * kx;
-        g += ax * mod;
+        fmr += w->mass[i] * (xr * xr - xi * xi);
+        fmi += w->mass[i] * (2.0 * xr * xi);
+        fbr += xr * bxr - xi * bxi;
+        fbi += xr * bxi + xi * bxr;
+        fkr += xr * kxr - xi * kxi;
+        fki += xr * kxi + xi * kxr;
+        gm += w->mass[i] * ax * ax;
+        gb += ax * mb;
+        gk += ax * mk;
         if (bx_out != NULL) {
-            bx_out[2 * i] = creal(bx);
-            bx_out[2 * i + 1] = cimag(bx);
-            mx_out[2 * i] = w->mass[i] * x[2 * i];
-            mx_out[2 * i + 1] = w->mass[i] * x[2 * i + 1];
+            bx_out[2 * i] = bxr;
+            bx_out[2 * i + 1] = bxi;
+            mx_out[2 * i] = w->mass[i] * xr;
+            mx_out[2 * i + 1] = w->mass[i] * xi;
         }
     }
-    f[0] = fm;
-    f[1] = fb;
-    f[2] = fk;
-    if (scale != NULL)
-        *scale = g;
+    f[0] = CMPLX(fmr, fmi);
+    f[1] = CMPLX(fbr, fbi);
+    f[2] = CMPLX(fkr, fki);
+    if (mod != NULL) {
+        mod[0] = gm;
+        mod[1] = gb;
+        mod[2] = gk;
+    }
 }

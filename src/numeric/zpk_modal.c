@@ -165,12 +165,12 @@ static int iterate(tf_sparse *sp, size_t n, double *x, double *bx, double *mx, s
                    double complex *s, int *ok, char *err)
 {
     double complex f[3], d, newton;
-    double scale, prev = HUGE_VAL, step;
+    double mod[3], as, prev = HUGE_VAL, step;
     size_t it;
     int rc;
 
     *ok = 0;
-    tf_sparse_pencil_forms(sp, *s, x, f, NULL, bx, mx);
+    tf_sparse_pencil_forms(sp, x, f, mod, bx, mx);
     for (it = 0; it < ITER_MAX; it++) {
         double complex next;
 
@@ -187,7 +187,7 @@ static int iterate(tf_sparse *sp, size_t n, double *x, double *bx, double *mx, s
             return rc;
         newton = *s - dot(mx, mx, n) / dot(mx, x, n);
         normalise(x, n);
-        tf_sparse_pencil_forms(sp, *s, x, f, NULL, bx, mx);
+        tf_sparse_pencil_forms(sp, x, f, mod, bx, mx);
         if (f[0] == 0.0 || !isfinite(cabs(f[0]) + cabs(f[1]) + cabs(f[2])))
             return TF_OK;
         next = nearest_root(f[0], f[1], f[2], *s);
@@ -208,11 +208,13 @@ static int iterate(tf_sparse *sp, size_t n, double *x, double *bx, double *mx, s
     }
     if (it == ITER_MAX)
         return TF_OK;
-    /* The bound on what the assembly's rounding leaves of the pole. */
-    tf_sparse_pencil_forms(sp, *s, x, f, &scale, bx, mx);
+    /* The bound on what the assembly's rounding leaves of the pole, from
+     * the forms of the last vector (bx and mx are still its B x, M x). */
+    as = fabs(creal(*s)) + fabs(cimag(*s));
     pencil_deriv(*s, mx, bx, n);
     d = dot(x, bx, n);
-    *ok = cabs(d) > 0.0 && DBL_EPSILON * scale / cabs(d) <= TRUST_REL * cabs(*s);
+    *ok = cabs(d) > 0.0 &&
+          DBL_EPSILON * ((as * mod[0] + mod[1]) * as + mod[2]) / cabs(d) <= TRUST_REL * cabs(*s);
     return TF_OK;
 }
 
@@ -286,7 +288,7 @@ static int mode_poles(modal_ws *ws, size_t j, char *err)
 
     start_vector(ws, ws->phi + j * nd, NULL, 1);
     memcpy(ws->t, ws->x, 2 * nd * sizeof *ws->t);
-    tf_sparse_pencil_forms(ws->sp, 0.0, ws->x, f, NULL, NULL, NULL);
+    tf_sparse_pencil_forms(ws->sp, ws->x, f, NULL, NULL, NULL);
     b = creal(f[1]) / creal(f[0]);
     c = creal(f[2]) / creal(f[0]);
     disc = b * b - 4.0 * c;
