@@ -679,9 +679,9 @@ static void test_sparse_slope(void **state)
 }
 
 /* A made-up gain: a peak at w = e (u = 1) of -(u-1)^2 dB, and a second
- * at w = e^3 whose refined value, within 0.02 of it, is 1 dB below its
- * bracket's ends (as when rounding decides the slope, hundreds of dB
- * down); no gain above e^4. */
+ * at u = 3.01, between grid points, whose value within 0.005 of it is
+ * 1 dB below its bracket's ends (as when rounding decides the slope,
+ * hundreds of dB down); no gain above e^4. */
 static int fake_gain(void *ctx, size_t k, double omega, double *db, double *slope, char *err)
 {
     double u = log(omega);
@@ -695,9 +695,9 @@ static int fake_gain(void *ctx, size_t k, double omega, double *db, double *slop
         if (slope != NULL)
             *slope = -2.0 * (u - 1.0);
     } else {
-        *db = -(u - 3.0) * (u - 3.0) - (slope != NULL && fabs(u - 3.0) < 0.02 ? 1.0 : 0.0);
+        *db = -(u - 3.01) * (u - 3.01) - (fabs(u - 3.01) < 0.005 ? 1.0 : 0.0);
         if (slope != NULL)
-            *slope = -2.0 * (u - 3.0);
+            *slope = -2.0 * (u - 3.01);
     }
     return TF_OK;
 }

@@ -357,11 +357,12 @@ static int bracket(const gain_call *c, const double *w, double *s, double *db, s
 static int refine(const gain_call *c, double ua, double ub, double sa, double sb, double dbend,
                   double *u, double *dbu, int *lost, char *err)
 {
-    double su;
     int rc = brent_root(c, ua, ub, sa, sb, u, err);
 
+    /* The gain alone: the root's slope is 0 to Brent's tolerance, and a
+     * certified slope would cost one more solve and its refinement. */
     if (rc == TF_OK)
-        rc = c->fn(c->ctx, c->k, exp(*u), dbu, &su, err);
+        rc = c->fn(c->ctx, c->k, exp(*u), dbu, NULL, err);
     if (rc != TF_OK) {
         /* The slope runs to +inf and back from -inf only across a
          * pole on the axis: an undamped mode, whose peak is infinite,
