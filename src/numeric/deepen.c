@@ -143,18 +143,35 @@ int tf_peaks_deepen(tf_peaks_fill_fn fill, void *ctx, size_t ncol, int by_column
                     size_t *nw, double **db, double **gs, char *err)
 {
     const size_t limit = TF_DEEPEN_GROWTH * *nw;
-    unsigned char *mark = NULL;
-    size_t round, i, c, nmid;
+    unsigned char *mark = NULL, *fresh = NULL;
+    size_t round, i, j, c, nmid;
     int rc = TF_OK;
 
     for (round = 0; round < TF_DEEPEN_ROUNDS && *nw < limit; round++) {
         const size_t n = *nw;
 
+        /* After the first round only the halves of the intervals just
+         * halved are judged: the others were resolved, from the same ends. */
+        if (round > 0) {
+            unsigned char *f = calloc(n ? n : 1, 1);
+
+            /* Old interval i starts at new point j; halved, it is new
+             * intervals j and j + 1. */
+            for (i = j = 0; f != NULL && i + 1 < n - nmid; i++, j++)
+                if (mark[i]) {
+                    f[j] = f[j + 1] = 1;
+                    j++;
+                }
+            free(fresh);
+            fresh = f;
+        }
         free(mark);
-        if ((mark = calloc(n ? n : 1, 1)) == NULL)
-            return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", n);
+        if ((mark = calloc(n ? n : 1, 1)) == NULL || (round > 0 && fresh == NULL)) {
+            rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", n);
+            break;
+        }
         for (i = nmid = 0; i + 1 < n && n + nmid < limit; i++)
-            for (c = 0; c < ncol && !mark[i]; c++) {
+            for (c = 0; c < ncol && !mark[i] && (round == 0 || fresh[i]); c++) {
                 size_t a = cell(by_column, n, ncol, i, c), b = cell(by_column, n, ncol, i + 1, c);
 
                 if (tf_peaks_unresolved((*w)[i], (*w)[i + 1], (*db)[a], (*db)[b], (*gs)[a],
@@ -170,5 +187,6 @@ int tf_peaks_deepen(tf_peaks_fill_fn fill, void *ctx, size_t ncol, int by_column
             break;
     }
     free(mark);
+    free(fresh);
     return rc;
 }
