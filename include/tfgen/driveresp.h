@@ -43,6 +43,10 @@ int tf_driveresp_eval(tf_driveresp *w, double omega, double complex *h, char *er
  * frequency; the default is off.  As tf_sparse_mark_tiny. */
 void tf_driveresp_mark_tiny(tf_driveresp *w, int on);
 
+/* Forgets the held body's factors and the latest answers, as
+ * tf_sparse_forget: what follows depends on nothing before. */
+void tf_driveresp_forget(tf_driveresp *w);
+
 /*
  * As tf_driveresp_eval, and also dlog[k] = d ln y_k / d ln w (complex; its
  * real part is the slope of the gain in ln|y| per ln w) from the same

@@ -326,10 +326,14 @@ int tf_peaks_search_fn(tf_gain_fn fn, void *ctx, size_t p, const tf_zpk *z, cons
  * a peak); grid gives a grid point's gain and slope from a cheaper,
  * uncertified solve (one solve answering every output at a frequency:
  * it is called for each output in turn); step gives a refinement step's
- * slope, uncertified, which only leads to the root that gain evaluates.
+ * slope, uncertified, which only leads to the root that gain evaluates;
+ * forget makes what follows depend on nothing the workspace did before
+ * (its factors and cached answers forgotten, as tf_sparse_forget), so
+ * that parts of the search go to whichever of two workspaces is free.
  */
 typedef struct {
     tf_gain_fn gain, grid, step;
+    void (*forget)(void *ctx);
 } tf_peaks_sloped_fns;
 
 /*
@@ -341,8 +345,10 @@ typedef struct {
  * grid's gains and slopes (tf_peaks_find_sloped); a grid frequency where
  * fn->grid fails (TF_ENUMERIC), or a bracket's end where fn->gain does,
  * is left out and noted in the set's skip counts.  ctx2, unless NULL, is a
- * second workspace for the same functions: the grid's halves and the odd
- * outputs then go to a second thread.  *set is new (s->sparse = 1).
+ * second workspace for the same functions: the grid's halves then go to
+ * a second thread, and the searches' parts to whichever thread is free;
+ * the peaks do not depend on which thread searched them.  *set is new
+ * (s->sparse = 1).
  */
 int tf_peaks_search_sloped(const tf_peaks_sloped_fns *fn, void *ctx, void *ctx2, size_t p,
                            const double complex *pole, size_t npole, const tf_grid *g,

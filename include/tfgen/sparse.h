@@ -115,6 +115,16 @@ int tf_sparse_eval_deriv(tf_sparse *w, double omega, double complex *h, double c
  * 0 with a zero bound (a part the force cannot reach) stays 0.
  */
 void tf_sparse_mark_tiny(tf_sparse *w, int on);
+
+/*
+ * Forgets the factors and the latest solution: the next evaluation
+ * factors afresh with pivoting, so that what follows depends on nothing
+ * the workspace did before (a refactorisation in a kept pivot order
+ * rounds differently from a fresh one).  Work shared out between two
+ * workspaces in whatever order their threads take it (peaks.c) then has
+ * the same answers, bit for bit, whichever workspace took it.
+ */
+void tf_sparse_forget(tf_sparse *w);
 /* Flags of tf_sparse_eval_uncertified. */
 #define TF_SPARSE_REPIVOT   1 /* factor afresh with pivoting, not in the kept order */
 #define TF_SPARSE_UNREFINED 2 /* one solve, without the refinement */

@@ -44,10 +44,15 @@ static int step_fn(void *ctx, size_t k, double omega, double *db, double *slope,
     return through(tf_driveresp_step_gain, ctx, k, omega, db, slope, err);
 }
 
+static void forget_fn(void *ctx)
+{
+    tf_driveresp_forget(((weighted *)ctx)->r);
+}
+
 int tf_driveresp_peaks(const tf_drive *d, tf_quantity q, tf_weighting wt, const tf_grid *g,
                        const char *const *names, tf_peaks_set **out, char *err)
 {
-    static const tf_peaks_sloped_fns fns = {gain_fn, grid_fn, step_fn};
+    static const tf_peaks_sloped_fns fns = {gain_fn, grid_fn, step_fn, forget_fn};
     /* The poles are the held body's for a motion, the model's for a force
      * (the force model is the model): the zeros' eigenvalue problems, one
      * per output, are what the sloped search saves. */

@@ -609,6 +609,12 @@ void tf_driveresp_mark_tiny(tf_driveresp *w, int on)
     w->mark_tiny = on != 0;
 }
 
+void tf_driveresp_forget(tf_driveresp *w)
+{
+    w->r_omega = w->d_omega = w->g_omega = 0.0;
+    tf_sparse_forget(w->sp);
+}
+
 int tf_driveresp_eval(tf_driveresp *w, double omega, double complex *h, char *err)
 {
     int rc;

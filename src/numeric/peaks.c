@@ -4,6 +4,7 @@
 
 #include <float.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -225,6 +226,15 @@ static int sparse_step_gain(void *ctx, size_t k, double omega, double *db, doubl
     return gain_of(g->h[k], g->dh[k], omega, g->q, db, slope, err);
 }
 
+/* The sloped search's forget for ctx = a tf_peaks_sparse. */
+static void sparse_forget(void *ctx)
+{
+    tf_peaks_sparse *g = ctx;
+
+    g->last_w = g->last_wd = g->last_grid = 0.0;
+    tf_sparse_forget(g->sp);
+}
+
 /* The gain of output k: fn for the values a search keeps (a bracket's
  * ends, a peak), step for the slopes inside a refinement, which only lead
  * to the root that fn then evaluates (it may skip a certificate). */
@@ -407,9 +417,10 @@ static void skip_point(tf_peaks_skip *skip, double omega)
 
 /* The gain on the grid into db; slopes only where a maximum may be, since
  * they cost a second solve.  With skip, a frequency whose gain fails
- * numerically is NAN (never a local maximum, never a bracket's end). */
-static int grid_gains(const gain_call *c, const double *w, size_t nw, double *s, double *db,
-                      tf_peaks_skip *skip, char *err)
+ * numerically is NAN (never a local maximum, never a bracket's end), and
+ * counted in skip when it lies in [from, to). */
+static int grid_gains(const gain_call *c, const double *w, size_t nw, size_t from, size_t to,
+                      double *s, double *db, tf_peaks_skip *skip, char *err)
 {
     size_t i;
     int rc;
@@ -421,7 +432,8 @@ static int grid_gains(const gain_call *c, const double *w, size_t nw, double *s,
         if (rc != TF_ENUMERIC || skip == NULL)
             return rc;
         db[i] = NAN;
-        skip_point(skip, w[i]);
+        if (i >= from && i < to)
+            skip_point(skip, w[i]);
     }
     return TF_OK;
 }
@@ -555,6 +567,46 @@ static int cmp_peak(const void *pa, const void *pb)
     return a < b ? -1 : a > b ? 1 : 0;
 }
 
+/* Adds what b left out to a; a's first left-out peak stays the first. */
+static void merge_skip(tf_peaks_skip *a, const tf_peaks_skip *b)
+{
+    if (b->unevaluated > 0) {
+        a->uneval_lo = a->unevaluated > 0 ? fmin(a->uneval_lo, b->uneval_lo) : b->uneval_lo;
+        a->uneval_hi = a->unevaluated > 0 ? fmax(a->uneval_hi, b->uneval_hi) : b->uneval_hi;
+        a->unevaluated += b->unevaluated;
+    }
+    if (b->dropped > 0) {
+        if (a->dropped == 0) {
+            a->drop_omega = b->drop_omega;
+            a->drop_db = b->drop_db;
+            memcpy(a->why, b->why, sizeof a->why);
+        }
+        a->dropped += b->dropped;
+    }
+}
+
+/* Sorts pk[0..*np) and keeps one of any two roots within 8 eps, a root
+ * found from both sides of an interval. */
+static void sort_peaks(tf_peak *pk, size_t *np)
+{
+    size_t i, kept = 0;
+
+    qsort(pk, *np, sizeof *pk, cmp_peak);
+    for (i = 0; i < *np; i++)
+        if (kept == 0 || pk[i].omega > pk[kept - 1].omega * (1.0 + 8.0 * DBL_EPSILON))
+            pk[kept++] = pk[i];
+    *np = kept;
+}
+
+/* What a search of grid points [from, to) found: its peaks (increasing, pk
+ * NULL when none) and what it left out, the first pass's notes apart from
+ * the second's, so that parts merge in the order one search notes them. */
+typedef struct {
+    tf_peak *pk;
+    size_t np;
+    tf_peaks_skip skip[2];
+} found_part;
+
 /*
  * tf_peaks_find_noted, and where gs is not NULL (the grid's slopes,
  * gs[i * stride]: uncertified, from the grid's cheaper solve), a second
@@ -564,20 +616,24 @@ static int cmp_peak(const void *pa, const void *pb)
  * (search_inside).  A maximum that the sampled gains do not show (a
  * shoulder on a larger peak's flank) is still caught.  Each interval
  * holds at most one peak, so pk needs at most nw of them.
+ *
+ * The first pass takes the candidates at grid points [from, to), the
+ * second the intervals that start there: a search split at a point that
+ * is no candidate (split_point) has parts that touch only their own
+ * intervals, and together find what the whole search finds.  Notes go to
+ * fp->skip only with noted set.
  */
-static int find_peaks(const gain_call *c, const double *w, size_t nw, const double *gs,
-                      size_t stride, tf_peak **out, size_t *npeak, tf_peaks_skip *skip, char *err)
+static int find_range(const gain_call *c, const double *w, size_t nw, const double *gs,
+                      size_t stride, size_t from, size_t to, int noted, found_part *fp, char *err)
 {
     double *s = malloc(nw * sizeof *s), *db = malloc(nw * sizeof *db);
     unsigned char *cover = gs != NULL ? calloc(nw, 1) : NULL;
+    tf_peaks_skip *skip = noted ? &fp->skip[0] : NULL;
     tf_peak *pk = NULL;
     size_t i, np = 0, np1;
     int rc = TF_OK;
 
-    *out = NULL;
-    *npeak = 0;
-    if (skip != NULL)
-        memset(skip, 0, sizeof *skip);
+    memset(fp, 0, sizeof *fp);
     if (nw < 2) {
         rc = tf_status_set(err, TF_EINPUT, "a peak search needs at least 2 frequencies");
         goto done;
@@ -587,9 +643,9 @@ static int find_peaks(const gain_call *c, const double *w, size_t nw, const doub
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nw);
         goto done;
     }
-    if ((rc = grid_gains(c, w, nw, s, db, skip, err)) != TF_OK)
+    if ((rc = grid_gains(c, w, nw, from, to, s, db, skip, err)) != TF_OK)
         goto done;
-    for (i = 0; i < nw; i++) {
+    for (i = from; i < to; i++) {
         size_t lo, mid, hi, j, before;
 
         if (!candidate(db, nw, i, &lo, &mid, &hi))
@@ -604,7 +660,8 @@ static int find_peaks(const gain_call *c, const double *w, size_t nw, const doub
             cover[j] = 1;
     }
     np1 = np;
-    for (i = 0; gs != NULL && i + 1 < nw; i++) {
+    skip = noted ? &fp->skip[1] : NULL;
+    for (i = from; gs != NULL && i < to && i + 1 < nw; i++) {
         size_t mid = db[i] >= db[i + 1] ? i : i + 1;
         double g0 = gs[i * stride], g1 = gs[(i + 1) * stride];
 
@@ -617,28 +674,37 @@ static int find_peaks(const gain_call *c, const double *w, size_t nw, const doub
         if (rc != TF_OK)
             goto done;
     }
-    if (np > np1) {
-        /* The second pass's peaks lie in intervals the first left alone. */
-        size_t kept = 0;
-
-        qsort(pk, np, sizeof *pk, cmp_peak);
-        for (i = 0; i < np; i++)
-            if (kept == 0 || pk[i].omega > pk[kept - 1].omega * (1.0 + 8.0 * DBL_EPSILON))
-                pk[kept++] = pk[i];
-        np = kept;
-    }
+    /* The second pass's peaks lie in intervals the first left alone. */
+    if (np > np1)
+        sort_peaks(pk, &np);
     if (np == 0) {
         free(pk);
         pk = NULL;
     }
-    *out = pk;
-    *npeak = np;
+    fp->pk = pk;
+    fp->np = np;
     pk = NULL;
 done:
     free(pk);
     free(s);
     free(db);
     free(cover);
+    return rc;
+}
+
+/* The whole grid's search (find_range), its notes in *skip unless NULL. */
+static int find_peaks(const gain_call *c, const double *w, size_t nw, const double *gs,
+                      size_t stride, tf_peak **out, size_t *npeak, tf_peaks_skip *skip, char *err)
+{
+    found_part fp;
+    int rc = find_range(c, w, nw, gs, stride, 0, nw, skip != NULL, &fp, err);
+
+    *out = fp.pk;
+    *npeak = fp.np;
+    if (skip != NULL) {
+        *skip = fp.skip[0];
+        merge_skip(skip, &fp.skip[1]);
+    }
     return rc;
 }
 
@@ -941,6 +1007,7 @@ static int match_poles(tf_peaks_set *s, const double complex *pole, size_t npole
 typedef struct {
     tf_gain_fn fn, grid_fn; /* the gain, and the grid's (may be cheaper, see sparse_grid_gain) */
     tf_gain_fn step;        /* a refinement's slopes (gain_call), fn or cheaper */
+    void (*forget)(void *ctx); /* NULL, or tf_peaks_sloped_fns's forget */
     void *ctx;
     void *ctx2; /* NULL, or a second workspace for grid_fn: the grid's upper half on a thread */
     const double *w;
@@ -1110,53 +1177,150 @@ static int set_alloc(size_t p, const tf_grid *g, tf_peaks_set **out, char *err)
     return TF_OK;
 }
 
-/* The peaks of output k on s's grid through the cache c, with their
- * nearest poles; err names the output. */
-static int search_output(tf_peaks_set *s, grid_cache *c, size_t k, const double complex *pole,
-                         size_t npole, const char *const *names, char *err)
+/* err, for a search of output k that failed with rc, names the output. */
+static int output_failed(int rc, const char *const *names, size_t k, char *err)
 {
-    gain_call gc = {cached_gain, cached_step, c, k};
-    int rc = find_peaks(&gc, s->w, s->nw, c->gs ? c->gs + k : NULL, s->p, &s->peak[k], &s->npeak[k],
-                        &s->skip[k], err);
+    char inner[TF_ERRLEN];
 
-    if (rc != TF_OK) {
-        char inner[TF_ERRLEN];
-
-        memcpy(inner, err, sizeof inner);
-        if (names != NULL)
-            tf_status_set(err, rc, "output '%s': %s", names[k], inner);
-        else
-            tf_status_set(err, rc, "output %zu: %s", k + 1, inner);
-        return rc;
-    }
-    return match_poles(s, pole, npole, k, err);
+    memcpy(inner, err, sizeof inner);
+    if (names != NULL)
+        return tf_status_set(err, rc, "output '%s': %s", names[k], inner);
+    return tf_status_set(err, rc, "output %zu: %s", k + 1, inner);
 }
 
-/* Outputs first, first + 2, ... of a search, on one thread. */
+/* Grid point i of the gains db[0..nw) starts a first-pass candidate
+ * (find_range): a sampled maximum, or an end interval. */
+static int is_candidate(const double *db, size_t nw, size_t i)
+{
+    size_t lo, mid, hi;
+
+    return candidate(db, nw, i, &lo, &mid, &hi);
+}
+
+/* A part of a search that either thread may take: output k's candidates
+ * at grid points [from, to) (find_range). */
 typedef struct {
-    tf_peaks_set *s;
+    size_t k, from, to;
+} search_job;
+
+/* A job holds about this many refinements: enough that its fresh
+ * factorisation (see search_thread) is a small part of it, few enough
+ * that the two threads end close together. */
+#define JOB_PEAKS 3
+
+/*
+ * Output k's jobs appended to job[*njob]: its grid cut, wherever
+ * JOB_PEAKS places where a refinement may start (a first-pass candidate,
+ * or a turn of the slope from rising to falling) lie behind, at the next
+ * point that is no first-pass candidate, so that no bracket spans a cut
+ * and each interval's second pass belongs to one job.  dbk is a scratch
+ * array of nw values.
+ */
+static void output_jobs(const grid_cache *c, size_t k, double *dbk, search_job *job, size_t *njob)
+{
+    const size_t nw = c->nw, p = c->p;
+    size_t i, from = 0, work = 0;
+
+    for (i = 0; i < nw; i++)
+        dbk[i] = c->db[i * p + k];
+    for (i = 0; i < nw; i++) {
+        if (work >= JOB_PEAKS && !is_candidate(dbk, nw, i)) {
+            job[*njob].k = k;
+            job[*njob].from = from;
+            job[(*njob)++].to = i;
+            from = i;
+            work = 0;
+        }
+        work += is_candidate(dbk, nw, i) ||
+                (c->gs != NULL && i + 1 < nw && c->gs[i * p + k] > 0.0 &&
+                 c->gs[(i + 1) * p + k] < 0.0);
+    }
+    job[*njob].k = k;
+    job[*njob].from = from;
+    job[(*njob)++].to = nw;
+}
+
+/* The queue of a search's jobs, shared by its threads. */
+typedef struct {
+    const search_job *job;
+    size_t njob;
+    found_part *found; /* one a job */
+    atomic_size_t next; /* the next job to take */
+    atomic_int stop;    /* a job failed: take no more */
+} job_queue;
+
+/* One thread of a search: its own workspace, and its first failure. */
+typedef struct {
+    const tf_peaks_set *s;
     grid_cache c; /* shares the grid's arrays; its own workspace in c.ctx */
-    const double complex *pole;
-    size_t npole, first, failed; /* failed: the output that failed, or p */
-    const char *const *names;
+    job_queue *q;
+    size_t failed; /* the job that failed, or njob */
     int rc;
     char err[TF_ERRLEN];
 } search_part;
 
+/*
+ * Takes the queue's jobs in turn until none is left.  With a forget
+ * function, each job starts on forgotten factors, so that its answers are
+ * the same whichever thread takes it: the threads can share the jobs out
+ * as they come free, and a thread that a busy machine slows takes fewer.
+ */
 static void *search_thread(void *arg)
 {
     search_part *sp = arg;
-    size_t k;
+    job_queue *q = sp->q;
+    size_t j;
 
-    sp->failed = sp->s->p;
+    sp->failed = q->njob;
     sp->rc = TF_OK;
-    for (k = sp->first; k < sp->s->p; k += 2)
-        if ((sp->rc = search_output(sp->s, &sp->c, k, sp->pole, sp->npole, sp->names, sp->err)) !=
-            TF_OK) {
-            sp->failed = k;
+    while (!atomic_load(&q->stop) && (j = atomic_fetch_add(&q->next, 1)) < q->njob) {
+        const search_job *jb = &q->job[j];
+        gain_call gc = {cached_gain, cached_step, &sp->c, jb->k};
+
+        if (sp->c.forget != NULL)
+            sp->c.forget(sp->c.ctx);
+        sp->rc = find_range(&gc, sp->s->w, sp->s->nw, sp->c.gs ? sp->c.gs + jb->k : NULL,
+                            sp->s->p, jb->from, jb->to, 1, &q->found[j], sp->err);
+        if (sp->rc != TF_OK) {
+            /* Every job before j was taken before it, and ends: the lowest
+             * job that fails is found whatever the threads' timing. */
+            sp->failed = j;
+            atomic_store(&q->stop, 1);
             break;
         }
+    }
     return NULL;
+}
+
+/*
+ * Output k's peaks and notes in s from its jobs found[0..n), as one
+ * search would have them: its first pass's notes over the whole grid,
+ * then its second's.  The jobs keep their own arrays.
+ */
+static int merge_jobs(tf_peaks_set *s, size_t k, const found_part *found, size_t n, char *err)
+{
+    size_t total = 0, i, at = 0, pass;
+    tf_peak *pk;
+
+    for (i = 0; i < n; i++)
+        total += found[i].np;
+    memset(&s->skip[k], 0, sizeof s->skip[k]);
+    for (pass = 0; pass < 2; pass++)
+        for (i = 0; i < n; i++)
+            merge_skip(&s->skip[k], &found[i].skip[pass]);
+    if (total == 0)
+        return TF_OK;
+    if ((pk = malloc(total * sizeof *pk)) == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu peaks", total);
+    for (i = 0; i < n; i++) {
+        if (found[i].np > 0)
+            memcpy(pk + at, found[i].pk, found[i].np * sizeof *pk);
+        at += found[i].np;
+    }
+    sort_peaks(pk, &total);
+    s->peak[k] = pk;
+    s->npeak[k] = total;
+    return TF_OK;
 }
 
 /*
@@ -1164,65 +1328,107 @@ static void *search_thread(void *arg)
  * grid's gains by grid_fn, and with grid_slopes its slopes too, which add
  * candidates where the slope changes sign (find_peaks); a refinement's
  * steps by step.  With a second workspace ctx2 (fn, grid_fn and step all
- * take either), the grid's halves and then the odd and even outputs go to
- * two threads; an output's peaks do not depend on which thread found them.
+ * take either) and forget, the grid's halves go to two threads, and then
+ * each output's search, cut into jobs of a few peaks (output_jobs), to
+ * whichever thread is free; an output's peaks do not depend on which
+ * thread searched them.
  */
 static int search_outputs(tf_peaks_set *s, tf_gain_fn fn, tf_gain_fn grid_fn, tf_gain_fn step,
-                          int grid_slopes, void *ctx, void *ctx2, const double complex *pole,
-                          size_t npole, const char *const *names, char *err)
+                          void (*forget)(void *), int grid_slopes, void *ctx, void *ctx2,
+                          const double complex *pole, size_t npole, const char *const *names,
+                          char *err)
 {
+    const size_t p = s->p;
     search_part part[2];
+    job_queue q;
+    search_job *job = NULL;
+    double *dbk = NULL;
+    size_t i, k, njob = 0, first;
     pthread_t th;
     int threaded = 0, rc;
-    size_t i;
 
+    if (forget == NULL)
+        ctx2 = NULL; /* the jobs' answers would depend on their thread */
     memset(part, 0, sizeof part);
-    for (i = 0; i < 2; i++) {
-        part[i].s = s;
-        part[i].pole = pole;
-        part[i].npole = npole;
-        part[i].names = names;
-        part[i].first = i;
-    }
+    memset(&q, 0, sizeof q);
     part[0].c.fn = fn;
     part[0].c.grid_fn = grid_fn;
     part[0].c.step = step;
+    part[0].c.forget = ctx2 != NULL ? forget : NULL;
     part[0].c.grid_slopes = grid_slopes;
     part[0].c.ctx = ctx;
     part[0].c.ctx2 = ctx2;
     part[0].c.w = s->w;
     part[0].c.nw = s->nw;
-    part[0].c.p = s->p;
+    part[0].c.p = p;
     if ((rc = cache_fill(&part[0].c, err)) != TF_OK)
         goto done;
     /* A sloped grid is deepened where its samples cannot show what lies
      * between them; the set keeps the grid searched. */
     if (grid_slopes) {
-        if ((rc = tf_peaks_deepen(cache_fill_at, &part[0].c, s->p, 0, &s->w, &s->nw, &part[0].c.db,
+        if ((rc = tf_peaks_deepen(cache_fill_at, &part[0].c, p, 0, &s->w, &s->nw, &part[0].c.db,
                                   &part[0].c.gs, err)) != TF_OK)
             goto done;
         part[0].c.w = s->w;
         part[0].c.nw = s->nw;
     }
-    if (ctx2 == NULL || s->p < 2) {
-        for (i = 0; i < s->p; i++)
-            if ((rc = search_output(s, &part[0].c, i, pole, npole, names, err)) != TF_OK)
-                goto done;
+    /* At most one job a grid point, and one more an output; one search a
+     * job for each output where only one thread searches. */
+    job = malloc((ctx2 != NULL ? s->nw + 1 : 1) * p * sizeof *job);
+    dbk = malloc(s->nw * sizeof *dbk);
+    if (!job || !dbk) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", s->nw);
         goto done;
     }
+    for (k = 0; k < p; k++) {
+        if (ctx2 != NULL) {
+            output_jobs(&part[0].c, k, dbk, job, &njob);
+            continue;
+        }
+        job[njob].k = k;
+        job[njob].from = 0;
+        job[njob++].to = s->nw;
+    }
+    if ((q.found = calloc(njob ? njob : 1, sizeof *q.found)) == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu outputs", p);
+        goto done;
+    }
+    q.job = job;
+    q.njob = njob;
+    atomic_init(&q.next, 0);
+    atomic_init(&q.stop, 0);
     part[1].c = part[0].c;
     part[1].c.ctx = ctx2;
-    threaded = pthread_create(&th, NULL, search_thread, &part[1]) == 0;
-    if (!threaded)
-        search_thread(&part[1]);
+    for (i = 0; i < 2; i++) {
+        part[i].s = s;
+        part[i].q = &q;
+        part[i].failed = njob;
+    }
+    if (ctx2 != NULL)
+        threaded = pthread_create(&th, NULL, search_thread, &part[1]) == 0;
     search_thread(&part[0]);
     if (threaded)
         pthread_join(th, NULL);
-    /* The lowest output that failed speaks, as a serial search would. */
+    /* The lowest job that failed speaks, as a serial search would. */
     i = part[1].failed < part[0].failed ? 1 : 0;
-    if ((rc = part[i].rc) != TF_OK)
+    if (part[i].failed < njob) {
+        rc = part[i].rc;
         memcpy(err, part[i].err, TF_ERRLEN);
+        output_failed(rc, names, job[part[i].failed].k, err);
+        goto done;
+    }
+    for (first = 0; first < njob && rc == TF_OK; first = i) {
+        for (i = first; i < njob && job[i].k == job[first].k; i++)
+            ;
+        if ((rc = merge_jobs(s, job[first].k, q.found + first, i - first, err)) == TF_OK)
+            rc = match_poles(s, pole, npole, job[first].k, err);
+    }
 done:
+    for (i = 0; q.found != NULL && i < njob; i++)
+        free(q.found[i].pk);
+    free(q.found);
+    free(job);
+    free(dbk);
     free(part[0].c.db);
     free(part[0].c.gs);
     return rc;
@@ -1251,7 +1457,7 @@ int tf_peaks_search_fn(tf_gain_fn fn, void *ctx, size_t p, const tf_zpk *z, cons
         return rc;
     if ((rc = tf_peaks_range(z, g->fmin_hz, g->fmax_hz, &s->wmin, &s->wmax, err)) == TF_OK &&
         (rc = tf_peaks_grid(z, s->wmin, s->wmax, g->points, &s->w, &s->nw, err)) == TF_OK)
-        rc = search_outputs(s, fn, fn, fn, 0, ctx, NULL, z->pole, z->n, names, err);
+        rc = search_outputs(s, fn, fn, fn, NULL, 0, ctx, NULL, z->pole, z->n, names, err);
     if (rc != TF_OK) {
         tf_peaks_set_free(s);
         return rc;
@@ -1305,7 +1511,8 @@ int tf_peaks_search_sloped(const tf_peaks_sloped_fns *fn, void *ctx, void *ctx2,
         return rc;
     s->sparse = 1;
     if ((rc = pole_grid(s, pole, npole, g, err)) == TF_OK)
-        rc = search_outputs(s, fn->gain, fn->grid, fn->step, 1, ctx, ctx2, pole, npole, names, err);
+        rc = search_outputs(s, fn->gain, fn->grid, fn->step, fn->forget, 1, ctx, ctx2, pole, npole,
+                            names, err);
     if (rc != TF_OK)
         tf_peaks_set_free(s);
     else
@@ -1318,7 +1525,7 @@ int tf_peaks_search_sparse(const tf_model *m, const size_t *out, size_t p, const
                            tf_peaks_set **set, char *err)
 {
     static const tf_peaks_sloped_fns fns = {tf_peaks_sparse_gain, sparse_grid_gain,
-                                            sparse_step_gain};
+                                            sparse_step_gain, sparse_forget};
     tf_peaks_sparse *gain = NULL, *gain2 = NULL;
     double complex *pole = malloc((ss->n ? ss->n : 1) * sizeof *pole);
     char why[TF_ERRLEN];

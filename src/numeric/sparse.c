@@ -861,6 +861,13 @@ void tf_sparse_mark_tiny(tf_sparse *w, int on)
     w->mark_tiny = on != 0;
 }
 
+void tf_sparse_forget(tf_sparse *w)
+{
+    if (w->num != NULL)
+        klu_zl_free_numeric(&w->num, &w->common);
+    w->x_omega = w->f_omega = 0.0;
+}
+
 int tf_sparse_eval(tf_sparse *w, double omega, double complex *h, char *err)
 {
     return eval(w, omega, EVAL_CERTIFY, h, err);
