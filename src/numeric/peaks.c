@@ -1022,9 +1022,14 @@ typedef struct {
  * costs about as much as a few dozen sparse solves of a small model. */
 #define FILL_SPLIT_MIN 256
 
+/* Rows a job of a grid's fill holds (fill_grid): enough that its fresh
+ * factorisation is a small part of it, few enough that the threads end
+ * close together. */
+#define FILL_CHUNK 64
+
 /* Rows [from, to) of c's grid by grid_fn with ctx; TF_ENUMERIC at a point
- * leaves NAN there, with the message in why. */
-static int fill_rows(grid_cache *c, void *ctx, size_t from, size_t to, char *why)
+ * leaves NAN there, with the message in why and *nan set. */
+static int fill_rows(grid_cache *c, void *ctx, size_t from, size_t to, int *nan, char *why)
 {
     size_t i, k;
     int rc;
@@ -1040,57 +1045,106 @@ static int fill_rows(grid_cache *c, void *ctx, size_t from, size_t to, char *why
             *v = NAN;
             if (sl != NULL)
                 *sl = NAN;
+            *nan = 1;
         }
     return TF_OK;
 }
 
+/* The jobs of a grid's fill, FILL_CHUNK rows each, shared by its threads. */
 typedef struct {
     grid_cache *c;
-    size_t from, to;
+    size_t njob;
+    atomic_size_t next;
+    atomic_int stop; /* a job failed: take no more */
+} fill_queue;
+
+/* One thread of a fill, on its own workspace: the first job that failed
+ * (or njob) with its status and message, and the first that left a NAN
+ * (or njob) with that message. */
+typedef struct {
+    fill_queue *q;
+    void *ctx;
+    size_t failed, nan_job;
     int rc;
-    char why[TF_ERRLEN];
+    char err[TF_ERRLEN], why[TF_ERRLEN];
 } fill_part;
 
+/*
+ * Takes the fill's jobs in turn until none is left, each on forgotten
+ * factors where the cache has a forget function, so that its values are
+ * the same whichever thread takes it (without one, a single thread takes
+ * them all, in order).
+ */
 static void *fill_thread(void *arg)
 {
     fill_part *f = arg;
+    grid_cache *c = f->q->c;
+    char why[TF_ERRLEN];
+    size_t j;
 
-    f->why[0] = '\0';
-    f->rc = fill_rows(f->c, f->c->ctx2, f->from, f->to, f->why);
+    f->failed = f->nan_job = f->q->njob;
+    f->rc = TF_OK;
+    while (!atomic_load(&f->q->stop) && (j = atomic_fetch_add(&f->q->next, 1)) < f->q->njob) {
+        size_t from = j * FILL_CHUNK, to = from + FILL_CHUNK < c->nw ? from + FILL_CHUNK : c->nw;
+        int nan = 0;
+
+        if (c->forget != NULL)
+            c->forget(f->ctx);
+        why[0] = '\0';
+        if ((f->rc = fill_rows(c, f->ctx, from, to, &nan, why)) != TF_OK) {
+            /* Every job before j was taken before it, and ends. */
+            f->failed = j;
+            memcpy(f->err, why, TF_ERRLEN);
+            atomic_store(&f->q->stop, 1);
+            break;
+        }
+        if (nan && f->nan_job == f->q->njob) {
+            f->nan_job = j;
+            memcpy(f->why, why, TF_ERRLEN);
+        }
+    }
     return NULL;
 }
 
-/* c's grid_fn on c's grid into c->db and, with grid_slopes, c->gs, the
- * grid's halves on two threads with a second workspace. */
+/*
+ * c's grid_fn on c's grid into c->db and, with grid_slopes, c->gs: in jobs
+ * of FILL_CHUNK rows that two threads take as they come free, given a
+ * second workspace, a forget function and FILL_SPLIT_MIN rows; a thread
+ * that a busy machine slows takes fewer.  c->why is the message of the
+ * first job that left a NAN (cached_gain answers such a point with it).
+ */
 static int fill_grid(grid_cache *c, char *err)
 {
-    fill_part up = {c, c->nw, c->nw, TF_OK, ""};
+    fill_queue q;
+    fill_part part[2];
     pthread_t th;
-    int threaded = 0, rc;
+    int threaded = 0;
+    size_t i;
 
-    c->why[0] = '\0';
-    /* Two contiguous halves keep each workspace's pivot order good along
-     * its part of the increasing grid. */
-    if (c->ctx2 != NULL && c->nw >= FILL_SPLIT_MIN) {
-        up.from = c->nw / 2;
-        threaded = pthread_create(&th, NULL, fill_thread, &up) == 0;
-        if (!threaded)
-            fill_thread(&up);
+    q.c = c;
+    q.njob = (c->nw + FILL_CHUNK - 1) / FILL_CHUNK;
+    atomic_init(&q.next, 0);
+    atomic_init(&q.stop, 0);
+    for (i = 0; i < 2; i++) {
+        part[i].q = &q;
+        part[i].ctx = i == 0 ? c->ctx : c->ctx2;
+        part[i].failed = part[i].nan_job = q.njob;
+        part[i].rc = TF_OK;
     }
-    rc = fill_rows(c, c->ctx, 0, up.from, c->why);
+    if (c->ctx2 != NULL && c->forget != NULL && c->nw >= FILL_SPLIT_MIN)
+        threaded = pthread_create(&th, NULL, fill_thread, &part[1]) == 0;
+    fill_thread(&part[0]);
     if (threaded)
         pthread_join(th, NULL);
-    if (rc != TF_OK) {
-        memcpy(err, c->why, TF_ERRLEN);
-        return rc;
+    i = part[1].failed < part[0].failed ? 1 : 0;
+    if (part[i].failed < q.njob) {
+        memcpy(err, part[i].err, TF_ERRLEN);
+        return part[i].rc;
     }
-    if (up.rc != TF_OK) {
-        memcpy(err, up.why, TF_ERRLEN);
-        return up.rc;
-    }
-    /* The message a NAN point answers with (cached_gain): either half's. */
-    if (c->why[0] == '\0')
-        memcpy(c->why, up.why, TF_ERRLEN);
+    i = part[1].nan_job < part[0].nan_job ? 1 : 0;
+    c->why[0] = '\0';
+    if (part[i].nan_job < q.njob)
+        memcpy(c->why, part[i].why, TF_ERRLEN);
     return TF_OK;
 }
 
