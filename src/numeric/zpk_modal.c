@@ -8,6 +8,7 @@
 #include <lapacke.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -322,85 +323,124 @@ static int mode_poles(modal_ws *ws, size_t j, char *err)
     return TF_OK;
 }
 
-/* From this many modes on, the modes' own iterations are split between
+/* From this many modes on, the modes' own iterations are shared between
  * two threads, each with its own sparse workspace: below, a thread and a
  * second symbolic analysis cost more than the half they would save. */
 #define SPLIT_MODES 48
 
-/* One thread's share of the modes' own iterations: modes [from, to) on ws
- * (the shared modes and results, its own pencil, vectors and budget). */
+/* Modes a job of the shared iterations holds (all_mode_poles): enough
+ * that its fresh factorisation is a small part of its 3 to 5 a mode. */
+#define MODE_CHUNK 16
+
+/* The jobs of the modes' own iterations, MODE_CHUNK modes each. */
+typedef struct {
+    size_t njob;
+    atomic_size_t next;
+    atomic_int stop; /* a job failed: take no more */
+} mode_queue;
+
+/* One thread's share of the modes' own iterations: ws (the shared modes
+ * and results, its own pencil and vectors), the steps its jobs left, and
+ * its first failure. */
 typedef struct {
     modal_ws ws;
-    size_t from, to;
+    mode_queue *q;
+    size_t left, failed; /* failed: the job that failed, or njob */
     int rc;
     char err[TF_ERRLEN];
 } mode_part;
 
+/*
+ * Takes the queue's jobs in turn until none is left: each starts on
+ * forgotten factors (tf_sparse_forget) with its own step budget
+ * (STEP_BUDGET a mode), so that its poles are the same whichever thread
+ * iterates them; what its modes leave of the budget is added to left.
+ */
 static void *modes_thread(void *arg)
 {
     mode_part *mp = arg;
-    size_t j;
+    const size_t nd = mp->ws.nd;
+    size_t j, m;
 
+    mp->failed = mp->q->njob;
     mp->rc = TF_OK;
-    for (j = mp->from; j < mp->to && mp->rc == TF_OK; j++)
-        mp->rc = mode_poles(&mp->ws, j, mp->err);
+    while (!atomic_load(&mp->q->stop) && (j = atomic_fetch_add(&mp->q->next, 1)) < mp->q->njob) {
+        size_t to = (j + 1) * MODE_CHUNK < nd ? (j + 1) * MODE_CHUNK : nd;
+
+        tf_sparse_forget(mp->ws.sp);
+        mp->ws.left = STEP_BUDGET * (to - j * MODE_CHUNK);
+        for (m = j * MODE_CHUNK; m < to && mp->rc == TF_OK; m++)
+            mp->rc = mode_poles(&mp->ws, m, mp->err);
+        if (mp->rc != TF_OK) {
+            /* Every job before j was taken before it, and ends. */
+            mp->failed = j;
+            atomic_store(&mp->q->stop, 1);
+            break;
+        }
+        mp->left += mp->ws.left;
+    }
     return NULL;
 }
 
 /*
- * Every mode's poles from its own estimate (mode_poles), the upper half of
- * the modes on a second thread with a second workspace on m when there are
- * SPLIT_MODES or more (and the thread starts); each half spends at most
- * its share of the budget, and ws->left is then what both left.  Which
- * thread iterates a mode changes only the pivot order of its solves.
+ * Every mode's poles from its own estimate (mode_poles), in jobs of
+ * MODE_CHUNK modes that two threads take as they come free when there are
+ * SPLIT_MODES modes or more (the second with a second workspace on m, if
+ * its thread starts); a thread that a busy machine slows takes fewer.
+ * ws->left is then what all the jobs left of their budgets.
  */
 static int all_mode_poles(modal_ws *ws, const tf_model *m, char *err)
 {
-    const size_t nd = ws->nd;
-    mode_part up;
+    const size_t nd = ws->nd, n2 = 2 * nd;
+    mode_queue q;
+    mode_part part[2];
     pthread_t th;
-    size_t j, n2 = 2 * nd;
+    size_t i;
     int rc = TF_OK, threaded = 0;
 
-    if (nd < SPLIT_MODES) {
-        for (j = 0; j < nd && rc == TF_OK; j++)
-            rc = mode_poles(ws, j, err);
-        return rc;
+    q.njob = (nd + MODE_CHUNK - 1) / MODE_CHUNK;
+    atomic_init(&q.next, 0);
+    atomic_init(&q.stop, 0);
+    memset(part, 0, sizeof part);
+    for (i = 0; i < 2; i++) {
+        part[i].ws = *ws;
+        part[i].q = &q;
+        part[i].failed = q.njob;
     }
-    memset(&up, 0, sizeof up);
-    up.ws = *ws;
-    up.from = nd / 2;
-    up.to = nd;
-    up.ws.left = ws->left / 2;
-    up.ws.x = malloc(n2 * sizeof *up.ws.x);
-    up.ws.y = malloc(n2 * sizeof *up.ws.y);
-    up.ws.mx = malloc(n2 * sizeof *up.ws.mx);
-    up.ws.t = malloc(n2 * sizeof *up.ws.t);
-    up.ws.sp = NULL;
-    if (!up.ws.x || !up.ws.y || !up.ws.mx || !up.ws.t)
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu modes", nd);
-    else
-        rc = tf_sparse_alloc(m, &m->force, 1, &up.ws.sp, err);
+    if (nd >= SPLIT_MODES) {
+        modal_ws *up = &part[1].ws;
+
+        up->x = malloc(n2 * sizeof *up->x);
+        up->y = malloc(n2 * sizeof *up->y);
+        up->mx = malloc(n2 * sizeof *up->mx);
+        up->t = malloc(n2 * sizeof *up->t);
+        up->sp = NULL;
+        if (!up->x || !up->y || !up->mx || !up->t)
+            rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu modes", nd);
+        else
+            rc = tf_sparse_alloc(m, &m->force, 1, &up->sp, err);
+        if (rc == TF_OK)
+            threaded = pthread_create(&th, NULL, modes_thread, &part[1]) == 0;
+    }
     if (rc == TF_OK) {
-        ws->left -= up.ws.left;
-        threaded = pthread_create(&th, NULL, modes_thread, &up) == 0;
-        for (j = 0; j < up.from && rc == TF_OK; j++)
-            rc = mode_poles(ws, j, err);
+        modes_thread(&part[0]);
         if (threaded)
             pthread_join(th, NULL);
-        else
-            modes_thread(&up);
-        ws->left += up.ws.left;
-        if (rc == TF_OK && up.rc != TF_OK) {
-            memcpy(err, up.err, TF_ERRLEN);
-            rc = up.rc;
+        /* The lowest job that failed speaks. */
+        i = part[1].failed < part[0].failed ? 1 : 0;
+        if (part[i].failed < q.njob) {
+            rc = part[i].rc;
+            memcpy(err, part[i].err, TF_ERRLEN);
         }
+        ws->left = part[0].left + part[1].left;
     }
-    tf_sparse_free(up.ws.sp);
-    free(up.ws.x);
-    free(up.ws.y);
-    free(up.ws.mx);
-    free(up.ws.t);
+    if (nd >= SPLIT_MODES) {
+        tf_sparse_free(part[1].ws.sp);
+        free(part[1].ws.x);
+        free(part[1].ws.y);
+        free(part[1].ws.mx);
+        free(part[1].ws.t);
+    }
     return rc;
 }
 
