@@ -507,14 +507,16 @@ static int cluster_poles(modal_ws *ws, size_t a, size_t b, int *ok, char *err)
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu modes", k);
         goto done;
     }
-    /* B Phi_c, then the companion form [-Phi' B Phi, -Lambda; I, 0]. */
-    for (j = 0; j < k; j++)
+    /* B Phi_c by B's nonzeros (a few a row of the dense nd x nd), then
+     * the companion form [-Phi' B Phi, -Lambda; I, 0]. */
+    memset(bp, 0, nd * k * sizeof *bp);
+    for (q = 0; q < nd; q++)
         for (i = 0; i < nd; i++) {
-            double sum = 0.0;
+            double bq = ws->ss->bmat[i + q * nd];
 
-            for (q = 0; q < nd; q++)
-                sum += ws->ss->bmat[i + q * nd] * pc[q + j * nd];
-            bp[i + j * nd] = sum;
+            if (bq != 0.0)
+                for (j = 0; j < k; j++)
+                    bp[i + j * nd] += bq * pc[q + j * nd];
         }
     memset(l, 0, k2 * k2 * sizeof *l);
     for (j = 0; j < k; j++) {
