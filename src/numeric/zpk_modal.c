@@ -31,8 +31,9 @@
  * path taken): from the modal estimate it settles in 3 to 6. */
 #define ITER_MAX 40
 
-/* Steps (sparse factorisations) of all the iterations together, per mode:
- * the modal poles take 3 to 5 a mode where they succeed; a model that
+/* Steps (sparse factorisations) of the iterations, per mode, that each job
+ * of modes (all_mode_poles) may take, and the clusters what the jobs
+ * leave: the modal poles take 3 to 5 a mode where they succeed; a model that
  * needs more (heavy dampers coupling many modes: 16 a mode on an 80-mass
  * chain with three 1000-fold dampers, which then failed) is left to the
  * dense path before the attempt costs more than the dense eig itself. */
