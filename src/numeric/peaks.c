@@ -1050,10 +1050,12 @@ static int fill_rows(grid_cache *c, void *ctx, size_t from, size_t to, int *nan,
     return TF_OK;
 }
 
-/* The jobs of a grid's fill, FILL_CHUNK rows each, shared by its threads. */
+/* The jobs of a grid's fill, FILL_CHUNK rows each, shared by its threads
+ * (two when shared is set). */
 typedef struct {
     grid_cache *c;
     size_t njob;
+    int shared;
     atomic_size_t next;
     atomic_int stop; /* a job failed: take no more */
 } fill_queue;
@@ -1070,10 +1072,9 @@ typedef struct {
 } fill_part;
 
 /*
- * Takes the fill's jobs in turn until none is left, each on forgotten
- * factors where the cache has a forget function, so that its values are
- * the same whichever thread takes it (without one, a single thread takes
- * them all, in order).
+ * Takes the fill's jobs in turn until none is left; shared between two
+ * threads, each job starts on forgotten factors, so that its values are
+ * the same whichever thread takes it.
  */
 static void *fill_thread(void *arg)
 {
@@ -1088,7 +1089,7 @@ static void *fill_thread(void *arg)
         size_t from = j * FILL_CHUNK, to = from + FILL_CHUNK < c->nw ? from + FILL_CHUNK : c->nw;
         int nan = 0;
 
-        if (c->forget != NULL)
+        if (f->q->shared)
             c->forget(f->ctx);
         why[0] = '\0';
         if ((f->rc = fill_rows(c, f->ctx, from, to, &nan, why)) != TF_OK) {
@@ -1110,8 +1111,10 @@ static void *fill_thread(void *arg)
  * c's grid_fn on c's grid into c->db and, with grid_slopes, c->gs: in jobs
  * of FILL_CHUNK rows that two threads take as they come free, given a
  * second workspace, a forget function and FILL_SPLIT_MIN rows; a thread
- * that a busy machine slows takes fewer.  c->why is the message of the
- * first job that left a NAN (cached_gain answers such a point with it).
+ * that a busy machine slows takes fewer.  Shared so, the fill leaves both
+ * workspaces forgotten, so that what follows on either depends on nothing
+ * its thread happened to take.  c->why is the message of the first job
+ * that left a NAN (cached_gain answers such a point with it).
  */
 static int fill_grid(grid_cache *c, char *err)
 {
@@ -1123,6 +1126,7 @@ static int fill_grid(grid_cache *c, char *err)
 
     q.c = c;
     q.njob = (c->nw + FILL_CHUNK - 1) / FILL_CHUNK;
+    q.shared = c->ctx2 != NULL && c->forget != NULL && c->nw >= FILL_SPLIT_MIN;
     atomic_init(&q.next, 0);
     atomic_init(&q.stop, 0);
     for (i = 0; i < 2; i++) {
@@ -1131,11 +1135,15 @@ static int fill_grid(grid_cache *c, char *err)
         part[i].failed = part[i].nan_job = q.njob;
         part[i].rc = TF_OK;
     }
-    if (c->ctx2 != NULL && c->forget != NULL && c->nw >= FILL_SPLIT_MIN)
+    if (q.shared)
         threaded = pthread_create(&th, NULL, fill_thread, &part[1]) == 0;
     fill_thread(&part[0]);
     if (threaded)
         pthread_join(th, NULL);
+    if (q.shared) {
+        c->forget(c->ctx);
+        c->forget(c->ctx2);
+    }
     i = part[1].failed < part[0].failed ? 1 : 0;
     if (part[i].failed < q.njob) {
         memcpy(err, part[i].err, TF_ERRLEN);

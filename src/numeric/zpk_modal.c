@@ -333,9 +333,11 @@ static int mode_poles(modal_ws *ws, size_t j, char *err)
  * that its fresh factorisation is a small part of its 3 to 5 a mode. */
 #define MODE_CHUNK 16
 
-/* The jobs of the modes' own iterations, MODE_CHUNK modes each. */
+/* The jobs of the modes' own iterations, MODE_CHUNK modes each, shared by
+ * two threads when shared is set. */
 typedef struct {
     size_t njob;
+    int shared;
     atomic_size_t next;
     atomic_int stop; /* a job failed: take no more */
 } mode_queue;
@@ -352,10 +354,11 @@ typedef struct {
 } mode_part;
 
 /*
- * Takes the queue's jobs in turn until none is left: each starts on
- * forgotten factors (tf_sparse_forget) with its own step budget
- * (STEP_BUDGET a mode), so that its poles are the same whichever thread
- * iterates them; what its modes leave of the budget is added to left.
+ * Takes the queue's jobs in turn until none is left, each with its own
+ * step budget (STEP_BUDGET a mode); shared between two threads, each
+ * starts on forgotten factors (tf_sparse_forget), so that its poles are
+ * the same whichever thread iterates them.  What its modes leave of the
+ * budget is added to left.
  */
 static void *modes_thread(void *arg)
 {
@@ -368,7 +371,8 @@ static void *modes_thread(void *arg)
     while (!atomic_load(&mp->q->stop) && (j = atomic_fetch_add(&mp->q->next, 1)) < mp->q->njob) {
         size_t to = (j + 1) * MODE_CHUNK < nd ? (j + 1) * MODE_CHUNK : nd;
 
-        tf_sparse_forget(mp->ws.sp);
+        if (mp->q->shared)
+            tf_sparse_forget(mp->ws.sp);
         mp->ws.left = STEP_BUDGET * (to - j * MODE_CHUNK);
         for (m = j * MODE_CHUNK; m < to && mp->rc == TF_OK; m++)
             mp->rc = mode_poles(&mp->ws, m, mp->err);
@@ -388,7 +392,9 @@ static void *modes_thread(void *arg)
  * MODE_CHUNK modes that two threads take as they come free when there are
  * SPLIT_MODES modes or more (the second with a second workspace on m, if
  * its thread starts); a thread that a busy machine slows takes fewer.
- * ws->left is then what all the jobs left of their budgets.
+ * Shared so, the iterations leave ws's pencil forgotten, so that the
+ * clusters' iterations after them depend on nothing its thread happened
+ * to take.  ws->left is then what all the jobs left of their budgets.
  */
 static int all_mode_poles(modal_ws *ws, const tf_model *m, char *err)
 {
@@ -400,6 +406,7 @@ static int all_mode_poles(modal_ws *ws, const tf_model *m, char *err)
     int rc = TF_OK, threaded = 0;
 
     q.njob = (nd + MODE_CHUNK - 1) / MODE_CHUNK;
+    q.shared = 0;
     atomic_init(&q.next, 0);
     atomic_init(&q.stop, 0);
     memset(part, 0, sizeof part);
@@ -420,6 +427,9 @@ static int all_mode_poles(modal_ws *ws, const tf_model *m, char *err)
             rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu modes", nd);
         else
             rc = tf_sparse_alloc(m, &m->force, 1, &up->sp, err);
+        /* Set before the thread starts, which reads it; alone, main's
+         * thread takes every job, each forgetting nonetheless. */
+        q.shared = rc == TF_OK;
         if (rc == TF_OK)
             threaded = pthread_create(&th, NULL, modes_thread, &part[1]) == 0;
     }
@@ -434,6 +444,8 @@ static int all_mode_poles(modal_ws *ws, const tf_model *m, char *err)
             memcpy(err, part[i].err, TF_ERRLEN);
         }
         ws->left = part[0].left + part[1].left;
+        if (q.shared)
+            tf_sparse_forget(ws->sp);
     }
     if (nd >= SPLIT_MODES) {
         tf_sparse_free(part[1].ws.sp);
