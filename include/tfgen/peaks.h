@@ -119,6 +119,41 @@ int tf_peaks_find_sloped_stepped(tf_gain_fn fn, tf_gain_fn step, void *ctx, size
                                  size_t *npeak, tf_peaks_skip *skip, char *err);
 
 /*
+ * A column of a shared search (tf_peaks_find_columns): output k's
+ * tf_peaks_find_sloped_stepped by fn and step on either of two workspaces
+ * (ctx[0], ctx[1]), the grid's gains and slopes db[i * stride] and
+ * gs[i * stride] (gs may be NULL), and what the search found: peak[0..npeak)
+ * (increasing, NULL when none; the caller frees it) and skip, or a status
+ * rc other than TF_OK with its message err, the column's peaks then NULL.
+ */
+typedef struct {
+    tf_gain_fn fn, step;
+    void *ctx[2];
+    size_t k;
+    const double *db, *gs;
+    size_t stride;
+    tf_peak *peak;
+    size_t npeak;
+    tf_peaks_skip skip;
+    int rc;
+    char err[TF_ERRLEN];
+} tf_peaks_column;
+
+/*
+ * The searches of col[0..ncol) on the grid w[0..nw).  With forget and a
+ * second workspace ws[1] (and every column's ctx[1]), each column's grid is
+ * cut where about three peaks lie behind, at points no bracket spans, and
+ * the parts go to two threads as they come free; forget(ws[t]) before
+ * each part makes thread t's answers the same whichever part it takes, so
+ * the peaks are those of one search, bit for bit, whatever the threads'
+ * timing, and both workspaces are left forgotten.  Otherwise one thread
+ * searches each column whole, on ctx[0].  A column's failure is its own
+ * (col[c].rc); the call fails only for want of memory.
+ */
+int tf_peaks_find_columns(tf_peaks_column *col, size_t ncol, const double *w, size_t nw,
+                          void (*forget)(void *ws), void *const ws[2], char *err);
+
+/*
  * The exact gain of a state space for a quantity, by the Hessenberg path of
  * freqresp.h: the gain from H(jw) = c (jwI - A)^-1 b, the slope from
  * dH/dw = -j c (jwI - A)^-2 b, which is the response of the 2n-state system

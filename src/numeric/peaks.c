@@ -415,17 +415,23 @@ static void skip_point(tf_peaks_skip *skip, double omega)
     skip->uneval_hi = fmax(skip->uneval_hi, omega);
 }
 
-/* The gain on the grid into db; slopes only where a maximum may be, since
- * they cost a second solve.  With skip, a frequency whose gain fails
+/* A search of the candidates at grid points [from, to) reads the grid
+ * this far either side (a bracket's ends, an end interval's third point). */
+#define RANGE_REACH 3
+
+/* The gain on the grid into db, as far as a search of points [from, to)
+ * reads it (RANGE_REACH); slopes only where a maximum may be, since they
+ * cost a second solve.  With skip, a frequency whose gain fails
  * numerically is NAN (never a local maximum, never a bracket's end), and
  * counted in skip when it lies in [from, to). */
 static int grid_gains(const gain_call *c, const double *w, size_t nw, size_t from, size_t to,
                       double *s, double *db, tf_peaks_skip *skip, char *err)
 {
-    size_t i;
+    size_t i, lo = from > RANGE_REACH ? from - RANGE_REACH : 0;
+    size_t hi = to + RANGE_REACH < nw ? to + RANGE_REACH : nw;
     int rc;
 
-    for (i = 0; i < nw; i++) {
+    for (i = lo; i < hi; i++) {
         s[i] = NAN;
         if ((rc = c->fn(c->ctx, c->k, w[i], &db[i], NULL, err)) == TF_OK)
             continue;
@@ -607,6 +613,32 @@ typedef struct {
     tf_peaks_skip skip[2];
 } found_part;
 
+/* A range search's arrays over the whole grid (nw points each), of which
+ * a search of points [from, to) sets and reads its reach alone: one set
+ * serves every range a thread searches. */
+typedef struct {
+    double *s, *db;
+    unsigned char *cover;
+} range_scratch;
+
+static void scratch_free(range_scratch *r)
+{
+    free(r->s);
+    free(r->db);
+    free(r->cover);
+}
+
+static int scratch_alloc(range_scratch *r, size_t nw, char *err)
+{
+    r->s = malloc((nw ? nw : 1) * sizeof *r->s);
+    r->db = malloc((nw ? nw : 1) * sizeof *r->db);
+    r->cover = malloc(nw ? nw : 1);
+    if (r->s && r->db && r->cover)
+        return TF_OK;
+    scratch_free(r);
+    return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nw);
+}
+
 /*
  * tf_peaks_find_noted, and where gs is not NULL (the grid's slopes,
  * gs[i * stride]: uncertified, from the grid's cheaper solve), a second
@@ -614,37 +646,36 @@ typedef struct {
  * that found, left out or skipped a peak): a candidate where the slope
  * turns from rising to falling, or where its ends' cubic hides a bump
  * (search_inside).  A maximum that the sampled gains do not show (a
- * shoulder on a larger peak's flank) is still caught.  Each interval
- * holds at most one peak, so pk needs at most nw of them.
+ * shoulder on a larger peak's flank) is still caught.
  *
  * The first pass takes the candidates at grid points [from, to), the
- * second the intervals that start there: a search split at a point that
- * is no candidate (split_point) has parts that touch only their own
- * intervals, and together find what the whole search finds.  Notes go to
- * fp->skip only with noted set.
+ * second the intervals that start there: a search cut at points that are
+ * no candidates (range_jobs) has parts that touch only their own
+ * intervals, and together find what the whole search finds.  Each
+ * interval holds at most one peak, so the part's peaks, in intervals
+ * from - 1 to to, are at most to - from + 2.  Notes go to fp->skip only
+ * with noted set; sc is the thread's scratch.
  */
 static int find_range(const gain_call *c, const double *w, size_t nw, const double *gs,
-                      size_t stride, size_t from, size_t to, int noted, found_part *fp, char *err)
+                      size_t stride, size_t from, size_t to, int noted, range_scratch *sc,
+                      found_part *fp, char *err)
 {
-    double *s = malloc(nw * sizeof *s), *db = malloc(nw * sizeof *db);
-    unsigned char *cover = gs != NULL ? calloc(nw, 1) : NULL;
+    double *s = sc->s, *db = sc->db;
+    unsigned char *cover = sc->cover;
     tf_peaks_skip *skip = noted ? &fp->skip[0] : NULL;
     tf_peak *pk = NULL;
     size_t i, np = 0, np1;
     int rc = TF_OK;
 
     memset(fp, 0, sizeof *fp);
-    if (nw < 2) {
-        rc = tf_status_set(err, TF_EINPUT, "a peak search needs at least 2 frequencies");
-        goto done;
-    }
-    if (!s || !db || (gs != NULL && cover == NULL) ||
-        (pk = malloc(nw * sizeof *pk + 2 * sizeof *pk)) == NULL) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nw);
-        goto done;
-    }
+    if (nw < 2)
+        return tf_status_set(err, TF_EINPUT, "a peak search needs at least 2 frequencies");
+    if ((pk = malloc((to - from + 2) * sizeof *pk)) == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nw);
     if ((rc = grid_gains(c, w, nw, from, to, s, db, skip, err)) != TF_OK)
         goto done;
+    for (i = from > 0 ? from - 1 : 0; i <= to && i < nw; i++)
+        cover[i] = 0;
     for (i = from; i < to; i++) {
         size_t lo, mid, hi, j, before;
 
@@ -656,7 +687,7 @@ static int find_range(const gain_call *c, const double *w, size_t nw, const doub
         /* A bracket that found nothing leaves its intervals to the slopes. */
         if (np + (skip ? skip->unevaluated + skip->dropped : 0) == before)
             continue;
-        for (j = lo; cover != NULL && j < hi; j++)
+        for (j = lo; j < hi; j++)
             cover[j] = 1;
     }
     np1 = np;
@@ -686,9 +717,6 @@ static int find_range(const gain_call *c, const double *w, size_t nw, const doub
     pk = NULL;
 done:
     free(pk);
-    free(s);
-    free(db);
-    free(cover);
     return rc;
 }
 
@@ -696,9 +724,18 @@ done:
 static int find_peaks(const gain_call *c, const double *w, size_t nw, const double *gs,
                       size_t stride, tf_peak **out, size_t *npeak, tf_peaks_skip *skip, char *err)
 {
+    range_scratch sc;
     found_part fp;
-    int rc = find_range(c, w, nw, gs, stride, 0, nw, skip != NULL, &fp, err);
+    int rc;
 
+    *out = NULL;
+    *npeak = 0;
+    if (skip != NULL)
+        memset(skip, 0, sizeof *skip);
+    if ((rc = scratch_alloc(&sc, nw, err)) != TF_OK)
+        return rc;
+    rc = find_range(c, w, nw, gs, stride, 0, nw, skip != NULL, &sc, &fp, err);
+    scratch_free(&sc);
     *out = fp.pk;
     *npeak = fp.np;
     if (skip != NULL) {
@@ -1259,130 +1296,220 @@ static int is_candidate(const double *db, size_t nw, size_t i)
     return candidate(db, nw, i, &lo, &mid, &hi);
 }
 
-/* A part of a search that either thread may take: output k's candidates
- * at grid points [from, to) (find_range). */
+/* A part of a shared search (tf_peaks_find_columns) that either thread
+ * may take: column c's candidates at grid points [from, to), and what
+ * their search found. */
 typedef struct {
-    size_t k, from, to;
-} search_job;
+    size_t c, from, to;
+    found_part found;
+    int rc;
+    char err[TF_ERRLEN];
+} column_job;
 
 /* A job holds about this many refinements: enough that its fresh
- * factorisation (see search_thread) is a small part of it, few enough
+ * factorisation (see column_thread) is a small part of it, few enough
  * that the two threads end close together. */
 #define JOB_PEAKS 3
 
 /*
- * Output k's jobs appended to job[*njob]: its grid cut, wherever
+ * Column c's jobs appended to job[*njob]: its grid cut, wherever
  * JOB_PEAKS places where a refinement may start (a first-pass candidate,
  * or a turn of the slope from rising to falling) lie behind, at the next
  * point that is no first-pass candidate, so that no bracket spans a cut
- * and each interval's second pass belongs to one job.  dbk is a scratch
- * array of nw values.
+ * and each interval's second pass belongs to one job (find_range).  dbk
+ * is a scratch array of nw values.
  */
-static void output_jobs(const grid_cache *c, size_t k, double *dbk, search_job *job, size_t *njob)
+static void column_jobs(const tf_peaks_column *col, size_t c, size_t nw, double *dbk,
+                        column_job *job, size_t *njob)
 {
-    const size_t nw = c->nw, p = c->p;
+    const size_t st = col->stride;
     size_t i, from = 0, work = 0;
 
     for (i = 0; i < nw; i++)
-        dbk[i] = c->db[i * p + k];
+        dbk[i] = col->db[i * st];
     for (i = 0; i < nw; i++) {
         if (work >= JOB_PEAKS && !is_candidate(dbk, nw, i)) {
-            job[*njob].k = k;
+            job[*njob].c = c;
             job[*njob].from = from;
             job[(*njob)++].to = i;
             from = i;
             work = 0;
         }
         work += is_candidate(dbk, nw, i) ||
-                (c->gs != NULL && i + 1 < nw && c->gs[i * p + k] > 0.0 &&
-                 c->gs[(i + 1) * p + k] < 0.0);
+                (col->gs != NULL && i + 1 < nw && col->gs[i * st] > 0.0 &&
+                 col->gs[(i + 1) * st] < 0.0);
     }
-    job[*njob].k = k;
+    job[*njob].c = c;
     job[*njob].from = from;
     job[(*njob)++].to = nw;
 }
 
-/* The queue of a search's jobs, shared by its threads. */
+/* The jobs of a shared search and the threads' common state. */
 typedef struct {
-    const search_job *job;
+    tf_peaks_column *col;
+    const double *w;
+    size_t nw;
+    column_job *job;
     size_t njob;
-    found_part *found; /* one a job */
-    atomic_size_t next; /* the next job to take */
-    atomic_int stop;    /* a job failed: take no more */
-} job_queue;
+    void (*forget)(void *ws); /* NULL: one thread, in order */
+    atomic_size_t next;       /* the next job to take */
+} column_queue;
 
-/* One thread of a search: its own workspace, and its first failure. */
+/* One thread of a shared search: its workspace (0 or 1), its scratch. */
 typedef struct {
-    const tf_peaks_set *s;
-    grid_cache c; /* shares the grid's arrays; its own workspace in c.ctx */
-    job_queue *q;
-    size_t failed; /* the job that failed, or njob */
-    int rc;
+    column_queue *q;
+    int t;
+    void *ws;
+    int rc; /* TF_ENOMEM when it had no scratch (and took no job) */
     char err[TF_ERRLEN];
-} search_part;
+} column_part;
 
 /*
  * Takes the queue's jobs in turn until none is left.  With a forget
  * function, each job starts on forgotten factors, so that its answers are
  * the same whichever thread takes it: the threads can share the jobs out
  * as they come free, and a thread that a busy machine slows takes fewer.
+ * Every job runs, failed or not: a column's answer is its lowest failed
+ * job's, whatever the threads' timing.
  */
-static void *search_thread(void *arg)
+static void *column_thread(void *arg)
 {
-    search_part *sp = arg;
-    job_queue *q = sp->q;
+    column_part *cp = arg;
+    column_queue *q = cp->q;
+    range_scratch sc;
     size_t j;
 
-    sp->failed = q->njob;
-    sp->rc = TF_OK;
-    while (!atomic_load(&q->stop) && (j = atomic_fetch_add(&q->next, 1)) < q->njob) {
-        const search_job *jb = &q->job[j];
-        gain_call gc = {cached_gain, cached_step, &sp->c, jb->k};
+    if ((cp->rc = scratch_alloc(&sc, q->nw, cp->err)) != TF_OK)
+        return NULL;
+    while ((j = atomic_fetch_add(&q->next, 1)) < q->njob) {
+        column_job *jb = &q->job[j];
+        const tf_peaks_column *col = &q->col[jb->c];
+        gain_call gc = {col->fn, col->step, col->ctx[cp->t], col->k};
 
-        if (sp->c.forget != NULL)
-            sp->c.forget(sp->c.ctx);
-        sp->rc = find_range(&gc, sp->s->w, sp->s->nw, sp->c.gs ? sp->c.gs + jb->k : NULL,
-                            sp->s->p, jb->from, jb->to, 1, &q->found[j], sp->err);
-        if (sp->rc != TF_OK) {
-            /* Every job before j was taken before it, and ends: the lowest
-             * job that fails is found whatever the threads' timing. */
-            sp->failed = j;
-            atomic_store(&q->stop, 1);
-            break;
-        }
+        if (q->forget != NULL)
+            q->forget(cp->ws);
+        jb->rc = find_range(&gc, q->w, q->nw, col->gs, col->stride, jb->from, jb->to, 1, &sc,
+                            &jb->found, jb->err);
     }
+    scratch_free(&sc);
     return NULL;
 }
 
-/*
- * Output k's peaks and notes in s from its jobs found[0..n), as one
- * search would have them: its first pass's notes over the whole grid,
- * then its second's.  The jobs keep their own arrays.
- */
-static int merge_jobs(tf_peaks_set *s, size_t k, const found_part *found, size_t n, char *err)
+/* Column c's peaks and notes from its jobs job[0..n), as one search would
+ * have them (its first pass's notes over the whole grid, then its
+ * second's), or the lowest failed job's status and message. */
+static void merge_jobs(tf_peaks_column *col, const column_job *job, size_t n)
 {
     size_t total = 0, i, at = 0, pass;
-    tf_peak *pk;
 
+    col->peak = NULL;
+    col->npeak = 0;
+    memset(&col->skip, 0, sizeof col->skip);
+    col->rc = TF_OK;
+    col->err[0] = '\0';
     for (i = 0; i < n; i++)
-        total += found[i].np;
-    memset(&s->skip[k], 0, sizeof s->skip[k]);
+        if (job[i].rc != TF_OK) {
+            col->rc = job[i].rc;
+            memcpy(col->err, job[i].err, TF_ERRLEN);
+            return;
+        }
     for (pass = 0; pass < 2; pass++)
         for (i = 0; i < n; i++)
-            merge_skip(&s->skip[k], &found[i].skip[pass]);
+            merge_skip(&col->skip, &job[i].found.skip[pass]);
+    for (i = 0; i < n; i++)
+        total += job[i].found.np;
     if (total == 0)
-        return TF_OK;
-    if ((pk = malloc(total * sizeof *pk)) == NULL)
-        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu peaks", total);
-    for (i = 0; i < n; i++) {
-        if (found[i].np > 0)
-            memcpy(pk + at, found[i].pk, found[i].np * sizeof *pk);
-        at += found[i].np;
+        return;
+    if ((col->peak = malloc(total * sizeof *col->peak)) == NULL) {
+        col->rc = tf_status_set(col->err, TF_ENOMEM, "out of memory for %zu peaks", total);
+        return;
     }
-    sort_peaks(pk, &total);
-    s->peak[k] = pk;
-    s->npeak[k] = total;
-    return TF_OK;
+    for (i = 0; i < n; i++) {
+        if (job[i].found.np > 0)
+            memcpy(col->peak + at, job[i].found.pk, job[i].found.np * sizeof *col->peak);
+        at += job[i].found.np;
+    }
+    sort_peaks(col->peak, &total);
+    col->npeak = total;
+}
+
+int tf_peaks_find_columns(tf_peaks_column *col, size_t ncol, const double *w, size_t nw,
+                          void (*forget)(void *ws), void *const ws[2], char *err)
+{
+    column_queue q;
+    column_part part[2];
+    double *dbk = NULL;
+    size_t c, i, first;
+    pthread_t th;
+    int shared = forget != NULL && ws[1] != NULL, threaded = 0, rc = TF_OK;
+
+    for (c = 0; c < ncol; c++)
+        shared &= col[c].ctx[1] != NULL;
+    memset(&q, 0, sizeof q);
+    q.col = col;
+    q.w = w;
+    q.nw = nw;
+    q.forget = shared ? forget : NULL;
+    atomic_init(&q.next, 0);
+    /* At most one job a grid point and one more a column; one a column
+     * where one thread searches. */
+    q.job = calloc((shared ? nw + 1 : 1) * (ncol ? ncol : 1), sizeof *q.job);
+    if (shared)
+        dbk = malloc((nw ? nw : 1) * sizeof *dbk);
+    if (q.job == NULL || (shared && dbk == NULL)) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nw);
+        goto done;
+    }
+    for (c = 0; c < ncol; c++) {
+        if (shared) {
+            column_jobs(&col[c], c, nw, dbk, q.job, &q.njob);
+            continue;
+        }
+        q.job[q.njob].c = c;
+        q.job[q.njob].from = 0;
+        q.job[q.njob++].to = nw;
+    }
+    for (i = 0; i < 2; i++) {
+        part[i].q = &q;
+        part[i].t = (int)i;
+        part[i].ws = ws[i];
+        part[i].rc = TF_OK;
+    }
+    if (shared)
+        threaded = pthread_create(&th, NULL, column_thread, &part[1]) == 0;
+    column_thread(&part[0]);
+    if (threaded)
+        pthread_join(th, NULL);
+    if (part[0].rc != TF_OK) {
+        /* Without main's scratch: every job the other thread took, or none. */
+        rc = part[0].rc;
+        memcpy(err, part[0].err, TF_ERRLEN);
+        goto done;
+    }
+    for (first = 0; first < q.njob; first = i) {
+        for (i = first; i < q.njob && q.job[i].c == q.job[first].c; i++)
+            ;
+        merge_jobs(&col[q.job[first].c], q.job + first, i - first);
+    }
+    /* What follows on either workspace depends on no thread's share. */
+    if (shared) {
+        forget(ws[0]);
+        forget(ws[1]);
+    }
+done:
+    for (i = 0; q.job != NULL && i < q.njob; i++)
+        free(q.job[i].found.pk);
+    free(q.job);
+    free(dbk);
+    return rc;
+}
+
+/* The grid cache's workspace forgotten, for tf_peaks_find_columns. */
+static void cache_forget(void *ctx)
+{
+    grid_cache *c = ctx;
+
+    c->forget(c->ctx);
 }
 
 /*
@@ -1391,9 +1518,9 @@ static int merge_jobs(tf_peaks_set *s, size_t k, const found_part *found, size_t
  * candidates where the slope changes sign (find_peaks); a refinement's
  * steps by step.  With a second workspace ctx2 (fn, grid_fn and step all
  * take either) and forget, the grid's halves go to two threads, and then
- * each output's search, cut into jobs of a few peaks (output_jobs), to
- * whichever thread is free; an output's peaks do not depend on which
- * thread searched them.
+ * each output's search, cut into jobs of a few peaks
+ * (tf_peaks_find_columns), to whichever thread is free; an output's peaks
+ * do not depend on which thread searched them.
  */
 static int search_outputs(tf_peaks_set *s, tf_gain_fn fn, tf_gain_fn grid_fn, tf_gain_fn step,
                           void (*forget)(void *), int grid_slopes, void *ctx, void *ctx2,
@@ -1401,98 +1528,77 @@ static int search_outputs(tf_peaks_set *s, tf_gain_fn fn, tf_gain_fn grid_fn, tf
                           char *err)
 {
     const size_t p = s->p;
-    search_part part[2];
-    job_queue q;
-    search_job *job = NULL;
-    double *dbk = NULL;
-    size_t i, k, njob = 0, first;
-    pthread_t th;
-    int threaded = 0, rc;
+    grid_cache c[2];
+    tf_peaks_column *col = NULL;
+    void *ws[2];
+    size_t k;
+    int rc;
 
     if (forget == NULL)
         ctx2 = NULL; /* the jobs' answers would depend on their thread */
-    memset(part, 0, sizeof part);
-    memset(&q, 0, sizeof q);
-    part[0].c.fn = fn;
-    part[0].c.grid_fn = grid_fn;
-    part[0].c.step = step;
-    part[0].c.forget = ctx2 != NULL ? forget : NULL;
-    part[0].c.grid_slopes = grid_slopes;
-    part[0].c.ctx = ctx;
-    part[0].c.ctx2 = ctx2;
-    part[0].c.w = s->w;
-    part[0].c.nw = s->nw;
-    part[0].c.p = p;
-    if ((rc = cache_fill(&part[0].c, err)) != TF_OK)
+    memset(c, 0, sizeof c);
+    c[0].fn = fn;
+    c[0].grid_fn = grid_fn;
+    c[0].step = step;
+    c[0].forget = ctx2 != NULL ? forget : NULL;
+    c[0].grid_slopes = grid_slopes;
+    c[0].ctx = ctx;
+    c[0].ctx2 = ctx2;
+    c[0].w = s->w;
+    c[0].nw = s->nw;
+    c[0].p = p;
+    if ((rc = cache_fill(&c[0], err)) != TF_OK)
         goto done;
     /* A sloped grid is deepened where its samples cannot show what lies
      * between them; the set keeps the grid searched. */
     if (grid_slopes) {
-        if ((rc = tf_peaks_deepen(cache_fill_at, &part[0].c, p, 0, &s->w, &s->nw, &part[0].c.db,
-                                  &part[0].c.gs, err)) != TF_OK)
+        if ((rc = tf_peaks_deepen(cache_fill_at, &c[0], p, 0, &s->w, &s->nw, &c[0].db, &c[0].gs,
+                                  err)) != TF_OK)
             goto done;
-        part[0].c.w = s->w;
-        part[0].c.nw = s->nw;
+        c[0].w = s->w;
+        c[0].nw = s->nw;
     }
-    /* At most one job a grid point, and one more an output; one search a
-     * job for each output where only one thread searches. */
-    job = malloc((ctx2 != NULL ? s->nw + 1 : 1) * p * sizeof *job);
-    dbk = malloc(s->nw * sizeof *dbk);
-    if (!job || !dbk) {
-        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", s->nw);
-        goto done;
-    }
-    for (k = 0; k < p; k++) {
-        if (ctx2 != NULL) {
-            output_jobs(&part[0].c, k, dbk, job, &njob);
-            continue;
-        }
-        job[njob].k = k;
-        job[njob].from = 0;
-        job[njob++].to = s->nw;
-    }
-    if ((q.found = calloc(njob ? njob : 1, sizeof *q.found)) == NULL) {
+    c[1] = c[0];
+    c[1].ctx = ctx2;
+    ws[0] = &c[0];
+    ws[1] = ctx2 != NULL ? &c[1] : NULL;
+    if ((col = calloc(p ? p : 1, sizeof *col)) == NULL) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu outputs", p);
         goto done;
     }
-    q.job = job;
-    q.njob = njob;
-    atomic_init(&q.next, 0);
-    atomic_init(&q.stop, 0);
-    part[1].c = part[0].c;
-    part[1].c.ctx = ctx2;
-    for (i = 0; i < 2; i++) {
-        part[i].s = s;
-        part[i].q = &q;
-        part[i].failed = njob;
+    for (k = 0; k < p; k++) {
+        col[k].fn = cached_gain;
+        col[k].step = cached_step;
+        col[k].ctx[0] = ws[0];
+        col[k].ctx[1] = ws[1];
+        col[k].k = k;
+        col[k].db = c[0].db + k;
+        col[k].gs = c[0].gs ? c[0].gs + k : NULL;
+        col[k].stride = p;
     }
-    if (ctx2 != NULL)
-        threaded = pthread_create(&th, NULL, search_thread, &part[1]) == 0;
-    search_thread(&part[0]);
-    if (threaded)
-        pthread_join(th, NULL);
-    /* The lowest job that failed speaks, as a serial search would. */
-    i = part[1].failed < part[0].failed ? 1 : 0;
-    if (part[i].failed < njob) {
-        rc = part[i].rc;
-        memcpy(err, part[i].err, TF_ERRLEN);
-        output_failed(rc, names, job[part[i].failed].k, err);
+    if ((rc = tf_peaks_find_columns(col, p, s->w, s->nw, ctx2 != NULL ? cache_forget : NULL, ws,
+                                    err)) != TF_OK)
         goto done;
-    }
-    for (first = 0; first < njob && rc == TF_OK; first = i) {
-        for (i = first; i < njob && job[i].k == job[first].k; i++)
-            ;
-        if ((rc = merge_jobs(s, job[first].k, q.found + first, i - first, err)) == TF_OK)
-            rc = match_poles(s, pole, npole, job[first].k, err);
+    /* The lowest output that failed speaks, as a serial search would. */
+    for (k = 0; k < p; k++)
+        if (col[k].rc != TF_OK) {
+            memcpy(err, col[k].err, TF_ERRLEN);
+            rc = output_failed(col[k].rc, names, k, err);
+            goto done;
+        }
+    for (k = 0; k < p && rc == TF_OK; k++) {
+        s->peak[k] = col[k].peak;
+        s->npeak[k] = col[k].npeak;
+        s->skip[k] = col[k].skip;
+        col[k].peak = NULL;
+        rc = match_poles(s, pole, npole, k, err);
     }
 done:
-    for (i = 0; q.found != NULL && i < njob; i++)
-        free(q.found[i].pk);
-    free(q.found);
-    free(job);
-    free(dbk);
-    free(part[0].c.db);
-    free(part[0].c.gs);
+    for (k = 0; col != NULL && k < p; k++)
+        free(col[k].peak);
+    free(col);
+    free(c[0].db);
+    free(c[0].gs);
     return rc;
 }
 

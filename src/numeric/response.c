@@ -1345,6 +1345,56 @@ static int sloped_grid(tf_response *r, tf_response *twin, const tf_response_set 
     return rc;
 }
 
+/* A sloped search's forget for ws = a tf_response (r or its twin): its
+ * solver's factors and its cached answers (tf_peaks_find_columns). */
+static void response_forget(void *ws)
+{
+    tf_response *t = ws;
+
+    t->h_omega = t->h2_omega = 0.0;
+    t->sp_src = t->h_rough = t->h2_rough = 0;
+    if (t->sp != NULL)
+        tf_sparse_forget(t->sp);
+    if (t->dr != NULL)
+        tf_driveresp_forget(t->dr);
+}
+
+/*
+ * The sloped searches of every value column of s on the grid wd[0..nwd)
+ * (gains db, slopes gs, column after column) into col[0..nval), shared
+ * with the twin's thread unless twin is NULL (tf_peaks_find_columns);
+ * cg holds 2 nval gain contexts, r's then the twin's.
+ */
+static int sloped_search(tf_response *r, tf_response *twin, const tf_response_set *s,
+                         const double *wd, size_t nwd, const double *db, const double *gs,
+                         cached_gain *cg, tf_peaks_column *col, char *err)
+{
+    void *ws[2] = {r, twin};
+    size_t c, t;
+
+    for (c = 0; c < s->nval; c++) {
+        for (t = 0; t < 2; t++) {
+            cached_gain *g = &cg[t * s->nval + c];
+
+            g->g.r = t == 0 ? r : twin;
+            g->g.kind = s->col[c].kind;
+            g->w = wd;
+            g->nw = nwd;
+            g->db = db + c * nwd;
+            g->next = 0;
+            col[c].ctx[t] = t == 0 || twin != NULL ? g : NULL;
+        }
+        col[c].fn = cached_gain_fn;
+        col[c].step = cached_step_fn;
+        col[c].k = s->col[c].k;
+        col[c].db = db + c * nwd;
+        col[c].gs = gs + c * nwd;
+        col[c].stride = 1;
+    }
+    return tf_peaks_find_columns(col, s->nval, wd, nwd, twin != NULL ? response_forget : NULL, ws,
+                                 err);
+}
+
 /*
  * The peaks of every value column of s (see tf_response_peaks), found
  * before a table is begun so that a failure writes nothing: s->peak[c]
@@ -1369,6 +1419,8 @@ static int all_peaks(tf_response *r, const tf_model *m, tf_response_set *s, char
     double *wd = NULL, *db = NULL, *gs = NULL;
     double complex *tmp = NULL, *dtmp = NULL;
     tf_response *twin = NULL;
+    tf_peaks_column *col = NULL;
+    cached_gain *cgs = NULL;
     size_t size;
     int rc, refined = !sloped(r);
 
@@ -1401,6 +1453,30 @@ static int all_peaks(tf_response *r, const tf_model *m, tf_response_set *s, char
     }
     if (rc != TF_OK)
         goto done;
+    /* The sloped search: every column at once, on both workspaces; where a
+     * column fails numerically, once more on the refined grid. */
+    if (gs != NULL) {
+        col = calloc(nval ? nval : 1, sizeof *col);
+        cgs = malloc(2 * (nval ? nval : 1) * sizeof *cgs);
+        if (col == NULL || cgs == NULL) {
+            rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu columns", nval);
+            goto done;
+        }
+        if ((rc = sloped_search(r, twin, s, wd, nwd, db, gs, cgs, col, err)) != TF_OK)
+            goto done;
+        for (c = 0; c < nval && !refined; c++)
+            if (col[c].rc == TF_ENUMERIC) {
+                refined = 1;
+                for (c = 0; c < nval; c++) {
+                    free(col[c].peak);
+                    col[c].peak = NULL;
+                }
+                if ((rc = split_table(r, twin, s, wd, nwd, CERT_NONE, db, gs, tmp, dtmp, err)) !=
+                        TF_OK ||
+                    (rc = sloped_search(r, twin, s, wd, nwd, db, gs, cgs, col, err)) != TF_OK)
+                    goto done;
+            }
+    }
     for (c = 0; c < nval; c++) {
         tf_peaks_skip skip;
         cached_gain cg;
@@ -1412,11 +1488,17 @@ static int all_peaks(tf_response *r, const tf_model *m, tf_response_set *s, char
         cg.db = db + c * nwd;
         cg.next = 0;
         memset(&skip, 0, sizeof skip);
-        rc = gs != NULL ? tf_peaks_find_sloped_stepped(cached_gain_fn, cached_step_fn, &cg, vc[c].k,
-                                                       wd, nwd, gs + c * nwd, &s->peak[c],
-                                                       &s->npeak[c], &skip, err)
-                        : tf_peaks_find_noted(cached_gain_fn, &cg, vc[c].k, wd, nwd, &s->peak[c],
-                                              &s->npeak[c], &skip, err);
+        if (gs != NULL) {
+            rc = col[c].rc;
+            memcpy(err, col[c].err, TF_ERRLEN);
+            s->peak[c] = col[c].peak;
+            s->npeak[c] = col[c].npeak;
+            skip = col[c].skip;
+            col[c].peak = NULL;
+        } else {
+            rc = tf_peaks_find_noted(cached_gain_fn, &cg, vc[c].k, wd, nwd, &s->peak[c],
+                                     &s->npeak[c], &skip, err);
+        }
         if (rc == TF_ENUMERIC && !refined) {
             /* Once: the refined grid for every column, then column c
              * again (c - 1 wraps at 0; the loop's c++ undoes it). */
@@ -1447,6 +1529,10 @@ static int all_peaks(tf_response *r, const tf_model *m, tf_response_set *s, char
         note_skipped(&skip, s->why[c]);
     }
 done:
+    for (c = 0; col != NULL && c < nval; c++)
+        free(col[c].peak);
+    free(col);
+    free(cgs);
     twin_free(twin);
     free(wd);
     free(db);
