@@ -12,6 +12,7 @@
 #include <float.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -1236,75 +1237,134 @@ static tf_response *twin_alloc(const tf_response *r, const tf_model *m, char *er
     return t;
 }
 
-/* Grids shorter than this are not split: a thread and a second workspace
+/* A shared job's forget for ws = a tf_response (r or its twin): its
+ * solver's factors and its cached answers (split_table,
+ * tf_peaks_find_columns). */
+static void response_forget(void *ws)
+{
+    tf_response *t = ws;
+
+    t->h_omega = t->h2_omega = 0.0;
+    t->sp_src = t->h_rough = t->h2_rough = 0;
+    if (t->sp != NULL)
+        tf_sparse_forget(t->sp);
+    if (t->dr != NULL)
+        tf_driveresp_forget(t->dr);
+}
+
+/* Grids shorter than this are not shared: a thread and a second workspace
  * cost about as much as a few dozen solves of a small model. */
 #define TWIN_SPLIT_MIN 256
 
-/* The upper rows of a split grid_table, on a thread. */
+/* Rows a job of a shared grid_table holds (split_table): enough that its
+ * fresh factorisation is a small part of it. */
+#define TABLE_CHUNK 64
+
+/* A shared grid_table's jobs, TABLE_CHUNK rows each. */
 typedef struct {
-    tf_response *r;
     const tf_response_set *s;
     const double *wd;
-    size_t nwd, from;
+    size_t nwd, njob;
     cert_mode mode;
     double *db, *gs;
-    double complex *tmp, *dtmp; /* the thread's own, as grid_table's */
+    atomic_size_t next;
+} table_queue;
+
+/* One thread of a shared grid_table: its workspace and vectors, and its
+ * first failed job (or njob) with the status and message. */
+typedef struct {
+    table_queue *q;
+    tf_response *r;
+    double complex *tmp, *dtmp;
+    size_t failed;
     int rc;
     char err[TF_ERRLEN];
-} upper_rows;
+} table_part;
 
-static void *upper_thread(void *arg)
+/* Takes the queue's jobs in turn until none is left, each on forgotten
+ * factors (response_forget), so that its rows are the same whichever
+ * thread takes it.  Every job runs: the lowest that fails speaks. */
+static void *table_thread(void *arg)
 {
-    upper_rows *u = arg;
+    table_part *tp = arg;
+    table_queue *q = tp->q;
+    char err[TF_ERRLEN];
+    size_t j;
+    int rc;
 
-    u->rc = grid_rows(u->r, u->s, u->wd, u->nwd, u->from, u->nwd, u->mode, u->db, u->gs, u->tmp,
-                      u->dtmp, u->err);
+    tp->failed = q->njob;
+    tp->rc = TF_OK;
+    while ((j = atomic_fetch_add(&q->next, 1)) < q->njob) {
+        size_t from = j * TABLE_CHUNK, to = from + TABLE_CHUNK < q->nwd ? from + TABLE_CHUNK : q->nwd;
+
+        response_forget(tp->r);
+        rc = grid_rows(tp->r, q->s, q->wd, q->nwd, from, to, q->mode, q->db, q->gs, tp->tmp,
+                       tp->dtmp, err);
+        if (rc != TF_OK && j < tp->failed) {
+            tp->failed = j;
+            tp->rc = rc;
+            memcpy(tp->err, err, TF_ERRLEN);
+        }
+    }
     return NULL;
 }
 
-/* grid_table with the upper half of a long grid computed on the twin t
- * (NULL: all on r); the lower half's failure speaks first. */
+/*
+ * grid_table, shared with the twin t (NULL: all on r) for a long grid: in
+ * jobs of TABLE_CHUNK rows that the two threads take as they come free (a
+ * thread that a busy machine slows takes fewer), both workspaces left
+ * forgotten after, so that what follows on either depends on no thread's
+ * share; the lowest failed job's failure speaks.
+ */
 static int split_table(tf_response *r, tf_response *t, const tf_response_set *s, const double *wd,
                        size_t nwd, cert_mode mode, double *db, double *gs, double complex *tmp,
                        double complex *dtmp, char *err)
 {
     const size_t nv = r->nt > 1 ? r->nt : 1;
-    upper_rows *u;
+    table_queue q;
+    table_part part[2];
     pthread_t th;
-    int rc, threaded;
+    int threaded, i;
 
     if (t == NULL || nwd < TWIN_SPLIT_MIN)
         return grid_table(r, s, wd, nwd, mode, db, gs, tmp, dtmp, err);
-    if ((u = calloc(1, sizeof *u)) == NULL || (u->tmp = malloc(nv * sizeof *u->tmp)) == NULL ||
-        (u->dtmp = malloc(nv * sizeof *u->dtmp)) == NULL) {
-        if (u != NULL)
-            free(u->tmp);
-        free(u);
+    memset(part, 0, sizeof part);
+    part[1].tmp = malloc(nv * sizeof *part[1].tmp);
+    part[1].dtmp = malloc(nv * sizeof *part[1].dtmp);
+    if (part[1].tmp == NULL || part[1].dtmp == NULL) {
+        free(part[1].tmp);
+        free(part[1].dtmp);
         return tf_status_set(err, TF_ENOMEM, "out of memory");
     }
-    u->r = t;
-    u->s = s;
-    u->wd = wd;
-    u->nwd = nwd;
-    u->from = nwd / 2;
-    u->mode = mode;
-    u->db = db;
-    u->gs = gs;
-    u->err[0] = '\0';
-    threaded = pthread_create(&th, NULL, upper_thread, u) == 0;
-    rc = grid_rows(r, s, wd, nwd, 0, u->from, mode, db, gs, tmp, dtmp, err);
+    q.s = s;
+    q.wd = wd;
+    q.nwd = nwd;
+    q.njob = (nwd + TABLE_CHUNK - 1) / TABLE_CHUNK;
+    q.mode = mode;
+    q.db = db;
+    q.gs = gs;
+    atomic_init(&q.next, 0);
+    for (i = 0; i < 2; i++) {
+        part[i].q = &q;
+        part[i].r = i == 0 ? r : t;
+        part[i].failed = q.njob;
+    }
+    part[0].tmp = tmp;
+    part[0].dtmp = dtmp;
+    threaded = pthread_create(&th, NULL, table_thread, &part[1]) == 0;
+    table_thread(&part[0]);
     if (threaded)
         pthread_join(th, NULL);
-    else
-        upper_thread(u);
-    if (rc == TF_OK && u->rc != TF_OK) {
-        memcpy(err, u->err, TF_ERRLEN);
-        rc = u->rc;
+    response_forget(r);
+    response_forget(t);
+    free(part[1].tmp);
+    free(part[1].dtmp);
+    i = part[1].failed < part[0].failed ? 1 : 0;
+    if (part[i].failed < q.njob) {
+        memcpy(err, part[i].err, TF_ERRLEN);
+        return part[i].rc;
     }
-    free(u->tmp);
-    free(u->dtmp);
-    free(u);
-    return rc;
+    return TF_OK;
 }
 
 /* A tf_peaks_fill_fn for ctx = a grid_fill: grid_table at new frequencies
@@ -1343,20 +1403,6 @@ static int sloped_grid(tf_response *r, tf_response *twin, const tf_response_set 
             rc = tf_peaks_deepen(grid_fill_at, &f, s->nval, 1, wd, nwd, db, gs, err);
     }
     return rc;
-}
-
-/* A sloped search's forget for ws = a tf_response (r or its twin): its
- * solver's factors and its cached answers (tf_peaks_find_columns). */
-static void response_forget(void *ws)
-{
-    tf_response *t = ws;
-
-    t->h_omega = t->h2_omega = 0.0;
-    t->sp_src = t->h_rough = t->h2_rough = 0;
-    if (t->sp != NULL)
-        tf_sparse_forget(t->sp);
-    if (t->dr != NULL)
-        tf_driveresp_forget(t->dr);
 }
 
 /*
