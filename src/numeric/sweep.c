@@ -9,6 +9,8 @@
 
 #include <errno.h>
 #include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -227,27 +229,109 @@ done:
     return rc;
 }
 
+/* One value of a sweep, as a job either thread may take: its rows, what
+ * its search left out, and its status. */
+typedef struct {
+    tf_sweep_row *row;
+    size_t nrow, cap;
+    tf_sweep_skips sk;
+    int rc;
+    char err[TF_ERRLEN];
+} value_job;
+
+/* The values of a sweep and what the threads share. */
+typedef struct {
+    const tf_model *m;
+    const tf_out *out;
+    size_t p;
+    const tf_sweep_opts *o;
+    value_job *job; /* o->spec.n */
+    atomic_size_t next;
+    atomic_int stop; /* a value failed: take no more */
+} value_queue;
+
+/* Takes the sweep's values in turn until none is left, or one failed
+ * (every value before it was taken before it, and ends).  Each value's
+ * search is its own (a model, a state space and workspaces of its own),
+ * and its answers do not depend on the threads it runs on (peaks.h), so
+ * the values may go to whichever thread is free. */
+static void *value_thread(void *arg)
+{
+    value_queue *q = arg;
+    size_t vi;
+
+    while (!atomic_load(&q->stop) && (vi = atomic_fetch_add(&q->next, 1)) < q->o->spec.n) {
+        value_job *j = &q->job[vi];
+
+        j->rc = value_peaks(q->m, q->out, q->p, q->o, vi, &j->row, &j->nrow, &j->cap, &j->sk,
+                            j->err);
+        if (j->rc != TF_OK)
+            atomic_store(&q->stop, 1);
+    }
+    return NULL;
+}
+
+/*
+ * Every value's peaks, two values at a time: each value's search runs
+ * serial phases (the modes' eigenvectors, the clusters, the grid's
+ * deepening) where a second value fills the other core.  The rows and the
+ * notes are then put together in the order of the values, and the first
+ * value that failed speaks, as one value after another would have them.
+ */
 int tf_sweep_run_noted(const tf_model *m, const tf_out *out, size_t p, const tf_sweep_opts *o,
                        tf_sweep_row **row, size_t *nrow, tf_sweep_skips *skips, char *err)
 {
-    size_t cap = 0, vi;
-    char inner[TF_ERRLEN];
-    int rc = TF_OK;
+    const size_t n = o->spec.n;
+    value_queue q;
+    pthread_t th;
+    size_t vi, total = 0, at = 0;
+    int threaded = 0, rc = TF_OK;
 
     *row = NULL;
     *nrow = 0;
     memset(skips, 0, sizeof *skips);
-    for (vi = 0; vi < o->spec.n; vi++)
-        if ((rc = value_peaks(m, out, p, o, vi, row, nrow, &cap, skips, err)) != TF_OK) {
-            memcpy(inner, err, sizeof inner);
+    q.m = m;
+    q.out = out;
+    q.p = p;
+    q.o = o;
+    atomic_init(&q.next, 0);
+    atomic_init(&q.stop, 0);
+    if ((q.job = calloc(n ? n : 1, sizeof *q.job)) == NULL)
+        return tf_status_set(err, TF_ENOMEM, "out of memory for %zu values", n);
+    if (n >= 2)
+        threaded = pthread_create(&th, NULL, value_thread, &q) == 0;
+    value_thread(&q);
+    if (threaded)
+        pthread_join(th, NULL);
+    for (vi = 0; vi < n && rc == TF_OK; vi++) {
+        value_job *j = &q.job[vi];
+
+        if ((rc = j->rc) != TF_OK) {
             tf_status_set(err, rc, "%s at %.17g: %s", o->spec.name, tf_sweep_value(&o->spec, vi),
-                          inner);
-            free(*row);
-            *row = NULL;
-            *nrow = 0;
-            return rc;
+                          j->err);
+            break;
         }
-    return TF_OK;
+        if (j->sk.dropped + j->sk.unevaluated > 0 && skips->dropped + skips->unevaluated == 0)
+            memcpy(skips->first, j->sk.first, sizeof skips->first);
+        skips->dropped += j->sk.dropped;
+        skips->unevaluated += j->sk.unevaluated;
+        total += j->nrow;
+    }
+    if (rc == TF_OK && total > 0 && (*row = malloc(total * sizeof **row)) == NULL)
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu peaks", total);
+    for (vi = 0; rc == TF_OK && vi < n; vi++) {
+        if (q.job[vi].nrow > 0)
+            memcpy(*row + at, q.job[vi].row, q.job[vi].nrow * sizeof **row);
+        at += q.job[vi].nrow;
+    }
+    if (rc == TF_OK)
+        *nrow = total;
+    else
+        memset(skips, 0, sizeof *skips);
+    for (vi = 0; vi < n; vi++)
+        free(q.job[vi].row);
+    free(q.job);
+    return rc;
 }
 
 int tf_sweep_run(const tf_model *m, const size_t *mass, size_t p, const tf_sweep_opts *o,
