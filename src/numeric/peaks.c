@@ -1060,9 +1060,10 @@ typedef struct {
 #define FILL_SPLIT_MIN 256
 
 /* Rows a job of a grid's fill holds (fill_grid): enough that its fresh
- * factorisation is a small part of it, few enough that the threads end
- * close together. */
-#define FILL_CHUNK 64
+ * factorisation (five refactorisations' work) is a small part of it,
+ * few enough that the threads end close together (8 jobs for the
+ * 1040-point grid of a 200-mass chain). */
+#define FILL_CHUNK 128
 
 /* Rows [from, to) of c's grid by grid_fn with ctx; TF_ENUMERIC at a point
  * leaves NAN there, with the message in why and *nan set. */
@@ -1308,8 +1309,9 @@ typedef struct {
 
 /* A job holds about this many refinements: enough that its fresh
  * factorisation (see column_thread) is a small part of it, few enough
- * that the two threads end close together. */
-#define JOB_PEAKS 3
+ * that the two threads end close together (10 jobs for the 47 peaks of
+ * a 200-mass chain's three outputs). */
+#define JOB_PEAKS 5
 
 /*
  * Column c's jobs appended to job[*njob]: its grid cut, wherever

@@ -330,8 +330,10 @@ static int mode_poles(modal_ws *ws, size_t j, char *err)
 #define SPLIT_MODES 48
 
 /* Modes a job of the shared iterations holds (all_mode_poles): enough
- * that its fresh factorisation is a small part of its 3 to 5 a mode. */
-#define MODE_CHUNK 16
+ * that its fresh factorisation is a small part of its 3 to 5 steps a
+ * mode, few enough that the threads end close together (8 jobs at 200
+ * masses). */
+#define MODE_CHUNK 25
 
 /* The jobs of the modes' own iterations, MODE_CHUNK modes each, shared by
  * two threads when shared is set. */
