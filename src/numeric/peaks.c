@@ -1318,8 +1318,9 @@ typedef struct {
  * JOB_PEAKS places where a refinement may start (a first-pass candidate,
  * or a turn of the slope from rising to falling) lie behind, at the next
  * point that is no first-pass candidate, so that no bracket spans a cut
- * and each interval's second pass belongs to one job (find_range).  dbk
- * is a scratch array of nw values.
+ * and each interval's second pass belongs to one job (find_range).  With
+ * job NULL the jobs are only counted.  dbk is a scratch array of nw
+ * values.
  */
 static void column_jobs(const tf_peaks_column *col, size_t c, size_t nw, double *dbk,
                         column_job *job, size_t *njob)
@@ -1329,21 +1330,23 @@ static void column_jobs(const tf_peaks_column *col, size_t c, size_t nw, double 
 
     for (i = 0; i < nw; i++)
         dbk[i] = col->db[i * st];
-    for (i = 0; i < nw; i++) {
-        if (work >= JOB_PEAKS && !is_candidate(dbk, nw, i)) {
-            job[*njob].c = c;
-            job[*njob].from = from;
-            job[(*njob)++].to = i;
+    for (i = 0; i <= nw; i++) {
+        if (i == nw || (work >= JOB_PEAKS && !is_candidate(dbk, nw, i))) {
+            if (job != NULL) {
+                job[*njob].c = c;
+                job[*njob].from = from;
+                job[*njob].to = i;
+            }
+            (*njob)++;
             from = i;
             work = 0;
+            if (i == nw)
+                break;
         }
         work += is_candidate(dbk, nw, i) ||
                 (col->gs != NULL && i + 1 < nw && col->gs[i * st] > 0.0 &&
                  col->gs[(i + 1) * st] < 0.0);
     }
-    job[*njob].c = c;
-    job[*njob].from = from;
-    job[(*njob)++].to = nw;
 }
 
 /* The jobs of a shared search and the threads' common state. */
@@ -1453,23 +1456,28 @@ int tf_peaks_find_columns(tf_peaks_column *col, size_t ncol, const double *w, si
     q.nw = nw;
     q.forget = shared ? forget : NULL;
     atomic_init(&q.next, 0);
-    /* At most one job a grid point and one more a column; one a column
-     * where one thread searches. */
-    q.job = calloc((shared ? nw + 1 : 1) * (ncol ? ncol : 1), sizeof *q.job);
-    if (shared)
-        dbk = malloc((nw ? nw : 1) * sizeof *dbk);
-    if (q.job == NULL || (shared && dbk == NULL)) {
+    /* The jobs counted, then cut; one a column where one thread searches. */
+    if (shared && (dbk = malloc((nw ? nw : 1) * sizeof *dbk)) == NULL) {
         rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nw);
         goto done;
     }
-    for (c = 0; c < ncol; c++) {
+    for (c = 0; c < ncol; c++)
+        if (shared)
+            column_jobs(&col[c], c, nw, dbk, NULL, &q.njob);
+        else
+            q.njob++;
+    if ((q.job = calloc(q.njob ? q.njob : 1, sizeof *q.job)) == NULL) {
+        rc = tf_status_set(err, TF_ENOMEM, "out of memory for %zu frequencies", nw);
+        goto done;
+    }
+    for (c = 0, i = 0; c < ncol; c++) {
         if (shared) {
-            column_jobs(&col[c], c, nw, dbk, q.job, &q.njob);
+            column_jobs(&col[c], c, nw, dbk, q.job, &i);
             continue;
         }
-        q.job[q.njob].c = c;
-        q.job[q.njob].from = 0;
-        q.job[q.njob++].to = nw;
+        q.job[i].c = c;
+        q.job[i].from = 0;
+        q.job[i++].to = nw;
     }
     for (i = 0; i < 2; i++) {
         part[i].q = &q;
