@@ -18,14 +18,16 @@
 /*
  * Usage: bench_tool TFGEN SRCDIR [LIMIT].  Every time is the elapsed time
  * of a whole process (start, model, setup, computing, formatting, the file
- * written), the fastest of RUNS runs, each writing a new file.
+ * written), the fastest of several runs, each writing a new file.
  *
  * 1. On random branched chains of 50, 100 and 200 masses (bench/branched.py,
  *    seed 1): --peaks, --sweep of two values of one spring (per value) and
  *    --response-peaks transmissibility, over a 500-point --bode; target at
- *    most 2.  A --response-peaks run is killed after LIMIT seconds (default
- *    DEFAULT_LIMIT; 0: not run), and one slower than SLOW_RUN is not
- *    repeated.
+ *    most 2.  The four commands run in turn, ROUNDS rounds of them, so that
+ *    a shared machine's slower minutes fall on all four alike, and each
+ *    keeps its fastest.  A --response-peaks run is killed after LIMIT
+ *    seconds (default DEFAULT_LIMIT; 0: not run), and one slower than
+ *    SLOW_RUN is not repeated.
  * 2. The paper model: tfgen --output seat,head,lumbar --points 100000
  *    --format tsv -o FILE against GNU Octave's control package computing
  *    freqresp of the same state space on the same grid (0.1 to 100 Hz,
@@ -36,7 +38,9 @@
  *    skipped with a message.
  */
 
-#define RUNS 3
+/* Rounds of part 1's four commands: a round takes a tenth of a second at
+ * 200 masses, and the machine's neighbours come and go over seconds. */
+#define ROUNDS 9
 /* The paper model's runs take tens of milliseconds: more of them make the
  * fastest one the cost of the code rather than of the neighbours. */
 #define PAPER_RUNS 10
@@ -55,7 +59,7 @@ static void die(const char *what, const char *err)
 }
 
 /* A --response-peaks run that takes longer than this is not repeated for
- * the fastest of RUNS: at tens of seconds the repeats would not change the
+ * the fastest of ROUNDS: at tens of seconds the repeats would not change the
  * picture, only the length of the bench. */
 #define SLOW_RUN 10.0
 
@@ -70,23 +74,18 @@ static void print_time(double t, unsigned limit)
         printf(" %11s", t == BENCH_SKIPPED ? "not run" : "failed");
 }
 
-/* The --response-peaks time: the fastest of RUNS runs, or of one when the
- * first is slower than SLOW_RUN; BENCH_SKIPPED with limit 0. */
-static double response_peaks_time(char *const argv[], const char *fresh, unsigned limit, int *runs)
+/* One more run of argv (writing fresh anew) into *best, the fastest so
+ * far (BENCH_SKIPPED before the first); a failure or a timeout stays. */
+static void run_into(char *const argv[], const char *fresh, unsigned limit, double *best)
 {
-    double t, more;
+    double t;
 
-    *runs = 0;
-    if (limit == 0)
-        return BENCH_SKIPPED;
+    if (*best == BENCH_FAILED || *best == BENCH_TIMEOUT)
+        return;
     unlink(fresh);
     t = bench_run(argv, limit);
-    *runs = 1;
-    if (t < 0.0 || t > SLOW_RUN)
-        return t;
-    more = bench_best(argv, fresh, RUNS - 1, limit);
-    *runs = RUNS;
-    return more >= 0.0 && more < t ? more : t;
+    if (t < 0.0 || *best == BENCH_SKIPPED || t < *best)
+        *best = t;
 }
 
 /* Part 1: peaks, sweeps and response peaks over Bode on the branched
@@ -99,9 +98,10 @@ static int peaks_over_bode(const char *tfgen, const char *src, const char *dir, 
     size_t i;
 
     printf("\n# --peaks, --sweep (per value) and --response-peaks transmissibility over a "
-           "500-point --bode,\n# random branched chains; --response-peaks: at most %u s a run "
-           "(make bench RESPONSE_PEAKS_LIMIT=%u),\n# one run where the first is over %.0f s\n",
-           limit, limit, SLOW_RUN);
+           "500-point --bode,\n# random branched chains, the fastest of %d rounds of the four; "
+           "--response-peaks:\n# at most %u s a run (make bench RESPONSE_PEAKS_LIMIT=%u), one run "
+           "where the first is over %.0f s\n",
+           ROUNDS, limit, limit, SLOW_RUN);
     printf("masses   bode 500 pts     peaks   sweep/value   resp peaks  peaks/bode  sweep/bode  "
            "resp/bode\n");
     for (i = 0; i < sizeof sizes / sizeof sizes[0]; i++) {
@@ -122,8 +122,8 @@ static int peaks_over_bode(const char *tfgen, const char *src, const char *dir, 
                         "-o",
                         out,
                         NULL};
-        double tb, tp, ts, tr;
-        int runs;
+        double tb = BENCH_SKIPPED, tp = BENCH_SKIPPED, ts = BENCH_SKIPPED, tr = BENCH_SKIPPED;
+        int runs = 0, round;
 
         snprintf(model, sizeof model, "%s/b%d.model", dir, sizes[i]);
         snprintf(out, sizeof out, "%s/out.tsv", dir);
@@ -133,10 +133,16 @@ static int peaks_over_bode(const char *tfgen, const char *src, const char *dir, 
             printf("python3 cannot run bench/branched.py: part 1 skipped\n");
             return 1;
         }
-        tb = bench_best(bode, out, RUNS, 0);
-        tp = bench_best(peaks, out, RUNS, 0);
-        ts = bench_best(sweep, out, RUNS, 0);
-        tr = response_peaks_time(resp, out, limit, &runs);
+        for (round = 0; round < ROUNDS; round++) {
+            run_into(bode, out, 0, &tb);
+            run_into(peaks, out, 0, &tp);
+            run_into(sweep, out, 0, &ts);
+            /* --response-peaks: within the limit, and once if slow. */
+            if (limit > 0 && !(tr > SLOW_RUN || tr == BENCH_TIMEOUT)) {
+                run_into(resp, out, limit, &tr);
+                runs++;
+            }
+        }
         if (tb < 0.0 || tp < 0.0 || ts < 0.0 || tr == BENCH_FAILED) {
             printf("%6d   a run failed (bode %.3f, peaks %.3f, sweep %.3f, response peaks %.3f "
                    "s)\n",
@@ -287,7 +293,7 @@ int main(int argc, char **argv)
     limit = argc == 4 ? (unsigned)strtoul(argv[3], NULL, 10) : DEFAULT_LIMIT;
     if (mkdtemp(dir) == NULL)
         die("bench", "cannot make a temporary directory");
-    printf("# whole tfgen processes, elapsed time, fastest of %d runs\n", RUNS);
+    printf("# whole tfgen processes, elapsed time, fastest of several runs\n");
     bench_load("start");
     ok = peaks_over_bode(argv[1], argv[2], dir, limit);
     ok &= paper_against_octave(argv[1], dir);
