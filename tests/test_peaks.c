@@ -729,6 +729,108 @@ static void test_left_out_with_a_note(void **state)
     assert_null(pk);
 }
 
+/* A column of test_find_columns: -cos(k u) dB (u = ln w), whose maxima
+ * lie exactly at u = (2m + 1) pi / k; failing (TF_ELAPACK) above u = fail
+ * when fail > 0.  A cos_ws counts the forget calls on a workspace. */
+typedef struct {
+    double k, fail;
+} cos_gain;
+
+typedef struct {
+    int forgets;
+} cos_ws;
+
+static int cos_fn(void *ctx, size_t k, double omega, double *db, double *slope, char *err)
+{
+    const cos_gain *g = ctx;
+    double u = log(omega);
+
+    (void)k;
+    if (g->fail > 0.0 && u > g->fail)
+        return tf_status_set(err, TF_ELAPACK, "made-up solver failure at u = %g", u);
+    *db = -cos(g->k * u);
+    if (slope != NULL)
+        *slope = (M_LN10 / 20.0) * g->k * sin(g->k * u); /* d ln|H| / d ln w */
+    return TF_OK;
+}
+
+static void cos_forget(void *ws)
+{
+    ((cos_ws *)ws)->forgets++;
+}
+
+/* The columns of a search, on one workspace (two NULL) or two. */
+static void cos_columns(tf_peaks_column *col, cos_gain *g, cos_gain *g2, const double *db,
+                        const double *gs, size_t nw)
+{
+    size_t c;
+
+    for (c = 0; c < 3; c++) {
+        memset(&col[c], 0, sizeof col[c]);
+        col[c].fn = col[c].step = cos_fn;
+        col[c].ctx[0] = &g[c];
+        col[c].ctx[1] = g2 != NULL ? &g2[c] : NULL;
+        col[c].db = db + c * nw;
+        col[c].gs = gs + c * nw;
+        col[c].stride = 1;
+    }
+}
+
+/* tf_peaks_find_columns cut into jobs on two workspaces finds, bit for
+ * bit, what one thread finds searching each column whole, and the exact
+ * maxima; a column whose gain fails keeps its failure to itself; both
+ * workspaces are forgotten before every job and after the search. */
+static void test_find_columns(void **state)
+{
+    enum { NW = 400 };
+    static double w[NW], db[3 * NW], gs[3 * NW];
+    cos_gain g[3] = {{7.3, 0.0}, {11.9, 0.0}, {5.1, 5.0}}, g2[3];
+    cos_ws ws0 = {0}, ws1 = {0};
+    void *one[2] = {&ws0, NULL}, *two[2] = {&ws0, &ws1};
+    tf_peaks_column serial[3], shared[3];
+    char err[TF_ERRLEN] = "";
+    size_t c, i;
+
+    (void)state;
+    memcpy(g2, g, sizeof g);
+    for (i = 0; i < NW; i++) {
+        w[i] = exp(10.0 * (double)i / (NW - 1)); /* u from 0 to 10 */
+        for (c = 0; c < 3; c++) {
+            double u = log(w[i]);
+
+            db[c * NW + i] = -cos(g[c].k * u);
+            gs[c * NW + i] = (M_LN10 / 20.0) * g[c].k * sin(g[c].k * u);
+        }
+    }
+    cos_columns(serial, g, NULL, db, gs, NW);
+    assert_int_equal(tf_peaks_find_columns(serial, 3, w, NW, cos_forget, one, err), TF_OK);
+    assert_int_equal(ws0.forgets, 0); /* one thread: nothing to forget */
+    cos_columns(shared, g, g2, db, gs, NW);
+    assert_int_equal(tf_peaks_find_columns(shared, 3, w, NW, cos_forget, two, err), TF_OK);
+    /* Once a job, more jobs than columns, and both at the end. */
+    assert_true(ws0.forgets + ws1.forgets > 3 + 2);
+    assert_true(ws0.forgets >= 1 && ws1.forgets >= 1);
+    for (c = 0; c < 2; c++) {
+        size_t m0 = (size_t)ceil((g[c].k * log(w[0]) / M_PI - 1.0) / 2.0);
+
+        assert_int_equal(serial[c].rc, TF_OK);
+        assert_int_equal(shared[c].rc, TF_OK);
+        assert_int_equal(shared[c].npeak, serial[c].npeak);
+        assert_true(serial[c].npeak > 5);
+        assert_memory_equal(shared[c].peak, serial[c].peak, serial[c].npeak * sizeof(tf_peak));
+        for (i = 0; i < serial[c].npeak; i++)
+            assert_rel(log(serial[c].peak[i].omega),
+                       (2.0 * (double)(m0 + i) + 1.0) * M_PI / g[c].k, 1e-12);
+        free(serial[c].peak);
+        free(shared[c].peak);
+    }
+    /* The failing column fails alone, in both. */
+    assert_int_equal(serial[2].rc, TF_ELAPACK);
+    assert_int_equal(shared[2].rc, TF_ELAPACK);
+    assert_null(shared[2].peak);
+    assert_non_null(strstr(shared[2].err, "made-up solver failure"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -747,6 +849,7 @@ int main(void)
         cmocka_unit_test(test_nearest_pole),
         cmocka_unit_test(test_sparse_search_against_hessenberg),
         cmocka_unit_test(test_sparse_slope),
+        cmocka_unit_test(test_find_columns),
         cmocka_unit_test(test_left_out_with_a_note),
     };
 
