@@ -158,13 +158,14 @@ static int settled(double step, double prev, double complex s)
 
 /*
  * Iterates the pole *s from its estimate and the mode's vector x (n
- * (re, im) pairs; bx, mx scratch as long); *ok says whether it converged
- * to a pole the assembly resolves (TRUST_REL).  A status other than TF_OK
- * is a failure of the solver itself; a singular Q(s) is no convergence
- * here (the dense path then decides).
+ * (re, im) pairs; bx, mx scratch as long, or with have_bm already B x and
+ * M x); *ok says whether it converged to a pole the assembly resolves
+ * (TRUST_REL).  A status other than TF_OK is a failure of the solver
+ * itself; a singular Q(s) is no convergence here (the dense path then
+ * decides).
  */
-static int iterate(tf_sparse *sp, size_t n, double *x, double *bx, double *mx, size_t *left,
-                   double complex *s, int *ok, char *err)
+static int iterate(tf_sparse *sp, size_t n, double *x, double *bx, double *mx, int have_bm,
+                   size_t *left, double complex *s, int *ok, char *err)
 {
     double complex f[3], d, newton;
     double mod[3], as, prev = HUGE_VAL, step;
@@ -172,7 +173,8 @@ static int iterate(tf_sparse *sp, size_t n, double *x, double *bx, double *mx, s
     int rc;
 
     *ok = 0;
-    tf_sparse_pencil_forms(sp, x, f, mod, bx, mx);
+    if (!have_bm)
+        tf_sparse_pencil_forms(sp, x, f, mod, bx, mx);
     for (it = 0; it < ITER_MAX; it++) {
         double complex next;
 
@@ -290,7 +292,8 @@ static int mode_poles(modal_ws *ws, size_t j, char *err)
 
     start_vector(ws, ws->phi + j * nd, NULL, 1);
     memcpy(ws->t, ws->x, 2 * nd * sizeof *ws->t);
-    tf_sparse_pencil_forms(ws->sp, ws->x, f, NULL, NULL, NULL);
+    /* The estimate's forms, and B x and M x for the first step. */
+    tf_sparse_pencil_forms(ws->sp, ws->x, f, NULL, ws->y, ws->mx);
     b = creal(f[1]) / creal(f[0]);
     c = creal(f[2]) / creal(f[0]);
     disc = b * b - 4.0 * c;
@@ -303,7 +306,8 @@ static int mode_poles(modal_ws *ws, size_t j, char *err)
     s[1] = real && s[0] != 0.0 ? c / s[0] : 0.0;
     for (t = 0; t < (real ? 2 : 1) && ok; t++) {
         memcpy(ws->x, ws->t, 2 * nd * sizeof *ws->x);
-        if ((rc = iterate(ws->sp, nd, ws->x, ws->y, ws->mx, &ws->left, &s[t], &ok, err)) != TF_OK)
+        if ((rc = iterate(ws->sp, nd, ws->x, ws->y, ws->mx, t == 0, &ws->left, &s[t], &ok, err)) !=
+            TF_OK)
             return rc;
         if (!real && ok && fabs(cimag(s[t])) <= REAL_REL * cabs(s[t])) {
             /* An underdamped estimate whose pole is real (B's coupling
@@ -572,7 +576,8 @@ static int cluster_poles(modal_ws *ws, size_t a, size_t b, int *ok, char *err)
         start_vector(ws, ws->t, ws->t + 1, 2);
         if (real)
             s = creal(s);
-        if ((rc = iterate(ws->sp, nd, ws->x, ws->y, ws->mx, &ws->left, &s, &conv, err)) != TF_OK)
+        if ((rc = iterate(ws->sp, nd, ws->x, ws->y, ws->mx, 0, &ws->left, &s, &conv, err)) !=
+            TF_OK)
             goto done;
         if (!real && conv && fabs(cimag(s)) <= REAL_REL * cabs(s) && nr + 2 <= k2 && s != 0.0) {
             /* A complex estimate whose pole is real, as in mode_poles (B's
@@ -584,7 +589,7 @@ static int cluster_poles(modal_ws *ws, size_t a, size_t b, int *ok, char *err)
 
             rl[nr++] = creal(s);
             start_vector(ws, ws->t, NULL, 2);
-            if ((rc = iterate(ws->sp, nd, ws->x, ws->y, ws->mx, &ws->left, &s2, &conv, err)) !=
+            if ((rc = iterate(ws->sp, nd, ws->x, ws->y, ws->mx, 0, &ws->left, &s2, &conv, err)) !=
                 TF_OK)
                 goto done;
             if (!conv || cimag(s2) != 0.0)
