@@ -22,6 +22,16 @@
 /* At most this many Brent steps; zeroin needs about 10 to 40 here. */
 #define BRENT_MAXIT 200
 
+/* Brent's tolerance in u = ln w where its steps are uncertified solves
+ * (a step function other than the gain's): their slopes place the root
+ * to about 1e-13 of its frequency (1.5e-12 at most against refined steps
+ * on the branched chains of the tests), and below about 1e-11 their
+ * rounding makes the interpolation fail, so that the bracket only halves.
+ * Stopping at 1e-14 (relative in frequency) saved a quarter of the steps
+ * at 200 masses and moved no peak by more than 1.7e-14.  With exact
+ * slopes the tolerance is a few ulps of u. */
+#define STEP_TOL 1e-14
+
 struct tf_peaks_ss {
     tf_freqresp *plain; /* (A, b, C): the gain, exactly as the Bode table, and
                            c (jwI - A)^-2 b by tf_freqresp_eval_deriv */
@@ -254,7 +264,7 @@ static int slope_at(const gain_call *c, double u, double *s, char *err)
 /*
  * Brent's zeroin on the slope over [a, b] with fa > 0 > fb: bisection,
  * secant and inverse quadratic interpolation, keeping the root bracketed,
- * to a tolerance of a few ulps of u.
+ * to a tolerance of a few ulps of u, or STEP_TOL with uncertified steps.
  */
 static int brent_root(const gain_call *c, double a, double b, double fa, double fb, double *root,
                       char *err)
@@ -279,6 +289,8 @@ static int brent_root(const gain_call *c, double a, double b, double fa, double 
             fc = fa;
         }
         tol = 2.0 * DBL_EPSILON * fabs(b) + 0.5 * DBL_MIN;
+        if (c->step != c->fn)
+            tol = fmax(tol, STEP_TOL);
         m = 0.5 * (cc - b);
         if (fabs(m) <= tol || fb == 0.0)
             break;
