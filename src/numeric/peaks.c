@@ -3,9 +3,9 @@
 #include "tfgen/status.h"
 
 #include <float.h>
+#include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
-#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -28,8 +28,9 @@
  * on the branched chains of the tests), and below about 1e-11 their
  * rounding makes the interpolation fail, so that the bracket only halves.
  * Stopping at 1e-14 (relative in frequency) saved a quarter of the steps
- * at 200 masses and moved no peak by more than 1.7e-14.  With exact
- * slopes the tolerance is a few ulps of u. */
+ * at 200 masses and moved no peak of 98 random chains by more than
+ * 1.5e-12 (1.7e-14 at 200 masses).  With exact slopes the tolerance is a
+ * few ulps of u. */
 #define STEP_TOL 1e-14
 
 struct tf_peaks_ss {
@@ -662,7 +663,7 @@ static int scratch_alloc(range_scratch *r, size_t nw, char *err)
  *
  * The first pass takes the candidates at grid points [from, to), the
  * second the intervals that start there: a search cut at points that are
- * no candidates (range_jobs) has parts that touch only their own
+ * no candidates (column_jobs) has parts that touch only their own
  * intervals, and together find what the whole search finds.  Each
  * interval holds at most one peak, so the part's peaks, in intervals
  * from - 1 to to, are at most to - from + 2.  Notes go to fp->skip only
@@ -1058,7 +1059,7 @@ typedef struct {
     tf_gain_fn step;        /* a refinement's slopes (gain_call), fn or cheaper */
     void (*forget)(void *ctx); /* NULL, or tf_peaks_sloped_fns's forget */
     void *ctx;
-    void *ctx2; /* NULL, or a second workspace for grid_fn: the grid's upper half on a thread */
+    void *ctx2; /* NULL, or a second workspace for grid_fn: the fill's jobs shared with a thread */
     const double *w;
     size_t nw, p;
     double *db;
@@ -1539,10 +1540,10 @@ static void cache_forget(void *ctx)
  * grid's gains by grid_fn, and with grid_slopes its slopes too, which add
  * candidates where the slope changes sign (find_peaks); a refinement's
  * steps by step.  With a second workspace ctx2 (fn, grid_fn and step all
- * take either) and forget, the grid's halves go to two threads, and then
- * each output's search, cut into jobs of a few peaks
- * (tf_peaks_find_columns), to whichever thread is free; an output's peaks
- * do not depend on which thread searched them.
+ * take either) and forget, the grid's fill (fill_grid) and then each
+ * output's search, cut into jobs of a few peaks (tf_peaks_find_columns),
+ * go to whichever of two threads is free; an output's peaks do not depend
+ * on which thread searched them.
  */
 static int search_outputs(tf_peaks_set *s, tf_gain_fn fn, tf_gain_fn grid_fn, tf_gain_fn step,
                           void (*forget)(void *), int grid_slopes, void *ctx, void *ctx2,

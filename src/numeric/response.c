@@ -1256,9 +1256,10 @@ static void response_forget(void *ws)
  * cost about as much as a few dozen solves of a small model. */
 #define TWIN_SPLIT_MIN 256
 
-/* Rows a job of a shared grid_table holds (split_table): enough that its
- * fresh factorisation is a small part of it. */
-#define TABLE_CHUNK 64
+/* Rows a job of a shared grid_table holds (split_table), as the peak
+ * searches' (peaks.c's FILL_CHUNK): enough that its fresh factorisation
+ * is a small part of it, few enough that the threads end close together. */
+#define TABLE_CHUNK 128
 
 /* A shared grid_table's jobs, TABLE_CHUNK rows each. */
 typedef struct {
