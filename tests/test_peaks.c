@@ -819,8 +819,8 @@ static void test_find_columns(void **state)
         assert_true(serial[c].npeak > 5);
         assert_memory_equal(shared[c].peak, serial[c].peak, serial[c].npeak * sizeof(tf_peak));
         for (i = 0; i < serial[c].npeak; i++)
-            assert_rel(log(serial[c].peak[i].omega),
-                       (2.0 * (double)(m0 + i) + 1.0) * M_PI / g[c].k, 1e-12);
+            assert_rel(log(serial[c].peak[i].omega), (2.0 * (double)(m0 + i) + 1.0) * M_PI / g[c].k,
+                       1e-12);
         free(serial[c].peak);
         free(shared[c].peak);
     }

@@ -1055,8 +1055,8 @@ static int match_poles(tf_peaks_set *s, const double complex *pole, size_t npole
  * failure's status and message kept for the search to record.
  */
 typedef struct {
-    tf_gain_fn fn, grid_fn; /* the gain, and the grid's (may be cheaper, see sparse_grid_gain) */
-    tf_gain_fn step;        /* a refinement's slopes (gain_call), fn or cheaper */
+    tf_gain_fn fn, grid_fn;    /* the gain, and the grid's (may be cheaper, see sparse_grid_gain) */
+    tf_gain_fn step;           /* a refinement's slopes (gain_call), fn or cheaper */
     void (*forget)(void *ctx); /* NULL, or tf_peaks_sloped_fns's forget */
     void *ctx;
     void *ctx2; /* NULL, or a second workspace for grid_fn: the fill's jobs shared with a thread */
@@ -1356,9 +1356,8 @@ static void column_jobs(const tf_peaks_column *col, size_t c, size_t nw, double 
             if (i == nw)
                 break;
         }
-        work += is_candidate(dbk, nw, i) ||
-                (col->gs != NULL && i + 1 < nw && col->gs[i * st] > 0.0 &&
-                 col->gs[(i + 1) * st] < 0.0);
+        work += is_candidate(dbk, nw, i) || (col->gs != NULL && i + 1 < nw &&
+                                             col->gs[i * st] > 0.0 && col->gs[(i + 1) * st] < 0.0);
     }
 }
 

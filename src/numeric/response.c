@@ -1296,7 +1296,8 @@ static void *table_thread(void *arg)
     tp->failed = q->njob;
     tp->rc = TF_OK;
     while ((j = atomic_fetch_add(&q->next, 1)) < q->njob) {
-        size_t from = j * TABLE_CHUNK, to = from + TABLE_CHUNK < q->nwd ? from + TABLE_CHUNK : q->nwd;
+        size_t from = j * TABLE_CHUNK,
+               to = from + TABLE_CHUNK < q->nwd ? from + TABLE_CHUNK : q->nwd;
 
         response_forget(tp->r);
         rc = grid_rows(tp->r, q->s, q->wd, q->nwd, from, to, q->mode, q->db, q->gs, tp->tmp,

@@ -263,8 +263,8 @@ static void *value_thread(void *arg)
     while (!atomic_load(&q->stop) && (vi = atomic_fetch_add(&q->next, 1)) < q->o->spec.n) {
         value_job *j = &q->job[vi];
 
-        j->rc = value_peaks(q->m, q->out, q->p, q->o, vi, &j->row, &j->nrow, &j->cap, &j->sk,
-                            j->err);
+        j->rc =
+            value_peaks(q->m, q->out, q->p, q->o, vi, &j->row, &j->nrow, &j->cap, &j->sk, j->err);
         if (j->rc != TF_OK)
             atomic_store(&q->stop, 1);
     }

@@ -576,8 +576,7 @@ static int cluster_poles(modal_ws *ws, size_t a, size_t b, int *ok, char *err)
         start_vector(ws, ws->t, ws->t + 1, 2);
         if (real)
             s = creal(s);
-        if ((rc = iterate(ws->sp, nd, ws->x, ws->y, ws->mx, 0, &ws->left, &s, &conv, err)) !=
-            TF_OK)
+        if ((rc = iterate(ws->sp, nd, ws->x, ws->y, ws->mx, 0, &ws->left, &s, &conv, err)) != TF_OK)
             goto done;
         if (!real && conv && fabs(cimag(s)) <= REAL_REL * cabs(s) && nr + 2 <= k2 && s != 0.0) {
             /* A complex estimate whose pole is real, as in mode_poles (B's
