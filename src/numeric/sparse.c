@@ -1167,8 +1167,7 @@ void tf_sparse_pencil_forms(const tf_sparse *w, const double *x, double complex 
     size_t i;
     sidx q;
 
-    /* Real arithmetic throughout: the complex operators' checks for
-     * infinities cost as much as the pass itself. */
+    /* Real arithmetic, the moduli's forms taken in the same pass. */
     for (i = 0; i < w->n; i++) {
         const double xr = x[2 * i], xi = x[2 * i + 1], ax = fabs(xr) + fabs(xi);
         double bxr = w->gc[i] * xr, bxi = w->gc[i] * xi;
