@@ -54,7 +54,7 @@ struct tf_response {
 };
 
 /* Whether the peak search takes uncertified gains and slopes on a grid
- * with detail from the poles (tf_peaks_find_sloped_noted) and certifies
+ * with detail from the poles (tf_peaks_find_columns) and certifies
  * the peaks it keeps: a large model's sparse solve (sp, or dr from
  * TF_PEAKS_SPARSE_MIN held masses), where a certificate at every search
  * frequency would cost more than the search. */
@@ -1202,8 +1202,8 @@ static void twin_free(tf_response *t)
 /*
  * A second workspace for a sloped search's grid (twin_alloc): r's arrays
  * shared (its masses, targets, zeros and drive, read only), its own solver
- * (a sparse workspace, or a drive's) and caches.  The grid's upper half
- * goes to a thread on it (split_table).
+ * (a sparse workspace, or a drive's) and caches, for the grid's and the
+ * searches' jobs that a second thread takes (split_table, sloped_search).
  */
 static tf_response *twin_alloc(const tf_response *r, const tf_model *m, char *err)
 {
@@ -1386,7 +1386,7 @@ static int grid_fill_at(void *ctx, const double *w, size_t nw, double *db, doubl
 }
 
 /* The sloped search's grid gains and slopes (mode CERT_GRID, unless
- * *refined: CERT_NONE), its upper half on the twin unless that is NULL,
+ * *refined: CERT_NONE), shared with the twin unless that is NULL,
  * deepened (tf_peaks_deepen); evaluated again refined, once, where the
  * unrefined solves fail. */
 static int sloped_grid(tf_response *r, tf_response *twin, const tf_response_set *s, double **wd,
@@ -1504,6 +1504,8 @@ static int all_peaks(tf_response *r, const tf_model *m, tf_response_set *s, char
     /* The sloped search: every column at once, on both workspaces; where a
      * column fails numerically, once more on the refined grid. */
     if (gs != NULL) {
+        int failed = 0;
+
         col = calloc(nval ? nval : 1, sizeof *col);
         cgs = malloc(2 * (nval ? nval : 1) * sizeof *cgs);
         if (col == NULL || cgs == NULL) {
@@ -1513,28 +1515,22 @@ static int all_peaks(tf_response *r, const tf_model *m, tf_response_set *s, char
         if ((rc = sloped_search(r, twin, s, wd, nwd, db, gs, cgs, col, err)) != TF_OK)
             goto done;
         for (c = 0; c < nval && !refined; c++)
-            if (col[c].rc == TF_ENUMERIC) {
-                refined = 1;
-                for (c = 0; c < nval; c++) {
-                    free(col[c].peak);
-                    col[c].peak = NULL;
-                }
-                if ((rc = split_table(r, twin, s, wd, nwd, CERT_NONE, db, gs, tmp, dtmp, err)) !=
-                        TF_OK ||
-                    (rc = sloped_search(r, twin, s, wd, nwd, db, gs, cgs, col, err)) != TF_OK)
-                    goto done;
+            failed |= col[c].rc == TF_ENUMERIC;
+        if (failed) {
+            refined = 1;
+            for (c = 0; c < nval; c++) {
+                free(col[c].peak);
+                col[c].peak = NULL;
             }
+            if ((rc = split_table(r, twin, s, wd, nwd, CERT_NONE, db, gs, tmp, dtmp, err)) !=
+                    TF_OK ||
+                (rc = sloped_search(r, twin, s, wd, nwd, db, gs, cgs, col, err)) != TF_OK)
+                goto done;
+        }
     }
     for (c = 0; c < nval; c++) {
         tf_peaks_skip skip;
-        cached_gain cg;
 
-        cg.g.r = r;
-        cg.g.kind = vc[c].kind;
-        cg.w = wd;
-        cg.nw = nwd;
-        cg.db = db + c * nwd;
-        cg.next = 0;
         memset(&skip, 0, sizeof skip);
         if (gs != NULL) {
             rc = col[c].rc;
@@ -1544,6 +1540,14 @@ static int all_peaks(tf_response *r, const tf_model *m, tf_response_set *s, char
             skip = col[c].skip;
             col[c].peak = NULL;
         } else {
+            cached_gain cg;
+
+            cg.g.r = r;
+            cg.g.kind = vc[c].kind;
+            cg.w = wd;
+            cg.nw = nwd;
+            cg.db = db + c * nwd;
+            cg.next = 0;
             rc = tf_peaks_find_noted(cached_gain_fn, &cg, vc[c].k, wd, nwd, &s->peak[c],
                                      &s->npeak[c], &skip, err);
         }
