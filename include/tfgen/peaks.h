@@ -111,20 +111,16 @@ int tf_peaks_find_sloped(tf_gain_fn fn, void *ctx, size_t k, const double *w, si
 int tf_peaks_find_sloped_noted(tf_gain_fn fn, void *ctx, size_t k, const double *w, size_t nw,
                                const double *gs, tf_peak **out, size_t *npeak, tf_peaks_skip *skip,
                                char *err);
-/* tf_peaks_find_sloped_noted with a refinement's steps by step (on the
- * same ctx), which may be cheaper than fn: a step only leads to the
- * slope's root, whose gain fn then gives. */
-int tf_peaks_find_sloped_stepped(tf_gain_fn fn, tf_gain_fn step, void *ctx, size_t k,
-                                 const double *w, size_t nw, const double *gs, tf_peak **out,
-                                 size_t *npeak, tf_peaks_skip *skip, char *err);
 
 /*
  * A column of a shared search (tf_peaks_find_columns): output k's
- * tf_peaks_find_sloped_stepped by fn and step on either of two workspaces
- * (ctx[0], ctx[1]), the grid's gains and slopes db[i * stride] and
- * gs[i * stride] (gs may be NULL), and what the search found: peak[0..npeak)
- * (increasing, NULL when none; the caller frees it) and skip, or a status
- * rc other than TF_OK with its message err, the column's peaks then NULL.
+ * tf_peaks_find_sloped_noted by fn, its refinement's steps by step (which
+ * may be cheaper than fn: a step only leads to the slope's root, whose
+ * gain fn then gives), on either of two workspaces (ctx[0], ctx[1]); the
+ * grid's gains and slopes db[i * stride] and gs[i * stride] (gs may be
+ * NULL); and what the search found: peak[0..npeak) (increasing, NULL when
+ * none; the caller frees it) and skip, or a status rc other than TF_OK
+ * with its message err, the column's peaks then NULL.
  */
 typedef struct {
     tf_gain_fn fn, step;

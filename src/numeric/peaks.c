@@ -776,14 +776,7 @@ int tf_peaks_find_sloped_noted(tf_gain_fn fn, void *ctx, size_t k, const double 
                                const double *gs, tf_peak **out, size_t *npeak, tf_peaks_skip *skip,
                                char *err)
 {
-    return tf_peaks_find_sloped_stepped(fn, fn, ctx, k, w, nw, gs, out, npeak, skip, err);
-}
-
-int tf_peaks_find_sloped_stepped(tf_gain_fn fn, tf_gain_fn step, void *ctx, size_t k,
-                                 const double *w, size_t nw, const double *gs, tf_peak **out,
-                                 size_t *npeak, tf_peaks_skip *skip, char *err)
-{
-    gain_call c = {fn, step, ctx, k};
+    gain_call c = {fn, fn, ctx, k};
 
     return find_peaks(&c, w, nw, gs, 1, out, npeak, skip, err);
 }
