@@ -44,26 +44,14 @@ else
     ok "printed poles against 30-digit eigenvalues # skip python3-mpmath not installed"
 fi
 
-if [ "${TFGEN_MEMCHECK:-0}" = 1 ]; then
-    ok "fine-grid search of 30 masses # skip under valgrind (a 30000-point Bode)"
-else
-    python3 tests/finegrid_peaks.py "$TFGEN" "$tmp/b30.model" 0.01 1000 30000 >"$tmp/fg" 2>&1
-    check "every fine-grid maximum above -300 dB is a reported peak to 1e-7: $(cat "$tmp/fg")" \
-        [ $? -eq 0 ]
-fi
+finegrid "30 masses" tests/finegrid_peaks.py "$tmp/b30.model"
 
 # A 157-mass chain whose far end has a shoulder of 0.003 dB at 0.3178 Hz
 # (-119 dB), between a zero's notch and a resonance: 33 detail points a pole
 # missed it; the deepened grid (tf_peaks_deepen) halves the intervals whose
 # slope changes too fast to be resolved, and finds it.
 python3 bench/branched.py 157 1 >"$tmp/b157.model"
-if [ "${TFGEN_MEMCHECK:-0}" = 1 ]; then
-    ok "fine-grid search of 157 masses # skip under valgrind (a 30000-point Bode)"
-else
-    python3 tests/finegrid_peaks.py "$TFGEN" "$tmp/b157.model" 0.01 1000 30000 >"$tmp/fg157" 2>&1
-    check "157 masses: every fine-grid maximum above -300 dB is reported: $(cat "$tmp/fg157")" \
-        [ $? -eq 0 ]
-fi
+finegrid "157 masses" tests/finegrid_peaks.py "$tmp/b157.model"
 "$TFGEN" --model "$tmp/b157.model" --peaks --fmin 0.01 --fmax 1000 --format tsv \
     >"$tmp/p157.tsv" 2>/dev/null
 check "with the shoulder at 0.31777 Hz among them" \

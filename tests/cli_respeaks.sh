@@ -27,13 +27,7 @@ done
 # that much.  Every maximum of a fine-grid search of the --response table
 # above -300 dB is a reported peak (tests/finegrid_respeaks.py).
 python3 bench/branched.py 111 47 >"$tmp/b111.model"
-if [ "${TFGEN_MEMCHECK:-0}" = 1 ]; then
-    ok "fine-grid search of a 111-mass chain's transmissibility # skip under valgrind"
-else
-    python3 tests/finegrid_respeaks.py "$TFGEN" "$tmp/b111.model" 0.01 1000 30000 >"$tmp/fg111" 2>&1
-    check "111 masses: every fine-grid maximum above -300 dB is reported: $(cat "$tmp/fg111")" \
-        [ $? -eq 0 ]
-fi
+finegrid "111 masses' transmissibility" tests/finegrid_respeaks.py "$tmp/b111.model"
 
 # A body whose driving point has an undamped zero (b on a spring alone)
 # beside a damped branch (c): the apparent mass and the transmissibility

@@ -37,6 +37,21 @@ chain_model() {
     for line in "$@"; do echo "$line"; done
 }
 
+# finegrid WHAT ORACLE MODEL: the fine-grid search ORACLE
+# (tests/finegrid_peaks.py or tests/finegrid_respeaks.py) of MODEL from 0.01
+# to 1000 Hz on 30000 frequencies passes: every maximum above -300 dB is a
+# reported peak to 1e-7.  Skipped under valgrind, where a table that long
+# takes minutes.
+finegrid() {
+    if [ "${TFGEN_MEMCHECK:-0}" = 1 ]; then
+        ok "$1: fine-grid search # skip under valgrind (30000 frequencies)"
+        return
+    fi
+    python3 "$2" "$TFGEN" "$3" 0.01 1000 30000 >"$tmp/finegrid.out" 2>&1
+    check "$1: every fine-grid maximum above -300 dB is reported: $(cat "$tmp/finegrid.out")" \
+        [ $? -eq 0 ]
+}
+
 # check NAME COMMAND...: passes when the command exits 0.
 check() {
     name=$1
