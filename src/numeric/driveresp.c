@@ -681,6 +681,13 @@ static int estimate(tf_driveresp *w, double omega, int flags, char *err)
 
         by_driving_point(w, omega, 0.0, &ed);
     }
+    /* No value where it has no digit left: a solve's value below DBL_MIN
+     * (see certified), or one whose terms' moduli sum to 1 / eps of it or
+     * more, the rounding of the terms being then all there is of it (a
+     * far mass at high frequency, whose true value is below DBL_MIN). */
+    for (k = 0; k < w->d->p; k++)
+        if (!is_unit(w, k) && (cabs(w->h[k]) < DBL_MIN || !(ratio[k] * DBL_EPSILON < 1.0)))
+            w->h[k] = NAN;
     apply_factors(w, omega, 1);
     return TF_OK;
 }
