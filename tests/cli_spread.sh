@@ -136,10 +136,12 @@ spread_bode slow-ground "$tmp/slow.model" motion:ground m0,m8,rel:m8:ground,link
 spread_bode slow-held "$tmp/slow.model" motion:m1 m0,m8,rel:m0:m1,link:l1,reaction vel
 
 # A 21-mass branched chain the factored form fails its check on, so the
-# sparse solve answers: at 1e8 Hz (m20 at -843 dB) the pivot order kept
-# from 1e7 Hz left refinement at a noise floor of 1.6e-9 and a printed
-# gain 8.4e-10 relative off, inside the certificate; with fresh pivots the
-# table is within 2e-14 (asked: 1e-12, 8.7e-12 dB).
+# sparse solve answers: at 1e8 Hz (m20 at -843 dB), factors in a pivot
+# order chosen at 1e7 Hz leave refinement at a noise floor of 1.6e-9 and a
+# printed gain 8.4e-10 relative off, inside the certificate.  Unsettled
+# refinement on factors without a pivot search of their own is solved
+# again with pivoting, and the table is within 2e-14 (asked: 1e-12,
+# 8.7e-12 dB).
 cat >"$tmp/kept.model" <<'EOF2'
 units si
 mass m0 0.517937

@@ -503,8 +503,9 @@ static void test_disconnected_parts(void **state)
     free(more);
 }
 
-/* A sweep refactors in the kept pivot order: few full factorisations. */
-static void test_refactor_reused(void **state)
+/* A sweep factors its frequencies without pivoting: on a damped chain
+ * none needs KLU's pivoted factorisation. */
+static void test_unpivoted_first(void **state)
 {
     unsigned seed = 4242u;
     char *text = random_model(&seed, 50, 0);
@@ -524,9 +525,9 @@ static void test_refactor_reused(void **state)
     tf_sparse_stats(w, &info);
     assert_int_equal(info.n_mass, 50);
     assert_int_equal(info.evals, 300);
-    assert_true(info.factors >= 1);
+    assert_int_equal(info.unpivoted, 300);
+    assert_int_equal(info.factors, info.repivots);
     assert_true(info.factors < 30);
-    assert_true(info.refactors >= 270);
     assert_true(info.refine_steps >= 300); /* at least one correction a frequency */
     assert_true(info.refine_steps <= 300 * 3);
     assert_true(info.nnz >= 50 + 2 * 49);
@@ -537,12 +538,12 @@ static void test_refactor_reused(void **state)
 }
 
 /*
- * A pivot order kept from another frequency that no longer serves: two
- * masses, the first grounded, with light damping.  At w^2 = (k1 + k12) / m1
- * the first diagonal entry is only jw (c1 + c12) against a coupling of k12,
- * so elimination in the order a low frequency chose grows U by about
- * k12 / (w (c1 + c12)); the solve's backward error shows it and the
- * frequency is solved again after pivoting afresh.  Each side's first
+ * Unpivoted factors that do not serve: two masses, the first grounded,
+ * with light damping.  At w^2 = (k1 + k12) / m1 the first diagonal entry
+ * is only jw (c1 + c12) against a coupling of k12, so elimination without
+ * pivoting grows the factors by about k12 / (w (c1 + c12)); the solve's
+ * backward error shows it and the frequency is solved again after KLU's
+ * factorisation with pivoting.  Each side's first
  * pivot is made small in turn, and every answer checked against Cramer's
  * rule on the 2 x 2 system in long double.  At the second resonance a's
  * response is k12 - w^2 m2 + jw c12 over the determinant, 2000 less 2000
@@ -550,7 +551,7 @@ static void test_refactor_reused(void **state)
  * so no double solve can promise it beyond about 4e-12 (it comes out
  * 2.3e-12 off, in the kept order or not).
  */
-static void test_stale_pivot_order(void **state)
+static void test_unpivoted_refused(void **state)
 {
     const double m1 = 1.3, m2 = 0.7, k1 = 1000.0, c1 = 1e-3, k12 = 2000.0, c12 = 2e-3;
     tf_model *m = parse_model("mass a 1.3\nmass b 0.7\nlink g a ground 1000 1e-3\n"
@@ -576,8 +577,9 @@ static void test_stale_pivot_order(void **state)
     }
     tf_sparse_stats(w, &info);
     assert_int_equal(info.evals, 4);
-    assert_true(info.stale_orders >= 1);
-    assert_true(info.factors == 1 + info.stale_orders);
+    assert_int_equal(info.unpivoted, 4);
+    assert_true(info.repivots >= 1);
+    assert_true(info.factors == info.repivots);
     tf_sparse_free(w);
     tf_model_free(m);
 }
@@ -748,11 +750,11 @@ static void test_rhs(void **state)
         assert_crel(h[0], (double complex)((z22 * f1[0] + y2 * f1[1]) / det), 1e-13);
         assert_crel(h[1], (double complex)((y2 * f1[0] + z11 * f1[1]) / det), 1e-13);
         tf_sparse_stats(w, &info);
-        factors = (double)(info.factors + info.refactors);
+        factors = (double)(info.factors + info.unpivoted);
         assert_int_equal(tf_sparse_set_rhs(w, f2, err), TF_OK);
         assert_int_equal(tf_sparse_resolve(w, om, h, err), TF_OK);
         tf_sparse_stats(w, &info);
-        assert_true((double)(info.factors + info.refactors) == factors); /* no new factors */
+        assert_true((double)(info.factors + info.unpivoted) == factors); /* no new factors */
         assert_crel(h[0], (double complex)((z22 * f2[0] + y2 * f2[1]) / det), 1e-13);
         assert_crel(h[1], (double complex)((y2 * f2[0] + z11 * f2[1]) / det), 1e-13);
         assert_int_equal(tf_sparse_certify(w, om, wt, &val, &bound, err), TF_OK);
@@ -859,8 +861,8 @@ int main(void)
         cmocka_unit_test(test_random_models),
         cmocka_unit_test(test_floating_low_frequency),
         cmocka_unit_test(test_disconnected_parts),
-        cmocka_unit_test(test_refactor_reused),
-        cmocka_unit_test(test_stale_pivot_order),
+        cmocka_unit_test(test_unpivoted_first),
+        cmocka_unit_test(test_unpivoted_refused),
         cmocka_unit_test(test_bad_frequency),
         cmocka_unit_test(test_undamped_pole),
         cmocka_unit_test(test_certify),

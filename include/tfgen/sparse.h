@@ -25,12 +25,18 @@
  * triangular form (BTF), which splits parts of the model that share no
  * link, then AMD on each block, once for all frequencies (the pattern of
  * K - w^2 M + jw B does not depend on w); a left-looking sparse LU without
- * supernodes, so there is no dense-kernel overhead on factors this sparse;
- * and klu_refactor, which reuses the pivot order of the last factorisation
- * and only recomputes the numbers, without a pivot search.  UMFPACK reuses
- * a symbolic analysis too, but each numeric factorisation searches pivots
- * again inside dense frontal matrices, whose BLAS kernels pay off on
- * matrices with large fronts (3-D meshes), not on these.
+ * supernodes, so there is no dense-kernel overhead on factors this sparse.
+ * UMFPACK reuses a symbolic analysis too, but each numeric factorisation
+ * searches pivots again inside dense frontal matrices, whose BLAS kernels
+ * pay off on matrices with large fronts (3-D meshes), not on these.
+ *
+ * Most frequencies need no pivot search at all: the matrix is complex
+ * symmetric, and in KLU's fill-reducing order an L D L' factorisation
+ * without pivoting (numeric/ldl.h, on a pattern analysed once) costs a
+ * fifth of klu_refactor's work on the chains of the tests.  Each solve on
+ * those factors is judged by its backward error, and a frequency where it
+ * is a few digits worse than a pivoted solve's, or where a pivot is 0, is
+ * factored again by KLU with pivoting (sparse.c).
  *
  * Why 64-bit indices (klu_zl_*).  The target of 10^6 masses and 10^7
  * links gives up to 2.1e7 nonzeros, within a 32-bit int, but the factors of
@@ -117,16 +123,17 @@ int tf_sparse_eval_deriv(tf_sparse *w, double omega, double complex *h, double c
 void tf_sparse_mark_tiny(tf_sparse *w, int on);
 
 /*
- * Forgets the factors and the latest solution: the next evaluation
- * factors afresh with pivoting, so that what follows depends on nothing
- * the workspace did before (a refactorisation in a kept pivot order
- * rounds differently from a fresh one).  Work shared out between two
- * workspaces in whatever order their threads take it (peaks.c) then has
- * the same answers, bit for bit, whichever workspace took it.
+ * Forgets the factors and the latest solution.  Every frequency is
+ * factored afresh (unpivoted, or with pivoting where that fails), so the
+ * answers already depend on nothing the workspace did before; forgetting
+ * keeps it so for whatever a later change of the factors' reuse brings.
+ * Work shared out between two workspaces in whatever order their threads
+ * take it (peaks.c) has the same answers, bit for bit, whichever
+ * workspace took it.
  */
 void tf_sparse_forget(tf_sparse *w);
 /* Flags of tf_sparse_eval_uncertified. */
-#define TF_SPARSE_REPIVOT   1 /* factor afresh with pivoting, not in the kept order */
+#define TF_SPARSE_REPIVOT   1 /* factor with pivoting, not unpivoted first */
 #define TF_SPARSE_UNREFINED 2 /* one solve, without the refinement */
 
 /*
@@ -135,7 +142,7 @@ void tf_sparse_forget(tf_sparse *w);
  * one more solve for every output; a search that only compares gains on a
  * grid (peaks.h) uses this and certifies, by tf_sparse_certify, the few
  * answers it keeps.  flags is 0 or a sum of: TF_SPARSE_REPIVOT, the
- * matrix factored afresh with pivoting instead of in the kept pivot order
+ * matrix factored with pivoting instead of without it first
  * (a second chance for an answer whose certificate failed, which
  * tf_sparse_eval takes by itself); TF_SPARSE_UNREFINED, the solve alone,
  * backward stable but without the refinement's componentwise accuracy
@@ -200,8 +207,8 @@ typedef struct {
     size_t lu_nnz;       /* nonzeros of the last L and U, diagonals included */
     size_t evals;        /* frequencies evaluated (successfully or not) */
     size_t factors;      /* factorisations with pivoting (klu_zl_factor) */
-    size_t refactors;    /* refactorisations in the kept pivot order */
-    size_t stale_orders; /* of them, solved again after pivoting afresh (too inaccurate) */
+    size_t unpivoted;    /* factorisations without pivoting tried (L D L') */
+    size_t repivots;     /* solves on them too inaccurate, solved again with pivoting */
     size_t refine_steps; /* corrections solved, over all frequencies */
     size_t klu_mempeak;  /* KLU's own peak memory, bytes */
     double max_bound;    /* largest relative error bound of an answered output */
@@ -222,12 +229,13 @@ size_t tf_sparse_masses(const tf_sparse *w);
  * found by iteration on it (tf_zpk_poles_modal).  Its vectors have one
  * (re, im) pair per unknown in the workspace's own order, mass i at
  * unknown tf_sparse_unknown(w, i).  tf_sparse_pencil_solve factors Q(s),
- * with pivoting when repivot is set or no factors exist, otherwise in the
- * kept pivot order (an inverse iteration's steps near one pole), and
- * overwrites x with Q(s)^-1 x: TF_ENUMERIC when Q(s) is singular to a zero
- * pivot (s is a pole to working precision), TF_ELAPACK when KLU fails
- * otherwise.  It uses the factors the frequency response uses: the next
- * tf_sparse_eval judges their order afresh.
+ * with pivoting when repivot is set or an unpivoted pivot is 0, otherwise
+ * without (an inverse iteration's steps near one pole need no accuracy in
+ * the direction they amplify), and overwrites x with Q(s)^-1 x:
+ * TF_ENUMERIC when Q(s) is singular to a zero pivot (s is a pole to
+ * working precision), TF_ELAPACK when KLU fails otherwise.  It uses the
+ * factors the frequency response uses: the next tf_sparse_eval factors
+ * afresh.
  */
 int tf_sparse_pencil_solve(tf_sparse *w, double complex s, int repivot, double *x, char *err);
 

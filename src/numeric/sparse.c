@@ -1,6 +1,7 @@
 /* sparse.c: the second-order solve (K - w^2 M + jw B) z = f by KLU, refined from the links. */
 #include "tfgen/sparse.h"
 #include "tfgen/status.h"
+#include "numeric/ldl.h"
 
 #include <float.h>
 #include <klu.h>
@@ -50,26 +51,25 @@ typedef SuiteSparse_long sidx; /* KLU's 64-bit index (klu_zl_*): see sparse.h */
 #define TF_SPARSE_REFINE_MAX 10
 
 /*
- * klu_refactor keeps the pivot order of the last klu_factor, chosen for
- * another frequency.  Whether that order still serves is judged on the
- * solve itself, by its normwise backward error
+ * A frequency is first factored without pivoting, A = L D L' in the
+ * fill-reducing order (ldl.h): a fifth of the work of klu_refactor on the
+ * chains of the tests, and the same factors whatever was factored before.
+ * Nothing bounds the growth of unpivoted factors, so the solve itself is
+ * judged, by its normwise backward error
  *
  *   ||f - A x|| / (||f|| + max_i sum_j |A_ij| |x_j|)     (inf-norms),
  *
- * which a stable LU keeps at a small multiple of eps and element growth
- * in U raises in proportion.  A refactored solve whose backward error
- * exceeds both TF_SPARSE_BACKWARD_KEEP and 1 / TF_SPARSE_GROWTH_KEEP
- * times that of the latest factorisation with pivoting (more than two
- * digits lost to the kept order, which the refinement would have to win
- * back in extra steps, and which an unrefined grid solve keeps) is solved
- * again after a factorisation with pivoting.  The residual is the first
- * refinement step's, so a refined solve gets the test for free, and it
- * costs a fraction of klu_rgrowth (which scans A and U with a complex
- * modulus an entry).  Refactorisations are unscaled: with the pivots
- * fixed, row scaling changes only rounding, and klu_scale's pass over A
- * would be a quarter of a refactorisation's cost.
+ * which a stable factorisation keeps at a small multiple of eps and
+ * element growth raises in proportion.  A solve whose backward error
+ * exceeds TF_SPARSE_BACKWARD_KEEP (a few digits lost to growth, which the
+ * refinement would have to win back in extra steps, and which an
+ * unrefined grid solve keeps) is solved again after a factorisation with
+ * pivoting (klu_zl_factor), as is one whose pivot is 0.  The residual is
+ * the first refinement step's, so a refined solve gets the test for free;
+ * it costs a fraction of a pivot-growth scan.  The threshold is absolute,
+ * not relative to an earlier factorisation's, so that which factors
+ * answer a frequency depends on that frequency alone.
  */
-#define TF_SPARSE_GROWTH_KEEP   1e-2
 #define TF_SPARSE_BACKWARD_KEEP (64.0 * DBL_EPSILON)
 
 struct tf_sparse {
@@ -98,10 +98,11 @@ struct tf_sparse {
     char (*oname)[TF_NAMELEN]; /* their names, for messages */
     klu_l_common common;       /* KLU's settings and statistics */
     klu_l_symbolic *sym;       /* of the renumbered matrix, natural order */
-    klu_l_numeric *num;        /* the latest factors */
-    double backward0; /* backward error of the first solve after the latest klu_zl_factor */
-    double x_omega;   /* the frequency x solves at (0: none) */
-    int fresh;        /* num was factored with pivoting at this frequency */
+    klu_l_numeric *num;        /* the latest factors with pivoting */
+    tf_ldl *ldl;               /* unpivoted factors, in the renumbered order */
+    int unpivoted;             /* the latest factors are ldl's (else num's, or none) */
+    double x_omega;            /* the frequency x solves at (0: none) */
+    int fresh;                 /* num was factored with pivoting at this frequency */
     tf_sparse_info info;
 };
 
@@ -410,6 +411,12 @@ done:
     return rc;
 }
 
+/* The unpivoted factors' list of updates (ldl.h) is kept below this many
+ * an entry of A: a chain or a tree takes about one an entry, a lightly
+ * looped network a few; beyond, the fill is a mesh's, whose factors KLU
+ * holds better, refactoring in a kept pivot order instead. */
+#define LDL_UPDATES_PER_ENTRY 8
+
 /* The pattern does not depend on w: it is ordered once, by BTF and then
  * AMD on each block (KLU's defaults), renumbered in that order, and the
  * renumbered matrix analysed in its natural order. */
@@ -428,6 +435,8 @@ static int analyze(tf_sparse *w, char *err)
     w->sym = klu_l_analyze_given((sidx)w->n, w->ap, w->ai, NULL, NULL, &w->common);
     if (w->sym == NULL)
         return klu_failed(w, "klu_l_analyze_given", err);
+    if (tf_ldl_analyze(w->n, w->ap, w->ai, LDL_UPDATES_PER_ENTRY * w->nnz + 1024, &w->ldl) < 0)
+        return tf_status_set(err, TF_ENOMEM, "out of memory for a %zu-mass sparse workspace", w->n);
     return TF_OK;
 }
 
@@ -508,6 +517,7 @@ void tf_sparse_free(tf_sparse *w)
         klu_zl_free_numeric(&w->num, &w->common);
     if (w->sym != NULL)
         klu_l_free_symbolic(&w->sym, &w->common);
+    tf_ldl_free(w->ldl);
     free(w->apart);
     free(w->ap);
     free(w->ai);
@@ -568,21 +578,33 @@ static void fill(tf_sparse *w, double omega)
 }
 
 /*
- * Factors ax: by klu_zl_refactor in the kept pivot order when allowed
- * (unscaled, see TF_SPARSE_BACKWARD_KEEP; solve() then judges the order),
- * otherwise, or when that fails, by klu_zl_factor with pivoting on the
- * scaled rows (which allocates new factors).  Returns 1 after a
- * refactorisation, 0 after a new factorisation, and -1 when klu_zl_factor
+ * Factors ax: without a pivot search when allowed (tf_ldl_factor, or
+ * klu_zl_refactor for a model without the list of updates; solve() then
+ * judges the factors, see TF_SPARSE_BACKWARD_KEEP), otherwise, or at a
+ * zero pivot, by klu_zl_factor with pivoting on the scaled rows (which
+ * allocates new factors).  Returns 1 after a factorisation without a
+ * pivot search, 0 after one with pivoting, and -1 when klu_zl_factor
  * failed (w->num is NULL, w->common.status says why).
  */
-static int klu_factors(tf_sparse *w, int allow_refactor)
+static int factors(tf_sparse *w, int allow_unpivoted)
 {
     klu_l_common *cm = &w->common;
 
-    if (w->num != NULL && allow_refactor) {
+    w->unpivoted = 0;
+    if (allow_unpivoted && w->ldl != NULL) {
+        w->info.unpivoted++;
+        if (tf_ldl_factor(w->ldl, w->ax) == 0) {
+            w->unpivoted = 1;
+            return 1;
+        }
+    } else if (allow_unpivoted && w->num != NULL) {
+        /* No list of updates (too much fill): KLU's refactorisation in the
+         * pivot order of its latest factorisation, unscaled (with the
+         * pivots fixed, scaling changes only rounding), judged as the
+         * unpivoted factors are. */
         sidx scale = cm->scale, ok;
 
-        w->info.refactors++;
+        w->info.unpivoted++;
         cm->scale = -1;
         ok = klu_zl_refactor(w->ap, w->ai, w->ax, w->sym, w->num, cm);
         cm->scale = scale;
@@ -596,17 +618,34 @@ static int klu_factors(tf_sparse *w, int allow_refactor)
     return w->num != NULL ? 0 : -1;
 }
 
-/* Factors ax at the frequency omega (klu_factors); a singular matrix is
- * omega at a pole. */
-static int factor(tf_sparse *w, double omega, int allow_refactor, char *err)
+/* Solves in place with the latest factors: nrhs right-hand sides of n
+ * (re, im) pairs at b. */
+static int factors_solve(tf_sparse *w, double *b, size_t nrhs, char *err)
 {
-    int how = klu_factors(w, allow_refactor);
+    klu_l_common *cm = &w->common;
+
+    if (w->unpivoted) {
+        tf_ldl_solve(w->ldl, b, nrhs);
+        return TF_OK;
+    }
+    if (!klu_zl_solve(w->sym, w->num, (sidx)w->n, (sidx)nrhs, b, cm))
+        return tf_status_set(err, TF_ELAPACK, "klu_zl_solve failed (status %d)", (int)cm->status);
+    return TF_OK;
+}
+
+/* Factors ax at the frequency omega (factors()); a singular matrix is
+ * omega at a pole. */
+static int factor(tf_sparse *w, double omega, int allow_unpivoted, char *err)
+{
+    int how = factors(w, allow_unpivoted);
 
     if (how < 0)
         return w->common.status == KLU_SINGULAR ? at_pole(w, omega, err)
                                                 : klu_failed(w, "klu_zl_factor", err);
-    if (how == 0)
+    if (how == 0 || !w->unpivoted)
         w->info.lu_nnz = (size_t)(w->num->lnz + w->num->unz);
+    else
+        w->info.lu_nnz = 2 * tf_ldl_nnz(w->ldl) + w->n;
     w->fresh = how == 0;
     return TF_OK;
 }
@@ -707,17 +746,18 @@ static double functional_bound(const tf_sparse *w, const double *y, double compl
  * too (see TF_SPARSE_ACCEPT).  Returns TF_OK when every output's error
  * bound is at most TF_SPARSE_ACCEPT relative (or without the certificate);
  * otherwise TF_ENUMERIC, with the output of the largest bound in *worst
- * and that bound in *bound, or with *bound 0 and no message when the
- * refactorised factors fail TF_SPARSE_BACKWARD_KEEP or their refinement
- * does not settle (the caller pivots afresh).  TF_ELAPACK when klu_zl_solve itself fails.
+ * and that bound in *bound, or with *bound 0 and no message when
+ * unpivoted factors fail TF_SPARSE_BACKWARD_KEEP or their refinement
+ * does not settle (the caller pivots afresh).  TF_ELAPACK when
+ * klu_zl_solve itself fails.
  */
 static int solve(tf_sparse *w, double omega, int how, double complex *h, size_t *worst,
                  double *bound, char *err)
 {
-    klu_l_common *cm = &w->common;
     const size_t n = w->n, p = w->p;
     double prev = HUGE_VAL, big = 0.0, backward;
     size_t i, k, it;
+    int rc;
 
     if (w->f != NULL) {
         memcpy(w->x, w->f, 2 * n * sizeof *w->x);
@@ -725,27 +765,23 @@ static int solve(tf_sparse *w, double omega, int how, double complex *h, size_t 
         memset(w->x, 0, 2 * n * sizeof *w->x);
         w->x[2 * w->force] = 1.0;
     }
-    if (!klu_zl_solve(w->sym, w->num, (sidx)n, 1, w->x, cm))
-        return tf_status_set(err, TF_ELAPACK, "klu_zl_solve failed (status %d)", (int)cm->status);
+    if ((rc = factors_solve(w, w->x, 1, err)) != TF_OK)
+        return rc;
     outputs(w, h);
     *worst = 0;
     *bound = 0.0;
-    /* The kept pivot order's test (TF_SPARSE_BACKWARD_KEEP), on the
+    /* The unpivoted factors' test (TF_SPARSE_BACKWARD_KEEP), on the
      * residual the first correction solves. */
     backward = residual(w, omega, NULL);
-    if (w->fresh) {
-        w->backward0 = backward;
-    } else if (!(backward <= TF_SPARSE_BACKWARD_KEEP ||
-                 backward <= w->backward0 / TF_SPARSE_GROWTH_KEEP)) {
-        w->info.stale_orders++;
+    if (!w->fresh && !(backward <= TF_SPARSE_BACKWARD_KEEP)) {
+        w->info.repivots++;
         return TF_ENUMERIC; /* eval pivots afresh */
     }
     for (it = 0; it < TF_SPARSE_REFINE_MAX && !(how & TF_SPARSE_UNREFINED); it++) {
         if (it > 0)
             residual(w, omega, NULL);
-        if (!klu_zl_solve(w->sym, w->num, (sidx)n, 1, w->d, cm))
-            return tf_status_set(err, TF_ELAPACK, "klu_zl_solve failed (status %d)",
-                                 (int)cm->status);
+        if ((rc = factors_solve(w, w->d, 1, err)) != TF_OK)
+            return rc;
         for (i = 0; i < 2 * n; i++)
             w->x[i] += w->d[i];
         w->info.refine_steps++;
@@ -764,13 +800,14 @@ static int solve(tf_sparse *w, double omega, int how, double complex *h, size_t 
             break; /* settled, or at the noise floor (or diverging) */
         prev = big;
     }
-    /* A noise floor of the kept pivot order is not the frequency's own: a
-     * 50-mass chain whose order was chosen a decade below stopped at 1.6e-9
-     * corrections, and its certificate of 8.4e-10 passed TF_SPARSE_ACCEPT,
-     * where fresh pivots settle to 2e-14.  Unsettled on kept factors, the
-     * solve is repeated with pivoting, as for a stale order above. */
+    /* A noise floor of unpivoted factors is not the frequency's own: a
+     * 50-mass chain refactored in a pivot order chosen a decade below
+     * stopped at 1.6e-9 corrections, and its certificate of 8.4e-10 passed
+     * TF_SPARSE_ACCEPT, where fresh pivots settle to 2e-14.  Unsettled on
+     * unpivoted factors, the solve is repeated with pivoting, as for a
+     * large backward error above. */
     if (!(how & TF_SPARSE_UNREFINED) && !w->fresh && !(big <= TF_SPARSE_SETTLED)) {
-        w->info.stale_orders++;
+        w->info.repivots++;
         return TF_ENUMERIC; /* eval pivots afresh */
     }
     if (!(how & EVAL_CERTIFY))
@@ -780,8 +817,8 @@ static int solve(tf_sparse *w, double omega, int how, double complex *h, size_t 
     memset(w->y, 0, 2 * n * p * sizeof *w->y);
     for (k = 0; k < p; k++)
         w->y[2 * (k * n + w->output[k])] = 1.0;
-    if (!klu_zl_solve(w->sym, w->num, (sidx)n, (sidx)p, w->y, cm))
-        return tf_status_set(err, TF_ELAPACK, "klu_zl_solve failed (status %d)", (int)cm->status);
+    if ((rc = factors_solve(w, w->y, p, err)) != TF_OK)
+        return rc;
     for (k = 0; k < p; k++) {
         double rel = functional_bound(w, w->y + 2 * k * n, h[k]);
 
@@ -829,7 +866,7 @@ static int eval(tf_sparse *w, double omega, int how, double complex *h, char *er
     w->f_omega = omega;
     rc = solve(w, omega, how, h, &worst, &bound, err);
     if (rc == TF_ENUMERIC && !w->fresh) {
-        /* The kept pivot order may be what failed: pivot afresh, once. */
+        /* The unpivoted factors may be what failed: pivot afresh, once. */
         if ((rc = factor(w, omega, 0, err)) != TF_OK)
             return rc;
         rc = solve(w, omega, how, h, &worst, &bound, err);
@@ -865,6 +902,7 @@ void tf_sparse_forget(tf_sparse *w)
 {
     if (w->num != NULL)
         klu_zl_free_numeric(&w->num, &w->common);
+    w->unpivoted = 0;
     w->x_omega = w->f_omega = 0.0;
 }
 
@@ -891,14 +929,14 @@ int tf_sparse_sweep(tf_sparse *w, const double *omega, size_t nf, double complex
  * TF_SPARSE_UNREFINED asks). */
 static int solve_deriv(tf_sparse *w, int refined, char *err)
 {
-    klu_l_common *cm = &w->common;
     const size_t n = w->n;
     size_t i;
     sidx q;
+    int rc;
 
     memcpy(w->dz, w->rhs, 2 * n * sizeof *w->dz);
-    if (!klu_zl_solve(w->sym, w->num, (sidx)n, 1, w->dz, cm))
-        return tf_status_set(err, TF_ELAPACK, "klu_zl_solve failed (status %d)", (int)cm->status);
+    if ((rc = factors_solve(w, w->dz, 1, err)) != TF_OK)
+        return rc;
     if (!refined)
         return TF_OK;
     for (i = 0; i < n; i++) {
@@ -915,8 +953,8 @@ static int solve_deriv(tf_sparse *w, int refined, char *err)
         w->d[2 * i] = sr;
         w->d[2 * i + 1] = si;
     }
-    if (!klu_zl_solve(w->sym, w->num, (sidx)n, 1, w->d, cm))
-        return tf_status_set(err, TF_ELAPACK, "klu_zl_solve failed (status %d)", (int)cm->status);
+    if ((rc = factors_solve(w, w->d, 1, err)) != TF_OK)
+        return rc;
     for (i = 0; i < 2 * n; i++)
         w->dz[i] += w->d[i];
     return TF_OK;
@@ -997,9 +1035,9 @@ int tf_sparse_eval_uncertified(tf_sparse *w, double omega, int flags, double com
 int tf_sparse_certify(tf_sparse *w, double omega, const double complex *wt, double complex *val,
                       double *bound, char *err)
 {
-    klu_l_common *cm = &w->common;
     double complex v = 0.0;
     size_t k;
+    int rc;
 
     if (w->x_omega == 0.0 || omega != w->x_omega)
         return tf_status_set(err, TF_EINPUT,
@@ -1015,8 +1053,8 @@ int tf_sparse_certify(tf_sparse *w, double omega, const double complex *wt, doub
         w->y[2 * i + 1] += cimag(wt[k]);
         v += wt[k] * CMPLX(w->x[2 * i], w->x[2 * i + 1]);
     }
-    if (!klu_zl_solve(w->sym, w->num, (sidx)w->n, 1, w->y, cm))
-        return tf_status_set(err, TF_ELAPACK, "klu_zl_solve failed (status %d)", (int)cm->status);
+    if ((rc = factors_solve(w, w->y, 1, err)) != TF_OK)
+        return rc;
     residual(w, omega, w->u);
     *val = v;
     *bound = functional_bound(w, w->y, v);
@@ -1087,7 +1125,7 @@ int tf_sparse_resolve_uncertified(tf_sparse *w, double omega, int flags, double 
         return rc;
     rc = solve(w, omega, how, h, &worst, &bound, err);
     if (rc == TF_ENUMERIC && !w->fresh) {
-        /* The kept pivot order does not serve this right-hand side: ax
+        /* The unpivoted factors do not serve this right-hand side: ax
          * still holds the matrix at omega, so pivot afresh. */
         if ((rc = factor(w, omega, 0, err)) != TF_OK)
             return rc;
@@ -1130,6 +1168,7 @@ int tf_sparse_pencil_solve(tf_sparse *w, double complex s, int repivot, double *
     klu_l_common *cm = &w->common;
     const double complex s2 = s * s;
     size_t i, q;
+    int rc;
 
     w->x_omega = w->f_omega = 0.0;
     for (q = 0; q < w->nnz; q++) {
@@ -1142,10 +1181,10 @@ int tf_sparse_pencil_solve(tf_sparse *w, double complex s, int repivot, double *
         w->ax[2 * w->dpos[i]] += creal(s2) * w->mass[i];
         w->ax[2 * w->dpos[i] + 1] += cimag(s2) * w->mass[i];
     }
-    /* The kept order was chosen at another s (or on the frequency axis):
-     * an inverse iteration's solve near a pole needs no accuracy in the
-     * direction it amplifies, only no breakdown. */
-    if (klu_factors(w, !repivot) < 0) {
+    /* Unpivoted factors (a zero pivot pivots): an inverse iteration's
+     * solve near a pole needs no accuracy in the direction it amplifies,
+     * only no breakdown. */
+    if (factors(w, !repivot) < 0) {
         if (cm->status == KLU_SINGULAR)
             return tf_status_set(err, TF_ENUMERIC,
                                  "s^2 M + s B + K is singular at s = %.17g%+.17gj", creal(s),
@@ -1154,8 +1193,8 @@ int tf_sparse_pencil_solve(tf_sparse *w, double complex s, int repivot, double *
     }
     /* The factors now belong to s: an evaluation that follows pivots afresh. */
     w->fresh = 0;
-    if (!klu_zl_solve(w->sym, w->num, (sidx)w->n, 1, x, cm))
-        return tf_status_set(err, TF_ELAPACK, "klu_zl_solve failed (status %d)", (int)cm->status);
+    if ((rc = factors_solve(w, x, 1, err)) != TF_OK)
+        return rc;
     return TF_OK;
 }
 
