@@ -538,6 +538,54 @@ static void test_unpivoted_first(void **state)
 }
 
 /*
+ * A network in which every mass links to every other fills L completely:
+ * its list of updates (n^3 / 6 of them) is over the cap of 8 an entry of
+ * A, so the frequencies after the first are refactored by KLU in its kept
+ * pivot order instead, judged as unpivoted factors are, and agree with
+ * the Hessenberg path as ever.
+ */
+static void test_dense_network_refactors(void **state)
+{
+    enum { N = 60 };
+    size_t cap = 64 * N * N, pos = 0, i, j;
+    char *text = malloc(cap);
+    tf_model *m;
+    tf_sparse *w;
+    tf_sparse_info info;
+    double om[60];
+    double complex h[120];
+    char err[TF_ERRLEN];
+
+    (void)state;
+    assert_non_null(text);
+    for (i = 0; i < N; i++)
+        pos += (size_t)snprintf(text + pos, cap - pos, "mass m%zu %.2f\n", i,
+                                1.0 + 0.1 * (double)(i % 7));
+    pos += (size_t)snprintf(text + pos, cap - pos, "link g m0 ground 10000 5\n");
+    for (i = 0; i < N; i++)
+        for (j = i + 1; j < N; j++)
+            pos += (size_t)snprintf(text + pos, cap - pos, "link l%zu_%zu m%zu m%zu %zu %.1f\n", i,
+                                    j, i, j, 1000 + 37 * ((i * j) % 11),
+                                    0.5 + 0.1 * (double)((i + j) % 5));
+    pos += (size_t)snprintf(text + pos, cap - pos, "force m0\noutput m0 m59\n");
+    assert_true(pos < cap);
+    m = parse_model(text);
+    against_hessenberg(m, 0.1, 100.0, 60, 1e-9);
+    w = sparse(m);
+    assert_int_equal(tf_freqresp_grid(0.1, 100.0, 60, om, err), TF_OK);
+    for (i = 0; i < 60; i++)
+        om[i] *= 2 * M_PI;
+    assert_int_equal(tf_sparse_sweep(w, om, 60, h, err), TF_OK);
+    tf_sparse_stats(w, &info);
+    assert_true(info.factors >= 1);
+    assert_true(info.unpivoted >= 50);
+    assert_true(info.lu_nnz >= (size_t)N * N);
+    tf_sparse_free(w);
+    tf_model_free(m);
+    free(text);
+}
+
+/*
  * Unpivoted factors that do not serve: two masses, the first grounded,
  * with light damping.  At w^2 = (k1 + k12) / m1 the first diagonal entry
  * is only jw (c1 + c12) against a coupling of k12, so elimination without
@@ -862,6 +910,7 @@ int main(void)
         cmocka_unit_test(test_floating_low_frequency),
         cmocka_unit_test(test_disconnected_parts),
         cmocka_unit_test(test_unpivoted_first),
+        cmocka_unit_test(test_dense_network_refactors),
         cmocka_unit_test(test_unpivoted_refused),
         cmocka_unit_test(test_bad_frequency),
         cmocka_unit_test(test_undamped_pole),
