@@ -236,9 +236,11 @@ static double difference(paths *p, size_t np)
         die("bench", "out of memory");
     if (sweep(p, HESS, w, nf, a, err) != TF_OK || sweep(p, SPARSE, w, nf, b, err) != TF_OK)
         die("sweep", err);
+    /* A sparse NaN (below 1e-308) where the Hessenberg value is above
+     * DEEP would be a difference of everything. */
     for (i = 0; i < nf * np; i++)
-        if (cabs(a[i]) >= DEEP && cabs(b[i] - a[i]) > worst * cabs(a[i]))
-            worst = cabs(b[i] - a[i]) / cabs(a[i]);
+        if (cabs(a[i]) >= DEEP && !(cabs(b[i] - a[i]) <= worst * cabs(a[i])))
+            worst = isnan(cabs(b[i])) ? HUGE_VAL : cabs(b[i] - a[i]) / cabs(a[i]);
     free(w);
     free(a);
     free(b);
@@ -260,7 +262,7 @@ static void against_hessenberg(hess_costs *hc)
     int found = 0;
 
     hc->n = 0;
-    printf("\n1. sparse (KLU) against Hessenberg, per frequency, all outputs at once\n");
+    printf("\n1. sparse against Hessenberg, per frequency, all outputs at once\n");
     printf("%-22s %6s %11s %11s %11s %11s %8s %9s %11s\n", "model", "states", "hess setup",
            "sparse set", "hess /freq", "sparse/freq", "ratio", "max diff", "fast/freq");
     for (i = 0; i < ns; i++) {
@@ -287,6 +289,9 @@ static void against_hessenberg(hess_costs *hc)
         if (tf_sparse_alloc(m, out_idx, tf_model_out_masses(m, out_idx), &p.sp, err) != TF_OK)
             die("sparse", err);
         setup_s = bench_cpu() - t0;
+        /* As --bode: an output below 1e-308 (the far end of a long chain
+         * at high frequency) is NaN, the others answered. */
+        tf_sparse_mark_tiny(p.sp, 1);
         /* The factored form is tried up to 120 states (fastresp.c); above,
          * its setup would find the zeros for nothing. */
         p.fast = NULL;
@@ -593,7 +598,7 @@ static void against_kernel(const hess_costs *hc, size_t n)
            n, n / 2, need / 1e9);
     printf("  Hessenberg kernel per frequency (measured)   %9.3g s  (relative residual %.2g)\n", tk,
            resid);
-    printf("  sparse (KLU) per frequency (measured)        %9.3g s  (setup %.3g s)\n", ts, setup_s);
+    printf("  sparse per frequency (measured)              %9.3g s  (setup %.3g s)\n", ts, setup_s);
     printf("  ratio kernel / sparse                        %9.3g\n", tk / ts);
     printf("  the Hessenberg path per frequency over the sparse solve's, this run: ");
     for (i = 0; i < hc->n; i++)
@@ -651,6 +656,7 @@ static void growth_child(size_t n, int shape, int fd)
     if (tf_sparse_alloc(m, out_idx, tf_model_out_masses(m, out_idx), &w, g.err) != TF_OK)
         goto out;
     g.setup = bench_cpu() - t0;
+    tf_sparse_mark_tiny(w, 1); /* as --bode (see against_hessenberg) */
     t0 = bench_cpu();
     if (tf_sparse_eval(w, WMIN, h, g.err) != TF_OK)
         goto out;
@@ -933,7 +939,8 @@ int main(int argc, char **argv)
     }
     nmax = argc > 1 ? (size_t)strtoull(argv[1], NULL, 10) : 1000000;
 
-    printf("bench_sparse: KLU (klu_zl) second-order solve; BLAS on one thread\n");
+    printf("bench_sparse: sparse second-order solve (unpivoted L D L' in KLU's order, KLU where it "
+           "pivots); BLAS on one thread\n");
     bench_load("start");
     kstates = argc > 2 ? (size_t)strtoull(argv[2], NULL, 10) : KERNEL_STATES;
     against_hessenberg(&hc);
