@@ -78,7 +78,7 @@ static void anchor_sparse(tf_bode *e, const tf_zpk *zdisp, const tf_ss *ss)
         e->zpk = NULL;
     if (e->zpk != NULL)
         snprintf(e->note, sizeof e->note,
-                 "sparse second-order solve (KLU) at every frequency, each certified by its error "
+                 "sparse second-order solve at every frequency, each certified by its error "
                  "bound; phase on the branch of the factored form's continuous phase");
 }
 
@@ -121,7 +121,7 @@ int tf_bode_alloc_sparse(const tf_model *m, const size_t *out, size_t p, tf_quan
     e->p = p;
     e->names = names;
     snprintf(e->note, sizeof e->note,
-             "sparse second-order solve (KLU) at every frequency, each certified by its error "
+             "sparse second-order solve at every frequency, each certified by its error "
              "bound");
     if ((rc = tf_sparse_alloc(m, out, p, &e->sparse, err)) != TF_OK) {
         tf_bode_free(e);
@@ -145,7 +145,7 @@ int tf_bode_alloc_drive(const tf_drive *d, tf_quantity q, const char *const *nam
     e->p = d->p;
     e->names = names;
     snprintf(e->note, sizeof e->note,
-             "sparse second-order solve (KLU) of the held body at every frequency, each output "
+             "sparse second-order solve of the held body at every frequency, each output "
              "certified by its error bound");
     if ((rc = tf_driveresp_alloc(d, q, &e->drive, err)) != TF_OK) {
         tf_bode_free(e);

@@ -51,12 +51,12 @@ int tf_peaksreport_table(FILE *fp, tf_format fmt, const char *what, const char *
                   s->wmin / (2.0 * M_PI), s->wmax / (2.0 * M_PI), range_origin(g, s), s->nw,
                   s->points, s->sparse ? "" : " and zeros");
     if (s->sparse == 2)
-        tf_table_note(t, "gain and slope by the held body's sparse second-order solve (KLU), in "
+        tf_table_note(t, "gain and slope by the held body's sparse second-order solve, in "
                          "absolute and support-relative coordinates: on the grid from one "
                          "factorisation each, unrefined, each peak's gain certified by its error "
                          "bound");
     else if (s->sparse)
-        tf_table_note(t, "gain and slope by the sparse second-order solve (KLU): on the grid "
+        tf_table_note(t, "gain and slope by the sparse second-order solve: on the grid "
                          "from one solve each, each peak's gain certified by its error bound");
     if (s->rough[0] != '\0')
         tf_table_note(t,
