@@ -546,6 +546,7 @@ static double sparse_per_freq(size_t nm, double *setup)
     if (tf_sparse_alloc(m, out_idx, tf_model_out_masses(m, out_idx), &p.sp, err) != TF_OK)
         die("sparse", err);
     *setup = bench_cpu() - t0;
+    tf_sparse_mark_tiny(p.sp, 1); /* as --bode (see against_hessenberg) */
     t = per_freq(&p, SPARSE, m->n_output);
     tf_sparse_free(p.sp);
     tf_model_free(m);
