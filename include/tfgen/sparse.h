@@ -32,11 +32,11 @@
  *
  * Most frequencies need no pivot search at all: the matrix is complex
  * symmetric, and in KLU's fill-reducing order an L D L' factorisation
- * without pivoting (numeric/ldl.h, on a pattern analysed once) costs a
- * fifth of klu_refactor's work on the chains of the tests.  Each solve on
- * those factors is judged by its backward error, and a frequency where it
- * is a few digits worse than a pivoted solve's, or where a pivot is 0, is
- * factored again by KLU with pivoting (sparse.c).
+ * without pivoting (numeric/ldl.h, on a pattern analysed once) costs two
+ * thirds of klu_zl_refactor's work, its solve 60% of klu_zl_solve's, and
+ * depends on its frequency alone.  Each solve on those factors is judged
+ * by its backward error, and a frequency where it is above 64 eps, or
+ * where a pivot is 0, is factored again by KLU with pivoting (sparse.c).
  *
  * Why 64-bit indices (klu_zl_*).  The target of 10^6 masses and 10^7
  * links gives up to 2.1e7 nonzeros, within a 32-bit int, but the factors of

@@ -52,8 +52,9 @@ typedef SuiteSparse_long sidx; /* KLU's 64-bit index (klu_zl_*): see sparse.h */
 
 /*
  * A frequency is first factored without pivoting, A = L D L' in the
- * fill-reducing order (ldl.h): a fifth of the work of klu_refactor on the
- * chains of the tests, and the same factors whatever was factored before.
+ * fill-reducing order (ldl.h): two thirds of klu_zl_refactor's work, and
+ * a solve on the factors 60% of klu_zl_solve's, on a 200-mass branched
+ * chain, and the same factors whatever was factored before.
  * Nothing bounds the growth of unpivoted factors, so the solve itself is
  * judged, by its normwise backward error
  *
