@@ -151,6 +151,9 @@ check "--quantity acc is -w^2 times disp" [ $? -eq 0 ]
 [ -s "$tmp/o.txt" ] && [ ! -s "$tmp/stdout" ]
 checked "-o writes the file, not stdout"
 check "-o leaves no temporary" [ -z "$(ls "$tmp" | grep tmp)" ]
+(cd "$tmp" && "$TFGEN" --points 5 -o - >"$tmp/dash.txt" && "$TFGEN" --points 5 >"$tmp/plain.txt")
+cmp -s "$tmp/dash.txt" "$tmp/plain.txt" && [ -s "$tmp/dash.txt" ] && [ ! -e "$tmp/-" ]
+checked "-o - writes standard output, as without -o, and no file named -"
 "$TFGEN" --model data/seated12.model --points 5 --format tsv >"$tmp/file.tsv"
 "$TFGEN" --points 5 --format tsv >"$tmp/builtin.tsv"
 check "built-in model equals data/seated12.model" cmp -s "$tmp/file.tsv" "$tmp/builtin.tsv"

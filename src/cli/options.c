@@ -117,6 +117,7 @@ static void usage(FILE *fp)
             "Output:\n"
             "  --format F             text (default, gnuplot-ready), tsv, csv or json\n"
             "  -o, --out FILE         write to FILE (atomically) instead of standard output\n"
+            "                         (- is standard output)\n"
             "  -h, --help             print this help and exit\n"
             "  -V, --version          print the version and exit\n"
             "\n"
@@ -225,11 +226,12 @@ static int set_format(struct opts *o, const char *opt, const char *v, char *err)
     return TF_OK;
 }
 
+/* -o - is standard output, as a model "-" is standard input. */
 static int set_out(struct opts *o, const char *opt, const char *v, char *err)
 {
     (void)opt;
     (void)err;
-    o->out_path = v;
+    o->out_path = strcmp(v, "-") == 0 ? NULL : v;
     return TF_OK;
 }
 
