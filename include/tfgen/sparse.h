@@ -1,4 +1,4 @@
-/* sparse.h: frequency response of large models by a sparse second-order solve (KLU). */
+/* sparse.h: frequency response of large models by a sparse second-order solve. */
 #ifndef TFGEN_SPARSE_H
 #define TFGEN_SPARSE_H
 

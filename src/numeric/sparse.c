@@ -1,4 +1,4 @@
-/* sparse.c: the second-order solve (K - w^2 M + jw B) z = f by KLU, refined from the links. */
+/* sparse.c: the second-order solve (K - w^2 M + jw B) z = f, unpivoted or by KLU, refined. */
 #include "tfgen/sparse.h"
 #include "tfgen/status.h"
 #include "numeric/ldl.h"
