@@ -1,4 +1,4 @@
-/* ldl.c: up-looking complex symmetric L D L' factors on a pattern analysed once. */
+/* ldl.c: complex symmetric L D L' without pivoting, as a list of updates found once. */
 #include "numeric/ldl.h"
 
 #include <math.h>
@@ -14,7 +14,7 @@
  * the factorisation's whole control flow, found once.
  */
 struct tf_ldl {
-    size_t n, nnz, nupd;
+    size_t n, nnz;
     tf_ldl_idx *lp, *li; /* L's pattern by columns, rows increasing, diagonal not stored */
     tf_ldl_idx *src;     /* n + nnz: each entry of v's place in A, or -1 */
     tf_ldl_idx *upd;     /* the updates, column by column: places in v */
@@ -120,7 +120,6 @@ int tf_ldl_analyze(size_t n, const tf_ldl_idx *ap, const tf_ldl_idx *ai, size_t 
     }
     nnz = (size_t)f->lp[n];
     f->nnz = nnz;
-    f->nupd = nupd;
     f->li = malloc((nnz ? nnz : 1) * sizeof *f->li);
     f->src = malloc((n + nnz ? n + nnz : 1) * sizeof *f->src);
     f->upd = malloc((nupd ? nupd : 1) * sizeof *f->upd);
