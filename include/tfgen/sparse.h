@@ -124,12 +124,13 @@ void tf_sparse_mark_tiny(tf_sparse *w, int on);
 
 /*
  * Forgets the factors and the latest solution.  Every frequency is
- * factored afresh (unpivoted, or with pivoting where that fails), so the
- * answers already depend on nothing the workspace did before; forgetting
- * keeps it so for whatever a later change of the factors' reuse brings.
- * Work shared out between two workspaces in whatever order their threads
- * take it (peaks.c) has the same answers, bit for bit, whichever
- * workspace took it.
+ * factored afresh (unpivoted, or with pivoting where that fails), except
+ * on a model whose fill keeps KLU's refactorisation (sparse.c), where a
+ * pivot order carries over from one frequency to the next; forgetting
+ * drops it, so that what follows depends on nothing the workspace did
+ * before.  Work shared out between two workspaces in whatever order their
+ * threads take it (peaks.c) then has the same answers, bit for bit,
+ * whichever workspace took it.
  */
 void tf_sparse_forget(tf_sparse *w);
 /* Flags of tf_sparse_eval_uncertified. */
