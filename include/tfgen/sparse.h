@@ -88,14 +88,13 @@ void tf_sparse_free(tf_sparse *w);
  * The displacement responses of the p outputs at w rad/s into the caller's
  * h[0..p).  TF_EINPUT for w not finite and > 0 or so high that w^2 m
  * overflows; TF_ENUMERIC at a pole (a zero pivot) or where an output's
- * error bound is too large (see above).  No allocation, except when the pivot order
- * of the last factorisation has gone bad and KLU factors afresh.
+ * error bound is too large (see above).  No allocation, except when the
+ * unpivoted factors do not serve and KLU factors with pivoting.
  */
 int tf_sparse_eval(tf_sparse *w, double omega, double complex *h, char *err);
 
 /* Evaluates at nf frequencies omega[0..nf) into h (nf x p, h[i * p + k]);
- * stops at the first frequency that fails, with its message.  An ordered
- * grid keeps the pivot order good from one frequency to the next. */
+ * stops at the first frequency that fails, with its message. */
 int tf_sparse_sweep(tf_sparse *w, const double *omega, size_t nf, double complex *h, char *err);
 
 /*

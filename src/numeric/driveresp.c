@@ -553,7 +553,7 @@ static int certified(tf_driveresp *w, double omega, int deriv, char *err)
     w->r_omega = w->d_omega = w->g_omega = 0.0;
     rhs(w, omega);
     rc = attempt(w, omega, 0, deriv, err);
-    if (rc == TF_ENUMERIC) /* the kept pivot order may be what failed */
+    if (rc == TF_ENUMERIC) /* the unpivoted factors may be what failed */
         rc = attempt(w, omega, TF_SPARSE_REPIVOT, deriv, err);
     if (rc == TF_ENUMERIC) {
         char bound[64];

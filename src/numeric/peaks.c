@@ -1065,10 +1065,11 @@ typedef struct {
  * costs about as much as a few dozen sparse solves of a small model. */
 #define FILL_SPLIT_MIN 256
 
-/* Rows a job of a grid's fill holds (fill_grid): enough that its fresh
- * factorisation (five refactorisations' work) is a small part of it,
- * few enough that the threads end close together (8 jobs for the
- * 1040-point grid of a 200-mass chain). */
+/* Rows a job of a grid's fill holds (fill_grid): enough that the job's
+ * start (the forgotten workspace, on a model whose fill keeps KLU's
+ * refactorisation a fresh factorisation) is a small part of it, few
+ * enough that the threads end close together (9 jobs for the 1040-point
+ * grid of a 200-mass chain). */
 #define FILL_CHUNK 128
 
 /* Rows [from, to) of c's grid by grid_fn with ctx; TF_ENUMERIC at a point

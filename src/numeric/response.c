@@ -721,8 +721,8 @@ static int compute_pass(tf_response *r, double omega, tf_response_kind kind, dou
  * responses H_i (and H_i' = -j G_i) of every reached mass come from one
  * Hessenberg or sparse solve, the functions from the formulas of
  * response.h; mode says which values a sparse solve certifies.  A
- * certificate that fails in the kept pivot order gets a second solve with
- * pivots chosen afresh, as tf_sparse_eval gives its own. */
+ * certificate that fails on unpivoted factors gets a second solve with
+ * pivoting, as tf_sparse_eval gives its own. */
 static int compute(tf_response *r, double omega, tf_response_kind kind, double complex *v,
                    double complex *dv, cert_mode mode, size_t ck, char *err)
 {
