@@ -46,11 +46,12 @@ size_t tf_ldl_nnz(const tf_ldl *f)
  * Row k of L has its nonzeros at the columns i < k that the elimination
  * tree reaches from the nonzeros A(i, k), i < k, walking up to k: each
  * walk stops at a node the row has already visited (flag).  The tree is
- * built as the rows are walked: a node without a parent yet gets k.
- * Adds 1 to count[i] for each column i the row reaches.
+ * built as the rows are walked: a node without a parent yet gets k.  For
+ * each column i the row reaches, row k goes to li[lp[i] + count[i]]
+ * (unless li is NULL: the counting pass) and count[i] grows by 1.
  */
-static void row_count(const tf_ldl_idx *ap, const tf_ldl_idx *ai, size_t k, tf_ldl_idx *parent,
-                      tf_ldl_idx *flag, tf_ldl_idx *count)
+static void walk_row(const tf_ldl_idx *ap, const tf_ldl_idx *ai, size_t k, tf_ldl_idx *parent,
+                     tf_ldl_idx *flag, tf_ldl_idx *count, tf_ldl_idx *li, const tf_ldl_idx *lp)
 {
     tf_ldl_idx q, i;
 
@@ -59,6 +60,8 @@ static void row_count(const tf_ldl_idx *ap, const tf_ldl_idx *ai, size_t k, tf_l
         for (i = ai[q]; flag[i] != (tf_ldl_idx)k; i = parent[i]) {
             if (parent[i] == -1)
                 parent[i] = (tf_ldl_idx)k;
+            if (li != NULL)
+                li[lp[i] + count[i]] = (tf_ldl_idx)k;
             count[i]++;
             flag[i] = (tf_ldl_idx)k;
         }
@@ -91,7 +94,7 @@ int tf_ldl_analyze(size_t n, const tf_ldl_idx *ap, const tf_ldl_idx *ai, size_t 
     tf_ldl_idx *flag = malloc((n ? n : 1) * sizeof *flag);
     tf_ldl_idx *fill = calloc(n ? n : 1, sizeof *fill);
     size_t k, nnz, nupd = 0, maxcol = 1, u;
-    tf_ldl_idx q, i, a, b;
+    tf_ldl_idx q, a, b;
     int rc = -1;
 
     *out = NULL;
@@ -106,7 +109,7 @@ int tf_ldl_analyze(size_t n, const tf_ldl_idx *ap, const tf_ldl_idx *ai, size_t 
         flag[k] = -1;
     }
     for (k = 0; k < n; k++)
-        row_count(ap, ai, k, parent, flag, f->lp + 1);
+        walk_row(ap, ai, k, parent, flag, f->lp + 1, NULL, NULL);
     for (k = 0; k < n; k++) {
         size_t c = (size_t)f->lp[k + 1];
 
@@ -132,14 +135,8 @@ int tf_ldl_analyze(size_t n, const tf_ldl_idx *ap, const tf_ldl_idx *ai, size_t 
      * turn, so that every column's rows come out increasing. */
     for (k = 0; k < n; k++)
         flag[k] = -1;
-    for (k = 0; k < n; k++) {
-        flag[k] = (tf_ldl_idx)k;
-        for (q = ap[k]; q < ap[k + 1] && ai[q] < (tf_ldl_idx)k; q++)
-            for (i = ai[q]; flag[i] != (tf_ldl_idx)k; i = parent[i]) {
-                f->li[f->lp[i] + fill[i]++] = (tf_ldl_idx)k;
-                flag[i] = (tf_ldl_idx)k;
-            }
-    }
+    for (k = 0; k < n; k++)
+        walk_row(ap, ai, k, parent, flag, fill, f->li, f->lp);
     /* A's entries on and below the diagonal, and the updates: the pair
      * (a, b), a <= b, of column k's rows updates L(b, a), or D_a. */
     for (k = 0; k < n + nnz; k++)
