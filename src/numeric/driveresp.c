@@ -542,6 +542,28 @@ static void apply_factors(tf_driveresp *w, double omega, int deriv)
     }
 }
 
+/*
+ * The solve's values w->h that have no digit left, made NaN before any
+ * factor multiplies them.  Below a double's normal range a value has
+ * fewer significant bits the smaller it is (sparse.c), and a certificate
+ * measured against DBL_MIN says nothing of them, while a factor above 1
+ * would print its few bits as a normal number's seventeen (jw c of a 2
+ * N s/m damper at 1e15 Hz is 1.3e16 N/m).  With ratio (an uncertified
+ * estimate's sum of its terms' moduli over its value, per output), also
+ * a value whose terms sum to 1 / eps of it or more: the rounding of the
+ * terms is then all there is of it (a far mass at high frequency, whose
+ * true value is below DBL_MIN).
+ */
+static void drop_digitless(tf_driveresp *w, const double *ratio)
+{
+    size_t k;
+
+    for (k = 0; k < w->d->p; k++)
+        if (!w->d->unit[k] &&
+            (cabs(w->h[k]) < DBL_MIN || (ratio != NULL && !(ratio[k] * DBL_EPSILON < 1.0))))
+            w->h[k] = NAN;
+}
+
 /* The certified values at omega into w->h (see driveresp.h), with deriv
  * their d ln h_k / d ln w into w->dl. */
 static int certified(tf_driveresp *w, double omega, int deriv, char *err)
@@ -573,14 +595,7 @@ static int certified(tf_driveresp *w, double omega, int deriv, char *err)
     }
     if (rc != TF_OK)
         return rc;
-    /* Below a double's normal range a value has fewer significant bits
-     * the smaller it is (sparse.c), and its certificate, measured against
-     * DBL_MIN, says nothing of them: a solve's value there is NaN, for a
-     * factor above 1 would print its few bits as a normal number's
-     * seventeen (jw c of a 2 N s/m damper at 1e15 Hz is 1.3e16 N/m). */
-    for (k = 0; k < w->d->p; k++)
-        if (!w->d->unit[k] && cabs(w->h[k]) < DBL_MIN)
-            w->h[k] = NAN;
+    drop_digitless(w, NULL);
     apply_factors(w, omega, deriv);
     for (k = 0; k < w->d->p; k++) {
         /* Below a double's normal range: refused, never printed, or NaN
@@ -681,13 +696,7 @@ static int estimate(tf_driveresp *w, double omega, int flags, char *err)
 
         by_driving_point(w, omega, 0.0, &ed);
     }
-    /* No value where it has no digit left: a solve's value below DBL_MIN
-     * (see certified), or one whose terms' moduli sum to 1 / eps of it or
-     * more, the rounding of the terms being then all there is of it (a
-     * far mass at high frequency, whose true value is below DBL_MIN). */
-    for (k = 0; k < w->d->p; k++)
-        if (!is_unit(w, k) && (cabs(w->h[k]) < DBL_MIN || !(ratio[k] * DBL_EPSILON < 1.0)))
-            w->h[k] = NAN;
+    drop_digitless(w, ratio);
     apply_factors(w, omega, 1);
     return TF_OK;
 }
